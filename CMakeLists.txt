@@ -1,0 +1,112 @@
+cmake_minimum_required(VERSION 3.25)
+project(librarian VERSION 0.1.0 LANGUAGES CXX)
+
+# simulator and digital twin of the UJI librarian robot; see README.md and docs/design.md
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LIBRARIAN_WERROR "Treat compiler warnings as errors" ON)
+option(LIBRARIAN_BUILD_TESTS "Build the tests" ON)
+option(LIBRARIAN_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# every dependency is a Debian package (scripts/setup installs them)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(mujoco 2.2 REQUIRED)
+
+set(LIBRARIAN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+if(LIBRARIAN_WERROR)
+  list(APPEND LIBRARIAN_WARNINGS -Werror)
+endif()
+
+# files built into the program (robot models, default scene)
+set(LIBRARIAN_EMBEDDED models/librarian_robot.xml models/pa10.urdf scenes/default.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${LIBRARIAN_EMBEDDED})
+file(READ models/librarian_robot.xml ROBOT_MJCF)
+file(READ models/pa10.urdf ARM_URDF)
+file(READ scenes/default.yaml DEFAULT_SCENE)
+configure_file(cmake/embedded_resources.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_resources.cpp @ONLY)
+
+# librarian_add_library(name SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)
+function(librarian_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(librarian_${name} ${ARG_SOURCES})
+  add_library(librarian::${name} ALIAS librarian_${name})
+  target_include_directories(librarian_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(librarian_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  target_compile_options(librarian_${name} PRIVATE ${LIBRARIAN_WARNINGS})
+  set_target_properties(librarian_${name} PROPERTIES EXPORT_NAME ${name})
+  install(TARGETS librarian_${name} EXPORT librarianTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
+
+# the core: no MuJoCo, no GL
+librarian_add_library(common
+  SOURCES src/common/yaml_fields.cpp src/common/atomic_file.cpp
+          ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_resources.cpp
+  PUBLIC_DEPS yaml-cpp)
+librarian_add_library(kinematics
+  SOURCES src/kinematics/arm_model.cpp src/kinematics/inverse_kinematics.cpp src/kinematics/librarian_arm.cpp
+  PUBLIC_DEPS Eigen3::Eigen
+  PRIVATE_DEPS librarian_common ${urdfdom_LIBRARIES})
+target_include_directories(librarian_kinematics SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+librarian_add_library(hal
+  SOURCES src/hal/hardware_component.cpp src/hal/robot.cpp src/hal/camera_calibration.cpp src/hal/calibration_io.cpp
+  PUBLIC_DEPS Eigen3::Eigen opencv_core yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE_DEPS librarian_common)
+librarian_add_library(controllers
+  SOURCES controllers/control_loop.cpp controllers/joint_motion.cpp
+  PUBLIC_DEPS librarian_hal librarian_kinematics)
+librarian_add_library(scene
+  SOURCES src/scene/scene_description.cpp src/scene/mjcf_writer.cpp
+  PRIVATE_DEPS librarian_common)
+
+# the simulation backend: MuJoCo and off-screen GL (OSMesa or EGL, loaded at run time)
+librarian_add_library(sim
+  SOURCES src/sim/model.cpp src/sim/gl_context.cpp src/sim/renderer.cpp src/sim/robot_world.cpp src/sim/sim_backend.cpp
+  PUBLIC_DEPS mujoco::mujoco librarian_hal librarian_scene librarian_kinematics opencv_core
+  PRIVATE_DEPS librarian_common opencv_imgproc spdlog::spdlog ${CMAKE_DL_LIBS})
+
+# the command line
+librarian_add_library(app
+  SOURCES src/app/cli.cpp src/app/render_command.cpp
+  PUBLIC_DEPS CLI11::CLI11
+  PRIVATE_DEPS librarian_sim librarian_controllers librarian_common opencv_imgcodecs spdlog::spdlog)
+add_executable(librarian src/app/main.cpp)
+target_link_libraries(librarian PRIVATE librarian_app)
+target_compile_options(librarian PRIVATE ${LIBRARIAN_WARNINGS})
+install(TARGETS librarian EXPORT librarianTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+install(DIRECTORY include/librarian DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES models/librarian_robot.xml models/pa10.urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/librarian/models)
+install(DIRECTORY scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/librarian)
+install(EXPORT librarianTargets NAMESPACE librarian:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/librarian)
+configure_package_config_file(cmake/librarianConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/librarianConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/librarian)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/librarianConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/librarianConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/librarianConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/librarian)
+
+if(LIBRARIAN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LIBRARIAN_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,37 @@
+#pragma once
+/// @file
+/// `librarian render`: the robot's stereo view of a scene, to PNG files.
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace librarian::app {
+
+struct RenderOptions {
+  std::optional<std::filesystem::path> scene;  ///< empty: the built-in default scene
+  std::filesystem::path out;
+  std::string gl;                              ///< empty: LIBRARIAN_GL, else osmesa
+  std::string backend = "sim";
+};
+
+/// What one render wrote.
+struct RenderReport {
+  std::filesystem::path left;
+  std::filesystem::path right;
+  std::filesystem::path calibration;
+  double robot_time = 0.0;  ///< s of robot time from start to capture
+};
+
+/// Starts the robot from the backend registry, moves the camera to the scene's view through
+/// the hardware interfaces, grabs the pair and writes left.png, right.png, calibration.json.
+/// @throws InputError for bad input, RuntimeError or hal::SetupError for failures.
+RenderReport render_stereo_view(const RenderOptions& options);
+
+/// Adds the subcommand and returns what runs it once the command line is parsed.
+std::function<int()> add_render_command(CLI::App& app);
+
+}  // namespace librarian::app

@@ -1,0 +1,30 @@
+#pragma once
+/// @file
+/// Joint-space moves and camera pointing, the robot's simplest motions.
+
+#include <Eigen/Geometry>
+
+#include "librarian/controllers/control_loop.h"
+#include "librarian/hal/mobile_base.h"
+#include "librarian/kinematics/arm_model.h"
+
+namespace librarian::controllers {
+
+struct JointMoveOptions {
+  double gain = 3.0;               ///< 1/s, velocity = gain * error
+  double speed_fraction = 0.5;     ///< of each joint's velocity limit
+  double tolerance = 1e-4;         ///< rad, on every joint
+  double settle_velocity = 1e-3;   ///< rad/s, on every joint
+  double period = 0.002;           ///< s (the PA-10's 500 Hz)
+  double timeout = 20.0;           ///< s
+};
+
+/// Drives the arm to `target` (rad) with velocity commands and waits until it settles there.
+LoopResult move_arm_to(hal::Robot& robot, const Eigen::VectorXd& target, const JointMoveOptions& options = {});
+
+/// The pose, in the mobile base's frame, of an optical frame that looks horizontally at
+/// `target_world` from `distance` metres, image rows horizontal, along the line from the
+/// base to the target. `base` is the base's odometry pose (the world frame is odometry's).
+Eigen::Isometry3d look_at_from_base(const Eigen::Vector3d& target_world, double distance, const hal::Pose2d& base);
+
+}  // namespace librarian::controllers

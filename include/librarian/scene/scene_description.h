@@ -1,0 +1,92 @@
+#pragma once
+/// @file
+/// What a scene file describes: the robot's start, the camera's image size, the furniture and
+/// the lights. The procedural bookcases extend it.
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace librarian::scene {
+
+/// Image size of each camera of the stereo pair (pixels).
+struct CameraSettings {
+  int width = 640;
+  int height = 240;
+};
+
+/// Where the camera looks when the run starts: its centre C is `distance` metres in front of
+/// `target` (a world point), on the horizontal line from the robot base to the target, with
+/// the image rows horizontal.
+struct CameraView {
+  std::array<double, 3> target{1.2, 0.0, 1.0};
+  double distance = 0.45;
+};
+
+/// The robot's start: base pose on the floor (x, y in m, yaw in rad), the arm's joint
+/// positions (rad), the gripper opening (m) and the first view.
+struct RobotStart {
+  std::array<double, 3> base{0.0, 0.0, 0.0};
+  std::array<double, 7> arm{0.0, 0.5, 0.0, 1.2, 0.0, 1.0, 0.0};
+  double gripper_width = 0.02;
+  CameraView view;
+};
+
+/// A box standing on one board of the shelf.
+struct ShelfBox {
+  std::string name;
+  int board = 0;                             ///< 0 is the bottom board
+  double offset = 0.0;                       ///< from the shelf's left inner side to the box's left face (m)
+  std::array<double, 3> size{0.1, 0.2, 0.25};  ///< width along the shelf, depth, height (m)
+  std::array<double, 3> color{0.6, 0.2, 0.2};
+};
+
+/// A plain open shelf: two sides, a back, a top and evenly spaced boards.
+/// Its frame: origin on the floor at the middle of the front edge, x along the shelf left to
+/// right as seen from the front, y into the shelf, z up; `yaw` turns it about z.
+struct Shelf {
+  std::array<double, 2> position{1.2, 0.0};
+  double yaw = -1.5707963267948966;
+  double width = 1.0;
+  double depth = 0.3;
+  double height = 2.0;
+  int boards = 5;
+  double board_thickness = 0.02;
+  std::array<double, 3> color{0.55, 0.38, 0.22};
+  std::vector<ShelfBox> boxes;
+};
+
+/// A directional or spot light.
+struct Light {
+  std::array<double, 3> position{0.0, 0.0, 3.0};
+  std::array<double, 3> direction{0.0, 0.0, -1.0};
+  double diffuse = 0.6;
+  double ambient = 0.1;
+  bool directional = false;
+  bool cast_shadow = false;
+};
+
+/// A whole scene as read from YAML.
+struct SceneDescription {
+  std::string name = "default";
+  std::string source;  ///< the file it was read from, for messages
+  CameraSettings camera;
+  RobotStart robot;
+  Shelf shelf;
+  std::vector<Light> lights;
+
+  /// Height of the top face of board `index` above the floor (m).
+  double board_top(int index) const;
+};
+
+/// Reads a scene file. @throws InputError naming the file, the key and the line for unknown
+/// keys, wrong types, impossible sizes and boxes that do not fit.
+SceneDescription load_scene_file(const std::filesystem::path& file);
+/// Reads scene YAML text; `source_name` is used in messages.
+SceneDescription load_scene_string(const std::string& yaml, const std::string& source_name);
+
+/// The default scene built into the program (the same text as scenes/default.yaml).
+std::string default_scene_yaml();
+
+}  // namespace librarian::scene

@@ -1,0 +1,130 @@
+#pragma once
+/// @file
+/// The simulated librarian robot in its world: MuJoCo physics plus the robot's own servo
+/// loops (arm, base, gripper), as the real drives run them below the driver interface.
+///
+/// Only the simulation backend and the evaluation code use this class; everything above the
+/// hardware interfaces sees the robot through librarian/hal.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "librarian/sim/model.h"
+
+namespace librarian::sim {
+
+/// Servo tuning. Each loop is a computed-torque PD (torque = M (kp e + kd de) + bias),
+/// clipped to the actuator's ctrlrange, so its bandwidth does not depend on the posture.
+struct ServoGains {
+  double arm_bandwidth = 40.0;      ///< rad/s
+  double base_bandwidth = 15.0;     ///< rad/s
+  double gripper_bandwidth = 60.0;  ///< rad/s
+  /// The arm brakes (holds its position) when no command came for this long, as the PA-10
+  /// does after three missed 2 ms cycles.
+  double command_timeout = 0.006;   ///< s
+};
+
+/// Names of the robot's joints in the MJCF, in interface order.
+struct RobotJointNames {
+  std::vector<std::string> arm{"S1", "S2", "S3", "E1", "E2", "W1", "W2"};
+  std::array<std::string, 3> base{"base_x", "base_y", "base_yaw"};
+  std::array<std::string, 2> fingers{"finger_left", "finger_right"};
+};
+
+/// Wrist sensor reading straight from MuJoCo's force and torque sensors (site frame).
+struct RawWrench {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();
+};
+
+class RobotWorld {
+ public:
+  /// Binds the robot's joints, actuators and sensors in `model`.
+  /// @throws InputError when the model lacks one of them.
+  explicit RobotWorld(std::shared_ptr<const Model> model, ServoGains gains = {},
+                      RobotJointNames names = {});
+
+  const Model& model() const { return *model_; }
+  std::shared_ptr<const Model> shared_model() const { return model_; }
+  Data& data() { return data_; }
+  const Data& data() const { return data_; }
+  double time() const { return data_->time; }
+  double timestep() const { return model_->get()->opt.timestep; }
+
+  /// Puts the robot at a pose with zero velocity, servo references included (the scene's
+  /// start; not something a controller can do).
+  void set_start(const Eigen::Vector3d& base_pose, const Eigen::VectorXd& arm, double gripper_width);
+
+  /// Arm joint velocities (rad/s); the servo integrates them into its position reference.
+  void command_arm_velocity(const Eigen::VectorXd& velocity);
+  /// Base velocity in the world frame (vx, vy, wz).
+  void command_base_velocity(const Eigen::Vector3d& velocity);
+  /// Gripper opening target (m), approach speed (m/s) and force limit (N).
+  void command_gripper(double width, double speed, double force);
+
+  /// Advances physics by whole timesteps until `duration` has elapsed (at least one step).
+  void advance(double duration);
+
+  Eigen::VectorXd arm_position() const;
+  Eigen::VectorXd arm_velocity() const;
+  Eigen::VectorXd arm_effort() const;
+  Eigen::Vector3d base_pose() const;      ///< x, y, yaw
+  Eigen::Vector3d base_velocity() const;  ///< world frame
+  double gripper_width() const;
+  double gripper_speed() const;
+  double gripper_force() const;
+  RawWrench wrist_wrench() const;
+
+  /// Pose in the world of a site, a body or a camera's optical frame (x right, y down,
+  /// z along the view).
+  Eigen::Isometry3d site_pose(int site_id) const;
+  Eigen::Isometry3d body_pose(int body_id) const;
+  Eigen::Isometry3d camera_optical_pose(int camera_id) const;
+
+  /// Largest ctrl magnitude the gripper may use (N), from the model.
+  double gripper_force_range() const;
+  /// Total count of MuJoCo warnings so far.
+  int warning_count() const { return data_.warning_count(); }
+
+ private:
+  struct JointBinding {
+    int qpos = 0;
+    int dof = 0;
+    int actuator = 0;
+    double lower = 0.0;
+    double upper = 0.0;
+    bool limited = false;
+  };
+  JointBinding bind(const std::string& name) const;
+  void apply_servos();
+  void integrate_references(double dt);
+
+  std::shared_ptr<const Model> model_;
+  Data data_;
+  ServoGains gains_;
+  std::vector<JointBinding> arm_;
+  std::array<JointBinding, 3> base_;
+  std::array<JointBinding, 2> fingers_;
+  int force_sensor_adr_ = 0;
+  int torque_sensor_adr_ = 0;
+
+  // servo references and commands
+  Eigen::VectorXd arm_reference_;
+  Eigen::VectorXd arm_command_;
+  double arm_command_time_ = -1e9;
+  Eigen::Vector3d base_reference_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d base_command_ = Eigen::Vector3d::Zero();
+  double base_command_time_ = -1e9;
+  double finger_reference_ = 0.0;
+  double finger_target_ = 0.0;
+  double finger_speed_ = 0.05;
+  double finger_force_ = 20.0;
+  std::vector<mjtNum> scratch_acceleration_;
+  std::vector<mjtNum> scratch_torque_;
+};
+
+}  // namespace librarian::sim

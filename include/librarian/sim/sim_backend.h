@@ -1,0 +1,56 @@
+#pragma once
+/// @file
+/// The `sim` backend: the hardware interfaces over the in-process MuJoCo world.
+
+#include <memory>
+#include <optional>
+
+#include "librarian/hal/robot.h"
+#include "librarian/kinematics/arm_model.h"
+#include "librarian/scene/scene_description.h"
+#include "librarian/sim/gl_context.h"
+#include "librarian/sim/renderer.h"
+#include "librarian/sim/robot_world.h"
+
+namespace librarian::sim {
+
+/// What the sim backend needs to build its world.
+struct SimBackendOptions {
+  scene::SceneDescription scene;
+  GlBackend gl = GlBackend::osmesa;
+  /// Control period the devices expect between write()s (the PA-10 loop: 2 ms).
+  double control_period = 0.002;
+  ServoGains gains;
+};
+
+/// Loads the world MJCF of a scene with the built-in robot model.
+/// @throws InputError when MuJoCo rejects it.
+std::shared_ptr<const Model> load_scene_model(const scene::SceneDescription& scene);
+
+/// The shared state of one simulated robot: the world, and the renderer once a camera asks.
+class SimSession {
+ public:
+  explicit SimSession(SimBackendOptions options);
+
+  RobotWorld& world() { return world_; }
+  const RobotWorld& world() const { return world_; }
+  const SimBackendOptions& options() const { return options_; }
+  const kinematics::ArmModel& arm_model() const { return arm_model_; }
+  /// The renderer, made on first use (GL context included). @throws RuntimeError.
+  Renderer& renderer();
+
+ private:
+  SimBackendOptions options_;
+  kinematics::ArmModel arm_model_;
+  RobotWorld world_;
+  std::unique_ptr<Renderer> renderer_;
+};
+
+/// The robot's devices over `session`. The session stays alive as long as the Robot.
+hal::Robot make_sim_robot(std::shared_ptr<SimSession> session);
+
+/// Registers "sim". Its configuration keys: `scene` (a scene file; omitted: the built-in
+/// default scene) and `gl` (osmesa or egl; omitted: LIBRARIAN_GL, else osmesa).
+void register_sim_backend(hal::BackendRegistry& registry);
+
+}  // namespace librarian::sim

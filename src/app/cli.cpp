@@ -1,0 +1,72 @@
+#include "librarian/app/cli.h"
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <iostream>
+#include <utility>
+#include <vector>
+
+#include "librarian/app/render_command.h"
+#include "librarian/common/error.h"
+#include "librarian/hal/status.h"
+
+namespace librarian::app {
+namespace {
+
+void set_up_logging(const std::string& level) {
+  auto logger = std::make_shared<spdlog::logger>("librarian", std::make_shared<spdlog::sinks::stderr_color_sink_st>());
+  logger->set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+  logger->set_level(spdlog::level::from_str(level));
+  spdlog::set_default_logger(logger);
+}
+
+}  // namespace
+
+int run_cli(int argc, const char* const* argv) {
+  CLI::App app{
+      "librarian: simulator and digital twin of the UJI librarian robot (PA-10 arm on a holonomic base, "
+      "eye-in-hand stereo camera, wrist force/torque sensor, parallel-jaw gripper).\n"
+      "Exit codes: 0 success, 1 runtime failure, 2 bad usage or bad input."};
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "Logging threshold (messages go to stderr)")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  app.set_version_flag("--version", "librarian 0.1.0");
+
+  // each subcommand and what runs it once parsing is done
+  const std::vector<std::pair<std::string, std::function<int()>>> commands = {
+      {"render", add_render_command(app)},
+  };
+
+  try {
+    app.parse(argc, argv);
+    set_up_logging(log_level);
+    for (const auto& [name, run] : commands) {
+      if (app.got_subcommand(name)) return run();
+    }
+    return kBadInput;
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kBadInput;
+  } catch (const InputError& e) {
+    std::cerr << "error: " << e.what() << std::endl;
+    return kBadInput;
+  } catch (const hal::SetupError& e) {
+    std::cerr << "error: robot setup failed: " << e.what() << std::endl;
+    return kRuntimeFailure;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << std::endl;
+    return kRuntimeFailure;
+  }
+}
+
+}  // namespace librarian::app

@@ -1,0 +1,3 @@
+#include "librarian/app/cli.h"
+
+int main(int argc, char** argv) { return librarian::app::run_cli(argc, argv); }

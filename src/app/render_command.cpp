@@ -1,0 +1,125 @@
+#include "librarian/app/render_command.h"
+
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+
+#include "librarian/app/cli.h"
+#include "librarian/common/atomic_file.h"
+#include "librarian/common/error.h"
+#include "librarian/controllers/joint_motion.h"
+#include "librarian/hal/calibration_io.h"
+#include "librarian/kinematics/inverse_kinematics.h"
+#include "librarian/kinematics/librarian_arm.h"
+#include "librarian/scene/scene_description.h"
+#include "librarian/sim/sim_backend.h"
+
+namespace librarian::app {
+namespace {
+
+std::string encode_png(const cv::Mat& image, const std::string& what) {
+  std::vector<unsigned char> bytes;
+  if (!cv::imencode(".png", image, bytes)) throw RuntimeError("cannot encode " + what + " as PNG");
+  return std::string(bytes.begin(), bytes.end());
+}
+
+// runs the robot's stopping sequence on every exit path
+struct RobotSession {
+  explicit RobotSession(hal::Robot&& r) : robot(std::move(r)) {}
+  ~RobotSession() { robot.stop(); }
+  hal::Robot robot;
+};
+
+}  // namespace
+
+RenderReport render_stereo_view(const RenderOptions& options) {
+  // read the scene first: bad input fails before anything starts
+  const scene::SceneDescription scene =
+      options.scene ? scene::load_scene_file(*options.scene)
+                    : scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene");
+  if (!options.gl.empty()) sim::parse_gl_backend(options.gl);
+
+  hal::BackendRegistry registry;
+  sim::register_sim_backend(registry);
+  YAML::Node config(YAML::NodeType::Map);
+  if (options.scene) config["scene"] = options.scene->string();
+  if (!options.gl.empty()) config["gl"] = options.gl;
+  RobotSession session(registry.create(options.backend, config));
+  hal::Robot& robot = session.robot;
+  robot.start();
+
+  const hal::Duration period(0.002);
+  if (robot.read_all(robot.clock->now(), period) != hal::ReturnStatus::ok) {
+    throw RuntimeError("the robot's first read failed");
+  }
+  const kinematics::ArmModel arm = kinematics::librarian_arm_model();
+  const Eigen::Vector3d target(scene.robot.view.target[0], scene.robot.view.target[1], scene.robot.view.target[2]);
+  const Eigen::Isometry3d camera_goal =
+      controllers::look_at_from_base(target, scene.robot.view.distance, robot.base->odometry().pose);
+  const kinematics::IkResult ik =
+      kinematics::solve_ik(arm, camera_goal, kinematics::frames::kCamera, robot.arm->state().position);
+  if (!ik.converged) {
+    throw InputError((scene.source.empty() ? std::string("scene") : scene.source) +
+                     ": robot.view: the arm cannot put the camera there (IK left " +
+                     std::to_string(ik.position_error * 1000.0) + " mm, " + std::to_string(ik.orientation_error) +
+                     " rad)");
+  }
+  spdlog::info("moving the camera to the view ({} IK iterations)", ik.iterations);
+  const controllers::LoopResult move = controllers::move_arm_to(robot, ik.q);
+  if (!move.ok()) {
+    throw RuntimeError(std::string("arm motion to the view: ") + controllers::to_string(move.outcome) + ": " + move.detail);
+  }
+  if (robot.camera->grab() != hal::ReturnStatus::ok) throw RuntimeError("the stereo camera failed to grab");
+  cv::Mat left, right;
+  robot.camera->retrieve(hal::CameraSide::left, left);
+  robot.camera->retrieve(hal::CameraSide::right, right);
+
+  RenderReport report;
+  report.left = options.out / "left.png";
+  report.right = options.out / "right.png";
+  report.calibration = options.out / "calibration.json";
+  report.robot_time = robot.clock->now().count();
+  nlohmann::json calibration = hal::calibration_to_json(robot.camera->calibration());
+  // where the robot believed its end effector was, from its own joint readings
+  const Eigen::Isometry3d base_T_ee = arm.forward(robot.arm->state().position, kinematics::frames::kTcp);
+  nlohmann::json pose = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) {
+    pose.push_back({base_T_ee.matrix()(r, 0), base_T_ee.matrix()(r, 1), base_T_ee.matrix()(r, 2), base_T_ee.matrix()(r, 3)});
+  }
+  calibration["capture"] = {{"base_T_ee", pose},
+                            {"base_odometry", {robot.base->odometry().pose.x, robot.base->odometry().pose.y, robot.base->odometry().pose.yaw}},
+                            {"robot_time_s", report.robot_time}};
+  // encode everything before the first write, so a failure leaves no partial set
+  const std::string left_png = encode_png(left, "the left image");
+  const std::string right_png = encode_png(right, "the right image");
+  write_file_atomically(report.left, left_png);
+  write_file_atomically(report.right, right_png);
+  write_file_atomically(report.calibration, calibration.dump(2) + "\n");
+  return report;
+}
+
+std::function<int()> add_render_command(CLI::App& app) {
+  auto options = std::make_shared<RenderOptions>();
+  auto scene = std::make_shared<std::string>();
+  CLI::App* command = app.add_subcommand(
+      "render", "Render the robot's stereo view of a scene to DIR/left.png, DIR/right.png and DIR/calibration.json.");
+  command->add_option("--scene", *scene, "Scene YAML file (default: the built-in default scene, scenes/default.yaml)");
+  command->add_option("--out", options->out, "Output folder (created if missing)")->required();
+  command->add_option("--gl", options->gl, "Off-screen GL backend: osmesa (CPU) or egl (GPU); default: $LIBRARIAN_GL or osmesa")
+      ->check(CLI::IsMember({"osmesa", "egl"}));
+  command->add_option("--driver", options->backend, "Robot backend")->check(CLI::IsMember({"sim"}));
+  return [options, scene] {
+    if (!scene->empty()) options->scene = *scene;
+    const RenderReport report = render_stereo_view(*options);
+    const nlohmann::json summary = {{"left", report.left.string()},
+                                    {"right", report.right.string()},
+                                    {"calibration", report.calibration.string()},
+                                    {"robot_time_s", report.robot_time}};
+    std::cout << summary.dump() << std::endl;
+    return static_cast<int>(kSuccess);
+  };
+}
+
+}  // namespace librarian::app

@@ -1,0 +1,151 @@
+#include "librarian/scene/scene_description.h"
+
+#include <cmath>
+
+#include "librarian/common/embedded_resources.h"
+#include "librarian/common/error.h"
+#include "librarian/common/yaml_fields.h"
+
+namespace librarian::scene {
+namespace {
+
+constexpr double kDegree = M_PI / 180.0;
+constexpr double kPlinth = 0.08;  // height of the bottom board's underside
+
+template <size_t N>
+std::array<double, N> degrees_to_radians(std::array<double, N> values) {
+  for (double& v : values) v *= kDegree;
+  return values;
+}
+
+std::array<double, 3> read_color(const YamlFields& fields, const std::array<double, 3>& fallback) {
+  const auto color = fields.numbers<3>("color", fallback);
+  for (double c : color) fields.check_range("color", c, 0.0, 1.0);
+  return color;
+}
+
+CameraSettings read_camera(const YamlFields& fields) {
+  fields.allow_only({"width", "height"});
+  CameraSettings camera;
+  camera.width = fields.integer("width", camera.width);
+  camera.height = fields.integer("height", camera.height);
+  fields.check_range("width", camera.width, 16, 4096);
+  fields.check_range("height", camera.height, 16, 4096);
+  return camera;
+}
+
+RobotStart read_robot(const YamlFields& fields) {
+  fields.allow_only({"base", "arm", "gripper_width", "view"});
+  RobotStart robot;
+  const auto base = fields.numbers<3>("base", {0.0, 0.0, 0.0});
+  robot.base = {base[0], base[1], base[2] * kDegree};
+  robot.arm = degrees_to_radians(fields.numbers<7>("arm", {0, 30, 0, 70, 0, 60, 0}));
+  robot.gripper_width = fields.number("gripper_width", robot.gripper_width);
+  fields.check_range("gripper_width", robot.gripper_width, 0.0, 0.1);
+  const YamlFields view = fields.mapping("view");
+  view.allow_only({"target", "distance"});
+  robot.view.target = view.numbers<3>("target", robot.view.target);
+  robot.view.distance = view.number("distance", robot.view.distance);
+  view.check_range("distance", robot.view.distance, 0.1, 1.5);
+  return robot;
+}
+
+ShelfBox read_box(const YamlFields& fields, const Shelf& shelf, size_t index) {
+  fields.allow_only({"name", "board", "offset", "size", "color"});
+  ShelfBox box;
+  box.name = fields.text("name", "box" + std::to_string(index));
+  box.board = fields.integer("board", 0);
+  fields.check_range("board", box.board, 0, shelf.boards - 1);
+  box.offset = fields.number("offset", 0.0);
+  box.size = fields.numbers<3>("size", box.size);
+  for (double s : box.size) fields.check_range("size", s, 0.005, 5.0);
+  box.color = read_color(fields, box.color);
+  const double inner_width = shelf.width - 2.0 * shelf.board_thickness;
+  if (box.offset < 0.0 || box.offset + box.size[0] > inner_width + 1e-9) {
+    fields.fail("offset", "the box (" + std::to_string(box.size[0]) + " m wide at offset " +
+                              std::to_string(box.offset) + ") does not fit the shelf's inner width " +
+                              std::to_string(inner_width) + " m");
+  }
+  if (box.size[1] > shelf.depth - shelf.board_thickness) {
+    fields.fail("size", "the box is deeper than the shelf");
+  }
+  const double spacing = (shelf.height - kPlinth) / shelf.boards;
+  if (box.size[2] > spacing - shelf.board_thickness) {
+    fields.fail("size", "the box is taller than the space between boards (" +
+                            std::to_string(spacing - shelf.board_thickness) + " m)");
+  }
+  return box;
+}
+
+Shelf read_shelf(const YamlFields& fields) {
+  fields.allow_only({"position", "yaw", "width", "depth", "height", "boards", "board_thickness",
+                     "color", "boxes"});
+  Shelf shelf;
+  shelf.position = fields.numbers<2>("position", shelf.position);
+  shelf.yaw = fields.number("yaw", -90.0) * kDegree;
+  shelf.width = fields.number("width", shelf.width);
+  shelf.depth = fields.number("depth", shelf.depth);
+  shelf.height = fields.number("height", shelf.height);
+  shelf.boards = fields.integer("boards", shelf.boards);
+  shelf.board_thickness = fields.number("board_thickness", shelf.board_thickness);
+  fields.check_range("width", shelf.width, 0.2, 5.0);
+  fields.check_range("depth", shelf.depth, 0.1, 1.0);
+  fields.check_range("height", shelf.height, 0.3, 3.0);
+  fields.check_range("boards", shelf.boards, 1, 12);
+  fields.check_range("board_thickness", shelf.board_thickness, 0.005, 0.05);
+  if ((shelf.height - kPlinth) / shelf.boards < 0.1) {
+    fields.fail("boards", "boards closer than 0.1 m apart leave no room for anything");
+  }
+  shelf.color = read_color(fields, shelf.color);
+  const auto boxes = fields.sequence("boxes");
+  for (size_t i = 0; i < boxes.size(); ++i) shelf.boxes.push_back(read_box(boxes[i], shelf, i));
+  return shelf;
+}
+
+Light read_light(const YamlFields& fields) {
+  fields.allow_only({"position", "direction", "diffuse", "ambient", "directional", "cast_shadow"});
+  Light light;
+  light.position = fields.numbers<3>("position", light.position);
+  light.direction = fields.numbers<3>("direction", light.direction);
+  const auto& d = light.direction;
+  if (std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) < 1e-9) fields.fail("direction", "is zero");
+  light.diffuse = fields.number("diffuse", light.diffuse);
+  light.ambient = fields.number("ambient", light.ambient);
+  fields.check_range("diffuse", light.diffuse, 0.0, 1.0);
+  fields.check_range("ambient", light.ambient, 0.0, 1.0);
+  light.directional = fields.boolean("directional", light.directional);
+  light.cast_shadow = fields.boolean("cast_shadow", light.cast_shadow);
+  return light;
+}
+
+SceneDescription read_scene(const YamlFields& root) {
+  root.allow_only({"name", "camera", "robot", "shelf", "lights"});
+  SceneDescription scene;
+  scene.source = root.file();
+  scene.name = root.text("name", scene.name);
+  scene.camera = read_camera(root.mapping("camera"));
+  scene.robot = read_robot(root.mapping("robot"));
+  scene.shelf = read_shelf(root.mapping("shelf"));
+  for (const YamlFields& light : root.sequence("lights")) scene.lights.push_back(read_light(light));
+  if (scene.lights.empty()) scene.lights.push_back(Light{});
+  return scene;
+}
+
+}  // namespace
+
+double SceneDescription::board_top(int index) const {
+  const double spacing = (shelf.height - kPlinth) / shelf.boards;
+  return kPlinth + index * spacing + shelf.board_thickness;
+}
+
+SceneDescription load_scene_file(const std::filesystem::path& file) {
+  return read_scene(YamlFields::load_file(file));
+}
+
+SceneDescription load_scene_string(const std::string& yaml, const std::string& source_name) {
+  return read_scene(YamlFields::load_string(yaml, source_name));
+}
+
+std::string default_scene_yaml() { return std::string(resources::default_scene_yaml()); }
+
+}  // namespace librarian::scene

@@ -1,0 +1,59 @@
+#include "librarian/sim/renderer.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include "librarian/common/error.h"
+
+namespace librarian::sim {
+
+Renderer::Renderer(std::shared_ptr<const Model> model, GlBackend backend, int width, int height)
+    : model_(std::move(model)), gl_(make_gl_context(backend)), width_(width), height_(height) {
+  const mjModel* m = model_->get();
+  if (m->vis.global.offwidth < width || m->vis.global.offheight < height) {
+    throw InputError("model's off-screen buffer is " + std::to_string(m->vis.global.offwidth) + "x" +
+                     std::to_string(m->vis.global.offheight) + ", smaller than the image " +
+                     std::to_string(width) + "x" + std::to_string(height) +
+                     " (set <visual><global offwidth offheight>)");
+  }
+  mjv_defaultScene(&scene_);
+  mjv_defaultOption(&option_);
+  mjr_defaultContext(&context_);
+  mjv_makeScene(m, &scene_, 4000);
+  mjr_makeContext(m, &context_, mjFONTSCALE_100);
+  mjr_setBuffer(mjFB_OFFSCREEN, &context_);
+  if (context_.currentBuffer != mjFB_OFFSCREEN) {
+    mjr_freeContext(&context_);
+    mjv_freeScene(&scene_);
+    throw RuntimeError("MuJoCo could not switch to its off-screen buffer");
+  }
+  rgb_.create(height_, width_, CV_8UC3);
+}
+
+Renderer::~Renderer() {
+  gl_->make_current();
+  mjr_freeContext(&context_);
+  mjv_freeScene(&scene_);
+}
+
+cv::Mat Renderer::render(Data& data, int camera_id) {
+  const mjModel* m = model_->get();
+  if (camera_id < 0 || camera_id >= m->ncam) {
+    throw InputError("renderer: camera id " + std::to_string(camera_id) + " is not in the model");
+  }
+  gl_->make_current();
+  mjvCamera camera;
+  mjv_defaultCamera(&camera);
+  camera.type = mjCAMERA_FIXED;
+  camera.fixedcamid = camera_id;
+  const mjrRect viewport{0, 0, width_, height_};
+  mjv_updateScene(m, data.get(), &option_, nullptr, &camera, mjCAT_ALL, &scene_);
+  mjr_render(viewport, &scene_, &context_);
+  mjr_readPixels(rgb_.data, nullptr, viewport, &context_);
+  // OpenGL's rows start at the bottom; images start at the top
+  cv::Mat bgr;
+  cv::flip(rgb_, bgr, 0);
+  cv::cvtColor(bgr, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
+}
+
+}  // namespace librarian::sim

@@ -1,0 +1,319 @@
+#include "librarian/sim/sim_backend.h"
+
+#include <cmath>
+
+#include "librarian/common/embedded_resources.h"
+#include "librarian/common/error.h"
+#include "librarian/common/yaml_fields.h"
+#include "librarian/kinematics/librarian_arm.h"
+#include "librarian/scene/mjcf_writer.h"
+
+namespace librarian::sim {
+namespace {
+
+bool all_finite(const Eigen::VectorXd& v) { return v.allFinite(); }
+
+class SimArm final : public hal::Arm {
+ public:
+  explicit SimArm(std::shared_ptr<SimSession> session) : hal::Arm("sim arm"), session_(std::move(session)) {}
+
+  const std::vector<std::string>& joint_names() const override { return session_->arm_model().joint_names(); }
+  const Eigen::VectorXd& velocity_limits() const override { return velocity_limits_; }
+  const hal::JointState& state() const override { return state_; }
+
+  hal::ReturnStatus set_velocity_command(const Eigen::VectorXd& velocity) override {
+    if (velocity.size() != velocity_limits_.size() || !all_finite(velocity)) return hal::ReturnStatus::error;
+    if ((velocity.cwiseAbs() - velocity_limits_).maxCoeff() > 1e-12) return hal::ReturnStatus::error;
+    command_ = velocity;
+    return hal::ReturnStatus::ok;
+  }
+
+ protected:
+  void on_configure() override {
+    const auto& limits = session_->arm_model().limits();
+    velocity_limits_.resize(static_cast<Eigen::Index>(limits.size()));
+    for (size_t i = 0; i < limits.size(); ++i) velocity_limits_[static_cast<Eigen::Index>(i)] = limits[i].velocity;
+    command_ = Eigen::VectorXd::Zero(velocity_limits_.size());
+    read_state();
+  }
+  // start guard: a command left from before activation is never replayed
+  void on_activate() override { command_.setZero(); }
+  void on_deactivate() override {
+    command_.setZero();
+    session_->world().command_arm_velocity(command_);
+  }
+  hal::ReturnStatus on_read(hal::Time, hal::Duration) override {
+    read_state();
+    return hal::ReturnStatus::ok;
+  }
+  hal::ReturnStatus on_write(hal::Time, hal::Duration) override {
+    session_->world().command_arm_velocity(command_);
+    return hal::ReturnStatus::ok;
+  }
+
+ private:
+  void read_state() {
+    const RobotWorld& world = session_->world();
+    state_.stamp = hal::Time(world.time());
+    state_.position = world.arm_position();
+    state_.velocity = world.arm_velocity();
+    state_.effort = world.arm_effort();
+  }
+
+  std::shared_ptr<SimSession> session_;
+  Eigen::VectorXd velocity_limits_;
+  Eigen::VectorXd command_;
+  hal::JointState state_;
+};
+
+class SimBase final : public hal::MobileBase {
+ public:
+  explicit SimBase(std::shared_ptr<SimSession> session) : hal::MobileBase("sim base"), session_(std::move(session)) {}
+
+  const hal::Odometry& odometry() const override { return odometry_; }
+  hal::Twist2d twist_limits() const override { return {0.6, 0.6, 1.0}; }
+  hal::ReturnStatus set_twist_command(const hal::Twist2d& twist) override {
+    const hal::Twist2d limit = twist_limits();
+    const bool finite = std::isfinite(twist.vx) && std::isfinite(twist.vy) && std::isfinite(twist.wz);
+    if (!finite || std::abs(twist.vx) > limit.vx || std::abs(twist.vy) > limit.vy || std::abs(twist.wz) > limit.wz) {
+      return hal::ReturnStatus::error;
+    }
+    command_ = twist;
+    return hal::ReturnStatus::ok;
+  }
+
+ protected:
+  void on_configure() override { read_odometry(); }
+  void on_activate() override { command_ = {}; }
+  void on_deactivate() override {
+    command_ = {};
+    session_->world().command_base_velocity(Eigen::Vector3d::Zero());
+  }
+  hal::ReturnStatus on_read(hal::Time, hal::Duration) override {
+    read_odometry();
+    return hal::ReturnStatus::ok;
+  }
+  hal::ReturnStatus on_write(hal::Time, hal::Duration) override {
+    // the base's own frame to the world's: the casters drive in body axes
+    const double yaw = session_->world().base_pose()[2];
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    session_->world().command_base_velocity({c * command_.vx - s * command_.vy, s * command_.vx + c * command_.vy, command_.wz});
+    return hal::ReturnStatus::ok;
+  }
+
+ private:
+  void read_odometry() {
+    const RobotWorld& world = session_->world();
+    const Eigen::Vector3d pose = world.base_pose();
+    const Eigen::Vector3d velocity = world.base_velocity();
+    const double c = std::cos(pose[2]), s = std::sin(pose[2]);
+    odometry_.stamp = hal::Time(world.time());
+    odometry_.pose = {pose[0], pose[1], pose[2]};
+    odometry_.twist = {c * velocity[0] + s * velocity[1], -s * velocity[0] + c * velocity[1], velocity[2]};
+  }
+
+  std::shared_ptr<SimSession> session_;
+  hal::Twist2d command_;
+  hal::Odometry odometry_;
+};
+
+class SimGripper final : public hal::Gripper {
+ public:
+  explicit SimGripper(std::shared_ptr<SimSession> session) : hal::Gripper("sim gripper"), session_(std::move(session)) {}
+
+  const hal::GripperState& state() const override { return state_; }
+  hal::GripperLimits limits() const override { return {0.1, 0.1, session_->world().gripper_force_range()}; }
+  hal::ReturnStatus set_command(const hal::GripperCommand& command) override {
+    const hal::GripperLimits l = limits();
+    const bool finite = std::isfinite(command.width) && std::isfinite(command.speed) && std::isfinite(command.force);
+    if (!finite || command.width < 0.0 || command.width > l.max_width || command.speed <= 0.0 ||
+        command.speed > l.max_speed || command.force < 0.0 || command.force > l.max_force) {
+      return hal::ReturnStatus::error;
+    }
+    command_ = command;
+    has_command_ = true;
+    return hal::ReturnStatus::ok;
+  }
+
+ protected:
+  void on_configure() override { read_state(); }
+  // the jaws hold where they are until told otherwise
+  void on_activate() override { has_command_ = false; }
+  hal::ReturnStatus on_read(hal::Time, hal::Duration) override {
+    read_state();
+    return hal::ReturnStatus::ok;
+  }
+  hal::ReturnStatus on_write(hal::Time, hal::Duration) override {
+    if (has_command_) session_->world().command_gripper(command_.width, command_.speed, command_.force);
+    return hal::ReturnStatus::ok;
+  }
+
+ private:
+  void read_state() {
+    const RobotWorld& world = session_->world();
+    state_ = {hal::Time(world.time()), world.gripper_width(), world.gripper_speed(), world.gripper_force()};
+  }
+
+  std::shared_ptr<SimSession> session_;
+  hal::GripperCommand command_;
+  bool has_command_ = false;
+  hal::GripperState state_;
+};
+
+class SimWristSensor final : public hal::ForceTorqueSensor {
+ public:
+  explicit SimWristSensor(std::shared_ptr<SimSession> session)
+      : hal::ForceTorqueSensor("sim wrist sensor"), session_(std::move(session)) {}
+
+  const hal::Wrench& wrench() const override { return wrench_; }
+  Eigen::Vector2d range() const override { return {200.0, 12.0}; }
+
+ protected:
+  hal::ReturnStatus on_read(hal::Time, hal::Duration) override {
+    const RawWrench raw = session_->world().wrist_wrench();
+    wrench_ = {hal::Time(session_->world().time()), raw.force, raw.torque};
+    return hal::ReturnStatus::ok;
+  }
+  hal::ReturnStatus on_write(hal::Time, hal::Duration) override { return hal::ReturnStatus::ok; }
+
+ private:
+  std::shared_ptr<SimSession> session_;
+  hal::Wrench wrench_;
+};
+
+class SimStereoCamera final : public hal::StereoCamera {
+ public:
+  explicit SimStereoCamera(std::shared_ptr<SimSession> session)
+      : hal::StereoCamera("sim stereo camera"), session_(std::move(session)) {}
+
+  const hal::StereoCalibration& calibration() const override { return calibration_; }
+  hal::ReturnStatus grab() override {
+    if (state() != hal::LifecycleState::active) return hal::ReturnStatus::error;
+    try {
+      Renderer& renderer = session_->renderer();
+      left_ = renderer.render(session_->world().data(), left_id_);
+      right_ = renderer.render(session_->world().data(), right_id_);
+    } catch (const std::exception&) {
+      return hal::ReturnStatus::error;
+    }
+    stamp_ = hal::Time(session_->world().time());
+    return hal::ReturnStatus::ok;
+  }
+  hal::ReturnStatus retrieve(hal::CameraSide side, cv::Mat& image) const override {
+    const cv::Mat& latched = side == hal::CameraSide::left ? left_ : right_;
+    if (latched.empty()) return hal::ReturnStatus::error;
+    latched.copyTo(image);
+    return hal::ReturnStatus::ok;
+  }
+  hal::Time grab_stamp() const override { return stamp_; }
+
+ protected:
+  void on_configure() override {
+    const Model& model = session_->world().model();
+    left_id_ = model.id(mjOBJ_CAMERA, "camera_left");
+    right_id_ = model.id(mjOBJ_CAMERA, "camera_right");
+    const scene::CameraSettings& settings = session_->options().scene.camera;
+    calibration_.left = intrinsics(left_id_, settings);
+    calibration_.right = intrinsics(right_id_, settings);
+    // extrinsics relative to the tcp: a rigid pair, so any posture gives the same answer
+    const RobotWorld& world = session_->world();
+    const Eigen::Isometry3d tcp = world.site_pose(model.id(mjOBJ_SITE, "tcp"));
+    calibration_.end_effector_frame = kinematics::frames::kTcp;
+    calibration_.ee_T_left = tcp.inverse() * world.camera_optical_pose(left_id_);
+    calibration_.ee_T_right = tcp.inverse() * world.camera_optical_pose(right_id_);
+    session_->renderer();  // start GL now: a missing backend is a setup error, not a cycle error
+  }
+  hal::ReturnStatus on_read(hal::Time, hal::Duration) override { return hal::ReturnStatus::ok; }
+  hal::ReturnStatus on_write(hal::Time, hal::Duration) override { return hal::ReturnStatus::ok; }
+
+ private:
+  hal::CameraIntrinsics intrinsics(int camera_id, const scene::CameraSettings& settings) const {
+    const mjModel* m = session_->world().model().get();
+    // MuJoCo's fovy is vertical and its pixels are square
+    const double fovy = m->cam_fovy[camera_id] * M_PI / 180.0;
+    const double f = 0.5 * settings.height / std::tan(0.5 * fovy);
+    hal::CameraIntrinsics k;
+    k.width = settings.width;
+    k.height = settings.height;
+    k.K << f, 0.0, 0.5 * (settings.width - 1), 0.0, f, 0.5 * (settings.height - 1), 0.0, 0.0, 1.0;
+    return k;
+  }
+
+  std::shared_ptr<SimSession> session_;
+  int left_id_ = -1;
+  int right_id_ = -1;
+  hal::StereoCalibration calibration_;
+  cv::Mat left_;
+  cv::Mat right_;
+  hal::Time stamp_{0.0};
+};
+
+class SimClock final : public hal::Clock {
+ public:
+  explicit SimClock(std::shared_ptr<SimSession> session) : session_(std::move(session)) {}
+  hal::Time now() const override { return hal::Time(session_->world().time()); }
+  hal::ReturnStatus wait_until(hal::Time time) override {
+    const double remaining = time.count() - session_->world().time();
+    // physics advances in whole steps; half a step early counts as arrived
+    if (remaining > 0.5 * session_->world().timestep()) session_->world().advance(remaining);
+    return hal::ReturnStatus::ok;
+  }
+
+ private:
+  std::shared_ptr<SimSession> session_;
+};
+
+}  // namespace
+
+std::shared_ptr<const Model> load_scene_model(const scene::SceneDescription& scene) {
+  return Model::from_xml("world.xml", scene::world_mjcf(scene),
+                         {{scene::kRobotModelFile, std::string(resources::robot_mjcf())}},
+                         scene.source.empty() ? "scene '" + scene.name + "'" : scene.source);
+}
+
+SimSession::SimSession(SimBackendOptions options)
+    : options_(std::move(options)),
+      arm_model_(kinematics::librarian_arm_model()),
+      world_(load_scene_model(options_.scene), options_.gains) {
+  const scene::RobotStart& start = options_.scene.robot;
+  world_.set_start(Eigen::Vector3d(start.base[0], start.base[1], start.base[2]),
+                   Eigen::Map<const Eigen::VectorXd>(start.arm.data(), static_cast<Eigen::Index>(start.arm.size())),
+                   start.gripper_width);
+}
+
+Renderer& SimSession::renderer() {
+  if (!renderer_) {
+    renderer_ = std::make_unique<Renderer>(world_.shared_model(), options_.gl, options_.scene.camera.width,
+                                           options_.scene.camera.height);
+  }
+  return *renderer_;
+}
+
+hal::Robot make_sim_robot(std::shared_ptr<SimSession> session) {
+  hal::Robot robot;
+  robot.arm = std::make_unique<SimArm>(session);
+  robot.base = std::make_unique<SimBase>(session);
+  robot.gripper = std::make_unique<SimGripper>(session);
+  robot.wrist_sensor = std::make_unique<SimWristSensor>(session);
+  robot.camera = std::make_unique<SimStereoCamera>(session);
+  robot.clock = std::make_unique<SimClock>(session);
+  robot.backend_state = session;
+  return robot;
+}
+
+void register_sim_backend(hal::BackendRegistry& registry) {
+  registry.add("sim", [](const YAML::Node& config) {
+    const YamlFields fields(config.IsDefined() && !config.IsNull() ? config : YAML::Node(YAML::NodeType::Map),
+                            "sim backend configuration", "");
+    fields.allow_only({"scene", "gl"});
+    SimBackendOptions options;
+    const std::string scene_file = fields.text("scene", "");
+    options.scene = scene_file.empty() ? scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene")
+                                       : scene::load_scene_file(scene_file);
+    const std::string gl = fields.text("gl", "");
+    options.gl = gl.empty() ? default_gl_backend() : parse_gl_backend(gl);
+    return make_sim_robot(std::make_shared<SimSession>(std::move(options)));
+  });
+}
+
+}  // namespace librarian::sim

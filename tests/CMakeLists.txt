@@ -1,0 +1,49 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# shared test helpers: a listener that fails any test during which MuJoCo or spdlog warned
+add_library(librarian_test_support STATIC support/warning_guard.cpp support/test_main.cpp)
+target_include_directories(librarian_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(librarian_test_support PUBLIC GTest::gtest GTest::gmock mujoco::mujoco spdlog::spdlog)
+target_compile_definitions(librarian_test_support PUBLIC
+  LIBRARIAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LIBRARIAN_BINARY="$<TARGET_FILE:librarian>")
+
+# librarian_add_test(module name LIBS ...): tests/<module>/<name>_test.cpp
+function(librarian_add_test module name)
+  cmake_parse_arguments(ARG "" "" "LIBS;LABELS" ${ARGN})
+  set(target ${module}_${name}_test)
+  add_executable(${target} ${module}/${name}_test.cpp)
+  target_link_libraries(${target} PRIVATE librarian_test_support ${ARG_LIBS})
+  target_compile_options(${target} PRIVATE ${LIBRARIAN_WARNINGS})
+  add_dependencies(${target} librarian)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${module};${ARG_LABELS}")
+endfunction()
+
+librarian_add_test(common yaml_fields LIBS librarian_common)
+librarian_add_test(common atomic_file LIBS librarian_common)
+librarian_add_test(kinematics arm_model LIBS librarian_kinematics librarian_common)
+librarian_add_test(kinematics inverse_kinematics LIBS librarian_kinematics)
+librarian_add_test(kinematics mujoco_agreement LIBS librarian_kinematics librarian_sim)
+librarian_add_test(hal hardware_component LIBS librarian_hal)
+librarian_add_test(hal robot LIBS librarian_hal)
+librarian_add_test(hal calibration_io LIBS librarian_hal librarian_common)
+librarian_add_test(scene scene_description LIBS librarian_scene librarian_common)
+librarian_add_test(scene mjcf_writer LIBS librarian_scene librarian_sim)
+librarian_add_test(sim model LIBS librarian_sim librarian_common)
+librarian_add_test(sim gl_context LIBS librarian_sim)
+librarian_add_test(sim robot_world LIBS librarian_sim)
+librarian_add_test(sim sim_backend LIBS librarian_sim librarian_controllers)
+librarian_add_test(controllers joint_motion LIBS librarian_controllers librarian_sim)
+librarian_add_test(app cli LIBS librarian_app nlohmann_json::nlohmann_json opencv_imgcodecs)
+
+# the robot description validates with the tools of its own ecosystem
+add_test(NAME models.check_urdf COMMAND check_urdf ${PROJECT_SOURCE_DIR}/models/pa10.urdf)
+add_test(NAME models.mujoco_testxml COMMAND mujoco-testxml ${PROJECT_SOURCE_DIR}/models/librarian_robot.xml)
+set_tests_properties(models.check_urdf models.mujoco_testxml PROPERTIES LABELS models)
+
+# find_package(librarian) works from an install prefix
+add_test(NAME package.find_package
+  COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
+set_tests_properties(package.find_package PROPERTIES LABELS package TIMEOUT 600)

@@ -1,0 +1,25 @@
+#pragma once
+// Where the tests find the source tree and the built command line.
+
+#include <filesystem>
+#include <string>
+
+namespace librarian::testing {
+
+inline std::filesystem::path source_dir() { return LIBRARIAN_SOURCE_DIR; }
+inline std::filesystem::path librarian_binary() { return LIBRARIAN_BINARY; }
+
+/// A fresh, empty folder under the system's temporary folder, removed with the object.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag);
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+}  // namespace librarian::testing
