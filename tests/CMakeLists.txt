@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # shared test helpers: a listener that fails any test during which MuJoCo or spdlog warned
-add_library(librarian_test_support STATIC support/warning_guard.cpp support/test_main.cpp)
+add_library(librarian_test_support STATIC support/warning_guard.cpp support/run_command.cpp support/test_main.cpp)
 target_include_directories(librarian_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(librarian_test_support PUBLIC GTest::gtest GTest::gmock mujoco::mujoco spdlog::spdlog)
 target_compile_definitions(librarian_test_support PUBLIC
@@ -35,7 +35,8 @@ librarian_add_test(sim gl_context LIBS librarian_sim)
 librarian_add_test(sim robot_world LIBS librarian_sim)
 librarian_add_test(sim sim_backend LIBS librarian_sim librarian_controllers)
 librarian_add_test(controllers joint_motion LIBS librarian_controllers librarian_sim)
-librarian_add_test(app cli LIBS librarian_app nlohmann_json::nlohmann_json opencv_imgcodecs)
+librarian_add_test(app cli LIBS librarian_app)
+librarian_add_test(app render_command LIBS librarian_app librarian_kinematics librarian_hal nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
 
 # the robot description validates with the tools of its own ecosystem
 add_test(NAME models.check_urdf COMMAND check_urdf ${PROJECT_SOURCE_DIR}/models/pa10.urdf)

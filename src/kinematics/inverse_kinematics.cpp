@@ -1,5 +1,6 @@
 #include "librarian/kinematics/inverse_kinematics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -37,7 +38,6 @@ struct Attempt {
 Attempt descend(const ArmModel& model, const Eigen::Isometry3d& target, std::string_view frame,
                 Eigen::VectorXd q, const Eigen::VectorXd& posture, const IkOptions& options) {
   const int n = model.dof();
-  const double lambda2 = options.damping * options.damping;
   Attempt attempt{q, 0.0, 0.0, 0};
   for (int iteration = 0; iteration <= options.max_iterations; ++iteration) {
     const Eigen::Matrix<double, 6, 1> error = pose_error(target, model.forward(q, frame));
@@ -47,16 +47,36 @@ Attempt descend(const ArmModel& model, const Eigen::Isometry3d& target, std::str
       break;
     }
     if (iteration == options.max_iterations) break;
-    const Jacobian jac = model.jacobian(q, frame);
-    // damped least squares for the task; an exact projector for the posture, so the posture
-    // term never leaks into the task error
-    const Eigen::Matrix<double, 6, 6> jjt = jac * jac.transpose() + lambda2 * Eigen::Matrix<double, 6, 6>::Identity();
-    const Eigen::VectorXd task_step = jac.transpose() * jjt.ldlt().solve(error);
-    const Eigen::MatrixXd exact_inverse = jac.completeOrthogonalDecomposition().pseudoInverse();
-    const Eigen::MatrixXd null_space = Eigen::MatrixXd::Identity(n, n) - exact_inverse * jac;
-    Eigen::VectorXd step = task_step + null_space * (options.posture_gain * (posture - q));
-    const double largest = step.cwiseAbs().maxCoeff();
-    if (largest > options.max_step) step *= options.max_step / largest;
+    // joints that would cross a limit are held there and the step is solved again without
+    // them, so a joint at its stop does not stall the others
+    const Jacobian full = model.jacobian(q, frame);
+    // damping fades as the error does (Levenberg-Marquardt style): steady far away and near
+    // singularities, fast convergence at the end, even on the workspace boundary
+    const double fade = std::clamp(error.norm() / 0.05, 0.01, 1.0);
+    const double lambda2 = options.damping * options.damping * fade * fade;
+    Eigen::VectorXd free = Eigen::VectorXd::Ones(n);
+    Eigen::VectorXd step = Eigen::VectorXd::Zero(n);
+    for (int pass = 0; pass < n; ++pass) {
+      const Jacobian jac = full * free.asDiagonal();
+      // damped least squares for the task; an exact projector for the posture, so the
+      // posture term never leaks into the task error
+      const Eigen::Matrix<double, 6, 6> jjt = jac * jac.transpose() + lambda2 * Eigen::Matrix<double, 6, 6>::Identity();
+      const Eigen::VectorXd task_step = jac.transpose() * jjt.ldlt().solve(error);
+      const Eigen::MatrixXd exact_inverse = jac.completeOrthogonalDecomposition().pseudoInverse();
+      const Eigen::MatrixXd null_space = free.asDiagonal() * (Eigen::MatrixXd::Identity(n, n) - exact_inverse * jac);
+      step = task_step + null_space * (options.posture_gain * (posture - q));
+      const double largest = step.cwiseAbs().maxCoeff();
+      if (largest > options.max_step) step *= options.max_step / largest;
+      bool clamped = false;
+      for (int i = 0; i < n; ++i) {
+        const JointLimits& l = model.limits()[static_cast<size_t>(i)];
+        if (free[i] > 0 && (q[i] + step[i] > l.upper || q[i] + step[i] < l.lower)) {
+          free[i] = 0.0;
+          clamped = true;
+        }
+      }
+      if (!clamped) break;
+    }
     q = model.clamp_to_limits(q + step);
   }
   return attempt;

@@ -98,7 +98,13 @@ Shelf read_shelf(const YamlFields& fields) {
   }
   shelf.color = read_color(fields, shelf.color);
   const auto boxes = fields.sequence("boxes");
-  for (size_t i = 0; i < boxes.size(); ++i) shelf.boxes.push_back(read_box(boxes[i], shelf, i));
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    ShelfBox box = read_box(boxes[i], shelf, i);
+    for (const ShelfBox& other : shelf.boxes) {
+      if (other.name == box.name) boxes[i].fail("name", "'" + box.name + "' is used by another box");
+    }
+    shelf.boxes.push_back(std::move(box));
+  }
   return shelf;
 }
 

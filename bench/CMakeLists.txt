@@ -1,0 +1,11 @@
+find_package(benchmark REQUIRED)
+
+# not part of ctest: `cmake --build build --target bench` runs them
+add_executable(librarian_bench foundation_benchmark.cpp)
+target_link_libraries(librarian_bench PRIVATE librarian_sim librarian_kinematics benchmark::benchmark)
+target_compile_options(librarian_bench PRIVATE ${LIBRARIAN_WARNINGS})
+add_custom_target(bench
+  COMMAND librarian_bench --benchmark_counters_tabular=true
+  DEPENDS librarian_bench
+  USES_TERMINAL
+  COMMENT "Running the benchmarks")

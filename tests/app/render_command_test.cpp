@@ -1,0 +1,157 @@
+#include "librarian/app/render_command.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "librarian/hal/calibration_io.h"
+#include "support/paths.h"
+#include "support/run_command.h"
+
+namespace librarian::app {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::run_librarian;
+using testing::TempDir;
+
+// a thin red plate, fronto-parallel to the camera, whose front face centre is known:
+// shelf middle (world y = 0), 1 cm behind the front plane (x = 1.21), z = board 2 top + 3 cm
+constexpr const char* kMarkerScene = R"(name: marker
+robot:
+  view: {target: [1.2, 0.0, 0.95], distance: 0.45}
+shelf:
+  position: [1.2, 0.0]
+  yaw: -90
+  boxes:
+    - {name: marker, board: 2, offset: 0.46, size: [0.04, 0.005, 0.06], color: [1.0, 0.0, 0.0]}
+lights:
+  - {position: [0.4, 0.0, 2.0], direction: [1.0, 0.0, -1.0], directional: true, diffuse: 0.6, ambient: 0.3}
+)";
+const Eigen::Vector3d kMarkerCentre(1.21, 0.0, 0.868 + 0.03);
+
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+Eigen::Isometry3d matrix_pose(const nlohmann::json& rows) {
+  Eigen::Isometry3d pose;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) pose.matrix()(r, c) = rows[static_cast<size_t>(r)][static_cast<size_t>(c)].get<double>();
+  return pose;
+}
+
+// centroid of the strongly red pixels
+Eigen::Vector2d red_centroid(const cv::Mat& bgr) {
+  double sum_u = 0, sum_v = 0, count = 0;
+  for (int v = 0; v < bgr.rows; ++v) {
+    for (int u = 0; u < bgr.cols; ++u) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(v, u);
+      if (p[2] > 60 && p[1] < 0.3 * p[2] && p[0] < 0.3 * p[2]) {
+        sum_u += u;
+        sum_v += v;
+        ++count;
+      }
+    }
+  }
+  EXPECT_GT(count, 500) << "the marker should cover a few thousand pixels";
+  return {sum_u / count, sum_v / count};
+}
+
+TEST(RenderCommandTest, DefaultSceneWritesAStereoPairAndCalibration) {
+  TempDir dir("render_default");
+  const auto result = run_librarian("render --out " + (dir.path() / "out").string());
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  EXPECT_THAT(result.stderr_text, HasSubstr("GL_RENDERER"));
+  const nlohmann::json summary = nlohmann::json::parse(result.stdout_text);
+  const cv::Mat left = cv::imread(summary.at("left").get<std::string>());
+  const cv::Mat right = cv::imread(summary.at("right").get<std::string>());
+  ASSERT_FALSE(left.empty());
+  ASSERT_FALSE(right.empty());
+  EXPECT_EQ(left.size(), cv::Size(640, 240));
+  EXPECT_EQ(right.size(), cv::Size(640, 240));
+  const hal::StereoCalibration calibration = hal::load_calibration_file(summary.at("calibration").get<std::string>());
+  EXPECT_NEAR(calibration.baseline(), 0.09, 1e-9);
+  EXPECT_EQ(calibration.left.width, 640);
+}
+
+TEST(RenderCommandTest, KnownPointProjectsWhereTheCalibrationSaysInBothCameras) {
+  TempDir dir("render_marker");
+  const auto scene = dir.path() / "marker.yaml";
+  std::ofstream(scene) << kMarkerScene;
+  const auto result = run_librarian("render --scene " + scene.string() + " --out " + dir.path().string());
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+
+  const nlohmann::json json = nlohmann::json::parse(slurp(dir.path() / "calibration.json"));
+  const hal::StereoCalibration calibration = hal::calibration_from_json(json, "calibration.json");
+  // where the robot was: base odometry and its own forward kinematics at capture
+  const auto odometry = json.at("capture").at("base_odometry");
+  const Eigen::Isometry3d world_T_base = Eigen::Translation3d(odometry[0].get<double>(), odometry[1].get<double>(), 0.0) *
+                                         Eigen::AngleAxisd(odometry[2].get<double>(), Eigen::Vector3d::UnitZ());
+  const Eigen::Isometry3d world_T_ee = world_T_base * matrix_pose(json.at("capture").at("base_T_ee"));
+
+  double left_u = 0;
+  for (const auto& [name, intrinsics, ee_T_camera] :
+       {std::tuple{"left", calibration.left, calibration.ee_T_left}, std::tuple{"right", calibration.right, calibration.ee_T_right}}) {
+    const cv::Mat image = cv::imread((dir.path() / (std::string(name) + ".png")).string());
+    ASSERT_FALSE(image.empty());
+    const Eigen::Vector3d in_camera = (world_T_ee * ee_T_camera).inverse() * kMarkerCentre;
+    const Eigen::Vector2d expected = intrinsics.project(in_camera);
+    const Eigen::Vector2d seen = red_centroid(image);
+    EXPECT_LT((expected - seen).norm(), 1.0) << name << ": expected " << expected.transpose() << ", seen " << seen.transpose();
+    if (std::string(name) == "left") {
+      left_u = seen.x();
+    } else {
+      // rectified pair 90 mm apart: disparity f b / Z, same row
+      const double disparity = left_u - seen.x();
+      EXPECT_NEAR(disparity, intrinsics.K(0, 0) * 0.09 / in_camera.z(), 1.0);
+    }
+  }
+}
+
+TEST(RenderCommandTest, BadInputExitsWithTwoAndKeepsEarlierOutput) {
+  TempDir dir("render_bad");
+  const auto out = dir.path() / "out";
+  std::filesystem::create_directories(out);
+  std::ofstream(out / "left.png") << "earlier result";
+
+  const auto missing = run_librarian("render --scene /nonexistent/scene.yaml --out " + out.string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.stderr_text, HasSubstr("/nonexistent/scene.yaml"));
+
+  const auto malformed_path = dir.path() / "malformed.yaml";
+  std::ofstream(malformed_path) << "name: x\nshelf:\n  width: [1.0\n";
+  const auto malformed = run_librarian("render --scene " + malformed_path.string() + " --out " + out.string());
+  EXPECT_EQ(malformed.exit_code, 2);
+  EXPECT_THAT(malformed.stderr_text, HasSubstr(malformed_path.string() + ":"));
+
+  const auto unknown_path = dir.path() / "unknown.yaml";
+  std::ofstream(unknown_path) << "name: x\nshelf:\n  widht: 1.0\n";
+  const auto unknown = run_librarian("render --scene " + unknown_path.string() + " --out " + out.string());
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_THAT(unknown.stderr_text, HasSubstr(unknown_path.string() + ":3:"));
+  EXPECT_THAT(unknown.stderr_text, HasSubstr("shelf.widht"));
+
+  const auto unreachable_path = dir.path() / "unreachable.yaml";
+  std::ofstream(unreachable_path) << "robot:\n  view: {target: [3.0, 0.0, 1.0], distance: 0.45}\n";
+  const auto unreachable = run_librarian("render --scene " + unreachable_path.string() + " --out " + out.string());
+  EXPECT_EQ(unreachable.exit_code, 2);
+  EXPECT_THAT(unreachable.stderr_text, HasSubstr("robot.view"));
+
+  const auto environment = run_librarian("render --out " + out.string(), "LIBRARIAN_GL=vulkan");
+  EXPECT_EQ(environment.exit_code, 2);
+  EXPECT_THAT(environment.stderr_text, HasSubstr("LIBRARIAN_GL"));
+
+  EXPECT_EQ(slurp(out / "left.png"), "earlier result");
+  EXPECT_FALSE(std::filesystem::exists(out / "right.png"));
+}
+
+}  // namespace
+}  // namespace librarian::app

@@ -1,0 +1,42 @@
+#include "librarian/common/atomic_file.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "librarian/common/error.h"
+#include "support/paths.h"
+
+namespace librarian {
+namespace {
+
+std::string read_all(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(AtomicFileTest, WritesAndReplacesWholeFiles) {
+  testing::TempDir dir("atomic");
+  const auto path = dir.path() / "sub" / "out.txt";
+  write_file_atomically(path, "first");
+  EXPECT_EQ(read_all(path), "first");
+  write_file_atomically(path, "second, longer");
+  EXPECT_EQ(read_all(path), "second, longer");
+  EXPECT_FALSE(std::filesystem::exists(path.string() + ".partial"));
+}
+
+TEST(AtomicFileTest, FailureLeavesTheOldFileIntact) {
+  testing::TempDir dir("atomic_fail");
+  const auto path = dir.path() / "out.txt";
+  write_file_atomically(path, "kept");
+  // a folder where the temporary file would go makes the write fail
+  std::filesystem::create_directories(path.string() + ".partial");
+  EXPECT_THROW(write_file_atomically(path, "lost"), RuntimeError);
+  EXPECT_EQ(read_all(path), "kept");
+}
+
+}  // namespace
+}  // namespace librarian

@@ -1,0 +1,62 @@
+#include "librarian/controllers/joint_motion.h"
+
+#include <gtest/gtest.h>
+
+#include "librarian/kinematics/librarian_arm.h"
+#include "librarian/sim/sim_backend.h"
+
+namespace librarian::controllers {
+namespace {
+
+hal::Robot make_robot() {
+  sim::SimBackendOptions options;
+  options.scene = scene::load_scene_string(scene::default_scene_yaml(), "default");
+  return sim::make_sim_robot(std::make_shared<sim::SimSession>(std::move(options)));
+}
+
+TEST(JointMotionTest, MovesTheArmToATargetThroughTheInterfaces) {
+  hal::Robot robot = make_robot();
+  robot.start();
+  Eigen::VectorXd target(7);
+  target << 0.3, 0.6, -0.2, 1.0, 0.1, 0.8, -0.3;
+  const LoopResult result = move_arm_to(robot, target);
+  ASSERT_TRUE(result.ok()) << result.detail;
+  robot.read_all(robot.clock->now(), hal::Duration(0.002));
+  EXPECT_LT((robot.arm->state().position - target).cwiseAbs().maxCoeff(), 2e-4);
+  EXPECT_GT(result.cycles, 100);
+  EXPECT_LT(result.duration, 5.0);
+}
+
+TEST(JointMotionTest, TimesOutInsteadOfHanging) {
+  hal::Robot robot = make_robot();
+  robot.start();
+  JointMoveOptions options;
+  options.timeout = 0.1;
+  Eigen::VectorXd far = Eigen::VectorXd::Zero(7);
+  far[0] = 2.5;
+  const LoopResult result = move_arm_to(robot, far, options);
+  EXPECT_EQ(result.outcome, LoopOutcome::timed_out);
+  EXPECT_NEAR(result.duration, 0.1, 0.01);
+}
+
+TEST(JointMotionTest, RejectedCommandEndsTheLoop) {
+  hal::Robot robot = make_robot();
+  robot.start();
+  const LoopResult result = run_arm_velocity_loop(
+      robot, [](const hal::JointState&, double) { return std::optional<Eigen::VectorXd>(Eigen::VectorXd::Constant(7, 9.0)); },
+      0.002, 1.0);
+  EXPECT_EQ(result.outcome, LoopOutcome::rejected_command);
+}
+
+TEST(JointMotionTest, LookAtPointsTheOpticalAxisAtTheTarget) {
+  const hal::Pose2d base{1.0, 2.0, M_PI / 2};
+  const Eigen::Isometry3d pose = look_at_from_base(Eigen::Vector3d(1.0, 3.5, 1.2), 0.5, base);
+  // in the base frame the target is 1.5 m straight ahead
+  EXPECT_TRUE(pose.translation().isApprox(Eigen::Vector3d(1.0, 0.0, 1.2), 1e-12));
+  EXPECT_TRUE(pose.linear().col(2).isApprox(Eigen::Vector3d::UnitX(), 1e-12));
+  EXPECT_TRUE(pose.linear().col(1).isApprox(-Eigen::Vector3d::UnitZ(), 1e-12));
+  EXPECT_NEAR(pose.linear().determinant(), 1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace librarian::controllers

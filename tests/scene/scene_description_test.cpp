@@ -1,0 +1,91 @@
+#include "librarian/scene/scene_description.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "librarian/common/error.h"
+#include "support/paths.h"
+
+namespace librarian::scene {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+std::string error_of(const std::string& yaml) {
+  try {
+    load_scene_string(yaml, "test.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(SceneDescriptionTest, BuiltInDefaultEqualsTheFileInScenes) {
+  const SceneDescription built_in = load_scene_string(default_scene_yaml(), "built-in");
+  const SceneDescription file = load_scene_file(testing::source_dir() / "scenes/default.yaml");
+  EXPECT_EQ(built_in.name, "default");
+  EXPECT_EQ(file.shelf.boxes.size(), built_in.shelf.boxes.size());
+  EXPECT_EQ(built_in.camera.width, 640);
+  EXPECT_EQ(built_in.camera.height, 240);
+  EXPECT_GE(built_in.shelf.boxes.size(), 3u);
+  EXPECT_NEAR(built_in.robot.arm[1], 30 * M_PI / 180, 1e-12);  // degrees in the file, radians inside
+}
+
+TEST(SceneDescriptionTest, EmptyMappingsTakeDefaults) {
+  const SceneDescription scene = load_scene_string("name: bare\n", "bare.yaml");
+  EXPECT_EQ(scene.shelf.boards, 5);
+  EXPECT_EQ(scene.lights.size(), 1u);
+  EXPECT_EQ(scene.source, "bare.yaml");
+}
+
+TEST(SceneDescriptionTest, BoardsAreEvenlySpaced) {
+  const SceneDescription scene = load_scene_string("shelf: {height: 2.08, boards: 4, board_thickness: 0.02}\n", "s");
+  EXPECT_NEAR(scene.board_top(0), 0.10, 1e-12);
+  EXPECT_NEAR(scene.board_top(1) - scene.board_top(0), 0.5, 1e-12);
+}
+
+TEST(SceneDescriptionTest, UnknownKeyNamesKeyAndLine) {
+  EXPECT_THAT(error_of("name: x\nshelf:\n  width: 1.0\n  colour: [1, 0, 0]\n"),
+              AllOf(HasSubstr("test.yaml:4:"), HasSubstr("unknown key 'shelf.colour'")));
+  EXPECT_THAT(error_of("nmae: x\n"), AllOf(HasSubstr("test.yaml:1:"), HasSubstr("unknown key 'nmae'")));
+}
+
+TEST(SceneDescriptionTest, WrongTypesAreNamed) {
+  EXPECT_THAT(error_of("camera: {width: big}\n"), HasSubstr("camera.width: expected an integer"));
+  EXPECT_THAT(error_of("robot: {arm: [1, 2, 3]}\n"), HasSubstr("robot.arm: expected a list of 7 numbers"));
+  EXPECT_THAT(error_of("shelf: [1, 2]\n"), HasSubstr("shelf: expected a mapping"));
+}
+
+TEST(SceneDescriptionTest, ImpossibleSizesAreRejected) {
+  EXPECT_THAT(error_of("shelf: {depth: -0.3}\n"), HasSubstr("shelf.depth: value -0.3 is outside"));
+  EXPECT_THAT(error_of("camera: {width: 0}\n"), HasSubstr("camera.width"));
+  EXPECT_THAT(error_of("shelf: {height: 0.5, boards: 10}\n"), HasSubstr("shelf.boards"));
+}
+
+TEST(SceneDescriptionTest, BoxesThatDoNotFitAreRejectedWithTheirIndex) {
+  EXPECT_THAT(error_of("shelf:\n  width: 1.0\n  boxes:\n    - {board: 0, offset: 0.9, size: [0.2, 0.2, 0.2]}\n"),
+              AllOf(HasSubstr("test.yaml:4:"), HasSubstr("shelf.boxes[0].offset"), HasSubstr("does not fit")));
+  EXPECT_THAT(error_of("shelf:\n  boxes:\n    - {board: 9}\n"), HasSubstr("shelf.boxes[0].board"));
+  EXPECT_THAT(error_of("shelf:\n  boxes:\n    - {size: [0.1, 0.2, 0.9]}\n"), HasSubstr("taller than the space"));
+  EXPECT_THAT(error_of("shelf:\n  boxes:\n    - {name: a}\n    - {name: a, offset: 0.3}\n"),
+              HasSubstr("'a' is used by another box"));
+}
+
+TEST(SceneDescriptionTest, MissingAndMalformedFiles) {
+  EXPECT_THROW(load_scene_file("/nonexistent/scene.yaml"), InputError);
+  testing::TempDir dir("scene");
+  const auto path = dir.path() / "broken.yaml";
+  std::ofstream(path) << "name: x\nshelf: {width: 1.0\n";
+  try {
+    load_scene_file(path);
+    FAIL() << "malformed YAML must throw";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr(path.string()), HasSubstr("YAML syntax error")));
+  }
+}
+
+}  // namespace
+}  // namespace librarian::scene

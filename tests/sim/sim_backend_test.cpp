@@ -1,0 +1,115 @@
+#include "librarian/sim/sim_backend.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "librarian/common/error.h"
+
+namespace librarian::sim {
+namespace {
+
+hal::Robot make_default_robot() {
+  hal::BackendRegistry registry;
+  register_sim_backend(registry);
+  YAML::Node config(YAML::NodeType::Map);
+  config["gl"] = "osmesa";
+  return registry.create("sim", config);
+}
+
+TEST(SimBackendTest, RegistersSimAndChecksItsConfiguration) {
+  hal::BackendRegistry registry;
+  register_sim_backend(registry);
+  EXPECT_EQ(registry.names(), std::vector<std::string>{"sim"});
+  YAML::Node config = YAML::Load("{secne: x.yaml}");
+  EXPECT_THAT([&] { registry.create("sim", config); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("unknown key 'secne'")));
+  EXPECT_THROW(registry.create("sim", YAML::Load("{scene: /nonexistent.yaml}")), InputError);
+  EXPECT_THROW(registry.create("sim", YAML::Load("{gl: directx}")), InputError);
+}
+
+TEST(SimBackendTest, DevicesFollowTheLifecycleAndReportState) {
+  hal::Robot robot = make_default_robot();
+  ASSERT_EQ(robot.components().size(), 5u);
+  EXPECT_EQ(robot.camera->grab(), hal::ReturnStatus::error);  // not active yet
+  robot.start();
+  const hal::Duration period(0.002);
+  ASSERT_EQ(robot.read_all(robot.clock->now(), period), hal::ReturnStatus::ok);
+  EXPECT_EQ(robot.arm->dof(), 7);
+  EXPECT_NEAR(robot.arm->state().position[1], 30 * M_PI / 180, 1e-6);  // the scene's start
+  EXPECT_NEAR(robot.gripper->state().width, 0.02, 1e-6);
+  EXPECT_EQ(robot.camera->calibration().end_effector_frame, "tcp");
+  EXPECT_NEAR(robot.camera->calibration().baseline(), 0.090, 1e-9);
+  robot.stop();
+  EXPECT_EQ(robot.write_all(robot.clock->now(), period), hal::ReturnStatus::error);
+}
+
+TEST(SimBackendTest, RejectsCommandsBeyondTheLimits) {
+  hal::Robot robot = make_default_robot();
+  robot.start();
+  Eigen::VectorXd too_fast = Eigen::VectorXd::Zero(7);
+  too_fast[0] = 1.5;  // S1 is limited to 1 rad/s
+  EXPECT_EQ(robot.arm->set_velocity_command(too_fast), hal::ReturnStatus::error);
+  EXPECT_EQ(robot.arm->set_velocity_command(Eigen::VectorXd::Zero(6)), hal::ReturnStatus::error);
+  Eigen::VectorXd nan = Eigen::VectorXd::Zero(7);
+  nan[2] = std::nan("");
+  EXPECT_EQ(robot.arm->set_velocity_command(nan), hal::ReturnStatus::error);
+  EXPECT_EQ(robot.base->set_twist_command({2.0, 0.0, 0.0}), hal::ReturnStatus::error);
+  EXPECT_EQ(robot.gripper->set_command({0.5, 0.05, 10.0}), hal::ReturnStatus::error);
+  EXPECT_EQ(robot.gripper->set_command({0.05, 0.05, 10.0}), hal::ReturnStatus::ok);
+}
+
+TEST(SimBackendTest, BaseDrivesInItsOwnFrame) {
+  hal::Robot robot = make_default_robot();
+  robot.start();
+  const hal::Duration period(0.002);
+  hal::Time t = robot.clock->now();
+  // turn the base a quarter turn, then drive "forward": it moves along world +y
+  for (int i = 0; i < 1000; ++i) {
+    robot.read_all(t, period);
+    const double yaw = robot.base->odometry().pose.yaw;
+    ASSERT_EQ(robot.base->set_twist_command({0.0, 0.0, std::clamp(3.0 * (M_PI / 2 - yaw), -1.0, 1.0)}), hal::ReturnStatus::ok);
+    robot.write_all(t, period);
+    t += period;
+    robot.clock->wait_until(t);
+  }
+  for (int i = 0; i < 500; ++i) {
+    robot.read_all(t, period);
+    const double yaw = robot.base->odometry().pose.yaw;
+    robot.base->set_twist_command({0.2, 0.0, std::clamp(3.0 * (M_PI / 2 - yaw), -1.0, 1.0)});
+    robot.write_all(t, period);
+    t += period;
+    robot.clock->wait_until(t);
+  }
+  robot.read_all(t, period);
+  const hal::Odometry& odometry = robot.base->odometry();
+  EXPECT_NEAR(odometry.pose.yaw, M_PI / 2, 0.01);
+  EXPECT_NEAR(odometry.pose.y, 0.2, 0.01);
+  EXPECT_NEAR(odometry.pose.x, 0.0, 0.01);
+  EXPECT_NEAR(odometry.twist.vx, 0.2, 0.01);  // reported in the base frame
+}
+
+TEST(SimBackendTest, ClockAdvancesPhysics) {
+  hal::Robot robot = make_default_robot();
+  robot.start();
+  EXPECT_NEAR(robot.clock->now().count(), 0.0, 1e-12);
+  robot.clock->wait_until(hal::Time(0.5));
+  EXPECT_NEAR(robot.clock->now().count(), 0.5, 1e-9);
+  robot.clock->wait_until(hal::Time(0.2));  // the past: returns at once
+  EXPECT_NEAR(robot.clock->now().count(), 0.5, 1e-9);
+}
+
+TEST(SimBackendTest, GrabsASynchronisedPair) {
+  hal::Robot robot = make_default_robot();
+  robot.start();
+  cv::Mat left, right;
+  EXPECT_EQ(robot.camera->retrieve(hal::CameraSide::left, left), hal::ReturnStatus::error);  // nothing grabbed
+  ASSERT_EQ(robot.camera->grab(), hal::ReturnStatus::ok);
+  ASSERT_EQ(robot.camera->retrieve(hal::CameraSide::left, left), hal::ReturnStatus::ok);
+  ASSERT_EQ(robot.camera->retrieve(hal::CameraSide::right, right), hal::ReturnStatus::ok);
+  EXPECT_EQ(left.size(), cv::Size(640, 240));
+  EXPECT_EQ(right.size(), cv::Size(640, 240));
+  EXPECT_GT(cv::norm(left, right, cv::NORM_L1), 0.0);  // two viewpoints, two images
+}
+
+}  // namespace
+}  // namespace librarian::sim

@@ -1,0 +1,35 @@
+#include "support/run_command.h"
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "support/paths.h"
+
+namespace librarian::testing {
+namespace {
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+}  // namespace
+
+CommandResult run_librarian(const std::string& arguments, const std::string& environment) {
+  TempDir dir("command");
+  const auto out = dir.path() / "stdout.txt";
+  const auto err = dir.path() / "stderr.txt";
+  const std::string command = environment + (environment.empty() ? "" : " ") + librarian_binary().string() + " " +
+                              arguments + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  const int status = std::system(command.c_str());
+  CommandResult result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.stdout_text = slurp(out);
+  result.stderr_text = slurp(err);
+  return result;
+}
+
+}  // namespace librarian::testing

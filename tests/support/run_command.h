@@ -1,0 +1,18 @@
+#pragma once
+// Runs the built `librarian` binary as a user would, capturing its exit code and output.
+
+#include <string>
+
+namespace librarian::testing {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string stdout_text;
+  std::string stderr_text;
+};
+
+/// Runs `librarian <arguments>` through the shell, with `environment` ("NAME=value ...")
+/// prefixed to the command line.
+CommandResult run_librarian(const std::string& arguments, const std::string& environment = "");
+
+}  // namespace librarian::testing
