@@ -18,8 +18,11 @@ namespace {
 class SharedLibrary {
  public:
   SharedLibrary(const char* name, const char* purpose) {
-    // RTLD_GLOBAL: MuJoCo's GL loader finds the get-proc-address function among global symbols
-    handle_ = dlopen(name, RTLD_NOW | RTLD_GLOBAL);
+    // RTLD_GLOBAL: MuJoCo's GL loader finds the get-proc-address function among global
+    // symbols. RTLD_NODELETE: MuJoCo keeps the GL function pointers it loaded, so the library
+    // must stay mapped after this context is gone, or the next context renders through
+    // dangling pointers
+    handle_ = dlopen(name, RTLD_NOW | RTLD_GLOBAL | RTLD_NODELETE);
     if (handle_ == nullptr) {
       const char* reason = dlerror();
       throw RuntimeError(std::string(purpose) + ": cannot load " + name + " (" +

@@ -45,6 +45,18 @@ TEST(GlContextTest, OsmesaRendersTheRobotModel) {
   EXPECT_EQ(image.type(), CV_8UC3);
 }
 
+// MuJoCo keeps the GL function pointers it loaded: a second context after the first is gone
+// must still render (the GL library stays mapped)
+TEST(GlContextTest, RenderersCanBeMadeOneAfterAnother) {
+  const auto model = Model::from_xml("robot.xml", std::string(resources::robot_mjcf()), {}, "robot");
+  Data data(model);
+  mj_forward(model->get(), data.get());
+  for (int round = 0; round < 3; ++round) {
+    Renderer renderer(model, GlBackend::osmesa, 160, 60);
+    EXPECT_EQ(renderer.render(data, 0).cols, 160);
+  }
+}
+
 // EGL either renders (a GPU, or Mesa's surfaceless llvmpipe) or says why; it never falls back
 // to OSMesa behind the caller's back
 TEST(GlContextTest, EglRendersOrFailsClearly) {
