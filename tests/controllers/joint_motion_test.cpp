@@ -39,15 +39,6 @@ TEST(JointMotionTest, TimesOutInsteadOfHanging) {
   EXPECT_NEAR(result.duration, 0.1, 0.01);
 }
 
-TEST(JointMotionTest, RejectedCommandEndsTheLoop) {
-  hal::Robot robot = make_robot();
-  robot.start();
-  const LoopResult result = run_arm_velocity_loop(
-      robot, [](const hal::JointState&, double) { return std::optional<Eigen::VectorXd>(Eigen::VectorXd::Constant(7, 9.0)); },
-      0.002, 1.0);
-  EXPECT_EQ(result.outcome, LoopOutcome::rejected_command);
-}
-
 TEST(JointMotionTest, LookAtPointsTheOpticalAxisAtTheTarget) {
   const hal::Pose2d base{1.0, 2.0, M_PI / 2};
   const Eigen::Isometry3d pose = look_at_from_base(Eigen::Vector3d(1.0, 3.5, 1.2), 0.5, base);

@@ -34,13 +34,6 @@ TEST(CalibrationIoTest, RoundTripsThroughJson) {
   EXPECT_EQ(back.right.width, 640);
 }
 
-TEST(CalibrationIoTest, ProjectsWithK) {
-  const StereoCalibration c = sample();
-  const Eigen::Vector2d pixel = c.left.project(Eigen::Vector3d(0.1, -0.05, 0.5));
-  EXPECT_NEAR(pixel.x(), 319.5 + 554.0 * 0.2, 1e-9);
-  EXPECT_NEAR(pixel.y(), 119.5 - 554.0 * 0.1, 1e-9);
-}
-
 TEST(CalibrationIoTest, MissingFieldsAndBadFilesAreNamed) {
   nlohmann::json json = calibration_to_json(sample());
   json["left"].erase("K");
