@@ -61,6 +61,8 @@ librarian_add_library(common
   SOURCES src/common/yaml_fields.cpp src/common/atomic_file.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_resources.cpp
   PUBLIC_DEPS yaml-cpp)
+librarian_add_library(lcc
+  SOURCES src/lcc/call_number.cpp src/lcc/shelf_key.cpp src/lcc/ocr_repair.cpp)
 librarian_add_library(kinematics
   SOURCES src/kinematics/arm_model.cpp src/kinematics/inverse_kinematics.cpp src/kinematics/librarian_arm.cpp
   PUBLIC_DEPS Eigen3::Eigen
@@ -85,9 +87,9 @@ librarian_add_library(sim
 
 # the command line
 librarian_add_library(app
-  SOURCES src/app/cli.cpp src/app/render_command.cpp
+  SOURCES src/app/cli.cpp src/app/render_command.cpp src/app/lcc_command.cpp
   PUBLIC_DEPS CLI11::CLI11
-  PRIVATE_DEPS librarian_sim librarian_controllers librarian_common opencv_imgcodecs spdlog::spdlog)
+  PRIVATE_DEPS librarian_sim librarian_controllers librarian_lcc librarian_common opencv_imgcodecs spdlog::spdlog)
 add_executable(librarian src/app/main.cpp)
 target_link_libraries(librarian PRIVATE librarian_app)
 target_compile_options(librarian PRIVATE ${LIBRARIAN_WARNINGS})

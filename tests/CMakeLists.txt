@@ -51,3 +51,8 @@ add_test(NAME package.find_package
   COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
 set_tests_properties(package.find_package PROPERTIES LABELS package TIMEOUT 600)
+
+librarian_add_test(lcc call_number LIBS librarian_lcc)
+librarian_add_test(lcc shelf_key LIBS librarian_lcc)
+librarian_add_test(lcc ocr_repair LIBS librarian_lcc)
+librarian_add_test(app lcc_command LIBS librarian_app)

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "librarian/app/lcc_command.h"
 #include "librarian/app/render_command.h"
 #include "librarian/common/error.h"
 #include "librarian/hal/status.h"
@@ -39,6 +40,7 @@ int run_cli(int argc, const char* const* argv) {
   // each subcommand and what runs it once parsing is done
   const std::vector<std::pair<std::string, std::function<int()>>> commands = {
       {"render", add_render_command(app)},
+      {"lcc", add_lcc_command(app)},
   };
 
   try {

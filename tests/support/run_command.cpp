@@ -18,12 +18,13 @@ std::string slurp(const std::filesystem::path& path) {
 }
 }  // namespace
 
-CommandResult run_librarian(const std::string& arguments, const std::string& environment) {
+CommandResult run_librarian(const std::string& arguments, const std::string& environment,
+                            const std::string& input_file) {
   TempDir dir("command");
   const auto out = dir.path() / "stdout.txt";
   const auto err = dir.path() / "stderr.txt";
   const std::string command = environment + (environment.empty() ? "" : " ") + librarian_binary().string() + " " +
-                              arguments + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+                              arguments + " >" + out.string() + " 2>" + err.string() + " <" + input_file;
   const int status = std::system(command.c_str());
   CommandResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

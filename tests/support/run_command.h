@@ -12,7 +12,8 @@ struct CommandResult {
 };
 
 /// Runs `librarian <arguments>` through the shell, with `environment` ("NAME=value ...")
-/// prefixed to the command line.
-CommandResult run_librarian(const std::string& arguments, const std::string& environment = "");
+/// prefixed to the command line and standard input from `input_file` (default: none).
+CommandResult run_librarian(const std::string& arguments, const std::string& environment = "",
+                            const std::string& input_file = "/dev/null");
 
 }  // namespace librarian::testing

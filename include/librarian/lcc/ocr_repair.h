@@ -1,0 +1,53 @@
+#pragma once
+/// @file
+/// Repair of call numbers read by OCR: from the text read and, where the engine gives them,
+/// per-character alternatives, the valid call numbers the label could carry, ranked.
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "librarian/lcc/call_number.h"
+
+namespace librarian::lcc {
+
+/// One reading of one character with the engine's probability for it (0-1].
+struct CharacterChoice {
+  char character = '?';
+  double probability = 1.0;
+};
+
+/// A valid call number the text could be. Lower cost is more likely.
+struct RepairCandidate {
+  CallNumber number;
+  std::string text;      ///< the repaired text, before canonicalisation
+  double cost = 0.0;     ///< sum of the changes' costs (negative log-likelihoods)
+  int changes = 0;       ///< characters that differ from what was read
+};
+
+struct RepairOptions {
+  std::size_t max_candidates = 10;
+  /// Search budget: partial readings expanded before giving up.
+  std::size_t max_expansions = 200000;
+  /// Cost of replacing a character by one it is often confused with (5/S, 8/B, 2/Z, ...);
+  /// the commonest pairs, 1/I and 0/O, cost half of it.
+  double confusion_cost = 2.0;
+  /// Cost of each possible character at an unreadable position ('_' or '?').
+  double unknown_cost = 2.5;
+  /// Added when the year is not between 1450 and 2100: such labels are rare.
+  double implausible_year_cost = 3.0;
+  /// Added for each cutter letter glued to the digits before it ("2I1"), which labels do not
+  /// print: it is more often a misread digit.
+  double glued_cutter_cost = 1.5;
+};
+
+/// The valid call numbers `read` could be, cheapest first (ties in text order), one per
+/// distinct call number. `choices[i]`, when given and not empty, lists what the engine saw at
+/// character i of `read`; otherwise the character read is taken, with its usual confusions.
+/// Unreadable characters are '_' or '?'. An empty result means nothing valid is near.
+std::vector<RepairCandidate> repair_ocr(std::string_view read,
+                                        const std::vector<std::vector<CharacterChoice>>& choices = {},
+                                        const RepairOptions& options = {});
+
+}  // namespace librarian::lcc

@@ -1,0 +1,127 @@
+#include "librarian/lcc/ocr_repair.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <queue>
+
+namespace librarian::lcc {
+namespace {
+
+struct Option {
+  char character;
+  double cost;
+};
+
+// pairs an OCR engine mixes up on label fonts, and how much likelier the first two are
+struct Confusion {
+  char a;
+  char b;
+  double cost_factor;
+};
+constexpr Confusion kConfusions[] = {{'1', 'I', 0.5}, {'0', 'O', 0.5}, {'1', 'l', 1.0}, {'0', 'D', 1.0},
+                                     {'5', 'S', 1.0}, {'8', 'B', 1.0}, {'2', 'Z', 1.0}, {'6', 'G', 1.0},
+                                     {'4', 'A', 1.0}, {'7', 'T', 1.0}};
+
+bool unreadable(char c) { return c == '_' || c == '?'; }
+
+std::vector<Option> options_at(std::string_view read, std::size_t i,
+                               const std::vector<std::vector<CharacterChoice>>& choices,
+                               const RepairOptions& settings) {
+  std::vector<Option> options;
+  if (i < choices.size() && !choices[i].empty()) {
+    for (const CharacterChoice& choice : choices[i]) {
+      if (choice.probability > 0.0 && !unreadable(choice.character)) {
+        options.push_back({choice.character, -std::log(std::min(choice.probability, 1.0))});
+      }
+    }
+    if (!options.empty()) return options;
+  }
+  const char c = read[i];
+  if (unreadable(c)) {
+    for (char d = '0'; d <= '9'; ++d) options.push_back({d, settings.unknown_cost});
+    for (char l = 'A'; l <= 'Z'; ++l) options.push_back({l, settings.unknown_cost});
+    options.push_back({'.', settings.unknown_cost});
+    return options;
+  }
+  options.push_back({c, 0.0});
+  for (const Confusion& confusion : kConfusions) {
+    if (c == confusion.a) options.push_back({confusion.b, settings.confusion_cost * confusion.cost_factor});
+    if (c == confusion.b) options.push_back({confusion.a, settings.confusion_cost * confusion.cost_factor});
+  }
+  return options;
+}
+
+// labels print a period or a space before a cutter; a letter glued to the digits before it
+// ("2I1") is more likely a misread digit than a cutter
+double plausibility_cost(const CallNumber& number, std::string_view text, const RepairOptions& settings) {
+  double cost = 0.0;
+  if (!number.year.empty()) {
+    const int year = std::stoi(number.year.substr(0, 4));
+    if (year < 1450 || year > 2100) cost += settings.implausible_year_cost;
+  }
+  for (std::size_t i = 1; i < text.size(); ++i) {
+    if (text[i - 1] >= '0' && text[i - 1] <= '9' && text[i] >= 'A' && text[i] <= 'Z') cost += settings.glued_cutter_cost;
+  }
+  return cost;
+}
+
+struct Partial {
+  double cost;
+  std::string text;
+  int changes;
+  bool operator>(const Partial& other) const {
+    return cost != other.cost ? cost > other.cost : text > other.text;
+  }
+};
+
+}  // namespace
+
+std::vector<RepairCandidate> repair_ocr(std::string_view read, const std::vector<std::vector<CharacterChoice>>& choices,
+                                        const RepairOptions& options) {
+  std::vector<std::vector<Option>> per_position;
+  per_position.reserve(read.size());
+  for (std::size_t i = 0; i < read.size(); ++i) per_position.push_back(options_at(read, i, choices, options));
+
+  // uniform-cost search over the characters: readings come out cheapest first
+  std::priority_queue<Partial, std::vector<Partial>, std::greater<>> frontier;
+  frontier.push({0.0, "", 0});
+  std::map<std::string, RepairCandidate> found;  // by canonical form
+  std::size_t expansions = 0;
+  double cutoff = std::numeric_limits<double>::infinity();
+  while (!frontier.empty() && expansions < options.max_expansions) {
+    Partial partial = frontier.top();
+    frontier.pop();
+    // every complete candidate cheaper than this one is known: stop once enough are
+    if (found.size() >= options.max_candidates && partial.cost > cutoff) break;
+    if (partial.text.size() == read.size()) {
+      const ParseResult parsed = parse(partial.text);
+      if (!parsed.ok()) continue;
+      RepairCandidate candidate{*parsed.value, partial.text, partial.cost + plausibility_cost(*parsed.value, partial.text, options),
+                                partial.changes};
+      const std::string key = candidate.number.canonical();
+      const auto existing = found.find(key);
+      if (existing == found.end() || candidate.cost < existing->second.cost) found[key] = std::move(candidate);
+      if (found.size() >= options.max_candidates && cutoff == std::numeric_limits<double>::infinity()) {
+        // a plausibility penalty can still reorder candidates up to this much dearer
+        cutoff = partial.cost + options.implausible_year_cost + 2 * options.glued_cutter_cost;
+      }
+      continue;
+    }
+    ++expansions;
+    const std::size_t i = partial.text.size();
+    for (const Option& option : per_position[i]) {
+      frontier.push({partial.cost + option.cost, partial.text + option.character,
+                     partial.changes + (option.character != read[i] ? 1 : 0)});
+    }
+  }
+  std::vector<RepairCandidate> ranked;
+  for (auto& [key, candidate] : found) ranked.push_back(std::move(candidate));
+  std::sort(ranked.begin(), ranked.end(), [](const RepairCandidate& a, const RepairCandidate& b) {
+    return a.cost != b.cost ? a.cost < b.cost : a.text < b.text;
+  });
+  if (ranked.size() > options.max_candidates) ranked.resize(options.max_candidates);
+  return ranked;
+}
+
+}  // namespace librarian::lcc
