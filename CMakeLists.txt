@@ -63,6 +63,11 @@ librarian_add_library(common
   PUBLIC_DEPS yaml-cpp)
 librarian_add_library(lcc
   SOURCES src/lcc/call_number.cpp src/lcc/shelf_key.cpp src/lcc/ocr_repair.cpp)
+find_package(SQLite3 REQUIRED)
+librarian_add_library(library
+  SOURCES src/library/library_description.cpp src/library/library_database.cpp
+  PUBLIC_DEPS librarian_lcc librarian_common
+  PRIVATE_DEPS SQLite::SQLite3)
 librarian_add_library(kinematics
   SOURCES src/kinematics/arm_model.cpp src/kinematics/inverse_kinematics.cpp src/kinematics/librarian_arm.cpp
   PUBLIC_DEPS Eigen3::Eigen
