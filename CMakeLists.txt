@@ -86,7 +86,7 @@ librarian_add_library(scene
 
 # the simulation backend: MuJoCo and off-screen GL (OSMesa or EGL, loaded at run time)
 librarian_add_library(sim
-  SOURCES src/sim/model.cpp src/sim/gl_context.cpp src/sim/renderer.cpp src/sim/robot_world.cpp src/sim/sim_backend.cpp
+  SOURCES src/sim/model.cpp src/sim/gl_context.cpp src/sim/renderer.cpp src/sim/robot_world.cpp src/sim/sim_backend.cpp src/sim/mujoco_messages.cpp
   PUBLIC_DEPS mujoco::mujoco librarian_hal librarian_scene librarian_kinematics opencv_core
   PRIVATE_DEPS librarian_common opencv_imgproc spdlog::spdlog ${CMAKE_DL_LIBS})
 

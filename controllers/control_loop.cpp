@@ -14,6 +14,9 @@ const char* to_string(LoopOutcome outcome) {
 
 LoopResult run_arm_velocity_loop(hal::Robot& robot, const ArmVelocityCallback& callback, double period,
                                  double timeout) {
+  if (!robot.arm || !robot.clock) {
+    return {LoopOutcome::device_error, 0.0, 0, "the robot has no arm or no clock"};
+  }
   hal::Clock& clock = *robot.clock;
   hal::Arm& arm = *robot.arm;
   const hal::Duration dt(period);
@@ -37,7 +40,7 @@ LoopResult run_arm_velocity_loop(hal::Robot& robot, const ArmVelocityCallback& c
       result.detail = "not done after " + std::to_string(timeout) + " s";
       break;
     }
-    const std::optional<Eigen::VectorXd> command = callback(arm.state(), elapsed);
+    const std::optional<Eigen::VectorXd> command = callback(arm.joint_state(), elapsed);
     if (!command) break;
     if (arm.set_velocity_command(*command) != hal::ReturnStatus::ok) {
       result.outcome = LoopOutcome::rejected_command;

@@ -1,10 +1,14 @@
 #include "librarian/controllers/joint_motion.h"
 
 #include <cmath>
+#include <string>
 
 namespace librarian::controllers {
 
 LoopResult move_arm_to(hal::Robot& robot, const Eigen::VectorXd& target, const JointMoveOptions& options) {
+  if (!robot.arm || target.size() != robot.arm->dof()) {
+    return {LoopOutcome::rejected_command, 0.0, 0, "the target has " + std::to_string(target.size()) + " joints"};
+  }
   const Eigen::VectorXd limit = options.speed_fraction * robot.arm->velocity_limits();
   return run_arm_velocity_loop(
       robot,

@@ -45,6 +45,15 @@ librarian_add_test(app render_command LIBS librarian_app librarian_kinematics li
 add_test(NAME models.check_urdf COMMAND check_urdf ${PROJECT_SOURCE_DIR}/models/pa10.urdf)
 add_test(NAME models.mujoco_testxml COMMAND mujoco-testxml ${PROJECT_SOURCE_DIR}/models/librarian_robot.xml)
 set_tests_properties(models.check_urdf models.mujoco_testxml PROPERTIES LABELS models)
+# mujoco-testxml exits 0 even when the model does not load: judge it by what it prints
+set_tests_properties(models.mujoco_testxml PROPERTIES
+  PASS_REGULAR_EXPRESSION "Comparison of original and saved model" FAIL_REGULAR_EXPRESSION "Error|error")
+
+# the core builds without the simulator: no MuJoCo or GL header in it (DESIGN.md section 2)
+add_test(NAME core.no_simulator_headers
+  COMMAND sh -c "! grep -rlE '#include *[<\"](mujoco/|GL/|EGL/)' src/common src/lcc src/library src/kinematics src/hal src/scene controllers include/librarian/common include/librarian/lcc include/librarian/library include/librarian/kinematics include/librarian/hal include/librarian/scene include/librarian/controllers"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(core.no_simulator_headers PROPERTIES LABELS core)
 
 # find_package(librarian) works from an install prefix
 add_test(NAME package.find_package

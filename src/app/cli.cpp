@@ -13,6 +13,7 @@
 #include "librarian/app/render_command.h"
 #include "librarian/common/error.h"
 #include "librarian/hal/status.h"
+#include "librarian/sim/mujoco_messages.h"
 
 namespace librarian::app {
 namespace {
@@ -32,6 +33,8 @@ int run_cli(int argc, const char* const* argv) {
       "eye-in-hand stereo camera, wrist force/torque sensor, parallel-jaw gripper).\n"
       "Exit codes: 0 success, 1 runtime failure, 2 bad usage or bad input."};
   app.require_subcommand(1);
+  // options of the program (--log-level) may also follow a subcommand's own
+  app.fallthrough();
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "Logging threshold (messages go to stderr)")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
@@ -46,6 +49,7 @@ int run_cli(int argc, const char* const* argv) {
   try {
     app.parse(argc, argv);
     set_up_logging(log_level);
+    sim::route_mujoco_messages_to_log();
     for (const auto& [name, run] : commands) {
       if (app.got_subcommand(name)) return run();
     }

@@ -40,6 +40,10 @@ RenderReport render_stereo_view(const RenderOptions& options) {
       options.scene ? scene::load_scene_file(*options.scene)
                     : scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene");
   if (!options.gl.empty()) sim::parse_gl_backend(options.gl);
+  std::error_code error;
+  if (std::filesystem::exists(options.out, error) && !std::filesystem::is_directory(options.out, error)) {
+    throw InputError(options.out.string() + ": --out names a file; it must be a folder");
+  }
 
   hal::BackendRegistry registry;
   sim::register_sim_backend(registry);
@@ -59,7 +63,7 @@ RenderReport render_stereo_view(const RenderOptions& options) {
   const Eigen::Isometry3d camera_goal =
       controllers::look_at_from_base(target, scene.robot.view.distance, robot.base->odometry().pose);
   const kinematics::IkResult ik =
-      kinematics::solve_ik(arm, camera_goal, kinematics::frames::kCamera, robot.arm->state().position);
+      kinematics::solve_ik(arm, camera_goal, kinematics::frames::kCamera, robot.arm->joint_state().position);
   if (!ik.converged) {
     throw InputError((scene.source.empty() ? std::string("scene") : scene.source) +
                      ": robot.view: the arm cannot put the camera there (IK left " +
@@ -83,7 +87,7 @@ RenderReport render_stereo_view(const RenderOptions& options) {
   report.robot_time = robot.clock->now().count();
   nlohmann::json calibration = hal::calibration_to_json(robot.camera->calibration());
   // where the robot believed its end effector was, from its own joint readings
-  const Eigen::Isometry3d base_T_ee = arm.forward(robot.arm->state().position, kinematics::frames::kTcp);
+  const Eigen::Isometry3d base_T_ee = arm.forward(robot.arm->joint_state().position, kinematics::frames::kTcp);
   nlohmann::json pose = nlohmann::json::array();
   for (int r = 0; r < 4; ++r) {
     pose.push_back({base_T_ee.matrix()(r, 0), base_T_ee.matrix()(r, 1), base_T_ee.matrix()(r, 2), base_T_ee.matrix()(r, 3)});
@@ -91,12 +95,10 @@ RenderReport render_stereo_view(const RenderOptions& options) {
   calibration["capture"] = {{"base_T_ee", pose},
                             {"base_odometry", {robot.base->odometry().pose.x, robot.base->odometry().pose.y, robot.base->odometry().pose.yaw}},
                             {"robot_time_s", report.robot_time}};
-  // encode everything before the first write, so a failure leaves no partial set
+  // encode everything, then write the set as one: a failure leaves the earlier set whole
   const std::string left_png = encode_png(left, "the left image");
   const std::string right_png = encode_png(right, "the right image");
-  write_file_atomically(report.left, left_png);
-  write_file_atomically(report.right, right_png);
-  write_file_atomically(report.calibration, calibration.dump(2) + "\n");
+  write_files_atomically({{report.left, left_png}, {report.right, right_png}, {report.calibration, calibration.dump(2) + "\n"}});
   return report;
 }
 

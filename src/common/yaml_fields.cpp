@@ -15,9 +15,24 @@ YamlFields::YamlFields(YAML::Node node, std::string file, std::string path)
     throw InputError(location(node_) + (path_.empty() ? "document" : path_) +
                      ": expected a mapping of keys to values");
   }
+  // keys are plain words, each once: a repeated key would silently hide the other
+  if (!node_.IsMap()) return;
+  std::vector<std::string> seen;
+  for (const auto& entry : node_) {
+    if (!entry.first.IsScalar()) {
+      throw InputError(location(entry.first) + (path_.empty() ? "document" : path_) + ": a key must be a plain word");
+    }
+    const std::string key = entry.first.Scalar();
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+      throw InputError(location(entry.first) + "key '" + key_path(key) + "' appears twice");
+    }
+    seen.push_back(key);
+  }
 }
 
 YamlFields YamlFields::load_file(const std::filesystem::path& file) {
+  std::error_code error;
+  if (std::filesystem::is_directory(file, error)) throw InputError(file.string() + ": is a folder, not a file");
   std::ifstream in(file);
   if (!in) throw InputError(file.string() + ": cannot open file");
   std::ostringstream text;
@@ -50,7 +65,7 @@ std::string YamlFields::key_path(const std::string& key) const {
 YAML::Node YamlFields::child(const std::string& key) const {
   if (!node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
   for (const auto& entry : node_) {
-    if (entry.first.as<std::string>() == key) return entry.second;
+    if (entry.first.Scalar() == key) return entry.second;
   }
   return YAML::Node(YAML::NodeType::Undefined);
 }
@@ -63,7 +78,7 @@ void YamlFields::fail(const std::string& key, const std::string& what) const {
 void YamlFields::allow_only(std::initializer_list<std::string_view> allowed) const {
   if (!node_.IsMap()) return;
   for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = entry.first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       std::string known;
       for (std::string_view k : allowed) known += (known.empty() ? "" : ", ") + std::string(k);

@@ -12,11 +12,17 @@ std::vector<HardwareComponent*> Robot::components() const {
 }
 
 void Robot::start() {
-  for (HardwareComponent* c : components()) {
-    if (c->state() == LifecycleState::unconfigured) c->configure();
-  }
-  for (HardwareComponent* c : components()) {
-    if (c->state() == LifecycleState::inactive) c->activate();
+  try {
+    for (HardwareComponent* c : components()) {
+      if (c->state() == LifecycleState::unconfigured) c->configure();
+    }
+    for (HardwareComponent* c : components()) {
+      if (c->state() == LifecycleState::inactive) c->activate();
+    }
+  } catch (...) {
+    // all or nothing: what was already activated stops again
+    stop();
+    throw;
   }
 }
 

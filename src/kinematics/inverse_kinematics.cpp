@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
+
+#include "librarian/common/error.h"
 
 namespace librarian::kinematics {
 namespace {
@@ -95,6 +98,11 @@ Eigen::Matrix<double, 6, 1> pose_error(const Eigen::Isometry3d& target,
 
 IkResult solve_ik(const ArmModel& model, const Eigen::Isometry3d& target, std::string_view frame,
                   const Eigen::VectorXd& q_start, const IkOptions& options) {
+  if (q_start.size() != model.dof() || (options.posture && options.posture->size() != model.dof())) {
+    throw InputError("inverse kinematics: start and posture need " + std::to_string(model.dof()) + " joints, got " +
+                     std::to_string(q_start.size()) + " and " +
+                     std::to_string(options.posture ? options.posture->size() : model.dof()));
+  }
   const Eigen::VectorXd posture = options.posture.value_or(mid_range_posture(model));
   std::mt19937_64 rng(options.seed);
   IkResult best;

@@ -12,6 +12,17 @@ namespace {
 constexpr double kDegree = M_PI / 180.0;
 constexpr double kPlinth = 0.08;  // height of the bottom board's underside
 
+// names end up in MJCF: keep them to characters that need no escaping
+std::string read_name(const YamlFields& fields, const std::string& key, const std::string& fallback) {
+  const std::string name = fields.text(key, fallback);
+  if (name.empty()) fields.fail(key, "is empty");
+  for (char c : name) {
+    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+    if (!plain) fields.fail(key, "'" + name + "' may hold only letters, digits, '_' and '-'");
+  }
+  return name;
+}
+
 template <size_t N>
 std::array<double, N> degrees_to_radians(std::array<double, N> values) {
   for (double& v : values) v *= kDegree;
@@ -53,7 +64,7 @@ RobotStart read_robot(const YamlFields& fields) {
 ShelfBox read_box(const YamlFields& fields, const Shelf& shelf, size_t index) {
   fields.allow_only({"name", "board", "offset", "size", "color"});
   ShelfBox box;
-  box.name = fields.text("name", "box" + std::to_string(index));
+  box.name = read_name(fields, "name", "box" + std::to_string(index));
   box.board = fields.integer("board", 0);
   fields.check_range("board", box.board, 0, shelf.boards - 1);
   box.offset = fields.number("offset", 0.0);
@@ -66,13 +77,16 @@ ShelfBox read_box(const YamlFields& fields, const Shelf& shelf, size_t index) {
                               std::to_string(box.offset) + ") does not fit the shelf's inner width " +
                               std::to_string(inner_width) + " m");
   }
-  if (box.size[1] > shelf.depth - shelf.board_thickness) {
+  // boxes stand 1 cm behind the front edge, in front of the back panel
+  if (box.size[1] > shelf.depth - shelf.board_thickness - 0.01) {
     fields.fail("size", "the box is deeper than the shelf");
   }
+  // the top board has the top panel above it; the others the next board
   const double spacing = (shelf.height - kPlinth) / shelf.boards;
-  if (box.size[2] > spacing - shelf.board_thickness) {
-    fields.fail("size", "the box is taller than the space between boards (" +
-                            std::to_string(spacing - shelf.board_thickness) + " m)");
+  const double clearance = spacing - shelf.board_thickness * (box.board == shelf.boards - 1 ? 2 : 1);
+  if (box.size[2] > clearance) {
+    fields.fail("size", "the box is taller than the space above board " + std::to_string(box.board) + " (" +
+                            std::to_string(clearance) + " m)");
   }
   return box;
 }
@@ -102,6 +116,9 @@ Shelf read_shelf(const YamlFields& fields) {
     ShelfBox box = read_box(boxes[i], shelf, i);
     for (const ShelfBox& other : shelf.boxes) {
       if (other.name == box.name) boxes[i].fail("name", "'" + box.name + "' is used by another box");
+      const bool overlap = other.board == box.board && box.offset < other.offset + other.size[0] &&
+                           other.offset < box.offset + box.size[0];
+      if (overlap) boxes[i].fail("offset", "the box overlaps box '" + other.name + "' on board " + std::to_string(box.board));
     }
     shelf.boxes.push_back(std::move(box));
   }
@@ -128,7 +145,7 @@ SceneDescription read_scene(const YamlFields& root) {
   root.allow_only({"name", "camera", "robot", "shelf", "lights"});
   SceneDescription scene;
   scene.source = root.file();
-  scene.name = root.text("name", scene.name);
+  scene.name = read_name(root, "name", scene.name);
   scene.camera = read_camera(root.mapping("camera"));
   scene.robot = read_robot(root.mapping("robot"));
   scene.shelf = read_shelf(root.mapping("shelf"));

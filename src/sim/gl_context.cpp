@@ -70,7 +70,12 @@ class OsmesaContext final : public GlContext {
     if (context_ == nullptr) throw RuntimeError("OSMesa: OSMesaCreateContextExt failed");
     // MuJoCo renders into its own framebuffer object; the window buffer only has to exist
     buffer_.resize(static_cast<size_t>(kSize) * kSize * 4);
-    make_current();
+    try {
+      make_current();
+    } catch (...) {
+      destroy_(context_);
+      throw;
+    }
     const auto get_string = reinterpret_cast<GetString>(get_proc("glGetString"));
     set_strings(gl_string(get_string, kGlRenderer), gl_string(get_string, kGlVersion));
   }
@@ -97,23 +102,21 @@ class EglContext final : public GlContext {
   EglContext() : GlContext(GlBackend::egl), library_("libEGL.so.1", "EGL off-screen rendering") {
     get_proc_ = library_.symbol<PFNEGLGETPROCADDRESSPROC>("eglGetProcAddress");
     initialize_ = library_.symbol<PFNEGLINITIALIZEPROC>("eglInitialize");
-    terminate_ = library_.symbol<PFNEGLTERMINATEPROC>("eglTerminate");
     make_current_ = library_.symbol<PFNEGLMAKECURRENTPROC>("eglMakeCurrent");
     destroy_ = library_.symbol<PFNEGLDESTROYCONTEXTPROC>("eglDestroyContext");
     get_error_ = library_.symbol<PFNEGLGETERRORPROC>("eglGetError");
     display_ = open_display();
-    create_context();
-    make_current();
+    try {
+      create_context();
+      make_current();
+    } catch (...) {
+      release();
+      throw;
+    }
     const auto get_string = reinterpret_cast<GetString>(get_proc_("glGetString"));
     set_strings(gl_string(get_string, kGlRenderer), gl_string(get_string, kGlVersion));
   }
-  ~EglContext() override {
-    if (display_ != EGL_NO_DISPLAY) {
-      make_current_(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-      if (context_ != EGL_NO_CONTEXT) destroy_(display_, context_);
-      terminate_(display_);
-    }
-  }
+  ~EglContext() override { release(); }
   void make_current() override {
     if (!make_current_(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) {
       throw RuntimeError("EGL: eglMakeCurrent failed (error 0x" + hex(get_error_()) + ")");
@@ -121,6 +124,14 @@ class EglContext final : public GlContext {
   }
 
  private:
+  // the display is shared by every context on the device (EGL hands out one per device), so
+  // it is never terminated here: that would pull it from under the other contexts
+  void release() {
+    make_current_(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    if (context_ != EGL_NO_CONTEXT) destroy_(display_, context_);
+    context_ = EGL_NO_CONTEXT;
+  }
+
   static std::string hex(EGLint value) {
     char text[16];
     std::snprintf(text, sizeof text, "%x", static_cast<unsigned>(value));
@@ -178,7 +189,6 @@ class EglContext final : public GlContext {
   SharedLibrary library_;
   PFNEGLGETPROCADDRESSPROC get_proc_ = nullptr;
   PFNEGLINITIALIZEPROC initialize_ = nullptr;
-  PFNEGLTERMINATEPROC terminate_ = nullptr;
   PFNEGLMAKECURRENTPROC make_current_ = nullptr;
   PFNEGLDESTROYCONTEXTPROC destroy_ = nullptr;
   PFNEGLGETERRORPROC get_error_ = nullptr;

@@ -1,5 +1,6 @@
 #include "librarian/sim/renderer.h"
 
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
 
 #include "librarian/common/error.h"
@@ -18,7 +19,8 @@ Renderer::Renderer(std::shared_ptr<const Model> model, GlBackend backend, int wi
   mjv_defaultScene(&scene_);
   mjv_defaultOption(&option_);
   mjr_defaultContext(&context_);
-  mjv_makeScene(m, &scene_, 4000);
+  // room for every geom of the model, and MuJoCo's own decorations
+  mjv_makeScene(m, &scene_, std::max(4000, 2 * m->ngeom + 1000));
   mjr_makeContext(m, &context_, mjFONTSCALE_100);
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);
   if (context_.currentBuffer != mjFB_OFFSCREEN) {
@@ -30,8 +32,12 @@ Renderer::Renderer(std::shared_ptr<const Model> model, GlBackend backend, int wi
 }
 
 Renderer::~Renderer() {
-  gl_->make_current();
-  mjr_freeContext(&context_);
+  try {
+    gl_->make_current();
+    mjr_freeContext(&context_);
+  } catch (const std::exception&) {
+    // without a current context the GL objects go with the context itself
+  }
   mjv_freeScene(&scene_);
 }
 

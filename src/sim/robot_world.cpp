@@ -93,6 +93,8 @@ void RobotWorld::command_gripper(double width, double speed, double force) {
   finger_force_ = std::max(force, 0.0);
 }
 
+void RobotWorld::hold_gripper() { finger_target_ = finger_reference_; }
+
 void RobotWorld::integrate_references(double dt) {
   const mjData* d = data_.get();
   // stop when commands stop coming, as the real drives do
@@ -167,6 +169,11 @@ void RobotWorld::advance(double duration) {
     apply_servos();
     mj_step2(m, data_.get());
   }
+  // mj_step2 integrates after computing poses: refresh them so images and sites match the
+  // state the devices report
+  mj_kinematics(m, data_.get());
+  mj_comPos(m, data_.get());
+  mj_camlight(m, data_.get());
 }
 
 Eigen::VectorXd RobotWorld::arm_position() const {

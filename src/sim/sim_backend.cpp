@@ -19,7 +19,7 @@ class SimArm final : public hal::Arm {
 
   const std::vector<std::string>& joint_names() const override { return session_->arm_model().joint_names(); }
   const Eigen::VectorXd& velocity_limits() const override { return velocity_limits_; }
-  const hal::JointState& state() const override { return state_; }
+  const hal::JointState& joint_state() const override { return state_; }
 
   hal::ReturnStatus set_velocity_command(const Eigen::VectorXd& velocity) override {
     if (velocity.size() != velocity_limits_.size() || !all_finite(velocity)) return hal::ReturnStatus::error;
@@ -121,7 +121,7 @@ class SimGripper final : public hal::Gripper {
  public:
   explicit SimGripper(std::shared_ptr<SimSession> session) : hal::Gripper("sim gripper"), session_(std::move(session)) {}
 
-  const hal::GripperState& state() const override { return state_; }
+  const hal::GripperState& gripper_state() const override { return state_; }
   hal::GripperLimits limits() const override { return {0.1, 0.1, session_->world().gripper_force_range()}; }
   hal::ReturnStatus set_command(const hal::GripperCommand& command) override {
     const hal::GripperLimits l = limits();
@@ -139,6 +139,10 @@ class SimGripper final : public hal::Gripper {
   void on_configure() override { read_state(); }
   // the jaws hold where they are until told otherwise
   void on_activate() override { has_command_ = false; }
+  void on_deactivate() override {
+    has_command_ = false;
+    session_->world().hold_gripper();
+  }
   hal::ReturnStatus on_read(hal::Time, hal::Duration) override {
     read_state();
     return hal::ReturnStatus::ok;
@@ -276,9 +280,14 @@ SimSession::SimSession(SimBackendOptions options)
       arm_model_(kinematics::librarian_arm_model()),
       world_(load_scene_model(options_.scene), options_.gains) {
   const scene::RobotStart& start = options_.scene.robot;
-  world_.set_start(Eigen::Vector3d(start.base[0], start.base[1], start.base[2]),
-                   Eigen::Map<const Eigen::VectorXd>(start.arm.data(), static_cast<Eigen::Index>(start.arm.size())),
-                   start.gripper_width);
+  try {
+    world_.set_start(Eigen::Vector3d(start.base[0], start.base[1], start.base[2]),
+                     Eigen::Map<const Eigen::VectorXd>(start.arm.data(), static_cast<Eigen::Index>(start.arm.size())),
+                     start.gripper_width);
+  } catch (const InputError& e) {
+    const std::string source = options_.scene.source.empty() ? "scene" : options_.scene.source;
+    throw InputError(source + ": robot.arm: " + e.what());
+  }
 }
 
 Renderer& SimSession::renderer() {

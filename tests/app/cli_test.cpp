@@ -34,6 +34,12 @@ TEST(CliTest, BadUsageExitsWithTwo) {
   EXPECT_EQ(run_librarian("--log-level loud render --out /tmp/x").exit_code, 2);
 }
 
+TEST(CliTest, ProgramOptionsMayFollowTheSubcommand) {
+  const auto result = run_librarian("lcc check 'QA 1' --log-level warn");
+  EXPECT_EQ(result.exit_code, 0) << result.stderr_text;
+  EXPECT_EQ(result.stdout_text, "QA1\n");
+}
+
 TEST(CliTest, VersionPrintsAndSucceeds) {
   const auto version = run_librarian("--version");
   EXPECT_EQ(version.exit_code, 0);

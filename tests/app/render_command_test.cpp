@@ -149,6 +149,14 @@ TEST(RenderCommandTest, BadInputExitsWithTwoAndKeepsEarlierOutput) {
   EXPECT_EQ(environment.exit_code, 2);
   EXPECT_THAT(environment.stderr_text, HasSubstr("LIBRARIAN_GL"));
 
+  const auto on_a_file = run_librarian("render --out " + (out / "left.png").string());
+  EXPECT_EQ(on_a_file.exit_code, 2);
+  EXPECT_THAT(on_a_file.stderr_text, HasSubstr("must be a folder"));
+
+  const auto directory = run_librarian("render --scene " + dir.path().string() + " --out " + out.string());
+  EXPECT_EQ(directory.exit_code, 2);
+  EXPECT_THAT(directory.stderr_text, HasSubstr("is a folder"));
+
   EXPECT_EQ(slurp(out / "left.png"), "earlier result");
   EXPECT_FALSE(std::filesystem::exists(out / "right.png"));
 }

@@ -38,5 +38,21 @@ TEST(AtomicFileTest, FailureLeavesTheOldFileIntact) {
   EXPECT_EQ(read_all(path), "kept");
 }
 
+TEST(AtomicFileTest, ASetIsReplacedWholeOrNotAtAll) {
+  testing::TempDir dir("atomic_set");
+  const auto a = dir.path() / "left.png", b = dir.path() / "right.png", c = dir.path() / "calibration.json";
+  write_files_atomically({{a, "old a"}, {b, "old b"}, {c, "old c"}});
+  // the last file of the new set cannot be written: none of the set changes
+  std::filesystem::create_directories(c.string() + ".partial");
+  EXPECT_THROW(write_files_atomically({{a, "new a"}, {b, "new b"}, {c, "new c"}}), RuntimeError);
+  EXPECT_EQ(read_all(a), "old a");
+  EXPECT_EQ(read_all(b), "old b");
+  EXPECT_EQ(read_all(c), "old c");
+  EXPECT_FALSE(std::filesystem::exists(a.string() + ".partial"));
+  std::filesystem::remove(c.string() + ".partial");
+  write_files_atomically({{a, "new a"}, {b, "new b"}, {c, "new c"}});
+  EXPECT_EQ(read_all(c), "new c");
+}
+
 }  // namespace
 }  // namespace librarian

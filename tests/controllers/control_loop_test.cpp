@@ -28,7 +28,7 @@ class IntegratingArm final : public hal::Arm {
   }
   const std::vector<std::string>& joint_names() const override { return names_; }
   const Eigen::VectorXd& velocity_limits() const override { return limits_; }
-  const hal::JointState& state() const override { return state_; }
+  const hal::JointState& joint_state() const override { return state_; }
   hal::ReturnStatus set_velocity_command(const Eigen::VectorXd& v) override {
     if (v.size() != 2 || (v.cwiseAbs() - limits_).maxCoeff() > 0) return hal::ReturnStatus::error;
     command_ = v;
@@ -90,7 +90,7 @@ TEST(ControlLoopTest, CallsBackEveryPeriodUntilDone) {
   EXPECT_EQ(result.cycles, 9);
   ASSERT_EQ(times.size(), 10u);
   EXPECT_NEAR(times[9] - times[0], 9 * 0.002, 1e-12);
-  EXPECT_TRUE(fake.robot.arm->state().position.isApprox(Eigen::Vector2d(0.009, -0.009), 1e-9));
+  EXPECT_TRUE(fake.robot.arm->joint_state().position.isApprox(Eigen::Vector2d(0.009, -0.009), 1e-9));
   EXPECT_EQ(fake.arm_->last_written, Eigen::Vector2d::Zero());  // stopped at the end
 }
 

@@ -22,7 +22,7 @@ TEST(JointMotionTest, MovesTheArmToATargetThroughTheInterfaces) {
   const LoopResult result = move_arm_to(robot, target);
   ASSERT_TRUE(result.ok()) << result.detail;
   robot.read_all(robot.clock->now(), hal::Duration(0.002));
-  EXPECT_LT((robot.arm->state().position - target).cwiseAbs().maxCoeff(), 2e-4);
+  EXPECT_LT((robot.arm->joint_state().position - target).cwiseAbs().maxCoeff(), 2e-4);
   EXPECT_GT(result.cycles, 100);
   EXPECT_LT(result.duration, 5.0);
 }

@@ -17,7 +17,7 @@ class EchoArm final : public Arm {
   }
   const std::vector<std::string>& joint_names() const override { return names_; }
   const Eigen::VectorXd& velocity_limits() const override { return limits_; }
-  const JointState& state() const override { return state_; }
+  const JointState& joint_state() const override { return state_; }
   ReturnStatus set_velocity_command(const Eigen::VectorXd& v) override {
     if (v.size() != 2) return ReturnStatus::error;
     command_ = v;
@@ -48,13 +48,13 @@ TEST(RobotTest, StartsReadsWritesAndStopsItsDevices) {
   robot.arm = std::make_unique<EchoArm>();
   ASSERT_EQ(robot.components().size(), 1u);
   robot.start();
-  EXPECT_EQ(static_cast<HardwareComponent&>(*robot.arm).state(), LifecycleState::active);
+  EXPECT_EQ(robot.arm->state(), LifecycleState::active);
   EXPECT_EQ(robot.arm->set_velocity_command(Eigen::Vector2d(0.5, -0.5)), ReturnStatus::ok);
   EXPECT_EQ(robot.write_all(Time(0.0), Duration(0.1)), ReturnStatus::ok);
   EXPECT_EQ(robot.read_all(Time(0.1), Duration(0.1)), ReturnStatus::ok);
-  EXPECT_TRUE(robot.arm->state().position.isApprox(Eigen::Vector2d(0.05, -0.05)));
+  EXPECT_TRUE(robot.arm->joint_state().position.isApprox(Eigen::Vector2d(0.05, -0.05)));
   robot.stop();
-  EXPECT_EQ(static_cast<HardwareComponent&>(*robot.arm).state(), LifecycleState::inactive);
+  EXPECT_EQ(robot.arm->state(), LifecycleState::inactive);
 }
 
 TEST(RobotTest, ReadAllNamesTheFailingDevice) {

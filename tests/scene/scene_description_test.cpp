@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <regex>
 
 #include "librarian/common/error.h"
+#include "librarian/scene/mjcf_writer.h"
 #include "support/paths.h"
 
 namespace librarian::scene {
@@ -27,7 +29,7 @@ TEST(SceneDescriptionTest, BuiltInDefaultEqualsTheFileInScenes) {
   const SceneDescription built_in = load_scene_string(default_scene_yaml(), "built-in");
   const SceneDescription file = load_scene_file(testing::source_dir() / "scenes/default.yaml");
   EXPECT_EQ(built_in.name, "default");
-  EXPECT_EQ(file.shelf.boxes.size(), built_in.shelf.boxes.size());
+  EXPECT_EQ(world_mjcf(file), world_mjcf(built_in));  // the same world, to the byte
   EXPECT_EQ(built_in.camera.width, 640);
   EXPECT_EQ(built_in.camera.height, 240);
   EXPECT_GE(built_in.shelf.boxes.size(), 3u);
@@ -74,7 +76,29 @@ TEST(SceneDescriptionTest, BoxesThatDoNotFitAreRejectedWithTheirIndex) {
               HasSubstr("'a' is used by another box"));
 }
 
+TEST(SceneDescriptionTest, RepeatedAndNonWordKeysAreErrors) {
+  EXPECT_THAT(error_of("camera: {width: 640, width: 320}\n"), HasSubstr("key 'camera.width' appears twice"));
+  EXPECT_THAT(error_of("[a, b]: 1\n"), HasSubstr("a key must be a plain word"));
+}
+
+TEST(SceneDescriptionTest, NamesGoIntoMjcfSoTheyArePlainWords) {
+  EXPECT_THAT(error_of("name: 'a\"b'\n"), HasSubstr("may hold only letters, digits"));
+  EXPECT_THAT(error_of("shelf:\n  boxes:\n    - {name: '<geom/>'}\n"), HasSubstr("shelf.boxes[0].name"));
+}
+
+TEST(SceneDescriptionTest, BoxesMayNotOverlapOrHitThePanels) {
+  EXPECT_THAT(error_of("shelf:\n  boxes:\n    - {name: a, offset: 0.1, size: [0.2, 0.2, 0.2]}\n"
+                       "    - {name: b, offset: 0.2, size: [0.2, 0.2, 0.2]}\n"),
+              HasSubstr("overlaps box 'a'"));
+  // the top board has the top panel above it: 0.02 m less room than the others
+  const std::string tall = "shelf:\n  boxes:\n    - {board: BOARD, size: [0.1, 0.2, 0.36]}\n";
+  EXPECT_EQ(error_of(std::regex_replace(tall, std::regex("BOARD"), "3")), "(no error)");
+  EXPECT_THAT(error_of(std::regex_replace(tall, std::regex("BOARD"), "4")), HasSubstr("taller than the space above board 4"));
+  EXPECT_THAT(error_of("shelf:\n  boxes:\n    - {size: [0.1, 0.28, 0.2]}\n"), HasSubstr("deeper than the shelf"));
+}
+
 TEST(SceneDescriptionTest, MissingAndMalformedFiles) {
+  EXPECT_THAT([] { load_scene_file("/tmp"); }, ::testing::ThrowsMessage<InputError>(HasSubstr("is a folder")));
   EXPECT_THROW(load_scene_file("/nonexistent/scene.yaml"), InputError);
   testing::TempDir dir("scene");
   const auto path = dir.path() / "broken.yaml";

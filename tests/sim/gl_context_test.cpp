@@ -71,6 +71,8 @@ TEST(GlContextTest, EglRendersOrFailsClearly) {
     GTEST_SKIP() << "no EGL here: " << e.what();
   }
   EXPECT_EQ(renderer->gl().backend(), GlBackend::egl);
+  // contexts share the device's display: one going away must not break another
+  { Renderer second(model, GlBackend::egl, 64, 32); }
   Data data(model);
   mj_forward(model->get(), data.get());
   const cv::Mat image = renderer->render(data, model->id(mjOBJ_CAMERA, "camera_left"));

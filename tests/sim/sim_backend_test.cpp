@@ -35,8 +35,8 @@ TEST(SimBackendTest, DevicesFollowTheLifecycleAndReportState) {
   const hal::Duration period(0.002);
   ASSERT_EQ(robot.read_all(robot.clock->now(), period), hal::ReturnStatus::ok);
   EXPECT_EQ(robot.arm->dof(), 7);
-  EXPECT_NEAR(robot.arm->state().position[1], 30 * M_PI / 180, 1e-6);  // the scene's start
-  EXPECT_NEAR(robot.gripper->state().width, 0.02, 1e-6);
+  EXPECT_NEAR(robot.arm->joint_state().position[1], 30 * M_PI / 180, 1e-6);  // the scene's start
+  EXPECT_NEAR(robot.gripper->gripper_state().width, 0.02, 1e-6);
   EXPECT_EQ(robot.camera->calibration().end_effector_frame, "tcp");
   EXPECT_NEAR(robot.camera->calibration().baseline(), 0.090, 1e-9);
   robot.stop();
@@ -86,6 +86,44 @@ TEST(SimBackendTest, BaseDrivesInItsOwnFrame) {
   EXPECT_NEAR(odometry.pose.y, 0.2, 0.01);
   EXPECT_NEAR(odometry.pose.x, 0.0, 0.01);
   EXPECT_NEAR(odometry.twist.vx, 0.2, 0.01);  // reported in the base frame
+}
+
+TEST(SimBackendTest, ActivationDropsACommandGivenBefore) {
+  hal::Robot robot = make_default_robot();
+  for (hal::HardwareComponent* c : robot.components()) c->configure();
+  const hal::Duration period(0.002);
+  robot.read_all(robot.clock->now(), period);
+  const Eigen::VectorXd start = robot.arm->joint_state().position;
+  Eigen::VectorXd stale = Eigen::VectorXd::Zero(7);
+  stale[0] = 0.5;
+  ASSERT_EQ(robot.arm->set_velocity_command(stale), hal::ReturnStatus::ok);
+  EXPECT_EQ(robot.arm->write(robot.clock->now(), period), hal::ReturnStatus::error);  // inactive: nothing moves
+  for (hal::HardwareComponent* c : robot.components()) c->activate();
+  hal::Time t = robot.clock->now();
+  for (int i = 0; i < 100; ++i) {
+    robot.write_all(t, period);
+    t += period;
+    robot.clock->wait_until(t);
+  }
+  robot.read_all(t, period);
+  EXPECT_LT((robot.arm->joint_state().position - start).cwiseAbs().maxCoeff(), 1e-4);
+}
+
+TEST(SimBackendTest, GripperHoldsWhenStopped) {
+  hal::Robot robot = make_default_robot();
+  robot.start();
+  const hal::Duration period(0.002);
+  ASSERT_EQ(robot.gripper->set_command({0.09, 0.05, 10.0}), hal::ReturnStatus::ok);
+  robot.write_all(robot.clock->now(), period);
+  robot.clock->wait_until(robot.clock->now() + hal::Duration(0.2));
+  robot.stop();
+  robot.clock->wait_until(robot.clock->now() + hal::Duration(0.05));
+  robot.read_all(robot.clock->now(), period);
+  const double stopped_at = robot.gripper->gripper_state().width;
+  robot.clock->wait_until(robot.clock->now() + hal::Duration(1.0));
+  robot.read_all(robot.clock->now(), period);
+  EXPECT_LT(stopped_at, 0.05);
+  EXPECT_NEAR(robot.gripper->gripper_state().width, stopped_at, 1e-3);
 }
 
 TEST(SimBackendTest, ClockAdvancesPhysics) {

@@ -10,6 +10,12 @@
 
 namespace librarian::testing {
 namespace {
+std::string quoted(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 std::string slurp(const std::filesystem::path& path) {
   std::ifstream in(path);
   std::ostringstream text;
@@ -23,8 +29,9 @@ CommandResult run_librarian(const std::string& arguments, const std::string& env
   TempDir dir("command");
   const auto out = dir.path() / "stdout.txt";
   const auto err = dir.path() / "stderr.txt";
-  const std::string command = environment + (environment.empty() ? "" : " ") + librarian_binary().string() + " " +
-                              arguments + " >" + out.string() + " 2>" + err.string() + " <" + input_file;
+  const std::string command = environment + (environment.empty() ? "" : " ") + quoted(librarian_binary().string()) + " " +
+                              arguments + " >" + quoted(out.string()) + " 2>" + quoted(err.string()) + " <" +
+                              quoted(input_file);
   const int status = std::system(command.c_str());
   CommandResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -32,7 +32,7 @@ class Arm : public HardwareComponent {
   int dof() const { return static_cast<int>(joint_names().size()); }
 
   /// The state of the last successful read().
-  virtual const JointState& state() const = 0;
+  virtual const JointState& joint_state() const = 0;
   /// Stores the command the next write() sends. `error` for a wrong size, a non-finite entry
   /// or a value beyond the velocity limits.
   virtual ReturnStatus set_velocity_command(const Eigen::VectorXd& velocity) = 0;

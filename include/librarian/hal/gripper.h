@@ -33,7 +33,7 @@ class Gripper : public HardwareComponent {
  public:
   using HardwareComponent::HardwareComponent;
 
-  virtual const GripperState& state() const = 0;
+  virtual const GripperState& gripper_state() const = 0;
   virtual GripperLimits limits() const = 0;
   /// Stores the command the next write() sends; `error` outside the limits or non-finite.
   virtual ReturnStatus set_command(const GripperCommand& command) = 0;

@@ -23,16 +23,18 @@ class HardwareComponent {
   const std::string& name() const { return name_; }
   LifecycleState state() const { return state_; }
 
-  /// unconfigured -> inactive: open the device, read its description.
+  /// unconfigured -> inactive: open the device, read its description. Failures throw
+  /// SetupError (InputError when the cause is bad input) naming the device.
   void configure();
   /// inactive -> active: the device accepts commands (the start guard lives here).
   void activate();
   /// active -> inactive: stop motion, hold. Safe to call in any state.
   void deactivate();
 
-  /// Refreshes the state the device reports. `error` when unconfigured or the read failed.
+  /// Refreshes the state the device reports. `error` when unconfigured or the read failed;
+  /// never throws.
   ReturnStatus read(Time now, Duration period);
-  /// Sends the latest command. `error` when not active or the write failed.
+  /// Sends the latest command. `error` when not active or the write failed; never throws.
   ReturnStatus write(Time now, Duration period);
 
  protected:
@@ -43,6 +45,9 @@ class HardwareComponent {
   virtual ReturnStatus on_write(Time now, Duration period) = 0;
 
  private:
+  template <typename Transition>
+  void guarded(const char* what, Transition transition);
+
   std::string name_;
   LifecycleState state_ = LifecycleState::unconfigured;
 };

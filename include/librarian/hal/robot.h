@@ -33,7 +33,8 @@ struct Robot {
 
   /// The devices in lifecycle order (base, arm, gripper, sensor, camera).
   std::vector<HardwareComponent*> components() const;
-  /// Configures then activates every device. @throws SetupError naming the device.
+  /// Configures then activates every device; when one fails, those already active are
+  /// deactivated again. @throws SetupError (InputError for bad input) naming the device.
   void start();
   /// Deactivates every device (safe to call twice).
   void stop();

@@ -38,7 +38,8 @@ struct IkResult {
 };
 
 /// Finds joint positions that put `frame` at `target` (in the model's base frame), starting
-/// from `q_start`. Deterministic for a given seed.
+/// from `q_start`. Deterministic for a given seed. @throws InputError when q_start or the
+/// posture has the wrong size.
 IkResult solve_ik(const ArmModel& model, const Eigen::Isometry3d& target, std::string_view frame,
                   const Eigen::VectorXd& q_start, const IkOptions& options = {});
 

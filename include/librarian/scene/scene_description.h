@@ -28,7 +28,7 @@ struct CameraView {
 /// positions (rad), the gripper opening (m) and the first view.
 struct RobotStart {
   std::array<double, 3> base{0.0, 0.0, 0.0};
-  std::array<double, 7> arm{0.0, 0.5, 0.0, 1.2, 0.0, 1.0, 0.0};
+  std::array<double, 7> arm{0.0, 0.5235987755982988, 0.0, 1.2217304763960306, 0.0, 1.0471975511965976, 0.0};  // 0 30 0 70 0 60 0 degrees
   double gripper_width = 0.02;
   CameraView view;
 };

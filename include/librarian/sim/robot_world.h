@@ -66,7 +66,11 @@ class RobotWorld {
   /// Gripper opening target (m), approach speed (m/s) and force limit (N).
   void command_gripper(double width, double speed, double force);
 
+  /// Holds the jaws where they are now.
+  void hold_gripper();
+
   /// Advances physics by whole timesteps until `duration` has elapsed (at least one step).
+  /// Poses (bodies, sites, cameras) are brought up to date with the new state.
   void advance(double duration);
 
   Eigen::VectorXd arm_position() const;
