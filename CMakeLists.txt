@@ -25,7 +25,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs freetype)
 find_package(mujoco 2.2 REQUIRED)
 
 set(LIBRARIAN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
@@ -81,8 +81,10 @@ librarian_add_library(controllers
   SOURCES controllers/control_loop.cpp controllers/joint_motion.cpp
   PUBLIC_DEPS librarian_hal librarian_kinematics)
 librarian_add_library(scene
-  SOURCES src/scene/scene_description.cpp src/scene/mjcf_writer.cpp
-  PRIVATE_DEPS librarian_common)
+  SOURCES src/scene/scene_description.cpp src/scene/mjcf_writer.cpp src/scene/collection.cpp
+          src/scene/procedural_library.cpp src/scene/label_art.cpp src/scene/manifest.cpp
+  PUBLIC_DEPS librarian_library librarian_lcc librarian_common opencv_core nlohmann_json::nlohmann_json
+  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs opencv_freetype)
 
 # the simulation backend: MuJoCo and off-screen GL (OSMesa or EGL, loaded at run time)
 librarian_add_library(sim
@@ -92,7 +94,7 @@ librarian_add_library(sim
 
 # the command line
 librarian_add_library(app
-  SOURCES src/app/cli.cpp src/app/render_command.cpp src/app/lcc_command.cpp
+  SOURCES src/app/cli.cpp src/app/render_command.cpp src/app/lcc_command.cpp src/app/scene_command.cpp
   PUBLIC_DEPS CLI11::CLI11
   PRIVATE_DEPS librarian_sim librarian_controllers librarian_lcc librarian_common opencv_imgcodecs spdlog::spdlog)
 add_executable(librarian src/app/main.cpp)

@@ -4,6 +4,7 @@ find_package(benchmark REQUIRED)
 add_executable(librarian_bench foundation_benchmark.cpp)
 target_link_libraries(librarian_bench PRIVATE librarian_sim librarian_kinematics benchmark::benchmark)
 target_compile_options(librarian_bench PRIVATE ${LIBRARIAN_WARNINGS})
+target_compile_definitions(librarian_bench PRIVATE LIBRARIAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_custom_target(bench
   COMMAND librarian_bench --benchmark_counters_tabular=true
   DEPENDS librarian_bench

@@ -16,6 +16,9 @@ scene::SceneDescription default_scene() {
   return scene::load_scene_string(scene::default_scene_yaml(), "default");
 }
 
+// the robot before a plain shelf: the robot model's own cost
+scene::SceneDescription plain_scene() { return scene::load_scene_file(LIBRARIAN_SOURCE_DIR "/scenes/plain_shelf.yaml"); }
+
 void BM_RenderStereoPair(benchmark::State& state) {
   sim::SimBackendOptions options;
   options.scene = default_scene();
@@ -35,8 +38,8 @@ void BM_RenderStereoPair(benchmark::State& state) {
 BENCHMARK(BM_RenderStereoPair)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_PhysicsStep(benchmark::State& state) {
-  sim::RobotWorld world(sim::load_scene_model(default_scene()));
-  const scene::SceneDescription scene = default_scene();
+  sim::RobotWorld world(sim::load_scene_model(plain_scene()));
+  const scene::SceneDescription scene = plain_scene();
   world.set_start(Eigen::Vector3d::Zero(), Eigen::Map<const Eigen::VectorXd>(scene.robot.arm.data(), 7), 0.02);
   Eigen::VectorXd velocity = Eigen::VectorXd::Zero(7);
   velocity[0] = 0.1;

@@ -4,7 +4,7 @@ include(GoogleTest)
 # shared test helpers: a listener that fails any test during which MuJoCo or spdlog warned
 add_library(librarian_test_support STATIC support/warning_guard.cpp support/run_command.cpp support/test_main.cpp)
 target_include_directories(librarian_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(librarian_test_support PUBLIC GTest::gtest GTest::gmock mujoco::mujoco spdlog::spdlog)
+target_link_libraries(librarian_test_support PUBLIC GTest::gtest GTest::gmock mujoco::mujoco spdlog::spdlog librarian_scene)
 target_compile_definitions(librarian_test_support PUBLIC
   LIBRARIAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LIBRARIAN_BINARY="$<TARGET_FILE:librarian>")
@@ -67,3 +67,9 @@ librarian_add_test(lcc ocr_repair LIBS librarian_lcc)
 librarian_add_test(app lcc_command LIBS librarian_app)
 librarian_add_test(library library_description LIBS librarian_library)
 librarian_add_test(library library_database LIBS librarian_library)
+librarian_add_test(scene collection LIBS librarian_scene)
+librarian_add_test(scene procedural_library LIBS librarian_scene)
+librarian_add_test(scene label_art LIBS librarian_scene opencv_imgproc)
+librarian_add_test(scene manifest LIBS librarian_scene)
+librarian_add_test(sim scene_physics LIBS librarian_sim)
+librarian_add_test(app scene_command LIBS librarian_app librarian_sim nlohmann_json::nlohmann_json)

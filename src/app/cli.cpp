@@ -11,6 +11,7 @@
 
 #include "librarian/app/lcc_command.h"
 #include "librarian/app/render_command.h"
+#include "librarian/app/scene_command.h"
 #include "librarian/common/error.h"
 #include "librarian/hal/status.h"
 #include "librarian/sim/mujoco_messages.h"
@@ -44,6 +45,7 @@ int run_cli(int argc, const char* const* argv) {
   const std::vector<std::pair<std::string, std::function<int()>>> commands = {
       {"render", add_render_command(app)},
       {"lcc", add_lcc_command(app)},
+      {"scene", add_scene_command(app)},
   };
 
   try {

@@ -50,6 +50,7 @@ RenderReport render_stereo_view(const RenderOptions& options) {
   YAML::Node config(YAML::NodeType::Map);
   if (options.scene) config["scene"] = options.scene->string();
   if (!options.gl.empty()) config["gl"] = options.gl;
+  config["seed"] = options.seed;
   RobotSession session(registry.create(options.backend, config));
   hal::Robot& robot = session.robot;
   robot.start();
@@ -112,6 +113,7 @@ std::function<int()> add_render_command(CLI::App& app) {
   command->add_option("--gl", options->gl, "Off-screen GL backend: osmesa (CPU) or egl (GPU); default: $LIBRARIAN_GL or osmesa")
       ->check(CLI::IsMember({"osmesa", "egl"}));
   command->add_option("--driver", options->backend, "Robot backend")->check(CLI::IsMember({"sim"}));
+  command->add_option("--seed", options->seed, "Seed of the scene's procedural books")->check(CLI::NonNegativeNumber);
   return [options, scene] {
     if (!scene->empty()) options->scene = *scene;
     const RenderReport report = render_stereo_view(*options);

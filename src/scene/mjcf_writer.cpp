@@ -2,7 +2,11 @@
 
 #include <cmath>
 #include <iomanip>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
+
+#include "librarian/common/error.h"
+#include "librarian/scene/label_art.h"
 
 namespace librarian::scene {
 namespace {
@@ -71,9 +75,125 @@ void write_light(MjcfStream& out, const Light& light, size_t index) {
                                      << (light.cast_shadow ? "true" : "false") << "\"/>\n";
 }
 
+void write_label_mesh(MjcfStream& out, const GeneratedBook& book, const AtlasPlacement& place);
+
+void write_library_assets(MjcfStream& out, const World& world, const std::vector<AtlasPlacement>& placements) {
+  for (std::size_t page = 0; page < world.files.size(); ++page) {
+    out << "    <texture name=\"labels" << page << "\" type=\"2d\" file=\"" << world.files[page].first << "\"/>\n"
+        << "    <material name=\"labels" << page << "\" texture=\"labels" << page
+        << "\" specular=\"0.05\" shininess=\"0.1\"/>\n";
+  }
+  if (world.library.books.empty()) return;
+  // a few cloth textures the spines share; each book tints one with its colour
+  constexpr int kSpineTextures = 4;
+  for (int k = 0; k < kSpineTextures; ++k) {
+    out << "    <texture name=\"spine" << k << "\" type=\"2d\" builtin=\"flat\" mark=\"random\" random=\""
+        << 0.05 + 0.05 * k << "\" rgb1=\"1 1 1\" markrgb=\"0.7 0.7 0.7\" width=\"64\" height=\"64\"/>\n";
+  }
+  for (std::size_t i = 0; i < world.library.books.size(); ++i) {
+    const GeneratedBook& book = world.library.books[i];
+    if (book.flags.missing) continue;
+    out << "    <material name=\"book_" << book.id << "\" texture=\"spine" << book.id % kSpineTextures << "\" rgba=\"";
+    out.vec(book.color.data(), 3) << " 1\" specular=\"0.1\"/>\n";
+    write_label_mesh(out, book, placements[i]);
+  }
+}
+
+void write_bookcase(MjcfStream& out, const library::Bookcase& b) {
+  const double t = b.board_thickness, st = b.side_thickness, hd = b.depth / 2;
+  const std::array<double, 3> wood{0.50, 0.34, 0.20};
+  out << "    <body name=\"bookcase_" << b.id << "\" pos=\"" << b.pose.x << " " << b.pose.y << " 0\" euler=\"0 0 "
+      << b.pose.yaw << "\">\n";
+  const double half_width = b.width() / 2;
+  for (int side = 0; side <= b.modules; ++side) {
+    const double x = -half_width + st / 2 + side * (b.module_width + st);
+    write_box_geom(out, "bookcase_" + b.id + "_side" + std::to_string(side), x, hd, b.height / 2, st / 2, hd, b.height / 2, wood);
+  }
+  write_box_geom(out, "bookcase_" + b.id + "_back", 0, b.depth - t / 2, b.height / 2, half_width, t / 2, b.height / 2, wood);
+  write_box_geom(out, "bookcase_" + b.id + "_top", 0, hd, b.height - t / 2, half_width, hd, t / 2, wood);
+  for (int m = 0; m < b.modules; ++m) {
+    const double centre = b.module_left(m) + b.module_width / 2;
+    write_box_geom(out, "bookcase_" + b.id + "_plinth" + std::to_string(m), centre, hd, (b.plinth) / 2,
+                   b.module_width / 2, hd, b.plinth / 2, wood);
+    for (int shelf = 0; shelf < b.shelves; ++shelf) {
+      write_box_geom(out, "bookcase_" + b.id + "_board" + std::to_string(m) + "_" + std::to_string(shelf), centre,
+                     (b.depth - t) / 2, b.shelf_top(shelf) - t / 2, b.module_width / 2, (b.depth - t) / 2, t / 2, wood);
+    }
+  }
+  out << "    </body>\n";
+}
+
+// the label art as a thin closed box in the book's frame: front face textured from the atlas
+void write_label_mesh(MjcfStream& out, const GeneratedBook& book, const AtlasPlacement& place) {
+  const auto& c = book.label_centre_in_book;
+  const double hw = book.label_size[0] / 2, hh = book.label_size[1] / 2, thin = 2e-4;
+  const double front = c[1], back = c[1] + thin;
+  const double x0 = c[0] - hw, x1 = c[0] + hw, z0 = c[2] - hh, z1 = c[2] + hh;
+  const auto& uv = place.uv;
+  // A B C D in front, then behind; texcoords put the art upright on the front face
+  out << "    <mesh name=\"label_" << book.id << "\" vertex=\"" << x0 << " " << front << " " << z1 << "  " << x1 << " "
+      << front << " " << z1 << "  " << x1 << " " << front << " " << z0 << "  " << x0 << " " << front << " " << z0 << "  "
+      << x0 << " " << back << " " << z1 << "  " << x1 << " " << back << " " << z1 << "  " << x1 << " " << back << " "
+      << z0 << "  " << x0 << " " << back << " " << z0 << "\" face=\"0 3 2  0 2 1  4 5 6  4 6 7  0 1 5  0 5 4  3 7 6  3 6 2"
+      << "  0 4 7  0 7 3  1 2 6  1 6 5\" texcoord=\"";
+  const double u0 = uv[0], v0 = uv[1], u1 = uv[2], v1 = uv[3];
+  out << u0 << " " << v0 << "  " << u1 << " " << v0 << "  " << u1 << " " << v1 << "  " << u0 << " " << v1 << "  " << u0 << " "
+      << v0 << "  " << u1 << " " << v0 << "  " << u1 << " " << v1 << "  " << u0 << " " << v1 << "\"/>\n";
+}
+
+void write_book(MjcfStream& out, const GeneratedBook& book, int label_page) {
+  const auto& p = book.position;
+  const auto& q = book.quaternion;
+  const double w = book.size[0], d = book.size[1], h = book.size[2], m = book.mass;
+  out << "    <body name=\"book_" << book.id << "\" pos=\"" << p[0] << " " << p[1] << " " << p[2] << "\" quat=\"" << q[0]
+      << " " << q[1] << " " << q[2] << " " << q[3] << "\">\n";
+  if (book.dynamic) out << "      <freejoint name=\"book_" << book.id << "\"/>\n";
+  out << "      <inertial pos=\"0 0 0\" mass=\"" << m << "\" diaginertia=\"" << m * (d * d + h * h) / 12 << " "
+      << m * (w * w + h * h) / 12 << " " << m * (w * w + d * d) / 12 << "\"/>\n";
+  out << "      <geom name=\"book_" << book.id << "\" type=\"box\" size=\"" << w / 2 << " " << d / 2 << " " << h / 2
+      << "\" material=\"book_" << book.id << "\" friction=\"" << book.friction << " 0.005 0.0001\"/>\n";
+  out << "      <geom name=\"label_" << book.id << "\" type=\"mesh\" mesh=\"label_" << book.id
+      << "\" material=\"labels" << label_page << "\" contype=\"0\" conaffinity=\"0\" group=\"1\"/>\n";
+  out << "    </body>\n";
+}
+
 }  // namespace
 
-std::string world_mjcf(const SceneDescription& scene) {
+static std::string world_mjcf_text(const SceneDescription& scene, const World& world,
+                                   const std::vector<AtlasPlacement>& placements);
+
+std::string world_mjcf(const SceneDescription& scene) { return build_world(scene, 0).mjcf; }
+
+World build_world(const SceneDescription& scene, std::uint64_t seed) {
+  World world;
+  std::vector<AtlasPlacement> placements;
+  if (scene.library) {
+    world.library = generate_books(*scene.library, scene.books, scene.labels, seed);
+    LabelPrinter printer;
+    Atlas atlas;
+    const double ppm = scene.labels.pixels_per_metre;
+    for (GeneratedBook& book : world.library.books) {
+      book.dynamic = scene.physics.is_dynamic(book.bookcase, book.position, scene.robot.view.target);
+      const int width = std::max(4, static_cast<int>(std::lround(book.label_size[0] * ppm)));
+      const int height = std::max(4, static_cast<int>(std::lround(book.label_size[1] * ppm)));
+      placements.push_back(atlas.add(printer.print(book.label_lines, book.font, width, height, book.label_brightness)));
+    }
+    for (std::size_t page = 0; page < atlas.pages().size(); ++page) {
+      std::vector<unsigned char> png;
+      if (!cv::imencode(".png", atlas.pages()[page], png)) throw RuntimeError("cannot encode a label atlas page");
+      world.files.emplace_back("labels" + std::to_string(page) + ".png", std::string(png.begin(), png.end()));
+    }
+    if (world.files.size() > 80) {
+      throw InputError(scene.source + ": " + std::to_string(world.files.size()) +
+                       " label atlas pages; MuJoCo 2.2.2 renders at most 100 textures. Lower labels.pixels_per_metre");
+    }
+  }
+  world.mjcf = world_mjcf_text(scene, world, placements);
+  return world;
+}
+
+static std::string world_mjcf_text(const SceneDescription& scene, const World& world,
+                                   const std::vector<AtlasPlacement>& placements) {
   MjcfStream out;
   out << "<mujoco model=\"" << scene.name << "\">\n"
       << "  <include file=\"" << kRobotModelFile << "\"/>\n"
@@ -82,16 +202,30 @@ std::string world_mjcf(const SceneDescription& scene) {
       << "\"/>\n"
       << "    <headlight active=\"0\"/>\n"
       << "    <quality shadowsize=\"2048\"/>\n"
-      << "  </visual>\n"
+      << "  </visual>\n";
+  // contacts and constraint rows: 2.2.2 preallocates 100 and 500, free books need more. Its
+  // mjData holds an njmax x njmax matrix, so room grows with the free books only (welded
+  // ones never touch each other)
+  std::size_t free_books = 0;
+  for (const GeneratedBook& book : world.library.books) free_books += book.dynamic && !book.flags.missing ? 1 : 0;
+  out << "  <size nconmax=\"" << 300 + 6 * free_books << "\" njmax=\"" << 1000 + 14 * free_books << "\"/>\n"
+      << "  <option jacobian=\"sparse\"/>\n"
       << "  <asset>\n"
       << "    <texture name=\"floor\" type=\"2d\" builtin=\"checker\" width=\"256\" height=\"256\" "
          "rgb1=\"0.42 0.42 0.40\" rgb2=\"0.36 0.36 0.34\"/>\n"
-      << "    <material name=\"floor\" texture=\"floor\" texrepeat=\"8 8\" reflectance=\"0\"/>\n"
-      << "  </asset>\n"
+      << "    <material name=\"floor\" texture=\"floor\" texrepeat=\"8 8\" reflectance=\"0\"/>\n";
+  write_library_assets(out, world, placements);
+  out << "  </asset>\n"
       << "  <worldbody>\n"
       << "    <geom name=\"floor\" type=\"plane\" size=\"20 20 0.1\" material=\"floor\"/>\n";
   for (size_t i = 0; i < scene.lights.size(); ++i) write_light(out, scene.lights[i], i);
-  write_shelf(out, scene);
+  if (scene.has_shelf) write_shelf(out, scene);
+  if (scene.library) {
+    for (const auto& placed : scene.library->bookcases()) write_bookcase(out, *placed.bookcase);
+    for (std::size_t i = 0; i < world.library.books.size(); ++i) {
+      if (!world.library.books[i].flags.missing) write_book(out, world.library.books[i], placements[i].page);
+    }
+  }
   out << "  </worldbody>\n"
       << "</mujoco>\n";
   return out.str();

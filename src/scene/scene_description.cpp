@@ -1,5 +1,6 @@
 #include "librarian/scene/scene_description.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "librarian/common/embedded_resources.h"
@@ -141,20 +142,72 @@ Light read_light(const YamlFields& fields) {
   return light;
 }
 
+PhysicsSettings read_physics(const YamlFields& fields, const std::optional<library::LibraryDescription>& library) {
+  fields.allow_only({"dynamic", "dynamic_radius"});
+  PhysicsSettings physics;
+  physics.dynamic_radius = fields.number("dynamic_radius", physics.dynamic_radius);
+  fields.check_range("dynamic_radius", physics.dynamic_radius, 0.0, 1e9);
+  if (!fields.has("dynamic")) return physics;
+  const YAML::Node dynamic = fields.node()["dynamic"];
+  if (dynamic.IsScalar() && (dynamic.Scalar() == "all" || dynamic.Scalar() == "none")) {
+    physics.all_dynamic = dynamic.Scalar() == "all";
+    return physics;
+  }
+  if (!dynamic.IsSequence()) fields.fail("dynamic", "expected all, none, or a list of bookcase ids");
+  physics.all_dynamic = false;
+  for (const auto& id : dynamic) {
+    if (!id.IsScalar()) fields.fail("dynamic", "expected a list of bookcase ids");
+    bool known = false;
+    if (library) {
+      for (const auto& placed : library->bookcases()) known = known || placed.bookcase->id == id.Scalar();
+    }
+    if (!known) fields.fail("dynamic", "no bookcase '" + id.Scalar() + "' in the library");
+    physics.dynamic_bookcases.push_back(id.Scalar());
+  }
+  return physics;
+}
+
+std::optional<library::LibraryDescription> read_library_key(const YamlFields& root) {
+  if (!root.has("library")) return std::nullopt;
+  const YAML::Node value = root.node()["library"];
+  if (value.IsScalar()) {
+    std::filesystem::path file(value.Scalar());
+    if (file.is_relative()) file = std::filesystem::path(root.file()).parent_path() / file;
+    return library::load_library_file(file);
+  }
+  return library::read_library(root.mapping("library"));
+}
+
 SceneDescription read_scene(const YamlFields& root) {
-  root.allow_only({"name", "camera", "robot", "shelf", "lights"});
+  root.allow_only({"name", "camera", "robot", "shelf", "lights", "library", "books", "labels", "physics"});
   SceneDescription scene;
   scene.source = root.file();
   scene.name = read_name(root, "name", scene.name);
   scene.camera = read_camera(root.mapping("camera"));
   scene.robot = read_robot(root.mapping("robot"));
+  scene.library = read_library_key(root);
+  scene.has_shelf = !scene.library || root.has("shelf");
   scene.shelf = read_shelf(root.mapping("shelf"));
+  scene.books = read_book_parameters(root.mapping("books"));
+  scene.labels = read_label_parameters(root.mapping("labels"));
+  scene.physics = read_physics(root.mapping("physics"), scene.library);
+  if (!scene.library && (root.has("books") || root.has("labels") || root.has("physics"))) {
+    root.fail("books", "books, labels and physics need a library");
+  }
   for (const YamlFields& light : root.sequence("lights")) scene.lights.push_back(read_light(light));
   if (scene.lights.empty()) scene.lights.push_back(Light{});
   return scene;
 }
 
 }  // namespace
+
+bool PhysicsSettings::is_dynamic(const std::string& bookcase, const std::array<double, 3>& position,
+                                 const std::array<double, 3>& view_target) const {
+  const bool listed =
+      all_dynamic || std::find(dynamic_bookcases.begin(), dynamic_bookcases.end(), bookcase) != dynamic_bookcases.end();
+  const double dx = position[0] - view_target[0], dy = position[1] - view_target[1], dz = position[2] - view_target[2];
+  return listed && std::sqrt(dx * dx + dy * dy + dz * dz) <= dynamic_radius;
+}
 
 double SceneDescription::board_top(int index) const {
   const double spacing = (shelf.height - kPlinth) / shelf.boards;

@@ -269,16 +269,23 @@ class SimClock final : public hal::Clock {
 
 }  // namespace
 
-std::shared_ptr<const Model> load_scene_model(const scene::SceneDescription& scene) {
-  return Model::from_xml("world.xml", scene::world_mjcf(scene),
-                         {{scene::kRobotModelFile, std::string(resources::robot_mjcf())}},
-                         scene.source.empty() ? "scene '" + scene.name + "'" : scene.source);
+std::shared_ptr<const Model> load_world_model(const scene::World& world, const std::string& source) {
+  std::map<std::string, std::string> files(world.files.begin(), world.files.end());
+  files.emplace(scene::kRobotModelFile, std::string(resources::robot_mjcf()));
+  return Model::from_xml("world.xml", world.mjcf, files, source);
+}
+
+std::shared_ptr<const Model> load_scene_model(const scene::SceneDescription& scene, std::uint64_t seed) {
+  return load_world_model(scene::build_world(scene, seed), scene.source.empty() ? "scene '" + scene.name + "'" : scene.source);
 }
 
 SimSession::SimSession(SimBackendOptions options)
     : options_(std::move(options)),
       arm_model_(kinematics::librarian_arm_model()),
-      world_(load_scene_model(options_.scene), options_.gains) {
+      world_files_(scene::build_world(options_.scene, options_.seed)),
+      world_(load_world_model(world_files_, options_.scene.source.empty() ? "scene '" + options_.scene.name + "'"
+                                                                           : options_.scene.source),
+             options_.gains) {
   const scene::RobotStart& start = options_.scene.robot;
   try {
     world_.set_start(Eigen::Vector3d(start.base[0], start.base[1], start.base[2]),
@@ -314,11 +321,14 @@ void register_sim_backend(hal::BackendRegistry& registry) {
   registry.add("sim", [](const YAML::Node& config) {
     const YamlFields fields(config.IsDefined() && !config.IsNull() ? config : YAML::Node(YAML::NodeType::Map),
                             "sim backend configuration", "");
-    fields.allow_only({"scene", "gl"});
+    fields.allow_only({"scene", "gl", "seed"});
     SimBackendOptions options;
     const std::string scene_file = fields.text("scene", "");
     options.scene = scene_file.empty() ? scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene")
                                        : scene::load_scene_file(scene_file);
+    const int seed = fields.integer("seed", 1);
+    fields.check_range("seed", seed, 0, 2147483647);
+    options.seed = static_cast<std::uint64_t>(seed);
     const std::string gl = fields.text("gl", "");
     options.gl = gl.empty() ? default_gl_backend() : parse_gl_backend(gl);
     return make_sim_robot(std::make_shared<SimSession>(std::move(options)));

@@ -4,13 +4,14 @@
 
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/sim/sim_backend.h"
+#include "support/paths.h"
 
 namespace librarian::controllers {
 namespace {
 
 hal::Robot make_robot() {
   sim::SimBackendOptions options;
-  options.scene = scene::load_scene_string(scene::default_scene_yaml(), "default");
+  options.scene = testing::plain_scene();
   return sim::make_sim_robot(std::make_shared<sim::SimSession>(std::move(options)));
 }
 

@@ -32,8 +32,17 @@ TEST(SceneDescriptionTest, BuiltInDefaultEqualsTheFileInScenes) {
   EXPECT_EQ(world_mjcf(file), world_mjcf(built_in));  // the same world, to the byte
   EXPECT_EQ(built_in.camera.width, 640);
   EXPECT_EQ(built_in.camera.height, 240);
-  EXPECT_GE(built_in.shelf.boxes.size(), 3u);
+  ASSERT_TRUE(built_in.library.has_value());  // one UJI bookcase
+  EXPECT_EQ(built_in.library->bookcases().size(), 1u);
+  EXPECT_FALSE(built_in.has_shelf);
   EXPECT_NEAR(built_in.robot.arm[1], 30 * M_PI / 180, 1e-12);  // degrees in the file, radians inside
+}
+
+TEST(SceneDescriptionTest, PlainShelfSceneHasBoxesAndNoBooks) {
+  const SceneDescription plain = testing::plain_scene();
+  EXPECT_TRUE(plain.has_shelf);
+  EXPECT_FALSE(plain.library.has_value());
+  EXPECT_GE(plain.shelf.boxes.size(), 3u);
 }
 
 TEST(SceneDescriptionTest, EmptyMappingsTakeDefaults) {

@@ -6,6 +6,7 @@
 #include "librarian/common/error.h"
 #include "librarian/scene/mjcf_writer.h"
 #include "librarian/sim/sim_backend.h"
+#include "support/paths.h"
 
 namespace librarian::sim {
 namespace {
@@ -13,7 +14,7 @@ namespace {
 class RobotWorldTest : public ::testing::Test {
  protected:
   RobotWorldTest()
-      : model_(load_scene_model(scene::load_scene_string(scene::default_scene_yaml(), "default"))), world_(model_) {
+      : model_(load_scene_model(testing::plain_scene())), world_(model_) {
     world_.set_start(Eigen::Vector3d::Zero(), start_, 0.02);
   }
   void TearDown() override { EXPECT_EQ(world_.warning_count(), 0); }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "librarian/common/error.h"
+#include "support/paths.h"
 
 namespace librarian::sim {
 namespace {
@@ -13,6 +14,7 @@ hal::Robot make_default_robot() {
   register_sim_backend(registry);
   YAML::Node config(YAML::NodeType::Map);
   config["gl"] = "osmesa";
+  config["scene"] = (testing::source_dir() / "scenes/plain_shelf.yaml").string();
   return registry.create("sim", config);
 }
 

@@ -16,6 +16,7 @@ struct RenderOptions {
   std::filesystem::path out;
   std::string gl;                              ///< empty: LIBRARIAN_GL, else osmesa
   std::string backend = "sim";
+  int seed = 1;                                ///< of the scene's procedural books
 };
 
 /// What one render wrote.

@@ -5,8 +5,12 @@
 
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "librarian/library/library_description.h"
+#include "librarian/scene/procedural_library.h"
 
 namespace librarian::scene {
 
@@ -67,6 +71,17 @@ struct Light {
   bool cast_shadow = false;
 };
 
+/// Which books are free bodies; the rest are welded to their shelves, for speed (welded
+/// books cost no degrees of freedom and no contacts). A book is free when its bookcase is
+/// listed (or all are) and its centre lies within `dynamic_radius` of the robot's view target.
+struct PhysicsSettings {
+  bool all_dynamic = true;
+  std::vector<std::string> dynamic_bookcases;  ///< used when not all_dynamic
+  double dynamic_radius = 1e9;                 ///< m
+  bool is_dynamic(const std::string& bookcase, const std::array<double, 3>& position,
+                  const std::array<double, 3>& view_target) const;
+};
+
 /// A whole scene as read from YAML.
 struct SceneDescription {
   std::string name = "default";
@@ -75,6 +90,13 @@ struct SceneDescription {
   RobotStart robot;
   Shelf shelf;
   std::vector<Light> lights;
+  /// Bookcases filled with procedural books (the `library` key: a mapping, or a library
+  /// file's path relative to the scene file). Without it the scene has the plain shelf.
+  std::optional<library::LibraryDescription> library;
+  bool has_shelf = true;  ///< false when a library is given and no `shelf` key
+  BookParameters books;
+  LabelParameters labels;
+  PhysicsSettings physics;
 
   /// Height of the top face of board `index` above the floor (m).
   double board_top(int index) const;

@@ -2,11 +2,13 @@
 /// @file
 /// The `sim` backend: the hardware interfaces over the in-process MuJoCo world.
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 
 #include "librarian/hal/robot.h"
 #include "librarian/kinematics/arm_model.h"
+#include "librarian/scene/mjcf_writer.h"
 #include "librarian/scene/scene_description.h"
 #include "librarian/sim/gl_context.h"
 #include "librarian/sim/renderer.h"
@@ -17,15 +19,19 @@ namespace librarian::sim {
 /// What the sim backend needs to build its world.
 struct SimBackendOptions {
   scene::SceneDescription scene;
+  /// Seed of the scene's procedural content (books, labels).
+  std::uint64_t seed = 1;
   GlBackend gl = GlBackend::osmesa;
   /// Control period the devices expect between write()s (the PA-10 loop: 2 ms).
   double control_period = 0.002;
   ServoGains gains;
 };
 
-/// Loads the world MJCF of a scene with the built-in robot model.
-/// @throws InputError when MuJoCo rejects it.
-std::shared_ptr<const Model> load_scene_model(const scene::SceneDescription& scene);
+/// Loads a generated world with the built-in robot model, from memory.
+/// @throws InputError naming `source` when MuJoCo rejects it.
+std::shared_ptr<const Model> load_world_model(const scene::World& world, const std::string& source);
+/// Builds and loads the world of a scene (scene::build_world with `seed`).
+std::shared_ptr<const Model> load_scene_model(const scene::SceneDescription& scene, std::uint64_t seed = 1);
 
 /// The shared state of one simulated robot: the world, and the renderer once a camera asks.
 class SimSession {
@@ -36,12 +42,15 @@ class SimSession {
   const RobotWorld& world() const { return world_; }
   const SimBackendOptions& options() const { return options_; }
   const kinematics::ArmModel& arm_model() const { return arm_model_; }
+  /// The generated world's ground truth: for the simulation and evaluation code only.
+  const scene::World& ground_truth() const { return world_files_; }
   /// The renderer, made on first use (GL context included). @throws RuntimeError.
   Renderer& renderer();
 
  private:
   SimBackendOptions options_;
   kinematics::ArmModel arm_model_;
+  scene::World world_files_;
   RobotWorld world_;
   std::unique_ptr<Renderer> renderer_;
 };
@@ -50,7 +59,8 @@ class SimSession {
 hal::Robot make_sim_robot(std::shared_ptr<SimSession> session);
 
 /// Registers "sim". Its configuration keys: `scene` (a scene file; omitted: the built-in
-/// default scene) and `gl` (osmesa or egl; omitted: LIBRARIAN_GL, else osmesa).
+/// default scene), `seed` (of the scene's books; default 1) and `gl` (osmesa or egl;
+/// omitted: LIBRARIAN_GL, else osmesa).
 void register_sim_backend(hal::BackendRegistry& registry);
 
 }  // namespace librarian::sim

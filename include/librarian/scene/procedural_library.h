@@ -1,0 +1,106 @@
+#pragma once
+/// @file
+/// Procedural books on the shelves of a library: sizes, gaps, pressed runs, tilts, misplaced
+/// and missing books, labels; everything from one seed. The ground truth of what it makes.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "librarian/common/yaml_fields.h"
+#include "librarian/library/library_description.h"
+
+namespace librarian::scene {
+
+/// How books are drawn (lengths in metres, angles in degrees in YAML, radians here).
+struct BookParameters {
+  double width_min = 0.01;        ///< spine width
+  double width_max = 0.08;
+  double width_mode = 0.025;      ///< most common spine width (triangular distribution)
+  double height_min = 0.16;
+  double height_max = 0.30;       ///< capped by each shelf's clearance
+  double depth_min = 0.12;
+  double depth_max = 0.26;        ///< capped by the bookcase's depth
+  double gap_max = 0.005;         ///< gaps between books are drawn in [0, gap_max]
+  double pressed_run_probability = 0.03;  ///< a book starts a run pressed against its neighbours
+  int pressed_run_length = 6;
+  double tilt_probability = 0.04;
+  double tilt_max = 0.05;         ///< rad
+  double misplaced_fraction = 0.01;
+  double missing_fraction = 0.01;
+  double fill = 0.9;              ///< fraction of each shelf's width filled
+  double density = 600.0;         ///< kg/m^3, paper and board
+  double friction_min = 0.4;
+  double friction_max = 0.6;
+};
+
+/// How labels look.
+struct LabelParameters {
+  double bottom = 0.015;          ///< label's lower edge above the book's bottom (m)
+  double jitter = 0.004;          ///< +- on that height and on the sideways position (m)
+  double height = 0.042;
+  double max_width = 0.036;
+  double margin = 0.002;          ///< spine left free on each side of the label (m)
+  double aged_fraction = 0.1;     ///< labels darkened by age
+  double aged_brightness_min = 0.55;
+  double aged_brightness_max = 0.8;
+  /// Font files (in Debian's font packages) the labels are printed with, chosen per book.
+  std::vector<std::string> fonts{"DejaVuSans-Bold.ttf", "LiberationSans-Bold.ttf", "DejaVuSansMono-Bold.ttf",
+                                 "LiberationMono-Bold.ttf"};
+  int pixels_per_metre = 2400;    ///< resolution of the label art
+};
+
+/// Ground truth flags of one book.
+struct BookFlags {
+  bool misplaced = false;     ///< not where its call number says it belongs
+  bool tilted = false;
+  bool pressed = false;       ///< in a run without gaps
+  bool faded_label = false;
+  bool missing = false;       ///< its place is empty: the book is not on the shelf
+};
+
+/// One generated book, in the world frame (metres, quaternions w x y z).
+struct GeneratedBook {
+  int id = 0;
+  std::string call_number;    ///< canonical
+  std::vector<std::string> label_lines;
+  std::string title;
+  std::string author;
+  std::string bookcase;
+  int module = 0;
+  int shelf = 0;              ///< 0 is the top shelf
+  int slot = 0;               ///< 0 is the leftmost book of the shelf
+  std::array<double, 3> position{};
+  std::array<double, 4> quaternion{1, 0, 0, 0};
+  std::array<double, 3> size{};  ///< width along the shelf, depth, height
+  std::array<std::array<double, 3>, 4> label_corners{};  ///< A top-left, B top-right, C bottom-right, D bottom-left, seen from the front
+  std::array<double, 2> label_size{};  ///< width, height (m)
+  std::array<double, 3> label_centre_in_book{};  ///< in the book's own frame
+  std::array<double, 3> color{};
+  double label_brightness = 1.0;
+  std::string font;
+  double tilt = 0.0;          ///< rad about the depth axis, positive leans right
+  double mass = 0.0;
+  double friction = 0.5;
+  bool dynamic = true;        ///< a free body, or welded to its shelf
+  BookFlags flags;
+};
+
+/// Everything the generator made.
+struct GeneratedLibrary {
+  std::vector<GeneratedBook> books;  ///< in shelf order (a misplaced book is where it stands)
+  /// The true first call number of each bookcase, in order (what a librarian would enter).
+  std::vector<std::pair<std::string, std::string>> first_call_numbers;
+};
+
+/// Fills every shelf of `library` with books, deterministically for `seed`.
+/// @throws InputError when a shelf cannot hold the thinnest book.
+GeneratedLibrary generate_books(const library::LibraryDescription& library, const BookParameters& books,
+                                const LabelParameters& labels, std::uint64_t seed);
+
+/// Reads the `books` and `labels` mappings of a scene file (lengths in m, angles in degrees).
+BookParameters read_book_parameters(const YamlFields& fields);
+LabelParameters read_label_parameters(const YamlFields& fields);
+
+}  // namespace librarian::scene

@@ -1,0 +1,101 @@
+#include "librarian/scene/label_art.h"
+
+#include <opencv2/freetype.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "librarian/common/error.h"
+
+namespace librarian::scene {
+
+std::filesystem::path find_font(const std::string& name) {
+  const std::filesystem::path direct(name);
+  if (direct.is_absolute() && std::filesystem::exists(direct)) return direct;
+  std::error_code error;
+  for (const char* root : {"/usr/share/fonts/truetype", "/usr/share/fonts"}) {
+    if (!std::filesystem::is_directory(root, error)) continue;
+    for (auto it = std::filesystem::recursive_directory_iterator(root, error);
+         it != std::filesystem::recursive_directory_iterator(); it.increment(error)) {
+      if (error) break;
+      if (it->path().filename() == name) return it->path();
+    }
+  }
+  throw InputError("font '" + name + "' is not in /usr/share/fonts (the defaults come from Debian's fonts-dejavu-core "
+                   "and fonts-liberation)");
+}
+
+struct LabelPrinter::Fonts {
+  std::map<std::string, cv::Ptr<cv::freetype::FreeType2>> loaded;
+  cv::freetype::FreeType2& get(const std::string& name) {
+    auto found = loaded.find(name);
+    if (found == loaded.end()) {
+      cv::Ptr<cv::freetype::FreeType2> face = cv::freetype::createFreeType2();
+      face->loadFontData(find_font(name).string(), 0);
+      found = loaded.emplace(name, face).first;
+    }
+    return *found->second;
+  }
+};
+
+LabelPrinter::LabelPrinter() : fonts_(std::make_unique<Fonts>()) {}
+LabelPrinter::~LabelPrinter() = default;
+
+cv::Mat LabelPrinter::print(const std::vector<std::string>& lines, const std::string& font, int width, int height,
+                            double brightness) {
+  // paper: white, a little warm when aged
+  const double paper = 255.0 * std::clamp(brightness, 0.0, 1.0);
+  cv::Mat label(height, width, CV_8UC3, cv::Scalar(paper * 0.93, paper * 0.97, paper));
+  cv::freetype::FreeType2& face = fonts_->get(font);
+  const int count = std::max<int>(1, static_cast<int>(lines.size()));
+  const int margin = std::max(1, width / 14);
+  const double line_pitch = static_cast<double>(height - 2 * margin) / count;
+  // one text height for all lines: the largest that lets the widest line fit
+  int text_height = static_cast<int>(line_pitch * 0.8);
+  for (const std::string& line : lines) {
+    if (line.empty()) continue;
+    int baseline = 0;
+    const cv::Size size = face.getTextSize(line, text_height, -1, &baseline);
+    if (size.width > width - 2 * margin) {
+      text_height = std::max(4, static_cast<int>(text_height * static_cast<double>(width - 2 * margin) / size.width));
+    }
+  }
+  const cv::Scalar ink(20, 20, 20);
+  for (int i = 0; i < count && i < static_cast<int>(lines.size()); ++i) {
+    const std::string& line = lines[static_cast<std::size_t>(i)];
+    if (line.empty()) continue;
+    int baseline = 0;
+    const cv::Size size = face.getTextSize(line, text_height, -1, &baseline);
+    const int x = (width - size.width) / 2;
+    const int y = static_cast<int>(margin + line_pitch * (i + 0.5) + size.height / 2.0);
+    face.putText(label, line, cv::Point(x, y), text_height, ink, -1, cv::LINE_AA, true);
+  }
+  return label;
+}
+
+Atlas::Atlas(int page_size, int padding) : page_size_(page_size), padding_(padding) {}
+
+AtlasPlacement Atlas::add(const cv::Mat& image) {
+  const int w = image.cols + padding_, h = image.rows + padding_;
+  if (w > page_size_ || h > page_size_) {
+    throw InputError("label art of " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                     " px does not fit an atlas page of " + std::to_string(page_size_) + " px");
+  }
+  if (pages_.empty() || x_ + w > page_size_) {
+    x_ = 0;
+    y_ += row_height_;
+    row_height_ = 0;
+  }
+  if (pages_.empty() || y_ + h > page_size_) {
+    pages_.emplace_back(page_size_, page_size_, CV_8UC3, cv::Scalar(128, 128, 128));
+    x_ = y_ = row_height_ = 0;
+  }
+  image.copyTo(pages_.back()(cv::Rect(x_, y_, image.cols, image.rows)));
+  AtlasPlacement placement;
+  placement.page = static_cast<int>(pages_.size()) - 1;
+  const double size = page_size_;
+  placement.uv = {x_ / size, y_ / size, (x_ + image.cols) / size, (y_ + image.rows) / size};
+  x_ += w;
+  row_height_ = std::max(row_height_, h);
+  return placement;
+}
+
+}  // namespace librarian::scene

@@ -1,0 +1,84 @@
+#include "librarian/app/scene_command.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "librarian/sim/model.h"
+#include "support/paths.h"
+#include "support/run_command.h"
+
+namespace librarian::app {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::run_librarian;
+using testing::TempDir;
+
+constexpr const char* kSmallScene = R"(name: small
+library:
+  buildings:
+    - id: m
+      floors:
+        - id: g
+          bookcases:
+            - {id: S1, pose: [1.2, 0.0, -90], modules: 1, shelves: 3, height: 0.9}
+)";
+
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(SceneCommandTest, WritesALoadableSceneAndItsGroundTruth) {
+  TempDir dir("scene_cmd");
+  const auto result = run_librarian("scene --seed 4 --out " + (dir.path() / "a").string());
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const nlohmann::json summary = nlohmann::json::parse(result.stdout_text);
+  EXPECT_GT(summary.at("books").get<int>(), 300);
+  EXPECT_LT(summary.at("atlas_pages").get<int>(), 100);  // MuJoCo 2.2.2 renders at most 100 textures
+  // MuJoCo loads it from disk, with its included robot and label atlas
+  const auto model = sim::Model::from_file(dir.path() / "a" / "scene.xml");
+  EXPECT_GT(model->get()->nbody, 300);
+  EXPECT_GE(model->get()->ntex, 1);
+  const nlohmann::json manifest = nlohmann::json::parse(slurp(dir.path() / "a" / "manifest.json"));
+  EXPECT_EQ(manifest.at("books").size(), summary.at("books").get<std::size_t>());
+}
+
+TEST(SceneCommandTest, SameSeedGivesByteIdenticalFiles) {
+  TempDir dir("scene_same");
+  const auto scene = dir.path() / "small.yaml";
+  std::ofstream(scene) << kSmallScene;
+  for (const char* name : {"a", "b"}) generate_scene(scene, 9, dir.path() / name);
+  generate_scene(scene, 10, dir.path() / "c");
+  for (const char* file : {"scene.xml", "manifest.json", "labels0.png", "librarian_robot.xml"}) {
+    EXPECT_EQ(slurp(dir.path() / "a" / file), slurp(dir.path() / "b" / file)) << file;
+  }
+  EXPECT_NE(slurp(dir.path() / "a" / "manifest.json"), slurp(dir.path() / "c" / "manifest.json"));
+}
+
+TEST(SceneCommandTest, BadSceneFilesNameTheFileKeyAndLine) {
+  TempDir dir("scene_bad");
+  const auto bad = dir.path() / "bad.yaml";
+  std::ofstream(bad) << "name: x\nlibrary:\n  buildings:\n    - id: m\n      floors:\n        - id: g\n          bookcases:\n"
+                        "            - {id: S1, pose: [0, 0, 0], shelfs: 3}\n";
+  const auto result = run_librarian("scene --scene " + bad.string() + " --out " + (dir.path() / "out").string());
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.stderr_text, HasSubstr(bad.string() + ":8:"));
+  EXPECT_THAT(result.stderr_text, HasSubstr("shelfs"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "out" / "scene.xml"));
+
+  const auto crowded = dir.path() / "crowded.yaml";
+  std::ofstream(crowded) << "name: x\nlibrary:\n  buildings:\n    - id: m\n      floors:\n        - id: g\n          bookcases:\n"
+                            "            - {id: S1, pose: [0, 0, 0], module_width: 0.2}\nbooks:\n  width: [0.19, 0.2]\n";
+  const auto too_wide = run_librarian("scene --scene " + crowded.string() + " --out " + (dir.path() / "out").string());
+  EXPECT_EQ(too_wide.exit_code, 2);
+  EXPECT_THAT(too_wide.stderr_text, HasSubstr("too narrow for a single book"));
+}
+
+}  // namespace
+}  // namespace librarian::app

@@ -1,0 +1,159 @@
+#include "librarian/scene/procedural_library.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "librarian/common/error.h"
+#include "librarian/lcc/call_number.h"
+
+namespace librarian::scene {
+namespace {
+
+library::LibraryDescription one_bookcase(double yaw_degrees = -90, int modules = 3) {
+  return library::load_library_string("buildings:\n  - id: m\n    floors:\n      - id: g\n        bookcases:\n"
+                                      "          - {id: A1, pose: [1.2, 0.0, " + std::to_string(yaw_degrees) +
+                                          "], modules: " + std::to_string(modules) + "}\n",
+                                      "test");
+}
+
+TEST(ProceduralLibraryTest, BooksStandInShelfOrderExceptTheMisplacedOnes) {
+  const GeneratedLibrary library = generate_books(one_bookcase(), {}, {}, 7);
+  ASSERT_GT(library.books.size(), 300u);  // a full UJI bookcase holds several hundred books
+  const lcc::CallNumber* previous = nullptr;
+  lcc::CallNumber number;
+  for (const GeneratedBook& book : library.books) {
+    if (book.flags.misplaced) continue;
+    lcc::CallNumber current = lcc::parse_or_throw(book.call_number);
+    if (previous) {
+      EXPECT_TRUE(lcc::compare(*previous, current) < 0) << book.call_number;
+    }
+    number = current;
+    previous = &number;
+  }
+  EXPECT_EQ(library.first_call_numbers.size(), 1u);
+  EXPECT_EQ(library.first_call_numbers[0].second, library.books[0].call_number);
+}
+
+TEST(ProceduralLibraryTest, OrderRunsLeftToRightTopToBottomModuleByModule) {
+  const GeneratedLibrary library = generate_books(one_bookcase(), {}, {}, 3);
+  for (std::size_t i = 1; i < library.books.size(); ++i) {
+    const GeneratedBook& a = library.books[i - 1];
+    const GeneratedBook& b = library.books[i];
+    const auto place = [](const GeneratedBook& x) { return std::tuple(x.module, x.shelf, x.slot); };
+    EXPECT_LT(place(a), place(b));
+    if (a.module == b.module && a.shelf == b.shelf) {
+      // seen from the robot (bookcase yaw -90), left to right is world -y
+      EXPECT_GT(a.position[1], b.position[1]);
+    }
+    if (a.module == b.module && b.shelf == a.shelf + 1) {
+      EXPECT_GT(a.position[2], b.position[2]);  // top first
+    }
+  }
+}
+
+TEST(ProceduralLibraryTest, BooksFitTheirShelvesWithoutOverlapping) {
+  const BookParameters params;
+  const GeneratedLibrary library = generate_books(one_bookcase(), params, {}, 11);
+  std::map<std::tuple<int, int>, double> right_edge;
+  for (const GeneratedBook& b : library.books) {
+    EXPECT_GE(b.size[0], params.width_min);
+    EXPECT_LE(b.size[0], params.width_max);
+    EXPECT_LE(b.size[2], 0.30);
+    // along the shelf the bookcase's x is world -y here; tilted books take their footprint
+    const double footprint = b.size[0] * std::cos(b.tilt) + b.size[2] * std::sin(std::abs(b.tilt));
+    const double left = -b.position[1] - footprint / 2;
+    const auto key = std::tuple(b.module, b.shelf);
+    if (right_edge.count(key)) {
+      EXPECT_GT(left, right_edge[key]) << "book " << b.id << " overlaps its left neighbour";
+    }
+    right_edge[key] = left + footprint;
+    EXPECT_GT(b.mass, 0.05);
+  }
+}
+
+TEST(ProceduralLibraryTest, LabelsSitOnTheSpineFacingOut) {
+  const GeneratedLibrary library = generate_books(one_bookcase(), {}, {}, 5);
+  for (const GeneratedBook& b : library.books) {
+    const auto& A = b.label_corners[0];
+    const auto& B = b.label_corners[1];
+    const auto& C = b.label_corners[2];
+    const auto& D = b.label_corners[3];
+    // seen from the robot (looking along +x): A left of B (+y), A above D
+    EXPECT_GT(A[1], B[1]);
+    EXPECT_GT(A[2], D[2]);
+    EXPECT_NEAR(std::hypot(A[1] - B[1], A[2] - B[2]), b.label_size[0], 1e-9);
+    EXPECT_NEAR(std::hypot(C[1] - B[1], C[2] - B[2], C[0] - B[0]), b.label_size[1], 1e-9);
+    // in front of the spine face, within the spine's width
+    if (!b.flags.tilted) {
+      EXPECT_NEAR(A[0], b.position[0] - b.size[1] / 2 - 3e-4, 1e-9);
+      EXPECT_LE(std::abs(A[1] - b.position[1]), b.size[0] / 2 + 1e-9);
+    }
+    EXPECT_LT(D[2], b.position[2]);  // labels sit low on the spine
+  }
+}
+
+TEST(ProceduralLibraryTest, FlagsFollowTheirFractions) {
+  BookParameters params;
+  params.misplaced_fraction = 0.04;
+  params.missing_fraction = 0.03;
+  params.tilt_probability = 0.1;
+  LabelParameters labels;
+  labels.aged_fraction = 0.2;
+  const GeneratedLibrary library = generate_books(one_bookcase(), params, labels, 2);
+  const double n = static_cast<double>(library.books.size());
+  int misplaced = 0, missing = 0, tilted = 0, faded = 0, pressed = 0;
+  for (const GeneratedBook& b : library.books) {
+    misplaced += b.flags.misplaced;
+    missing += b.flags.missing;
+    tilted += b.flags.tilted;
+    faded += b.flags.faded_label;
+    pressed += b.flags.pressed;
+    if (b.flags.faded_label) {
+      EXPECT_LE(b.label_brightness, labels.aged_brightness_max);
+    }
+  }
+  EXPECT_NEAR(misplaced / n, 0.04, 0.015);
+  EXPECT_NEAR(missing / n, 0.03, 0.015);
+  EXPECT_NEAR(tilted / n, 0.1, 0.05);
+  EXPECT_NEAR(faded / n, 0.2, 0.06);
+  EXPECT_GT(pressed, 0);
+}
+
+TEST(ProceduralLibraryTest, SameSeedSameBooks) {
+  const GeneratedLibrary a = generate_books(one_bookcase(), {}, {}, 21), b = generate_books(one_bookcase(), {}, {}, 21);
+  ASSERT_EQ(a.books.size(), b.books.size());
+  for (std::size_t i = 0; i < a.books.size(); ++i) {
+    EXPECT_EQ(a.books[i].call_number, b.books[i].call_number);
+    EXPECT_EQ(a.books[i].position, b.books[i].position);
+  }
+}
+
+TEST(ProceduralLibraryTest, ImpossibleShelvesAreInputErrors) {
+  BookParameters tall;
+  tall.height_min = 0.4;
+  tall.height_max = 0.5;
+  EXPECT_THAT([&] { generate_books(one_bookcase(), tall, {}, 1); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("too low or too shallow")));
+  BookParameters wide;
+  wide.width_min = 0.85;
+  wide.width_max = 0.89;
+  wide.width_mode = 0.87;
+  EXPECT_THAT([&] { generate_books(one_bookcase(), wide, {}, 1); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("too narrow for a single book")));
+}
+
+TEST(ProceduralLibraryTest, ParametersReadFromYamlWithRanges) {
+  const YamlFields books = YamlFields::load_string("width: [0.02, 0.05]\ntilt_max: 4\n", "s.yaml");
+  const BookParameters p = read_book_parameters(books);
+  EXPECT_DOUBLE_EQ(p.width_min, 0.02);
+  EXPECT_NEAR(p.tilt_max, 4 * M_PI / 180, 1e-12);
+  EXPECT_THROW(read_book_parameters(YamlFields::load_string("width: [0.05, 0.02]\n", "s.yaml")), InputError);
+  EXPECT_THROW(read_book_parameters(YamlFields::load_string("colour: red\n", "s.yaml")), InputError);
+  EXPECT_THROW(read_label_parameters(YamlFields::load_string("fonts: []\n", "s.yaml")), InputError);
+}
+
+}  // namespace
+}  // namespace librarian::scene
