@@ -83,4 +83,4 @@ BENCHMARK(BM_InverseKinematics)->Unit(benchmark::kMillisecond);
 }  // namespace
 }  // namespace librarian
 
-BENCHMARK_MAIN();
+

@@ -99,7 +99,11 @@ void write_library_assets(MjcfStream& out, const World& world, const std::vector
   }
 }
 
-void write_bookcase(MjcfStream& out, const library::Bookcase& b) {
+void write_welded_book(MjcfStream& out, const GeneratedBook& book, int label_page, const library::Bookcase& b,
+                       const std::array<double, 3>& shelf_origin);
+
+void write_bookcase(MjcfStream& out, const library::Bookcase& b, const World& world,
+                    const std::vector<AtlasPlacement>& placements) {
   const double t = b.board_thickness, st = b.side_thickness, hd = b.depth / 2;
   const std::array<double, 3> wood{0.50, 0.34, 0.20};
   out << "    <body name=\"bookcase_" << b.id << "\" pos=\"" << b.pose.x << " " << b.pose.y << " 0\" euler=\"0 0 "
@@ -118,6 +122,23 @@ void write_bookcase(MjcfStream& out, const library::Bookcase& b) {
     for (int shelf = 0; shelf < b.shelves; ++shelf) {
       write_box_geom(out, "bookcase_" + b.id + "_board" + std::to_string(m) + "_" + std::to_string(shelf), centre,
                      (b.depth - t) / 2, b.shelf_top(shelf) - t / 2, b.module_width / 2, (b.depth - t) / 2, t / 2, wood);
+    }
+  }
+  for (int m = 0; m < b.modules; ++m) {
+    for (int shelf = 0; shelf < b.shelves; ++shelf) {
+      const std::array<double, 3> origin{b.module_left(m) + b.module_width / 2, hd, b.shelf_top(shelf)};
+      bool opened = false;
+      for (std::size_t i = 0; i < world.library.books.size(); ++i) {
+        const GeneratedBook& book = world.library.books[i];
+        if (book.bookcase != b.id || book.module != m || book.shelf != shelf || book.dynamic || book.flags.missing) continue;
+        if (!opened) {
+          out << "      <body name=\"shelf_" << b.id << "_" << m << "_" << shelf << "\" pos=\"" << origin[0] << " "
+              << origin[1] << " " << origin[2] << "\">\n";
+          opened = true;
+        }
+        write_welded_book(out, book, placements[i].page, b, origin);
+      }
+      if (opened) out << "      </body>\n";
     }
   }
   out << "    </body>\n";
@@ -141,20 +162,48 @@ void write_label_mesh(MjcfStream& out, const GeneratedBook& book, const AtlasPla
       << v0 << "  " << u1 << " " << v0 << "  " << u1 << " " << v1 << "  " << u0 << " " << v1 << "\"/>\n";
 }
 
-void write_book(MjcfStream& out, const GeneratedBook& book, int label_page) {
+// the book's box and label geoms, at `pos`/`quat` in the enclosing body
+void write_book_geoms(MjcfStream& out, const GeneratedBook& book, int label_page, const std::array<double, 3>& pos,
+                      const std::array<double, 4>& quat, const char* indent) {
+  const double w = book.size[0], d = book.size[1], h = book.size[2];
+  std::ostringstream frame;
+  frame << std::setprecision(9) << "pos=\"" << pos[0] << " " << pos[1] << " " << pos[2] << "\" quat=\"" << quat[0] << " "
+        << quat[1] << " " << quat[2] << " " << quat[3] << "\"";
+  out << indent << "<geom name=\"book_" << book.id << "\" type=\"box\" " << frame.str() << " size=\"" << w / 2 << " "
+      << d / 2 << " " << h / 2 << "\" material=\"book_" << book.id << "\" friction=\"" << book.friction << " 0.005 0.0001\""
+      << (book.touchable ? "" : " contype=\"0\" conaffinity=\"0\"") << "/>\n";
+  out << indent << "<geom name=\"label_" << book.id << "\" type=\"mesh\" mesh=\"label_" << book.id << "\" " << frame.str()
+      << " material=\"labels" << label_page << "\" contype=\"0\" conaffinity=\"0\" group=\"1\"/>\n";
+}
+
+// a free book: its own body with a free joint
+void write_free_book(MjcfStream& out, const GeneratedBook& book, int label_page) {
   const auto& p = book.position;
   const auto& q = book.quaternion;
   const double w = book.size[0], d = book.size[1], h = book.size[2], m = book.mass;
   out << "    <body name=\"book_" << book.id << "\" pos=\"" << p[0] << " " << p[1] << " " << p[2] << "\" quat=\"" << q[0]
       << " " << q[1] << " " << q[2] << " " << q[3] << "\">\n";
-  if (book.dynamic) out << "      <freejoint name=\"book_" << book.id << "\"/>\n";
+  out << "      <freejoint name=\"book_" << book.id << "\"/>\n";
   out << "      <inertial pos=\"0 0 0\" mass=\"" << m << "\" diaginertia=\"" << m * (d * d + h * h) / 12 << " "
       << m * (w * w + h * h) / 12 << " " << m * (w * w + d * d) / 12 << "\"/>\n";
-  out << "      <geom name=\"book_" << book.id << "\" type=\"box\" size=\"" << w / 2 << " " << d / 2 << " " << h / 2
-      << "\" material=\"book_" << book.id << "\" friction=\"" << book.friction << " 0.005 0.0001\"/>\n";
-  out << "      <geom name=\"label_" << book.id << "\" type=\"mesh\" mesh=\"label_" << book.id
-      << "\" material=\"labels" << label_page << "\" contype=\"0\" conaffinity=\"0\" group=\"1\"/>\n";
+  write_book_geoms(out, book, label_page, {0, 0, 0}, {1, 0, 0, 0}, "      ");
   out << "    </body>\n";
+}
+
+// a welded book: geoms of its shelf's static body, so the broad phase sees one small body per
+// shelf instead of one per book (thousands of static bodies cost milliseconds a step, and one
+// body for a whole bookcase makes every robot link test against every book)
+void write_welded_book(MjcfStream& out, const GeneratedBook& book, int label_page, const library::Bookcase& b,
+                       const std::array<double, 3>& shelf_origin) {
+  const double c = std::cos(b.pose.yaw), s = std::sin(b.pose.yaw);
+  const double dx = book.position[0] - b.pose.x, dy = book.position[1] - b.pose.y;
+  const std::array<double, 3> local{c * dx + s * dy - shelf_origin[0], -s * dx + c * dy - shelf_origin[1],
+                                    book.position[2] - shelf_origin[2]};
+  // q_local = q_z(-yaw) * q
+  const double cz = std::cos(b.pose.yaw / 2), sz = -std::sin(b.pose.yaw / 2);
+  const auto& q = book.quaternion;
+  const std::array<double, 4> quat{cz * q[0] - sz * q[3], cz * q[1] - sz * q[2], cz * q[2] + sz * q[1], cz * q[3] + sz * q[0]};
+  write_book_geoms(out, book, label_page, local, quat, "        ");
 }
 
 }  // namespace
@@ -174,6 +223,7 @@ World build_world(const SceneDescription& scene, std::uint64_t seed) {
     const double ppm = scene.labels.pixels_per_metre;
     for (GeneratedBook& book : world.library.books) {
       book.dynamic = scene.physics.is_dynamic(book.bookcase, book.position, scene.robot.view.target);
+      book.touchable = book.dynamic || scene.physics.is_touchable(book.position, scene.robot.view.target);
       const int width = std::max(4, static_cast<int>(std::lround(book.label_size[0] * ppm)));
       const int height = std::max(4, static_cast<int>(std::lround(book.label_size[1] * ppm)));
       placements.push_back(atlas.add(printer.print(book.label_lines, book.font, width, height, book.label_brightness)));
@@ -208,7 +258,7 @@ static std::string world_mjcf_text(const SceneDescription& scene, const World& w
   // ones never touch each other)
   std::size_t free_books = 0;
   for (const GeneratedBook& book : world.library.books) free_books += book.dynamic && !book.flags.missing ? 1 : 0;
-  out << "  <size nconmax=\"" << 300 + 6 * free_books << "\" njmax=\"" << 1000 + 14 * free_books << "\"/>\n"
+  out << "  <size nconmax=\"" << 300 + 5 * free_books << "\" njmax=\"" << 800 + 12 * free_books << "\"/>\n"
       << "  <option jacobian=\"sparse\"/>\n"
       << "  <asset>\n"
       << "    <texture name=\"floor\" type=\"2d\" builtin=\"checker\" width=\"256\" height=\"256\" "
@@ -221,9 +271,10 @@ static std::string world_mjcf_text(const SceneDescription& scene, const World& w
   for (size_t i = 0; i < scene.lights.size(); ++i) write_light(out, scene.lights[i], i);
   if (scene.has_shelf) write_shelf(out, scene);
   if (scene.library) {
-    for (const auto& placed : scene.library->bookcases()) write_bookcase(out, *placed.bookcase);
+    for (const auto& placed : scene.library->bookcases()) write_bookcase(out, *placed.bookcase, world, placements);
     for (std::size_t i = 0; i < world.library.books.size(); ++i) {
-      if (!world.library.books[i].flags.missing) write_book(out, world.library.books[i], placements[i].page);
+      const GeneratedBook& book = world.library.books[i];
+      if (book.dynamic && !book.flags.missing) write_free_book(out, book, placements[i].page);
     }
   }
   out << "  </worldbody>\n"

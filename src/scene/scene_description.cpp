@@ -143,10 +143,12 @@ Light read_light(const YamlFields& fields) {
 }
 
 PhysicsSettings read_physics(const YamlFields& fields, const std::optional<library::LibraryDescription>& library) {
-  fields.allow_only({"dynamic", "dynamic_radius"});
+  fields.allow_only({"dynamic", "dynamic_radius", "collision_radius"});
   PhysicsSettings physics;
   physics.dynamic_radius = fields.number("dynamic_radius", physics.dynamic_radius);
   fields.check_range("dynamic_radius", physics.dynamic_radius, 0.0, 1e9);
+  physics.collision_radius = fields.number("collision_radius", physics.collision_radius);
+  fields.check_range("collision_radius", physics.collision_radius, 0.0, 1e9);
   if (!fields.has("dynamic")) return physics;
   const YAML::Node dynamic = fields.node()["dynamic"];
   if (dynamic.IsScalar() && (dynamic.Scalar() == "all" || dynamic.Scalar() == "none")) {
@@ -207,6 +209,11 @@ bool PhysicsSettings::is_dynamic(const std::string& bookcase, const std::array<d
       all_dynamic || std::find(dynamic_bookcases.begin(), dynamic_bookcases.end(), bookcase) != dynamic_bookcases.end();
   const double dx = position[0] - view_target[0], dy = position[1] - view_target[1], dz = position[2] - view_target[2];
   return listed && std::sqrt(dx * dx + dy * dy + dz * dz) <= dynamic_radius;
+}
+
+bool PhysicsSettings::is_touchable(const std::array<double, 3>& position, const std::array<double, 3>& view_target) const {
+  const double dx = position[0] - view_target[0], dy = position[1] - view_target[1], dz = position[2] - view_target[2];
+  return std::sqrt(dx * dx + dy * dy + dz * dz) <= collision_radius;
 }
 
 double SceneDescription::board_top(int index) const {

@@ -43,7 +43,7 @@ TEST(SceneCommandTest, WritesALoadableSceneAndItsGroundTruth) {
   EXPECT_LT(summary.at("atlas_pages").get<int>(), 100);  // MuJoCo 2.2.2 renders at most 100 textures
   // MuJoCo loads it from disk, with its included robot and label atlas
   const auto model = sim::Model::from_file(dir.path() / "a" / "scene.xml");
-  EXPECT_GT(model->get()->nbody, 300);
+  EXPECT_GT(model->get()->ngeom, 2 * 300);  // a box and a label for every book
   EXPECT_GE(model->get()->ntex, 1);
   const nlohmann::json manifest = nlohmann::json::parse(slurp(dir.path() / "a" / "manifest.json"));
   EXPECT_EQ(manifest.at("books").size(), summary.at("books").get<std::size_t>());

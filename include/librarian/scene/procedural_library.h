@@ -84,6 +84,7 @@ struct GeneratedBook {
   double mass = 0.0;
   double friction = 0.5;
   bool dynamic = true;        ///< a free body, or welded to its shelf
+  bool touchable = true;      ///< false: welded and visual only, nothing collides with it
   BookFlags flags;
 };
 

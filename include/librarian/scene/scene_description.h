@@ -78,8 +78,12 @@ struct PhysicsSettings {
   bool all_dynamic = true;
   std::vector<std::string> dynamic_bookcases;  ///< used when not all_dynamic
   double dynamic_radius = 1e9;                 ///< m
+  /// Welded books farther than this from the view target cannot be touched at all (visual
+  /// only): MuJoCo 2.2.2 checks every moving geom against every static one each step.
+  double collision_radius = 1.5;               ///< m
   bool is_dynamic(const std::string& bookcase, const std::array<double, 3>& position,
                   const std::array<double, 3>& view_target) const;
+  bool is_touchable(const std::array<double, 3>& position, const std::array<double, 3>& view_target) const;
 };
 
 /// A whole scene as read from YAML.
