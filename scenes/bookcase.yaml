@@ -6,14 +6,7 @@ robot:
   view:
     target: [1.19, 0.0, 0.93]     # labels on the middle shelf of the middle module
     distance: 0.45
-library:
-  name: one bookcase
-  buildings:
-    - id: main
-      floors:
-        - id: ground
-          bookcases:
-            - {id: A1, pose: [1.2, 0.0, -90]}
+library: libraries/one_bookcase.yaml
 books:
   width: [0.01, 0.08]
   gap_max: 0.004

@@ -1,8 +1,8 @@
-# The UJI-like library floor (scenes/uji_library.yaml: six bookcases of 3 x 7 shelves in two
+# The UJI-like library floor (scenes/libraries/uji.yaml: six bookcases of 3 x 7 shelves in two
 # back-to-back rows), the robot in the south aisle in front of bookcase A2. Books of A2 within
 # 0.8 m of the camera's first view are free; every other book is welded to its shelf.
 name: uji
-library: uji_library.yaml
+library: libraries/uji.yaml
 robot:
   base: [5.0, 1.75, 90]           # facing +y, towards A2's front (y = 3.0)
   view:

@@ -39,7 +39,7 @@ librarian_add_test(sim sim_backend LIBS librarian_sim librarian_controllers)
 librarian_add_test(controllers control_loop LIBS librarian_controllers librarian_hal)
 librarian_add_test(controllers joint_motion LIBS librarian_controllers librarian_sim)
 librarian_add_test(app cli LIBS librarian_app)
-librarian_add_test(app render_command LIBS librarian_app librarian_kinematics librarian_hal nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
+librarian_add_test(app render_command LIBS librarian_app librarian_kinematics librarian_hal librarian_scene nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
 
 # the robot description validates with the tools of its own ecosystem
 add_test(NAME models.check_urdf COMMAND check_urdf ${PROJECT_SOURCE_DIR}/models/pa10.urdf)
@@ -73,3 +73,4 @@ librarian_add_test(scene label_art LIBS librarian_scene opencv_imgproc)
 librarian_add_test(scene manifest LIBS librarian_scene)
 librarian_add_test(sim scene_physics LIBS librarian_sim)
 librarian_add_test(app scene_command LIBS librarian_app librarian_sim nlohmann_json::nlohmann_json)
+librarian_add_test(sim scene_files LIBS librarian_sim librarian_controllers)

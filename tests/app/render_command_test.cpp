@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "librarian/hal/calibration_io.h"
+#include "librarian/scene/mjcf_writer.h"
 #include "support/paths.h"
 #include "support/run_command.h"
 
@@ -114,6 +115,42 @@ TEST(RenderCommandTest, KnownPointProjectsWhereTheCalibrationSaysInBothCameras) 
       EXPECT_NEAR(disparity, intrinsics.K(0, 0) * 0.09 / in_camera.z(), 1.0);
     }
   }
+}
+
+// the manifest's label corners are where the labels appear: a check of the ground truth the
+// vision evaluation scores against
+TEST(RenderCommandTest, LabelsAppearWhereTheGroundTruthPutsThem) {
+  TempDir dir("render_labels");
+  const auto result = run_librarian("render --seed 3 --out " + dir.path().string());
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const nlohmann::json json = nlohmann::json::parse(slurp(dir.path() / "calibration.json"));
+  const hal::StereoCalibration calibration = hal::calibration_from_json(json, "calibration.json");
+  const auto odometry = json.at("capture").at("base_odometry");
+  const Eigen::Isometry3d world_T_base = Eigen::Translation3d(odometry[0].get<double>(), odometry[1].get<double>(), 0.0) *
+                                         Eigen::AngleAxisd(odometry[2].get<double>(), Eigen::Vector3d::UnitZ());
+  const Eigen::Isometry3d camera_T_world =
+      (world_T_base * matrix_pose(json.at("capture").at("base_T_ee")) * calibration.ee_T_left).inverse();
+  cv::Mat gray;
+  cv::cvtColor(cv::imread((dir.path() / "left.png").string()), gray, cv::COLOR_BGR2GRAY);
+
+  const scene::World world = scene::build_world(scene::load_scene_string(scene::default_scene_yaml(), "default"), 3);
+  int visible = 0, bright = 0;
+  for (const scene::GeneratedBook& book : world.library.books) {
+    if (book.flags.missing || book.flags.tilted || book.flags.faded_label) continue;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const auto& c : book.label_corners) centre += Eigen::Vector3d(c[0], c[1], c[2]) / 4.0;
+    const Eigen::Vector2d pixel = calibration.left.project(camera_T_world * centre);
+    if (pixel.x() < 5 || pixel.y() < 5 || pixel.x() > gray.cols - 6 || pixel.y() > gray.rows - 6) continue;
+    ++visible;
+    const double mean = cv::mean(gray(cv::Rect(static_cast<int>(pixel.x()) - 1, static_cast<int>(pixel.y()) - 1, 3, 3)))[0];
+    // paper, or black text printed on it
+    const cv::Rect around(static_cast<int>(pixel.x()) - 4, static_cast<int>(pixel.y()) - 4, 9, 9);
+    double low = 0, high = 0;
+    cv::minMaxLoc(gray(around), &low, &high);
+    bright += (high > 150 || mean > 150) ? 1 : 0;
+  }
+  EXPECT_GE(visible, 8);
+  EXPECT_GE(bright, visible * 9 / 10) << bright << " of " << visible << " labels found where the manifest says";
 }
 
 TEST(RenderCommandTest, BadInputExitsWithTwoAndKeepsEarlierOutput) {

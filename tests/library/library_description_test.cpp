@@ -79,7 +79,7 @@ TEST(LibraryDescriptionTest, ErrorsNameTheKeyAndLine) {
 }
 
 TEST(LibraryDescriptionTest, TheUjiLibraryFileLoads) {
-  const LibraryDescription library = load_library_file(testing::source_dir() / "scenes/uji_library.yaml");
+  const LibraryDescription library = load_library_file(testing::source_dir() / "scenes/libraries/uji.yaml");
   EXPECT_GE(library.bookcases().size(), 4u);
   for (const auto& placed : library.bookcases()) {
     EXPECT_EQ(placed.bookcase->modules, 3);
