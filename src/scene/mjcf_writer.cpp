@@ -258,7 +258,7 @@ static std::string world_mjcf_text(const SceneDescription& scene, const World& w
   // ones never touch each other)
   std::size_t free_books = 0;
   for (const GeneratedBook& book : world.library.books) free_books += book.dynamic && !book.flags.missing ? 1 : 0;
-  out << "  <size nconmax=\"" << 300 + 5 * free_books << "\" njmax=\"" << 800 + 12 * free_books << "\"/>\n"
+  out << "  <size nconmax=\"" << 300 + 6 * free_books << "\" njmax=\"" << 800 + 13 * free_books << "\"/>\n"
       << "  <option jacobian=\"sparse\"/>\n"
       << "  <asset>\n"
       << "    <texture name=\"floor\" type=\"2d\" builtin=\"checker\" width=\"256\" height=\"256\" "

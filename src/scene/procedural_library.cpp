@@ -14,7 +14,7 @@ namespace {
 constexpr double kDegree = M_PI / 180.0;
 constexpr double kSpineInset = 0.01;    // spines stand 1 cm behind the bookcase's front edge
 constexpr double kLabelStandoff = 3e-4;  // label art floats this far in front of the spine
-constexpr double kRestClearance = 5e-4;  // books start this far above the board and settle
+constexpr double kRestClearance = 0.0;  // books start on the board: no drop, no burst of contacts
 
 using Vec3 = std::array<double, 3>;
 
