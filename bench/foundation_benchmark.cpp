@@ -12,16 +12,12 @@
 namespace librarian {
 namespace {
 
-scene::SceneDescription default_scene() {
-  return scene::load_scene_string(scene::default_scene_yaml(), "default");
-}
-
 // the robot before a plain shelf: the robot model's own cost
 scene::SceneDescription plain_scene() { return scene::load_scene_file(LIBRARIAN_SOURCE_DIR "/scenes/plain_shelf.yaml"); }
 
 void BM_RenderStereoPair(benchmark::State& state) {
   sim::SimBackendOptions options;
-  options.scene = default_scene();
+  options.scene = plain_scene();
   options.gl = sim::GlBackend::osmesa;
   hal::Robot robot = sim::make_sim_robot(std::make_shared<sim::SimSession>(std::move(options)));
   robot.start();
@@ -33,7 +29,7 @@ void BM_RenderStereoPair(benchmark::State& state) {
     benchmark::DoNotOptimize(left.data);
   }
   state.counters["pairs_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.SetLabel("640x240, OSMesa");
+  state.SetLabel("640x240, OSMesa, plain shelf");
 }
 BENCHMARK(BM_RenderStereoPair)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -74,3 +74,12 @@ librarian_add_test(scene manifest LIBS librarian_scene)
 librarian_add_test(sim scene_physics LIBS librarian_sim)
 librarian_add_test(app scene_command LIBS librarian_app librarian_sim nlohmann_json::nlohmann_json)
 librarian_add_test(sim scene_files LIBS librarian_sim librarian_controllers)
+
+# a generated scene loads in MuJoCo's own tool, from disk, with its atlases and robot
+add_test(NAME models.generated_scene_setup
+  COMMAND librarian scene --scene ${PROJECT_SOURCE_DIR}/scenes/vision/dim_light.yaml --seed 5
+          --out ${CMAKE_CURRENT_BINARY_DIR}/generated_scene)
+add_test(NAME models.generated_scene_testxml COMMAND mujoco-testxml ${CMAKE_CURRENT_BINARY_DIR}/generated_scene/scene.xml)
+set_tests_properties(models.generated_scene_setup PROPERTIES FIXTURES_SETUP generated_scene LABELS models)
+set_tests_properties(models.generated_scene_testxml PROPERTIES FIXTURES_REQUIRED generated_scene LABELS models
+  PASS_REGULAR_EXPRESSION "Comparison of original and saved model" FAIL_REGULAR_EXPRESSION "Error|error")
