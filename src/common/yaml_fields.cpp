@@ -105,6 +105,18 @@ double YamlFields::number(const std::string& key, double fallback) const {
   return result;
 }
 
+double YamlFields::number_in(const std::string& key, double fallback, double lower, double upper) const {
+  const double value = number(key, fallback);
+  if (has(key)) check_range(key, value, lower, upper);
+  return value;
+}
+
+int YamlFields::integer_in(const std::string& key, int fallback, int lower, int upper) const {
+  const int value = integer(key, fallback);
+  if (has(key)) check_range(key, value, lower, upper);
+  return value;
+}
+
 int YamlFields::integer(const std::string& key, int fallback) const {
   const YAML::Node value = child(key);
   if (!value.IsDefined()) return fallback;

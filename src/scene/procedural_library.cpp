@@ -228,24 +228,16 @@ BookParameters read_book_parameters(const YamlFields& f) {
   range("friction", p.friction_min, p.friction_max, 0.05, 2.0);
   p.width_mode = f.number("width_mode", std::clamp(p.width_mode, p.width_min, p.width_max));
   f.check_range("width_mode", p.width_mode, p.width_min, p.width_max);
-  p.gap_max = f.number("gap_max", p.gap_max);
-  f.check_range("gap_max", p.gap_max, 0.0, 0.05);
-  p.pressed_run_probability = f.number("pressed_run_probability", p.pressed_run_probability);
-  f.check_range("pressed_run_probability", p.pressed_run_probability, 0.0, 1.0);
-  p.pressed_run_length = f.integer("pressed_run_length", p.pressed_run_length);
-  f.check_range("pressed_run_length", p.pressed_run_length, 1, 100);
-  p.tilt_probability = f.number("tilt_probability", p.tilt_probability);
-  f.check_range("tilt_probability", p.tilt_probability, 0.0, 1.0);
+  p.gap_max = f.number_in("gap_max", p.gap_max, 0.0, 0.05);
+  p.pressed_run_probability = f.number_in("pressed_run_probability", p.pressed_run_probability, 0.0, 1.0);
+  p.pressed_run_length = f.integer_in("pressed_run_length", p.pressed_run_length, 1, 100);
+  p.tilt_probability = f.number_in("tilt_probability", p.tilt_probability, 0.0, 1.0);
   p.tilt_max = f.number("tilt_max", p.tilt_max / kDegree) * kDegree;
   f.check_range("tilt_max", p.tilt_max / kDegree, 0.0, 10.0);
-  p.misplaced_fraction = f.number("misplaced_fraction", p.misplaced_fraction);
-  f.check_range("misplaced_fraction", p.misplaced_fraction, 0.0, 0.5);
-  p.missing_fraction = f.number("missing_fraction", p.missing_fraction);
-  f.check_range("missing_fraction", p.missing_fraction, 0.0, 0.5);
-  p.fill = f.number("fill", p.fill);
-  f.check_range("fill", p.fill, 0.1, 0.99);
-  p.density = f.number("density", p.density);
-  f.check_range("density", p.density, 50.0, 3000.0);
+  p.misplaced_fraction = f.number_in("misplaced_fraction", p.misplaced_fraction, 0.0, 0.5);
+  p.missing_fraction = f.number_in("missing_fraction", p.missing_fraction, 0.0, 0.5);
+  p.fill = f.number_in("fill", p.fill, 0.1, 0.99);
+  p.density = f.number_in("density", p.density, 50.0, 3000.0);
   return p;
 }
 
@@ -253,18 +245,12 @@ LabelParameters read_label_parameters(const YamlFields& f) {
   f.allow_only({"bottom", "jitter", "height", "max_width", "margin", "aged_fraction", "aged_brightness", "fonts",
                 "pixels_per_metre"});
   LabelParameters p;
-  p.bottom = f.number("bottom", p.bottom);
-  f.check_range("bottom", p.bottom, 0.0, 0.3);
-  p.jitter = f.number("jitter", p.jitter);
-  f.check_range("jitter", p.jitter, 0.0, 0.03);
-  p.height = f.number("height", p.height);
-  f.check_range("height", p.height, 0.01, 0.15);
-  p.max_width = f.number("max_width", p.max_width);
-  f.check_range("max_width", p.max_width, 0.005, 0.15);
-  p.margin = f.number("margin", p.margin);
-  f.check_range("margin", p.margin, 0.0, 0.02);
-  p.aged_fraction = f.number("aged_fraction", p.aged_fraction);
-  f.check_range("aged_fraction", p.aged_fraction, 0.0, 1.0);
+  p.bottom = f.number_in("bottom", p.bottom, 0.0, 0.3);
+  p.jitter = f.number_in("jitter", p.jitter, 0.0, 0.03);
+  p.height = f.number_in("height", p.height, 0.01, 0.15);
+  p.max_width = f.number_in("max_width", p.max_width, 0.005, 0.15);
+  p.margin = f.number_in("margin", p.margin, 0.0, 0.02);
+  p.aged_fraction = f.number_in("aged_fraction", p.aged_fraction, 0.0, 1.0);
   const auto aged = f.numbers<2>("aged_brightness", {p.aged_brightness_min, p.aged_brightness_max});
   f.check_range("aged_brightness", aged[0], 0.2, 1.0);
   f.check_range("aged_brightness", aged[1], aged[0], 1.0);
@@ -279,8 +265,7 @@ LabelParameters read_label_parameters(const YamlFields& f) {
       p.fonts.push_back(font.Scalar());
     }
   }
-  p.pixels_per_metre = f.integer("pixels_per_metre", p.pixels_per_metre);
-  f.check_range("pixels_per_metre", p.pixels_per_metre, 500, 10000);
+  p.pixels_per_metre = f.integer_in("pixels_per_metre", p.pixels_per_metre, 500, 10000);
   return p;
 }
 

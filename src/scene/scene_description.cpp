@@ -39,10 +39,8 @@ std::array<double, 3> read_color(const YamlFields& fields, const std::array<doub
 CameraSettings read_camera(const YamlFields& fields) {
   fields.allow_only({"width", "height"});
   CameraSettings camera;
-  camera.width = fields.integer("width", camera.width);
-  camera.height = fields.integer("height", camera.height);
-  fields.check_range("width", camera.width, 16, 4096);
-  fields.check_range("height", camera.height, 16, 4096);
+  camera.width = fields.integer_in("width", camera.width, 16, 4096);
+  camera.height = fields.integer_in("height", camera.height, 16, 4096);
   return camera;
 }
 
@@ -52,13 +50,11 @@ RobotStart read_robot(const YamlFields& fields) {
   const auto base = fields.numbers<3>("base", {0.0, 0.0, 0.0});
   robot.base = {base[0], base[1], base[2] * kDegree};
   robot.arm = degrees_to_radians(fields.numbers<7>("arm", {0, 30, 0, 70, 0, 60, 0}));
-  robot.gripper_width = fields.number("gripper_width", robot.gripper_width);
-  fields.check_range("gripper_width", robot.gripper_width, 0.0, 0.1);
+  robot.gripper_width = fields.number_in("gripper_width", robot.gripper_width, 0.0, 0.1);
   const YamlFields view = fields.mapping("view");
   view.allow_only({"target", "distance"});
   robot.view.target = view.numbers<3>("target", robot.view.target);
-  robot.view.distance = view.number("distance", robot.view.distance);
-  view.check_range("distance", robot.view.distance, 0.1, 1.5);
+  robot.view.distance = view.number_in("distance", robot.view.distance, 0.1, 1.5);
   return robot;
 }
 
@@ -98,16 +94,11 @@ Shelf read_shelf(const YamlFields& fields) {
   Shelf shelf;
   shelf.position = fields.numbers<2>("position", shelf.position);
   shelf.yaw = fields.number("yaw", -90.0) * kDegree;
-  shelf.width = fields.number("width", shelf.width);
-  shelf.depth = fields.number("depth", shelf.depth);
-  shelf.height = fields.number("height", shelf.height);
-  shelf.boards = fields.integer("boards", shelf.boards);
-  shelf.board_thickness = fields.number("board_thickness", shelf.board_thickness);
-  fields.check_range("width", shelf.width, 0.2, 5.0);
-  fields.check_range("depth", shelf.depth, 0.1, 1.0);
-  fields.check_range("height", shelf.height, 0.3, 3.0);
-  fields.check_range("boards", shelf.boards, 1, 12);
-  fields.check_range("board_thickness", shelf.board_thickness, 0.005, 0.05);
+  shelf.width = fields.number_in("width", shelf.width, 0.2, 5.0);
+  shelf.depth = fields.number_in("depth", shelf.depth, 0.1, 1.0);
+  shelf.height = fields.number_in("height", shelf.height, 0.3, 3.0);
+  shelf.boards = fields.integer_in("boards", shelf.boards, 1, 12);
+  shelf.board_thickness = fields.number_in("board_thickness", shelf.board_thickness, 0.005, 0.05);
   if ((shelf.height - kPlinth) / shelf.boards < 0.1) {
     fields.fail("boards", "boards closer than 0.1 m apart leave no room for anything");
   }
@@ -133,10 +124,8 @@ Light read_light(const YamlFields& fields) {
   light.direction = fields.numbers<3>("direction", light.direction);
   const auto& d = light.direction;
   if (std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) < 1e-9) fields.fail("direction", "is zero");
-  light.diffuse = fields.number("diffuse", light.diffuse);
-  light.ambient = fields.number("ambient", light.ambient);
-  fields.check_range("diffuse", light.diffuse, 0.0, 1.0);
-  fields.check_range("ambient", light.ambient, 0.0, 1.0);
+  light.diffuse = fields.number_in("diffuse", light.diffuse, 0.0, 1.0);
+  light.ambient = fields.number_in("ambient", light.ambient, 0.0, 1.0);
   light.directional = fields.boolean("directional", light.directional);
   light.cast_shadow = fields.boolean("cast_shadow", light.cast_shadow);
   return light;
@@ -145,10 +134,8 @@ Light read_light(const YamlFields& fields) {
 PhysicsSettings read_physics(const YamlFields& fields, const std::optional<library::LibraryDescription>& library) {
   fields.allow_only({"dynamic", "dynamic_radius", "collision_radius"});
   PhysicsSettings physics;
-  physics.dynamic_radius = fields.number("dynamic_radius", physics.dynamic_radius);
-  fields.check_range("dynamic_radius", physics.dynamic_radius, 0.0, 1e9);
-  physics.collision_radius = fields.number("collision_radius", physics.collision_radius);
-  fields.check_range("collision_radius", physics.collision_radius, 0.0, 1e9);
+  physics.dynamic_radius = fields.number_in("dynamic_radius", physics.dynamic_radius, 0.0, 1e9);
+  physics.collision_radius = fields.number_in("collision_radius", physics.collision_radius, 0.0, 1e9);
   if (!fields.has("dynamic")) return physics;
   const YAML::Node dynamic = fields.node()["dynamic"];
   if (dynamic.IsScalar() && (dynamic.Scalar() == "all" || dynamic.Scalar() == "none")) {

@@ -35,13 +35,6 @@ lights:
 )";
 const Eigen::Vector3d kMarkerCentre(1.21, 0.0, 0.868 + 0.03);
 
-std::string slurp(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 Eigen::Isometry3d matrix_pose(const nlohmann::json& rows) {
   Eigen::Isometry3d pose;
   for (int r = 0; r < 4; ++r)
@@ -90,7 +83,7 @@ TEST(RenderCommandTest, KnownPointProjectsWhereTheCalibrationSaysInBothCameras) 
   const auto result = run_librarian("render --scene " + scene.string() + " --out " + dir.path().string());
   ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
 
-  const nlohmann::json json = nlohmann::json::parse(slurp(dir.path() / "calibration.json"));
+  const nlohmann::json json = nlohmann::json::parse(testing::read_file(dir.path() / "calibration.json"));
   const hal::StereoCalibration calibration = hal::calibration_from_json(json, "calibration.json");
   // where the robot was: base odometry and its own forward kinematics at capture
   const auto odometry = json.at("capture").at("base_odometry");
@@ -123,7 +116,7 @@ TEST(RenderCommandTest, LabelsAppearWhereTheGroundTruthPutsThem) {
   TempDir dir("render_labels");
   const auto result = run_librarian("render --seed 3 --out " + dir.path().string());
   ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
-  const nlohmann::json json = nlohmann::json::parse(slurp(dir.path() / "calibration.json"));
+  const nlohmann::json json = nlohmann::json::parse(testing::read_file(dir.path() / "calibration.json"));
   const hal::StereoCalibration calibration = hal::calibration_from_json(json, "calibration.json");
   const auto odometry = json.at("capture").at("base_odometry");
   const Eigen::Isometry3d world_T_base = Eigen::Translation3d(odometry[0].get<double>(), odometry[1].get<double>(), 0.0) *
@@ -194,7 +187,7 @@ TEST(RenderCommandTest, BadInputExitsWithTwoAndKeepsEarlierOutput) {
   EXPECT_EQ(directory.exit_code, 2);
   EXPECT_THAT(directory.stderr_text, HasSubstr("is a folder"));
 
-  EXPECT_EQ(slurp(out / "left.png"), "earlier result");
+  EXPECT_EQ(testing::read_file(out / "left.png"), "earlier result");
   EXPECT_FALSE(std::filesystem::exists(out / "right.png"));
 }
 

@@ -27,13 +27,6 @@ library:
             - {id: S1, pose: [1.2, 0.0, -90], modules: 1, shelves: 3, height: 0.9}
 )";
 
-std::string slurp(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 TEST(SceneCommandTest, WritesALoadableSceneAndItsGroundTruth) {
   TempDir dir("scene_cmd");
   const auto result = run_librarian("scene --seed 4 --out " + (dir.path() / "a").string());
@@ -45,7 +38,7 @@ TEST(SceneCommandTest, WritesALoadableSceneAndItsGroundTruth) {
   const auto model = sim::Model::from_file(dir.path() / "a" / "scene.xml");
   EXPECT_GT(model->get()->ngeom, 2 * 300);  // a box and a label for every book
   EXPECT_GE(model->get()->ntex, 1);
-  const nlohmann::json manifest = nlohmann::json::parse(slurp(dir.path() / "a" / "manifest.json"));
+  const nlohmann::json manifest = nlohmann::json::parse(testing::read_file(dir.path() / "a" / "manifest.json"));
   EXPECT_EQ(manifest.at("books").size(), summary.at("books").get<std::size_t>());
 }
 
@@ -56,9 +49,9 @@ TEST(SceneCommandTest, SameSeedGivesByteIdenticalFiles) {
   for (const char* name : {"a", "b"}) generate_scene(scene, 9, dir.path() / name);
   generate_scene(scene, 10, dir.path() / "c");
   for (const char* file : {"scene.xml", "manifest.json", "labels0.png", "librarian_robot.xml"}) {
-    EXPECT_EQ(slurp(dir.path() / "a" / file), slurp(dir.path() / "b" / file)) << file;
+    EXPECT_EQ(testing::read_file(dir.path() / "a" / file), testing::read_file(dir.path() / "b" / file)) << file;
   }
-  EXPECT_NE(slurp(dir.path() / "a" / "manifest.json"), slurp(dir.path() / "c" / "manifest.json"));
+  EXPECT_NE(testing::read_file(dir.path() / "a" / "manifest.json"), testing::read_file(dir.path() / "c" / "manifest.json"));
 }
 
 TEST(SceneCommandTest, BadSceneFilesNameTheFileKeyAndLine) {

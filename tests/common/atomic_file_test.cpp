@@ -11,20 +11,13 @@
 namespace librarian {
 namespace {
 
-std::string read_all(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 TEST(AtomicFileTest, WritesAndReplacesWholeFiles) {
   testing::TempDir dir("atomic");
   const auto path = dir.path() / "sub" / "out.txt";
   write_file_atomically(path, "first");
-  EXPECT_EQ(read_all(path), "first");
+  EXPECT_EQ(testing::read_file(path), "first");
   write_file_atomically(path, "second, longer");
-  EXPECT_EQ(read_all(path), "second, longer");
+  EXPECT_EQ(testing::read_file(path), "second, longer");
   EXPECT_FALSE(std::filesystem::exists(path.string() + ".partial"));
 }
 
@@ -35,7 +28,7 @@ TEST(AtomicFileTest, FailureLeavesTheOldFileIntact) {
   // a folder where the temporary file would go makes the write fail
   std::filesystem::create_directories(path.string() + ".partial");
   EXPECT_THROW(write_file_atomically(path, "lost"), RuntimeError);
-  EXPECT_EQ(read_all(path), "kept");
+  EXPECT_EQ(testing::read_file(path), "kept");
 }
 
 TEST(AtomicFileTest, ASetIsReplacedWholeOrNotAtAll) {
@@ -45,13 +38,13 @@ TEST(AtomicFileTest, ASetIsReplacedWholeOrNotAtAll) {
   // the last file of the new set cannot be written: none of the set changes
   std::filesystem::create_directories(c.string() + ".partial");
   EXPECT_THROW(write_files_atomically({{a, "new a"}, {b, "new b"}, {c, "new c"}}), RuntimeError);
-  EXPECT_EQ(read_all(a), "old a");
-  EXPECT_EQ(read_all(b), "old b");
-  EXPECT_EQ(read_all(c), "old c");
+  EXPECT_EQ(testing::read_file(a), "old a");
+  EXPECT_EQ(testing::read_file(b), "old b");
+  EXPECT_EQ(testing::read_file(c), "old c");
   EXPECT_FALSE(std::filesystem::exists(a.string() + ".partial"));
   std::filesystem::remove(c.string() + ".partial");
   write_files_atomically({{a, "new a"}, {b, "new b"}, {c, "new c"}});
-  EXPECT_EQ(read_all(c), "new c");
+  EXPECT_EQ(testing::read_file(c), "new c");
 }
 
 }  // namespace

@@ -9,6 +9,9 @@ namespace librarian::testing {
 inline std::filesystem::path source_dir() { return LIBRARIAN_SOURCE_DIR; }
 inline std::filesystem::path librarian_binary() { return LIBRARIAN_BINARY; }
 
+/// The whole contents of a file (empty when it cannot be read).
+std::string read_file(const std::filesystem::path& path);
+
 /// A fresh, empty folder under the system's temporary folder, removed with the object.
 class TempDir {
  public:

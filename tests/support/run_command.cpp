@@ -16,12 +16,6 @@ std::string quoted(const std::string& text) {
   return out + "'";
 }
 
-std::string slurp(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 }  // namespace
 
 CommandResult run_librarian(const std::string& arguments, const std::string& environment,
@@ -35,8 +29,8 @@ CommandResult run_librarian(const std::string& arguments, const std::string& env
   const int status = std::system(command.c_str());
   CommandResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.stdout_text = slurp(out);
-  result.stderr_text = slurp(err);
+  result.stdout_text = read_file(out);
+  result.stderr_text = read_file(err);
   return result;
 }
 

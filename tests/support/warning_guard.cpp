@@ -69,9 +69,19 @@ void install_warning_guard() {
 
 #include <unistd.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "support/paths.h"
 
 namespace librarian::testing {
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
 
 TempDir::TempDir(const std::string& tag) {
   path_ = std::filesystem::temp_directory_path() /
