@@ -132,6 +132,16 @@ std::string YamlFields::text(const std::string& key, const std::string& fallback
   return value.Scalar();
 }
 
+std::string YamlFields::plain_name(const std::string& key, const std::string& fallback) const {
+  const std::string name = text(key, fallback);
+  if (name.empty()) fail(key, "is required");
+  for (char c : name) {
+    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+    if (!plain) fail(key, "'" + name + "' may hold only letters, digits, '_' and '-'");
+  }
+  return name;
+}
+
 bool YamlFields::boolean(const std::string& key, bool fallback) const {
   const YAML::Node value = child(key);
   if (!value.IsDefined()) return fallback;

@@ -31,12 +31,15 @@ class Parser {
     while (true) {
       skip_spaces();
       if (at_end()) break;
+      if (after_year_ && peek() == '.' && is_letter(peek(1))) fail("a cutter cannot follow the year");
       if (starts_cutter()) {
         cutter(number);
       } else if (is_digit(peek())) {
         date_or_year(number);
       } else if (is_letter(peek())) {
         extra(number);
+      } else if (peek() == '.' && pos_ + 1 == text_.size()) {
+        ++pos_;  // a final period, as some catalogues print it
       } else {
         fail(std::string("unexpected character '") + peek() + "'");
       }
@@ -84,6 +87,7 @@ class Parser {
   // a cutter starts with an optional period and a letter followed by a digit; a lowercase
   // letter only counts after a period ("v3" is a volume, ".c15" a cutter)
   bool starts_cutter() const {
+    if (after_year_) return false;  // past the year only parts follow ("V3" is volume 3)
     if (peek() == '.') return is_letter(peek(1)) && is_digit(peek(2));
     return is_upper(peek()) && is_digit(peek(1));
   }
@@ -116,7 +120,8 @@ class Parser {
     std::string run = digits();
     std::string suffix;
     while (is_lower(peek())) suffix += text_[pos_++];
-    const bool ordinal = suffix == "st" || suffix == "nd" || suffix == "rd" || suffix == "th";
+    // LC writes 2d and 3d as well as 2nd and 3rd
+    const bool ordinal = run.size() <= 3 && (suffix == "st" || suffix == "nd" || suffix == "rd" || suffix == "th" || suffix == "d");
     if (!number.year.empty() || !number.extras.empty()) fail_at("unexpected number " + run + suffix, start);
     // a date before the first cutter belongs to the class part
     if (number.cutters.empty() && number.class_date.empty() && (ordinal || cutter_follows(pos_))) {
@@ -128,12 +133,18 @@ class Parser {
     if (run.size() != 4) fail_at("a year has four digits, got '" + run + "'", start);
     if (suffix.size() > 1) fail_at("a year may end in one letter, got '" + suffix + "'", start + 4);
     number.year = run + suffix;
+    after_year_ = true;
   }
 
   void extra(CallNumber& number) {
     const std::size_t start = pos_;
     ExtraPart part;
     while (is_letter(peek())) part.word += lower(text_[pos_++]);
+    constexpr std::string_view kParts[] = {"v", "vol", "c", "cop", "copy", "pt", "no", "nos", "suppl", "bk",
+                                           "ser", "ed", "t", "fasc", "index", "atlas", "disc", "ref"};
+    if (std::find(std::begin(kParts), std::end(kParts), part.word) == std::end(kParts)) {
+      fail_at("'" + part.word + "' is not a call-number part (v., c., pt., no., suppl., ...)", start);
+    }
     if (peek() == '.') ++pos_;
     skip_spaces();
     if (is_digit(peek())) {
@@ -141,12 +152,12 @@ class Parser {
       if (run.size() > 9) fail_at("number in '" + part.word + "' is too long", start);
       part.number = std::stol(run);
     }
-    if (part.word.size() > 12) fail_at("'" + part.word + "' is not a call-number part", start);
     number.extras.push_back(std::move(part));
   }
 
   std::string_view text_;
   std::size_t pos_ = 0;
+  bool after_year_ = false;
 };
 
 std::string_view trim_zeros(std::string_view digits) {

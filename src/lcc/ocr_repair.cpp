@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <queue>
+#include <string_view>
 
 namespace librarian::lcc {
 namespace {
@@ -39,9 +40,22 @@ std::vector<Option> options_at(std::string_view read, std::size_t i,
   }
   const char c = read[i];
   if (unreadable(c)) {
-    for (char d = '0'; d <= '9'; ++d) options.push_back({d, settings.unknown_cost});
-    for (char l = 'A'; l <= 'Z'; ++l) options.push_back({l, settings.unknown_cost});
-    options.push_back({'.', settings.unknown_cost});
+    // what the neighbours are says what the character can be: after a period a cutter
+    // letter, next to digits a digit, next to letters a letter; anything when nothing tells
+    const auto known = [&](std::size_t j) { return j < read.size() && !unreadable(read[j]) ? read[j] : '\0'; };
+    const char before = i > 0 ? known(i - 1) : '\0', after = known(i + 1);
+    // a neighbour that is itself a likely misread digit (I for 1, O for 0, ...) counts as one
+    const auto digit = [](char x) { return (x >= '0' && x <= '9') || std::string_view("IlOSBZ").find(x) != std::string_view::npos; };
+    const auto letter = [](char x) { return (x >= 'A' && x <= 'Z') || (x >= 'a' && x <= 'z'); };
+    const bool letters = before == '.' || letter(before) || letter(after) || (!digit(before) && !digit(after));
+    const bool digits = before != '.' && (digit(before) || digit(after) || !letter(before));
+    if (digits) {
+      for (char d = '0'; d <= '9'; ++d) options.push_back({d, settings.unknown_cost});
+    }
+    if (letters) {
+      for (char l = 'A'; l <= 'Z'; ++l) options.push_back({l, settings.unknown_cost});
+    }
+    if (before != '.' && after != '.') options.push_back({'.', settings.unknown_cost});
     return options;
   }
   options.push_back({c, 0.0});

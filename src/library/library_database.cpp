@@ -149,6 +149,7 @@ LibraryDatabase LibraryDatabase::create(const std::filesystem::path& path, const
   LibraryDatabase db(handle, path);
   try {
     db.execute("PRAGMA foreign_keys = ON");
+    sqlite3_busy_timeout(handle, 5000);
     Transaction transaction(db);
     db.execute(kSchema);
     Statement meta(db.db_, "INSERT INTO meta(key, value) VALUES(?, ?)", db.path_);
@@ -201,12 +202,19 @@ LibraryDatabase LibraryDatabase::open(const std::filesystem::path& path) {
     throw InputError(path.string() + ": not an SQLite database, or a corrupt one (" + sqlite3_errstr(error) + ")");
   }
   if (schema != kSchemaName) throw InputError(path.string() + ": an SQLite file, but not a librarian library database");
+  Statement version(handle, "SELECT value FROM meta WHERE key = 'version'", db.path_);
+  if (!version.step() || column_text(version.statement, 0) != kSchemaVersion) {
+    throw InputError(path.string() + ": library database of another schema version (this program reads version " +
+                     kSchemaVersion + ")");
+  }
   Statement quick_check(handle, "PRAGMA quick_check", db.path_);
   if (!quick_check.step() || column_text(quick_check.statement, 0) != "ok") {
     throw InputError(path.string() + ": the library database is corrupt (quick_check: " +
                      column_text(quick_check.statement, 0) + ")");
   }
   db.execute("PRAGMA foreign_keys = ON");
+  // another process writing: wait for it rather than fail at once
+  sqlite3_busy_timeout(handle, 5000);
   return db;
 }
 
@@ -308,8 +316,16 @@ void LibraryDatabase::record_observations(const std::vector<Observation>& observ
                    "INSERT INTO observations(bookcase, module, shelf, call_number, shelf_key, seen_at) "
                    "VALUES(?, ?, ?, ?, ?, ?)",
                    path_);
+  Statement size(db_, "SELECT modules, shelves FROM bookcases WHERE id = ?", path_);
   for (const Observation& o : observations) {
-    if (!has_bookcase(o.bookcase)) throw InputError(path_.string() + ": observation of unknown bookcase '" + o.bookcase + "'");
+    size.bind(1, o.bookcase);
+    if (!size.step()) throw InputError(path_.string() + ": observation of unknown bookcase '" + o.bookcase + "'");
+    const int modules = sqlite3_column_int(size.statement, 0), shelves = sqlite3_column_int(size.statement, 1);
+    sqlite3_reset(size.statement);
+    if (o.module < 0 || o.module >= modules || o.shelf < 0 || o.shelf >= shelves) {
+      throw InputError(path_.string() + ": bookcase '" + o.bookcase + "' has no module " + std::to_string(o.module) +
+                       ", shelf " + std::to_string(o.shelf));
+    }
     const lcc::CallNumber number = lcc::parse_or_throw(o.call_number);
     insert.bind(1, o.bookcase).bind(2, o.module).bind(3, o.shelf).bind(4, number.canonical());
     insert.bind(5, lcc::shelf_key(number)).bind(6, o.seen_at);

@@ -21,8 +21,7 @@ Bookcase read_bookcase(const YamlFields& f) {
   f.allow_only({"id", "pose", "modules", "shelves", "module_width", "depth", "height", "board_thickness",
                 "side_thickness", "plinth", "first_call_number"});
   Bookcase b;
-  b.id = f.text("id", "");
-  if (b.id.empty()) f.fail("id", "is required");
+  b.id = f.plain_name("id", "");
   if (!f.has("pose")) f.fail("pose", "is required ([x, y, yaw in degrees])");
   const auto pose = f.numbers<3>("pose", {0, 0, 0});
   b.pose = {pose[0], pose[1], pose[2] * kDegree};

@@ -41,9 +41,10 @@ class Drawer {
     std::discrete_distribution<std::size_t> pick(weights_.begin(), weights_.end());
     return kClasses[pick(rng_)].letters;
   }
+  // digits of a cutter or decimal: real ones neither start nor end with 0
   std::string digits(int count) {
     std::string d;
-    for (int i = 0; i < count; ++i) d += static_cast<char>('0' + integer(i == 0 ? 1 : 0, 9));
+    for (int i = 0; i < count; ++i) d += static_cast<char>('0' + integer(i == 0 || i == count - 1 ? 1 : 0, 9));
     return d;
   }
   std::string title() {

@@ -217,16 +217,24 @@ World build_world(const SceneDescription& scene, std::uint64_t seed) {
   World world;
   std::vector<AtlasPlacement> placements;
   if (scene.library) {
-    world.library = generate_books(*scene.library, scene.books, scene.labels, seed);
+    try {
+      world.library = generate_books(*scene.library, scene.books, scene.labels, seed);
+    } catch (const InputError& e) {
+      throw InputError(scene.source + ": " + e.what());
+    }
     LabelPrinter printer;
     Atlas atlas;
     const double ppm = scene.labels.pixels_per_metre;
     for (GeneratedBook& book : world.library.books) {
-      book.dynamic = scene.physics.is_dynamic(book.bookcase, book.position, scene.robot.view.target);
-      book.touchable = book.dynamic || scene.physics.is_touchable(book.position, scene.robot.view.target);
+      book.dynamic = !book.flags.missing && scene.physics.is_dynamic(book.bookcase, book.position, scene.robot.view.target);
+      book.touchable = book.dynamic || (!book.flags.missing && scene.physics.is_touchable(book.position, scene.robot.view.target));
       const int width = std::max(4, static_cast<int>(std::lround(book.label_size[0] * ppm)));
       const int height = std::max(4, static_cast<int>(std::lround(book.label_size[1] * ppm)));
-      placements.push_back(atlas.add(printer.print(book.label_lines, book.font, width, height, book.label_brightness)));
+      try {
+        placements.push_back(atlas.add(printer.print(book.label_lines, book.font, width, height, book.label_brightness)));
+      } catch (const InputError& e) {
+        throw InputError(scene.source + ": labels: " + e.what());
+      }
     }
     for (std::size_t page = 0; page < atlas.pages().size(); ++page) {
       std::vector<unsigned char> png;

@@ -43,7 +43,9 @@ class Draw {
   bool chance(double p) { return uniform(0.0, 1.0) < p; }
   int integer(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng_); }
   double triangular(double lo, double mode, double hi) {
-    const std::array<double, 3> x{lo, std::clamp(mode, lo, hi), hi};
+    // equal bounds would make a distribution of zero width (NaN); mode at a bound is fine
+    if (hi - lo < 1e-9) return lo;
+    const std::array<double, 3> x{lo, std::clamp(mode, lo + 1e-12, hi - 1e-12), hi};
     const std::array<double, 3> w{0.0, 1.0, 0.0};
     std::piecewise_linear_distribution<double> d(x.begin(), x.end(), w.begin());
     return d(rng_);
@@ -80,7 +82,7 @@ std::vector<Slot> fill_shelves(const library::LibraryDescription& library, const
     const double max_height = std::min(p.height_max, b.shelf_clearance() - 0.01);
     const double max_depth = std::min(p.depth_max, b.depth - b.board_thickness - kSpineInset - 0.005);
     if (max_height < p.height_min || max_depth < p.depth_min) {
-      throw InputError(library.source + ": bookcase '" + b.id + "' has shelves too low or too shallow for the books");
+      throw InputError("library: bookcase '" + b.id + "' has shelves too low or too shallow for the books (books.height, books.depth)");
     }
     for (int module = 0; module < b.modules; ++module) {
       for (int shelf = 0; shelf < b.shelves; ++shelf) {
@@ -110,7 +112,7 @@ std::vector<Slot> fill_shelves(const library::LibraryDescription& library, const
           if (pressed_left > 0) --pressed_left;
         }
         if (slot == 0) {
-          throw InputError(library.source + ": bookcase '" + b.id + "' module " + std::to_string(module) +
+          throw InputError("library: bookcase '" + b.id + "' module " + std::to_string(module) +
                            " is too narrow for a single book");
         }
       }
@@ -122,9 +124,14 @@ std::vector<Slot> fill_shelves(const library::LibraryDescription& library, const
 void place_label(GeneratedBook& book, const LabelParameters& labels, Draw& draw) {
   const double w = book.size[0], d = book.size[1], h = book.size[2];
   const double width = std::max(0.004, std::min(labels.max_width, w - 2 * labels.margin));
-  const double height = std::min(labels.height, h - labels.bottom - 0.01);
-  const double lateral = std::clamp(draw.uniform(-labels.jitter, labels.jitter) / 2, -(w - width) / 2, (w - width) / 2);
+  const double lateral = std::clamp(draw.uniform(-labels.jitter, labels.jitter), -(w - width) / 2, (w - width) / 2);
   const double bottom = std::max(0.002, labels.bottom + draw.uniform(-labels.jitter, labels.jitter));
+  // the label stays on the spine, 5 mm below its top
+  const double height = std::min(labels.height, h - bottom - 0.005);
+  if (height < 0.008) {
+    throw InputError("labels.bottom (" + std::to_string(labels.bottom) + " m) leaves no room for a label on a book " +
+                     std::to_string(h) + " m tall");
+  }
   book.label_size = {width, height};
   book.label_centre_in_book = {lateral, -d / 2 - kLabelStandoff, -h / 2 + bottom + height / 2};
 }
@@ -133,7 +140,7 @@ void place_label(GeneratedBook& book, const LabelParameters& labels, Draw& draw)
 
 GeneratedLibrary generate_books(const library::LibraryDescription& library, const BookParameters& params,
                                 const LabelParameters& labels, std::uint64_t seed) {
-  if (labels.fonts.empty()) throw InputError(library.source + ": labels.fonts is empty");
+  if (labels.fonts.empty()) throw InputError("labels.fonts is empty");
   Draw draw(seed);
   const std::vector<Slot> slots = fill_shelves(library, params, draw);
   const std::vector<CollectionItem> collection = generate_collection(slots.size(), seed * 7919 + 17);
@@ -172,11 +179,13 @@ GeneratedLibrary generate_books(const library::LibraryDescription& library, cons
 
   // misplaced books: pairs swapped across at least ten places
   const std::size_t n = result.books.size();
+  // each book is swapped at most once, so a flagged book is never back in its own place
   const auto swaps = static_cast<std::size_t>(std::lround(n * params.misplaced_fraction / 2.0));
-  for (std::size_t k = 0; k < swaps && n > 20; ++k) {
+  for (std::size_t k = 0, tries = 0; k < swaps && n > 20 && tries < 100 * swaps; ++tries) {
     const auto a = static_cast<std::size_t>(draw.integer(0, static_cast<int>(n) - 1));
-    auto b = static_cast<std::size_t>(draw.integer(0, static_cast<int>(n) - 1));
-    if (a == b || (a > b ? a - b : b - a) < 10) b = (a + n / 2) % n;
+    const auto b = static_cast<std::size_t>(draw.integer(0, static_cast<int>(n) - 1));
+    if ((a > b ? a - b : b - a) < 10 || result.books[a].flags.misplaced || result.books[b].flags.misplaced) continue;
+    ++k;
     GeneratedBook& x = result.books[a];
     GeneratedBook& y = result.books[b];
     std::swap(x.call_number, y.call_number);

@@ -13,17 +13,6 @@ namespace {
 constexpr double kDegree = M_PI / 180.0;
 constexpr double kPlinth = 0.08;  // height of the bottom board's underside
 
-// names end up in MJCF: keep them to characters that need no escaping
-std::string read_name(const YamlFields& fields, const std::string& key, const std::string& fallback) {
-  const std::string name = fields.text(key, fallback);
-  if (name.empty()) fields.fail(key, "is empty");
-  for (char c : name) {
-    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
-    if (!plain) fields.fail(key, "'" + name + "' may hold only letters, digits, '_' and '-'");
-  }
-  return name;
-}
-
 template <size_t N>
 std::array<double, N> degrees_to_radians(std::array<double, N> values) {
   for (double& v : values) v *= kDegree;
@@ -61,7 +50,7 @@ RobotStart read_robot(const YamlFields& fields) {
 ShelfBox read_box(const YamlFields& fields, const Shelf& shelf, size_t index) {
   fields.allow_only({"name", "board", "offset", "size", "color"});
   ShelfBox box;
-  box.name = read_name(fields, "name", "box" + std::to_string(index));
+  box.name = fields.plain_name("name", "box" + std::to_string(index));
   box.board = fields.integer("board", 0);
   fields.check_range("board", box.board, 0, shelf.boards - 1);
   box.offset = fields.number("offset", 0.0);
@@ -171,7 +160,7 @@ SceneDescription read_scene(const YamlFields& root) {
   root.allow_only({"name", "camera", "robot", "shelf", "lights", "library", "books", "labels", "physics"});
   SceneDescription scene;
   scene.source = root.file();
-  scene.name = read_name(root, "name", scene.name);
+  scene.name = root.plain_name("name", scene.name);
   scene.camera = read_camera(root.mapping("camera"));
   scene.robot = read_robot(root.mapping("robot"));
   scene.library = read_library_key(root);
@@ -180,8 +169,8 @@ SceneDescription read_scene(const YamlFields& root) {
   scene.books = read_book_parameters(root.mapping("books"));
   scene.labels = read_label_parameters(root.mapping("labels"));
   scene.physics = read_physics(root.mapping("physics"), scene.library);
-  if (!scene.library && (root.has("books") || root.has("labels") || root.has("physics"))) {
-    root.fail("books", "books, labels and physics need a library");
+  for (const char* key : {"books", "labels", "physics"}) {
+    if (!scene.library && root.has(key)) root.fail(key, "needs a library (the scene has none)");
   }
   for (const YamlFields& light : root.sequence("lights")) scene.lights.push_back(read_light(light));
   if (scene.lights.empty()) scene.lights.push_back(Light{});

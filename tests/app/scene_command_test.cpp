@@ -71,6 +71,13 @@ TEST(SceneCommandTest, BadSceneFilesNameTheFileKeyAndLine) {
   const auto too_wide = run_librarian("scene --scene " + crowded.string() + " --out " + (dir.path() / "out").string());
   EXPECT_EQ(too_wide.exit_code, 2);
   EXPECT_THAT(too_wide.stderr_text, HasSubstr("too narrow for a single book"));
+  EXPECT_THAT(too_wide.stderr_text, HasSubstr(crowded.string()));
+
+  const auto fonts = dir.path() / "fonts.yaml";
+  std::ofstream(fonts) << kSmallScene << "labels:\n  fonts: [NoSuchFont.ttf]\n";
+  const auto no_font = run_librarian("scene --scene " + fonts.string() + " --out " + (dir.path() / "out").string());
+  EXPECT_EQ(no_font.exit_code, 2);
+  EXPECT_THAT(no_font.stderr_text, HasSubstr(fonts.string() + ": labels: font 'NoSuchFont.ttf'"));
 }
 
 }  // namespace

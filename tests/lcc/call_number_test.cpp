@@ -52,6 +52,15 @@ TEST(CallNumberTest, DateOrOrdinalInTheClassPart) {
   EXPECT_EQ(cn(dated.canonical()), dated);
 }
 
+TEST(CallNumberTest, CatalogueVariantsAndPartsAfterTheYear) {
+  EXPECT_EQ(cn("KF27 2d .A2").class_date, "2d");              // LC's own ordinal spelling
+  EXPECT_EQ(cn("QA76.73 .C15 1995."), cn("QA76.73 .C15 1995"));  // a closing period
+  EXPECT_EQ(cn("QA76 .C15 1995 V3").extras[0], (ExtraPart{"v", 3}));  // after the year: volume 3, not a cutter
+  EXPECT_EQ(cn("QA76 1995d").year, "1995d");
+  EXPECT_FALSE(parse("QA76 hello world").ok());  // only call-number parts may trail
+  EXPECT_THAT(parse("QA76 hello").error.reason, HasSubstr("not a call-number part"));
+}
+
 TEST(CallNumberTest, CuttersSortAsDecimalFractions) {
   EXPECT_TRUE(before("QL669.2 .I58", "QL669.2 .I6"));
   EXPECT_TRUE(before("QA1 .L299", "QA1 .L3"));

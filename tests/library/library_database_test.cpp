@@ -75,6 +75,8 @@ TEST(LibraryDatabaseTest, ObservationsUpdateTheRepresentationAndPersist) {
     // the robot saw that B2 really starts earlier
     db.set_first_call_number("B2", cn("QA 70 .A1"));
     EXPECT_THROW(db.set_first_call_number("B9", cn("QA 1")), InputError);
+    EXPECT_THAT([&] { db.record_observations({{"B2", 7, 0, "QA 1", 1.0}}); },
+                ::testing::ThrowsMessage<InputError>(HasSubstr("has no module 7")));
   }
   const LibraryDatabase reopened = LibraryDatabase::open(path);
   const auto seen = reopened.observations("B2", 0, 0);

@@ -76,6 +76,10 @@ TEST(LibraryDescriptionTest, ErrorsNameTheKeyAndLine) {
                        "          - {id: B1, pose: [0, 0, 0], shelves: 40}\n"),
               HasSubstr("shelves: value 40 is outside"));
   EXPECT_THAT(error_of("name: empty\nbuildings: []\n"), HasSubstr("at least one building"));
+  // ids become MJCF names
+  EXPECT_THAT(error_of("buildings:\n  - id: m\n    floors:\n      - id: g\n        bookcases:\n"
+                       "          - {id: 'S\"1', pose: [0, 0, 0]}\n"),
+              HasSubstr("may hold only letters, digits"));
 }
 
 TEST(LibraryDescriptionTest, TheUjiLibraryFileLoads) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <map>
 
 #include "librarian/common/error.h"
@@ -120,6 +121,33 @@ TEST(ProceduralLibraryTest, FlagsFollowTheirFractions) {
   EXPECT_NEAR(tilted / n, 0.1, 0.05);
   EXPECT_NEAR(faded / n, 0.2, 0.06);
   EXPECT_GT(pressed, 0);
+}
+
+TEST(ProceduralLibraryTest, EqualBoundsAndHeavyMisplacementStillWork) {
+  BookParameters fixed;
+  fixed.width_min = fixed.width_max = fixed.width_mode = 0.02;  // one width for all
+  fixed.misplaced_fraction = 0.5;
+  const GeneratedLibrary library = generate_books(one_bookcase(), fixed, {}, 1);
+  std::vector<std::string> sorted;
+  for (const GeneratedBook& b : library.books) sorted.push_back(b.call_number);
+  std::sort(sorted.begin(), sorted.end(), [](const std::string& a, const std::string& b) {
+    return lcc::compare(lcc::parse_or_throw(a), lcc::parse_or_throw(b)) < 0;
+  });
+  int misplaced = 0;
+  for (std::size_t i = 0; i < library.books.size(); ++i) {
+    EXPECT_DOUBLE_EQ(library.books[i].size[0], 0.02);
+    if (!library.books[i].flags.misplaced) continue;
+    ++misplaced;
+    EXPECT_NE(library.books[i].call_number, sorted[i]) << "book " << i << " is flagged misplaced in its own place";
+  }
+  EXPECT_GT(misplaced, static_cast<int>(library.books.size()) / 3);
+}
+
+TEST(ProceduralLibraryTest, LabelsThatCannotFitAreInputErrors) {
+  LabelParameters high;
+  high.bottom = 0.29;
+  EXPECT_THAT([&] { generate_books(one_bookcase(), {}, high, 1); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("labels.bottom")));
 }
 
 TEST(ProceduralLibraryTest, SameSeedSameBooks) {

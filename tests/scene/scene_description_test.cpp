@@ -85,6 +85,10 @@ TEST(SceneDescriptionTest, BoxesThatDoNotFitAreRejectedWithTheirIndex) {
               HasSubstr("'a' is used by another box"));
 }
 
+TEST(SceneDescriptionTest, BookSettingsWithoutALibraryNameTheirKey) {
+  EXPECT_THAT(error_of("name: x\nphysics: {dynamic: none}\n"), AllOf(HasSubstr("test.yaml:2:"), HasSubstr("physics: needs a library")));
+}
+
 TEST(SceneDescriptionTest, RepeatedAndNonWordKeysAreErrors) {
   EXPECT_THAT(error_of("camera: {width: 640, width: 320}\n"), HasSubstr("key 'camera.width' appears twice"));
   EXPECT_THAT(error_of("[a, b]: 1\n"), HasSubstr("a key must be a plain word"));

@@ -36,6 +36,8 @@ class YamlFields {
   int integer_in(const std::string& key, int fallback, int lower, int upper) const;
   int integer(const std::string& key, int fallback) const;
   std::string text(const std::string& key, const std::string& fallback) const;
+  /// A name that goes into generated files (MJCF): letters, digits, '_' and '-' only.
+  std::string plain_name(const std::string& key, const std::string& fallback) const;
   bool boolean(const std::string& key, bool fallback) const;
   /// A sequence of exactly N numbers.
   template <size_t N>

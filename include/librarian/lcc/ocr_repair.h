@@ -28,8 +28,9 @@ struct RepairCandidate {
 
 struct RepairOptions {
   std::size_t max_candidates = 10;
-  /// Search budget: partial readings expanded before giving up.
-  std::size_t max_expansions = 200000;
+  /// Search budget: partial readings expanded before giving up (bounds time and memory on
+  /// badly damaged readings, which then return what was found so far).
+  std::size_t max_expansions = 50000;
   /// Cost of replacing a character by one it is often confused with (5/S, 8/B, 2/Z, ...);
   /// the commonest pairs, 1/I and 0/O, cost half of it.
   double confusion_cost = 2.0;
@@ -43,7 +44,8 @@ struct RepairOptions {
 };
 
 /// The valid call numbers `read` could be, cheapest first (ties in text order), one per
-/// distinct call number. `choices[i]`, when given and not empty, lists what the engine saw at
+/// distinct call number. An unreadable letter or digit leaves ties that only outside
+/// knowledge (the catalog, the neighbours on the shelf) can break; callers rank those. `choices[i]`, when given and not empty, lists what the engine saw at
 /// character i of `read`; otherwise the character read is taken, with its usual confusions.
 /// Unreadable characters are '_' or '?'. An empty result means nothing valid is near.
 std::vector<RepairCandidate> repair_ocr(std::string_view read,

@@ -22,7 +22,7 @@ struct BookParameters {
   double height_max = 0.30;       ///< capped by each shelf's clearance
   double depth_min = 0.12;
   double depth_max = 0.26;        ///< capped by the bookcase's depth
-  double gap_max = 0.005;         ///< gaps between books are drawn in [0, gap_max]
+  double gap_max = 0.005;         ///< gaps between books are drawn in [0.5 mm, gap_max]
   double pressed_run_probability = 0.03;  ///< a book starts a run pressed against its neighbours
   int pressed_run_length = 6;
   double tilt_probability = 0.04;
