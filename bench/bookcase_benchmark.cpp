@@ -1,5 +1,5 @@
 // Cost of a full UJI bookcase (3 modules x 7 shelves, every book free): generating it from a
-// seed, loading it in MuJoCo, stepping its physics, and rendering the stereo pair in front of it.
+// seed, loading it in MuJoCo, making a run's data and stepping its physics.
 
 #include <benchmark/benchmark.h>
 
@@ -53,21 +53,6 @@ void BM_StepFullBookcase(benchmark::State& state) {
 }
 BENCHMARK(BM_StepFullBookcase)->Unit(benchmark::kMillisecond)->Iterations(500);
 
-void BM_RenderStereoPairFullBookcase(benchmark::State& state) {
-  sim::SimBackendOptions options;
-  options.scene = full_bookcase();
-  auto session = std::make_shared<sim::SimSession>(std::move(options));
-  hal::Robot robot = sim::make_sim_robot(session);
-  robot.start();
-  cv::Mat left, right;
-  for (auto _ : state) {
-    robot.camera->grab();
-    robot.camera->retrieve(hal::CameraSide::left, left);
-    robot.camera->retrieve(hal::CameraSide::right, right);
-  }
-  state.counters["pairs_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-}
-BENCHMARK(BM_RenderStereoPairFullBookcase)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace librarian

@@ -15,9 +15,10 @@ namespace {
 // the robot before a plain shelf: the robot model's own cost
 scene::SceneDescription plain_scene() { return scene::load_scene_file(LIBRARIAN_SOURCE_DIR "/scenes/plain_shelf.yaml"); }
 
-void BM_RenderStereoPair(benchmark::State& state) {
+// grabs and retrieves stereo pairs through the camera interface, OSMesa, 640x240
+void measure_stereo_pairs(benchmark::State& state, scene::SceneDescription scene) {
   sim::SimBackendOptions options;
-  options.scene = plain_scene();
+  options.scene = std::move(scene);
   options.gl = sim::GlBackend::osmesa;
   hal::Robot robot = sim::make_sim_robot(std::make_shared<sim::SimSession>(std::move(options)));
   robot.start();
@@ -29,8 +30,19 @@ void BM_RenderStereoPair(benchmark::State& state) {
     benchmark::DoNotOptimize(left.data);
   }
   state.counters["pairs_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_RenderStereoPair(benchmark::State& state) {
+  measure_stereo_pairs(state, plain_scene());
   state.SetLabel("640x240, OSMesa, plain shelf");
 }
+
+// the same in front of a full bookcase (scenes/bookcase.yaml, about 400 books)
+void BM_RenderStereoPairFullBookcase(benchmark::State& state) {
+  measure_stereo_pairs(state, scene::load_scene_file(LIBRARIAN_SOURCE_DIR "/scenes/bookcase.yaml"));
+}
+BENCHMARK(BM_RenderStereoPairFullBookcase)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 BENCHMARK(BM_RenderStereoPair)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_PhysicsStep(benchmark::State& state) {

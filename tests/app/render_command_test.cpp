@@ -42,6 +42,14 @@ Eigen::Isometry3d matrix_pose(const nlohmann::json& rows) {
   return pose;
 }
 
+// where the robot was at capture, by its own account: base odometry and forward kinematics
+Eigen::Isometry3d world_T_ee_at_capture(const nlohmann::json& calibration_json) {
+  const auto odometry = calibration_json.at("capture").at("base_odometry");
+  const Eigen::Isometry3d world_T_base = Eigen::Translation3d(odometry[0].get<double>(), odometry[1].get<double>(), 0.0) *
+                                         Eigen::AngleAxisd(odometry[2].get<double>(), Eigen::Vector3d::UnitZ());
+  return world_T_base * matrix_pose(calibration_json.at("capture").at("base_T_ee"));
+}
+
 // centroid of the strongly red pixels
 Eigen::Vector2d red_centroid(const cv::Mat& bgr) {
   double sum_u = 0, sum_v = 0, count = 0;
@@ -85,11 +93,7 @@ TEST(RenderCommandTest, KnownPointProjectsWhereTheCalibrationSaysInBothCameras) 
 
   const nlohmann::json json = nlohmann::json::parse(testing::read_file(dir.path() / "calibration.json"));
   const hal::StereoCalibration calibration = hal::calibration_from_json(json, "calibration.json");
-  // where the robot was: base odometry and its own forward kinematics at capture
-  const auto odometry = json.at("capture").at("base_odometry");
-  const Eigen::Isometry3d world_T_base = Eigen::Translation3d(odometry[0].get<double>(), odometry[1].get<double>(), 0.0) *
-                                         Eigen::AngleAxisd(odometry[2].get<double>(), Eigen::Vector3d::UnitZ());
-  const Eigen::Isometry3d world_T_ee = world_T_base * matrix_pose(json.at("capture").at("base_T_ee"));
+  const Eigen::Isometry3d world_T_ee = world_T_ee_at_capture(json);
 
   double left_u = 0;
   for (const auto& [name, intrinsics, ee_T_camera] :
@@ -118,11 +122,7 @@ TEST(RenderCommandTest, LabelsAppearWhereTheGroundTruthPutsThem) {
   ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
   const nlohmann::json json = nlohmann::json::parse(testing::read_file(dir.path() / "calibration.json"));
   const hal::StereoCalibration calibration = hal::calibration_from_json(json, "calibration.json");
-  const auto odometry = json.at("capture").at("base_odometry");
-  const Eigen::Isometry3d world_T_base = Eigen::Translation3d(odometry[0].get<double>(), odometry[1].get<double>(), 0.0) *
-                                         Eigen::AngleAxisd(odometry[2].get<double>(), Eigen::Vector3d::UnitZ());
-  const Eigen::Isometry3d camera_T_world =
-      (world_T_base * matrix_pose(json.at("capture").at("base_T_ee")) * calibration.ee_T_left).inverse();
+  const Eigen::Isometry3d camera_T_world = (world_T_ee_at_capture(json) * calibration.ee_T_left).inverse();
   cv::Mat gray;
   cv::cvtColor(cv::imread((dir.path() / "left.png").string()), gray, cv::COLOR_BGR2GRAY);
 
