@@ -77,6 +77,10 @@ librarian_add_library(hal
   SOURCES src/hal/hardware_component.cpp src/hal/robot.cpp src/hal/camera_calibration.cpp src/hal/calibration_io.cpp
   PUBLIC_DEPS Eigen3::Eigen opencv_core yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE_DEPS librarian_common)
+librarian_add_library(vision
+  SOURCES src/vision/label_segmentation.cpp
+  PUBLIC_DEPS opencv_core
+  PRIVATE_DEPS librarian_common opencv_imgproc)
 librarian_add_library(controllers
   SOURCES controllers/control_loop.cpp controllers/joint_motion.cpp
   PUBLIC_DEPS librarian_hal librarian_kinematics)

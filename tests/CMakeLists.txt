@@ -51,7 +51,7 @@ set_tests_properties(models.mujoco_testxml PROPERTIES
 
 # the core builds without the simulator: no MuJoCo or GL header in it (DESIGN.md section 2)
 add_test(NAME core.no_simulator_headers
-  COMMAND sh -c "! grep -rlE '#include *[<\"](mujoco/|GL/|EGL/)' src/common src/lcc src/library src/kinematics src/hal src/scene controllers include/librarian/common include/librarian/lcc include/librarian/library include/librarian/kinematics include/librarian/hal include/librarian/scene include/librarian/controllers"
+  COMMAND sh -c "! grep -rlE '#include *[<\"](mujoco/|GL/|EGL/)' src/common src/lcc src/library src/kinematics src/hal src/scene controllers include/librarian/common include/librarian/lcc include/librarian/library include/librarian/kinematics include/librarian/hal include/librarian/scene include/librarian/controllers src/vision include/librarian/vision"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(core.no_simulator_headers PROPERTIES LABELS core)
 
@@ -83,3 +83,4 @@ add_test(NAME models.generated_scene_testxml COMMAND mujoco-testxml ${CMAKE_CURR
 set_tests_properties(models.generated_scene_setup PROPERTIES FIXTURES_SETUP generated_scene LABELS models)
 set_tests_properties(models.generated_scene_testxml PROPERTIES FIXTURES_REQUIRED generated_scene LABELS models
   PASS_REGULAR_EXPRESSION "Comparison of original and saved model" FAIL_REGULAR_EXPRESSION "Error|error")
+librarian_add_test(vision label_segmentation LIBS librarian_vision opencv_imgproc)

@@ -1,0 +1,49 @@
+#pragma once
+/// @file
+/// Label segmentation (paper 000 section III, paper 001 section 4.2): local thresholds from
+/// the lightest row of each vertical interval, labels seeded along those rows, and a shape
+/// test that keeps only boundaries with two pairs of parallel sides.
+///
+/// Works on plain images (`cv::Mat`), so the same code runs on the real camera.
+
+#include <array>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace librarian::vision {
+
+/// The constants of the method; the papers' values are the defaults.
+struct SegmentationParameters {
+  int intervals = 16;              ///< L: vertical intervals the image is cut into
+  double threshold_factor = 0.75;  ///< the local threshold is this times L_k
+  /// Intervals whose L_k is below this share of the image's lightest seed no label (their
+  /// lightest row crosses spines only).
+  double seed_fraction = 0.3;
+  /// No interval's threshold uses an L_k below this share of the lightest.
+  double floor_fraction = 0.7;
+  /// A label's area in pixels must lie in [min_area, max_area_fraction * image area].
+  double min_area = 60.0;
+  double max_area_fraction = 0.25;
+  /// Polygon approximation tolerance, as a fraction of the boundary's perimeter.
+  double approximation = 0.04;
+  /// Largest angle (degrees) between sides that count as parallel.
+  double parallel_tolerance = 12.0;
+};
+
+/// A label's boundary: A top-left, B top-right, C bottom-right, D bottom-left, in pixels
+/// (x right, y down, origin at the top-left pixel's centre).
+struct LabelQuad {
+  std::array<cv::Point2f, 4> corners;
+  double area = 0.0;
+  int interval = 0;  ///< the interval whose lightest row seeded it
+};
+
+/// Finds the labels of an 8-bit grey or BGR image, left to right.
+/// @throws InputError for an empty image or an unsupported type.
+std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationParameters& parameters = {});
+
+/// Orders four corners as A, B, C, D (top-left first, clockwise on screen).
+std::array<cv::Point2f, 4> order_corners(const std::array<cv::Point2f, 4>& corners);
+
+}  // namespace librarian::vision

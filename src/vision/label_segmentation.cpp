@@ -1,0 +1,135 @@
+#include "librarian/vision/label_segmentation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+
+#include "librarian/common/error.h"
+
+namespace librarian::vision {
+namespace {
+
+cv::Mat to_gray(const cv::Mat& image) {
+  if (image.empty()) throw InputError("label segmentation: the image is empty");
+  if (image.depth() != CV_8U) throw InputError("label segmentation: the image must be 8-bit");
+  if (image.channels() == 1) return image;
+  cv::Mat gray;
+  if (image.channels() == 3) {
+    cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  } else if (image.channels() == 4) {
+    cv::cvtColor(image, gray, cv::COLOR_BGRA2GRAY);
+  } else {
+    throw InputError("label segmentation: images with " + std::to_string(image.channels()) + " channels are not supported");
+  }
+  return gray;
+}
+
+double side_angle(const cv::Point2f& a, const cv::Point2f& b) { return std::atan2(b.y - a.y, b.x - a.x); }
+
+// the smaller angle between two undirected lines, in degrees
+double line_difference(double a, double b) {
+  double d = std::fmod(std::abs(a - b), M_PI);
+  if (d > M_PI / 2) d = M_PI - d;
+  return d * 180.0 / M_PI;
+}
+
+// four corners whose opposite sides are parallel: the label shape of assumption 4
+bool is_parallelogram(const std::vector<cv::Point>& polygon, double tolerance) {
+  if (polygon.size() != 4 || !cv::isContourConvex(polygon)) return false;
+  std::array<cv::Point2f, 4> p;
+  for (std::size_t i = 0; i < 4; ++i) p[i] = polygon[i];
+  const double a0 = side_angle(p[0], p[1]), a1 = side_angle(p[1], p[2]);
+  const double a2 = side_angle(p[2], p[3]), a3 = side_angle(p[3], p[0]);
+  return line_difference(a0, a2) <= tolerance && line_difference(a1, a3) <= tolerance;
+}
+
+}  // namespace
+
+std::array<cv::Point2f, 4> order_corners(const std::array<cv::Point2f, 4>& corners) {
+  // A has the smallest x + y, C the largest; B the smallest y - x... in image axes (y down),
+  // B is the top-right: largest x - y; D the bottom-left: largest y - x
+  std::array<cv::Point2f, 4> ordered{};
+  const auto by = [&](auto score) {
+    return *std::max_element(corners.begin(), corners.end(),
+                             [&](const cv::Point2f& a, const cv::Point2f& b) { return score(a) < score(b); });
+  };
+  ordered[0] = by([](const cv::Point2f& p) { return -(p.x + p.y); });
+  ordered[1] = by([](const cv::Point2f& p) { return p.x - p.y; });
+  ordered[2] = by([](const cv::Point2f& p) { return p.x + p.y; });
+  ordered[3] = by([](const cv::Point2f& p) { return p.y - p.x; });
+  return ordered;
+}
+
+std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationParameters& parameters) {
+  const cv::Mat gray = to_gray(image);
+  const int rows = gray.rows, cols = gray.cols;
+  const int intervals = std::clamp(parameters.intervals, 1, cols);
+
+  // per interval: the lightest row LR_k, its mean L_k, and the local threshold 3/4 L_k
+  cv::Mat binary(rows, cols, CV_8U, cv::Scalar(0));
+  std::vector<int> lightest_row(static_cast<std::size_t>(intervals));
+  std::vector<double> lightness(static_cast<std::size_t>(intervals), 0.0);
+  std::vector<int> begin(static_cast<std::size_t>(intervals) + 1);
+  for (int k = 0; k <= intervals; ++k) begin[static_cast<std::size_t>(k)] = k * cols / intervals;
+  for (int k = 0; k < intervals; ++k) {
+    const int c0 = begin[static_cast<std::size_t>(k)], c1 = begin[static_cast<std::size_t>(k) + 1];
+    if (c1 <= c0) continue;
+    cv::Mat row_means;
+    cv::reduce(gray.colRange(c0, c1), row_means, 1, cv::REDUCE_AVG, CV_64F);
+    cv::Point brightest;
+    cv::minMaxLoc(row_means, nullptr, &lightness[static_cast<std::size_t>(k)], nullptr, &brightest);
+    lightest_row[static_cast<std::size_t>(k)] = brightest.y;
+  }
+  // an interval without a label has a lightest row of spines only: far darker than the
+  // image's lightest. It seeds nothing, and no threshold drops below a share of the lightest,
+  // so a label crossing into such an interval keeps its shape
+  const double lightest = *std::max_element(lightness.begin(), lightness.end());
+  std::vector<bool> seeds(static_cast<std::size_t>(intervals));
+  for (int k = 0; k < intervals; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    seeds[i] = lightness[i] >= parameters.seed_fraction * lightest;
+    const double level = parameters.threshold_factor * std::max(lightness[i], parameters.floor_fraction * lightest);
+    cv::Mat band = binary.colRange(begin[i], begin[i + 1]);
+    cv::threshold(gray.colRange(begin[i], begin[i + 1]), band, level, 255, cv::THRESH_BINARY);
+  }
+
+  // labels are seeded along the lightest rows: each new white pixel there starts a region
+  cv::Mat claimed(rows + 2, cols + 2, CV_8U, cv::Scalar(0));
+  const double max_area = parameters.max_area_fraction * rows * cols;
+  std::vector<LabelQuad> labels;
+  for (int k = 0; k < intervals; ++k) {
+    if (!seeds[static_cast<std::size_t>(k)]) continue;
+    const int row = lightest_row[static_cast<std::size_t>(k)];
+    for (int col = begin[static_cast<std::size_t>(k)]; col < begin[static_cast<std::size_t>(k) + 1]; ++col) {
+      if (binary.at<uchar>(row, col) == 0 || claimed.at<uchar>(row + 1, col + 1) != 0) continue;
+      // the region's pixels, marked in the claimed mask (flood fill leaves 1s there)
+      cv::Mat before = claimed.clone();
+      cv::Rect box;
+      cv::floodFill(binary, claimed, cv::Point(col, row), 255, &box, 0, 0, 4 | cv::FLOODFILL_MASK_ONLY | (1 << 8));
+      // a region cut by the image border is no whole label (it enters or leaves the view)
+      if (box.x == 0 || box.y == 0 || box.x + box.width >= cols || box.y + box.height >= rows) continue;
+      cv::Mat region = (claimed != before)(cv::Rect(box.x + 1, box.y + 1, box.width, box.height));
+      std::vector<std::vector<cv::Point>> contours;
+      cv::findContours(region, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, box.tl());
+      if (contours.empty()) continue;
+      const auto& boundary = *std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) {
+        return cv::contourArea(a) < cv::contourArea(b);
+      });
+      const double area = cv::contourArea(boundary);
+      if (area < parameters.min_area || area > max_area) continue;
+      // curvature analysis: the boundary reduced to its corners must be a parallelogram
+      std::vector<cv::Point> polygon;
+      cv::approxPolyDP(boundary, polygon, parameters.approximation * cv::arcLength(boundary, true), true);
+      if (!is_parallelogram(polygon, parameters.parallel_tolerance)) continue;
+      std::array<cv::Point2f, 4> corners;
+      for (std::size_t i = 0; i < 4; ++i) corners[i] = polygon[i];
+      labels.push_back({order_corners(corners), area, k});
+    }
+  }
+  std::sort(labels.begin(), labels.end(),
+            [](const LabelQuad& a, const LabelQuad& b) { return a.corners[0].x < b.corners[0].x; });
+  return labels;
+}
+
+}  // namespace librarian::vision

@@ -1,0 +1,89 @@
+#include "librarian/vision/label_segmentation.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "librarian/common/error.h"
+
+namespace librarian::vision {
+namespace {
+
+// a shelf of dark spines with white labels carrying four lines of black "text"
+cv::Mat shelf_image(const std::vector<cv::RotatedRect>& labels, double gradient = 0.0) {
+  cv::Mat image(240, 640, CV_8UC1);
+  for (int x = 0; x < image.cols; ++x) {
+    const int spine = 50 + (x / 40 % 3) * 25;  // books of three shades
+    image.col(x).setTo(spine);
+  }
+  for (const cv::RotatedRect& r : labels) {
+    cv::Point2f p[4];
+    r.points(p);
+    std::vector<cv::Point> polygon(p, p + 4);
+    cv::fillConvexPoly(image, polygon, cv::Scalar(235), cv::LINE_AA);
+    for (int line = 0; line < 4; ++line) {
+      const cv::Point2f centre = r.center + cv::Point2f(0, (line - 1.5f) * r.size.height / 5);
+      cv::line(image, centre - cv::Point2f(r.size.width / 4, 0), centre + cv::Point2f(r.size.width / 4, 0), cv::Scalar(20), 2);
+    }
+  }
+  // light falling off to the right
+  for (int x = 0; x < image.cols; ++x) image.col(x) *= 1.0 - gradient * x / image.cols;
+  return image;
+}
+
+double corner_error(const LabelQuad& found, const cv::RotatedRect& truth) {
+  cv::Point2f p[4];
+  truth.points(p);
+  const auto expected = order_corners({p[0], p[1], p[2], p[3]});
+  double worst = 0.0;
+  for (std::size_t i = 0; i < 4; ++i) worst = std::max(worst, cv::norm(found.corners[i] - expected[i]));
+  return worst;
+}
+
+TEST(LabelSegmentationTest, FindsLabelsAtKnownPlacesWithTheirCorners) {
+  const std::vector<cv::RotatedRect> truth = {{{60, 150}, {36, 48}, 0}, {{180, 140}, {30, 46}, 0},
+                                             {{330, 155}, {40, 50}, 0}, {{520, 150}, {34, 46}, 0}};
+  const auto found = segment_labels(shelf_image(truth));
+  ASSERT_EQ(found.size(), truth.size());
+  for (std::size_t i = 0; i < truth.size(); ++i) EXPECT_LT(corner_error(found[i], truth[i]), 2.0) << "label " << i;
+  // A top-left, B top-right, C bottom-right, D bottom-left
+  EXPECT_LT(found[0].corners[0].x, found[0].corners[1].x);
+  EXPECT_LT(found[0].corners[0].y, found[0].corners[3].y);
+}
+
+TEST(LabelSegmentationTest, TiltedLabelsKeepTheirCornerOrder) {
+  const std::vector<cv::RotatedRect> truth = {{{200, 140}, {36, 48}, 6}, {{420, 140}, {36, 48}, -7}};
+  const auto found = segment_labels(shelf_image(truth));
+  ASSERT_EQ(found.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) EXPECT_LT(corner_error(found[i], truth[i]), 2.5) << "label " << i;
+}
+
+TEST(LabelSegmentationTest, LocalThresholdsCopeWithUnevenLight) {
+  const std::vector<cv::RotatedRect> truth = {{{60, 150}, {36, 48}, 0}, {{320, 150}, {36, 48}, 0}, {{600, 150}, {30, 48}, 0}};
+  // the right of the image gets 55 % of the light of its left
+  const auto found = segment_labels(shelf_image(truth, 0.45));
+  ASSERT_EQ(found.size(), truth.size());
+  for (std::size_t i = 0; i < truth.size(); ++i) EXPECT_LT(corner_error(found[i], truth[i]), 2.0);
+  // one global threshold would lose the dark label: with one interval it is gone
+  SegmentationParameters global;
+  global.intervals = 1;
+  EXPECT_LT(segment_labels(shelf_image(truth, 0.45), global).size(), truth.size());
+}
+
+TEST(LabelSegmentationTest, ShapesWithoutTwoPairsOfParallelSidesAreRejected) {
+  cv::Mat image = shelf_image({});
+  cv::circle(image, {200, 120}, 30, cv::Scalar(235), cv::FILLED);
+  std::vector<cv::Point> triangle = {{400, 90}, {460, 90}, {430, 160}};
+  cv::fillConvexPoly(image, triangle, cv::Scalar(235));
+  EXPECT_TRUE(segment_labels(image).empty());
+}
+
+TEST(LabelSegmentationTest, BadImagesAreInputErrors) {
+  EXPECT_THROW(segment_labels(cv::Mat()), InputError);
+  EXPECT_THROW(segment_labels(cv::Mat(10, 10, CV_32F)), InputError);
+  EXPECT_NO_THROW(segment_labels(cv::Mat(20, 20, CV_8UC3, cv::Scalar(0, 0, 0))));
+}
+
+}  // namespace
+}  // namespace librarian::vision
