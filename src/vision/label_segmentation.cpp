@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <opencv2/imgproc.hpp>
 
 #include "librarian/common/error.h"
@@ -94,37 +95,74 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
     cv::threshold(gray.colRange(begin[i], begin[i + 1]), band, level, 255, cv::THRESH_BINARY);
   }
 
+  // close the strokes of the printed text, so a narrow label whose text reaches its edges
+  // stays one region
+  if (parameters.close_text > 0) {
+    const int size = 2 * parameters.close_text + 1;
+    cv::morphologyEx(binary, binary, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {size, size}));
+  }
+
   // labels are seeded along the lightest rows: each new white pixel there starts a region
   cv::Mat claimed(rows + 2, cols + 2, CV_8U, cv::Scalar(0));
   const double max_area = parameters.max_area_fraction * rows * cols;
   std::vector<LabelQuad> labels;
+  // the region of `mask` grown from `seed`, as a label if it is one; marks it in `claimed`
+  const auto trace = [&](const cv::Mat& mask, cv::Point seed, int interval, cv::Rect& box) -> std::optional<LabelQuad> {
+    cv::Mat before = claimed.clone();
+    cv::floodFill(mask, claimed, seed, 255, &box, 0, 0, 4 | cv::FLOODFILL_MASK_ONLY | (1 << 8));
+    // a region cut by the image border is no whole label (it enters or leaves the view)
+    if (box.x == 0 || box.y == 0 || box.x + box.width >= cols || box.y + box.height >= rows) return std::nullopt;
+    cv::Mat region = (claimed != before)(cv::Rect(box.x + 1, box.y + 1, box.width, box.height));
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(region, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, box.tl());
+    if (contours.empty()) return std::nullopt;
+    const auto& boundary = *std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) {
+      return cv::contourArea(a) < cv::contourArea(b);
+    });
+    const double area = cv::contourArea(boundary);
+    if (area < parameters.min_area || area > max_area) return std::nullopt;
+    // curvature analysis: the boundary reduced to its corners must be a parallelogram
+    std::vector<cv::Point> polygon;
+    cv::approxPolyDP(boundary, polygon, parameters.approximation * cv::arcLength(boundary, true), true);
+    if (!is_parallelogram(polygon, parameters.parallel_tolerance)) return std::nullopt;
+    std::array<cv::Point2f, 4> corners;
+    for (std::size_t i = 0; i < 4; ++i) corners[i] = polygon[i];
+    return LabelQuad{order_corners(corners), area, interval};
+  };
   for (int k = 0; k < intervals; ++k) {
     if (!seeds[static_cast<std::size_t>(k)]) continue;
     const int row = lightest_row[static_cast<std::size_t>(k)];
     for (int col = begin[static_cast<std::size_t>(k)]; col < begin[static_cast<std::size_t>(k) + 1]; ++col) {
       if (binary.at<uchar>(row, col) == 0 || claimed.at<uchar>(row + 1, col + 1) != 0) continue;
-      // the region's pixels, marked in the claimed mask (flood fill leaves 1s there)
-      cv::Mat before = claimed.clone();
+      const cv::Mat claimed_before = claimed.clone();
       cv::Rect box;
-      cv::floodFill(binary, claimed, cv::Point(col, row), 255, &box, 0, 0, 4 | cv::FLOODFILL_MASK_ONLY | (1 << 8));
-      // a region cut by the image border is no whole label (it enters or leaves the view)
-      if (box.x == 0 || box.y == 0 || box.x + box.width >= cols || box.y + box.height >= rows) continue;
-      cv::Mat region = (claimed != before)(cv::Rect(box.x + 1, box.y + 1, box.width, box.height));
-      std::vector<std::vector<cv::Point>> contours;
-      cv::findContours(region, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, box.tl());
-      if (contours.empty()) continue;
-      const auto& boundary = *std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) {
-        return cv::contourArea(a) < cv::contourArea(b);
-      });
-      const double area = cv::contourArea(boundary);
-      if (area < parameters.min_area || area > max_area) continue;
-      // curvature analysis: the boundary reduced to its corners must be a parallelogram
-      std::vector<cv::Point> polygon;
-      cv::approxPolyDP(boundary, polygon, parameters.approximation * cv::arcLength(boundary, true), true);
-      if (!is_parallelogram(polygon, parameters.parallel_tolerance)) continue;
-      std::array<cv::Point2f, 4> corners;
-      for (std::size_t i = 0; i < 4; ++i) corners[i] = polygon[i];
-      labels.push_back({order_corners(corners), area, k});
+      if (auto label = trace(binary, {col, row}, k, box)) {
+        labels.push_back(*label);
+        continue;
+      }
+      // the region was no label: a label on a light spine merges with it. Binarise the
+      // region again, at a share of its own brightest pixel, and trace what stands out
+      if (parameters.refine_factor <= 0.0) continue;
+      const cv::Mat region = (claimed != claimed_before)(cv::Rect(1, 1, cols, rows));
+      double paper = 0.0;
+      cv::minMaxLoc(gray, nullptr, &paper, nullptr, nullptr, region);
+      cv::Mat strict = (gray >= parameters.refine_factor * paper) & region;
+      if (parameters.close_text > 0) {
+        const int size = 2 * parameters.close_text + 1;
+        cv::morphologyEx(strict, strict, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {size, size}));
+        strict &= region;
+      }
+      const cv::Mat loose_claimed = claimed.clone();
+      claimed_before.copyTo(claimed);
+      std::vector<cv::Point> bright;
+      cv::findNonZero(strict, bright);
+      for (const cv::Point& p : bright) {
+        if (claimed.at<uchar>(p.y + 1, p.x + 1) != 0) continue;
+        cv::Rect strict_box;
+        if (auto label = trace(strict, p, k, strict_box)) labels.push_back(*label);
+      }
+      // everything the loose region covered stays claimed, found or not
+      cv::bitwise_or(claimed, loose_claimed, claimed);
     }
   }
   std::sort(labels.begin(), labels.end(),

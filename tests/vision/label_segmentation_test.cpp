@@ -65,10 +65,27 @@ TEST(LabelSegmentationTest, LocalThresholdsCopeWithUnevenLight) {
   const auto found = segment_labels(shelf_image(truth, 0.45));
   ASSERT_EQ(found.size(), truth.size());
   for (std::size_t i = 0; i < truth.size(); ++i) EXPECT_LT(corner_error(found[i], truth[i]), 2.0);
-  // one global threshold would lose the dark label: with one interval it is gone
+  // the paper's single global threshold would lose the dark label: with one interval, and no
+  // local second pass, it is gone
   SegmentationParameters global;
   global.intervals = 1;
+  global.refine_factor = 0.0;
   EXPECT_LT(segment_labels(shelf_image(truth, 0.45), global).size(), truth.size());
+}
+
+TEST(LabelSegmentationTest, LabelOnALightSpineIsSeparatedByTheSecondPass) {
+  cv::Mat image = shelf_image({{{300, 150}, {36, 48}, 0}, {{120, 150}, {36, 48}, 0}});
+  // the book under the first label is almost as light as the label
+  cv::Mat spine = image(cv::Rect(270, 0, 60, 240));
+  cv::Mat light(spine.size(), CV_8U, cv::Scalar(185));
+  cv::Mat paper = spine > 200;
+  light.copyTo(spine, ~paper);
+  SegmentationParameters one_pass;
+  one_pass.refine_factor = 0.0;
+  EXPECT_EQ(segment_labels(image, one_pass).size(), 1u);  // the spine swallows the label
+  const auto found = segment_labels(image);
+  ASSERT_EQ(found.size(), 2u);
+  EXPECT_LT(corner_error(found[1], {{300, 150}, {36, 48}, 0}), 2.5);
 }
 
 TEST(LabelSegmentationTest, ShapesWithoutTwoPairsOfParallelSidesAreRejected) {

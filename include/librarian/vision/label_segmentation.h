@@ -25,6 +25,12 @@ struct SegmentationParameters {
   /// A label's area in pixels must lie in [min_area, max_area_fraction * image area].
   double min_area = 60.0;
   double max_area_fraction = 0.25;
+  /// Radius (pixels) of the closing that fills the text's strokes before boundaries are
+  /// traced; 0 turns it off.
+  int close_text = 1;
+  /// A seeded region that is no label (a label merged with a light spine) is binarised
+  /// again at this share of the brightest pixel along its seed row; 0 turns it off.
+  double refine_factor = 0.85;
   /// Polygon approximation tolerance, as a fraction of the boundary's perimeter.
   double approximation = 0.04;
   /// Largest angle (degrees) between sides that count as parallel.
