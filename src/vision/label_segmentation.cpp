@@ -106,15 +106,21 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
   cv::Mat claimed(rows + 2, cols + 2, CV_8U, cv::Scalar(0));
   const double max_area = parameters.max_area_fraction * rows * cols;
   std::vector<LabelQuad> labels;
-  // the region of `mask` grown from `seed`, as a label if it is one; marks it in `claimed`
-  const auto trace = [&](const cv::Mat& mask, cv::Point seed, int interval, cv::Rect& box) -> std::optional<LabelQuad> {
-    cv::Mat before = claimed.clone();
-    cv::floodFill(mask, claimed, seed, 255, &box, 0, 0, 4 | cv::FLOODFILL_MASK_ONLY | (1 << 8));
-    // a region cut by the image border is no whole label (it enters or leaves the view)
-    if (box.x == 0 || box.y == 0 || box.x + box.width >= cols || box.y + box.height >= rows) return std::nullopt;
-    cv::Mat region = (claimed != before)(cv::Rect(box.x + 1, box.y + 1, box.width, box.height));
+  // each region is marked in `claimed` with its own value (1-255, reused after 255), so its
+  // pixels are found without copying the mask
+  int next_mark = 0;
+  const auto mark = [&] { return next_mark = next_mark % 255 + 1; };
+  const auto region_of = [&](const cv::Rect& box, int value) {
+    return claimed(cv::Rect(box.x + 1, box.y + 1, box.width, box.height)) == value;
+  };
+  // a region cut by the image border is no whole label (it enters or leaves the view)
+  const auto whole = [&](const cv::Rect& box) {
+    return box.x > 0 && box.y > 0 && box.x + box.width < cols && box.y + box.height < rows;
+  };
+  // the label a region (a mask whose top-left pixel is at `origin`) outlines, if it is one
+  const auto shape_of = [&](const cv::Mat& region, cv::Point origin, int interval) -> std::optional<LabelQuad> {
     std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(region, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, box.tl());
+    cv::findContours(region, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, origin);
     if (contours.empty()) return std::nullopt;
     const auto& boundary = *std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) {
       return cv::contourArea(a) < cv::contourArea(b);
@@ -129,40 +135,52 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
     for (std::size_t i = 0; i < 4; ++i) corners[i] = polygon[i];
     return LabelQuad{order_corners(corners), area, interval};
   };
+  // the region of `mask` grown from `seed`, as a label if it is one; marks it in `claimed`
+  const auto trace = [&](const cv::Mat& mask, cv::Point seed, int interval, cv::Rect& box,
+                         int value) -> std::optional<LabelQuad> {
+    cv::floodFill(mask, claimed, seed, 255, &box, 0, 0, 4 | cv::FLOODFILL_MASK_ONLY | (value << 8));
+    if (!whole(box)) return std::nullopt;
+    return shape_of(region_of(box, value), box.tl(), interval);
+  };
   for (int k = 0; k < intervals; ++k) {
     if (!seeds[static_cast<std::size_t>(k)]) continue;
     const int row = lightest_row[static_cast<std::size_t>(k)];
     for (int col = begin[static_cast<std::size_t>(k)]; col < begin[static_cast<std::size_t>(k) + 1]; ++col) {
       if (binary.at<uchar>(row, col) == 0 || claimed.at<uchar>(row + 1, col + 1) != 0) continue;
-      const cv::Mat claimed_before = claimed.clone();
       cv::Rect box;
-      if (auto label = trace(binary, {col, row}, k, box)) {
+      const int value = mark();
+      if (auto label = trace(binary, {col, row}, k, box, value)) {
         labels.push_back(*label);
         continue;
       }
       // the region was no label: a label on a light spine merges with it. Binarise the
       // region again, at a share of its own brightest pixel, and trace what stands out
       if (parameters.refine_factor <= 0.0) continue;
-      const cv::Mat region = (claimed != claimed_before)(cv::Rect(1, 1, cols, rows));
+      const cv::Mat region = region_of(box, value);
       double paper = 0.0;
-      cv::minMaxLoc(gray, nullptr, &paper, nullptr, nullptr, region);
-      cv::Mat strict = (gray >= parameters.refine_factor * paper) & region;
+      cv::minMaxLoc(gray(box), nullptr, &paper, nullptr, nullptr, region);
+      cv::Mat strict = (gray(box) >= parameters.refine_factor * paper) & region;
       if (parameters.close_text > 0) {
         const int size = 2 * parameters.close_text + 1;
         cv::morphologyEx(strict, strict, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {size, size}));
         strict &= region;
       }
-      const cv::Mat loose_claimed = claimed.clone();
-      claimed_before.copyTo(claimed);
-      std::vector<cv::Point> bright;
-      cv::findNonZero(strict, bright);
-      for (const cv::Point& p : bright) {
-        if (claimed.at<uchar>(p.y + 1, p.x + 1) != 0) continue;
-        cv::Rect strict_box;
-        if (auto label = trace(strict, p, k, strict_box)) labels.push_back(*label);
+      // the parts are traced in a mask of their own; the loose region stays claimed
+      cv::Mat part_claimed(box.height + 2, box.width + 2, CV_8U, cv::Scalar(0));
+      for (int y = 0; y < strict.rows; ++y) {
+        for (int x = 0; x < strict.cols; ++x) {
+          if (strict.at<uchar>(y, x) == 0 || part_claimed.at<uchar>(y + 1, x + 1) != 0) continue;
+          cv::Rect part;
+          cv::floodFill(strict, part_claimed, {x, y}, 255, &part, 0, 0, 4 | cv::FLOODFILL_MASK_ONLY | (255 << 8));
+          const cv::Rect global = part + box.tl();
+          // this part's pixels, then marked as done (255 would match the next part too)
+          cv::Mat part_mask = part_claimed(cv::Rect(part.x + 1, part.y + 1, part.width, part.height));
+          const cv::Mat piece = part_mask == 255;
+          part_mask.setTo(254, piece);
+          if (!whole(global)) continue;
+          if (auto label = shape_of(piece, global.tl(), k)) labels.push_back(*label);
+        }
       }
-      // everything the loose region covered stays claimed, found or not
-      cv::bitwise_or(claimed, loose_claimed, claimed);
     }
   }
   std::sort(labels.begin(), labels.end(),
