@@ -90,11 +90,6 @@ void YamlFields::allow_only(std::initializer_list<std::string_view> allowed) con
 
 bool YamlFields::has(const std::string& key) const { return child(key).IsDefined(); }
 
-double YamlFields::required_number(const std::string& key) const {
-  if (!has(key)) fail(key, "is required");
-  return number(key, 0.0);
-}
-
 double YamlFields::number(const std::string& key, double fallback) const {
   const YAML::Node value = child(key);
   if (!value.IsDefined()) return fallback;

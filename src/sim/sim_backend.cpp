@@ -11,7 +11,10 @@
 namespace librarian::sim {
 namespace {
 
-bool all_finite(const Eigen::VectorXd& v) { return v.allFinite(); }
+// how messages name a scene: its file, or its name when it has none
+std::string scene_label(const scene::SceneDescription& scene) {
+  return scene.source.empty() ? "scene '" + scene.name + "'" : scene.source;
+}
 
 class SimArm final : public hal::Arm {
  public:
@@ -22,7 +25,7 @@ class SimArm final : public hal::Arm {
   const hal::JointState& joint_state() const override { return state_; }
 
   hal::ReturnStatus set_velocity_command(const Eigen::VectorXd& velocity) override {
-    if (velocity.size() != velocity_limits_.size() || !all_finite(velocity)) return hal::ReturnStatus::error;
+    if (velocity.size() != velocity_limits_.size() || !velocity.allFinite()) return hal::ReturnStatus::error;
     if ((velocity.cwiseAbs() - velocity_limits_).maxCoeff() > 1e-12) return hal::ReturnStatus::error;
     command_ = velocity;
     return hal::ReturnStatus::ok;
@@ -276,15 +279,14 @@ std::shared_ptr<const Model> load_world_model(const scene::World& world, const s
 }
 
 std::shared_ptr<const Model> load_scene_model(const scene::SceneDescription& scene, std::uint64_t seed) {
-  return load_world_model(scene::build_world(scene, seed), scene.source.empty() ? "scene '" + scene.name + "'" : scene.source);
+  return load_world_model(scene::build_world(scene, seed), scene_label(scene));
 }
 
 SimSession::SimSession(SimBackendOptions options)
     : options_(std::move(options)),
       arm_model_(kinematics::librarian_arm_model()),
       world_files_(scene::build_world(options_.scene, options_.seed)),
-      world_(load_world_model(world_files_, options_.scene.source.empty() ? "scene '" + options_.scene.name + "'"
-                                                                           : options_.scene.source),
+      world_(load_world_model(world_files_, scene_label(options_.scene)),
              options_.gains) {
   const scene::RobotStart& start = options_.scene.robot;
   try {
@@ -292,8 +294,7 @@ SimSession::SimSession(SimBackendOptions options)
                      Eigen::Map<const Eigen::VectorXd>(start.arm.data(), static_cast<Eigen::Index>(start.arm.size())),
                      start.gripper_width);
   } catch (const InputError& e) {
-    const std::string source = options_.scene.source.empty() ? "scene" : options_.scene.source;
-    throw InputError(source + ": robot.arm: " + e.what());
+    throw InputError(scene_label(options_.scene) + ": robot.arm: " + e.what());
   }
 }
 

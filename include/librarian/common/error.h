@@ -24,9 +24,4 @@ class RuntimeError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Throws InputError(message) unless condition holds; for checks on user input.
-inline void throw_input_error_unless(bool condition, const std::string& message) {
-  if (!condition) throw InputError(message);
-}
-
 }  // namespace librarian

@@ -30,7 +30,6 @@ class YamlFields {
 
   bool has(const std::string& key) const;
   double number(const std::string& key, double fallback) const;
-  double required_number(const std::string& key) const;
   /// A number that must lie in [lower, upper] (checked when present).
   double number_in(const std::string& key, double fallback, double lower, double upper) const;
   int integer_in(const std::string& key, int fallback, int lower, int upper) const;
