@@ -25,7 +25,10 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs freetype)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs freetype features2d calib3d)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(Tesseract REQUIRED IMPORTED_TARGET tesseract>=5)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(mujoco 2.2 REQUIRED)
 
 set(LIBRARIAN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
@@ -78,9 +81,10 @@ librarian_add_library(hal
   PUBLIC_DEPS Eigen3::Eigen opencv_core yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE_DEPS librarian_common)
 librarian_add_library(vision
-  SOURCES src/vision/label_segmentation.cpp
-  PUBLIC_DEPS opencv_core
-  PRIVATE_DEPS librarian_common opencv_imgproc)
+  SOURCES src/vision/label_segmentation.cpp src/vision/ocr_engine.cpp src/vision/tesseract_engine.cpp
+          src/vision/gocr_engine.cpp src/vision/label_reader.cpp
+  PUBLIC_DEPS opencv_core librarian_lcc
+  PRIVATE_DEPS librarian_common opencv_imgproc PkgConfig::Tesseract OpenMP::OpenMP_CXX)
 librarian_add_library(controllers
   SOURCES controllers/control_loop.cpp controllers/joint_motion.cpp
   PUBLIC_DEPS librarian_hal librarian_kinematics)

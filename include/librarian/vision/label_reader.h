@@ -1,0 +1,77 @@
+#pragma once
+/// @file
+/// Reading a segmented label (paper 000 section IV, paper 001 section 4.5): the label is
+/// turned upright (a rotation by -alpha, eq. 13), binarised again on its own (the local
+/// binarisation the papers propose), its text lines are found from the luminosity profile
+/// perpendicular to AD, and each line is read alone with the characters its place allows
+/// (letters, class number, cutters, year), then the whole is repaired against the LCC grammar.
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "librarian/vision/label_segmentation.h"
+#include "librarian/vision/ocr_engine.h"
+
+namespace librarian::vision {
+
+struct ReaderParameters {
+  /// The upright label is scaled to these heights in pixels before binarisation and OCR, so
+  /// that text lines reach the size OCR engines are trained on. The next is tried while the
+  /// reading stays below `accept_confidence` (engines are brittle to scale on small text).
+  std::vector<double> label_heights = {200.0, 260.0};
+  double accept_confidence = 0.8;
+  /// Share of the label's width and height cut off each side (the paper's edge and the
+  /// segmentation's boundary pixels).
+  double margin = 0.05;
+  /// A text line is at least this share of the tallest line found (smaller bands are dust).
+  double min_line_fraction = 0.35;
+  /// White border, in pixels, around each line passed to the engine.
+  int line_padding = 10;
+};
+
+/// What a label says, as read.
+struct LabelReading {
+  std::vector<std::string> lines;  ///< each text line as the engine read it, top first
+  std::string raw;                 ///< the lines joined by spaces
+  /// The call number in canonical form, when the repaired reading parses.
+  std::optional<std::string> call_number;
+  /// 0-1: the engine's confidence in its worst line, lowered by the repairs made.
+  double confidence = 0.0;
+  int repairs = 0;  ///< characters the grammar repair changed
+  /// The canonical call number, or the raw text when none parsed.
+  const std::string& text() const { return call_number ? *call_number : raw; }
+};
+
+/// Angle alpha of a label (eq. 13), radians, positive when B is higher than A on screen.
+double label_angle(const LabelQuad& label);
+
+/// The label turned upright by -alpha and scaled to `height` pixels, 8-bit grey.
+cv::Mat upright_label(const cv::Mat& grey, const LabelQuad& label, double height);
+
+/// Text lines of a binarised upright label (text dark = 0, paper white = 255), as
+/// [first, last) row bands, top first, from the count of dark pixels per row.
+std::vector<std::pair<int, int>> find_text_lines(const cv::Mat& binary, double min_line_fraction);
+
+/// The characters allowed on line `index` of a label with `count` lines.
+std::string allowed_characters(int index, int count);
+
+/// Reads labels with one OCR engine. Keeps a reference to the engine.
+class LabelReader {
+ public:
+  explicit LabelReader(OcrEngine& engine, ReaderParameters parameters = {});
+  /// Reads `label` in `image` (8-bit grey or BGR).
+  LabelReading read(const cv::Mat& image, const LabelQuad& label) const;
+  const OcrEngine& engine() const { return engine_; }
+
+ private:
+  LabelReading read_at(const cv::Mat& grey, const LabelQuad& label, double height) const;
+
+  OcrEngine& engine_;
+  ReaderParameters parameters_;
+};
+
+}  // namespace librarian::vision

@@ -1,0 +1,76 @@
+// the Tesseract backend: the LSTM engine, one text line per call
+
+#include <omp.h>
+#include <tesseract/baseapi.h>
+#include <tesseract/resultiterator.h>
+
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+#include "librarian/common/error.h"
+#include "ocr_backends.h"
+
+namespace librarian::vision::detail {
+namespace {
+
+class TesseractEngine final : public OcrEngine {
+ public:
+  TesseractEngine() {
+    // tesseract's LSTM asks OpenMP for 10 threads whatever the machine has; on two cores the
+    // spinning threads make a line 6x slower. Serial regions are the fastest here, and this
+    // is the only OpenMP user in the process.
+    omp_set_max_active_levels(0);
+    const char* prefix = std::getenv("TESSDATA_PREFIX");
+    if (api_.Init(prefix, "eng", tesseract::OEM_LSTM_ONLY) != 0) {
+      throw RuntimeError(std::string("Tesseract cannot load its English data (eng.traineddata") +
+                         (prefix ? std::string(" under TESSDATA_PREFIX=") + prefix : std::string(" in its default folder")) +
+                         "); install the Debian package tesseract-ocr-eng");
+    }
+    api_.SetPageSegMode(tesseract::PSM_SINGLE_LINE);
+    api_.SetVariable("user_defined_dpi", "300");
+    api_.SetVariable("debug_file", "/dev/null");
+  }
+  ~TesseractEngine() override { api_.End(); }
+
+  std::string name() const override { return "tesseract"; }
+
+  LineReading read_line(const cv::Mat& line, std::string_view allowed) override {
+    LineReading reading;
+    if (line.empty() || line.type() != CV_8UC1) return reading;
+    api_.SetVariable("tessedit_char_whitelist", std::string(allowed).c_str());
+    api_.SetImage(line.data, line.cols, line.rows, 1, static_cast<int>(line.step));
+    if (api_.Recognize(nullptr) != 0) return reading;
+    std::unique_ptr<tesseract::ResultIterator> it(api_.GetIterator());
+    if (!it) return reading;
+    double confidence_sum = 0.0;
+    int symbols = 0;
+    do {
+      if (it->Empty(tesseract::RIL_SYMBOL)) continue;
+      if (!reading.text.empty() && it->IsAtBeginningOf(tesseract::RIL_WORD)) {
+        reading.text += ' ';
+        reading.character_confidence.push_back(1.0);
+      }
+      std::unique_ptr<char[]> symbol(it->GetUTF8Text(tesseract::RIL_SYMBOL));
+      if (!symbol || symbol[0] == '\0') continue;
+      const double confidence = it->Confidence(tesseract::RIL_SYMBOL) / 100.0;
+      for (const char* c = symbol.get(); *c != '\0'; ++c) {
+        reading.text += *c;
+        reading.character_confidence.push_back(confidence);
+      }
+      confidence_sum += confidence;
+      ++symbols;
+    } while (it->Next(tesseract::RIL_SYMBOL));
+    reading.confidence = symbols > 0 ? confidence_sum / symbols : 0.0;
+    return reading;
+  }
+
+ private:
+  tesseract::TessBaseAPI api_;
+};
+
+}  // namespace
+
+std::unique_ptr<OcrEngine> make_tesseract_engine() { return std::make_unique<TesseractEngine>(); }
+
+}  // namespace librarian::vision::detail
