@@ -83,8 +83,9 @@ librarian_add_library(hal
 librarian_add_library(vision
   SOURCES src/vision/label_segmentation.cpp src/vision/ocr_engine.cpp src/vision/tesseract_engine.cpp
           src/vision/gocr_engine.cpp src/vision/label_reader.cpp
-  PUBLIC_DEPS opencv_core librarian_lcc
-  PRIVATE_DEPS librarian_common opencv_imgproc PkgConfig::Tesseract OpenMP::OpenMP_CXX)
+          src/vision/label_tracker.cpp src/vision/vision_pipeline.cpp src/vision/plane_estimation.cpp
+  PUBLIC_DEPS opencv_core librarian_lcc librarian_hal
+  PRIVATE_DEPS librarian_common opencv_imgproc opencv_features2d PkgConfig::Tesseract OpenMP::OpenMP_CXX)
 librarian_add_library(controllers
   SOURCES controllers/control_loop.cpp controllers/joint_motion.cpp
   PUBLIC_DEPS librarian_hal librarian_kinematics)

@@ -1,0 +1,67 @@
+#pragma once
+/// @file
+/// The book plane from the stereo pair (paper 001 section 4.1): the fundamental matrix from
+/// the two projection matrices (eq. 2), SIFT features in the left image matched by SSD along
+/// their epipolar lines in the right one, triangulation, and a least-squares plane made
+/// robust with RANSAC (the outlier rejection the paper leaves as future work). From the
+/// plane, the end-effector displacement that puts the camera parallel to the books.
+
+#include <cstdint>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "librarian/hal/camera_calibration.h"
+
+namespace librarian::vision {
+
+struct PlaneParameters {
+  int max_features = 600;          ///< SIFT features kept in the left image
+  int ssd_radius = 4;              ///< the SSD window is (2r+1)^2 pixels
+  double min_depth = 0.15;         ///< m: the disparity searched is that of [min, max] depth
+  double max_depth = 2.0;
+  /// A match is kept when its SSD is below this share of the second-best SSD found more than
+  /// two pixels away (a unique match).
+  double uniqueness = 0.8;
+  /// Weakest texture, as the window's grey-level standard deviation, a feature may have.
+  double min_texture = 6.0;
+  double inlier_distance = 0.004;  ///< m from the plane for a RANSAC inlier
+  int ransac_iterations = 300;
+  int min_inliers = 12;
+  std::uint64_t seed = 1;          ///< RANSAC's random samples
+};
+
+/// A plane n . p + c = 0 in the left camera's optical frame (x right, y down, z forward),
+/// with n pointing toward the camera, so that c is the camera's distance to it.
+struct PlaneEstimate {
+  bool valid = false;
+  Eigen::Vector3d normal = -Eigen::Vector3d::UnitZ();
+  double distance = 0.0;       ///< m, from the left optical centre
+  int correspondences = 0;     ///< stereo matches triangulated
+  int inliers = 0;             ///< of them, on the plane
+  double rms_residual = 0.0;   ///< m, of the inliers
+  /// Angle between the optical axis and the plane's normal, radians (0: camera parallel).
+  double tilt() const;
+};
+
+/// Eq. 2: F = [p' - P'_3 P_3^-1 p]_x P'_3 P_3^-1, with x'^T F x = 0 for matching pixels.
+Eigen::Matrix3d fundamental_from_projections(const Eigen::Matrix<double, 3, 4>& left,
+                                             const Eigen::Matrix<double, 3, 4>& right);
+
+/// The projection matrices of the pair, both in the left optical frame.
+Eigen::Matrix<double, 3, 4> left_projection(const hal::StereoCalibration& calibration);
+Eigen::Matrix<double, 3, 4> right_projection(const hal::StereoCalibration& calibration);
+
+/// Estimates the dominant plane seen by both cameras (8-bit grey or BGR images of the sizes
+/// the calibration gives). An invalid estimate says there was too little texture.
+/// @throws InputError for empty images or sizes that do not match the calibration
+PlaneEstimate estimate_plane(const cv::Mat& left, const cv::Mat& right, const hal::StereoCalibration& calibration,
+                             const PlaneParameters& parameters = {});
+
+/// The end-effector motion, in the current end-effector frame, that turns the left camera's
+/// optical axis along -normal and puts it `working_distance` from the plane, on the point
+/// its axis meets now, keeping its x axis as close to the present one as it can.
+Eigen::Isometry3d alignment_motion(const PlaneEstimate& plane, const hal::StereoCalibration& calibration,
+                                   double working_distance);
+
+}  // namespace librarian::vision

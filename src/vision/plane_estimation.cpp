@@ -1,0 +1,224 @@
+#include "librarian/vision/plane_estimation.h"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <vector>
+
+#include "librarian/common/error.h"
+
+namespace librarian::vision {
+namespace {
+
+using Projection = Eigen::Matrix<double, 3, 4>;
+
+Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+cv::Mat grey_of(const cv::Mat& image, const char* which) {
+  if (image.empty()) throw InputError(std::string("plane estimation: the ") + which + " image is empty");
+  if (image.type() == CV_8UC1) return image;
+  if (image.type() != CV_8UC3) throw InputError(std::string("plane estimation: the ") + which + " image must be 8-bit grey or BGR");
+  cv::Mat grey;
+  cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  return grey;
+}
+
+double ssd(const cv::Mat& a, cv::Point pa, const cv::Mat& b, cv::Point pb, int r) {
+  double sum = 0.0;
+  for (int dy = -r; dy <= r; ++dy) {
+    const std::uint8_t* ra = a.ptr<std::uint8_t>(pa.y + dy);
+    const std::uint8_t* rb = b.ptr<std::uint8_t>(pb.y + dy);
+    for (int dx = -r; dx <= r; ++dx) {
+      const double d = static_cast<double>(ra[pa.x + dx]) - rb[pb.x + dx];
+      sum += d * d;
+    }
+  }
+  return sum;
+}
+
+Eigen::Vector3d triangulate(const Projection& p, const Projection& q, const Eigen::Vector2d& x, const Eigen::Vector2d& y) {
+  Eigen::Matrix4d a;
+  a.row(0) = x.x() * p.row(2) - p.row(0);
+  a.row(1) = x.y() * p.row(2) - p.row(1);
+  a.row(2) = y.x() * q.row(2) - q.row(0);
+  a.row(3) = y.y() * q.row(2) - q.row(1);
+  const Eigen::JacobiSVD<Eigen::Matrix4d> svd(a, Eigen::ComputeFullV);
+  const Eigen::Vector4d h = svd.matrixV().col(3);
+  return h.head<3>() / h(3);
+}
+
+// least squares: the normal is the direction of least spread of the points
+bool fit_plane(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& use, Eigen::Vector3d& normal,
+               double& offset) {
+  if (use.size() < 3) return false;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (int i : use) centroid += points[static_cast<std::size_t>(i)];
+  centroid /= static_cast<double>(use.size());
+  Eigen::MatrixXd centred(use.size(), 3);
+  for (std::size_t k = 0; k < use.size(); ++k) centred.row(static_cast<Eigen::Index>(k)) = (points[static_cast<std::size_t>(use[k])] - centroid).transpose();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(centred, Eigen::ComputeThinV);
+  normal = svd.matrixV().col(2).normalized();
+  offset = -normal.dot(centroid);
+  return true;
+}
+
+std::vector<int> inliers_of(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& normal, double offset,
+                            double threshold) {
+  std::vector<int> inliers;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (std::abs(normal.dot(points[i]) + offset) < threshold) inliers.push_back(static_cast<int>(i));
+  }
+  return inliers;
+}
+
+}  // namespace
+
+double PlaneEstimate::tilt() const { return std::acos(std::clamp(-normal.z(), -1.0, 1.0)); }
+
+Eigen::Matrix3d fundamental_from_projections(const Projection& left, const Projection& right) {
+  const Eigen::Matrix3d p3 = left.leftCols<3>(), q3 = right.leftCols<3>();
+  const Eigen::Vector3d p = left.col(3), q = right.col(3);
+  const Eigen::Matrix3d q_p_inverse = q3 * p3.inverse();
+  return cross_matrix(q - q_p_inverse * p) * q_p_inverse;
+}
+
+Projection left_projection(const hal::StereoCalibration& calibration) {
+  Projection p = Projection::Zero();
+  p.leftCols<3>() = calibration.left.K;
+  return p;
+}
+
+Projection right_projection(const hal::StereoCalibration& calibration) {
+  const Eigen::Isometry3d right_T_left = calibration.ee_T_right.inverse() * calibration.ee_T_left;
+  Projection rt;
+  rt.leftCols<3>() = right_T_left.linear();
+  rt.col(3) = right_T_left.translation();
+  return calibration.right.K * rt;
+}
+
+PlaneEstimate estimate_plane(const cv::Mat& left_image, const cv::Mat& right_image, const hal::StereoCalibration& calibration,
+                             const PlaneParameters& parameters) {
+  const cv::Mat left = grey_of(left_image, "left"), right = grey_of(right_image, "right");
+  if (left.cols != calibration.left.width || left.rows != calibration.left.height || right.cols != calibration.right.width ||
+      right.rows != calibration.right.height) {
+    throw InputError("plane estimation: the images are " + std::to_string(left.cols) + "x" + std::to_string(left.rows) + " and " +
+                     std::to_string(right.cols) + "x" + std::to_string(right.rows) + ", the calibration says " +
+                     std::to_string(calibration.left.width) + "x" + std::to_string(calibration.left.height));
+  }
+  const Projection p = left_projection(calibration), q = right_projection(calibration);
+  const Eigen::Matrix3d f = fundamental_from_projections(p, q);
+  const double focal = calibration.left.K(0, 0), baseline = calibration.baseline();
+  const double min_disparity = focal * baseline / parameters.max_depth, max_disparity = focal * baseline / parameters.min_depth;
+  const int r = parameters.ssd_radius;
+
+  // SIFT features in the left image
+  std::vector<cv::KeyPoint> keypoints;
+  cv::SIFT::create(parameters.max_features)->detect(left, keypoints);
+
+  // SSD along each feature's epipolar line in the right image
+  std::vector<Eigen::Vector3d> points;
+  for (const cv::KeyPoint& keypoint : keypoints) {
+    const cv::Point pl(static_cast<int>(std::lround(keypoint.pt.x)), static_cast<int>(std::lround(keypoint.pt.y)));
+    if (pl.x < r || pl.y < r || pl.x >= left.cols - r || pl.y >= left.rows - r) continue;
+    cv::Scalar mean, deviation;
+    cv::meanStdDev(left(cv::Rect(pl.x - r, pl.y - r, 2 * r + 1, 2 * r + 1)), mean, deviation);
+    if (deviation[0] < parameters.min_texture) continue;
+    const Eigen::Vector3d line = f * Eigen::Vector3d(pl.x, pl.y, 1.0);
+    if (std::abs(line.y()) < 1e-9) continue;  // a vertical epipolar line: not this rig
+    const int u_first = std::max(r, static_cast<int>(std::floor(pl.x - max_disparity)));
+    const int u_last = std::min(right.cols - 1 - r, static_cast<int>(std::ceil(pl.x - min_disparity)));
+    std::vector<double> costs;
+    std::vector<cv::Point> places;
+    for (int u = u_first; u <= u_last; ++u) {
+      const int v = static_cast<int>(std::lround(-(line.x() * u + line.z()) / line.y()));
+      if (v < r || v >= right.rows - r) continue;
+      costs.push_back(ssd(left, pl, right, {u, v}, r));
+      places.emplace_back(u, v);
+    }
+    if (costs.size() < 5) continue;
+    const std::size_t best = static_cast<std::size_t>(std::min_element(costs.begin(), costs.end()) - costs.begin());
+    double second = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < costs.size(); ++k) {
+      if (std::abs(places[k].x - places[best].x) > 2) second = std::min(second, costs[k]);
+    }
+    if (costs[best] >= parameters.uniqueness * second) continue;
+    // sub-pixel: the parabola through the best cost and its neighbours
+    double u_match = places[best].x;
+    if (best > 0 && best + 1 < costs.size()) {
+      const double a = costs[best - 1], b = costs[best], c = costs[best + 1];
+      const double denominator = a - 2 * b + c;
+      if (denominator > 0) u_match += 0.5 * (a - c) / denominator;
+    }
+    const double v_match = -(line.x() * u_match + line.z()) / line.y();
+    const Eigen::Vector3d point = triangulate(p, q, {pl.x, pl.y}, {u_match, v_match});
+    if (point.z() >= parameters.min_depth && point.z() <= parameters.max_depth) points.push_back(point);
+  }
+
+  PlaneEstimate estimate;
+  estimate.correspondences = static_cast<int>(points.size());
+  if (points.size() < 3) return estimate;
+
+  // RANSAC over three-point planes, then least squares on the inliers
+  std::mt19937_64 random(parameters.seed);
+  std::uniform_int_distribution<std::size_t> pick(0, points.size() - 1);
+  std::vector<int> best_inliers;
+  for (int iteration = 0; iteration < parameters.ransac_iterations; ++iteration) {
+    const std::size_t a = pick(random), b = pick(random), c = pick(random);
+    if (a == b || b == c || a == c) continue;
+    const Eigen::Vector3d normal = (points[b] - points[a]).cross(points[c] - points[a]);
+    if (normal.norm() < 1e-12) continue;
+    const Eigen::Vector3d unit = normal.normalized();
+    std::vector<int> inliers = inliers_of(points, unit, -unit.dot(points[a]), parameters.inlier_distance);
+    if (inliers.size() > best_inliers.size()) best_inliers = std::move(inliers);
+  }
+  Eigen::Vector3d normal;
+  double offset = 0.0;
+  for (int refit = 0; refit < 2; ++refit) {
+    if (!fit_plane(points, best_inliers, normal, offset)) return estimate;
+    best_inliers = inliers_of(points, normal, offset, parameters.inlier_distance);
+  }
+  if (static_cast<int>(best_inliers.size()) < parameters.min_inliers) {
+    estimate.inliers = static_cast<int>(best_inliers.size());
+    return estimate;
+  }
+  if (offset < 0.0) {  // n toward the camera: the camera's side has n . p + c > 0
+    normal = -normal;
+    offset = -offset;
+  }
+  double squares = 0.0;
+  for (int i : best_inliers) squares += std::pow(normal.dot(points[static_cast<std::size_t>(i)]) + offset, 2);
+  estimate.valid = true;
+  estimate.normal = normal;
+  estimate.distance = offset;
+  estimate.inliers = static_cast<int>(best_inliers.size());
+  estimate.rms_residual = std::sqrt(squares / static_cast<double>(best_inliers.size()));
+  return estimate;
+}
+
+Eigen::Isometry3d alignment_motion(const PlaneEstimate& plane, const hal::StereoCalibration& calibration,
+                                   double working_distance) {
+  if (!plane.valid) throw InputError("camera alignment: the plane estimate is not valid");
+  if (!(working_distance > 0.0)) throw InputError("camera alignment: the working distance must be positive");
+  const Eigen::Vector3d n = plane.normal.normalized();
+  if (n.z() > -1e-3) throw InputError("camera alignment: the plane is seen edge-on or from behind");
+  // where the optical axis meets the plane now, and the camera's new axes there
+  const Eigen::Vector3d hit = (-plane.distance / n.z()) * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d z = -n;
+  const Eigen::Vector3d x = (Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitX().dot(z) * z).normalized();
+  Eigen::Isometry3d left_T_new = Eigen::Isometry3d::Identity();
+  left_T_new.linear().col(0) = x;
+  left_T_new.linear().col(1) = z.cross(x);
+  left_T_new.linear().col(2) = z;
+  left_T_new.translation() = hit + working_distance * n;
+  return calibration.ee_T_left * left_T_new * calibration.ee_T_left.inverse();
+}
+
+}  // namespace librarian::vision
