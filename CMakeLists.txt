@@ -104,8 +104,9 @@ librarian_add_library(sim
 # the command line
 librarian_add_library(app
   SOURCES src/app/cli.cpp src/app/render_command.cpp src/app/lcc_command.cpp src/app/scene_command.cpp
+          src/app/read_command.cpp src/app/vision_evaluation.cpp
   PUBLIC_DEPS CLI11::CLI11
-  PRIVATE_DEPS librarian_sim librarian_controllers librarian_lcc librarian_common opencv_imgcodecs spdlog::spdlog)
+  PRIVATE_DEPS librarian_sim librarian_controllers librarian_vision librarian_lcc librarian_common opencv_imgcodecs spdlog::spdlog)
 add_executable(librarian src/app/main.cpp)
 target_link_libraries(librarian PRIVATE librarian_app)
 target_compile_options(librarian PRIVATE ${LIBRARIAN_WARNINGS})

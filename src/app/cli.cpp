@@ -10,7 +10,9 @@
 #include <vector>
 
 #include "librarian/app/lcc_command.h"
+#include "librarian/app/read_command.h"
 #include "librarian/app/render_command.h"
+#include "librarian/app/vision_evaluation.h"
 #include "librarian/app/scene_command.h"
 #include "librarian/common/error.h"
 #include "librarian/hal/status.h"
@@ -46,6 +48,8 @@ int run_cli(int argc, const char* const* argv) {
       {"render", add_render_command(app)},
       {"lcc", add_lcc_command(app)},
       {"scene", add_scene_command(app)},
+      {"read", add_read_command(app)},
+      {"eval-vision", add_eval_vision_command(app)},
   };
 
   try {

@@ -1,0 +1,74 @@
+#pragma once
+/// @file
+/// `librarian eval-vision`: renders views of generated bookcases, runs the vision pipeline
+/// on them through the robot's interfaces, and scores it against the generator's ground
+/// truth. This is evaluation code: it alone (with the simulator) reads the ground truth.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+namespace librarian::app {
+
+struct VisionEvaluationOptions {
+  std::optional<std::filesystem::path> scene;  ///< empty: the built-in default scene
+  std::uint64_t first_seed = 1;
+  std::uint64_t last_seed = 1;
+  std::string engine = "tesseract";
+  std::string gl;                  ///< empty: LIBRARIAN_GL, else osmesa
+  double working_distance = 0.30;  ///< m, camera to books for reading (d in the paper's Figure 9)
+  double misalignment = 6.0;       ///< degrees: the arriving camera is off parallel by up to this
+  double sweep_seconds = 80.0;     ///< the tracking experiment: a sweep parallel to the shelf ...
+  double sweep_speed = 0.01;       ///< ... at this speed (m/s) ...
+  double frame_rate = 24.0;        ///< ... seen at this rate (frames/s); 0 seconds skips it
+};
+
+/// Counts and figures over all seeds.
+struct VisionEvaluation {
+  // segmentation of the aligned views (IoU >= 0.7 with the true quadrilateral)
+  int true_labels = 0;
+  int segmented = 0;
+  int matched = 0;
+  // OCR of the labels segmented in the aligned views
+  int read = 0;
+  int read_fully = 0;
+  int one_or_two_wrong = 0;
+  int more_wrong = 0;
+  int wrong_characters = 0;
+  double ocr_milliseconds = 0.0;  ///< in total
+  // plane estimate at arrival, and the camera's tilt after the alignment
+  std::vector<double> plane_errors;    ///< degrees
+  std::vector<double> aligned_tilts;   ///< degrees
+  // the sweep
+  int swept_books = 0;     ///< books wholly in view in at least one frame
+  int located = 0;         ///< of them, matched by a track in some frame
+  int tracked = 0;         ///< of them, matched by one track id only
+  int sweep_read = 0;      ///< of the tracked, with a reading
+  int sweep_read_fully = 0;
+  int frames = 0;
+  double segmentation_tracking_milliseconds = 0.0;  ///< in total over the frames
+  std::vector<std::string> notes;  ///< per-seed remarks (IK failures, invalid planes)
+
+  double precision() const { return segmented ? static_cast<double>(matched) / segmented : 0.0; }
+  double recall() const { return true_labels ? static_cast<double>(matched) / true_labels : 0.0; }
+};
+
+/// Runs the evaluation. @throws InputError for a bad scene or options.
+VisionEvaluation evaluate_vision(const VisionEvaluationOptions& options);
+
+nlohmann::json to_json(const VisionEvaluation& evaluation);
+/// The figures as a table, beside the papers' figures.
+std::string format_table(const VisionEvaluation& evaluation, const std::string& engine);
+
+/// Edit distance between two texts, spaces ignored (the wrong characters of a reading).
+int character_errors(const std::string& read, const std::string& truth);
+
+std::function<int()> add_eval_vision_command(CLI::App& app);
+
+}  // namespace librarian::app

@@ -1,0 +1,421 @@
+#include "librarian/app/vision_evaluation.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "librarian/app/cli.h"
+#include "librarian/common/error.h"
+#include "librarian/controllers/control_loop.h"
+#include "librarian/controllers/joint_motion.h"
+#include "librarian/kinematics/inverse_kinematics.h"
+#include "librarian/kinematics/librarian_arm.h"
+#include "librarian/scene/mjcf_writer.h"
+#include "librarian/scene/scene_description.h"
+#include "librarian/sim/sim_backend.h"
+#include "librarian/vision/plane_estimation.h"
+#include "librarian/vision/vision_pipeline.h"
+
+namespace librarian::app {
+namespace {
+
+constexpr double kDegrees = 180.0 / M_PI;
+using Quad = std::vector<cv::Point2f>;
+
+// a book's label as the left camera sees it
+struct TruthLabel {
+  std::size_t book = 0;
+  Quad corners;
+};
+
+struct RobotSession {
+  explicit RobotSession(hal::Robot&& r) : robot(std::move(r)) {}
+  ~RobotSession() { robot.stop(); }
+  hal::Robot robot;
+};
+
+double iou(const Quad& a, const Quad& b) {
+  Quad intersection;
+  const double overlap = cv::intersectConvexConvex(a, b, intersection);
+  const double both = cv::contourArea(a) + cv::contourArea(b) - overlap;
+  return both > 0.0 ? overlap / both : 0.0;
+}
+
+Quad corners_of(const vision::LabelQuad& label) { return Quad(label.corners.begin(), label.corners.end()); }
+
+Eigen::Isometry3d world_T_base(const hal::Pose2d& pose) {
+  return Eigen::Translation3d(pose.x, pose.y, 0.0) * Eigen::AngleAxisd(pose.yaw, Eigen::Vector3d::UnitZ());
+}
+
+// where the robot's own readings put the left camera (the simulated odometry is exact)
+Eigen::Isometry3d world_T_left(hal::Robot& robot, const kinematics::ArmModel& arm, const hal::StereoCalibration& calibration) {
+  return world_T_base(robot.base->odometry().pose) *
+         arm.forward(robot.arm->joint_state().position, calibration.end_effector_frame) * calibration.ee_T_left;
+}
+
+std::vector<TruthLabel> visible_labels(const scene::GeneratedLibrary& library, const Eigen::Isometry3d& world_T_camera,
+                                       const hal::CameraIntrinsics& camera, double margin) {
+  const Eigen::Isometry3d camera_T_world = world_T_camera.inverse();
+  std::vector<TruthLabel> labels;
+  for (std::size_t b = 0; b < library.books.size(); ++b) {
+    const scene::GeneratedBook& book = library.books[b];
+    if (book.flags.missing) continue;
+    TruthLabel label{b, {}};
+    bool inside = true;
+    for (const auto& corner : book.label_corners) {
+      const Eigen::Vector3d p = camera_T_world * Eigen::Vector3d(corner[0], corner[1], corner[2]);
+      if (p.z() <= 0.05) {
+        inside = false;
+        break;
+      }
+      const Eigen::Vector2d uv = camera.project(p);
+      if (uv.x() < margin || uv.y() < margin || uv.x() > camera.width - 1 - margin || uv.y() > camera.height - 1 - margin) inside = false;
+      label.corners.emplace_back(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+    }
+    if (inside) labels.push_back(std::move(label));
+  }
+  return labels;
+}
+
+// the books' front, toward the camera: the mean normal of the labels in view
+Eigen::Vector3d true_book_normal(const scene::GeneratedLibrary& library, const std::vector<TruthLabel>& labels) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const TruthLabel& label : labels) {
+    const auto& c = library.books[label.book].label_corners;
+    const Eigen::Vector3d a(c[0][0], c[0][1], c[0][2]), b(c[1][0], c[1][1], c[1][2]), d(c[3][0], c[3][1], c[3][2]);
+    sum -= (b - a).cross(d - a).normalized();
+  }
+  return sum.normalized();
+}
+
+int best_match(const Quad& found, const std::vector<TruthLabel>& truth, double threshold) {
+  int best = -1;
+  double best_iou = threshold;
+  for (std::size_t t = 0; t < truth.size(); ++t) {
+    const double v = iou(found, truth[t].corners);
+    if (v >= best_iou) {
+      best_iou = v;
+      best = static_cast<int>(t);
+    }
+  }
+  return best;
+}
+
+struct Capture {
+  cv::Mat left, right;
+};
+
+Capture capture(hal::Robot& robot) {
+  if (robot.camera->grab() != hal::ReturnStatus::ok) throw RuntimeError("the stereo camera failed to grab");
+  Capture c;
+  robot.camera->retrieve(hal::CameraSide::left, c.left);
+  robot.camera->retrieve(hal::CameraSide::right, c.right);
+  return c;
+}
+
+bool move_camera_to(hal::Robot& robot, const kinematics::ArmModel& arm, const Eigen::Isometry3d& base_T_goal,
+                    const std::string& frame, std::string& why) {
+  const kinematics::IkResult ik = kinematics::solve_ik(arm, base_T_goal, frame, robot.arm->joint_state().position);
+  if (!ik.converged) {
+    why = "IK did not reach the view (" + std::to_string(ik.position_error * 1000.0) + " mm)";
+    return false;
+  }
+  const controllers::LoopResult move = controllers::move_arm_to(robot, ik.q);
+  if (!move.ok()) {
+    why = std::string("arm motion: ") + controllers::to_string(move.outcome) + ": " + move.detail;
+    return false;
+  }
+  return true;
+}
+
+void score_reading(const vision::LabelReading& reading, const std::string& truth, VisionEvaluation& e) {
+  const int errors = character_errors(reading.text(), truth);
+  ++e.read;
+  e.wrong_characters += errors;
+  if (errors == 0) {
+    ++e.read_fully;
+  } else if (errors <= 2) {
+    ++e.one_or_two_wrong;
+  } else {
+    ++e.more_wrong;
+  }
+}
+
+// one seed: arrive off parallel, estimate the plane, align, read; then sweep along the shelf
+void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationOptions& options, std::uint64_t seed,
+                   vision::OcrEngine& engine, VisionEvaluation& e) {
+  const scene::World truth = scene::build_world(scene, seed);
+  hal::BackendRegistry registry;
+  sim::register_sim_backend(registry);
+  YAML::Node config(YAML::NodeType::Map);
+  if (options.scene) config["scene"] = options.scene->string();
+  if (!options.gl.empty()) config["gl"] = options.gl;
+  config["seed"] = seed;
+  RobotSession session(registry.create("sim", config));
+  hal::Robot& robot = session.robot;
+  robot.start();
+  if (robot.read_all(robot.clock->now(), hal::Duration(0.002)) != hal::ReturnStatus::ok) throw RuntimeError("the robot's first read failed");
+  const kinematics::ArmModel arm = kinematics::librarian_arm_model();
+  const hal::StereoCalibration calibration = robot.camera->calibration();
+  const std::string tag = "seed " + std::to_string(seed) + ": ";
+
+  // arrival: the view at the working distance, turned off parallel by a seeded angle
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<double> off(-options.misalignment, options.misalignment);
+  const double yaw = off(random) / kDegrees, pitch = off(random) / kDegrees;
+  const Eigen::Vector3d target(scene.robot.view.target[0], scene.robot.view.target[1], scene.robot.view.target[2]);
+  const Eigen::Isometry3d camera_goal =
+      controllers::look_at_from_base(target, options.working_distance, robot.base->odometry().pose) *
+      Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX());
+  std::string why;
+  if (!move_camera_to(robot, arm, camera_goal, kinematics::frames::kCamera, why)) {
+    e.notes.push_back(tag + why);
+    return;
+  }
+  Capture arrival = capture(robot);
+
+  // the plane, and the alignment it gives
+  const Eigen::Isometry3d world_T_arrival = world_T_left(robot, arm, calibration);
+  const std::vector<TruthLabel> arrival_labels = visible_labels(truth.library, world_T_arrival, calibration.left, 0.0);
+  vision::PlaneParameters plane_parameters;
+  plane_parameters.seed = seed;
+  const vision::PlaneEstimate plane = vision::estimate_plane(arrival.left, arrival.right, calibration, plane_parameters);
+  if (!plane.valid || arrival_labels.empty()) {
+    e.notes.push_back(tag + "no plane estimate (" + std::to_string(plane.correspondences) + " matches, " +
+                      std::to_string(plane.inliers) + " on the plane)");
+    return;
+  }
+  const Eigen::Vector3d normal_world = true_book_normal(truth.library, arrival_labels);
+  const Eigen::Vector3d normal_camera = world_T_arrival.linear().transpose() * normal_world;
+  e.plane_errors.push_back(std::acos(std::clamp(plane.normal.dot(normal_camera), -1.0, 1.0)) * kDegrees);
+  const Eigen::Isometry3d base_T_ee = arm.forward(robot.arm->joint_state().position, calibration.end_effector_frame);
+  const Eigen::Isometry3d motion = vision::alignment_motion(plane, calibration, options.working_distance);
+  if (!move_camera_to(robot, arm, base_T_ee * motion, calibration.end_effector_frame, why)) {
+    e.notes.push_back(tag + "alignment: " + why);
+    return;
+  }
+  const Eigen::Isometry3d world_T_aligned = world_T_left(robot, arm, calibration);
+  e.aligned_tilts.push_back(std::acos(std::clamp(-world_T_aligned.linear().col(2).dot(normal_world), -1.0, 1.0)) * kDegrees);
+
+  // segmentation and OCR of the aligned view
+  const Capture aligned = capture(robot);
+  const std::vector<TruthLabel> labels = visible_labels(truth.library, world_T_aligned, calibration.left, 1.0);
+  const std::vector<vision::LabelQuad> found = vision::segment_labels(aligned.left);
+  vision::LabelReader reader(engine);
+  std::vector<bool> used(labels.size(), false);
+  e.true_labels += static_cast<int>(labels.size());
+  e.segmented += static_cast<int>(found.size());
+  for (const vision::LabelQuad& label : found) {
+    const int t = best_match(corners_of(label), labels, 0.7);
+    if (t < 0 || used[static_cast<std::size_t>(t)]) continue;
+    used[static_cast<std::size_t>(t)] = true;
+    ++e.matched;
+    const auto start = std::chrono::steady_clock::now();
+    const vision::LabelReading reading = reader.read(aligned.left, label);
+    e.ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    score_reading(reading, truth.library.books[labels[static_cast<std::size_t>(t)].book].call_number, e);
+  }
+  if (options.sweep_seconds <= 0.0) return;
+
+  // the tracking experiment: the base carries the camera along the shelf
+  const Eigen::Vector3d right = (world_T_base(robot.base->odometry().pose).inverse().linear() * world_T_aligned.linear().col(0));
+  const Eigen::Vector2d direction = Eigen::Vector2d(right.x(), right.y()).normalized();
+  const hal::Twist2d twist{options.sweep_speed * direction.x(), options.sweep_speed * direction.y(), 0.0};
+  vision::VisionPipeline pipeline(engine);
+  std::map<std::size_t, std::set<int>> ids_of_book;
+  std::set<std::size_t> swept;
+  const double frame_period = 1.0 / options.frame_rate;
+  double next_frame = 0.0;
+  const Eigen::VectorXd hold = Eigen::VectorXd::Zero(robot.arm->dof());
+  std::string failure;
+  const controllers::LoopResult sweep = controllers::run_arm_velocity_loop(
+      robot,
+      [&](const hal::JointState&, double elapsed) -> std::optional<Eigen::VectorXd> {
+        if (elapsed >= options.sweep_seconds) return std::nullopt;
+        if (robot.base->set_twist_command(twist) != hal::ReturnStatus::ok) {
+          failure = "the base rejected the sweep's twist";
+          return std::nullopt;
+        }
+        if (elapsed + 1e-9 < next_frame) return hold;
+        next_frame += frame_period;
+        if (robot.camera->grab() != hal::ReturnStatus::ok) {
+          failure = "the camera failed to grab";
+          return std::nullopt;
+        }
+        cv::Mat left;
+        robot.camera->retrieve(hal::CameraSide::left, left);
+        const std::vector<vision::TrackedLabel>& tracked = pipeline.process(left);
+        e.segmentation_tracking_milliseconds += pipeline.last_timings().segmentation + pipeline.last_timings().tracking;
+        ++e.frames;
+        const std::vector<TruthLabel> in_view = visible_labels(truth.library, world_T_left(robot, arm, calibration), calibration.left, 4.0);
+        for (const TruthLabel& label : in_view) swept.insert(label.book);
+        for (const vision::TrackedLabel& label : tracked) {
+          const int t = best_match(corners_of(label.track.label), in_view, 0.5);
+          if (t >= 0) ids_of_book[in_view[static_cast<std::size_t>(t)].book].insert(label.track.id);
+        }
+        return hold;
+      },
+      0.002, options.sweep_seconds + 5.0);
+  robot.base->set_twist_command({});
+  if (!failure.empty() || !sweep.ok()) {
+    e.notes.push_back(tag + "sweep stopped: " + (failure.empty() ? sweep.detail : failure));
+  }
+  e.swept_books += static_cast<int>(swept.size());
+  for (std::size_t book : swept) {
+    const auto ids = ids_of_book.find(book);
+    if (ids == ids_of_book.end()) continue;
+    ++e.located;
+    if (ids->second.size() != 1) continue;
+    ++e.tracked;
+    const auto& history = pipeline.history();
+    const auto label = history.find(*ids->second.begin());
+    if (label == history.end() || !label->second.reading) continue;
+    ++e.sweep_read;
+    if (character_errors(label->second.reading->text(), truth.library.books[book].call_number) == 0) ++e.sweep_read_fully;
+  }
+}
+
+double mean(const std::vector<double>& values) {
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  return values.empty() ? 0.0 : sum / static_cast<double>(values.size());
+}
+
+double maximum(const std::vector<double>& values) {
+  return values.empty() ? 0.0 : *std::max_element(values.begin(), values.end());
+}
+
+}  // namespace
+
+int character_errors(const std::string& read, const std::string& truth) {
+  std::string a, b;
+  for (char c : read) if (c != ' ') a += c;
+  for (char c : truth) if (c != ' ') b += c;
+  std::vector<int> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    int diagonal = row[0];
+    row[0] = static_cast<int>(i);
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const int above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+VisionEvaluation evaluate_vision(const VisionEvaluationOptions& options) {
+  if (options.last_seed < options.first_seed) throw InputError("--seeds: the range A..B must have A <= B");
+  if (!(options.working_distance > 0.1 && options.working_distance < 1.5)) throw InputError("--distance must be in (0.1, 1.5) m");
+  if (options.sweep_seconds > 0.0 && !(options.frame_rate > 0.0 && options.frame_rate <= 100.0)) {
+    throw InputError("--fps must be in (0, 100]");
+  }
+  const scene::SceneDescription scene =
+      options.scene ? scene::load_scene_file(*options.scene)
+                    : scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene");
+  if (!options.gl.empty()) sim::parse_gl_backend(options.gl);
+  const std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine(options.engine);
+  VisionEvaluation evaluation;
+  for (std::uint64_t seed = options.first_seed; seed <= options.last_seed; ++seed) {
+    spdlog::info("eval-vision: seed {}", seed);
+    evaluate_seed(scene, options, seed, *engine, evaluation);
+  }
+  return evaluation;
+}
+
+nlohmann::json to_json(const VisionEvaluation& e) {
+  const auto share = [](int part, int whole) { return whole ? static_cast<double>(part) / whole : 0.0; };
+  return {
+      {"segmentation", {{"true_labels", e.true_labels}, {"segmented", e.segmented}, {"matched", e.matched},
+                        {"precision", e.precision()}, {"recall", e.recall()}}},
+      {"ocr", {{"labels", e.read}, {"read_fully", share(e.read_fully, e.read)}, {"one_or_two_wrong", share(e.one_or_two_wrong, e.read)},
+               {"more_wrong", share(e.more_wrong, e.read)}, {"wrong_characters_per_label", e.read ? static_cast<double>(e.wrong_characters) / e.read : 0.0},
+               {"ms_per_label", e.read ? e.ocr_milliseconds / e.read : 0.0}}},
+      {"plane", {{"views", e.plane_errors.size()}, {"normal_error_deg_mean", mean(e.plane_errors)},
+                 {"normal_error_deg_max", maximum(e.plane_errors)}, {"aligned_tilt_deg_mean", mean(e.aligned_tilts)},
+                 {"aligned_tilt_deg_max", maximum(e.aligned_tilts)}}},
+      {"tracking", {{"books", e.swept_books}, {"located", e.located}, {"tracked_one_id", e.tracked},
+                    {"tracked_fraction", share(e.tracked, e.swept_books)}, {"frames", e.frames},
+                    {"segmentation_tracking_ms_per_frame", e.frames ? e.segmentation_tracking_milliseconds / e.frames : 0.0},
+                    {"read", e.sweep_read}, {"read_fully", share(e.sweep_read_fully, e.tracked)}}},
+      {"notes", e.notes}};
+}
+
+std::string format_table(const VisionEvaluation& e, const std::string& engine) {
+  const nlohmann::json j = to_json(e);
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(3);
+  out << "measure                                  ours          papers\n";
+  out << "segmentation precision                   " << e.precision() << "         -\n";
+  out << "segmentation recall                      " << e.recall() << "         -\n";
+  out << "books tracked under one id               " << j["tracking"]["tracked_fraction"].get<double>() << " (" << e.tracked << "/"
+      << e.swept_books << ")  0.91 (22/24)\n";
+  out << "labels read fully (" << engine << ")" << std::string(std::max<int>(1, 21 - static_cast<int>(engine.size())), ' ')
+      << j["ocr"]["read_fully"].get<double>() << " (" << e.read_fully << "/" << e.read << ")  0.50\n";
+  out << "labels with 1-2 wrong characters         " << j["ocr"]["one_or_two_wrong"].get<double>() << "         0.30\n";
+  out << "labels with more wrong                   " << j["ocr"]["more_wrong"].get<double>() << "         0.20\n";
+  out << "wrong characters per label               " << j["ocr"]["wrong_characters_per_label"].get<double>() << "         1.3\n";
+  out << "labels read fully over the sweep         " << j["tracking"]["read_fully"].get<double>() << "         -\n";
+  out << "plane normal error, deg (mean/max)       " << mean(e.plane_errors) << "/" << maximum(e.plane_errors) << "   -\n";
+  out << "camera tilt after alignment, deg (max)   " << maximum(e.aligned_tilts) << "         -\n";
+  out << "segmentation + tracking, ms/frame        " << j["tracking"]["segmentation_tracking_ms_per_frame"].get<double>() << "         42\n";
+  out << "OCR, ms/label                            " << j["ocr"]["ms_per_label"].get<double>() << "        130\n";
+  for (const std::string& note : e.notes) out << "note: " << note << "\n";
+  return out.str();
+}
+
+std::function<int()> add_eval_vision_command(CLI::App& app) {
+  auto options = std::make_shared<VisionEvaluationOptions>();
+  auto scene = std::make_shared<std::string>();
+  auto seeds = std::make_shared<std::string>("1..1");
+  auto json = std::make_shared<bool>(false);
+  CLI::App* command = app.add_subcommand(
+      "eval-vision",
+      "Render views of generated bookcases, run the vision pipeline and score it against the ground truth: segmentation, "
+      "OCR, the plane estimate and alignment, and the papers' tracking sweep. Prints a table beside the papers' figures.");
+  command->add_option("--scene", *scene, "Scene YAML file (default: the built-in default scene)");
+  command->add_option("--seeds", *seeds, "Seeds A..B of the generated bookcases (default 1..1)");
+  command->add_option("--engine", options->engine, "OCR engine")->check(CLI::IsMember(vision::ocr_engine_names()));
+  command->add_option("--distance", options->working_distance, "Working distance from camera to books, m (default 0.30)");
+  command->add_option("--misalignment", options->misalignment, "Largest arrival angle off parallel, degrees (default 6)");
+  command->add_option("--sweep-seconds", options->sweep_seconds, "Length of the tracking sweep, s (default 80; 0 skips it)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--sweep-speed", options->sweep_speed, "Speed of the sweep, m/s (default 0.01)")->check(CLI::PositiveNumber);
+  command->add_option("--fps", options->frame_rate, "Frames per second seen in the sweep (default 24)");
+  command->add_option("--gl", options->gl, "Off-screen GL backend: osmesa or egl")->check(CLI::IsMember({"osmesa", "egl"}));
+  command->add_flag("--json", *json, "Print the figures as JSON instead of a table");
+  return [options, scene, seeds, json] {
+    if (!scene->empty()) options->scene = *scene;
+    const std::size_t dots = seeds->find("..");
+    try {
+      if (dots == std::string::npos) {
+        options->first_seed = options->last_seed = std::stoull(*seeds);
+      } else {
+        options->first_seed = std::stoull(seeds->substr(0, dots));
+        options->last_seed = std::stoull(seeds->substr(dots + 2));
+      }
+    } catch (const std::exception&) {
+      throw InputError("--seeds '" + *seeds + "': expected A..B or one seed, e.g. 1..5");
+    }
+    const VisionEvaluation evaluation = evaluate_vision(*options);
+    if (*json) {
+      std::cout << to_json(evaluation).dump(2) << std::endl;
+    } else {
+      std::cout << format_table(evaluation, options->engine);
+    }
+    return static_cast<int>(kSuccess);
+  };
+}
+
+}  // namespace librarian::app
