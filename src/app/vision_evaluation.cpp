@@ -1,5 +1,7 @@
 #include "librarian/app/vision_evaluation.h"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -8,16 +10,18 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <limits>
 #include <random>
 #include <set>
-#include <sstream>
 
 #include "librarian/app/cli.h"
 #include "librarian/common/error.h"
 #include "librarian/controllers/control_loop.h"
 #include "librarian/controllers/joint_motion.h"
 #include "librarian/kinematics/inverse_kinematics.h"
+#include "librarian/lcc/catalog_index.h"
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/scene/mjcf_writer.h"
 #include "librarian/scene/scene_description.h"
@@ -110,6 +114,26 @@ int best_match(const Quad& found, const std::vector<TruthLabel>& truth, double t
   return best;
 }
 
+// the scene's view target raised or lowered to the labels' row nearest to it, so that the
+// closer reading view has the labels in the middle of the image
+Eigen::Vector3d label_row_target(const scene::GeneratedLibrary& library, const scene::SceneDescription& scene) {
+  Eigen::Vector3d target(scene.robot.view.target[0], scene.robot.view.target[1], scene.robot.view.target[2]);
+  double nearest = std::numeric_limits<double>::infinity();
+  double row_height = target.z();
+  for (const scene::GeneratedBook& book : library.books) {
+    if (book.flags.missing) continue;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const auto& c : book.label_corners) centre += 0.25 * Eigen::Vector3d(c[0], c[1], c[2]);
+    const double distance = (centre - target).norm();
+    if (distance < nearest) {
+      nearest = distance;
+      row_height = centre.z();
+    }
+  }
+  target.z() = row_height;
+  return target;
+}
+
 struct Capture {
   cv::Mat left, right;
 };
@@ -120,6 +144,12 @@ Capture capture(hal::Robot& robot) {
   robot.camera->retrieve(hal::CameraSide::left, c.left);
   robot.camera->retrieve(hal::CameraSide::right, c.right);
   return c;
+}
+
+void save_view(const std::filesystem::path& folder, std::uint64_t seed, const std::string& what, const cv::Mat& image) {
+  std::filesystem::create_directories(folder);
+  const std::filesystem::path file = folder / ("seed" + std::to_string(seed) + "_" + what + "_left.png");
+  if (!cv::imwrite(file.string(), image)) throw RuntimeError("cannot write " + file.string());
 }
 
 bool move_camera_to(hal::Robot& robot, const kinematics::ArmModel& arm, const Eigen::Isometry3d& base_T_goal,
@@ -135,19 +165,6 @@ bool move_camera_to(hal::Robot& robot, const kinematics::ArmModel& arm, const Ei
     return false;
   }
   return true;
-}
-
-void score_reading(const vision::LabelReading& reading, const std::string& truth, VisionEvaluation& e) {
-  const int errors = character_errors(reading.text(), truth);
-  ++e.read;
-  e.wrong_characters += errors;
-  if (errors == 0) {
-    ++e.read_fully;
-  } else if (errors <= 2) {
-    ++e.one_or_two_wrong;
-  } else {
-    ++e.more_wrong;
-  }
 }
 
 // one seed: arrive off parallel, estimate the plane, align, read; then sweep along the shelf
@@ -172,7 +189,7 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
   std::mt19937_64 random(seed);
   std::uniform_real_distribution<double> off(-options.misalignment, options.misalignment);
   const double yaw = off(random) / kDegrees, pitch = off(random) / kDegrees;
-  const Eigen::Vector3d target(scene.robot.view.target[0], scene.robot.view.target[1], scene.robot.view.target[2]);
+  const Eigen::Vector3d target = label_row_target(truth.library, scene);
   const Eigen::Isometry3d camera_goal =
       controllers::look_at_from_base(target, options.working_distance, robot.base->odometry().pose) *
       Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX());
@@ -182,6 +199,7 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
     return;
   }
   Capture arrival = capture(robot);
+  if (options.save_views) save_view(*options.save_views, seed, "arrival", arrival.left);
 
   // the plane, and the alignment it gives
   const Eigen::Isometry3d world_T_arrival = world_T_left(robot, arm, calibration);
@@ -208,21 +226,37 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
 
   // segmentation and OCR of the aligned view
   const Capture aligned = capture(robot);
+  if (options.save_views) save_view(*options.save_views, seed, "aligned", aligned.left);
   const std::vector<TruthLabel> labels = visible_labels(truth.library, world_T_aligned, calibration.left, 1.0);
   const std::vector<vision::LabelQuad> found = vision::segment_labels(aligned.left);
+  std::vector<std::string> catalog_numbers;
+  for (const scene::GeneratedBook& book : truth.library.books) catalog_numbers.push_back(book.call_number);
+  const lcc::CatalogIndex catalog(std::move(catalog_numbers));
   vision::LabelReader reader(engine);
+  reader.set_catalog(&catalog);
   std::vector<bool> used(labels.size(), false);
   e.true_labels += static_cast<int>(labels.size());
   e.segmented += static_cast<int>(found.size());
   for (const vision::LabelQuad& label : found) {
     const int t = best_match(corners_of(label), labels, 0.7);
-    if (t < 0 || used[static_cast<std::size_t>(t)]) continue;
+    if (t < 0 || used[static_cast<std::size_t>(t)]) {
+      spdlog::debug("{}segmented label at ({:.0f}, {:.0f}) matches no true label", tag, label.corners[0].x, label.corners[0].y);
+      continue;
+    }
     used[static_cast<std::size_t>(t)] = true;
     ++e.matched;
     const auto start = std::chrono::steady_clock::now();
     const vision::LabelReading reading = reader.read(aligned.left, label);
     e.ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    score_reading(reading, truth.library.books[labels[static_cast<std::size_t>(t)].book].call_number, e);
+    const std::string& true_text = truth.library.books[labels[static_cast<std::size_t>(t)].book].call_number;
+    spdlog::debug("{}label at ({:.0f}, {:.0f}): true '{}', read '{}' (lines '{}'), catalog '{}', confidence {:.2f}", tag,
+                  label.corners[0].x, label.corners[0].y, true_text, reading.as_read(), fmt::join(reading.lines, "|"),
+                  reading.catalog_entry.value_or("-"), reading.confidence);
+    e.as_read.add(character_errors(reading.as_read(), true_text));
+    e.with_catalog.add(character_errors(reading.text(), true_text));
+  }
+  for (std::size_t t = 0; t < labels.size(); ++t) {
+    if (!used[t]) spdlog::debug("{}missed the label of '{}' at ({:.0f}, {:.0f})", tag, truth.library.books[labels[t].book].call_number, labels[t].corners[0].x, labels[t].corners[0].y);
   }
   if (options.sweep_seconds <= 0.0) return;
 
@@ -231,6 +265,7 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
   const Eigen::Vector2d direction = Eigen::Vector2d(right.x(), right.y()).normalized();
   const hal::Twist2d twist{options.sweep_speed * direction.x(), options.sweep_speed * direction.y(), 0.0};
   vision::VisionPipeline pipeline(engine);
+  pipeline.set_catalog(&catalog);
   std::map<std::size_t, std::set<int>> ids_of_book;
   std::set<std::size_t> swept;
   const double frame_period = 1.0 / options.frame_rate;
@@ -278,9 +313,9 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
     ++e.tracked;
     const auto& history = pipeline.history();
     const auto label = history.find(*ids->second.begin());
-    if (label == history.end() || !label->second.reading) continue;
-    ++e.sweep_read;
-    if (character_errors(label->second.reading->text(), truth.library.books[book].call_number) == 0) ++e.sweep_read_fully;
+    e.sweep.add(label == history.end() || !label->second.reading
+                    ? static_cast<int>(truth.library.books[book].call_number.size())
+                    : character_errors(label->second.reading->text(), truth.library.books[book].call_number));
   }
 }
 
@@ -295,6 +330,24 @@ double maximum(const std::vector<double>& values) {
 }
 
 }  // namespace
+
+void OcrScore::add(int errors) {
+  ++read;
+  wrong_characters += errors;
+  if (errors == 0) {
+    ++read_fully;
+  } else if (errors <= 2) {
+    ++one_or_two_wrong;
+  } else {
+    ++more_wrong;
+  }
+}
+
+nlohmann::json OcrScore::to_json() const {
+  const auto share = [&](int part) { return read ? static_cast<double>(part) / read : 0.0; };
+  return {{"labels", read}, {"read_fully", share(read_fully)}, {"one_or_two_wrong", share(one_or_two_wrong)},
+          {"more_wrong", share(more_wrong)}, {"wrong_characters_per_label", read ? static_cast<double>(wrong_characters) / read : 0.0}};
+}
 
 int character_errors(const std::string& read, const std::string& truth) {
   std::string a, b;
@@ -335,44 +388,47 @@ VisionEvaluation evaluate_vision(const VisionEvaluationOptions& options) {
 
 nlohmann::json to_json(const VisionEvaluation& e) {
   const auto share = [](int part, int whole) { return whole ? static_cast<double>(part) / whole : 0.0; };
+  nlohmann::json ocr = {{"as_read", e.as_read.to_json()}, {"with_catalog", e.with_catalog.to_json()},
+                        {"ms_per_label", e.as_read.read ? e.ocr_milliseconds / e.as_read.read : 0.0}};
   return {
       {"segmentation", {{"true_labels", e.true_labels}, {"segmented", e.segmented}, {"matched", e.matched},
                         {"precision", e.precision()}, {"recall", e.recall()}}},
-      {"ocr", {{"labels", e.read}, {"read_fully", share(e.read_fully, e.read)}, {"one_or_two_wrong", share(e.one_or_two_wrong, e.read)},
-               {"more_wrong", share(e.more_wrong, e.read)}, {"wrong_characters_per_label", e.read ? static_cast<double>(e.wrong_characters) / e.read : 0.0},
-               {"ms_per_label", e.read ? e.ocr_milliseconds / e.read : 0.0}}},
+      {"ocr", ocr},
       {"plane", {{"views", e.plane_errors.size()}, {"normal_error_deg_mean", mean(e.plane_errors)},
                  {"normal_error_deg_max", maximum(e.plane_errors)}, {"aligned_tilt_deg_mean", mean(e.aligned_tilts)},
                  {"aligned_tilt_deg_max", maximum(e.aligned_tilts)}}},
       {"tracking", {{"books", e.swept_books}, {"located", e.located}, {"tracked_one_id", e.tracked},
                     {"tracked_fraction", share(e.tracked, e.swept_books)}, {"frames", e.frames},
                     {"segmentation_tracking_ms_per_frame", e.frames ? e.segmentation_tracking_milliseconds / e.frames : 0.0},
-                    {"read", e.sweep_read}, {"read_fully", share(e.sweep_read_fully, e.tracked)}}},
+                    {"ocr", e.sweep.to_json()}}},
       {"notes", e.notes}};
 }
 
 std::string format_table(const VisionEvaluation& e, const std::string& engine) {
-  const nlohmann::json j = to_json(e);
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(3);
-  out << "measure                                  ours          papers\n";
-  out << "segmentation precision                   " << e.precision() << "         -\n";
-  out << "segmentation recall                      " << e.recall() << "         -\n";
-  out << "books tracked under one id               " << j["tracking"]["tracked_fraction"].get<double>() << " (" << e.tracked << "/"
-      << e.swept_books << ")  0.91 (22/24)\n";
-  out << "labels read fully (" << engine << ")" << std::string(std::max<int>(1, 21 - static_cast<int>(engine.size())), ' ')
-      << j["ocr"]["read_fully"].get<double>() << " (" << e.read_fully << "/" << e.read << ")  0.50\n";
-  out << "labels with 1-2 wrong characters         " << j["ocr"]["one_or_two_wrong"].get<double>() << "         0.30\n";
-  out << "labels with more wrong                   " << j["ocr"]["more_wrong"].get<double>() << "         0.20\n";
-  out << "wrong characters per label               " << j["ocr"]["wrong_characters_per_label"].get<double>() << "         1.3\n";
-  out << "labels read fully over the sweep         " << j["tracking"]["read_fully"].get<double>() << "         -\n";
-  out << "plane normal error, deg (mean/max)       " << mean(e.plane_errors) << "/" << maximum(e.plane_errors) << "   -\n";
-  out << "camera tilt after alignment, deg (max)   " << maximum(e.aligned_tilts) << "         -\n";
-  out << "segmentation + tracking, ms/frame        " << j["tracking"]["segmentation_tracking_ms_per_frame"].get<double>() << "         42\n";
-  out << "OCR, ms/label                            " << j["ocr"]["ms_per_label"].get<double>() << "        130\n";
-  for (const std::string& note : e.notes) out << "note: " << note << "\n";
-  return out.str();
+  const auto share = [](int part, int whole) { return whole ? static_cast<double>(part) / whole : 0.0; };
+  const auto per_label = [](const OcrScore& s) { return s.read ? static_cast<double>(s.wrong_characters) / s.read : 0.0; };
+  std::string out;
+  const auto row = [&](const std::string& name, const std::string& ours, const std::string& papers) {
+    out += fmt::format("{:<44} {:<22} {}\n", name, ours, papers);
+  };
+  const auto ratio = [&](int part, int whole) { return fmt::format("{:.3f} ({}/{})", share(part, whole), part, whole); };
+  row("measure", "ours", "papers");
+  row("segmentation precision", ratio(e.matched, e.segmented), "-");
+  row("segmentation recall", ratio(e.matched, e.true_labels), "-");
+  row("books tracked under one id (sweep)", ratio(e.tracked, e.swept_books), "0.91 (22/24)");
+  for (const auto& [name, score] : {std::pair<std::string, const OcrScore*>{"as read", &e.as_read}, {"with catalog", &e.with_catalog}}) {
+    row("labels read fully, " + engine + ", " + name, ratio(score->read_fully, score->read), "0.50");
+    row("  with 1-2 wrong characters", ratio(score->one_or_two_wrong, score->read), "0.30");
+    row("  with more wrong", ratio(score->more_wrong, score->read), "0.20");
+    row("  wrong characters per label", fmt::format("{:.3f}", per_label(*score)), "1.3");
+  }
+  row("books read fully over the sweep", ratio(e.sweep.read_fully, e.sweep.read), "-");
+  row("plane normal error, deg (mean / max)", fmt::format("{:.2f} / {:.2f}", mean(e.plane_errors), maximum(e.plane_errors)), "-");
+  row("camera off parallel after alignment, deg", fmt::format("{:.2f} / {:.2f}", mean(e.aligned_tilts), maximum(e.aligned_tilts)), "-");
+  row("segmentation + tracking, ms/frame", fmt::format("{:.2f}", e.frames ? e.segmentation_tracking_milliseconds / e.frames : 0.0), "42");
+  row("OCR, ms/label", fmt::format("{:.1f}", e.as_read.read ? e.ocr_milliseconds / e.as_read.read : 0.0), "130");
+  for (const std::string& note : e.notes) out += "note: " + note + "\n";
+  return out;
 }
 
 std::function<int()> add_eval_vision_command(CLI::App& app) {
@@ -395,8 +451,11 @@ std::function<int()> add_eval_vision_command(CLI::App& app) {
   command->add_option("--fps", options->frame_rate, "Frames per second seen in the sweep (default 24)");
   command->add_option("--gl", options->gl, "Off-screen GL backend: osmesa or egl")->check(CLI::IsMember({"osmesa", "egl"}));
   command->add_flag("--json", *json, "Print the figures as JSON instead of a table");
-  return [options, scene, seeds, json] {
+  auto save = std::make_shared<std::string>();
+  command->add_option("--save-views", *save, "Write each seed's arrival and aligned left images to this folder");
+  return [options, scene, seeds, json, save] {
     if (!scene->empty()) options->scene = *scene;
+    if (!save->empty()) options->save_views = *save;
     const std::size_t dots = seeds->find("..");
     try {
       if (dots == std::string::npos) {

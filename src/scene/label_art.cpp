@@ -39,34 +39,81 @@ struct LabelPrinter::Fonts {
 LabelPrinter::LabelPrinter() : fonts_(std::make_unique<Fonts>()) {}
 LabelPrinter::~LabelPrinter() = default;
 
-cv::Mat LabelPrinter::print(const std::vector<std::string>& lines, const std::string& font, int width, int height,
+namespace {
+
+// the label's lines stacked further, as label printers do on narrow spines: each cutter and
+// extra on a line of its own, then the class decimal under the class number
+std::vector<std::string> split_at_spaces(const std::vector<std::string>& lines) {
+  std::vector<std::string> out;
+  for (const std::string& line : lines) {
+    std::size_t start = 0;
+    while (start <= line.size()) {
+      const std::size_t end = std::min(line.find(' ', start), line.size());
+      if (end > start) out.push_back(line.substr(start, end - start));
+      start = end + 1;
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> split_class_decimal(std::vector<std::string> lines) {
+  if (lines.size() < 2) return lines;
+  const std::size_t dot = lines[1].find('.');
+  if (dot == std::string::npos || dot == 0) return lines;
+  const std::string decimal = lines[1].substr(dot);
+  lines[1].resize(dot);
+  lines.insert(lines.begin() + 2, decimal);
+  return lines;
+}
+
+int fitted_text_height(const std::vector<std::string>& lines, cv::freetype::FreeType2& face, int width, int height) {
+  const int count = std::max<int>(1, static_cast<int>(lines.size()));
+  const int margin = std::max(1, width / 14);
+  const double line_pitch = static_cast<double>(height - 2 * margin) / count;
+  // one text height for all lines: the largest that lets the widest line fit
+  int text = static_cast<int>(line_pitch * 0.8);
+  for (const std::string& line : lines) {
+    if (line.empty()) continue;
+    int baseline = 0;
+    const cv::Size size = face.getTextSize(line, text, -1, &baseline);
+    if (size.width > width - 2 * margin) {
+      text = std::max(4, static_cast<int>(text * static_cast<double>(width - 2 * margin) / size.width));
+    }
+  }
+  return text;
+}
+
+}  // namespace
+
+cv::Mat LabelPrinter::print(const std::vector<std::string>& given_lines, const std::string& font, int width, int height,
                             double brightness) {
   // paper: white, a little warm when aged
   const double paper = 255.0 * std::clamp(brightness, 0.0, 1.0);
   cv::Mat label(height, width, CV_8UC3, cv::Scalar(paper * 0.93, paper * 0.97, paper));
   cv::freetype::FreeType2& face = fonts_->get(font);
+  // the layout with the largest text: the four lines, or stacked further on narrow labels
+  std::vector<std::string> lines = given_lines;
+  int text = fitted_text_height(lines, face, width, height);
+  for (const std::vector<std::string>& stacked :
+       {split_at_spaces(given_lines), split_class_decimal(split_at_spaces(given_lines))}) {
+    const int candidate = fitted_text_height(stacked, face, width, height);
+    if (candidate > text * 1.15) {
+      lines = stacked;
+      text = candidate;
+    }
+  }
   const int count = std::max<int>(1, static_cast<int>(lines.size()));
   const int margin = std::max(1, width / 14);
   const double line_pitch = static_cast<double>(height - 2 * margin) / count;
-  // one text height for all lines: the largest that lets the widest line fit
-  int text_height = static_cast<int>(line_pitch * 0.8);
-  for (const std::string& line : lines) {
-    if (line.empty()) continue;
-    int baseline = 0;
-    const cv::Size size = face.getTextSize(line, text_height, -1, &baseline);
-    if (size.width > width - 2 * margin) {
-      text_height = std::max(4, static_cast<int>(text_height * static_cast<double>(width - 2 * margin) / size.width));
-    }
-  }
   const cv::Scalar ink(20, 20, 20);
   for (int i = 0; i < count && i < static_cast<int>(lines.size()); ++i) {
     const std::string& line = lines[static_cast<std::size_t>(i)];
     if (line.empty()) continue;
     int baseline = 0;
-    const cv::Size size = face.getTextSize(line, text_height, -1, &baseline);
+    const cv::Size size = face.getTextSize(line, text, -1, &baseline);
     const int x = (width - size.width) / 2;
     const int y = static_cast<int>(margin + line_pitch * (i + 0.5) + size.height / 2.0);
-    face.putText(label, line, cv::Point(x, y), text_height, ink, -1, cv::LINE_AA, true);
+    face.putText(label, line, cv::Point(x, y), text, ink, -1, cv::LINE_AA, true);
   }
   return label;
 }

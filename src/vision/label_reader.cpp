@@ -14,7 +14,7 @@ namespace {
 constexpr const char* kLetters = "ABCDEFGHIJKLMNOPQRSTUVWXYZ";
 constexpr const char* kClassNumber = "0123456789.";
 constexpr const char* kCutters = ".ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
-constexpr const char* kYearAndExtras = "0123456789.abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ";
+constexpr const char* kLastLine = "0123456789.abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ";
 
 cv::Mat to_grey(const cv::Mat& image) {
   if (image.empty()) throw InputError("label reading: empty image");
@@ -45,21 +45,190 @@ cv::Mat line_image(const cv::Mat& binary, std::pair<int, int> rows, int padding)
   return line;
 }
 
-// what the lines' places say about their form: class letters run together, a cutter line
-// starts with its period
-std::string normalise_line(std::string text, int index, int count) {
-  std::erase_if(text, [&](char c) { return c == ' ' && index < 2; });
-  while (!text.empty() && text.front() == ' ') text.erase(text.begin());
-  while (!text.empty() && text.back() == ' ') text.pop_back();
-  const bool cutter_line = index >= 2 && (index < count - 1 || count == 3);
-  if (cutter_line && !text.empty() && text.front() >= 'A' && text.front() <= 'Z') text.insert(text.begin(), '.');
-  // a second cutter glued to the first ("R326W28"): engines drop narrow spaces
-  if (cutter_line) {
-    for (std::size_t i = 2; i < text.size(); ++i) {
-      if (text[i] >= 'A' && text[i] <= 'Z' && text[i - 1] >= '0' && text[i - 1] <= '9') text.insert(text.begin() + static_cast<std::ptrdiff_t>(i), ' ');
+// the usual OCR confusions, resolved by what the place in the line must hold
+char as_digit(char c) {
+  switch (c) {
+    case 'O': case 'D': case 'Q': case 'o': return '0';
+    case 'I': case 'l': case 'i': case '|': case 'J': return '1';
+    case 'Z': case 'z': return '2';
+    case 'A': return '4';
+    case 'S': case 's': return '5';
+    case 'G': case 'b': return '6';
+    case 'T': return '7';
+    case 'B': return '8';
+    case 'g': case 'q': return '9';
+    default: return c;
+  }
+}
+
+char as_letter(char c) {
+  switch (c) {
+    case '0': return 'O';
+    case '1': return 'I';
+    case '2': return 'Z';
+    case '4': return 'A';
+    case '5': return 'S';
+    case '6': return 'G';
+    case '7': return 'T';
+    case '8': return 'B';
+    default: return c;
+  }
+}
+
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+bool is_upper(char c) { return c >= 'A' && c <= 'Z'; }
+
+// a cutter: a letter, then digits ("G306"); the letter is where the engine most often reads
+// a digit (G/6, O/0, I/1), the digits where it reads letters
+std::string normalise_cutter(const std::string& token) {
+  std::string out;
+  for (std::size_t i = 0; i < token.size(); ++i) {
+    const char c = token[i];
+    if (c == '.') {
+      out += c;
+      continue;
+    }
+    const bool first = out.empty() || out.back() == '.';
+    out += first ? as_letter(c) : as_digit(c);
+  }
+  return out;
+}
+
+// the first four characters could be a year: digits, or letters engines read for digits
+bool looks_like_year(const std::string& text) {
+  if (text.size() < 4) return false;
+  int digits = 0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (is_digit(text[i])) {
+      ++digits;
+    } else if (as_digit(text[i]) == text[i]) {
+      return false;
     }
   }
+  return digits >= 2;
+}
+
+std::string normalise_year(const std::string& text) {
+  // the year's four digits first; then the extras ("v.1"), lowercase words and numbers
+  std::string out;
+  int digits = 0;
+  for (char c : text) {
+    if (digits < 4 && c != ' ' && c != '.') {
+      out += as_digit(c);
+      ++digits;
+      continue;
+    }
+    out += c;
+  }
+  // engines drop the narrow space before an extra: "1981v.1"
+  if (out.size() > 4 && is_digit(out[3]) && out[4] >= 'a' && out[4] <= 'z') out = out.substr(0, 4) + " " + out.substr(4);
+  return out;
+}
+
+std::string normalise_cutters(const std::string& text, bool first_of_label) {
+  // split glued cutters ("R326W28"), then fix each one's letter and digits
+  std::string spaced;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (i > 0 && is_upper(text[i]) && is_digit(text[i - 1])) spaced += ' ';
+    spaced += text[i];
+  }
+  std::string out;
+  std::size_t start = 0;
+  while (start < spaced.size()) {
+    std::size_t end = spaced.find(' ', start);
+    if (end == std::string::npos) end = spaced.size();
+    if (end > start) {
+      if (!out.empty()) out.push_back(' ');
+      out.append(normalise_cutter(spaced.substr(start, end - start)));
+    }
+    start = end + 1;
+  }
+  // the first cutter of the label starts with its period
+  if (first_of_label && !out.empty() && out.front() != '.') out = "." + out;
+  return out;
+}
+
+// an extra: a lowercase word, its period and a number ("v.1"); engines read the period as
+// a letter and the digits as letters
+std::string normalise_extra(const std::string& text) {
+  std::size_t word = 0;
+  while (word < text.size() && text[word] >= 'a' && text[word] <= 'z' && !(word > 0 && is_digit(as_digit(text[word])) && text[word] != 'e')) ++word;
+  if (word == 1 && text.size() >= 3 && text[1] != '.') {
+    // one letter, then the period misread: "vel", "v,1"
+    std::string out = text.substr(0, 1) + ".";
+    for (char c : text.substr(2)) out += as_digit(c);
+    return out;
+  }
+  std::string out = text.substr(0, word);
+  for (char c : text.substr(word)) out += c == '.' || c == ' ' ? c : as_digit(c);
+  return out;
+}
+
+// a line after `index` that starts with a period (a cutter on a stacked label)
+bool later_cutter(const std::vector<std::string>& read, std::size_t index) {
+  for (std::size_t i = index + 1; i < read.size(); ++i) {
+    const std::size_t first = read[i].find_first_not_of(' ');
+    if (first != std::string::npos && read[i][first] == '.') return true;
+  }
+  return false;
+}
+
+std::string trimmed(std::string text) {
+  while (!text.empty() && text.front() == ' ') text.erase(text.begin());
+  while (!text.empty() && text.back() == ' ') text.pop_back();
   return text;
+}
+
+// what the lines' places and forms say they are: class letters; the class number (and, on
+// narrow labels, its decimal on the next line); cutters, each a letter and digits; the year
+// (digits) and its extras (lowercase words and numbers)
+std::vector<std::string> normalise_lines(const std::vector<std::string>& read) {
+  std::vector<std::string> out;
+  bool cutter_seen = false;
+  for (std::size_t index = 0; index < read.size(); ++index) {
+    const std::string text = trimmed(read[index]);
+    std::string line;
+    if (index == 0) {
+      for (char c : text) {
+        if (c != ' ') line += as_letter(c);
+      }
+    } else if (index == 1) {
+      for (char c : text) {
+        if (c != ' ') line += c == '.' ? c : as_digit(c);
+      }
+    } else if (index == 2 && text.size() >= 2 && text.front() == '.' && is_digit(text[1]) && !out.empty() &&
+               later_cutter(read, index)) {
+      // the class decimal stacked under the class number
+      std::string decimal = ".";
+      for (char c : text.substr(1)) decimal += as_digit(c);
+      out.back() += decimal;
+      continue;
+    } else if (!text.empty() && text.front() >= 'a' && text.front() <= 'z') {
+      line = normalise_extra(text);
+    } else if (cutter_seen && looks_like_year(text)) {
+      line = normalise_year(text);
+    } else {
+      line = normalise_cutters(text, !cutter_seen);
+      cutter_seen = cutter_seen || !line.empty();
+    }
+    out.push_back(line);
+  }
+  return out;
+}
+
+// specks enclosed by a character's hole: the dot of a dotted zero, which engines read as 6
+// or 8, and noise in the counters of other characters
+void remove_enclosed_specks(cv::Mat& binary) {
+  cv::Mat ink = 255 - binary;
+  std::vector<std::vector<cv::Point>> contours;
+  std::vector<cv::Vec4i> hierarchy;
+  cv::findContours(ink, contours, hierarchy, cv::RETR_TREE, cv::CHAIN_APPROX_SIMPLE);
+  for (std::size_t i = 0; i < contours.size(); ++i) {
+    // a dark outer boundary (even depth) inside a hole (odd depth): depth two or more
+    int depth = 0;
+    for (int parent = hierarchy[i][3]; parent >= 0; parent = hierarchy[static_cast<std::size_t>(parent)][3]) ++depth;
+    if (depth >= 2 && depth % 2 == 0) cv::drawContours(binary, contours, static_cast<int>(i), cv::Scalar(255), cv::FILLED);
+  }
 }
 
 }  // namespace
@@ -108,7 +277,7 @@ std::vector<std::pair<int, int>> find_text_lines(const cv::Mat& binary, double m
 std::string allowed_characters(int index, int count) {
   if (index == 0) return kLetters;
   if (index == 1) return kClassNumber;
-  if (count >= 4 && index == count - 1) return kYearAndExtras;
+  if (count >= 4 && index == count - 1) return kLastLine;  // year and extras, or a last cutter
   return kCutters;
 }
 
@@ -122,6 +291,17 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
     if (best.lines.empty() || reading.confidence > best.confidence) best = std::move(reading);
     if (best.confidence >= parameters_.accept_confidence) break;
   }
+  if (catalog_ && !best.raw.empty()) {
+    // the catalog holds what the label can say: a clear match is believed, and its
+    // confidence falls with the edits it took and rises with its lead over the next entry
+    if (const std::optional<lcc::CatalogMatch> match = catalog_->match(best.as_read())) {
+      best.catalog_entry = match->call_number;
+      best.catalog_cost = match->cost;
+      const double lead = std::min(match->runner_up_cost - match->cost, 4.0);
+      best.confidence = std::max(best.confidence * (match->cost == 0.0 ? 1.0 : 0.0),
+                                 std::exp2(-match->cost) * (1.0 - std::exp2(-lead)));
+    }
+  }
   return best;
 }
 
@@ -134,7 +314,9 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
   const cv::Mat inner = upright(cv::Rect(mx, my, upright.cols - 2 * mx, upright.rows - 2 * my));
   // the local binarisation: Otsu's threshold on this label alone
   cv::Mat binary;
-  cv::threshold(inner, binary, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+  const double otsu = cv::threshold(inner, binary, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+  if (parameters_.threshold_factor != 1.0) cv::threshold(inner, binary, otsu * parameters_.threshold_factor, 255, cv::THRESH_BINARY);
+  remove_enclosed_specks(binary);
 
   const std::vector<std::pair<int, int>> bands = find_text_lines(binary, parameters_.min_line_fraction);
   const int count = static_cast<int>(bands.size());
@@ -143,14 +325,22 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
   for (int i = 0; i < count; ++i) {
     const cv::Mat line = line_image(binary, bands[i], parameters_.line_padding);
     const LineReading read = line.empty() ? LineReading{} : engine_.read_line(line, allowed_characters(i, count));
-    reading.lines.push_back(normalise_line(read.text, i, count));
+    reading.lines.push_back(read.text);
     worst = std::min(worst, read.text.empty() ? 0.0 : read.confidence);
   }
+  reading.lines = normalise_lines(reading.lines);
   for (const std::string& line : reading.lines) {
     if (line.empty()) continue;
     reading.raw += (reading.raw.empty() ? "" : " ") + line;
   }
   if (reading.raw.empty()) return reading;
+  // a reading that parses stands as read: the grammar repair is for those that do not
+  const lcc::ParseResult parsed = lcc::parse(reading.raw);
+  if (parsed.ok()) {
+    reading.call_number = parsed.value->canonical();
+    reading.confidence = worst;
+    return reading;
+  }
   const std::vector<lcc::RepairCandidate> candidates = lcc::repair_ocr(reading.raw);
   if (candidates.empty()) {
     reading.confidence = 0.0;

@@ -27,6 +27,19 @@ struct VisionEvaluationOptions {
   double sweep_seconds = 80.0;     ///< the tracking experiment: a sweep parallel to the shelf ...
   double sweep_speed = 0.01;       ///< ... at this speed (m/s) ...
   double frame_rate = 24.0;        ///< ... seen at this rate (frames/s); 0 seconds skips it
+  /// When set, the arrival and aligned left images of each seed are written here.
+  std::optional<std::filesystem::path> save_views;
+};
+
+/// OCR figures over a set of labels.
+struct OcrScore {
+  int read = 0;
+  int read_fully = 0;
+  int one_or_two_wrong = 0;
+  int more_wrong = 0;
+  int wrong_characters = 0;
+  void add(int errors);
+  nlohmann::json to_json() const;
 };
 
 /// Counts and figures over all seeds.
@@ -35,12 +48,10 @@ struct VisionEvaluation {
   int true_labels = 0;
   int segmented = 0;
   int matched = 0;
-  // OCR of the labels segmented in the aligned views
-  int read = 0;
-  int read_fully = 0;
-  int one_or_two_wrong = 0;
-  int more_wrong = 0;
-  int wrong_characters = 0;
+  // OCR of the labels segmented in the aligned views: as the engine and the LCC grammar
+  // read them, and matched against the library's catalog
+  OcrScore as_read;
+  OcrScore with_catalog;
   double ocr_milliseconds = 0.0;  ///< in total
   // plane estimate at arrival, and the camera's tilt after the alignment
   std::vector<double> plane_errors;    ///< degrees
@@ -49,8 +60,7 @@ struct VisionEvaluation {
   int swept_books = 0;     ///< books wholly in view in at least one frame
   int located = 0;         ///< of them, matched by a track in some frame
   int tracked = 0;         ///< of them, matched by one track id only
-  int sweep_read = 0;      ///< of the tracked, with a reading
-  int sweep_read_fully = 0;
+  OcrScore sweep;          ///< the best reading of each tracked book, with the catalog
   int frames = 0;
   double segmentation_tracking_milliseconds = 0.0;  ///< in total over the frames
   std::vector<std::string> notes;  ///< per-seed remarks (IK failures, invalid planes)

@@ -19,8 +19,8 @@ namespace librarian::scene {
 /// @throws InputError naming the font and the packages that provide the defaults.
 std::filesystem::path find_font(const std::string& name);
 
-/// Prints labels: white (or aged) paper, black text in up to four centred lines, each as
-/// large as the label allows. Keeps each font it loads.
+/// Prints labels: white (or aged) paper, black text in centred lines, as large as the
+/// label allows. Keeps each font it loads.
 class LabelPrinter {
  public:
   LabelPrinter();
@@ -29,6 +29,9 @@ class LabelPrinter {
   LabelPrinter& operator=(const LabelPrinter&) = delete;
 
   /// A BGR image of `width` x `height` pixels. `brightness` scales the paper (1 is white).
+  /// A label too narrow for its lines stacks them further, as label printers do on thin
+  /// spines: each cutter and extra on a line of its own, then the class decimal under the
+  /// class number, whichever layout prints the largest text.
   cv::Mat print(const std::vector<std::string>& lines, const std::string& font, int width, int height,
                 double brightness);
 

@@ -13,6 +13,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "librarian/lcc/catalog_index.h"
 #include "librarian/vision/label_segmentation.h"
 #include "librarian/vision/ocr_engine.h"
 
@@ -29,6 +30,9 @@ struct ReaderParameters {
   double margin = 0.05;
   /// A text line is at least this share of the tallest line found (smaller bands are dust).
   double min_line_fraction = 0.35;
+  /// The label's own threshold is Otsu's times this: below 1 thins the strokes, which keeps
+  /// the holes of small characters (0, 6, 8, 9) open.
+  double threshold_factor = 0.85;
   /// White border, in pixels, around each line passed to the engine.
   int line_padding = 10;
 };
@@ -42,8 +46,14 @@ struct LabelReading {
   /// 0-1: the engine's confidence in its worst line, lowered by the repairs made.
   double confidence = 0.0;
   int repairs = 0;  ///< characters the grammar repair changed
-  /// The canonical call number, or the raw text when none parsed.
-  const std::string& text() const { return call_number ? *call_number : raw; }
+  /// The catalog's entry the reading matched, when a catalog was given and one matched
+  /// clearly (see lcc::CatalogIndex), and its edit cost.
+  std::optional<std::string> catalog_entry;
+  double catalog_cost = 0.0;
+  /// The catalog entry, else the canonical call number, else the raw text.
+  const std::string& text() const { return catalog_entry ? *catalog_entry : call_number ? *call_number : raw; }
+  /// The reading without the catalog: the canonical call number, else the raw text.
+  const std::string& as_read() const { return call_number ? *call_number : raw; }
 };
 
 /// Angle alpha of a label (eq. 13), radians, positive when B is higher than A on screen.
@@ -66,12 +76,15 @@ class LabelReader {
   /// Reads `label` in `image` (8-bit grey or BGR).
   LabelReading read(const cv::Mat& image, const LabelQuad& label) const;
   const OcrEngine& engine() const { return engine_; }
+  /// Reads against this catalog from now on (nullptr: none). Keeps the pointer.
+  void set_catalog(const lcc::CatalogIndex* catalog) { catalog_ = catalog; }
 
  private:
   LabelReading read_at(const cv::Mat& grey, const LabelQuad& label, double height) const;
 
   OcrEngine& engine_;
   ReaderParameters parameters_;
+  const lcc::CatalogIndex* catalog_ = nullptr;
 };
 
 }  // namespace librarian::vision

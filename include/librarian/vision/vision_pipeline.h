@@ -70,6 +70,8 @@ class VisionPipeline {
   /// Every label seen so far, alive or gone, by id, with its best reading.
   const std::map<int, TrackedLabel>& history() const { return history_; }
   const LabelTracker& tracker() const { return tracker_; }
+  /// Reads against this catalog from now on (nullptr: none). Keeps the pointer.
+  void set_catalog(const lcc::CatalogIndex* catalog) { reader_.set_catalog(catalog); }
   const FrameTimings& last_timings() const { return timings_; }
   int frames() const { return frame_; }
 
