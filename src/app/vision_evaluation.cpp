@@ -267,6 +267,7 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
   vision::VisionPipeline pipeline(engine);
   pipeline.set_catalog(&catalog);
   std::map<std::size_t, std::set<int>> ids_of_book;
+  std::map<std::size_t, int> frames_in_view;
   std::set<std::size_t> swept;
   const double frame_period = 1.0 / options.frame_rate;
   double next_frame = 0.0;
@@ -288,14 +289,33 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
         }
         cv::Mat left;
         robot.camera->retrieve(hal::CameraSide::left, left);
+        if (options.save_views) save_view(*options.save_views, seed, fmt::format("sweep{:05d}", e.frames), left);
         const std::vector<vision::TrackedLabel>& tracked = pipeline.process(left);
         e.segmentation_tracking_milliseconds += pipeline.last_timings().segmentation + pipeline.last_timings().tracking;
         ++e.frames;
+        if (std::getenv("XXDBG") && std::abs(e.frames - std::atoi(std::getenv("XXDBG"))) < 6) {
+          std::string line;
+          for (const auto& l : tracked) line += fmt::format(" [{} s{} x{:.0f} w{:.0f}]", l.track.id, static_cast<int>(l.track.state), l.track.label.corners[0].x, l.track.label.corners[1].x - l.track.label.corners[0].x);
+          std::string seg;
+          spdlog::info("frame {}:{}", e.frames, line);
+        }
         const std::vector<TruthLabel> in_view = visible_labels(truth.library, world_T_left(robot, arm, calibration), calibration.left, 4.0);
-        for (const TruthLabel& label : in_view) swept.insert(label.book);
+        for (const TruthLabel& label : in_view) {
+          swept.insert(label.book);
+          ++frames_in_view[label.book];
+        }
         for (const vision::TrackedLabel& label : tracked) {
           const int t = best_match(corners_of(label.track.label), in_view, 0.5);
-          if (t >= 0) ids_of_book[in_view[static_cast<std::size_t>(t)].book].insert(label.track.id);
+          if (t < 0) continue;
+          auto& ids = ids_of_book[in_view[static_cast<std::size_t>(t)].book];
+          if (!ids.empty() && !ids.count(label.track.id)) {
+            spdlog::debug("{}frame {}: '{}' now under id {} (state {}, seen {}, at {:.1f},{:.1f} {:.1f}x{:.1f})", tag, e.frames,
+                          truth.library.books[in_view[static_cast<std::size_t>(t)].book].call_number, label.track.id,
+                          static_cast<int>(label.track.state), label.track.frames_seen, label.track.label.corners[0].x,
+                          label.track.label.corners[0].y, label.track.label.corners[1].x - label.track.label.corners[0].x,
+                          label.track.label.corners[3].y - label.track.label.corners[0].y);
+          }
+          ids.insert(label.track.id);
         }
         return hold;
       },
@@ -307,9 +327,16 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
   e.swept_books += static_cast<int>(swept.size());
   for (std::size_t book : swept) {
     const auto ids = ids_of_book.find(book);
-    if (ids == ids_of_book.end()) continue;
+    if (ids == ids_of_book.end()) {
+      spdlog::debug("{}sweep: never located '{}' ({} frames in view)", tag, truth.library.books[book].call_number, frames_in_view[book]);
+      continue;
+    }
     ++e.located;
-    if (ids->second.size() != 1) continue;
+    if (ids->second.size() != 1) {
+      spdlog::debug("{}sweep: '{}' ({} frames in view) under ids {}", tag, truth.library.books[book].call_number, frames_in_view[book],
+                    fmt::join(ids->second, ","));
+      continue;
+    }
     ++e.tracked;
     const auto& history = pipeline.history();
     const auto label = history.find(*ids->second.begin());
@@ -452,7 +479,7 @@ std::function<int()> add_eval_vision_command(CLI::App& app) {
   command->add_option("--gl", options->gl, "Off-screen GL backend: osmesa or egl")->check(CLI::IsMember({"osmesa", "egl"}));
   command->add_flag("--json", *json, "Print the figures as JSON instead of a table");
   auto save = std::make_shared<std::string>();
-  command->add_option("--save-views", *save, "Write each seed's arrival and aligned left images to this folder");
+  command->add_option("--save-views", *save, "Write each seed's arrival, aligned and sweep left images to this folder");
   return [options, scene, seeds, json, save] {
     if (!scene->empty()) options->scene = *scene;
     if (!save->empty()) options->save_views = *save;

@@ -97,6 +97,7 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
 
   // close the strokes of the printed text, so a narrow label whose text reaches its edges
   // stays one region
+  const cv::Mat open_binary = parameters.close_text > 0 ? binary.clone() : binary;
   if (parameters.close_text > 0) {
     const int size = 2 * parameters.close_text + 1;
     cv::morphologyEx(binary, binary, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {size, size}));
@@ -135,12 +136,49 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
     for (std::size_t i = 0; i < 4; ++i) corners[i] = polygon[i];
     return LabelQuad{order_corners(corners), area, interval};
   };
+  // two labels side by side on neighbouring spines, joined by the closing across the dark
+  // line between them: a column of the region that is dark from top to bottom before the
+  // closing, away from its sides, splits it
+  const auto gap_column = [&](const cv::Mat& region, cv::Point origin) -> int {
+    if (parameters.split_fraction <= 0.0 || region.cols < 8) return -1;
+    const cv::Mat open = open_binary(cv::Rect(origin.x, origin.y, region.cols, region.rows));
+    int best = -1;
+    double darkest = parameters.split_fraction;
+    for (int x = region.cols / 5; x < region.cols - region.cols / 5; ++x) {
+      int inside = 0, white = 0;
+      for (int y = 0; y < region.rows; ++y) {
+        if (region.at<uchar>(y, x) == 0) continue;
+        ++inside;
+        white += open.at<uchar>(y, x) != 0 ? 1 : 0;
+      }
+      if (inside < region.rows / 2) continue;
+      const double share = static_cast<double>(white) / inside;
+      if (share < darkest) {
+        darkest = share;
+        best = x;
+      }
+    }
+    return best;
+  };
+  // a region as one label, or as the two it joins
+  const auto labels_of = [&](const cv::Mat& region, cv::Point origin, int interval) {
+    std::vector<LabelQuad> found;
+    const int gap = gap_column(region, origin);
+    if (gap > 0) {
+      cv::Mat left = region.clone(), right = region.clone();
+      left.colRange(gap, left.cols).setTo(0);
+      right.colRange(0, gap + 1).setTo(0);
+      const auto a = shape_of(left, origin, interval), b = shape_of(right, origin, interval);
+      if (a && b) return std::vector<LabelQuad>{*a, *b};
+    }
+    if (auto label = shape_of(region, origin, interval)) found.push_back(*label);
+    return found;
+  };
   // the region of `mask` grown from `seed`, as a label if it is one; marks it in `claimed`
-  const auto trace = [&](const cv::Mat& mask, cv::Point seed, int interval, cv::Rect& box,
-                         int value) -> std::optional<LabelQuad> {
+  const auto trace = [&](const cv::Mat& mask, cv::Point seed, int interval, cv::Rect& box, int value) {
     cv::floodFill(mask, claimed, seed, 255, &box, 0, 0, 4 | cv::FLOODFILL_MASK_ONLY | (value << 8));
-    if (!whole(box)) return std::nullopt;
-    return shape_of(region_of(box, value), box.tl(), interval);
+    if (!whole(box)) return std::vector<LabelQuad>{};
+    return labels_of(region_of(box, value), box.tl(), interval);
   };
   for (int k = 0; k < intervals; ++k) {
     if (!seeds[static_cast<std::size_t>(k)]) continue;
@@ -149,8 +187,8 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
       if (binary.at<uchar>(row, col) == 0 || claimed.at<uchar>(row + 1, col + 1) != 0) continue;
       cv::Rect box;
       const int value = mark();
-      if (auto label = trace(binary, {col, row}, k, box, value)) {
-        labels.push_back(*label);
+      if (const std::vector<LabelQuad> found = trace(binary, {col, row}, k, box, value); !found.empty()) {
+        labels.insert(labels.end(), found.begin(), found.end());
         continue;
       }
       // the region was no label: a label on a light spine merges with it. Binarise the
@@ -178,7 +216,8 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
           const cv::Mat piece = part_mask == 255;
           part_mask.setTo(254, piece);
           if (!whole(global)) continue;
-          if (auto label = shape_of(piece, global.tl(), k)) labels.push_back(*label);
+          const std::vector<LabelQuad> found = labels_of(piece, global.tl(), k);
+          labels.insert(labels.end(), found.begin(), found.end());
         }
       }
     }

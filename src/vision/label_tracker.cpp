@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <tuple>
 
 namespace librarian::vision {
@@ -39,6 +40,14 @@ cv::Point2f label_flow(const LabelQuad& now, const LabelQuad& before) {
   return sum * 0.25F;
 }
 
+double overlap_share(const LabelQuad& a, const LabelQuad& b) {
+  const std::vector<cv::Point2f> pa(a.corners.begin(), a.corners.end()), pb(b.corners.begin(), b.corners.end());
+  std::vector<cv::Point2f> intersection;
+  const double shared = cv::intersectConvexConvex(pa, pb, intersection);
+  const double smaller = std::min(std::abs(cv::contourArea(pa)), std::abs(cv::contourArea(pb)));
+  return smaller > 0.0 ? shared / smaller : 0.0;
+}
+
 LabelQuad moved(const LabelQuad& label, cv::Point2f flow) {
   LabelQuad out = label;
   for (cv::Point2f& corner : out.corners) corner += flow;
@@ -52,16 +61,11 @@ void LabelTracker::reset() {
   flow_ = {0.0F, 0.0F};
 }
 
-bool LabelTracker::may_leave(const LabelQuad& label, cv::Size image_size) const {
-  // labels cut by the image border are not segmented, so a label can vanish near any edge;
-  // the margin grows with the flow, which carries labels further out in one frame
-  const double margin = parameters_.exit_margin + cv::norm(flow_);
-  for (const cv::Point2f& c : label.corners) {
-    if (c.x < margin || c.y < margin || c.x > image_size.width - 1 - margin || c.y > image_size.height - 1 - margin) {
-      return true;
-    }
-  }
-  return false;
+bool LabelTracker::has_left(const LabelQuad& label, cv::Size image_size) const {
+  // a label leaves the image through its sides only; it has left once its centre has
+  const cv::Point2f centre = 0.25F * (label.corners[0] + label.corners[1] + label.corners[2] + label.corners[3]);
+  return centre.x < 0.0F || centre.y < 0.0F || centre.x > static_cast<float>(image_size.width - 1) ||
+         centre.y > static_cast<float>(image_size.height - 1);
 }
 
 bool LabelTracker::improbable_size(const Track& track, const LabelQuad& label) const {
@@ -92,10 +96,39 @@ const std::vector<Track>& LabelTracker::update(const std::vector<LabelQuad>& lab
     match_of_track[i] = static_cast<int>(j);
     label_taken[j] = true;
   }
+  std::vector<bool> matched_by_distance(tracks_.size());
+  for (std::size_t i = 0; i < tracks_.size(); ++i) matched_by_distance[i] = match_of_track[i] >= 0;
+  // a second pass by overlap: a segmentation that grew or shrank (a label merged with its
+  // neighbour or a light spine) moves its corners beyond the gate but still covers the label
+  std::vector<std::tuple<double, std::size_t, std::size_t>> overlaps;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    if (match_of_track[i] >= 0) continue;
+    const LabelQuad predicted = moved(tracks_[i].label, prediction_flow);
+    for (std::size_t j = 0; j < labels.size(); ++j) {
+      if (label_taken[j]) continue;
+      const double shared = overlap_share(predicted, labels[j]);
+      if (shared >= parameters_.min_overlap) overlaps.emplace_back(-shared, i, j);
+    }
+  }
+  std::sort(overlaps.begin(), overlaps.end());
+  for (const auto& [share, i, j] : overlaps) {
+    if (match_of_track[i] >= 0 || label_taken[j]) continue;
+    match_of_track[i] = static_cast<int>(j);
+    label_taken[j] = true;
+  }
+  // what is left and lies over a live track is a duplicate or a merge, not a new label
+  for (std::size_t j = 0; j < labels.size(); ++j) {
+    if (label_taken[j]) continue;
+    for (std::size_t i = 0; i < tracks_.size(); ++i) {
+      if (overlap_share(moved(tracks_[i].label, prediction_flow), labels[j]) >= parameters_.min_overlap) {
+        label_taken[j] = true;
+        break;
+      }
+    }
+  }
 
   std::vector<Track> next;
-  cv::Point2f flow_sum(0.0F, 0.0F);
-  int flow_pairs = 0;
+  std::vector<float> flow_x, flow_y;
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     Track track = tracks_[i];
     if (match_of_track[i] >= 0) {
@@ -103,27 +136,35 @@ const std::vector<Track>& LabelTracker::update(const std::vector<LabelQuad>& lab
       const LabelQuad& label = labels[static_cast<std::size_t>(match_of_track[i])];
       ++track.frames_seen;
       track.frames_predicted = 0;
-      if (track.frames_seen > 2 && improbable_size(track, label)) {
-        const cv::Point2f centre_shift =
-            0.25F * (label.corners[0] + label.corners[1] + label.corners[2] + label.corners[3]) -
-            0.25F * (track.label.corners[0] + track.label.corners[1] + track.label.corners[2] + track.label.corners[3]);
-        track.label = moved(track.label, centre_shift);
+      // a track keeps its good label through a few improbable ones; a run of them means
+      // its first segmentation was the bad one, and it takes the new size
+      const bool improbable = improbable_size(track, label) && track.improbable_run < parameters_.max_improbable_run;
+      if (improbable) {
+        ++track.improbable_run;
+        // the good label, displaced by the flow (the improbable one's own place is not trusted)
+        track.label = moved(track.label, prediction_flow);
         track.state = TrackState::repaired;
       } else {
-        flow_sum += label_flow(label, track.label);
-        ++flow_pairs;
+        const bool resized = track.improbable_run >= parameters_.max_improbable_run;
+        track.improbable_run = 0;
+        if (!resized && matched_by_distance[i]) {
+          const cv::Point2f pair_flow = label_flow(label, track.label);
+          flow_x.push_back(pair_flow.x);
+          flow_y.push_back(pair_flow.y);
+        }
         track.label = label;
         track.state = TrackState::measured;
-        const double a = parameters_.size_update;
+        const double a = resized ? 1.0 : parameters_.size_update;
         track.mean_height = (1.0 - a) * track.mean_height + a * height_of(label);
         track.mean_width = (1.0 - a) * track.mean_width + a * width_of(label);
       }
       next.push_back(track);
       continue;
     }
-    // case 2: lost; re-created and moved by the flow unless it can have left the image
+    // case 2: lost; re-created and moved by the flow unless it has left the image (labels
+    // cut by the border are not segmented, so one near the edge is kept until it is out)
     const LabelQuad predicted = moved(track.label, prediction_flow);
-    if (may_leave(predicted, image_size) || track.frames_predicted >= parameters_.max_predicted_frames) continue;
+    if (has_left(predicted, image_size) || track.frames_predicted >= parameters_.max_predicted_frames) continue;
     track.label = predicted;
     track.state = TrackState::predicted;
     ++track.frames_predicted;
@@ -133,11 +174,16 @@ const std::vector<Track>& LabelTracker::update(const std::vector<LabelQuad>& lab
   for (std::size_t j = 0; j < labels.size(); ++j) {
     if (!label_taken[j]) next.push_back(new_track(next_id_++, labels[j]));
   }
-  // eq. 8 over every good pair: the flow for the next prediction
+  // eq. 8 over the good pairs matched by distance: the flow for the next prediction
   if (known_flow) {
     flow_ = *known_flow;
-  } else if (flow_pairs > 0) {
-    flow_ = flow_sum * (1.0F / static_cast<float>(flow_pairs));
+  } else if (!flow_x.empty()) {
+    // eq. 8 averages the pairs; their median is the same for good pairs and ignores a bad one
+    const auto median = [](std::vector<float>& v) {
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+      return v[v.size() / 2];
+    };
+    flow_ = {median(flow_x), median(flow_y)};
   }
   std::sort(next.begin(), next.end(), [](const Track& a, const Track& b) { return a.label.corners[0].x < b.label.corners[0].x; });
   tracks_ = std::move(next);

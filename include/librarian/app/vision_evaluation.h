@@ -27,7 +27,7 @@ struct VisionEvaluationOptions {
   double sweep_seconds = 80.0;     ///< the tracking experiment: a sweep parallel to the shelf ...
   double sweep_speed = 0.01;       ///< ... at this speed (m/s) ...
   double frame_rate = 24.0;        ///< ... seen at this rate (frames/s); 0 seconds skips it
-  /// When set, the arrival and aligned left images of each seed are written here.
+  /// When set, the arrival, aligned and sweep left images of each seed are written here.
   std::optional<std::filesystem::path> save_views;
 };
 

@@ -31,6 +31,10 @@ struct SegmentationParameters {
   /// A seeded region that is no label (a label merged with a light spine) is binarised
   /// again at this share of the brightest pixel along its seed row; 0 turns it off.
   double refine_factor = 0.85;
+  /// A region with a column darker than this (share of its pixels white before the
+  /// closing) away from its sides is two labels on neighbouring spines, split there; 0 turns
+  /// it off.
+  double split_fraction = 0.2;
   /// Polygon approximation tolerance, as a fraction of the boundary's perimeter.
   double approximation = 0.04;
   /// Largest angle (degrees) between sides that count as parallel.

@@ -26,10 +26,14 @@ struct TrackerParameters {
   /// A matched label whose H or W is further than this many sigmas from its track's mean is
   /// a bad segmentation: the track's good label, moved by the flow, replaces it.
   double size_gate = 3.0;
-  /// Pixels from the image edge within which a label may leave the image.
-  double exit_margin = 12.0;
   /// Frames a label is kept by prediction alone before it is dropped.
-  int max_predicted_frames = 8;
+  int max_predicted_frames = 48;
+  /// A label left unmatched by distance is matched to a lost track it overlaps by this share
+  /// of the smaller area; one over a live track is a duplicate or a merge, not a new label.
+  double min_overlap = 0.5;
+  /// After this many improbable segmentations in a row a track takes the new size: its
+  /// first one was the bad segmentation.
+  int max_improbable_run = 12;
   /// Weight of the newest good measurement in a track's mean H and W.
   double size_update = 0.2;
 };
@@ -49,6 +53,7 @@ struct Track {
   TrackState state = TrackState::created;
   int frames_seen = 0;        ///< frames in which a segmentation matched it
   int frames_predicted = 0;   ///< consecutive frames it was only predicted
+  int improbable_run = 0;     ///< consecutive matches with an improbable size
   double mean_height = 0.0;   ///< of its good segmentations, pixels
   double mean_width = 0.0;
 };
@@ -57,6 +62,8 @@ struct Track {
 double label_distance(const LabelQuad& a, const LabelQuad& b);
 /// The image flow of one matched pair: the mean corner displacement (eqs. 8-12).
 cv::Point2f label_flow(const LabelQuad& now, const LabelQuad& before);
+/// The area two labels share, as a share of the smaller one's (0-1).
+double overlap_share(const LabelQuad& a, const LabelQuad& b);
 /// `label` moved by `flow`.
 LabelQuad moved(const LabelQuad& label, cv::Point2f flow);
 
@@ -78,7 +85,7 @@ class LabelTracker {
   void reset();
 
  private:
-  bool may_leave(const LabelQuad& label, cv::Size image_size) const;
+  bool has_left(const LabelQuad& label, cv::Size image_size) const;
   bool improbable_size(const Track& track, const LabelQuad& label) const;
 
   TrackerParameters parameters_;
