@@ -64,11 +64,20 @@ std::array<cv::Point2f, 4> order_corners(const std::array<cv::Point2f, 4>& corne
 
 std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationParameters& parameters) {
   const cv::Mat gray = to_gray(image);
+  // label paper is white or grey, spines are coloured: the chroma (max - min of B, G, R)
+  // tells a grey label from a spine as bright as it
+  cv::Mat chroma;
+  if (image.channels() == 3 && parameters.chroma_limit > 0.0) {
+    std::vector<cv::Mat> channels;
+    cv::split(image, channels);
+    cv::Mat high = cv::max(cv::max(channels[0], channels[1]), channels[2]);
+    cv::Mat low = cv::min(cv::min(channels[0], channels[1]), channels[2]);
+    chroma = high - low;
+  }
   const int rows = gray.rows, cols = gray.cols;
   const int intervals = std::clamp(parameters.intervals, 1, cols);
 
   // per interval: the lightest row LR_k, its mean L_k, and the local threshold 3/4 L_k
-  cv::Mat binary(rows, cols, CV_8U, cv::Scalar(0));
   std::vector<int> lightest_row(static_cast<std::size_t>(intervals));
   std::vector<double> lightness(static_cast<std::size_t>(intervals), 0.0);
   std::vector<int> begin(static_cast<std::size_t>(intervals) + 1);
@@ -88,20 +97,39 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
   const double lightest = *std::max_element(lightness.begin(), lightness.end());
   std::vector<bool> seeds(static_cast<std::size_t>(intervals));
   for (int k = 0; k < intervals; ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    seeds[i] = lightness[i] >= parameters.seed_fraction * lightest;
-    const double level = parameters.threshold_factor * std::max(lightness[i], parameters.floor_fraction * lightest);
-    cv::Mat band = binary.colRange(begin[i], begin[i + 1]);
-    cv::threshold(gray.colRange(begin[i], begin[i + 1]), band, level, 255, cv::THRESH_BINARY);
+    seeds[static_cast<std::size_t>(k)] = lightness[static_cast<std::size_t>(k)] >= parameters.seed_fraction * lightest;
   }
-
+  // the threshold of each column, interpolated between the intervals' centres: a step at an
+  // interval's border would cut a label that crosses it when the two levels differ
+  const auto binarise = [&](double factor) {
+    cv::Mat level(1, cols, CV_32F);
+    const auto level_of = [&](int k) {
+      const auto i = static_cast<std::size_t>(k);
+      return factor * std::max(lightness[i], parameters.floor_fraction * lightest);
+    };
+    for (int x = 0; x < cols; ++x) {
+      const double position = (x + 0.5) * intervals / static_cast<double>(cols) - 0.5;
+      const int k0 = std::clamp(static_cast<int>(std::floor(position)), 0, intervals - 1);
+      const int k1 = std::min(k0 + 1, intervals - 1);
+      const double t = std::clamp(position - k0, 0.0, 1.0);
+      level.at<float>(0, x) = static_cast<float>((1.0 - t) * level_of(k0) + t * level_of(k1));
+    }
+    cv::Mat gray_float, levels;
+    gray.convertTo(gray_float, CV_32F);
+    cv::repeat(level, rows, 1, levels);
+    cv::Mat out = gray_float > levels;
+    return out;
+  };
   // close the strokes of the printed text, so a narrow label whose text reaches its edges
   // stays one region
-  const cv::Mat open_binary = parameters.close_text > 0 ? binary.clone() : binary;
-  if (parameters.close_text > 0) {
+  const auto close_text = [&](cv::Mat& mask) {
+    if (parameters.close_text <= 0) return;
     const int size = 2 * parameters.close_text + 1;
-    cv::morphologyEx(binary, binary, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {size, size}));
-  }
+    cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {size, size}));
+  };
+  cv::Mat open_binary = binarise(parameters.threshold_factor);
+  cv::Mat binary = open_binary.clone();
+  close_text(binary);
 
   // labels are seeded along the lightest rows: each new white pixel there starts a region
   cv::Mat claimed(rows + 2, cols + 2, CV_8U, cv::Scalar(0));
@@ -134,26 +162,36 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
     if (!is_parallelogram(polygon, parameters.parallel_tolerance)) return std::nullopt;
     std::array<cv::Point2f, 4> corners;
     for (std::size_t i = 0; i < 4; ++i) corners[i] = polygon[i];
-    return LabelQuad{order_corners(corners), area, interval};
+    LabelQuad label{order_corners(corners), area, interval};
+    const double width = cv::norm(label.corners[1] - label.corners[0]), height = cv::norm(label.corners[3] - label.corners[0]);
+    if (height <= 0.0 || width / height < parameters.min_aspect) return std::nullopt;
+    return label;
   };
   // two labels side by side on neighbouring spines, joined by the closing across the dark
   // line between them: a column of the region that is dark from top to bottom before the
   // closing, away from its sides, splits it
-  const auto gap_column = [&](const cv::Mat& region, cv::Point origin) -> int {
+  const auto gap_column = [&](const cv::Mat& region, const cv::Mat& open) -> int {
     if (parameters.split_fraction <= 0.0 || region.cols < 8) return -1;
-    const cv::Mat open = open_binary(cv::Rect(origin.x, origin.y, region.cols, region.rows));
     int best = -1;
     double darkest = parameters.split_fraction;
+    // the line between two labels is dark at their top and bottom too, where labels print
+    // no text: a column through the text is not
+    const int band = std::max(1, region.rows / 8);
     for (int x = region.cols / 5; x < region.cols - region.cols / 5; ++x) {
-      int inside = 0, white = 0;
+      int inside = 0, white = 0, ends = 0, ends_white = 0;
       for (int y = 0; y < region.rows; ++y) {
         if (region.at<uchar>(y, x) == 0) continue;
         ++inside;
-        white += open.at<uchar>(y, x) != 0 ? 1 : 0;
+        const bool paper = open.at<uchar>(y, x) != 0;
+        white += paper ? 1 : 0;
+        if (y < band || y >= region.rows - band) {
+          ++ends;
+          ends_white += paper ? 1 : 0;
+        }
       }
-      if (inside < region.rows / 2) continue;
+      if (inside < region.rows / 2 || ends == 0) continue;
       const double share = static_cast<double>(white) / inside;
-      if (share < darkest) {
+      if (share < darkest && static_cast<double>(ends_white) / ends < parameters.split_fraction) {
         darkest = share;
         best = x;
       }
@@ -161,9 +199,10 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
     return best;
   };
   // a region as one label, or as the two it joins
-  const auto labels_of = [&](const cv::Mat& region, cv::Point origin, int interval) {
+  // (`open`: the region's pixels before the closing, of the region's size)
+  const auto labels_of = [&](const cv::Mat& region, const cv::Mat& open, cv::Point origin, int interval) {
     std::vector<LabelQuad> found;
-    const int gap = gap_column(region, origin);
+    const int gap = gap_column(region, open);
     if (gap > 0) {
       cv::Mat left = region.clone(), right = region.clone();
       left.colRange(gap, left.cols).setTo(0);
@@ -178,16 +217,18 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
   const auto trace = [&](const cv::Mat& mask, cv::Point seed, int interval, cv::Rect& box, int value) {
     cv::floodFill(mask, claimed, seed, 255, &box, 0, 0, 4 | cv::FLOODFILL_MASK_ONLY | (value << 8));
     if (!whole(box)) return std::vector<LabelQuad>{};
-    return labels_of(region_of(box, value), box.tl(), interval);
+    return labels_of(region_of(box, value), open_binary(box), box.tl(), interval);
   };
+  // (`label_row` < 0: each interval's lightest row, where it seeds; else that row everywhere)
+  const auto seed_labels = [&](const cv::Mat& mask, int label_row) {
   for (int k = 0; k < intervals; ++k) {
-    if (!seeds[static_cast<std::size_t>(k)]) continue;
-    const int row = lightest_row[static_cast<std::size_t>(k)];
+    if (label_row < 0 && !seeds[static_cast<std::size_t>(k)]) continue;
+    const int row = label_row >= 0 ? label_row : lightest_row[static_cast<std::size_t>(k)];
     for (int col = begin[static_cast<std::size_t>(k)]; col < begin[static_cast<std::size_t>(k) + 1]; ++col) {
-      if (binary.at<uchar>(row, col) == 0 || claimed.at<uchar>(row + 1, col + 1) != 0) continue;
+      if (mask.at<uchar>(row, col) == 0 || claimed.at<uchar>(row + 1, col + 1) != 0) continue;
       cv::Rect box;
       const int value = mark();
-      if (const std::vector<LabelQuad> found = trace(binary, {col, row}, k, box, value); !found.empty()) {
+      if (const std::vector<LabelQuad> found = trace(mask, {col, row}, k, box, value); !found.empty()) {
         labels.insert(labels.end(), found.begin(), found.end());
         continue;
       }
@@ -198,10 +239,19 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
       double paper = 0.0;
       cv::minMaxLoc(gray(box), nullptr, &paper, nullptr, nullptr, region);
       cv::Mat strict = (gray(box) >= parameters.refine_factor * paper) & region;
+      if (!chroma.empty()) strict &= chroma(box) <= parameters.chroma_limit;
+      const cv::Mat strict_open = strict.clone();
       if (parameters.close_text > 0) {
-        const int size = 2 * parameters.close_text + 1;
+        // the text cuts a dim label's paper into pieces at this threshold: a wider closing
+        // joins them again
+        const int size = 6 * parameters.close_text + 1;
         cv::morphologyEx(strict, strict, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {size, size}));
-        strict &= region;
+        // within the region and its holes (the text of the labels inside it)
+        cv::Mat filled = cv::Mat::zeros(region.size(), CV_8U);
+        std::vector<std::vector<cv::Point>> outline;
+        cv::findContours(region.clone(), outline, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+        cv::drawContours(filled, outline, -1, cv::Scalar(255), cv::FILLED);
+        strict &= filled;
       }
       // the parts are traced in a mask of their own; the loose region stays claimed
       cv::Mat part_claimed(box.height + 2, box.width + 2, CV_8U, cv::Scalar(0));
@@ -216,11 +266,43 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
           const cv::Mat piece = part_mask == 255;
           part_mask.setTo(254, piece);
           if (!whole(global)) continue;
-          const std::vector<LabelQuad> found = labels_of(piece, global.tl(), k);
+          const std::vector<LabelQuad> found = labels_of(piece, strict_open(part), global.tl(), k);
           labels.insert(labels.end(), found.begin(), found.end());
         }
       }
     }
+  }
+  };
+  seed_labels(binary, -1);
+
+  // labels on aged, greyer paper fall under the threshold that white labels set: a second,
+  // lower threshold finds them among what is not claimed yet, and keeps only regions of a
+  // label's height at the labels' height in the image (all labels are about as tall and
+  // stand at about the same height)
+  if (parameters.dark_label_factor > 0.0 && !labels.empty()) {
+    std::vector<float> heights, tops;
+    for (const LabelQuad& label : labels) {
+      heights.push_back(0.5F * (label.corners[3].y - label.corners[0].y + label.corners[2].y - label.corners[1].y));
+      tops.push_back(0.5F * (label.corners[0].y + label.corners[1].y));
+    }
+    std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(heights.size() / 2), heights.end());
+    std::nth_element(tops.begin(), tops.begin() + static_cast<std::ptrdiff_t>(tops.size() / 2), tops.end());
+    const float height = heights[heights.size() / 2], top = tops[tops.size() / 2];
+    const std::size_t first_pass = labels.size();
+    open_binary = binarise(parameters.threshold_factor * parameters.dark_label_factor);
+    cv::Mat darker = open_binary.clone();
+    close_text(darker);
+    // seeded along the row through the middle of the labels found, which crosses the dim
+    // ones too where an interval's lightest row runs along a shelf board instead
+    seed_labels(darker, std::clamp(static_cast<int>(top + height / 2), 0, rows - 1));
+    const auto like_the_others = [&](const LabelQuad& label) {
+      const float h = 0.5F * (label.corners[3].y - label.corners[0].y + label.corners[2].y - label.corners[1].y);
+      const float t = 0.5F * (label.corners[0].y + label.corners[1].y);
+      return h > 0.75F * height && h < 1.35F * height && std::abs(t - top) < 0.35F * height;
+    };
+    labels.erase(std::remove_if(labels.begin() + static_cast<std::ptrdiff_t>(first_pass), labels.end(),
+                                [&](const LabelQuad& label) { return !like_the_others(label); }),
+                 labels.end());
   }
   std::sort(labels.begin(), labels.end(),
             [](const LabelQuad& a, const LabelQuad& b) { return a.corners[0].x < b.corners[0].x; });

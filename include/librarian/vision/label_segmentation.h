@@ -25,6 +25,8 @@ struct SegmentationParameters {
   /// A label's area in pixels must lie in [min_area, max_area_fraction * image area].
   double min_area = 60.0;
   double max_area_fraction = 0.25;
+  /// Narrowest label, as width over height (a strip of a label is no label).
+  double min_aspect = 0.15;
   /// Radius (pixels) of the closing that fills the text's strokes before boundaries are
   /// traced; 0 turns it off.
   int close_text = 1;
@@ -35,6 +37,14 @@ struct SegmentationParameters {
   /// closing) away from its sides is two labels on neighbouring spines, split there; 0 turns
   /// it off.
   double split_fraction = 0.2;
+  /// A second pass at this share of the threshold finds labels on aged, greyer paper among
+  /// what the first left, keeping those as tall as the first pass's labels and at their
+  /// height; 0 turns it off.
+  double dark_label_factor = 0.75;
+  /// In that second binarisation of a colour image, only pixels whose chroma (the largest
+  /// minus the smallest of B, G, R) is at most this count as paper: a grey label on a spine
+  /// as bright as it differs in colour only. 0 turns it off.
+  double chroma_limit = 40.0;
   /// Polygon approximation tolerance, as a fraction of the boundary's perimeter.
   double approximation = 0.04;
   /// Largest angle (degrees) between sides that count as parallel.
