@@ -84,3 +84,11 @@ set_tests_properties(models.generated_scene_setup PROPERTIES FIXTURES_SETUP gene
 set_tests_properties(models.generated_scene_testxml PROPERTIES FIXTURES_REQUIRED generated_scene LABELS models
   PASS_REGULAR_EXPRESSION "Comparison of original and saved model" FAIL_REGULAR_EXPRESSION "Error|error")
 librarian_add_test(vision label_segmentation LIBS librarian_vision opencv_imgproc)
+librarian_add_test(lcc catalog_index LIBS librarian_lcc)
+librarian_add_test(vision label_tracker LIBS librarian_vision opencv_imgproc)
+librarian_add_test(vision label_reader LIBS librarian_vision librarian_scene opencv_imgproc)
+librarian_add_test(vision ocr_engine LIBS librarian_vision librarian_scene opencv_imgproc)
+librarian_add_test(vision plane_estimation LIBS librarian_vision librarian_hal opencv_imgproc)
+librarian_add_test(vision vision_pipeline LIBS librarian_vision librarian_scene opencv_imgproc)
+librarian_add_test(app read_command LIBS librarian_app librarian_vision librarian_scene nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
+librarian_add_test(app vision_evaluation LIBS librarian_app nlohmann_json::nlohmann_json LABELS slow)

@@ -73,7 +73,8 @@ std::optional<CatalogMatch> CatalogIndex::match(std::string_view read, const Cat
       second = cost;
     }
   }
-  if (!found || best > options.max_cost || second - best < options.margin) return std::nullopt;
+  // an exact reading stands even beside a confusable neighbour: matching it changes nothing
+  if (!found || best > options.max_cost || (best > 0.0 && second - best < options.margin)) return std::nullopt;
   return CatalogMatch{found->call_number, best, second};
 }
 

@@ -34,7 +34,7 @@ class CatalogIndex {
   explicit CatalogIndex(std::vector<std::string> call_numbers);
 
   /// The entry nearest to `read` (spaces ignored), when it is near enough and clearly
-  /// nearer than any other.
+  /// nearer than any other (an exact match needs no margin).
   std::optional<CatalogMatch> match(std::string_view read, const CatalogMatchOptions& options = {}) const;
 
   std::size_t size() const { return entries_.size(); }

@@ -1,0 +1,51 @@
+#include "librarian/app/vision_evaluation.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "support/run_command.h"
+
+namespace librarian::app {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::run_librarian;
+
+TEST(VisionEvaluationTest, CharacterErrorsAreTheEditDistanceWithoutSpaces) {
+  EXPECT_EQ(character_errors("QA76.73 .C15 1995", "QA76.73 .C15 1995"), 0);
+  EXPECT_EQ(character_errors("QA 76.73 .C15 1995", "QA76.73 .C15 1995"), 0);
+  EXPECT_EQ(character_errors("QA76.73 .C16 1995", "QA76.73 .C15 1995"), 1);
+  EXPECT_EQ(character_errors("QA76.73 1995", "QA76.73 .C15 1995"), 4);
+  EXPECT_EQ(character_errors("", "QA76"), 4);
+}
+
+// the whole evaluation on the default scene, two seeds and a short sweep, held to the
+// issue's targets where this small run can show them
+TEST(VisionEvaluationTest, EndToEndOnTheDefaultSceneMeetsTheTargets) {
+  const auto result = run_librarian("eval-vision --seeds 1..2 --sweep-seconds 8 --fps 12 --json");
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const nlohmann::json e = nlohmann::json::parse(result.stdout_text);
+  EXPECT_GE(e["segmentation"]["precision"].get<double>(), 0.99) << e.dump(2);
+  EXPECT_GE(e["segmentation"]["recall"].get<double>(), 0.99) << e.dump(2);
+  EXPECT_GE(e["ocr"]["with_catalog"]["read_fully"].get<double>(), 0.95) << e.dump(2);
+  EXPECT_LE(e["ocr"]["with_catalog"]["wrong_characters_per_label"].get<double>(), 0.1) << e.dump(2);
+  EXPECT_LE(e["plane"]["normal_error_deg_max"].get<double>(), 1.0) << e.dump(2);
+  EXPECT_LE(e["plane"]["aligned_tilt_deg_max"].get<double>(), 2.0) << e.dump(2);
+  EXPECT_GE(e["tracking"]["tracked_fraction"].get<double>(), 0.99) << e.dump(2);
+  EXPECT_GT(e["tracking"]["books"].get<int>(), 10);
+  EXPECT_TRUE(e["notes"].empty()) << e.dump(2);
+}
+
+TEST(VisionEvaluationTest, BadOptionsAreInputErrors) {
+  EXPECT_EQ(run_librarian("eval-vision --seeds 5..2").exit_code, 2);
+  EXPECT_EQ(run_librarian("eval-vision --seeds x").exit_code, 2);
+  EXPECT_EQ(run_librarian("eval-vision --engine ocrad").exit_code, 2);
+  const auto missing = run_librarian("eval-vision --scene /nonexistent/scene.yaml");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.stderr_text, HasSubstr("/nonexistent/scene.yaml"));
+}
+
+}  // namespace
+}  // namespace librarian::app

@@ -1,0 +1,109 @@
+#include "librarian/vision/label_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "vision/synthetic_labels.h"
+
+namespace librarian::vision {
+namespace {
+
+using testing::PlacedLabel;
+
+class LabelReaderTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { engine_ = make_ocr_engine("tesseract").release(); }
+  static void TearDownTestSuite() {
+    delete engine_;
+    engine_ = nullptr;
+  }
+  static OcrEngine* engine_;
+  scene::LabelPrinter printer_;
+};
+OcrEngine* LabelReaderTest::engine_ = nullptr;
+
+TEST(LabelGeometryTest, AngleIsEquationThirteen) {
+  // B 10 px right of A and 1 px higher on screen: alpha = atan(1/10)
+  const LabelQuad q{{cv::Point2f(100, 50), cv::Point2f(110, 49), cv::Point2f(112, 70), cv::Point2f(102, 71)}, 200, 0};
+  EXPECT_NEAR(label_angle(q), std::atan(0.1), 1e-9);
+}
+
+TEST(LabelGeometryTest, TextLinesComeFromTheRowProfile) {
+  cv::Mat binary(100, 60, CV_8U, cv::Scalar(255));
+  for (int line = 0; line < 4; ++line) binary.rowRange(10 + 22 * line, 22 + 22 * line).colRange(10, 50).setTo(0);
+  binary.row(98).colRange(5, 7).setTo(0);  // dust: one short row
+  const auto lines = find_text_lines(binary, 0.35);
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0], std::make_pair(10, 22));
+  EXPECT_EQ(lines[3], std::make_pair(76, 88));
+}
+
+TEST(LabelGeometryTest, EachLineAllowsTheCharactersOfItsPlace) {
+  EXPECT_EQ(allowed_characters(0, 4).find_first_of("0123456789."), std::string::npos);
+  EXPECT_EQ(allowed_characters(1, 4).find_first_of("ABCZ"), std::string::npos);
+  EXPECT_NE(allowed_characters(2, 4).find('.'), std::string::npos);
+  EXPECT_NE(allowed_characters(3, 4).find('v'), std::string::npos);
+}
+
+TEST(LabelGeometryTest, TheUprightLabelUndoesTheTilt) {
+  scene::LabelPrinter printer;
+  const PlacedLabel label{"QA76.73 .C15 1995", {320, 120}, {80, 110}, 8.0};
+  cv::Mat grey;
+  cv::cvtColor(testing::shelf_with_labels(printer, {label}), grey, cv::COLOR_BGR2GRAY);
+  const cv::Mat upright = upright_label(grey, testing::true_quad(label), 220.0);
+  ASSERT_EQ(upright.rows, 220);
+  EXPECT_NEAR(upright.cols, 160, 2);
+  // upright, the paper's border rows are light from edge to edge
+  cv::Mat top_row = upright.row(6).colRange(8, upright.cols - 8);
+  double darkest = 0.0;
+  cv::minMaxLoc(top_row, &darkest);
+  EXPECT_GT(darkest, 150.0);
+}
+
+TEST_F(LabelReaderTest, ReadsAPrintedLabelAtAKnownPlace) {
+  const LabelReader reader(*engine_);
+  for (double angle : {0.0, 6.0, -5.0}) {
+    const PlacedLabel label{"QA76.73 .C15 1995", {320, 120}, {80, 110}, angle};
+    const LabelReading reading = reader.read(testing::shelf_with_labels(printer_, {label}), testing::true_quad(label));
+    ASSERT_TRUE(reading.call_number) << "angle " << angle << ": read '" << reading.raw << "'";
+    EXPECT_EQ(*reading.call_number, "QA76.73 .C15 1995") << "angle " << angle;
+    EXPECT_GT(reading.confidence, 0.5);
+    EXPECT_FALSE(reading.catalog_entry);
+  }
+}
+
+TEST_F(LabelReaderTest, ReadsOtherFontsAndMultiVolumeLabels) {
+  const LabelReader reader(*engine_);
+  for (const char* font : {"LiberationSerif-Bold.ttf", "DejaVuSansMono-Bold.ttf"}) {
+    const PlacedLabel label{"PQ548 .C764 1981 v.2", {300, 120}, {84, 116}, 0.0};
+    const LabelReading reading =
+        reader.read(testing::shelf_with_labels(printer_, {label}, {0, 0}, font), testing::true_quad(label));
+    EXPECT_EQ(reading.text(), "PQ548 .C764 1981 v.2") << font << ": lines read " << reading.raw;
+  }
+}
+
+TEST_F(LabelReaderTest, AReadingFoundInTheCatalogIsMarkedAsItsEntry) {
+  LabelReader reader(*engine_);
+  const lcc::CatalogIndex catalog({"QA76.73 .C15 1995", "QA76.73 .C16 1995", "TK5105 .A1 2001"});
+  reader.set_catalog(&catalog);
+  const PlacedLabel label{"QA76.73 .C15 1995", {320, 120}, {80, 110}, 0.0};
+  const LabelReading reading = reader.read(testing::shelf_with_labels(printer_, {label}), testing::true_quad(label));
+  ASSERT_TRUE(reading.catalog_entry);
+  EXPECT_EQ(*reading.catalog_entry, "QA76.73 .C15 1995");
+  EXPECT_EQ(reading.text(), *reading.catalog_entry);
+}
+
+TEST_F(LabelReaderTest, ABlankLabelReadsNothingWithNoConfidence) {
+  const LabelReader reader(*engine_);
+  cv::Mat image(240, 640, CV_8UC3, cv::Scalar(40, 60, 90));
+  cv::rectangle(image, cv::Rect(280, 60, 80, 110), cv::Scalar(240, 240, 240), cv::FILLED);
+  const LabelQuad quad{{cv::Point2f(280, 60), cv::Point2f(359, 60), cv::Point2f(359, 169), cv::Point2f(280, 169)}, 8800, 0};
+  const LabelReading reading = reader.read(image, quad);
+  EXPECT_FALSE(reading.call_number);
+  EXPECT_EQ(reading.confidence, 0.0);
+  EXPECT_THROW(reader.read(cv::Mat(), quad), InputError);
+}
+
+}  // namespace
+}  // namespace librarian::vision
