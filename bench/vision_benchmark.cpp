@@ -3,11 +3,20 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <opencv2/imgproc.hpp>
+
 #include "librarian/app/render_command.h"
+#include "librarian/app/vision_evaluation.h"
+#include "librarian/hal/calibration_io.h"
+#include "librarian/vision/label_reader.h"
 #include "librarian/vision/label_segmentation.h"
+#include "librarian/vision/label_tracker.h"
+#include "librarian/vision/plane_estimation.h"
 
 namespace librarian {
 namespace {
@@ -30,6 +39,77 @@ void BM_SegmentLabels(benchmark::State& state) {
   state.counters["labels"] = static_cast<double>(labels);
 }
 BENCHMARK(BM_SegmentLabels)->Unit(benchmark::kMillisecond);
+
+// the reading view of eval-vision (camera aligned with the books at 0.30 m), seed 1
+const cv::Mat& reading_frame() {
+  static const cv::Mat frame = [] {
+    app::VisionEvaluationOptions options;
+    options.sweep_seconds = 0.0;
+    options.save_views = std::filesystem::temp_directory_path() / "librarian_vision_benchmark_views";
+    app::evaluate_vision(options);
+    return cv::imread((*options.save_views / "seed1_aligned_left.png").string());
+  }();
+  return frame;
+}
+
+// segmentation and tracking of a sweep: the reading view moved 1 px a frame
+void BM_SegmentAndTrack(benchmark::State& state) {
+  cv::setNumThreads(1);
+  std::vector<cv::Mat> frames;
+  for (int shift = 0; shift < 32; ++shift) {
+    cv::Mat moved;
+    const cv::Mat transform = (cv::Mat_<double>(2, 3) << 1, 0, -shift, 0, 1, 0);
+    cv::warpAffine(reading_frame(), moved, transform, reading_frame().size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    frames.push_back(moved);
+  }
+  vision::LabelTracker tracker;
+  std::size_t frame = 0, tracks = 0;
+  for (auto _ : state) {
+    const cv::Mat& image = frames[frame++ % frames.size()];
+    if (frame % frames.size() == 0) tracker.reset();
+    tracks = tracker.update(vision::segment_labels(image), image.size()).size();
+  }
+  state.counters["tracks"] = static_cast<double>(tracks);
+}
+BENCHMARK(BM_SegmentAndTrack)->Unit(benchmark::kMillisecond);
+
+// OCR of one label of the reading view (each iteration the next label)
+void read_labels(benchmark::State& state, const char* engine_name) {
+  cv::setNumThreads(1);
+  const std::vector<vision::LabelQuad> labels = vision::segment_labels(reading_frame());
+  if (labels.empty()) {
+    state.SkipWithError("no labels in the reading view");
+    return;
+  }
+  const auto engine = vision::make_ocr_engine(engine_name);
+  const vision::LabelReader reader(*engine);
+  std::size_t next = 0, parsed = 0, reads = 0;
+  for (auto _ : state) {
+    parsed += reader.read(reading_frame(), labels[next++ % labels.size()]).call_number ? 1 : 0;
+    ++reads;
+  }
+  state.counters["labels"] = static_cast<double>(labels.size());
+  state.counters["parsed"] = static_cast<double>(parsed) / static_cast<double>(reads);
+}
+void BM_ReadLabelTesseract(benchmark::State& state) { read_labels(state, "tesseract"); }
+void BM_ReadLabelGocr(benchmark::State& state) { read_labels(state, "gocr"); }
+BENCHMARK(BM_ReadLabelTesseract)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadLabelGocr)->Unit(benchmark::kMillisecond)->Iterations(20);
+
+// the plane from the default render's stereo pair
+void BM_EstimatePlane(benchmark::State& state) {
+  cv::setNumThreads(1);
+  app::RenderOptions options;
+  options.out = std::filesystem::temp_directory_path() / "librarian_vision_benchmark_pair";
+  const app::RenderReport report = app::render_stereo_view(options);
+  const cv::Mat left = cv::imread(report.left.string()), right = cv::imread(report.right.string());
+  std::ifstream in(report.calibration);
+  const hal::StereoCalibration calibration = hal::calibration_from_json(nlohmann::json::parse(in), report.calibration.string());
+  int inliers = 0;
+  for (auto _ : state) inliers = vision::estimate_plane(left, right, calibration).inliers;
+  state.counters["inliers"] = inliers;
+}
+BENCHMARK(BM_EstimatePlane)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace librarian

@@ -102,7 +102,8 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
   // the threshold of each column, interpolated between the intervals' centres: a step at an
   // interval's border would cut a label that crosses it when the two levels differ
   const auto binarise = [&](double factor) {
-    cv::Mat level(1, cols, CV_32F);
+    // gray > level for 8-bit gray is gray > floor(level): one 8-bit compare per pixel
+    cv::Mat level(1, cols, CV_8U);
     const auto level_of = [&](int k) {
       const auto i = static_cast<std::size_t>(k);
       return factor * std::max(lightness[i], parameters.floor_fraction * lightest);
@@ -112,12 +113,11 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
       const int k0 = std::clamp(static_cast<int>(std::floor(position)), 0, intervals - 1);
       const int k1 = std::min(k0 + 1, intervals - 1);
       const double t = std::clamp(position - k0, 0.0, 1.0);
-      level.at<float>(0, x) = static_cast<float>((1.0 - t) * level_of(k0) + t * level_of(k1));
+      level.at<uchar>(0, x) = cv::saturate_cast<uchar>(std::floor((1.0 - t) * level_of(k0) + t * level_of(k1)));
     }
-    cv::Mat gray_float, levels;
-    gray.convertTo(gray_float, CV_32F);
+    cv::Mat levels, out;
     cv::repeat(level, rows, 1, levels);
-    cv::Mat out = gray_float > levels;
+    cv::compare(gray, levels, out, cv::CMP_GT);
     return out;
   };
   // close the strokes of the printed text, so a narrow label whose text reaches its edges
