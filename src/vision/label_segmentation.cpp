@@ -64,15 +64,18 @@ std::array<cv::Point2f, 4> order_corners(const std::array<cv::Point2f, 4>& corne
 
 std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationParameters& parameters) {
   const cv::Mat gray = to_gray(image);
-  // label paper is white or grey, spines are coloured: the chroma (max - min of B, G, R)
-  // tells a grey label from a spine as bright as it
-  cv::Mat chroma;
-  if (image.channels() == 3 && parameters.chroma_limit > 0.0) {
+  // label paper is white or grey, spines are coloured: the saturation ((max - min) / max of
+  // B, G, R) tells a grey label from a spine as bright as it, in dim light too
+  cv::Mat grey_paper;
+  if (image.channels() == 3 && parameters.saturation_limit > 0.0) {
     std::vector<cv::Mat> channels;
     cv::split(image, channels);
     cv::Mat high = cv::max(cv::max(channels[0], channels[1]), channels[2]);
     cv::Mat low = cv::min(cv::min(channels[0], channels[1]), channels[2]);
-    chroma = high - low;
+    cv::Mat chroma16, high16;
+    cv::Mat(high - low).convertTo(chroma16, CV_16U, 100.0);
+    high.convertTo(high16, CV_16U, 100.0 * parameters.saturation_limit);
+    cv::compare(chroma16, high16, grey_paper, cv::CMP_LE);
   }
   const int rows = gray.rows, cols = gray.cols;
   const int intervals = std::clamp(parameters.intervals, 1, cols);
@@ -138,7 +141,7 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
   // each region is marked in `claimed` with its own value (1-255, reused after 255), so its
   // pixels are found without copying the mask
   int next_mark = 0;
-  const auto mark = [&] { return next_mark = next_mark % 255 + 1; };
+  const auto mark = [&] { return next_mark = next_mark % 254 + 1; };  // 255 marks found labels
   const auto region_of = [&](const cv::Rect& box, int value) {
     return claimed(cv::Rect(box.x + 1, box.y + 1, box.width, box.height)) == value;
   };
@@ -239,7 +242,7 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
       double paper = 0.0;
       cv::minMaxLoc(gray(box), nullptr, &paper, nullptr, nullptr, region);
       cv::Mat strict = (gray(box) >= parameters.refine_factor * paper) & region;
-      if (!chroma.empty()) strict &= chroma(box) <= parameters.chroma_limit;
+      if (!grey_paper.empty()) strict &= grey_paper(box);
       const cv::Mat strict_open = strict.clone();
       if (parameters.close_text > 0) {
         // the text cuts a dim label's paper into pieces at this threshold: a wider closing
@@ -289,6 +292,15 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
     std::nth_element(tops.begin(), tops.begin() + static_cast<std::ptrdiff_t>(tops.size() / 2), tops.end());
     const float height = heights[heights.size() / 2], top = tops[tops.size() / 2];
     const std::size_t first_pass = labels.size();
+    // what the first pass claimed and rejected may hold dim labels (a region that ran from a
+    // shelf board into them): only the labels found stay claimed
+    claimed.setTo(0);
+    for (const LabelQuad& label : labels) {
+      std::vector<cv::Point> polygon;
+      for (const cv::Point2f& c : label.corners) polygon.emplace_back(static_cast<int>(std::lround(c.x)) + 1, static_cast<int>(std::lround(c.y)) + 1);
+      cv::fillConvexPoly(claimed, polygon, cv::Scalar(255));
+      cv::polylines(claimed, polygon, true, cv::Scalar(255), 3);
+    }
     open_binary = binarise(parameters.threshold_factor * parameters.dark_label_factor);
     cv::Mat darker = open_binary.clone();
     close_text(darker);

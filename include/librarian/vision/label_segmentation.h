@@ -41,10 +41,10 @@ struct SegmentationParameters {
   /// what the first left, keeping those as tall as the first pass's labels and at their
   /// height; 0 turns it off.
   double dark_label_factor = 0.75;
-  /// In that second binarisation of a colour image, only pixels whose chroma (the largest
-  /// minus the smallest of B, G, R) is at most this count as paper: a grey label on a spine
-  /// as bright as it differs in colour only. 0 turns it off.
-  double chroma_limit = 40.0;
+  /// In that second binarisation of a colour image, only pixels whose saturation (the
+  /// largest minus the smallest of B, G, R, over the largest) is at most this count as
+  /// paper: a grey label on a spine as bright as it differs in colour only. 0 turns it off.
+  double saturation_limit = 0.2;
   /// Polygon approximation tolerance, as a fraction of the boundary's perimeter.
   double approximation = 0.04;
   /// Largest angle (degrees) between sides that count as parallel.
