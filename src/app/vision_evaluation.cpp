@@ -293,12 +293,6 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
         const std::vector<vision::TrackedLabel>& tracked = pipeline.process(left);
         e.segmentation_tracking_milliseconds += pipeline.last_timings().segmentation + pipeline.last_timings().tracking;
         ++e.frames;
-        if (std::getenv("XXDBG") && std::abs(e.frames - std::atoi(std::getenv("XXDBG"))) < 6) {
-          std::string line;
-          for (const auto& l : tracked) line += fmt::format(" [{} s{} x{:.0f} w{:.0f}]", l.track.id, static_cast<int>(l.track.state), l.track.label.corners[0].x, l.track.label.corners[1].x - l.track.label.corners[0].x);
-          std::string seg;
-          spdlog::info("frame {}:{}", e.frames, line);
-        }
         const std::vector<TruthLabel> in_view = visible_labels(truth.library, world_T_left(robot, arm, calibration), calibration.left, 4.0);
         for (const TruthLabel& label : in_view) {
           swept.insert(label.book);
@@ -377,21 +371,8 @@ nlohmann::json OcrScore::to_json() const {
 }
 
 int character_errors(const std::string& read, const std::string& truth) {
-  std::string a, b;
-  for (char c : read) if (c != ' ') a += c;
-  for (char c : truth) if (c != ' ') b += c;
-  std::vector<int> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    int diagonal = row[0];
-    row[0] = static_cast<int>(i);
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const int above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
+  // the plain edit distance: every confusion costs a whole character here
+  return static_cast<int>(std::lround(lcc::ocr_edit_cost(read, truth, 1.0)));
 }
 
 VisionEvaluation evaluate_vision(const VisionEvaluationOptions& options) {
