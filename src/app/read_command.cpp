@@ -54,7 +54,14 @@ nlohmann::json plane_json(const vision::PlaneEstimate& plane, const hal::StereoC
   out["distance_m"] = plane.distance;
   out["tilt_deg"] = plane.tilt() * 180.0 / M_PI;
   out["rms_residual_m"] = plane.rms_residual;
-  const Eigen::Isometry3d motion = vision::alignment_motion(plane, calibration, distance);
+  Eigen::Isometry3d motion;
+  try {
+    motion = vision::alignment_motion(plane, calibration, distance);
+  } catch (const InputError& e) {
+    out["alignment"] = nullptr;
+    out["note"] = e.what();  // a plane seen edge-on: found, but no motion faces it
+    return out;
+  }
   nlohmann::json matrix = nlohmann::json::array();
   for (int r = 0; r < 4; ++r) matrix.push_back({motion.matrix()(r, 0), motion.matrix()(r, 1), motion.matrix()(r, 2), motion.matrix()(r, 3)});
   out["alignment"] = {{"frame", calibration.end_effector_frame}, {"working_distance_m", distance}, {"ee_T_ee_aligned", matrix}};
@@ -123,10 +130,12 @@ int read_sequence(const ReadOptions& options) {
   std::error_code error;
   if (!std::filesystem::is_directory(folder, error)) throw InputError(options.sequence + ": --sequence must name a folder of images");
   std::vector<std::filesystem::path> frames;
-  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+  std::filesystem::directory_iterator entries(folder, error);
+  if (error) throw InputError(options.sequence + ": cannot list the folder (" + error.message() + ")");
+  for (const auto& entry : entries) {
     std::string extension = entry.path().extension().string();
     std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (entry.is_regular_file() && (extension == ".png" || extension == ".jpg" || extension == ".jpeg" || extension == ".bmp" || extension == ".pgm" || extension == ".ppm")) {
+    if (entry.is_regular_file(error) && (extension == ".png" || extension == ".jpg" || extension == ".jpeg" || extension == ".bmp" || extension == ".pgm" || extension == ".ppm")) {
       frames.push_back(entry.path());
     }
   }
@@ -182,6 +191,9 @@ std::function<int()> add_read_command(CLI::App& app) {
   return [options] {
     if (options->sequence.empty() == options->left.empty()) {
       throw InputError("read: give one image (LEFT) or --sequence DIR, not both or neither");
+    }
+    if (!options->sequence.empty() && (!options->right.empty() || !options->calibration.empty())) {
+      throw InputError("read: --right and --calibration are for one stereo pair, not for --sequence");
     }
     return options->sequence.empty() ? read_single(*options) : read_sequence(*options);
   };

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -147,7 +148,6 @@ Capture capture(hal::Robot& robot) {
 }
 
 void save_view(const std::filesystem::path& folder, std::uint64_t seed, const std::string& what, const cv::Mat& image) {
-  std::filesystem::create_directories(folder);
   const std::filesystem::path file = folder / ("seed" + std::to_string(seed) + "_" + what + "_left.png");
   if (!cv::imwrite(file.string(), image)) throw RuntimeError("cannot write " + file.string());
 }
@@ -385,6 +385,13 @@ VisionEvaluation evaluate_vision(const VisionEvaluationOptions& options) {
       options.scene ? scene::load_scene_file(*options.scene)
                     : scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene");
   if (!options.gl.empty()) sim::parse_gl_backend(options.gl);
+  if (options.save_views) {
+    std::error_code error;
+    std::filesystem::create_directories(*options.save_views, error);
+    if (error || !std::filesystem::is_directory(*options.save_views, error)) {
+      throw InputError(options.save_views->string() + ": --save-views cannot be made a folder (" + error.message() + ")");
+    }
+  }
   const std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine(options.engine);
   VisionEvaluation evaluation;
   for (std::uint64_t seed = options.first_seed; seed <= options.last_seed; ++seed) {
@@ -452,7 +459,8 @@ std::function<int()> add_eval_vision_command(CLI::App& app) {
   command->add_option("--seeds", *seeds, "Seeds A..B of the generated bookcases (default 1..1)");
   command->add_option("--engine", options->engine, "OCR engine")->check(CLI::IsMember(vision::ocr_engine_names()));
   command->add_option("--distance", options->working_distance, "Working distance from camera to books, m (default 0.30)");
-  command->add_option("--misalignment", options->misalignment, "Largest arrival angle off parallel, degrees (default 6)");
+  command->add_option("--misalignment", options->misalignment, "Largest arrival angle off parallel, degrees (default 6)")
+      ->check(CLI::Range(0.0, 30.0));
   command->add_option("--sweep-seconds", options->sweep_seconds, "Length of the tracking sweep, s (default 80; 0 skips it)")
       ->check(CLI::NonNegativeNumber);
   command->add_option("--sweep-speed", options->sweep_speed, "Speed of the sweep, m/s (default 0.01)")->check(CLI::PositiveNumber);
@@ -465,15 +473,19 @@ std::function<int()> add_eval_vision_command(CLI::App& app) {
     if (!scene->empty()) options->scene = *scene;
     if (!save->empty()) options->save_views = *save;
     const std::size_t dots = seeds->find("..");
-    try {
-      if (dots == std::string::npos) {
-        options->first_seed = options->last_seed = std::stoull(*seeds);
-      } else {
-        options->first_seed = std::stoull(seeds->substr(0, dots));
-        options->last_seed = std::stoull(seeds->substr(dots + 2));
+    const auto seed_of = [&](const std::string& text) {
+      std::uint64_t value = 0;
+      const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+      if (text.empty() || error != std::errc() || end != text.data() + text.size() || value > (1ULL << 62)) {
+        throw InputError("--seeds '" + *seeds + "': expected A..B or one seed, non-negative integers, e.g. 1..5");
       }
-    } catch (const std::exception&) {
-      throw InputError("--seeds '" + *seeds + "': expected A..B or one seed, e.g. 1..5");
+      return value;
+    };
+    if (dots == std::string::npos) {
+      options->first_seed = options->last_seed = seed_of(*seeds);
+    } else {
+      options->first_seed = seed_of(seeds->substr(0, dots));
+      options->last_seed = seed_of(seeds->substr(dots + 2));
     }
     const VisionEvaluation evaluation = evaluate_vision(*options);
     if (*json) {

@@ -78,6 +78,8 @@ class GocrEngine final : public OcrEngine {
     std::string filter(allowed);
     const std::vector<std::string> args = {program_.string(), "-C", filter, "-u", "_", "-a", "80",
                                            "-o", text.string(), "-i", image.string()};
+    std::error_code ignored;
+    std::filesystem::remove(text, ignored);  // never the previous line's text
     if (!run(args)) return reading;
     std::ifstream in(text);
     std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

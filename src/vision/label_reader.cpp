@@ -227,7 +227,11 @@ void remove_enclosed_specks(cv::Mat& binary) {
     // a dark outer boundary (even depth) inside a hole (odd depth): depth two or more
     int depth = 0;
     for (int parent = hierarchy[i][3]; parent >= 0; parent = hierarchy[static_cast<std::size_t>(parent)][3]) ++depth;
-    if (depth >= 2 && depth % 2 == 0) cv::drawContours(binary, contours, static_cast<int>(i), cv::Scalar(255), cv::FILLED);
+    // only specks: a dark frame around the text would put every character at this depth
+    const double speck = 6e-4 * binary.rows * binary.cols;
+    if (depth >= 2 && depth % 2 == 0 && cv::contourArea(contours[i]) < speck) {
+      cv::drawContours(binary, contours, static_cast<int>(i), cv::Scalar(255), cv::FILLED);
+    }
   }
 }
 
@@ -250,6 +254,7 @@ cv::Mat upright_label(const cv::Mat& grey, const LabelQuad& label, double height
   const double alpha_degrees = label_angle(label) * 180.0 / CV_PI;
   cv::Mat transform = cv::getRotationMatrix2D(centre, -alpha_degrees, scale);
   const cv::Size size(static_cast<int>(std::lround(width_px * scale)), static_cast<int>(std::lround(height)));
+  if (size.width < 2 || size.height < 2) return {};
   transform.at<double>(0, 2) += size.width / 2.0 - centre.x;
   transform.at<double>(1, 2) += size.height / 2.0 - centre.y;
   cv::Mat upright;

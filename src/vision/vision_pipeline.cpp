@@ -62,7 +62,8 @@ const std::vector<TrackedLabel>& VisionPipeline::process(const cv::Mat& image, s
   }
   timings_ = {};
   auto start = std::chrono::steady_clock::now();
-  const std::vector<LabelQuad> segmented = segment_labels(grey, parameters_.segmentation);
+  // the colour image: segmentation tells grey paper from coloured spines by saturation
+  const std::vector<LabelQuad> segmented = segment_labels(image, parameters_.segmentation);
   timings_.segmentation = milliseconds_since(start);
 
   start = std::chrono::steady_clock::now();

@@ -41,6 +41,9 @@ TEST(VisionEvaluationTest, EndToEndOnTheDefaultSceneMeetsTheTargets) {
 TEST(VisionEvaluationTest, BadOptionsAreInputErrors) {
   EXPECT_EQ(run_librarian("eval-vision --seeds 5..2").exit_code, 2);
   EXPECT_EQ(run_librarian("eval-vision --seeds x").exit_code, 2);
+  EXPECT_EQ(run_librarian("eval-vision --seeds 1..-1").exit_code, 2);
+  EXPECT_EQ(run_librarian("eval-vision --seeds 1..5x").exit_code, 2);
+  EXPECT_EQ(run_librarian("eval-vision --misalignment -3").exit_code, 2);
   EXPECT_EQ(run_librarian("eval-vision --engine ocrad").exit_code, 2);
   const auto missing = run_librarian("eval-vision --scene /nonexistent/scene.yaml");
   EXPECT_EQ(missing.exit_code, 2);

@@ -28,6 +28,10 @@ TEST(VisionPipelineTest, EachLabelIsTrackedUnderOneIdAndReadOnceWhenTheReadingIs
     ASSERT_TRUE(label.reading) << "track " << id;
     EXPECT_EQ(label.reading->text(), labels[i].call_number);
     EXPECT_EQ(label.track.frames_seen, 20);
+    // a confident reading is final: that label was read once
+    if (label.reading->confidence >= SelectionParameters{}.accept_confidence) {
+      EXPECT_EQ(label.read_attempts, 1);
+    }
     ++i;
   }
   // read when new; again only while unsure, and never more than the selection allows
