@@ -102,5 +102,57 @@ TEST(LabelSegmentationTest, BadImagesAreInputErrors) {
   EXPECT_NO_THROW(segment_labels(cv::Mat(20, 20, CV_8UC3, cv::Scalar(0, 0, 0))));
 }
 
+TEST(LabelSegmentationTest, TwoLabelsJoinedAcrossTheLineBetweenSpinesAreSplit) {
+  // neighbouring labels with a one-pixel dark line between them, which the text closing bridges
+  const std::vector<cv::RotatedRect> truth = {{{300, 150}, {36, 48}, 0}, {{337, 150}, {36, 48}, 0}};
+  cv::Mat image = shelf_image(truth);
+  image.col(318).rowRange(120, 180).setTo(60);
+  const auto found = segment_labels(image);
+  ASSERT_EQ(found.size(), 2u);
+  EXPECT_LT(found[0].corners[1].x, 319.5F);
+  EXPECT_GT(found[1].corners[0].x, 317.5F);
+  SegmentationParameters no_split;
+  no_split.split_fraction = 0.0;
+  EXPECT_EQ(segment_labels(image, no_split).size(), 1u);
+}
+
+TEST(LabelSegmentationTest, AnAgedGreyLabelIsFoundByTheDarkerPass) {
+  const std::vector<cv::RotatedRect> truth = {{{100, 150}, {36, 48}, 0}, {{180, 150}, {30, 48}, 0}, {{500, 150}, {36, 48}, 0}};
+  cv::Mat image = shelf_image(truth);
+  // the middle label's paper has aged to 45 % of the others' brightness (on a dark spine: in
+  // a grey image, grey paper beside a spine as bright is one region)
+  cv::Mat paper = image(cv::Rect(165, 126, 31, 49));
+  cv::Mat white = paper > 200;
+  paper.setTo(105, white);
+  SegmentationParameters one_pass;
+  one_pass.dark_label_factor = 0.0;
+  EXPECT_EQ(segment_labels(image, one_pass).size(), 2u);
+  const auto found = segment_labels(image);
+  ASSERT_EQ(found.size(), 3u);
+  EXPECT_LT(corner_error(found[1], truth[1]), 2.5);
+}
+
+TEST(LabelSegmentationTest, GreyPaperOnASpineAsBrightIsToldApartByItsColour) {
+  // a grey label (110) on a brown spine of about the same brightness
+  cv::Mat image(240, 640, CV_8UC3, cv::Scalar(40, 50, 60));
+  image.colRange(260, 340).setTo(cv::Scalar(60, 105, 150));
+  cv::rectangle(image, cv::Rect(282, 126, 36, 48), cv::Scalar(110, 112, 114), cv::FILLED);
+  cv::rectangle(image, cv::Rect(82, 126, 36, 48), cv::Scalar(235, 235, 235), cv::FILLED);
+  cv::rectangle(image, cv::Rect(482, 126, 36, 48), cv::Scalar(235, 235, 235), cv::FILLED);
+  SegmentationParameters grey_only;
+  grey_only.saturation_limit = 0.0;
+  EXPECT_EQ(segment_labels(image, grey_only).size(), 2u);
+  const auto found = segment_labels(image);
+  ASSERT_EQ(found.size(), 3u);
+  EXPECT_NEAR(found[1].corners[0].x, 282.0F, 1.5F);
+  EXPECT_NEAR(found[1].corners[2].x, 317.0F, 1.5F);
+}
+
+TEST(LabelSegmentationTest, NarrowStripsAreNoLabels) {
+  cv::Mat image = shelf_image({});
+  cv::rectangle(image, cv::Rect(300, 100, 5, 60), cv::Scalar(235), cv::FILLED);
+  EXPECT_TRUE(segment_labels(image).empty());
+}
+
 }  // namespace
 }  // namespace librarian::vision
