@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "librarian/app/cli.h"
+#include "robot_session.h"
 #include "librarian/common/atomic_file.h"
 #include "librarian/common/error.h"
 #include "librarian/controllers/joint_motion.h"
@@ -24,13 +25,6 @@ std::string encode_png(const cv::Mat& image, const std::string& what) {
   if (!cv::imencode(".png", image, bytes)) throw RuntimeError("cannot encode " + what + " as PNG");
   return std::string(bytes.begin(), bytes.end());
 }
-
-// runs the robot's stopping sequence on every exit path
-struct RobotSession {
-  explicit RobotSession(hal::Robot&& r) : robot(std::move(r)) {}
-  ~RobotSession() { robot.stop(); }
-  hal::Robot robot;
-};
 
 }  // namespace
 

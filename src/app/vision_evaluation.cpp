@@ -18,6 +18,7 @@
 #include <set>
 
 #include "librarian/app/cli.h"
+#include "robot_session.h"
 #include "librarian/common/error.h"
 #include "librarian/controllers/control_loop.h"
 #include "librarian/controllers/joint_motion.h"
@@ -40,12 +41,6 @@ using Quad = std::vector<cv::Point2f>;
 struct TruthLabel {
   std::size_t book = 0;
   Quad corners;
-};
-
-struct RobotSession {
-  explicit RobotSession(hal::Robot&& r) : robot(std::move(r)) {}
-  ~RobotSession() { robot.stop(); }
-  hal::Robot robot;
 };
 
 double iou(const Quad& a, const Quad& b) {

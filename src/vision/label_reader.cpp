@@ -245,8 +245,7 @@ double label_angle(const LabelQuad& label) {
 
 cv::Mat upright_label(const cv::Mat& grey, const LabelQuad& label, double height) {
   const auto& c = label.corners;
-  const double width_px = 0.5 * (cv::norm(c[1] - c[0]) + cv::norm(c[2] - c[3]));
-  const double height_px = 0.5 * (cv::norm(c[3] - c[0]) + cv::norm(c[2] - c[1]));
+  const double width_px = label_width(label), height_px = label_height(label);
   if (width_px < 2.0 || height_px < 2.0) return {};
   const double scale = height / height_px;
   const cv::Point2f centre = 0.25f * (c[0] + c[1] + c[2] + c[3]);

@@ -62,6 +62,14 @@ std::array<cv::Point2f, 4> order_corners(const std::array<cv::Point2f, 4>& corne
   return ordered;
 }
 
+double label_width(const LabelQuad& label) {
+  return 0.5 * (cv::norm(label.corners[1] - label.corners[0]) + cv::norm(label.corners[2] - label.corners[3]));
+}
+
+double label_height(const LabelQuad& label) {
+  return 0.5 * (cv::norm(label.corners[3] - label.corners[0]) + cv::norm(label.corners[2] - label.corners[1]));
+}
+
 std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationParameters& parameters) {
   const cv::Mat gray = to_gray(image);
   // label paper is white or grey, spines are coloured: the saturation ((max - min) / max of

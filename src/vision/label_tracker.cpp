@@ -8,21 +8,14 @@
 namespace librarian::vision {
 namespace {
 
-double height_of(const LabelQuad& q) {
-  return 0.5 * (cv::norm(q.corners[3] - q.corners[0]) + cv::norm(q.corners[2] - q.corners[1]));
-}
-double width_of(const LabelQuad& q) {
-  return 0.5 * (cv::norm(q.corners[1] - q.corners[0]) + cv::norm(q.corners[2] - q.corners[3]));
-}
-
 Track new_track(int id, const LabelQuad& label) {
   Track track;
   track.id = id;
   track.label = label;
   track.state = TrackState::created;
   track.frames_seen = 1;
-  track.mean_height = height_of(label);
-  track.mean_width = width_of(label);
+  track.mean_height = label_height(label);
+  track.mean_width = label_width(label);
   return track;
 }
 
@@ -70,8 +63,8 @@ bool LabelTracker::has_left(const LabelQuad& label, cv::Size image_size) const {
 
 bool LabelTracker::improbable_size(const Track& track, const LabelQuad& label) const {
   const double sigma_h = parameters_.size_sigma * track.mean_height, sigma_w = parameters_.size_sigma * track.mean_width;
-  return std::abs(height_of(label) - track.mean_height) > parameters_.size_gate * sigma_h ||
-         std::abs(width_of(label) - track.mean_width) > parameters_.size_gate * sigma_w;
+  return std::abs(label_height(label) - track.mean_height) > parameters_.size_gate * sigma_h ||
+         std::abs(label_width(label) - track.mean_width) > parameters_.size_gate * sigma_w;
 }
 
 const std::vector<Track>& LabelTracker::update(const std::vector<LabelQuad>& labels, cv::Size image_size,
@@ -155,8 +148,8 @@ const std::vector<Track>& LabelTracker::update(const std::vector<LabelQuad>& lab
         track.label = label;
         track.state = TrackState::measured;
         const double a = resized ? 1.0 : parameters_.size_update;
-        track.mean_height = (1.0 - a) * track.mean_height + a * height_of(label);
-        track.mean_width = (1.0 - a) * track.mean_width + a * width_of(label);
+        track.mean_height = (1.0 - a) * track.mean_height + a * label_height(label);
+        track.mean_width = (1.0 - a) * track.mean_width + a * label_width(label);
       }
       next.push_back(track);
       continue;

@@ -14,8 +14,7 @@ double milliseconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 bool plausible_shape(const LabelQuad& q, const SelectionParameters& selection) {
-  const double width = 0.5 * (cv::norm(q.corners[1] - q.corners[0]) + cv::norm(q.corners[2] - q.corners[3]));
-  const double height = 0.5 * (cv::norm(q.corners[3] - q.corners[0]) + cv::norm(q.corners[2] - q.corners[1]));
+  const double width = label_width(q), height = label_height(q);
   if (height <= 0.0) return false;
   const double aspect = width / height;
   return aspect >= selection.min_aspect && aspect <= selection.max_aspect;

@@ -63,6 +63,11 @@ struct LabelQuad {
 /// @throws InputError for an empty image or an unsupported type.
 std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationParameters& parameters = {});
 
+/// A label's width: the mean length of its top and bottom sides AB and DC, pixels.
+double label_width(const LabelQuad& label);
+/// A label's height: the mean length of its sides AD and BC, pixels.
+double label_height(const LabelQuad& label);
+
 /// Orders four corners as A, B, C, D (top-left first, clockwise on screen).
 std::array<cv::Point2f, 4> order_corners(const std::array<cv::Point2f, 4>& corners);
 
