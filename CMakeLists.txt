@@ -87,8 +87,11 @@ librarian_add_library(vision
   PUBLIC_DEPS opencv_core librarian_lcc librarian_hal
   PRIVATE_DEPS librarian_common opencv_imgproc opencv_features2d PkgConfig::Tesseract OpenMP::OpenMP_CXX)
 librarian_add_library(controllers
-  SOURCES controllers/control_loop.cpp controllers/joint_motion.cpp
-  PUBLIC_DEPS librarian_hal librarian_kinematics)
+  SOURCES controllers/control_loop.cpp controllers/joint_motion.cpp controllers/low_pass_filter.cpp
+          controllers/wrench_processing.cpp controllers/hybrid_control.cpp controllers/redundancy.cpp
+          controllers/book_grasp.cpp controllers/grasp_episode.cpp
+  PUBLIC_DEPS librarian_hal librarian_kinematics librarian_vision
+  PRIVATE_DEPS librarian_common)
 librarian_add_library(scene
   SOURCES src/scene/scene_description.cpp src/scene/mjcf_writer.cpp src/scene/collection.cpp
           src/scene/procedural_library.cpp src/scene/label_art.cpp src/scene/manifest.cpp
@@ -97,16 +100,16 @@ librarian_add_library(scene
 
 # the simulation backend: MuJoCo and off-screen GL (OSMesa or EGL, loaded at run time)
 librarian_add_library(sim
-  SOURCES src/sim/model.cpp src/sim/gl_context.cpp src/sim/renderer.cpp src/sim/robot_world.cpp src/sim/sim_backend.cpp src/sim/mujoco_messages.cpp
+  SOURCES src/sim/model.cpp src/sim/gl_context.cpp src/sim/renderer.cpp src/sim/robot_world.cpp src/sim/sim_backend.cpp src/sim/mujoco_messages.cpp src/sim/wrench_noise.cpp
   PUBLIC_DEPS mujoco::mujoco librarian_hal librarian_scene librarian_kinematics opencv_core
   PRIVATE_DEPS librarian_common opencv_imgproc spdlog::spdlog ${CMAKE_DL_LIBS})
 
 # the command line
 librarian_add_library(app
   SOURCES src/app/cli.cpp src/app/render_command.cpp src/app/lcc_command.cpp src/app/scene_command.cpp
-          src/app/read_command.cpp src/app/vision_evaluation.cpp
-  PUBLIC_DEPS CLI11::CLI11
-  PRIVATE_DEPS librarian_sim librarian_controllers librarian_vision librarian_lcc librarian_common opencv_imgcodecs spdlog::spdlog)
+          src/app/read_command.cpp src/app/vision_evaluation.cpp src/app/grasp_evaluation.cpp src/app/plot.cpp src/app/video_writer.cpp
+  PUBLIC_DEPS CLI11::CLI11 opencv_core
+  PRIVATE_DEPS librarian_sim librarian_controllers librarian_vision librarian_lcc librarian_common opencv_imgcodecs opencv_imgproc opencv_videoio spdlog::spdlog)
 add_executable(librarian src/app/main.cpp)
 target_link_libraries(librarian PRIVATE librarian_app)
 target_compile_options(librarian PRIVATE ${LIBRARIAN_WARNINGS})

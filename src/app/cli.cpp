@@ -4,11 +4,15 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <charconv>
+#include <cstdint>
+#include <string>
 #include <functional>
 #include <iostream>
 #include <utility>
 #include <vector>
 
+#include "librarian/app/grasp_evaluation.h"
 #include "librarian/app/lcc_command.h"
 #include "librarian/app/read_command.h"
 #include "librarian/app/render_command.h"
@@ -30,6 +34,27 @@ void set_up_logging(const std::string& level) {
 
 }  // namespace
 
+SeedRange parse_seed_range(const std::string& text, const std::string& option) {
+  const auto seed_of = [&](const std::string& part) {
+    std::uint64_t value = 0;
+    const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), value);
+    if (part.empty() || error != std::errc() || end != part.data() + part.size() || value > (1ULL << 62)) {
+      throw InputError(option + " '" + text + "': expected A..B or one seed, non-negative integers, e.g. 1..5");
+    }
+    return value;
+  };
+  const std::size_t dots = text.find("..");
+  SeedRange range;
+  if (dots == std::string::npos) {
+    range.first = range.last = seed_of(text);
+  } else {
+    range.first = seed_of(text.substr(0, dots));
+    range.last = seed_of(text.substr(dots + 2));
+  }
+  if (range.last < range.first) throw InputError(option + " '" + text + "': the last seed is below the first");
+  return range;
+}
+
 int run_cli(int argc, const char* const* argv) {
   CLI::App app{
       "librarian: simulator and digital twin of the UJI librarian robot (PA-10 arm on a holonomic base, "
@@ -50,6 +75,9 @@ int run_cli(int argc, const char* const* argv) {
       {"scene", add_scene_command(app)},
       {"read", add_read_command(app)},
       {"eval-vision", add_eval_vision_command(app)},
+      {"grasp", add_grasp_command(app)},
+      {"calibrate-grasp", add_calibrate_grasp_command(app)},
+      {"eval-grasp", add_eval_grasp_command(app)},
   };
 
   try {

@@ -467,21 +467,9 @@ std::function<int()> add_eval_vision_command(CLI::App& app) {
   return [options, scene, seeds, json, save] {
     if (!scene->empty()) options->scene = *scene;
     if (!save->empty()) options->save_views = *save;
-    const std::size_t dots = seeds->find("..");
-    const auto seed_of = [&](const std::string& text) {
-      std::uint64_t value = 0;
-      const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-      if (text.empty() || error != std::errc() || end != text.data() + text.size() || value > (1ULL << 62)) {
-        throw InputError("--seeds '" + *seeds + "': expected A..B or one seed, non-negative integers, e.g. 1..5");
-      }
-      return value;
-    };
-    if (dots == std::string::npos) {
-      options->first_seed = options->last_seed = seed_of(*seeds);
-    } else {
-      options->first_seed = seed_of(seeds->substr(0, dots));
-      options->last_seed = seed_of(seeds->substr(dots + 2));
-    }
+    const SeedRange range = parse_seed_range(*seeds, "--seeds");
+    options->first_seed = range.first;
+    options->last_seed = range.last;
     const VisionEvaluation evaluation = evaluate_vision(*options);
     if (*json) {
       std::cout << to_json(evaluation).dump(2) << std::endl;

@@ -145,6 +145,25 @@ PhysicsSettings read_physics(const YamlFields& fields, const std::optional<libra
   return physics;
 }
 
+WristSensorSettings read_sensor(const YamlFields& fields) {
+  fields.allow_only({"force_noise", "torque_noise", "force_bias", "torque_bias", "force_drift", "torque_drift",
+                     "force_range", "torque_range"});
+  constexpr double kLargest = 1e9;  // any finite error is allowed; this only bounds typos
+  WristSensorSettings sensor;
+  sensor.force_noise = fields.number_in("force_noise", sensor.force_noise, 0.0, kLargest);
+  sensor.torque_noise = fields.number_in("torque_noise", sensor.torque_noise, 0.0, kLargest);
+  sensor.force_bias = fields.number_in("force_bias", sensor.force_bias, 0.0, kLargest);
+  sensor.torque_bias = fields.number_in("torque_bias", sensor.torque_bias, 0.0, kLargest);
+  sensor.force_drift = fields.number_in("force_drift", sensor.force_drift, 0.0, kLargest);
+  sensor.torque_drift = fields.number_in("torque_drift", sensor.torque_drift, 0.0, kLargest);
+  sensor.force_range = fields.number_in("force_range", sensor.force_range, 0.0, kLargest);
+  sensor.torque_range = fields.number_in("torque_range", sensor.torque_range, 0.0, kLargest);
+  // a zero range would saturate every reading to zero
+  if (sensor.force_range <= 0.0) fields.fail("force_range", "must be greater than 0");
+  if (sensor.torque_range <= 0.0) fields.fail("torque_range", "must be greater than 0");
+  return sensor;
+}
+
 std::optional<library::LibraryDescription> read_library_key(const YamlFields& root) {
   if (!root.has("library")) return std::nullopt;
   const YAML::Node value = root.node()["library"];
@@ -157,7 +176,7 @@ std::optional<library::LibraryDescription> read_library_key(const YamlFields& ro
 }
 
 SceneDescription read_scene(const YamlFields& root) {
-  root.allow_only({"name", "camera", "robot", "shelf", "lights", "library", "books", "labels", "physics"});
+  root.allow_only({"name", "camera", "robot", "shelf", "lights", "library", "books", "labels", "physics", "sensor"});
   SceneDescription scene;
   scene.source = root.file();
   scene.name = root.plain_name("name", scene.name);
@@ -169,6 +188,7 @@ SceneDescription read_scene(const YamlFields& root) {
   scene.books = read_book_parameters(root.mapping("books"));
   scene.labels = read_label_parameters(root.mapping("labels"));
   scene.physics = read_physics(root.mapping("physics"), scene.library);
+  scene.sensor = read_sensor(root.mapping("sensor"));
   for (const char* key : {"books", "labels", "physics"}) {
     if (!scene.library && root.has(key)) root.fail(key, "needs a library (the scene has none)");
   }

@@ -7,6 +7,7 @@
 #include "librarian/common/yaml_fields.h"
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/scene/mjcf_writer.h"
+#include "librarian/sim/wrench_noise.h"
 
 namespace librarian::sim {
 namespace {
@@ -167,24 +168,38 @@ class SimGripper final : public hal::Gripper {
   hal::GripperState state_;
 };
 
+// the wrist sensor's noise stream: the scene's seed mixed (one splitmix64 step over a fixed
+// constant) so that it differs from the scene generator's stream, which uses the seed as is
+std::uint64_t wrist_sensor_seed(std::uint64_t seed) {
+  std::uint64_t z = seed ^ 0x77726973745f6674ULL;  // "wrist_ft"
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
 class SimWristSensor final : public hal::ForceTorqueSensor {
  public:
   explicit SimWristSensor(std::shared_ptr<SimSession> session)
-      : hal::ForceTorqueSensor("sim wrist sensor"), session_(std::move(session)) {}
+      : hal::ForceTorqueSensor("sim wrist sensor"),
+        session_(std::move(session)),
+        noise_(session_->options().scene.sensor, wrist_sensor_seed(session_->options().seed)) {}
 
   const hal::Wrench& wrench() const override { return wrench_; }
-  Eigen::Vector2d range() const override { return {200.0, 12.0}; }
+  Eigen::Vector2d range() const override { return {noise_.settings().force_range, noise_.settings().torque_range}; }
 
  protected:
   hal::ReturnStatus on_read(hal::Time, hal::Duration) override {
-    const RawWrench raw = session_->world().wrist_wrench();
-    wrench_ = {hal::Time(session_->world().time()), raw.force, raw.torque};
+    const double time = session_->world().time();
+    const RawWrench reading = noise_.apply(session_->world().wrist_wrench(), time);
+    wrench_ = {hal::Time(time), reading.force, reading.torque};
     return hal::ReturnStatus::ok;
   }
   hal::ReturnStatus on_write(hal::Time, hal::Duration) override { return hal::ReturnStatus::ok; }
 
  private:
-  std::shared_ptr<SimSession> session_;
+  std::shared_ptr<SimSession> session_;  // before noise_, which is built from it
+  WrenchNoise noise_;
   hal::Wrench wrench_;
 };
 

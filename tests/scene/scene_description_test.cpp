@@ -110,6 +110,50 @@ TEST(SceneDescriptionTest, BoxesMayNotOverlapOrHitThePanels) {
   EXPECT_THAT(error_of("shelf:\n  boxes:\n    - {size: [0.1, 0.28, 0.2]}\n"), HasSubstr("deeper than the shelf"));
 }
 
+TEST(SceneDescriptionTest, WristSensorDefaultsAreJr3Class) {
+  const SceneDescription scene = load_scene_string("name: bare\n", "bare.yaml");
+  const WristSensorSettings& sensor = scene.sensor;
+  EXPECT_EQ(sensor.force_noise, 0.05);
+  EXPECT_EQ(sensor.torque_noise, 0.003);
+  EXPECT_EQ(sensor.force_bias, 2.0);
+  EXPECT_EQ(sensor.torque_bias, 0.12);
+  EXPECT_EQ(sensor.force_drift, 0.01);
+  EXPECT_EQ(sensor.torque_drift, 0.0006);
+  EXPECT_EQ(sensor.force_range, 200.0);
+  EXPECT_EQ(sensor.torque_range, 12.0);
+  // the built-in scene has no sensor key: the same defaults
+  EXPECT_EQ(load_scene_string(default_scene_yaml(), "built-in").sensor.force_noise, 0.05);
+}
+
+TEST(SceneDescriptionTest, WristSensorSettingsAreRead) {
+  const SceneDescription scene = load_scene_string(
+      "sensor:\n  force_noise: 0.1\n  torque_noise: 0.005\n  force_bias: 0\n  torque_bias: 0.5\n"
+      "  force_drift: 0.02\n  torque_drift: 0.001\n  force_range: 100\n  torque_range: 5\n",
+      "sensor.yaml");
+  EXPECT_EQ(scene.sensor.force_noise, 0.1);
+  EXPECT_EQ(scene.sensor.torque_noise, 0.005);
+  EXPECT_EQ(scene.sensor.force_bias, 0.0);
+  EXPECT_EQ(scene.sensor.torque_bias, 0.5);
+  EXPECT_EQ(scene.sensor.force_drift, 0.02);
+  EXPECT_EQ(scene.sensor.torque_drift, 0.001);
+  EXPECT_EQ(scene.sensor.force_range, 100.0);
+  EXPECT_EQ(scene.sensor.torque_range, 5.0);
+  // a partial mapping keeps the other defaults
+  const SceneDescription partial = load_scene_string("sensor: {force_noise: 0}\n", "partial.yaml");
+  EXPECT_EQ(partial.sensor.force_noise, 0.0);
+  EXPECT_EQ(partial.sensor.force_bias, 2.0);
+}
+
+TEST(SceneDescriptionTest, BadWristSensorValuesNameTheirKey) {
+  EXPECT_THAT(error_of("name: x\nsensor:\n  force_noise: -0.05\n"),
+              AllOf(HasSubstr("test.yaml:3:"), HasSubstr("sensor.force_noise: value -0.05 is outside")));
+  EXPECT_THAT(error_of("sensor: {torque_drift: .nan}\n"), HasSubstr("sensor.torque_drift: expected a number"));
+  EXPECT_THAT(error_of("sensor: {force_range: 0}\n"), HasSubstr("sensor.force_range: must be greater than 0"));
+  EXPECT_THAT(error_of("sensor: {torque_range: -12}\n"), HasSubstr("sensor.torque_range"));
+  EXPECT_THAT(error_of("sensor: {noise: 0.1}\n"), HasSubstr("unknown key 'sensor.noise'"));
+  EXPECT_THAT(error_of("sensor: [1, 2]\n"), HasSubstr("sensor: expected a mapping"));
+}
+
 TEST(SceneDescriptionTest, MissingAndMalformedFiles) {
   EXPECT_THAT([] { load_scene_file("/tmp"); }, ::testing::ThrowsMessage<InputError>(HasSubstr("is a folder")));
   EXPECT_THROW(load_scene_file("/nonexistent/scene.yaml"), InputError);

@@ -86,6 +86,24 @@ struct PhysicsSettings {
   bool is_touchable(const std::array<double, 3>& position, const std::array<double, 3>& view_target) const;
 };
 
+/// The simulated wrist sensor's errors (a JR3-class six-axis sensor by default).
+///
+/// The defaults follow a JR3 67M25A-class sensor (200 N, 12 N m) read by the 500 Hz control
+/// loop: it resolves about 0.025 N and shows 0.05-0.1 N of noise at full bandwidth, so 0.05 N
+/// per filtered sample; before taring its offsets are a few newtons (2 N); thermal drift is
+/// slow, 0.01 N/sqrt(s) gives about 0.08 N after a minute and 0.6 N after an hour. Torques
+/// scale with the ranges' ratio (12 N m / 200 N = 0.06 m).
+struct WristSensorSettings {
+  double force_noise = 0.05;     ///< N, standard deviation of the white noise of each force axis, per sample
+  double torque_noise = 0.003;   ///< N m
+  double force_bias = 2.0;       ///< N, each force axis gets a constant offset drawn uniformly in +-force_bias
+  double torque_bias = 0.12;     ///< N m
+  double force_drift = 0.01;     ///< N / sqrt(s), random-walk drift of each force axis
+  double torque_drift = 0.0006;  ///< N m / sqrt(s)
+  double force_range = 200.0;    ///< N, readings saturate here (JR3 67M25A class)
+  double torque_range = 12.0;    ///< N m
+};
+
 /// A whole scene as read from YAML.
 struct SceneDescription {
   std::string name = "default";
@@ -101,6 +119,7 @@ struct SceneDescription {
   BookParameters books;
   LabelParameters labels;
   PhysicsSettings physics;
+  WristSensorSettings sensor;  ///< the `sensor` key: errors of the simulated wrist sensor
 
   /// Height of the top face of board `index` above the floor (m).
   double board_top(int index) const;

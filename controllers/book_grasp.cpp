@@ -1,0 +1,297 @@
+#include "librarian/controllers/book_grasp.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "librarian/common/error.h"
+
+namespace librarian::controllers {
+namespace {
+
+// the orientation and height the grasp never commands are held by the caller
+Eigen::Matrix<double, 6, 1> held_axes(bool height_commanded, bool roll_commanded) {
+  Eigen::Matrix<double, 6, 1> free = Eigen::Matrix<double, 6, 1>::Zero();
+  free[axis::vy] = height_commanded ? 0.0 : 1.0;
+  free[axis::wx] = 1.0;
+  free[axis::wy] = 1.0;
+  free[axis::wz] = roll_commanded ? 0.0 : 1.0;
+  return free;
+}
+
+void require(bool condition, const std::string& what) {
+  if (!condition) throw InputError("grasp parameters: " + what);
+}
+
+}  // namespace
+
+const char* to_string(GraspPhase phase) {
+  switch (phase) {
+    case GraspPhase::reach: return "reach";
+    case GraspPhase::left_nail: return "left_nail";
+    case GraspPhase::right_nail: return "right_nail";
+    case GraspPhase::close: return "close";
+    case GraspPhase::extract: return "extract";
+    case GraspPhase::release: return "release";
+    case GraspPhase::regrasp: return "regrasp";
+    case GraspPhase::grip: return "grip";
+    case GraspPhase::pull_out: return "pull_out";
+    case GraspPhase::hold: return "hold";
+    case GraspPhase::retreat: return "retreat";
+    case GraspPhase::done: return "done";
+    case GraspPhase::failed: return "failed";
+  }
+  return "unknown";
+}
+
+BookGrasp::BookGrasp(GraspParameters parameters) : p_(parameters) {
+  require(p_.approach.desired_force > 0.0 && p_.approach.gain > 0.0 && p_.approach.max_speed > 0.0,
+          "approach force, gain and speed must be positive");
+  require(p_.free_force < p_.blocked_force, "free_force must be below blocked_force");
+  require(p_.contact_force > p_.free_force, "contact_force must be above free_force");
+  require(p_.blocked_force < p_.approach.desired_force, "blocked_force must be below the desired force");
+  require(p_.left_nail_depth > 0.0 && p_.both_nails_depth > p_.left_nail_depth,
+          "the nail depths must be positive and increasing");
+  require(p_.slide_speed > 0.0 && p_.open_speed > 0.0 && p_.insert_speed > 0.0 && p_.pull_speed > 0.0 &&
+              p_.close_speed > 0.0,
+          "speeds must be positive");
+  require(p_.grip_force > 0.0 && p_.force_limit > 0.0 && p_.torque_limit > 0.0,
+          "grip force and limits must be positive");
+  require(p_.phase_timeout > 0.0 && p_.settle_time > 0.0, "timeouts must be positive");
+  events_.push_back({0.0, GraspPhase::reach, "reach the book"});
+}
+
+void BookGrasp::enter(GraspPhase phase, double time, std::string note) {
+  phase_ = phase;
+  phase_start_ = time;
+  phase_fresh_ = true;
+  settled_since_ = -1.0;
+  opening_ = false;
+  events_.push_back({time, phase, std::move(note)});
+}
+
+void BookGrasp::fail(const std::string& reason, double time) {
+  if (failure_.empty()) failure_ = reason;
+  enter(GraspPhase::retreat, time, reason);
+}
+
+void BookGrasp::abort(const std::string& reason, double time) {
+  if (finished()) return;
+  if (phase_ == GraspPhase::retreat) {
+    if (failure_.empty()) failure_ = reason;
+    enter(GraspPhase::failed, time, reason);
+    return;
+  }
+  fail(reason, time);
+}
+
+bool BookGrasp::jaws_settled(const GraspInputs& in) {
+  if (in.time - phase_start_ < p_.settle_time || std::abs(in.gripper_speed) > p_.settle_speed) {
+    settled_since_ = -1.0;
+    return false;
+  }
+  if (settled_since_ < 0.0) settled_since_ = in.time;
+  return in.time - settled_since_ >= p_.settle_time;
+}
+
+GraspOutput BookGrasp::step(const GraspInputs& in) {
+  if (finished()) return {};
+  // safety: an excessive wrench or a phase that never ends stops the grasp
+  if (phase_ != GraspPhase::retreat) {
+    // once the book is lifted its weight hangs on the tool: that is a payload, not a contact
+    const bool carrying = phase_ == GraspPhase::pull_out || phase_ == GraspPhase::hold;
+    const Eigen::Vector3d contact(in.force.x(), carrying ? 0.0 : in.force.y(), in.force.z());
+    if (carrying && in.force.y() > p_.max_payload_force) {
+      refused_ = true;
+      fail("refused: the book weighs more than the gripper holds safely (" + std::to_string(in.force.y()) +
+               " N > " + std::to_string(p_.max_payload_force) + " N)",
+           in.time);
+    } else if (contact.norm() > p_.force_limit) {
+      fail("force limit: " + std::to_string(contact.norm()) + " N > " + std::to_string(p_.force_limit) + " N in " +
+               to_string(phase_),
+           in.time);
+    } else if (in.torque.norm() > p_.torque_limit) {
+      fail("torque limit: " + std::to_string(in.torque.norm()) + " N m > " + std::to_string(p_.torque_limit) +
+               " N m in " + to_string(phase_),
+           in.time);
+    } else if (in.time - phase_start_ > p_.phase_timeout) {
+      fail(std::string("timeout in ") + to_string(phase_), in.time);
+    }
+  } else if (in.time - phase_start_ > p_.phase_timeout) {
+    enter(GraspPhase::failed, in.time, "retreat timed out");
+    return {};
+  }
+  if (phase_fresh_) phase_entry_position_ = in.position;
+
+  GraspOutput out;
+  switch (phase_) {
+    case GraspPhase::reach: out = reach(in); break;
+    case GraspPhase::left_nail: out = left_nail(in); break;
+    case GraspPhase::right_nail: out = right_nail(in); break;
+    case GraspPhase::close: out = squeeze(in, GraspPhase::extract); break;
+    case GraspPhase::extract: out = move_to_depth(in, grasp_z_ - p_.first_pull, p_.pull_speed, GraspPhase::release); break;
+    case GraspPhase::release: out = release(in); break;
+    case GraspPhase::regrasp: {
+      const double spine = *contact_z_ + p_.gripper.left_nail_lead;
+      out = move_to_depth(in, spine + p_.gripper.pad_setback - 0.005, p_.insert_speed, GraspPhase::grip);
+      break;
+    }
+    case GraspPhase::grip: out = squeeze(in, GraspPhase::pull_out); break;
+    case GraspPhase::pull_out: out = pull_out(in); break;
+    case GraspPhase::hold:
+      out.free = held_axes(false, false);
+      if (in.time - phase_start_ >= p_.hold_time) enter(GraspPhase::done, in.time, "holding the book");
+      break;
+    case GraspPhase::retreat: out = retreat(in); break;
+    case GraspPhase::done:
+    case GraspPhase::failed: break;
+  }
+  return out;
+}
+
+GraspOutput BookGrasp::reach(const GraspInputs& in) {
+  phase_fresh_ = false;
+  GraspOutput out;
+  out.wants_vision = !in.vision_converged;
+  const bool servoing = in.vision.has_value() && !in.vision_converged;
+  // the TFF split (Figure 10): vision along the books (and their tilt), force toward them
+  Twist force_twist = Twist::Zero();
+  force_twist[axis::vz] = force_law(push(in), p_.approach);
+  const Twist vision_twist = servoing ? *in.vision : Twist::Zero();
+  out.twist = hybrid_twist(selection_matrix({axis::vx, axis::wz}), vision_twist, force_twist);
+  out.free = held_axes(false, servoing);
+  if (push(in) >= p_.contact_force && !contact_z_) {
+    contact_z_ = in.position.z();
+    contact_time_ = in.time;
+    events_.push_back({in.time, GraspPhase::reach, "first contact"});
+  }
+  // both laws converged: vision is dropped, force alone goes on
+  if (contact_z_ && in.vision_converged) {
+    enter(GraspPhase::left_nail, in.time, "contact made, visual servo converged");
+    slide_start_x_ = in.position.x();
+  }
+  return out;
+}
+
+GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
+  phase_fresh_ = false;
+  GraspOutput out;
+  ForceLawParameters law = p_.approach;
+  law.max_speed = p_.insert_speed;
+  out.twist[axis::vz] = force_law(push(in), law);
+  // blocked by the spine: follow it to the left
+  if (push(in) > p_.blocked_force) out.twist[axis::vx] = -p_.slide_speed;
+  out.free = held_axes(false, false);
+  if (slide_start_x_ - in.position.x() > p_.max_slide) {
+    fail("no gap at the left of the book within " + std::to_string(p_.max_slide * 1000.0) + " mm", in.time);
+  } else if (in.position.z() >= *contact_z_ + p_.left_nail_depth) {
+    enter(GraspPhase::right_nail, in.time, "left nail in");
+  }
+  return out;
+}
+
+GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
+  GraspOutput out;
+  phase_fresh_ = false;
+  ForceLawParameters law = p_.approach;
+  law.max_speed = p_.insert_speed;
+  out.twist[axis::vz] = force_law(push(in), law);
+  // the lateral force is minimised; while opening, the tool also follows half the opening
+  // so that the inserted left nail stays where it is
+  out.twist[axis::vx] = p_.lateral_force_gain * in.force.x();
+  if (!opening_ && push(in) > p_.blocked_force) {
+    opening_ = true;
+    out.gripper = hal::GripperCommand{p_.gripper.max_width, p_.open_speed, 20.0};
+  } else if (opening_ && push(in) < p_.free_force) {
+    opening_ = false;
+    out.gripper = hal::GripperCommand{in.gripper_width, p_.open_speed, 20.0};
+  }
+  if (opening_) out.twist[axis::vx] += 0.5 * p_.open_speed;
+  out.free = held_axes(false, false);
+  if (in.gripper_width >= p_.gripper.max_width - 0.002) {
+    fail("the book is wider than the gripper opens", in.time);
+  } else if (in.position.z() >= *contact_z_ + p_.both_nails_depth) {
+    out.gripper = hal::GripperCommand{in.gripper_width, p_.open_speed, 20.0};
+    enter(GraspPhase::close, in.time, "both nails in");
+  }
+  return out;
+}
+
+GraspOutput BookGrasp::squeeze(const GraspInputs& in, GraspPhase next) {
+  GraspOutput out;
+  if (phase_fresh_) {
+    out.gripper = hal::GripperCommand{0.0, p_.close_speed, p_.grip_force};
+    phase_fresh_ = false;
+  }
+  // the jaws centre themselves on the book: give way to the lateral force
+  out.twist[axis::vx] = p_.lateral_force_gain * in.force.x();
+  out.free = held_axes(false, false);
+  if (!jaws_settled(in)) return out;
+  if (in.gripper_width < p_.empty_width) {
+    fail(std::string(phase_ == GraspPhase::grip ? "the pads" : "the nails") + " closed on nothing", in.time);
+    return out;
+  }
+  if (phase_ == GraspPhase::close) {
+    held_width_ = in.gripper_width;
+    grasp_z_ = in.position.z();
+    enter(next, in.time, "book held by the nails");
+  } else {
+    gripped_time_ = in.time;
+    enter(next, in.time, "book held by the pads");
+  }
+  return out;
+}
+
+GraspOutput BookGrasp::move_to_depth(const GraspInputs& in, double target_z, double speed, GraspPhase next) {
+  phase_fresh_ = false;
+  GraspOutput out;
+  const double remaining = target_z - in.position.z();
+  // slow down over the last centimetre so the target is not overshot
+  out.twist[axis::vz] = std::clamp(4.0 * remaining, -speed, speed);
+  out.free = held_axes(false, false);
+  if (std::abs(remaining) < 0.001) enter(next, in.time);
+  return out;
+}
+
+GraspOutput BookGrasp::release(const GraspInputs& in) {
+  GraspOutput out;
+  const double target = std::min(held_width_ + p_.release_clearance, p_.gripper.max_width);
+  if (phase_fresh_) {
+    out.gripper = hal::GripperCommand{target, 0.05, 20.0};
+    phase_fresh_ = false;
+  }
+  out.free = held_axes(false, false);
+  if (in.gripper_width >= target - 0.001 || jaws_settled(in)) enter(GraspPhase::regrasp, in.time);
+  return out;
+}
+
+GraspOutput BookGrasp::pull_out(const GraspInputs& in) {
+  phase_fresh_ = false;
+  GraspOutput out;
+  if (!lifted_) {
+    const double remaining = (phase_entry_position_.y() - p_.lift) - in.position.y();
+    out.twist[axis::vy] = std::clamp(4.0 * remaining, -0.02, 0.02);
+    out.free = held_axes(true, false);
+    if (std::abs(remaining) < 0.0005) lifted_ = true;
+    return out;
+  }
+  const double remaining = (phase_entry_position_.z() - p_.pull_out) - in.position.z();
+  out.twist[axis::vz] = std::clamp(4.0 * remaining, -p_.pull_speed, p_.pull_speed);
+  out.free = held_axes(false, false);
+  if (std::abs(remaining) < 0.002) enter(GraspPhase::hold, in.time, "book clear of the shelf");
+  return out;
+}
+
+GraspOutput BookGrasp::retreat(const GraspInputs& in) {
+  GraspOutput out;
+  if (phase_fresh_) {
+    out.gripper = hal::GripperCommand{std::min(in.gripper_width + 0.01, p_.gripper.max_width), 0.05, 20.0};
+    phase_fresh_ = false;
+  }
+  const double remaining = (phase_entry_position_.z() - p_.retreat_distance) - in.position.z();
+  out.twist[axis::vz] = std::clamp(4.0 * remaining, -0.03, 0.03);
+  out.free = held_axes(false, false);
+  if (std::abs(remaining) < 0.002) enter(GraspPhase::failed, in.time, failure_);
+  return out;
+}
+
+}  // namespace librarian::controllers

@@ -1,0 +1,323 @@
+#include "librarian/controllers/grasp_episode.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "librarian/common/error.h"
+#include "librarian/kinematics/librarian_arm.h"
+
+namespace librarian::controllers {
+namespace {
+
+Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& r) {
+  const Eigen::AngleAxisd aa(r);
+  return aa.angle() * aa.axis();
+}
+
+// the feature's depth: the ray through the normalised point (x, y) meets the books' plane,
+// carried from the first frame to this one by the arm's own motion
+std::optional<double> depth_on_plane(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& now_T_start,
+                                     double x, double y) {
+  const Eigen::Vector3d normal = now_T_start.linear() * plane.normal;
+  const Eigen::Vector3d point = now_T_start * (-plane.distance * plane.normal);
+  const Eigen::Vector3d ray(x, y, 1.0);
+  const double along = normal.dot(ray);
+  if (std::abs(along) < 1e-9) return std::nullopt;
+  const double z = normal.dot(point) / along;
+  if (!(z > 0.0)) return std::nullopt;
+  return z;
+}
+
+struct ServoState {
+  vision::LabelQuad target;
+  int frames_lost = 0;
+  int frames_converged = 0;
+  bool converged = false;
+  bool lost = false;
+  double last_grab = -1e9;
+};
+
+// the devices' cycle: every read and write goes through here, so one failure ends the grasp
+bool cycle_ok(hal::ReturnStatus status, const std::string& failed, BookGrasp& grasp, const char* what, double time) {
+  if (status == hal::ReturnStatus::ok) return true;
+  grasp.abort(std::string("device error: ") + failed + " failed to " + what, time);
+  return false;
+}
+
+}  // namespace
+
+Eigen::Isometry3d books_task_frame(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& base_T_left,
+                                   const Eigen::Vector3d& origin) {
+  Eigen::Vector3d z = -(base_T_left.linear() * plane.normal);
+  z.z() = 0.0;  // the books stand on a level shelf; a tilted book's lean is its own
+  if (z.norm() < 1e-6) throw InputError("grasp setup: the books' plane is horizontal");
+  z.normalize();
+  Eigen::Isometry3d task = Eigen::Isometry3d::Identity();
+  task.linear().col(2) = z;
+  task.linear().col(0) = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  task.linear().col(1) = z.cross(task.linear().col(0));
+  task.translation() = origin;
+  return task;
+}
+
+std::optional<Eigen::Vector3d> point_on_plane(const vision::PlaneEstimate& plane, const Eigen::Matrix3d& k,
+                                              const cv::Point2d& pixel) {
+  const Eigen::Vector3d ray((pixel.x - k(0, 2)) / k(0, 0), (pixel.y - k(1, 2)) / k(1, 1), 1.0);
+  const double along = plane.normal.dot(ray);
+  if (std::abs(along) < 1e-9) return std::nullopt;
+  const double t = -plane.distance / along;
+  if (!(t > 0.0)) return std::nullopt;
+  return t * ray;
+}
+
+vision::PlaneEstimate move_plane(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& now_T_then) {
+  vision::PlaneEstimate moved = plane;
+  moved.normal = now_T_then.linear() * plane.normal;
+  const Eigen::Vector3d point = now_T_then * (-plane.distance * plane.normal);
+  moved.distance = -moved.normal.dot(point);
+  return moved;
+}
+
+Eigen::Isometry3d approach_pose(const Eigen::Matrix3d& frame_axes, const Eigen::Vector3d& edge, double width,
+                                const ApproachGeometry& geometry) {
+  const Eigen::Vector3d x = frame_axes.col(0), y = frame_axes.col(1), z = frame_axes.col(2);
+  const Eigen::Vector3d z_tool = std::cos(geometry.pitch) * z + std::sin(geometry.pitch) * y;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear().col(0) = x;
+  pose.linear().col(2) = z_tool;
+  pose.linear().col(1) = z_tool.cross(x);
+  // the left nail's tip: its left face on the spine, the centre half an opening to its right
+  const Eigen::Vector3d tip = edge + (geometry.nail_inside_label + geometry.gripper.nail_thickness + 0.5 * width) * x -
+                              geometry.tip_above_label * y - geometry.start_gap * z;
+  pose.translation() = tip - geometry.gripper.left_nail_lead * z_tool;
+  return pose;
+}
+
+cv::Point2d edge_centre(const vision::LabelQuad& label) {
+  return {0.5 * (label.corners[0].x + label.corners[3].x), 0.5 * (label.corners[0].y + label.corners[3].y)};
+}
+
+std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& labels, const vision::LabelQuad& previous) {
+  const cv::Point2d last = edge_centre(previous);
+  const double height = vision::label_height(previous);
+  std::optional<std::size_t> best;
+  double best_distance = std::max(12.0, 0.6 * height);
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    const double ratio = vision::label_height(labels[i]) / std::max(height, 1.0);
+    if (ratio < 0.6 || ratio > 1.7) continue;
+    const cv::Point2d d = edge_centre(labels[i]) - last;
+    const double distance = std::hypot(d.x, d.y);
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = i;
+    }
+  }
+  return best;
+}
+
+GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, const GraspSetup& setup,
+                            const GraspOptions& options, const GraspObserver& observer) {
+  if (!setup.plane.valid) throw InputError("grasp setup: the books' plane is not known");
+  if (!(setup.initial_width >= 0.0 && setup.initial_width <= options.grasp.gripper.max_width)) {
+    throw InputError("grasp setup: the initial opening is outside the gripper's range");
+  }
+  if (!(options.control_period > 0.0) || !(options.camera_period >= options.control_period)) {
+    throw InputError("grasp options: the control period must be positive and the camera's no shorter");
+  }
+  const hal::StereoCalibration calibration = robot.camera->calibration();
+  const Eigen::Matrix3d& k = calibration.left.K;
+  const std::string tcp = kinematics::frames::kTcp;
+  const std::string sensor = kinematics::frames::kWristSensor;
+  if (calibration.end_effector_frame != tcp) throw InputError("grasp setup: the camera is calibrated to '" + calibration.end_effector_frame + "', not the tcp");
+  WrenchProcessingOptions wrench_options = options.wrench;
+  wrench_options.sample_period = options.control_period;
+  WrenchProcessor wrench(wrench_options);
+  BookGrasp grasp(options.grasp);
+  GraspOutcome outcome;
+
+  const hal::Duration period(options.control_period);
+  const double start = robot.clock->now().count();
+  const Eigen::Isometry3d task_T_base = setup.base_T_task.inverse();
+  const Eigen::VectorXd posture = robot.arm->joint_state().position;
+  const Eigen::Isometry3d base_T_camera_start = arm.forward(posture, tcp) * calibration.ee_T_left;
+
+  // the approach opening, then the tare, at rest and out of contact
+  std::string failed;
+  auto read = [&](double t) { return cycle_ok(robot.read_all(robot.clock->now(), period, &failed), failed, grasp, "read", t); };
+  auto write = [&](double t) { return cycle_ok(robot.write_all(robot.clock->now(), period, &failed), failed, grasp, "write", t); };
+  const Eigen::VectorXd still = Eigen::VectorXd::Zero(robot.arm->dof());
+  robot.arm->set_velocity_command(still);
+  if (robot.gripper->set_command({setup.initial_width, 0.05, 20.0}) != hal::ReturnStatus::ok) {
+    throw InputError("grasp setup: the gripper rejected the approach opening");
+  }
+  std::vector<hal::Wrench> tare_samples;
+  const double settle = 0.6;
+  for (double t = 0.0; t < settle + options.tare_time; t += options.control_period) {
+    const hal::Time now = robot.clock->now();
+    if (!read(0.0) || !write(0.0)) break;
+    if (t >= settle) tare_samples.push_back(robot.wrist_sensor->wrench());
+    robot.clock->wait_until(now + period);
+  }
+  if (grasp.finished() || tare_samples.empty()) {
+    outcome.reason = grasp.failure().empty() ? "the tare had no samples" : grasp.failure();
+    return outcome;
+  }
+  wrench.tare(tare_samples, arm.forward(robot.arm->joint_state().position, sensor).linear());
+
+  ServoState servo;
+  servo.target = setup.target;
+  Eigen::Matrix3d held_orientation = (task_T_base * arm.forward(posture, tcp)).linear();
+  double held_height = (task_T_base * arm.forward(posture, tcp)).translation().y();
+  std::vector<Eigen::Vector3d> sensor_positions;
+  std::vector<hal::Wrench> payload_samples;
+  std::vector<Eigen::Matrix3d> payload_orientations;
+  const double grasp_start = robot.clock->now().count();
+
+  while (!grasp.finished()) {
+    const hal::Time now = robot.clock->now();
+    const double t = now.count() - grasp_start;
+    if (t > options.max_duration) grasp.abort("the grasp took longer than " + std::to_string(options.max_duration) + " s", t);
+    if (!read(t)) continue;
+
+    // where the tool is, and what it feels
+    const Eigen::VectorXd q = robot.arm->joint_state().position;
+    const Eigen::Isometry3d base_T_tcp = arm.forward(q, tcp);
+    const Eigen::Isometry3d task_T_tcp = task_T_base * base_T_tcp;
+    const Eigen::Isometry3d base_T_sensor = arm.forward(q, sensor);
+    sensor_positions.push_back(base_T_sensor.translation());
+    Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+    const std::size_t n = sensor_positions.size();
+    if (n >= 3) {
+      acceleration = (sensor_positions[n - 1] - 2.0 * sensor_positions[n - 2] + sensor_positions[n - 3]) /
+                     (options.control_period * options.control_period);
+    }
+    const hal::Wrench contact = wrench.update(robot.wrist_sensor->wrench(), base_T_sensor, acceleration);
+    const Eigen::Matrix3d task_R_sensor = task_T_base.linear() * base_T_sensor.linear();
+
+    GraspInputs in;
+    in.time = t;
+    in.position = task_T_tcp.translation();
+    in.force = task_R_sensor * contact.force;
+    in.torque = task_R_sensor * contact.torque;
+    in.gripper_width = robot.gripper->gripper_state().width;
+    in.gripper_speed = robot.gripper->gripper_state().speed;
+    in.vision_converged = servo.converged;
+
+    GraspSample sample;
+    sample.time = t;
+    sample.position = in.position;
+    sample.force = in.force;
+    sample.torque = in.torque;
+    sample.gripper_width = in.gripper_width;
+
+    // the visual servo, at the camera's rate, while the reach wants it
+    cv::Mat frame;
+    const bool servoing = grasp.phase() == GraspPhase::reach && !servo.converged && !servo.lost;
+    if ((servoing || options.frames_throughout) && t - servo.last_grab >= options.camera_period - 1e-9) {
+      servo.last_grab = t;
+      if (robot.camera->grab() != hal::ReturnStatus::ok ||
+          robot.camera->retrieve(hal::CameraSide::left, frame) != hal::ReturnStatus::ok) {
+        grasp.abort("device error: the camera failed to grab", t);
+        continue;
+      }
+      if (servoing) {
+        const std::vector<vision::LabelQuad> labels = vision::segment_labels(frame);
+        const std::optional<std::size_t> found = follow_label(labels, servo.target);
+        if (!found) {
+          if (++servo.frames_lost >= options.lost_frames) {
+            servo.lost = true;
+            grasp.abort("the target's label was lost before the visual servo converged", t);
+          }
+        } else {
+          servo.frames_lost = 0;
+          servo.target = labels[*found];
+          const cv::Point2d e = edge_centre(servo.target);
+          const double x = (e.x - k(0, 2)) / k(0, 0);
+          const double y = (e.y - k(1, 2)) / k(1, 1);
+          const Eigen::Isometry3d base_T_camera = base_T_tcp * calibration.ee_T_left;
+          const std::optional<double> z = depth_on_plane(setup.plane, base_T_camera.inverse() * base_T_camera_start, x, y);
+          if (z) {
+            const Twist camera_twist = lateral_visual_servo(x, setup.feature_target, *z, options.servo);
+            const Eigen::Isometry3d task_T_camera = task_T_base * base_T_camera;
+            Twist task_twist = Twist::Zero();
+            task_twist.head<3>() = task_T_camera.linear() * camera_twist.head<3>();
+            in.vision = task_twist;
+            const double desired = setup.feature_target.at_depth(*z);
+            sample.feature = x;
+            sample.desired_feature = desired;
+            sample.lateral_error = (x - desired) * *z;
+            servo.frames_converged = std::abs(*sample.lateral_error) < options.converged_error ? servo.frames_converged + 1 : 0;
+            if (servo.frames_converged >= options.converged_frames) servo.converged = true;
+          }
+        }
+      }
+    }
+
+    const GraspOutput out = grasp.step(in);
+    if (grasp.finished()) break;
+
+    // the directions the task leaves alone are held where they were
+    Twist twist = out.twist;
+    const Eigen::Matrix3d task_R_tcp = task_T_tcp.linear();
+    if (out.free[axis::vy] > 0.0) {
+      twist[axis::vy] = options.hold_gain * (held_height - in.position.y());
+    } else {
+      held_height = in.position.y();
+    }
+    const bool orientation_commanded = out.free[axis::wx] == 0.0 || out.free[axis::wy] == 0.0 || out.free[axis::wz] == 0.0;
+    if (orientation_commanded) held_orientation = task_R_tcp;
+    const Eigen::Vector3d turn = rotation_vector(held_orientation * task_R_tcp.transpose());
+    for (int a = 0; a < 3; ++a) {
+      if (out.free[axis::wx + a] > 0.0) twist[axis::wx + a] = options.hold_gain * turn[a];
+    }
+    if (grasp.phase() == GraspPhase::hold) {
+      payload_samples.push_back(contact);
+      payload_orientations.push_back(base_T_sensor.linear());
+    }
+    if (grasp.phase() != GraspPhase::pull_out && grasp.phase() != GraspPhase::hold) {
+      outcome.peak_force = std::max(outcome.peak_force, in.force.norm());
+    }
+
+    // task twist to joint velocities, the redundancy in the null space
+    Twist base_twist;
+    base_twist.head<3>() = setup.base_T_task.linear() * twist.head<3>();
+    base_twist.tail<3>() = setup.base_T_task.linear() * twist.tail<3>();
+    const JointVelocities joints = resolve_twist(arm.jacobian(q, tcp), base_twist, q, posture, arm.limits(), options.redundancy);
+    sample.velocity_scale = joints.scale;
+    for (int j = 0; j < arm.dof(); ++j) {
+      const kinematics::JointLimits& limit = arm.limits()[static_cast<std::size_t>(j)];
+      const bool at_lower = q[j] < limit.lower + options.joint_limit_margin && joints.velocity[j] < 0.0;
+      const bool at_upper = q[j] > limit.upper - options.joint_limit_margin && joints.velocity[j] > 0.0;
+      if (at_lower || at_upper) grasp.abort("joint limit: " + arm.joint_names()[static_cast<std::size_t>(j)], t);
+    }
+    if (robot.arm->set_velocity_command(joints.velocity) != hal::ReturnStatus::ok) {
+      grasp.abort("velocity limit: the arm rejected the joint velocities", t);
+    }
+    if (out.gripper && robot.gripper->set_command(*out.gripper) != hal::ReturnStatus::ok) {
+      grasp.abort("the gripper rejected a command", t);
+    }
+    sample.phase = grasp.phase();
+    if (!write(t)) continue;
+    if (observer) observer(sample, frame.empty() ? nullptr : &frame);
+    robot.clock->wait_until(now + period);
+  }
+
+  // stop the arm where it is
+  robot.arm->set_velocity_command(still);
+  robot.write_all(robot.clock->now(), period);
+  outcome.success = grasp.succeeded();
+  outcome.refused = grasp.refused();
+  outcome.reason = grasp.succeeded() ? "book held" : grasp.failure();
+  outcome.duration = robot.clock->now().count() - grasp_start;
+  outcome.contact_time = grasp.contact_time();
+  outcome.gripped_time = grasp.gripped_time();
+  outcome.events = grasp.events();
+  if (!payload_samples.empty()) {
+    outcome.payload = estimate_payload(payload_samples, payload_orientations, wrench_options.gravity);
+  }
+  (void)start;
+  return outcome;
+}
+
+}  // namespace librarian::controllers

@@ -1,0 +1,174 @@
+#pragma once
+/// @file
+/// The grasp of one book as a state machine (paper 001, section 5): reach under the hybrid
+/// force/vision law, insert the long left nail, then the right one while opening, close,
+/// extract a little, regrasp with the pads, pull the book out and hold it.
+///
+/// It sees the world as a real controller does: the contact wrench, the tool's position and
+/// the gripper's width, all in the task frame, plus the visual servo's output. It commands a
+/// task-frame twist and the gripper. Nothing here knows about the robot or the simulator.
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "librarian/controllers/hybrid_control.h"
+#include "librarian/hal/gripper.h"
+
+namespace librarian::controllers {
+
+/// The steps of Figure 12.
+enum class GraspPhase {
+  reach,        ///< hybrid law: vision laterally, force toward the books (a)
+  left_nail,    ///< follow the spine to the left until the long nail drops into the gap (b, c)
+  right_nail,   ///< push on; open while the right nail is blocked (d, e)
+  close,        ///< squeeze the book between the nails
+  extract,      ///< pull it part way out (f)
+  release,      ///< open a little (g)
+  regrasp,      ///< advance so the pads reach the part that sticks out (h)
+  grip,         ///< squeeze with the pads
+  pull_out,     ///< lift a few millimetres and draw the book clear of the shelf (i)
+  hold,         ///< stay still with the book
+  retreat,      ///< after an abort: open and back away
+  done,
+  failed
+};
+
+const char* to_string(GraspPhase phase);
+
+/// Geometry of the gripper the grasp needs (see docs/robot.md).
+struct GripperGeometry {
+  double left_nail_lead = 0.025;  ///< m, the left nail's tip ahead of the tcp (the right nail's tip)
+  double pad_setback = 0.030;     ///< m, the pads' front ends behind the tcp
+  double nail_thickness = 0.0015;
+  double max_width = 0.1;         ///< m, widest opening
+};
+
+/// Tuning of the grasp; the defaults are the benchmark's.
+struct GraspParameters {
+  GripperGeometry gripper;
+  ForceLawParameters approach{0.8, 0.04, 0.03};  ///< f* 0.8 N: under the sliding friction of the lightest books
+  double contact_force = 0.35;   ///< N, push that counts as first contact
+  double blocked_force = 0.45;   ///< N, push above which a nail is on a spine
+  double free_force = 0.2;       ///< N, push below which nothing is ahead
+  double slide_speed = 0.012;    ///< m/s, sideways search of the left gap
+  double max_slide = 0.02;       ///< m, no left gap within this: the grasp fails
+  double left_nail_depth = 0.02; ///< m past first contact: the left nail is in
+  double both_nails_depth = 0.04;///< m past first contact: both nails are in
+  double open_speed = 0.012;     ///< m/s, opening while the right nail is blocked
+  double lateral_force_gain = 0.004;  ///< m/s per N of lateral force (its minimisation)
+  double insert_speed = 0.02;    ///< m/s, the force law's speed limit once a nail is in
+  double grip_force = 35.0;      ///< N
+  double close_speed = 0.04;     ///< m/s
+  double empty_width = 0.003;    ///< m: closed narrower than this, nothing is held
+  double first_pull = 0.05;      ///< m, the extraction before the regrasp
+  double release_clearance = 0.008;  ///< m, opening added for the regrasp
+  double pull_speed = 0.06;      ///< m/s
+  double lift = 0.005;           ///< m, raised before pulling out
+  double pull_out = 0.30;        ///< m, deeper than any shelf
+  double hold_time = 0.5;        ///< s
+  double retreat_distance = 0.08;///< m
+  double settle_speed = 0.002;   ///< m/s: the jaws count as stopped below this
+  double settle_time = 0.12;     ///< s
+  double force_limit = 40.0;     ///< N, any |force| beyond aborts
+  double torque_limit = 4.0;     ///< N m
+  /// N: a lifted book pulling down harder than this is put back and refused. Twice the grip's
+  /// friction capacity at a pad friction of 0.5: 2 x 0.5 x 35 N / 2.
+  double max_payload_force = 17.5 * 2.0;
+  double phase_timeout = 12.0;   ///< s in any one phase
+};
+
+/// What the controller knows this cycle, in the task frame (x along the books to the right,
+/// y down, z into the shelf, fixed when the grasp starts).
+struct GraspInputs {
+  double time = 0.0;                                   ///< s
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< tcp (m)
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();     ///< on the tool, contact only (N)
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();    ///< N m
+  double gripper_width = 0.0;                          ///< m
+  double gripper_speed = 0.0;                          ///< m/s
+  /// The visual servo's twist (task frame), when the target's feature is tracked this cycle.
+  std::optional<Twist> vision;
+  /// The visual servo has converged (its error stayed small).
+  bool vision_converged = false;
+};
+
+/// What to do this cycle.
+struct GraspOutput {
+  Twist twist = Twist::Zero();  ///< tcp, task frame
+  /// Directions the grasp leaves alone: the caller holds them at their start values.
+  Eigen::Matrix<double, 6, 1> free = Eigen::Matrix<double, 6, 1>::Zero();
+  std::optional<hal::GripperCommand> gripper;  ///< a new gripper command, when one is due
+  bool wants_vision = false;    ///< the visual servo is still in the loop
+};
+
+/// A phase change, for logs and plots.
+struct GraspEvent {
+  double time = 0.0;
+  GraspPhase phase = GraspPhase::reach;
+  std::string note;
+};
+
+class BookGrasp {
+ public:
+  /// @throws InputError for parameters that cannot work (non-positive speeds, depths out of order).
+  explicit BookGrasp(GraspParameters parameters = {});
+
+  /// One control cycle. Never throws.
+  GraspOutput step(const GraspInputs& inputs);
+  /// Stops the grasp for `reason` (a safety check outside: joint limits, a device error):
+  /// the gripper retreats, then the grasp ends as failed.
+  void abort(const std::string& reason, double time);
+
+  GraspPhase phase() const { return phase_; }
+  bool finished() const { return phase_ == GraspPhase::done || phase_ == GraspPhase::failed; }
+  bool succeeded() const { return phase_ == GraspPhase::done; }
+  /// The grasp stopped on purpose because the book is beyond the gripper's limits.
+  bool refused() const { return refused_; }
+  /// Why it failed; empty otherwise.
+  const std::string& failure() const { return failure_; }
+  const std::vector<GraspEvent>& events() const { return events_; }
+  /// Task z of the tcp at first contact, once made.
+  std::optional<double> contact_depth() const { return contact_z_; }
+  /// Time of first contact and of the book being gripped by the pads (for the s/cm figure).
+  std::optional<double> contact_time() const { return contact_time_; }
+  std::optional<double> gripped_time() const { return gripped_time_; }
+  /// Width held after the first close (m).
+  double held_width() const { return held_width_; }
+  const GraspParameters& parameters() const { return p_; }
+
+ private:
+  void enter(GraspPhase phase, double time, std::string note = {});
+  void fail(const std::string& reason, double time);
+  bool jaws_settled(const GraspInputs& in);
+  double push(const GraspInputs& in) const { return -in.force.z(); }
+  GraspOutput reach(const GraspInputs& in);
+  GraspOutput left_nail(const GraspInputs& in);
+  GraspOutput right_nail(const GraspInputs& in);
+  GraspOutput squeeze(const GraspInputs& in, GraspPhase next);
+  GraspOutput move_to_depth(const GraspInputs& in, double target_z, double speed, GraspPhase next);
+  GraspOutput release(const GraspInputs& in);
+  GraspOutput pull_out(const GraspInputs& in);
+  GraspOutput retreat(const GraspInputs& in);
+
+  GraspParameters p_;
+  GraspPhase phase_ = GraspPhase::reach;
+  double phase_start_ = 0.0;
+  bool phase_fresh_ = true;  // the first cycle of a phase issues its gripper command
+  std::vector<GraspEvent> events_;
+  std::string failure_;
+  std::optional<double> contact_z_;
+  std::optional<double> contact_time_;
+  std::optional<double> gripped_time_;
+  Eigen::Vector3d phase_entry_position_ = Eigen::Vector3d::Zero();
+  double slide_start_x_ = 0.0;
+  bool opening_ = false;
+  double settled_since_ = -1.0;
+  double held_width_ = 0.0;
+  double grasp_z_ = 0.0;
+  bool lifted_ = false;
+  bool refused_ = false;
+};
+
+}  // namespace librarian::controllers

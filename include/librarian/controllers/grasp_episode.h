@@ -1,0 +1,137 @@
+#pragma once
+/// @file
+/// Runs the grasp of one book on a robot: the BookGrasp state machine at 500 Hz over the
+/// hardware interfaces, with the wrist sensor's processing, the visual servo on the left
+/// camera and the arm's redundancy resolved in the null space. The same code drives the
+/// simulated and the real robot.
+
+#include <Eigen/Geometry>
+#include <functional>
+#include <optional>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "librarian/controllers/book_grasp.h"
+#include "librarian/controllers/hybrid_control.h"
+#include "librarian/controllers/redundancy.h"
+#include "librarian/controllers/wrench_processing.h"
+#include "librarian/hal/robot.h"
+#include "librarian/kinematics/arm_model.h"
+#include "librarian/vision/label_segmentation.h"
+#include "librarian/vision/plane_estimation.h"
+
+namespace librarian::controllers {
+
+/// What the grasp starts from: the results of the search and the vision.
+struct GraspSetup {
+  /// The task frame in the arm's base frame: x along the books to the right, y down, z into
+  /// the shelf (from the books' plane).
+  Eigen::Isometry3d base_T_task = Eigen::Isometry3d::Identity();
+  /// The target's label in the left image grabbed when the grasp starts.
+  vision::LabelQuad target;
+  /// The books' plane in the left optical frame at that moment (gives the feature's depth).
+  vision::PlaneEstimate plane;
+  /// Where the feature must sit (learned offline, see FeatureTarget).
+  FeatureTarget feature_target;
+  /// Gripper opening for the approach (m): narrower than the book, so the right nail lands on
+  /// its spine.
+  double initial_width = 0.01;
+};
+
+/// Tuning of the episode around the state machine.
+struct GraspOptions {
+  GraspParameters grasp;
+  VisualServoParameters servo;
+  RedundancyParameters redundancy;
+  WrenchProcessingOptions wrench;  ///< tool load, filter; sample_period is the control period
+  double control_period = 0.002;   ///< s (500 Hz)
+  double camera_period = 1.0 / 24.0;  ///< s between frames while the servo runs
+  double converged_error = 0.001;  ///< m, lateral error under which the servo counts as converged
+  int converged_frames = 3;        ///< for this many frames in a row
+  int lost_frames = 6;             ///< frames without the target before the feature counts as lost
+  double hold_gain = 4.0;          ///< 1/s, on the directions the task leaves alone
+  double joint_limit_margin = 0.01;///< rad: closer to a limit aborts
+  double tare_time = 0.1;          ///< s of samples averaged by the tare
+  double max_duration = 60.0;      ///< s for the whole grasp
+  /// Grab frames for the observer all along (video), not only while the servo runs.
+  bool frames_throughout = false;
+};
+
+/// One control cycle, for plots, video and evaluation.
+struct GraspSample {
+  double time = 0.0;  ///< s since the grasp started
+  GraspPhase phase = GraspPhase::reach;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< tcp in the task frame
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();     ///< processed contact force, task frame
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();
+  double gripper_width = 0.0;
+  /// Visual servo, on cycles with a new frame of the target: s, s*(Z) and the lateral error (m).
+  std::optional<double> feature;
+  std::optional<double> desired_feature;
+  std::optional<double> lateral_error;
+  double velocity_scale = 1.0;  ///< how much the joint velocities had to be scaled
+};
+
+/// Called after every cycle; `frame` is the left image when one was grabbed this cycle.
+using GraspObserver = std::function<void(const GraspSample& sample, const cv::Mat* frame)>;
+
+/// How the grasp went.
+struct GraspOutcome {
+  bool success = false;
+  bool refused = false;   ///< stopped on purpose: the book is beyond the gripper's limits
+  std::string reason;     ///< why it failed; "book held" on success
+  double duration = 0.0;  ///< s from the start of the reach to the end
+  std::optional<double> contact_time;
+  std::optional<double> gripped_time;
+  double peak_force = 0.0;  ///< N, largest contact force before the book was lifted
+  std::vector<GraspEvent> events;
+  RigidLoad payload;      ///< the held book, estimated from the wrist sensor
+};
+
+/// Runs the grasp until the book is held clear of the shelf or the grasp fails. Devices must
+/// be active. Control-cycle problems (a device error, a joint limit) end the grasp with a
+/// reason; only setup errors (a setup the robot cannot follow) throw, as InputError.
+GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, const GraspSetup& setup,
+                            const GraspOptions& options = {}, const GraspObserver& observer = {});
+
+/// Where the grasp starts from, relative to the target's label: the tool pitched down so the
+/// camera, 100 mm above it, keeps the label (near the bottom of the spine) in view until the
+/// nails are about 13 cm from the books.
+struct ApproachGeometry {
+  double pitch = 30.0 * 3.14159265358979323846 / 180.0;  ///< rad, tool axis below horizontal
+  double tip_above_label = 0.01;   ///< m, the long nail's tip above the centre of the label's edge
+  double start_gap = 0.24;         ///< m, from that tip to the spines
+  /// m: the left nail's left face this far right of the label's left edge, on the spine, so
+  /// that following the spine to the left finds the gap.
+  double nail_inside_label = 0.001;
+  GripperGeometry gripper;
+};
+
+/// The task frame of the books in the arm's base frame from their plane (in the left optical
+/// frame, whose pose is `base_T_left`): z into the books, level; x along them to the right; y
+/// down; origin at `origin`.
+Eigen::Isometry3d books_task_frame(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& base_T_left,
+                                   const Eigen::Vector3d& origin);
+
+/// The point of the books' plane seen at `pixel` (left optical frame), or nullopt when the
+/// ray misses the plane.
+std::optional<Eigen::Vector3d> point_on_plane(const vision::PlaneEstimate& plane, const Eigen::Matrix3d& k,
+                                              const cv::Point2d& pixel);
+
+/// The plane seen from a camera that has moved: `now_T_then` maps the old optical frame to the new.
+vision::PlaneEstimate move_plane(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& now_T_then);
+
+/// The tcp's start pose (in the frame of `frame_axes` and `edge`): `edge` is the centre of the
+/// label's left edge, `frame_axes` the task frame's orientation, `width` the gripper's opening.
+Eigen::Isometry3d approach_pose(const Eigen::Matrix3d& frame_axes, const Eigen::Vector3d& edge, double width,
+                                const ApproachGeometry& geometry = {});
+
+/// The target among `labels` (one frame's segmentation): the one whose edge AD is nearest to
+/// `previous`'s, when it is close enough and about as tall. Exposed for tests.
+std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& labels, const vision::LabelQuad& previous);
+
+/// Centre of the edge AD (eq. 14's E), pixels.
+cv::Point2d edge_centre(const vision::LabelQuad& label);
+
+}  // namespace librarian::controllers

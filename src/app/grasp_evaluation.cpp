@@ -1,0 +1,684 @@
+#include "librarian/app/grasp_evaluation.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <random>
+
+#include "librarian/app/cli.h"
+#include "librarian/app/plot.h"
+#include "librarian/app/video_writer.h"
+#include "librarian/common/atomic_file.h"
+#include "librarian/common/error.h"
+#include "librarian/controllers/grasp_episode.h"
+#include "librarian/controllers/joint_motion.h"
+#include "librarian/kinematics/inverse_kinematics.h"
+#include "librarian/kinematics/librarian_arm.h"
+#include "librarian/lcc/call_number.h"
+#include "librarian/lcc/catalog_index.h"
+#include "librarian/scene/mjcf_writer.h"
+#include "librarian/scene/scene_description.h"
+#include "librarian/sim/sim_backend.h"
+#include "librarian/vision/label_reader.h"
+#include "librarian/vision/ocr_engine.h"
+#include "robot_session.h"
+
+namespace librarian::app {
+namespace {
+
+// the identification view: level, at the papers' working distance from the label (d in Figure 9)
+constexpr double kReadingDistance = 0.30;
+constexpr double kReach = 0.55;        // m, arm mount to tcp, horizontally, at the approach's start
+constexpr double kMountForward = 0.12; // m, the arm's mount ahead of the base's centre
+constexpr double kCalibrationWidth = 0.01;
+
+scene::SceneDescription load_scene(const std::optional<std::filesystem::path>& file) {
+  return file ? scene::load_scene_file(*file) : scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene");
+}
+
+Eigen::Vector3d vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+
+// the book's task frame from the ground truth: x along the shelf to the right, y down, z
+// into the shelf, and E, the centre of the label's left edge
+struct BookFrame {
+  Eigen::Vector3d x, y, z, edge;
+};
+
+BookFrame book_frame(const scene::GeneratedBook& book) {
+  const Eigen::Vector3d label = 0.25 * (vec(book.label_corners[0]) + vec(book.label_corners[1]) +
+                                        vec(book.label_corners[2]) + vec(book.label_corners[3]));
+  Eigen::Vector3d into = vec(book.position) - label;
+  into.z() = 0.0;
+  BookFrame f;
+  f.z = into.normalized();
+  f.x = f.z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  f.y = f.z.cross(f.x);
+  f.edge = 0.5 * (vec(book.label_corners[0]) + vec(book.label_corners[3]));
+  return f;
+}
+
+Eigen::Matrix3d axes(const BookFrame& f) {
+  Eigen::Matrix3d r;
+  r << f.x, f.y, f.z;
+  return r;
+}
+
+// the base stands square to the books, the arm's mount kReach behind the tcp
+Eigen::Vector3d base_pose_for(const Eigen::Isometry3d& world_T_tcp, const BookFrame& f) {
+  const Eigen::Vector3d mount = world_T_tcp.translation() - (kReach + kMountForward) * f.z;
+  return {mount.x(), mount.y(), std::atan2(f.z.y(), f.z.x())};
+}
+
+Eigen::Isometry3d world_T_base(const Eigen::Vector3d& pose) {
+  return Eigen::Translation3d(pose.x(), pose.y(), 0.0) * Eigen::AngleAxisd(pose.z(), Eigen::Vector3d::UnitZ());
+}
+
+const scene::GeneratedBook& find_book(const scene::GeneratedLibrary& library, const std::string& code) {
+  const lcc::ParseResult parsed = lcc::parse(code);
+  if (!parsed.ok()) throw lcc::InvalidCallNumber(code, parsed.error);
+  const std::string canonical = parsed.value->canonical();
+  for (const scene::GeneratedBook& book : library.books) {
+    if (book.call_number == canonical && !book.flags.missing) {
+      if (!book.dynamic) {
+        throw InputError("book '" + canonical + "' is welded to its shelf in this scene (physics.dynamic_radius): it cannot be grasped");
+      }
+      return book;
+    }
+  }
+  throw InputError("book '" + canonical + "' is not on any shelf of this scene and seed");
+}
+
+// the simulated robot teleported to the benchmark's start pose (set-up, not control)
+struct Episode {
+  std::shared_ptr<sim::SimSession> session;
+  std::unique_ptr<RobotSession> robot;
+  BookFrame frame;
+  const scene::GeneratedBook* book = nullptr;
+};
+
+// `goal` is the pose of `frame` (tcp or camera) in the world; the base stands where the
+// approach to the book is comfortable for the arm
+Episode start_episode(const scene::SceneDescription& scene, std::uint64_t seed, const std::string& gl,
+                      const std::string& code, const std::function<Eigen::Isometry3d(const Episode&)>& goal,
+                      const std::string& frame, double width) {
+  sim::SimBackendOptions backend;
+  backend.scene = scene;
+  backend.seed = seed;
+  backend.gl = gl.empty() ? sim::default_gl_backend() : sim::parse_gl_backend(gl);
+  Episode e;
+  e.session = std::make_shared<sim::SimSession>(backend);
+  e.book = &find_book(e.session->ground_truth().library, code);
+  e.frame = book_frame(*e.book);
+  const Eigen::Vector3d base = base_pose_for(controllers::approach_pose(axes(e.frame), e.frame.edge, width), e.frame);
+  const kinematics::ArmModel& arm = e.session->arm_model();
+  const Eigen::VectorXd start = Eigen::Map<const Eigen::VectorXd>(scene.robot.arm.data(), 7);
+  kinematics::IkOptions ik_options;
+  ik_options.posture = start;
+  const kinematics::IkResult ik = kinematics::solve_ik(arm, world_T_base(base).inverse() * goal(e), frame, start, ik_options);
+  if (!ik.converged) {
+    throw InputError(fmt::format("book '{}': the start pose in front of it is out of the arm's reach ({:.1f} mm off)",
+                                 e.book->call_number, ik.position_error * 1000.0));
+  }
+  e.session->world().set_start(base, ik.q, width);
+  e.robot = std::make_unique<RobotSession>(sim::make_sim_robot(e.session));
+  e.robot->robot.start();
+  if (e.robot->robot.read_all(e.robot->robot.clock->now(), hal::Duration(0.002)) != hal::ReturnStatus::ok) {
+    throw RuntimeError("the robot's first read failed");
+  }
+  return e;
+}
+
+int body_of(const sim::RobotWorld& world, const scene::GeneratedBook& book) {
+  return world.model().id(mjOBJ_BODY, "book_" + std::to_string(book.id));
+}
+
+// the left nail's left face, where the simulation has it
+Eigen::Vector3d true_left_nail_face(const sim::RobotWorld& world) {
+  const int geom = world.model().id(mjOBJ_GEOM, "nail_left");
+  const mjData* d = world.data().get();
+  const Eigen::Vector3d centre(d->geom_xpos[3 * geom], d->geom_xpos[3 * geom + 1], d->geom_xpos[3 * geom + 2]);
+  const Eigen::Vector3d x_axis(d->geom_xmat[9 * geom], d->geom_xmat[9 * geom + 3], d->geom_xmat[9 * geom + 6]);
+  return centre - 0.00075 * x_axis;
+}
+
+struct Capture {
+  cv::Mat left, right;
+};
+
+Capture grab(hal::Robot& robot) {
+  Capture c;
+  if (robot.camera->grab() != hal::ReturnStatus::ok || robot.camera->retrieve(hal::CameraSide::left, c.left) != hal::ReturnStatus::ok ||
+      robot.camera->retrieve(hal::CameraSide::right, c.right) != hal::ReturnStatus::ok) {
+    throw RuntimeError("the stereo camera failed to grab");
+  }
+  return c;
+}
+
+// the target among the labels seen: the one whose reading matches the call number
+std::optional<std::size_t> identify(const std::vector<vision::LabelQuad>& labels, const cv::Mat& image,
+                                    const std::string& canonical, const vision::LabelReader& reader, std::string& seen) {
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    const vision::LabelReading reading = reader.read(image, labels[i]);
+    seen += (seen.empty() ? "" : ", ") + std::string("'") + reading.text() + "'";
+    if (reading.text() == canonical) return i;
+  }
+  return std::nullopt;
+}
+
+double fit_time_constant(const std::vector<std::pair<double, double>>& errors) {
+  // least squares of log|e| against t over the decay, from the first sample until the error
+  // reaches the noise floor (0.3 mm)
+  std::vector<std::pair<double, double>> use;
+  for (const auto& [t, e] : errors) {
+    if (std::abs(e) < 3e-4) break;
+    use.emplace_back(t, std::log(std::abs(e)));
+  }
+  if (use.size() < 3) return 0.0;
+  double st = 0, sl = 0, stt = 0, stl = 0;
+  for (const auto& [t, l] : use) {
+    st += t;
+    sl += l;
+    stt += t * t;
+    stl += t * l;
+  }
+  const double n = static_cast<double>(use.size());
+  const double slope = (n * stl - st * sl) / (n * stt - st * st);
+  return slope < 0.0 ? -1.0 / slope : 0.0;
+}
+
+struct Trace {
+  std::vector<double> t, push, lateral, total, width, depth, error_t, error_mm;
+  std::vector<std::pair<double, std::string>> phases;
+};
+
+void write_plots(const std::filesystem::path& dir, const Trace& trace, const controllers::GraspParameters& p) {
+  std::filesystem::create_directories(dir);
+  PlotOptions force;
+  force.title = "Wrist force (task frame, contact only)";
+  force.x_label = "time (s)";
+  force.y_label = "force (N)";
+  force.horizontal_lines = {{p.approach.desired_force, "f*"}};
+  force.vertical_lines = trace.phases;
+  write_plot(dir / "force.png",
+             {{"push on the books (-f_z)", trace.t, trace.push, cv::Scalar(200, 60, 30)},
+              {"lateral (f_x)", trace.t, trace.lateral, cv::Scalar(40, 150, 40)}},
+             force);
+  PlotOptions error;
+  error.title = "Visual servoing: lateral error of the feature";
+  error.x_label = "time (s)";
+  error.y_label = "|error| (mm)";
+  error.log_y = true;
+  error.horizontal_lines = {{2.0, "2 mm"}};
+  std::vector<double> magnitude;
+  for (double e : trace.error_mm) magnitude.push_back(std::max(std::abs(e), 1e-3));
+  write_plot(dir / "feature_error.png", {{"|s - s*| Z", trace.error_t, magnitude, cv::Scalar(30, 30, 200)}}, error);
+  PlotOptions motion;
+  motion.title = "Tool depth past first contact and gripper opening";
+  motion.x_label = "time (s)";
+  motion.y_label = "mm";
+  motion.vertical_lines = trace.phases;
+  write_plot(dir / "motion.png",
+             {{"tcp depth (task z)", trace.t, trace.depth, cv::Scalar(160, 40, 160)},
+              {"gripper opening", trace.t, trace.width, cv::Scalar(20, 140, 200)}},
+             motion);
+}
+
+FeatureCalibration parse_calibration(const nlohmann::json& j, const std::string& source) {
+  FeatureCalibration c;
+  for (const char* key : {"x", "depth", "width"}) {
+    if (!j.contains(key) || !j[key].is_number()) throw InputError(source + ": field '" + key + "' must be a number");
+  }
+  c.x = j["x"].get<double>();
+  c.depth = j["depth"].get<double>();
+  c.width = j["width"].get<double>();
+  if (!(c.depth > 0.0 && c.depth < 2.0)) throw InputError(source + ": field 'depth' must be in (0, 2) m");
+  if (!(c.width >= 0.0 && c.width <= 0.1)) throw InputError(source + ": field 'width' must be in [0, 0.1] m");
+  if (!std::isfinite(c.x) || std::abs(c.x) > 2.0) throw InputError(source + ": field 'x' is not a normalised image coordinate");
+  return c;
+}
+
+}  // namespace
+
+FeatureCalibration default_feature_calibration() {
+  // `librarian calibrate-grasp` on the built-in default scene, seed 1
+  return {0.10089690470797871, 0.3778467349180106, kCalibrationWidth};
+}
+
+FeatureCalibration load_feature_calibration(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string() + ": cannot be read");
+  try {
+    return parse_calibration(nlohmann::json::parse(in), file.string());
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file.string() + ": not valid JSON: " + e.what());
+  }
+}
+
+std::vector<std::string> benchmark_books(const std::optional<std::filesystem::path>& scene_file, std::uint64_t seed, int count) {
+  const scene::SceneDescription scene = load_scene(scene_file);
+  const scene::World world = scene::build_world(scene, seed);
+  const Eigen::Vector3d target = vec(scene.robot.view.target);
+  const auto& books = world.library.books;
+  // books of the shelf nearest the view target, nearest first, with free neighbours
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t i = 1; i + 1 < books.size(); ++i) {
+    const auto& b = books[i];
+    const auto& left = books[i - 1];
+    const auto& right = books[i + 1];
+    const bool same_shelf = left.shelf == b.shelf && right.shelf == b.shelf && left.bookcase == b.bookcase &&
+                            right.bookcase == b.bookcase && left.module == b.module && right.module == b.module;
+    if (!same_shelf || b.flags.missing || !b.dynamic || !left.dynamic || !right.dynamic) continue;
+    order.emplace_back((vec(b.position) - target).norm(), i);
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<std::string> codes;
+  for (const auto& [distance, i] : order) {
+    if (static_cast<int>(codes.size()) >= count) break;
+    codes.push_back(books[i].call_number);
+  }
+  return codes;
+}
+
+FeatureCalibration calibrate_grasp_feature(const std::optional<std::filesystem::path>& scene_file, std::uint64_t seed,
+                                           const std::string& gl) {
+  const scene::SceneDescription scene = load_scene(scene_file);
+  const std::vector<std::string> books = benchmark_books(scene_file, seed, 1);
+  if (books.empty()) throw InputError("calibrate-grasp: the scene has no free book near its view target");
+  const auto at_approach = [](const Episode& ep) {
+    return controllers::approach_pose(axes(ep.frame), ep.frame.edge, kCalibrationWidth);
+  };
+  Episode e = start_episode(scene, seed, gl, books.front(), at_approach, kinematics::frames::kTcp, kCalibrationWidth);
+  hal::Robot& robot = e.robot->robot;
+  e.session->world().advance(0.2);
+  robot.read_all(robot.clock->now(), hal::Duration(0.002));
+  const Capture view = grab(robot);
+  const hal::StereoCalibration calibration = robot.camera->calibration();
+  const Eigen::Isometry3d world_T_left =
+      world_T_base(e.session->world().base_pose()) *
+      e.session->arm_model().forward(robot.arm->joint_state().position, calibration.end_effector_frame) * calibration.ee_T_left;
+  // where the true edge centre projects: the label found nearest it is the book's
+  const Eigen::Vector3d edge = world_T_left.inverse() * e.frame.edge;
+  const Eigen::Matrix3d& k = calibration.left.K;
+  const cv::Point2d expected(k(0, 0) * edge.x() / edge.z() + k(0, 2), k(1, 1) * edge.y() / edge.z() + k(1, 2));
+  const std::vector<vision::LabelQuad> labels = vision::segment_labels(view.left);
+  double best = 15.0;
+  std::optional<cv::Point2d> found;
+  for (const vision::LabelQuad& label : labels) {
+    const cv::Point2d c = controllers::edge_centre(label);
+    if (std::hypot(c.x - expected.x, c.y - expected.y) < best) {
+      best = std::hypot(c.x - expected.x, c.y - expected.y);
+      found = c;
+    }
+  }
+  if (!found) throw RuntimeError("calibrate-grasp: the calibration book's label was not segmented in view");
+  return {(found->x - k(0, 2)) / k(0, 0), edge.z(), kCalibrationWidth};
+}
+
+GraspReport run_grasp(const GraspRunOptions& options) {
+  const scene::SceneDescription scene = load_scene(options.scene);
+  const FeatureCalibration calibration_of_feature =
+      options.feature_calibration ? load_feature_calibration(*options.feature_calibration) : default_feature_calibration();
+  if (!(calibration_of_feature.depth > 0.0)) throw InputError("the grasp's feature calibration is missing: run calibrate-grasp");
+  if (!(options.setup_error >= 0.0 && options.setup_error <= 0.03)) throw InputError("--setup-error must be in [0, 0.03] m");
+  std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine(options.engine);
+  std::mt19937_64 random(options.seed);
+  std::uniform_real_distribution<double> off(-options.setup_error, options.setup_error);
+  const double offset = off(random);
+
+  // the set-up: the camera level in front of the label, at the reading distance, off sideways
+  // by the seeded error (the search's stand-in)
+  const auto reading_view = [offset](const Episode& ep) {
+    const Eigen::Vector3d label = ep.frame.edge + 0.5 * ep.book->label_size[0] * ep.frame.x;
+    const Eigen::Vector3d camera = label - kReadingDistance * ep.frame.z + offset * ep.frame.x;
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = axes(ep.frame);
+    pose.translation() = camera;
+    return pose;
+  };
+  Episode e = start_episode(scene, options.seed, options.gl, options.book, reading_view, kinematics::frames::kCamera, 0.01);
+  const scene::GeneratedBook& book = *e.book;
+  sim::RobotWorld& world = e.session->world();
+  hal::Robot& robot = e.robot->robot;
+  const kinematics::ArmModel& arm = e.session->arm_model();
+  const hal::StereoCalibration calibration = robot.camera->calibration();
+  const Eigen::Matrix3d& k = calibration.left.K;
+  GraspReport report;
+  report.book = book.call_number;
+  report.book_width_cm = book.size[0] * 100.0;
+  report.book_mass_kg = book.mass;
+
+  // the robot's own view: the plane of the books, and which label is the target's
+  const Capture view = grab(robot);
+  vision::PlaneParameters plane_parameters;
+  plane_parameters.seed = options.seed;
+  const vision::PlaneEstimate plane = vision::estimate_plane(view.left, view.right, calibration, plane_parameters);
+  if (!plane.valid) {
+    report.reason = "no plane estimate of the books in the reading view";
+    return report;
+  }
+  const std::vector<vision::LabelQuad> labels = vision::segment_labels(view.left);
+  std::vector<std::string> catalog_numbers;
+  for (const scene::GeneratedBook& b : e.session->ground_truth().library.books) catalog_numbers.push_back(b.call_number);
+  const lcc::CatalogIndex catalog(std::move(catalog_numbers));
+  vision::LabelReader reader(*engine);
+  reader.set_catalog(&catalog);
+  std::string seen;
+  const std::optional<std::size_t> target = identify(labels, view.left, book.call_number, reader, seen);
+  if (!target) {
+    report.reason = "the target's label was not identified in view (read: " + (seen.empty() ? "nothing" : seen) + ")";
+    return report;
+  }
+
+  // the approach's start, from what was seen: the label's edge on the plane, the opening a
+  // little under the label's width so the right nail lands on the spine
+  const Eigen::Isometry3d base_T_left_reading =
+      arm.forward(robot.arm->joint_state().position, calibration.end_effector_frame) * calibration.ee_T_left;
+  const std::optional<Eigen::Vector3d> edge_left = controllers::point_on_plane(plane, k, controllers::edge_centre(labels[*target]));
+  if (!edge_left) {
+    report.reason = "the target's label is not on the books' plane";
+    return report;
+  }
+  const double label_width = vision::label_width(labels[*target]) / k(0, 0) * edge_left->z();
+  const double width = std::clamp(label_width - 0.003, 0.002, 0.09);
+  const Eigen::Vector3d edge_base = base_T_left_reading * *edge_left;
+  const Eigen::Isometry3d task_axes = controllers::books_task_frame(plane, base_T_left_reading, Eigen::Vector3d::Zero());
+  const Eigen::Isometry3d base_T_approach = controllers::approach_pose(task_axes.linear(), edge_base, width);
+  const kinematics::IkResult ik =
+      kinematics::solve_ik(arm, base_T_approach, kinematics::frames::kTcp, robot.arm->joint_state().position);
+  if (!ik.converged) {
+    report.reason = "the approach's start is out of reach";
+    return report;
+  }
+  const controllers::LoopResult move = controllers::move_arm_to(robot, ik.q);
+  if (!move.ok()) {
+    report.reason = std::string("the move to the approach failed: ") + controllers::to_string(move.outcome) + " " + move.detail;
+    return report;
+  }
+
+  // there, the label again: where the plane and the arm's motion say it must be
+  const Eigen::VectorXd q0 = robot.arm->joint_state().position;
+  const Eigen::Isometry3d base_T_tcp = arm.forward(q0, kinematics::frames::kTcp);
+  const Eigen::Isometry3d base_T_left = base_T_tcp * calibration.ee_T_left;
+  const Eigen::Isometry3d now_T_reading = base_T_left.inverse() * base_T_left_reading;
+  const Eigen::Vector3d predicted = now_T_reading * *edge_left;
+  const Capture approach_view = grab(robot);
+  const std::vector<vision::LabelQuad> approach_labels = vision::segment_labels(approach_view.left);
+  vision::LabelQuad expected;
+  const cv::Point2f shift(static_cast<float>(k(0, 0) * predicted.x() / predicted.z() + k(0, 2) - controllers::edge_centre(labels[*target]).x),
+                          static_cast<float>(k(1, 1) * predicted.y() / predicted.z() + k(1, 2) - controllers::edge_centre(labels[*target]).y));
+  for (int c = 0; c < 4; ++c) expected.corners[static_cast<std::size_t>(c)] = labels[*target].corners[static_cast<std::size_t>(c)] + shift;
+  const std::optional<std::size_t> again = controllers::follow_label(approach_labels, expected);
+  if (!again) {
+    report.reason = "the target's label was not found again at the approach's start";
+    return report;
+  }
+
+  controllers::GraspSetup setup;
+  setup.base_T_task = controllers::books_task_frame(plane, base_T_left_reading, base_T_tcp.translation());
+  setup.target = approach_labels[*again];
+  setup.plane = controllers::move_plane(plane, now_T_reading);
+  setup.initial_width = width;
+  // s* moves by half the change of opening: the left nail is half the opening off the centre
+  const double lateral = calibration_of_feature.x * calibration_of_feature.depth -
+                         0.5 * (setup.initial_width - calibration_of_feature.width);
+  setup.feature_target = {lateral / calibration_of_feature.depth, calibration_of_feature.depth};
+  const cv::Mat& first_view = approach_view.left;
+
+  // the ground truth the score needs: every other free book, and the target
+  const int target_body = body_of(world, book);
+  std::vector<std::pair<int, Eigen::Vector3d>> others;
+  for (const scene::GeneratedBook& b : e.session->ground_truth().library.books) {
+    if (b.id == book.id || !b.dynamic || b.flags.missing) continue;
+    const int id = body_of(world, b);
+    others.emplace_back(id, world.body_pose(id).translation());
+  }
+  const int tcp_site = world.model().id(mjOBJ_SITE, "tcp");
+
+  controllers::GraspOptions grasp_options;
+  grasp_options.wrench.tool = controllers::librarian_tool_load();
+  grasp_options.frames_throughout = options.video.has_value();
+  std::unique_ptr<VideoFile> video;
+  if (options.video) video = std::make_unique<VideoFile>(*options.video, 1.0 / grasp_options.camera_period, first_view.size());
+  Trace trace;
+  std::vector<std::pair<double, double>> errors;
+  controllers::GraspPhase last_phase = controllers::GraspPhase::reach;
+  bool contact_seen = false;
+  std::optional<Eigen::Isometry3d> tcp_T_book_gripped;
+  int cycle = 0;
+  const controllers::GraspObserver observer = [&](const controllers::GraspSample& s, const cv::Mat* frame) {
+    if (frame && video) video->add(*frame);
+    if (s.lateral_error) {
+      errors.emplace_back(s.time, *s.lateral_error);
+      trace.error_t.push_back(s.time);
+      trace.error_mm.push_back(*s.lateral_error * 1000.0);
+    }
+    if (!contact_seen && -s.force.z() >= grasp_options.grasp.contact_force) {
+      contact_seen = true;
+      const double face = (true_left_nail_face(world) - book_frame(book).edge).dot(e.frame.x);
+      report.lateral_error_at_contact_mm = (face - controllers::ApproachGeometry{}.nail_inside_label) * 1000.0;
+    }
+    if (s.phase != last_phase) {
+      trace.phases.emplace_back(s.time, controllers::to_string(s.phase));
+      if (s.phase == controllers::GraspPhase::pull_out) {
+        tcp_T_book_gripped = world.site_pose(tcp_site).inverse() * world.body_pose(target_body);
+      }
+      last_phase = s.phase;
+    }
+    if (cycle++ % 5 == 0) {
+      trace.t.push_back(s.time);
+      trace.push.push_back(-s.force.z());
+      trace.lateral.push_back(s.force.x());
+      trace.width.push_back(s.gripper_width * 1000.0);
+      trace.depth.push_back(s.position.z() * 1000.0);
+    }
+  };
+  const controllers::GraspOutcome outcome = controllers::run_book_grasp(robot, arm, setup, grasp_options, observer);
+  if (video) video->finish();
+
+  // the score, from the ground truth
+  report.refused = outcome.refused;
+  report.reason = outcome.reason;
+  report.time_s = outcome.duration;
+  if (outcome.contact_time && outcome.gripped_time) report.grasp_time_s = *outcome.gripped_time - *outcome.contact_time;
+  report.s_per_cm = report.time_s / report.book_width_cm;
+  report.peak_force_n = outcome.peak_force;
+  report.payload_kg = outcome.payload.mass;
+  report.events = outcome.events;
+  for (const auto& [id, start] : others) {
+    report.neighbour_displacement_mm =
+        std::max(report.neighbour_displacement_mm, (world.body_pose(id).translation() - start).norm() * 1000.0);
+  }
+  const Eigen::Isometry3d world_T_book = world.body_pose(target_body);
+  const Eigen::Isometry3d world_T_tcp = world.site_pose(tcp_site);
+  if (tcp_T_book_gripped) {
+    report.slip_mm = ((world_T_tcp.inverse() * world_T_book).translation() - tcp_T_book_gripped->translation()).norm() * 1000.0;
+  }
+  const BookFrame f = book_frame(book);
+  const double rear = (world_T_book.translation() - f.edge).dot(f.z) + 0.5 * book.size[1];
+  const bool clear = rear < -0.01;
+  const bool held = (world_T_book.translation() - world_T_tcp.translation()).norm() < 0.25;
+  report.success = outcome.success && clear && held && report.neighbour_displacement_mm <= 10.0;
+  if (outcome.success && !report.success) {
+    report.reason = !clear ? "the book is not clear of the shelf" : !held ? "the book was dropped"
+                                                                          : "a neighbouring book moved more than 1 cm";
+  }
+  const double tau = fit_time_constant(errors);
+  if (tau > 0.0) report.servo_time_constant_s = tau;
+  if (options.plot_dir) write_plots(*options.plot_dir, trace, grasp_options.grasp);
+  return report;
+}
+
+nlohmann::json to_json(const GraspReport& r) {
+  nlohmann::json j;
+  j["book"] = r.book;
+  j["success"] = r.success;
+  j["refused"] = r.refused;
+  j["reason"] = r.reason;
+  j["time_s"] = r.time_s;
+  j["grasp_time_s"] = r.grasp_time_s;
+  j["s_per_cm"] = r.s_per_cm;
+  j["book_width_cm"] = r.book_width_cm;
+  j["book_mass_kg"] = r.book_mass_kg;
+  j["payload_kg"] = r.payload_kg;
+  j["peak_force_n"] = r.peak_force_n;
+  j["slip_mm"] = r.slip_mm;
+  j["neighbour_displacement_mm"] = r.neighbour_displacement_mm;
+  j["lateral_error_at_contact_mm"] = r.lateral_error_at_contact_mm ? nlohmann::json(*r.lateral_error_at_contact_mm) : nlohmann::json();
+  j["servo_time_constant_s"] = r.servo_time_constant_s ? nlohmann::json(*r.servo_time_constant_s) : nlohmann::json();
+  nlohmann::json events = nlohmann::json::array();
+  for (const controllers::GraspEvent& ev : r.events) {
+    events.push_back({{"t", ev.time}, {"phase", controllers::to_string(ev.phase)}, {"note", ev.note}});
+  }
+  j["events"] = events;
+  return j;
+}
+
+std::function<int()> add_grasp_command(CLI::App& app) {
+  auto options = std::make_shared<GraspRunOptions>();
+  auto scene = std::make_shared<std::string>();
+  auto calibration = std::make_shared<std::string>();
+  auto video = std::make_shared<std::string>();
+  auto plot = std::make_shared<std::string>();
+  CLI::App* command = app.add_subcommand(
+      "grasp",
+      "Grasp and extract one book in simulation: the robot starts in front of the shelf with the label in view, then "
+      "the hybrid force/vision reach, the nails, the regrasp and the extraction run on the cameras, the wrist sensor "
+      "and the joint states alone. Prints the result as JSON.");
+  command->add_option("--scene", *scene, "Scene YAML file (default: the built-in default scene)");
+  command->add_option("--seed", options->seed, "Seed of the generated books (default 1)");
+  command->add_option("--book", options->book, "Call number of the book to fetch")->required();
+  command->add_option("--engine", options->engine, "OCR engine that identifies the label")
+      ->check(CLI::IsMember(vision::ocr_engine_names()));
+  command->add_option("--setup-error", options->setup_error, "Largest sideways error of the start pose, m (default 0.01)")
+      ->check(CLI::Range(0.0, 0.03));
+  command->add_option("--feature-target", *calibration, "s* from `librarian calibrate-grasp --out` (default: built in)");
+  command->add_option("--video", *video, "Write the left camera's view of the grasp to this .mp4 or .avi");
+  command->add_option("--plot", *plot, "Write force, feature-error and motion plots (PNG) into this folder");
+  command->add_option("--gl", options->gl, "Off-screen GL backend: osmesa or egl")->check(CLI::IsMember({"osmesa", "egl"}));
+  return [options, scene, calibration, video, plot] {
+    if (!scene->empty()) options->scene = *scene;
+    if (!calibration->empty()) options->feature_calibration = *calibration;
+    if (!video->empty()) options->video = *video;
+    if (!plot->empty()) options->plot_dir = *plot;
+    const GraspReport report = run_grasp(*options);
+    std::cout << to_json(report).dump(2) << std::endl;
+    return static_cast<int>(report.success || report.refused ? kSuccess : kRuntimeFailure);
+  };
+}
+
+std::function<int()> add_calibrate_grasp_command(CLI::App& app) {
+  auto scene = std::make_shared<std::string>();
+  auto seed = std::make_shared<std::uint64_t>(1);
+  auto out = std::make_shared<std::string>();
+  auto gl = std::make_shared<std::string>();
+  CLI::App* command = app.add_subcommand(
+      "calibrate-grasp",
+      "Learn the visual servo's desired feature s* offline: put the gripper where it should be in front of a book "
+      "(from the scene's ground truth) and store where the label's left edge sits in the image.");
+  command->add_option("--scene", *scene, "Scene YAML file (default: the built-in default scene)");
+  command->add_option("--seed", *seed, "Seed of the generated books (default 1)");
+  command->add_option("--out", *out, "Write the calibration JSON here (default: print it)");
+  command->add_option("--gl", *gl, "Off-screen GL backend: osmesa or egl")->check(CLI::IsMember({"osmesa", "egl"}));
+  return [scene, seed, out, gl] {
+    std::optional<std::filesystem::path> file;
+    if (!scene->empty()) file = *scene;
+    const FeatureCalibration c = calibrate_grasp_feature(file, *seed, *gl);
+    const nlohmann::json j = {{"x", c.x}, {"depth", c.depth}, {"width", c.width}};
+    if (out->empty()) {
+      std::cout << j.dump(2) << std::endl;
+    } else {
+      write_file_atomically(*out, j.dump(2) + "\n");
+    }
+    return static_cast<int>(kSuccess);
+  };
+}
+
+std::function<int()> add_eval_grasp_command(CLI::App& app) {
+  auto scenes = std::make_shared<std::vector<std::string>>();
+  auto seeds = std::make_shared<std::string>("1..2");
+  auto per_seed = std::make_shared<int>(2);
+  auto json = std::make_shared<bool>(false);
+  auto base = std::make_shared<GraspRunOptions>();
+  CLI::App* command = app.add_subcommand(
+      "eval-grasp",
+      "The grasp benchmark: grasp books of each scene and seed (free books nearest the view target) and report the "
+      "success rate, the time per cm of book, forces, slip and the servo's convergence.");
+  command->add_option("--scene", *scenes, "Scene YAML files (repeat; default: scenes/grasp/*.yaml's set must be given)")
+      ->required();
+  command->add_option("--seeds", *seeds, "Seeds A..B (default 1..2)");
+  command->add_option("--books", *per_seed, "Books per scene and seed (default 2)")->check(CLI::Range(1, 50));
+  command->add_option("--setup-error", base->setup_error, "Largest sideways error of the start pose, m (default 0.01)")
+      ->check(CLI::Range(0.0, 0.03));
+  command->add_option("--gl", base->gl, "Off-screen GL backend: osmesa or egl")->check(CLI::IsMember({"osmesa", "egl"}));
+  command->add_flag("--json", *json, "Print every grasp and the summary as JSON");
+  return [scenes, seeds, per_seed, json, base] {
+    const SeedRange range = parse_seed_range(*seeds, "--seeds");
+    nlohmann::json all = nlohmann::json::array();
+    int attempts = 0, successes = 0, refusals = 0, limit_violations = 0;
+    double time = 0.0, width = 0.0;
+    std::vector<double> contact_errors;
+    for (const std::string& scene : *scenes) {
+      for (std::uint64_t seed = range.first; seed <= range.last; ++seed) {
+        for (const std::string& code : benchmark_books(std::filesystem::path(scene), seed, *per_seed)) {
+          GraspRunOptions options = *base;
+          options.scene = scene;
+          options.seed = seed;
+          options.book = code;
+          const GraspReport r = run_grasp(options);
+          spdlog::info("{} seed {} '{}' ({:.1f} cm): {} in {:.2f} s: {}", scene, seed, code, r.book_width_cm,
+                       r.success ? "held" : r.refused ? "refused" : "FAILED", r.time_s, r.reason);
+          nlohmann::json j = to_json(r);
+          j["scene"] = scene;
+          j["seed"] = seed;
+          all.push_back(j);
+          if (r.refused) {
+            ++refusals;
+            continue;
+          }
+          ++attempts;
+          if (r.success) {
+            ++successes;
+            time += r.time_s;
+            width += r.book_width_cm;
+          }
+          if (r.reason.rfind("force limit", 0) == 0 || r.reason.rfind("torque limit", 0) == 0 ||
+              r.reason.rfind("joint limit", 0) == 0 || r.reason.rfind("velocity limit", 0) == 0) {
+            ++limit_violations;
+          }
+          if (r.lateral_error_at_contact_mm) contact_errors.push_back(std::abs(*r.lateral_error_at_contact_mm));
+        }
+      }
+    }
+    const double rate = attempts ? static_cast<double>(successes) / attempts : 0.0;
+    const double per_cm = width > 0.0 ? time / width : 0.0;
+    const double worst_contact = contact_errors.empty() ? 0.0 : *std::max_element(contact_errors.begin(), contact_errors.end());
+    if (*json) {
+      std::cout << nlohmann::json{{"grasps", all},
+                                  {"attempts", attempts},
+                                  {"successes", successes},
+                                  {"refusals", refusals},
+                                  {"success_rate", rate},
+                                  {"s_per_cm", per_cm},
+                                  {"limit_violations", limit_violations},
+                                  {"max_lateral_error_at_contact_mm", worst_contact}}
+                       .dump(2)
+                << std::endl;
+    } else {
+      std::cout << fmt::format("| measure | ours | papers | target |\n|---|---|---|---|\n");
+      std::cout << fmt::format("| grasp success | {:.3f} ({}/{}) | - | >= 0.95 |\n", rate, successes, attempts);
+      std::cout << fmt::format("| refused (beyond the gripper's limits) | {} | - | - |\n", refusals);
+      std::cout << fmt::format("| safety-limit violations | {} | - | 0 |\n", limit_violations);
+      std::cout << fmt::format("| time per cm of book (successes) | {:.2f} s | 1.5 s | <= 0.75 s |\n", per_cm);
+      std::cout << fmt::format("| lateral error at contact, max | {:.2f} mm | - | < 2 mm |\n", worst_contact);
+    }
+    return static_cast<int>(kSuccess);
+  };
+}
+
+}  // namespace librarian::app
