@@ -8,14 +8,11 @@
 namespace librarian::controllers {
 namespace {
 
-// the orientation and height the grasp never commands are held by the caller
-Eigen::Matrix<double, 6, 1> held_axes(bool height_commanded, bool roll_commanded) {
-  Eigen::Matrix<double, 6, 1> free = Eigen::Matrix<double, 6, 1>::Zero();
-  free[axis::vy] = height_commanded ? 0.0 : 1.0;
-  free[axis::wx] = 1.0;
-  free[axis::wy] = 1.0;
-  free[axis::wz] = roll_commanded ? 0.0 : 1.0;
-  return free;
+// force-controlled axes: the caller follows the twist without a position reference on them
+Eigen::Matrix<double, 6, 1> compliant(std::initializer_list<int> axes) {
+  Eigen::Matrix<double, 6, 1> mask = Eigen::Matrix<double, 6, 1>::Zero();
+  for (int a : axes) mask[a] = 1.0;
+  return mask;
 }
 
 void require(bool condition, const std::string& what) {
@@ -58,6 +55,24 @@ BookGrasp::BookGrasp(GraspParameters parameters) : p_(parameters) {
           "grip force and limits must be positive");
   require(p_.phase_timeout > 0.0 && p_.settle_time > 0.0, "timeouts must be positive");
   events_.push_back({0.0, GraspPhase::reach, "reach the book"});
+}
+
+double BookGrasp::nail_lead() const {
+  const double a = std::abs(contact_pitch_);
+  return p_.gripper.left_nail_lead * std::cos(a) + p_.gripper.nail_half_height * std::sin(a);
+}
+
+double BookGrasp::pad_lead() const {
+  const double a = std::abs(contact_pitch_);
+  return -p_.gripper.pad_setback * std::cos(a) + p_.gripper.nail_half_height * std::sin(a);
+}
+
+void BookGrasp::level(const GraspInputs& in, Twist& twist) const {
+  // w about x turns the tool's axis toward the task's z; about the tip, the tcp also moves
+  const Eigen::Vector3d w(std::clamp(p_.level_gain * in.pitch, -p_.level_rate, p_.level_rate), 0.0, 0.0);
+  const Eigen::Vector3d axis_of_tool(0.0, std::sin(in.pitch), std::cos(in.pitch));
+  twist.head<3>() += w.cross(-p_.gripper.left_nail_lead * axis_of_tool);
+  twist[axis::wx] = w.x();
 }
 
 void BookGrasp::enter(GraspPhase phase, double time, std::string note) {
@@ -131,14 +146,19 @@ GraspOutput BookGrasp::step(const GraspInputs& in) {
     case GraspPhase::extract: out = move_to_depth(in, grasp_z_ - p_.first_pull, p_.pull_speed, GraspPhase::release); break;
     case GraspPhase::release: out = release(in); break;
     case GraspPhase::regrasp: {
-      const double spine = *contact_z_ + p_.gripper.left_nail_lead;
-      out = move_to_depth(in, spine + p_.gripper.pad_setback - 0.005, p_.insert_speed, GraspPhase::grip);
+      // the pads as deep as they go without touching the neighbours' spines
+      const double spine = *contact_z_ + nail_lead();
+      out = move_to_depth(in, spine - p_.pad_clearance - pad_lead(), p_.insert_speed, GraspPhase::grip);
+      // the book came out less than pulled, or stands proud: the pads stop where they touch
+      if (phase_ == GraspPhase::regrasp && push(in) > p_.regrasp_force) {
+        out.twist[axis::vz] = 0.0;
+        enter(GraspPhase::grip, in.time, "pads stopped by contact");
+      }
       break;
     }
     case GraspPhase::grip: out = squeeze(in, GraspPhase::pull_out); break;
     case GraspPhase::pull_out: out = pull_out(in); break;
     case GraspPhase::hold:
-      out.free = held_axes(false, false);
       if (in.time - phase_start_ >= p_.hold_time) enter(GraspPhase::done, in.time, "holding the book");
       break;
     case GraspPhase::retreat: out = retreat(in); break;
@@ -151,21 +171,36 @@ GraspOutput BookGrasp::step(const GraspInputs& in) {
 GraspOutput BookGrasp::reach(const GraspInputs& in) {
   phase_fresh_ = false;
   GraspOutput out;
-  out.wants_vision = !in.vision_converged;
-  const bool servoing = in.vision.has_value() && !in.vision_converged;
-  // the TFF split (Figure 10): vision along the books (and their tilt), force toward them
+  out.wants_vision = true;
+  const bool servoing = in.vision.has_value();
+  // the TFF split (Figure 10): vision along the books (and their tilt), force toward them;
+  // far from the books (by their plane) the force law may go faster, it has nothing to feel
   Twist force_twist = Twist::Zero();
   force_twist[axis::vz] = force_law(push(in), p_.approach);
-  const Twist vision_twist = servoing ? *in.vision : Twist::Zero();
+  const bool far = in.distance_to_books && *in.distance_to_books > p_.slow_down_distance && push(in) < p_.contact_force;
+  if (far) {
+    // a guarded move: nothing to feel yet, so go faster, slowing to the force law's speed
+    force_twist[axis::vz] = std::clamp(4.0 * (*in.distance_to_books - p_.slow_down_distance) + p_.approach.max_speed,
+                                       p_.approach.max_speed, p_.free_speed);
+  }
+  Twist vision_twist = servoing ? *in.vision : Twist::Zero();
+  if (!servoing && in.drift_per_forward) vision_twist[axis::vx] = *in.drift_per_forward * force_twist[axis::vz];
   out.twist = hybrid_twist(selection_matrix({axis::vx, axis::wz}), vision_twist, force_twist);
-  out.free = held_axes(false, servoing);
-  if (push(in) >= p_.contact_force && !contact_z_) {
-    contact_z_ = in.position.z();
+  // vision done: the nails go level for the insertion
+  const bool levelling = !servoing && in.vision_converged;
+  if (levelling) level(in, out.twist);
+  out.compliant = compliant({axis::vz});
+  touching_cycles_ = push(in) >= p_.contact_force ? touching_cycles_ + 1 : 0;
+  const bool touching = touching_cycles_ >= p_.contact_cycles;
+  if (touching && !contact_time_) {
     contact_time_ = in.time;
     events_.push_back({in.time, GraspPhase::reach, "first contact"});
   }
-  // both laws converged: vision is dropped, force alone goes on
-  if (contact_z_ && in.vision_converged) {
+  // both laws converged, the nails level: vision is dropped, force alone goes on; depths
+  // are counted from here
+  if (touching && in.vision_converged && std::abs(in.pitch) < p_.level_tolerance) {
+    contact_z_ = in.position.z();
+    contact_pitch_ = in.pitch;
     enter(GraspPhase::left_nail, in.time, "contact made, visual servo converged");
     slide_start_x_ = in.position.x();
   }
@@ -180,7 +215,7 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
   out.twist[axis::vz] = force_law(push(in), law);
   // blocked by the spine: follow it to the left
   if (push(in) > p_.blocked_force) out.twist[axis::vx] = -p_.slide_speed;
-  out.free = held_axes(false, false);
+  out.compliant = compliant({axis::vz});
   if (slide_start_x_ - in.position.x() > p_.max_slide) {
     fail("no gap at the left of the book within " + std::to_string(p_.max_slide * 1000.0) + " mm", in.time);
   } else if (in.position.z() >= *contact_z_ + p_.left_nail_depth) {
@@ -206,7 +241,7 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
     out.gripper = hal::GripperCommand{in.gripper_width, p_.open_speed, 20.0};
   }
   if (opening_) out.twist[axis::vx] += 0.5 * p_.open_speed;
-  out.free = held_axes(false, false);
+  out.compliant = compliant({axis::vx, axis::vz});
   if (in.gripper_width >= p_.gripper.max_width - 0.002) {
     fail("the book is wider than the gripper opens", in.time);
   } else if (in.position.z() >= *contact_z_ + p_.both_nails_depth) {
@@ -224,7 +259,7 @@ GraspOutput BookGrasp::squeeze(const GraspInputs& in, GraspPhase next) {
   }
   // the jaws centre themselves on the book: give way to the lateral force
   out.twist[axis::vx] = p_.lateral_force_gain * in.force.x();
-  out.free = held_axes(false, false);
+  out.compliant = compliant({axis::vx});
   if (!jaws_settled(in)) return out;
   if (in.gripper_width < p_.empty_width) {
     fail(std::string(phase_ == GraspPhase::grip ? "the pads" : "the nails") + " closed on nothing", in.time);
@@ -246,9 +281,8 @@ GraspOutput BookGrasp::move_to_depth(const GraspInputs& in, double target_z, dou
   GraspOutput out;
   const double remaining = target_z - in.position.z();
   // slow down over the last centimetre so the target is not overshot
-  out.twist[axis::vz] = std::clamp(4.0 * remaining, -speed, speed);
-  out.free = held_axes(false, false);
-  if (std::abs(remaining) < 0.001) enter(next, in.time);
+  out.twist[axis::vz] = std::clamp(10.0 * remaining, -speed, speed);
+  if (std::abs(remaining) < 0.0015) enter(next, in.time);
   return out;
 }
 
@@ -259,7 +293,6 @@ GraspOutput BookGrasp::release(const GraspInputs& in) {
     out.gripper = hal::GripperCommand{target, 0.05, 20.0};
     phase_fresh_ = false;
   }
-  out.free = held_axes(false, false);
   if (in.gripper_width >= target - 0.001 || jaws_settled(in)) enter(GraspPhase::regrasp, in.time);
   return out;
 }
@@ -270,13 +303,11 @@ GraspOutput BookGrasp::pull_out(const GraspInputs& in) {
   if (!lifted_) {
     const double remaining = (phase_entry_position_.y() - p_.lift) - in.position.y();
     out.twist[axis::vy] = std::clamp(4.0 * remaining, -0.02, 0.02);
-    out.free = held_axes(true, false);
     if (std::abs(remaining) < 0.0005) lifted_ = true;
     return out;
   }
   const double remaining = (phase_entry_position_.z() - p_.pull_out) - in.position.z();
   out.twist[axis::vz] = std::clamp(4.0 * remaining, -p_.pull_speed, p_.pull_speed);
-  out.free = held_axes(false, false);
   if (std::abs(remaining) < 0.002) enter(GraspPhase::hold, in.time, "book clear of the shelf");
   return out;
 }
@@ -289,7 +320,6 @@ GraspOutput BookGrasp::retreat(const GraspInputs& in) {
   }
   const double remaining = (phase_entry_position_.z() - p_.retreat_distance) - in.position.z();
   out.twist[axis::vz] = std::clamp(4.0 * remaining, -0.03, 0.03);
-  out.free = held_axes(false, false);
   if (std::abs(remaining) < 0.002) enter(GraspPhase::failed, in.time, failure_);
   return out;
 }

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "librarian/common/error.h"
 #include "librarian/kinematics/librarian_arm.h"
@@ -36,6 +37,8 @@ struct ServoState {
   bool converged = false;
   bool lost = false;
   double last_grab = -1e9;
+  std::optional<Twist> last_vision;   // the servo's twist from the latest frame
+  double drift_per_forward = 0.0;     // its lateral speed per forward speed, smoothed
 };
 
 // the devices' cycle: every read and write goes through here, so one failure ends the grasp
@@ -167,8 +170,8 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
 
   ServoState servo;
   servo.target = setup.target;
-  Eigen::Matrix3d held_orientation = (task_T_base * arm.forward(posture, tcp)).linear();
-  double held_height = (task_T_base * arm.forward(posture, tcp)).translation().y();
+  Eigen::Matrix3d reference_orientation = (task_T_base * arm.forward(posture, tcp)).linear();
+  Eigen::Vector3d reference_position = (task_T_base * arm.forward(posture, tcp)).translation();
   std::vector<Eigen::Vector3d> sensor_positions;
   std::vector<hal::Wrench> payload_samples;
   std::vector<Eigen::Matrix3d> payload_orientations;
@@ -203,6 +206,18 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     in.gripper_width = robot.gripper->gripper_state().width;
     in.gripper_speed = robot.gripper->gripper_state().speed;
     in.vision_converged = servo.converged;
+    in.pitch = std::atan2(task_T_tcp.linear()(1, 2), task_T_tcp.linear()(2, 2));
+    if (servo.lost && servo.converged) in.drift_per_forward = servo.drift_per_forward;
+    {
+      // the books' plane in the task frame gives how far the long nail still has to go
+      const Eigen::Isometry3d task_T_camera_start = task_T_base * base_T_camera_start;
+      const Eigen::Vector3d normal = task_T_camera_start.linear() * setup.plane.normal;
+      const Eigen::Vector3d on_plane = task_T_camera_start * (-setup.plane.distance * setup.plane.normal);
+      const Eigen::Vector3d tool_axis = task_T_tcp.linear().col(2);
+      const Eigen::Vector3d tip = in.position + options.grasp.gripper.left_nail_lead * tool_axis -
+                                  options.grasp.gripper.nail_half_height * task_T_tcp.linear().col(1);
+      if (std::abs(normal.z()) > 0.5) in.distance_to_books = normal.dot(on_plane - tip) / normal.z();
+    }
 
     GraspSample sample;
     sample.time = t;
@@ -213,7 +228,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
 
     // the visual servo, at the camera's rate, while the reach wants it
     cv::Mat frame;
-    const bool servoing = grasp.phase() == GraspPhase::reach && !servo.converged && !servo.lost;
+    const bool servoing = grasp.phase() == GraspPhase::reach && !servo.lost;
     if ((servoing || options.frames_throughout) && t - servo.last_grab >= options.camera_period - 1e-9) {
       servo.last_grab = t;
       if (robot.camera->grab() != hal::ReturnStatus::ok ||
@@ -225,9 +240,11 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
         const std::vector<vision::LabelQuad> labels = vision::segment_labels(frame);
         const std::optional<std::size_t> found = follow_label(labels, servo.target);
         if (!found) {
+          // near the books the label leaves the view: expected once the servo has converged
           if (++servo.frames_lost >= options.lost_frames) {
             servo.lost = true;
-            grasp.abort("the target's label was lost before the visual servo converged", t);
+            fprintf(stderr, "DEBUG lost at %f drift %f\n", t, servo.drift_per_forward);
+            if (!servo.converged) grasp.abort("the target's label was lost before the visual servo converged", t);
           }
         } else {
           servo.frames_lost = 0;
@@ -243,10 +260,12 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
             Twist task_twist = Twist::Zero();
             task_twist.head<3>() = task_T_camera.linear() * camera_twist.head<3>();
             in.vision = task_twist;
+            servo.last_vision = task_twist;
             const double desired = setup.feature_target.at_depth(*z);
             sample.feature = x;
             sample.desired_feature = desired;
             sample.lateral_error = (x - desired) * *z;
+            sample.feature_depth = *z;
             servo.frames_converged = std::abs(*sample.lateral_error) < options.converged_error ? servo.frames_converged + 1 : 0;
             if (servo.frames_converged >= options.converged_frames) servo.converged = true;
           }
@@ -254,23 +273,30 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
       }
     }
 
+    // between frames the servo's last twist stands (the camera runs slower than the loop)
+    if (!in.vision && servoing && servo.last_vision && servo.frames_lost == 0) in.vision = servo.last_vision;
     const GraspOutput out = grasp.step(in);
+    if (in.vision && out.twist[axis::vz] > 0.005) {
+      servo.drift_per_forward += 0.02 * ((*in.vision)[axis::vx] / out.twist[axis::vz] - servo.drift_per_forward);
+    }
     if (grasp.finished()) break;
 
-    // the directions the task leaves alone are held where they were
+    // the pose the twist integrates to is tracked on the directions that are not force
+    // controlled: servo lag and integration errors do not accumulate there
     Twist twist = out.twist;
     const Eigen::Matrix3d task_R_tcp = task_T_tcp.linear();
-    if (out.free[axis::vy] > 0.0) {
-      twist[axis::vy] = options.hold_gain * (held_height - in.position.y());
-    } else {
-      held_height = in.position.y();
-    }
-    const bool orientation_commanded = out.free[axis::wx] == 0.0 || out.free[axis::wy] == 0.0 || out.free[axis::wz] == 0.0;
-    if (orientation_commanded) held_orientation = task_R_tcp;
-    const Eigen::Vector3d turn = rotation_vector(held_orientation * task_R_tcp.transpose());
     for (int a = 0; a < 3; ++a) {
-      if (out.free[axis::wx + a] > 0.0) twist[axis::wx + a] = options.hold_gain * turn[a];
+      if (out.compliant[a] > 0.0) {
+        reference_position[a] = in.position[a];
+      } else {
+        twist[a] += options.hold_gain * (reference_position[a] - in.position[a]);
+        reference_position[a] += out.twist[a] * options.control_period;
+      }
     }
+    const Eigen::Vector3d turn = rotation_vector(reference_orientation * task_R_tcp.transpose());
+    twist.tail<3>() += options.hold_gain * turn;
+    const Eigen::Vector3d w = out.twist.tail<3>() * options.control_period;
+    if (w.norm() > 0.0) reference_orientation = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() * reference_orientation;
     if (grasp.phase() == GraspPhase::hold) {
       payload_samples.push_back(contact);
       payload_orientations.push_back(base_T_sensor.linear());

@@ -34,7 +34,8 @@ namespace {
 
 // the identification view: level, at the papers' working distance from the label (d in Figure 9)
 constexpr double kReadingDistance = 0.30;
-constexpr double kReach = 0.55;        // m, arm mount to tcp, horizontally, at the approach's start
+constexpr double kReach = 0.72;  // m, arm mount to tcp, horizontally, at the approach's start: the
+// book then comes out to about 0.68 m, where a level tool still leaves E1 inside its 137 degrees
 constexpr double kMountForward = 0.12; // m, the arm's mount ahead of the base's centre
 constexpr double kCalibrationWidth = 0.01;
 
@@ -160,15 +161,43 @@ Capture grab(hal::Robot& robot) {
   return c;
 }
 
-// the target among the labels seen: the one whose reading matches the call number
+// the target among the labels seen, left to right: the one that reads as its call number;
+// else, as the search reasons, the one unread label standing between the target's two
+// neighbours in the catalog's shelf order, both read
 std::optional<std::size_t> identify(const std::vector<vision::LabelQuad>& labels, const cv::Mat& image,
-                                    const std::string& canonical, const vision::LabelReader& reader, std::string& seen) {
+                                    const std::string& canonical, const std::vector<std::string>& catalog_in_order,
+                                    const vision::LabelReader& reader, std::string& seen) {
+  std::vector<std::optional<std::string>> read(labels.size());
   for (std::size_t i = 0; i < labels.size(); ++i) {
     const vision::LabelReading reading = reader.read(image, labels[i]);
     seen += (seen.empty() ? "" : ", ") + std::string("'") + reading.text() + "'";
     if (reading.text() == canonical) return i;
+    if (reading.catalog_entry) read[i] = *reading.catalog_entry;
+  }
+  const auto at = std::find(catalog_in_order.begin(), catalog_in_order.end(), canonical);
+  if (at == catalog_in_order.end() || at == catalog_in_order.begin() || at + 1 == catalog_in_order.end()) return std::nullopt;
+  const std::string& before = *(at - 1);
+  const std::string& after = *(at + 1);
+  for (std::size_t i = 1; i + 1 < labels.size(); ++i) {
+    if (!read[i] && read[i - 1] == before && read[i + 1] == after) return i;
   }
   return std::nullopt;
+}
+
+// the band of the image the labels occupy, a little wider
+cv::Rect label_row(const std::vector<vision::LabelQuad>& labels, cv::Size size) {
+  if (labels.empty()) return {};
+  float top = static_cast<float>(size.height), bottom = 0.0F;
+  for (const vision::LabelQuad& label : labels) {
+    for (const cv::Point2f& c : label.corners) {
+      top = std::min(top, c.y);
+      bottom = std::max(bottom, c.y);
+    }
+  }
+  const int margin = 8;
+  const int y0 = std::max(0, static_cast<int>(top) - margin);
+  const int y1 = std::min(size.height, static_cast<int>(bottom) + margin);
+  return {0, y0, size.width, std::max(1, y1 - y0)};
 }
 
 double fit_time_constant(const std::vector<std::pair<double, double>>& errors) {
@@ -355,21 +384,26 @@ GraspReport run_grasp(const GraspRunOptions& options) {
 
   // the robot's own view: the plane of the books, and which label is the target's
   const Capture view = grab(robot);
+  const std::vector<vision::LabelQuad> labels = vision::segment_labels(view.left);
   vision::PlaneParameters plane_parameters;
   plane_parameters.seed = options.seed;
+  plane_parameters.region = label_row(labels, view.left.size());
   const vision::PlaneEstimate plane = vision::estimate_plane(view.left, view.right, calibration, plane_parameters);
   if (!plane.valid) {
     report.reason = "no plane estimate of the books in the reading view";
     return report;
   }
-  const std::vector<vision::LabelQuad> labels = vision::segment_labels(view.left);
   std::vector<std::string> catalog_numbers;
   for (const scene::GeneratedBook& b : e.session->ground_truth().library.books) catalog_numbers.push_back(b.call_number);
+  std::vector<std::string> in_order = catalog_numbers;
+  std::sort(in_order.begin(), in_order.end(), [](const std::string& a, const std::string& b) {
+    return lcc::compare(lcc::parse_or_throw(a), lcc::parse_or_throw(b)) < 0;
+  });
   const lcc::CatalogIndex catalog(std::move(catalog_numbers));
   vision::LabelReader reader(*engine);
   reader.set_catalog(&catalog);
   std::string seen;
-  const std::optional<std::size_t> target = identify(labels, view.left, book.call_number, reader, seen);
+  const std::optional<std::size_t> target = identify(labels, view.left, book.call_number, in_order, reader, seen);
   if (!target) {
     report.reason = "the target's label was not identified in view (read: " + (seen.empty() ? "nothing" : seen) + ")";
     return report;
@@ -388,6 +422,12 @@ GraspReport run_grasp(const GraspRunOptions& options) {
   const double width = std::clamp(label_width - 0.003, 0.002, 0.09);
   const Eigen::Vector3d edge_base = base_T_left_reading * *edge_left;
   const Eigen::Isometry3d task_axes = controllers::books_task_frame(plane, base_T_left_reading, Eigen::Vector3d::Zero());
+  {
+    const Eigen::Vector3d z_world = world_T_base(world.base_pose()).linear() * task_axes.linear().col(2);
+    spdlog::debug("plane: {} inliers; into the books (world) {:.4f} {:.4f} {:.4f}; the book's own {:.4f} {:.4f} {:.4f}: {:.2f} degrees apart",
+                  plane.inliers, z_world.x(), z_world.y(), z_world.z(), e.frame.z.x(), e.frame.z.y(), e.frame.z.z(),
+                  std::acos(std::clamp(z_world.dot(e.frame.z), -1.0, 1.0)) * 180.0 / M_PI);
+  }
   const Eigen::Isometry3d base_T_approach = controllers::approach_pose(task_axes.linear(), edge_base, width);
   const kinematics::IkResult ik =
       kinematics::solve_ik(arm, base_T_approach, kinematics::frames::kTcp, robot.arm->joint_state().position);
@@ -454,14 +494,38 @@ GraspReport run_grasp(const GraspRunOptions& options) {
   const controllers::GraspObserver observer = [&](const controllers::GraspSample& s, const cv::Mat* frame) {
     if (frame && video) video->add(*frame);
     if (s.lateral_error) {
+      const Eigen::Isometry3d world_T_left = world_T_base(world.base_pose()) *
+                                             arm.forward(world.arm_position(), calibration.end_effector_frame) * calibration.ee_T_left;
+      const Eigen::Vector3d edge_true = world_T_left.inverse() * book_frame(book).edge;
+      spdlog::debug("t {:.3f} servo: s {:.4f} (true {:.4f}) s* {:.4f} lateral error {:+.2f} mm, depth {:.4f} (true {:.4f}) X {:.4f} (true {:.4f})",
+                    s.time, *s.feature, edge_true.x() / edge_true.z(), *s.desired_feature, *s.lateral_error * 1000.0,
+                    *s.feature_depth, edge_true.z(), *s.feature * *s.feature_depth, edge_true.x());
       errors.emplace_back(s.time, *s.lateral_error);
       trace.error_t.push_back(s.time);
       trace.error_mm.push_back(*s.lateral_error * 1000.0);
     }
-    if (!contact_seen && -s.force.z() >= grasp_options.grasp.contact_force) {
+    if (!contact_seen && s.phase == controllers::GraspPhase::left_nail) {
+      // in the book's own frame: its label's left edge against the nail's left face
       contact_seen = true;
-      const double face = (true_left_nail_face(world) - book_frame(book).edge).dot(e.frame.x);
-      report.lateral_error_at_contact_mm = (face - controllers::ApproachGeometry{}.nail_inside_label) * 1000.0;
+      const Eigen::Vector3d face = world.body_pose(target_body).inverse() * true_left_nail_face(world);
+      const double label_left = book.label_centre_in_book[0] - 0.5 * book.label_size[0];
+      report.lateral_error_at_contact_mm = (face.x() - label_left - controllers::ApproachGeometry{}.nail_inside_label) * 1000.0;
+    }
+    if (spdlog::should_log(spdlog::level::debug) && (s.phase != last_phase || cycle % 125 == 0)) {
+      // where the nails really are against the book's sides and spine
+      const Eigen::Vector3d centre = world.body_pose(target_body).translation();
+      const Eigen::Vector3d left_face = true_left_nail_face(world);
+      const int right_geom = world.model().id(mjOBJ_GEOM, "nail_right");
+      const mjData* d = world.data().get();
+      const Eigen::Vector3d right_centre(d->geom_xpos[3 * right_geom], d->geom_xpos[3 * right_geom + 1], d->geom_xpos[3 * right_geom + 2]);
+      const double book_left = (centre - e.frame.edge).dot(e.frame.x) - 0.5 * book.size[0];
+      const double spine = (centre - e.frame.edge).dot(e.frame.z) - 0.5 * book.size[1];
+      spdlog::debug("t {:.2f} {}: left nail face {:+.1f} mm from the book's left side, right nail centre {:+.1f} mm from its right "
+                    "side; tcp {:+.1f} mm past the spine (spine moved {:+.1f} mm); push {:.2f} N lateral {:.2f} N width {:.1f} mm; task x {:.1f} mm",
+                    s.time, controllers::to_string(s.phase), ((left_face - e.frame.edge).dot(e.frame.x) - book_left) * 1000.0,
+                    ((right_centre - e.frame.edge).dot(e.frame.x) - book_left - book.size[0]) * 1000.0,
+                    ((world.site_pose(tcp_site).translation() - e.frame.edge).dot(e.frame.z) - spine) * 1000.0, spine * 1000.0,
+                    -s.force.z(), s.force.x(), s.gripper_width * 1000.0, s.position.x() * 1000.0);
     }
     if (s.phase != last_phase) {
       trace.phases.emplace_back(s.time, controllers::to_string(s.phase));

@@ -156,7 +156,16 @@ void RobotWorld::apply_servos() {
   constexpr double kUnlimited = 1e12;
   for (const JointBinding& j : arm_) drive(j, kUnlimited);
   for (const JointBinding& j : base_) drive(j, kUnlimited);
-  for (const JointBinding& f : fingers_) drive(f, finger_force_);
+  // the jaws' drive, as a gripper's firmware runs it: position-controlled in free motion,
+  // and once blocked (the reference more than a millimetre ahead) pressing with the
+  // commanded force, which a stiff position loop of this small mass could not give
+  for (const JointBinding& f : fingers_) {
+    const double error = finger_reference_ - d->qpos[f.qpos];
+    const double blocked = std::clamp((std::abs(error) - 0.0005) / 0.001, 0.0, 1.0);
+    drive(f, finger_force_);
+    d->ctrl[f.actuator] = std::clamp(d->ctrl[f.actuator] + std::copysign(blocked * finger_force_, error), -finger_force_,
+                                     finger_force_);
+  }
 }
 
 void RobotWorld::advance(double duration) {

@@ -121,7 +121,12 @@ PlaneEstimate estimate_plane(const cv::Mat& left_image, const cv::Mat& right_ima
 
   // SIFT features in the left image
   std::vector<cv::KeyPoint> keypoints;
-  cv::SIFT::create(parameters.max_features)->detect(left, keypoints);
+  cv::Mat mask;
+  if (parameters.region.area() > 0) {
+    mask = cv::Mat::zeros(left.size(), CV_8U);
+    mask(parameters.region & cv::Rect(0, 0, left.cols, left.rows)).setTo(255);
+  }
+  cv::SIFT::create(parameters.max_features)->detect(left, keypoints, mask);
 
   // SSD along each feature's epipolar line in the right image
   std::vector<Eigen::Vector3d> points;

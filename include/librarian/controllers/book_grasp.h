@@ -42,31 +42,40 @@ struct GripperGeometry {
   double left_nail_lead = 0.025;  ///< m, the left nail's tip ahead of the tcp (the right nail's tip)
   double pad_setback = 0.030;     ///< m, the pads' front ends behind the tcp
   double nail_thickness = 0.0015;
+  double nail_half_height = 0.015; ///< m, the nails and pads reach this far above and below the tool axis
   double max_width = 0.1;         ///< m, widest opening
 };
 
 /// Tuning of the grasp; the defaults are the benchmark's.
 struct GraspParameters {
   GripperGeometry gripper;
+  double level_gain = 3.0;        ///< 1/s: once vision is done the tool turns level about the long nail's tip
+  double level_tolerance = 0.03;  ///< rad: the nails count as level within this
+  double level_rate = 0.6;        ///< rad/s at most, so the turn's inertia does not read as contact
+  int contact_cycles = 5;         ///< the push must last this many cycles to count as contact
+  double free_speed = 0.10;       ///< m/s, toward the books while they are known to be far
+  double slow_down_distance = 0.03;  ///< m: nearer than this to the expected contact, the force law's speed
+  double regrasp_force = 2.0;     ///< N: the pads met something, the regrasp stops advancing
+  double pad_clearance = 0.003;  ///< m, the pads stop this short of the neighbours' spines
   ForceLawParameters approach{0.8, 0.04, 0.03};  ///< f* 0.8 N: under the sliding friction of the lightest books
   double contact_force = 0.35;   ///< N, push that counts as first contact
   double blocked_force = 0.45;   ///< N, push above which a nail is on a spine
   double free_force = 0.2;       ///< N, push below which nothing is ahead
-  double slide_speed = 0.012;    ///< m/s, sideways search of the left gap
+  double slide_speed = 0.015;    ///< m/s, sideways search of the left gap
   double max_slide = 0.02;       ///< m, no left gap within this: the grasp fails
   double left_nail_depth = 0.02; ///< m past first contact: the left nail is in
   double both_nails_depth = 0.04;///< m past first contact: both nails are in
-  double open_speed = 0.012;     ///< m/s, opening while the right nail is blocked
+  double open_speed = 0.025;     ///< m/s, opening while the right nail is blocked
   double lateral_force_gain = 0.004;  ///< m/s per N of lateral force (its minimisation)
-  double insert_speed = 0.02;    ///< m/s, the force law's speed limit once a nail is in
+  double insert_speed = 0.04;    ///< m/s, the force law's speed limit once a nail is in
   double grip_force = 35.0;      ///< N
   double close_speed = 0.04;     ///< m/s
   double empty_width = 0.003;    ///< m: closed narrower than this, nothing is held
   double first_pull = 0.05;      ///< m, the extraction before the regrasp
   double release_clearance = 0.008;  ///< m, opening added for the regrasp
-  double pull_speed = 0.06;      ///< m/s
+  double pull_speed = 0.10;      ///< m/s
   double lift = 0.005;           ///< m, raised before pulling out
-  double pull_out = 0.30;        ///< m, deeper than any shelf
+  double pull_out = 0.25;        ///< m: with the first pull, more than the deepest book (0.26 m)
   double hold_time = 0.5;        ///< s
   double retreat_distance = 0.08;///< m
   double settle_speed = 0.002;   ///< m/s: the jaws count as stopped below this
@@ -92,13 +101,23 @@ struct GraspInputs {
   std::optional<Twist> vision;
   /// The visual servo has converged (its error stayed small).
   bool vision_converged = false;
+  /// After the label left the view: the lateral speed per forward speed the servo last
+  /// needed (the approach direction's error), kept as a feed-forward.
+  std::optional<double> drift_per_forward;
+  /// Tool axis below the task's z (rad, about the task's x).
+  double pitch = 0.0;
+  /// Expected distance from the long nail's leading point to the spines (m, from the books'
+  /// plane), when known.
+  std::optional<double> distance_to_books;
 };
 
 /// What to do this cycle.
 struct GraspOutput {
   Twist twist = Twist::Zero();  ///< tcp, task frame
-  /// Directions the grasp leaves alone: the caller holds them at their start values.
-  Eigen::Matrix<double, 6, 1> free = Eigen::Matrix<double, 6, 1>::Zero();
+  /// 1 on the force-controlled directions: the caller follows the twist there as it is. On
+  /// the others it tracks the pose the twist integrates to (so a direction the grasp leaves
+  /// at zero is held where it is).
+  Eigen::Matrix<double, 6, 1> compliant = Eigen::Matrix<double, 6, 1>::Zero();
   std::optional<hal::GripperCommand> gripper;  ///< a new gripper command, when one is due
   bool wants_vision = false;    ///< the visual servo is still in the loop
 };
@@ -137,6 +156,11 @@ class BookGrasp {
   /// Width held after the first close (m).
   double held_width() const { return held_width_; }
   const GraspParameters& parameters() const { return p_; }
+  /// How far ahead of the tcp, along the task's z, the nails' and the pads' foremost points are.
+  double nail_lead() const;
+  double pad_lead() const;
+  /// The tool's turn toward level about the long nail's tip (zero once level), added to `twist`.
+  void level(const GraspInputs& in, Twist& twist) const;
 
  private:
   void enter(GraspPhase phase, double time, std::string note = {});
@@ -169,6 +193,8 @@ class BookGrasp {
   double grasp_z_ = 0.0;
   bool lifted_ = false;
   bool refused_ = false;
+  double contact_pitch_ = 0.0;
+  int touching_cycles_ = 0;
 };
 
 }  // namespace librarian::controllers

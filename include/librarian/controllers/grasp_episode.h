@@ -70,6 +70,7 @@ struct GraspSample {
   std::optional<double> feature;
   std::optional<double> desired_feature;
   std::optional<double> lateral_error;
+  std::optional<double> feature_depth;  ///< Z of the feature's point (m), from the books' plane
   double velocity_scale = 1.0;  ///< how much the joint velocities had to be scaled
 };
 

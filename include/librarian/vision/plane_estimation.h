@@ -29,6 +29,9 @@ struct PlaneParameters {
   int ransac_iterations = 300;
   int min_inliers = 12;
   std::uint64_t seed = 1;          ///< RANSAC's random samples
+  /// Only features inside this part of the left image (empty: all of it). The row of labels
+  /// lies on the spines' plane better than the shelf board and the books' tops do.
+  cv::Rect region;
 };
 
 /// A plane n . p + c = 0 in the left camera's optical frame (x right, y down, z forward),
