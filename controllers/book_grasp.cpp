@@ -177,11 +177,13 @@ GraspOutput BookGrasp::reach(const GraspInputs& in) {
   // far from the books (by their plane) the force law may go faster, it has nothing to feel
   Twist force_twist = Twist::Zero();
   force_twist[axis::vz] = force_law(push(in), p_.approach);
-  const bool far = in.distance_to_books && *in.distance_to_books > p_.slow_down_distance && push(in) < p_.contact_force;
-  if (far) {
+  const bool far = in.distance_to_books && *in.distance_to_books > p_.slow_down_distance;
+  if (far && push(in) < p_.blocked_force * 4.0) {
     // a guarded move: nothing to feel yet, so go faster, slowing to the force law's speed
+    // while the servo has not converged the approach leaves it time to
+    const double fastest = in.vision_converged ? p_.free_speed : p_.servo_speed;
     force_twist[axis::vz] = std::clamp(4.0 * (*in.distance_to_books - p_.slow_down_distance) + p_.approach.max_speed,
-                                       p_.approach.max_speed, p_.free_speed);
+                                       p_.approach.max_speed, fastest);
   }
   Twist vision_twist = servoing ? *in.vision : Twist::Zero();
   if (!servoing && in.drift_per_forward) vision_twist[axis::vx] = *in.drift_per_forward * force_twist[axis::vz];
@@ -190,7 +192,8 @@ GraspOutput BookGrasp::reach(const GraspInputs& in) {
   const bool levelling = !servoing && in.vision_converged;
   if (levelling) level(in, out.twist);
   out.compliant = compliant({axis::vz});
-  touching_cycles_ = push(in) >= p_.contact_force ? touching_cycles_ + 1 : 0;
+  // far from the books (by their plane) a push is the tool's own inertia, not contact
+  touching_cycles_ = push(in) >= p_.contact_force && !far ? touching_cycles_ + 1 : 0;
   const bool touching = touching_cycles_ >= p_.contact_cycles;
   if (touching && !contact_time_) {
     contact_time_ = in.time;

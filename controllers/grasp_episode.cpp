@@ -3,7 +3,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "librarian/common/error.h"
 #include "librarian/kinematics/librarian_arm.h"
@@ -142,8 +141,13 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
   const hal::Duration period(options.control_period);
   const double start = robot.clock->now().count();
   const Eigen::Isometry3d task_T_base = setup.base_T_task.inverse();
-  const Eigen::VectorXd posture = robot.arm->joint_state().position;
-  const Eigen::Isometry3d base_T_camera_start = arm.forward(posture, tcp) * calibration.ee_T_left;
+  const Eigen::VectorXd start_posture = robot.arm->joint_state().position;
+  if (options.posture.size() != 0 && options.posture.size() != start_posture.size()) {
+    throw InputError("grasp options: the posture has " + std::to_string(options.posture.size()) + " joints, the arm " +
+                     std::to_string(start_posture.size()));
+  }
+  const Eigen::VectorXd posture = options.posture.size() != 0 ? options.posture : start_posture;
+  const Eigen::Isometry3d base_T_camera_start = arm.forward(start_posture, tcp) * calibration.ee_T_left;
 
   // the approach opening, then the tare, at rest and out of contact
   std::string failed;
@@ -170,8 +174,8 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
 
   ServoState servo;
   servo.target = setup.target;
-  Eigen::Matrix3d reference_orientation = (task_T_base * arm.forward(posture, tcp)).linear();
-  Eigen::Vector3d reference_position = (task_T_base * arm.forward(posture, tcp)).translation();
+  Eigen::Matrix3d reference_orientation = (task_T_base * arm.forward(start_posture, tcp)).linear();
+  Eigen::Vector3d reference_position = (task_T_base * arm.forward(start_posture, tcp)).translation();
   std::vector<Eigen::Vector3d> sensor_positions;
   std::vector<hal::Wrench> payload_samples;
   std::vector<Eigen::Matrix3d> payload_orientations;
@@ -243,7 +247,6 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
           // near the books the label leaves the view: expected once the servo has converged
           if (++servo.frames_lost >= options.lost_frames) {
             servo.lost = true;
-            fprintf(stderr, "DEBUG lost at %f drift %f\n", t, servo.drift_per_forward);
             if (!servo.converged) grasp.abort("the target's label was lost before the visual servo converged", t);
           }
         } else {

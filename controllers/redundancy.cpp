@@ -27,8 +27,17 @@ JointVelocities resolve_twist(const kinematics::Jacobian& jacobian, const Twist&
     throw InputError("resolve_twist: the Jacobian has " + std::to_string(n) +
                      " columns but q, the posture or the limits have another size");
   }
-  const Eigen::Matrix<double, 6, 6> jjt =
-      jacobian * jacobian.transpose() + parameters.damping * parameters.damping * Eigen::Matrix<double, 6, 6>::Identity();
+  // damping grows near a singularity (Chiaverini's adaptive damping on the smallest singular
+  // value), so a wrist passing through W1 = 0 slows the motion a little instead of asking
+  // the joints for speeds the loop would have to scale everything down for
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(jacobian);
+  const double smallest = svd.singularValues()(svd.singularValues().size() - 1);
+  double damping = parameters.damping;
+  if (smallest < parameters.singular_threshold) {
+    const double closeness = 1.0 - (smallest / parameters.singular_threshold) * (smallest / parameters.singular_threshold);
+    damping = std::sqrt(damping * damping + closeness * parameters.singular_damping * parameters.singular_damping);
+  }
+  const Eigen::Matrix<double, 6, 6> jjt = jacobian * jacobian.transpose() + damping * damping * Eigen::Matrix<double, 6, 6>::Identity();
   const Eigen::MatrixXd pseudo_inverse = jacobian.transpose() * jjt.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
   Eigen::VectorXd secondary = parameters.posture_gain * (posture - q);
   for (Eigen::Index i = 0; i < n; ++i) secondary[i] += limit_repulsion(q[i], limits[static_cast<std::size_t>(i)], parameters);

@@ -1,6 +1,7 @@
 #include "librarian/app/grasp_evaluation.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include <Eigen/Dense>
@@ -38,6 +39,12 @@ constexpr double kReach = 0.72;  // m, arm mount to tcp, horizontally, at the ap
 // book then comes out to about 0.68 m, where a level tool still leaves E1 inside its 137 degrees
 constexpr double kMountForward = 0.12; // m, the arm's mount ahead of the base's centre
 constexpr double kCalibrationWidth = 0.01;
+
+Eigen::VectorXd kGraspPosture() {
+  Eigen::VectorXd q(7);
+  q << 0.0, 0.3, 0.0, 1.9, 0.0, -0.9, 0.0;
+  return q;
+}
 
 scene::SceneDescription load_scene(const std::optional<std::filesystem::path>& file) {
   return file ? scene::load_scene_file(*file) : scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene");
@@ -119,13 +126,19 @@ Episode start_episode(const scene::SceneDescription& scene, std::uint64_t seed, 
   const Eigen::Vector3d base = base_pose_for(controllers::approach_pose(axes(e.frame), e.frame.edge, width), e.frame);
   const kinematics::ArmModel& arm = e.session->arm_model();
   const Eigen::VectorXd start = Eigen::Map<const Eigen::VectorXd>(scene.robot.arm.data(), 7);
+  // the arm in its vertical plane, elbow up (S2 cannot reach an elbow-down posture): the
+  // wrist then bends up (W1 < 0) and levelling the pitched tool bends it further, away from
+  // W1 = 0, where E2 and W2 align
   kinematics::IkOptions ik_options;
-  ik_options.posture = start;
-  const kinematics::IkResult ik = kinematics::solve_ik(arm, world_T_base(base).inverse() * goal(e), frame, start, ik_options);
+  ik_options.posture = kGraspPosture();
+  ik_options.posture_gain = 0.5;
+  const kinematics::IkResult ik =
+      kinematics::solve_ik(arm, world_T_base(base).inverse() * goal(e), frame, kGraspPosture(), ik_options);
   if (!ik.converged) {
     throw InputError(fmt::format("book '{}': the start pose in front of it is out of the arm's reach ({:.1f} mm off)",
                                  e.book->call_number, ik.position_error * 1000.0));
   }
+  spdlog::debug("set-up posture: {}", fmt::join(std::vector<double>(ik.q.data(), ik.q.data() + ik.q.size()), " "));
   e.session->world().set_start(base, ik.q, width);
   e.robot = std::make_unique<RobotSession>(sim::make_sim_robot(e.session));
   e.robot->robot.start();
@@ -428,13 +441,19 @@ GraspReport run_grasp(const GraspRunOptions& options) {
                   plane.inliers, z_world.x(), z_world.y(), z_world.z(), e.frame.z.x(), e.frame.z.y(), e.frame.z.z(),
                   std::acos(std::clamp(z_world.dot(e.frame.z), -1.0, 1.0)) * 180.0 / M_PI);
   }
-  const Eigen::Isometry3d base_T_approach = controllers::approach_pose(task_axes.linear(), edge_base, width);
+  // the arm's positioning error, which the servo corrects: the approach starts off sideways
+  const Eigen::Isometry3d base_T_approach =
+      Eigen::Translation3d(offset * task_axes.linear().col(0)) * controllers::approach_pose(task_axes.linear(), edge_base, width);
+  kinematics::IkOptions approach_ik;
+  approach_ik.posture = kGraspPosture();
+  approach_ik.posture_gain = 0.5;
   const kinematics::IkResult ik =
-      kinematics::solve_ik(arm, base_T_approach, kinematics::frames::kTcp, robot.arm->joint_state().position);
+      kinematics::solve_ik(arm, base_T_approach, kinematics::frames::kTcp, kGraspPosture(), approach_ik);
   if (!ik.converged) {
     report.reason = "the approach's start is out of reach";
     return report;
   }
+  spdlog::debug("approach posture: {}", fmt::join(std::vector<double>(ik.q.data(), ik.q.data() + ik.q.size()), " "));
   const controllers::LoopResult move = controllers::move_arm_to(robot, ik.q);
   if (!move.ok()) {
     report.reason = std::string("the move to the approach failed: ") + controllers::to_string(move.outcome) + " " + move.detail;
@@ -482,6 +501,7 @@ GraspReport run_grasp(const GraspRunOptions& options) {
 
   controllers::GraspOptions grasp_options;
   grasp_options.wrench.tool = controllers::librarian_tool_load();
+  grasp_options.posture = kGraspPosture();
   grasp_options.frames_throughout = options.video.has_value();
   std::unique_ptr<VideoFile> video;
   if (options.video) video = std::make_unique<VideoFile>(*options.video, 1.0 / grasp_options.camera_period, first_view.size());
@@ -511,7 +531,7 @@ GraspReport run_grasp(const GraspRunOptions& options) {
       const double label_left = book.label_centre_in_book[0] - 0.5 * book.label_size[0];
       report.lateral_error_at_contact_mm = (face.x() - label_left - controllers::ApproachGeometry{}.nail_inside_label) * 1000.0;
     }
-    if (spdlog::should_log(spdlog::level::debug) && (s.phase != last_phase || cycle % 125 == 0)) {
+    if (spdlog::should_log(spdlog::level::debug) && (s.phase != last_phase || cycle % 25 == 0)) {
       // where the nails really are against the book's sides and spine
       const Eigen::Vector3d centre = world.body_pose(target_body).translation();
       const Eigen::Vector3d left_face = true_left_nail_face(world);
@@ -521,11 +541,11 @@ GraspReport run_grasp(const GraspRunOptions& options) {
       const double book_left = (centre - e.frame.edge).dot(e.frame.x) - 0.5 * book.size[0];
       const double spine = (centre - e.frame.edge).dot(e.frame.z) - 0.5 * book.size[1];
       spdlog::debug("t {:.2f} {}: left nail face {:+.1f} mm from the book's left side, right nail centre {:+.1f} mm from its right "
-                    "side; tcp {:+.1f} mm past the spine (spine moved {:+.1f} mm); push {:.2f} N lateral {:.2f} N width {:.1f} mm; task x {:.1f} mm",
+                    "side; tcp {:+.1f} mm past the spine (spine moved {:+.1f} mm); push {:.2f} N lateral {:.2f} N width {:.1f} mm; task x {:.1f} mm scale {:.2f}",
                     s.time, controllers::to_string(s.phase), ((left_face - e.frame.edge).dot(e.frame.x) - book_left) * 1000.0,
                     ((right_centre - e.frame.edge).dot(e.frame.x) - book_left - book.size[0]) * 1000.0,
                     ((world.site_pose(tcp_site).translation() - e.frame.edge).dot(e.frame.z) - spine) * 1000.0, spine * 1000.0,
-                    -s.force.z(), s.force.x(), s.gripper_width * 1000.0, s.position.x() * 1000.0);
+                    -s.force.z(), s.force.x(), s.gripper_width * 1000.0, s.position.x() * 1000.0, s.velocity_scale);
     }
     if (s.phase != last_phase) {
       trace.phases.emplace_back(s.time, controllers::to_string(s.phase));

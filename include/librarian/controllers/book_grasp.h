@@ -54,6 +54,7 @@ struct GraspParameters {
   double level_rate = 0.6;        ///< rad/s at most, so the turn's inertia does not read as contact
   int contact_cycles = 5;         ///< the push must last this many cycles to count as contact
   double free_speed = 0.10;       ///< m/s, toward the books while they are known to be far
+  double servo_speed = 0.05;      ///< m/s, the same while the visual servo has not converged
   double slow_down_distance = 0.03;  ///< m: nearer than this to the expected contact, the force law's speed
   double regrasp_force = 2.0;     ///< N: the pads met something, the regrasp stops advancing
   double pad_clearance = 0.003;  ///< m, the pads stop this short of the neighbours' spines

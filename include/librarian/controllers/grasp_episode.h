@@ -54,6 +54,8 @@ struct GraspOptions {
   double joint_limit_margin = 0.01;///< rad: closer to a limit aborts
   double tare_time = 0.1;          ///< s of samples averaged by the tare
   double max_duration = 60.0;      ///< s for the whole grasp
+  /// The null space's preferred posture (rad); empty: the posture the grasp starts in.
+  Eigen::VectorXd posture;
   /// Grab frames for the observer all along (video), not only while the servo runs.
   bool frames_throughout = false;
 };

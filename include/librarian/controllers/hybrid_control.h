@@ -33,7 +33,7 @@ Twist hybrid_twist(const SelectionMatrix& selection, const Twist& vision, const 
 
 /// Tuning of the visual servo (eq. 16).
 struct VisualServoParameters {
-  double gain = 2.5;        ///< lambda, 1/s: the error decays as exp(-lambda t)
+  double gain = 4.0;        ///< lambda, 1/s: the error decays as exp(-lambda t)
   double max_speed = 0.04;  ///< m/s, the lateral speed is clipped here
 };
 
