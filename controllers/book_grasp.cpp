@@ -57,6 +57,15 @@ BookGrasp::BookGrasp(GraspParameters parameters) : p_(parameters) {
   events_.push_back({0.0, GraspPhase::reach, "reach the book"});
 }
 
+double BookGrasp::toward_books(const GraspInputs& in, double speed) const {
+  // nothing felt: move at the phase's speed; in contact: the force law, gently, since a
+  // stiff spine and a high gain make the push oscillate
+  if (push(in) < p_.free_force) return speed;
+  ForceLawParameters law = p_.approach;
+  law.max_speed = speed;
+  return force_law(push(in), law);
+}
+
 double BookGrasp::nail_lead() const {
   const double a = std::abs(contact_pitch_);
   return p_.gripper.left_nail_lead * std::cos(a) + p_.gripper.nail_half_height * std::sin(a);
@@ -146,11 +155,16 @@ GraspOutput BookGrasp::step(const GraspInputs& in) {
     case GraspPhase::extract: out = move_to_depth(in, grasp_z_ - p_.first_pull, p_.pull_speed, GraspPhase::release); break;
     case GraspPhase::release: out = release(in); break;
     case GraspPhase::regrasp: {
-      // the pads as deep as they go without touching the neighbours' spines
+      // opened wider than the gaps, the long nail must stay out of the row: forward until its
+      // tip is just short of the neighbours' spines; the pads then reach the part of the book
+      // that sticks out
       const double spine = *contact_z_ + nail_lead();
-      out = move_to_depth(in, spine - p_.pad_clearance - pad_lead(), p_.insert_speed, GraspPhase::grip);
+      out = move_to_depth(in, spine - p_.pad_clearance - nail_lead(), p_.insert_speed, GraspPhase::grip);
       // the book came out less than pulled, or stands proud: the pads stop where they touch
-      if (phase_ == GraspPhase::regrasp && push(in) > p_.regrasp_force) {
+      // (the release's own jolt is not contact: the push must last, after some travel)
+      touching_cycles_ = push(in) > p_.regrasp_force ? touching_cycles_ + 1 : 0;
+      const bool travelled = in.position.z() - phase_entry_position_.z() > 0.005;
+      if (phase_ == GraspPhase::regrasp && travelled && touching_cycles_ >= 2 * p_.contact_cycles) {
         out.twist[axis::vz] = 0.0;
         enter(GraspPhase::grip, in.time, "pads stopped by contact");
       }
@@ -176,7 +190,7 @@ GraspOutput BookGrasp::reach(const GraspInputs& in) {
   // the TFF split (Figure 10): vision along the books (and their tilt), force toward them;
   // far from the books (by their plane) the force law may go faster, it has nothing to feel
   Twist force_twist = Twist::Zero();
-  force_twist[axis::vz] = force_law(push(in), p_.approach);
+  force_twist[axis::vz] = toward_books(in, p_.approach.max_speed);
   const bool far = in.distance_to_books && *in.distance_to_books > p_.slow_down_distance;
   if (far && push(in) < p_.blocked_force * 4.0) {
     // a guarded move: nothing to feel yet, so go faster, slowing to the force law's speed
@@ -213,9 +227,7 @@ GraspOutput BookGrasp::reach(const GraspInputs& in) {
 GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
   phase_fresh_ = false;
   GraspOutput out;
-  ForceLawParameters law = p_.approach;
-  law.max_speed = p_.insert_speed;
-  out.twist[axis::vz] = force_law(push(in), law);
+  out.twist[axis::vz] = toward_books(in, p_.insert_speed);
   // blocked by the spine: follow it to the left
   if (push(in) > p_.blocked_force) out.twist[axis::vx] = -p_.slide_speed;
   out.compliant = compliant({axis::vz});
@@ -230,9 +242,7 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
 GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
   GraspOutput out;
   phase_fresh_ = false;
-  ForceLawParameters law = p_.approach;
-  law.max_speed = p_.insert_speed;
-  out.twist[axis::vz] = force_law(push(in), law);
+  out.twist[axis::vz] = toward_books(in, p_.insert_speed);
   // the lateral force is minimised; while opening, the tool also follows half the opening
   // so that the inserted left nail stays where it is
   out.twist[axis::vx] = p_.lateral_force_gain * in.force.x();

@@ -6,3 +6,5 @@ robot:
 library: ../libraries/one_bookcase.yaml
 books: {density: 1200, friction: [0.2, 0.35], tilt_probability: 0.1}
 physics: {dynamic_radius: 0.5}
+lights:
+  - {position: [0.3, 0.0, 2.6], direction: [0.4, 0.0, -1.0], diffuse: 0.6, ambient: 0.3}

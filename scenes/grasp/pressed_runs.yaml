@@ -6,3 +6,5 @@ robot:
 library: ../libraries/one_bookcase.yaml
 books: {pressed_run_probability: 0.2, pressed_run_length: 10}
 physics: {dynamic_radius: 0.5}
+lights:
+  - {position: [0.3, 0.0, 2.6], direction: [0.4, 0.0, -1.0], diffuse: 0.6, ambient: 0.3}

@@ -581,7 +581,11 @@ GraspReport run_grasp(const GraspRunOptions& options) {
   const Eigen::Isometry3d world_T_book = world.body_pose(target_body);
   const Eigen::Isometry3d world_T_tcp = world.site_pose(tcp_site);
   if (tcp_T_book_gripped) {
-    report.slip_mm = ((world_T_tcp.inverse() * world_T_book).translation() - tcp_T_book_gripped->translation()).norm() * 1000.0;
+    // the book's point that was at the tcp when the pads closed: where is it now, in the tcp's frame
+    const Eigen::Vector3d grip_point = tcp_T_book_gripped->inverse().translation();
+    report.slip_mm = ((world_T_tcp.inverse() * world_T_book) * grip_point).norm() * 1000.0;
+    const Eigen::AngleAxisd turn((world_T_tcp.inverse() * world_T_book).linear() * tcp_T_book_gripped->linear().transpose());
+    report.slip_deg = turn.angle() * 180.0 / M_PI;
   }
   const BookFrame f = book_frame(book);
   const double rear = (world_T_book.translation() - f.edge).dot(f.z) + 0.5 * book.size[1];
@@ -612,6 +616,7 @@ nlohmann::json to_json(const GraspReport& r) {
   j["payload_kg"] = r.payload_kg;
   j["peak_force_n"] = r.peak_force_n;
   j["slip_mm"] = r.slip_mm;
+  j["slip_deg"] = r.slip_deg;
   j["neighbour_displacement_mm"] = r.neighbour_displacement_mm;
   j["lateral_error_at_contact_mm"] = r.lateral_error_at_contact_mm ? nlohmann::json(*r.lateral_error_at_contact_mm) : nlohmann::json();
   j["servo_time_constant_s"] = r.servo_time_constant_s ? nlohmann::json(*r.servo_time_constant_s) : nlohmann::json();

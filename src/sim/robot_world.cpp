@@ -119,6 +119,11 @@ void RobotWorld::integrate_references(double dt) {
   }
   const double step = finger_speed_ * dt;
   finger_reference_ += std::clamp(finger_target_ - finger_reference_, -step, step);
+  // no wind-up: blocked jaws keep their reference a little ahead of them, so a new command
+  // (open after squeezing) takes effect at once, as on a real gripper
+  const double finger = 0.5 * (d->qpos[fingers_[0].qpos] + d->qpos[fingers_[1].qpos]);
+  constexpr double kFingerLead = 0.003;
+  finger_reference_ = std::clamp(finger_reference_, finger - kFingerLead, finger + kFingerLead);
 }
 
 void RobotWorld::apply_servos() {

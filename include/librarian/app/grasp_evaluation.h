@@ -60,7 +60,8 @@ struct GraspReport {
   double book_mass_kg = 0.0;
   double payload_kg = 0.0;       ///< the wrist sensor's estimate of the held book
   double peak_force_n = 0.0;
-  double slip_mm = 0.0;          ///< of the book in the gripper, from the pads' grip to the end
+  double slip_mm = 0.0;          ///< of the book's point under the tcp, from the pads' grip to the end
+  double slip_deg = 0.0;         ///< the book's turn in the gripper over the same time
   double neighbour_displacement_mm = 0.0;  ///< largest displacement of any other book
   std::optional<double> lateral_error_at_contact_mm;  ///< true nail position against the desired one
   std::optional<double> servo_time_constant_s;        ///< fitted to the feature error's decay

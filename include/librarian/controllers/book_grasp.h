@@ -57,8 +57,10 @@ struct GraspParameters {
   double servo_speed = 0.05;      ///< m/s, the same while the visual servo has not converged
   double slow_down_distance = 0.03;  ///< m: nearer than this to the expected contact, the force law's speed
   double regrasp_force = 2.0;     ///< N: the pads met something, the regrasp stops advancing
-  double pad_clearance = 0.003;  ///< m, the pads stop this short of the neighbours' spines
-  ForceLawParameters approach{0.8, 0.04, 0.03};  ///< f* 0.8 N: under the sliding friction of the lightest books
+  double pad_clearance = 0.003;  ///< m, the regrasp stops the long nail this short of the neighbours' spines
+  /// f* 0.8 N, under the sliding friction of the lightest books; 5 mm/s per N, slow enough
+  /// for a stiff spine; 2 cm/s until contact.
+  ForceLawParameters approach{0.8, 0.005, 0.02};
   double contact_force = 0.35;   ///< N, push that counts as first contact
   double blocked_force = 0.45;   ///< N, push above which a nail is on a spine
   double free_force = 0.2;       ///< N, push below which nothing is ahead
@@ -68,11 +70,13 @@ struct GraspParameters {
   double both_nails_depth = 0.04;///< m past first contact: both nails are in
   double open_speed = 0.025;     ///< m/s, opening while the right nail is blocked
   double lateral_force_gain = 0.004;  ///< m/s per N of lateral force (its minimisation)
-  double insert_speed = 0.04;    ///< m/s, the force law's speed limit once a nail is in
+  double insert_speed = 0.03;    ///< m/s, the force law's speed limit once a nail is in
   double grip_force = 35.0;      ///< N
   double close_speed = 0.04;     ///< m/s
   double empty_width = 0.003;    ///< m: closed narrower than this, nothing is held
-  double first_pull = 0.05;      ///< m, the extraction before the regrasp
+  /// m, the extraction before the regrasp: the long nail (55 mm) stays out of the row while
+  /// the pads take hold of the 30 mm or so beyond it
+  double first_pull = 0.09;
   double release_clearance = 0.008;  ///< m, opening added for the regrasp
   double pull_speed = 0.10;      ///< m/s
   double lift = 0.005;           ///< m, raised before pulling out
@@ -168,6 +172,7 @@ class BookGrasp {
   void fail(const std::string& reason, double time);
   bool jaws_settled(const GraspInputs& in);
   double push(const GraspInputs& in) const { return -in.force.z(); }
+  double toward_books(const GraspInputs& in, double speed) const;
   GraspOutput reach(const GraspInputs& in);
   GraspOutput left_nail(const GraspInputs& in);
   GraspOutput right_nail(const GraspInputs& in);

@@ -1,0 +1,214 @@
+#include "librarian/controllers/book_grasp.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "librarian/common/error.h"
+
+namespace librarian::controllers {
+namespace {
+
+// A shelf seen along the task frame, for the state machine alone: the target spans
+// [left, right] in x, with gaps of `gap` on each side and neighbours beyond; spines at
+// z = spine. The nails are springs against whatever they press on; the jaws move at the
+// commanded speed and stop on the book.
+struct FakeShelf {
+  double left = 0.0, right = 0.02, gap = 0.003, spine = 0.05;
+  double stiffness = 3000.0;   // N/m, books and nails
+  bool book_comes_out = true;  // false: the book is stuck, the nails slip
+  double book_weight = 3.0;    // N, hanging on the tool once lifted
+  GripperGeometry g;
+
+  Eigen::Vector3d tool{0.0, 0.0, 0.0};
+  double width = 0.01;
+  double width_target = 0.01, width_speed = 0.05;
+  double book_z = 0.0;  // how far the book has come out (m, negative z)
+  bool held = false;
+
+  double left_nail_left() const { return tool.x() - 0.5 * width - g.nail_thickness; }
+  double left_nail_right() const { return tool.x() - 0.5 * width; }
+  double right_nail_left() const { return tool.x() + 0.5 * width; }
+  double right_nail_right() const { return tool.x() + 0.5 * width + g.nail_thickness; }
+  bool in_left_gap() const { return left_nail_left() >= left - gap - 1e-9 && left_nail_right() <= left + 1e-9; }
+  bool in_right_gap() const { return right_nail_left() >= right - 1e-9 && right_nail_right() <= right + gap + 1e-9; }
+
+  GraspInputs inputs(double t) const {
+    GraspInputs in;
+    in.time = t;
+    in.position = tool;
+    in.gripper_width = width;
+    in.gripper_speed = std::abs(width - width_target) > 1e-6 && !(held && width <= right - left + 1e-9) ? width_speed : 0.0;
+    double push = 0.0;
+    const double front = spine - book_z;
+    if (!held) {
+      const double left_tip = tool.z() + g.left_nail_lead - spine;
+      const double right_tip = tool.z() - spine;
+      if (left_tip > 0.0 && !in_left_gap()) push += stiffness * left_tip;
+      if (right_tip > 0.0 && !in_right_gap()) push += stiffness * right_tip;
+      // a nail in its gap that the opening presses on a neighbour
+      if (left_tip > 0.005 && left_nail_left() < left - gap) in.force.x() += stiffness * (left - gap - left_nail_left());
+    } else if (tool.y() < -0.004) {
+      in.force.y() = book_weight;
+    }
+    (void)front;
+    in.force.z() = -push;
+    return in;
+  }
+
+  void apply(const GraspOutput& out, double dt) {
+    tool += out.twist.head<3>() * dt;
+    if (out.gripper) {
+      width_target = out.gripper->width;
+      width_speed = out.gripper->speed;
+    }
+    const double step = width_speed * dt;
+    const double book = right - left;
+    double next = width + std::clamp(width_target - width, -step, step);
+    // closing on the book: the nails stop at its sides
+    if (width >= book - 1e-9 && next < book && tool.z() + g.left_nail_lead > spine - book_z) {
+      next = book;
+      held = true;
+    }
+    if (next > book + 1e-4) held = false;
+    width = next;
+    if (held && book_comes_out && out.twist[axis::vz] < 0.0) book_z -= out.twist[axis::vz] * dt;
+  }
+};
+
+// runs the machine on the shelf until it ends or `limit` seconds pass
+GraspPhase run(BookGrasp& grasp, FakeShelf& shelf, bool converged = true, double limit = 60.0) {
+  const double dt = 0.002;
+  for (double t = 0.0; t < limit && !grasp.finished(); t += dt) {
+    GraspInputs in = shelf.inputs(t);
+    in.vision_converged = converged;
+    shelf.apply(grasp.step(in), dt);
+  }
+  return grasp.phase();
+}
+
+bool visited(const BookGrasp& grasp, GraspPhase phase) {
+  return std::any_of(grasp.events().begin(), grasp.events().end(), [&](const GraspEvent& e) { return e.phase == phase; });
+}
+
+TEST(BookGraspTest, InsertsBothNailsExtractsRegraspsAndHolds) {
+  FakeShelf shelf;
+  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};  // left nail 3.5 mm right of the book's left side
+  shelf.width = shelf.width_target = 0.01;
+  BookGrasp grasp;
+  EXPECT_EQ(run(grasp, shelf), GraspPhase::done) << grasp.failure();
+  for (GraspPhase p : {GraspPhase::left_nail, GraspPhase::right_nail, GraspPhase::close, GraspPhase::extract,
+                       GraspPhase::release, GraspPhase::regrasp, GraspPhase::grip, GraspPhase::pull_out, GraspPhase::hold}) {
+    EXPECT_TRUE(visited(grasp, p)) << to_string(p);
+  }
+  ASSERT_TRUE(grasp.contact_depth());
+  EXPECT_NEAR(*grasp.contact_depth() + shelf.g.left_nail_lead, shelf.spine, 0.001);
+  EXPECT_NEAR(grasp.held_width(), shelf.right - shelf.left, 1e-6);
+  EXPECT_TRUE(grasp.succeeded());
+  EXPECT_FALSE(grasp.refused());
+}
+
+TEST(BookGraspTest, TheLeftNailFollowsTheSpineIntoTheGap) {
+  FakeShelf shelf;
+  shelf.tool = {0.006 + 0.005 + 0.0015, 0.0, -0.03};
+  GraspParameters p;
+  BookGrasp grasp(p);
+  const double dt = 0.002;
+  double x_when_in = 0.0;
+  for (double t = 0.0; t < 20.0 && grasp.phase() != GraspPhase::right_nail; t += dt) {
+    GraspInputs in = shelf.inputs(t);
+    in.vision_converged = true;
+    shelf.apply(grasp.step(in), dt);
+    x_when_in = shelf.left_nail_left();
+  }
+  ASSERT_EQ(grasp.phase(), GraspPhase::right_nail);
+  // in the gap, 2 cm past first contact
+  EXPECT_TRUE(shelf.in_left_gap());
+  EXPECT_LT(x_when_in, shelf.left);
+  EXPECT_NEAR(shelf.tool.z(), *grasp.contact_depth() + p.left_nail_depth, 0.002);
+}
+
+TEST(BookGraspTest, TheRightNailOpensTheGripperUntilItFindsItsGap) {
+  FakeShelf shelf;
+  shelf.right = 0.035;  // a 3.5 cm book, the jaws at 1 cm
+  shelf.tool = {0.003 + 0.005 + 0.0015, 0.0, -0.05};
+  BookGrasp grasp;
+  const double dt = 0.002;
+  for (double t = 0.0; t < 30.0 && grasp.phase() != GraspPhase::close && !grasp.finished(); t += dt) {
+    GraspInputs in = shelf.inputs(t);
+    in.vision_converged = true;
+    shelf.apply(grasp.step(in), dt);
+  }
+  ASSERT_EQ(grasp.phase(), GraspPhase::close) << grasp.failure();
+  EXPECT_TRUE(shelf.in_left_gap());
+  EXPECT_TRUE(shelf.in_right_gap());
+  EXPECT_GT(shelf.width, 0.035);
+  EXPECT_NEAR(shelf.tool.z(), *grasp.contact_depth() + GraspParameters{}.both_nails_depth, 0.002);
+}
+
+TEST(BookGraspTest, WaitsForTheVisualServoBeforeInserting) {
+  FakeShelf shelf;
+  shelf.tool = {0.01, 0.0, -0.05};
+  BookGrasp grasp;
+  run(grasp, shelf, false, 3.0);
+  EXPECT_EQ(grasp.phase(), GraspPhase::reach);
+  ASSERT_TRUE(grasp.contact_time());
+  // held at the desired push, not pressing on
+  EXPECT_NEAR(-shelf.inputs(3.0).force.z(), GraspParameters{}.approach.desired_force, 0.05);
+}
+
+TEST(BookGraspTest, FailsAndRetreatsWhenThereIsNoGap) {
+  FakeShelf shelf;
+  shelf.gap = 0.0005;  // thinner than the nail
+  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
+  BookGrasp grasp;
+  EXPECT_EQ(run(grasp, shelf), GraspPhase::failed);
+  EXPECT_NE(grasp.failure().find("no gap"), std::string::npos) << grasp.failure();
+  EXPECT_TRUE(visited(grasp, GraspPhase::retreat));
+  EXPECT_LT(shelf.tool.z(), *grasp.contact_depth());
+}
+
+TEST(BookGraspTest, RefusesABookTooHeavyToHold) {
+  FakeShelf shelf;
+  shelf.book_weight = 50.0;
+  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
+  BookGrasp grasp;
+  EXPECT_EQ(run(grasp, shelf), GraspPhase::failed);
+  EXPECT_TRUE(grasp.refused());
+  EXPECT_NE(grasp.failure().find("weighs more"), std::string::npos) << grasp.failure();
+}
+
+TEST(BookGraspTest, AbortsOnExcessiveForce) {
+  BookGrasp grasp;
+  GraspInputs in;
+  in.force = {0.0, 0.0, -60.0};
+  grasp.step(in);
+  EXPECT_EQ(grasp.phase(), GraspPhase::retreat);
+  EXPECT_NE(grasp.failure().find("force limit"), std::string::npos);
+  grasp.abort("again", 0.1);  // an abort during the retreat ends it
+  EXPECT_EQ(grasp.phase(), GraspPhase::failed);
+  EXPECT_NE(grasp.failure().find("force limit"), std::string::npos);  // the first reason stays
+}
+
+TEST(BookGraspTest, TimesOutAPhaseThatNeverEnds) {
+  BookGrasp grasp;
+  GraspInputs in;
+  for (double t = 0.0; t < 13.0; t += 0.01) {
+    in.time = t;
+    grasp.step(in);  // nothing ever touches: the reach never ends
+  }
+  EXPECT_NE(grasp.failure().find("timeout in reach"), std::string::npos) << grasp.failure();
+}
+
+TEST(BookGraspTest, RejectsParametersThatCannotWork) {
+  GraspParameters p;
+  p.free_force = 1.0;  // above blocked_force
+  EXPECT_THROW(BookGrasp{p}, InputError);
+  p = {};
+  p.both_nails_depth = 0.01;  // before the left nail's
+  EXPECT_THROW(BookGrasp{p}, InputError);
+}
+
+}  // namespace
+}  // namespace librarian::controllers
