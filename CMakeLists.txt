@@ -108,8 +108,8 @@ librarian_add_library(sim
 librarian_add_library(app
   SOURCES src/app/cli.cpp src/app/render_command.cpp src/app/lcc_command.cpp src/app/scene_command.cpp
           src/app/read_command.cpp src/app/vision_evaluation.cpp src/app/grasp_evaluation.cpp src/app/plot.cpp src/app/video_writer.cpp
-  PUBLIC_DEPS CLI11::CLI11 opencv_core
-  PRIVATE_DEPS librarian_sim librarian_controllers librarian_vision librarian_lcc librarian_common opencv_imgcodecs opencv_imgproc opencv_videoio spdlog::spdlog)
+  PUBLIC_DEPS CLI11::CLI11 opencv_core librarian_controllers
+  PRIVATE_DEPS librarian_sim librarian_vision librarian_lcc librarian_common opencv_imgcodecs opencv_imgproc opencv_videoio spdlog::spdlog)
 add_executable(librarian src/app/main.cpp)
 target_link_libraries(librarian PRIVATE librarian_app)
 target_compile_options(librarian PRIVATE ${LIBRARIAN_WARNINGS})

@@ -231,7 +231,12 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
   // blocked by the spine: follow it to the left
   if (push(in) > p_.blocked_force) out.twist[axis::vx] = -p_.slide_speed;
   out.compliant = compliant({axis::vz});
-  if (slide_start_x_ - in.position.x() > p_.max_slide) {
+  if (std::abs(in.force.x()) > p_.slide_force_limit) {
+    // the nail drags the neighbours along instead of dropping into a gap: stop before they move
+    fail("no gap at the left of the book: the nail pushes the books aside (" + std::to_string(in.force.x()) +
+             " N sideways)",
+         in.time);
+  } else if (slide_start_x_ - in.position.x() > p_.max_slide) {
     fail("no gap at the left of the book within " + std::to_string(p_.max_slide * 1000.0) + " mm", in.time);
   } else if (in.position.z() >= *contact_z_ + p_.left_nail_depth) {
     enter(GraspPhase::right_nail, in.time, "left nail in");

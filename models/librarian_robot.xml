@@ -14,8 +14,8 @@
   (contype 1) but never each other.
 
   Gripper (why these sizes): books are 1-8 cm wide with 0-5 mm gaps, so the jaws open to
-  100 mm (two 50 mm finger strokes); the nails are 1.5 mm thick plates, thin enough to enter a
-  2 mm gap, 30 mm tall; the left nail is 25 mm longer than the right one (55 mm against 30 mm),
+  100 mm (two 50 mm finger strokes); the nails are 1 mm thick spring-steel plates, thin enough to
+  enter most gaps (the generator draws them from 0.5 mm up), 30 mm tall; the left nail is 25 mm longer than the right one (55 mm against 30 mm),
   so it enters its gap and advances the paper's 2 cm before the right nail meets the spine.
   The finger plates and nails have contact priority with stiff contacts (solref 4 ms): the
   fingers are light, and MuJoCo's default 20 ms contact let a 35 N grip sink the nails more
@@ -109,13 +109,13 @@
                             <joint name="finger_left" type="slide" axis="-1 0 0" range="0 0.05" damping="2" armature="0.01"/>
                             <inertial pos="-0.002 0 0.05" mass="0.08" diaginertia="0.00006 0.00006 0.00001"/>
                             <geom name="finger_left_plate" priority="1" solref="0.004 1" type="box" size="0.002 0.015 0.045" pos="-0.002 0 0.045" condim="4" friction="1.0 0.005 0.0001"/>
-                            <geom name="nail_left" priority="1" solref="0.004 1" type="box" size="0.00075 0.015 0.0275" pos="-0.00075 0 0.1175" rgba="0.7 0.7 0.75 1" friction="0.3 0.005 0.0001"/>
+                            <geom name="nail_left" priority="1" solref="0.004 1" type="box" size="0.0005 0.015 0.0275" pos="-0.0005 0 0.1175" rgba="0.7 0.7 0.75 1" friction="0.3 0.005 0.0001"/>
                           </body>
                           <body name="finger_right" pos="0 0 0.05">
                             <joint name="finger_right" type="slide" axis="1 0 0" range="0 0.05" damping="2" armature="0.01"/>
                             <inertial pos="0.002 0 0.05" mass="0.08" diaginertia="0.00006 0.00006 0.00001"/>
                             <geom name="finger_right_plate" priority="1" solref="0.004 1" type="box" size="0.002 0.015 0.045" pos="0.002 0 0.045" condim="4" friction="1.0 0.005 0.0001"/>
-                            <geom name="nail_right" priority="1" solref="0.004 1" type="box" size="0.00075 0.015 0.015" pos="0.00075 0 0.105" rgba="0.7 0.7 0.75 1" friction="0.3 0.005 0.0001"/>
+                            <geom name="nail_right" priority="1" solref="0.004 1" type="box" size="0.0005 0.015 0.015" pos="0.0005 0 0.105" rgba="0.7 0.7 0.75 1" friction="0.3 0.005 0.0001"/>
                           </body>
                         </body>
                       </body>

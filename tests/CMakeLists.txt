@@ -42,6 +42,7 @@ librarian_add_test(controllers joint_motion LIBS librarian_controllers librarian
 librarian_add_test(controllers hybrid_control LIBS librarian_controllers librarian_common)
 librarian_add_test(controllers redundancy LIBS librarian_controllers librarian_kinematics librarian_common)
 librarian_add_test(controllers book_grasp LIBS librarian_controllers librarian_common)
+librarian_add_test(controllers grasp_episode LIBS librarian_controllers librarian_common)
 librarian_add_test(controllers low_pass_filter LIBS librarian_controllers)
 librarian_add_test(controllers wrench_processing LIBS librarian_controllers librarian_sim librarian_kinematics)
 librarian_add_test(app cli LIBS librarian_app)
@@ -99,4 +100,5 @@ librarian_add_test(vision ocr_engine LIBS librarian_vision librarian_scene openc
 librarian_add_test(vision plane_estimation LIBS librarian_vision librarian_hal opencv_imgproc)
 librarian_add_test(vision vision_pipeline LIBS librarian_vision librarian_scene opencv_imgproc)
 librarian_add_test(app read_command LIBS librarian_app librarian_vision librarian_scene nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
+librarian_add_test(app grasp_evaluation LIBS librarian_app librarian_common nlohmann_json::nlohmann_json opencv_imgcodecs LABELS slow)
 librarian_add_test(app vision_evaluation LIBS librarian_app nlohmann_json::nlohmann_json LABELS slow)

@@ -158,7 +158,7 @@ Eigen::Vector3d true_left_nail_face(const sim::RobotWorld& world) {
   const mjData* d = world.data().get();
   const Eigen::Vector3d centre(d->geom_xpos[3 * geom], d->geom_xpos[3 * geom + 1], d->geom_xpos[3 * geom + 2]);
   const Eigen::Vector3d x_axis(d->geom_xmat[9 * geom], d->geom_xmat[9 * geom + 3], d->geom_xmat[9 * geom + 6]);
-  return centre - 0.00075 * x_axis;
+  return centre - 0.0005 * x_axis;
 }
 
 struct Capture {
@@ -289,7 +289,7 @@ FeatureCalibration parse_calibration(const nlohmann::json& j, const std::string&
 
 FeatureCalibration default_feature_calibration() {
   // `librarian calibrate-grasp` on the built-in default scene, seed 1
-  return {0.10089690470797871, 0.3778467349180106, kCalibrationWidth};
+  return {0.10179776992858566, 0.3778467573544826, kCalibrationWidth};
 }
 
 FeatureCalibration load_feature_calibration(const std::filesystem::path& file) {

@@ -41,7 +41,7 @@ const char* to_string(GraspPhase phase);
 struct GripperGeometry {
   double left_nail_lead = 0.025;  ///< m, the left nail's tip ahead of the tcp (the right nail's tip)
   double pad_setback = 0.030;     ///< m, the pads' front ends behind the tcp
-  double nail_thickness = 0.0015;
+  double nail_thickness = 0.001;
   double nail_half_height = 0.015; ///< m, the nails and pads reach this far above and below the tool axis
   double max_width = 0.1;         ///< m, widest opening
 };
@@ -65,7 +65,10 @@ struct GraspParameters {
   double blocked_force = 0.45;   ///< N, push above which a nail is on a spine
   double free_force = 0.2;       ///< N, push below which nothing is ahead
   double slide_speed = 0.015;    ///< m/s, sideways search of the left gap
-  double max_slide = 0.02;       ///< m, no left gap within this: the grasp fails
+  /// m, no left gap within this: the grasp fails (a wide book's 36 mm label may stand 26 mm
+  /// from its left side)
+  double max_slide = 0.035;
+  double slide_force_limit = 4.0;///< N sideways while following the spine: the books move, not the nail
   double left_nail_depth = 0.02; ///< m past first contact: the left nail is in
   double both_nails_depth = 0.04;///< m past first contact: both nails are in
   double open_speed = 0.025;     ///< m/s, opening while the right nail is blocked

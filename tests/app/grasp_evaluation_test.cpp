@@ -1,0 +1,98 @@
+#include "librarian/app/grasp_evaluation.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "librarian/common/error.h"
+#include "support/paths.h"
+#include "support/run_command.h"
+
+namespace librarian::app {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::run_librarian;
+using testing::TempDir;
+
+// a 1.8 cm book of the default scene, seed 1, in front of the robot's view
+constexpr const char* kBook = "QA791.84 .P641 X3 2013";
+
+// the whole grasp as a user runs it: reach, nails, regrasp, extraction, in simulation
+TEST(GraspCommandTest, GraspsAndExtractsABookOfTheDefaultScene) {
+  TempDir dir("grasp_default");
+  const std::string plots = (dir.path() / "plots").string();
+  const auto result = run_librarian(std::string("grasp --seed 1 --book \"") + kBook + "\" --plot " + plots);
+  ASSERT_EQ(result.exit_code, 0) << result.stdout_text << result.stderr_text;
+  const nlohmann::json j = nlohmann::json::parse(result.stdout_text);
+  EXPECT_TRUE(j["success"].get<bool>()) << j.dump(2);
+  EXPECT_EQ(j["reason"], "book held");
+  for (const char* key : {"time_s", "s_per_cm", "book_width_cm", "peak_force_n", "slip_mm", "neighbour_displacement_mm"}) {
+    EXPECT_TRUE(j.contains(key) && j[key].is_number()) << key;
+  }
+  EXPECT_LT(std::abs(j["lateral_error_at_contact_mm"].get<double>()), 2.0);
+  EXPECT_LT(j["neighbour_displacement_mm"].get<double>(), 10.0);
+  EXPECT_LT(j["peak_force_n"].get<double>(), 40.0);
+  // the sensor's estimate of the held book
+  EXPECT_NEAR(j["payload_kg"].get<double>(), j["book_mass_kg"].get<double>(), 0.05);
+  // the servo's error decays exponentially with about 1/lambda
+  ASSERT_TRUE(j["servo_time_constant_s"].is_number());
+  EXPECT_NEAR(j["servo_time_constant_s"].get<double>(), 0.25, 0.1);
+  for (const char* png : {"force.png", "feature_error.png", "motion.png"}) {
+    const cv::Mat image = cv::imread((dir.path() / "plots" / png).string());
+    EXPECT_FALSE(image.empty()) << png;
+  }
+}
+
+TEST(GraspCommandTest, BadBooksAreClearErrors) {
+  auto result = run_librarian("grasp --book \"QA 76\"");
+  EXPECT_EQ(result.exit_code, 2);
+  result = run_librarian("grasp --book \"ZZ9999 .A1 2000\"");
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.stderr_text, HasSubstr("not on any shelf"));
+  result = run_librarian("grasp --book \"QA76.73 .C15 1995\" --setup-error 0.5");
+  EXPECT_EQ(result.exit_code, 2);
+  result = run_librarian("grasp");
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.stderr_text, HasSubstr("--book"));
+}
+
+TEST(GraspCommandTest, TheBuiltInFeatureTargetIsWhatTheCalibrationLearns) {
+  const FeatureCalibration learned = calibrate_grasp_feature(std::nullopt, 1, "");
+  const FeatureCalibration built_in = default_feature_calibration();
+  EXPECT_NEAR(learned.x, built_in.x, 1e-6);
+  EXPECT_NEAR(learned.depth, built_in.depth, 1e-6);
+  EXPECT_DOUBLE_EQ(learned.width, built_in.width);
+}
+
+TEST(GraspCommandTest, ACalibrationFileIsReadAndCheckedFieldByField) {
+  TempDir dir("grasp_calibration");
+  const auto out = dir.path() / "feature.json";
+  ASSERT_EQ(run_librarian("calibrate-grasp --out " + out.string()).exit_code, 0);
+  const FeatureCalibration c = load_feature_calibration(out);
+  EXPECT_NEAR(c.x, default_feature_calibration().x, 1e-6);
+  const auto bad = dir.path() / "bad.json";
+  std::ofstream(bad) << R"({"x": 0.1, "depth": -1, "width": 0.01})";
+  try {
+    load_feature_calibration(bad);
+    FAIL() << "a negative depth was accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'depth'"));
+    EXPECT_THAT(e.what(), HasSubstr("bad.json"));
+  }
+  std::ofstream(bad) << "{ not json";
+  EXPECT_THROW(load_feature_calibration(bad), InputError);
+}
+
+TEST(GraspCommandTest, BenchmarkBooksHaveFreeNeighbours) {
+  const std::vector<std::string> books = benchmark_books(std::nullopt, 1, 3);
+  ASSERT_EQ(books.size(), 3u);
+  EXPECT_EQ(books.front(), kBook);
+}
+
+}  // namespace
+}  // namespace librarian::app
