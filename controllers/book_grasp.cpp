@@ -229,8 +229,10 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
   GraspOutput out;
   out.twist[axis::vz] = toward_books(in, p_.insert_speed);
   // blocked by the spine: follow it to the left
-  if (push(in) > p_.blocked_force) out.twist[axis::vx] = -p_.slide_speed;
-  out.compliant = compliant({axis::vz});
+  // (an admittance sideways: if the spine drags, the slide gives way rather than pushing the
+  // books along)
+  if (push(in) > p_.blocked_force) out.twist[axis::vx] = -p_.slide_speed + p_.lateral_force_gain * in.force.x();
+  out.compliant = compliant({axis::vx, axis::vz});
   if (std::abs(in.force.x()) > p_.slide_force_limit) {
     // the nail drags the neighbours along instead of dropping into a gap: stop before they move
     fail("no gap at the left of the book: the nail pushes the books aside (" + std::to_string(in.force.x()) +

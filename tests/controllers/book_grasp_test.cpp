@@ -151,11 +151,11 @@ TEST(BookGraspTest, WaitsForTheVisualServoBeforeInserting) {
   FakeShelf shelf;
   shelf.tool = {0.01, 0.0, -0.05};
   BookGrasp grasp;
-  run(grasp, shelf, false, 3.0);
+  run(grasp, shelf, false, 8.0);
   EXPECT_EQ(grasp.phase(), GraspPhase::reach);
   ASSERT_TRUE(grasp.contact_time());
   // held at the desired push, not pressing on
-  EXPECT_NEAR(-shelf.inputs(3.0).force.z(), GraspParameters{}.approach.desired_force, 0.05);
+  EXPECT_NEAR(-shelf.inputs(8.0).force.z(), GraspParameters{}.approach.desired_force, 0.05);
 }
 
 TEST(BookGraspTest, FailsAndRetreatsWhenThereIsNoGap) {
