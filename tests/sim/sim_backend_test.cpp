@@ -153,3 +153,39 @@ TEST(SimBackendTest, GrabsASynchronisedPair) {
 
 }  // namespace
 }  // namespace librarian::sim
+
+namespace librarian::sim {
+namespace {
+
+std::vector<Eigen::Vector3d> wrist_forces(int reads) {
+  hal::Robot robot = make_default_robot();
+  robot.start();
+  std::vector<Eigen::Vector3d> forces;
+  for (int i = 0; i < reads; ++i) {
+    const hal::Time now = robot.clock->now();
+    robot.read_all(now, hal::Duration(0.002));
+    forces.push_back(robot.wrist_sensor->wrench().force);
+    robot.write_all(now, hal::Duration(0.002));
+    robot.clock->wait_until(now + hal::Duration(0.002));
+  }
+  robot.stop();
+  return forces;
+}
+
+// the simulated JR3: seeded noise on every read, the same seed the same readings
+TEST(SimBackendTest, TheWristSensorIsNoisyAndRepeatable) {
+  const std::vector<Eigen::Vector3d> first = wrist_forces(20);
+  const std::vector<Eigen::Vector3d> again = wrist_forces(20);
+  ASSERT_EQ(first.size(), again.size());
+  double spread = 0.0;
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    EXPECT_EQ(first[i], again[i]);
+    spread = std::max(spread, (first[i] - first[0]).norm());
+  }
+  EXPECT_GT(spread, 0.01);  // the robot holds still: what changes is the noise
+  hal::Robot robot = make_default_robot();
+  EXPECT_EQ(robot.wrist_sensor->range(), Eigen::Vector2d(200.0, 12.0));
+}
+
+}  // namespace
+}  // namespace librarian::sim
