@@ -133,9 +133,9 @@ GraspOutput BookGrasp::step(const GraspInputs& in) {
       fail("force limit: " + std::to_string(contact.norm()) + " N > " + std::to_string(p_.force_limit) + " N in " +
                to_string(phase_),
            in.time);
-    } else if (in.torque.norm() > p_.torque_limit) {
-      fail("torque limit: " + std::to_string(in.torque.norm()) + " N m > " + std::to_string(p_.torque_limit) +
-               " N m in " + to_string(phase_),
+    } else if (const double limit = carrying ? p_.carry_torque_limit : p_.torque_limit; in.torque.norm() > limit) {
+      fail("torque limit: " + std::to_string(in.torque.norm()) + " N m > " + std::to_string(limit) + " N m in " +
+               to_string(phase_),
            in.time);
     } else if (in.time - phase_start_ > p_.phase_timeout) {
       fail(std::string("timeout in ") + to_string(phase_), in.time);

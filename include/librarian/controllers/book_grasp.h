@@ -89,7 +89,8 @@ struct GraspParameters {
   double settle_speed = 0.002;   ///< m/s: the jaws count as stopped below this
   double settle_time = 0.12;     ///< s
   double force_limit = 40.0;     ///< N, any |force| beyond aborts
-  double torque_limit = 4.0;     ///< N m
+  double torque_limit = 4.0;     ///< N m while in contact
+  double carry_torque_limit = 10.0;  ///< N m once the book hangs on the tool (the sensor's 12 N m range, less a margin)
   /// N: a lifted book pulling down harder than this is put back and refused. Twice the grip's
   /// friction capacity at a pad friction of 0.5: 2 x 0.5 x 35 N / 2.
   double max_payload_force = 17.5 * 2.0;
