@@ -10,6 +10,7 @@
 
 #include "librarian/common/atomic_file.h"
 #include "librarian/common/error.h"
+#include "support/input_error.h"
 #include "support/paths.h"
 
 namespace librarian::app {
@@ -55,16 +56,7 @@ PlotOptions log_options() {
   return options;
 }
 
-template <typename Call>
-std::string input_error_of(Call call) {
-  try {
-    call();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return {};
-}
+using testing::input_error_of;
 
 TEST(PlotTest, WritesAPngOfTheRequestedSize) {
   testing::TempDir dir("plot_png");

@@ -8,6 +8,7 @@
 
 #include "librarian/common/atomic_file.h"
 #include "librarian/common/error.h"
+#include "support/input_error.h"
 #include "support/paths.h"
 
 namespace librarian::app {
@@ -41,16 +42,7 @@ ReadBack read_back(const std::filesystem::path& path) {
   return result;
 }
 
-template <typename Call>
-std::string input_error_of(Call call) {
-  try {
-    call();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return {};
-}
+using testing::input_error_of;
 
 TEST(VideoFileTest, WritesAnMp4ThatReadsBackFrameForFrame) {
   testing::TempDir dir("video_mp4");
