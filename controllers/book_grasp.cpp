@@ -53,7 +53,17 @@ BookGrasp::BookGrasp(GraspParameters parameters) : p_(parameters) {
           "speeds must be positive");
   require(p_.grip_force > 0.0 && p_.force_limit > 0.0 && p_.torque_limit > 0.0,
           "grip force and limits must be positive");
-  require(p_.phase_timeout > 0.0 && p_.settle_time > 0.0, "timeouts must be positive");
+  require(p_.phase_timeout > 0.0 && p_.settle_time > 0.0 && p_.settle_speed > 0.0 && p_.hold_time >= 0.0,
+          "timeouts and the settling speed must be positive");
+  require(p_.free_speed >= p_.approach.max_speed && p_.servo_speed >= p_.approach.max_speed,
+          "free_speed and servo_speed must be at least the approach's speed");
+  require(p_.level_rate > 0.0 && p_.level_gain > 0.0 && p_.contact_cycles > 0, "levelling and contact counts must be positive");
+  require(p_.first_pull > 0.0 && p_.lift >= 0.0 && p_.pull_out > 0.0 && p_.retreat_distance > 0.0 &&
+              p_.gripper.max_width > 0.0,
+          "extraction distances and the gripper's width must be positive");
+  require(p_.carry_torque_limit > 0.0 && p_.max_payload_force > 0.0, "carrying limits must be positive");
+  require(p_.slide_force_limit > 0.0 && p_.slide_force_limit < p_.slide_speed / p_.lateral_force_gain,
+          "slide_force_limit must be below the force at which the sideways admittance stops the slide");
   events_.push_back({0.0, GraspPhase::reach, "reach the book"});
 }
 
@@ -71,11 +81,6 @@ double BookGrasp::nail_lead() const {
   return p_.gripper.left_nail_lead * std::cos(a) + p_.gripper.nail_half_height * std::sin(a);
 }
 
-double BookGrasp::pad_lead() const {
-  const double a = std::abs(contact_pitch_);
-  return -p_.gripper.pad_setback * std::cos(a) + p_.gripper.nail_half_height * std::sin(a);
-}
-
 void BookGrasp::level(const GraspInputs& in, Twist& twist) const {
   // w about x turns the tool's axis toward the task's z; about the tip, the tcp also moves
   const Eigen::Vector3d w(std::clamp(p_.level_gain * in.pitch, -p_.level_rate, p_.level_rate), 0.0, 0.0);
@@ -90,6 +95,7 @@ void BookGrasp::enter(GraspPhase phase, double time, std::string note) {
   phase_fresh_ = true;
   settled_since_ = -1.0;
   opening_ = false;
+  touching_cycles_ = 0;
   events_.push_back({time, phase, std::move(note)});
 }
 
@@ -160,6 +166,7 @@ GraspOutput BookGrasp::step(const GraspInputs& in) {
       // that sticks out
       const double spine = *contact_z_ + nail_lead();
       out = move_to_depth(in, spine - p_.pad_clearance - nail_lead(), p_.insert_speed, GraspPhase::grip);
+      // (spine - nail_lead() is the contact depth itself: the tcp where the tip touched)
       // the book came out less than pulled, or stands proud: the pads stop where they touch
       // (the release's own jolt is not contact: the push must last, after some travel)
       touching_cycles_ = push(in) > p_.regrasp_force ? touching_cycles_ + 1 : 0;

@@ -127,6 +127,13 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
   if (!(options.control_period > 0.0) || !(options.camera_period >= options.control_period)) {
     throw InputError("grasp options: the control period must be positive and the camera's no shorter");
   }
+  if (!(setup.feature_target.depth > 0.0) || !std::isfinite(setup.feature_target.x)) {
+    throw InputError("grasp setup: the feature target needs a positive depth and a finite x");
+  }
+  if (!(options.servo.gain > 0.0) || !(options.servo.max_speed > 0.0) || !(options.hold_gain >= 0.0) ||
+      options.converged_frames < 1 || options.lost_frames < 1 || !(options.max_duration > 0.0)) {
+    throw InputError("grasp options: servo gain and speed, hold gain, frame counts and duration must be positive");
+  }
   const hal::StereoCalibration calibration = robot.camera->calibration();
   const Eigen::Matrix3d& k = calibration.left.K;
   const std::string tcp = kinematics::frames::kTcp;
@@ -139,7 +146,6 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
   GraspOutcome outcome;
 
   const hal::Duration period(options.control_period);
-  const double start = robot.clock->now().count();
   const Eigen::Isometry3d task_T_base = setup.base_T_task.inverse();
   const Eigen::VectorXd start_posture = robot.arm->joint_state().position;
   if (options.posture.size() != 0 && options.posture.size() != start_posture.size()) {
@@ -166,7 +172,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     if (t >= settle) tare_samples.push_back(robot.wrist_sensor->wrench());
     robot.clock->wait_until(now + period);
   }
-  if (grasp.finished() || tare_samples.empty()) {
+  if (!grasp.failure().empty() || tare_samples.empty()) {
     outcome.reason = grasp.failure().empty() ? "the tare had no samples" : grasp.failure();
     return outcome;
   }
@@ -184,7 +190,15 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
   while (!grasp.finished()) {
     const hal::Time now = robot.clock->now();
     const double t = now.count() - grasp_start;
-    if (t > options.max_duration) grasp.abort("the grasp took longer than " + std::to_string(options.max_duration) + " s", t);
+    // abort once: a second abort would end the retreat too
+    const auto abort_once = [&](const std::string& why) {
+      if (grasp.phase() != GraspPhase::retreat) grasp.abort(why, t);
+    };
+    if (t > options.max_duration + options.grasp.phase_timeout) {
+      grasp.abort("the retreat took too long", t);
+      break;
+    }
+    if (t > options.max_duration) abort_once("the grasp took longer than " + std::to_string(options.max_duration) + " s");
     if (!read(t)) continue;
 
     // where the tool is, and what it feels
@@ -193,6 +207,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     const Eigen::Isometry3d task_T_tcp = task_T_base * base_T_tcp;
     const Eigen::Isometry3d base_T_sensor = arm.forward(q, sensor);
     sensor_positions.push_back(base_T_sensor.translation());
+    if (sensor_positions.size() > 3) sensor_positions.erase(sensor_positions.begin());
     Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
     const std::size_t n = sensor_positions.size();
     if (n >= 3) {
@@ -237,17 +252,20 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
       servo.last_grab = t;
       if (robot.camera->grab() != hal::ReturnStatus::ok ||
           robot.camera->retrieve(hal::CameraSide::left, frame) != hal::ReturnStatus::ok) {
-        grasp.abort("device error: the camera failed to grab", t);
-        continue;
+        frame.release();
+        // only the servo needs the frame; a recording just loses one
+        if (servoing) abort_once("device error: the camera failed to grab");
       }
-      if (servoing) {
+    }
+    if (servoing && !frame.empty()) {
+      {
         const std::vector<vision::LabelQuad> labels = vision::segment_labels(frame);
         const std::optional<std::size_t> found = follow_label(labels, servo.target);
         if (!found) {
           // near the books the label leaves the view: expected once the servo has converged
           if (++servo.frames_lost >= options.lost_frames) {
             servo.lost = true;
-            if (!servo.converged) grasp.abort("the target's label was lost before the visual servo converged", t);
+            if (!servo.converged) abort_once("the target's label was lost before the visual servo converged");
           }
         } else {
           servo.frames_lost = 0;
@@ -312,19 +330,23 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     Twist base_twist;
     base_twist.head<3>() = setup.base_T_task.linear() * twist.head<3>();
     base_twist.tail<3>() = setup.base_T_task.linear() * twist.tail<3>();
-    const JointVelocities joints = resolve_twist(arm.jacobian(q, tcp), base_twist, q, posture, arm.limits(), options.redundancy);
+    JointVelocities joints = resolve_twist(arm.jacobian(q, tcp), base_twist, q, posture, arm.limits(), options.redundancy);
     sample.velocity_scale = joints.scale;
     for (int j = 0; j < arm.dof(); ++j) {
       const kinematics::JointLimits& limit = arm.limits()[static_cast<std::size_t>(j)];
       const bool at_lower = q[j] < limit.lower + options.joint_limit_margin && joints.velocity[j] < 0.0;
       const bool at_upper = q[j] > limit.upper - options.joint_limit_margin && joints.velocity[j] > 0.0;
-      if (at_lower || at_upper) grasp.abort("joint limit: " + arm.joint_names()[static_cast<std::size_t>(j)], t);
+      if (at_lower || at_upper) {
+        abort_once("joint limit: " + arm.joint_names()[static_cast<std::size_t>(j)]);
+        joints.velocity.setZero();  // nothing more toward the limit, not even this cycle
+      }
     }
     if (robot.arm->set_velocity_command(joints.velocity) != hal::ReturnStatus::ok) {
-      grasp.abort("velocity limit: the arm rejected the joint velocities", t);
+      abort_once("velocity limit: the arm rejected the joint velocities");
+      robot.arm->set_velocity_command(still);
     }
     if (out.gripper && robot.gripper->set_command(*out.gripper) != hal::ReturnStatus::ok) {
-      grasp.abort("the gripper rejected a command", t);
+      abort_once("the gripper rejected a command");
     }
     sample.phase = grasp.phase();
     if (!write(t)) continue;
@@ -345,7 +367,6 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
   if (!payload_samples.empty()) {
     outcome.payload = estimate_payload(payload_samples, payload_orientations, wrench_options.gravity);
   }
-  (void)start;
   return outcome;
 }
 

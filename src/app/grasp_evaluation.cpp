@@ -235,7 +235,7 @@ double fit_time_constant(const std::vector<std::pair<double, double>>& errors) {
 }
 
 struct Trace {
-  std::vector<double> t, push, lateral, total, width, depth, error_t, error_mm;
+  std::vector<double> t, push, lateral, width, depth, error_t, error_mm;
   std::vector<std::pair<double, std::string>> phases;
 };
 
@@ -368,6 +368,13 @@ GraspReport run_grasp(const GraspRunOptions& options) {
       options.feature_calibration ? load_feature_calibration(*options.feature_calibration) : default_feature_calibration();
   if (!(calibration_of_feature.depth > 0.0)) throw InputError("the grasp's feature calibration is missing: run calibrate-grasp");
   if (!(options.setup_error >= 0.0 && options.setup_error <= 0.03)) throw InputError("--setup-error must be in [0, 0.03] m");
+  if (options.plot_dir && std::filesystem::exists(*options.plot_dir) && !std::filesystem::is_directory(*options.plot_dir)) {
+    throw InputError("--plot " + options.plot_dir->string() + ": exists and is not a folder");
+  }
+  if (options.video) {
+    const std::string extension = options.video->extension().string();
+    if (extension != ".mp4" && extension != ".avi") throw InputError("--video " + options.video->string() + ": must end in .mp4 or .avi");
+  }
   std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine(options.engine);
   std::mt19937_64 random(options.seed);
   std::uniform_real_distribution<double> off(-options.setup_error, options.setup_error);
@@ -563,14 +570,14 @@ GraspReport run_grasp(const GraspRunOptions& options) {
     }
   };
   const controllers::GraspOutcome outcome = controllers::run_book_grasp(robot, arm, setup, grasp_options, observer);
-  if (video) video->finish();
+  if (video && video->frames() > 0) video->finish();
 
   // the score, from the ground truth
   report.refused = outcome.refused;
   report.reason = outcome.reason;
   report.time_s = outcome.duration;
   if (outcome.contact_time && outcome.gripped_time) report.grasp_time_s = *outcome.gripped_time - *outcome.contact_time;
-  report.s_per_cm = report.time_s / report.book_width_cm;
+  report.s_per_cm = report.book_width_cm > 0.0 ? report.time_s / report.book_width_cm : 0.0;
   report.peak_force_n = outcome.peak_force;
   report.payload_kg = outcome.payload.mass;
   report.events = outcome.events;
@@ -698,7 +705,7 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
       "eval-grasp",
       "The grasp benchmark: grasp books of each scene and seed (free books nearest the view target) and report the "
       "success rate, the time per cm of book, forces, slip and the servo's convergence.");
-  command->add_option("--scene", *scenes, "Scene YAML files (repeat; default: scenes/grasp/*.yaml's set must be given)")
+  command->add_option("--scene", *scenes, "Scene YAML files (repeat for several; the benchmark set is scenes/default.yaml and scenes/grasp/*.yaml)")
       ->required();
   command->add_option("--seeds", *seeds, "Seeds A..B (default 1..2)");
   command->add_option("--books", *per_seed, "Books per scene and seed (default 2)")->check(CLI::Range(1, 50));
@@ -719,7 +726,14 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
           options.scene = scene;
           options.seed = seed;
           options.book = code;
-          const GraspReport r = run_grasp(options);
+          GraspReport r;
+          try {
+            r = run_grasp(options);
+          } catch (const std::exception& e) {
+            // one book that cannot be set up or run is a failure of that book, not of the benchmark
+            r.book = code;
+            r.reason = std::string("error: ") + e.what();
+          }
           spdlog::info("{} seed {} '{}' ({:.1f} cm): {} in {:.2f} s: {}", scene, seed, code, r.book_width_cm,
                        r.success ? "held" : r.refused ? "refused" : "FAILED", r.time_s, r.reason);
           nlohmann::json j = to_json(r);

@@ -68,7 +68,9 @@ struct GraspParameters {
   /// m, no left gap within this: the grasp fails (a wide book's 36 mm label may stand 26 mm
   /// from its left side)
   double max_slide = 0.035;
-  double slide_force_limit = 4.0;///< N sideways while following the spine: the books move, not the nail
+  /// N sideways while following the spine: the books move, not the nail. Below
+  /// slide_speed / lateral_force_gain (3.75 N), where the admittance would stall the slide.
+  double slide_force_limit = 3.0;
   double left_nail_depth = 0.02; ///< m past first contact: the left nail is in
   double both_nails_depth = 0.04;///< m past first contact: both nails are in
   double open_speed = 0.025;     ///< m/s, opening while the right nail is blocked
@@ -91,9 +93,10 @@ struct GraspParameters {
   double force_limit = 40.0;     ///< N, any |force| beyond aborts
   double torque_limit = 4.0;     ///< N m while in contact
   double carry_torque_limit = 10.0;  ///< N m once the book hangs on the tool (the sensor's 12 N m range, less a margin)
-  /// N: a lifted book pulling down harder than this is put back and refused. Twice the grip's
-  /// friction capacity at a pad friction of 0.5: 2 x 0.5 x 35 N / 2.
-  double max_payload_force = 17.5 * 2.0;
+  /// N: a lifted book pulling down harder than this is refused: the grasp opens and backs
+  /// away (the book drops the 5 mm it was lifted). The grip's friction capacity at a pad
+  /// friction of 0.5 is 2 x 0.5 x 35 N = 35 N.
+  double max_payload_force = 35.0;
   double phase_timeout = 12.0;   ///< s in any one phase
 };
 
@@ -165,9 +168,8 @@ class BookGrasp {
   /// Width held after the first close (m).
   double held_width() const { return held_width_; }
   const GraspParameters& parameters() const { return p_; }
-  /// How far ahead of the tcp, along the task's z, the nails' and the pads' foremost points are.
+  /// How far ahead of the tcp, along the task's z, the long nail's foremost point is.
   double nail_lead() const;
-  double pad_lead() const;
   /// The tool's turn toward level about the long nail's tip (zero once level), added to `twist`.
   void level(const GraspInputs& in, Twist& twist) const;
 
