@@ -29,6 +29,7 @@
 #include "librarian/vision/label_reader.h"
 #include "librarian/vision/ocr_engine.h"
 #include "robot_session.h"
+#include "stereo_capture.h"
 
 namespace librarian::app {
 namespace {
@@ -83,9 +84,7 @@ Eigen::Vector3d base_pose_for(const Eigen::Isometry3d& world_T_tcp, const BookFr
   return {mount.x(), mount.y(), std::atan2(f.z.y(), f.z.x())};
 }
 
-Eigen::Isometry3d world_T_base(const Eigen::Vector3d& pose) {
-  return Eigen::Translation3d(pose.x(), pose.y(), 0.0) * Eigen::AngleAxisd(pose.z(), Eigen::Vector3d::UnitZ());
-}
+Eigen::Isometry3d world_T_base(const Eigen::Vector3d& pose) { return planar_pose(pose.x(), pose.y(), pose.z()); }
 
 const scene::GeneratedBook& find_book(const scene::GeneratedLibrary& library, const std::string& code) {
   const lcc::ParseResult parsed = lcc::parse(code);
@@ -159,19 +158,6 @@ Eigen::Vector3d true_left_nail_face(const sim::RobotWorld& world) {
   const Eigen::Vector3d centre(d->geom_xpos[3 * geom], d->geom_xpos[3 * geom + 1], d->geom_xpos[3 * geom + 2]);
   const Eigen::Vector3d x_axis(d->geom_xmat[9 * geom], d->geom_xmat[9 * geom + 3], d->geom_xmat[9 * geom + 6]);
   return centre - 0.0005 * x_axis;
-}
-
-struct Capture {
-  cv::Mat left, right;
-};
-
-Capture grab(hal::Robot& robot) {
-  Capture c;
-  if (robot.camera->grab() != hal::ReturnStatus::ok || robot.camera->retrieve(hal::CameraSide::left, c.left) != hal::ReturnStatus::ok ||
-      robot.camera->retrieve(hal::CameraSide::right, c.right) != hal::ReturnStatus::ok) {
-    throw RuntimeError("the stereo camera failed to grab");
-  }
-  return c;
 }
 
 // the target among the labels seen, left to right: the one that reads as its call number;
@@ -339,7 +325,7 @@ FeatureCalibration calibrate_grasp_feature(const std::optional<std::filesystem::
   hal::Robot& robot = e.robot->robot;
   e.session->world().advance(0.2);
   robot.read_all(robot.clock->now(), hal::Duration(0.002));
-  const Capture view = grab(robot);
+  const StereoPair view = capture_pair(robot);
   const hal::StereoCalibration calibration = robot.camera->calibration();
   const Eigen::Isometry3d world_T_left =
       world_T_base(e.session->world().base_pose()) *
@@ -403,7 +389,7 @@ GraspReport run_grasp(const GraspRunOptions& options) {
   report.book_mass_kg = book.mass;
 
   // the robot's own view: the plane of the books, and which label is the target's
-  const Capture view = grab(robot);
+  const StereoPair view = capture_pair(robot);
   const std::vector<vision::LabelQuad> labels = vision::segment_labels(view.left);
   vision::PlaneParameters plane_parameters;
   plane_parameters.seed = options.seed;
@@ -473,7 +459,7 @@ GraspReport run_grasp(const GraspRunOptions& options) {
   const Eigen::Isometry3d base_T_left = base_T_tcp * calibration.ee_T_left;
   const Eigen::Isometry3d now_T_reading = base_T_left.inverse() * base_T_left_reading;
   const Eigen::Vector3d predicted = now_T_reading * *edge_left;
-  const Capture approach_view = grab(robot);
+  const StereoPair approach_view = capture_pair(robot);
   const std::vector<vision::LabelQuad> approach_labels = vision::segment_labels(approach_view.left);
   vision::LabelQuad expected;
   const cv::Point2f shift(static_cast<float>(k(0, 0) * predicted.x() / predicted.z() + k(0, 2) - controllers::edge_centre(labels[*target]).x),

@@ -19,6 +19,7 @@
 
 #include "librarian/app/cli.h"
 #include "robot_session.h"
+#include "stereo_capture.h"
 #include "librarian/common/error.h"
 #include "librarian/controllers/control_loop.h"
 #include "librarian/controllers/joint_motion.h"
@@ -52,9 +53,7 @@ double iou(const Quad& a, const Quad& b) {
 
 Quad corners_of(const vision::LabelQuad& label) { return Quad(label.corners.begin(), label.corners.end()); }
 
-Eigen::Isometry3d world_T_base(const hal::Pose2d& pose) {
-  return Eigen::Translation3d(pose.x, pose.y, 0.0) * Eigen::AngleAxisd(pose.yaw, Eigen::Vector3d::UnitZ());
-}
+Eigen::Isometry3d world_T_base(const hal::Pose2d& pose) { return planar_pose(pose.x, pose.y, pose.yaw); }
 
 // where the robot's own readings put the left camera (the simulated odometry is exact)
 Eigen::Isometry3d world_T_left(hal::Robot& robot, const kinematics::ArmModel& arm, const hal::StereoCalibration& calibration) {
@@ -130,18 +129,6 @@ Eigen::Vector3d label_row_target(const scene::GeneratedLibrary& library, const s
   return target;
 }
 
-struct Capture {
-  cv::Mat left, right;
-};
-
-Capture capture(hal::Robot& robot) {
-  if (robot.camera->grab() != hal::ReturnStatus::ok) throw RuntimeError("the stereo camera failed to grab");
-  Capture c;
-  robot.camera->retrieve(hal::CameraSide::left, c.left);
-  robot.camera->retrieve(hal::CameraSide::right, c.right);
-  return c;
-}
-
 void save_view(const std::filesystem::path& folder, std::uint64_t seed, const std::string& what, const cv::Mat& image) {
   const std::filesystem::path file = folder / ("seed" + std::to_string(seed) + "_" + what + "_left.png");
   if (!cv::imwrite(file.string(), image)) throw RuntimeError("cannot write " + file.string());
@@ -193,7 +180,7 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
     e.notes.push_back(tag + why);
     return;
   }
-  Capture arrival = capture(robot);
+  StereoPair arrival = capture_pair(robot);
   if (options.save_views) save_view(*options.save_views, seed, "arrival", arrival.left);
 
   // the plane, and the alignment it gives
@@ -220,7 +207,7 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
   e.aligned_tilts.push_back(std::acos(std::clamp(-world_T_aligned.linear().col(2).dot(normal_world), -1.0, 1.0)) * kDegrees);
 
   // segmentation and OCR of the aligned view
-  const Capture aligned = capture(robot);
+  const StereoPair aligned = capture_pair(robot);
   if (options.save_views) save_view(*options.save_views, seed, "aligned", aligned.left);
   const std::vector<TruthLabel> labels = visible_labels(truth.library, world_T_aligned, calibration.left, 1.0);
   const std::vector<vision::LabelQuad> found = vision::segment_labels(aligned.left);
