@@ -62,18 +62,42 @@ BookGrasp::BookGrasp(GraspParameters parameters) : p_(parameters) {
               p_.gripper.max_width > 0.0,
           "extraction distances and the gripper's width must be positive");
   require(p_.carry_torque_limit > 0.0 && p_.max_payload_force > 0.0, "carrying limits must be positive");
+  require(p_.move_acceleration > 0.0, "move_acceleration must be positive");
+  require(p_.forward_acceleration > 0.0 && p_.contact_zone >= 0.0 && p_.contact_zone_speed > 0.0,
+          "forward_acceleration must be positive and contact_zone not negative");
   require(p_.slide_force_limit > 0.0 && p_.slide_force_limit < p_.slide_speed / p_.lateral_force_gain,
           "slide_force_limit must be below the force at which the sideways admittance stops the slide");
   events_.push_back({0.0, GraspPhase::reach, "reach the book"});
 }
 
-double BookGrasp::toward_books(const GraspInputs& in, double speed) const {
-  // nothing felt: move at the phase's speed; in contact: the force law, gently, since a
-  // stiff spine and a high gain make the push oscillate
-  if (push(in) < p_.free_force) return speed;
-  ForceLawParameters law = p_.approach;
-  law.max_speed = speed;
-  return force_law(push(in), law);
+double BookGrasp::toward_books(const GraspInputs& in, double speed, std::optional<double> expected_contact) {
+  // in contact, or near where a spine was last felt or is expected: the force law, at its
+  // own speed (f* gain when nothing pushes back). Only clear of both may the tool move at the
+  // phase's speed: a nail that bounces off a spine must not come back at full speed, or the
+  // push becomes a limit cycle of hard knocks that drives the book into the shelf
+  if (push(in) > p_.blocked_force) blocked_z_ = std::max(blocked_z_.value_or(in.position.z()), in.position.z());
+  const double z = in.position.z();
+  const bool near_blocked = blocked_z_ && z < *blocked_z_ + p_.contact_zone;
+  const bool near_expected = expected_contact && z > *expected_contact - p_.contact_zone &&
+                             z < *expected_contact + p_.contact_zone;
+  double v = near_blocked || near_expected ? std::min(speed, p_.contact_zone_speed) : speed;
+  if (push(in) >= p_.free_force) {
+    ForceLawParameters law = p_.approach;
+    law.max_speed = speed;
+    v = force_law(push(in), law);
+  }
+  // and the speed toward the books rises at a bounded rate (it drops at once)
+  return limit_z_speed(in, v, p_.forward_acceleration, false);
+}
+
+double BookGrasp::limit_z_speed(const GraspInputs& in, double v, double acceleration, bool both_ways) {
+  const double dt = in.time - forward_time_;
+  const double step = acceleration * (dt > 0.0 && dt < 0.1 ? dt : 0.002);
+  if (v > forward_speed_ + step) v = forward_speed_ + step;
+  if (both_ways && v < forward_speed_ - step) v = forward_speed_ - step;
+  forward_speed_ = v;
+  forward_time_ = in.time;
+  return v;
 }
 
 double BookGrasp::nail_lead() const {
@@ -186,6 +210,9 @@ GraspOutput BookGrasp::step(const GraspInputs& in) {
     case GraspPhase::done:
     case GraspPhase::failed: break;
   }
+  // what was commanded along z, whichever phase chose it, is where the next bound starts
+  forward_speed_ = out.twist[axis::vz];
+  forward_time_ = in.time;
   return out;
 }
 
@@ -226,6 +253,7 @@ GraspOutput BookGrasp::reach(const GraspInputs& in) {
     contact_z_ = in.position.z();
     contact_pitch_ = in.pitch;
     enter(GraspPhase::left_nail, in.time, "contact made, visual servo converged");
+    blocked_z_ = in.position.z();
     slide_start_x_ = in.position.x();
   }
   return out;
@@ -256,7 +284,8 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
 GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
   GraspOutput out;
   phase_fresh_ = false;
-  out.twist[axis::vz] = toward_books(in, p_.insert_speed);
+  // the right nail's tip is the left one's lead behind it: it meets the spine there
+  out.twist[axis::vz] = toward_books(in, p_.insert_speed, *contact_z_ + nail_lead());
   // the lateral force is minimised; while opening, the tool also follows half the opening
   // so that the inserted left nail stays where it is
   out.twist[axis::vx] = p_.lateral_force_gain * in.force.x();
@@ -307,8 +336,9 @@ GraspOutput BookGrasp::move_to_depth(const GraspInputs& in, double target_z, dou
   phase_fresh_ = false;
   GraspOutput out;
   const double remaining = target_z - in.position.z();
-  // slow down over the last centimetre so the target is not overshot
-  out.twist[axis::vz] = std::clamp(10.0 * remaining, -speed, speed);
+  // slow down over the last centimetre so the target is not overshot; start and stop at a
+  // bounded acceleration, or a held book's inertia slips it out of the grip
+  out.twist[axis::vz] = limit_z_speed(in, std::clamp(10.0 * remaining, -speed, speed), p_.move_acceleration, true);
   if (std::abs(remaining) < 0.0015) enter(next, in.time);
   return out;
 }
@@ -334,7 +364,8 @@ GraspOutput BookGrasp::pull_out(const GraspInputs& in) {
     return out;
   }
   const double remaining = (phase_entry_position_.z() - p_.pull_out) - in.position.z();
-  out.twist[axis::vz] = std::clamp(4.0 * remaining, -p_.pull_speed, p_.pull_speed);
+  out.twist[axis::vz] =
+      limit_z_speed(in, std::clamp(4.0 * remaining, -p_.pull_speed, p_.pull_speed), p_.move_acceleration, true);
   if (std::abs(remaining) < 0.002) enter(GraspPhase::hold, in.time, "book clear of the shelf");
   return out;
 }

@@ -30,10 +30,15 @@ class MjcfStream {
   std::ostringstream out_;
 };
 
+// MuJoCo takes the larger of two geoms' frictions: the furniture has the lowest friction a
+// book may have, so that a book's own friction (the scene's `books.friction`) is what holds it
+// on a board or against a side. With the default 1.0 every book had 1.0 on the boards.
+constexpr const char* kFurnitureFriction = "0.05 0.005 0.0001";
+
 void write_box_geom(MjcfStream& out, const std::string& name, double cx, double cy, double cz,
                     double hx, double hy, double hz, const std::array<double, 3>& color) {
   out << "      <geom name=\"" << name << "\" type=\"box\" pos=\"" << cx << " " << cy << " " << cz
-      << "\" size=\"" << hx << " " << hy << " " << hz << "\" rgba=\"";
+      << "\" size=\"" << hx << " " << hy << " " << hz << "\" friction=\"" << kFurnitureFriction << "\" rgba=\"";
   out.vec(color.data(), 3) << " 1\"/>\n";
 }
 

@@ -60,7 +60,17 @@ struct GraspParameters {
   double pad_clearance = 0.003;  ///< m, the regrasp stops the long nail this short of the neighbours' spines
   /// f* 0.8 N, under the sliding friction of the lightest books; 5 mm/s per N, slow enough
   /// for a stiff spine; 2 cm/s until contact.
-  ForceLawParameters approach{0.8, 0.005, 0.02};
+  ForceLawParameters approach{0.8, 0.002, 0.02};
+  /// m/s^2: the force law's speed toward the books rises no faster than this (it may drop
+  /// at once)
+  double forward_acceleration = 0.1;
+  /// m/s^2, the extraction's and regrasp's starts and stops: a 2 kg book at 0.5 m/s^2 pulls
+  /// 1 N on the grip (a jump to 10 cm/s pulled 18 N and slipped the nails)
+  double move_acceleration = 0.5;
+  /// m: within this of the depth where a spine was felt, or where one is expected, the tool
+  /// moves slowly even when nothing pushes back
+  double contact_zone = 0.003;
+  double contact_zone_speed = 0.01;  ///< m/s at most there while nothing pushes back
   double contact_force = 0.35;   ///< N, push that counts as first contact
   double blocked_force = 0.45;   ///< N, push above which a nail is on a spine
   double free_force = 0.2;       ///< N, push below which nothing is ahead
@@ -178,7 +188,10 @@ class BookGrasp {
   void fail(const std::string& reason, double time);
   bool jaws_settled(const GraspInputs& in);
   double push(const GraspInputs& in) const { return -in.force.z(); }
-  double toward_books(const GraspInputs& in, double speed) const;
+  double toward_books(const GraspInputs& in, double speed, std::optional<double> expected_contact = {});
+  // the speed along the task's z, changed by at most `acceleration` per second (only its rise
+  // unless both_ways); every phase's z speed passes here, so the bound holds across phases
+  double limit_z_speed(const GraspInputs& in, double v, double acceleration, bool both_ways);
   GraspOutput reach(const GraspInputs& in);
   GraspOutput left_nail(const GraspInputs& in);
   GraspOutput right_nail(const GraspInputs& in);
@@ -207,6 +220,9 @@ class BookGrasp {
   bool refused_ = false;
   double contact_pitch_ = 0.0;
   int touching_cycles_ = 0;
+  double forward_speed_ = 0.0;  // the last speed toward the books toward_books gave
+  double forward_time_ = 0.0;
+  std::optional<double> blocked_z_;  // deepest tcp z at which a nail was last blocked
 };
 
 }  // namespace librarian::controllers
