@@ -185,12 +185,11 @@ GraspOutput BookGrasp::step(const GraspInputs& in) {
     case GraspPhase::extract: out = move_to_depth(in, grasp_z_ - p_.first_pull, p_.pull_speed, GraspPhase::release); break;
     case GraspPhase::release: out = release(in); break;
     case GraspPhase::regrasp: {
-      // opened wider than the gaps, the long nail must stay out of the row: forward until its
-      // tip is just short of the neighbours' spines; the pads then reach the part of the book
-      // that sticks out
-      const double spine = *contact_z_ + nail_lead();
-      out = move_to_depth(in, spine - p_.pad_clearance - nail_lead(), p_.insert_speed, GraspPhase::grip);
-      // (spine - nail_lead() is the contact depth itself: the tcp where the tip touched)
+      // opened barely wider than the book and still centred on it, the nails slide back along
+      // its sides into the gaps they came out of, so the pads reach deep enough into a first
+      // pull short enough to leave a shallow book's centre of mass on the board
+      // (contact_z_ is the tcp where the long nail's tip touched the spines)
+      out = move_to_depth(in, *contact_z_ + p_.regrasp_reentry, p_.insert_speed, GraspPhase::grip);
       // the book came out less than pulled, or stands proud: the pads stop where they touch
       // (the release's own jolt is not contact: the push must last, after some travel)
       touching_cycles_ = push(in) > p_.regrasp_force ? touching_cycles_ + 1 : 0;

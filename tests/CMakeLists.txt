@@ -43,6 +43,7 @@ librarian_add_test(controllers hybrid_control LIBS librarian_controllers librari
 librarian_add_test(controllers redundancy LIBS librarian_controllers librarian_kinematics librarian_common)
 librarian_add_test(controllers book_grasp LIBS librarian_controllers librarian_common)
 librarian_add_test(controllers grasp_episode LIBS librarian_controllers librarian_common)
+librarian_add_test(controllers grasp_limits LIBS librarian_controllers librarian_common)
 librarian_add_test(controllers low_pass_filter LIBS librarian_controllers)
 librarian_add_test(controllers wrench_processing LIBS librarian_controllers librarian_sim librarian_kinematics)
 librarian_add_test(app cli LIBS librarian_app)

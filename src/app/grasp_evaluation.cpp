@@ -18,6 +18,7 @@
 #include "librarian/common/atomic_file.h"
 #include "librarian/common/error.h"
 #include "librarian/controllers/grasp_episode.h"
+#include "librarian/controllers/grasp_limits.h"
 #include "librarian/controllers/joint_motion.h"
 #include "librarian/kinematics/inverse_kinematics.h"
 #include "librarian/kinematics/librarian_arm.h"
@@ -99,6 +100,17 @@ const scene::GeneratedBook& find_book(const scene::GeneratedLibrary& library, co
     }
   }
   throw InputError("book '" + canonical + "' is not on any shelf of this scene and seed");
+}
+
+// what the library's catalog records of a book's size and weight: its thickness to the
+// millimetre and its weight to 10 g, as measured when it was catalogued
+controllers::BookDescription catalog_description(const scene::GeneratedBook& book) {
+  return {std::round(book.size[0] * 1000.0) / 1000.0, std::round(book.mass * 100.0) / 100.0};
+}
+
+// the true size and weight beyond the gripper's limits (for scoring the refusals)
+bool beyond_limits(const scene::GeneratedBook& book, const controllers::GraspLimits& limits) {
+  return book.size[0] > limits.max_width || book.mass > limits.max_mass;
 }
 
 // the simulated robot teleported to the benchmark's start pose (set-up, not control)
@@ -362,6 +374,24 @@ GraspReport run_grasp(const GraspRunOptions& options) {
     if (extension != ".mp4" && extension != ".avi") throw InputError("--video " + options.video->string() + ": must end in .mp4 or .avi");
   }
   std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine(options.engine);
+
+  // a book the catalog records as beyond the gripper's limits is not attempted at all
+  const controllers::GraspParameters grasp_parameters;
+  {
+    const scene::World generated = scene::build_world(scene, options.seed);
+    const scene::GeneratedBook& recorded = find_book(generated.library, options.book);
+    if (const auto refusal =
+            controllers::refusal_reason(catalog_description(recorded), controllers::grasp_limits(grasp_parameters))) {
+      GraspReport report;
+      report.book = recorded.call_number;
+      report.refused = true;
+      report.reason = *refusal;
+      report.book_width_cm = recorded.size[0] * 100.0;
+      report.book_mass_kg = recorded.mass;
+      report.events.push_back({0.0, controllers::GraspPhase::failed, *refusal});
+      return report;
+    }
+  }
   std::mt19937_64 random(options.seed);
   std::uniform_real_distribution<double> off(-options.setup_error, options.setup_error);
   const double offset = off(random);
@@ -493,6 +523,7 @@ GraspReport run_grasp(const GraspRunOptions& options) {
   const int tcp_site = world.model().id(mjOBJ_SITE, "tcp");
 
   controllers::GraspOptions grasp_options;
+  grasp_options.grasp = grasp_parameters;  // the limits the refusal checked
   grasp_options.wrench.tool = controllers::librarian_tool_load();
   grasp_options.posture = kGraspPosture();
   grasp_options.frames_throughout = options.video.has_value();
@@ -534,11 +565,25 @@ GraspReport run_grasp(const GraspRunOptions& options) {
       const double book_left = (centre - e.frame.edge).dot(e.frame.x) - 0.5 * book.size[0];
       const double spine = (centre - e.frame.edge).dot(e.frame.z) - 0.5 * book.size[1];
       spdlog::debug("t {:.2f} {}: left nail face {:+.1f} mm from the book's left side, right nail centre {:+.1f} mm from its right "
-                    "side; tcp {:+.1f} mm past the spine (spine moved {:+.1f} mm); push {:.2f} N lateral {:.2f} N width {:.1f} mm; task x {:.1f} mm scale {:.2f}",
+                    "side; tcp {:+.1f} mm past the spine (spine moved {:+.1f} mm); push {:.2f} N lateral {:.2f} N down {:.2f} N width {:.1f} mm; task x {:.1f} mm scale {:.2f}",
                     s.time, controllers::to_string(s.phase), ((left_face - e.frame.edge).dot(e.frame.x) - book_left) * 1000.0,
                     ((right_centre - e.frame.edge).dot(e.frame.x) - book_left - book.size[0]) * 1000.0,
                     ((world.site_pose(tcp_site).translation() - e.frame.edge).dot(e.frame.z) - spine) * 1000.0, spine * 1000.0,
-                    -s.force.z(), s.force.x(), s.gripper_width * 1000.0, s.position.x() * 1000.0, s.velocity_scale);
+                    -s.force.z(), s.force.x(), s.force.y(), s.gripper_width * 1000.0, s.position.x() * 1000.0, s.velocity_scale);
+      if (spdlog::should_log(spdlog::level::trace)) {
+        // what the gripper's geoms touch
+        const mjModel* m = world.model().get();
+        for (int c = 0; c < d->ncon; ++c) {
+          const mjContact& contact = d->contact[c];
+          const char* a = mj_id2name(m, mjOBJ_GEOM, contact.geom1);
+          const char* b = mj_id2name(m, mjOBJ_GEOM, contact.geom2);
+          const std::string names = std::string(a ? a : "?") + " " + (b ? b : "?");
+          if (names.find("nail") == std::string::npos && names.find("finger") == std::string::npos) continue;
+          spdlog::trace("  contact {} at {:.1f} {:.1f} {:.1f} mm, normal {:.2f} {:.2f} {:.2f}, depth {:.2f} mm", names,
+                        contact.pos[0] * 1000.0, contact.pos[1] * 1000.0, contact.pos[2] * 1000.0, contact.frame[0],
+                        contact.frame[1], contact.frame[2], -contact.dist * 1000.0);
+        }
+      }
     }
     if (s.phase != last_phase) {
       trace.phases.emplace_back(s.time, controllers::to_string(s.phase));
@@ -702,7 +747,8 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
   return [scenes, seeds, per_seed, json, base] {
     const SeedRange range = parse_seed_range(*seeds, "--seeds");
     nlohmann::json all = nlohmann::json::array();
-    int attempts = 0, successes = 0, refusals = 0, limit_violations = 0;
+    int attempts = 0, successes = 0, refusals = 0, wrong_refusals = 0, missed_refusals = 0, limit_violations = 0;
+    const controllers::GraspLimits limits = controllers::grasp_limits(controllers::GraspParameters{});
     double time = 0.0, width = 0.0;
     std::vector<double> contact_errors;
     for (const std::string& scene : *scenes) {
@@ -725,11 +771,21 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
           nlohmann::json j = to_json(r);
           j["scene"] = scene;
           j["seed"] = seed;
+          // scoring, from the ground truth: a refusal is right only for a book truly beyond the
+          // gripper's limits; attempting such a book is a missed refusal, not a grasp to count
+          const scene::World generated = scene::build_world(load_scene(std::filesystem::path(scene)), seed);
+          const bool beyond = beyond_limits(find_book(generated.library, code), limits);
+          j["beyond_limits"] = beyond;
           all.push_back(j);
-          if (r.refused) {
+          if (r.refused && beyond) {
             ++refusals;
             continue;
           }
+          if (beyond) {
+            ++missed_refusals;
+            continue;
+          }
+          if (r.refused) ++wrong_refusals;
           ++attempts;
           if (r.success) {
             ++successes;
@@ -752,6 +808,8 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
                                   {"attempts", attempts},
                                   {"successes", successes},
                                   {"refusals", refusals},
+                                  {"wrong_refusals", wrong_refusals},
+                                  {"missed_refusals", missed_refusals},
                                   {"success_rate", rate},
                                   {"s_per_cm", per_cm},
                                   {"limit_violations", limit_violations},
@@ -761,7 +819,9 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
     } else {
       std::cout << fmt::format("| measure | ours | papers | target |\n|---|---|---|---|\n");
       std::cout << fmt::format("| grasp success | {:.3f} ({}/{}) | - | >= 0.95 |\n", rate, successes, attempts);
-      std::cout << fmt::format("| refused (beyond the gripper's limits) | {} | - | - |\n", refusals);
+      std::cout << fmt::format("| refused before the attempt, beyond the gripper's limits | {} | - | all of them |\n", refusals);
+      std::cout << fmt::format("| attempted although beyond the limits | {} | - | 0 |\n", missed_refusals);
+      std::cout << fmt::format("| refused although within the limits (counted as failures) | {} | - | 0 |\n", wrong_refusals);
       std::cout << fmt::format("| safety-limit violations | {} | - | 0 |\n", limit_violations);
       std::cout << fmt::format("| time per cm of book (successes) | {:.2f} s | 1.5 s | <= 0.75 s |\n", per_cm);
       std::cout << fmt::format("| lateral error at contact, max | {:.2f} mm | - | < 2 mm |\n", worst_contact);

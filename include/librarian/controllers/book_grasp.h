@@ -57,7 +57,8 @@ struct GraspParameters {
   double servo_speed = 0.05;      ///< m/s, the same while the visual servo has not converged
   double slow_down_distance = 0.03;  ///< m: nearer than this to the expected contact, the force law's speed
   double regrasp_force = 2.0;     ///< N: the pads met something, the regrasp stops advancing
-  double pad_clearance = 0.003;  ///< m, the regrasp stops the long nail this short of the neighbours' spines
+  /// m, how far the long nail's tip goes back into the row, beside the book, in the regrasp
+  double regrasp_reentry = 0.02;
   /// f* 0.8 N, under the sliding friction of the lightest books; 5 mm/s per N, slow enough
   /// for a stiff spine; 2 cm/s until contact.
   ForceLawParameters approach{0.8, 0.002, 0.02};
@@ -89,10 +90,13 @@ struct GraspParameters {
   double grip_force = 35.0;      ///< N
   double close_speed = 0.04;     ///< m/s
   double empty_width = 0.003;    ///< m: closed narrower than this, nothing is held
-  /// m, the extraction before the regrasp: the long nail (55 mm) stays out of the row while
-  /// the pads take hold of the 30 mm or so beyond it
-  double first_pull = 0.09;
-  double release_clearance = 0.008;  ///< m, opening added for the regrasp
+  /// m, the extraction before the regrasp. The shallowest books (12 cm, spines 1 cm behind
+  /// the board's edge) tip off the board beyond 70 mm; the pads (55 mm behind the long nail's
+  /// tip) then reach 65 - 55 + regrasp_reentry = 30 mm of book
+  double first_pull = 0.065;
+  /// m, opening added for the regrasp: the nails clear the book's sides but stay in line with
+  /// their gaps
+  double release_clearance = 0.002;
   double pull_speed = 0.10;      ///< m/s
   double lift = 0.005;           ///< m, raised before pulling out
   double pull_out = 0.25;        ///< m: with the first pull, more than the deepest book (0.26 m)
