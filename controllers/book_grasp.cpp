@@ -40,7 +40,11 @@ const char* to_string(GraspPhase phase) {
   return "unknown";
 }
 
-BookGrasp::BookGrasp(GraspParameters parameters) : p_(parameters) {
+BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_width)
+    : p_(parameters), recorded_width_(recorded_width) {
+  require(!recorded_width_ || (std::isfinite(*recorded_width_) && *recorded_width_ > 0.0),
+          "the book's recorded width must be positive");
+  require(p_.width_tolerance > 0.0, "width_tolerance must be positive");
   require(p_.approach.desired_force > 0.0 && p_.approach.gain > 0.0 && p_.approach.max_speed > 0.0,
           "approach force, gain and speed must be positive");
   require(p_.free_force < p_.blocked_force, "free_force must be below blocked_force");
@@ -299,6 +303,11 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
   out.compliant = compliant({axis::vx, axis::vz});
   if (in.gripper_width >= p_.gripper.max_width - 0.002) {
     fail("the book is wider than the gripper opens", in.time);
+  } else if (opening_ && recorded_width_ && in.gripper_width > *recorded_width_ + p_.width_tolerance) {
+    fail("no gap at the right of the book: the jaws are " +
+             std::to_string((in.gripper_width - *recorded_width_) * 1000.0) +
+             " mm wider than its recorded width and the right nail is still blocked",
+         in.time);
   } else if (in.position.z() >= *contact_z_ + p_.both_nails_depth) {
     out.gripper = hal::GripperCommand{in.gripper_width, p_.open_speed, 20.0};
     enter(GraspPhase::close, in.time, "both nails in");
@@ -318,6 +327,12 @@ GraspOutput BookGrasp::squeeze(const GraspInputs& in, GraspPhase next) {
   if (!jaws_settled(in)) return out;
   if (in.gripper_width < p_.empty_width) {
     fail(std::string(phase_ == GraspPhase::grip ? "the pads" : "the nails") + " closed on nothing", in.time);
+    return out;
+  }
+  if (phase_ == GraspPhase::close && recorded_width_ && in.gripper_width > *recorded_width_ + p_.width_tolerance) {
+    fail("the nails hold more than the book: " + std::to_string(in.gripper_width * 1000.0) + " mm against its recorded " +
+             std::to_string(*recorded_width_ * 1000.0) + " mm",
+         in.time);
     return out;
   }
   if (phase_ == GraspPhase::close) {

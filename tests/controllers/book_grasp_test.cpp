@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "librarian/common/error.h"
 
@@ -16,6 +17,7 @@ namespace {
 // commanded speed and stop on the book.
 struct FakeShelf {
   double left = 0.0, right = 0.02, gap = 0.003, spine = 0.05;
+  std::optional<double> right_gap;  // when not the same as the left one
   double stiffness = 3000.0;   // N/m, books and nails
   bool book_comes_out = true;  // false: the book is stuck, the nails slip
   double book_weight = 3.0;    // N, hanging on the tool once lifted
@@ -32,7 +34,9 @@ struct FakeShelf {
   double right_nail_left() const { return tool.x() + 0.5 * width; }
   double right_nail_right() const { return tool.x() + 0.5 * width + g.nail_thickness; }
   bool in_left_gap() const { return left_nail_left() >= left - gap - 1e-9 && left_nail_right() <= left + 1e-9; }
-  bool in_right_gap() const { return right_nail_left() >= right - 1e-9 && right_nail_right() <= right + gap + 1e-9; }
+  bool in_right_gap() const {
+    return right_nail_left() >= right - 1e-9 && right_nail_right() <= right + right_gap.value_or(gap) + 1e-9;
+  }
 
   GraspInputs inputs(double t) const {
     GraspInputs in;
@@ -145,6 +149,91 @@ TEST(BookGraspTest, TheRightNailOpensTheGripperUntilItFindsItsGap) {
   EXPECT_TRUE(shelf.in_right_gap());
   EXPECT_GT(shelf.width, 0.035);
   EXPECT_NEAR(shelf.tool.z(), *grasp.contact_depth() + GraspParameters{}.both_nails_depth, 0.002);
+}
+
+TEST(BookGraspTest, ThePushNeverComesBackAtFullSpeedNearASpine) {
+  // the limit cycle this prevents: a nail bounced off a spine, came back at the phase's full
+  // speed and knocked again, driving the book into the shelf
+  FakeShelf shelf;
+  shelf.tool = {0.006 + 0.005 + 0.0015, 0.0, -0.03};
+  const GraspParameters p;
+  BookGrasp grasp(p);
+  const double dt = 0.002;
+  double previous_vz = 0.0;
+  int near_spine_and_free = 0;
+  for (double t = 0.0; t < 30.0 && !grasp.finished() && grasp.phase() != GraspPhase::close; t += dt) {
+    GraspInputs in = shelf.inputs(t);
+    in.vision_converged = true;
+    const GraspPhase phase = grasp.phase();
+    const GraspOutput out = grasp.step(in);
+    const double vz = out.twist[axis::vz];
+    if (phase == GraspPhase::left_nail || phase == GraspPhase::right_nail) {
+      EXPECT_LE(vz - previous_vz, p.forward_acceleration * dt + 1e-12) << "t " << t;
+      const bool free = -in.force.z() < p.free_force;
+      const double right_spine = *grasp.contact_depth() + grasp.nail_lead();
+      if (free && std::abs(in.position.z() - right_spine) < p.contact_zone - 1e-4) {
+        ++near_spine_and_free;
+        EXPECT_LE(vz, p.contact_zone_speed + 1e-12) << "t " << t;
+      }
+    }
+    previous_vz = vz;
+    shelf.apply(out, dt);
+  }
+  EXPECT_EQ(grasp.phase(), GraspPhase::close) << grasp.failure();
+  EXPECT_GT(near_spine_and_free, 10);  // the right nail's approach to its spine was checked
+}
+
+TEST(BookGraspTest, TheRegraspSlidesTheNailsBackBesideTheBook) {
+  FakeShelf shelf;
+  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
+  const GraspParameters p;
+  BookGrasp grasp(p);
+  const double dt = 0.002;
+  std::optional<double> pulled_at_release, tool_z_at_grip, width_at_regrasp;
+  double previous_vz = 0.0;
+  for (double t = 0.0; t < 60.0 && !grasp.finished(); t += dt) {
+    GraspInputs in = shelf.inputs(t);
+    in.vision_converged = true;
+    const GraspPhase phase = grasp.phase();
+    const GraspOutput out = grasp.step(in);
+    if (phase == GraspPhase::extract) {
+      // the pull starts and stops gently: a held book's inertia would slip the nails
+      EXPECT_LE(std::abs(out.twist[axis::vz] - previous_vz), p.move_acceleration * dt + 1e-12) << "t " << t;
+    }
+    if (phase != GraspPhase::release && grasp.phase() == GraspPhase::release) pulled_at_release = shelf.book_z;
+    if (phase == GraspPhase::regrasp) width_at_regrasp = std::max(width_at_regrasp.value_or(0.0), shelf.width);
+    if (phase != GraspPhase::grip && grasp.phase() == GraspPhase::grip) tool_z_at_grip = shelf.tool.z();
+    previous_vz = out.twist[axis::vz];
+    shelf.apply(out, dt);
+  }
+  ASSERT_EQ(grasp.phase(), GraspPhase::done) << grasp.failure();
+  ASSERT_TRUE(pulled_at_release && tool_z_at_grip && width_at_regrasp);
+  EXPECT_NEAR(*pulled_at_release, p.first_pull, 0.002);
+  // barely wider than the book, so the nails go back into their gaps
+  EXPECT_NEAR(*width_at_regrasp, grasp.held_width() + p.release_clearance, 1e-6);
+  EXPECT_NEAR(*tool_z_at_grip, *grasp.contact_depth() + p.regrasp_reentry, 0.002);
+}
+
+TEST(BookGraspTest, StopsOpeningPastTheRecordedWidthWhenTheRightGapIsTooNarrow) {
+  // a right gap narrower than the nail: without the book's recorded width the jaws open on
+  // toward the next gap, round the neighbour
+  FakeShelf shelf;
+  shelf.right_gap = 0.0005;
+  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
+  const double recorded = shelf.right - shelf.left;
+  BookGrasp grasp(GraspParameters{}, recorded);
+  const double dt = 0.002;
+  double widest_before_retreat = 0.0;
+  for (double t = 0.0; t < 60.0 && !grasp.finished(); t += dt) {
+    GraspInputs in = shelf.inputs(t);
+    in.vision_converged = true;
+    if (grasp.phase() != GraspPhase::retreat) widest_before_retreat = std::max(widest_before_retreat, shelf.width);
+    shelf.apply(grasp.step(in), dt);
+  }
+  EXPECT_EQ(grasp.phase(), GraspPhase::failed);
+  EXPECT_NE(grasp.failure().find("no gap at the right"), std::string::npos) << grasp.failure();
+  EXPECT_LE(widest_before_retreat, recorded + GraspParameters{}.width_tolerance + 0.001);
+  EXPECT_THROW(BookGrasp(GraspParameters{}, 0.0), InputError);
 }
 
 TEST(BookGraspTest, WaitsForTheVisualServoBeforeInserting) {

@@ -85,6 +85,9 @@ struct GraspParameters {
   double left_nail_depth = 0.02; ///< m past first contact: the left nail is in
   double both_nails_depth = 0.04;///< m past first contact: both nails are in
   double open_speed = 0.025;     ///< m/s, opening while the right nail is blocked
+  /// m the jaws may open, or hold, beyond the book's recorded width: the left nail may stand
+  /// off the book's side by up to its gap (5 mm at most), and the right nail must clear the spine
+  double width_tolerance = 0.006;
   double lateral_force_gain = 0.004;  ///< m/s per N of lateral force (its minimisation)
   double insert_speed = 0.03;    ///< m/s, the force law's speed limit once a nail is in
   double grip_force = 35.0;      ///< N
@@ -157,8 +160,12 @@ struct GraspEvent {
 
 class BookGrasp {
  public:
-  /// @throws InputError for parameters that cannot work (non-positive speeds, depths out of order).
-  explicit BookGrasp(GraspParameters parameters = {});
+  /// `recorded_width`: the book's thickness as the library records it, when known; the jaws
+  /// then do not open, or close on, much more than that (a right gap narrower than the nail
+  /// would otherwise send the right nail on to the next gap, round a neighbour).
+  /// @throws InputError for parameters that cannot work (non-positive speeds, depths out of
+  /// order) or a recorded width that is not positive.
+  explicit BookGrasp(GraspParameters parameters = {}, std::optional<double> recorded_width = {});
 
   /// One control cycle. Never throws.
   GraspOutput step(const GraspInputs& inputs);
@@ -206,6 +213,7 @@ class BookGrasp {
   GraspOutput retreat(const GraspInputs& in);
 
   GraspParameters p_;
+  std::optional<double> recorded_width_;
   GraspPhase phase_ = GraspPhase::reach;
   double phase_start_ = 0.0;
   bool phase_fresh_ = true;  // the first cycle of a phase issues its gripper command

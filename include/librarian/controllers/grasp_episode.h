@@ -37,6 +37,8 @@ struct GraspSetup {
   /// Gripper opening for the approach (m): narrower than the book, so the right nail lands on
   /// its spine.
   double initial_width = 0.01;
+  /// The book's thickness as the library's catalog records it, when known (m).
+  std::optional<double> recorded_width;
 };
 
 /// Tuning of the episode around the state machine.
