@@ -53,6 +53,7 @@ BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_
   require(p_.left_nail_depth > 0.0 && p_.both_nails_depth > p_.left_nail_depth,
           "the nail depths must be positive and increasing");
   require(p_.slide_speed > 0.0 && p_.open_speed > 0.0 && p_.insert_speed > 0.0 && p_.pull_speed > 0.0 &&
+              p_.pull_out_speed > 0.0 &&
               p_.close_speed > 0.0,
           "speeds must be positive");
   require(p_.grip_force > 0.0 && p_.force_limit > 0.0 && p_.torque_limit > 0.0,
@@ -193,7 +194,7 @@ GraspOutput BookGrasp::step(const GraspInputs& in) {
       // its sides into the gaps they came out of, so the pads reach deep enough into a first
       // pull short enough to leave a shallow book's centre of mass on the board
       // (contact_z_ is the tcp where the long nail's tip touched the spines)
-      out = move_to_depth(in, *contact_z_ + p_.regrasp_reentry, p_.insert_speed, GraspPhase::grip);
+      out = move_to_depth(in, *contact_z_ + p_.regrasp_reentry, p_.pull_speed, GraspPhase::grip);
       // the book came out less than pulled, or stands proud: the pads stop where they touch
       // (the release's own jolt is not contact: the push must last, after some travel)
       touching_cycles_ = push(in) > p_.regrasp_force ? touching_cycles_ + 1 : 0;
@@ -379,7 +380,7 @@ GraspOutput BookGrasp::pull_out(const GraspInputs& in) {
   }
   const double remaining = (phase_entry_position_.z() - p_.pull_out) - in.position.z();
   out.twist[axis::vz] =
-      limit_z_speed(in, std::clamp(4.0 * remaining, -p_.pull_speed, p_.pull_speed), p_.move_acceleration, true);
+      limit_z_speed(in, std::clamp(4.0 * remaining, -p_.pull_out_speed, p_.pull_out_speed), p_.move_acceleration, true);
   if (std::abs(remaining) < 0.002) enter(GraspPhase::hold, in.time, "book clear of the shelf");
   return out;
 }

@@ -58,13 +58,13 @@ struct GraspParameters {
   double slow_down_distance = 0.03;  ///< m: nearer than this to the expected contact, the force law's speed
   double regrasp_force = 2.0;     ///< N: the pads met something, the regrasp stops advancing
   /// m, how far the long nail's tip goes back into the row, beside the book, in the regrasp
-  double regrasp_reentry = 0.02;
+  double regrasp_reentry = 0.04;
   /// f* 0.8 N, under the sliding friction of the lightest books; 5 mm/s per N, slow enough
   /// for a stiff spine; 2 cm/s until contact.
   ForceLawParameters approach{0.8, 0.002, 0.02};
   /// m/s^2: the force law's speed toward the books rises no faster than this (it may drop
   /// at once)
-  double forward_acceleration = 0.1;
+  double forward_acceleration = 0.2;
   /// m/s^2, the extraction's and regrasp's starts and stops: a 2 kg book at 0.5 m/s^2 pulls
   /// 1 N on the grip (a jump to 10 cm/s pulled 18 N and slipped the nails)
   double move_acceleration = 0.5;
@@ -75,21 +75,21 @@ struct GraspParameters {
   double contact_force = 0.35;   ///< N, push that counts as first contact
   double blocked_force = 0.45;   ///< N, push above which a nail is on a spine
   double free_force = 0.2;       ///< N, push below which nothing is ahead
-  double slide_speed = 0.015;    ///< m/s, sideways search of the left gap
+  double slide_speed = 0.02;     ///< m/s, sideways search of the left gap
   /// m, no left gap within this: the grasp fails (a wide book's 36 mm label may stand 26 mm
   /// from its left side)
   double max_slide = 0.035;
   /// N sideways while following the spine: the books move, not the nail. Below
-  /// slide_speed / lateral_force_gain (3.75 N), where the admittance would stall the slide.
+  /// slide_speed / lateral_force_gain (5 N), where the admittance would stall the slide.
   double slide_force_limit = 3.0;
   double left_nail_depth = 0.02; ///< m past first contact: the left nail is in
   double both_nails_depth = 0.04;///< m past first contact: both nails are in
-  double open_speed = 0.025;     ///< m/s, opening while the right nail is blocked
+  double open_speed = 0.04;      ///< m/s, opening while the right nail is blocked
   /// m the jaws may open, or hold, beyond the book's recorded width: the left nail may stand
   /// off the book's side by up to its gap (5 mm at most), and the right nail must clear the spine
   double width_tolerance = 0.006;
   double lateral_force_gain = 0.004;  ///< m/s per N of lateral force (its minimisation)
-  double insert_speed = 0.03;    ///< m/s, the force law's speed limit once a nail is in
+  double insert_speed = 0.05;    ///< m/s, the force law's speed limit once a nail is in
   double grip_force = 35.0;      ///< N
   double close_speed = 0.04;     ///< m/s
   double empty_width = 0.003;    ///< m: closed narrower than this, nothing is held
@@ -100,7 +100,8 @@ struct GraspParameters {
   /// m, opening added for the regrasp: the nails clear the book's sides but stay in line with
   /// their gaps
   double release_clearance = 0.002;
-  double pull_speed = 0.10;      ///< m/s
+  double pull_speed = 0.10;      ///< m/s, the first pull (by the nails) and the regrasp
+  double pull_out_speed = 0.20;  ///< m/s, drawing the book clear once the pads hold it
   double lift = 0.005;           ///< m, raised before pulling out
   double pull_out = 0.25;        ///< m: with the first pull, more than the deepest book (0.26 m)
   double hold_time = 0.5;        ///< s
