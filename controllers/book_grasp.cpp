@@ -40,10 +40,15 @@ const char* to_string(GraspPhase phase) {
   return "unknown";
 }
 
-BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_width)
-    : p_(parameters), recorded_width_(recorded_width) {
+BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_width, std::optional<double> label_width)
+    : p_(parameters), recorded_width_(recorded_width), max_slide_(parameters.max_slide) {
   require(!recorded_width_ || (std::isfinite(*recorded_width_) && *recorded_width_ > 0.0),
           "the book's recorded width must be positive");
+  require(!label_width || (std::isfinite(*label_width) && *label_width > 0.0), "the label's width must be positive");
+  require(p_.slide_margin > 0.0, "slide_margin must be positive");
+  if (recorded_width_ && label_width) {
+    max_slide_ = std::min(max_slide_, std::max(*recorded_width_ - *label_width, 0.0) + p_.slide_margin);
+  }
   require(p_.width_tolerance > 0.0, "width_tolerance must be positive");
   require(p_.approach.desired_force > 0.0 && p_.approach.gain > 0.0 && p_.approach.max_speed > 0.0,
           "approach force, gain and speed must be positive");
@@ -277,8 +282,8 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
     fail("no gap at the left of the book: the nail pushes the books aside (" + std::to_string(in.force.x()) +
              " N sideways)",
          in.time);
-  } else if (slide_start_x_ - in.position.x() > p_.max_slide) {
-    fail("no gap at the left of the book within " + std::to_string(p_.max_slide * 1000.0) + " mm", in.time);
+  } else if (slide_start_x_ - in.position.x() > max_slide_) {
+    fail("no gap at the left of the book within " + std::to_string(max_slide_ * 1000.0) + " mm", in.time);
   } else if (in.position.z() >= *contact_z_ + p_.left_nail_depth) {
     enter(GraspPhase::right_nail, in.time, "left nail in");
   }

@@ -142,7 +142,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
   WrenchProcessingOptions wrench_options = options.wrench;
   wrench_options.sample_period = options.control_period;
   WrenchProcessor wrench(wrench_options);
-  BookGrasp grasp(options.grasp, setup.recorded_width);
+  BookGrasp grasp(options.grasp, setup.recorded_width, setup.label_width);
   GraspOutcome outcome;
 
   const hal::Duration period(options.control_period);

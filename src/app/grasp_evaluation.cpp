@@ -507,6 +507,7 @@ GraspReport run_grasp(const GraspRunOptions& options) {
   setup.plane = controllers::move_plane(plane, now_T_reading);
   setup.initial_width = width;
   setup.recorded_width = catalog_description(book).width;
+  setup.label_width = label_width;
   // s* moves by half the change of opening: the left nail is half the opening off the centre
   const double lateral = calibration_of_feature.x * calibration_of_feature.depth -
                          0.5 * (setup.initial_width - calibration_of_feature.width);

@@ -48,6 +48,23 @@ TEST(GraspCommandTest, GraspsAndExtractsABookOfTheDefaultScene) {
   }
 }
 
+// the catalog records these as beyond the gripper's limits: nothing moves, the reason is given
+TEST(GraspCommandTest, RefusesBeforeTheAttemptBooksBeyondTheGrippersLimits) {
+  const std::string scene = (testing::source_dir() / "scenes/grasp/beyond_limits.yaml").string();
+  const std::pair<const char*, const char*> cases[] = {{"L2133.99 .M7 2007", "100 mm wide"},
+                                                       {"QA2169.2 .X4 v.3", "weighs 3.93 kg"}};
+  for (const auto& [book, why] : cases) {
+    const auto result = run_librarian("grasp --scene " + scene + " --seed 1 --book \"" + book + "\"");
+    ASSERT_EQ(result.exit_code, 0) << result.stdout_text << result.stderr_text;
+    const nlohmann::json j = nlohmann::json::parse(result.stdout_text);
+    EXPECT_TRUE(j["refused"].get<bool>()) << j.dump(2);
+    EXPECT_FALSE(j["success"].get<bool>());
+    EXPECT_THAT(j["reason"].get<std::string>(), HasSubstr("refused before the attempt"));
+    EXPECT_THAT(j["reason"].get<std::string>(), HasSubstr(why));
+    EXPECT_EQ(j["time_s"].get<double>(), 0.0);
+  }
+}
+
 TEST(GraspCommandTest, BadBooksAreClearErrors) {
   auto result = run_librarian("grasp --book \"QA 76\"");
   EXPECT_EQ(result.exit_code, 2);

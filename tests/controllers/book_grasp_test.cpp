@@ -236,6 +236,29 @@ TEST(BookGraspTest, StopsOpeningPastTheRecordedWidthWhenTheRightGapIsTooNarrow) 
   EXPECT_THROW(BookGrasp(GraspParameters{}, 0.0), InputError);
 }
 
+TEST(BookGraspTest, TheSlideStopsWhereTheBooksLeftSideMustBe) {
+  // a left gap narrower than the nail: the slide must not go on round the neighbour. The
+  // label (15 mm) is on the 20 mm spine, so the side is at most 5 mm left of its edge
+  FakeShelf shelf;
+  shelf.gap = 0.0005;
+  shelf.right_gap = 0.003;
+  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
+  const GraspParameters p;
+  BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
+  double start_x = 0.0, leftmost = 1.0;
+  const double dt = 0.002;
+  for (double t = 0.0; t < 60.0 && !grasp.finished(); t += dt) {
+    GraspInputs in = shelf.inputs(t);
+    in.vision_converged = true;
+    if (grasp.phase() == GraspPhase::reach) start_x = shelf.tool.x();
+    if (grasp.phase() == GraspPhase::left_nail) leftmost = std::min(leftmost, shelf.tool.x());
+    shelf.apply(grasp.step(in), dt);
+  }
+  EXPECT_NE(grasp.failure().find("no gap at the left of the book within 9.0"), std::string::npos) << grasp.failure();
+  EXPECT_LE(start_x - leftmost, 0.005 + p.slide_margin + 0.0005);
+  EXPECT_THROW(BookGrasp(p, 0.02, -0.01), InputError);
+}
+
 TEST(BookGraspTest, WaitsForTheVisualServoBeforeInserting) {
   FakeShelf shelf;
   shelf.tool = {0.01, 0.0, -0.05};

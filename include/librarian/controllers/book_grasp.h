@@ -56,7 +56,9 @@ struct GraspParameters {
   double free_speed = 0.10;       ///< m/s, toward the books while they are known to be far
   double servo_speed = 0.05;      ///< m/s, the same while the visual servo has not converged
   double slow_down_distance = 0.03;  ///< m: nearer than this to the expected contact, the force law's speed
-  double regrasp_force = 2.0;     ///< N: the pads met something, the regrasp stops advancing
+  /// N: the nails, sliding back beside the book, met something (a neighbour that closed the
+  /// gap): the regrasp stops advancing before it pushes that book into the shelf
+  double regrasp_force = 0.8;
   /// m, how far the long nail's tip goes back into the row, beside the book, in the regrasp
   double regrasp_reentry = 0.04;
   /// f* 0.8 N, under the sliding friction of the lightest books; 5 mm/s per N, slow enough
@@ -76,6 +78,10 @@ struct GraspParameters {
   double blocked_force = 0.45;   ///< N, push above which a nail is on a spine
   double free_force = 0.2;       ///< N, push below which nothing is ahead
   double slide_speed = 0.02;     ///< m/s, sideways search of the left gap
+  /// m the slide may go beyond the book's recorded width less its label's: the nail starts
+  /// 1 mm inside the label's edge and must pass the book's side by its own 1 mm thickness,
+  /// and the label's width as seen may be 1-2 mm off
+  double slide_margin = 0.004;
   /// m, no left gap within this: the grasp fails (a wide book's 36 mm label may stand 26 mm
   /// from its left side)
   double max_slide = 0.035;
@@ -166,7 +172,12 @@ class BookGrasp {
   /// would otherwise send the right nail on to the next gap, round a neighbour).
   /// @throws InputError for parameters that cannot work (non-positive speeds, depths out of
   /// order) or a recorded width that is not positive.
-  explicit BookGrasp(GraspParameters parameters = {}, std::optional<double> recorded_width = {});
+  /// `label_width`: the target label's width as seen (m). With the recorded width it bounds
+  /// the left nail's slide: the label is on the spine, so the book's left side is at most
+  /// their difference left of the label's edge; a longer slide has passed the gap and would go
+  /// on round the neighbour.
+  explicit BookGrasp(GraspParameters parameters = {}, std::optional<double> recorded_width = {},
+                     std::optional<double> label_width = {});
 
   /// One control cycle. Never throws.
   GraspOutput step(const GraspInputs& inputs);
@@ -215,6 +226,7 @@ class BookGrasp {
 
   GraspParameters p_;
   std::optional<double> recorded_width_;
+  double max_slide_ = 0.0;  // the slide's bound for this book
   GraspPhase phase_ = GraspPhase::reach;
   double phase_start_ = 0.0;
   bool phase_fresh_ = true;  // the first cycle of a phase issues its gripper command

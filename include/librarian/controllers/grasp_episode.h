@@ -39,6 +39,8 @@ struct GraspSetup {
   double initial_width = 0.01;
   /// The book's thickness as the library's catalog records it, when known (m).
   std::optional<double> recorded_width;
+  /// The target label's width as seen (m), when measured.
+  std::optional<double> label_width;
 };
 
 /// Tuning of the episode around the state machine.
