@@ -41,6 +41,7 @@ constexpr double kReach = 0.72;  // m, arm mount to tcp, horizontally, at the ap
 // book then comes out to about 0.68 m, where a level tool still leaves E1 inside its 137 degrees
 constexpr double kMountForward = 0.12; // m, the arm's mount ahead of the base's centre
 constexpr double kCalibrationWidth = 0.01;
+constexpr double kMaxTurnInGrip = 30.0;  // degrees the held book may turn in the pads and still count as held
 
 Eigen::VectorXd kGraspPosture() {
   Eigen::VectorXd q(7);
@@ -631,10 +632,14 @@ GraspReport run_grasp(const GraspRunOptions& options) {
   const double rear = (world_T_book.translation() - f.edge).dot(f.z) + 0.5 * book.size[1];
   const bool clear = rear < -0.01;
   const bool held = (world_T_book.translation() - world_T_tcp.translation()).norm() < 0.25;
-  report.success = outcome.success && clear && held && report.neighbour_displacement_mm <= 10.0;
+  // a book that swung round in the grip is not held as a fetch needs it
+  const bool firm = report.slip_deg <= kMaxTurnInGrip;
+  report.success = outcome.success && clear && held && firm && report.neighbour_displacement_mm <= 10.0;
   if (outcome.success && !report.success) {
-    report.reason = !clear ? "the book is not clear of the shelf" : !held ? "the book was dropped"
-                                                                          : "a neighbouring book moved more than 1 cm";
+    report.reason = !clear  ? "the book is not clear of the shelf"
+                    : !held ? "the book was dropped"
+                    : !firm ? fmt::format("the book turned {:.0f} degrees in the grip", report.slip_deg)
+                            : "a neighbouring book moved more than 1 cm";
   }
   const double tau = fit_time_constant(errors);
   if (tau > 0.0) report.servo_time_constant_s = tau;
