@@ -81,9 +81,9 @@ BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_
 }
 
 double BookGrasp::toward_books(const GraspInputs& in, double speed, std::optional<double> expected_contact) {
-  // in contact, or near where a spine was last felt or is expected: the force law, at its
-  // own speed (f* gain when nothing pushes back). Only clear of both may the tool move at the
-  // phase's speed: a nail that bounces off a spine must not come back at full speed, or the
+  // in contact: the force law. Near where a spine was last felt, or where one is expected,
+  // no faster than contact_zone_speed even when nothing pushes back; only clear of both at the
+  // phase's speed. A nail that bounces off a spine must not come back at full speed, or the
   // push becomes a limit cycle of hard knocks that drives the book into the shelf
   if (push(in) > p_.blocked_force) blocked_z_ = std::max(blocked_z_.value_or(in.position.z()), in.position.z());
   const double z = in.position.z();

@@ -61,8 +61,8 @@ struct GraspParameters {
   double regrasp_force = 0.8;
   /// m, how far the long nail's tip goes back into the row, beside the book, in the regrasp
   double regrasp_reentry = 0.04;
-  /// f* 0.8 N, under the sliding friction of the lightest books; 5 mm/s per N, slow enough
-  /// for a stiff spine; 2 cm/s until contact.
+  /// f* 0.8 N, under the sliding friction of the lightest books; 2 mm/s per N (at 5 the push
+  /// on a stiff spine bounced between 0 and 8 N); 2 cm/s until contact.
   ForceLawParameters approach{0.8, 0.002, 0.02};
   /// m/s^2: the force law's speed toward the books rises no faster than this (it may drop
   /// at once)
