@@ -104,8 +104,9 @@ struct GraspParameters {
   /// tip) then reach 65 - 55 + regrasp_reentry = 30 mm of book
   double first_pull = 0.065;
   /// m, opening added for the regrasp: the nails clear the book's sides but stay in line with
-  /// their gaps
-  double release_clearance = 0.002;
+  /// their gaps (at 2 mm a nail 1 mm off the book's side met the corner of a neighbour 2 mm
+  /// away, and the pads held only 1 cm of the book)
+  double release_clearance = 0.001;
   double pull_speed = 0.10;      ///< m/s, the first pull (by the nails) and the regrasp
   double pull_out_speed = 0.20;  ///< m/s, drawing the book clear once the pads hold it
   double lift = 0.005;           ///< m, raised before pulling out
