@@ -378,11 +378,12 @@ GraspReport run_grasp(const GraspRunOptions& options) {
 
   // a book the catalog records as beyond the gripper's limits is not attempted at all
   const controllers::GraspParameters grasp_parameters;
+  controllers::BookDescription recorded_description;
   {
     const scene::World generated = scene::build_world(scene, options.seed);
     const scene::GeneratedBook& recorded = find_book(generated.library, options.book);
-    if (const auto refusal =
-            controllers::refusal_reason(catalog_description(recorded), controllers::grasp_limits(grasp_parameters))) {
+    recorded_description = catalog_description(recorded);
+    if (const auto refusal = controllers::refusal_reason(recorded_description, controllers::grasp_limits(grasp_parameters))) {
       GraspReport report;
       report.book = recorded.call_number;
       report.refused = true;
@@ -507,7 +508,7 @@ GraspReport run_grasp(const GraspRunOptions& options) {
   setup.target = approach_labels[*again];
   setup.plane = controllers::move_plane(plane, now_T_reading);
   setup.initial_width = width;
-  setup.recorded_width = catalog_description(book).width;
+  setup.recorded_width = recorded_description.width;
   setup.label_width = label_width;
   // s* moves by half the change of opening: the left nail is half the opening off the centre
   const double lateral = calibration_of_feature.x * calibration_of_feature.depth -
@@ -760,6 +761,8 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
     std::vector<double> contact_errors;
     for (const std::string& scene : *scenes) {
       for (std::uint64_t seed = range.first; seed <= range.last; ++seed) {
+        // the ground truth the refusals are scored against
+        const scene::World generated = scene::build_world(load_scene(std::filesystem::path(scene)), seed);
         for (const std::string& code : benchmark_books(std::filesystem::path(scene), seed, *per_seed)) {
           GraspRunOptions options = *base;
           options.scene = scene;
@@ -780,7 +783,6 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
           j["seed"] = seed;
           // scoring, from the ground truth: a refusal is right only for a book truly beyond the
           // gripper's limits; attempting such a book is a missed refusal, not a grasp to count
-          const scene::World generated = scene::build_world(load_scene(std::filesystem::path(scene)), seed);
           const bool beyond = beyond_limits(find_book(generated.library, code), limits);
           j["beyond_limits"] = beyond;
           all.push_back(j);

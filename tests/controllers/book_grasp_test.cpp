@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <optional>
 
 #include "librarian/common/error.h"
@@ -81,14 +82,33 @@ struct FakeShelf {
   }
 };
 
-// runs the machine on the shelf until it ends or `limit` seconds pass
-GraspPhase run(BookGrasp& grasp, FakeShelf& shelf, bool converged = true, double limit = 60.0) {
-  const double dt = 0.002;
-  for (double t = 0.0; t < limit && !grasp.finished(); t += dt) {
+constexpr double kCycle = 0.002;  // s, the controller's period
+
+// one control cycle as a test watches it: the phase before the step, what went in and out
+// (the shelf is not yet moved by the output)
+struct Cycle {
+  double t;
+  GraspPhase before;
+  const GraspInputs& in;
+  const GraspOutput& out;
+};
+
+// runs the machine on the shelf until it ends, `watch` returns false, or `limit` seconds pass
+void drive(BookGrasp& grasp, FakeShelf& shelf, const std::function<bool(const Cycle&)>& watch, bool converged = true,
+           double limit = 60.0) {
+  for (double t = 0.0; t < limit && !grasp.finished(); t += kCycle) {
     GraspInputs in = shelf.inputs(t);
     in.vision_converged = converged;
-    shelf.apply(grasp.step(in), dt);
+    const GraspPhase before = grasp.phase();
+    const GraspOutput out = grasp.step(in);
+    const bool go_on = watch({t, before, in, out});
+    shelf.apply(out, kCycle);
+    if (!go_on) break;
   }
+}
+
+GraspPhase run(BookGrasp& grasp, FakeShelf& shelf, bool converged = true, double limit = 60.0) {
+  drive(grasp, shelf, [](const Cycle&) { return true; }, converged, limit);
   return grasp.phase();
 }
 
@@ -158,27 +178,22 @@ TEST(BookGraspTest, ThePushNeverComesBackAtFullSpeedNearASpine) {
   shelf.tool = {0.006 + 0.005 + 0.0015, 0.0, -0.03};
   const GraspParameters p;
   BookGrasp grasp(p);
-  const double dt = 0.002;
   double previous_vz = 0.0;
   int near_spine_and_free = 0;
-  for (double t = 0.0; t < 30.0 && !grasp.finished() && grasp.phase() != GraspPhase::close; t += dt) {
-    GraspInputs in = shelf.inputs(t);
-    in.vision_converged = true;
-    const GraspPhase phase = grasp.phase();
-    const GraspOutput out = grasp.step(in);
-    const double vz = out.twist[axis::vz];
-    if (phase == GraspPhase::left_nail || phase == GraspPhase::right_nail) {
-      EXPECT_LE(vz - previous_vz, p.forward_acceleration * dt + 1e-12) << "t " << t;
-      const bool free = -in.force.z() < p.free_force;
+  drive(grasp, shelf, [&](const Cycle& c) {
+    const double vz = c.out.twist[axis::vz];
+    if (c.before == GraspPhase::left_nail || c.before == GraspPhase::right_nail) {
+      EXPECT_LE(vz - previous_vz, p.forward_acceleration * kCycle + 1e-12) << "t " << c.t;
+      const bool free = -c.in.force.z() < p.free_force;
       const double right_spine = *grasp.contact_depth() + grasp.nail_lead();
-      if (free && std::abs(in.position.z() - right_spine) < p.contact_zone - 1e-4) {
+      if (free && std::abs(c.in.position.z() - right_spine) < p.contact_zone - 1e-4) {
         ++near_spine_and_free;
-        EXPECT_LE(vz, p.contact_zone_speed + 1e-12) << "t " << t;
+        EXPECT_LE(vz, p.contact_zone_speed + 1e-12) << "t " << c.t;
       }
     }
     previous_vz = vz;
-    shelf.apply(out, dt);
-  }
+    return grasp.phase() != GraspPhase::close;
+  }, true, 30.0);
   EXPECT_EQ(grasp.phase(), GraspPhase::close) << grasp.failure();
   EXPECT_GT(near_spine_and_free, 10);  // the right nail's approach to its spine was checked
 }
@@ -188,24 +203,19 @@ TEST(BookGraspTest, TheRegraspSlidesTheNailsBackBesideTheBook) {
   shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
   const GraspParameters p;
   BookGrasp grasp(p);
-  const double dt = 0.002;
   std::optional<double> pulled_at_release, tool_z_at_grip, width_at_regrasp;
   double previous_vz = 0.0;
-  for (double t = 0.0; t < 60.0 && !grasp.finished(); t += dt) {
-    GraspInputs in = shelf.inputs(t);
-    in.vision_converged = true;
-    const GraspPhase phase = grasp.phase();
-    const GraspOutput out = grasp.step(in);
-    if (phase == GraspPhase::extract) {
+  drive(grasp, shelf, [&](const Cycle& c) {
+    if (c.before == GraspPhase::extract) {
       // the pull starts and stops gently: a held book's inertia would slip the nails
-      EXPECT_LE(std::abs(out.twist[axis::vz] - previous_vz), p.move_acceleration * dt + 1e-12) << "t " << t;
+      EXPECT_LE(std::abs(c.out.twist[axis::vz] - previous_vz), p.move_acceleration * kCycle + 1e-12) << "t " << c.t;
     }
-    if (phase != GraspPhase::release && grasp.phase() == GraspPhase::release) pulled_at_release = shelf.book_z;
-    if (phase == GraspPhase::regrasp) width_at_regrasp = std::max(width_at_regrasp.value_or(0.0), shelf.width);
-    if (phase != GraspPhase::grip && grasp.phase() == GraspPhase::grip) tool_z_at_grip = shelf.tool.z();
-    previous_vz = out.twist[axis::vz];
-    shelf.apply(out, dt);
-  }
+    if (c.before != GraspPhase::release && grasp.phase() == GraspPhase::release) pulled_at_release = shelf.book_z;
+    if (c.before == GraspPhase::regrasp) width_at_regrasp = std::max(width_at_regrasp.value_or(0.0), shelf.width);
+    if (c.before != GraspPhase::grip && grasp.phase() == GraspPhase::grip) tool_z_at_grip = shelf.tool.z();
+    previous_vz = c.out.twist[axis::vz];
+    return true;
+  });
   ASSERT_EQ(grasp.phase(), GraspPhase::done) << grasp.failure();
   ASSERT_TRUE(pulled_at_release && tool_z_at_grip && width_at_regrasp);
   EXPECT_NEAR(*pulled_at_release, p.first_pull, 0.002);
@@ -222,14 +232,11 @@ TEST(BookGraspTest, StopsOpeningPastTheRecordedWidthWhenTheRightGapIsTooNarrow) 
   shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
   const double recorded = shelf.right - shelf.left;
   BookGrasp grasp(GraspParameters{}, recorded);
-  const double dt = 0.002;
   double widest_before_retreat = 0.0;
-  for (double t = 0.0; t < 60.0 && !grasp.finished(); t += dt) {
-    GraspInputs in = shelf.inputs(t);
-    in.vision_converged = true;
-    if (grasp.phase() != GraspPhase::retreat) widest_before_retreat = std::max(widest_before_retreat, shelf.width);
-    shelf.apply(grasp.step(in), dt);
-  }
+  drive(grasp, shelf, [&](const Cycle& c) {
+    if (c.before != GraspPhase::retreat) widest_before_retreat = std::max(widest_before_retreat, shelf.width);
+    return true;
+  });
   EXPECT_EQ(grasp.phase(), GraspPhase::failed);
   EXPECT_NE(grasp.failure().find("no gap at the right"), std::string::npos) << grasp.failure();
   EXPECT_LE(widest_before_retreat, recorded + GraspParameters{}.width_tolerance + 0.001);
@@ -246,14 +253,11 @@ TEST(BookGraspTest, TheSlideStopsWhereTheBooksLeftSideMustBe) {
   const GraspParameters p;
   BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
   double start_x = 0.0, leftmost = 1.0;
-  const double dt = 0.002;
-  for (double t = 0.0; t < 60.0 && !grasp.finished(); t += dt) {
-    GraspInputs in = shelf.inputs(t);
-    in.vision_converged = true;
-    if (grasp.phase() == GraspPhase::reach) start_x = shelf.tool.x();
-    if (grasp.phase() == GraspPhase::left_nail) leftmost = std::min(leftmost, shelf.tool.x());
-    shelf.apply(grasp.step(in), dt);
-  }
+  drive(grasp, shelf, [&](const Cycle& c) {
+    if (c.before == GraspPhase::reach) start_x = shelf.tool.x();
+    if (c.before == GraspPhase::left_nail) leftmost = std::min(leftmost, shelf.tool.x());
+    return true;
+  });
   EXPECT_NE(grasp.failure().find("no gap at the left of the book within 9.0"), std::string::npos) << grasp.failure();
   EXPECT_LE(start_x - leftmost, 0.005 + p.slide_margin + 0.0005);
   EXPECT_THROW(BookGrasp(p, 0.02, -0.01), InputError);
