@@ -48,6 +48,9 @@ BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_
   require(p_.slide_margin > 0.0, "slide_margin must be positive");
   if (recorded_width_ && label_width) {
     max_slide_ = std::min(max_slide_, std::max(*recorded_width_ - *label_width, 0.0) + p_.slide_margin);
+    // the label is on the spine, about centred: its side is half the difference left of the
+    // label's edge
+    fast_slide_ = std::max(0.5 * (*recorded_width_ - *label_width) - p_.seam_zone, 0.0);
   }
   require(p_.width_tolerance > 0.0, "width_tolerance must be positive");
   require(p_.approach.desired_force > 0.0 && p_.approach.gain > 0.0 && p_.approach.max_speed > 0.0,
@@ -77,6 +80,15 @@ BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_
           "forward_acceleration must be positive and contact_zone not negative");
   require(p_.slide_force_limit > 0.0 && p_.slide_force_limit < p_.slide_speed / p_.lateral_force_gain,
           "slide_force_limit must be below the force at which the sideways admittance stops the slide");
+  require(p_.seam_slide_speed > 0.0 && p_.seam_slide_speed <= p_.slide_speed && p_.seam_zone >= 0.0,
+          "seam_slide_speed must be positive and at most slide_speed, seam_zone not negative");
+  require(p_.seam_caught_force > 0.0 && p_.seam_caught_force <= p_.seam_slide_speed / p_.lateral_force_gain &&
+              p_.seam_caught_force < p_.slide_force_limit,
+          "seam_caught_force must be positive, below slide_force_limit and where the slow slide still moves");
+  require(p_.wedge_force >= p_.approach.desired_force && p_.wedge_force < p_.force_limit && p_.wedge_force_rate > 0.0 &&
+              p_.wedge_lean_force >= 0.0 && p_.wedge_lean_force < p_.seam_caught_force && p_.wedge_depth > 0.0 &&
+              p_.wedge_timeout > 0.0 && p_.wedge_side_force_limit > p_.seam_caught_force,
+          "the wedge's force must lie between the approach's and the force limit, its lean below the seam's force");
   events_.push_back({0.0, GraspPhase::reach, "reach the book"});
 }
 
@@ -125,6 +137,7 @@ void BookGrasp::level(const GraspInputs& in, Twist& twist) const {
 
 void BookGrasp::enter(GraspPhase phase, double time, std::string note) {
   phase_ = phase;
+  push_offset_ = 0.0;
   phase_start_ = time;
   phase_fresh_ = true;
   settled_since_ = -1.0;
@@ -268,15 +281,37 @@ GraspOutput BookGrasp::reach(const GraspInputs& in) {
   return out;
 }
 
+double BookGrasp::press(const GraspInputs& in, double force, double speed) {
+  ForceLawParameters law = p_.approach;
+  law.desired_force = force;
+  law.max_speed = speed;
+  return limit_z_speed(in, force_law(push(in), law), p_.forward_acceleration, false);
+}
+
 GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
+  if (wedge_start_) return wedge_left_nail(in);
   phase_fresh_ = false;
   GraspOutput out;
   out.twist[axis::vz] = toward_books(in, p_.insert_speed);
-  // blocked by the spine: follow it to the left
+  // blocked by the spine: follow it to the left, slowly where its side is expected
   // (an admittance sideways: if the spine drags, the slide gives way rather than pushing the
   // books along)
-  if (push(in) > p_.blocked_force) out.twist[axis::vx] = -p_.slide_speed + p_.lateral_force_gain * in.force.x();
+  // anything ahead that is not clearly free is a spine to follow: a push between the free and
+  // the blocked force is a book that yields (turns) under the nail
+  const bool blocked = push(in) > p_.free_force;
+  const double speed = slide_start_x_ - in.position.x() < fast_slide_ ? p_.slide_speed : p_.seam_slide_speed;
+  if (blocked) out.twist[axis::vx] = -speed + p_.lateral_force_gain * in.force.x();
   out.compliant = compliant({axis::vx, axis::vz});
+  // held sideways by a neighbour's side, or by its corner with the chisel edge sunk into the
+  // seam: a gap narrower than the nail, to be parted
+  if (in.force.x() > p_.seam_caught_force && slide_start_x_ - in.position.x() <= max_slide_) {
+    wedge_start_ = in.time;
+    wedge_z_ = in.position.z();
+    events_.push_back({in.time, GraspPhase::left_nail,
+                       "caught in a seam " + std::to_string((slide_start_x_ - in.position.x()) * 1000.0) +
+                           " mm along the spine: wedging"});
+    return out;
+  }
   if (std::abs(in.force.x()) > p_.slide_force_limit) {
     // the nail drags the neighbours along instead of dropping into a gap: stop before they move
     fail("no gap at the left of the book: the nail pushes the books aside (" + std::to_string(in.force.x()) +
@@ -290,22 +325,83 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
   return out;
 }
 
+GraspOutput BookGrasp::wedge_left_nail(const GraspInputs& in) {
+  phase_fresh_ = false;
+  GraspOutput out;
+  // push harder, a little at a time, while leaning on the neighbour so the chisel stays in
+  // the seam; once in, the books squeeze the nail and the same push carries it on
+  const double force = std::min(p_.wedge_force, p_.approach.desired_force + p_.wedge_force_rate * (in.time - *wedge_start_));
+  out.twist[axis::vz] = press(in, force, wedged_in_ ? p_.insert_speed : p_.contact_zone_speed);
+  out.twist[axis::vx] = p_.lateral_force_gain * (in.force.x() - (wedged_in_ ? 0.0 : p_.wedge_lean_force));
+  out.compliant = compliant({axis::vx, axis::vz});
+  if (!wedged_in_ && in.position.z() > wedge_z_ + p_.wedge_depth) {
+    wedged_in_ = true;
+    events_.push_back({in.time, GraspPhase::left_nail, "the wedge parted the books"});
+  }
+  if (std::abs(in.force.x()) > p_.wedge_side_force_limit) {
+    fail("no gap at the left of the book: parting it moves the books aside (" + std::to_string(in.force.x()) +
+             " N sideways)",
+         in.time);
+  } else if (!wedged_in_ && in.time - *wedge_start_ > p_.wedge_timeout) {
+    fail("no gap at the left of the book: the books do not part at " + std::to_string(force) + " N", in.time);
+  } else if (in.position.z() >= *contact_z_ + p_.left_nail_depth) {
+    enter(GraspPhase::right_nail, in.time, wedged_in_ ? "left nail in, wedged" : "left nail in");
+  }
+  return out;
+}
+
 GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
   GraspOutput out;
   phase_fresh_ = false;
-  // the right nail's tip is the left one's lead behind it: it meets the spine there
-  out.twist[axis::vz] = toward_books(in, p_.insert_speed, *contact_z_ + nail_lead());
+  // the right nail's tip is the left one's lead behind it: it meets the spine there. Until
+  // it is near, the push is the left nail's drag between the books (a wedged nail's is up to
+  // 1 N), which the rest of the phase does not count as the right nail's
+  const double right_contact_z = *contact_z_ + nail_lead();
+  if (in.position.z() < right_contact_z - p_.contact_zone && !opening_) {
+    push_offset_ = 0.0;
+    drag_sum_ += std::max(push(in), 0.0);
+    ++drag_cycles_;
+    push_offset_ = drag_sum_ / drag_cycles_;
+  }
+  if (right_wedge_start_) return wedge_right_nail(in, right_contact_z);
+  out.twist[axis::vz] = toward_books(in, p_.insert_speed, right_contact_z);
   // the lateral force is minimised; while opening, the tool also follows half the opening
   // so that the inserted left nail stays where it is
   out.twist[axis::vx] = p_.lateral_force_gain * in.force.x();
-  if (!opening_ && push(in) > p_.blocked_force) {
+  const bool blocked = push(in) > p_.blocked_force;
+  if (blocked && !right_spine_z_ && in.position.z() > right_contact_z - p_.contact_zone) right_spine_z_ = in.position.z();
+  // near the recorded width the right nail's edge is near the book's side: open slowly there
+  const bool near_side = recorded_width_ && in.gripper_width > *recorded_width_ - p_.seam_zone;
+  const double speed = near_side ? p_.seam_slide_speed : p_.open_speed;
+  if (opening_ && in.force.x() < -p_.seam_caught_force) {
+    // a neighbour's side or corner holds the right nail: a gap narrower than the nail
+    start_right_wedge(in, "caught in a seam at " + std::to_string(in.gripper_width * 1000.0) + " mm: wedging");
+    out.gripper = hal::GripperCommand{std::min(in.gripper_width + 0.002, p_.gripper.max_width), p_.seam_slide_speed,
+                                      p_.wedge_grip_force};
+    return out;
+  }
+  if (blocked && right_spine_z_ && in.position.z() > *right_spine_z_ + p_.recess_step) {
+    // the nail dropped off the spine and met another further in: a neighbour standing back
+    // from the book. The seam is at the book's side, behind the nail: close onto the side,
+    // gently, and part the neighbour from there
+    start_right_wedge(in, "on a neighbour " + std::to_string((in.position.z() - *right_spine_z_) * 1000.0) +
+                              " mm behind the spine: back to the book's side and wedging");
+    returning_ = true;
+    out.gripper = hal::GripperCommand{std::max(in.gripper_width - 0.003, 0.0), p_.seam_slide_speed, p_.wedge_grip_force};
+    return out;
+  }
+  if (!opening_ && blocked) {
     opening_ = true;
-    out.gripper = hal::GripperCommand{p_.gripper.max_width, p_.open_speed, 20.0};
+    opening_speed_ = speed;
+    out.gripper = hal::GripperCommand{p_.gripper.max_width, speed, 20.0};
   } else if (opening_ && push(in) < p_.free_force) {
     opening_ = false;
     out.gripper = hal::GripperCommand{in.gripper_width, p_.open_speed, 20.0};
+  } else if (opening_ && speed != opening_speed_) {
+    opening_speed_ = speed;
+    out.gripper = hal::GripperCommand{p_.gripper.max_width, speed, 20.0};
   }
-  if (opening_) out.twist[axis::vx] += 0.5 * p_.open_speed;
+  if (opening_) out.twist[axis::vx] += 0.5 * opening_speed_;
   out.compliant = compliant({axis::vx, axis::vz});
   if (in.gripper_width >= p_.gripper.max_width - 0.002) {
     fail("the book is wider than the gripper opens", in.time);
@@ -317,6 +413,57 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
   } else if (in.position.z() >= *contact_z_ + p_.both_nails_depth) {
     out.gripper = hal::GripperCommand{in.gripper_width, p_.open_speed, 20.0};
     enter(GraspPhase::close, in.time, "both nails in");
+  }
+  return out;
+}
+
+void BookGrasp::start_right_wedge(const GraspInputs& in, std::string note) {
+  right_wedge_start_ = in.time;
+  wedge_z_ = in.position.z();
+  wedged_in_ = false;
+  opening_ = false;
+  events_.push_back({in.time, GraspPhase::right_nail, std::move(note)});
+}
+
+GraspOutput BookGrasp::wedge_right_nail(const GraspInputs& in, double right_contact_z) {
+  GraspOutput out;
+  // the jaws lean the nail on the seam with a small force (the command given when the wedge
+  // started); the tool gives way sideways; the push rises as for the left nail
+  out.twist[axis::vx] = p_.lateral_force_gain * in.force.x();
+  out.compliant = compliant({axis::vx, axis::vz});
+  if (returning_) {
+    // back to the book's side: the nail barely touches the neighbour's spine, or its friction
+    // holds the gently closing jaws; the wedge starts once they stop on the side
+    out.twist[axis::vz] = press(in, p_.free_force, p_.contact_zone_speed);
+    if (in.time - *right_wedge_start_ > p_.settle_time && jaws_settled(in)) {
+      returning_ = false;
+      right_wedge_start_ = in.time;
+      wedge_z_ = in.position.z();
+      events_.push_back({in.time, GraspPhase::right_nail,
+                         "at the book's side, " + std::to_string(in.gripper_width * 1000.0) + " mm: wedging"});
+    }
+    return out;
+  }
+  const double force =
+      std::min(p_.wedge_force, p_.approach.desired_force + p_.wedge_force_rate * (in.time - *right_wedge_start_));
+  out.twist[axis::vz] = press(in, force, wedged_in_ ? p_.insert_speed : p_.contact_zone_speed);
+  if (!wedged_in_ && in.position.z() > std::max(wedge_z_, right_contact_z) + p_.wedge_depth) {
+    wedged_in_ = true;
+    events_.push_back({in.time, GraspPhase::right_nail, "the wedge parted the books"});
+  }
+  if (std::abs(in.force.x()) > p_.wedge_side_force_limit) {
+    fail("no gap at the right of the book: parting it moves the books aside (" + std::to_string(in.force.x()) +
+             " N sideways)",
+         in.time);
+  } else if (!wedged_in_ && in.time - *right_wedge_start_ > p_.wedge_timeout) {
+    fail("no gap at the right of the book: the books do not part at " + std::to_string(force) + " N", in.time);
+  } else if (recorded_width_ && in.gripper_width > *recorded_width_ + p_.width_tolerance) {
+    fail("no gap at the right of the book: the jaws are " +
+             std::to_string((in.gripper_width - *recorded_width_) * 1000.0) + " mm wider than its recorded width",
+         in.time);
+  } else if (in.position.z() >= *contact_z_ + p_.both_nails_depth) {
+    out.gripper = hal::GripperCommand{in.gripper_width, p_.open_speed, 20.0};
+    enter(GraspPhase::close, in.time, wedged_in_ ? "both nails in, wedged" : "both nails in");
   }
   return out;
 }

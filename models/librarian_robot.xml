@@ -109,13 +109,18 @@
                             <joint name="finger_left" type="slide" axis="-1 0 0" range="0 0.05" damping="2" armature="0.01"/>
                             <inertial pos="-0.002 0 0.05" mass="0.08" diaginertia="0.00006 0.00006 0.00001"/>
                             <geom name="finger_left_plate" priority="1" solref="0.004 1" type="box" size="0.002 0.015 0.045" pos="-0.002 0 0.045" condim="4" friction="1.0 0.005 0.0001"/>
-                            <geom name="nail_left" priority="1" solref="0.004 1" type="box" size="0.0005 0.015 0.0275" pos="-0.0005 0 0.1175" rgba="0.7 0.7 0.75 1" friction="0.3 0.005 0.0001"/>
+                            <geom name="nail_left" priority="1" solref="0.004 1" type="box" size="0.00015 0.015 0.0265" pos="-0.00015 0 0.1165" rgba="0.7 0.7 0.75 1" friction="0.3 0.005 0.0001"/>
+                            <!-- the tip: two 2 mm bevels meeting in an edge on the nail's centre line (a wedge) -->
+                            <geom name="nail_left_tip_left" priority="1" solref="0.004 1" type="box" size="0.00002 0.015 0.0010028" pos="-0.0002051 0 0.1439985" quat="0.9992996 0 0.0374212 0" rgba="0.7 0.7 0.75 1" friction="0.3 0.005 0.0001"/>
+                            <geom name="nail_left_tip_right" priority="1" solref="0.004 1" type="box" size="0.00002 0.015 0.0010028" pos="-0.0000949 0 0.1439985" quat="0.9992996 0 -0.0374212 0" rgba="0.7 0.7 0.75 1" friction="0.3 0.005 0.0001"/>
                           </body>
                           <body name="finger_right" pos="0 0 0.05">
                             <joint name="finger_right" type="slide" axis="1 0 0" range="0 0.05" damping="2" armature="0.01"/>
                             <inertial pos="0.002 0 0.05" mass="0.08" diaginertia="0.00006 0.00006 0.00001"/>
                             <geom name="finger_right_plate" priority="1" solref="0.004 1" type="box" size="0.002 0.015 0.045" pos="0.002 0 0.045" condim="4" friction="1.0 0.005 0.0001"/>
-                            <geom name="nail_right" priority="1" solref="0.004 1" type="box" size="0.0005 0.015 0.015" pos="0.0005 0 0.105" rgba="0.7 0.7 0.75 1" friction="0.3 0.005 0.0001"/>
+                            <geom name="nail_right" priority="1" solref="0.004 1" type="box" size="0.00015 0.015 0.014" pos="0.00015 0 0.104" rgba="0.7 0.7 0.75 1" friction="0.3 0.005 0.0001"/>
+                            <geom name="nail_right_tip_left" priority="1" solref="0.004 1" type="box" size="0.00002 0.015 0.0010028" pos="0.0000949 0 0.1189985" quat="0.9992996 0 0.0374212 0" rgba="0.7 0.7 0.75 1" friction="0.3 0.005 0.0001"/>
+                            <geom name="nail_right_tip_right" priority="1" solref="0.004 1" type="box" size="0.00002 0.015 0.0010028" pos="0.0002051 0 0.1189985" quat="0.9992996 0 -0.0374212 0" rgba="0.7 0.7 0.75 1" friction="0.3 0.005 0.0001"/>
                           </body>
                         </body>
                       </body>

@@ -170,7 +170,7 @@ Eigen::Vector3d true_left_nail_face(const sim::RobotWorld& world) {
   const mjData* d = world.data().get();
   const Eigen::Vector3d centre(d->geom_xpos[3 * geom], d->geom_xpos[3 * geom + 1], d->geom_xpos[3 * geom + 2]);
   const Eigen::Vector3d x_axis(d->geom_xmat[9 * geom], d->geom_xmat[9 * geom + 3], d->geom_xmat[9 * geom + 6]);
-  return centre - 0.0005 * x_axis;
+  return centre - world.model().get()->geom_size[3 * geom] * x_axis;
 }
 
 // the target among the labels seen, left to right: the one that reads as its call number;

@@ -228,7 +228,7 @@ TEST(BookGraspTest, StopsOpeningPastTheRecordedWidthWhenTheRightGapIsTooNarrow) 
   // a right gap narrower than the nail: without the book's recorded width the jaws open on
   // toward the next gap, round the neighbour
   FakeShelf shelf;
-  shelf.right_gap = 0.0005;
+  shelf.right_gap = 0.0002;
   shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
   const double recorded = shelf.right - shelf.left;
   BookGrasp grasp(GraspParameters{}, recorded);
@@ -247,7 +247,7 @@ TEST(BookGraspTest, TheSlideStopsWhereTheBooksLeftSideMustBe) {
   // a left gap narrower than the nail: the slide must not go on round the neighbour. The
   // label (15 mm) is on the 20 mm spine, so the side is at most 5 mm left of its edge
   FakeShelf shelf;
-  shelf.gap = 0.0005;
+  shelf.gap = 0.0002;
   shelf.right_gap = 0.003;
   shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
   const GraspParameters p;
@@ -276,7 +276,7 @@ TEST(BookGraspTest, WaitsForTheVisualServoBeforeInserting) {
 
 TEST(BookGraspTest, FailsAndRetreatsWhenThereIsNoGap) {
   FakeShelf shelf;
-  shelf.gap = 0.0005;  // thinner than the nail
+  shelf.gap = 0.0002;  // thinner than the nail
   shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
   BookGrasp grasp;
   EXPECT_EQ(run(grasp, shelf), GraspPhase::failed);

@@ -41,7 +41,9 @@ const char* to_string(GraspPhase phase);
 struct GripperGeometry {
   double left_nail_lead = 0.025;  ///< m, the left nail's tip ahead of the tcp (the right nail's tip)
   double pad_setback = 0.030;     ///< m, the pads' front ends behind the tcp
-  double nail_thickness = 0.001;
+  /// m: spring-steel plates 0.3 mm thick, so that they enter the generator's narrowest free
+  /// gaps (0.5 mm), with a wedge tip that parts pressed books (see docs/grasp.md)
+  double nail_thickness = 0.0003;
   double nail_half_height = 0.015; ///< m, the nails and pads reach this far above and below the tool axis
   double max_width = 0.1;         ///< m, widest opening
 };
@@ -88,6 +90,30 @@ struct GraspParameters {
   /// N sideways while following the spine: the books move, not the nail. Below
   /// slide_speed / lateral_force_gain (5 N), where the admittance would stall the slide.
   double slide_force_limit = 3.0;
+  /// m/s, the slide near where the book's side is expected (its recorded width less its
+  /// label's, halved, from the label's edge): a 0.5 mm gap passes under the nail in 0.1 s, long
+  /// enough for the push to fall and the nail to drop in; at slide_speed it was passed in 25 ms
+  double seam_slide_speed = 0.005;
+  /// m before the expected side at which the slide slows to seam_slide_speed
+  double seam_zone = 0.002;
+  /// N sideways that stops the slide at a seam: a neighbour's side or corner holds the nail
+  /// (a pressed run's 0.2 mm gap, or a neighbour standing proud of the book)
+  double seam_caught_force = 1.0;
+  /// The wedge: at a seam narrower than the nail, its chisel tip (bevelled toward the book)
+  /// parts the book from its neighbour. The push toward the books rises at wedge_force_rate
+  /// up to wedge_force while the tool leans on the neighbour with wedge_lean_force; the nail
+  /// is in once it is wedge_depth past where it was caught.
+  double wedge_force = 6.0;        ///< N, the most the wedge pushes
+  double wedge_force_rate = 4.0;   ///< N/s
+  double wedge_lean_force = 0.5;   ///< N sideways, toward the neighbour
+  double wedge_depth = 0.003;      ///< m, past the 2 mm bevel
+  double wedge_timeout = 3.0;      ///< s: the books do not part
+  double wedge_side_force_limit = 8.0;  ///< N sideways: the wedge moves more than two books
+  /// N, the jaws' force while the right nail wedges: it leans the nail on the seam
+  double wedge_grip_force = 1.0;
+  /// m: a nail blocked this much deeper than the spine it rode has dropped onto a neighbour
+  /// standing back from the book, past the seam
+  double recess_step = 0.0005;
   double left_nail_depth = 0.02; ///< m past first contact: the left nail is in
   double both_nails_depth = 0.04;///< m past first contact: both nails are in
   double open_speed = 0.04;      ///< m/s, opening while the right nail is blocked
@@ -211,14 +237,20 @@ class BookGrasp {
   void enter(GraspPhase phase, double time, std::string note = {});
   void fail(const std::string& reason, double time);
   bool jaws_settled(const GraspInputs& in);
-  double push(const GraspInputs& in) const { return -in.force.z(); }
+  // toward the tool along its axis, less what the phase knows is not contact ahead
+  double push(const GraspInputs& in) const { return -in.force.z() - push_offset_; }
   double toward_books(const GraspInputs& in, double speed, std::optional<double> expected_contact = {});
   // the speed along the task's z, changed by at most `acceleration` per second (only its rise
   // unless both_ways); every phase's z speed passes here, so the bound holds across phases
   double limit_z_speed(const GraspInputs& in, double v, double acceleration, bool both_ways);
   GraspOutput reach(const GraspInputs& in);
   GraspOutput left_nail(const GraspInputs& in);
+  GraspOutput wedge_left_nail(const GraspInputs& in);
+  // the speed toward the books that holds a push of `force` (the force law, at most `speed`)
+  double press(const GraspInputs& in, double force, double speed);
   GraspOutput right_nail(const GraspInputs& in);
+  void start_right_wedge(const GraspInputs& in, std::string note);
+  GraspOutput wedge_right_nail(const GraspInputs& in, double right_contact_z);
   GraspOutput squeeze(const GraspInputs& in, GraspPhase next);
   GraspOutput move_to_depth(const GraspInputs& in, double target_z, double speed, GraspPhase next);
   GraspOutput release(const GraspInputs& in);
@@ -228,6 +260,7 @@ class BookGrasp {
   GraspParameters p_;
   std::optional<double> recorded_width_;
   double max_slide_ = 0.0;  // the slide's bound for this book
+  double fast_slide_ = 0.0; // the slide goes at slide_speed this far, then at seam_slide_speed
   GraspPhase phase_ = GraspPhase::reach;
   double phase_start_ = 0.0;
   bool phase_fresh_ = true;  // the first cycle of a phase issues its gripper command
@@ -249,6 +282,18 @@ class BookGrasp {
   double forward_speed_ = 0.0;  // the last speed toward the books toward_books gave
   double forward_time_ = 0.0;
   std::optional<double> blocked_z_;  // deepest tcp z at which a nail was last blocked
+  std::optional<double> wedge_start_;  // time the left nail was caught in a seam
+  double wedge_z_ = 0.0;               // tcp z then
+  bool wedged_in_ = false;             // the wedge has parted the books
+  // the inserted left nail's drag, measured before the right nail can touch (its push is not
+  // the right nail's)
+  double push_offset_ = 0.0;
+  std::optional<double> right_spine_z_;       // tcp z where the right nail first met the spine
+  std::optional<double> right_wedge_start_;   // time the right nail began to wedge
+  double opening_speed_ = 0.0;
+  bool returning_ = false;  // the right nail goes back from a neighbour to the book's side
+  double drag_sum_ = 0.0;
+  int drag_cycles_ = 0;
 };
 
 }  // namespace librarian::controllers
