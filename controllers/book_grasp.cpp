@@ -332,7 +332,9 @@ GraspOutput BookGrasp::wedge_left_nail(const GraspInputs& in) {
   // the seam; once in, the books squeeze the nail and the same push carries it on
   const double force = std::min(p_.wedge_force, p_.approach.desired_force + p_.wedge_force_rate * (in.time - *wedge_start_));
   out.twist[axis::vz] = press(in, force, wedged_in_ ? p_.insert_speed : p_.contact_zone_speed);
-  out.twist[axis::vx] = p_.lateral_force_gain * (in.force.x() - (wedged_in_ ? 0.0 : p_.wedge_lean_force));
+  // the lean holds the nail on the neighbour's side; a neighbour that gives way is not chased
+  const double lean = wedged_in_ || in.force.x() < 0.5 * p_.wedge_lean_force ? 0.0 : p_.wedge_lean_force;
+  out.twist[axis::vx] = in.force.x() > 0.0 || wedged_in_ ? p_.lateral_force_gain * (in.force.x() - lean) : 0.0;
   out.compliant = compliant({axis::vx, axis::vz});
   if (!wedged_in_ && in.position.z() > wedge_z_ + p_.wedge_depth) {
     wedged_in_ = true;
@@ -369,7 +371,6 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
   // so that the inserted left nail stays where it is
   out.twist[axis::vx] = p_.lateral_force_gain * in.force.x();
   const bool blocked = push(in) > p_.blocked_force;
-  if (blocked && !right_spine_z_ && in.position.z() > right_contact_z - p_.contact_zone) right_spine_z_ = in.position.z();
   // near the recorded width the right nail's edge is near the book's side: open slowly there
   const bool near_side = recorded_width_ && in.gripper_width > *recorded_width_ - p_.seam_zone;
   const double speed = near_side ? p_.seam_slide_speed : p_.open_speed;
@@ -380,11 +381,11 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
                                       p_.wedge_grip_force};
     return out;
   }
-  if (blocked && right_spine_z_ && in.position.z() > *right_spine_z_ + p_.recess_step) {
-    // the nail dropped off the spine and met another further in: a neighbour standing back
-    // from the book. The seam is at the book's side, behind the nail: close onto the side,
+  if (blocked && dropped_z_ && in.position.z() > *dropped_z_ + p_.recess_step) {
+    // the nail dropped off the spine's edge and met another spine further in: a neighbour
+    // standing back from the book. The seam is at the book's side, behind the nail: close onto the side,
     // gently, and part the neighbour from there
-    start_right_wedge(in, "on a neighbour " + std::to_string((in.position.z() - *right_spine_z_) * 1000.0) +
+    start_right_wedge(in, "on a neighbour " + std::to_string((in.position.z() - *dropped_z_) * 1000.0) +
                               " mm behind the spine: back to the book's side and wedging");
     returning_ = true;
     out.gripper = hal::GripperCommand{std::max(in.gripper_width - 0.003, 0.0), p_.seam_slide_speed, p_.wedge_grip_force};
@@ -395,7 +396,9 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
     opening_speed_ = speed;
     out.gripper = hal::GripperCommand{p_.gripper.max_width, speed, 20.0};
   } else if (opening_ && push(in) < p_.free_force) {
+    // the nail dropped off the spine's edge: into the gap, or onto a neighbour further in
     opening_ = false;
+    dropped_z_ = in.position.z();
     out.gripper = hal::GripperCommand{in.gripper_width, p_.open_speed, 20.0};
   } else if (opening_ && speed != opening_speed_) {
     opening_speed_ = speed;

@@ -104,7 +104,9 @@ std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& la
   const cv::Point2d last = edge_centre(previous);
   const double height = vision::label_height(previous);
   std::optional<std::size_t> best;
-  double best_distance = std::max(12.0, 0.6 * height);
+  // between two frames the edge moves a few pixels; a neighbour's is a label's width away,
+  // which on the narrowest books is under half the label's height
+  double best_distance = std::max(8.0, 0.25 * height);
   for (std::size_t i = 0; i < labels.size(); ++i) {
     const double ratio = vision::label_height(labels[i]) / std::max(height, 1.0);
     if (ratio < 0.6 || ratio > 1.7) continue;

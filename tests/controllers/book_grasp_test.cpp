@@ -21,6 +21,10 @@ struct FakeShelf {
   std::optional<double> right_gap;  // when not the same as the left one
   double stiffness = 3000.0;   // N/m, books and nails
   bool book_comes_out = true;  // false: the book is stuck, the nails slip
+  // a left gap narrower than the nail: its neighbour stands proud of the spine and holds a nail
+  // that slides onto its side; a push of part_force there parts the books (they open to the
+  // nail's thickness and a little more); 0: no such seam
+  double part_force = 0.0;
   double book_weight = 3.0;    // N, hanging on the tool once lifted
   GripperGeometry g;
 
@@ -54,6 +58,10 @@ struct FakeShelf {
       if (right_tip > 0.0 && !in_right_gap()) push += stiffness * right_tip;
       // a nail in its gap that the opening presses on a neighbour
       if (left_tip > 0.005 && left_nail_left() < left - gap) in.force.x() += stiffness * (left - gap - left_nail_left());
+      // at a seam narrower than the nail, the proud neighbour's side holds it
+      if (part_force > 0.0 && left_tip > -0.002 && left_nail_left() < left - gap) {
+        in.force.x() += stiffness * (left - gap - left_nail_left());
+      }
     } else if (tool.y() < -0.004) {
       in.force.y() = book_weight;
     }
@@ -63,6 +71,13 @@ struct FakeShelf {
   }
 
   void apply(const GraspOutput& out, double dt) {
+    // pressed hard enough at the seam, the books part
+    if (part_force > 0.0 && -inputs(0.0).force.z() > part_force && left_nail_left() < left - gap + 1e-4 &&
+        left_nail_right() > left - gap) {
+      gap = g.nail_thickness + 1e-4;
+      tool.x() = std::min(tool.x(), left + 0.5 * width);
+      part_force = 0.0;
+    }
     tool += out.twist.head<3>() * dt;
     if (out.gripper) {
       width_target = out.gripper->width;
@@ -261,6 +276,74 @@ TEST(BookGraspTest, TheSlideStopsWhereTheBooksLeftSideMustBe) {
   EXPECT_NE(grasp.failure().find("no gap at the left of the book within 9.0"), std::string::npos) << grasp.failure();
   EXPECT_LE(start_x - leftmost, 0.005 + p.slide_margin + 0.0005);
   EXPECT_THROW(BookGrasp(p, 0.02, -0.01), InputError);
+}
+
+TEST(BookGraspTest, TheSlideSlowsWhereTheBooksSideIsExpected) {
+  // a 20 mm book with a 15 mm label: its side is 2.5 mm left of the label's edge, about 3 mm
+  // from where the nail starts; the slide goes slowly from 2 mm before it
+  FakeShelf shelf;
+  shelf.gap = 0.0008;
+  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
+  const GraspParameters p;
+  BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
+  double start_x = 0.0, fastest_near_side = 0.0;
+  drive(grasp, shelf, [&](const Cycle& c) {
+    if (c.before == GraspPhase::reach) start_x = shelf.tool.x();
+    if (c.before == GraspPhase::left_nail && start_x - shelf.tool.x() > 0.0025 - p.seam_zone + 1e-4) {
+      fastest_near_side = std::max(fastest_near_side, -c.out.twist[axis::vx]);
+    }
+    return c.before != GraspPhase::right_nail;
+  });
+  EXPECT_EQ(grasp.phase(), GraspPhase::right_nail) << grasp.failure();
+  EXPECT_TRUE(shelf.in_left_gap());
+  EXPECT_GT(fastest_near_side, 0.0);
+  EXPECT_LE(fastest_near_side, p.seam_slide_speed + 1e-9);
+}
+
+TEST(BookGraspTest, ANailHeldInASeamNarrowerThanItWedgesTheBooksApart) {
+  // a 0.2 mm seam beside a proud neighbour: the slide stops on the neighbour's side and the
+  // push rises, a little at a time, until the books part at 3 N
+  FakeShelf shelf;
+  shelf.gap = 0.0002;
+  shelf.right_gap = 0.003;
+  shelf.part_force = 3.0;
+  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
+  const GraspParameters p;
+  BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
+  double hardest_push = 0.0, previous_push = 0.0, steepest_rise = 0.0;
+  drive(grasp, shelf, [&](const Cycle& c) {
+    if (c.before == GraspPhase::left_nail) {
+      const double push = -c.in.force.z();
+      hardest_push = std::max(hardest_push, push);
+      steepest_rise = std::max(steepest_rise, push - previous_push);
+      previous_push = push;
+    }
+    return c.before != GraspPhase::close;
+  });
+  EXPECT_EQ(grasp.phase(), GraspPhase::close) << grasp.failure();
+  const auto wedged = std::find_if(grasp.events().begin(), grasp.events().end(),
+                                   [](const GraspEvent& e) { return e.note == "the wedge parted the books"; });
+  EXPECT_NE(wedged, grasp.events().end());
+  EXPECT_TRUE(shelf.in_left_gap());
+  EXPECT_LT(hardest_push, 3.0 + 0.5);
+}
+
+TEST(BookGraspTest, BooksThatDoNotPartEndTheGraspBeforeTheWedgeForceIsExceeded) {
+  FakeShelf shelf;
+  shelf.gap = 0.0002;
+  shelf.part_force = 100.0;
+  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
+  const GraspParameters p;
+  BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
+  double hardest_push = 0.0;
+  drive(grasp, shelf, [&](const Cycle& c) {
+    hardest_push = std::max(hardest_push, -c.in.force.z());
+    return true;
+  });
+  EXPECT_EQ(grasp.phase(), GraspPhase::failed);
+  EXPECT_NE(grasp.failure().find("the books do not part"), std::string::npos) << grasp.failure();
+  EXPECT_TRUE(visited(grasp, GraspPhase::retreat));
+  EXPECT_LT(hardest_push, p.wedge_force + 0.5);
 }
 
 TEST(BookGraspTest, WaitsForTheVisualServoBeforeInserting) {

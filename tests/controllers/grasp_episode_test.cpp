@@ -29,6 +29,9 @@ TEST(GraspEpisodeTest, FollowsTheNearestLabelOfTheSameSize) {
   // too far, or far too small, is not the same label
   EXPECT_FALSE(follow_label({quad(160, 50, 30, 40)}, previous));
   EXPECT_FALSE(follow_label({quad(102, 60, 10, 12)}, previous));
+  // nor the neighbour on a narrow book, a label's width (here half its height) away, when the
+  // target's own label was not found in this frame
+  EXPECT_FALSE(follow_label({quad(120, 50, 20, 40)}, previous));
 }
 
 TEST(GraspEpisodeTest, APixelMeetsThePlaneAndThePlaneMovesWithTheCamera) {

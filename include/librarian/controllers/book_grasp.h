@@ -111,8 +111,8 @@ struct GraspParameters {
   double wedge_side_force_limit = 8.0;  ///< N sideways: the wedge moves more than two books
   /// N, the jaws' force while the right nail wedges: it leans the nail on the seam
   double wedge_grip_force = 1.0;
-  /// m: a nail blocked this much deeper than the spine it rode has dropped onto a neighbour
-  /// standing back from the book, past the seam
+  /// m: a right nail blocked this much deeper than where it dropped off the spine's edge is on
+  /// a neighbour standing back from the book, past the seam
   double recess_step = 0.0005;
   double left_nail_depth = 0.02; ///< m past first contact: the left nail is in
   double both_nails_depth = 0.04;///< m past first contact: both nails are in
@@ -288,7 +288,7 @@ class BookGrasp {
   // the inserted left nail's drag, measured before the right nail can touch (its push is not
   // the right nail's)
   double push_offset_ = 0.0;
-  std::optional<double> right_spine_z_;       // tcp z where the right nail first met the spine
+  std::optional<double> dropped_z_;           // tcp z where the right nail last dropped off a spine
   std::optional<double> right_wedge_start_;   // time the right nail began to wedge
   double opening_speed_ = 0.0;
   bool returning_ = false;  // the right nail goes back from a neighbour to the book's side

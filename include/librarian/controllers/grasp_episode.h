@@ -135,7 +135,8 @@ Eigen::Isometry3d approach_pose(const Eigen::Matrix3d& frame_axes, const Eigen::
                                 const ApproachGeometry& geometry = {});
 
 /// The target among `labels` (one frame's segmentation): the one whose edge AD is nearest to
-/// `previous`'s, when it is close enough and about as tall. Exposed for tests.
+/// `previous`'s, when it is within a quarter of the label's height (8 px at least) and about as
+/// tall. Exposed for tests.
 std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& labels, const vision::LabelQuad& previous);
 
 /// Centre of the edge AD (eq. 14's E), pixels.
