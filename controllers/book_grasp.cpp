@@ -82,9 +82,9 @@ BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_
           "slide_force_limit must be below the force at which the sideways admittance stops the slide");
   require(p_.seam_slide_speed > 0.0 && p_.seam_slide_speed <= p_.slide_speed && p_.seam_zone >= 0.0,
           "seam_slide_speed must be positive and at most slide_speed, seam_zone not negative");
-  require(p_.seam_caught_force > 0.0 && p_.seam_caught_force <= p_.seam_slide_speed / p_.lateral_force_gain &&
-              p_.seam_caught_force < p_.slide_force_limit,
-          "seam_caught_force must be positive, below slide_force_limit and where the slow slide still moves");
+  require(p_.seam_caught_force > 0.0 && p_.seam_caught_force < p_.seam_stall_force &&
+              p_.seam_stall_force < p_.slide_force_limit,
+          "seam_caught_force must be positive and below seam_stall_force, and that below slide_force_limit");
   require(p_.wedge_force >= p_.approach.desired_force && p_.wedge_force < p_.force_limit && p_.wedge_force_rate > 0.0 &&
               p_.wedge_lean_force >= 0.0 && p_.wedge_lean_force < p_.seam_caught_force && p_.wedge_depth > 0.0 &&
               p_.wedge_timeout > 0.0 && p_.wedge_side_force_limit > p_.seam_caught_force,
@@ -299,8 +299,11 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
   // anything ahead that is not clearly free is a spine to follow: a push between the free and
   // the blocked force is a book that yields (turns) under the nail
   const bool blocked = push(in) > p_.free_force;
-  const double speed = slide_start_x_ - in.position.x() < fast_slide_ ? p_.slide_speed : p_.seam_slide_speed;
-  if (blocked) out.twist[axis::vx] = -speed + p_.lateral_force_gain * in.force.x();
+  const bool fast = slide_start_x_ - in.position.x() < fast_slide_;
+  // the slow slide stalls at seam_stall_force sideways, so that a seam's hold can be felt
+  const double speed = fast ? p_.slide_speed : p_.seam_slide_speed;
+  const double gain = fast ? p_.lateral_force_gain : p_.seam_slide_speed / p_.seam_stall_force;
+  if (blocked) out.twist[axis::vx] = -speed + gain * in.force.x();
   out.compliant = compliant({axis::vx, axis::vz});
   // held sideways by a neighbour's side, or by its corner with the chisel edge sunk into the
   // seam: a gap narrower than the nail, to be parted

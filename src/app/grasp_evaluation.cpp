@@ -288,7 +288,7 @@ FeatureCalibration parse_calibration(const nlohmann::json& j, const std::string&
 
 FeatureCalibration default_feature_calibration() {
   // `librarian calibrate-grasp` on the built-in default scene, seed 1
-  return {0.10179776992858566, 0.3778467573544826, kCalibrationWidth};
+  return {0.10269863514919263, 0.3778467572507137, kCalibrationWidth};
 }
 
 FeatureCalibration load_feature_calibration(const std::filesystem::path& file) {

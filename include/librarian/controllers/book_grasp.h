@@ -92,10 +92,13 @@ struct GraspParameters {
   double slide_force_limit = 3.0;
   /// m/s, the slide near where the book's side is expected (its recorded width less its
   /// label's, halved, from the label's edge): a 0.5 mm gap passes under the nail in 0.1 s, long
-  /// enough for the push to fall and the nail to drop in; at slide_speed it was passed in 25 ms
+  /// enough for the push to fall and the nail to drop in; at slide_speed a 0.74 mm gap was
+  /// passed in 25 ms
   double seam_slide_speed = 0.005;
   /// m before the expected side at which the slide slows to seam_slide_speed
   double seam_zone = 0.002;
+  /// N sideways at which the slow slide's admittance stalls
+  double seam_stall_force = 1.5;
   /// N sideways that stops the slide at a seam: a neighbour's side or corner holds the nail
   /// (a pressed run's 0.2 mm gap, or a neighbour standing proud of the book)
   double seam_caught_force = 1.0;
