@@ -85,6 +85,8 @@ BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_
   require(p_.seam_caught_force > 0.0 && p_.seam_caught_force < p_.seam_stall_force &&
               p_.seam_stall_force < p_.slide_force_limit,
           "seam_caught_force must be positive and below seam_stall_force, and that below slide_force_limit");
+  require(p_.gap_push_force > p_.blocked_force && p_.gap_push_force < p_.wedge_force && p_.gap_push_gain > 0.0,
+          "gap_push_force must lie between the blocked force and the wedge's, and its gain be positive");
   require(p_.wedge_force >= p_.approach.desired_force && p_.wedge_force < p_.force_limit && p_.wedge_force_rate > 0.0 &&
               p_.wedge_lean_force >= 0.0 && p_.wedge_lean_force < p_.seam_caught_force && p_.wedge_depth > 0.0 &&
               p_.wedge_timeout > 0.0 && p_.wedge_side_force_limit > p_.seam_caught_force,
@@ -281,6 +283,11 @@ GraspOutput BookGrasp::reach(const GraspInputs& in) {
   return out;
 }
 
+double BookGrasp::press_in_gap(const GraspInputs& in) {
+  const double v = std::clamp(p_.gap_push_gain * (p_.gap_push_force - push(in)), -p_.insert_speed, p_.insert_speed);
+  return limit_z_speed(in, v, p_.forward_acceleration, false);
+}
+
 double BookGrasp::press(const GraspInputs& in, double force, double speed) {
   ForceLawParameters law = p_.approach;
   law.desired_force = force;
@@ -292,7 +299,10 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
   if (wedge_start_) return wedge_left_nail(in);
   phase_fresh_ = false;
   GraspOutput out;
-  out.twist[axis::vz] = toward_books(in, p_.insert_speed);
+  // 3 mm past the contact depth the nail is in its gap: what it feels then is the books'
+  // sides dragging, not a spine to follow or to stop at
+  const bool in_gap = in.position.z() > *contact_z_ + p_.wedge_depth;
+  out.twist[axis::vz] = in_gap ? press_in_gap(in) : toward_books(in, p_.insert_speed);
   // blocked by the spine: follow it to the left, slowly where its side is expected
   // (an admittance sideways: if the spine drags, the slide gives way rather than pushing the
   // books along)
@@ -303,7 +313,7 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
   // the slow slide stalls at seam_stall_force sideways, so that a seam's hold can be felt
   const double speed = fast ? p_.slide_speed : p_.seam_slide_speed;
   const double gain = fast ? p_.lateral_force_gain : p_.seam_slide_speed / p_.seam_stall_force;
-  if (blocked) out.twist[axis::vx] = -speed + gain * in.force.x();
+  if (blocked && !in_gap) out.twist[axis::vx] = -speed + gain * in.force.x();
   out.compliant = compliant({axis::vx, axis::vz});
   // held sideways by a neighbour's side, or by its corner with the chisel edge sunk into the
   // seam: a gap narrower than the nail, to be parted
@@ -369,7 +379,9 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
     push_offset_ = drag_sum_ / drag_cycles_;
   }
   if (right_wedge_start_) return wedge_right_nail(in, right_contact_z);
-  out.twist[axis::vz] = toward_books(in, p_.insert_speed, right_contact_z);
+  // as for the left nail: past the spine by wedge_depth, the right nail is in its gap too
+  const bool in_gap = !opening_ && in.position.z() > right_contact_z + p_.wedge_depth;
+  out.twist[axis::vz] = in_gap ? press_in_gap(in) : toward_books(in, p_.insert_speed, right_contact_z);
   // the lateral force is minimised; while opening, the tool also follows half the opening
   // so that the inserted left nail stays where it is
   out.twist[axis::vx] = p_.lateral_force_gain * in.force.x();

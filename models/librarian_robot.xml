@@ -14,8 +14,10 @@
   (contype 1) but never each other.
 
   Gripper (why these sizes): books are 1-8 cm wide with 0-5 mm gaps, so the jaws open to
-  100 mm (two 50 mm finger strokes); the nails are 1 mm thick spring-steel plates, thin enough to
-  enter most gaps (the generator draws them from 0.5 mm up), 30 mm tall; the left nail is 25 mm longer than the right one (55 mm against 30 mm),
+  100 mm (two 50 mm finger strokes); the nails are 0.3 mm thick spring-steel plates, thin enough
+  for the generator's free gaps (0.5 mm up), ending in a wedge (two 2 mm bevels, thin boxes turned
+  4.3 degrees) that parts pressed books (0.2 mm apart), 30 mm tall; the left nail is 25 mm longer
+  than the right one (55 mm against 30 mm),
   so it enters its gap and advances the paper's 2 cm before the right nail meets the spine.
   The finger plates and nails have contact priority with stiff contacts (solref 4 ms): the
   fingers are light, and MuJoCo's default 20 ms contact let a 35 N grip sink the nails more

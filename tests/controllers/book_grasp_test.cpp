@@ -25,6 +25,7 @@ struct FakeShelf {
   // that slides onto its side; a push of part_force there parts the books (they open to the
   // nail's thickness and a little more); 0: no such seam
   double part_force = 0.0;
+  double left_drag = 0.0;  // N, the push a left nail wedged in its gap feels going on in
   double book_weight = 3.0;    // N, hanging on the tool once lifted
   GripperGeometry g;
 
@@ -58,6 +59,7 @@ struct FakeShelf {
       if (right_tip > 0.0 && !in_right_gap()) push += stiffness * right_tip;
       // a nail in its gap that the opening presses on a neighbour
       if (left_tip > 0.005 && left_nail_left() < left - gap) in.force.x() += stiffness * (left - gap - left_nail_left());
+      if (left_tip > 0.005 && in_left_gap()) push += left_drag;
       // at a seam narrower than the nail, the proud neighbour's side holds it
       if (part_force > 0.0 && left_tip > -0.002 && left_nail_left() < left - gap) {
         in.force.x() += stiffness * (left - gap - left_nail_left());
@@ -344,6 +346,24 @@ TEST(BookGraspTest, BooksThatDoNotPartEndTheGraspBeforeTheWedgeForceIsExceeded) 
   EXPECT_NE(grasp.failure().find("the books do not part"), std::string::npos) << grasp.failure();
   EXPECT_TRUE(visited(grasp, GraspPhase::retreat));
   EXPECT_LT(hardest_push, p.wedge_force + 0.5);
+}
+
+TEST(BookGraspTest, TheLeftNailsDragIsNotTakenForTheRightNailsPush) {
+  // squeezed in its gap, the left nail drags 0.6 N, above the blocked force: counted as the
+  // right nail's push it opened the jaws before the right nail reached the spine, and on
+  FakeShelf shelf;
+  shelf.left_drag = 0.6;
+  shelf.right = 0.035;
+  shelf.tool = {0.003 + 0.005 + 0.0015, 0.0, -0.05};
+  BookGrasp grasp(GraspParameters{}, shelf.right - shelf.left);
+  double width_before_spine = 1.0;
+  drive(grasp, shelf, [&](const Cycle& c) {
+    if (c.before == GraspPhase::right_nail && shelf.tool.z() < shelf.spine - 0.003) width_before_spine = shelf.width;
+    return c.before != GraspPhase::close;
+  });
+  EXPECT_EQ(grasp.phase(), GraspPhase::close) << grasp.failure();
+  EXPECT_TRUE(shelf.in_right_gap());
+  EXPECT_NEAR(width_before_spine, 0.01, 1e-6);
 }
 
 TEST(BookGraspTest, WaitsForTheVisualServoBeforeInserting) {

@@ -57,7 +57,7 @@ struct GraspParameters {
   int contact_cycles = 5;         ///< the push must last this many cycles to count as contact
   double free_speed = 0.10;       ///< m/s, toward the books while they are known to be far
   double servo_speed = 0.05;      ///< m/s, the same while the visual servo has not converged
-  double slow_down_distance = 0.03;  ///< m: nearer than this to the expected contact, the force law's speed
+  double slow_down_distance = 0.015;  ///< m: nearer than this to the expected contact, the force law's speed
   /// N: the nails, sliding back beside the book, met something (a neighbour that closed the
   /// gap): the regrasp stops advancing before it pushes that book into the shelf
   double regrasp_force = 0.8;
@@ -81,7 +81,7 @@ struct GraspParameters {
   double free_force = 0.2;       ///< N, push below which nothing is ahead
   double slide_speed = 0.02;     ///< m/s, sideways search of the left gap
   /// m the slide may go beyond the book's recorded width less its label's: the nail starts
-  /// 1 mm inside the label's edge and must pass the book's side by its own 1 mm thickness,
+  /// 1 mm inside the label's edge and must pass the book's side by its own thickness,
   /// and the label's width as seen may be 1-2 mm off
   double slide_margin = 0.004;
   /// m, no left gap within this: the grasp fails (a wide book's 36 mm label may stand 26 mm
@@ -111,6 +111,12 @@ struct GraspParameters {
   double wedge_lean_force = 0.5;   ///< N sideways, toward the neighbour
   double wedge_depth = 0.003;      ///< m, past the 2 mm bevel
   double wedge_timeout = 3.0;      ///< s: the books do not part
+  /// Once a nail is in its gap (wedge_depth past the contact depth) its sides drag on the
+  /// books: the force law there holds gap_push_force, with a gain that reaches insert_speed
+  /// when nothing drags. Under the 0.8 N of the approach's law a 0.6 N drag left the nail
+  /// creeping at 0.4 mm/s.
+  double gap_push_force = 2.0;     ///< N
+  double gap_push_gain = 0.025;    ///< m/s per N
   double wedge_side_force_limit = 8.0;  ///< N sideways: the wedge moves more than two books
   /// N, the jaws' force while the right nail wedges: it leans the nail on the seam
   double wedge_grip_force = 1.0;
@@ -251,6 +257,7 @@ class BookGrasp {
   GraspOutput wedge_left_nail(const GraspInputs& in);
   // the speed toward the books that holds a push of `force` (the force law, at most `speed`)
   double press(const GraspInputs& in, double force, double speed);
+  double press_in_gap(const GraspInputs& in);
   GraspOutput right_nail(const GraspInputs& in);
   void start_right_wedge(const GraspInputs& in, std::string note);
   GraspOutput wedge_right_nail(const GraspInputs& in, double right_contact_z);
