@@ -338,28 +338,37 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
   return out;
 }
 
+bool BookGrasp::wedge(const GraspInputs& in, double start, double entry_z, const std::string& side, GraspOutput& out) {
+  // push harder, a little at a time; once in, the books squeeze the nail and the same push
+  // carries it on
+  const double force = std::min(p_.wedge_force, p_.approach.desired_force + p_.wedge_force_rate * (in.time - start));
+  out.twist[axis::vz] = press(in, force, wedged_in_ ? p_.insert_speed : p_.contact_zone_speed);
+  if (!wedged_in_ && in.position.z() > entry_z + p_.wedge_depth) {
+    wedged_in_ = true;
+    events_.push_back({in.time, phase_, "the wedge parted the books"});
+  }
+  if (std::abs(in.force.x()) > p_.wedge_side_force_limit) {
+    fail("no gap at the " + side + " of the book: parting it moves the books aside (" + std::to_string(in.force.x()) +
+             " N sideways)",
+         in.time);
+    return false;
+  }
+  if (!wedged_in_ && in.time - start > p_.wedge_timeout) {
+    fail("no gap at the " + side + " of the book: the books do not part at " + std::to_string(force) + " N", in.time);
+    return false;
+  }
+  return true;
+}
+
 GraspOutput BookGrasp::wedge_left_nail(const GraspInputs& in) {
   phase_fresh_ = false;
   GraspOutput out;
-  // push harder, a little at a time, while leaning on the neighbour so the chisel stays in
-  // the seam; once in, the books squeeze the nail and the same push carries it on
-  const double force = std::min(p_.wedge_force, p_.approach.desired_force + p_.wedge_force_rate * (in.time - *wedge_start_));
-  out.twist[axis::vz] = press(in, force, wedged_in_ ? p_.insert_speed : p_.contact_zone_speed);
-  // the lean holds the nail on the neighbour's side; a neighbour that gives way is not chased
+  // the lean holds the nail on the neighbour's side, so its edge stays in the seam; a
+  // neighbour that gives way is not chased
   const double lean = wedged_in_ || in.force.x() < 0.5 * p_.wedge_lean_force ? 0.0 : p_.wedge_lean_force;
   out.twist[axis::vx] = in.force.x() > 0.0 || wedged_in_ ? p_.lateral_force_gain * (in.force.x() - lean) : 0.0;
   out.compliant = compliant({axis::vx, axis::vz});
-  if (!wedged_in_ && in.position.z() > wedge_z_ + p_.wedge_depth) {
-    wedged_in_ = true;
-    events_.push_back({in.time, GraspPhase::left_nail, "the wedge parted the books"});
-  }
-  if (std::abs(in.force.x()) > p_.wedge_side_force_limit) {
-    fail("no gap at the left of the book: parting it moves the books aside (" + std::to_string(in.force.x()) +
-             " N sideways)",
-         in.time);
-  } else if (!wedged_in_ && in.time - *wedge_start_ > p_.wedge_timeout) {
-    fail("no gap at the left of the book: the books do not part at " + std::to_string(force) + " N", in.time);
-  } else if (in.position.z() >= *contact_z_ + p_.left_nail_depth) {
+  if (wedge(in, *wedge_start_, wedge_z_, "left", out) && in.position.z() >= *contact_z_ + p_.left_nail_depth) {
     enter(GraspPhase::right_nail, in.time, wedged_in_ ? "left nail in, wedged" : "left nail in");
   }
   return out;
@@ -462,20 +471,8 @@ GraspOutput BookGrasp::wedge_right_nail(const GraspInputs& in, double right_cont
     }
     return out;
   }
-  const double force =
-      std::min(p_.wedge_force, p_.approach.desired_force + p_.wedge_force_rate * (in.time - *right_wedge_start_));
-  out.twist[axis::vz] = press(in, force, wedged_in_ ? p_.insert_speed : p_.contact_zone_speed);
-  if (!wedged_in_ && in.position.z() > std::max(wedge_z_, right_contact_z) + p_.wedge_depth) {
-    wedged_in_ = true;
-    events_.push_back({in.time, GraspPhase::right_nail, "the wedge parted the books"});
-  }
-  if (std::abs(in.force.x()) > p_.wedge_side_force_limit) {
-    fail("no gap at the right of the book: parting it moves the books aside (" + std::to_string(in.force.x()) +
-             " N sideways)",
-         in.time);
-  } else if (!wedged_in_ && in.time - *right_wedge_start_ > p_.wedge_timeout) {
-    fail("no gap at the right of the book: the books do not part at " + std::to_string(force) + " N", in.time);
-  } else if (recorded_width_ && in.gripper_width > *recorded_width_ + p_.width_tolerance) {
+  if (!wedge(in, *right_wedge_start_, std::max(wedge_z_, right_contact_z), "right", out)) return out;
+  if (recorded_width_ && in.gripper_width > *recorded_width_ + p_.width_tolerance) {
     fail("no gap at the right of the book: the jaws are " +
              std::to_string((in.gripper_width - *recorded_width_) * 1000.0) + " mm wider than its recorded width",
          in.time);

@@ -141,7 +141,7 @@ struct GraspParameters {
   /// m, opening added for the regrasp: the nails clear the book's sides but stay in line with
   /// their gaps (at 2 mm a nail 1 mm off the book's side met the corner of a neighbour 2 mm
   /// away, and the pads held only 1 cm of the book)
-  double release_clearance = 0.001;
+  double release_clearance = 0.0003;
   double pull_speed = 0.10;      ///< m/s, the first pull (by the nails) and the regrasp
   double pull_out_speed = 0.20;  ///< m/s, drawing the book clear once the pads hold it
   double lift = 0.005;           ///< m, raised before pulling out
@@ -255,6 +255,9 @@ class BookGrasp {
   GraspOutput reach(const GraspInputs& in);
   GraspOutput left_nail(const GraspInputs& in);
   GraspOutput wedge_left_nail(const GraspInputs& in);
+  // the wedge's push (rising from the approach's force) and its checks, for either nail: it has
+  // parted the books once wedge_depth past entry_z; false once failed
+  bool wedge(const GraspInputs& in, double start, double entry_z, const std::string& side, GraspOutput& out);
   // the speed toward the books that holds a push of `force` (the force law, at most `speed`)
   double press(const GraspInputs& in, double force, double speed);
   double press_in_gap(const GraspInputs& in);
