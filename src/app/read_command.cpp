@@ -86,7 +86,7 @@ int read_single(const ReadOptions& options) {
       throw InputError(options.calibration + ": not JSON: " + e.what());
     }
     calibration = hal::calibration_from_json(json, options.calibration);
-    plane = vision::estimate_plane(left, right, calibration);
+    plane = vision::estimate_label_plane(left, right, calibration);
   }
   const std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine(options.engine);
   const vision::LabelReader reader(*engine);

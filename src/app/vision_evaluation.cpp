@@ -188,7 +188,7 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
   const std::vector<TruthLabel> arrival_labels = visible_labels(truth.library, world_T_arrival, calibration.left, 0.0);
   vision::PlaneParameters plane_parameters;
   plane_parameters.seed = seed;
-  const vision::PlaneEstimate plane = vision::estimate_plane(arrival.left, arrival.right, calibration, plane_parameters);
+  const vision::PlaneEstimate plane = vision::estimate_label_plane(arrival.left, arrival.right, calibration, plane_parameters);
   if (!plane.valid || arrival_labels.empty()) {
     e.notes.push_back(tag + "no plane estimate (" + std::to_string(plane.correspondences) + " matches, " +
                       std::to_string(plane.inliers) + " on the plane)");
@@ -197,6 +197,9 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
   const Eigen::Vector3d normal_world = true_book_normal(truth.library, arrival_labels);
   const Eigen::Vector3d normal_camera = world_T_arrival.linear().transpose() * normal_world;
   e.plane_errors.push_back(std::acos(std::clamp(plane.normal.dot(normal_camera), -1.0, 1.0)) * kDegrees);
+  spdlog::debug("{}plane {:.2f} deg off the truth, rows {}-{}, {} of {} matches on it ({} on labels), rms {:.1f} mm; normal ({:.4f}, {:.4f}, {:.4f}), true ({:.4f}, {:.4f}, {:.4f})", tag, e.plane_errors.back(),
+                plane.region.y, plane.region.y + plane.region.height, plane.inliers, plane.correspondences, plane.patch_points, plane.rms_residual * 1000.0,
+                plane.normal.x(), plane.normal.y(), plane.normal.z(), normal_camera.x(), normal_camera.y(), normal_camera.z());
   const Eigen::Isometry3d base_T_ee = arm.forward(robot.arm->joint_state().position, calibration.end_effector_frame);
   const Eigen::Isometry3d motion = vision::alignment_motion(plane, calibration, options.working_distance);
   if (!move_camera_to(robot, arm, base_T_ee * motion, calibration.end_effector_frame, why)) {

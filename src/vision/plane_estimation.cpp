@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
 #include <random>
 #include <vector>
 
@@ -79,7 +81,138 @@ std::vector<int> inliers_of(const std::vector<Eigen::Vector3d>& points, const Ei
   return inliers;
 }
 
+
+// A plane whose points lie on patches at their own depths (labels on books that stand a
+// little in or out): depth = a x + b y + c + u_k + e, with u_k the patch's offset (variance
+// sb2) and e the matching noise (variance se2). Generalised least squares weighs the slopes
+// seen within each patch (free of the offsets) against those across patches (which the
+// offsets disturb) by the two variances, estimated from the data: with no spread of depths it
+// is the plain fit, with a large one only the slopes within the patches count. It is solved
+// as ordinary least squares on quasi-demeaned points (each patch's mean taken off in the share
+// theta_k = 1 - sqrt(se2 / (se2 + n_k sb2))). Depth along the optical axis is the regressand:
+// the books face the camera within some 15 degrees.
+struct PatchFit {
+  bool valid = false;
+  Eigen::Vector3d normal = -Eigen::Vector3d::UnitZ();
+  double offset = 0.0;
+  double within_rms = 0.0;  // m, the noise about each patch's own plane
+  int points = 0;           // on the patches used
+};
+
+PatchFit fit_with_patches(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& use,
+                          const std::vector<int>& patch_of, int min_points, int min_patches) {
+  PatchFit fit;
+  std::map<int, std::vector<int>> members;
+  for (std::size_t k = 0; k < use.size(); ++k) {
+    if (patch_of[k] >= 0) members[patch_of[k]].push_back(use[k]);
+  }
+  std::vector<std::vector<int>> groups;
+  std::vector<int> singles;
+  for (auto& [patch, list] : members) {
+    if (static_cast<int>(list.size()) >= min_points) {
+      groups.push_back(std::move(list));
+    } else {
+      singles.insert(singles.end(), list.begin(), list.end());
+    }
+  }
+  for (std::size_t k = 0; k < use.size(); ++k) {
+    if (patch_of[k] < 0) singles.push_back(use[k]);
+  }
+  if (static_cast<int>(groups.size()) < std::max(2, min_patches)) return fit;
+  std::vector<Eigen::Vector3d> means;
+  for (const std::vector<int>& group : groups) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int i : group) mean += points[static_cast<std::size_t>(i)];
+    means.push_back(mean / static_cast<double>(group.size()));
+  }
+  // within the patches: depth slopes free of the offsets, and the noise
+  Eigen::Matrix2d xx = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d xz = Eigen::Vector2d::Zero();
+  int count = 0;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    for (int i : groups[g]) {
+      const Eigen::Vector3d d = points[static_cast<std::size_t>(i)] - means[g];
+      xx += d.head<2>() * d.head<2>().transpose();
+      xz += d.head<2>() * d.z();
+      ++count;
+    }
+  }
+  if (std::abs(xx.determinant()) < 1e-18) return fit;
+  const Eigen::Vector2d within = xx.ldlt().solve(xz);
+  double within_squares = 0.0;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    for (int i : groups[g]) {
+      const Eigen::Vector3d d = points[static_cast<std::size_t>(i)] - means[g];
+      within_squares += std::pow(d.z() - within.dot(d.head<2>()), 2);
+    }
+  }
+  const int freedom = count - static_cast<int>(groups.size()) - 2;
+  if (freedom < 1) return fit;
+  const double se2 = std::max(within_squares / freedom, 1e-12);
+  // across the patches: the spread of their offsets beyond what the noise explains
+  std::vector<double> offsets;
+  double noise_share = 0.0;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    offsets.push_back(means[g].z() - within.dot(means[g].head<2>()));
+    noise_share += se2 / static_cast<double>(groups[g].size());
+  }
+  double offsets_mean = 0.0, offsets_squares = 0.0;
+  for (double o : offsets) offsets_mean += o / static_cast<double>(offsets.size());
+  for (double o : offsets) offsets_squares += (o - offsets_mean) * (o - offsets_mean);
+  const double patches = static_cast<double>(offsets.size());
+  const double sb2 = std::max(0.0, offsets_squares / (patches - 1.0) - noise_share / patches);
+  // the quasi-demeaned regression: depth on x, y and the intercept
+  Eigen::Matrix3d normal_matrix = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d right_side = Eigen::Vector3d::Zero();
+  const auto add = [&](const Eigen::Vector3d& point, const Eigen::Vector3d& mean, double theta) {
+    const Eigen::Vector3d row(point.x() - theta * mean.x(), point.y() - theta * mean.y(), 1.0 - theta);
+    normal_matrix += row * row.transpose();
+    right_side += row * (point.z() - theta * mean.z());
+  };
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const double theta = 1.0 - std::sqrt(se2 / (se2 + static_cast<double>(groups[g].size()) * sb2));
+    for (int i : groups[g]) add(points[static_cast<std::size_t>(i)], means[g], theta);
+  }
+  const double single_theta = 1.0 - std::sqrt(se2 / (se2 + sb2));
+  for (int i : singles) add(points[static_cast<std::size_t>(i)], points[static_cast<std::size_t>(i)], single_theta);
+  if (std::abs(normal_matrix.determinant()) < 1e-30) return fit;
+  const Eigen::Vector3d abc = normal_matrix.ldlt().solve(right_side);
+  // depth = a x + b y + c  <=>  (a, b, -1) . p + c = 0
+  const double scale = Eigen::Vector3d(abc.x(), abc.y(), -1.0).norm();
+  fit.valid = true;
+  fit.normal = Eigen::Vector3d(abc.x(), abc.y(), -1.0) / scale;
+  fit.offset = abc.z() / scale;
+  fit.within_rms = std::sqrt(se2) / scale;
+  fit.points = count;
+  return fit;
+}
+
 }  // namespace
+
+cv::Rect label_row_region(const std::vector<LabelQuad>& labels, cv::Size image_size, double margin) {
+  if (labels.empty() || image_size.width <= 0 || image_size.height <= 0) return {};
+  std::vector<double> centres, heights;
+  for (const LabelQuad& label : labels) {
+    centres.push_back(0.25 * (label.corners[0].y + label.corners[1].y + label.corners[2].y + label.corners[3].y));
+    heights.push_back(label_height(label));
+  }
+  const auto median = [](std::vector<double> values) {
+    std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2), values.end());
+    return values[values.size() / 2];
+  };
+  const double row = median(centres), height = median(heights);
+  double top = std::numeric_limits<double>::infinity(), bottom = -top;
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    if (std::abs(centres[i] - row) > height) continue;
+    for (const cv::Point2f& c : labels[i].corners) {
+      top = std::min(top, static_cast<double>(c.y));
+      bottom = std::max(bottom, static_cast<double>(c.y));
+    }
+  }
+  const int y0 = std::clamp(static_cast<int>(std::floor(top - margin * height)), 0, image_size.height - 1);
+  const int y1 = std::clamp(static_cast<int>(std::ceil(bottom + margin * height)), y0 + 1, image_size.height);
+  return {0, y0, image_size.width, y1 - y0};
+}
 
 double PlaneEstimate::tilt() const { return std::acos(std::clamp(-normal.z(), -1.0, 1.0)); }
 
@@ -129,7 +262,12 @@ PlaneEstimate estimate_plane(const cv::Mat& left_image, const cv::Mat& right_ima
   cv::SIFT::create(parameters.max_features)->detect(left, keypoints, mask);
 
   // SSD along each feature's epipolar line in the right image
-  std::vector<Eigen::Vector3d> points;
+  struct Match {
+    cv::Point left;
+    double u;              // the match's column in the right image
+    Eigen::Vector3d line;  // the epipolar line it lies on
+  };
+  std::vector<Match> matches;
   for (const cv::KeyPoint& keypoint : keypoints) {
     const cv::Point pl(static_cast<int>(std::lround(keypoint.pt.x)), static_cast<int>(std::lround(keypoint.pt.y)));
     if (pl.x < r || pl.y < r || pl.x >= left.cols - r || pl.y >= left.rows - r) continue;
@@ -162,9 +300,39 @@ PlaneEstimate estimate_plane(const cv::Mat& left_image, const cv::Mat& right_ima
       const double denominator = a - 2 * b + c;
       if (denominator > 0) u_match += 0.5 * (a - c) / denominator;
     }
-    const double v_match = -(line.x() * u_match + line.z()) / line.y();
-    const Eigen::Vector3d point = triangulate(p, q, {pl.x, pl.y}, {u_match, v_match});
-    if (point.z() >= parameters.min_depth && point.z() <= parameters.max_depth) points.push_back(point);
+    matches.push_back({pl, u_match, line});
+  }
+  if (parameters.refine_window > 0 && !matches.empty()) {
+    std::vector<cv::Point2f> from, to;
+    for (const Match& m : matches) {
+      from.emplace_back(static_cast<float>(m.left.x), static_cast<float>(m.left.y));
+      to.emplace_back(static_cast<float>(m.u), static_cast<float>(-(m.line.x() * m.u + m.line.z()) / m.line.y()));
+    }
+    std::vector<unsigned char> found;
+    std::vector<float> residual;
+    cv::calcOpticalFlowPyrLK(left, right, from, to, found, residual, {parameters.refine_window, parameters.refine_window}, 0,
+                             {cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.001}, cv::OPTFLOW_USE_INITIAL_FLOW);
+    for (std::size_t i = 0; i < matches.size(); ++i) {
+      // a refinement that wanders off the SSD's match or off the epipolar line found
+      // another texture: the match is dropped rather than trusted
+      const double v_line = -(matches[i].line.x() * to[i].x + matches[i].line.z()) / matches[i].line.y();
+      if (!found[i] || std::abs(to[i].x - matches[i].u) > 1.0 || std::abs(to[i].y - v_line) > 0.5) {
+        matches[i].u = std::numeric_limits<double>::quiet_NaN();
+        continue;
+      }
+      matches[i].u = to[i].x;
+    }
+  }
+  std::vector<Eigen::Vector3d> points;
+  std::vector<cv::Point> pixels;  // each point's feature in the left image
+  for (const Match& m : matches) {
+    if (!std::isfinite(m.u)) continue;
+    const double v_match = -(m.line.x() * m.u + m.line.z()) / m.line.y();
+    const Eigen::Vector3d point = triangulate(p, q, {m.left.x, m.left.y}, {m.u, v_match});
+    if (point.z() >= parameters.min_depth && point.z() <= parameters.max_depth) {
+      points.push_back(point);
+      pixels.push_back(m.left);
+    }
   }
 
   PlaneEstimate estimate;
@@ -194,6 +362,25 @@ PlaneEstimate estimate_plane(const cv::Mat& left_image, const cv::Mat& right_ima
     estimate.inliers = static_cast<int>(best_inliers.size());
     return estimate;
   }
+  // the labels stand at their books' depths, a few millimetres in or out of the row: with
+  // patches, the plane is fitted as a mixed model in which each patch has its own offset
+  PatchFit patch_fit;
+  if (!parameters.patches.empty()) {
+    std::vector<int> patch_of;
+    for (int i : best_inliers) {
+      const cv::Point2f pixel(static_cast<float>(pixels[static_cast<std::size_t>(i)].x), static_cast<float>(pixels[static_cast<std::size_t>(i)].y));
+      int found = -1;
+      for (std::size_t k = 0; k < parameters.patches.size() && found < 0; ++k) {
+        if (cv::pointPolygonTest(parameters.patches[k], pixel, false) > 0) found = static_cast<int>(k);
+      }
+      patch_of.push_back(found);
+    }
+    patch_fit = fit_with_patches(points, best_inliers, patch_of, parameters.min_patch_points, parameters.min_patches);
+    if (patch_fit.valid) {
+      normal = patch_fit.normal;
+      offset = patch_fit.offset;
+    }
+  }
   if (offset < 0.0) {  // n toward the camera: the camera's side has n . p + c > 0
     normal = -normal;
     offset = -offset;
@@ -201,11 +388,32 @@ PlaneEstimate estimate_plane(const cv::Mat& left_image, const cv::Mat& right_ima
   double squares = 0.0;
   for (int i : best_inliers) squares += std::pow(normal.dot(points[static_cast<std::size_t>(i)]) + offset, 2);
   estimate.valid = true;
+  estimate.region = parameters.region;
   estimate.normal = normal;
   estimate.distance = offset;
   estimate.inliers = static_cast<int>(best_inliers.size());
-  estimate.rms_residual = std::sqrt(squares / static_cast<double>(best_inliers.size()));
+  estimate.rms_residual = patch_fit.valid ? patch_fit.within_rms : std::sqrt(squares / static_cast<double>(best_inliers.size()));
+  estimate.patch_points = patch_fit.points;
   return estimate;
+}
+
+PlaneEstimate estimate_label_plane(const cv::Mat& left, const cv::Mat& right, const hal::StereoCalibration& calibration,
+                                   PlaneParameters parameters, const SegmentationParameters& segmentation) {
+  // the images are checked before the segmentation sees them, so a bad pair reads as the
+  // plane estimate's error
+  grey_of(left, "left");
+  grey_of(right, "right");
+  const std::vector<LabelQuad> labels = segment_labels(left, segmentation);
+  parameters.region = label_row_region(labels, left.size());
+  parameters.patches.clear();
+  for (const LabelQuad& label : labels) parameters.patches.emplace_back(label.corners.begin(), label.corners.end());
+  if (parameters.region.area() > 0) {
+    PlaneEstimate estimate = estimate_plane(left, right, calibration, parameters);
+    if (estimate.valid) return estimate;
+  }
+  parameters.region = {};
+  parameters.patches.clear();
+  return estimate_plane(left, right, calibration, parameters);
 }
 
 Eigen::Isometry3d alignment_motion(const PlaneEstimate& plane, const hal::StereoCalibration& calibration,

@@ -95,6 +95,147 @@ TEST(PlaneEstimationTest, AKnownTiltedPlaneIsFoundWithinADegreeAndTheAlignmentFa
   }
 }
 
+LabelQuad box(float x, float y, float width, float height) {
+  return LabelQuad{{cv::Point2f(x, y), cv::Point2f(x + width, y), cv::Point2f(x + width, y + height), cv::Point2f(x, y + height)},
+                   width * height, 0};
+}
+
+TEST(PlaneEstimationTest, TheLabelRowIsTheLabelsBandWithoutAStrayLabel) {
+  // three labels 60 px tall from row 80 (one 4 px lower), and a stray one on a board below
+  const std::vector<LabelQuad> labels = {box(100, 80, 40, 60), box(200, 84, 40, 60), box(300, 80, 40, 60), box(400, 190, 40, 40)};
+  const cv::Rect row = label_row_region(labels, {640, 240});
+  EXPECT_EQ(row.x, 0);
+  EXPECT_EQ(row.width, 640);
+  EXPECT_EQ(row.y, 65);                   // 80 - 0.25 * 60
+  EXPECT_EQ(row.y + row.height, 159);     // 144 + 0.25 * 60
+  // the band stays inside the image
+  const cv::Rect edge = label_row_region({box(10, 2, 40, 60), box(60, 4, 40, 60)}, {640, 240});
+  EXPECT_EQ(edge.y, 0);
+  EXPECT_EQ(edge.y + edge.height, 79);
+  EXPECT_EQ(label_row_region({}, {640, 240}).area(), 0);
+}
+
+// the books' plane in rows [top, bottom) of both views and a board, another plane, in the rest
+struct TwoPlaneScene {
+  Eigen::Vector3d books = Eigen::AngleAxisd(8.0 * kDegrees, Eigen::Vector3d::UnitY()) * -Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d board = Eigen::AngleAxisd(25.0 * kDegrees, Eigen::Vector3d::UnitX()) * -Eigen::Vector3d::UnitZ();
+  cv::Mat left, right;
+  TwoPlaneScene(const hal::StereoCalibration& c, const cv::Mat& books_art, const cv::Mat& board_art, int top, int bottom) {
+    const Eigen::Isometry3d left_T_right = c.ee_T_left.inverse() * c.ee_T_right;
+    left = view_of_plane(c.left, Eigen::Isometry3d::Identity(), board, 0.40, board_art);
+    right = view_of_plane(c.right, left_T_right, board, 0.40, board_art);
+    if (bottom <= top) return;
+    view_of_plane(c.left, Eigen::Isometry3d::Identity(), books, 0.42, books_art).rowRange(top, bottom).copyTo(left.rowRange(top, bottom));
+    view_of_plane(c.right, left_T_right, books, 0.42, books_art).rowRange(top, bottom).copyTo(right.rowRange(top, bottom));
+  }
+  double books_error(const PlaneEstimate& plane) const { return std::acos(std::min(1.0, plane.normal.dot(books))) / kDegrees; }
+};
+
+TEST(PlaneEstimationTest, TheLabelRowAloneGivesTheBooksPlaneWhereTheBoardIsLarger) {
+  const hal::StereoCalibration c = calibration();
+  const cv::Mat art = texture();
+  const TwoPlaneScene scene(c, art, art, 80, 160);
+  // the whole image: the board, twice the rows, wins
+  const PlaneEstimate whole = estimate_plane(scene.left, scene.right, c);
+  ASSERT_TRUE(whole.valid);
+  EXPECT_GT(scene.books_error(whole), 5.0);
+  PlaneParameters row;
+  row.region = cv::Rect(0, 84, 640, 72);
+  const PlaneEstimate books = estimate_plane(scene.left, scene.right, c, row);
+  ASSERT_TRUE(books.valid);
+  EXPECT_LT(scene.books_error(books), 1.0);
+  EXPECT_EQ(books.region, row.region);
+}
+
+TEST(PlaneEstimationTest, BooksAtTheirOwnDepthsDoNotTiltTheNormalWhenTheLabelsArePatches) {
+  // eight books side by side, parallel, each 2 mm further than its left neighbour: a plane
+  // through all of them turns by about 2 degrees; each label a patch, the normal holds
+  const hal::StereoCalibration c = calibration();
+  const cv::Mat art = texture();
+  const Eigen::Vector3d n = Eigen::AngleAxisd(4.0 * kDegrees, Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(5.0 * kDegrees, Eigen::Vector3d::UnitX()) * -Eigen::Vector3d::UnitZ();
+  const Eigen::Isometry3d left_T_right = c.ee_T_left.inverse() * c.ee_T_right;
+  // book k spans x in [-0.24 + 0.06 k, -0.18 + 0.06 k) m of the left frame at 0.42 + 0.002 k m
+  const auto depth_of = [](int book) { return 0.42 + 0.002 * book; };
+  const auto book_at = [&](const Eigen::Vector3d& o, const Eigen::Vector3d& ray) {
+    for (int book = 0; book < 8; ++book) {
+      const double t = -(n.dot(o) + depth_of(book)) / n.dot(ray);
+      const double x = (o + t * ray).x();
+      if (x >= -0.24 + 0.06 * book && x < -0.18 + 0.06 * book) return book;
+    }
+    return -1;
+  };
+  const auto view = [&](const hal::CameraIntrinsics& camera, const Eigen::Isometry3d& pose) {
+    std::vector<cv::Mat> planes;
+    for (int book = 0; book < 8; ++book) planes.push_back(view_of_plane(camera, pose, n, depth_of(book), art));
+    cv::Mat image(camera.height, camera.width, CV_8U, cv::Scalar(0));
+    const Eigen::Matrix3d k_inverse = camera.K.inverse();
+    for (int v = 0; v < image.rows; ++v) {
+      for (int u = 0; u < image.cols; ++u) {
+        const int book = book_at(pose.translation(), pose.linear() * (k_inverse * Eigen::Vector3d(u, v, 1.0)));
+        if (book >= 0) image.at<uchar>(v, u) = planes[static_cast<std::size_t>(book)].at<uchar>(v, u);
+      }
+    }
+    return image;
+  };
+  const cv::Mat left = view(c.left, Eigen::Isometry3d::Identity()), right = view(c.right, left_T_right);
+  PlaneParameters parameters;
+  for (int book = 0; book < 8; ++book) {
+    // the label: the middle of the book's face in the left image
+    const double t = depth_of(book);  // near enough for a patch well inside the book
+    const double x0 = 555.0 * (-0.24 + 0.06 * book + 0.012) / t + 319.5, x1 = 555.0 * (-0.18 + 0.06 * book - 0.012) / t + 319.5;
+    parameters.patches.push_back({{static_cast<float>(x0), 60.0F}, {static_cast<float>(x1), 60.0F},
+                                  {static_cast<float>(x1), 180.0F}, {static_cast<float>(x0), 180.0F}});
+  }
+  const auto error = [&](const PlaneEstimate& plane) { return std::acos(std::min(1.0, plane.normal.dot(n))) / kDegrees; };
+  PlaneParameters one_plane = parameters;
+  one_plane.patches.clear();
+  one_plane.inlier_distance = 0.02;  // every book an inlier, as books a few mm apart are
+  parameters.inlier_distance = 0.02;
+  const PlaneEstimate plain = estimate_plane(left, right, c, one_plane);
+  ASSERT_TRUE(plain.valid);
+  EXPECT_GT(error(plain), 1.0);
+  EXPECT_EQ(plain.patch_points, 0);
+  const PlaneEstimate patched = estimate_plane(left, right, c, parameters);
+  ASSERT_TRUE(patched.valid);
+  EXPECT_LT(error(patched), 0.5);
+  EXPECT_GT(patched.patch_points, 50);
+  EXPECT_LT(patched.rms_residual, 0.001);  // about each book's own plane
+}
+
+TEST(PlaneEstimationTest, TheLabelPlaneFindsItsRowFromTheSegmentedLabels) {
+  const hal::StereoCalibration c = calibration();
+  // dark textured spines with white labels along the texture's middle row (it faces the
+  // image's centre), each with dark marks for the stereo matches; the board, in more rows, is
+  // textured more strongly
+  cv::Mat dark = texture() * 0.5;
+  cv::Mat books = dark.clone();
+  cv::RNG random(3);
+  for (int x = 120; x + 50 < books.cols - 120; x += 70) {
+    const cv::Rect paper(x, 600 - 35, 50, 70);
+    books(paper).setTo(235);
+    for (int mark = 0; mark < 6; ++mark) {
+      const cv::Point p(x + 6 + random.uniform(0, 34), 600 - 29 + random.uniform(0, 54));
+      cv::rectangle(books, p, p + cv::Point(random.uniform(2, 6), random.uniform(2, 6)), cv::Scalar(30), cv::FILLED);
+    }
+  }
+  const TwoPlaneScene scene(c, books, texture(), 88, 152);
+  const PlaneEstimate whole = estimate_plane(scene.left, scene.right, c);
+  ASSERT_TRUE(whole.valid);
+  EXPECT_GT(scene.books_error(whole), 5.0);
+  const PlaneEstimate plane = estimate_label_plane(scene.left, scene.right, c);
+  ASSERT_TRUE(plane.valid);
+  EXPECT_LT(scene.books_error(plane), 1.0);
+  EXPECT_GE(plane.region.y, 80);
+  EXPECT_LE(plane.region.y + plane.region.height, 160);
+  // no labels (the board alone): the whole image is fitted
+  const TwoPlaneScene board(c, dark, dark, 0, 0);
+  const PlaneEstimate fallback = estimate_label_plane(board.left, board.right, c);
+  ASSERT_TRUE(fallback.valid);
+  EXPECT_EQ(fallback.region.area(), 0);
+  EXPECT_LT(std::acos(std::min(1.0, fallback.normal.dot(board.board))) / kDegrees, 1.0);
+}
+
 TEST(PlaneEstimationTest, NoTextureGivesNoPlaneAndBadInputIsAnError) {
   const hal::StereoCalibration c = calibration();
   const cv::Mat blank(240, 640, CV_8U, cv::Scalar(128));

@@ -7,11 +7,13 @@
 /// plane, the end-effector displacement that puts the camera parallel to the books.
 
 #include <cstdint>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 #include "librarian/hal/camera_calibration.h"
+#include "librarian/vision/label_segmentation.h"
 
 namespace librarian::vision {
 
@@ -25,6 +27,11 @@ struct PlaneParameters {
   double uniqueness = 0.8;
   /// Weakest texture, as the window's grey-level standard deviation, a feature may have.
   double min_texture = 6.0;
+  /// Each match is refined by Lucas-Kanade (iterative, on interpolated pixels) in a window
+  /// this many pixels across; 0 keeps the SSD parabola's sub-pixel step. The parabola locks
+  /// disparities toward whole pixels, and where the disparity changes by a few pixels only
+  /// (from the top to the bottom of the label row) that bias tilts the plane.
+  int refine_window = 15;
   double inlier_distance = 0.004;  ///< m from the plane for a RANSAC inlier
   int ransac_iterations = 300;
   int min_inliers = 12;
@@ -32,6 +39,14 @@ struct PlaneParameters {
   /// Only features inside this part of the left image (empty: all of it). The row of labels
   /// lies on the spines' plane better than the shelf board and the books' tops do.
   cv::Rect region;
+  /// Parts of the left image (convex polygons, pixels) that each lie on a plane parallel to
+  /// the one sought but maybe at their own depth: the labels, as books stand a few millimetres
+  /// in or out of the row. When at least `min_patches` of them hold `min_patch_points`
+  /// inliers, the normal comes from the inliers on them, each taken relative to its patch's
+  /// mean, so that the books' depths do not tilt it. Empty: one plane through all inliers.
+  std::vector<std::vector<cv::Point2f>> patches;
+  int min_patch_points = 6;
+  int min_patches = 3;
 };
 
 /// A plane n . p + c = 0 in the left camera's optical frame (x right, y down, z forward),
@@ -43,9 +58,20 @@ struct PlaneEstimate {
   int correspondences = 0;     ///< stereo matches triangulated
   int inliers = 0;             ///< of them, on the plane
   double rms_residual = 0.0;   ///< m, of the inliers
+  cv::Rect region;             ///< the part of the left image the features came from (empty: all)
+  int patch_points = 0;        ///< inliers on the patches that set the normal (0: all inliers did)
   /// Angle between the optical axis and the plane's normal, radians (0: camera parallel).
   double tilt() const;
 };
+
+/// The band of image rows the labels fill, across the image's width, for
+/// `PlaneParameters::region`: the labels lie on the spines' plane, where the shelf board
+/// below them and the books' tops above do not. Labels stand at about one height (the papers'
+/// assumption 5), so a label whose centre is more than one median label height from the
+/// median centre row is left out (a false label on a board must not widen the band). The band
+/// reaches `margin` median label heights above and below the labels kept. Empty (all of the
+/// image) when there are no labels.
+cv::Rect label_row_region(const std::vector<LabelQuad>& labels, cv::Size image_size, double margin = 0.25);
 
 /// Eq. 2: F = [p' - P'_3 P_3^-1 p]_x P'_3 P_3^-1, with x'^T F x = 0 for matching pixels.
 Eigen::Matrix3d fundamental_from_projections(const Eigen::Matrix<double, 3, 4>& left,
@@ -60,6 +86,15 @@ Eigen::Matrix<double, 3, 4> right_projection(const hal::StereoCalibration& calib
 /// @throws InputError for empty images or sizes that do not match the calibration
 PlaneEstimate estimate_plane(const cv::Mat& left, const cv::Mat& right, const hal::StereoCalibration& calibration,
                              const PlaneParameters& parameters = {});
+
+/// The plane of the labels' row: the left image's labels are segmented, the fit is kept to
+/// their `label_row_region` and the labels are its patches (`parameters.region` and
+/// `parameters.patches` are replaced). Where no label is found, or
+/// the row holds too little texture for a plane, the whole image is fitted instead.
+/// @throws InputError as estimate_plane
+PlaneEstimate estimate_label_plane(const cv::Mat& left, const cv::Mat& right, const hal::StereoCalibration& calibration,
+                                   PlaneParameters parameters = {},
+                                   const SegmentationParameters& segmentation = {});
 
 /// The end-effector motion, in the current end-effector frame, that turns the left camera's
 /// optical axis along -normal and puts it `working_distance` from the plane, on the point
