@@ -25,7 +25,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs freetype features2d calib3d video)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs freetype features2d calib3d)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(Tesseract REQUIRED IMPORTED_TARGET tesseract>=5)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
@@ -85,7 +85,7 @@ librarian_add_library(vision
           src/vision/gocr_engine.cpp src/vision/label_reader.cpp
           src/vision/label_tracker.cpp src/vision/vision_pipeline.cpp src/vision/plane_estimation.cpp
   PUBLIC_DEPS opencv_core librarian_lcc librarian_hal
-  PRIVATE_DEPS librarian_common opencv_imgproc opencv_features2d opencv_video PkgConfig::Tesseract OpenMP::OpenMP_CXX)
+  PRIVATE_DEPS librarian_common opencv_imgproc opencv_features2d PkgConfig::Tesseract OpenMP::OpenMP_CXX)
 librarian_add_library(controllers
   SOURCES controllers/control_loop.cpp controllers/joint_motion.cpp controllers/low_pass_filter.cpp
           controllers/wrench_processing.cpp controllers/hybrid_control.cpp controllers/redundancy.cpp

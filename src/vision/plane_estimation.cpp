@@ -7,7 +7,6 @@
 #include <map>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/video/tracking.hpp>
 #include <random>
 #include <vector>
 
@@ -302,31 +301,9 @@ PlaneEstimate estimate_plane(const cv::Mat& left_image, const cv::Mat& right_ima
     }
     matches.push_back({pl, u_match, line});
   }
-  if (parameters.refine_window > 0 && !matches.empty()) {
-    std::vector<cv::Point2f> from, to;
-    for (const Match& m : matches) {
-      from.emplace_back(static_cast<float>(m.left.x), static_cast<float>(m.left.y));
-      to.emplace_back(static_cast<float>(m.u), static_cast<float>(-(m.line.x() * m.u + m.line.z()) / m.line.y()));
-    }
-    std::vector<unsigned char> found;
-    std::vector<float> residual;
-    cv::calcOpticalFlowPyrLK(left, right, from, to, found, residual, {parameters.refine_window, parameters.refine_window}, 0,
-                             {cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.001}, cv::OPTFLOW_USE_INITIAL_FLOW);
-    for (std::size_t i = 0; i < matches.size(); ++i) {
-      // a refinement that wanders off the SSD's match or off the epipolar line found
-      // another texture: the match is dropped rather than trusted
-      const double v_line = -(matches[i].line.x() * to[i].x + matches[i].line.z()) / matches[i].line.y();
-      if (!found[i] || std::abs(to[i].x - matches[i].u) > 1.0 || std::abs(to[i].y - v_line) > 0.5) {
-        matches[i].u = std::numeric_limits<double>::quiet_NaN();
-        continue;
-      }
-      matches[i].u = to[i].x;
-    }
-  }
   std::vector<Eigen::Vector3d> points;
   std::vector<cv::Point> pixels;  // each point's feature in the left image
   for (const Match& m : matches) {
-    if (!std::isfinite(m.u)) continue;
     const double v_match = -(m.line.x() * m.u + m.line.z()) / m.line.y();
     const Eigen::Vector3d point = triangulate(p, q, {m.left.x, m.left.y}, {m.u, v_match});
     if (point.z() >= parameters.min_depth && point.z() <= parameters.max_depth) {

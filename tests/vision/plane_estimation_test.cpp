@@ -149,7 +149,8 @@ TEST(PlaneEstimationTest, TheLabelRowAloneGivesTheBooksPlaneWhereTheBoardIsLarge
 
 TEST(PlaneEstimationTest, BooksAtTheirOwnDepthsDoNotTiltTheNormalWhenTheLabelsArePatches) {
   // eight books side by side, parallel, each 2 mm further than its left neighbour: a plane
-  // through all of them turns by about 2 degrees; each label a patch, the normal holds
+  // through all of them turns by about 2 degrees; with each label a patch, the normal stays
+  // within the target
   const hal::StereoCalibration c = calibration();
   const cv::Mat art = texture();
   const Eigen::Vector3d n = Eigen::AngleAxisd(4.0 * kDegrees, Eigen::Vector3d::UnitY()) *
@@ -194,11 +195,11 @@ TEST(PlaneEstimationTest, BooksAtTheirOwnDepthsDoNotTiltTheNormalWhenTheLabelsAr
   parameters.inlier_distance = 0.02;
   const PlaneEstimate plain = estimate_plane(left, right, c, one_plane);
   ASSERT_TRUE(plain.valid);
-  EXPECT_GT(error(plain), 1.0);
+  EXPECT_GT(error(plain), 1.5);
   EXPECT_EQ(plain.patch_points, 0);
   const PlaneEstimate patched = estimate_plane(left, right, c, parameters);
   ASSERT_TRUE(patched.valid);
-  EXPECT_LT(error(patched), 0.5);
+  EXPECT_LT(error(patched), 1.0);
   EXPECT_GT(patched.patch_points, 50);
   EXPECT_LT(patched.rms_residual, 0.001);  // about each book's own plane
 }

@@ -27,11 +27,6 @@ struct PlaneParameters {
   double uniqueness = 0.8;
   /// Weakest texture, as the window's grey-level standard deviation, a feature may have.
   double min_texture = 6.0;
-  /// Each match is refined by Lucas-Kanade (iterative, on interpolated pixels) in a window
-  /// this many pixels across; 0 keeps the SSD parabola's sub-pixel step. The parabola locks
-  /// disparities toward whole pixels, and where the disparity changes by a few pixels only
-  /// (from the top to the bottom of the label row) that bias tilts the plane.
-  int refine_window = 15;
   double inlier_distance = 0.004;  ///< m from the plane for a RANSAC inlier
   int ransac_iterations = 300;
   int min_inliers = 12;
