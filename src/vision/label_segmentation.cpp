@@ -227,15 +227,18 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
   // the region of `mask` grown from `seed`, as a label if it is one; marks it in `claimed`
   const auto trace = [&](const cv::Mat& mask, cv::Point seed, int interval, cv::Rect& box, int value) {
     cv::floodFill(mask, claimed, seed, 255, &box, 0, 0, 4 | cv::FLOODFILL_MASK_ONLY | (value << 8));
-    if (!whole(box)) return std::vector<LabelQuad>{};
+    if (!whole(box) || box.area() < parameters.min_area) return std::vector<LabelQuad>{};
     return labels_of(region_of(box, value), open_binary(box), box.tl(), interval);
   };
   // (`label_row` < 0: each interval's lightest row, where it seeds; else that row everywhere)
-  const auto seed_labels = [&](const cv::Mat& mask, int label_row) {
+  // (`refine`: a region that is no label is binarised again, see below; `columns`, when not
+  // empty: only the columns where it is nonzero seed)
+  const auto seed_labels = [&](const cv::Mat& mask, int label_row, bool refine, const std::vector<uchar>& columns) {
   for (int k = 0; k < intervals; ++k) {
     if (label_row < 0 && !seeds[static_cast<std::size_t>(k)]) continue;
     const int row = label_row >= 0 ? label_row : lightest_row[static_cast<std::size_t>(k)];
     for (int col = begin[static_cast<std::size_t>(k)]; col < begin[static_cast<std::size_t>(k) + 1]; ++col) {
+      if (!columns.empty() && columns[static_cast<std::size_t>(col)] == 0) continue;
       if (mask.at<uchar>(row, col) == 0 || claimed.at<uchar>(row + 1, col + 1) != 0) continue;
       cv::Rect box;
       const int value = mark();
@@ -245,7 +248,8 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
       }
       // the region was no label: a label on a light spine merges with it. Binarise the
       // region again, at a share of its own brightest pixel, and trace what stands out
-      if (parameters.refine_factor <= 0.0) continue;
+      // (a region whose box is smaller than a label holds none, nor do its parts)
+      if (!refine || parameters.refine_factor <= 0.0 || box.area() < parameters.min_area) continue;
       const cv::Mat region = region_of(box, value);
       double paper = 0.0;
       cv::minMaxLoc(gray(box), nullptr, &paper, nullptr, nullptr, region);
@@ -284,13 +288,13 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
     }
   }
   };
-  seed_labels(binary, -1);
+  seed_labels(binary, -1, true, {});
 
   // labels on aged, greyer paper fall under the threshold that white labels set: a second,
   // lower threshold finds them among what is not claimed yet, and keeps only regions of a
   // label's height at the labels' height in the image (all labels are about as tall and
   // stand at about the same height)
-  if (parameters.dark_label_factor > 0.0 && !labels.empty()) {
+  if ((parameters.dark_label_factor > 0.0 || parameters.local_contrast > 1.0) && !labels.empty()) {
     std::vector<float> heights, tops;
     for (const LabelQuad& label : labels) {
       heights.push_back(0.5F * (label.corners[3].y - label.corners[0].y + label.corners[2].y - label.corners[1].y));
@@ -299,30 +303,115 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
     std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(heights.size() / 2), heights.end());
     std::nth_element(tops.begin(), tops.begin() + static_cast<std::ptrdiff_t>(tops.size() / 2), tops.end());
     const float height = heights[heights.size() / 2], top = tops[tops.size() / 2];
-    const std::size_t first_pass = labels.size();
-    // what the first pass claimed and rejected may hold dim labels (a region that ran from a
-    // shelf board into them): only the labels found stay claimed
-    claimed.setTo(0);
-    for (const LabelQuad& label : labels) {
-      std::vector<cv::Point> polygon;
-      for (const cv::Point2f& c : label.corners) polygon.emplace_back(static_cast<int>(std::lround(c.x)) + 1, static_cast<int>(std::lround(c.y)) + 1);
-      cv::fillConvexPoly(claimed, polygon, cv::Scalar(255));
-      cv::polylines(claimed, polygon, true, cv::Scalar(255), 3);
-    }
-    open_binary = binarise(parameters.threshold_factor * parameters.dark_label_factor);
-    cv::Mat darker = open_binary.clone();
-    close_text(darker);
-    // seeded along the row through the middle of the labels found, which crosses the dim
-    // ones too where an interval's lightest row runs along a shelf board instead
-    seed_labels(darker, std::clamp(static_cast<int>(top + height / 2), 0, rows - 1));
     const auto like_the_others = [&](const LabelQuad& label) {
       const float h = 0.5F * (label.corners[3].y - label.corners[0].y + label.corners[2].y - label.corners[1].y);
       const float t = 0.5F * (label.corners[0].y + label.corners[1].y);
       return h > 0.75F * height && h < 1.35F * height && std::abs(t - top) < 0.35F * height;
     };
-    labels.erase(std::remove_if(labels.begin() + static_cast<std::ptrdiff_t>(first_pass), labels.end(),
-                                [&](const LabelQuad& label) { return !like_the_others(label); }),
-                 labels.end());
+    // what the earlier passes claimed and rejected may hold dim labels (a region that ran
+    // from a shelf board into them): only the labels found stay claimed
+    const auto claim_labels = [&] {
+      claimed.setTo(0);
+      for (const LabelQuad& label : labels) {
+        std::vector<cv::Point> polygon;
+        for (const cv::Point2f& c : label.corners) polygon.emplace_back(static_cast<int>(std::lround(c.x)) + 1, static_cast<int>(std::lround(c.y)) + 1);
+        cv::fillConvexPoly(claimed, polygon, cv::Scalar(255));
+        cv::polylines(claimed, polygon, true, cv::Scalar(255), 3);
+      }
+    };
+    // seeded along the row through the middle of the labels found, which crosses the dim
+    // ones too where an interval's lightest row runs along a shelf board instead
+    const int label_row = std::clamp(static_cast<int>(top + height / 2), 0, rows - 1);
+    const auto keep_like_the_others = [&](std::size_t from) {
+      labels.erase(std::remove_if(labels.begin() + static_cast<std::ptrdiff_t>(from), labels.end(),
+                                  [&](const LabelQuad& label) { return !like_the_others(label); }),
+                   labels.end());
+    };
+    // the labels' row: as far as a label like the others may reach
+    const int y0 = std::clamp(static_cast<int>(top - 0.4F * height), 0, rows - 1);
+    const int y1 = std::clamp(static_cast<int>(top + 1.4F * height), y0 + 1, rows);
+    const cv::Rect band(0, y0, cols, y1 - y0);
+    if (parameters.dark_label_factor > 0.0) {
+      const std::size_t first_pass = labels.size();
+      claim_labels();
+      open_binary = binarise(parameters.threshold_factor * parameters.dark_label_factor);
+      cv::Mat darker = open_binary.clone();
+      close_text(darker);
+      seed_labels(darker, label_row, true, {});
+      keep_like_the_others(first_pass);
+    }
+
+    // a label no brighter than the labels' threshold anywhere (aged paper in dim light, on a
+    // dark spine) is still brighter than its own spine, which shows above and below it: a
+    // third pass, over the labels' row only, compares each pixel with the darker of the
+    // spine's mean brightness in its column a little above and a little below the labels
+    if (parameters.local_contrast > 1.0) {
+      const std::size_t second_pass = labels.size();
+      const auto strip_mean = [&](const cv::Mat& source, float from, float to) {
+        const int a = std::clamp(static_cast<int>(from), 0, rows), b = std::clamp(static_cast<int>(to), 0, rows);
+        cv::Mat mean;
+        if (b > a) cv::reduce(source.rowRange(a, b), mean, 0, cv::REDUCE_AVG, CV_32F);
+        return mean;
+      };
+      // the strips above and below the labels, where their spines show
+      const float above_from = top - 0.45F * height, above_to = top - 0.1F * height;
+      const float below_from = top + 1.1F * height, below_to = top + 1.45F * height;
+      const auto either = [](const cv::Mat& above, const cv::Mat& below, bool darker) {
+        if (above.empty()) return below;
+        if (below.empty()) return above;
+        return cv::Mat(darker ? cv::min(above, below) : cv::max(above, below));
+      };
+      cv::Mat spine = either(strip_mean(gray, above_from, above_to), strip_mean(gray, below_from, below_to), true);
+      if (spine.empty()) spine = cv::Mat(1, cols, CV_32F, cv::Scalar(0));
+      cv::Mat level;
+      spine.convertTo(level, CV_8U, parameters.local_contrast, 1.0);
+      cv::Mat coloured_row;
+      if (!grey_paper.empty()) {
+        const cv::Mat grey_spine =
+            either(strip_mean(grey_paper, above_from, above_to), strip_mean(grey_paper, below_from, below_to), false);
+        if (!grey_spine.empty()) cv::compare(grey_spine, 255.0 * 0.5, coloured_row, cv::CMP_LT);
+      }
+      // only the columns that no label found covers, in runs as wide as a label may be, seed:
+      // the pass traces little where the others found the labels
+      std::vector<uchar> free(static_cast<std::size_t>(cols), 1);
+      for (const LabelQuad& label : labels) {
+        const int x0 = std::clamp(static_cast<int>(std::floor(std::min(label.corners[0].x, label.corners[3].x))) - 1, 0, cols);
+        const int x1 = std::clamp(static_cast<int>(std::ceil(std::max(label.corners[1].x, label.corners[2].x))) + 2, 0, cols);
+        std::fill(free.begin() + x0, free.begin() + x1, uchar{0});
+      }
+      const int narrowest = std::max(2, static_cast<int>(parameters.min_aspect * height));
+      for (int x0 = 0; x0 < cols;) {
+        int x1 = x0;
+        while (x1 < cols && free[static_cast<std::size_t>(x1)] != 0) ++x1;
+        if (x1 - x0 < narrowest) std::fill(free.begin() + x0, free.begin() + x1, uchar{0});
+        x0 = x1 + 1;
+      }
+      cv::Mat levels, brighter;
+      cv::repeat(level, band.height, 1, levels);
+      cv::compare(gray(band), levels, brighter, cv::CMP_GT);
+      if (!grey_paper.empty()) {
+        // on a coloured spine grey paper stands out by its colour alone, as bright as the
+        // spine as it may be: the columns whose spine is mostly not grey take every grey pixel
+        // that is not in shadow
+        if (!coloured_row.empty()) {
+          cv::Mat coloured, lit;
+          cv::repeat(coloured_row, band.height, 1, coloured);
+          cv::compare(gray(band), parameters.paper_floor * lightest, lit, cv::CMP_GT);
+          brighter |= coloured & lit;
+        }
+        brighter &= grey_paper(band);
+      }
+      open_binary = cv::Mat::zeros(rows, cols, CV_8U);
+      brighter.copyTo(open_binary(band));
+      cv::Mat local = open_binary.clone();
+      cv::Mat local_band = local(band);
+      close_text(local_band);
+      claim_labels();
+      // its masks keep grey paper brighter than its spine already: a region that is no label
+      // here is none, and binarising it again would only cost time
+      seed_labels(local, label_row, false, free);
+      keep_like_the_others(second_pass);
+    }
   }
   std::sort(labels.begin(), labels.end(),
             [](const LabelQuad& a, const LabelQuad& b) { return a.corners[0].x < b.corners[0].x; });

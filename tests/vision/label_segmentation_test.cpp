@@ -82,6 +82,7 @@ TEST(LabelSegmentationTest, LabelOnALightSpineIsSeparatedByTheSecondPass) {
   light.copyTo(spine, ~paper);
   SegmentationParameters one_pass;
   one_pass.refine_factor = 0.0;
+  one_pass.local_contrast = 0.0;
   EXPECT_EQ(segment_labels(image, one_pass).size(), 1u);  // the spine swallows the label
   const auto found = segment_labels(image);
   ASSERT_EQ(found.size(), 2u);
@@ -126,10 +127,47 @@ TEST(LabelSegmentationTest, AnAgedGreyLabelIsFoundByTheDarkerPass) {
   paper.setTo(105, white);
   SegmentationParameters one_pass;
   one_pass.dark_label_factor = 0.0;
+  one_pass.local_contrast = 0.0;
   EXPECT_EQ(segment_labels(image, one_pass).size(), 2u);
   const auto found = segment_labels(image);
   ASSERT_EQ(found.size(), 3u);
   EXPECT_LT(corner_error(found[1], truth[1]), 2.5);
+}
+
+TEST(LabelSegmentationTest, ALabelUnderBothThresholdsIsFoundAgainstItsOwnSpine) {
+  const std::vector<cv::RotatedRect> truth = {{{100, 150}, {36, 48}, 0}, {{300, 150}, {30, 48}, 0}, {{500, 150}, {36, 48}, 0}};
+  cv::Mat image = shelf_image(truth);
+  // the middle label's paper at 30 % of the others' (aged, in a shadow), under both passes'
+  // thresholds, on a spine of 40 that shows above and below it
+  image(cv::Rect(270, 0, 60, 240)).setTo(40);
+  cv::Mat paper = image(cv::Rect(285, 126, 30, 48));
+  paper.setTo(70);
+  for (int line = 0; line < 4; ++line) cv::line(paper, {8, 8 + 10 * line}, {22, 8 + 10 * line}, cv::Scalar(15), 2);
+  SegmentationParameters two_passes;
+  two_passes.local_contrast = 0.0;
+  EXPECT_EQ(segment_labels(image, two_passes).size(), 2u);
+  const auto found = segment_labels(image);
+  ASSERT_EQ(found.size(), 3u);
+  EXPECT_LT(corner_error(found[1], truth[1]), 2.5);
+}
+
+TEST(LabelSegmentationTest, GreyPaperUnderBothThresholdsOnAColouredSpineIsFoundByItsColour) {
+  // a grey label (80) on a green spine as bright, both darker than either threshold
+  // that the white labels set, so that only the colour tells them apart
+  cv::Mat image(240, 640, CV_8UC3, cv::Scalar(40, 50, 60));
+  image.colRange(260, 340).setTo(cv::Scalar(30, 105, 50));
+  cv::rectangle(image, cv::Rect(282, 126, 36, 48), cv::Scalar(79, 80, 81), cv::FILLED);
+  cv::rectangle(image, cv::Rect(82, 126, 36, 48), cv::Scalar(235, 235, 235), cv::FILLED);
+  cv::rectangle(image, cv::Rect(482, 126, 36, 48), cv::Scalar(235, 235, 235), cv::FILLED);
+  SegmentationParameters two_passes;
+  two_passes.local_contrast = 0.0;
+  EXPECT_EQ(segment_labels(image, two_passes).size(), 2u);
+  const auto found = segment_labels(image);
+  ASSERT_EQ(found.size(), 3u);
+  EXPECT_NEAR(found[1].corners[0].x, 282.0F, 1.5F);
+  EXPECT_NEAR(found[1].corners[2].x, 317.0F, 1.5F);
+  EXPECT_NEAR(found[1].corners[0].y, 126.0F, 1.5F);
+  EXPECT_NEAR(found[1].corners[2].y, 173.0F, 1.5F);
 }
 
 TEST(LabelSegmentationTest, GreyPaperOnASpineAsBrightIsToldApartByItsColour) {

@@ -45,6 +45,13 @@ struct SegmentationParameters {
   /// largest minus the smallest of B, G, R, over the largest) is at most this count as
   /// paper: a grey label on a spine as bright as it differs in colour only. 0 turns it off.
   double saturation_limit = 0.2;
+  /// A third pass, over the labels' row only, keeps pixels brighter than this times the mean
+  /// of a window about a label tall around them (and grey, in colour images): a label darker
+  /// than the threshold the others set is still brighter than its own spine. 0 turns it off.
+  double local_contrast = 1.1;
+  /// In that pass, on a coloured spine any grey pixel counts as paper, but for those darker
+  /// than this share of the image's lightest L_k (shadow, whose colour is noise).
+  double paper_floor = 0.25;
   /// Polygon approximation tolerance, as a fraction of the boundary's perimeter.
   double approximation = 0.04;
   /// Largest angle (degrees) between sides that count as parallel.
