@@ -40,7 +40,16 @@ const char* to_string(GraspPhase phase) {
   return "unknown";
 }
 
-BookGrasp::BookGrasp(GraspParameters parameters) : p_(parameters) {
+BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_width, std::optional<double> label_width)
+    : p_(parameters), recorded_width_(recorded_width), max_slide_(parameters.max_slide) {
+  require(!recorded_width_ || (std::isfinite(*recorded_width_) && *recorded_width_ > 0.0),
+          "the book's recorded width must be positive");
+  require(!label_width || (std::isfinite(*label_width) && *label_width > 0.0), "the label's width must be positive");
+  require(p_.slide_margin > 0.0, "slide_margin must be positive");
+  if (recorded_width_ && label_width) {
+    max_slide_ = std::min(max_slide_, std::max(*recorded_width_ - *label_width, 0.0) + p_.slide_margin);
+  }
+  require(p_.width_tolerance > 0.0, "width_tolerance must be positive");
   require(p_.approach.desired_force > 0.0 && p_.approach.gain > 0.0 && p_.approach.max_speed > 0.0,
           "approach force, gain and speed must be positive");
   require(p_.free_force < p_.blocked_force, "free_force must be below blocked_force");
@@ -49,6 +58,7 @@ BookGrasp::BookGrasp(GraspParameters parameters) : p_(parameters) {
   require(p_.left_nail_depth > 0.0 && p_.both_nails_depth > p_.left_nail_depth,
           "the nail depths must be positive and increasing");
   require(p_.slide_speed > 0.0 && p_.open_speed > 0.0 && p_.insert_speed > 0.0 && p_.pull_speed > 0.0 &&
+              p_.pull_out_speed > 0.0 &&
               p_.close_speed > 0.0,
           "speeds must be positive");
   require(p_.grip_force > 0.0 && p_.force_limit > 0.0 && p_.torque_limit > 0.0,
@@ -62,18 +72,42 @@ BookGrasp::BookGrasp(GraspParameters parameters) : p_(parameters) {
               p_.gripper.max_width > 0.0,
           "extraction distances and the gripper's width must be positive");
   require(p_.carry_torque_limit > 0.0 && p_.max_payload_force > 0.0, "carrying limits must be positive");
+  require(p_.move_acceleration > 0.0, "move_acceleration must be positive");
+  require(p_.forward_acceleration > 0.0 && p_.contact_zone >= 0.0 && p_.contact_zone_speed > 0.0,
+          "forward_acceleration must be positive and contact_zone not negative");
   require(p_.slide_force_limit > 0.0 && p_.slide_force_limit < p_.slide_speed / p_.lateral_force_gain,
           "slide_force_limit must be below the force at which the sideways admittance stops the slide");
   events_.push_back({0.0, GraspPhase::reach, "reach the book"});
 }
 
-double BookGrasp::toward_books(const GraspInputs& in, double speed) const {
-  // nothing felt: move at the phase's speed; in contact: the force law, gently, since a
-  // stiff spine and a high gain make the push oscillate
-  if (push(in) < p_.free_force) return speed;
-  ForceLawParameters law = p_.approach;
-  law.max_speed = speed;
-  return force_law(push(in), law);
+double BookGrasp::toward_books(const GraspInputs& in, double speed, std::optional<double> expected_contact) {
+  // in contact: the force law. Near where a spine was last felt, or where one is expected,
+  // no faster than contact_zone_speed even when nothing pushes back; only clear of both at the
+  // phase's speed. A nail that bounces off a spine must not come back at full speed, or the
+  // push becomes a limit cycle of hard knocks that drives the book into the shelf
+  if (push(in) > p_.blocked_force) blocked_z_ = std::max(blocked_z_.value_or(in.position.z()), in.position.z());
+  const double z = in.position.z();
+  const bool near_blocked = blocked_z_ && z < *blocked_z_ + p_.contact_zone;
+  const bool near_expected = expected_contact && z > *expected_contact - p_.contact_zone &&
+                             z < *expected_contact + p_.contact_zone;
+  double v = near_blocked || near_expected ? std::min(speed, p_.contact_zone_speed) : speed;
+  if (push(in) >= p_.free_force) {
+    ForceLawParameters law = p_.approach;
+    law.max_speed = speed;
+    v = force_law(push(in), law);
+  }
+  // and the speed toward the books rises at a bounded rate (it drops at once)
+  return limit_z_speed(in, v, p_.forward_acceleration, false);
+}
+
+double BookGrasp::limit_z_speed(const GraspInputs& in, double v, double acceleration, bool both_ways) {
+  const double dt = in.time - forward_time_;
+  const double step = acceleration * (dt > 0.0 && dt < 0.1 ? dt : 0.002);
+  if (v > forward_speed_ + step) v = forward_speed_ + step;
+  if (both_ways && v < forward_speed_ - step) v = forward_speed_ - step;
+  forward_speed_ = v;
+  forward_time_ = in.time;
+  return v;
 }
 
 double BookGrasp::nail_lead() const {
@@ -161,12 +195,11 @@ GraspOutput BookGrasp::step(const GraspInputs& in) {
     case GraspPhase::extract: out = move_to_depth(in, grasp_z_ - p_.first_pull, p_.pull_speed, GraspPhase::release); break;
     case GraspPhase::release: out = release(in); break;
     case GraspPhase::regrasp: {
-      // opened wider than the gaps, the long nail must stay out of the row: forward until its
-      // tip is just short of the neighbours' spines; the pads then reach the part of the book
-      // that sticks out
-      const double spine = *contact_z_ + nail_lead();
-      out = move_to_depth(in, spine - p_.pad_clearance - nail_lead(), p_.insert_speed, GraspPhase::grip);
-      // (spine - nail_lead() is the contact depth itself: the tcp where the tip touched)
+      // opened barely wider than the book and still centred on it, the nails slide back along
+      // its sides into the gaps they came out of, so the pads reach deep enough into a first
+      // pull short enough to leave a shallow book's centre of mass on the board
+      // (contact_z_ is the tcp where the long nail's tip touched the spines)
+      out = move_to_depth(in, *contact_z_ + p_.regrasp_reentry, p_.pull_speed, GraspPhase::grip);
       // the book came out less than pulled, or stands proud: the pads stop where they touch
       // (the release's own jolt is not contact: the push must last, after some travel)
       touching_cycles_ = push(in) > p_.regrasp_force ? touching_cycles_ + 1 : 0;
@@ -186,6 +219,9 @@ GraspOutput BookGrasp::step(const GraspInputs& in) {
     case GraspPhase::done:
     case GraspPhase::failed: break;
   }
+  // what was commanded along z, whichever phase chose it, is where the next bound starts
+  forward_speed_ = out.twist[axis::vz];
+  forward_time_ = in.time;
   return out;
 }
 
@@ -226,6 +262,7 @@ GraspOutput BookGrasp::reach(const GraspInputs& in) {
     contact_z_ = in.position.z();
     contact_pitch_ = in.pitch;
     enter(GraspPhase::left_nail, in.time, "contact made, visual servo converged");
+    blocked_z_ = in.position.z();
     slide_start_x_ = in.position.x();
   }
   return out;
@@ -245,8 +282,8 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
     fail("no gap at the left of the book: the nail pushes the books aside (" + std::to_string(in.force.x()) +
              " N sideways)",
          in.time);
-  } else if (slide_start_x_ - in.position.x() > p_.max_slide) {
-    fail("no gap at the left of the book within " + std::to_string(p_.max_slide * 1000.0) + " mm", in.time);
+  } else if (slide_start_x_ - in.position.x() > max_slide_) {
+    fail("no gap at the left of the book within " + std::to_string(max_slide_ * 1000.0) + " mm", in.time);
   } else if (in.position.z() >= *contact_z_ + p_.left_nail_depth) {
     enter(GraspPhase::right_nail, in.time, "left nail in");
   }
@@ -256,7 +293,8 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
 GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
   GraspOutput out;
   phase_fresh_ = false;
-  out.twist[axis::vz] = toward_books(in, p_.insert_speed);
+  // the right nail's tip is the left one's lead behind it: it meets the spine there
+  out.twist[axis::vz] = toward_books(in, p_.insert_speed, *contact_z_ + nail_lead());
   // the lateral force is minimised; while opening, the tool also follows half the opening
   // so that the inserted left nail stays where it is
   out.twist[axis::vx] = p_.lateral_force_gain * in.force.x();
@@ -271,6 +309,11 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
   out.compliant = compliant({axis::vx, axis::vz});
   if (in.gripper_width >= p_.gripper.max_width - 0.002) {
     fail("the book is wider than the gripper opens", in.time);
+  } else if (opening_ && recorded_width_ && in.gripper_width > *recorded_width_ + p_.width_tolerance) {
+    fail("no gap at the right of the book: the jaws are " +
+             std::to_string((in.gripper_width - *recorded_width_) * 1000.0) +
+             " mm wider than its recorded width and the right nail is still blocked",
+         in.time);
   } else if (in.position.z() >= *contact_z_ + p_.both_nails_depth) {
     out.gripper = hal::GripperCommand{in.gripper_width, p_.open_speed, 20.0};
     enter(GraspPhase::close, in.time, "both nails in");
@@ -292,6 +335,12 @@ GraspOutput BookGrasp::squeeze(const GraspInputs& in, GraspPhase next) {
     fail(std::string(phase_ == GraspPhase::grip ? "the pads" : "the nails") + " closed on nothing", in.time);
     return out;
   }
+  if (phase_ == GraspPhase::close && recorded_width_ && in.gripper_width > *recorded_width_ + p_.width_tolerance) {
+    fail("the nails hold more than the book: " + std::to_string(in.gripper_width * 1000.0) + " mm against its recorded " +
+             std::to_string(*recorded_width_ * 1000.0) + " mm",
+         in.time);
+    return out;
+  }
   if (phase_ == GraspPhase::close) {
     held_width_ = in.gripper_width;
     grasp_z_ = in.position.z();
@@ -307,8 +356,9 @@ GraspOutput BookGrasp::move_to_depth(const GraspInputs& in, double target_z, dou
   phase_fresh_ = false;
   GraspOutput out;
   const double remaining = target_z - in.position.z();
-  // slow down over the last centimetre so the target is not overshot
-  out.twist[axis::vz] = std::clamp(10.0 * remaining, -speed, speed);
+  // slow down over the last centimetre so the target is not overshot; start and stop at a
+  // bounded acceleration, or a held book's inertia slips it out of the grip
+  out.twist[axis::vz] = limit_z_speed(in, std::clamp(10.0 * remaining, -speed, speed), p_.move_acceleration, true);
   if (std::abs(remaining) < 0.0015) enter(next, in.time);
   return out;
 }
@@ -334,7 +384,8 @@ GraspOutput BookGrasp::pull_out(const GraspInputs& in) {
     return out;
   }
   const double remaining = (phase_entry_position_.z() - p_.pull_out) - in.position.z();
-  out.twist[axis::vz] = std::clamp(4.0 * remaining, -p_.pull_speed, p_.pull_speed);
+  out.twist[axis::vz] =
+      limit_z_speed(in, std::clamp(4.0 * remaining, -p_.pull_out_speed, p_.pull_out_speed), p_.move_acceleration, true);
   if (std::abs(remaining) < 0.002) enter(GraspPhase::hold, in.time, "book clear of the shelf");
   return out;
 }

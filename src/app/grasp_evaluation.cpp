@@ -18,6 +18,7 @@
 #include "librarian/common/atomic_file.h"
 #include "librarian/common/error.h"
 #include "librarian/controllers/grasp_episode.h"
+#include "librarian/controllers/grasp_limits.h"
 #include "librarian/controllers/joint_motion.h"
 #include "librarian/kinematics/inverse_kinematics.h"
 #include "librarian/kinematics/librarian_arm.h"
@@ -40,6 +41,7 @@ constexpr double kReach = 0.72;  // m, arm mount to tcp, horizontally, at the ap
 // book then comes out to about 0.68 m, where a level tool still leaves E1 inside its 137 degrees
 constexpr double kMountForward = 0.12; // m, the arm's mount ahead of the base's centre
 constexpr double kCalibrationWidth = 0.01;
+constexpr double kMaxTurnInGrip = 30.0;  // degrees the held book may turn in the pads and still count as held
 
 Eigen::VectorXd kGraspPosture() {
   Eigen::VectorXd q(7);
@@ -99,6 +101,17 @@ const scene::GeneratedBook& find_book(const scene::GeneratedLibrary& library, co
     }
   }
   throw InputError("book '" + canonical + "' is not on any shelf of this scene and seed");
+}
+
+// what the library's catalog records of a book's size and weight: its thickness to the
+// millimetre and its weight to 10 g, as measured when it was catalogued
+controllers::BookDescription catalog_description(const scene::GeneratedBook& book) {
+  return {std::round(book.size[0] * 1000.0) / 1000.0, std::round(book.mass * 100.0) / 100.0};
+}
+
+// the true size and weight beyond the gripper's limits (for scoring the refusals)
+bool beyond_limits(const scene::GeneratedBook& book, const controllers::GraspLimits& limits) {
+  return book.size[0] > limits.max_width || book.mass > limits.max_mass;
 }
 
 // the simulated robot teleported to the benchmark's start pose (set-up, not control)
@@ -362,6 +375,25 @@ GraspReport run_grasp(const GraspRunOptions& options) {
     if (extension != ".mp4" && extension != ".avi") throw InputError("--video " + options.video->string() + ": must end in .mp4 or .avi");
   }
   std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine(options.engine);
+
+  // a book the catalog records as beyond the gripper's limits is not attempted at all
+  const controllers::GraspParameters grasp_parameters;
+  controllers::BookDescription recorded_description;
+  {
+    const scene::World generated = scene::build_world(scene, options.seed);
+    const scene::GeneratedBook& recorded = find_book(generated.library, options.book);
+    recorded_description = catalog_description(recorded);
+    if (const auto refusal = controllers::refusal_reason(recorded_description, controllers::grasp_limits(grasp_parameters))) {
+      GraspReport report;
+      report.book = recorded.call_number;
+      report.refused = true;
+      report.reason = *refusal;
+      report.book_width_cm = recorded.size[0] * 100.0;
+      report.book_mass_kg = recorded.mass;
+      report.events.push_back({0.0, controllers::GraspPhase::failed, *refusal});
+      return report;
+    }
+  }
   std::mt19937_64 random(options.seed);
   std::uniform_real_distribution<double> off(-options.setup_error, options.setup_error);
   const double offset = off(random);
@@ -476,6 +508,8 @@ GraspReport run_grasp(const GraspRunOptions& options) {
   setup.target = approach_labels[*again];
   setup.plane = controllers::move_plane(plane, now_T_reading);
   setup.initial_width = width;
+  setup.recorded_width = recorded_description.width;
+  setup.label_width = label_width;
   // s* moves by half the change of opening: the left nail is half the opening off the centre
   const double lateral = calibration_of_feature.x * calibration_of_feature.depth -
                          0.5 * (setup.initial_width - calibration_of_feature.width);
@@ -493,6 +527,7 @@ GraspReport run_grasp(const GraspRunOptions& options) {
   const int tcp_site = world.model().id(mjOBJ_SITE, "tcp");
 
   controllers::GraspOptions grasp_options;
+  grasp_options.grasp = grasp_parameters;  // the limits the refusal checked
   grasp_options.wrench.tool = controllers::librarian_tool_load();
   grasp_options.posture = kGraspPosture();
   grasp_options.frames_throughout = options.video.has_value();
@@ -534,11 +569,25 @@ GraspReport run_grasp(const GraspRunOptions& options) {
       const double book_left = (centre - e.frame.edge).dot(e.frame.x) - 0.5 * book.size[0];
       const double spine = (centre - e.frame.edge).dot(e.frame.z) - 0.5 * book.size[1];
       spdlog::debug("t {:.2f} {}: left nail face {:+.1f} mm from the book's left side, right nail centre {:+.1f} mm from its right "
-                    "side; tcp {:+.1f} mm past the spine (spine moved {:+.1f} mm); push {:.2f} N lateral {:.2f} N width {:.1f} mm; task x {:.1f} mm scale {:.2f}",
+                    "side; tcp {:+.1f} mm past the spine (spine moved {:+.1f} mm); push {:.2f} N lateral {:.2f} N down {:.2f} N width {:.1f} mm; task x {:.1f} mm scale {:.2f}",
                     s.time, controllers::to_string(s.phase), ((left_face - e.frame.edge).dot(e.frame.x) - book_left) * 1000.0,
                     ((right_centre - e.frame.edge).dot(e.frame.x) - book_left - book.size[0]) * 1000.0,
                     ((world.site_pose(tcp_site).translation() - e.frame.edge).dot(e.frame.z) - spine) * 1000.0, spine * 1000.0,
-                    -s.force.z(), s.force.x(), s.gripper_width * 1000.0, s.position.x() * 1000.0, s.velocity_scale);
+                    -s.force.z(), s.force.x(), s.force.y(), s.gripper_width * 1000.0, s.position.x() * 1000.0, s.velocity_scale);
+      if (spdlog::should_log(spdlog::level::trace)) {
+        // what the gripper's geoms touch
+        const mjModel* m = world.model().get();
+        for (int c = 0; c < d->ncon; ++c) {
+          const mjContact& contact = d->contact[c];
+          const char* a = mj_id2name(m, mjOBJ_GEOM, contact.geom1);
+          const char* b = mj_id2name(m, mjOBJ_GEOM, contact.geom2);
+          const std::string names = std::string(a ? a : "?") + " " + (b ? b : "?");
+          if (names.find("nail") == std::string::npos && names.find("finger") == std::string::npos) continue;
+          spdlog::trace("  contact {} at {:.1f} {:.1f} {:.1f} mm, normal {:.2f} {:.2f} {:.2f}, depth {:.2f} mm", names,
+                        contact.pos[0] * 1000.0, contact.pos[1] * 1000.0, contact.pos[2] * 1000.0, contact.frame[0],
+                        contact.frame[1], contact.frame[2], -contact.dist * 1000.0);
+        }
+      }
     }
     if (s.phase != last_phase) {
       trace.phases.emplace_back(s.time, controllers::to_string(s.phase));
@@ -584,10 +633,14 @@ GraspReport run_grasp(const GraspRunOptions& options) {
   const double rear = (world_T_book.translation() - f.edge).dot(f.z) + 0.5 * book.size[1];
   const bool clear = rear < -0.01;
   const bool held = (world_T_book.translation() - world_T_tcp.translation()).norm() < 0.25;
-  report.success = outcome.success && clear && held && report.neighbour_displacement_mm <= 10.0;
+  // a book that swung round in the grip is not held as a fetch needs it
+  const bool firm = report.slip_deg <= kMaxTurnInGrip;
+  report.success = outcome.success && clear && held && firm && report.neighbour_displacement_mm <= 10.0;
   if (outcome.success && !report.success) {
-    report.reason = !clear ? "the book is not clear of the shelf" : !held ? "the book was dropped"
-                                                                          : "a neighbouring book moved more than 1 cm";
+    report.reason = !clear  ? "the book is not clear of the shelf"
+                    : !held ? "the book was dropped"
+                    : !firm ? fmt::format("the book turned {:.0f} degrees in the grip", report.slip_deg)
+                            : "a neighbouring book moved more than 1 cm";
   }
   const double tau = fit_time_constant(errors);
   if (tau > 0.0) report.servo_time_constant_s = tau;
@@ -702,11 +755,14 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
   return [scenes, seeds, per_seed, json, base] {
     const SeedRange range = parse_seed_range(*seeds, "--seeds");
     nlohmann::json all = nlohmann::json::array();
-    int attempts = 0, successes = 0, refusals = 0, limit_violations = 0;
+    int attempts = 0, successes = 0, refusals = 0, wrong_refusals = 0, missed_refusals = 0, limit_violations = 0;
+    const controllers::GraspLimits limits = controllers::grasp_limits(controllers::GraspParameters{});
     double time = 0.0, width = 0.0;
     std::vector<double> contact_errors;
     for (const std::string& scene : *scenes) {
       for (std::uint64_t seed = range.first; seed <= range.last; ++seed) {
+        // the ground truth the refusals are scored against
+        const scene::World generated = scene::build_world(load_scene(std::filesystem::path(scene)), seed);
         for (const std::string& code : benchmark_books(std::filesystem::path(scene), seed, *per_seed)) {
           GraspRunOptions options = *base;
           options.scene = scene;
@@ -725,11 +781,20 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
           nlohmann::json j = to_json(r);
           j["scene"] = scene;
           j["seed"] = seed;
+          // scoring, from the ground truth: a refusal is right only for a book truly beyond the
+          // gripper's limits; attempting such a book is a missed refusal, not a grasp to count
+          const bool beyond = beyond_limits(find_book(generated.library, code), limits);
+          j["beyond_limits"] = beyond;
           all.push_back(j);
-          if (r.refused) {
+          if (r.refused && beyond) {
             ++refusals;
             continue;
           }
+          if (beyond) {
+            ++missed_refusals;
+            continue;
+          }
+          if (r.refused) ++wrong_refusals;
           ++attempts;
           if (r.success) {
             ++successes;
@@ -752,6 +817,8 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
                                   {"attempts", attempts},
                                   {"successes", successes},
                                   {"refusals", refusals},
+                                  {"wrong_refusals", wrong_refusals},
+                                  {"missed_refusals", missed_refusals},
                                   {"success_rate", rate},
                                   {"s_per_cm", per_cm},
                                   {"limit_violations", limit_violations},
@@ -761,7 +828,9 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
     } else {
       std::cout << fmt::format("| measure | ours | papers | target |\n|---|---|---|---|\n");
       std::cout << fmt::format("| grasp success | {:.3f} ({}/{}) | - | >= 0.95 |\n", rate, successes, attempts);
-      std::cout << fmt::format("| refused (beyond the gripper's limits) | {} | - | - |\n", refusals);
+      std::cout << fmt::format("| refused before the attempt, beyond the gripper's limits | {} | - | all of them |\n", refusals);
+      std::cout << fmt::format("| attempted although beyond the limits | {} | - | 0 |\n", missed_refusals);
+      std::cout << fmt::format("| refused although within the limits (counted as failures) | {} | - | 0 |\n", wrong_refusals);
       std::cout << fmt::format("| safety-limit violations | {} | - | 0 |\n", limit_violations);
       std::cout << fmt::format("| time per cm of book (successes) | {:.2f} s | 1.5 s | <= 0.75 s |\n", per_cm);
       std::cout << fmt::format("| lateral error at contact, max | {:.2f} mm | - | < 2 mm |\n", worst_contact);

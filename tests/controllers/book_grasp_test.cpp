@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <optional>
 
 #include "librarian/common/error.h"
 
@@ -16,6 +18,7 @@ namespace {
 // commanded speed and stop on the book.
 struct FakeShelf {
   double left = 0.0, right = 0.02, gap = 0.003, spine = 0.05;
+  std::optional<double> right_gap;  // when not the same as the left one
   double stiffness = 3000.0;   // N/m, books and nails
   bool book_comes_out = true;  // false: the book is stuck, the nails slip
   double book_weight = 3.0;    // N, hanging on the tool once lifted
@@ -32,7 +35,9 @@ struct FakeShelf {
   double right_nail_left() const { return tool.x() + 0.5 * width; }
   double right_nail_right() const { return tool.x() + 0.5 * width + g.nail_thickness; }
   bool in_left_gap() const { return left_nail_left() >= left - gap - 1e-9 && left_nail_right() <= left + 1e-9; }
-  bool in_right_gap() const { return right_nail_left() >= right - 1e-9 && right_nail_right() <= right + gap + 1e-9; }
+  bool in_right_gap() const {
+    return right_nail_left() >= right - 1e-9 && right_nail_right() <= right + right_gap.value_or(gap) + 1e-9;
+  }
 
   GraspInputs inputs(double t) const {
     GraspInputs in;
@@ -77,14 +82,33 @@ struct FakeShelf {
   }
 };
 
-// runs the machine on the shelf until it ends or `limit` seconds pass
-GraspPhase run(BookGrasp& grasp, FakeShelf& shelf, bool converged = true, double limit = 60.0) {
-  const double dt = 0.002;
-  for (double t = 0.0; t < limit && !grasp.finished(); t += dt) {
+constexpr double kCycle = 0.002;  // s, the controller's period
+
+// one control cycle as a test watches it: the phase before the step, what went in and out
+// (the shelf is not yet moved by the output)
+struct Cycle {
+  double t;
+  GraspPhase before;
+  const GraspInputs& in;
+  const GraspOutput& out;
+};
+
+// runs the machine on the shelf until it ends, `watch` returns false, or `limit` seconds pass
+void drive(BookGrasp& grasp, FakeShelf& shelf, const std::function<bool(const Cycle&)>& watch, bool converged = true,
+           double limit = 60.0) {
+  for (double t = 0.0; t < limit && !grasp.finished(); t += kCycle) {
     GraspInputs in = shelf.inputs(t);
     in.vision_converged = converged;
-    shelf.apply(grasp.step(in), dt);
+    const GraspPhase before = grasp.phase();
+    const GraspOutput out = grasp.step(in);
+    const bool go_on = watch({t, before, in, out});
+    shelf.apply(out, kCycle);
+    if (!go_on) break;
   }
+}
+
+GraspPhase run(BookGrasp& grasp, FakeShelf& shelf, bool converged = true, double limit = 60.0) {
+  drive(grasp, shelf, [](const Cycle&) { return true; }, converged, limit);
   return grasp.phase();
 }
 
@@ -145,6 +169,98 @@ TEST(BookGraspTest, TheRightNailOpensTheGripperUntilItFindsItsGap) {
   EXPECT_TRUE(shelf.in_right_gap());
   EXPECT_GT(shelf.width, 0.035);
   EXPECT_NEAR(shelf.tool.z(), *grasp.contact_depth() + GraspParameters{}.both_nails_depth, 0.002);
+}
+
+TEST(BookGraspTest, ThePushNeverComesBackAtFullSpeedNearASpine) {
+  // the limit cycle this prevents: a nail bounced off a spine, came back at the phase's full
+  // speed and knocked again, driving the book into the shelf
+  FakeShelf shelf;
+  shelf.tool = {0.006 + 0.005 + 0.0015, 0.0, -0.03};
+  const GraspParameters p;
+  BookGrasp grasp(p);
+  double previous_vz = 0.0;
+  int near_spine_and_free = 0;
+  drive(grasp, shelf, [&](const Cycle& c) {
+    const double vz = c.out.twist[axis::vz];
+    if (c.before == GraspPhase::left_nail || c.before == GraspPhase::right_nail) {
+      EXPECT_LE(vz - previous_vz, p.forward_acceleration * kCycle + 1e-12) << "t " << c.t;
+      const bool free = -c.in.force.z() < p.free_force;
+      const double right_spine = *grasp.contact_depth() + grasp.nail_lead();
+      if (free && std::abs(c.in.position.z() - right_spine) < p.contact_zone - 1e-4) {
+        ++near_spine_and_free;
+        EXPECT_LE(vz, p.contact_zone_speed + 1e-12) << "t " << c.t;
+      }
+    }
+    previous_vz = vz;
+    return grasp.phase() != GraspPhase::close;
+  }, true, 30.0);
+  EXPECT_EQ(grasp.phase(), GraspPhase::close) << grasp.failure();
+  EXPECT_GT(near_spine_and_free, 10);  // the right nail's approach to its spine was checked
+}
+
+TEST(BookGraspTest, TheRegraspSlidesTheNailsBackBesideTheBook) {
+  FakeShelf shelf;
+  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
+  const GraspParameters p;
+  BookGrasp grasp(p);
+  std::optional<double> pulled_at_release, tool_z_at_grip, width_at_regrasp;
+  double previous_vz = 0.0;
+  drive(grasp, shelf, [&](const Cycle& c) {
+    if (c.before == GraspPhase::extract) {
+      // the pull starts and stops gently: a held book's inertia would slip the nails
+      EXPECT_LE(std::abs(c.out.twist[axis::vz] - previous_vz), p.move_acceleration * kCycle + 1e-12) << "t " << c.t;
+    }
+    if (c.before != GraspPhase::release && grasp.phase() == GraspPhase::release) pulled_at_release = shelf.book_z;
+    if (c.before == GraspPhase::regrasp) width_at_regrasp = std::max(width_at_regrasp.value_or(0.0), shelf.width);
+    if (c.before != GraspPhase::grip && grasp.phase() == GraspPhase::grip) tool_z_at_grip = shelf.tool.z();
+    previous_vz = c.out.twist[axis::vz];
+    return true;
+  });
+  ASSERT_EQ(grasp.phase(), GraspPhase::done) << grasp.failure();
+  ASSERT_TRUE(pulled_at_release && tool_z_at_grip && width_at_regrasp);
+  EXPECT_NEAR(*pulled_at_release, p.first_pull, 0.002);
+  // barely wider than the book, so the nails go back into their gaps
+  EXPECT_NEAR(*width_at_regrasp, grasp.held_width() + p.release_clearance, 1e-6);
+  EXPECT_NEAR(*tool_z_at_grip, *grasp.contact_depth() + p.regrasp_reentry, 0.002);
+}
+
+TEST(BookGraspTest, StopsOpeningPastTheRecordedWidthWhenTheRightGapIsTooNarrow) {
+  // a right gap narrower than the nail: without the book's recorded width the jaws open on
+  // toward the next gap, round the neighbour
+  FakeShelf shelf;
+  shelf.right_gap = 0.0005;
+  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
+  const double recorded = shelf.right - shelf.left;
+  BookGrasp grasp(GraspParameters{}, recorded);
+  double widest_before_retreat = 0.0;
+  drive(grasp, shelf, [&](const Cycle& c) {
+    if (c.before != GraspPhase::retreat) widest_before_retreat = std::max(widest_before_retreat, shelf.width);
+    return true;
+  });
+  EXPECT_EQ(grasp.phase(), GraspPhase::failed);
+  EXPECT_NE(grasp.failure().find("no gap at the right"), std::string::npos) << grasp.failure();
+  EXPECT_LE(widest_before_retreat, recorded + GraspParameters{}.width_tolerance + 0.001);
+  EXPECT_THROW(BookGrasp(GraspParameters{}, 0.0), InputError);
+}
+
+TEST(BookGraspTest, TheSlideStopsWhereTheBooksLeftSideMustBe) {
+  // a left gap narrower than the nail: the slide must not go on round the neighbour. The
+  // label (15 mm) is on the 20 mm spine, so the side is at most 5 mm left of its edge
+  FakeShelf shelf;
+  shelf.gap = 0.0005;
+  shelf.right_gap = 0.003;
+  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
+  const GraspParameters p;
+  BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
+  double start_x = 0.0, leftmost = 1.0;
+  drive(grasp, shelf, [&](const Cycle& c) {
+    if (c.before == GraspPhase::reach) start_x = shelf.tool.x();
+    if (c.before == GraspPhase::left_nail) leftmost = std::min(leftmost, shelf.tool.x());
+    return true;
+  });
+  EXPECT_NE(grasp.failure().find("no gap at the left of the book within 9.0"), std::string::npos) << grasp.failure();
+  EXPECT_LE(start_x - leftmost, 0.005 + p.slide_margin + 0.0005);
+  EXPECT_THROW(BookGrasp(p, 0.02, -0.01), InputError);
 }
 
 TEST(BookGraspTest, WaitsForTheVisualServoBeforeInserting) {

@@ -56,34 +56,59 @@ struct GraspParameters {
   double free_speed = 0.10;       ///< m/s, toward the books while they are known to be far
   double servo_speed = 0.05;      ///< m/s, the same while the visual servo has not converged
   double slow_down_distance = 0.03;  ///< m: nearer than this to the expected contact, the force law's speed
-  double regrasp_force = 2.0;     ///< N: the pads met something, the regrasp stops advancing
-  double pad_clearance = 0.003;  ///< m, the regrasp stops the long nail this short of the neighbours' spines
-  /// f* 0.8 N, under the sliding friction of the lightest books; 5 mm/s per N, slow enough
-  /// for a stiff spine; 2 cm/s until contact.
-  ForceLawParameters approach{0.8, 0.005, 0.02};
+  /// N: the nails, sliding back beside the book, met something (a neighbour that closed the
+  /// gap): the regrasp stops advancing before it pushes that book into the shelf
+  double regrasp_force = 0.8;
+  /// m, how far the long nail's tip goes back into the row, beside the book, in the regrasp
+  double regrasp_reentry = 0.04;
+  /// f* 0.8 N, under the sliding friction of the lightest books; 2 mm/s per N (at 5 the push
+  /// on a stiff spine bounced between 0 and 8 N); 2 cm/s until contact.
+  ForceLawParameters approach{0.8, 0.002, 0.02};
+  /// m/s^2: the force law's speed toward the books rises no faster than this (it may drop
+  /// at once)
+  double forward_acceleration = 0.2;
+  /// m/s^2, the extraction's and regrasp's starts and stops: a 2 kg book at 0.5 m/s^2 pulls
+  /// 1 N on the grip (a jump to 10 cm/s pulled 18 N and slipped the nails)
+  double move_acceleration = 0.5;
+  /// m: within this of the depth where a spine was felt, or where one is expected, the tool
+  /// moves slowly even when nothing pushes back
+  double contact_zone = 0.003;
+  double contact_zone_speed = 0.01;  ///< m/s at most there while nothing pushes back
   double contact_force = 0.35;   ///< N, push that counts as first contact
   double blocked_force = 0.45;   ///< N, push above which a nail is on a spine
   double free_force = 0.2;       ///< N, push below which nothing is ahead
-  double slide_speed = 0.015;    ///< m/s, sideways search of the left gap
+  double slide_speed = 0.02;     ///< m/s, sideways search of the left gap
+  /// m the slide may go beyond the book's recorded width less its label's: the nail starts
+  /// 1 mm inside the label's edge and must pass the book's side by its own 1 mm thickness,
+  /// and the label's width as seen may be 1-2 mm off
+  double slide_margin = 0.004;
   /// m, no left gap within this: the grasp fails (a wide book's 36 mm label may stand 26 mm
   /// from its left side)
   double max_slide = 0.035;
   /// N sideways while following the spine: the books move, not the nail. Below
-  /// slide_speed / lateral_force_gain (3.75 N), where the admittance would stall the slide.
+  /// slide_speed / lateral_force_gain (5 N), where the admittance would stall the slide.
   double slide_force_limit = 3.0;
   double left_nail_depth = 0.02; ///< m past first contact: the left nail is in
   double both_nails_depth = 0.04;///< m past first contact: both nails are in
-  double open_speed = 0.025;     ///< m/s, opening while the right nail is blocked
+  double open_speed = 0.04;      ///< m/s, opening while the right nail is blocked
+  /// m the jaws may open, or hold, beyond the book's recorded width: the left nail may stand
+  /// off the book's side by up to its gap (5 mm at most), and the right nail must clear the spine
+  double width_tolerance = 0.006;
   double lateral_force_gain = 0.004;  ///< m/s per N of lateral force (its minimisation)
-  double insert_speed = 0.03;    ///< m/s, the force law's speed limit once a nail is in
+  double insert_speed = 0.05;    ///< m/s, the force law's speed limit once a nail is in
   double grip_force = 35.0;      ///< N
   double close_speed = 0.04;     ///< m/s
   double empty_width = 0.003;    ///< m: closed narrower than this, nothing is held
-  /// m, the extraction before the regrasp: the long nail (55 mm) stays out of the row while
-  /// the pads take hold of the 30 mm or so beyond it
-  double first_pull = 0.09;
-  double release_clearance = 0.008;  ///< m, opening added for the regrasp
-  double pull_speed = 0.10;      ///< m/s
+  /// m, the extraction before the regrasp. The shallowest books (12 cm, spines 1 cm behind
+  /// the board's edge) tip off the board beyond 70 mm; the pads (55 mm behind the long nail's
+  /// tip) then reach 65 - 55 + regrasp_reentry = 30 mm of book
+  double first_pull = 0.065;
+  /// m, opening added for the regrasp: the nails clear the book's sides but stay in line with
+  /// their gaps (at 2 mm a nail 1 mm off the book's side met the corner of a neighbour 2 mm
+  /// away, and the pads held only 1 cm of the book)
+  double release_clearance = 0.001;
+  double pull_speed = 0.10;      ///< m/s, the first pull (by the nails) and the regrasp
+  double pull_out_speed = 0.20;  ///< m/s, drawing the book clear once the pads hold it
   double lift = 0.005;           ///< m, raised before pulling out
   double pull_out = 0.25;        ///< m: with the first pull, more than the deepest book (0.26 m)
   double hold_time = 0.5;        ///< s
@@ -143,8 +168,17 @@ struct GraspEvent {
 
 class BookGrasp {
  public:
-  /// @throws InputError for parameters that cannot work (non-positive speeds, depths out of order).
-  explicit BookGrasp(GraspParameters parameters = {});
+  /// `recorded_width`: the book's thickness as the library records it, when known; the jaws
+  /// then do not open, or close on, much more than that (a right gap narrower than the nail
+  /// would otherwise send the right nail on to the next gap, round a neighbour).
+  /// @throws InputError for parameters that cannot work (non-positive speeds, depths out of
+  /// order) or a recorded width that is not positive.
+  /// `label_width`: the target label's width as seen (m). With the recorded width it bounds
+  /// the left nail's slide: the label is on the spine, so the book's left side is at most
+  /// their difference left of the label's edge; a longer slide has passed the gap and would go
+  /// on round the neighbour.
+  explicit BookGrasp(GraspParameters parameters = {}, std::optional<double> recorded_width = {},
+                     std::optional<double> label_width = {});
 
   /// One control cycle. Never throws.
   GraspOutput step(const GraspInputs& inputs);
@@ -178,7 +212,10 @@ class BookGrasp {
   void fail(const std::string& reason, double time);
   bool jaws_settled(const GraspInputs& in);
   double push(const GraspInputs& in) const { return -in.force.z(); }
-  double toward_books(const GraspInputs& in, double speed) const;
+  double toward_books(const GraspInputs& in, double speed, std::optional<double> expected_contact = {});
+  // the speed along the task's z, changed by at most `acceleration` per second (only its rise
+  // unless both_ways); every phase's z speed passes here, so the bound holds across phases
+  double limit_z_speed(const GraspInputs& in, double v, double acceleration, bool both_ways);
   GraspOutput reach(const GraspInputs& in);
   GraspOutput left_nail(const GraspInputs& in);
   GraspOutput right_nail(const GraspInputs& in);
@@ -189,6 +226,8 @@ class BookGrasp {
   GraspOutput retreat(const GraspInputs& in);
 
   GraspParameters p_;
+  std::optional<double> recorded_width_;
+  double max_slide_ = 0.0;  // the slide's bound for this book
   GraspPhase phase_ = GraspPhase::reach;
   double phase_start_ = 0.0;
   bool phase_fresh_ = true;  // the first cycle of a phase issues its gripper command
@@ -207,6 +246,9 @@ class BookGrasp {
   bool refused_ = false;
   double contact_pitch_ = 0.0;
   int touching_cycles_ = 0;
+  double forward_speed_ = 0.0;  // the last speed toward the books toward_books gave
+  double forward_time_ = 0.0;
+  std::optional<double> blocked_z_;  // deepest tcp z at which a nail was last blocked
 };
 
 }  // namespace librarian::controllers
