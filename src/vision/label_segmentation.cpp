@@ -344,35 +344,11 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
     // a label no brighter than the labels' threshold anywhere (aged paper in dim light, on a
     // dark spine) is still brighter than its own spine, which shows above and below it: a
     // third pass, over the labels' row only, compares each pixel with the darker of the
-    // spine's mean brightness in its column a little above and a little below the labels
+    // spine's mean brightness in its column a little above and a little below the labels.
+    // It looks only where the earlier passes found no label, so it adds labels and never
+    // changes those they found
     if (parameters.local_contrast > 1.0) {
-      const std::size_t second_pass = labels.size();
-      const auto strip_mean = [&](const cv::Mat& source, float from, float to) {
-        const int a = std::clamp(static_cast<int>(from), 0, rows), b = std::clamp(static_cast<int>(to), 0, rows);
-        cv::Mat mean;
-        if (b > a) cv::reduce(source.rowRange(a, b), mean, 0, cv::REDUCE_AVG, CV_32F);
-        return mean;
-      };
-      // the strips above and below the labels, where their spines show
-      const float above_from = top - 0.45F * height, above_to = top - 0.1F * height;
-      const float below_from = top + 1.1F * height, below_to = top + 1.45F * height;
-      const auto either = [](const cv::Mat& above, const cv::Mat& below, bool darker) {
-        if (above.empty()) return below;
-        if (below.empty()) return above;
-        return cv::Mat(darker ? cv::min(above, below) : cv::max(above, below));
-      };
-      cv::Mat spine = either(strip_mean(gray, above_from, above_to), strip_mean(gray, below_from, below_to), true);
-      if (spine.empty()) spine = cv::Mat(1, cols, CV_32F, cv::Scalar(0));
-      cv::Mat level;
-      spine.convertTo(level, CV_8U, parameters.local_contrast, 1.0);
-      cv::Mat coloured_row;
-      if (!grey_paper.empty()) {
-        const cv::Mat grey_spine =
-            either(strip_mean(grey_paper, above_from, above_to), strip_mean(grey_paper, below_from, below_to), false);
-        if (!grey_spine.empty()) cv::compare(grey_spine, 255.0 * 0.5, coloured_row, cv::CMP_LT);
-      }
-      // only the columns that no label found covers, in runs as wide as a label may be, seed:
-      // the pass traces little where the others found the labels
+      // the columns no label found covers, in runs at least as wide as a label may be
       std::vector<uchar> free(static_cast<std::size_t>(cols), 1);
       for (const LabelQuad& label : labels) {
         const int x0 = std::clamp(static_cast<int>(std::floor(std::min(label.corners[0].x, label.corners[3].x))) - 1, 0, cols);
@@ -380,37 +356,88 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
         std::fill(free.begin() + x0, free.begin() + x1, uchar{0});
       }
       const int narrowest = std::max(2, static_cast<int>(parameters.min_aspect * height));
+      // the windows searched: each free run and the margin beside it, up to the labels found
+      // (whose outlines stay claimed), merged where they touch
+      std::vector<std::pair<int, int>> windows;
       for (int x0 = 0; x0 < cols;) {
+        if (free[static_cast<std::size_t>(x0)] == 0) {
+          ++x0;
+          continue;
+        }
         int x1 = x0;
         while (x1 < cols && free[static_cast<std::size_t>(x1)] != 0) ++x1;
-        if (x1 - x0 < narrowest) std::fill(free.begin() + x0, free.begin() + x1, uchar{0});
-        x0 = x1 + 1;
-      }
-      cv::Mat levels, brighter;
-      cv::repeat(level, band.height, 1, levels);
-      cv::compare(gray(band), levels, brighter, cv::CMP_GT);
-      if (!grey_paper.empty()) {
-        // on a coloured spine grey paper stands out by its colour alone, as bright as the
-        // spine as it may be: the columns whose spine is mostly not grey take every grey pixel
-        // that is not in shadow
-        if (!coloured_row.empty()) {
-          cv::Mat coloured, lit;
-          cv::repeat(coloured_row, band.height, 1, coloured);
-          cv::compare(gray(band), parameters.paper_floor * lightest, lit, cv::CMP_GT);
-          brighter |= coloured & lit;
+        if (x1 - x0 < narrowest) {
+          std::fill(free.begin() + x0, free.begin() + x1, uchar{0});
+        } else {
+          const int a = std::max(0, x0 - 2), b = std::min(cols, x1 + 2);
+          if (!windows.empty() && a <= windows.back().second) {
+            windows.back().second = b;
+          } else {
+            windows.emplace_back(a, b);
+          }
         }
-        brighter &= grey_paper(band);
+        x0 = x1;
       }
-      open_binary = cv::Mat::zeros(rows, cols, CV_8U);
-      brighter.copyTo(open_binary(band));
-      cv::Mat local = open_binary.clone();
-      cv::Mat local_band = local(band);
-      close_text(local_band);
-      claim_labels();
-      // its masks keep grey paper brighter than its spine already: a region that is no label
-      // here is none, and binarising it again would only cost time
-      seed_labels(local, label_row, false, free);
-      keep_like_the_others(second_pass);
+      // the strips above and below the labels, where their spines show. Both must be in view
+      // (half of each at least): with one, the image's border or the shelf board would be
+      // the only reference, and the darker of the two guards against a bright one
+      const float above_from = top - 0.45F * height, above_to = top - 0.1F * height;
+      const float below_from = top + 1.1F * height, below_to = top + 1.45F * height;
+      const bool both_strips = above_from + above_to >= 0.0F && below_from + below_to <= 2.0F * static_cast<float>(rows);
+      const std::size_t second_pass = labels.size();
+      if (!windows.empty() && both_strips) {
+        const auto strip_mean = [&](const cv::Mat& source, float from, float to) {
+          const int a = std::clamp(static_cast<int>(from), 0, rows), b = std::clamp(static_cast<int>(to), 0, rows);
+          cv::Mat mean;
+          if (b > a) cv::reduce(source.rowRange(a, b), mean, 0, cv::REDUCE_AVG, CV_32F);
+          return mean;
+        };
+        const auto either = [](const cv::Mat& above, const cv::Mat& below, bool darker) {
+          if (above.empty()) return below;
+          if (below.empty()) return above;
+          return cv::Mat(darker ? cv::min(above, below) : cv::max(above, below));
+        };
+        open_binary = cv::Mat::zeros(rows, cols, CV_8U);
+        cv::Mat local = cv::Mat::zeros(rows, cols, CV_8U);
+        for (const auto& [wx0, wx1] : windows) {
+          const cv::Rect window(wx0, band.y, wx1 - wx0, band.height);
+          const cv::Range columns(wx0, wx1);
+          cv::Mat spine = either(strip_mean(gray.colRange(columns), above_from, above_to),
+                                 strip_mean(gray.colRange(columns), below_from, below_to), true);
+          if (spine.empty()) spine = cv::Mat(1, window.width, CV_32F, cv::Scalar(0));
+          cv::Mat level, levels, brighter;
+          spine.convertTo(level, CV_8U, parameters.local_contrast, 1.0);
+          cv::repeat(level, window.height, 1, levels);
+          cv::compare(gray(window), levels, brighter, cv::CMP_GT);
+          if (!grey_paper.empty()) {
+            // on a coloured spine grey paper stands out by its colour alone, as bright as the
+            // spine as it may be: the columns whose spine is mostly not grey take every grey
+            // pixel that is not in shadow
+            const cv::Mat grey_spine = either(strip_mean(grey_paper.colRange(columns), above_from, above_to),
+                                              strip_mean(grey_paper.colRange(columns), below_from, below_to), false);
+            if (!grey_spine.empty()) {
+              cv::Mat coloured_row, coloured, lit;
+              cv::compare(grey_spine, 255.0 * 0.5, coloured_row, cv::CMP_LT);
+              cv::repeat(coloured_row, window.height, 1, coloured);
+              cv::compare(gray(window), parameters.paper_floor * lightest, lit, cv::CMP_GT);
+              brighter |= coloured & lit;
+            }
+            brighter &= grey_paper(window);
+          }
+          brighter.copyTo(open_binary(window));
+          brighter.copyTo(local(window));
+        }
+        // (the text closed within each window)
+        for (const auto& [wx0, wx1] : windows) {
+          cv::Mat part = local(cv::Rect(wx0, band.y, wx1 - wx0, band.height));
+          close_text(part);
+        }
+        claim_labels();
+        // its masks keep grey paper brighter than its spine already: a region that is no label
+        // here is none, and binarising it again would only cost time
+        seed_labels(local, label_row, false, free);
+        keep_like_the_others(second_pass);
+      }
     }
   }
   std::sort(labels.begin(), labels.end(),

@@ -1,5 +1,7 @@
 #include "librarian/vision/label_segmentation.h"
 
+#include <algorithm>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -147,6 +149,43 @@ TEST(LabelSegmentationTest, ALabelUnderBothThresholdsIsFoundAgainstItsOwnSpine) 
   two_passes.local_contrast = 0.0;
   EXPECT_EQ(segment_labels(image, two_passes).size(), 2u);
   const auto found = segment_labels(image);
+  ASSERT_EQ(found.size(), 3u);
+  EXPECT_LT(corner_error(found[1], truth[1]), 2.5);
+}
+
+// three labels 48 px tall centred on row `y`, the middle one aged and in shadow (paper at 70
+// on a spine of 40): under both passes' thresholds
+cv::Mat dim_label_image(float y, std::vector<cv::RotatedRect>& truth) {
+  truth = {{{100, y}, {36, 48}, 0}, {{300, y}, {30, 48}, 0}, {{500, y}, {36, 48}, 0}};
+  cv::Mat image = shelf_image(truth);
+  image(cv::Rect(270, 0, 60, 240)).setTo(40);
+  cv::Mat paper = image(cv::Rect(285, static_cast<int>(y) - 24, 30, 48));
+  paper.setTo(70);
+  for (int line = 0; line < 4; ++line) cv::line(paper, {8, 8 + 10 * line}, {22, 8 + 10 * line}, cv::Scalar(15), 2);
+  return image;
+}
+
+TEST(LabelSegmentationTest, TheThirdPassAddsLabelsAndKeepsTheOthersAsFound) {
+  std::vector<cv::RotatedRect> truth;
+  const cv::Mat image = dim_label_image(150, truth);
+  SegmentationParameters two_passes;
+  two_passes.local_contrast = 0.0;
+  const auto before = segment_labels(image, two_passes);
+  const auto after = segment_labels(image);
+  ASSERT_EQ(before.size(), 2u);
+  ASSERT_EQ(after.size(), 3u);
+  for (const LabelQuad& label : before) {
+    const bool kept = std::any_of(after.begin(), after.end(), [&](const LabelQuad& other) { return other.corners == label.corners; });
+    EXPECT_TRUE(kept) << "the label at x " << label.corners[0].x << " changed";
+  }
+}
+
+TEST(LabelSegmentationTest, TheThirdPassNeedsTheSpineInViewAboveAndBelowTheLabels) {
+  // the same labels at the image's bottom: below them no spine is in view to compare with
+  std::vector<cv::RotatedRect> truth;
+  EXPECT_EQ(segment_labels(dim_label_image(210, truth)).size(), 2u);
+  EXPECT_EQ(segment_labels(dim_label_image(30, truth)).size(), 2u);
+  const auto found = segment_labels(dim_label_image(120, truth));
   ASSERT_EQ(found.size(), 3u);
   EXPECT_LT(corner_error(found[1], truth[1]), 2.5);
 }
