@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <opencv2/imgproc.hpp>
@@ -310,8 +311,9 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
     };
     // what the earlier passes claimed and rejected may hold dim labels (a region that ran
     // from a shelf board into them): only the labels found stay claimed
-    const auto claim_labels = [&] {
-      claimed.setTo(0);
+    // (`cleared`: the rows of the image where marks are cleared; the passes trace nowhere else)
+    const auto claim_labels = [&](cv::Range cleared) {
+      claimed.rowRange(cleared.start, cleared.end + 2).setTo(0);
       for (const LabelQuad& label : labels) {
         std::vector<cv::Point> polygon;
         for (const cv::Point2f& c : label.corners) polygon.emplace_back(static_cast<int>(std::lround(c.x)) + 1, static_cast<int>(std::lround(c.y)) + 1);
@@ -331,13 +333,16 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
     const int y0 = std::clamp(static_cast<int>(top - 0.4F * height), 0, rows - 1);
     const int y1 = std::clamp(static_cast<int>(top + 1.4F * height), y0 + 1, rows);
     const cv::Rect band(0, y0, cols, y1 - y0);
+    // the closed mask of the pass that runs, one buffer for both (fresh pages cost more than
+    // clearing them)
+    cv::Mat closed;
     if (parameters.dark_label_factor > 0.0) {
       const std::size_t first_pass = labels.size();
-      claim_labels();
+      claim_labels(cv::Range(0, rows));
       open_binary = binarise(parameters.threshold_factor * parameters.dark_label_factor);
-      cv::Mat darker = open_binary.clone();
-      close_text(darker);
-      seed_labels(darker, label_row, true, {});
+      open_binary.copyTo(closed);
+      close_text(closed);
+      seed_labels(closed, label_row, true, {});
       keep_like_the_others(first_pass);
     }
 
@@ -386,57 +391,104 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
       const bool both_strips = above_from + above_to >= 0.0F && below_from + below_to <= 2.0F * static_cast<float>(rows);
       const std::size_t second_pass = labels.size();
       if (!windows.empty() && both_strips) {
-        const auto strip_mean = [&](const cv::Mat& source, float from, float to) {
-          const int a = std::clamp(static_cast<int>(from), 0, rows), b = std::clamp(static_cast<int>(to), 0, rows);
-          cv::Mat mean;
-          if (b > a) cv::reduce(source.rowRange(a, b), mean, 0, cv::REDUCE_AVG, CV_32F);
-          return mean;
+        // per column of the windows: the spine's level (the darker strip's mean brightness
+        // times local_contrast) and whether it is coloured (mostly not grey, in both strips)
+        const auto rows_of = [&](float from, float to) {
+          return std::pair<int, int>(std::clamp(static_cast<int>(from), 0, rows), std::clamp(static_cast<int>(to), 0, rows));
         };
-        const auto either = [](const cv::Mat& above, const cv::Mat& below, bool darker) {
-          if (above.empty()) return below;
-          if (below.empty()) return above;
-          return cv::Mat(darker ? cv::min(above, below) : cv::max(above, below));
-        };
-        open_binary = cv::Mat::zeros(rows, cols, CV_8U);
-        cv::Mat local = cv::Mat::zeros(rows, cols, CV_8U);
-        for (const auto& [wx0, wx1] : windows) {
-          const cv::Rect window(wx0, band.y, wx1 - wx0, band.height);
-          const cv::Range columns(wx0, wx1);
-          cv::Mat spine = either(strip_mean(gray.colRange(columns), above_from, above_to),
-                                 strip_mean(gray.colRange(columns), below_from, below_to), true);
-          if (spine.empty()) spine = cv::Mat(1, window.width, CV_32F, cv::Scalar(0));
-          cv::Mat level, levels, brighter;
-          spine.convertTo(level, CV_8U, parameters.local_contrast, 1.0);
-          cv::repeat(level, window.height, 1, levels);
-          cv::compare(gray(window), levels, brighter, cv::CMP_GT);
-          if (!grey_paper.empty()) {
-            // on a coloured spine grey paper stands out by its colour alone, as bright as the
-            // spine as it may be: the columns whose spine is mostly not grey take every grey
-            // pixel that is not in shadow
-            const cv::Mat grey_spine = either(strip_mean(grey_paper.colRange(columns), above_from, above_to),
-                                              strip_mean(grey_paper.colRange(columns), below_from, below_to), false);
-            if (!grey_spine.empty()) {
-              cv::Mat coloured_row, coloured, lit;
-              cv::compare(grey_spine, 255.0 * 0.5, coloured_row, cv::CMP_LT);
-              cv::repeat(coloured_row, window.height, 1, coloured);
-              cv::compare(gray(window), parameters.paper_floor * lightest, lit, cv::CMP_GT);
-              brighter |= coloured & lit;
+        const std::array<std::pair<int, int>, 2> strips = {rows_of(above_from, above_to), rows_of(below_from, below_to)};
+        std::vector<uchar> level(static_cast<std::size_t>(cols), 255), coloured(static_cast<std::size_t>(cols), 0);
+        std::vector<uchar> searched(static_cast<std::size_t>(cols), 0);
+        for (const auto& [wx0, wx1] : windows) std::fill(searched.begin() + wx0, searched.begin() + wx1, uchar{1});
+        std::vector<float> spine(static_cast<std::size_t>(cols), std::numeric_limits<float>::infinity());
+        std::vector<float> grey_share(static_cast<std::size_t>(cols), -1.0F);
+        std::vector<int> sum(static_cast<std::size_t>(cols)), grey(static_cast<std::size_t>(cols));
+        for (const auto& [r0, r1] : strips) {
+          if (r1 <= r0) continue;
+          std::fill(sum.begin(), sum.end(), 0);
+          std::fill(grey.begin(), grey.end(), 0);
+          for (int y = r0; y < r1; ++y) {
+            const uchar* g = gray.ptr<uchar>(y);
+            const uchar* paper_row = grey_paper.empty() ? nullptr : grey_paper.ptr<uchar>(y);
+            for (const auto& [wx0, wx1] : windows) {
+              for (int x = wx0; x < wx1; ++x) {
+                sum[static_cast<std::size_t>(x)] += g[x];
+                if (paper_row != nullptr) grey[static_cast<std::size_t>(x)] += paper_row[x] != 0 ? 1 : 0;
+              }
             }
-            brighter &= grey_paper(window);
           }
-          brighter.copyTo(open_binary(window));
-          brighter.copyTo(local(window));
+          const auto n = static_cast<float>(r1 - r0);
+          for (const auto& [wx0, wx1] : windows) {
+            for (int x = wx0; x < wx1; ++x) {
+              const auto c = static_cast<std::size_t>(x);
+              spine[c] = std::min(spine[c], static_cast<float>(sum[c]) / n);
+              grey_share[c] = std::max(grey_share[c], static_cast<float>(grey[c]) / n);
+            }
+          }
         }
-        // (the text closed within each window)
         for (const auto& [wx0, wx1] : windows) {
-          cv::Mat part = local(cv::Rect(wx0, band.y, wx1 - wx0, band.height));
-          close_text(part);
+          for (int x = wx0; x < wx1; ++x) {
+            const auto c = static_cast<std::size_t>(x);
+            level[c] = cv::saturate_cast<uchar>(static_cast<float>(parameters.local_contrast) * spine[c] + 1.0F);
+            coloured[c] = !grey_paper.empty() && grey_share[c] < 0.5F ? 1 : 0;
+          }
         }
-        claim_labels();
-        // its masks keep grey paper brighter than its spine already: a region that is no label
-        // here is none, and binarising it again would only cost time
-        seed_labels(local, label_row, false, free);
-        keep_like_the_others(second_pass);
+        // paper: brighter than its spine, or on a coloured spine any grey pixel not in shadow
+        // (grey paper stands out there by its colour alone, as bright as the spine as it may
+        // be); grey in colour images
+        const int lit = static_cast<int>(std::floor(parameters.paper_floor * lightest));
+        const auto paper = [&](const uchar* g, const uchar* paper_row, int x) {
+          const auto c = static_cast<std::size_t>(x);
+          const bool stands_out = g[x] > level[c] || (coloured[c] != 0 && g[x] > lit);
+          return stands_out && (paper_row == nullptr || paper_row[x] != 0);
+        };
+        const auto paper_row_of = [&](int y) { return grey_paper.empty() ? nullptr : grey_paper.ptr<uchar>(y); };
+        // it seeds along the labels' row only: with no paper there (the closing reaches a
+        // pixel either side), nothing can start a region and the pass is done
+        bool seeded = false;
+        const int reach = std::max(parameters.close_text, 0);
+        for (int y = std::max(band.y, label_row - reach); !seeded && y <= std::min(band.y + band.height - 1, label_row + reach); ++y) {
+          const uchar* g = gray.ptr<uchar>(y);
+          const uchar* paper_row = paper_row_of(y);
+          for (int x = 0; x < cols && !seeded; ++x) {
+            bool near_free = false;
+            for (int d = -reach; d <= reach && !near_free; ++d) {
+              near_free = x + d >= 0 && x + d < cols && free[static_cast<std::size_t>(x + d)] != 0;
+            }
+            seeded = near_free && searched[static_cast<std::size_t>(x)] != 0 && paper(g, paper_row, x);
+          }
+        }
+        if (seeded) {
+          // cleared in the row and the rows beside it that the closing reads and the tracing
+          // could step into; the masks are read nowhere else
+          const int c0 = std::max(0, band.y - reach - 1), c1 = std::min(rows, band.y + band.height + reach + 1);
+          open_binary.rowRange(c0, c1).setTo(0);
+          closed.create(rows, cols, CV_8U);
+          closed.rowRange(c0, c1).setTo(0);
+          for (const auto& [wx0, wx1] : windows) {
+            for (int y = band.y; y < band.y + band.height; ++y) {
+              const uchar* g = gray.ptr<uchar>(y);
+              const uchar* paper_row = paper_row_of(y);
+              uchar* open_row = open_binary.ptr<uchar>(y);
+              uchar* closed_row = closed.ptr<uchar>(y);
+              // (branch-free, so that it vectorises)
+              for (int x = wx0; x < wx1; ++x) {
+                const auto c = static_cast<std::size_t>(x);
+                const bool stands_out = (g[x] > level[c]) | ((coloured[c] != 0) & (g[x] > lit));
+                const bool is_grey = paper_row == nullptr || paper_row[x] != 0;
+                open_row[x] = closed_row[x] = static_cast<uchar>(-static_cast<int>(stands_out && is_grey));
+              }
+            }
+          }
+          // the text closed within the windows' span of the row
+          cv::Mat span = closed(cv::Rect(windows.front().first, band.y, windows.back().second - windows.front().first, band.height));
+          close_text(span);
+          claim_labels(cv::Range(c0, c1));
+          // its masks keep grey paper brighter than its spine already: a region that is no
+          // label here is none, and binarising it again would only cost time
+          seed_labels(closed, label_row, false, free);
+          keep_like_the_others(second_pass);
+        }
       }
     }
   }
