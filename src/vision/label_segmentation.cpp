@@ -430,7 +430,7 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
           for (int x = wx0; x < wx1; ++x) {
             const auto c = static_cast<std::size_t>(x);
             level[c] = cv::saturate_cast<uchar>(static_cast<float>(parameters.local_contrast) * spine[c] + 1.0F);
-            coloured[c] = !grey_paper.empty() && grey_share[c] < 0.5F ? 1 : 0;
+            coloured[c] = !grey_paper.empty() && grey_share[c] < 0.5F ? 255 : 0;
           }
         }
         // paper: brighter than its spine, or on a coloured spine any grey pixel not in shadow
@@ -459,26 +459,25 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
           }
         }
         if (seeded) {
-          // cleared in the row and the rows beside it that the closing reads and the tracing
-          // could step into; the masks are read nowhere else
+          // the masks over the labels' row (the level of a column not searched is 255, which
+          // no pixel exceeds), and cleared in the rows beside it that the closing reads and the
+          // tracing could step into; they are read nowhere else
+          cv::Mat levels, brighter;
+          cv::repeat(cv::Mat(1, cols, CV_8U, level.data()), band.height, 1, levels);
+          cv::compare(gray(band), levels, brighter, cv::CMP_GT);
+          if (!grey_paper.empty()) {
+            cv::Mat coloured_band, lit_band;
+            cv::repeat(cv::Mat(1, cols, CV_8U, coloured.data()), band.height, 1, coloured_band);
+            cv::compare(gray(band), lit, lit_band, cv::CMP_GT);
+            brighter |= coloured_band & lit_band;
+            brighter &= grey_paper(band);
+          }
           const int c0 = std::max(0, band.y - reach - 1), c1 = std::min(rows, band.y + band.height + reach + 1);
-          open_binary.rowRange(c0, c1).setTo(0);
           closed.create(rows, cols, CV_8U);
-          closed.rowRange(c0, c1).setTo(0);
-          for (const auto& [wx0, wx1] : windows) {
-            for (int y = band.y; y < band.y + band.height; ++y) {
-              const uchar* g = gray.ptr<uchar>(y);
-              const uchar* paper_row = paper_row_of(y);
-              uchar* open_row = open_binary.ptr<uchar>(y);
-              uchar* closed_row = closed.ptr<uchar>(y);
-              // (branch-free, so that it vectorises)
-              for (int x = wx0; x < wx1; ++x) {
-                const auto c = static_cast<std::size_t>(x);
-                const bool stands_out = (g[x] > level[c]) | ((coloured[c] != 0) & (g[x] > lit));
-                const bool is_grey = paper_row == nullptr || paper_row[x] != 0;
-                open_row[x] = closed_row[x] = static_cast<uchar>(-static_cast<int>(stands_out && is_grey));
-              }
-            }
+          for (cv::Mat* mask : {&open_binary, &closed}) {
+            mask->rowRange(c0, band.y).setTo(0);
+            mask->rowRange(band.y + band.height, c1).setTo(0);
+            brighter.copyTo((*mask)(band));
           }
           // the text closed within the windows' span of the row
           cv::Mat span = closed(cv::Rect(windows.front().first, band.y, windows.back().second - windows.front().first, band.height));
