@@ -179,10 +179,22 @@ std::string trimmed(std::string text) {
   return text;
 }
 
+// the third line is a period and characters that are digits or read for digits (".B4"):
+// on a stacked label that is the class decimal (".84") or the first cutter (".B4"), and
+// the image alone does not tell them apart
+bool maybe_stacked_decimal(const std::vector<std::string>& read) {
+  if (read.size() < 4) return false;
+  const std::string text = trimmed(read[2]);
+  if (text.size() < 2 || text.front() != '.') return false;
+  return std::all_of(text.begin() + 1, text.end(), [](char c) { return is_digit(as_digit(c)); });
+}
+
 // what the lines' places and forms say they are: class letters; the class number (and, on
 // narrow labels, its decimal on the next line); cutters, each a letter and digits; the year
 // (digits) and its extras (lowercase words and numbers)
-std::vector<std::string> normalise_lines(const std::vector<std::string>& read) {
+// (`stacked_decimal`: the third line, a period and what may be digits, is the class decimal
+// whatever follows it)
+std::vector<std::string> normalise_lines(const std::vector<std::string>& read, bool stacked_decimal = false) {
   std::vector<std::string> out;
   bool cutter_seen = false;
   for (std::size_t index = 0; index < read.size(); ++index) {
@@ -196,8 +208,8 @@ std::vector<std::string> normalise_lines(const std::vector<std::string>& read) {
       for (char c : text) {
         if (c != ' ') line += c == '.' ? c : as_digit(c);
       }
-    } else if (index == 2 && text.size() >= 2 && text.front() == '.' && is_digit(text[1]) && !out.empty() &&
-               later_cutter(read, index)) {
+    } else if (index == 2 && text.size() >= 2 && text.front() == '.' && !out.empty() &&
+               (stacked_decimal || (is_digit(text[1]) && later_cutter(read, index)))) {
       // the class decimal stacked under the class number
       std::string decimal = ".";
       for (char c : text.substr(1)) decimal += as_digit(c);
@@ -298,7 +310,14 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
   if (catalog_ && !best.raw.empty()) {
     // the catalog holds what the label can say: a clear match is believed, and its
     // confidence falls with the edits it took and rises with its lead over the next entry
-    if (const std::optional<lcc::CatalogMatch> match = catalog_->match(best.as_read())) {
+    std::optional<lcc::CatalogMatch> match = catalog_->match(best.as_read());
+    // a third line that may be the class decimal or the first cutter: the catalog, which
+    // holds what the label can say, takes the reading nearer to one of its entries
+    if (best.stacked_decimal && *best.stacked_decimal != best.as_read()) {
+      const std::optional<lcc::CatalogMatch> decimal = catalog_->match(*best.stacked_decimal);
+      if (decimal && (!match || decimal->cost < match->cost)) match = decimal;
+    }
+    if (match) {
       best.catalog_entry = match->call_number;
       best.catalog_cost = match->cost;
       const double lead = std::min(match->runner_up_cost - match->cost, 4.0);
@@ -331,6 +350,15 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
     const LineReading read = line.empty() ? LineReading{} : engine_.read_line(line, allowed_characters(i, count));
     reading.lines.push_back(read.text);
     worst = std::min(worst, read.text.empty() ? 0.0 : read.confidence);
+  }
+  if (maybe_stacked_decimal(reading.lines)) {
+    const std::vector<std::string> decimal = normalise_lines(reading.lines, true);
+    std::string joined;
+    for (const std::string& line : decimal) {
+      if (!line.empty()) joined += (joined.empty() ? "" : " ") + line;
+    }
+    const lcc::ParseResult parsed = lcc::parse(joined);
+    reading.stacked_decimal = parsed.ok() ? parsed.value->canonical() : joined;
   }
   reading.lines = normalise_lines(reading.lines);
   for (const std::string& line : reading.lines) {

@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
+
+#include "librarian/lcc/catalog_index.h"
 
 #include "vision/synthetic_labels.h"
 
@@ -92,6 +96,52 @@ TEST_F(LabelReaderTest, AReadingFoundInTheCatalogIsMarkedAsItsEntry) {
   ASSERT_TRUE(reading.catalog_entry);
   EXPECT_EQ(*reading.catalog_entry, "QA76.73 .C15 1995");
   EXPECT_EQ(reading.text(), *reading.catalog_entry);
+}
+
+// an engine that reads the lines it is given, in turn, whatever the image
+class ScriptedEngine : public OcrEngine {
+ public:
+  explicit ScriptedEngine(std::vector<std::string> lines) : lines_(std::move(lines)) {}
+  std::string name() const override { return "scripted"; }
+  LineReading read_line(const cv::Mat&, std::string_view) override {
+    LineReading reading;
+    reading.text = next_ < lines_.size() ? lines_[next_++] : "";
+    reading.confidence = 0.6;  // unsure, so each label height is tried
+    if (next_ == lines_.size()) next_ = 0;
+    return reading;
+  }
+
+ private:
+  std::vector<std::string> lines_;
+  std::size_t next_ = 0;
+};
+
+// a white label with six dark bars, the text lines of a stacked label
+cv::Mat six_line_label(LabelQuad& quad) {
+  cv::Mat image(240, 640, CV_8UC3, cv::Scalar(40, 60, 90));
+  cv::rectangle(image, cv::Rect(300, 40, 40, 160), cv::Scalar(240, 240, 240), cv::FILLED);
+  for (int line = 0; line < 6; ++line) cv::rectangle(image, cv::Rect(308, 52 + 24 * line, 24, 10), cv::Scalar(20, 20, 20), cv::FILLED);
+  quad = {{cv::Point2f(300, 40), cv::Point2f(339, 40), cv::Point2f(339, 199), cv::Point2f(300, 199)}, 6400, 0};
+  return image;
+}
+
+TEST(LabelReaderCatalogTest, TheCatalogTellsAStackedClassDecimalFromAFirstCutter) {
+  // ".84" under the class number read as ".B4": the class decimal, or a cutter B4
+  ScriptedEngine engine({"Q", "791", ".B4", "P64", "X3", "2013"});
+  LabelQuad quad;
+  const cv::Mat image = six_line_label(quad);
+  LabelReader reader(engine);
+  const lcc::CatalogIndex decimal({"QA791.84 .P641 X3 2013", "QA76.73 .C15 1995"});
+  reader.set_catalog(&decimal);
+  LabelReading reading = reader.read(image, quad);
+  ASSERT_TRUE(reading.catalog_entry) << "read " << reading.as_read();
+  EXPECT_EQ(*reading.catalog_entry, "QA791.84 .P641 X3 2013");
+  // the same lines, where the library holds the cutter instead: the cutter stands
+  const lcc::CatalogIndex cutter({"QA791 .B4 P641 X3 2013", "QA76.73 .C15 1995"});
+  reader.set_catalog(&cutter);
+  reading = reader.read(image, quad);
+  ASSERT_TRUE(reading.catalog_entry) << "read " << reading.as_read();
+  EXPECT_EQ(*reading.catalog_entry, "QA791 .B4 P641 X3 2013");
 }
 
 TEST_F(LabelReaderTest, ABlankLabelReadsNothingWithNoConfidence) {

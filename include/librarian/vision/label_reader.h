@@ -50,6 +50,9 @@ struct LabelReading {
   /// clearly (see lcc::CatalogIndex), and its edit cost.
   std::optional<std::string> catalog_entry;
   double catalog_cost = 0.0;
+  /// On a stacked label whose third line may be the class number's decimal or the first
+  /// cutter (".B4" for ".84"), the reading with it as the decimal; the catalog decides.
+  std::optional<std::string> stacked_decimal;
   /// The catalog entry, else the canonical call number, else the raw text.
   const std::string& text() const { return catalog_entry ? *catalog_entry : call_number ? *call_number : raw; }
   /// The reading without the catalog: the canonical call number, else the raw text.
