@@ -170,7 +170,7 @@ Eigen::Vector3d true_left_nail_face(const sim::RobotWorld& world) {
   const mjData* d = world.data().get();
   const Eigen::Vector3d centre(d->geom_xpos[3 * geom], d->geom_xpos[3 * geom + 1], d->geom_xpos[3 * geom + 2]);
   const Eigen::Vector3d x_axis(d->geom_xmat[9 * geom], d->geom_xmat[9 * geom + 3], d->geom_xmat[9 * geom + 6]);
-  return centre - 0.0005 * x_axis;
+  return centre - world.model().get()->geom_size[3 * geom] * x_axis;
 }
 
 // the target among the labels seen, left to right: the one that reads as its call number;
@@ -288,7 +288,7 @@ FeatureCalibration parse_calibration(const nlohmann::json& j, const std::string&
 
 FeatureCalibration default_feature_calibration() {
   // `librarian calibrate-grasp` on the built-in default scene, seed 1
-  return {0.10179776992858566, 0.3778467573544826, kCalibrationWidth};
+  return {0.10269863514919263, 0.3778467572507137, kCalibrationWidth};
 }
 
 FeatureCalibration load_feature_calibration(const std::filesystem::path& file) {
