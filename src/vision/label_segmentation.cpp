@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <opencv2/imgproc.hpp>
@@ -227,15 +228,18 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
   // the region of `mask` grown from `seed`, as a label if it is one; marks it in `claimed`
   const auto trace = [&](const cv::Mat& mask, cv::Point seed, int interval, cv::Rect& box, int value) {
     cv::floodFill(mask, claimed, seed, 255, &box, 0, 0, 4 | cv::FLOODFILL_MASK_ONLY | (value << 8));
-    if (!whole(box)) return std::vector<LabelQuad>{};
+    if (!whole(box) || box.area() < parameters.min_area) return std::vector<LabelQuad>{};
     return labels_of(region_of(box, value), open_binary(box), box.tl(), interval);
   };
   // (`label_row` < 0: each interval's lightest row, where it seeds; else that row everywhere)
-  const auto seed_labels = [&](const cv::Mat& mask, int label_row) {
+  // (`refine`: a region that is no label is binarised again, see below; `columns`, when not
+  // empty: only the columns where it is nonzero seed)
+  const auto seed_labels = [&](const cv::Mat& mask, int label_row, bool refine, const std::vector<uchar>& columns) {
   for (int k = 0; k < intervals; ++k) {
     if (label_row < 0 && !seeds[static_cast<std::size_t>(k)]) continue;
     const int row = label_row >= 0 ? label_row : lightest_row[static_cast<std::size_t>(k)];
     for (int col = begin[static_cast<std::size_t>(k)]; col < begin[static_cast<std::size_t>(k) + 1]; ++col) {
+      if (!columns.empty() && columns[static_cast<std::size_t>(col)] == 0) continue;
       if (mask.at<uchar>(row, col) == 0 || claimed.at<uchar>(row + 1, col + 1) != 0) continue;
       cv::Rect box;
       const int value = mark();
@@ -245,7 +249,8 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
       }
       // the region was no label: a label on a light spine merges with it. Binarise the
       // region again, at a share of its own brightest pixel, and trace what stands out
-      if (parameters.refine_factor <= 0.0) continue;
+      // (a region whose box is smaller than a label holds none, nor do its parts)
+      if (!refine || parameters.refine_factor <= 0.0 || box.area() < parameters.min_area) continue;
       const cv::Mat region = region_of(box, value);
       double paper = 0.0;
       cv::minMaxLoc(gray(box), nullptr, &paper, nullptr, nullptr, region);
@@ -284,13 +289,13 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
     }
   }
   };
-  seed_labels(binary, -1);
+  seed_labels(binary, -1, true, {});
 
   // labels on aged, greyer paper fall under the threshold that white labels set: a second,
   // lower threshold finds them among what is not claimed yet, and keeps only regions of a
   // label's height at the labels' height in the image (all labels are about as tall and
   // stand at about the same height)
-  if (parameters.dark_label_factor > 0.0 && !labels.empty()) {
+  if ((parameters.dark_label_factor > 0.0 || parameters.local_contrast > 1.0) && !labels.empty()) {
     std::vector<float> heights, tops;
     for (const LabelQuad& label : labels) {
       heights.push_back(0.5F * (label.corners[3].y - label.corners[0].y + label.corners[2].y - label.corners[1].y));
@@ -299,30 +304,192 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
     std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(heights.size() / 2), heights.end());
     std::nth_element(tops.begin(), tops.begin() + static_cast<std::ptrdiff_t>(tops.size() / 2), tops.end());
     const float height = heights[heights.size() / 2], top = tops[tops.size() / 2];
-    const std::size_t first_pass = labels.size();
-    // what the first pass claimed and rejected may hold dim labels (a region that ran from a
-    // shelf board into them): only the labels found stay claimed
-    claimed.setTo(0);
-    for (const LabelQuad& label : labels) {
-      std::vector<cv::Point> polygon;
-      for (const cv::Point2f& c : label.corners) polygon.emplace_back(static_cast<int>(std::lround(c.x)) + 1, static_cast<int>(std::lround(c.y)) + 1);
-      cv::fillConvexPoly(claimed, polygon, cv::Scalar(255));
-      cv::polylines(claimed, polygon, true, cv::Scalar(255), 3);
-    }
-    open_binary = binarise(parameters.threshold_factor * parameters.dark_label_factor);
-    cv::Mat darker = open_binary.clone();
-    close_text(darker);
-    // seeded along the row through the middle of the labels found, which crosses the dim
-    // ones too where an interval's lightest row runs along a shelf board instead
-    seed_labels(darker, std::clamp(static_cast<int>(top + height / 2), 0, rows - 1));
     const auto like_the_others = [&](const LabelQuad& label) {
       const float h = 0.5F * (label.corners[3].y - label.corners[0].y + label.corners[2].y - label.corners[1].y);
       const float t = 0.5F * (label.corners[0].y + label.corners[1].y);
       return h > 0.75F * height && h < 1.35F * height && std::abs(t - top) < 0.35F * height;
     };
-    labels.erase(std::remove_if(labels.begin() + static_cast<std::ptrdiff_t>(first_pass), labels.end(),
-                                [&](const LabelQuad& label) { return !like_the_others(label); }),
-                 labels.end());
+    // what the earlier passes claimed and rejected may hold dim labels (a region that ran
+    // from a shelf board into them): only the labels found stay claimed
+    // (`cleared`: the rows of the image where marks are cleared; the passes trace nowhere else)
+    const auto claim_labels = [&](cv::Range cleared) {
+      claimed.rowRange(cleared.start, cleared.end + 2).setTo(0);
+      for (const LabelQuad& label : labels) {
+        std::vector<cv::Point> polygon;
+        for (const cv::Point2f& c : label.corners) polygon.emplace_back(static_cast<int>(std::lround(c.x)) + 1, static_cast<int>(std::lround(c.y)) + 1);
+        cv::fillConvexPoly(claimed, polygon, cv::Scalar(255));
+        cv::polylines(claimed, polygon, true, cv::Scalar(255), 3);
+      }
+    };
+    // seeded along the row through the middle of the labels found, which crosses the dim
+    // ones too where an interval's lightest row runs along a shelf board instead
+    const int label_row = std::clamp(static_cast<int>(top + height / 2), 0, rows - 1);
+    const auto keep_like_the_others = [&](std::size_t from) {
+      labels.erase(std::remove_if(labels.begin() + static_cast<std::ptrdiff_t>(from), labels.end(),
+                                  [&](const LabelQuad& label) { return !like_the_others(label); }),
+                   labels.end());
+    };
+    // the labels' row: as far as a label like the others may reach
+    const int y0 = std::clamp(static_cast<int>(top - 0.4F * height), 0, rows - 1);
+    const int y1 = std::clamp(static_cast<int>(top + 1.4F * height), y0 + 1, rows);
+    const cv::Rect band(0, y0, cols, y1 - y0);
+    // the closed mask of the pass that runs, one buffer for both (fresh pages cost more than
+    // clearing them)
+    cv::Mat closed;
+    if (parameters.dark_label_factor > 0.0) {
+      const std::size_t first_pass = labels.size();
+      claim_labels(cv::Range(0, rows));
+      open_binary = binarise(parameters.threshold_factor * parameters.dark_label_factor);
+      open_binary.copyTo(closed);
+      close_text(closed);
+      seed_labels(closed, label_row, true, {});
+      keep_like_the_others(first_pass);
+    }
+
+    // a label no brighter than the labels' threshold anywhere (aged paper in dim light, on a
+    // dark spine) is still brighter than its own spine, which shows above and below it: a
+    // third pass, over the labels' row only, compares each pixel with the darker of the
+    // spine's mean brightness in its column a little above and a little below the labels.
+    // It looks only where the earlier passes found no label, so it adds labels and never
+    // changes those they found
+    if (parameters.local_contrast > 1.0) {
+      // the columns no label found covers, in runs at least as wide as a label may be
+      std::vector<uchar> free(static_cast<std::size_t>(cols), 1);
+      for (const LabelQuad& label : labels) {
+        const int x0 = std::clamp(static_cast<int>(std::floor(std::min(label.corners[0].x, label.corners[3].x))) - 1, 0, cols);
+        const int x1 = std::clamp(static_cast<int>(std::ceil(std::max(label.corners[1].x, label.corners[2].x))) + 2, 0, cols);
+        std::fill(free.begin() + x0, free.begin() + x1, uchar{0});
+      }
+      const int narrowest = std::max(2, static_cast<int>(parameters.min_aspect * height));
+      // the windows searched: each free run and the margin beside it, up to the labels found
+      // (whose outlines stay claimed), merged where they touch
+      std::vector<std::pair<int, int>> windows;
+      for (int x0 = 0; x0 < cols;) {
+        if (free[static_cast<std::size_t>(x0)] == 0) {
+          ++x0;
+          continue;
+        }
+        int x1 = x0;
+        while (x1 < cols && free[static_cast<std::size_t>(x1)] != 0) ++x1;
+        if (x1 - x0 < narrowest) {
+          std::fill(free.begin() + x0, free.begin() + x1, uchar{0});
+        } else {
+          const int a = std::max(0, x0 - 2), b = std::min(cols, x1 + 2);
+          if (!windows.empty() && a <= windows.back().second) {
+            windows.back().second = b;
+          } else {
+            windows.emplace_back(a, b);
+          }
+        }
+        x0 = x1;
+      }
+      // the strips above and below the labels, where their spines show. Both must be in view
+      // (half of each at least): with one, the image's border or the shelf board would be
+      // the only reference, and the darker of the two guards against a bright one
+      const float above_from = top - 0.45F * height, above_to = top - 0.1F * height;
+      const float below_from = top + 1.1F * height, below_to = top + 1.45F * height;
+      const bool both_strips = above_from + above_to >= 0.0F && below_from + below_to <= 2.0F * static_cast<float>(rows);
+      const std::size_t second_pass = labels.size();
+      if (!windows.empty() && both_strips) {
+        // per column of the windows: the spine's level (the darker strip's mean brightness
+        // times local_contrast) and whether it is coloured (mostly not grey, in both strips)
+        const auto rows_of = [&](float from, float to) {
+          return std::pair<int, int>(std::clamp(static_cast<int>(from), 0, rows), std::clamp(static_cast<int>(to), 0, rows));
+        };
+        const std::array<std::pair<int, int>, 2> strips = {rows_of(above_from, above_to), rows_of(below_from, below_to)};
+        std::vector<uchar> level(static_cast<std::size_t>(cols), 255), coloured(static_cast<std::size_t>(cols), 0);
+        std::vector<uchar> searched(static_cast<std::size_t>(cols), 0);
+        for (const auto& [wx0, wx1] : windows) std::fill(searched.begin() + wx0, searched.begin() + wx1, uchar{1});
+        std::vector<float> spine(static_cast<std::size_t>(cols), std::numeric_limits<float>::infinity());
+        std::vector<float> grey_share(static_cast<std::size_t>(cols), -1.0F);
+        std::vector<int> sum(static_cast<std::size_t>(cols)), grey(static_cast<std::size_t>(cols));
+        for (const auto& [r0, r1] : strips) {
+          if (r1 <= r0) continue;
+          std::fill(sum.begin(), sum.end(), 0);
+          std::fill(grey.begin(), grey.end(), 0);
+          for (int y = r0; y < r1; ++y) {
+            const uchar* g = gray.ptr<uchar>(y);
+            const uchar* paper_row = grey_paper.empty() ? nullptr : grey_paper.ptr<uchar>(y);
+            for (const auto& [wx0, wx1] : windows) {
+              for (int x = wx0; x < wx1; ++x) {
+                sum[static_cast<std::size_t>(x)] += g[x];
+                if (paper_row != nullptr) grey[static_cast<std::size_t>(x)] += paper_row[x] != 0 ? 1 : 0;
+              }
+            }
+          }
+          const auto n = static_cast<float>(r1 - r0);
+          for (const auto& [wx0, wx1] : windows) {
+            for (int x = wx0; x < wx1; ++x) {
+              const auto c = static_cast<std::size_t>(x);
+              spine[c] = std::min(spine[c], static_cast<float>(sum[c]) / n);
+              grey_share[c] = std::max(grey_share[c], static_cast<float>(grey[c]) / n);
+            }
+          }
+        }
+        for (const auto& [wx0, wx1] : windows) {
+          for (int x = wx0; x < wx1; ++x) {
+            const auto c = static_cast<std::size_t>(x);
+            level[c] = cv::saturate_cast<uchar>(static_cast<float>(parameters.local_contrast) * spine[c] + 1.0F);
+            coloured[c] = !grey_paper.empty() && grey_share[c] < 0.5F ? 255 : 0;
+          }
+        }
+        // paper: brighter than its spine, or on a coloured spine any grey pixel not in shadow
+        // (grey paper stands out there by its colour alone, as bright as the spine as it may
+        // be); grey in colour images
+        const int lit = static_cast<int>(std::floor(parameters.paper_floor * lightest));
+        const auto paper = [&](const uchar* g, const uchar* paper_row, int x) {
+          const auto c = static_cast<std::size_t>(x);
+          const bool stands_out = g[x] > level[c] || (coloured[c] != 0 && g[x] > lit);
+          return stands_out && (paper_row == nullptr || paper_row[x] != 0);
+        };
+        const auto paper_row_of = [&](int y) { return grey_paper.empty() ? nullptr : grey_paper.ptr<uchar>(y); };
+        // it seeds along the labels' row only: with no paper there (the closing reaches a
+        // pixel either side), nothing can start a region and the pass is done
+        bool seeded = false;
+        const int reach = std::max(parameters.close_text, 0);
+        for (int y = std::max(band.y, label_row - reach); !seeded && y <= std::min(band.y + band.height - 1, label_row + reach); ++y) {
+          const uchar* g = gray.ptr<uchar>(y);
+          const uchar* paper_row = paper_row_of(y);
+          for (int x = 0; x < cols && !seeded; ++x) {
+            bool near_free = false;
+            for (int d = -reach; d <= reach && !near_free; ++d) {
+              near_free = x + d >= 0 && x + d < cols && free[static_cast<std::size_t>(x + d)] != 0;
+            }
+            seeded = near_free && searched[static_cast<std::size_t>(x)] != 0 && paper(g, paper_row, x);
+          }
+        }
+        if (seeded) {
+          // the masks over the labels' row (the level of a column not searched is 255, which
+          // no pixel exceeds), and cleared in the rows beside it that the closing reads and the
+          // tracing could step into; they are read nowhere else
+          cv::Mat levels, brighter;
+          cv::repeat(cv::Mat(1, cols, CV_8U, level.data()), band.height, 1, levels);
+          cv::compare(gray(band), levels, brighter, cv::CMP_GT);
+          if (!grey_paper.empty()) {
+            cv::Mat coloured_band, lit_band;
+            cv::repeat(cv::Mat(1, cols, CV_8U, coloured.data()), band.height, 1, coloured_band);
+            cv::compare(gray(band), lit, lit_band, cv::CMP_GT);
+            brighter |= coloured_band & lit_band;
+            brighter &= grey_paper(band);
+          }
+          const int c0 = std::max(0, band.y - reach - 1), c1 = std::min(rows, band.y + band.height + reach + 1);
+          closed.create(rows, cols, CV_8U);
+          for (cv::Mat* mask : {&open_binary, &closed}) {
+            mask->rowRange(c0, band.y).setTo(0);
+            mask->rowRange(band.y + band.height, c1).setTo(0);
+            brighter.copyTo((*mask)(band));
+          }
+          // the text closed within the windows' span of the row
+          cv::Mat span = closed(cv::Rect(windows.front().first, band.y, windows.back().second - windows.front().first, band.height));
+          close_text(span);
+          claim_labels(cv::Range(c0, c1));
+          // its masks keep grey paper brighter than its spine already: a region that is no
+          // label here is none, and binarising it again would only cost time
+          seed_labels(closed, label_row, false, free);
+          keep_like_the_others(second_pass);
+        }
+      }
+    }
   }
   std::sort(labels.begin(), labels.end(),
             [](const LabelQuad& a, const LabelQuad& b) { return a.corners[0].x < b.corners[0].x; });
