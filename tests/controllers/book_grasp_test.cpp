@@ -99,6 +99,16 @@ struct FakeShelf {
   }
 };
 
+// a 20 mm book with a narrow left gap and a 3 mm right one, the left nail 3.5 mm right of the
+// book's left side and 5 cm before the spines
+FakeShelf narrow_left_gap(double gap) {
+  FakeShelf shelf;
+  shelf.gap = gap;
+  shelf.right_gap = 0.003;
+  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
+  return shelf;
+}
+
 constexpr double kCycle = 0.002;  // s, the controller's period
 
 // one control cycle as a test watches it: the phase before the step, what went in and out
@@ -263,10 +273,7 @@ TEST(BookGraspTest, StopsOpeningPastTheRecordedWidthWhenTheRightGapIsTooNarrow) 
 TEST(BookGraspTest, TheSlideStopsWhereTheBooksLeftSideMustBe) {
   // a left gap narrower than the nail: the slide must not go on round the neighbour. The
   // label (15 mm) is on the 20 mm spine, so the side is at most 5 mm left of its edge
-  FakeShelf shelf;
-  shelf.gap = 0.0002;
-  shelf.right_gap = 0.003;
-  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
+  FakeShelf shelf = narrow_left_gap(0.0002);
   const GraspParameters p;
   BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
   double start_x = 0.0, leftmost = 1.0;
@@ -283,9 +290,7 @@ TEST(BookGraspTest, TheSlideStopsWhereTheBooksLeftSideMustBe) {
 TEST(BookGraspTest, TheSlideSlowsWhereTheBooksSideIsExpected) {
   // a 20 mm book with a 15 mm label: its side is 2.5 mm left of the label's edge, about 3 mm
   // from where the nail starts; the slide goes slowly from 2 mm before it
-  FakeShelf shelf;
-  shelf.gap = 0.0008;
-  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
+  FakeShelf shelf = narrow_left_gap(0.0008);
   const GraspParameters p;
   BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
   double start_x = 0.0, fastest_near_side = 0.0;
@@ -305,11 +310,8 @@ TEST(BookGraspTest, TheSlideSlowsWhereTheBooksSideIsExpected) {
 TEST(BookGraspTest, ANailHeldInASeamNarrowerThanItWedgesTheBooksApart) {
   // a 0.2 mm seam beside a proud neighbour: the slide stops on the neighbour's side and the
   // push rises, a little at a time, until the books part at 3 N
-  FakeShelf shelf;
-  shelf.gap = 0.0002;
-  shelf.right_gap = 0.003;
+  FakeShelf shelf = narrow_left_gap(0.0002);
   shelf.part_force = 3.0;
-  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
   const GraspParameters p;
   BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
   double hardest_push = 0.0, previous_push = 0.0, steepest_rise = 0.0;
@@ -331,10 +333,8 @@ TEST(BookGraspTest, ANailHeldInASeamNarrowerThanItWedgesTheBooksApart) {
 }
 
 TEST(BookGraspTest, BooksThatDoNotPartEndTheGraspBeforeTheWedgeForceIsExceeded) {
-  FakeShelf shelf;
-  shelf.gap = 0.0002;
+  FakeShelf shelf = narrow_left_gap(0.0002);
   shelf.part_force = 100.0;
-  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
   const GraspParameters p;
   BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
   double hardest_push = 0.0;
