@@ -315,7 +315,7 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
   const double gain = fast ? p_.lateral_force_gain : p_.seam_slide_speed / p_.seam_stall_force;
   if (blocked && !in_gap) out.twist[axis::vx] = -speed + gain * in.force.x();
   out.compliant = compliant({axis::vx, axis::vz});
-  // held sideways by a neighbour's side, or by its corner with the chisel edge sunk into the
+  // held sideways by a neighbour's side, or by its corner with the wedge's edge sunk into the
   // seam: a gap narrower than the nail, to be parted
   if (in.force.x() > p_.seam_caught_force && slide_start_x_ - in.position.x() <= max_slide_) {
     wedge_start_ = in.time;
@@ -382,8 +382,7 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
   // 1 N), which the rest of the phase does not count as the right nail's
   const double right_contact_z = *contact_z_ + nail_lead();
   if (in.position.z() < right_contact_z - p_.contact_zone && !opening_) {
-    push_offset_ = 0.0;
-    drag_sum_ += std::max(push(in), 0.0);
+    drag_sum_ += std::max(-in.force.z(), 0.0);
     ++drag_cycles_;
     push_offset_ = drag_sum_ / drag_cycles_;
   }
@@ -407,8 +406,8 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
   }
   if (blocked && dropped_z_ && in.position.z() > *dropped_z_ + p_.recess_step) {
     // the nail dropped off the spine's edge and met another spine further in: a neighbour
-    // standing back from the book. The seam is at the book's side, behind the nail: close onto the side,
-    // gently, and part the neighbour from there
+    // standing back from the book. The seam is at the book's side, behind the nail: close
+    // onto the side, gently, and part the neighbour from there
     start_right_wedge(in, "on a neighbour " + std::to_string((in.position.z() - *dropped_z_) * 1000.0) +
                               " mm behind the spine: back to the book's side and wedging");
     returning_ = true;

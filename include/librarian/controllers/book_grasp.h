@@ -102,7 +102,7 @@ struct GraspParameters {
   /// N sideways that stops the slide at a seam: a neighbour's side or corner holds the nail
   /// (a pressed run's 0.2 mm gap, or a neighbour standing proud of the book)
   double seam_caught_force = 1.0;
-  /// The wedge: at a seam narrower than the nail, its chisel tip (bevelled toward the book)
+  /// The wedge: at a seam narrower than the nail, its wedge tip (two bevels, edge centred)
   /// parts the book from its neighbour. The push toward the books rises at wedge_force_rate
   /// up to wedge_force while the tool leans on the neighbour with wedge_lean_force; the nail
   /// is in once it is wedge_depth past where it was caught.
