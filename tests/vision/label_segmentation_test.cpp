@@ -190,14 +190,21 @@ TEST(LabelSegmentationTest, TheThirdPassNeedsTheSpineInViewAboveAndBelowTheLabel
   EXPECT_LT(corner_error(found[1], truth[1]), 2.5);
 }
 
+// a grey label (x 282-317, y 126-173) on a coloured spine (x 260-339), between two white
+// labels on the dark background, whose thresholds the grey one is under
+cv::Mat grey_label_between_white_ones(const cv::Scalar& spine, const cv::Scalar& label) {
+  cv::Mat image(240, 640, CV_8UC3, cv::Scalar(40, 50, 60));
+  image.colRange(260, 340).setTo(spine);
+  cv::rectangle(image, cv::Rect(282, 126, 36, 48), label, cv::FILLED);
+  cv::rectangle(image, cv::Rect(82, 126, 36, 48), cv::Scalar(235, 235, 235), cv::FILLED);
+  cv::rectangle(image, cv::Rect(482, 126, 36, 48), cv::Scalar(235, 235, 235), cv::FILLED);
+  return image;
+}
+
 TEST(LabelSegmentationTest, GreyPaperUnderBothThresholdsOnAColouredSpineIsFoundByItsColour) {
   // a grey label (80) on a green spine as bright, both darker than either threshold
   // that the white labels set, so that only the colour tells them apart
-  cv::Mat image(240, 640, CV_8UC3, cv::Scalar(40, 50, 60));
-  image.colRange(260, 340).setTo(cv::Scalar(30, 105, 50));
-  cv::rectangle(image, cv::Rect(282, 126, 36, 48), cv::Scalar(79, 80, 81), cv::FILLED);
-  cv::rectangle(image, cv::Rect(82, 126, 36, 48), cv::Scalar(235, 235, 235), cv::FILLED);
-  cv::rectangle(image, cv::Rect(482, 126, 36, 48), cv::Scalar(235, 235, 235), cv::FILLED);
+  const cv::Mat image = grey_label_between_white_ones(cv::Scalar(30, 105, 50), cv::Scalar(79, 80, 81));
   SegmentationParameters two_passes;
   two_passes.local_contrast = 0.0;
   EXPECT_EQ(segment_labels(image, two_passes).size(), 2u);
@@ -211,11 +218,7 @@ TEST(LabelSegmentationTest, GreyPaperUnderBothThresholdsOnAColouredSpineIsFoundB
 
 TEST(LabelSegmentationTest, GreyPaperOnASpineAsBrightIsToldApartByItsColour) {
   // a grey label (110) on a brown spine of about the same brightness
-  cv::Mat image(240, 640, CV_8UC3, cv::Scalar(40, 50, 60));
-  image.colRange(260, 340).setTo(cv::Scalar(60, 105, 150));
-  cv::rectangle(image, cv::Rect(282, 126, 36, 48), cv::Scalar(110, 112, 114), cv::FILLED);
-  cv::rectangle(image, cv::Rect(82, 126, 36, 48), cv::Scalar(235, 235, 235), cv::FILLED);
-  cv::rectangle(image, cv::Rect(482, 126, 36, 48), cv::Scalar(235, 235, 235), cv::FILLED);
+  const cv::Mat image = grey_label_between_white_ones(cv::Scalar(60, 105, 150), cv::Scalar(110, 112, 114));
   SegmentationParameters grey_only;
   grey_only.saturation_limit = 0.0;
   EXPECT_EQ(segment_labels(image, grey_only).size(), 2u);
