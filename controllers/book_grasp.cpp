@@ -53,6 +53,7 @@ BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_
     fast_slide_ = std::max(0.5 * (*recorded_width_ - *label_width) - p_.seam_zone, 0.0);
   }
   require(p_.width_tolerance > 0.0, "width_tolerance must be positive");
+  require(p_.pre_open_margin > p_.seam_zone, "pre_open_margin must exceed seam_zone");
   require(p_.approach.desired_force > 0.0 && p_.approach.gain > 0.0 && p_.approach.max_speed > 0.0,
           "approach force, gain and speed must be positive");
   require(p_.free_force < p_.blocked_force, "free_force must be below blocked_force");
@@ -70,12 +71,13 @@ BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_
           "timeouts and the settling speed must be positive");
   require(p_.free_speed >= p_.approach.max_speed && p_.servo_speed >= p_.approach.max_speed,
           "free_speed and servo_speed must be at least the approach's speed");
-  require(p_.level_rate > 0.0 && p_.level_gain > 0.0 && p_.contact_cycles > 0, "levelling and contact counts must be positive");
+  require(p_.level_rate > 0.0 && p_.level_deceleration > 0.0 && p_.contact_cycles > 0, "levelling and contact counts must be positive");
   require(p_.first_pull > 0.0 && p_.lift >= 0.0 && p_.pull_out > 0.0 && p_.retreat_distance > 0.0 &&
               p_.gripper.max_width > 0.0,
           "extraction distances and the gripper's width must be positive");
   require(p_.carry_torque_limit > 0.0 && p_.max_payload_force > 0.0, "carrying limits must be positive");
-  require(p_.move_acceleration > 0.0, "move_acceleration must be positive");
+  require(p_.move_acceleration > 0.0 && p_.regrasp_acceleration > 0.0 && p_.pull_out_acceleration > 0.0 && p_.reach_deceleration > 0.0,
+          "move_acceleration, regrasp_acceleration, pull_out_acceleration and reach_deceleration must be positive");
   require(p_.forward_acceleration > 0.0 && p_.contact_zone >= 0.0 && p_.contact_zone_speed > 0.0,
           "forward_acceleration must be positive and contact_zone not negative");
   require(p_.slide_force_limit > 0.0 && p_.slide_force_limit < p_.slide_speed / p_.lateral_force_gain,
@@ -114,6 +116,16 @@ double BookGrasp::toward_books(const GraspInputs& in, double speed, std::optiona
   return limit_z_speed(in, v, p_.forward_acceleration, false);
 }
 
+namespace {
+
+// toward a target `remaining` away at up to `speed`, braking at `deceleration` so it stops
+// there (a proportional law's exponential tail took 0.8 s over the pull-out's last 5 cm)
+double braking_speed(double remaining, double speed, double deceleration) {
+  return std::copysign(std::min(speed, std::sqrt(2.0 * deceleration * std::abs(remaining))), remaining);
+}
+
+}  // namespace
+
 double BookGrasp::limit_z_speed(const GraspInputs& in, double v, double acceleration, bool both_ways) {
   const double dt = in.time - forward_time_;
   const double step = acceleration * (dt > 0.0 && dt < 0.1 ? dt : 0.002);
@@ -131,7 +143,7 @@ double BookGrasp::nail_lead() const {
 
 void BookGrasp::level(const GraspInputs& in, Twist& twist) const {
   // w about x turns the tool's axis toward the task's z; about the tip, the tcp also moves
-  const Eigen::Vector3d w(std::clamp(p_.level_gain * in.pitch, -p_.level_rate, p_.level_rate), 0.0, 0.0);
+  const Eigen::Vector3d w(braking_speed(in.pitch, p_.level_rate, p_.level_deceleration), 0.0, 0.0);
   const Eigen::Vector3d axis_of_tool(0.0, std::sin(in.pitch), std::cos(in.pitch));
   twist.head<3>() += w.cross(-p_.gripper.left_nail_lead * axis_of_tool);
   twist[axis::wx] = w.x();
@@ -207,14 +219,14 @@ GraspOutput BookGrasp::step(const GraspInputs& in) {
     case GraspPhase::left_nail: out = left_nail(in); break;
     case GraspPhase::right_nail: out = right_nail(in); break;
     case GraspPhase::close: out = squeeze(in, GraspPhase::extract); break;
-    case GraspPhase::extract: out = move_to_depth(in, grasp_z_ - p_.first_pull, p_.pull_speed, GraspPhase::release); break;
+    case GraspPhase::extract: out = move_to_depth(in, grasp_z_ - p_.first_pull, p_.pull_speed, p_.move_acceleration, GraspPhase::release); break;
     case GraspPhase::release: out = release(in); break;
     case GraspPhase::regrasp: {
       // opened barely wider than the book and still centred on it, the nails slide back along
       // its sides into the gaps they came out of, so the pads reach deep enough into a first
       // pull short enough to leave a shallow book's centre of mass on the board
       // (contact_z_ is the tcp where the long nail's tip touched the spines)
-      out = move_to_depth(in, *contact_z_ + p_.regrasp_reentry, p_.pull_speed, GraspPhase::grip);
+      out = move_to_depth(in, *contact_z_ + p_.regrasp_reentry, p_.pull_speed, p_.regrasp_acceleration, GraspPhase::grip);
       // the book came out less than pulled, or stands proud: the pads stop where they touch
       // (the release's own jolt is not contact: the push must last, after some travel)
       touching_cycles_ = push(in) > p_.regrasp_force ? touching_cycles_ + 1 : 0;
@@ -254,8 +266,9 @@ GraspOutput BookGrasp::reach(const GraspInputs& in) {
     // a guarded move: nothing to feel yet, so go faster, slowing to the force law's speed
     // while the servo has not converged the approach leaves it time to
     const double fastest = in.vision_converged ? p_.free_speed : p_.servo_speed;
-    force_twist[axis::vz] = std::clamp(4.0 * (*in.distance_to_books - p_.slow_down_distance) + p_.approach.max_speed,
-                                       p_.approach.max_speed, fastest);
+    force_twist[axis::vz] = std::min(
+        p_.approach.max_speed + braking_speed(*in.distance_to_books - p_.slow_down_distance, fastest, p_.reach_deceleration),
+        fastest);
   }
   Twist vision_twist = servoing ? *in.vision : Twist::Zero();
   if (!servoing && in.drift_per_forward) vision_twist[axis::vx] = *in.drift_per_forward * force_twist[axis::vz];
@@ -276,7 +289,8 @@ GraspOutput BookGrasp::reach(const GraspInputs& in) {
   if (touching && in.vision_converged && std::abs(in.pitch) < p_.level_tolerance) {
     contact_z_ = in.position.z();
     contact_pitch_ = in.pitch;
-    enter(GraspPhase::left_nail, in.time, "contact made, visual servo converged");
+    enter(GraspPhase::left_nail, in.time,
+          "contact made, visual servo converged, tool " + std::to_string(in.pitch * 180.0 / M_PI) + " deg off level");
     blocked_z_ = in.position.z();
     slide_start_x_ = in.position.x();
   }
@@ -314,6 +328,7 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
   const double speed = fast ? p_.slide_speed : p_.seam_slide_speed;
   const double gain = fast ? p_.lateral_force_gain : p_.seam_slide_speed / p_.seam_stall_force;
   if (blocked && !in_gap) out.twist[axis::vx] = -speed + gain * in.force.x();
+  if (in_gap) out.twist[axis::vx] += pre_open(in, out);
   out.compliant = compliant({axis::vx, axis::vz});
   // held sideways by a neighbour's side, or by its corner with the wedge's edge sunk into the
   // seam: a gap narrower than the nail, to be parted
@@ -387,6 +402,7 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
     push_offset_ = drag_sum_ / drag_cycles_;
   }
   if (right_wedge_start_) return wedge_right_nail(in, right_contact_z);
+  const double pre_open_follow = pre_open(in, out);
   // as for the left nail: past the spine by wedge_depth, the right nail is in its gap too
   const bool in_gap = !opening_ && in.position.z() > right_contact_z + p_.wedge_depth;
   out.twist[axis::vz] = in_gap ? press_in_gap(in) : toward_books(in, p_.insert_speed, right_contact_z);
@@ -428,6 +444,7 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
     out.gripper = hal::GripperCommand{p_.gripper.max_width, speed, 20.0};
   }
   if (opening_) out.twist[axis::vx] += 0.5 * opening_speed_;
+  out.twist[axis::vx] += pre_open_follow;
   out.compliant = compliant({axis::vx, axis::vz});
   if (in.gripper_width >= p_.gripper.max_width - 0.002) {
     fail("the book is wider than the gripper opens", in.time);
@@ -441,6 +458,19 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
     enter(GraspPhase::close, in.time, "both nails in");
   }
   return out;
+}
+
+double BookGrasp::pre_open(const GraspInputs& in, GraspOutput& out) {
+  // once the left nail is in its gap and while the right nail is short of the spine, the jaws
+  // open toward the book's recorded width; the tool follows half the opening so that the
+  // inserted left nail stays where it is
+  const bool short_of_spine = in.position.z() < *contact_z_ + nail_lead() - p_.contact_zone;
+  if (recorded_width_ && short_of_spine && !pre_opening_ && !opening_ && !dropped_z_ &&
+      *recorded_width_ - p_.pre_open_margin > in.gripper_width + 0.0005) {
+    pre_opening_ = true;
+    out.gripper = hal::GripperCommand{*recorded_width_ - p_.pre_open_margin, p_.open_speed, 20.0};
+  }
+  return pre_opening_ && !opening_ ? 0.5 * std::max(in.gripper_speed, 0.0) : 0.0;
 }
 
 void BookGrasp::start_right_wedge(const GraspInputs& in, std::string note) {
@@ -513,13 +543,14 @@ GraspOutput BookGrasp::squeeze(const GraspInputs& in, GraspPhase next) {
   return out;
 }
 
-GraspOutput BookGrasp::move_to_depth(const GraspInputs& in, double target_z, double speed, GraspPhase next) {
+GraspOutput BookGrasp::move_to_depth(const GraspInputs& in, double target_z, double speed, double acceleration,
+                                     GraspPhase next) {
   phase_fresh_ = false;
   GraspOutput out;
   const double remaining = target_z - in.position.z();
   // slow down over the last centimetre so the target is not overshot; start and stop at a
   // bounded acceleration, or a held book's inertia slips it out of the grip
-  out.twist[axis::vz] = limit_z_speed(in, std::clamp(10.0 * remaining, -speed, speed), p_.move_acceleration, true);
+  out.twist[axis::vz] = limit_z_speed(in, braking_speed(remaining, speed, acceleration), acceleration, true);
   if (std::abs(remaining) < 0.0015) enter(next, in.time);
   return out;
 }
@@ -540,14 +571,17 @@ GraspOutput BookGrasp::pull_out(const GraspInputs& in) {
   GraspOutput out;
   if (!lifted_) {
     const double remaining = (phase_entry_position_.y() - p_.lift) - in.position.y();
-    out.twist[axis::vy] = std::clamp(4.0 * remaining, -0.02, 0.02);
+    out.twist[axis::vy] = braking_speed(remaining, 0.02, p_.move_acceleration);
     if (std::abs(remaining) < 0.0005) lifted_ = true;
     return out;
   }
   const double remaining = (phase_entry_position_.z() - p_.pull_out) - in.position.z();
-  out.twist[axis::vz] =
-      limit_z_speed(in, std::clamp(4.0 * remaining, -p_.pull_out_speed, p_.pull_out_speed), p_.move_acceleration, true);
-  if (std::abs(remaining) < 0.002) enter(GraspPhase::hold, in.time, "book clear of the shelf");
+  out.twist[axis::vz] = limit_z_speed(in, braking_speed(remaining, p_.pull_out_speed, p_.pull_out_acceleration),
+                                      p_.pull_out_acceleration, true);
+  if (std::abs(remaining) < 0.002) {
+    clear_time_ = in.time;
+    enter(GraspPhase::hold, in.time, "book clear of the shelf");
+  }
   return out;
 }
 

@@ -365,6 +365,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
   outcome.duration = robot.clock->now().count() - grasp_start;
   outcome.contact_time = grasp.contact_time();
   outcome.gripped_time = grasp.gripped_time();
+  outcome.clear_time = grasp.clear_time();
   outcome.events = grasp.events();
   if (!payload_samples.empty()) {
     outcome.payload = estimate_payload(payload_samples, payload_orientations, wrench_options.gravity);

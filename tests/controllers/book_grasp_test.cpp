@@ -32,6 +32,7 @@ struct FakeShelf {
   Eigen::Vector3d tool{0.0, 0.0, 0.0};
   double width = 0.01;
   double width_target = 0.01, width_speed = 0.05;
+  double width_rate = 0.0;  // m/s, the opening's rate over the last step, as the jaws' encoder gives it
   double book_z = 0.0;  // how far the book has come out (m, negative z)
   bool held = false;
 
@@ -49,7 +50,7 @@ struct FakeShelf {
     in.time = t;
     in.position = tool;
     in.gripper_width = width;
-    in.gripper_speed = std::abs(width - width_target) > 1e-6 && !(held && width <= right - left + 1e-9) ? width_speed : 0.0;
+    in.gripper_speed = width_rate;
     double push = 0.0;
     const double front = spine - book_z;
     if (!held) {
@@ -94,6 +95,7 @@ struct FakeShelf {
       held = true;
     }
     if (next > book + 1e-4) held = false;
+    width_rate = (next - width) / dt;
     width = next;
     if (held && book_comes_out && out.twist[axis::vz] < 0.0) book_z -= out.twist[axis::vz] * dt;
   }
@@ -312,7 +314,9 @@ TEST(BookGraspTest, ANailHeldInASeamNarrowerThanItWedgesTheBooksApart) {
   // push rises, a little at a time, until the books part at 3 N
   FakeShelf shelf = narrow_left_gap(0.0002);
   shelf.part_force = 3.0;
-  const GraspParameters p;
+  // the jaws open from where they are: the fake's parted seam is only a hair wider than the nail
+  GraspParameters p;
+  p.pre_open_margin = 0.03;
   BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
   double hardest_push = 0.0, previous_push = 0.0, steepest_rise = 0.0;
   drive(grasp, shelf, [&](const Cycle& c) {
@@ -355,7 +359,9 @@ TEST(BookGraspTest, TheLeftNailsDragIsNotTakenForTheRightNailsPush) {
   shelf.left_drag = 0.6;
   shelf.right = 0.035;
   shelf.tool = {0.003 + 0.005 + 0.0015, 0.0, -0.05};
-  BookGrasp grasp(GraspParameters{}, shelf.right - shelf.left);
+  GraspParameters p;
+  p.pre_open_margin = 0.03;  // no opening toward the recorded width: only the drag could open
+  BookGrasp grasp(p, shelf.right - shelf.left);
   double width_before_spine = 1.0;
   drive(grasp, shelf, [&](const Cycle& c) {
     if (c.before == GraspPhase::right_nail && shelf.tool.z() < shelf.spine - 0.003) width_before_spine = shelf.width;
@@ -364,6 +370,31 @@ TEST(BookGraspTest, TheLeftNailsDragIsNotTakenForTheRightNailsPush) {
   EXPECT_EQ(grasp.phase(), GraspPhase::close) << grasp.failure();
   EXPECT_TRUE(shelf.in_right_gap());
   EXPECT_NEAR(width_before_spine, 0.01, 1e-6);
+}
+
+TEST(BookGraspTest, TheJawsOpenTowardTheRecordedWidthBeforeTheRightNailTouches) {
+  // a 35 mm book: short of the spine the jaws open to 3 mm under its width, the tool following
+  // half the opening, so the left nail stays in its gap and the right one lands by the side
+  FakeShelf shelf;
+  shelf.right = 0.035;
+  shelf.tool = {0.003 + 0.005 + 0.0015, 0.0, -0.05};
+  const GraspParameters p;
+  BookGrasp grasp(p, shelf.right - shelf.left);
+  double width_at_spine = 0.0;  // as the right nail comes within the contact zone of the spine
+  bool left_nail_stayed = true;
+  drive(grasp, shelf, [&](const Cycle& c) {
+    if (c.before == GraspPhase::right_nail) {
+      left_nail_stayed = left_nail_stayed && shelf.in_left_gap();
+      if (shelf.tool.z() < shelf.spine - p.contact_zone) width_at_spine = shelf.width;
+    }
+    return c.before != GraspPhase::close;
+  });
+  EXPECT_EQ(grasp.phase(), GraspPhase::close) << grasp.failure();
+  EXPECT_TRUE(left_nail_stayed);
+  // 22 mm of travel from the left nail's gap to the right spine open most of the 22 mm
+  EXPECT_GT(width_at_spine, 0.025);
+  EXPECT_LE(width_at_spine, 0.035 - p.pre_open_margin + 1e-6);
+  EXPECT_TRUE(shelf.in_right_gap());
 }
 
 TEST(BookGraspTest, WaitsForTheVisualServoBeforeInserting) {

@@ -53,7 +53,9 @@ struct GraspReport {
   bool success = false;
   bool refused = false;
   std::string reason;
-  double time_s = 0.0;           ///< from the start of the reach to the book held clear
+  /// s from the start of the reach to the book drawn clear of the shelf (the 0.5 s hold after
+  /// it, which measures the payload and the slip, is not counted); to the end for a failure
+  double time_s = 0.0;
   double grasp_time_s = 0.0;     ///< first contact to the book gripped by the pads
   double s_per_cm = 0.0;         ///< time_s per cm of book width
   double book_width_cm = 0.0;

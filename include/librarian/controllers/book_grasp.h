@@ -51,13 +51,20 @@ struct GripperGeometry {
 /// Tuning of the grasp; the defaults are the benchmark's.
 struct GraspParameters {
   GripperGeometry gripper;
-  double level_gain = 3.0;        ///< 1/s: once vision is done the tool turns level about the long nail's tip
+  /// rad/s^2: once vision is done the tool turns level about the long nail's tip, braking at
+  /// this to stop level (a proportional law's tail took 0.6 s over the last 10 degrees)
+  double level_deceleration = 2.0;
   double level_tolerance = 0.03;  ///< rad: the nails count as level within this
   double level_rate = 0.6;        ///< rad/s at most, so the turn's inertia does not read as contact
   int contact_cycles = 5;         ///< the push must last this many cycles to count as contact
-  double free_speed = 0.10;       ///< m/s, toward the books while they are known to be far
-  double servo_speed = 0.05;      ///< m/s, the same while the visual servo has not converged
-  double slow_down_distance = 0.015;  ///< m: nearer than this to the expected contact, the force law's speed
+  double free_speed = 0.25;       ///< m/s, toward the books while they are known to be far
+  double servo_speed = 0.08;      ///< m/s, the same while the visual servo has not converged
+  /// m: nearer than this to the books' plane, the force law's speed. Spines stand up to 3 mm
+  /// off their neighbours' and the plane is within 1.5 mm: a book proud of the plane is met at
+  /// no more than about 3 cm/s
+  double slow_down_distance = 0.006;
+  /// m/s^2: the guarded move brakes at this down to the force law's speed at slow_down_distance
+  double reach_deceleration = 1.0;
   /// N: the nails, sliding back beside the book, met something (a neighbour that closed the
   /// gap): the regrasp stops advancing before it pushes that book into the shelf
   double regrasp_force = 0.8;
@@ -69,9 +76,12 @@ struct GraspParameters {
   /// m/s^2: the force law's speed toward the books rises no faster than this (it may drop
   /// at once)
   double forward_acceleration = 0.2;
-  /// m/s^2, the extraction's and regrasp's starts and stops: a 2 kg book at 0.5 m/s^2 pulls
-  /// 1 N on the grip (a jump to 10 cm/s pulled 18 N and slipped the nails)
-  double move_acceleration = 0.5;
+  /// m/s^2, the extraction's starts and stops: a 2 kg book at 1 m/s^2 pulls 2 N on the
+  /// nails' grip (a jump to 10 cm/s pulled 18 N and slipped the nails)
+  double move_acceleration = 1.0;
+  /// m/s^2, the regrasp's: at 1 m/s^2 the tool's own inertia read as the pads meeting the
+  /// book (regrasp_force) and stopped them 60 mm short
+  double regrasp_acceleration = 0.5;
   /// m: within this of the depth where a spine was felt, or where one is expected, the tool
   /// moves slowly even when nothing pushes back
   double contact_zone = 0.003;
@@ -126,6 +136,10 @@ struct GraspParameters {
   double left_nail_depth = 0.02; ///< m past first contact: the left nail is in
   double both_nails_depth = 0.04;///< m past first contact: both nails are in
   double open_speed = 0.04;      ///< m/s, opening while the right nail is blocked
+  /// m: while the right nail is still short of the spine the jaws open to the recorded width
+  /// less this (a seam_zone and 1 mm short of its side), so that only the last millimetres are
+  /// opened against the spine; a 7 cm book's opening took 1 s at open_speed
+  double pre_open_margin = 0.003;
   /// m the jaws may open, or hold, beyond the book's recorded width: the left nail may stand
   /// off the book's side by up to its gap (5 mm at most), and the right nail must clear the spine
   double width_tolerance = 0.006;
@@ -142,8 +156,10 @@ struct GraspParameters {
   /// their gaps (at 2 mm a nail 1 mm off the book's side met the corner of a neighbour 2 mm
   /// away, and the pads held only 1 cm of the book)
   double release_clearance = 0.0003;
-  double pull_speed = 0.10;      ///< m/s, the first pull (by the nails) and the regrasp
-  double pull_out_speed = 0.20;  ///< m/s, drawing the book clear once the pads hold it
+  double pull_speed = 0.15;      ///< m/s, the first pull (by the nails) and the regrasp
+  double pull_out_speed = 0.40;  ///< m/s, drawing the book clear once the pads hold it
+  /// m/s^2, its start and stop: the rubber pads hold 35 N, a 2 kg book pulls 2 N more at this
+  double pull_out_acceleration = 1.0;
   double lift = 0.005;           ///< m, raised before pulling out
   double pull_out = 0.25;        ///< m: with the first pull, more than the deepest book (0.26 m)
   double hold_time = 0.5;        ///< s
@@ -234,6 +250,8 @@ class BookGrasp {
   /// Time of first contact and of the book being gripped by the pads (for the s/cm figure).
   std::optional<double> contact_time() const { return contact_time_; }
   std::optional<double> gripped_time() const { return gripped_time_; }
+  /// Time the pull-out drew the book clear of the shelf (the grasp's end; the hold after it is a check).
+  std::optional<double> clear_time() const { return clear_time_; }
   /// Width held after the first close (m).
   double held_width() const { return held_width_; }
   const GraspParameters& parameters() const { return p_; }
@@ -262,10 +280,13 @@ class BookGrasp {
   double press(const GraspInputs& in, double force, double speed);
   double press_in_gap(const GraspInputs& in);
   GraspOutput right_nail(const GraspInputs& in);
+  // the jaws' opening toward the recorded width before the right nail touches; returns the
+  // tool's sideways speed that keeps the left nail where it is
+  double pre_open(const GraspInputs& in, GraspOutput& out);
   void start_right_wedge(const GraspInputs& in, std::string note);
   GraspOutput wedge_right_nail(const GraspInputs& in, double right_contact_z);
   GraspOutput squeeze(const GraspInputs& in, GraspPhase next);
-  GraspOutput move_to_depth(const GraspInputs& in, double target_z, double speed, GraspPhase next);
+  GraspOutput move_to_depth(const GraspInputs& in, double target_z, double speed, double acceleration, GraspPhase next);
   GraspOutput release(const GraspInputs& in);
   GraspOutput pull_out(const GraspInputs& in);
   GraspOutput retreat(const GraspInputs& in);
@@ -282,9 +303,11 @@ class BookGrasp {
   std::optional<double> contact_z_;
   std::optional<double> contact_time_;
   std::optional<double> gripped_time_;
+  std::optional<double> clear_time_;
   Eigen::Vector3d phase_entry_position_ = Eigen::Vector3d::Zero();
   double slide_start_x_ = 0.0;
   bool opening_ = false;
+  bool pre_opening_ = false;  // the jaws open toward the recorded width before the right nail touches
   double settled_since_ = -1.0;
   double held_width_ = 0.0;
   double grasp_z_ = 0.0;

@@ -91,6 +91,7 @@ struct GraspOutcome {
   double duration = 0.0;  ///< s from the start of the reach to the end
   std::optional<double> contact_time;
   std::optional<double> gripped_time;
+  std::optional<double> clear_time;  ///< s, the book drawn clear of the shelf
   double peak_force = 0.0;  ///< N, largest contact force before the book was lifted
   std::vector<GraspEvent> events;
   RigidLoad payload;      ///< the held book, estimated from the wrist sensor
