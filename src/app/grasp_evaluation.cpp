@@ -175,25 +175,31 @@ Eigen::Vector3d true_left_nail_face(const sim::RobotWorld& world) {
 
 // the target among the labels seen, left to right: the one that reads as its call number;
 // else, as the search reasons, the one unread label standing between the target's two
-// neighbours in the catalog's shelf order, both read
+// neighbours in the catalog's shelf order, both read; else the nearest reading (a misplaced
+// book whose label the OCR missed by a few characters)
 std::optional<std::size_t> identify(const std::vector<vision::LabelQuad>& labels, const cv::Mat& image,
                                     const std::string& canonical, const std::vector<std::string>& catalog_in_order,
                                     const vision::LabelReader& reader, std::string& seen) {
   std::vector<std::optional<std::string>> read(labels.size());
+  std::vector<std::string> as_read(labels.size());
+  std::vector<bool> other_book(labels.size(), false);
   for (std::size_t i = 0; i < labels.size(); ++i) {
     const vision::LabelReading reading = reader.read(image, labels[i]);
     seen += (seen.empty() ? "" : ", ") + std::string("'") + reading.text() + "'";
     if (reading.text() == canonical) return i;
     if (reading.catalog_entry) read[i] = *reading.catalog_entry;
+    as_read[i] = reading.as_read();
+    other_book[i] = reading.catalog_entry.has_value();
   }
   const auto at = std::find(catalog_in_order.begin(), catalog_in_order.end(), canonical);
-  if (at == catalog_in_order.end() || at == catalog_in_order.begin() || at + 1 == catalog_in_order.end()) return std::nullopt;
-  const std::string& before = *(at - 1);
-  const std::string& after = *(at + 1);
-  for (std::size_t i = 1; i + 1 < labels.size(); ++i) {
-    if (!read[i] && read[i - 1] == before && read[i + 1] == after) return i;
+  if (at != catalog_in_order.end() && at != catalog_in_order.begin() && at + 1 != catalog_in_order.end()) {
+    const std::string& before = *(at - 1);
+    const std::string& after = *(at + 1);
+    for (std::size_t i = 1; i + 1 < labels.size(); ++i) {
+      if (!read[i] && read[i - 1] == before && read[i + 1] == after) return i;
+    }
   }
-  return std::nullopt;
+  return lcc::nearest_to_sought(as_read, other_book, canonical);
 }
 
 // the band of the image the labels occupy, a little wider

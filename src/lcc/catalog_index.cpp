@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+
+#include "librarian/common/error.h"
 
 namespace librarian::lcc {
 namespace {
@@ -76,6 +79,31 @@ std::optional<CatalogMatch> CatalogIndex::match(std::string_view read, const Cat
   // an exact reading stands even beside a confusable neighbour: matching it changes nothing
   if (!found || best > options.max_cost || (best > 0.0 && second - best < options.margin)) return std::nullopt;
   return CatalogMatch{found->call_number, best, second};
+}
+
+std::optional<std::size_t> nearest_to_sought(const std::vector<std::string>& readings, const std::vector<bool>& other_book,
+                                             std::string_view sought, const SoughtMatchOptions& options) {
+  if (readings.size() != other_book.size()) {
+    throw InputError("nearest_to_sought: " + std::to_string(readings.size()) + " readings but " +
+                     std::to_string(other_book.size()) + " other-book marks");
+  }
+  std::optional<std::size_t> nearest;
+  double best = std::numeric_limits<double>::infinity(), second = best;
+  for (std::size_t i = 0; i < readings.size(); ++i) {
+    const double cost = ocr_edit_cost(readings[i], sought, options.confusion_cost);
+    if (cost < best) {
+      second = best;
+      best = cost;
+      nearest = i;
+    } else {
+      second = std::min(second, cost);
+    }
+  }
+  const double length = static_cast<double>(without_spaces(sought).size());
+  if (!nearest || other_book[*nearest] || best > options.max_share * length || second - best < options.margin) {
+    return std::nullopt;
+  }
+  return nearest;
 }
 
 }  // namespace librarian::lcc

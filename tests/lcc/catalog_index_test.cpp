@@ -2,6 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "librarian/common/error.h"
+
 namespace librarian::lcc {
 namespace {
 
@@ -41,6 +47,28 @@ TEST(CatalogIndexTest, FarReadingsAndEmptyOnesMatchNothing) {
   EXPECT_FALSE(kCatalog.match("TK5105 .A1 2001"));
   EXPECT_FALSE(kCatalog.match(""));
   EXPECT_FALSE(CatalogIndex({}).match("QA76"));
+}
+
+TEST(NearestToSoughtTest, AReadingAFewCharactersOffIsTheBookSought) {
+  // the benchmark's narrow books, seed 2: the label of 'QC6242.76 .L3 1989' read as below
+  const std::vector<std::string> readings = {"PN9239 .P3 1971", "0242 .T6 3 1989", "PQ25 .G4 Q8 1986"};
+  EXPECT_EQ(nearest_to_sought(readings, {true, false, true}, "QC6242.76 .L3 1989"), std::optional<std::size_t>(1));
+}
+
+TEST(NearestToSoughtTest, NothingNearOrNothingClearlyNearestIsNoAnswer) {
+  EXPECT_EQ(nearest_to_sought({"PN9239 .P3 1971", "PQ25 .G4 Q8 1986"}, {false, false}, "QC6242.76 .L3 1989"), std::nullopt);
+  // two readings as near as each other
+  EXPECT_EQ(nearest_to_sought({"QC6242.76 .L8 1988", "QC6242.76 .L5 1989"}, {false, false}, "QC6242.76 .L3 1989"),
+            std::nullopt);
+  EXPECT_EQ(nearest_to_sought({}, {}, "QC6242.76 .L3 1989"), std::nullopt);
+}
+
+TEST(NearestToSoughtTest, TheNearestBeingAnotherBooksLabelIsNoAnswer) {
+  EXPECT_EQ(nearest_to_sought({"QC6242.76 .L8 1989", "PN9239 .P3 1971"}, {true, false}, "QC6242.76 .L3 1989"), std::nullopt);
+}
+
+TEST(NearestToSoughtTest, MismatchedListsAreAnInputError) {
+  EXPECT_THROW(nearest_to_sought({"QC6242.76 .L3 1989"}, {}, "QC6242.76 .L3 1989"), InputError);
 }
 
 }  // namespace

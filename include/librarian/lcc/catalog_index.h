@@ -50,4 +50,21 @@ class CatalogIndex {
 /// The weighted edit distance used by CatalogIndex (spaces ignored).
 double ocr_edit_cost(std::string_view read, std::string_view truth, double confusion_cost);
 
+/// How near a reading must be to the call number sought to be taken for it.
+struct SoughtMatchOptions {
+  /// Largest edit cost, as a share of the sought number's characters (spaces ignored).
+  double max_share = 0.4;
+  /// The nearest reading must be cheaper than every other by at least this much.
+  double margin = 3.0;
+  double confusion_cost = 0.5;
+};
+
+/// The reading that is most likely the label of the book sought, when no reading is exactly
+/// it: the nearest to `sought` (by ocr_edit_cost), when near enough and clearly nearer than
+/// every other. `other_book[i]` marks a reading known to be another book's label (it matched
+/// another catalog entry); when that one is the nearest there is no answer.
+/// @throws InputError when the two lists differ in length.
+std::optional<std::size_t> nearest_to_sought(const std::vector<std::string>& readings, const std::vector<bool>& other_book,
+                                             std::string_view sought, const SoughtMatchOptions& options = {});
+
 }  // namespace librarian::lcc
