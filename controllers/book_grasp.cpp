@@ -53,7 +53,8 @@ BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_
     fast_slide_ = std::max(0.5 * (*recorded_width_ - *label_width) - p_.seam_zone, 0.0);
   }
   require(p_.width_tolerance > 0.0, "width_tolerance must be positive");
-  require(p_.pre_open_margin > p_.seam_zone, "pre_open_margin must exceed seam_zone");
+  require(p_.right_seam_zone >= 0.0 && p_.pre_open_margin > p_.right_seam_zone,
+          "right_seam_zone must not be negative and pre_open_margin must exceed it");
   require(p_.approach.desired_force > 0.0 && p_.approach.gain > 0.0 && p_.approach.max_speed > 0.0,
           "approach force, gain and speed must be positive");
   require(p_.free_force < p_.blocked_force, "free_force must be below blocked_force");
@@ -411,7 +412,7 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
   out.twist[axis::vx] = p_.lateral_force_gain * in.force.x();
   const bool blocked = push(in) > p_.blocked_force;
   // near the recorded width the right nail's edge is near the book's side: open slowly there
-  const bool near_side = recorded_width_ && in.gripper_width > *recorded_width_ - p_.seam_zone;
+  const bool near_side = recorded_width_ && in.gripper_width > *recorded_width_ - p_.right_seam_zone;
   const double speed = near_side ? p_.seam_slide_speed : p_.open_speed;
   if (opening_ && in.force.x() < -p_.seam_caught_force) {
     // a neighbour's side or corner holds the right nail: a gap narrower than the nail

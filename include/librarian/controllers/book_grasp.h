@@ -89,7 +89,9 @@ struct GraspParameters {
   double contact_force = 0.35;   ///< N, push that counts as first contact
   double blocked_force = 0.45;   ///< N, push above which a nail is on a spine
   double free_force = 0.2;       ///< N, push below which nothing is ahead
-  double slide_speed = 0.02;     ///< m/s, sideways search of the left gap
+  /// m/s, sideways search of the left gap on the book's own spine, short of where its side is
+  /// expected (a 7 cm book's nail slides 15 mm there)
+  double slide_speed = 0.04;
   /// m the slide may go beyond the book's recorded width less its label's: the nail starts
   /// 1 mm inside the label's edge and must pass the book's side by its own thickness,
   /// and the label's width as seen may be 1-2 mm off
@@ -135,11 +137,17 @@ struct GraspParameters {
   double recess_step = 0.0005;
   double left_nail_depth = 0.02; ///< m past first contact: the left nail is in
   double both_nails_depth = 0.04;///< m past first contact: both nails are in
-  double open_speed = 0.04;      ///< m/s, opening while the right nail is blocked
+  /// m/s, opening while the right nail is blocked, until the jaws are right_seam_zone short
+  /// of the recorded width; then at seam_slide_speed
+  double open_speed = 0.04;
   /// m: while the right nail is still short of the spine the jaws open to the recorded width
-  /// less this (a seam_zone and 1 mm short of its side), so that only the last millimetres are
+  /// less this (right_seam_zone and 1 mm short of its side), so that only the last millimetres are
   /// opened against the spine; a 7 cm book's opening took 1 s at open_speed
-  double pre_open_margin = 0.003;
+  double pre_open_margin = 0.002;
+  /// m: the right nail's edge is near the book's right side once the jaws are this short of
+  /// its recorded width (the width is recorded to 0.5 mm, and the left nail stands at or left
+  /// of the left side, never right of it)
+  double right_seam_zone = 0.001;
   /// m the jaws may open, or hold, beyond the book's recorded width: the left nail may stand
   /// off the book's side by up to its gap (5 mm at most), and the right nail must clear the spine
   double width_tolerance = 0.006;
