@@ -358,7 +358,11 @@ bool BookGrasp::wedge(const GraspInputs& in, double start, double entry_z, const
   // push harder, a little at a time; once in, the books squeeze the nail and the same push
   // carries it on
   const double force = std::min(p_.wedge_force, p_.approach.desired_force + p_.wedge_force_rate * (in.time - start));
-  out.twist[axis::vz] = press(in, force, wedged_in_ ? p_.insert_speed : p_.contact_zone_speed);
+  // parted, the nail goes on under the in-gap law's gain: under the approach's (2 mm/s per N)
+  // the squeezed nail crept its last 17 mm at about 1 cm/s
+  const double in_gap = std::clamp(p_.gap_push_gain * (force - push(in)), 0.0, p_.insert_speed);
+  out.twist[axis::vz] = wedged_in_ ? limit_z_speed(in, in_gap, p_.forward_acceleration, false)
+                                   : press(in, force, p_.contact_zone_speed);
   if (!wedged_in_ && in.position.z() > entry_z + p_.wedge_depth) {
     wedged_in_ = true;
     events_.push_back({in.time, phase_, "the wedge parted the books"});

@@ -55,7 +55,7 @@ struct GraspParameters {
   /// this to stop level (a proportional law's tail took 0.6 s over the last 10 degrees)
   double level_deceleration = 2.0;
   double level_tolerance = 0.03;  ///< rad: the nails count as level within this
-  double level_rate = 0.6;        ///< rad/s at most, so the turn's inertia does not read as contact
+  double level_rate = 1.0;        ///< rad/s at most, so the turn's inertia does not read as contact
   int contact_cycles = 5;         ///< the push must last this many cycles to count as contact
   double free_speed = 0.25;       ///< m/s, toward the books while they are known to be far
   double servo_speed = 0.08;      ///< m/s, the same while the visual servo has not converged
@@ -127,7 +127,7 @@ struct GraspParameters {
   /// books: the force law there holds gap_push_force, with a gain that reaches insert_speed
   /// when nothing drags. Under the 0.8 N of the approach's law a 0.6 N drag left the nail
   /// creeping at 0.4 mm/s.
-  double gap_push_force = 2.0;     ///< N
+  double gap_push_force = 3.0;     ///< N
   double gap_push_gain = 0.025;    ///< m/s per N
   double wedge_side_force_limit = 8.0;  ///< N sideways: the wedge moves more than two books
   /// N, the jaws' force while the right nail wedges: it leans the nail on the seam
