@@ -256,6 +256,9 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
       cv::minMaxLoc(gray(box), nullptr, &paper, nullptr, nullptr, region);
       cv::Mat strict = (gray(box) >= parameters.refine_factor * paper) & region;
       if (!grey_paper.empty()) strict &= grey_paper(box);
+      // no grey paper that bright (a coloured spine, a shelf board): nothing to trace, and
+      // the closing and the outline below would only cost time
+      if (cv::countNonZero(strict) == 0) continue;
       const cv::Mat strict_open = strict.clone();
       if (parameters.close_text > 0) {
         // the text cuts a dim label's paper into pieces at this threshold: a wider closing
@@ -265,7 +268,7 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
         // within the region and its holes (the text of the labels inside it)
         cv::Mat filled = cv::Mat::zeros(region.size(), CV_8U);
         std::vector<std::vector<cv::Point>> outline;
-        cv::findContours(region.clone(), outline, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+        cv::findContours(region, outline, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
         cv::drawContours(filled, outline, -1, cv::Scalar(255), cv::FILLED);
         strict &= filled;
       }
