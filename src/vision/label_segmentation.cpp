@@ -256,9 +256,15 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
       cv::minMaxLoc(gray(box), nullptr, &paper, nullptr, nullptr, region);
       cv::Mat strict = (gray(box) >= parameters.refine_factor * paper) & region;
       if (!grey_paper.empty()) strict &= grey_paper(box);
-      // no grey paper that bright (a coloured spine, a shelf board): nothing to trace, and
-      // the closing and the outline below would only cost time
-      if (cv::countNonZero(strict) == 0) continue;
+      // what stands out lies, once closed, within its bounding box grown by the closing's
+      // reach: a box too small for a label (most often none at all, a coloured spine or a
+      // shelf board, or the one brightest pixel) holds none, and the closing and the outline
+      // below would only cost time
+      const int closing_reach = std::max(3 * parameters.close_text, 0);
+      const cv::Rect bright = cv::boundingRect(strict);
+      const cv::Rect grown(bright.x - closing_reach, bright.y - closing_reach, bright.width + 2 * closing_reach,
+                           bright.height + 2 * closing_reach);
+      if (bright.empty() || (grown & cv::Rect(0, 0, box.width, box.height)).area() < parameters.min_area) continue;
       const cv::Mat strict_open = strict.clone();
       if (parameters.close_text > 0) {
         // the text cuts a dim label's paper into pieces at this threshold: a wider closing
