@@ -256,6 +256,15 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
       cv::minMaxLoc(gray(box), nullptr, &paper, nullptr, nullptr, region);
       cv::Mat strict = (gray(box) >= parameters.refine_factor * paper) & region;
       if (!grey_paper.empty()) strict &= grey_paper(box);
+      // what stands out lies, once closed, within its bounding box grown by the closing's
+      // reach: a box too small for a label (most often none at all, a coloured spine or a
+      // shelf board, or the one brightest pixel) holds none, and the closing and the outline
+      // below would only cost time
+      const int closing_reach = std::max(3 * parameters.close_text, 0);
+      const cv::Rect bright = cv::boundingRect(strict);
+      const cv::Rect grown(bright.x - closing_reach, bright.y - closing_reach, bright.width + 2 * closing_reach,
+                           bright.height + 2 * closing_reach);
+      if (bright.empty() || (grown & cv::Rect(0, 0, box.width, box.height)).area() < parameters.min_area) continue;
       const cv::Mat strict_open = strict.clone();
       if (parameters.close_text > 0) {
         // the text cuts a dim label's paper into pieces at this threshold: a wider closing
@@ -265,7 +274,7 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
         // within the region and its holes (the text of the labels inside it)
         cv::Mat filled = cv::Mat::zeros(region.size(), CV_8U);
         std::vector<std::vector<cv::Point>> outline;
-        cv::findContours(region.clone(), outline, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+        cv::findContours(region, outline, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
         cv::drawContours(filled, outline, -1, cv::Scalar(255), cv::FILLED);
         strict &= filled;
       }
