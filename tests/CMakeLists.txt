@@ -17,7 +17,14 @@ function(librarian_add_test module name)
   target_link_libraries(${target} PRIVATE librarian_test_support ${ARG_LIBS})
   target_compile_options(${target} PRIVATE ${LIBRARIAN_WARNINGS})
   add_dependencies(${target} librarian)
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${module};${ARG_LABELS}")
+  # one label per test: gtest_discover_tests writes PROPERTIES as key-value pairs, so a list of
+  # labels comes apart ("LABELS app slow" set only "app"); `ctest -L` takes a regex, so both
+  # `-L app` and `-L slow` select "app_slow"
+  set(label ${module})
+  if(ARG_LABELS)
+    string(JOIN "_" label ${module} ${ARG_LABELS})
+  endif()
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
 endfunction()
 
 librarian_add_test(common yaml_fields LIBS librarian_common)
