@@ -312,11 +312,27 @@ double BookGrasp::press(const GraspInputs& in, double force, double speed) {
 
 GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
   if (wedge_start_) return wedge_left_nail(in);
+  if (left_returning_) return return_left_nail(in);
   phase_fresh_ = false;
   GraspOutput out;
   // 3 mm past the contact depth the nail is in its gap: what it feels then is the books'
   // sides dragging, not a spine to follow or to stop at
   const bool in_gap = in.position.z() > *contact_z_ + p_.wedge_depth;
+  // the nail dropped off the spine's edge and is blocked again further in, short of its gap:
+  // it may be on a neighbour standing back from the book, past the seam at the book's side
+  if (!in_gap && !left_drop_z_ && push(in) < p_.free_force) {
+    left_drop_z_ = in.position.z();
+    left_drop_x_ = in.position.x();
+  } else if (!in_gap && left_drop_z_ && !left_returned_ && push(in) > p_.blocked_force) {
+    if (in.position.z() > *left_drop_z_ + p_.recess_step) {
+      left_returning_ = true;
+      events_.push_back({in.time, GraspPhase::left_nail,
+                         "on a neighbour " + std::to_string((in.position.z() - *left_drop_z_) * 1000.0) +
+                             " mm behind the spine: back to the book's side"});
+      return return_left_nail(in);
+    }
+    left_drop_z_.reset();  // the push only dipped: still on the spine
+  }
   out.twist[axis::vz] = in_gap ? press_in_gap(in) : toward_books(in, p_.insert_speed);
   // blocked by the spine: follow it to the left, slowly where its side is expected
   // (an admittance sideways: if the spine drags, the slide gives way rather than pushing the
@@ -350,6 +366,31 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
     fail("no gap at the left of the book within " + std::to_string(max_slide_ * 1000.0) + " mm", in.time);
   } else if (in.position.z() >= *contact_z_ + p_.left_nail_depth) {
     enter(GraspPhase::right_nail, in.time, "left nail in");
+  }
+  return out;
+}
+
+GraspOutput BookGrasp::return_left_nail(const GraspInputs& in) {
+  GraspOutput out;
+  // back to the right along the neighbour, lightly pressed, until the book's side holds the
+  // nail: its edge then lies over the seam, and the wedge parts the neighbour from there
+  out.twist[axis::vz] = press(in, p_.approach.desired_force, p_.contact_zone_speed);
+  out.twist[axis::vx] = p_.seam_slide_speed + p_.seam_slide_speed / p_.seam_stall_force * in.force.x();
+  out.compliant = compliant({axis::vx, axis::vz});
+  if (in.force.x() < -p_.seam_caught_force) {
+    left_returning_ = false;
+    wedge_start_ = in.time;
+    wedge_z_ = in.position.z();
+    events_.push_back({in.time, GraspPhase::left_nail,
+                       "at the book's side, " + std::to_string((in.position.x() - left_drop_x_) * 1000.0) +
+                           " mm right of the drop: wedging"});
+  } else if (in.position.x() > left_drop_x_ + p_.seam_zone) {
+    // no side: the drop was the book itself turning or giving way (a light narrow book does),
+    // not a neighbour standing back; the slide goes on to the left, and does not come back again
+    left_returning_ = false;
+    left_returned_ = true;
+    left_drop_z_.reset();
+    events_.push_back({in.time, GraspPhase::left_nail, "no side within the seam zone: on along the spine"});
   }
   return out;
 }

@@ -26,6 +26,9 @@ struct FakeShelf {
   // nail's thickness and a little more); 0: no such seam
   double part_force = 0.0;
   double left_drag = 0.0;  // N, the push a left nail wedged in its gap feels going on in
+  // m: the left neighbour's spine stands this far behind the book's (0: level); a nail wholly
+  // past the seam rests on it, and one deeper than the book's front meets the book's side
+  double left_recess = 0.0;
   double book_weight = 3.0;    // N, hanging on the tool once lifted
   GripperGeometry g;
 
@@ -56,13 +59,23 @@ struct FakeShelf {
     if (!held) {
       const double left_tip = tool.z() + g.left_nail_lead - spine;
       const double right_tip = tool.z() - spine;
-      if (left_tip > 0.0 && !in_left_gap()) push += stiffness * left_tip;
+      const bool past_seam = left_nail_right() <= left - gap + 1e-9;
+      const bool beside_book = left_recess > 0.0 && left_tip > 0.5 * left_recess && left_nail_right() > left;
+      if (left_recess > 0.0 && past_seam) {
+        if (left_tip > left_recess) push += stiffness * (left_tip - left_recess);
+      } else if (beside_book) {
+        in.force.x() -= 10.0 * stiffness * (left_nail_right() - left);  // a book's side barely gives
+        // still over the neighbour's spine, until the books part
+        if (left_tip > left_recess && left_nail_left() < left - gap) push += stiffness * (left_tip - left_recess);
+      } else if (left_tip > 0.0 && !in_left_gap()) {
+        push += stiffness * left_tip;
+      }
       if (right_tip > 0.0 && !in_right_gap()) push += stiffness * right_tip;
       // a nail in its gap that the opening presses on a neighbour
       if (left_tip > 0.005 && left_nail_left() < left - gap) in.force.x() += stiffness * (left - gap - left_nail_left());
       if (left_tip > 0.005 && in_left_gap()) push += left_drag;
       // at a seam narrower than the nail, the proud neighbour's side holds it
-      if (part_force > 0.0 && left_tip > -0.002 && left_nail_left() < left - gap) {
+      if (part_force > 0.0 && left_recess == 0.0 && left_tip > -0.002 && left_nail_left() < left - gap) {
         in.force.x() += stiffness * (left - gap - left_nail_left());
       }
     } else if (tool.y() < -0.004) {
@@ -334,6 +347,27 @@ TEST(BookGraspTest, ANailHeldInASeamNarrowerThanItWedgesTheBooksApart) {
   EXPECT_NE(wedged, grasp.events().end());
   EXPECT_TRUE(shelf.in_left_gap());
   EXPECT_LT(hardest_push, 3.0 + 0.5);
+}
+
+TEST(BookGraspTest, ALeftNailThatDropsOntoARecessedNeighbourGoesBackToTheSeamAndWedges) {
+  // a 0.2 mm seam beside a neighbour standing 1.5 mm behind the book: the nail drops off the
+  // spine onto the neighbour, goes back right until the book's side holds it, and the wedge
+  // parts the books there (a slide that went on along the neighbour found no gap)
+  FakeShelf shelf = narrow_left_gap(0.0002);
+  shelf.left_recess = 0.0015;
+  shelf.part_force = 3.0;
+  GraspParameters p;
+  p.pre_open_margin = 0.03;  // as in the other seam tests: the parted seam is a hair wider than the nail
+  BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
+  run(grasp, shelf);
+  const auto noted = [&](const std::string& start) {
+    return std::any_of(grasp.events().begin(), grasp.events().end(),
+                       [&](const GraspEvent& e) { return e.note.rfind(start, 0) == 0; });
+  };
+  EXPECT_TRUE(noted("on a neighbour")) << grasp.failure();
+  EXPECT_TRUE(noted("at the book's side"));
+  EXPECT_TRUE(noted("the wedge parted the books"));
+  EXPECT_EQ(grasp.phase(), GraspPhase::done) << grasp.failure();
 }
 
 TEST(BookGraspTest, BooksThatDoNotPartEndTheGraspBeforeTheWedgeForceIsExceeded) {

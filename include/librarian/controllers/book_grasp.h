@@ -281,6 +281,8 @@ class BookGrasp {
   GraspOutput reach(const GraspInputs& in);
   GraspOutput left_nail(const GraspInputs& in);
   GraspOutput wedge_left_nail(const GraspInputs& in);
+  // from a neighbour standing back from the book, back to the book's side, then the wedge
+  GraspOutput return_left_nail(const GraspInputs& in);
   // the wedge's push (rising from the approach's force) and its checks, for either nail: it has
   // parted the books once wedge_depth past entry_z; false once failed
   bool wedge(const GraspInputs& in, double start, double entry_z, const std::string& side, GraspOutput& out);
@@ -332,6 +334,10 @@ class BookGrasp {
   // the inserted left nail's drag, measured before the right nail can touch (its push is not
   // the right nail's)
   double push_offset_ = 0.0;
+  std::optional<double> left_drop_z_;  // tcp z where the sliding left nail's push last fell
+  double left_drop_x_ = 0.0;           // tcp x then
+  bool left_returning_ = false;        // the left nail goes back from a neighbour to the book's side
+  bool left_returned_ = false;         // it went back once and found no side there
   std::optional<double> dropped_z_;           // tcp z where the right nail last dropped off a spine
   std::optional<double> right_wedge_start_;   // time the right nail began to wedge
   double opening_speed_ = 0.0;
