@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <opencv2/imgproc.hpp>
 
 #include "librarian/common/error.h"
@@ -247,6 +248,22 @@ void remove_enclosed_specks(cv::Mat& binary) {
   }
 }
 
+// ink joined to the label's edge: a spine's edge or a shadow the quad took in, which darkens
+// every row and so joins the lines into one band
+void clear_edge_ink(cv::Mat& binary) {
+  const auto clear = [&](int x, int y) {
+    if (binary.at<std::uint8_t>(y, x) == 0) cv::floodFill(binary, cv::Point(x, y), cv::Scalar(255));
+  };
+  for (int x = 0; x < binary.cols; ++x) {
+    clear(x, 0);
+    clear(x, binary.rows - 1);
+  }
+  for (int y = 0; y < binary.rows; ++y) {
+    clear(0, y);
+    clear(binary.cols - 1, y);
+  }
+}
+
 }  // namespace
 
 double label_angle(const LabelQuad& label) {
@@ -299,36 +316,64 @@ std::string allowed_characters(int index, int count) {
 
 LabelReader::LabelReader(OcrEngine& engine, ReaderParameters parameters) : engine_(engine), parameters_(parameters) {}
 
+namespace {
+
+// a reading nearer to a catalog entry is the better one; between equals, the surer
+bool better_reading(const LabelReading& reading, const std::optional<lcc::CatalogMatch>& match, const LabelReading& best,
+                    const std::optional<lcc::CatalogMatch>& best_match) {
+  if (best.lines.empty()) return true;
+  if (match.has_value() != best_match.has_value()) return match.has_value();
+  if (match && match->cost != best_match->cost) return match->cost < best_match->cost;
+  return reading.confidence > best.confidence;
+}
+
+}  // namespace
+
+std::optional<lcc::CatalogMatch> LabelReader::match_catalog(const LabelReading& reading) const {
+  if (!catalog_ || reading.raw.empty()) return std::nullopt;
+  std::optional<lcc::CatalogMatch> match = catalog_->match(reading.as_read());
+  // a third line that may be the class decimal or the first cutter: the catalog, which
+  // holds what the label can say, takes the reading nearer to one of its entries
+  if (reading.stacked_decimal && *reading.stacked_decimal != reading.as_read()) {
+    const std::optional<lcc::CatalogMatch> decimal = catalog_->match(*reading.stacked_decimal);
+    if (decimal && (!match || decimal->cost < match->cost)) match = decimal;
+  }
+  return match;
+}
+
 LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) const {
   const cv::Mat grey = to_grey(image);
+  std::vector<double> factors = {parameters_.threshold_factor};
+  factors.insert(factors.end(), parameters_.retry_threshold_factors.begin(), parameters_.retry_threshold_factors.end());
   LabelReading best;
-  for (double height : parameters_.label_heights) {
-    LabelReading reading = read_at(grey, label, height);
-    if (best.lines.empty() || reading.confidence > best.confidence) best = std::move(reading);
-    if (best.confidence >= parameters_.accept_confidence) break;
+  std::optional<lcc::CatalogMatch> match;
+  for (double factor : factors) {
+    bool accepted = false;
+    for (double height : parameters_.label_heights) {
+      LabelReading reading = read_at(grey, label, height, factor);
+      std::optional<lcc::CatalogMatch> reading_match = match_catalog(reading);
+      if (better_reading(reading, reading_match, best, match)) {
+        best = std::move(reading);
+        match = std::move(reading_match);
+      }
+      // sure, and (with a catalog) an entry read exactly: no other reading can do better
+      accepted = best.confidence >= parameters_.accept_confidence && (!catalog_ || (match && match->cost == 0.0));
+      if (accepted) break;
+    }
+    if (accepted) break;
   }
-  if (catalog_ && !best.raw.empty()) {
+  if (match) {
     // the catalog holds what the label can say: a clear match is believed, and its
     // confidence falls with the edits it took and rises with its lead over the next entry
-    std::optional<lcc::CatalogMatch> match = catalog_->match(best.as_read());
-    // a third line that may be the class decimal or the first cutter: the catalog, which
-    // holds what the label can say, takes the reading nearer to one of its entries
-    if (best.stacked_decimal && *best.stacked_decimal != best.as_read()) {
-      const std::optional<lcc::CatalogMatch> decimal = catalog_->match(*best.stacked_decimal);
-      if (decimal && (!match || decimal->cost < match->cost)) match = decimal;
-    }
-    if (match) {
-      best.catalog_entry = match->call_number;
-      best.catalog_cost = match->cost;
-      const double lead = std::min(match->runner_up_cost - match->cost, 4.0);
-      best.confidence = std::max(best.confidence * (match->cost == 0.0 ? 1.0 : 0.0),
-                                 std::exp2(-match->cost) * (1.0 - std::exp2(-lead)));
-    }
+    best.catalog_entry = match->call_number;
+    best.catalog_cost = match->cost;
+    const double lead = std::min(match->runner_up_cost - match->cost, 4.0);
+    best.confidence = std::max(best.confidence * (match->cost == 0.0 ? 1.0 : 0.0), std::exp2(-match->cost) * (1.0 - std::exp2(-lead)));
   }
   return best;
 }
 
-LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, double height) const {
+LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, double height, double threshold_factor) const {
   LabelReading reading;
   const cv::Mat upright = upright_label(grey, label, height);
   if (upright.empty()) return reading;
@@ -338,10 +383,15 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
   // the local binarisation: Otsu's threshold on this label alone
   cv::Mat binary;
   const double otsu = cv::threshold(inner, binary, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
-  if (parameters_.threshold_factor != 1.0) cv::threshold(inner, binary, otsu * parameters_.threshold_factor, 255, cv::THRESH_BINARY);
+  if (threshold_factor != 1.0) cv::threshold(inner, binary, otsu * threshold_factor, 255, cv::THRESH_BINARY);
   remove_enclosed_specks(binary);
 
-  const std::vector<std::pair<int, int>> bands = find_text_lines(binary, parameters_.min_line_fraction);
+  std::vector<std::pair<int, int>> bands = find_text_lines(binary, parameters_.min_line_fraction);
+  if (bands.size() < 2) {
+    // no two lines: perhaps what the quad took in beyond the paper joins them
+    clear_edge_ink(binary);
+    bands = find_text_lines(binary, parameters_.min_line_fraction);
+  }
   const int count = static_cast<int>(bands.size());
   if (count < 2) return reading;
   double worst = 1.0;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -142,6 +143,55 @@ TEST(LabelReaderCatalogTest, TheCatalogTellsAStackedClassDecimalFromAFirstCutter
   reading = reader.read(image, quad);
   ASSERT_TRUE(reading.catalog_entry) << "read " << reading.as_read();
   EXPECT_EQ(*reading.catalog_entry, "QA791 .B4 P641 X3 2013");
+}
+
+TEST(LabelReaderCatalogTest, AQuadThatTakesInTheSpineStillFindsTheLines) {
+  // the quad reaches 12 px onto the dark spine left of the paper: every row has ink
+  ScriptedEngine engine({"QA", "791", ".B4", "P64", "X3", "2013"});
+  LabelQuad quad;
+  const cv::Mat image = six_line_label(quad);
+  quad = {{cv::Point2f(288, 40), cv::Point2f(339, 40), cv::Point2f(339, 199), cv::Point2f(288, 199)}, 8000, 0};
+  const LabelReader reader(engine);
+  const LabelReading reading = reader.read(image, quad);
+  EXPECT_EQ(reading.lines.size(), 6u) << "read '" << reading.raw << "'";
+  EXPECT_FALSE(reading.raw.empty());
+}
+
+// an engine that reads one script of lines per reading of the label, in turn
+class AttemptEngine : public OcrEngine {
+ public:
+  explicit AttemptEngine(std::vector<std::vector<std::string>> attempts) : attempts_(std::move(attempts)) {}
+  std::string name() const override { return "attempts"; }
+  LineReading read_line(const cv::Mat&, std::string_view) override {
+    const std::vector<std::string>& lines = attempts_[std::min(attempt_, attempts_.size() - 1)];
+    LineReading reading;
+    reading.text = line_ < lines.size() ? lines[line_] : "";
+    reading.confidence = 0.9;
+    if (++line_ == lines.size()) {
+      line_ = 0;
+      ++attempt_;
+    }
+    return reading;
+  }
+
+ private:
+  std::vector<std::vector<std::string>> attempts_;
+  std::size_t attempt_ = 0, line_ = 0;
+};
+
+TEST(LabelReaderCatalogTest, AReadingNoEntryAcceptsIsTriedAgainWithAnotherThreshold) {
+  // the first threshold, at both heights, loses characters; the next reads the label
+  const std::vector<std::string> garbled = {"QA", "7", ".B4", "PP", "3", "2013"};
+  AttemptEngine engine({garbled, garbled, {"QA", "791", ".84", ".P641", "X3", "2013"}});
+  LabelQuad quad;
+  const cv::Mat image = six_line_label(quad);
+  LabelReader reader(engine);
+  const lcc::CatalogIndex catalog({"QA791.84 .P641 X3 2013", "QA76.73 .C15 1995"});
+  reader.set_catalog(&catalog);
+  const LabelReading reading = reader.read(image, quad);
+  ASSERT_TRUE(reading.catalog_entry) << "read " << reading.as_read();
+  EXPECT_EQ(*reading.catalog_entry, "QA791.84 .P641 X3 2013");
+  EXPECT_EQ(reading.catalog_cost, 0.0);
 }
 
 TEST_F(LabelReaderTest, ABlankLabelReadsNothingWithNoConfidence) {

@@ -33,6 +33,11 @@ struct ReaderParameters {
   /// The label's own threshold is Otsu's times this: below 1 thins the strokes, which keeps
   /// the holes of small characters (0, 6, 8, 9) open.
   double threshold_factor = 0.85;
+  /// Thresholds (times Otsu's) tried, at each height, when no reading at `threshold_factor`
+  /// is sure (and, with a catalog, none matches an entry exactly): on low contrast or dark
+  /// paper one threshold breaks strokes or fills holes that another keeps. The reading
+  /// nearest to a catalog entry is kept, else the surest.
+  std::vector<double> retry_threshold_factors = {1.0, 0.7};
   /// White border, in pixels, around each line passed to the engine.
   int line_padding = 10;
 };
@@ -83,7 +88,8 @@ class LabelReader {
   void set_catalog(const lcc::CatalogIndex* catalog) { catalog_ = catalog; }
 
  private:
-  LabelReading read_at(const cv::Mat& grey, const LabelQuad& label, double height) const;
+  LabelReading read_at(const cv::Mat& grey, const LabelQuad& label, double height, double threshold_factor) const;
+  std::optional<lcc::CatalogMatch> match_catalog(const LabelReading& reading) const;
 
   OcrEngine& engine_;
   ReaderParameters parameters_;
