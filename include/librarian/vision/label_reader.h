@@ -23,7 +23,7 @@ struct ReaderParameters {
   /// The upright label is scaled to these heights in pixels before binarisation and OCR, so
   /// that text lines reach the size OCR engines are trained on. The next is tried while the
   /// reading stays below `accept_confidence` (engines are brittle to scale on small text).
-  std::vector<double> label_heights = {200.0, 260.0};
+  std::vector<double> label_heights = {200.0, 260.0, 320.0};
   double accept_confidence = 0.8;
   /// Share of the label's width and height cut off each side (the paper's edge and the
   /// segmentation's boundary pixels).
