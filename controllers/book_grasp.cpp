@@ -401,8 +401,8 @@ bool BookGrasp::wedge(const GraspInputs& in, double start, double entry_z, const
   const double force = std::min(p_.wedge_force, p_.approach.desired_force + p_.wedge_force_rate * (in.time - start));
   // parted, the nail goes on under the in-gap law's gain: under the approach's (2 mm/s per N)
   // the squeezed nail crept its last 17 mm at about 1 cm/s
-  const double in_gap = std::clamp(p_.gap_push_gain * (force - push(in)), 0.0, p_.insert_speed);
-  out.twist[axis::vz] = wedged_in_ ? limit_z_speed(in, in_gap, p_.forward_acceleration, false)
+  const double parted_speed = std::clamp(p_.gap_push_gain * (force - push(in)), 0.0, p_.insert_speed);
+  out.twist[axis::vz] = wedged_in_ ? limit_z_speed(in, parted_speed, p_.forward_acceleration, false)
                                    : press(in, force, p_.contact_zone_speed);
   if (!wedged_in_ && in.position.z() > entry_z + p_.wedge_depth) {
     wedged_in_ = true;
@@ -594,8 +594,8 @@ GraspOutput BookGrasp::move_to_depth(const GraspInputs& in, double target_z, dou
   phase_fresh_ = false;
   GraspOutput out;
   const double remaining = target_z - in.position.z();
-  // slow down over the last centimetre so the target is not overshot; start and stop at a
-  // bounded acceleration, or a held book's inertia slips it out of the grip
+  // start, and brake onto the target, at a bounded acceleration, or a held book's inertia
+  // slips it out of the grip
   out.twist[axis::vz] = limit_z_speed(in, braking_speed(remaining, speed, acceleration), acceleration, true);
   if (std::abs(remaining) < 0.0015) enter(next, in.time);
   return out;
