@@ -13,6 +13,8 @@
 #include "librarian/app/render_command.h"
 #include "librarian/app/vision_evaluation.h"
 #include "librarian/hal/calibration_io.h"
+#include "librarian/lcc/catalog_index.h"
+#include "librarian/scene/scene_description.h"
 #include "librarian/vision/label_reader.h"
 #include "librarian/vision/label_segmentation.h"
 #include "librarian/vision/label_tracker.h"
@@ -73,8 +75,23 @@ void BM_SegmentAndTrack(benchmark::State& state) {
 }
 BENCHMARK(BM_SegmentAndTrack)->Unit(benchmark::kMillisecond);
 
-// OCR of one label of the reading view (each iteration the next label)
-void read_labels(benchmark::State& state, const char* engine_name) {
+// the call numbers of the reading view's bookcase (the default scene, seed 1): the catalog
+// the robot reads against
+const lcc::CatalogIndex& reading_catalog() {
+  static const lcc::CatalogIndex catalog = [] {
+    const scene::SceneDescription scene = scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene");
+    std::vector<std::string> numbers;
+    for (const scene::GeneratedBook& book : scene::generate_books(*scene.library, scene.books, scene.labels, 1).books) {
+      numbers.push_back(book.call_number);
+    }
+    return lcc::CatalogIndex(std::move(numbers));
+  }();
+  return catalog;
+}
+
+// OCR of one label of the reading view (each iteration the next label); with the catalog, as
+// the robot reads, a reading that matches an entry exactly needs no retry
+void read_labels(benchmark::State& state, const char* engine_name, bool with_catalog = false) {
   cv::setNumThreads(1);
   const std::vector<vision::LabelQuad> labels = vision::segment_labels(reading_frame());
   if (labels.empty()) {
@@ -82,7 +99,8 @@ void read_labels(benchmark::State& state, const char* engine_name) {
     return;
   }
   const auto engine = vision::make_ocr_engine(engine_name);
-  const vision::LabelReader reader(*engine);
+  vision::LabelReader reader(*engine);
+  if (with_catalog) reader.set_catalog(&reading_catalog());
   std::size_t next = 0, parsed = 0, reads = 0;
   for (auto _ : state) {
     parsed += reader.read(reading_frame(), labels[next++ % labels.size()]).call_number ? 1 : 0;
@@ -92,8 +110,10 @@ void read_labels(benchmark::State& state, const char* engine_name) {
   state.counters["parsed"] = static_cast<double>(parsed) / static_cast<double>(reads);
 }
 void BM_ReadLabelTesseract(benchmark::State& state) { read_labels(state, "tesseract"); }
+void BM_ReadLabelTesseractWithCatalog(benchmark::State& state) { read_labels(state, "tesseract", true); }
 void BM_ReadLabelGocr(benchmark::State& state) { read_labels(state, "gocr"); }
 BENCHMARK(BM_ReadLabelTesseract)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadLabelTesseractWithCatalog)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadLabelGocr)->Unit(benchmark::kMillisecond)->Iterations(20);
 
 // the plane from the default render's stereo pair
