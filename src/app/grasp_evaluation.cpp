@@ -182,14 +182,12 @@ std::optional<std::size_t> identify(const std::vector<vision::LabelQuad>& labels
                                     const vision::LabelReader& reader, std::string& seen) {
   std::vector<std::optional<std::string>> read(labels.size());
   std::vector<std::string> as_read(labels.size());
-  std::vector<bool> other_book(labels.size(), false);
   for (std::size_t i = 0; i < labels.size(); ++i) {
     const vision::LabelReading reading = reader.read(image, labels[i]);
     seen += (seen.empty() ? "" : ", ") + std::string("'") + reading.text() + "'";
     if (reading.text() == canonical) return i;
     if (reading.catalog_entry) read[i] = *reading.catalog_entry;
     as_read[i] = reading.as_read();
-    other_book[i] = reading.catalog_entry.has_value();
   }
   const auto at = std::find(catalog_in_order.begin(), catalog_in_order.end(), canonical);
   if (at != catalog_in_order.end() && at != catalog_in_order.begin() && at + 1 != catalog_in_order.end()) {
@@ -199,6 +197,9 @@ std::optional<std::size_t> identify(const std::vector<vision::LabelQuad>& labels
       if (!read[i] && read[i - 1] == before && read[i + 1] == after) return i;
     }
   }
+  // a label that matched a catalog entry (not the target's) is another book's
+  std::vector<bool> other_book(labels.size());
+  std::transform(read.begin(), read.end(), other_book.begin(), [](const auto& entry) { return entry.has_value(); });
   return lcc::nearest_to_sought(as_read, other_book, canonical);
 }
 
