@@ -217,6 +217,9 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
   std::vector<std::string> catalog_numbers;
   for (const scene::GeneratedBook& book : truth.library.books) catalog_numbers.push_back(book.call_number);
   const lcc::CatalogIndex catalog(std::move(catalog_numbers));
+  // "as read" is the OCR alone, as a reader without the catalog has it; "with catalog" is
+  // how the robot reads (its retries stop once the catalog takes an entry clearly)
+  const vision::LabelReader plain_reader(engine);
   vision::LabelReader reader(engine);
   reader.set_catalog(&catalog);
   std::vector<bool> used(labels.size(), false);
@@ -234,10 +237,11 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
     const vision::LabelReading reading = reader.read(aligned.left, label);
     e.ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     const std::string& true_text = truth.library.books[labels[static_cast<std::size_t>(t)].book].call_number;
-    spdlog::debug("{}label at ({:.0f}, {:.0f}): true '{}', read '{}' (lines '{}'), catalog '{}', confidence {:.2f}", tag,
-                  label.corners[0].x, label.corners[0].y, true_text, reading.as_read(), fmt::join(reading.lines, "|"),
-                  reading.catalog_entry.value_or("-"), reading.confidence);
-    e.as_read.add(character_errors(reading.as_read(), true_text));
+    const vision::LabelReading plain = plain_reader.read(aligned.left, label);
+    spdlog::debug("{}label at ({:.0f}, {:.0f}): true '{}', read '{}' (lines '{}'), catalog '{}' (from '{}'), confidence {:.2f}", tag,
+                  label.corners[0].x, label.corners[0].y, true_text, plain.as_read(), fmt::join(plain.lines, "|"),
+                  reading.catalog_entry.value_or("-"), reading.as_read(), reading.confidence);
+    e.as_read.add(character_errors(plain.as_read(), true_text));
     e.with_catalog.add(character_errors(reading.text(), true_text));
   }
   for (std::size_t t = 0; t < labels.size(); ++t) {

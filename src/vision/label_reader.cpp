@@ -356,8 +356,11 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
         best = std::move(reading);
         match = std::move(reading_match);
       }
-      // sure, and (with a catalog) an entry read exactly: no other reading can do better
-      accepted = best.confidence >= parameters_.accept_confidence && (!catalog_ || (match && match->cost == 0.0));
+      // sure, and (with a catalog) an entry read exactly: no other reading can do better;
+      // or an entry the catalog takes with a clear lead over the next, which no retry has
+      // been seen to change
+      const bool sure = best.confidence >= parameters_.accept_confidence && (!catalog_ || (match && match->cost == 0.0));
+      accepted = sure || (match && match->runner_up_cost - match->cost >= parameters_.catalog_stop_lead);
       if (accepted) break;
     }
     if (accepted) break;

@@ -162,6 +162,7 @@ class AttemptEngine : public OcrEngine {
  public:
   explicit AttemptEngine(std::vector<std::vector<std::string>> attempts) : attempts_(std::move(attempts)) {}
   std::string name() const override { return "attempts"; }
+  std::size_t attempts_read() const { return attempt_; }
   LineReading read_line(const cv::Mat&, std::string_view) override {
     const std::vector<std::string>& lines = attempts_[std::min(attempt_, attempts_.size() - 1)];
     LineReading reading;
@@ -192,6 +193,38 @@ TEST(LabelReaderCatalogTest, AReadingNoEntryAcceptsIsTriedAgainWithAnotherThresh
   ASSERT_TRUE(reading.catalog_entry) << "read " << reading.as_read();
   EXPECT_EQ(*reading.catalog_entry, "QA791.84 .P641 X3 2013");
   EXPECT_EQ(reading.catalog_cost, 0.0);
+}
+
+TEST(LabelReaderCatalogTest, AnEntryTheCatalogTakesClearlyStopsTheRetries) {
+  // one character lost ("P64" for "P641"): the catalog's entry, far from any other
+  const std::vector<std::string> one_lost = {"QA", "791", ".84", ".P64", "X3", "2013"};
+  AttemptEngine engine({one_lost, {"QA", "791", ".84", ".P641", "X3", "2013"}});
+  LabelQuad quad;
+  const cv::Mat image = six_line_label(quad);
+  LabelReader reader(engine);
+  const lcc::CatalogIndex catalog({"QA791.84 .P641 X3 2013", "QA76.73 .C15 1995"});
+  reader.set_catalog(&catalog);
+  const LabelReading reading = reader.read(image, quad);
+  ASSERT_TRUE(reading.catalog_entry) << "read " << reading.as_read();
+  EXPECT_EQ(*reading.catalog_entry, "QA791.84 .P641 X3 2013");
+  EXPECT_EQ(engine.attempts_read(), 1u);
+}
+
+TEST(LabelReaderCatalogTest, AnEntryWithANearRivalIsTriedAgain) {
+  // the same reading, where the library also holds "QA791.84 .P6 X3 2012": the catalog
+  // takes the first, only one edit ahead, so the label is read again, and exactly
+  const std::vector<std::string> one_lost = {"QA", "791", ".84", ".P64", "X3", "2013"};
+  AttemptEngine engine({one_lost, {"QA", "791", ".84", ".P641", "X3", "2013"}});
+  LabelQuad quad;
+  const cv::Mat image = six_line_label(quad);
+  LabelReader reader(engine);
+  const lcc::CatalogIndex catalog({"QA791.84 .P641 X3 2013", "QA791.84 .P6 X3 2012"});
+  reader.set_catalog(&catalog);
+  const LabelReading reading = reader.read(image, quad);
+  ASSERT_TRUE(reading.catalog_entry) << "read " << reading.as_read();
+  EXPECT_EQ(*reading.catalog_entry, "QA791.84 .P641 X3 2013");
+  EXPECT_EQ(reading.catalog_cost, 0.0);
+  EXPECT_EQ(engine.attempts_read(), 2u);
 }
 
 TEST_F(LabelReaderTest, ABlankLabelReadsNothingWithNoConfidence) {

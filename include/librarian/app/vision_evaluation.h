@@ -49,10 +49,10 @@ struct VisionEvaluation {
   int segmented = 0;
   int matched = 0;
   // OCR of the labels segmented in the aligned views: as the engine and the LCC grammar
-  // read them, and matched against the library's catalog
+  // read them with no catalog, and as the robot reads them, against the library's catalog
   OcrScore as_read;
   OcrScore with_catalog;
-  double ocr_milliseconds = 0.0;  ///< in total
+  double ocr_milliseconds = 0.0;  ///< in total, reading against the catalog
   // plane estimate at arrival, and the camera's tilt after the alignment
   std::vector<double> plane_errors;    ///< degrees
   std::vector<double> aligned_tilts;   ///< degrees
