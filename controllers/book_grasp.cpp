@@ -53,8 +53,8 @@ BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_
     fast_slide_ = std::max(0.5 * (*recorded_width_ - *label_width) - p_.seam_zone, 0.0);
   }
   require(p_.width_tolerance > 0.0, "width_tolerance must be positive");
-  require(p_.right_seam_zone >= 0.0 && p_.pre_open_margin > p_.right_seam_zone,
-          "right_seam_zone must not be negative and pre_open_margin must exceed it");
+  require(p_.right_seam_zone >= 0.0 && p_.pre_open_margin >= p_.right_seam_zone,
+          "right_seam_zone must not be negative and pre_open_margin must be at least as large");
   require(p_.approach.desired_force > 0.0 && p_.approach.gain > 0.0 && p_.approach.max_speed > 0.0,
           "approach force, gain and speed must be positive");
   require(p_.free_force < p_.blocked_force, "free_force must be below blocked_force");
@@ -323,6 +323,7 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
   if (!in_gap && !left_drop_z_ && push(in) < p_.free_force) {
     left_drop_z_ = in.position.z();
     left_drop_x_ = in.position.x();
+    left_side_x_ = left_nail_x(in);
   } else if (!in_gap && left_drop_z_ && !left_returned_ && push(in) > p_.blocked_force) {
     if (in.position.z() > *left_drop_z_ + p_.recess_step) {
       left_returning_ = true;
@@ -352,6 +353,7 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
   if (in.force.x() > p_.seam_caught_force && slide_start_x_ - in.position.x() <= max_slide_) {
     wedge_start_ = in.time;
     wedge_z_ = in.position.z();
+    left_side_x_ = left_nail_x(in);
     events_.push_back({in.time, GraspPhase::left_nail,
                        "caught in a seam " + std::to_string((slide_start_x_ - in.position.x()) * 1000.0) +
                            " mm along the spine: wedging"});
@@ -381,6 +383,7 @@ GraspOutput BookGrasp::return_left_nail(const GraspInputs& in) {
     left_returning_ = false;
     wedge_start_ = in.time;
     wedge_z_ = in.position.z();
+    left_side_x_ = left_nail_x(in);
     events_.push_back({in.time, GraspPhase::left_nail,
                        "at the book's side, " + std::to_string((in.position.x() - left_drop_x_) * 1000.0) +
                            " mm right of the drop: wedging"});
@@ -452,6 +455,14 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
   // as for the left nail: past the spine by wedge_depth, the right nail is in its gap too
   const bool in_gap = !opening_ && in.position.z() > right_contact_z + p_.wedge_depth;
   out.twist[axis::vz] = in_gap ? press_in_gap(in) : toward_books(in, p_.insert_speed, right_contact_z);
+  // the right nail meets the spine only once the jaws have stopped pre-opening: met while
+  // they still open at open_speed, its knock on the spine and their sweep along it read as a
+  // seam's hold, and the wedge then pushes on the spine's face, which never parts
+  const bool jaws_sweeping = pre_opening_ && !opening_ && in.gripper_speed > p_.seam_slide_speed;
+  const double wait_z = right_contact_z - p_.contact_zone;
+  if (!in_gap && jaws_sweeping && !(push(in) > p_.blocked_force) && in.position.z() < wait_z + 1e-4) {
+    out.twist[axis::vz] = std::min(out.twist[axis::vz], braking_speed(wait_z - in.position.z(), p_.insert_speed, p_.move_acceleration));
+  }
   // the lateral force is minimised; while opening, the tool also follows half the opening
   // so that the inserted left nail stays where it is
   out.twist[axis::vx] = p_.lateral_force_gain * in.force.x();
@@ -464,6 +475,14 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
     start_right_wedge(in, "caught in a seam at " + std::to_string(in.gripper_width * 1000.0) + " mm: wedging");
     out.gripper = hal::GripperCommand{std::min(in.gripper_width + 0.002, p_.gripper.max_width), p_.seam_slide_speed,
                                       p_.wedge_grip_force};
+    return out;
+  }
+  if (opening_ && blocked && right_side_known() && in.gripper_width > right_side_width(in) + p_.past_side_margin) {
+    // past the book's side and still blocked: the nail presses a neighbour's side, which gives
+    // way (a neighbour standing proud of the book), and opening on would push it along
+    start_right_wedge(in, "blocked " + std::to_string((in.gripper_width - right_side_width(in)) * 1000.0) +
+                              " mm past the book's right side: wedging");
+    out.gripper = hal::GripperCommand{in.gripper_width, p_.seam_slide_speed, p_.wedge_grip_force};
     return out;
   }
   if (blocked && dropped_z_ && in.position.z() > *dropped_z_ + p_.recess_step) {
@@ -504,6 +523,15 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
     enter(GraspPhase::close, in.time, "both nails in");
   }
   return out;
+}
+
+double BookGrasp::left_nail_x(const GraspInputs& in) { return in.position.x() - 0.5 * in.gripper_width; }
+
+bool BookGrasp::right_side_known() const { return recorded_width_ && left_side_x_; }
+
+double BookGrasp::right_side_width(const GraspInputs& in) const {
+  // the left nail stands at the left side, or left of it by what it moved since it found it
+  return *recorded_width_ + std::max(0.0, *left_side_x_ - left_nail_x(in));
 }
 
 double BookGrasp::pre_open(const GraspInputs& in, GraspOutput& out) {

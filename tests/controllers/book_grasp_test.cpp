@@ -26,6 +26,9 @@ struct FakeShelf {
   // nail's thickness and a little more); 0: no such seam
   double part_force = 0.0;
   double left_drag = 0.0;  // N, the push a left nail wedged in its gap feels going on in
+  // a right gap narrower than the nail whose neighbour gives way sideways: pressed past the
+  // book's side by this push, it opens to let the nail in; 0: none
+  double right_part_force = 0.0;
   // m: the left neighbour's spine stands this far behind the book's (0: level); a nail wholly
   // past the seam rests on it, and one deeper than the book's front meets the book's side
   double left_recess = 0.0;
@@ -93,6 +96,10 @@ struct FakeShelf {
       gap = g.nail_thickness + 1e-4;
       tool.x() = std::min(tool.x(), left + 0.5 * width);
       part_force = 0.0;
+    }
+    if (right_part_force > 0.0 && -inputs(0.0).force.z() > right_part_force && right_nail_left() > right - 1e-4) {
+      right_gap = std::max(right_nail_left() - right, 0.0) + g.nail_thickness + 1e-4;
+      right_part_force = 0.0;
     }
     tool += out.twist.head<3>() * dt;
     if (out.gripper) {
@@ -429,6 +436,53 @@ TEST(BookGraspTest, TheJawsOpenTowardTheRecordedWidthBeforeTheRightNailTouches) 
   EXPECT_GT(width_at_spine, 0.025);
   EXPECT_LE(width_at_spine, 0.035 - p.pre_open_margin + 1e-6);
   EXPECT_TRUE(shelf.in_right_gap());
+}
+
+TEST(BookGraspTest, TheRightNailWaitsShortOfTheSpineWhileTheJawsStillOpenFast) {
+  // a 70 mm book: opening 60 mm at open_speed takes longer than the tool's 25 mm to the spine.
+  // The right nail must not meet the spine while the jaws still sweep (on a real spine the
+  // knock and the sweep read as a seam's hold)
+  FakeShelf shelf;
+  shelf.right = 0.070;
+  shelf.tool = {0.003 + 0.005 + 0.0015, 0.0, -0.05};
+  const GraspParameters p;
+  BookGrasp grasp(p, shelf.right - shelf.left);
+  std::optional<double> width_at_touch, rate_at_touch;
+  drive(grasp, shelf, [&](const Cycle& c) {
+    if (c.before == GraspPhase::right_nail && !width_at_touch && shelf.tool.z() > shelf.spine) {
+      width_at_touch = shelf.width;
+      rate_at_touch = shelf.width_rate;
+    }
+    return c.before != GraspPhase::close;
+  });
+  EXPECT_EQ(grasp.phase(), GraspPhase::close) << grasp.failure();
+  ASSERT_TRUE(width_at_touch.has_value());
+  EXPECT_GE(*width_at_touch, 0.070 - p.pre_open_margin - 0.0005);
+  EXPECT_LE(*rate_at_touch, p.seam_slide_speed + 1e-9);
+  EXPECT_TRUE(shelf.in_right_gap());
+}
+
+TEST(BookGraspTest, ARightNailBlockedPastTheBooksSideWedgesThere) {
+  // a 0.2 mm right gap whose neighbour gives way: past the book's recorded right side the
+  // nail is on the seam, not on the spine, and it wedges there instead of opening on to the
+  // width bound and pushing the neighbour along
+  FakeShelf shelf;
+  shelf.right = 0.035;
+  shelf.right_gap = 0.0002;
+  shelf.right_part_force = 3.0;
+  shelf.tool = {0.003 + 0.005 + 0.0015, 0.0, -0.05};
+  const GraspParameters p;
+  BookGrasp grasp(p, shelf.right - shelf.left);
+  double widest = 0.0;
+  drive(grasp, shelf, [&](const Cycle& c) {
+    widest = std::max(widest, shelf.width);
+    return c.before != GraspPhase::close;
+  });
+  EXPECT_EQ(grasp.phase(), GraspPhase::close) << grasp.failure();
+  EXPECT_LE(widest, 0.035 + p.past_side_margin + 0.0005);
+  EXPECT_TRUE(std::any_of(grasp.events().begin(), grasp.events().end(), [](const GraspEvent& e) {
+    return e.note.find("past the book's right side") != std::string::npos;
+  }));
 }
 
 TEST(BookGraspTest, WaitsForTheVisualServoBeforeInserting) {

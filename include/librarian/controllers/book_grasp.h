@@ -114,6 +114,11 @@ struct GraspParameters {
   /// N sideways that stops the slide at a seam: a neighbour's side or corner holds the nail
   /// (a pressed run's 0.2 mm gap, or a neighbour standing proud of the book)
   double seam_caught_force = 1.0;
+  /// m: a right nail still blocked with the jaws this far past the book's right side (its
+  /// recorded width, plus how far the left nail now stands left of where it found the left
+  /// side) is past the seam, pressing a neighbour that gives way sideways (one standing proud
+  /// of the book): it wedges there rather than open on
+  double past_side_margin = 0.001;
   /// The wedge: at a seam narrower than the nail, its wedge tip (two bevels, edge centred)
   /// parts the book from its neighbour. The push toward the books rises at wedge_force_rate
   /// up to wedge_force while the tool leans on the neighbour with wedge_lean_force; the nail
@@ -141,13 +146,15 @@ struct GraspParameters {
   /// of the recorded width; then at seam_slide_speed
   double open_speed = 0.04;
   /// m: while the right nail is still short of the spine the jaws open to the recorded width
-  /// less this (right_seam_zone and 1 mm short of its side), so that only the last millimetres are
-  /// opened against the spine; a 7 cm book's opening took 1 s at open_speed
+  /// less this (at least right_seam_zone, so that all the opening against the spine is slow);
+  /// a 7 cm book's opening took 1 s at open_speed. The right nail waits 3 mm short of the spine
+  /// while the jaws still open faster than seam_slide_speed
   double pre_open_margin = 0.002;
   /// m: the right nail's edge is near the book's right side once the jaws are this short of
   /// its recorded width (the width is recorded to 0.5 mm, and the left nail stands at or left
-  /// of the left side, never right of it)
-  double right_seam_zone = 0.001;
+  /// of the left side, never right of it); opened at open_speed there, the jaws' sweep along
+  /// the spine read as a seam's hold
+  double right_seam_zone = 0.002;
   /// m the jaws may open, or hold, beyond the book's recorded width: the left nail may stand
   /// off the book's side by up to its gap (5 mm at most), and the right nail must clear the spine
   double width_tolerance = 0.006;
@@ -293,6 +300,10 @@ class BookGrasp {
   // the jaws' opening toward the recorded width before the right nail touches; returns the
   // tool's sideways speed that keeps the left nail where it is
   double pre_open(const GraspInputs& in, GraspOutput& out);
+  static double left_nail_x(const GraspInputs& in);
+  bool right_side_known() const;
+  /// The jaws' opening that puts the right nail at the book's right side.
+  double right_side_width(const GraspInputs& in) const;
   void start_right_wedge(const GraspInputs& in, std::string note);
   GraspOutput wedge_right_nail(const GraspInputs& in, double right_contact_z);
   GraspOutput squeeze(const GraspInputs& in, GraspPhase next);
@@ -336,6 +347,9 @@ class BookGrasp {
   double push_offset_ = 0.0;
   std::optional<double> left_drop_z_;  // tcp z where the sliding left nail's push last fell
   double left_drop_x_ = 0.0;           // tcp x then
+  // the left nail's x (its inner face, as the jaws' opening puts it) where it found the book's
+  // left side: its drop off the spine's edge, or the seam it wedged in
+  std::optional<double> left_side_x_;
   bool left_returning_ = false;        // the left nail goes back from a neighbour to the book's side
   bool left_returned_ = false;         // it went back once and found no side there
   std::optional<double> dropped_z_;           // tcp z where the right nail last dropped off a spine
