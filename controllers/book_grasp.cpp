@@ -92,7 +92,8 @@ BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_
           "gap_push_force must lie between the blocked force and the wedge's, and its gain be positive");
   require(p_.wedge_force >= p_.approach.desired_force && p_.wedge_force < p_.force_limit && p_.wedge_force_rate > 0.0 &&
               p_.wedge_lean_force >= 0.0 && p_.wedge_lean_force < p_.seam_caught_force && p_.wedge_depth > 0.0 &&
-              p_.wedge_timeout > 0.0 && p_.wedge_side_force_limit > p_.seam_caught_force,
+              p_.wedge_timeout > 0.0 && p_.wedge_side_force_limit > p_.seam_caught_force &&
+              p_.wedge_parted_push > p_.blocked_force && p_.wedge_give_way > 0.0,
           "the wedge's force must lie between the approach's and the force limit, its lean below the seam's force");
   events_.push_back({0.0, GraspPhase::reach, "reach the book"});
 }
@@ -407,9 +408,16 @@ bool BookGrasp::wedge(const GraspInputs& in, double start, double entry_z, const
   const double parted_speed = std::clamp(p_.gap_push_gain * (force - push(in)), 0.0, p_.insert_speed);
   out.twist[axis::vz] = wedged_in_ ? limit_z_speed(in, parted_speed, p_.forward_acceleration, false)
                                    : press(in, force, p_.contact_zone_speed);
-  if (!wedged_in_ && in.position.z() > entry_z + p_.wedge_depth) {
+  if (!wedged_in_ && in.position.z() > entry_z + p_.wedge_depth && push(in) < p_.wedge_parted_push) {
     wedged_in_ = true;
     events_.push_back({in.time, phase_, "the wedge parted the books"});
+  }
+  if (!wedged_in_ && in.position.z() > entry_z + p_.wedge_depth + p_.wedge_give_way) {
+    fail("no gap at the " + side + " of the book: it slides back under the wedge (" +
+             std::to_string((in.position.z() - entry_z) * 1000.0) + " mm in, still pushing " + std::to_string(push(in)) +
+             " N)",
+         in.time);
+    return false;
   }
   if (std::abs(in.force.x()) > p_.wedge_side_force_limit) {
     fail("no gap at the " + side + " of the book: parting it moves the books aside (" + std::to_string(in.force.x()) +

@@ -185,6 +185,8 @@ std::optional<std::size_t> identify(const std::vector<vision::LabelQuad>& labels
   for (std::size_t i = 0; i < labels.size(); ++i) {
     const vision::LabelReading reading = reader.read(image, labels[i]);
     seen += (seen.empty() ? "" : ", ") + std::string("'") + reading.text() + "'";
+    spdlog::debug("label {} at x {:.0f}-{:.0f} px: '{}' (as read '{}'), confidence {:.2f}", i, labels[i].corners[0].x,
+                  labels[i].corners[1].x, reading.text(), reading.as_read(), reading.confidence);
     if (reading.text() == canonical) return i;
     if (reading.catalog_entry) read[i] = *reading.catalog_entry;
     as_read[i] = reading.as_read();

@@ -29,6 +29,10 @@ struct FakeShelf {
   // a right gap narrower than the nail whose neighbour gives way sideways: pressed past the
   // book's side by this push, it opens to let the nail in; 0: none
   double right_part_force = 0.0;
+  // N: a light book on a slippery board slides back under a nail that pushes its spine this
+  // hard (0: it stays); spine_moved is how far it went
+  double slide_back_force = 0.0;
+  double spine_moved = 0.0;
   // m: the left neighbour's spine stands this far behind the book's (0: level); a nail wholly
   // past the seam rests on it, and one deeper than the book's front meets the book's side
   double left_recess = 0.0;
@@ -102,6 +106,12 @@ struct FakeShelf {
       right_part_force = 0.0;
     }
     tool += out.twist.head<3>() * dt;
+    const double on_spine = tool.z() + g.left_nail_lead - spine;
+    if (slide_back_force > 0.0 && !in_left_gap() && stiffness * on_spine > slide_back_force) {
+      const double back = on_spine - slide_back_force / stiffness;
+      spine += back;
+      spine_moved += back;
+    }
     if (out.gripper) {
       width_target = out.gripper->width;
       width_speed = out.gripper->speed;
@@ -354,6 +364,23 @@ TEST(BookGraspTest, ANailHeldInASeamNarrowerThanItWedgesTheBooksApart) {
   EXPECT_NE(wedged, grasp.events().end());
   EXPECT_TRUE(shelf.in_left_gap());
   EXPECT_LT(hardest_push, 3.0 + 0.5);
+}
+
+TEST(BookGraspTest, ABookThatSlidesBackUnderTheWedgeStopsTheGraspSoon) {
+  // the seam never parts, and the book slides back at 2.4 N: the wedge goes in with its push
+  // still up, which is not the books parting
+  FakeShelf shelf = narrow_left_gap(0.0002);
+  shelf.part_force = 50.0;
+  shelf.slide_back_force = 2.4;
+  GraspParameters p;
+  p.pre_open_margin = 0.03;
+  BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
+  run(grasp, shelf);
+  EXPECT_EQ(grasp.phase(), GraspPhase::failed);
+  EXPECT_NE(grasp.failure().find("slides back under the wedge"), std::string::npos) << grasp.failure();
+  EXPECT_LT(shelf.spine_moved, p.wedge_depth + p.wedge_give_way + 0.001);
+  EXPECT_FALSE(std::any_of(grasp.events().begin(), grasp.events().end(),
+                           [](const GraspEvent& e) { return e.note == "the wedge parted the books"; }));
 }
 
 TEST(BookGraspTest, ALeftNailThatDropsOntoARecessedNeighbourGoesBackToTheSeamAndWedges) {

@@ -128,6 +128,13 @@ struct GraspParameters {
   double wedge_lean_force = 0.5;   ///< N sideways, toward the neighbour
   double wedge_depth = 0.003;      ///< m, past the 2 mm bevel
   double wedge_timeout = 3.0;      ///< s: the books do not part
+  /// N: the wedge has parted the books once it is wedge_depth in and its push has fallen below
+  /// this (between parted books the nail drags 0.1-0.7 N). A push that stays up while the nail
+  /// goes on in is the book itself sliding back under the wedge: a light book on a slippery
+  /// board went 40 mm into the shelf at 2.4 N, and the nails then closed on nothing
+  double wedge_parted_push = 1.5;
+  /// m past wedge_depth that a wedge may go in with its push still up before the grasp stops
+  double wedge_give_way = 0.002;
   /// Once a nail is in its gap (wedge_depth past the contact depth) its sides drag on the
   /// books: the force law there holds gap_push_force, with a gain that reaches insert_speed
   /// when nothing drags. Under the 0.8 N of the approach's law a 0.6 N drag left the nail
