@@ -120,6 +120,10 @@ std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& la
   return best;
 }
 
+bool wider_than_book(double width_px, double depth, double fx, double recorded_width, double margin) {
+  return width_px / fx * depth > recorded_width + margin;
+}
+
 GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, const GraspSetup& setup,
                             const GraspOptions& options, const GraspObserver& observer) {
   if (!setup.plane.valid) throw InputError("grasp setup: the books' plane is not known");
@@ -146,6 +150,14 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
   WrenchProcessor wrench(wrench_options);
   BookGrasp grasp(options.grasp, setup.recorded_width, setup.label_width);
   GraspOutcome outcome;
+  if (setup.recorded_width && setup.label_width && *setup.label_width > *setup.recorded_width + options.label_width_margin) {
+    // the servo would follow an edge that is not the book's: the nail lands beside it
+    outcome.reason = "the target's label is seen " + std::to_string(*setup.label_width * 1000.0) +
+                     " mm wide, wider than its book (" + std::to_string(*setup.recorded_width * 1000.0) +
+                     " mm): it takes in a neighbour's; not attempted";
+    outcome.events.push_back({0.0, GraspPhase::failed, outcome.reason});
+    return outcome;
+  }
 
   const hal::Duration period(options.control_period);
   const Eigen::Isometry3d task_T_base = setup.base_T_task.inverse();

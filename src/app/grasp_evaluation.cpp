@@ -41,6 +41,8 @@ constexpr double kReach = 0.72;  // m, arm mount to tcp, horizontally, at the ap
 // book then comes out to about 0.68 m, where a level tool still leaves E1 inside its 137 degrees
 constexpr double kMountForward = 0.12; // m, the arm's mount ahead of the base's centre
 constexpr double kCalibrationWidth = 0.01;
+// share of a catalog neighbour's characters its misread label may miss and still stand for it
+constexpr double kNearNeighbourShare = 0.4;
 constexpr double kMaxTurnInGrip = 30.0;  // degrees the held book may turn in the pads and still count as held
 
 Eigen::VectorXd kGraspPosture() {
@@ -197,6 +199,13 @@ std::optional<std::size_t> identify(const std::vector<vision::LabelQuad>& labels
     const std::string& after = *(at + 1);
     for (std::size_t i = 1; i + 1 < labels.size(); ++i) {
       if (!read[i] && read[i - 1] == before && read[i + 1] == after) return i;
+    }
+    // a neighbour the OCR misread too: read near its call number, and the other read exactly
+    const auto near = [&](std::size_t i, const std::string& entry) {
+      return read[i] == entry || (!read[i] && lcc::ocr_edit_cost(as_read[i], entry, 0.5) <= kNearNeighbourShare * entry.size());
+    };
+    for (std::size_t i = 1; i + 1 < labels.size(); ++i) {
+      if (!read[i] && ((read[i - 1] == before && near(i + 1, after)) || (near(i - 1, before) && read[i + 1] == after))) return i;
     }
   }
   // a label that matched a catalog entry (not the target's) is another book's

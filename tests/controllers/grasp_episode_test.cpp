@@ -34,6 +34,14 @@ TEST(GraspEpisodeTest, FollowsTheNearestLabelOfTheSameSize) {
   EXPECT_FALSE(follow_label({quad(120, 50, 20, 40)}, previous));
 }
 
+TEST(GraspEpisodeTest, ALabelWiderThanItsBookIsNotTheBooksAlone) {
+  // a 33.9 mm book seen at 0.377 m by fx 555: its 29.9 mm label is 44 px wide; the 54 px
+  // outline that took in part of a neighbour's is 36.7 mm
+  EXPECT_FALSE(wider_than_book(44.0, 0.377, 555.0, 0.0339, 0.0015));
+  EXPECT_FALSE(wider_than_book(51.0, 0.377, 555.0, 0.0339, 0.0015));  // the whole spine, and a pixel
+  EXPECT_TRUE(wider_than_book(54.0, 0.377, 555.0, 0.0339, 0.0015));
+}
+
 TEST(GraspEpisodeTest, APixelMeetsThePlaneAndThePlaneMovesWithTheCamera) {
   vision::PlaneEstimate plane;
   plane.valid = true;

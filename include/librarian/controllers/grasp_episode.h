@@ -54,6 +54,12 @@ struct GraspOptions {
   double converged_error = 0.001;  ///< m, lateral error under which the servo counts as converged
   int converged_frames = 3;        ///< for this many frames in a row
   int lost_frames = 6;             ///< frames without the target before the feature counts as lost
+  /// m the target's label may be seen wider than its book's recorded thickness at set-up (a
+  /// pixel of the view, and the record's 0.5 mm): a wider one takes in a neighbour's label or
+  /// spine, its left edge need not be the book's, and the grasp is not attempted. (Checked in
+  /// every servo frame as well, it lost narrow seed 4 `PQ585 .P83 2013 v.1`, whose merged
+  /// outline still had the label's left edge.)
+  double label_width_margin = 0.0015;
   double hold_gain = 4.0;          ///< 1/s, on the directions the task leaves alone
   double joint_limit_margin = 0.01;///< rad: closer to a limit aborts
   double tare_time = 0.1;          ///< s of samples averaged by the tare
@@ -139,6 +145,11 @@ Eigen::Isometry3d approach_pose(const Eigen::Matrix3d& frame_axes, const Eigen::
 /// `previous`'s, when it is within a quarter of the label's height (8 px at least) and about as
 /// tall. Exposed for tests.
 std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& labels, const vision::LabelQuad& previous);
+
+/// Whether a label seen `width_px` wide at `depth` (m) by a camera of focal length `fx` (px)
+/// is wider than its book's recorded thickness allows (`margin` m more): it then takes in a
+/// neighbour's label or spine. Exposed for tests.
+bool wider_than_book(double width_px, double depth, double fx, double recorded_width, double margin);
 
 /// Centre of the edge AD (eq. 14's E), pixels.
 cv::Point2d edge_centre(const vision::LabelQuad& label);
