@@ -141,6 +141,15 @@ FakeShelf narrow_left_gap(double gap) {
   return shelf;
 }
 
+// a book `width` wide with 3 mm gaps, the left nail 3 mm right of its left side and 5 cm
+// before the spines
+FakeShelf book_of_width(double width) {
+  FakeShelf shelf;
+  shelf.right = width;
+  shelf.tool = {0.003 + 0.005 + 0.0015, 0.0, -0.05};
+  return shelf;
+}
+
 constexpr double kCycle = 0.002;  // s, the controller's period
 
 // one control cycle as a test watches it: the phase before the step, what went in and out
@@ -213,9 +222,7 @@ TEST(BookGraspTest, TheLeftNailFollowsTheSpineIntoTheGap) {
 }
 
 TEST(BookGraspTest, TheRightNailOpensTheGripperUntilItFindsItsGap) {
-  FakeShelf shelf;
-  shelf.right = 0.035;  // a 3.5 cm book, the jaws at 1 cm
-  shelf.tool = {0.003 + 0.005 + 0.0015, 0.0, -0.05};
+  FakeShelf shelf = book_of_width(0.035);  // a 3.5 cm book, the jaws at 1 cm
   BookGrasp grasp;
   const double dt = 0.002;
   for (double t = 0.0; t < 30.0 && grasp.phase() != GraspPhase::close && !grasp.finished(); t += dt) {
@@ -423,10 +430,8 @@ TEST(BookGraspTest, BooksThatDoNotPartEndTheGraspBeforeTheWedgeForceIsExceeded) 
 TEST(BookGraspTest, TheLeftNailsDragIsNotTakenForTheRightNailsPush) {
   // squeezed in its gap, the left nail drags 0.6 N, above the blocked force: counted as the
   // right nail's push it opened the jaws before the right nail reached the spine, and on
-  FakeShelf shelf;
+  FakeShelf shelf = book_of_width(0.035);
   shelf.left_drag = 0.6;
-  shelf.right = 0.035;
-  shelf.tool = {0.003 + 0.005 + 0.0015, 0.0, -0.05};
   GraspParameters p;
   p.pre_open_margin = 0.03;  // no opening toward the recorded width: only the drag could open
   BookGrasp grasp(p, shelf.right - shelf.left);
@@ -443,9 +448,7 @@ TEST(BookGraspTest, TheLeftNailsDragIsNotTakenForTheRightNailsPush) {
 TEST(BookGraspTest, TheJawsOpenTowardTheRecordedWidthBeforeTheRightNailTouches) {
   // a 35 mm book: short of the spine the jaws open to 3 mm under its width, the tool following
   // half the opening, so the left nail stays in its gap and the right one lands by the side
-  FakeShelf shelf;
-  shelf.right = 0.035;
-  shelf.tool = {0.003 + 0.005 + 0.0015, 0.0, -0.05};
+  FakeShelf shelf = book_of_width(0.035);
   const GraspParameters p;
   BookGrasp grasp(p, shelf.right - shelf.left);
   double width_at_spine = 0.0;  // as the right nail comes within the contact zone of the spine
@@ -469,9 +472,7 @@ TEST(BookGraspTest, TheRightNailWaitsShortOfTheSpineWhileTheJawsStillOpenFast) {
   // a 70 mm book: opening 60 mm at open_speed takes longer than the tool's 25 mm to the spine.
   // The right nail must not meet the spine while the jaws still sweep (on a real spine the
   // knock and the sweep read as a seam's hold)
-  FakeShelf shelf;
-  shelf.right = 0.070;
-  shelf.tool = {0.003 + 0.005 + 0.0015, 0.0, -0.05};
+  FakeShelf shelf = book_of_width(0.070);
   const GraspParameters p;
   BookGrasp grasp(p, shelf.right - shelf.left);
   std::optional<double> width_at_touch, rate_at_touch;
@@ -493,11 +494,9 @@ TEST(BookGraspTest, ARightNailBlockedPastTheBooksSideWedgesThere) {
   // a 0.2 mm right gap whose neighbour gives way: past the book's recorded right side the
   // nail is on the seam, not on the spine, and it wedges there instead of opening on to the
   // width bound and pushing the neighbour along
-  FakeShelf shelf;
-  shelf.right = 0.035;
+  FakeShelf shelf = book_of_width(0.035);
   shelf.right_gap = 0.0002;
   shelf.right_part_force = 3.0;
-  shelf.tool = {0.003 + 0.005 + 0.0015, 0.0, -0.05};
   const GraspParameters p;
   BookGrasp grasp(p, shelf.right - shelf.left);
   double widest = 0.0;

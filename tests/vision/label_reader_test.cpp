@@ -195,36 +195,35 @@ TEST(LabelReaderCatalogTest, AReadingNoEntryAcceptsIsTriedAgainWithAnotherThresh
   EXPECT_EQ(reading.catalog_cost, 0.0);
 }
 
-TEST(LabelReaderCatalogTest, AnEntryTheCatalogTakesClearlyStopsTheRetries) {
-  // one character lost ("P64" for "P641"): the catalog's entry, far from any other
-  const std::vector<std::string> one_lost = {"QA", "791", ".84", ".P64", "X3", "2013"};
-  AttemptEngine engine({one_lost, {"QA", "791", ".84", ".P641", "X3", "2013"}});
+// the six-line label read against a catalog of `entries`: the first reading loses one
+// character ("P64" for "P641"), the next is exact. The reading, and how many it took
+std::pair<LabelReading, std::size_t> read_one_character_lost(std::vector<std::string> entries) {
+  AttemptEngine engine({{"QA", "791", ".84", ".P64", "X3", "2013"}, {"QA", "791", ".84", ".P641", "X3", "2013"}});
   LabelQuad quad;
   const cv::Mat image = six_line_label(quad);
   LabelReader reader(engine);
-  const lcc::CatalogIndex catalog({"QA791.84 .P641 X3 2013", "QA76.73 .C15 1995"});
+  const lcc::CatalogIndex catalog(std::move(entries));
   reader.set_catalog(&catalog);
-  const LabelReading reading = reader.read(image, quad);
+  LabelReading reading = reader.read(image, quad);
+  return {std::move(reading), engine.attempts_read()};
+}
+
+TEST(LabelReaderCatalogTest, AnEntryTheCatalogTakesClearlyStopsTheRetries) {
+  // the entry is far from any other: the first reading stands
+  const auto [reading, attempts] = read_one_character_lost({"QA791.84 .P641 X3 2013", "QA76.73 .C15 1995"});
   ASSERT_TRUE(reading.catalog_entry) << "read " << reading.as_read();
   EXPECT_EQ(*reading.catalog_entry, "QA791.84 .P641 X3 2013");
-  EXPECT_EQ(engine.attempts_read(), 1u);
+  EXPECT_EQ(attempts, 1u);
 }
 
 TEST(LabelReaderCatalogTest, AnEntryWithANearRivalIsTriedAgain) {
-  // the same reading, where the library also holds "QA791.84 .P6 X3 2012": the catalog
-  // takes the first, only one edit ahead, so the label is read again, and exactly
-  const std::vector<std::string> one_lost = {"QA", "791", ".84", ".P64", "X3", "2013"};
-  AttemptEngine engine({one_lost, {"QA", "791", ".84", ".P641", "X3", "2013"}});
-  LabelQuad quad;
-  const cv::Mat image = six_line_label(quad);
-  LabelReader reader(engine);
-  const lcc::CatalogIndex catalog({"QA791.84 .P641 X3 2013", "QA791.84 .P6 X3 2012"});
-  reader.set_catalog(&catalog);
-  const LabelReading reading = reader.read(image, quad);
+  // the library also holds "QA791.84 .P6 X3 2012": the catalog takes the first, only one
+  // edit ahead, so the label is read again, and exactly
+  const auto [reading, attempts] = read_one_character_lost({"QA791.84 .P641 X3 2013", "QA791.84 .P6 X3 2012"});
   ASSERT_TRUE(reading.catalog_entry) << "read " << reading.as_read();
   EXPECT_EQ(*reading.catalog_entry, "QA791.84 .P641 X3 2013");
   EXPECT_EQ(reading.catalog_cost, 0.0);
-  EXPECT_EQ(engine.attempts_read(), 2u);
+  EXPECT_EQ(attempts, 2u);
 }
 
 TEST_F(LabelReaderTest, ABlankLabelReadsNothingWithNoConfidence) {
