@@ -144,9 +144,11 @@ struct GraspParameters {
   double wedge_side_force_limit = 8.0;  ///< N sideways: the wedge moves more than two books
   /// N, the jaws' force while the right nail wedges: it leans the nail on the seam
   double wedge_grip_force = 1.0;
-  /// m: a right nail blocked this much deeper than where it dropped off the spine's edge is on
-  /// a neighbour standing back from the book, past the seam
-  double recess_step = 0.0005;
+  /// m: a nail blocked this much deeper than where it dropped off the spine's edge is on a
+  /// neighbour standing back from the book, past the seam. At 0.5 mm a neighbour 0.79 mm back
+  /// was missed: the nail's bevel caught its corner 0.4 mm deeper, the slide went on along it
+  /// and found no gap (narrow seed 3 `NA506.6 .Q9 1998`)
+  double recess_step = 0.0003;
   double left_nail_depth = 0.02; ///< m past first contact: the left nail is in
   double both_nails_depth = 0.04;///< m past first contact: both nails are in
   /// m/s, opening while the right nail is blocked, until the jaws are right_seam_zone short
