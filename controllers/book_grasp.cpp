@@ -468,7 +468,7 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
   // seam's hold, and the wedge then pushes on the spine's face, which never parts
   const bool jaws_sweeping = pre_opening_ && !opening_ && in.gripper_speed > p_.seam_slide_speed;
   const double wait_z = right_contact_z - p_.contact_zone;
-  if (!in_gap && jaws_sweeping && !(push(in) > p_.blocked_force) && in.position.z() < wait_z + 1e-4) {
+  if (!in_gap && jaws_sweeping && push(in) <= p_.blocked_force && in.position.z() < wait_z + 1e-4) {
     out.twist[axis::vz] = std::min(out.twist[axis::vz], braking_speed(wait_z - in.position.z(), p_.insert_speed, p_.move_acceleration));
   }
   // the lateral force is minimised; while opening, the tool also follows half the opening
@@ -485,11 +485,11 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
                                       p_.wedge_grip_force};
     return out;
   }
-  if (opening_ && blocked && right_side_known() && in.gripper_width > right_side_width(in) + p_.past_side_margin) {
+  const double past_side = right_side_known() ? in.gripper_width - right_side_width(in) : 0.0;
+  if (opening_ && blocked && past_side > p_.past_side_margin) {
     // past the book's side and still blocked: the nail presses a neighbour's side, which gives
     // way (a neighbour standing proud of the book), and opening on would push it along
-    start_right_wedge(in, "blocked " + std::to_string((in.gripper_width - right_side_width(in)) * 1000.0) +
-                              " mm past the book's right side: wedging");
+    start_right_wedge(in, "blocked " + std::to_string(past_side * 1000.0) + " mm past the book's right side: wedging");
     out.gripper = hal::GripperCommand{in.gripper_width, p_.seam_slide_speed, p_.wedge_grip_force};
     return out;
   }

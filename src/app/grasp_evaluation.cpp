@@ -579,14 +579,15 @@ GraspReport run_grasp(const GraspRunOptions& options) {
     }
     if (spdlog::should_log(spdlog::level::debug) && (s.phase != last_phase || cycle % 25 == 0)) {
       // where the nails really are against the book's sides and spine
-      const Eigen::Vector3d centre = world.body_pose(target_body).translation();
+      const Eigen::Isometry3d book_pose = world.body_pose(target_body);
+      const Eigen::Vector3d centre = book_pose.translation();
       const Eigen::Vector3d left_face = true_left_nail_face(world);
       const int right_geom = world.model().id(mjOBJ_GEOM, "nail_right");
       const mjData* d = world.data().get();
       const Eigen::Vector3d right_centre(d->geom_xpos[3 * right_geom], d->geom_xpos[3 * right_geom + 1], d->geom_xpos[3 * right_geom + 2]);
       // the sides in the book's own frame: a book turned by a degree has its spine's corners
       // millimetres off where its centre and width put them
-      const Eigen::Isometry3d book_pose_inverse = world.body_pose(target_body).inverse();
+      const Eigen::Isometry3d book_pose_inverse = book_pose.inverse();
       const double left_of_side = (book_pose_inverse * left_face).x() + 0.5 * book.size[0];
       const double right_of_side = (book_pose_inverse * right_centre).x() - 0.5 * book.size[0];
       const double spine = (centre - e.frame.edge).dot(e.frame.z) - 0.5 * book.size[1];
@@ -594,8 +595,7 @@ GraspReport run_grasp(const GraspRunOptions& options) {
                     "side; tcp {:+.1f} mm past the spine (spine moved {:+.1f} mm, turned {:+.2f} deg); push {:.2f} N lateral {:.2f} N down {:.2f} N width {:.1f} mm; task x {:.1f} mm scale {:.2f}",
                     s.time, controllers::to_string(s.phase), left_of_side * 1000.0, right_of_side * 1000.0,
                     ((world.site_pose(tcp_site).translation() - e.frame.edge).dot(e.frame.z) - spine) * 1000.0, spine * 1000.0,
-                    std::atan2(world.body_pose(target_body).linear().col(0).dot(e.frame.z),
-                               world.body_pose(target_body).linear().col(0).dot(e.frame.x)) * 180.0 / M_PI,
+                    std::atan2(book_pose.linear().col(0).dot(e.frame.z), book_pose.linear().col(0).dot(e.frame.x)) * 180.0 / M_PI,
                     -s.force.z(), s.force.x(), s.force.y(), s.gripper_width * 1000.0, s.position.x() * 1000.0, s.velocity_scale);
       if (spdlog::should_log(spdlog::level::trace)) {
         // what the gripper's geoms touch
