@@ -175,43 +175,21 @@ Eigen::Vector3d true_left_nail_face(const sim::RobotWorld& world) {
   return centre - world.model().get()->geom_size[3 * geom] * x_axis;
 }
 
-// the target among the labels seen, left to right: the one that reads as its call number;
-// else, as the search reasons, the one unread label standing between the target's two
-// neighbours in the catalog's shelf order, both read; else the nearest reading (a misplaced
-// book whose label the OCR missed by a few characters)
+// reads the labels left to right until one reads as the target's call number; else the
+// reasoning of identify_target over all of them
 std::optional<std::size_t> identify(const std::vector<vision::LabelQuad>& labels, const cv::Mat& image,
                                     const std::string& canonical, const std::vector<std::string>& catalog_in_order,
                                     const vision::LabelReader& reader, std::string& seen) {
-  std::vector<std::optional<std::string>> read(labels.size());
-  std::vector<std::string> as_read(labels.size());
+  std::vector<SeenLabel> readings;
   for (std::size_t i = 0; i < labels.size(); ++i) {
     const vision::LabelReading reading = reader.read(image, labels[i]);
     seen += (seen.empty() ? "" : ", ") + std::string("'") + reading.text() + "'";
     spdlog::debug("label {} at x {:.0f}-{:.0f} px: '{}' (as read '{}'), confidence {:.2f}", i, labels[i].corners[0].x,
                   labels[i].corners[1].x, reading.text(), reading.as_read(), reading.confidence);
     if (reading.text() == canonical) return i;
-    if (reading.catalog_entry) read[i] = *reading.catalog_entry;
-    as_read[i] = reading.as_read();
+    readings.push_back({reading.catalog_entry, reading.as_read()});
   }
-  const auto at = std::find(catalog_in_order.begin(), catalog_in_order.end(), canonical);
-  if (at != catalog_in_order.end() && at != catalog_in_order.begin() && at + 1 != catalog_in_order.end()) {
-    const std::string& before = *(at - 1);
-    const std::string& after = *(at + 1);
-    for (std::size_t i = 1; i + 1 < labels.size(); ++i) {
-      if (!read[i] && read[i - 1] == before && read[i + 1] == after) return i;
-    }
-    // a neighbour the OCR misread too: read near its call number, and the other read exactly
-    const auto near = [&](std::size_t i, const std::string& entry) {
-      return read[i] == entry || (!read[i] && lcc::ocr_edit_cost(as_read[i], entry, 0.5) <= kNearNeighbourShare * entry.size());
-    };
-    for (std::size_t i = 1; i + 1 < labels.size(); ++i) {
-      if (!read[i] && ((read[i - 1] == before && near(i + 1, after)) || (near(i - 1, before) && read[i + 1] == after))) return i;
-    }
-  }
-  // a label that matched a catalog entry (not the target's) is another book's
-  std::vector<bool> other_book(labels.size());
-  std::transform(read.begin(), read.end(), other_book.begin(), [](const auto& entry) { return entry.has_value(); });
-  return lcc::nearest_to_sought(as_read, other_book, canonical);
+  return identify_target(readings, canonical, catalog_in_order);
 }
 
 // the band of the image the labels occupy, a little wider
@@ -303,6 +281,39 @@ FeatureCalibration parse_calibration(const nlohmann::json& j, const std::string&
 }
 
 }  // namespace
+
+std::optional<std::size_t> identify_target(const std::vector<SeenLabel>& labels, const std::string& canonical,
+                                           const std::vector<std::string>& catalog_in_order) {
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    if (labels[i].entry == canonical) return i;
+  }
+  const auto at = std::find(catalog_in_order.begin(), catalog_in_order.end(), canonical);
+  if (at != catalog_in_order.end() && at != catalog_in_order.begin() && at + 1 != catalog_in_order.end()) {
+    const std::string& before = *(at - 1);
+    const std::string& after = *(at + 1);
+    for (std::size_t i = 1; i + 1 < labels.size(); ++i) {
+      if (!labels[i].entry && labels[i - 1].entry == before && labels[i + 1].entry == after) return i;
+    }
+    // a neighbour the OCR misread too: read near its call number, and the other read exactly
+    const auto near = [&](std::size_t i, const std::string& entry) {
+      return labels[i].entry == entry ||
+             (!labels[i].entry && lcc::ocr_edit_cost(labels[i].as_read, entry, 0.5) <= kNearNeighbourShare * entry.size());
+    };
+    for (std::size_t i = 1; i + 1 < labels.size(); ++i) {
+      if (!labels[i].entry && ((labels[i - 1].entry == before && near(i + 1, after)) || (near(i - 1, before) && labels[i + 1].entry == after))) {
+        return i;
+      }
+    }
+  }
+  // a label that matched a catalog entry (not the target's) is another book's
+  std::vector<bool> other_book(labels.size());
+  std::vector<std::string> as_read(labels.size());
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    other_book[i] = labels[i].entry.has_value();
+    as_read[i] = labels[i].as_read;
+  }
+  return lcc::nearest_to_sought(as_read, other_book, canonical);
+}
 
 FeatureCalibration default_feature_calibration() {
   // `librarian calibrate-grasp` on the built-in default scene, seed 1

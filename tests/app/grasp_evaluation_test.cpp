@@ -22,6 +22,29 @@ using testing::TempDir;
 // a 1.8 cm book of the default scene, seed 1, in front of the robot's view
 constexpr const char* kBook = "QA791.84 .P641 X3 2013";
 
+// the shelf order around narrow seed 4's PQ585 .P83 2013 v.1, as the catalog sorts it
+const std::vector<std::string> kShelfOrder = {"PQ585 .H568 2021", "PQ585 .H971 1954", "PQ585 .P83 2013 v.1",
+                                              "PQ585 .P83 2013 v.2", "PQ585 .P83 2013 v.3"};
+
+TEST(IdentifyTargetTest, AnUnreadLabelBetweenTheTargetsNeighboursIsTheTarget) {
+  const std::vector<SeenLabel> seen = {
+      {"PQ585 .H568 2021", "PQ585 .H568 2021"}, {"PQ585 .H971 1954", "PQ585 .H971 1954"}, {std::nullopt, "PQ .L 3 w1"},
+      {"PQ585 .P83 2013 v.2", "PQ585 .P83 2013 v.2"}};
+  EXPECT_EQ(identify_target(seen, "PQ585 .P83 2013 v.1", kShelfOrder), 2u);
+}
+
+TEST(IdentifyTargetTest, ANeighbourMisreadTooStillPlacesTheTarget) {
+  // the left neighbour read "PQ5 .M971 1934" (4 edits from PQ585 .H971 1954), the right exactly
+  const std::vector<SeenLabel> seen = {
+      {"PQ585 .H568 2021", "PQ585 .H568 2021"}, {std::nullopt, "PQ5 .M971 1934"}, {std::nullopt, "PQ .L 3 w1"},
+      {"PQ585 .P83 2013 v.2", "PQ585 .P83 2013 v.2"}};
+  EXPECT_EQ(identify_target(seen, "PQ585 .P83 2013 v.1", kShelfOrder), 2u);
+  // with neither neighbour read exactly, nothing says which unread label it is
+  std::vector<SeenLabel> both_misread = seen;
+  both_misread[3] = {std::nullopt, "Q5 .R 2 v"};
+  EXPECT_FALSE(identify_target(both_misread, "PQ585 .P83 2013 v.1", kShelfOrder).has_value());
+}
+
 // the whole grasp as a user runs it: reach, nails, regrasp, extraction, in simulation
 TEST(GraspCommandTest, GraspsAndExtractsABookOfTheDefaultScene) {
   TempDir dir("grasp_default");

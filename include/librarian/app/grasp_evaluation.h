@@ -72,6 +72,21 @@ struct GraspReport {
 
 /// One grasp episode. @throws InputError for a bad scene, an unknown or unreachable book.
 GraspReport run_grasp(const GraspRunOptions& options);
+
+/// What the set-up read on one label: the catalog entry it matched, if any, and the text as
+/// read.
+struct SeenLabel {
+  std::optional<std::string> entry;
+  std::string as_read;
+};
+
+/// The target (call number `canonical`) among labels seen left to right: the one whose entry
+/// it is; else, as the search reasons, the unread label whose neighbours read as the target's
+/// neighbours in the catalog's shelf order (`catalog_in_order`), both exactly, or one exactly
+/// and the other within 40% of its characters; else the reading nearest the call number
+/// (lcc::nearest_to_sought). Exposed for tests.
+std::optional<std::size_t> identify_target(const std::vector<SeenLabel>& labels, const std::string& canonical,
+                                           const std::vector<std::string>& catalog_in_order);
 nlohmann::json to_json(const GraspReport& report);
 
 /// The calibration routine: the gripper placed where it should be in front of a book of the
