@@ -352,12 +352,8 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
   // held sideways by a neighbour's side, or by its corner with the wedge's edge sunk into the
   // seam: a gap narrower than the nail, to be parted
   if (in.force.x() > p_.seam_caught_force && slide_start_x_ - in.position.x() <= max_slide_) {
-    wedge_start_ = in.time;
-    wedge_z_ = in.position.z();
-    left_side_x_ = left_nail_x(in);
-    events_.push_back({in.time, GraspPhase::left_nail,
-                       "caught in a seam " + std::to_string((slide_start_x_ - in.position.x()) * 1000.0) +
-                           " mm along the spine: wedging"});
+    start_left_wedge(in, "caught in a seam " + std::to_string((slide_start_x_ - in.position.x()) * 1000.0) +
+                             " mm along the spine: wedging");
     return out;
   }
   if (std::abs(in.force.x()) > p_.slide_force_limit) {
@@ -382,12 +378,8 @@ GraspOutput BookGrasp::return_left_nail(const GraspInputs& in) {
   out.compliant = compliant({axis::vx, axis::vz});
   if (in.force.x() < -p_.seam_caught_force) {
     left_returning_ = false;
-    wedge_start_ = in.time;
-    wedge_z_ = in.position.z();
-    left_side_x_ = left_nail_x(in);
-    events_.push_back({in.time, GraspPhase::left_nail,
-                       "at the book's side, " + std::to_string((in.position.x() - left_drop_x_) * 1000.0) +
-                           " mm right of the drop: wedging"});
+    start_left_wedge(in, "at the book's side, " + std::to_string((in.position.x() - left_drop_x_) * 1000.0) +
+                             " mm right of the drop: wedging");
   } else if (in.position.x() > left_drop_x_ + p_.seam_zone) {
     // no side: the drop was the book itself turning or giving way (a light narrow book does),
     // not a neighbour standing back; the slide goes on to the left, and does not come back again
@@ -553,6 +545,14 @@ double BookGrasp::pre_open(const GraspInputs& in, GraspOutput& out) {
     out.gripper = hal::GripperCommand{*recorded_width_ - p_.pre_open_margin, p_.open_speed, 20.0};
   }
   return pre_opening_ && !opening_ ? 0.5 * std::max(in.gripper_speed, 0.0) : 0.0;
+}
+
+void BookGrasp::start_left_wedge(const GraspInputs& in, std::string note) {
+  // the nail's edge is over the seam: the book's left side is there
+  wedge_start_ = in.time;
+  wedge_z_ = in.position.z();
+  left_side_x_ = left_nail_x(in);
+  events_.push_back({in.time, GraspPhase::left_nail, std::move(note)});
 }
 
 void BookGrasp::start_right_wedge(const GraspInputs& in, std::string note) {

@@ -120,9 +120,7 @@ std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& la
   return best;
 }
 
-bool wider_than_book(double width_px, double depth, double fx, double recorded_width, double margin) {
-  return width_px / fx * depth > recorded_width + margin;
-}
+bool wider_than_book(double label_width, double recorded_width, double margin) { return label_width > recorded_width + margin; }
 
 GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, const GraspSetup& setup,
                             const GraspOptions& options, const GraspObserver& observer) {
@@ -150,7 +148,8 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
   WrenchProcessor wrench(wrench_options);
   BookGrasp grasp(options.grasp, setup.recorded_width, setup.label_width);
   GraspOutcome outcome;
-  if (setup.recorded_width && setup.label_width && *setup.label_width > *setup.recorded_width + options.label_width_margin) {
+  if (setup.recorded_width && setup.label_width &&
+      wider_than_book(*setup.label_width, *setup.recorded_width, options.label_width_margin)) {
     // the servo would follow an edge that is not the book's: the nail lands beside it
     outcome.reason = "the target's label is seen " + std::to_string(*setup.label_width * 1000.0) +
                      " mm wide, wider than its book (" + std::to_string(*setup.recorded_width * 1000.0) +

@@ -37,9 +37,10 @@ TEST(GraspEpisodeTest, FollowsTheNearestLabelOfTheSameSize) {
 TEST(GraspEpisodeTest, ALabelWiderThanItsBookIsNotTheBooksAlone) {
   // a 33.9 mm book seen at 0.377 m by fx 555: its 29.9 mm label is 44 px wide; the 54 px
   // outline that took in part of a neighbour's is 36.7 mm
-  EXPECT_FALSE(wider_than_book(44.0, 0.377, 555.0, 0.0339, 0.0015));
-  EXPECT_FALSE(wider_than_book(51.0, 0.377, 555.0, 0.0339, 0.0015));  // the whole spine, and a pixel
-  EXPECT_TRUE(wider_than_book(54.0, 0.377, 555.0, 0.0339, 0.0015));
+  const auto seen = [](double pixels) { return pixels / 555.0 * 0.377; };
+  EXPECT_FALSE(wider_than_book(seen(44.0), 0.0339, 0.0015));
+  EXPECT_FALSE(wider_than_book(seen(51.0), 0.0339, 0.0015));  // the whole spine, and a pixel
+  EXPECT_TRUE(wider_than_book(seen(54.0), 0.0339, 0.0015));
 }
 
 TEST(GraspEpisodeTest, APixelMeetsThePlaneAndThePlaneMovesWithTheCamera) {

@@ -313,6 +313,7 @@ class BookGrasp {
   bool right_side_known() const;
   /// The jaws' opening that puts the right nail at the book's right side.
   double right_side_width(const GraspInputs& in) const;
+  void start_left_wedge(const GraspInputs& in, std::string note);
   void start_right_wedge(const GraspInputs& in, std::string note);
   GraspOutput wedge_right_nail(const GraspInputs& in, double right_contact_z);
   GraspOutput squeeze(const GraspInputs& in, GraspPhase next);

@@ -146,10 +146,10 @@ Eigen::Isometry3d approach_pose(const Eigen::Matrix3d& frame_axes, const Eigen::
 /// tall. Exposed for tests.
 std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& labels, const vision::LabelQuad& previous);
 
-/// Whether a label seen `width_px` wide at `depth` (m) by a camera of focal length `fx` (px)
-/// is wider than its book's recorded thickness allows (`margin` m more): it then takes in a
-/// neighbour's label or spine. Exposed for tests.
-bool wider_than_book(double width_px, double depth, double fx, double recorded_width, double margin);
+/// Whether a label seen `label_width` wide (m, on the books' plane) is wider than its book's
+/// recorded thickness allows (`margin` m more): it then takes in a neighbour's label or
+/// spine. Exposed for tests.
+bool wider_than_book(double label_width, double recorded_width, double margin);
 
 /// Centre of the edge AD (eq. 14's E), pixels.
 cv::Point2d edge_centre(const vision::LabelQuad& label);
