@@ -103,6 +103,7 @@ set_tests_properties(models.generated_scene_testxml PROPERTIES FIXTURES_REQUIRED
 librarian_add_test(vision label_segmentation LIBS librarian_vision opencv_imgproc)
 librarian_add_test(lcc catalog_index LIBS librarian_lcc)
 librarian_add_test(vision label_tracker LIBS librarian_vision opencv_imgproc)
+librarian_add_test(vision glyph_shape LIBS librarian_vision opencv_imgproc)
 librarian_add_test(vision label_reader LIBS librarian_vision librarian_scene opencv_imgproc)
 librarian_add_test(vision ocr_engine LIBS librarian_vision librarian_scene opencv_imgproc)
 librarian_add_test(vision plane_estimation LIBS librarian_vision librarian_hal opencv_imgproc)

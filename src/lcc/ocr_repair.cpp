@@ -125,6 +125,7 @@ std::vector<RepairCandidate> repair_ocr(std::string_view read, const std::vector
     ++expansions;
     const std::size_t i = partial.text.size();
     for (const Option& option : per_position[i]) {
+      if (partial.cost + option.cost > options.max_cost) continue;
       frontier.push({partial.cost + option.cost, partial.text + option.character,
                      partial.changes + (option.character != read[i] ? 1 : 0)});
     }

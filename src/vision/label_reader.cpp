@@ -8,6 +8,7 @@
 #include "librarian/common/error.h"
 #include "librarian/lcc/call_number.h"
 #include "librarian/lcc/ocr_repair.h"
+#include "librarian/vision/glyph_shape.h"
 
 namespace librarian::vision {
 namespace {
@@ -401,7 +402,7 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
   for (int i = 0; i < count; ++i) {
     const cv::Mat line = line_image(binary, bands[i], parameters_.line_padding);
     const LineReading read = line.empty() ? LineReading{} : engine_.read_line(line, allowed_characters(i, count));
-    reading.lines.push_back(read.text);
+    reading.lines.push_back(line.empty() ? read.text : undo_zero_misreads(line, read.text, i));
     worst = std::min(worst, read.text.empty() ? 0.0 : read.confidence);
   }
   if (maybe_stacked_decimal(reading.lines)) {
@@ -426,7 +427,11 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
     reading.confidence = worst;
     return reading;
   }
-  const std::vector<lcc::RepairCandidate> candidates = lcc::repair_ocr(reading.raw);
+  // the best repair, and the next to tell a tie
+  lcc::RepairOptions repair;
+  repair.max_candidates = 2;
+  repair.max_cost = parameters_.repair_max_cost;
+  const std::vector<lcc::RepairCandidate> candidates = lcc::repair_ocr(reading.raw, {}, repair);
   if (candidates.empty()) {
     reading.confidence = 0.0;
     return reading;

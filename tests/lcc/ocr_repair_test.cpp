@@ -63,6 +63,17 @@ TEST(OcrRepairTest, EveryFigure13MisreadHasTheTrueCallNumberAmongItsRepairs) {
   }
 }
 
+TEST(OcrRepairTest, RepairsDearerThanTheBoundAreNotSearched) {
+  // every repair must fill the unreadable digit, at 2.5
+  RepairOptions options;
+  options.max_cost = 2.5;
+  const auto within = repair_ocr("QL 669.2 .I58 _987", {}, options);
+  ASSERT_FALSE(within.empty());
+  EXPECT_EQ(within[0].number.canonical(), "QL669.2 .I58 1987");
+  options.max_cost = 2.4;
+  EXPECT_TRUE(repair_ocr("QL 669.2 .I58 _987", {}, options).empty());
+}
+
 TEST(OcrRepairTest, NothingValidNearbyGivesNoCandidates) {
   EXPECT_TRUE(repair_ocr("#### %%%").empty());
   EXPECT_TRUE(repair_ocr("").empty());

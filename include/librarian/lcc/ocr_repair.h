@@ -4,6 +4,7 @@
 /// per-character alternatives, the valid call numbers the label could carry, ranked.
 
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -31,6 +32,9 @@ struct RepairOptions {
   /// Search budget: partial readings expanded before giving up (bounds time and memory on
   /// badly damaged readings, which then return what was found so far).
   std::size_t max_expansions = 50000;
+  /// Readings dearer than this (before the plausibility costs) are not searched. A reading
+  /// that parses nowhere near the text otherwise spends the whole budget (50 ms) proving it.
+  double max_cost = std::numeric_limits<double>::infinity();
   /// Cost of replacing a character by one it is often confused with (5/S, 8/B, 2/Z, ...);
   /// the commonest pairs, 1/I and 0/O, cost half of it.
   double confusion_cost = 2.0;

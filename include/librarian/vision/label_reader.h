@@ -43,6 +43,11 @@ struct ReaderParameters {
   /// default and variation scenes no retry after such a reading took another entry, and the
   /// retries took 2.1-3.4 attempts a label where this takes 1.1-1.6.
   double catalog_stop_lead = 2.0;
+  /// A reading that does not parse is repaired (lcc::repair_ocr) only up to this cost. Each
+  /// unit halves the confidence, so a dearer repair could not be believed anyway; over the 86
+  /// unparsed readings of the default and variation scenes this bound changed no repair and
+  /// cut the repairs' time from 450 ms to 56 ms (a hopeless one took 50 ms alone).
+  double repair_max_cost = 6.0;
   /// White border, in pixels, around each line passed to the engine.
   int line_padding = 10;
 };

@@ -1,0 +1,59 @@
+#pragma once
+/// @file
+/// The shapes of the glyphs on a binarised text line, and the one check the reader makes
+/// with them: a zero read as 6, 8 or 9.
+///
+/// Label fonts often print a dotted or barred zero. At the few pixels a character has in
+/// the camera's view the dot runs into the ring or joins both sides as a bar, and OCR
+/// engines, trained on plain zeros, read the ring with two holes as 8 and with a dot against
+/// one side as 6. The glyph's own outline still tells: a zero is an oval (no waist, no
+/// concave side) whose holes sit centred and span most of its height; an 8 has a waist, and
+/// the holes of 6 and 9 sit below or above the middle.
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace librarian::vision {
+
+/// The outline of one dark glyph (a connected component of ink).
+struct GlyphShape {
+  cv::Rect box;            ///< in the line image
+  int holes = 0;           ///< enclosed paper regions larger than a speck
+  double solidity = 0.0;   ///< the filled outline's area over its convex hull's
+  /// The narrowest filled row in the middle 30% of the glyph's height over its widest row.
+  double waist = 0.0;
+  double hole_span = 0.0;  ///< the holes' joint height over the glyph's height
+  /// The holes' joint centre below the glyph's centre, over the glyph's height (negative:
+  /// above).
+  double hole_offset = 0.0;
+};
+
+/// The limits of a zero's shape. Measured on the five vision scenes (five fonts, dim light,
+/// aged paper, tilted books; over 9,000 glyphs at the reader's three scales and three
+/// thresholds), these pass 95-100% of the zeros and none of the 4,000 sixes, eights and nines.
+struct ZeroShapeLimits {
+  double min_solidity = 0.955;  ///< zeros 0.958-0.993 on the default font; eights up to 0.963
+  double min_waist = 0.875;     ///< zeros 0.889-1.0; eights up to 0.867, sixes 0.846
+  double min_hole_span = 0.5;   ///< a 9's or 6's single hole spans under 0.66
+  double max_hole_offset = 0.1; ///< sixes' holes sit 0.12-0.23 below the centre
+};
+
+/// The glyphs of a binarised line (ink 0, paper 255, 8-bit), left to right. Components of
+/// fewer than `min_area` pixels are noise, not glyphs.
+std::vector<GlyphShape> glyph_shapes(const cv::Mat& line, double min_area = 4.0);
+
+/// Whether `glyph` has a zero's shape (see ZeroShapeLimits).
+bool zero_shaped(const GlyphShape& glyph, const ZeroShapeLimits& limits = {});
+
+/// `text`, as an engine read it on `line` (a binarised line image), with each 6, 8 or 9 in a
+/// digit's place whose glyph has a zero's shape read as 0. Places are matched to glyphs
+/// left to right, so the text is returned unchanged unless it has as many characters (spaces
+/// aside) as the line has glyphs. `line_index` is the line's place on the label: the first
+/// line holds class letters only, and on later lines a word's first character or one after
+/// a period may be a cutter's letter (G read as 6), so those are left alone.
+std::string undo_zero_misreads(const cv::Mat& line, const std::string& text, int line_index,
+                               const ZeroShapeLimits& limits = {});
+
+}  // namespace librarian::vision

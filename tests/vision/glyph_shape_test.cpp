@@ -1,0 +1,115 @@
+#include "librarian/vision/glyph_shape.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+
+#include "librarian/common/error.h"
+
+namespace librarian::vision {
+namespace {
+
+constexpr int kHeight = 60;
+
+cv::Mat blank_line(int width) { return cv::Mat(kHeight, width, CV_8U, cv::Scalar(255)); }
+
+// a label font's zero: an oval ring with a bar across its middle, which splits the
+// counter in two as the blurred dot of a dotted zero does
+void draw_barred_zero(cv::Mat& line, int centre_x) {
+  const cv::Point centre(centre_x, kHeight / 2);
+  cv::ellipse(line, centre, cv::Size(10, 17), 0, 0, 360, cv::Scalar(0), 4);
+  cv::line(line, centre - cv::Point(9, 0), centre + cv::Point(9, 0), cv::Scalar(0), 3);
+}
+
+// a character in a plain sans-serif font, its box about 20 px wide
+void draw_character(cv::Mat& line, char c, int left_x) {
+  cv::putText(line, std::string(1, c), cv::Point(left_x, kHeight - 14), cv::FONT_HERSHEY_SIMPLEX, 1.3, cv::Scalar(0), 3,
+              cv::LINE_8);
+}
+
+GlyphShape only_glyph(const cv::Mat& line) {
+  const std::vector<GlyphShape> glyphs = glyph_shapes(line);
+  EXPECT_EQ(glyphs.size(), 1u);
+  return glyphs.empty() ? GlyphShape{} : glyphs.front();
+}
+
+TEST(GlyphShapeTest, BarredZeroIsAnOvalWithTwoCentredHoles) {
+  cv::Mat line = blank_line(60);
+  draw_barred_zero(line, 30);
+  const GlyphShape zero = only_glyph(line);
+  EXPECT_EQ(zero.holes, 2);
+  EXPECT_GT(zero.solidity, 0.97);
+  EXPECT_GT(zero.waist, 0.9);
+  EXPECT_NEAR(zero.hole_offset, 0.0, 0.05);
+  EXPECT_TRUE(zero_shaped(zero));
+}
+
+TEST(GlyphShapeTest, PlainZeroIsZeroShapedAndSixEightNineAreNot) {
+  for (const char c : std::string("0689")) {
+    cv::Mat line = blank_line(60);
+    draw_character(line, c, 18);
+    const GlyphShape glyph = only_glyph(line);
+    EXPECT_GE(glyph.holes, 1) << c;
+    EXPECT_EQ(zero_shaped(glyph), c == '0') << c << ": solidity " << glyph.solidity << ", waist " << glyph.waist
+                                             << ", hole span " << glyph.hole_span << ", offset " << glyph.hole_offset;
+  }
+}
+
+TEST(GlyphShapeTest, GlyphsComeLeftToRightWithoutSpecks) {
+  cv::Mat line = blank_line(120);
+  draw_character(line, '8', 60);
+  draw_character(line, '1', 10);
+  line.at<std::uint8_t>(3, 100) = 0;  // a speck of noise
+  const std::vector<GlyphShape> glyphs = glyph_shapes(line);
+  ASSERT_EQ(glyphs.size(), 2u);
+  EXPECT_LT(glyphs[0].box.x, glyphs[1].box.x);
+  EXPECT_EQ(glyphs[0].holes, 0);  // the 1
+  EXPECT_EQ(glyphs[1].holes, 2);  // the 8
+}
+
+// "6500" printed with barred zeros, which an engine reads as "6588"
+cv::Mat class_number_line() {
+  cv::Mat line = blank_line(120);
+  draw_character(line, '6', 4);
+  draw_character(line, '5', 32);
+  draw_barred_zero(line, 72);
+  draw_barred_zero(line, 102);
+  return line;
+}
+
+TEST(GlyphShapeTest, ZeroShapedGlyphsReadAsSixEightOrNineBecomeZeros) {
+  const cv::Mat line = class_number_line();
+  EXPECT_EQ(undo_zero_misreads(line, "6588", 1), "6500");
+  EXPECT_EQ(undo_zero_misreads(line, "6596", 1), "6500");
+  // the real 6 stays a 6; a 0 read as 0 is left as read
+  EXPECT_EQ(undo_zero_misreads(line, "6500", 1), "6500");
+}
+
+TEST(GlyphShapeTest, TextThatDoesNotMatchTheGlyphsIsLeftAlone) {
+  const cv::Mat line = class_number_line();
+  EXPECT_EQ(undo_zero_misreads(line, "658", 1), "658");     // a glyph the engine missed
+  EXPECT_EQ(undo_zero_misreads(line, "65 8 8", 1), "65 0 0");  // spaces are not glyphs
+  EXPECT_EQ(undo_zero_misreads(line, "", 1), "");
+}
+
+TEST(GlyphShapeTest, LetterPlacesAreLeftAlone) {
+  const cv::Mat line = class_number_line();
+  // the first line holds class letters
+  EXPECT_EQ(undo_zero_misreads(line, "6588", 0), "6588");
+  // on a cutter's line a word's first character may be its letter (G read as 6)
+  cv::Mat cutter = blank_line(90);
+  draw_barred_zero(cutter, 20);
+  draw_character(cutter, '1', 40);
+  draw_barred_zero(cutter, 75);
+  EXPECT_EQ(undo_zero_misreads(cutter, "818", 2), "810");
+  EXPECT_EQ(undo_zero_misreads(cutter, "818", 1), "010");
+}
+
+TEST(GlyphShapeTest, ColourImagesAreRefused) {
+  EXPECT_THROW(glyph_shapes(cv::Mat(10, 10, CV_8UC3, cv::Scalar::all(255))), InputError);
+}
+
+}  // namespace
+}  // namespace librarian::vision
