@@ -70,25 +70,25 @@ bool zero_shaped(const GlyphShape& glyph, const ZeroShapeLimits& limits) {
          glyph.hole_span >= limits.min_hole_span && std::abs(glyph.hole_offset) <= limits.max_hole_offset;
 }
 
-std::string undo_zero_misreads(const cv::Mat& line, const std::string& text, int line_index,
+std::string undo_zero_misreads(const cv::Mat& line, const LineReading& reading, int line_index,
                                const ZeroShapeLimits& limits) {
-  if (line_index < 1) return text;
-  std::vector<std::size_t> places;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    if (text[i] != ' ') places.push_back(i);
-  }
-  if (places.empty()) return text;
-  const std::vector<GlyphShape> glyphs = glyph_shapes(line);
-  if (glyphs.size() != places.size()) return text;
+  const std::string& text = reading.text;
+  if (line_index < 1 || reading.character_boxes.size() != text.size()) return text;
+  std::vector<GlyphShape> glyphs;
   std::string out = text;
-  for (std::size_t k = 0; k < places.size(); ++k) {
-    const std::size_t i = places[k];
+  for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (c != '6' && c != '8' && c != '9') continue;
     // a cutter's letter may stand here: the class number's line has none
     const bool word_start = i == 0 || text[i - 1] == ' ' || text[i - 1] == '.';
     if (line_index >= 2 && word_start) continue;
-    if (zero_shaped(glyphs[k], limits)) out[i] = '0';
+    if (glyphs.empty()) glyphs = glyph_shapes(line);
+    const cv::Rect& box = reading.character_boxes[i];
+    for (const GlyphShape& glyph : glyphs) {
+      const double overlap = (box & glyph.box).area();
+      const double joint = box.area() + glyph.box.area() - overlap;
+      if (joint > 0.0 && overlap / joint >= 0.5 && zero_shaped(glyph, limits)) out[i] = '0';
+    }
   }
   return out;
 }

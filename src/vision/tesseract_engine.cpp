@@ -54,13 +54,19 @@ class TesseractEngine final : public OcrEngine {
       if (!reading.text.empty() && it->IsAtBeginningOf(tesseract::RIL_WORD)) {
         reading.text += ' ';
         reading.character_confidence.push_back(1.0);
+        reading.character_boxes.emplace_back();
       }
       std::unique_ptr<char[]> symbol(it->GetUTF8Text(tesseract::RIL_SYMBOL));
       if (!symbol || symbol[0] == '\0') continue;
       const double confidence = it->Confidence(tesseract::RIL_SYMBOL) / 100.0;
+      int left = 0, top = 0, right = 0, bottom = 0;
+      const cv::Rect box = it->BoundingBox(tesseract::RIL_SYMBOL, &left, &top, &right, &bottom)
+                               ? cv::Rect(left, top, right - left, bottom - top)
+                               : cv::Rect();
       for (const char* c = symbol.get(); *c != '\0'; ++c) {
         reading.text += *c;
         reading.character_confidence.push_back(confidence);
+        reading.character_boxes.push_back(box);
       }
       confidence_sum += confidence;
       ++symbols;

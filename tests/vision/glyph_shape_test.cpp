@@ -79,32 +79,60 @@ cv::Mat class_number_line() {
   return line;
 }
 
-TEST(GlyphShapeTest, ZeroShapedGlyphsReadAsSixEightOrNineBecomeZeros) {
-  const cv::Mat line = class_number_line();
-  EXPECT_EQ(undo_zero_misreads(line, "6588", 1), "6500");
-  EXPECT_EQ(undo_zero_misreads(line, "6596", 1), "6500");
-  // the real 6 stays a 6; a 0 read as 0 is left as read
-  EXPECT_EQ(undo_zero_misreads(line, "6500", 1), "6500");
+// what an engine reports: `text` with each character's box, here its glyph's (spaces none)
+LineReading engine_reading(const cv::Mat& line, const std::string& text) {
+  const std::vector<GlyphShape> glyphs = glyph_shapes(line);
+  LineReading reading;
+  reading.text = text;
+  std::size_t next = 0;
+  for (const char c : text) {
+    reading.character_boxes.push_back(c == ' ' || next >= glyphs.size() ? cv::Rect() : glyphs[next++].box);
+  }
+  return reading;
 }
 
-TEST(GlyphShapeTest, TextThatDoesNotMatchTheGlyphsIsLeftAlone) {
+TEST(GlyphShapeTest, ZeroShapedGlyphsReadAsSixEightOrNineBecomeZeros) {
   const cv::Mat line = class_number_line();
-  EXPECT_EQ(undo_zero_misreads(line, "658", 1), "658");     // a glyph the engine missed
-  EXPECT_EQ(undo_zero_misreads(line, "65 8 8", 1), "65 0 0");  // spaces are not glyphs
-  EXPECT_EQ(undo_zero_misreads(line, "", 1), "");
+  EXPECT_EQ(undo_zero_misreads(line, engine_reading(line, "6588"), 1), "6500");
+  EXPECT_EQ(undo_zero_misreads(line, engine_reading(line, "6596"), 1), "6500");
+  EXPECT_EQ(undo_zero_misreads(line, engine_reading(line, "65 8 8"), 1), "65 0 0");
+  // the real 6 stays a 6; a 0 read as 0 is left as read
+  EXPECT_EQ(undo_zero_misreads(line, engine_reading(line, "6500"), 1), "6500");
+}
+
+TEST(GlyphShapeTest, CharactersWhoseBoxesFallOnNoSingleGlyphAreLeftAlone) {
+  const cv::Mat line = class_number_line();
+  // no boxes: nothing to match the characters to
+  LineReading no_boxes;
+  no_boxes.text = "6588";
+  EXPECT_EQ(undo_zero_misreads(line, no_boxes, 1), "6588");
+  // an engine that skipped the 5 and read the first zero in its box: the text has one
+  // glyph fewer, and the 8 at the 5's place is not taken for the zero beside it
+  const std::vector<GlyphShape> glyphs = glyph_shapes(line);
+  ASSERT_EQ(glyphs.size(), 4u);
+  LineReading shifted;
+  shifted.text = "688";
+  shifted.character_boxes = {glyphs[0].box, glyphs[1].box, glyphs[3].box};
+  EXPECT_EQ(undo_zero_misreads(line, shifted, 1), "680");
+  // a box over two glyphs (the engine read the two zeros as one character)
+  LineReading merged;
+  merged.text = "658";
+  merged.character_boxes = {glyphs[0].box, glyphs[1].box, glyphs[2].box | glyphs[3].box};
+  EXPECT_EQ(undo_zero_misreads(line, merged, 1), "658");
+  EXPECT_EQ(undo_zero_misreads(line, LineReading{}, 1), "");
 }
 
 TEST(GlyphShapeTest, LetterPlacesAreLeftAlone) {
   const cv::Mat line = class_number_line();
   // the first line holds class letters
-  EXPECT_EQ(undo_zero_misreads(line, "6588", 0), "6588");
+  EXPECT_EQ(undo_zero_misreads(line, engine_reading(line, "6588"), 0), "6588");
   // on a cutter's line a word's first character may be its letter (G read as 6)
   cv::Mat cutter = blank_line(90);
   draw_barred_zero(cutter, 20);
   draw_character(cutter, '1', 40);
   draw_barred_zero(cutter, 75);
-  EXPECT_EQ(undo_zero_misreads(cutter, "818", 2), "810");
-  EXPECT_EQ(undo_zero_misreads(cutter, "818", 1), "010");
+  EXPECT_EQ(undo_zero_misreads(cutter, engine_reading(cutter, "818"), 2), "810");
+  EXPECT_EQ(undo_zero_misreads(cutter, engine_reading(cutter, "818"), 1), "010");
 }
 
 TEST(GlyphShapeTest, ColourImagesAreRefused) {

@@ -37,6 +37,13 @@ TEST(OcrEngineTest, TesseractReadsALineWithinItsCharacterSet) {
   EXPECT_EQ(reading.text, "2169.84");
   EXPECT_GT(reading.confidence, 0.5);
   EXPECT_EQ(reading.character_confidence.size(), reading.text.size());
+  // each character's box, left to right, inside the line
+  ASSERT_EQ(reading.character_boxes.size(), reading.text.size());
+  for (std::size_t i = 0; i < reading.character_boxes.size(); ++i) {
+    const cv::Rect& box = reading.character_boxes[i];
+    EXPECT_GT(box.area(), 0) << i;
+    EXPECT_TRUE(i == 0 || box.x > reading.character_boxes[i - 1].x) << i;
+  }
   // letters are not allowed on a class-number line, whatever the image shows
   const LineReading digits_only = engine->read_line(printed_line("QA"), "0123456789.");
   EXPECT_EQ(digits_only.text.find_first_of("QA"), std::string::npos) << digits_only.text;

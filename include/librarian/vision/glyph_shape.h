@@ -15,6 +15,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "librarian/vision/ocr_engine.h"
+
 namespace librarian::vision {
 
 /// The outline of one dark glyph (a connected component of ink).
@@ -47,13 +49,15 @@ std::vector<GlyphShape> glyph_shapes(const cv::Mat& line, double min_area = 4.0)
 /// Whether `glyph` has a zero's shape (see ZeroShapeLimits).
 bool zero_shaped(const GlyphShape& glyph, const ZeroShapeLimits& limits = {});
 
-/// `text`, as an engine read it on `line` (a binarised line image), with each 6, 8 or 9 in a
-/// digit's place whose glyph has a zero's shape read as 0. Places are matched to glyphs
-/// left to right, so the text is returned unchanged unless it has as many characters (spaces
-/// aside) as the line has glyphs. `line_index` is the line's place on the label: the first
-/// line holds class letters only, and on later lines a word's first character or one after
-/// a period may be a cutter's letter (G read as 6), so those are left alone.
-std::string undo_zero_misreads(const cv::Mat& line, const std::string& text, int line_index,
+/// The text of `reading`, as an engine read it on `line` (a binarised line image), with each
+/// 6, 8 or 9 in a digit's place whose glyph has a zero's shape read as 0. A character's
+/// glyph is the one its box (`LineReading::character_boxes`) overlaps by at least half
+/// (intersection over union); characters without a box, or whose box falls on no single
+/// glyph (two glyphs run together, or one split), are left as read, and so is the whole
+/// text of an engine that gives no boxes. `line_index` is the line's place on the label: the
+/// first line holds class letters only, and on later lines a word's first character or one
+/// after a period may be a cutter's letter (G read as 6), so those are left alone too.
+std::string undo_zero_misreads(const cv::Mat& line, const LineReading& reading, int line_index,
                                const ZeroShapeLimits& limits = {});
 
 }  // namespace librarian::vision

@@ -19,6 +19,9 @@ struct LineReading {
   double confidence = 0.0;  ///< 0-1, the engine's own
   /// Per character of `text`, the engine's confidence in it (0-1; 1 for the spaces).
   std::vector<double> character_confidence;
+  /// Per character of `text`, where the engine saw it in the line image (empty for the
+  /// spaces), when the engine tells; otherwise empty.
+  std::vector<cv::Rect> character_boxes;
 };
 
 /// An OCR engine. Not thread-safe: one per thread.
