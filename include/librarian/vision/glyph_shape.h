@@ -33,8 +33,8 @@ struct GlyphShape {
 };
 
 /// The limits of a zero's shape. Measured on the five vision scenes (five fonts, dim light,
-/// aged paper, tilted books; over 9,000 glyphs at the reader's three scales and three
-/// thresholds), these pass 95-100% of the zeros and none of the 4,000 sixes, eights and nines.
+/// aged paper, tilted books) at the reader's three heights and three thresholds, these pass
+/// 95-100% of 636 zeros and none of 3,017 sixes, eights and nines.
 struct ZeroShapeLimits {
   double min_solidity = 0.955;  ///< zeros 0.958-0.993 on the default font; eights up to 0.963
   double min_waist = 0.875;     ///< zeros 0.889-1.0; eights up to 0.867, sixes 0.846
