@@ -70,15 +70,17 @@ bool zero_shaped(const GlyphShape& glyph, const ZeroShapeLimits& limits) {
          glyph.hole_span >= limits.min_hole_span && std::abs(glyph.hole_offset) <= limits.max_hole_offset;
 }
 
-std::string undo_zero_misreads(const cv::Mat& line, const LineReading& reading, int line_index,
-                               const ZeroShapeLimits& limits) {
+std::string undo_digit_misreads(const cv::Mat& line, const LineReading& reading, int line_index,
+                                const ZeroShapeLimits& limits) {
   const std::string& text = reading.text;
   if (line_index < 1 || reading.character_boxes.size() != text.size()) return text;
   std::vector<GlyphShape> glyphs;
   std::string out = text;
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
-    if (c != '6' && c != '8' && c != '9') continue;
+    // a ring read in a digit's place: 0, or O before the line is normalised
+    const bool ring = c == '0' || c == 'O';
+    if (!ring && c != '6' && c != '8' && c != '9') continue;
     // a cutter's letter may stand here: the class number's line has none
     const bool word_start = i == 0 || text[i - 1] == ' ' || text[i - 1] == '.';
     if (line_index >= 2 && word_start) continue;
@@ -87,7 +89,10 @@ std::string undo_zero_misreads(const cv::Mat& line, const LineReading& reading, 
     for (const GlyphShape& glyph : glyphs) {
       const double overlap = (box & glyph.box).area();
       const double joint = box.area() + glyph.box.area() - overlap;
-      if (joint > 0.0 && overlap / joint >= 0.5 && zero_shaped(glyph, limits)) out[i] = '0';
+      if (joint <= 0.0 || overlap / joint < 0.5) continue;
+      if (!ring && zero_shaped(glyph, limits)) out[i] = '0';
+      if (ring && glyph.holes == 1 && glyph.hole_offset <= -limits.min_nine_six_offset) out[i] = '9';
+      if (ring && glyph.holes == 1 && glyph.hole_offset >= limits.min_nine_six_offset) out[i] = '6';
     }
   }
   return out;

@@ -93,11 +93,27 @@ LineReading engine_reading(const cv::Mat& line, const std::string& text) {
 
 TEST(GlyphShapeTest, ZeroShapedGlyphsReadAsSixEightOrNineBecomeZeros) {
   const cv::Mat line = class_number_line();
-  EXPECT_EQ(undo_zero_misreads(line, engine_reading(line, "6588"), 1), "6500");
-  EXPECT_EQ(undo_zero_misreads(line, engine_reading(line, "6596"), 1), "6500");
-  EXPECT_EQ(undo_zero_misreads(line, engine_reading(line, "65 8 8"), 1), "65 0 0");
+  EXPECT_EQ(undo_digit_misreads(line, engine_reading(line, "6588"), 1), "6500");
+  EXPECT_EQ(undo_digit_misreads(line, engine_reading(line, "6596"), 1), "6500");
+  EXPECT_EQ(undo_digit_misreads(line, engine_reading(line, "65 8 8"), 1), "65 0 0");
   // the real 6 stays a 6; a 0 read as 0 is left as read
-  EXPECT_EQ(undo_zero_misreads(line, engine_reading(line, "6500"), 1), "6500");
+  EXPECT_EQ(undo_digit_misreads(line, engine_reading(line, "6500"), 1), "6500");
+}
+
+TEST(GlyphShapeTest, NinesAndSixesReadAsZerosAreToldByTheirHoles) {
+  cv::Mat line = blank_line(90);
+  draw_character(line, '9', 4);
+  draw_character(line, '6', 32);
+  draw_character(line, '0', 60);
+  const std::vector<GlyphShape> glyphs = glyph_shapes(line);
+  ASSERT_EQ(glyphs.size(), 3u);
+  EXPECT_EQ(glyphs[2].holes, 1);
+  EXPECT_LT(glyphs[0].hole_offset, -0.1);
+  EXPECT_GT(glyphs[1].hole_offset, 0.1);
+  EXPECT_EQ(undo_digit_misreads(line, engine_reading(line, "000"), 1), "960");
+  EXPECT_EQ(undo_digit_misreads(line, engine_reading(line, "OO0"), 1), "960");
+  // a zero's hole is centred: it stays a zero
+  EXPECT_EQ(undo_digit_misreads(line, engine_reading(line, "960"), 1), "960");
 }
 
 TEST(GlyphShapeTest, CharactersWhoseBoxesFallOnNoSingleGlyphAreLeftAlone) {
@@ -105,7 +121,7 @@ TEST(GlyphShapeTest, CharactersWhoseBoxesFallOnNoSingleGlyphAreLeftAlone) {
   // no boxes: nothing to match the characters to
   LineReading no_boxes;
   no_boxes.text = "6588";
-  EXPECT_EQ(undo_zero_misreads(line, no_boxes, 1), "6588");
+  EXPECT_EQ(undo_digit_misreads(line, no_boxes, 1), "6588");
   // an engine that skipped the 5 and read the first zero in its box: the text has one
   // glyph fewer, and the 8 at the 5's place is not taken for the zero beside it
   const std::vector<GlyphShape> glyphs = glyph_shapes(line);
@@ -113,26 +129,26 @@ TEST(GlyphShapeTest, CharactersWhoseBoxesFallOnNoSingleGlyphAreLeftAlone) {
   LineReading shifted;
   shifted.text = "688";
   shifted.character_boxes = {glyphs[0].box, glyphs[1].box, glyphs[3].box};
-  EXPECT_EQ(undo_zero_misreads(line, shifted, 1), "680");
+  EXPECT_EQ(undo_digit_misreads(line, shifted, 1), "680");
   // a box over two glyphs (the engine read the two zeros as one character)
   LineReading merged;
   merged.text = "658";
   merged.character_boxes = {glyphs[0].box, glyphs[1].box, glyphs[2].box | glyphs[3].box};
-  EXPECT_EQ(undo_zero_misreads(line, merged, 1), "658");
-  EXPECT_EQ(undo_zero_misreads(line, LineReading{}, 1), "");
+  EXPECT_EQ(undo_digit_misreads(line, merged, 1), "658");
+  EXPECT_EQ(undo_digit_misreads(line, LineReading{}, 1), "");
 }
 
 TEST(GlyphShapeTest, LetterPlacesAreLeftAlone) {
   const cv::Mat line = class_number_line();
   // the first line holds class letters
-  EXPECT_EQ(undo_zero_misreads(line, engine_reading(line, "6588"), 0), "6588");
+  EXPECT_EQ(undo_digit_misreads(line, engine_reading(line, "6588"), 0), "6588");
   // on a cutter's line a word's first character may be its letter (G read as 6)
   cv::Mat cutter = blank_line(90);
   draw_barred_zero(cutter, 20);
   draw_character(cutter, '1', 40);
   draw_barred_zero(cutter, 75);
-  EXPECT_EQ(undo_zero_misreads(cutter, engine_reading(cutter, "818"), 2), "810");
-  EXPECT_EQ(undo_zero_misreads(cutter, engine_reading(cutter, "818"), 1), "010");
+  EXPECT_EQ(undo_digit_misreads(cutter, engine_reading(cutter, "818"), 2), "810");
+  EXPECT_EQ(undo_digit_misreads(cutter, engine_reading(cutter, "818"), 1), "010");
 }
 
 TEST(GlyphShapeTest, ColourImagesAreRefused) {

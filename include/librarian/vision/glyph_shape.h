@@ -1,14 +1,15 @@
 #pragma once
 /// @file
-/// The shapes of the glyphs on a binarised text line, and the one check the reader makes
-/// with them: a zero read as 6, 8 or 9.
+/// The shapes of the glyphs on a binarised text line, and the check the reader makes with
+/// them: a zero read as 6, 8 or 9, and a 9 or 6 read as 0.
 ///
 /// Label fonts often print a dotted or barred zero. At the few pixels a character has in
 /// the camera's view the dot runs into the ring or joins both sides as a bar, and OCR
 /// engines, trained on plain zeros, read the ring with two holes as 8 and with a dot against
 /// one side as 6. The glyph's own outline still tells: a zero is an oval (no waist, no
 /// concave side) whose holes sit centred and span most of its height; an 8 has a waist, and
-/// the holes of 6 and 9 sit below or above the middle.
+/// the holes of 6 and 9 sit below or above the middle. Some fonts' 9, with a short tail, is
+/// read as 0 the other way round; its hole still sits high.
 
 #include <string>
 #include <vector>
@@ -40,6 +41,9 @@ struct ZeroShapeLimits {
   double min_waist = 0.875;     ///< zeros 0.889-1.0; eights up to 0.867, sixes 0.846
   double min_hole_span = 0.5;   ///< a 9's or 6's single hole spans under 0.66
   double max_hole_offset = 0.1; ///< sixes' holes sit 0.12-0.23 below the centre
+  /// A glyph read as 0 with one hole at least this far above its centre is a 9, below it a
+  /// 6: zeros' holes sit within 0.04 of the centre, nines' 0.11-0.22 above it.
+  double min_nine_six_offset = 0.1;
 };
 
 /// The glyphs of a binarised line (ink 0, paper 255, 8-bit), left to right. Components of
@@ -50,14 +54,16 @@ std::vector<GlyphShape> glyph_shapes(const cv::Mat& line, double min_area = 4.0)
 bool zero_shaped(const GlyphShape& glyph, const ZeroShapeLimits& limits = {});
 
 /// The text of `reading`, as an engine read it on `line` (a binarised line image), with each
-/// 6, 8 or 9 in a digit's place whose glyph has a zero's shape read as 0. A character's
-/// glyph is the one its box (`LineReading::character_boxes`) overlaps by at least half
-/// (intersection over union); characters without a box, or whose box falls on no single
-/// glyph (two glyphs run together, or one split), are left as read, and so is the whole
-/// text of an engine that gives no boxes. `line_index` is the line's place on the label: the
-/// first line holds class letters only, and on later lines a word's first character or one
-/// after a period may be a cutter's letter (G read as 6), so those are left alone too.
-std::string undo_zero_misreads(const cv::Mat& line, const LineReading& reading, int line_index,
+/// 6, 8 or 9 in a digit's place whose glyph has a zero's shape read as 0, and each 0 (or O,
+/// which the line's normalisation makes a 0 there) whose glyph has one hole well above
+/// (below) its middle read as 9 (6). A character's glyph is
+/// the one its box (`LineReading::character_boxes`) overlaps by at least half (intersection
+/// over union); characters without a box, or whose box falls on no single glyph (two glyphs
+/// run together, or one split), are left as read, and so is the whole text of an engine that
+/// gives no boxes. `line_index` is the line's place on the label: the first line holds class
+/// letters only, and on later lines a word's first character or one after a period may be a
+/// cutter's letter (G read as 6, O as 0), so those are left alone too.
+std::string undo_digit_misreads(const cv::Mat& line, const LineReading& reading, int line_index,
                                const ZeroShapeLimits& limits = {});
 
 }  // namespace librarian::vision
