@@ -21,6 +21,40 @@ double waist_of(const cv::Mat& filled) {
   return widest > 0 ? static_cast<double>(narrowest) / widest : 0.0;
 }
 
+// widest row of the top fifth of the filled outline over the widest of the bottom fifth
+double top_to_bottom_of(const cv::Mat& filled) {
+  const int fifth = std::max(1, filled.rows / 5);
+  int top = 0, bottom = 0;
+  for (int y = 0; y < fifth; ++y) top = std::max(top, cv::countNonZero(filled.row(y)));
+  for (int y = filled.rows - fifth; y < filled.rows; ++y) bottom = std::max(bottom, cv::countNonZero(filled.row(y)));
+  return bottom > 0 ? static_cast<double>(top) / bottom : 0.0;
+}
+
+// the glyph of a character's box: the one it overlaps by half (intersection over union)
+const GlyphShape* glyph_in(const cv::Rect& box, const std::vector<GlyphShape>& glyphs) {
+  for (const GlyphShape& glyph : glyphs) {
+    const double overlap = (box & glyph.box).area();
+    const double joint = box.area() + glyph.box.area() - overlap;
+    if (joint > 0.0 && overlap / joint >= 0.5) return &glyph;
+  }
+  return nullptr;
+}
+
+// what the glyph's shape says a character read as `c` is, where it says so clearly
+char by_shape(char c, const GlyphShape& glyph, bool letter_place, const ShapeLimits& limits) {
+  if (letter_place) {
+    // a T's bar has no foot under it; an I (or a 1, or an l) is as wide below as above
+    const bool stem = c == 'I' || c == '1' || c == 'l' || c == '|';
+    return stem && glyph.holes == 0 && glyph.top_to_bottom >= limits.min_t_top_to_bottom ? 'T' : c;
+  }
+  // a ring in a digit's place: 0, or O before the line is normalised
+  const bool ring = c == '0' || c == 'O';
+  if (!ring && (c == '6' || c == '8' || c == '9')) return zero_shaped(glyph, limits) ? '0' : c;
+  if (ring && glyph.holes == 1 && glyph.hole_offset <= -limits.min_nine_six_offset) return '9';
+  if (ring && glyph.holes == 1 && glyph.hole_offset >= limits.min_nine_six_offset) return '6';
+  return c;
+}
+
 }  // namespace
 
 std::vector<GlyphShape> glyph_shapes(const cv::Mat& line, double min_area) {
@@ -45,6 +79,7 @@ std::vector<GlyphShape> glyph_shapes(const cv::Mat& line, double min_area) {
     cv::drawContours(filled, contours, static_cast<int>(i), cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(), 0,
                      -glyph.box.tl());
     glyph.waist = waist_of(filled);
+    glyph.top_to_bottom = top_to_bottom_of(filled);
     int top = std::numeric_limits<int>::max(), bottom = std::numeric_limits<int>::min();
     for (int hole = hierarchy[i][2]; hole >= 0; hole = hierarchy[static_cast<std::size_t>(hole)][0]) {
       // a hole of a pixel or two is a pinhole in a stroke, not a counter
@@ -65,35 +100,27 @@ std::vector<GlyphShape> glyph_shapes(const cv::Mat& line, double min_area) {
   return glyphs;
 }
 
-bool zero_shaped(const GlyphShape& glyph, const ZeroShapeLimits& limits) {
+bool zero_shaped(const GlyphShape& glyph, const ShapeLimits& limits) {
   return glyph.holes > 0 && glyph.solidity >= limits.min_solidity && glyph.waist >= limits.min_waist &&
          glyph.hole_span >= limits.min_hole_span && std::abs(glyph.hole_offset) <= limits.max_hole_offset;
 }
 
-std::string undo_digit_misreads(const cv::Mat& line, const LineReading& reading, int line_index,
-                                const ZeroShapeLimits& limits) {
+std::string undo_shape_misreads(const cv::Mat& line, const LineReading& reading, int line_index,
+                                const ShapeLimits& limits) {
   const std::string& text = reading.text;
-  if (line_index < 1 || reading.character_boxes.size() != text.size()) return text;
-  std::vector<GlyphShape> glyphs;
+  if (reading.character_boxes.size() != text.size()) return text;
+  const std::vector<GlyphShape> glyphs = glyph_shapes(line);
   std::string out = text;
   for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    // a ring read in a digit's place: 0, or O before the line is normalised
-    const bool ring = c == '0' || c == 'O';
-    if (!ring && c != '6' && c != '8' && c != '9') continue;
-    // a cutter's letter may stand here: the class number's line has none
+    if (text[i] == ' ' || text[i] == '.') continue;
+    // the class letters' first, and a cutter's letter: a word's first character, or one
+    // after a period, on the lines below the class number
     const bool word_start = i == 0 || text[i - 1] == ' ' || text[i - 1] == '.';
-    if (line_index >= 2 && word_start) continue;
-    if (glyphs.empty()) glyphs = glyph_shapes(line);
-    const cv::Rect& box = reading.character_boxes[i];
-    for (const GlyphShape& glyph : glyphs) {
-      const double overlap = (box & glyph.box).area();
-      const double joint = box.area() + glyph.box.area() - overlap;
-      if (joint <= 0.0 || overlap / joint < 0.5) continue;
-      if (!ring && zero_shaped(glyph, limits)) out[i] = '0';
-      if (ring && glyph.holes == 1 && glyph.hole_offset <= -limits.min_nine_six_offset) out[i] = '9';
-      if (ring && glyph.holes == 1 && glyph.hole_offset >= limits.min_nine_six_offset) out[i] = '6';
-    }
+    const bool letter_place = (line_index == 0 && i == 0) || (line_index >= 2 && word_start);
+    // the rest of the class letters' line is letters, where no digit rule applies
+    if (line_index == 0 && !letter_place) continue;
+    const GlyphShape* glyph = glyph_in(reading.character_boxes[i], glyphs);
+    if (glyph) out[i] = by_shape(text[i], *glyph, letter_place, limits);
   }
   return out;
 }

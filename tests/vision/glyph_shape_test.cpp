@@ -93,11 +93,11 @@ LineReading engine_reading(const cv::Mat& line, const std::string& text) {
 
 TEST(GlyphShapeTest, ZeroShapedGlyphsReadAsSixEightOrNineBecomeZeros) {
   const cv::Mat line = class_number_line();
-  EXPECT_EQ(undo_digit_misreads(line, engine_reading(line, "6588"), 1), "6500");
-  EXPECT_EQ(undo_digit_misreads(line, engine_reading(line, "6596"), 1), "6500");
-  EXPECT_EQ(undo_digit_misreads(line, engine_reading(line, "65 8 8"), 1), "65 0 0");
+  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "6588"), 1), "6500");
+  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "6596"), 1), "6500");
+  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "65 8 8"), 1), "65 0 0");
   // the real 6 stays a 6; a 0 read as 0 is left as read
-  EXPECT_EQ(undo_digit_misreads(line, engine_reading(line, "6500"), 1), "6500");
+  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "6500"), 1), "6500");
 }
 
 TEST(GlyphShapeTest, NinesAndSixesReadAsZerosAreToldByTheirHoles) {
@@ -110,10 +110,31 @@ TEST(GlyphShapeTest, NinesAndSixesReadAsZerosAreToldByTheirHoles) {
   EXPECT_EQ(glyphs[2].holes, 1);
   EXPECT_LT(glyphs[0].hole_offset, -0.1);
   EXPECT_GT(glyphs[1].hole_offset, 0.1);
-  EXPECT_EQ(undo_digit_misreads(line, engine_reading(line, "000"), 1), "960");
-  EXPECT_EQ(undo_digit_misreads(line, engine_reading(line, "OO0"), 1), "960");
+  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "000"), 1), "960");
+  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "OO0"), 1), "960");
   // a zero's hole is centred: it stays a zero
-  EXPECT_EQ(undo_digit_misreads(line, engine_reading(line, "960"), 1), "960");
+  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "960"), 1), "960");
+}
+
+TEST(GlyphShapeTest, ACuttersTReadAsIIsToldByItsBar) {
+  // ".T2" and ".I2"
+  cv::Mat t_line = blank_line(90), i_line = blank_line(90);
+  for (cv::Mat* line : {&t_line, &i_line}) {
+    draw_character(*line, '.', 0);
+    draw_character(*line, '2', 50);
+  }
+  draw_character(t_line, 'T', 18);
+  draw_character(i_line, 'I', 24);
+  const std::vector<GlyphShape> t_glyphs = glyph_shapes(t_line), i_glyphs = glyph_shapes(i_line);
+  ASSERT_EQ(t_glyphs.size(), 3u);
+  ASSERT_EQ(i_glyphs.size(), 3u);
+  EXPECT_GT(t_glyphs[1].top_to_bottom, 2.0);
+  EXPECT_NEAR(i_glyphs[1].top_to_bottom, 1.0, 0.1);
+  EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".I2"), 2), ".T2");
+  EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".12"), 2), ".T2");
+  EXPECT_EQ(undo_shape_misreads(i_line, engine_reading(i_line, ".I2"), 2), ".I2");
+  // a digit's place holds no T: the class number's line
+  EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".12"), 1), ".12");
 }
 
 TEST(GlyphShapeTest, CharactersWhoseBoxesFallOnNoSingleGlyphAreLeftAlone) {
@@ -121,7 +142,7 @@ TEST(GlyphShapeTest, CharactersWhoseBoxesFallOnNoSingleGlyphAreLeftAlone) {
   // no boxes: nothing to match the characters to
   LineReading no_boxes;
   no_boxes.text = "6588";
-  EXPECT_EQ(undo_digit_misreads(line, no_boxes, 1), "6588");
+  EXPECT_EQ(undo_shape_misreads(line, no_boxes, 1), "6588");
   // an engine that skipped the 5 and read the first zero in its box: the text has one
   // glyph fewer, and the 8 at the 5's place is not taken for the zero beside it
   const std::vector<GlyphShape> glyphs = glyph_shapes(line);
@@ -129,26 +150,26 @@ TEST(GlyphShapeTest, CharactersWhoseBoxesFallOnNoSingleGlyphAreLeftAlone) {
   LineReading shifted;
   shifted.text = "688";
   shifted.character_boxes = {glyphs[0].box, glyphs[1].box, glyphs[3].box};
-  EXPECT_EQ(undo_digit_misreads(line, shifted, 1), "680");
+  EXPECT_EQ(undo_shape_misreads(line, shifted, 1), "680");
   // a box over two glyphs (the engine read the two zeros as one character)
   LineReading merged;
   merged.text = "658";
   merged.character_boxes = {glyphs[0].box, glyphs[1].box, glyphs[2].box | glyphs[3].box};
-  EXPECT_EQ(undo_digit_misreads(line, merged, 1), "658");
-  EXPECT_EQ(undo_digit_misreads(line, LineReading{}, 1), "");
+  EXPECT_EQ(undo_shape_misreads(line, merged, 1), "658");
+  EXPECT_EQ(undo_shape_misreads(line, LineReading{}, 1), "");
 }
 
 TEST(GlyphShapeTest, LetterPlacesAreLeftAlone) {
   const cv::Mat line = class_number_line();
   // the first line holds class letters
-  EXPECT_EQ(undo_digit_misreads(line, engine_reading(line, "6588"), 0), "6588");
+  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "6588"), 0), "6588");
   // on a cutter's line a word's first character may be its letter (G read as 6)
   cv::Mat cutter = blank_line(90);
   draw_barred_zero(cutter, 20);
   draw_character(cutter, '1', 40);
   draw_barred_zero(cutter, 75);
-  EXPECT_EQ(undo_digit_misreads(cutter, engine_reading(cutter, "818"), 2), "810");
-  EXPECT_EQ(undo_digit_misreads(cutter, engine_reading(cutter, "818"), 1), "010");
+  EXPECT_EQ(undo_shape_misreads(cutter, engine_reading(cutter, "818"), 2), "810");
+  EXPECT_EQ(undo_shape_misreads(cutter, engine_reading(cutter, "818"), 1), "010");
 }
 
 TEST(GlyphShapeTest, ColourImagesAreRefused) {

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The shapes of the glyphs on a binarised text line, and the check the reader makes with
-/// them: a zero read as 6, 8 or 9, and a 9 or 6 read as 0.
+/// The shapes of the glyphs on a binarised text line, and the checks the reader makes with
+/// them: a zero read as 6, 8 or 9, a 9 or 6 read as 0, and a T read as I.
 ///
 /// Label fonts often print a dotted or barred zero. At the few pixels a character has in
 /// the camera's view the dot runs into the ring or joins both sides as a bar, and OCR
@@ -9,7 +9,8 @@
 /// one side as 6. The glyph's own outline still tells: a zero is an oval (no waist, no
 /// concave side) whose holes sit centred and span most of its height; an 8 has a waist, and
 /// the holes of 6 and 9 sit below or above the middle. Some fonts' 9, with a short tail, is
-/// read as 0 the other way round; its hole still sits high.
+/// read as 0 the other way round; its hole still sits high. And a cutter's T, its bar a
+/// pixel or two high, is read as I; but an I is as wide at its foot as at its head.
 
 #include <string>
 #include <vector>
@@ -31,12 +32,14 @@ struct GlyphShape {
   /// The holes' joint centre below the glyph's centre, over the glyph's height (negative:
   /// above).
   double hole_offset = 0.0;
+  /// The widest filled row of the glyph's top fifth over the widest of its bottom fifth.
+  double top_to_bottom = 0.0;
 };
 
-/// The limits of a zero's shape. Measured on the five vision scenes (five fonts, dim light,
+/// The limits of the shapes told apart. Those of a zero were measured on the five vision scenes (five fonts, dim light,
 /// aged paper, tilted books) at the reader's three heights and three thresholds, these pass
 /// 95-100% of 636 zeros and none of 3,017 sixes, eights and nines.
-struct ZeroShapeLimits {
+struct ShapeLimits {
   double min_solidity = 0.955;  ///< zeros 0.958-0.993 on the default font; eights up to 0.963
   double min_waist = 0.875;     ///< zeros 0.889-1.0; eights up to 0.867, sixes 0.846
   double min_hole_span = 0.5;   ///< a 9's or 6's single hole spans under 0.66
@@ -44,26 +47,32 @@ struct ZeroShapeLimits {
   /// A glyph read as 0 with one hole at least this far above its centre is a 9, below it a
   /// 6: zeros' holes sit within 0.04 of the centre, nines' 0.11-0.22 above it.
   double min_nine_six_offset = 0.1;
+  /// A glyph read as I (or 1) in a letter's place, at least this much wider at its top than
+  /// at its foot, is a T: Ts measure 1.33-3.4 (tilted books and five fonts), 1s at most 1.17.
+  double min_t_top_to_bottom = 1.25;
 };
 
 /// The glyphs of a binarised line (ink 0, paper 255, 8-bit), left to right. Components of
 /// fewer than `min_area` pixels are noise, not glyphs.
 std::vector<GlyphShape> glyph_shapes(const cv::Mat& line, double min_area = 4.0);
 
-/// Whether `glyph` has a zero's shape (see ZeroShapeLimits).
-bool zero_shaped(const GlyphShape& glyph, const ZeroShapeLimits& limits = {});
+/// Whether `glyph` has a zero's shape (see ShapeLimits).
+bool zero_shaped(const GlyphShape& glyph, const ShapeLimits& limits = {});
 
-/// The text of `reading`, as an engine read it on `line` (a binarised line image), with each
-/// 6, 8 or 9 in a digit's place whose glyph has a zero's shape read as 0, and each 0 (or O,
-/// which the line's normalisation makes a 0 there) whose glyph has one hole well above
-/// (below) its middle read as 9 (6). A character's glyph is
-/// the one its box (`LineReading::character_boxes`) overlaps by at least half (intersection
-/// over union); characters without a box, or whose box falls on no single glyph (two glyphs
-/// run together, or one split), are left as read, and so is the whole text of an engine that
-/// gives no boxes. `line_index` is the line's place on the label: the first line holds class
-/// letters only, and on later lines a word's first character or one after a period may be a
-/// cutter's letter (G read as 6, O as 0), so those are left alone too.
-std::string undo_digit_misreads(const cv::Mat& line, const LineReading& reading, int line_index,
-                               const ZeroShapeLimits& limits = {});
+/// The text of `reading`, as an engine read it on `line` (a binarised line image), with what
+/// the glyphs' shapes clearly say instead:
+/// - in a digit's place, a 6, 8 or 9 whose glyph has a zero's shape is 0, and a 0 (or O,
+///   which the line's normalisation makes a 0 there) whose glyph's one hole sits well above
+///   (below) its middle is 9 (6);
+/// - in a letter's place, an I (or 1, l) much wider at its top than at its foot is T.
+/// A character's glyph is the one its box (`LineReading::character_boxes`) overlaps by at
+/// least half (intersection over union); characters whose box falls on no single glyph (two
+/// glyphs run together, or one split) are left as read, and so is the whole text of an
+/// engine that gives no boxes. `line_index` is the line's place on the label. The letter
+/// places are the first line's first character (class letters) and, on the lines below the
+/// class number, a word's first character or one after a period (a cutter's letter); the
+/// rest of the first line is letters, and the rest of the others are digits.
+std::string undo_shape_misreads(const cv::Mat& line, const LineReading& reading, int line_index,
+                                const ShapeLimits& limits = {});
 
 }  // namespace librarian::vision
