@@ -14,6 +14,8 @@
 #include "librarian/app/cli.h"
 #include "librarian/common/error.h"
 #include "librarian/hal/calibration_io.h"
+#include "librarian/lcc/call_number.h"
+#include "librarian/lcc/catalog_index.h"
 #include "librarian/vision/label_reader.h"
 #include "librarian/vision/label_segmentation.h"
 #include "librarian/vision/plane_estimation.h"
@@ -28,6 +30,7 @@ struct ReadOptions {
   std::string calibration;
   std::string sequence;
   std::string engine = "tesseract";
+  std::string catalog;
   double working_distance = 0.30;
   bool json = false;
 };
@@ -38,6 +41,30 @@ cv::Mat load_image(const std::filesystem::path& path) {
   const cv::Mat image = cv::imread(path.string(), cv::IMREAD_COLOR);
   if (image.empty()) throw InputError(path.string() + ": not a readable image (corrupt, or a format OpenCV cannot decode)");
   return image;
+}
+
+// the call numbers of a catalog file: one a line, blank lines and '#' comments aside; a line
+// that is no call number is an error naming it, for a misspelt catalog would match wrongly
+std::optional<lcc::CatalogIndex> load_catalog(const std::string& path) {
+  if (path.empty()) return std::nullopt;
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the catalog file");
+  std::vector<std::string> numbers;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const std::size_t comment = line.find('#');
+    if (comment != std::string::npos) line.erase(comment);
+    const auto first = line.find_first_not_of(" \t\r"), last = line.find_last_not_of(" \t\r");
+    if (first == std::string::npos) continue;
+    const std::string text = line.substr(first, last - first + 1);
+    const lcc::ParseResult parsed = lcc::parse(text);
+    if (!parsed.ok()) {
+      throw InputError(path + ":" + std::to_string(number) + ": '" + text + "' is not a call number: " + parsed.error.reason);
+    }
+    numbers.push_back(parsed.value->canonical());
+  }
+  if (numbers.empty()) throw InputError(path + ": the catalog file lists no call numbers");
+  return lcc::CatalogIndex(std::move(numbers));
 }
 
 nlohmann::json corners_json(const vision::LabelQuad& label) {
@@ -88,8 +115,10 @@ int read_single(const ReadOptions& options) {
     calibration = hal::calibration_from_json(json, options.calibration);
     plane = vision::estimate_label_plane(left, right, calibration);
   }
+  const std::optional<lcc::CatalogIndex> catalog = load_catalog(options.catalog);
   const std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine(options.engine);
-  const vision::LabelReader reader(*engine);
+  vision::LabelReader reader(*engine);
+  if (catalog) reader.set_catalog(&*catalog);
   const std::vector<vision::LabelQuad> labels = vision::segment_labels(left);
   nlohmann::json out = {{"image", options.left}, {"width", left.cols}, {"height", left.rows}, {"engine", options.engine}, {"labels", nlohmann::json::array()}};
   int id = 1;
@@ -98,6 +127,8 @@ int read_single(const ReadOptions& options) {
     out["labels"].push_back({{"id", id++},
                              {"corners", corners_json(label)},
                              {"text", reading.text()},
+                             {"as_read", reading.as_read()},
+                             {"catalog_entry", reading.catalog_entry ? nlohmann::json(*reading.catalog_entry) : nlohmann::json(nullptr)},
                              {"parsed", reading.call_number.has_value()},
                              {"confidence", reading.confidence},
                              {"lines", reading.lines}});
@@ -141,8 +172,10 @@ int read_sequence(const ReadOptions& options) {
   }
   if (frames.empty()) throw InputError(options.sequence + ": no images (.png, .jpg, .bmp, .pgm, .ppm) in the folder");
   std::sort(frames.begin(), frames.end());
+  const std::optional<lcc::CatalogIndex> catalog = load_catalog(options.catalog);
   const std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine(options.engine);
   vision::VisionPipeline pipeline(*engine);
+  if (catalog) pipeline.set_catalog(&*catalog);
   cv::Size size;
   for (const std::filesystem::path& frame : frames) {
     const cv::Mat image = load_image(frame);
@@ -155,6 +188,8 @@ int read_sequence(const ReadOptions& options) {
     nlohmann::json track = {{"id", id}, {"frames_seen", label.track.frames_seen}, {"corners", corners_json(label.track.label)},
                             {"read_attempts", label.read_attempts}, {"graspable", label.graspable}};
     track["text"] = label.reading ? nlohmann::json(label.reading->text()) : nlohmann::json(nullptr);
+    track["as_read"] = label.reading ? nlohmann::json(label.reading->as_read()) : nlohmann::json(nullptr);
+    track["catalog_entry"] = label.reading && label.reading->catalog_entry ? nlohmann::json(*label.reading->catalog_entry) : nlohmann::json(nullptr);
     track["confidence"] = label.reading ? label.reading->confidence : 0.0;
     tracks.push_back(track);
   }
@@ -185,9 +220,14 @@ std::function<int()> add_read_command(CLI::App& app) {
   command->add_option("--calibration", options->calibration, "calibration.json of the pair (as `librarian render` writes it)");
   command->add_option("--sequence", options->sequence, "Folder of frames, read in name order, to track labels over");
   command->add_option("--engine", options->engine, "OCR engine (default tesseract)")->check(CLI::IsMember(vision::ocr_engine_names()));
+  command->add_option("--catalog", options->catalog,
+                      "Text file of the library's call numbers, one a line ('#' comments): each label is read against "
+                      "it, as the robot reads, and its text is the entry it clearly matches (JSON: as_read, catalog_entry)");
   command->add_option("--distance", options->working_distance, "Working distance for the alignment motion, m (default 0.30)")
       ->check(CLI::PositiveNumber);
-  command->add_flag("--json", options->json, "Print JSON: labels with id, corners (A, B, C, D; pixels, x right, y down), text, confidence; and the plane");
+  command->add_flag("--json", options->json,
+                    "Print JSON: labels with id, corners (A, B, C, D; pixels, x right, y down), text, as_read, catalog_entry, "
+                    "confidence; and the plane");
   return [options] {
     if (options->sequence.empty() == options->left.empty()) {
       throw InputError("read: give one image (LEFT) or --sequence DIR, not both or neither");

@@ -85,6 +85,51 @@ TEST(ReadCommandTest, TracksLabelsOverASequence) {
   }
 }
 
+TEST(ReadCommandTest, ACatalogFileGivesEachLabelItsEntry) {
+  TempDir dir("read_catalog");
+  scene::LabelPrinter printer;
+  const std::string image = (dir.path() / "shelf.png").string();
+  ASSERT_TRUE(cv::imwrite(image, vision::testing::shelf_with_labels(printer, kLabels)));
+  const std::string catalog = (dir.path() / "catalog.txt").string();
+  std::ofstream(catalog) << "# the shelf's books, and others\n\nQA76.73 .C15 1995\n  PQ548 .C764 1981 v.2  # two lines' parts\n"
+                            "QA76.9 .D3 1988\nQA76.9 .D35 1988\nPR907 .O53 1997\n";
+  const auto result = run_librarian("read " + image + " --catalog " + catalog + " --json");
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const nlohmann::json out = nlohmann::json::parse(result.stdout_text);
+  ASSERT_EQ(out.at("labels").size(), kLabels.size());
+  for (std::size_t i = 0; i < kLabels.size(); ++i) {
+    const nlohmann::json& label = out["labels"][i];
+    ASSERT_TRUE(label.at("catalog_entry").is_string()) << label.dump();
+    EXPECT_EQ(label["catalog_entry"].get<std::string>(), kLabels[i].call_number);
+    EXPECT_EQ(label.at("text").get<std::string>(), kLabels[i].call_number);
+    EXPECT_TRUE(label.at("as_read").is_string());
+  }
+  // without a catalog there is no entry
+  const auto plain = run_librarian("read " + image + " --json");
+  ASSERT_EQ(plain.exit_code, 0) << plain.stderr_text;
+  EXPECT_TRUE(nlohmann::json::parse(plain.stdout_text)["labels"][0].at("catalog_entry").is_null());
+}
+
+TEST(ReadCommandTest, ABadCatalogFileNamesItsLine) {
+  TempDir dir("read_bad_catalog");
+  scene::LabelPrinter printer;
+  const std::string image = (dir.path() / "shelf.png").string();
+  ASSERT_TRUE(cv::imwrite(image, vision::testing::shelf_with_labels(printer, kLabels)));
+  const std::string catalog = (dir.path() / "catalog.txt").string();
+  std::ofstream(catalog) << "QA76.73 .C15 1995\n# fine so far\nQA 76.9 D3 .1988x\n";
+  auto result = run_librarian("read " + image + " --catalog " + catalog);
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.stderr_text, HasSubstr("catalog.txt:3"));
+  EXPECT_THAT(result.stderr_text, HasSubstr("not a call number"));
+  std::ofstream(catalog) << "# nothing but comments\n";
+  result = run_librarian("read " + image + " --catalog " + catalog);
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.stderr_text, HasSubstr("no call numbers"));
+  result = run_librarian("read --sequence " + dir.path().string() + " --catalog " + (dir.path() / "missing.txt").string());
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.stderr_text, HasSubstr("missing.txt"));
+}
+
 TEST(ReadCommandTest, BadInputIsAClearErrorWithExitTwo) {
   TempDir dir("read_bad");
   const std::string corrupt = (dir.path() / "corrupt.png").string();
