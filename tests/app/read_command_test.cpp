@@ -22,11 +22,17 @@ using vision::testing::PlacedLabel;
 const std::vector<PlacedLabel> kLabels = {{"QA76.73 .C15 1995", {140, 120}}, {"PQ548 .C764 1981 v.2", {330, 120}, {84, 116}},
                                           {"QA76.9 .D3 1988", {500, 120}}};
 
-TEST(ReadCommandTest, ReadsTheLabelsOfAnImageAsJson) {
-  TempDir dir("read_single");
+// the three labels on a shelf, written to DIR/shelf.png (empty when the write fails)
+std::string write_shelf(const TempDir& dir) {
   scene::LabelPrinter printer;
   const std::string image = (dir.path() / "shelf.png").string();
-  ASSERT_TRUE(cv::imwrite(image, vision::testing::shelf_with_labels(printer, kLabels)));
+  return cv::imwrite(image, vision::testing::shelf_with_labels(printer, kLabels)) ? image : std::string();
+}
+
+TEST(ReadCommandTest, ReadsTheLabelsOfAnImageAsJson) {
+  TempDir dir("read_single");
+  const std::string image = write_shelf(dir);
+  ASSERT_FALSE(image.empty());
   const auto result = run_librarian("read " + image + " --json");
   ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
   const nlohmann::json out = nlohmann::json::parse(result.stdout_text);
@@ -87,9 +93,8 @@ TEST(ReadCommandTest, TracksLabelsOverASequence) {
 
 TEST(ReadCommandTest, ACatalogFileGivesEachLabelItsEntry) {
   TempDir dir("read_catalog");
-  scene::LabelPrinter printer;
-  const std::string image = (dir.path() / "shelf.png").string();
-  ASSERT_TRUE(cv::imwrite(image, vision::testing::shelf_with_labels(printer, kLabels)));
+  const std::string image = write_shelf(dir);
+  ASSERT_FALSE(image.empty());
   const std::string catalog = (dir.path() / "catalog.txt").string();
   std::ofstream(catalog) << "# the shelf's books, and others\n\nQA76.73 .C15 1995\n  PQ548 .C764 1981 v.2  # two lines' parts\n"
                             "QA76.9 .D3 1988\nQA76.9 .D35 1988\nPR907 .O53 1997\n";
@@ -112,9 +117,8 @@ TEST(ReadCommandTest, ACatalogFileGivesEachLabelItsEntry) {
 
 TEST(ReadCommandTest, ABadCatalogFileNamesItsLine) {
   TempDir dir("read_bad_catalog");
-  scene::LabelPrinter printer;
-  const std::string image = (dir.path() / "shelf.png").string();
-  ASSERT_TRUE(cv::imwrite(image, vision::testing::shelf_with_labels(printer, kLabels)));
+  const std::string image = write_shelf(dir);
+  ASSERT_FALSE(image.empty());
   const std::string catalog = (dir.path() / "catalog.txt").string();
   std::ofstream(catalog) << "QA76.73 .C15 1995\n# fine so far\nQA 76.9 D3 .1988x\n";
   auto result = run_librarian("read " + image + " --catalog " + catalog);
