@@ -93,6 +93,7 @@ struct Partial {
 
 std::vector<RepairCandidate> repair_ocr(std::string_view read, const std::vector<std::vector<CharacterChoice>>& choices,
                                         const RepairOptions& options) {
+  if (options.max_candidates == 0) return {};
   std::vector<std::vector<Option>> per_position;
   per_position.reserve(read.size());
   for (std::size_t i = 0; i < read.size(); ++i) per_position.push_back(options_at(read, i, choices, options));
@@ -116,9 +117,14 @@ std::vector<RepairCandidate> repair_ocr(std::string_view read, const std::vector
       const std::string key = candidate.number.canonical();
       const auto existing = found.find(key);
       if (existing == found.end() || candidate.cost < existing->second.cost) found[key] = std::move(candidate);
-      if (found.size() >= options.max_candidates && cutoff == std::numeric_limits<double>::infinity()) {
-        // a plausibility penalty can still reorder candidates up to this much dearer
-        cutoff = partial.cost + options.implausible_year_cost + 2 * options.glued_cutter_cost;
+      if (found.size() >= options.max_candidates) {
+        // a candidate's cost is its reading's plus penalties, never less: once a reading
+        // costs more than the max_candidates-th cheapest candidate found, none to come can
+        // rank among them
+        std::vector<double> costs;
+        for (const auto& [text, found_candidate] : found) costs.push_back(found_candidate.cost);
+        std::nth_element(costs.begin(), costs.begin() + static_cast<std::ptrdiff_t>(options.max_candidates - 1), costs.end());
+        cutoff = costs[options.max_candidates - 1];
       }
       continue;
     }

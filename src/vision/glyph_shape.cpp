@@ -1,6 +1,7 @@
 #include "librarian/vision/glyph_shape.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 
@@ -40,19 +41,24 @@ const GlyphShape* glyph_in(const cv::Rect& box, const std::vector<GlyphShape>& g
   return nullptr;
 }
 
-// what the glyph's shape says a character read as `c` is, where it says so clearly
-char by_shape(char c, const GlyphShape& glyph, bool letter_place, const ShapeLimits& limits) {
-  if (letter_place) {
-    // a T's bar has no foot under it; an I (or a 1, or an l) is as wide below as above
-    const bool stem = c == 'I' || c == '1' || c == 'l' || c == '|';
-    return stem && glyph.holes == 0 && glyph.top_to_bottom >= limits.min_t_top_to_bottom ? 'T' : c;
-  }
-  // a ring in a digit's place: 0, or O before the line is normalised
+// what the glyph's shape says a character read as `c` in a digit's place is, where it says
+// so clearly
+char digit_by_shape(char c, const GlyphShape& glyph, const ShapeLimits& limits) {
+  // a ring: 0, or O before the line is normalised
   const bool ring = c == '0' || c == 'O';
   if (!ring && (c == '6' || c == '8' || c == '9')) return zero_shaped(glyph, limits) ? '0' : c;
   if (ring && glyph.holes == 1 && glyph.hole_offset <= -limits.min_nine_six_offset) return '9';
   if (ring && glyph.holes == 1 && glyph.hole_offset >= limits.min_nine_six_offset) return '6';
   return c;
+}
+
+// the same for a stem read in a cutter letter's place: a T's bar has no foot under it, an
+// I is as wide below as above. A 1 there is a letter misread, unless the place may hold a
+// stacked class decimal (".15"), where some fonts' 1, a flag and no foot, is as wide on top
+// as a small T.
+char letter_by_shape(char c, const GlyphShape& glyph, bool decimal_may_stand, const ShapeLimits& limits) {
+  const bool stem = c == 'I' || c == 'l' || (c == '1' && !decimal_may_stand);
+  return stem && glyph.holes == 0 && glyph.top_to_bottom >= limits.min_t_top_to_bottom ? 'T' : c;
 }
 
 }  // namespace
@@ -105,7 +111,7 @@ bool zero_shaped(const GlyphShape& glyph, const ShapeLimits& limits) {
          glyph.hole_span >= limits.min_hole_span && std::abs(glyph.hole_offset) <= limits.max_hole_offset;
 }
 
-std::string undo_shape_misreads(const cv::Mat& line, const LineReading& reading, int line_index,
+std::string undo_shape_misreads(const cv::Mat& line, const LineReading& reading, int line_index, int line_count,
                                 const ShapeLimits& limits) {
   const std::string& text = reading.text;
   if (reading.character_boxes.size() != text.size()) return text;
@@ -113,14 +119,20 @@ std::string undo_shape_misreads(const cv::Mat& line, const LineReading& reading,
   std::string out = text;
   for (std::size_t i = 0; i < text.size(); ++i) {
     if (text[i] == ' ' || text[i] == '.') continue;
-    // the class letters' first, and a cutter's letter: a word's first character, or one
-    // after a period, on the lines below the class number
     const bool word_start = i == 0 || text[i - 1] == ' ' || text[i - 1] == '.';
-    const bool letter_place = (line_index == 0 && i == 0) || (line_index >= 2 && word_start);
-    // the rest of the class letters' line is letters, where no digit rule applies
-    if (line_index == 0 && !letter_place) continue;
+    // a cutter's letter stands after a period, unless the period follows a part's word
+    // ("v.1"); the class letters' first opens the first line
+    const bool after_period = i > 0 && text[i - 1] == '.' && !(i > 1 && std::islower(static_cast<unsigned char>(text[i - 2])));
+    const bool cutter_letter = (line_index == 0 && i == 0) || (line_index >= 2 && after_period);
+    // the digits: the class number's line, and the rest of the words below it (a word's
+    // first character there may be a cutter's letter, G read as 6)
+    const bool digit = line_index == 1 || (line_index >= 2 && !word_start);
+    if (!cutter_letter && !digit) continue;
     const GlyphShape* glyph = glyph_in(reading.character_boxes[i], glyphs);
-    if (glyph) out[i] = by_shape(text[i], *glyph, letter_place, limits);
+    if (!glyph) continue;
+    // on a stacked label the third line may be the class number's decimal
+    const bool decimal_may_stand = line_index == 2 && line_count >= 4;
+    out[i] = cutter_letter ? letter_by_shape(text[i], *glyph, decimal_may_stand, limits) : digit_by_shape(text[i], *glyph, limits);
   }
   return out;
 }

@@ -402,7 +402,7 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
   for (int i = 0; i < count; ++i) {
     const cv::Mat line = line_image(binary, bands[i], parameters_.line_padding);
     const LineReading read = line.empty() ? LineReading{} : engine_.read_line(line, allowed_characters(i, count));
-    reading.lines.push_back(line.empty() ? read.text : undo_shape_misreads(line, read, i));
+    reading.lines.push_back(line.empty() ? read.text : undo_shape_misreads(line, read, i, count));
     worst = std::min(worst, read.text.empty() ? 0.0 : read.confidence);
   }
   if (maybe_stacked_decimal(reading.lines)) {

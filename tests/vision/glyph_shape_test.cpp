@@ -93,11 +93,11 @@ LineReading engine_reading(const cv::Mat& line, const std::string& text) {
 
 TEST(GlyphShapeTest, ZeroShapedGlyphsReadAsSixEightOrNineBecomeZeros) {
   const cv::Mat line = class_number_line();
-  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "6588"), 1), "6500");
-  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "6596"), 1), "6500");
-  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "65 8 8"), 1), "65 0 0");
+  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "6588"), 1, 4), "6500");
+  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "6596"), 1, 4), "6500");
+  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "65 8 8"), 1, 4), "65 0 0");
   // the real 6 stays a 6; a 0 read as 0 is left as read
-  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "6500"), 1), "6500");
+  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "6500"), 1, 4), "6500");
 }
 
 TEST(GlyphShapeTest, NinesAndSixesReadAsZerosAreToldByTheirHoles) {
@@ -110,10 +110,10 @@ TEST(GlyphShapeTest, NinesAndSixesReadAsZerosAreToldByTheirHoles) {
   EXPECT_EQ(glyphs[2].holes, 1);
   EXPECT_LT(glyphs[0].hole_offset, -0.1);
   EXPECT_GT(glyphs[1].hole_offset, 0.1);
-  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "000"), 1), "960");
-  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "OO0"), 1), "960");
+  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "000"), 1, 4), "960");
+  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "OO0"), 1, 4), "960");
   // a zero's hole is centred: it stays a zero
-  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "960"), 1), "960");
+  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "960"), 1, 4), "960");
 }
 
 TEST(GlyphShapeTest, ACuttersTReadAsIIsToldByItsBar) {
@@ -130,11 +130,42 @@ TEST(GlyphShapeTest, ACuttersTReadAsIIsToldByItsBar) {
   ASSERT_EQ(i_glyphs.size(), 3u);
   EXPECT_GT(t_glyphs[1].top_to_bottom, 2.0);
   EXPECT_NEAR(i_glyphs[1].top_to_bottom, 1.0, 0.1);
-  EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".I2"), 2), ".T2");
-  EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".12"), 2), ".T2");
-  EXPECT_EQ(undo_shape_misreads(i_line, engine_reading(i_line, ".I2"), 2), ".I2");
-  // a digit's place holds no T: the class number's line
-  EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".12"), 1), ".12");
+  EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".I2"), 2, 4), ".T2");
+  EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".12"), 2, 3), ".T2");
+  EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".12"), 3, 5), ".T2");
+  EXPECT_EQ(undo_shape_misreads(i_line, engine_reading(i_line, ".I2"), 2, 4), ".I2");
+  // where a stacked label's class decimal may stand (".12"), a 1 stays a 1: some fonts' 1
+  // has a flag and no foot
+  EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".12"), 2, 4), ".12");
+  // a digit's place holds no T: the class number's line, and a part's number ("v.I")
+  EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".I2"), 1, 4), ".I2");
+  cv::Mat part = blank_line(90);
+  draw_character(part, 'v', 0);
+  draw_character(part, '.', 22);
+  draw_character(part, 'T', 40);
+  EXPECT_EQ(undo_shape_misreads(part, engine_reading(part, "v.I"), 3, 4), "v.I");
+}
+
+TEST(GlyphShapeTest, AYearsFirstDigitIsNoCuttersLetter) {
+  // a font whose 1 has a flag and no foot: as wide at the top as a low-resolution T
+  cv::Mat year = blank_line(120);
+  draw_character(year, '1', 4);
+  draw_character(year, '9', 32);
+  draw_character(year, '8', 60);
+  draw_character(year, '7', 88);
+  const std::vector<GlyphShape> glyphs = glyph_shapes(year);
+  ASSERT_EQ(glyphs.size(), 4u);
+  EXPECT_GT(glyphs[0].top_to_bottom, 1.25);
+  EXPECT_EQ(undo_shape_misreads(year, engine_reading(year, "1987"), 3, 4), "1987");
+  EXPECT_EQ(undo_shape_misreads(year, engine_reading(year, "I987"), 3, 4), "I987");
+}
+
+TEST(GlyphShapeTest, BoxesLargerThanTheGlyphStillFindIt) {
+  // an engine's box a pixel or two around the glyph, as Tesseract's are
+  const cv::Mat line = class_number_line();
+  LineReading reading = engine_reading(line, "6588");
+  for (cv::Rect& box : reading.character_boxes) box = cv::Rect(box.x - 2, box.y - 1, box.width + 4, box.height + 3);
+  EXPECT_EQ(undo_shape_misreads(line, reading, 1, 4), "6500");
 }
 
 TEST(GlyphShapeTest, CharactersWhoseBoxesFallOnNoSingleGlyphAreLeftAlone) {
@@ -142,7 +173,7 @@ TEST(GlyphShapeTest, CharactersWhoseBoxesFallOnNoSingleGlyphAreLeftAlone) {
   // no boxes: nothing to match the characters to
   LineReading no_boxes;
   no_boxes.text = "6588";
-  EXPECT_EQ(undo_shape_misreads(line, no_boxes, 1), "6588");
+  EXPECT_EQ(undo_shape_misreads(line, no_boxes, 1, 4), "6588");
   // an engine that skipped the 5 and read the first zero in its box: the text has one
   // glyph fewer, and the 8 at the 5's place is not taken for the zero beside it
   const std::vector<GlyphShape> glyphs = glyph_shapes(line);
@@ -150,26 +181,26 @@ TEST(GlyphShapeTest, CharactersWhoseBoxesFallOnNoSingleGlyphAreLeftAlone) {
   LineReading shifted;
   shifted.text = "688";
   shifted.character_boxes = {glyphs[0].box, glyphs[1].box, glyphs[3].box};
-  EXPECT_EQ(undo_shape_misreads(line, shifted, 1), "680");
+  EXPECT_EQ(undo_shape_misreads(line, shifted, 1, 4), "680");
   // a box over two glyphs (the engine read the two zeros as one character)
   LineReading merged;
   merged.text = "658";
   merged.character_boxes = {glyphs[0].box, glyphs[1].box, glyphs[2].box | glyphs[3].box};
-  EXPECT_EQ(undo_shape_misreads(line, merged, 1), "658");
-  EXPECT_EQ(undo_shape_misreads(line, LineReading{}, 1), "");
+  EXPECT_EQ(undo_shape_misreads(line, merged, 1, 4), "658");
+  EXPECT_EQ(undo_shape_misreads(line, LineReading{}, 1, 4), "");
 }
 
 TEST(GlyphShapeTest, LetterPlacesAreLeftAlone) {
   const cv::Mat line = class_number_line();
   // the first line holds class letters
-  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "6588"), 0), "6588");
+  EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "6588"), 0, 4), "6588");
   // on a cutter's line a word's first character may be its letter (G read as 6)
   cv::Mat cutter = blank_line(90);
   draw_barred_zero(cutter, 20);
   draw_character(cutter, '1', 40);
   draw_barred_zero(cutter, 75);
-  EXPECT_EQ(undo_shape_misreads(cutter, engine_reading(cutter, "818"), 2), "810");
-  EXPECT_EQ(undo_shape_misreads(cutter, engine_reading(cutter, "818"), 1), "010");
+  EXPECT_EQ(undo_shape_misreads(cutter, engine_reading(cutter, "818"), 2, 4), "810");
+  EXPECT_EQ(undo_shape_misreads(cutter, engine_reading(cutter, "818"), 1, 4), "010");
 }
 
 TEST(GlyphShapeTest, ColourImagesAreRefused) {

@@ -47,8 +47,9 @@ struct ShapeLimits {
   /// A glyph read as 0 with one hole at least this far above its centre is a 9, below it a
   /// 6: zeros' holes sit within 0.04 of the centre, nines' 0.11-0.22 above it.
   double min_nine_six_offset = 0.1;
-  /// A glyph read as I (or 1) in a letter's place, at least this much wider at its top than
-  /// at its foot, is a T: Ts measure 1.33-3.4 (tilted books and five fonts), 1s at most 1.17.
+  /// A glyph read as I (or l, 1) in a cutter letter's place, at least this much wider at its
+  /// top than at its foot, is a T: Ts measure 1.33-3.4 (tilted books and five fonts), 1s at
+  /// most 1.17 there; an I's head and foot are as wide.
   double min_t_top_to_bottom = 1.25;
 };
 
@@ -64,15 +65,19 @@ bool zero_shaped(const GlyphShape& glyph, const ShapeLimits& limits = {});
 /// - in a digit's place, a 6, 8 or 9 whose glyph has a zero's shape is 0, and a 0 (or O,
 ///   which the line's normalisation makes a 0 there) whose glyph's one hole sits well above
 ///   (below) its middle is 9 (6);
-/// - in a letter's place, an I (or 1, l) much wider at its top than at its foot is T.
+/// - in a cutter letter's place, an I (or l, or 1) much wider at its top than at its foot is
+///   T; a 1 is left alone where a stacked label's class decimal may stand (the third of four
+///   or more lines: `.15`), for some fonts' 1 has a flag and no foot.
 /// A character's glyph is the one its box (`LineReading::character_boxes`) overlaps by at
 /// least half (intersection over union); characters whose box falls on no single glyph (two
 /// glyphs run together, or one split) are left as read, and so is the whole text of an
-/// engine that gives no boxes. `line_index` is the line's place on the label. The letter
-/// places are the first line's first character (class letters) and, on the lines below the
-/// class number, a word's first character or one after a period (a cutter's letter); the
-/// rest of the first line is letters, and the rest of the others are digits.
-std::string undo_shape_misreads(const cv::Mat& line, const LineReading& reading, int line_index,
+/// engine that gives no boxes. `line_index` is the line's place on the label, of
+/// `line_count` lines. The cutter
+/// letter places are the first line's first character (the class letters') and, below the
+/// class number, a character after a period that does not follow a part's word (`v.1`).
+/// The digit places are the class number's line and, below it, every character but a word's
+/// first (which may be a cutter's letter: G read as 6). The rest is left as read.
+std::string undo_shape_misreads(const cv::Mat& line, const LineReading& reading, int line_index, int line_count,
                                 const ShapeLimits& limits = {});
 
 }  // namespace librarian::vision
