@@ -29,6 +29,13 @@ void draw_character(cv::Mat& line, char c, int left_x) {
               cv::LINE_8);
 }
 
+// `chars` printed 28 px apart
+cv::Mat printed_line(const std::string& chars) {
+  cv::Mat line = blank_line(static_cast<int>(28 * chars.size()) + 8);
+  for (std::size_t i = 0; i < chars.size(); ++i) draw_character(line, chars[i], 4 + 28 * static_cast<int>(i));
+  return line;
+}
+
 GlyphShape only_glyph(const cv::Mat& line) {
   const std::vector<GlyphShape> glyphs = glyph_shapes(line);
   EXPECT_EQ(glyphs.size(), 1u);
@@ -101,10 +108,7 @@ TEST(GlyphShapeTest, ZeroShapedGlyphsReadAsSixEightOrNineBecomeZeros) {
 }
 
 TEST(GlyphShapeTest, NinesAndSixesReadAsZerosAreToldByTheirHoles) {
-  cv::Mat line = blank_line(90);
-  draw_character(line, '9', 4);
-  draw_character(line, '6', 32);
-  draw_character(line, '0', 60);
+  const cv::Mat line = printed_line("960");
   const std::vector<GlyphShape> glyphs = glyph_shapes(line);
   ASSERT_EQ(glyphs.size(), 3u);
   EXPECT_EQ(glyphs[2].holes, 1);
@@ -148,11 +152,7 @@ TEST(GlyphShapeTest, ACuttersTReadAsIIsToldByItsBar) {
 
 TEST(GlyphShapeTest, AYearsFirstDigitIsNoCuttersLetter) {
   // a font whose 1 has a flag and no foot: as wide at the top as a low-resolution T
-  cv::Mat year = blank_line(120);
-  draw_character(year, '1', 4);
-  draw_character(year, '9', 32);
-  draw_character(year, '8', 60);
-  draw_character(year, '7', 88);
+  const cv::Mat year = printed_line("1987");
   const std::vector<GlyphShape> glyphs = glyph_shapes(year);
   ASSERT_EQ(glyphs.size(), 4u);
   EXPECT_GT(glyphs[0].top_to_bottom, 1.25);
