@@ -4,6 +4,8 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <string_view>
 
 #include <opencv2/imgproc.hpp>
 
@@ -115,7 +117,7 @@ std::string undo_shape_misreads(const cv::Mat& line, const LineReading& reading,
                                 const ShapeLimits& limits) {
   const std::string& text = reading.text;
   if (reading.character_boxes.size() != text.size()) return text;
-  const std::vector<GlyphShape> glyphs = glyph_shapes(line);
+  std::optional<std::vector<GlyphShape>> glyphs;  // traced when a character needs them
   std::string out = text;
   for (std::size_t i = 0; i < text.size(); ++i) {
     if (text[i] == ' ' || text[i] == '.') continue;
@@ -128,7 +130,11 @@ std::string undo_shape_misreads(const cv::Mat& line, const LineReading& reading,
     // first character there may be a cutter's letter, G read as 6)
     const bool digit = line_index == 1 || (line_index >= 2 && !word_start);
     if (!cutter_letter && !digit) continue;
-    const GlyphShape* glyph = glyph_in(reading.character_boxes[i], glyphs);
+    // only these can be read otherwise
+    const std::string_view changeable = cutter_letter ? "Il1" : "0O689";
+    if (changeable.find(text[i]) == std::string_view::npos) continue;
+    if (!glyphs) glyphs = glyph_shapes(line);
+    const GlyphShape* glyph = glyph_in(reading.character_boxes[i], *glyphs);
     if (!glyph) continue;
     // on a stacked label the third line may be the class number's decimal
     const bool decimal_may_stand = line_index == 2 && line_count >= 4;

@@ -31,8 +31,8 @@ class TesseractEngine final : public OcrEngine {
     api_.SetVariable("user_defined_dpi", "300");
     api_.SetVariable("debug_file", "/dev/null");
     // the reader hands over binarised lines, dark text on white: the engine's second look at
-    // an unsure line, inverted (light text on dark), cannot find a label's text and took a
-    // fifth of the time of a label read without the catalog
+    // an unsure line, inverted (light text on dark), cannot find a label's text, and took
+    // about a fifth of the no-catalog reading benchmark's time
     api_.SetVariable("tessedit_do_invert", "0");
   }
   ~TesseractEngine() override { api_.End(); }
