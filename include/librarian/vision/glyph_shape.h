@@ -36,9 +36,10 @@ struct GlyphShape {
   double top_to_bottom = 0.0;
 };
 
-/// The limits of the shapes told apart. Those of a zero were measured on the five vision scenes (five fonts, dim light,
-/// aged paper, tilted books) at the reader's three heights and three thresholds, these pass
-/// 95-100% of 636 zeros and none of 3,017 sixes, eights and nines.
+/// The limits of the shapes told apart. A zero's were measured on the five vision scenes
+/// (five fonts, dim light, aged paper, tilted books) at the reader's three heights and three
+/// thresholds: together they pass 95-100% of 636 zeros and none of 3,017 sixes, eights and
+/// nines.
 struct ShapeLimits {
   double min_solidity = 0.955;  ///< zeros 0.958-0.993 on the default font; eights up to 0.963
   double min_waist = 0.875;     ///< zeros 0.889-1.0; eights up to 0.867, sixes 0.846
@@ -72,9 +73,9 @@ bool zero_shaped(const GlyphShape& glyph, const ShapeLimits& limits = {});
 /// least half (intersection over union); characters whose box falls on no single glyph (two
 /// glyphs run together, or one split) are left as read, and so is the whole text of an
 /// engine that gives no boxes. `line_index` is the line's place on the label, of
-/// `line_count` lines. The cutter
-/// letter places are the first line's first character (the class letters') and, below the
-/// class number, a character after a period that does not follow a part's word (`v.1`).
+/// `line_count` lines. The cutter letter places are the first line's first character (the
+/// class letters') and, below the class number, a character after a period that does not
+/// follow a part's word (`v.1`).
 /// The digit places are the class number's line and, below it, every character but a word's
 /// first (which may be a cutter's letter: G read as 6). The rest is left as read.
 std::string undo_shape_misreads(const cv::Mat& line, const LineReading& reading, int line_index, int line_count,
