@@ -181,9 +181,11 @@ struct GraspParameters {
   /// away, and the pads held only 1 cm of the book)
   double release_clearance = 0.0003;
   double pull_speed = 0.15;      ///< m/s, the first pull (by the nails) and the regrasp
-  double pull_out_speed = 0.40;  ///< m/s, drawing the book clear once the pads hold it
-  /// m/s^2, its start and stop: the rubber pads hold 35 N, a 2 kg book pulls 2 N more at this
-  double pull_out_acceleration = 1.0;
+  double pull_out_speed = 0.60;  ///< m/s, drawing the book clear once the pads hold it
+  /// m/s^2, its start and stop: the rubber pads hold 35 N, a 2 kg book pulls 4 N more at this.
+  /// At 1 m/s^2 and 40 cm/s the pull-out took 1.2 s, and the heaviest wide books, held by
+  /// their first few centimetres, turned more in the pads (31 degrees against 25)
+  double pull_out_acceleration = 2.0;
   double lift = 0.005;           ///< m, raised before pulling out
   double pull_out = 0.25;        ///< m: with the first pull, more than the deepest book (0.26 m)
   double hold_time = 0.5;        ///< s
