@@ -31,6 +31,7 @@ std::optional<double> depth_on_plane(const vision::PlaneEstimate& plane, const E
 
 struct ServoState {
   vision::LabelQuad target;
+  bool taken_up = false;  // a frame has had the target; before, it is the set-up's
   int frames_lost = 0;
   int frames_converged = 0;
   bool converged = false;
@@ -100,13 +101,27 @@ cv::Point2d edge_centre(const vision::LabelQuad& label) {
   return {0.5 * (label.corners[0].x + label.corners[3].x), 0.5 * (label.corners[0].y + label.corners[3].y)};
 }
 
-std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& labels, const vision::LabelQuad& previous) {
+double start_match_bound(const vision::LabelQuad& predicted) { return std::max(4.0, 0.1 * vision::label_height(predicted)); }
+
+vision::LabelQuad predict_label(const vision::LabelQuad& seen, const cv::Point2d& edge_now, double scale) {
+  if (!(scale > 0.0) || !std::isfinite(scale)) throw InputError("predict_label: the scale must be positive");
+  const cv::Point2d edge_then = edge_centre(seen);
+  vision::LabelQuad predicted = seen;
+  for (cv::Point2f& corner : predicted.corners) {
+    corner = cv::Point2f(edge_now + scale * (cv::Point2d(corner) - edge_then));
+  }
+  predicted.area = seen.area * scale * scale;
+  return predicted;
+}
+
+std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& labels, const vision::LabelQuad& previous,
+                                        std::optional<double> max_distance) {
   const cv::Point2d last = edge_centre(previous);
   const double height = vision::label_height(previous);
   std::optional<std::size_t> best;
   // between two frames the edge moves a few pixels; a neighbour's is a label's width away,
   // which on the narrowest books is under half the label's height
-  double best_distance = std::max(8.0, 0.25 * height);
+  double best_distance = max_distance ? *max_distance : std::max(8.0, 0.25 * height);
   for (std::size_t i = 0; i < labels.size(); ++i) {
     const double ratio = vision::label_height(labels[i]) / std::max(height, 1.0);
     if (ratio < 0.6 || ratio > 1.7) continue;
@@ -273,7 +288,10 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     if (servoing && !frame.empty()) {
       {
         const std::vector<vision::LabelQuad> labels = vision::segment_labels(frame);
-        const std::optional<std::size_t> found = follow_label(labels, servo.target);
+        // until a frame has had it, the target is the set-up's, seen or predicted from where
+        // the arm stood still: it is sought only near there
+        const std::optional<std::size_t> found =
+            follow_label(labels, servo.target, servo.taken_up ? std::nullopt : std::optional(start_match_bound(servo.target)));
         if (!found) {
           // near the books the label leaves the view: expected once the servo has converged
           if (++servo.frames_lost >= options.lost_frames) {
@@ -283,6 +301,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
         } else {
           servo.frames_lost = 0;
           servo.target = labels[*found];
+          servo.taken_up = true;
           const cv::Point2d e = edge_centre(servo.target);
           const double x = (e.x - k(0, 2)) / k(0, 0);
           const double y = (e.y - k(1, 2)) / k(1, 1);

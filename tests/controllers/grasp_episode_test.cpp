@@ -34,6 +34,34 @@ TEST(GraspEpisodeTest, FollowsTheNearestLabelOfTheSameSize) {
   EXPECT_FALSE(follow_label({quad(120, 50, 20, 40)}, previous));
 }
 
+TEST(GraspEpisodeTest, ALabelReadFromNearerIsPredictedSmallerAboutItsEdge) {
+  // read 0.300 m away as 55 x 66 px; from 0.377 m its edge's centre must be at (363, 100)
+  const vision::LabelQuad read = quad(373, 70, 55, 66);
+  const vision::LabelQuad predicted = predict_label(read, {363.0, 100.0}, 0.300 / 0.377);
+  EXPECT_NEAR(edge_centre(predicted).x, 363.0, 1e-4);
+  EXPECT_NEAR(edge_centre(predicted).y, 100.0, 1e-4);
+  EXPECT_NEAR(vision::label_width(predicted), 55.0 * 0.300 / 0.377, 1e-4);
+  EXPECT_NEAR(vision::label_height(predicted), 66.0 * 0.300 / 0.377, 1e-4);
+  EXPECT_THROW(predict_label(read, {363.0, 100.0}, 0.0), InputError);
+}
+
+TEST(GraspEpisodeTest, WhereNothingMovedTheLabelIsSoughtOnlyNearItsPrediction) {
+  // heavy_slippery seed 3, at the approach's start: the label `PN236 .D7 1951` must be at 363 px
+  // (60 px tall), and the segmentation cut its touching neighbour's label in the wrong place:
+  // the quad that took in the neighbour's right part starts 14 px left. Within a quarter of the
+  // height it passes for the target, and the servo then put the nail 21 mm off, on the neighbour
+  const vision::LabelQuad predicted = quad(363, 72, 43, 60);
+  const vision::LabelQuad joined = quad(349, 74, 56, 52);
+  EXPECT_DOUBLE_EQ(start_match_bound(predicted), 6.0);
+  EXPECT_DOUBLE_EQ(start_match_bound(quad(0, 0, 10, 20)), 4.0);
+  EXPECT_TRUE(follow_label({joined}, predicted));
+  EXPECT_FALSE(follow_label({joined}, predicted, start_match_bound(predicted)));
+  // the label itself is found 0.2-1.5 px from its prediction
+  const std::vector<vision::LabelQuad> labels = {joined, quad(364, 76, 42, 53)};
+  ASSERT_TRUE(follow_label(labels, predicted, start_match_bound(predicted)));
+  EXPECT_EQ(*follow_label(labels, predicted, start_match_bound(predicted)), 1u);
+}
+
 TEST(GraspEpisodeTest, ALabelWiderThanItsBookIsNotTheBooksAlone) {
   // a 33.9 mm book seen at 0.377 m by fx 555: its 29.9 mm label is 44 px wide; the 54 px
   // outline that took in part of a neighbour's is 36.7 mm

@@ -28,7 +28,9 @@ struct GraspSetup {
   /// The task frame in the arm's base frame: x along the books to the right, y down, z into
   /// the shelf (from the books' plane).
   Eigen::Isometry3d base_T_task = Eigen::Isometry3d::Identity();
-  /// The target's label in the left image grabbed when the grasp starts.
+  /// The target's label in the left image grabbed when the grasp starts, or where it must be
+  /// in it (`predict_label`) when that image's segmentation has no quad there. The first frame
+  /// of the servo seeks it within `start_match_bound` of this.
   vision::LabelQuad target;
   /// The books' plane in the left optical frame at that moment (gives the feature's depth).
   vision::PlaneEstimate plane;
@@ -141,10 +143,24 @@ vision::PlaneEstimate move_plane(const vision::PlaneEstimate& plane, const Eigen
 Eigen::Isometry3d approach_pose(const Eigen::Matrix3d& frame_axes, const Eigen::Vector3d& edge, double width,
                                 const ApproachGeometry& geometry = {});
 
+/// Where a label seen in one view must appear in another: moved so that the centre of its edge
+/// AD is at `edge_now`, and scaled about it by `scale` (its depth then over its depth now).
+/// @throws InputError for a scale that is not positive.
+vision::LabelQuad predict_label(const vision::LabelQuad& seen, const cv::Point2d& edge_now, double scale);
+
+/// How far (px) from where the arm's motion and the books' plane put a label, in a view taken
+/// with the arm still, a quad may be and still be that label: a tenth of its height, 4 px at
+/// least. Predictions in the benchmark's set-ups were 0.2-1.5 px off; a neighbour's edge is a
+/// label's width away, 20 px or more.
+double start_match_bound(const vision::LabelQuad& predicted);
+
 /// The target among `labels` (one frame's segmentation): the one whose edge AD is nearest to
 /// `previous`'s, when it is within a quarter of the label's height (8 px at least) and about as
-/// tall. Exposed for tests.
-std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& labels, const vision::LabelQuad& previous);
+/// tall. `max_distance` (px), when given, replaces the quarter of the height: where the camera
+/// has not moved since `previous` was predicted, the label is much nearer to it than that.
+/// Exposed for tests.
+std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& labels, const vision::LabelQuad& previous,
+                                        std::optional<double> max_distance = std::nullopt);
 
 /// Whether a label seen `label_width` wide (m, on the books' plane) is wider than its book's
 /// recorded thickness allows (`margin` m more): it then takes in a neighbour's label or
