@@ -150,8 +150,8 @@ vision::LabelQuad predict_label(const vision::LabelQuad& seen, const cv::Point2d
 
 /// How far (px) from where the arm's motion and the books' plane put a label, in a view taken
 /// with the arm still, a quad may be and still be that label: a tenth of its height, 4 px at
-/// least. Predictions in the benchmark's set-ups were 0.2-1.5 px off; a neighbour's edge is a
-/// label's width away, 20 px or more.
+/// least. In 19 of the benchmark's set-ups the labels were 0.2-1.5 px off their predictions;
+/// a neighbour's edge is a label's width away, 20 px or more.
 double start_match_bound(const vision::LabelQuad& predicted);
 
 /// The target among `labels` (one frame's segmentation): the one whose edge AD is nearest to
