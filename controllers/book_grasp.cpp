@@ -258,6 +258,7 @@ GraspOutput BookGrasp::reach(const GraspInputs& in) {
   phase_fresh_ = false;
   GraspOutput out;
   out.wants_vision = true;
+  if (in.awaiting_target) return out;
   const bool servoing = in.vision.has_value();
   // the TFF split (Figure 10): vision along the books (and their tilt), force toward them;
   // far from the books (by their plane) the force law may go faster, it has nothing to feel

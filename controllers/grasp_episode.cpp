@@ -114,6 +114,19 @@ vision::LabelQuad predict_label(const vision::LabelQuad& seen, const cv::Point2d
   return predicted;
 }
 
+StartTarget find_label_at_start(const std::vector<vision::LabelQuad>& labels, const vision::LabelQuad& seen,
+                                const cv::Point2d& edge_now, double depth_then, double depth_now) {
+  if (!(depth_then > 0.0) || !(depth_now > 0.0) || !std::isfinite(depth_then) || !std::isfinite(depth_now)) {
+    throw InputError("find_label_at_start: the label's depths must be positive");
+  }
+  // nearer or farther than where it was read, the label looks larger or smaller about its edge
+  const vision::LabelQuad predicted = predict_label(seen, edge_now, depth_then / depth_now);
+  const std::optional<std::size_t> found = follow_label(labels, predicted, start_match_bound(predicted));
+  if (!found) return {predicted, false};
+  const cv::Point2d miss = edge_centre(labels[*found]) - edge_centre(predicted);
+  return {labels[*found], true, std::hypot(miss.x, miss.y)};
+}
+
 std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& labels, const vision::LabelQuad& previous,
                                         std::optional<double> max_distance) {
   const cv::Point2d last = edge_centre(previous);
@@ -121,6 +134,7 @@ std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& la
   std::optional<std::size_t> best;
   // between two frames the edge moves a few pixels; a neighbour's is a label's width away,
   // which on the narrowest books is under half the label's height
+  if (max_distance && !(*max_distance >= 0.0)) throw InputError("follow_label: the largest distance must not be negative");
   double best_distance = max_distance ? *max_distance : std::max(8.0, 0.25 * height);
   for (std::size_t i = 0; i < labels.size(); ++i) {
     const double ratio = vision::label_height(labels[i]) / std::max(height, 1.0);
@@ -289,7 +303,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
       {
         const std::vector<vision::LabelQuad> labels = vision::segment_labels(frame);
         // until a frame has had it, the target is the set-up's, seen or predicted from where
-        // the arm stood still: it is sought only near there
+        // the arm stands still (the reach waits for it): it is sought only near there
         const std::optional<std::size_t> found =
             follow_label(labels, servo.target, servo.taken_up ? std::nullopt : std::optional(start_match_bound(servo.target)));
         if (!found) {
@@ -326,6 +340,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
       }
     }
 
+    in.awaiting_target = servoing && !servo.taken_up;
     // between frames the servo's last twist stands (the camera runs slower than the loop)
     if (!in.vision && servoing && servo.last_vision && servo.frames_lost == 0) in.vision = servo.last_vision;
     const GraspOutput out = grasp.step(in);

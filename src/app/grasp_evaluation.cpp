@@ -522,25 +522,26 @@ GraspReport run_grasp(const GraspRunOptions& options) {
   const Eigen::Vector3d predicted = now_T_reading * *edge_left;
   const StereoPair approach_view = capture_pair(robot);
   const std::vector<vision::LabelQuad> approach_labels = vision::segment_labels(approach_view.left);
-  // nearer or farther than where it was read, the label looks larger or smaller about its edge
-  const vision::LabelQuad expected = controllers::predict_label(
-      labels[*target], {k(0, 0) * predicted.x() / predicted.z() + k(0, 2), k(1, 1) * predicted.y() / predicted.z() + k(1, 2)},
-      edge_left->z() / predicted.z());
+  if (!(predicted.z() > 0.0)) {
+    report.reason = "the target's label is behind the camera at the approach's start";
+    return report;
+  }
   // the arm is still, so the label is where it must be to a pixel or two. Where this view's
   // segmentation has no quad there (a touching neighbour's label cut in the wrong place), the
-  // servo starts from the prediction and takes the label up in the first frame that has it
-  const std::optional<std::size_t> again =
-      controllers::follow_label(approach_labels, expected, controllers::start_match_bound(expected));
-  if (again) {
-    const cv::Point2d miss = controllers::edge_centre(approach_labels[*again]) - controllers::edge_centre(expected);
-    spdlog::debug("the target's label found again at the approach's start, {:.1f} px from where it must be", std::hypot(miss.x, miss.y));
+  // servo starts from the prediction and the reach waits for a frame that has one
+  const controllers::StartTarget at_start = controllers::find_label_at_start(
+      approach_labels, labels[*target],
+      {k(0, 0) * predicted.x() / predicted.z() + k(0, 2), k(1, 1) * predicted.y() / predicted.z() + k(1, 2)}, edge_left->z(),
+      predicted.z());
+  if (at_start.seen) {
+    spdlog::debug("the target's label found again at the approach's start, {:.1f} px from where it must be", at_start.miss);
   } else {
     spdlog::debug("the target's label is not found alone at the approach's start: the servo starts from where it must be");
   }
 
   controllers::GraspSetup setup;
   setup.base_T_task = controllers::books_task_frame(plane, base_T_left_reading, base_T_tcp.translation());
-  setup.target = again ? approach_labels[*again] : expected;
+  setup.target = at_start.quad;
   setup.plane = controllers::move_plane(plane, now_T_reading);
   setup.initial_width = width;
   setup.recorded_width = recorded_description.width;

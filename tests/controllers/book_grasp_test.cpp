@@ -522,6 +522,24 @@ TEST(BookGraspTest, WaitsForTheVisualServoBeforeInserting) {
   EXPECT_NEAR(-shelf.inputs(8.0).force.z(), GraspParameters{}.approach.desired_force, 0.05);
 }
 
+TEST(BookGraspTest, TheReachWaitsStillUntilAFrameHasTheTarget) {
+  FakeShelf shelf;
+  shelf.tool = {0.01, 0.0, -0.05};
+  BookGrasp grasp;
+  for (double t = 0.0; t < 0.1; t += kCycle) {
+    GraspInputs in = shelf.inputs(t);
+    in.awaiting_target = true;
+    const GraspOutput out = grasp.step(in);
+    EXPECT_EQ(out.twist, Twist::Zero());
+    EXPECT_TRUE(out.wants_vision);
+    shelf.apply(out, kCycle);
+  }
+  EXPECT_EQ(grasp.phase(), GraspPhase::reach);
+  // the target found, it goes on toward the books
+  GraspInputs in = shelf.inputs(0.1);
+  EXPECT_GT(grasp.step(in).twist[axis::vz], 0.0);
+}
+
 TEST(BookGraspTest, FailsAndRetreatsWhenThereIsNoGap) {
   FakeShelf shelf;
   shelf.gap = 0.0002;  // thinner than the nail

@@ -45,21 +45,30 @@ TEST(GraspEpisodeTest, ALabelReadFromNearerIsPredictedSmallerAboutItsEdge) {
   EXPECT_THROW(predict_label(read, {363.0, 100.0}, 0.0), InputError);
 }
 
-TEST(GraspEpisodeTest, WhereNothingMovedTheLabelIsSoughtOnlyNearItsPrediction) {
-  // heavy_slippery seed 3, at the approach's start: the label `PN236 .D7 1951` must be at 363 px
-  // (60 px tall), and the segmentation cut its touching neighbour's label in the wrong place:
-  // the quad that took in the neighbour's right part starts 14 px left. Within a quarter of the
-  // height it passes for the target, and the servo then put the nail 21 mm off, on the neighbour
-  const vision::LabelQuad predicted = quad(363, 72, 43, 60);
-  const vision::LabelQuad joined = quad(349, 74, 56, 52);
-  EXPECT_DOUBLE_EQ(start_match_bound(predicted), 6.0);
+TEST(GraspEpisodeTest, AtTheApproachsStartTheLabelIsSoughtOnlyNearItsPrediction) {
+  // heavy_slippery seed 3: `PN236 .D7 1951`'s label, read 0.300 m away as 54 x 76 px, must
+  // have its edge's centre at (363.1, 102.8) from 0.377 m. That view's segmentation cut the
+  // touching neighbour's label in the wrong place: its left strip, and a quad that took in its
+  // right part 14 px left of the prediction. Within a quarter of the height of the label as
+  // read (19 px) that quad passed for the target, and the servo put the nail 21 mm off
+  const vision::LabelQuad read = quad(373, 81, 54, 76);
+  const cv::Point2d edge(363.1, 102.8);
+  const vision::LabelQuad strip = quad(334, 74, 12, 53), joined = quad(349, 74, 56, 52);
+  EXPECT_TRUE(follow_label({strip, joined}, predict_label(read, edge, 1.0)));
+  const StartTarget missed = find_label_at_start({strip, joined}, read, edge, 0.300, 0.377);
+  EXPECT_FALSE(missed.seen);
+  // then the servo starts from the prediction: 0.8 as large, about the edge
+  EXPECT_NEAR(edge_centre(missed.quad).x, 363.1, 1e-3);
+  EXPECT_NEAR(vision::label_height(missed.quad), 76.0 * 0.300 / 0.377, 1e-3);
+  EXPECT_NEAR(start_match_bound(missed.quad), 0.1 * 76.0 * 0.300 / 0.377, 1e-4);
+  // the label itself, segmented 1.1 px from its prediction, is found
+  const StartTarget found = find_label_at_start({strip, joined, quad(364, 76, 42, 53)}, read, edge, 0.300, 0.377);
+  EXPECT_TRUE(found.seen);
+  EXPECT_EQ(found.quad.corners[0], cv::Point2f(364, 76));
+  EXPECT_NEAR(found.miss, 0.9, 0.1);
+  EXPECT_THROW(find_label_at_start({}, read, edge, 0.300, 0.0), InputError);
   EXPECT_DOUBLE_EQ(start_match_bound(quad(0, 0, 10, 20)), 4.0);
-  EXPECT_TRUE(follow_label({joined}, predicted));
-  EXPECT_FALSE(follow_label({joined}, predicted, start_match_bound(predicted)));
-  // the label itself is found 0.2-1.5 px from its prediction
-  const std::vector<vision::LabelQuad> labels = {joined, quad(364, 76, 42, 53)};
-  ASSERT_TRUE(follow_label(labels, predicted, start_match_bound(predicted)));
-  EXPECT_EQ(*follow_label(labels, predicted, start_match_bound(predicted)), 1u);
+  EXPECT_THROW(follow_label({joined}, read, -1.0), InputError);
 }
 
 TEST(GraspEpisodeTest, ALabelWiderThanItsBookIsNotTheBooksAlone) {

@@ -215,6 +215,9 @@ struct GraspInputs {
   std::optional<Twist> vision;
   /// The visual servo has converged (its error stayed small).
   bool vision_converged = false;
+  /// No frame has had the target's label yet: the reach waits, still, so that the label stays
+  /// where the set-up predicted it.
+  bool awaiting_target = false;
   /// After the label left the view: the lateral speed per forward speed the servo last
   /// needed (the approach direction's error), kept as a feed-forward.
   std::optional<double> drift_per_forward;

@@ -29,8 +29,9 @@ struct GraspSetup {
   /// the shelf (from the books' plane).
   Eigen::Isometry3d base_T_task = Eigen::Isometry3d::Identity();
   /// The target's label in the left image grabbed when the grasp starts, or where it must be
-  /// in it (`predict_label`) when that image's segmentation has no quad there. The first frame
-  /// of the servo seeks it within `start_match_bound` of this.
+  /// in it when that image's segmentation has no quad there (`find_label_at_start`). Until a
+  /// frame of the servo has a quad within `start_match_bound` of this, the reach waits, still
+  /// (at most `GraspOptions::lost_frames` frames).
   vision::LabelQuad target;
   /// The books' plane in the left optical frame at that moment (gives the feature's depth).
   vision::PlaneEstimate plane;
@@ -145,20 +146,36 @@ Eigen::Isometry3d approach_pose(const Eigen::Matrix3d& frame_axes, const Eigen::
 
 /// Where a label seen in one view must appear in another: moved so that the centre of its edge
 /// AD is at `edge_now`, and scaled about it by `scale` (its depth then over its depth now).
-/// @throws InputError for a scale that is not positive.
+/// @throws InputError for a scale that is not positive and finite.
 vision::LabelQuad predict_label(const vision::LabelQuad& seen, const cv::Point2d& edge_now, double scale);
 
 /// How far (px) from where the arm's motion and the books' plane put a label, in a view taken
 /// with the arm still, a quad may be and still be that label: a tenth of its height, 4 px at
-/// least. In 19 of the benchmark's set-ups the labels were 0.2-1.5 px off their predictions;
-/// a neighbour's edge is a label's width away, 20 px or more.
+/// least. In 39 of the benchmark's 40 set-ups the labels were 0.2-2.3 px off their
+/// predictions (the 40th had none near it); a neighbour's edge is a book's width away (15 px
+/// for a 1 cm book at 38 cm, less where the labels stand off their spines' centres).
 double start_match_bound(const vision::LabelQuad& predicted);
+
+/// The target's label in the view where the approach starts.
+struct StartTarget {
+  vision::LabelQuad quad;   ///< the view's quad for it, or its prediction where none is near
+  bool seen = false;        ///< the view's segmentation had a quad near the prediction
+  double miss = 0.0;        ///< px from the prediction to that quad's edge, when seen
+};
+
+/// Finds, in `labels` (the segmentation of a view taken with the arm still), the label seen
+/// earlier as `seen`, whose edge's centre the books' plane and the arm's motion put at
+/// `edge_now` (px) in this view, `depth_then` and `depth_now` (m) from the camera: the quad
+/// nearest the prediction within `start_match_bound`, else the prediction itself.
+/// @throws InputError for depths that are not positive and finite.
+StartTarget find_label_at_start(const std::vector<vision::LabelQuad>& labels, const vision::LabelQuad& seen,
+                                const cv::Point2d& edge_now, double depth_then, double depth_now);
 
 /// The target among `labels` (one frame's segmentation): the one whose edge AD is nearest to
 /// `previous`'s, when it is within a quarter of the label's height (8 px at least) and about as
 /// tall. `max_distance` (px), when given, replaces the quarter of the height: where the camera
 /// has not moved since `previous` was predicted, the label is much nearer to it than that.
-/// Exposed for tests.
+/// Exposed for tests. @throws InputError for a negative `max_distance`.
 std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& labels, const vision::LabelQuad& previous,
                                         std::optional<double> max_distance = std::nullopt);
 
