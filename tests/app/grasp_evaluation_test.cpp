@@ -88,6 +88,22 @@ TEST(GraspCommandTest, RefusesBeforeTheAttemptBooksBeyondTheGrippersLimits) {
   }
 }
 
+// heavy_slippery seed 3: this label touches its neighbour's with no dark line between them,
+// and no view of the approach segments it alone near where it must be. The grasp stops before
+// the nails touch anything: it used to servo on a quad that took in the neighbour's label and
+// put the nail 21 mm off, on the neighbour
+TEST(GraspCommandTest, ALabelNeverSegmentedAloneNearItsPredictionStopsTheGraspBeforeContact) {
+  const std::string scene = (testing::source_dir() / "scenes/grasp/heavy_slippery.yaml").string();
+  const auto result = run_librarian("grasp --scene " + scene + " --seed 3 --book \"PN236 .D7 1951\"");
+  ASSERT_EQ(result.exit_code, 1) << result.stdout_text << result.stderr_text;
+  const nlohmann::json j = nlohmann::json::parse(result.stdout_text);
+  EXPECT_FALSE(j["success"].get<bool>());
+  EXPECT_EQ(j["reason"], "the target's label was lost before the visual servo converged");
+  EXPECT_TRUE(j["lateral_error_at_contact_mm"].is_null()) << j.dump(2);
+  EXPECT_LT(j["peak_force_n"].get<double>(), 1.0);
+  EXPECT_LT(j["neighbour_displacement_mm"].get<double>(), 0.5);
+}
+
 TEST(GraspCommandTest, BadBooksAreClearErrors) {
   auto result = run_librarian("grasp --book \"QA 76\"");
   EXPECT_EQ(result.exit_code, 2);
