@@ -51,6 +51,7 @@ BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_
     // the label is on the spine, about centred: its side is half the difference left of the
     // label's edge
     fast_slide_ = std::max(0.5 * (*recorded_width_ - *label_width) - p_.seam_zone, 0.0);
+    side_expected_ = true;
   }
   require(p_.width_tolerance > 0.0, "width_tolerance must be positive");
   require(p_.right_seam_zone >= 0.0 && p_.pre_open_margin >= p_.right_seam_zone,
@@ -334,7 +335,11 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
                              " mm behind the spine: back to the book's side"});
       return return_left_nail(in);
     }
-    left_drop_z_.reset();  // the push only dipped: still on the spine
+    // the push only dipped: still on the spine, or on a neighbour flush with it (within
+    // recess_step). The first dip of the slow slide is kept: should no gap follow, the seam
+    // beside such a neighbour was there
+    if (!flush_seam_x_ && side_expected_ && slide_start_x_ - left_drop_x_ >= fast_slide_) flush_seam_x_ = left_drop_x_;
+    left_drop_z_.reset();
   }
   out.twist[axis::vz] = in_gap ? press_in_gap(in) : toward_books(in, p_.insert_speed);
   // blocked by the spine: follow it to the left, slowly where its side is expected
@@ -362,6 +367,17 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
     fail("no gap at the left of the book: the nail pushes the books aside (" + std::to_string(in.force.x()) +
              " N sideways)",
          in.time);
+  } else if (slide_start_x_ - in.position.x() > max_slide_ && flush_seam_x_ && !left_returned_) {
+    // no gap: the books are pressed, and the neighbour's spine is flush with the book's. The
+    // seam is where the push first dipped: back there, until the book's side holds the nail,
+    // and wedge
+    left_returning_ = true;
+    left_drop_x_ = *flush_seam_x_;
+    flush_seam_x_.reset();
+    events_.push_back({in.time, GraspPhase::left_nail,
+                       "no gap within " + std::to_string(max_slide_ * 1000.0) + " mm: back to the first dip, " +
+                           std::to_string((slide_start_x_ - left_drop_x_) * 1000.0) +
+                           " mm along the spine, a seam beside a flush neighbour"});
   } else if (slide_start_x_ - in.position.x() > max_slide_) {
     fail("no gap at the left of the book within " + std::to_string(max_slide_ * 1000.0) + " mm", in.time);
   } else if (in.position.z() >= *contact_z_ + p_.left_nail_depth) {
@@ -375,7 +391,9 @@ GraspOutput BookGrasp::return_left_nail(const GraspInputs& in) {
   // back to the right along the neighbour, lightly pressed, until the book's side holds the
   // nail: its edge then lies over the seam, and the wedge parts the neighbour from there
   out.twist[axis::vz] = press(in, p_.approach.desired_force, p_.contact_zone_speed);
-  out.twist[axis::vx] = p_.seam_slide_speed + p_.seam_slide_speed / p_.seam_stall_force * in.force.x();
+  // (fast while still a seam zone short of the drop: from the slide's bound, back to a flush seam)
+  const double speed = in.position.x() < left_drop_x_ - p_.seam_zone ? p_.slide_speed : p_.seam_slide_speed;
+  out.twist[axis::vx] = speed + p_.seam_slide_speed / p_.seam_stall_force * in.force.x();
   out.compliant = compliant({axis::vx, axis::vz});
   if (in.force.x() < -p_.seam_caught_force) {
     left_returning_ = false;
@@ -500,7 +518,7 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
     opening_ = true;
     opening_speed_ = speed;
     out.gripper = hal::GripperCommand{p_.gripper.max_width, speed, 20.0};
-  } else if (opening_ && push(in) < p_.free_force) {
+  } else if (opening_ && push(in) < p_.free_force && !short_of_right_side(in)) {
     // the nail dropped off the spine's edge: into the gap, or onto a neighbour further in
     opening_ = false;
     dropped_z_ = in.position.z();
@@ -529,6 +547,12 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
 double BookGrasp::left_nail_x(const GraspInputs& in) { return in.position.x() - 0.5 * in.gripper_width; }
 
 bool BookGrasp::right_side_known() const { return recorded_width_ && left_side_x_; }
+
+bool BookGrasp::short_of_right_side(const GraspInputs& in) const {
+  // a push that falls with the jaws well short of the book's right side is not the spine's
+  // edge: a light touch on the spine, or the book giving way under it
+  return right_side_known() && in.gripper_width < right_side_width(in) - p_.drop_zone;
+}
 
 double BookGrasp::right_side_width(const GraspInputs& in) const {
   // the left nail stands at the left side, or left of it by what it moved since it found it

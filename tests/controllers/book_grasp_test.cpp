@@ -36,6 +36,9 @@ struct FakeShelf {
   // m: the left neighbour's spine stands this far behind the book's (0: level); a nail wholly
   // past the seam rests on it, and one deeper than the book's front meets the book's side
   double left_recess = 0.0;
+  // m: the book gives way this far, once, when the right nail first presses its spine with
+  // 0.6 N (a touch that lifts off, as a book turning under the nail makes it); 0: it does not
+  double right_touch_yield = 0.0;
   double book_weight = 3.0;    // N, hanging on the tool once lifted
   GripperGeometry g;
 
@@ -104,6 +107,10 @@ struct FakeShelf {
     if (right_part_force > 0.0 && -inputs(0.0).force.z() > right_part_force && right_nail_left() > right - 1e-4) {
       right_gap = std::max(right_nail_left() - right, 0.0) + g.nail_thickness + 1e-4;
       right_part_force = 0.0;
+    }
+    if (right_touch_yield > 0.0 && stiffness * (tool.z() - spine) > 0.6 && !in_right_gap()) {
+      spine += right_touch_yield;
+      right_touch_yield = 0.0;
     }
     tool += out.twist.head<3>() * dt;
     const double on_spine = tool.z() + g.left_nail_lead - spine;
@@ -409,6 +416,55 @@ TEST(BookGraspTest, ALeftNailThatDropsOntoARecessedNeighbourGoesBackToTheSeamAnd
   EXPECT_TRUE(noted("at the book's side"));
   EXPECT_TRUE(noted("the wedge parted the books"));
   EXPECT_EQ(grasp.phase(), GraspPhase::done) << grasp.failure();
+}
+
+TEST(BookGraspTest, WithNoGapTheLeftNailGoesBackToTheSeamBesideAFlushNeighbourAndWedges) {
+  // a 0.2 mm seam beside a neighbour standing back by less than the recess step: the nail
+  // drops off the spine and is blocked again barely deeper, and the slide goes on along the
+  // neighbour to its bound. There is no gap: the seam was where the push first dipped, and
+  // the nail goes back there, until the book's side holds it, and wedges
+  FakeShelf shelf = narrow_left_gap(0.0002);
+  // (the fake's nail sinks 0.3 mm into a spine it presses: a recess of half as much again is
+  // the least it tells apart)
+  shelf.left_recess = 0.0009;
+  shelf.part_force = 3.0;
+  GraspParameters p;
+  p.pre_open_margin = 0.03;  // as in the other seam tests: the parted seam is a hair wider than the nail
+  p.recess_step = 0.0015;
+  BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
+  run(grasp, shelf);
+  const auto noted = [&](const BookGrasp& g, const std::string& part) {
+    return std::any_of(g.events().begin(), g.events().end(),
+                       [&](const GraspEvent& e) { return e.note.find(part) != std::string::npos; });
+  };
+  EXPECT_TRUE(noted(grasp, "back to the first dip")) << grasp.failure();
+  EXPECT_TRUE(noted(grasp, "at the book's side"));
+  EXPECT_TRUE(noted(grasp, "the wedge parted the books"));
+  EXPECT_EQ(grasp.phase(), GraspPhase::done) << grasp.failure();
+  // without the book's widths nothing says where its side may be: no dip is kept, and the
+  // slide ends at its bound
+  FakeShelf unknown = narrow_left_gap(0.0002);
+  unknown.left_recess = 0.0009;
+  unknown.part_force = 3.0;
+  BookGrasp blind(p);
+  run(blind, unknown);
+  EXPECT_FALSE(noted(blind, "back to the first dip"));
+  EXPECT_EQ(blind.phase(), GraspPhase::failed);
+}
+
+TEST(BookGraspTest, ARightNailsPushFallingWellShortOfTheBooksSideIsNoDropOffItsEdge) {
+  // the book gives way 0.5 mm under the right nail's first touch, 2 mm inside its right side:
+  // taken for the spine's edge, the nail met the spine again deeper, read it as a neighbour
+  // standing back, closed onto "the book's side" and wedged on its own spine
+  FakeShelf shelf = book_of_width(0.035);
+  shelf.right_touch_yield = 0.0005;
+  const GraspParameters p;
+  BookGrasp grasp(p, shelf.right - shelf.left);
+  run(grasp, shelf);
+  EXPECT_EQ(grasp.phase(), GraspPhase::done) << grasp.failure();
+  EXPECT_FALSE(std::any_of(grasp.events().begin(), grasp.events().end(), [](const GraspEvent& e) {
+    return e.note.find("behind the spine: back to the book's side and wedging") != std::string::npos;
+  }));
 }
 
 TEST(BookGraspTest, BooksThatDoNotPartEndTheGraspBeforeTheWedgeForceIsExceeded) {

@@ -164,6 +164,11 @@ struct GraspParameters {
   /// of the left side, never right of it); opened at open_speed there, the jaws' sweep along
   /// the spine read as a seam's hold
   double right_seam_zone = 0.002;
+  /// m: the right nail's push falling with the jaws more than this short of the book's right
+  /// side is no drop off the spine's edge (the width is recorded to 0.5 mm). Counted as one, a
+  /// light touch 2 mm inside the side read as a neighbour standing back, and the nail wedged
+  /// on the book's own spine (wide seed 2 `PQ548 .C419 1952`)
+  double drop_zone = 0.001;
   /// m the jaws may open, or hold, beyond the book's recorded width: the left nail may stand
   /// off the book's side by up to its gap (5 mm at most), and the right nail must clear the spine
   double width_tolerance = 0.006;
@@ -316,6 +321,8 @@ class BookGrasp {
   double pre_open(const GraspInputs& in, GraspOutput& out);
   static double left_nail_x(const GraspInputs& in);
   bool right_side_known() const;
+  // the jaws are more than drop_zone short of the book's right side (false when not known)
+  bool short_of_right_side(const GraspInputs& in) const;
   /// The jaws' opening that puts the right nail at the book's right side.
   double right_side_width(const GraspInputs& in) const;
   void start_left_wedge(const GraspInputs& in, std::string note);
@@ -331,6 +338,8 @@ class BookGrasp {
   std::optional<double> recorded_width_;
   double max_slide_ = 0.0;  // the slide's bound for this book
   double fast_slide_ = 0.0; // the slide goes at slide_speed this far, then at seam_slide_speed
+  bool side_expected_ = false;  // the recorded and label widths say where the left side is
+  std::optional<double> flush_seam_x_;  // tcp x at the slow slide's first dip, where no recess followed
   GraspPhase phase_ = GraspPhase::reach;
   double phase_start_ = 0.0;
   bool phase_fresh_ = true;  // the first cycle of a phase issues its gripper command
