@@ -210,20 +210,105 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
     }
     return best;
   };
-  // a region as one label, or as the two it joins
+  // two touching labels with no dark line between them (pressed books, labels as wide as
+  // their spines) join in one region wider than a label may be; their papers still differ in
+  // grey (age, print, light), and the column where one flat level steps to the other splits
+  // them. A narrower region is one label, whatever steps its paper shows (a shadow's edge)
+  const auto step_column = [&](const cv::Mat& region, cv::Point origin) -> int {
+    if (parameters.step_fraction <= 0.0 || region.cols < 16) return -1;
+    int filled_rows = 0;
+    for (int y = 0; y < region.rows; ++y) filled_rows += cv::countNonZero(region.row(y)) > 0 ? 1 : 0;
+    if (filled_rows < 8 || region.cols < parameters.max_label_aspect * filled_rows) return -1;
+    // each column's paper: the upper quartile of its grey within the region (the text is dark)
+    const cv::Mat grey = gray(cv::Rect(origin, region.size()));
+    std::vector<int> paper(static_cast<std::size_t>(region.cols), -1);
+    std::vector<uchar> values;
+    for (int x = 0; x < region.cols; ++x) {
+      values.clear();
+      for (int y = 0; y < region.rows; ++y) {
+        if (region.at<uchar>(y, x) != 0) values.push_back(grey.at<uchar>(y, x));
+      }
+      if (values.empty() || static_cast<int>(values.size()) < filled_rows / 2) continue;
+      const auto quartile = values.begin() + static_cast<std::ptrdiff_t>(3 * values.size() / 4);
+      std::nth_element(values.begin(), quartile, values.end());
+      paper[static_cast<std::size_t>(x)] = *quartile;
+    }
+    // a step between flat levels, 4 columns each side, away from the region's sides; the
+    // columns where one paper meets the other may hold too few of the region's pixels to
+    // tell (up to 4 of them), and the split is in their middle
+    constexpr int kSide = 4, kSeam = 4;
+    const auto level = [&](int from, int to, double& mean) {
+      int low = 255, high = 0, sum = 0;
+      for (int x = from; x < to; ++x) {
+        const int v = paper[static_cast<std::size_t>(x)];
+        if (v < 0) return false;
+        low = std::min(low, v);
+        high = std::max(high, v);
+        sum += v;
+      }
+      mean = static_cast<double>(sum) / (to - from);
+      return high - low <= std::max(2.0, parameters.flat_fraction * mean);
+    };
+    int best = -1;
+    double largest = 0.0;
+    const int margin = std::max(region.cols / 5, kSide);
+    for (int x = margin; x < region.cols - margin; ++x) {
+      // x: the first column right of the left level; the right level starts after the seam
+      if (paper[static_cast<std::size_t>(x - 1)] < 0) continue;
+      int right_from = x;
+      while (right_from < x + kSeam && paper[static_cast<std::size_t>(right_from)] < 0) ++right_from;
+      if (right_from + kSide > region.cols) continue;
+      double left = 0.0, right = 0.0;
+      if (!level(x - kSide, x, left) || !level(right_from, right_from + kSide, right)) continue;
+      const double step = std::abs(left - right);
+      if (step >= parameters.step_fraction * std::max(left, right) && step > largest) {
+        largest = step;
+        best = (x + right_from) / 2;
+      }
+    }
+    return best;
+  };
+  // a region as one label, or as the labels it joins (split at a dark column, else at a step
+  // in its paper's grey; each part may be split once more)
   // (`open`: the region's pixels before the closing, of the region's size)
   const auto labels_of = [&](const cv::Mat& region, const cv::Mat& open, cv::Point origin, int interval) {
-    std::vector<LabelQuad> found;
-    const int gap = gap_column(region, open);
-    if (gap > 0) {
-      cv::Mat left = region.clone(), right = region.clone();
-      left.colRange(gap, left.cols).setTo(0);
-      right.colRange(0, gap + 1).setTo(0);
-      const auto a = shape_of(left, origin, interval), b = shape_of(right, origin, interval);
-      if (a && b) return std::vector<LabelQuad>{*a, *b};
-    }
-    if (auto label = shape_of(region, origin, interval)) found.push_back(*label);
-    return found;
+    const auto split = [&](const auto& self, const cv::Mat& part, int depth) -> std::vector<LabelQuad> {
+      // (`stepped`: split where the paper's grey steps; there a part may be a sliver of the
+      // neighbour's label, too small to pass for one, and the other is kept alone)
+      const auto halves = [&](int column, bool stepped) {
+        cv::Mat left = part.clone();
+        if (stepped) {
+          // a step may lie under the text: its holes, cut open, would notch both halves
+          std::vector<std::vector<cv::Point>> outline;
+          cv::findContours(part, outline, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+          cv::drawContours(left, outline, -1, cv::Scalar(255), cv::FILLED);
+        }
+        cv::Mat right = left.clone();
+        left.colRange(column, left.cols).setTo(0);
+        right.colRange(0, column + 1).setTo(0);
+        std::vector<LabelQuad> a, b;
+        if (depth > 0) {
+          a = self(self, left, depth - 1);
+          b = self(self, right, depth - 1);
+        } else {
+          if (auto label = shape_of(left, origin, interval)) a.push_back(*label);
+          if (auto label = shape_of(right, origin, interval)) b.push_back(*label);
+        }
+        if (stepped ? a.empty() && b.empty() : a.empty() || b.empty()) return std::vector<LabelQuad>{};
+        a.insert(a.end(), b.begin(), b.end());
+        return a;
+      };
+      if (const int gap = gap_column(part, open); gap > 0) {
+        if (std::vector<LabelQuad> found = halves(gap, false); !found.empty()) return found;
+      }
+      if (const int step = step_column(part, origin); step > 0) {
+        if (std::vector<LabelQuad> found = halves(step, true); !found.empty()) return found;
+      }
+      std::vector<LabelQuad> found;
+      if (auto label = shape_of(part, origin, interval)) found.push_back(*label);
+      return found;
+    };
+    return split(split, region, 1);
   };
   // the region of `mask` grown from `seed`, as a label if it is one; marks it in `claimed`
   const auto trace = [&](const cv::Mat& mask, cv::Point seed, int interval, cv::Rect& box, int value) {

@@ -119,6 +119,39 @@ TEST(LabelSegmentationTest, TwoLabelsJoinedAcrossTheLineBetweenSpinesAreSplit) {
   EXPECT_EQ(segment_labels(image, no_split).size(), 1u);
 }
 
+TEST(LabelSegmentationTest, TwoTouchingLabelsWithNoLineBetweenThemAreSplitWhereTheirPaperSteps) {
+  // pressed books whose labels fill their spines: the two papers touch at x = 318 with no
+  // dark line, and only their grey tells them apart (the right one 8.5 % darker)
+  const std::vector<cv::RotatedRect> truth = {{{300, 150}, {36, 48}, 0}, {{336, 150}, {36, 48}, 0}};
+  cv::Mat image = shelf_image(truth);
+  cv::Mat right_paper = image(cv::Rect(318, 120, 40, 60));
+  right_paper.setTo(215, right_paper > 200);
+  const auto found = segment_labels(image);
+  ASSERT_EQ(found.size(), 2u);
+  EXPECT_NEAR(found[0].corners[1].x, 317.5F, 1.5F);
+  EXPECT_NEAR(found[1].corners[0].x, 318.5F, 1.5F);
+  EXPECT_LT(corner_error(found[1], truth[1]), 2.5);
+  SegmentationParameters no_step;
+  no_step.step_fraction = 0.0;
+  EXPECT_EQ(segment_labels(image, no_step).size(), 1u);
+}
+
+TEST(LabelSegmentationTest, ALabelNoWiderThanALabelMayBeIsNotSplitWhereItsPaperSteps) {
+  // a shadow's edge across one label: the same step in its paper, but the label is as tall
+  // as two thirds of it is wide, so it is one label
+  const std::vector<cv::RotatedRect> truth = {{{300, 150}, {36, 48}, 0}};
+  cv::Mat image = shelf_image(truth);
+  cv::Mat shaded = image(cv::Rect(300, 120, 30, 60));
+  shaded.setTo(215, shaded > 200);
+  const auto found = segment_labels(image);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_LT(corner_error(found[0], truth[0]), 2.0);
+  // (were labels taken to be half as wide as tall at most, it would be cut in two there)
+  SegmentationParameters narrow_labels;
+  narrow_labels.max_label_aspect = 0.5;
+  EXPECT_EQ(segment_labels(image, narrow_labels).size(), 2u);
+}
+
 TEST(LabelSegmentationTest, AnAgedGreyLabelIsFoundByTheDarkerPass) {
   const std::vector<cv::RotatedRect> truth = {{{100, 150}, {36, 48}, 0}, {{180, 150}, {30, 48}, 0}, {{500, 150}, {36, 48}, 0}};
   cv::Mat image = shelf_image(truth);
