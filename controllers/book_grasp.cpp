@@ -84,6 +84,7 @@ BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_
           "forward_acceleration must be positive and contact_zone not negative");
   require(p_.slide_force_limit > 0.0 && p_.slide_force_limit < p_.slide_speed / p_.lateral_force_gain,
           "slide_force_limit must be below the force at which the sideways admittance stops the slide");
+  require(p_.first_dip_skip >= 0.0 && p_.drop_zone >= 0.0, "first_dip_skip and drop_zone must not be negative");
   require(p_.seam_slide_speed > 0.0 && p_.seam_slide_speed <= p_.slide_speed && p_.seam_zone >= 0.0,
           "seam_slide_speed must be positive and at most slide_speed, seam_zone not negative");
   require(p_.seam_caught_force > 0.0 && p_.seam_caught_force < p_.seam_stall_force &&
@@ -338,7 +339,10 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
     // the push only dipped: still on the spine, or on a neighbour flush with it (within
     // recess_step). The first dip of the slow slide is kept: should no gap follow, the seam
     // beside such a neighbour was there
-    if (!flush_seam_x_ && side_expected_ && slide_start_x_ - left_drop_x_ >= fast_slide_) flush_seam_x_ = left_drop_x_;
+    // (not the push's bounce off the spine right after the first contact, within
+    // first_dip_skip of the slide's start)
+    const double slid = slide_start_x_ - left_drop_x_;
+    if (!flush_seam_x_ && side_expected_ && slid >= std::max(fast_slide_, p_.first_dip_skip)) flush_seam_x_ = left_drop_x_;
     left_drop_z_.reset();
   }
   out.twist[axis::vz] = in_gap ? press_in_gap(in) : toward_books(in, p_.insert_speed);
@@ -372,6 +376,7 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
     // seam is where the push first dipped: back there, until the book's side holds the nail,
     // and wedge
     left_returning_ = true;
+    flush_returning_ = true;
     left_drop_x_ = *flush_seam_x_;
     flush_seam_x_.reset();
     events_.push_back({in.time, GraspPhase::left_nail,
@@ -391,11 +396,13 @@ GraspOutput BookGrasp::return_left_nail(const GraspInputs& in) {
   // back to the right along the neighbour, lightly pressed, until the book's side holds the
   // nail: its edge then lies over the seam, and the wedge parts the neighbour from there
   out.twist[axis::vz] = press(in, p_.approach.desired_force, p_.contact_zone_speed);
-  // (fast while still a seam zone short of the drop: from the slide's bound, back to a flush seam)
-  const double speed = in.position.x() < left_drop_x_ - p_.seam_zone ? p_.slide_speed : p_.seam_slide_speed;
-  out.twist[axis::vx] = speed + p_.seam_slide_speed / p_.seam_stall_force * in.force.x();
+  // (fast while still a seam zone short of the drop: from the slide's bound, back to a flush
+  // seam; a hold met on the way is another book's seam, not this one's side)
+  const bool near_drop = in.position.x() >= left_drop_x_ - p_.seam_zone;
+  out.twist[axis::vx] = (near_drop ? p_.seam_slide_speed : p_.slide_speed) +
+                        p_.seam_slide_speed / p_.seam_stall_force * in.force.x();
   out.compliant = compliant({axis::vx, axis::vz});
-  if (in.force.x() < -p_.seam_caught_force) {
+  if (in.force.x() < -p_.seam_caught_force && near_drop) {
     left_returning_ = false;
     start_left_wedge(in, "at the book's side, " + std::to_string((in.position.x() - left_drop_x_) * 1000.0) +
                              " mm right of the drop: wedging");
@@ -405,6 +412,13 @@ GraspOutput BookGrasp::return_left_nail(const GraspInputs& in) {
     left_returning_ = false;
     left_returned_ = true;
     left_drop_z_.reset();
+    if (flush_returning_) {
+      // the slide has been to its bound already: there is no gap
+      fail("no gap at the left of the book within " + std::to_string(max_slide_ * 1000.0) +
+               " mm, nor a side at its first dip",
+           in.time);
+      return out;
+    }
     events_.push_back({in.time, GraspPhase::left_nail, "no side within the seam zone: on along the spine"});
   }
   return out;

@@ -215,27 +215,42 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
   // grey (age, print, light), and the column where one flat level steps to the other splits
   // them. A narrower region is one label, whatever steps its paper shows (a shadow's edge)
   const auto step_column = [&](const cv::Mat& region, cv::Point origin) -> int {
-    if (parameters.step_fraction <= 0.0 || region.cols < 16) return -1;
-    int filled_rows = 0;
-    for (int y = 0; y < region.rows; ++y) filled_rows += cv::countNonZero(region.row(y)) > 0 ? 1 : 0;
-    if (filled_rows < 8 || region.cols < parameters.max_label_aspect * filled_rows) return -1;
+    if (parameters.step_fraction <= 0.0) return -1;
+    // the region's own extent (a part of a split keeps its parent's size): its rows' mean
+    // span, which a tilt does not widen, against its height
+    int filled_rows = 0, span = 0, first = region.cols, last = -1;
+    for (int y = 0; y < region.rows; ++y) {
+      const uchar* row = region.ptr<uchar>(y);
+      int left = -1, right = -1;
+      for (int x = 0; x < region.cols; ++x) {
+        if (row[x] == 0) continue;
+        if (left < 0) left = x;
+        right = x;
+      }
+      if (left < 0) continue;
+      ++filled_rows;
+      span += right - left + 1;
+      first = std::min(first, left);
+      last = std::max(last, right);
+    }
+    if (filled_rows < 8 || last - first < 16 || span < parameters.max_label_aspect * filled_rows * filled_rows) return -1;
     // each column's paper: the upper quartile of its grey within the region (the text is dark)
     const cv::Mat grey = gray(cv::Rect(origin, region.size()));
     std::vector<int> paper(static_cast<std::size_t>(region.cols), -1);
     std::vector<uchar> values;
-    for (int x = 0; x < region.cols; ++x) {
+    for (int x = first; x <= last; ++x) {
       values.clear();
       for (int y = 0; y < region.rows; ++y) {
         if (region.at<uchar>(y, x) != 0) values.push_back(grey.at<uchar>(y, x));
       }
-      if (values.empty() || static_cast<int>(values.size()) < filled_rows / 2) continue;
+      if (static_cast<int>(values.size()) < std::max(filled_rows / 2, 1)) continue;
       const auto quartile = values.begin() + static_cast<std::ptrdiff_t>(3 * values.size() / 4);
       std::nth_element(values.begin(), quartile, values.end());
       paper[static_cast<std::size_t>(x)] = *quartile;
     }
-    // a step between flat levels, 4 columns each side, away from the region's sides; the
-    // columns where one paper meets the other may hold too few of the region's pixels to
-    // tell (up to 4 of them), and the split is in their middle
+    // a step between flat levels, 4 columns each side, away from the region's sides; between
+    // them up to 4 columns where one paper meets the other (too sparse to tell, or of a grey
+    // between, where the seam is soft), and the split is in their middle
     constexpr int kSide = 4, kSeam = 4;
     const auto level = [&](int from, int to, double& mean) {
       int low = 255, high = 0, sum = 0;
@@ -251,19 +266,20 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
     };
     int best = -1;
     double largest = 0.0;
-    const int margin = std::max(region.cols / 5, kSide);
-    for (int x = margin; x < region.cols - margin; ++x) {
-      // x: the first column right of the left level; the right level starts after the seam
-      if (paper[static_cast<std::size_t>(x - 1)] < 0) continue;
-      int right_from = x;
-      while (right_from < x + kSeam && paper[static_cast<std::size_t>(right_from)] < 0) ++right_from;
-      if (right_from + kSide > region.cols) continue;
-      double left = 0.0, right = 0.0;
-      if (!level(x - kSide, x, left) || !level(right_from, right_from + kSide, right)) continue;
-      const double step = std::abs(left - right);
-      if (step >= parameters.step_fraction * std::max(left, right) && step > largest) {
-        largest = step;
-        best = (x + right_from) / 2;
+    const int margin = std::max((last - first + 1) / 5, kSide);
+    for (int x = first + margin; x <= last + 1 - margin; ++x) {
+      // x: the first column right of the left level
+      double left = 0.0;
+      if (!level(x - kSide, x, left)) continue;
+      for (int right_from = x; right_from <= x + kSeam && right_from + kSide <= last + 1; ++right_from) {
+        double right = 0.0;
+        if (!level(right_from, right_from + kSide, right)) continue;
+        const double step = std::abs(left - right);
+        if (step >= parameters.step_fraction * std::max(left, right) && step > largest) {
+          largest = step;
+          best = (x + right_from) / 2;
+        }
+        break;
       }
     }
     return best;

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -88,20 +89,20 @@ TEST(GraspCommandTest, RefusesBeforeTheAttemptBooksBeyondTheGrippersLimits) {
   }
 }
 
-// heavy_slippery seed 3: this label touches its neighbour's with no dark line between them,
-// and no view of the approach segments it alone near where it must be. The grasp stops before
-// the nails touch anything: it used to servo on a quad that took in the neighbour's label and
-// put the nail 21 mm off, on the neighbour
-TEST(GraspCommandTest, ALabelNeverSegmentedAloneNearItsPredictionStopsTheGraspBeforeContact) {
+// heavy_slippery seed 3: this label touches its neighbour's with no dark line between them.
+// Once no view of the approach segmented it alone near where it must be, and the grasp
+// stopped before contact (before that, it servoed on a quad that took in the neighbour's
+// label and put the nail 21 mm off, on the neighbour). The segmentation now cuts the two
+// where their papers' grey steps, and the book is held
+TEST(GraspCommandTest, ALabelTouchingItsNeighboursWithNoLineBetweenIsCutOutAndItsBookHeld) {
   const std::string scene = (testing::source_dir() / "scenes/grasp/heavy_slippery.yaml").string();
   const auto result = run_librarian("grasp --scene " + scene + " --seed 3 --book \"PN236 .D7 1951\"");
-  ASSERT_EQ(result.exit_code, 1) << result.stdout_text << result.stderr_text;
+  ASSERT_EQ(result.exit_code, 0) << result.stdout_text << result.stderr_text;
   const nlohmann::json j = nlohmann::json::parse(result.stdout_text);
-  EXPECT_FALSE(j["success"].get<bool>());
-  EXPECT_EQ(j["reason"], "the target's label was lost before the visual servo converged");
-  EXPECT_TRUE(j["lateral_error_at_contact_mm"].is_null()) << j.dump(2);
-  EXPECT_LT(j["peak_force_n"].get<double>(), 1.0);
-  EXPECT_LT(j["neighbour_displacement_mm"].get<double>(), 0.5);
+  EXPECT_TRUE(j["success"].get<bool>()) << j.dump(2);
+  ASSERT_TRUE(j["lateral_error_at_contact_mm"].is_number()) << j.dump(2);
+  EXPECT_LT(std::abs(j["lateral_error_at_contact_mm"].get<double>()), 2.0);
+  EXPECT_LT(j["neighbour_displacement_mm"].get<double>(), 1.0);
 }
 
 TEST(GraspCommandTest, BadBooksAreClearErrors) {

@@ -432,7 +432,16 @@ TEST(BookGraspTest, WithNoGapTheLeftNailGoesBackToTheSeamBesideAFlushNeighbourAn
   p.pre_open_margin = 0.03;  // as in the other seam tests: the parted seam is a hair wider than the nail
   p.recess_step = 0.0015;
   BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
-  run(grasp, shelf);
+  // where the wedge starts: the left nail's right face against the book's side
+  std::optional<double> wedge_face;
+  drive(grasp, shelf, [&](const Cycle&) {
+    if (!wedge_face && !grasp.events().empty() && grasp.events().back().note.rfind("at the book's side", 0) == 0) {
+      wedge_face = shelf.left_nail_right();
+    }
+    return true;
+  });
+  ASSERT_TRUE(wedge_face) << grasp.failure();
+  EXPECT_NEAR(*wedge_face, shelf.left, 0.0003);
   const auto noted = [&](const BookGrasp& g, const std::string& part) {
     return std::any_of(g.events().begin(), g.events().end(),
                        [&](const GraspEvent& e) { return e.note.find(part) != std::string::npos; });
@@ -645,6 +654,12 @@ TEST(BookGraspTest, RejectsParametersThatCannotWork) {
   EXPECT_THROW(BookGrasp{p}, InputError);
   p = {};
   p.both_nails_depth = 0.01;  // before the left nail's
+  EXPECT_THROW(BookGrasp{p}, InputError);
+  p = {};
+  p.drop_zone = -0.001;
+  EXPECT_THROW(BookGrasp{p}, InputError);
+  p = {};
+  p.first_dip_skip = -0.001;
   EXPECT_THROW(BookGrasp{p}, InputError);
 }
 

@@ -121,11 +121,14 @@ TEST(LabelSegmentationTest, TwoLabelsJoinedAcrossTheLineBetweenSpinesAreSplit) {
 
 TEST(LabelSegmentationTest, TwoTouchingLabelsWithNoLineBetweenThemAreSplitWhereTheirPaperSteps) {
   // pressed books whose labels fill their spines: the two papers touch at x = 318 with no
-  // dark line, and only their grey tells them apart (the right one 8.5 % darker)
+  // dark line, and only their grey tells them apart (the right one 8.5 % darker, with two
+  // columns of a grey between where the seam is soft)
   const std::vector<cv::RotatedRect> truth = {{{300, 150}, {36, 48}, 0}, {{336, 150}, {36, 48}, 0}};
   cv::Mat image = shelf_image(truth);
   cv::Mat right_paper = image(cv::Rect(318, 120, 40, 60));
   right_paper.setTo(215, right_paper > 200);
+  cv::Mat seam = image(cv::Rect(317, 120, 2, 60));
+  seam.setTo(225, seam > 200);
   const auto found = segment_labels(image);
   ASSERT_EQ(found.size(), 2u);
   EXPECT_NEAR(found[0].corners[1].x, 317.5F, 1.5F);
@@ -134,6 +137,37 @@ TEST(LabelSegmentationTest, TwoTouchingLabelsWithNoLineBetweenThemAreSplitWhereT
   SegmentationParameters no_step;
   no_step.step_fraction = 0.0;
   EXPECT_EQ(segment_labels(image, no_step).size(), 1u);
+}
+
+TEST(LabelSegmentationTest, ASliverOfANeighboursPaperIsCutOffAndTheLabelKept) {
+  // a 44 px label touching a ragged corner of its neighbour's (lighter) paper, as a
+  // segmentation cut at a text column leaves it: the step cuts the corner off, which is no
+  // label, and the label is kept alone, its left edge at the step
+  const std::vector<cv::RotatedRect> truth = {{{300, 150}, {44, 48}, 0}};
+  cv::Mat image = shelf_image(truth);
+  cv::Mat paper = image(cv::Rect(270, 120, 60, 60));
+  paper.setTo(215, paper > 200);
+  const std::vector<cv::Point> corner = {{266, 126}, {277, 126}, {277, 173}};
+  cv::fillConvexPoly(image, corner, cv::Scalar(235));
+  const auto found = segment_labels(image);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_NEAR(found[0].corners[0].x, 278.5F, 1.5F);
+  EXPECT_NEAR(found[0].corners[1].x, 321.5F, 1.5F);
+}
+
+TEST(LabelSegmentationTest, APartOfASplitMayBeSplitAgainWhereItsPaperSteps) {
+  // three labels: a dark line between the first two, none between the last two, whose
+  // papers differ in grey. The line splits the region, then the step its right part
+  const std::vector<cv::RotatedRect> truth = {
+      {{300, 150}, {36, 48}, 0}, {{337, 150}, {36, 48}, 0}, {{373, 150}, {36, 48}, 0}};
+  cv::Mat image = shelf_image(truth);
+  image.col(318).rowRange(120, 180).setTo(60);
+  cv::Mat third = image(cv::Rect(355, 120, 40, 60));
+  third.setTo(215, third > 200);
+  const auto found = segment_labels(image);
+  ASSERT_EQ(found.size(), 3u);
+  // (the middle one's right side is cut in the middle of the seam's columns)
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_LT(corner_error(found[i], truth[i]), 3.5) << "label " << i;
 }
 
 TEST(LabelSegmentationTest, ALabelNoWiderThanALabelMayBeIsNotSplitWhereItsPaperSteps) {

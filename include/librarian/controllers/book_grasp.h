@@ -109,6 +109,9 @@ struct GraspParameters {
   double seam_slide_speed = 0.005;
   /// m before the expected side at which the slide slows to seam_slide_speed
   double seam_zone = 0.002;
+  /// m: a dip in the push this near the slide's start is its bounce off the spine after the
+  /// first contact, not a seam beside a flush neighbour (a narrow book's slide is all slow)
+  double first_dip_skip = 0.0005;
   /// N sideways at which the slow slide's admittance stalls
   double seam_stall_force = 1.5;
   /// N sideways that stops the slide at a seam: a neighbour's side or corner holds the nail
@@ -375,7 +378,10 @@ class BookGrasp {
   // left side: its drop off the spine's edge, or the seam it wedged in
   std::optional<double> left_side_x_;
   bool left_returning_ = false;        // the left nail goes back from a neighbour to the book's side
-  bool left_returned_ = false;         // it went back once and found no side there
+  // it went back once and found no side there (from a recessed neighbour, or to a flush
+  // seam): it does not go back again, by either way
+  bool left_returned_ = false;
+  bool flush_returning_ = false;       // the way back is to a flush seam, from the slide's bound
   std::optional<double> dropped_z_;           // tcp z where the right nail last dropped off a spine
   std::optional<double> right_wedge_start_;   // time the right nail began to wedge
   double opening_speed_ = 0.0;
