@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <optional>
+#include <string>
 
 #include "librarian/common/error.h"
 
@@ -185,6 +186,20 @@ void drive(BookGrasp& grasp, FakeShelf& shelf, const std::function<bool(const Cy
 GraspPhase run(BookGrasp& grasp, FakeShelf& shelf, bool converged = true, double limit = 60.0) {
   drive(grasp, shelf, [](const Cycle&) { return true; }, converged, limit);
   return grasp.phase();
+}
+
+// a 0.2 mm left seam beside a neighbour standing `recess` behind the book, parted by a 3 N push
+FakeShelf seam_beside_recess(double recess) {
+  FakeShelf shelf = narrow_left_gap(0.0002);
+  shelf.left_recess = recess;
+  shelf.part_force = 3.0;
+  return shelf;
+}
+
+// whether an event's note contains `part`
+bool noted(const BookGrasp& grasp, const std::string& part) {
+  return std::any_of(grasp.events().begin(), grasp.events().end(),
+                     [&](const GraspEvent& e) { return e.note.find(part) != std::string::npos; });
 }
 
 bool visited(const BookGrasp& grasp, GraspPhase phase) {
@@ -401,20 +416,14 @@ TEST(BookGraspTest, ALeftNailThatDropsOntoARecessedNeighbourGoesBackToTheSeamAnd
   // a 0.2 mm seam beside a neighbour standing 1.5 mm behind the book: the nail drops off the
   // spine onto the neighbour, goes back right until the book's side holds it, and the wedge
   // parts the books there (a slide that went on along the neighbour found no gap)
-  FakeShelf shelf = narrow_left_gap(0.0002);
-  shelf.left_recess = 0.0015;
-  shelf.part_force = 3.0;
+  FakeShelf shelf = seam_beside_recess(0.0015);
   GraspParameters p;
   p.pre_open_margin = 0.03;  // as in the other seam tests: the parted seam is a hair wider than the nail
   BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
   run(grasp, shelf);
-  const auto noted = [&](const std::string& start) {
-    return std::any_of(grasp.events().begin(), grasp.events().end(),
-                       [&](const GraspEvent& e) { return e.note.rfind(start, 0) == 0; });
-  };
-  EXPECT_TRUE(noted("on a neighbour")) << grasp.failure();
-  EXPECT_TRUE(noted("at the book's side"));
-  EXPECT_TRUE(noted("the wedge parted the books"));
+  EXPECT_TRUE(noted(grasp, "on a neighbour")) << grasp.failure();
+  EXPECT_TRUE(noted(grasp, "at the book's side"));
+  EXPECT_TRUE(noted(grasp, "the wedge parted the books"));
   EXPECT_EQ(grasp.phase(), GraspPhase::done) << grasp.failure();
 }
 
@@ -423,11 +432,9 @@ TEST(BookGraspTest, WithNoGapTheLeftNailGoesBackToTheSeamBesideAFlushNeighbourAn
   // drops off the spine and is blocked again barely deeper, and the slide goes on along the
   // neighbour to its bound. There is no gap: the seam was where the push first dipped, and
   // the nail goes back there, until the book's side holds it, and wedges
-  FakeShelf shelf = narrow_left_gap(0.0002);
   // (the fake's nail sinks 0.3 mm into a spine it presses: a recess of half as much again is
   // the least it tells apart)
-  shelf.left_recess = 0.0009;
-  shelf.part_force = 3.0;
+  FakeShelf shelf = seam_beside_recess(0.0009);
   GraspParameters p;
   p.pre_open_margin = 0.03;  // as in the other seam tests: the parted seam is a hair wider than the nail
   p.recess_step = 0.0015;
@@ -442,19 +449,13 @@ TEST(BookGraspTest, WithNoGapTheLeftNailGoesBackToTheSeamBesideAFlushNeighbourAn
   });
   ASSERT_TRUE(wedge_face) << grasp.failure();
   EXPECT_NEAR(*wedge_face, shelf.left, 0.0003);
-  const auto noted = [&](const BookGrasp& g, const std::string& part) {
-    return std::any_of(g.events().begin(), g.events().end(),
-                       [&](const GraspEvent& e) { return e.note.find(part) != std::string::npos; });
-  };
   EXPECT_TRUE(noted(grasp, "back to the first dip")) << grasp.failure();
   EXPECT_TRUE(noted(grasp, "at the book's side"));
   EXPECT_TRUE(noted(grasp, "the wedge parted the books"));
   EXPECT_EQ(grasp.phase(), GraspPhase::done) << grasp.failure();
   // without the book's widths nothing says where its side may be: no dip is kept, and the
   // slide ends at its bound
-  FakeShelf unknown = narrow_left_gap(0.0002);
-  unknown.left_recess = 0.0009;
-  unknown.part_force = 3.0;
+  FakeShelf unknown = seam_beside_recess(0.0009);
   BookGrasp blind(p);
   run(blind, unknown);
   EXPECT_FALSE(noted(blind, "back to the first dip"));
@@ -471,9 +472,7 @@ TEST(BookGraspTest, ARightNailsPushFallingWellShortOfTheBooksSideIsNoDropOffItsE
   BookGrasp grasp(p, shelf.right - shelf.left);
   run(grasp, shelf);
   EXPECT_EQ(grasp.phase(), GraspPhase::done) << grasp.failure();
-  EXPECT_FALSE(std::any_of(grasp.events().begin(), grasp.events().end(), [](const GraspEvent& e) {
-    return e.note.find("behind the spine: back to the book's side and wedging") != std::string::npos;
-  }));
+  EXPECT_FALSE(noted(grasp, "behind the spine: back to the book's side and wedging"));
 }
 
 TEST(BookGraspTest, BooksThatDoNotPartEndTheGraspBeforeTheWedgeForceIsExceeded) {
