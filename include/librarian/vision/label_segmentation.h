@@ -37,11 +37,12 @@ struct SegmentationParameters {
   /// closing) away from its sides is two labels on neighbouring spines, split there; 0 turns
   /// it off.
   double split_fraction = 0.2;
-  /// A region at least this times as wide as it is tall may join labels (the widest the
-  /// generator prints, 36 by 42 mm, is 0.86; a tilted one's box is wider): it is split where
-  /// its paper's grey (each column's upper quartile) steps by step_fraction between two
-  /// levels flat to flat_fraction (or 2 grey levels), 4 columns either side. A narrower
-  /// region is one label, whatever steps its paper shows (a shadow's edge).
+  /// A region whose rows span on average at least this times its height may join labels
+  /// (the widest the generator prints, 36 by 42 mm, is 0.86; a tilt widens the box, not the
+  /// rows' span): it is split where its paper's grey (each column's upper quartile) steps by
+  /// step_fraction between two levels flat to flat_fraction (or 2 grey levels), 4 columns
+  /// either side, with up to 4 columns of seam between. A narrower region is one label,
+  /// whatever steps its paper shows (a shadow's edge).
   double max_label_aspect = 0.9;
   double step_fraction = 0.06;  ///< 0 turns the step split off
   double flat_fraction = 0.02;
