@@ -525,6 +525,8 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
     start_right_wedge(in, "on a neighbour " + std::to_string((in.position.z() - *dropped_z_) * 1000.0) +
                               " mm behind the spine: back to the book's side and wedging");
     returning_ = true;
+    right_on_recess_ = true;
+    right_recess_ = in.position.z() - *dropped_z_;
     out.gripper = hal::GripperCommand{std::max(in.gripper_width - 0.003, 0.0), p_.seam_slide_speed, p_.wedge_grip_force};
     return out;
   }
@@ -619,6 +621,16 @@ GraspOutput BookGrasp::wedge_right_nail(const GraspInputs& in, double right_cont
       events_.push_back({in.time, GraspPhase::right_nail,
                          "at the book's side, " + std::to_string(in.gripper_width * 1000.0) + " mm: wedging"});
     }
+    return out;
+  }
+  if (right_on_recess_ && !wedged_in_ && in.time - *right_wedge_start_ > p_.wedge_timeout) {
+    // a neighbour standing back leaves the book's side bare in front of it: the right nail
+    // lies on that strip. The nails pull the book out by it (as far as the first pull), and
+    // the pads then regrasp the book's full side
+    out.gripper = hal::GripperCommand{in.gripper_width, p_.open_speed, 20.0};
+    enter(GraspPhase::close, in.time,
+          "the recessed neighbour does not part: the right nail grips the " + std::to_string(right_recess_ * 1000.0) +
+              " mm of side it leaves bare");
     return out;
   }
   if (!wedge(in, *right_wedge_start_, std::max(wedge_z_, right_contact_z), "right", out)) return out;

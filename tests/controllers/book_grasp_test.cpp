@@ -40,12 +40,15 @@ struct FakeShelf {
   // m: the book gives way this far, once, when the right nail first presses its spine with
   // 0.6 N (a touch that lifts off, as a book turning under the nail makes it); 0: it does not
   double right_touch_yield = 0.0;
+  // m: the right neighbour's spine stands this far behind the book's, across a seam narrower
+  // than the nail (0: level); a right nail past the book's side rests on it, and it never parts
+  double right_recess = 0.0;
   double book_weight = 3.0;    // N, hanging on the tool once lifted
   GripperGeometry g;
 
   Eigen::Vector3d tool{0.0, 0.0, 0.0};
   double width = 0.01;
-  double width_target = 0.01, width_speed = 0.05;
+  double width_target = 0.01, width_speed = 0.05, width_force = 20.0;
   double width_rate = 0.0;  // m/s, the opening's rate over the last step, as the jaws' encoder gives it
   double book_z = 0.0;  // how far the book has come out (m, negative z)
   bool held = false;
@@ -81,7 +84,11 @@ struct FakeShelf {
       } else if (left_tip > 0.0 && !in_left_gap()) {
         push += stiffness * left_tip;
       }
-      if (right_tip > 0.0 && !in_right_gap()) push += stiffness * right_tip;
+      if (right_recess > 0.0 && right_nail_left() >= right - 1e-9) {
+        if (right_tip > right_recess) push += stiffness * (right_tip - right_recess);
+      } else if (right_tip > 0.0 && !in_right_gap()) {
+        push += stiffness * right_tip;
+      }
       // a nail in its gap that the opening presses on a neighbour
       if (left_tip > 0.005 && left_nail_left() < left - gap) in.force.x() += stiffness * (left - gap - left_nail_left());
       if (left_tip > 0.005 && in_left_gap()) push += left_drag;
@@ -123,14 +130,16 @@ struct FakeShelf {
     if (out.gripper) {
       width_target = out.gripper->width;
       width_speed = out.gripper->speed;
+      width_force = out.gripper->force;
     }
     const double step = width_speed * dt;
     const double book = right - left;
     double next = width + std::clamp(width_target - width, -step, step);
-    // closing on the book: the nails stop at its sides
+    // closing on the book: the nails stop at its sides, and hold it unless they only touch
+    // (the wedge's lean)
     if (width >= book - 1e-9 && next < book && tool.z() + g.left_nail_lead > spine - book_z) {
       next = book;
-      held = true;
+      held = width_force > 5.0;
     }
     if (next > book + 1e-4) held = false;
     width_rate = (next - width) / dt;
@@ -473,6 +482,34 @@ TEST(BookGraspTest, ARightNailsPushFallingWellShortOfTheBooksSideIsNoDropOffItsE
   run(grasp, shelf);
   EXPECT_EQ(grasp.phase(), GraspPhase::done) << grasp.failure();
   EXPECT_FALSE(noted(grasp, "behind the spine: back to the book's side and wedging"));
+}
+
+TEST(BookGraspTest, WhereARecessedRightNeighbourDoesNotPartTheNailsGripTheSideItLeavesBare) {
+  // a 0.2 mm right seam beside a neighbour standing 2 mm back, which does not part: the right
+  // nail drops off the spine's edge, meets the neighbour, closes back onto the book's side and
+  // wedges; when the wedge times out, the nails grip the book by the bare 2 mm of its side
+  FakeShelf shelf = book_of_width(0.035);
+  shelf.right_gap = 0.0002;
+  shelf.right_recess = 0.002;
+  const GraspParameters p;
+  BookGrasp grasp(p, shelf.right - shelf.left);
+  run(grasp, shelf);
+  EXPECT_EQ(grasp.phase(), GraspPhase::done) << grasp.failure();
+  EXPECT_TRUE(noted(grasp, "behind the spine: back to the book's side and wedging"));
+  EXPECT_TRUE(noted(grasp, "the right nail grips the"));
+  EXPECT_NEAR(grasp.held_width(), shelf.right - shelf.left, 1e-6);
+  EXPECT_GT(shelf.book_z, 0.05);
+
+  // level with the book, the same neighbour leaves no side bare: the wedge that does not
+  // part ends the grasp
+  FakeShelf level = book_of_width(0.035);
+  level.right_gap = 0.0002;
+  level.right_part_force = 100.0;
+  BookGrasp flush(p, level.right - level.left);
+  run(flush, level);
+  EXPECT_EQ(flush.phase(), GraspPhase::failed);
+  EXPECT_NE(flush.failure().find("the books do not part"), std::string::npos) << flush.failure();
+  EXPECT_FALSE(noted(flush, "the right nail grips the"));
 }
 
 TEST(BookGraspTest, BooksThatDoNotPartEndTheGraspBeforeTheWedgeForceIsExceeded) {

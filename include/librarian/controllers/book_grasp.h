@@ -385,6 +385,9 @@ class BookGrasp {
   std::optional<double> dropped_z_;           // tcp z where the right nail last dropped off a spine
   std::optional<double> right_wedge_start_;   // time the right nail began to wedge
   double opening_speed_ = 0.0;
+  // the right nail met a neighbour standing this far back from the book's spine (m)
+  bool right_on_recess_ = false;
+  double right_recess_ = 0.0;
   bool returning_ = false;  // the right nail goes back from a neighbour to the book's side
   double drag_sum_ = 0.0;
   int drag_cycles_ = 0;
