@@ -85,6 +85,7 @@ BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_
   require(p_.slide_force_limit > 0.0 && p_.slide_force_limit < p_.slide_speed / p_.lateral_force_gain,
           "slide_force_limit must be below the force at which the sideways admittance stops the slide");
   require(p_.first_dip_skip >= 0.0 && p_.drop_zone >= 0.0, "first_dip_skip and drop_zone must not be negative");
+  require(p_.min_bare_strip > 0.0, "min_bare_strip must be positive");
   require(p_.seam_slide_speed > 0.0 && p_.seam_slide_speed <= p_.slide_speed && p_.seam_zone >= 0.0,
           "seam_slide_speed must be positive and at most slide_speed, seam_zone not negative");
   require(p_.seam_caught_force > 0.0 && p_.seam_caught_force < p_.seam_stall_force &&
@@ -424,7 +425,8 @@ GraspOutput BookGrasp::return_left_nail(const GraspInputs& in) {
   return out;
 }
 
-bool BookGrasp::wedge(const GraspInputs& in, double start, double entry_z, const std::string& side, GraspOutput& out) {
+BookGrasp::WedgeStatus BookGrasp::wedge(const GraspInputs& in, double start, double entry_z, const std::string& side,
+                                         GraspOutput& out) {
   // push harder, a little at a time; once in, the books squeeze the nail and the same push
   // carries it on
   const double force = std::min(p_.wedge_force, p_.approach.desired_force + p_.wedge_force_rate * (in.time - start));
@@ -442,19 +444,21 @@ bool BookGrasp::wedge(const GraspInputs& in, double start, double entry_z, const
              std::to_string((in.position.z() - entry_z) * 1000.0) + " mm in, still pushing " + std::to_string(push(in)) +
              " N)",
          in.time);
-    return false;
+    return WedgeStatus::failed;
   }
   if (std::abs(in.force.x()) > p_.wedge_side_force_limit) {
     fail("no gap at the " + side + " of the book: parting it moves the books aside (" + std::to_string(in.force.x()) +
              " N sideways)",
          in.time);
-    return false;
+    return WedgeStatus::failed;
   }
-  if (!wedged_in_ && in.time - start > p_.wedge_timeout) {
-    fail("no gap at the " + side + " of the book: the books do not part at " + std::to_string(force) + " N", in.time);
-    return false;
-  }
-  return true;
+  if (!wedged_in_ && in.time - start > p_.wedge_timeout) return WedgeStatus::timed_out;
+  return WedgeStatus::going;
+}
+
+void BookGrasp::fail_unparted(const GraspInputs& in, double start, const std::string& side) {
+  const double force = std::min(p_.wedge_force, p_.approach.desired_force + p_.wedge_force_rate * (in.time - start));
+  fail("no gap at the " + side + " of the book: the books do not part at " + std::to_string(force) + " N", in.time);
 }
 
 GraspOutput BookGrasp::wedge_left_nail(const GraspInputs& in) {
@@ -465,7 +469,10 @@ GraspOutput BookGrasp::wedge_left_nail(const GraspInputs& in) {
   const double lean = wedged_in_ || in.force.x() < 0.5 * p_.wedge_lean_force ? 0.0 : p_.wedge_lean_force;
   out.twist[axis::vx] = in.force.x() > 0.0 || wedged_in_ ? p_.lateral_force_gain * (in.force.x() - lean) : 0.0;
   out.compliant = compliant({axis::vx, axis::vz});
-  if (wedge(in, *wedge_start_, wedge_z_, "left", out) && in.position.z() >= *contact_z_ + p_.left_nail_depth) {
+  const WedgeStatus status = wedge(in, *wedge_start_, wedge_z_, "left", out);
+  if (status == WedgeStatus::timed_out) {
+    fail_unparted(in, *wedge_start_, "left");
+  } else if (status == WedgeStatus::going && in.position.z() >= *contact_z_ + p_.left_nail_depth) {
     enter(GraspPhase::right_nail, in.time, wedged_in_ ? "left nail in, wedged" : "left nail in");
   }
   return out;
@@ -521,13 +528,14 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
   if (blocked && dropped_z_ && in.position.z() > *dropped_z_ + p_.recess_step) {
     // the nail dropped off the spine's edge and met another spine further in: a neighbour
     // standing back from the book. The seam is at the book's side, behind the nail: close
-    // onto the side, gently, and part the neighbour from there
+    // onto the side, gently, and part the neighbour from there (or, should it not part, grip
+    // the strip of side it leaves bare)
     start_right_wedge(in, "on a neighbour " + std::to_string((in.position.z() - *dropped_z_) * 1000.0) +
                               " mm behind the spine: back to the book's side and wedging");
     returning_ = true;
     right_on_recess_ = true;
-    right_recess_ = in.position.z() - *dropped_z_;
-    out.gripper = hal::GripperCommand{std::max(in.gripper_width - 0.003, 0.0), p_.seam_slide_speed, p_.wedge_grip_force};
+    right_return_target_ = std::max(in.gripper_width - 0.003, 0.0);
+    out.gripper = hal::GripperCommand{right_return_target_, p_.seam_slide_speed, p_.wedge_grip_force};
     return out;
   }
   if (!opening_ && blocked) {
@@ -616,6 +624,8 @@ GraspOutput BookGrasp::wedge_right_nail(const GraspInputs& in, double right_cont
     out.twist[axis::vz] = press(in, p_.free_force, p_.contact_zone_speed);
     if (in.time - *right_wedge_start_ > p_.settle_time && jaws_settled(in)) {
       returning_ = false;
+      // stopped well short of where they were sent: on the book's side, not on nothing
+      right_side_met_ = in.gripper_width > right_return_target_ + kSideStopMargin;
       right_wedge_start_ = in.time;
       wedge_z_ = in.position.z();
       events_.push_back({in.time, GraspPhase::right_nail,
@@ -623,17 +633,40 @@ GraspOutput BookGrasp::wedge_right_nail(const GraspInputs& in, double right_cont
     }
     return out;
   }
-  if (right_on_recess_ && !wedged_in_ && in.time - *right_wedge_start_ > p_.wedge_timeout) {
-    // a neighbour standing back leaves the book's side bare in front of it: the right nail
-    // lies on that strip. The nails pull the book out by it (as far as the first pull), and
-    // the pads then regrasp the book's full side
-    out.gripper = hal::GripperCommand{in.gripper_width, p_.open_speed, 20.0};
-    enter(GraspPhase::close, in.time,
-          "the recessed neighbour does not part: the right nail grips the " + std::to_string(right_recess_ * 1000.0) +
-              " mm of side it leaves bare");
+  if (easing_) {
+    // the wedge's push eases off the neighbour before the nails close on the strip
+    out.twist[axis::vz] = press(in, p_.free_force, p_.contact_zone_speed);
+    if (push(in) < p_.blocked_force) {
+      // the strip is as deep as the nail now stands past its drop off the spine's edge (the
+      // wedge may have pushed the neighbour back, baring more)
+      const double strip = in.position.z() - *dropped_z_;
+      if (strip < p_.min_bare_strip) {
+        fail("no gap at the right of the book: the books do not part, and the recessed neighbour leaves only " +
+                 std::to_string(strip * 1000.0) + " mm of its side bare",
+             in.time);
+        return out;
+      }
+      out.gripper = hal::GripperCommand{in.gripper_width, p_.open_speed, 20.0};
+      enter(GraspPhase::close, in.time,
+            "the recessed neighbour does not part: the nails grip the book by the " + std::to_string(strip * 1000.0) +
+                " mm of its side left bare");
+    }
     return out;
   }
-  if (!wedge(in, *right_wedge_start_, std::max(wedge_z_, right_contact_z), "right", out)) return out;
+  const WedgeStatus status = wedge(in, *right_wedge_start_, std::max(wedge_z_, right_contact_z), "right", out);
+  if (status == WedgeStatus::failed) return out;
+  if (status == WedgeStatus::timed_out) {
+    // a neighbour standing back leaves the book's side bare in front of its spine, and the
+    // right nail lies on that strip: deep enough, the nails pull the book out by it (the
+    // first pull), and the pads then regrasp it
+    if (!right_on_recess_ || !right_side_met_) {
+      fail_unparted(in, *right_wedge_start_, "right");
+      return out;
+    }
+    easing_ = true;
+    out.twist[axis::vz] = press(in, p_.free_force, p_.contact_zone_speed);
+    return out;
+  }
   if (recorded_width_ && in.gripper_width > *recorded_width_ + p_.width_tolerance) {
     fail("no gap at the right of the book: the jaws are " +
              std::to_string((in.gripper_width - *recorded_width_) * 1000.0) + " mm wider than its recorded width",

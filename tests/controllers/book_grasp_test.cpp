@@ -496,20 +496,33 @@ TEST(BookGraspTest, WhereARecessedRightNeighbourDoesNotPartTheNailsGripTheSideIt
   run(grasp, shelf);
   EXPECT_EQ(grasp.phase(), GraspPhase::done) << grasp.failure();
   EXPECT_TRUE(noted(grasp, "behind the spine: back to the book's side and wedging"));
-  EXPECT_TRUE(noted(grasp, "the right nail grips the"));
+  EXPECT_TRUE(noted(grasp, "the nails grip the book by the"));
   EXPECT_NEAR(grasp.held_width(), shelf.right - shelf.left, 1e-6);
   EXPECT_GT(shelf.book_z, 0.05);
 
-  // level with the book, the same neighbour leaves no side bare: the wedge that does not
-  // part ends the grasp
+  // standing back by less than the least strip, the neighbour leaves too little to grip by:
+  // the wedge that does not part ends the grasp
+  FakeShelf shallow = book_of_width(0.035);
+  shallow.right_gap = 0.0002;
+  shallow.right_recess = 0.0006;
+  BookGrasp too_little(p, shallow.right - shallow.left);
+  run(too_little, shallow);
+  EXPECT_TRUE(noted(too_little, "behind the spine: back to the book's side and wedging"));
+  EXPECT_EQ(too_little.phase(), GraspPhase::failed);
+  EXPECT_NE(too_little.failure().find("no gap at the right of the book: the books do not part"), std::string::npos)
+      << too_little.failure();
+
+  // a seam beside a neighbour level with the book leaves no side bare: the nail wedges there
+  // past the book's side, and the wedge that does not part ends the grasp
   FakeShelf level = book_of_width(0.035);
   level.right_gap = 0.0002;
-  level.right_part_force = 100.0;
   BookGrasp flush(p, level.right - level.left);
   run(flush, level);
+  EXPECT_TRUE(noted(flush, "past the book's right side"));
   EXPECT_EQ(flush.phase(), GraspPhase::failed);
-  EXPECT_NE(flush.failure().find("the books do not part"), std::string::npos) << flush.failure();
-  EXPECT_FALSE(noted(flush, "the right nail grips the"));
+  EXPECT_NE(flush.failure().find("no gap at the right of the book: the books do not part"), std::string::npos)
+      << flush.failure();
+  EXPECT_FALSE(noted(flush, "the nails grip the book by the"));
 }
 
 TEST(BookGraspTest, BooksThatDoNotPartEndTheGraspBeforeTheWedgeForceIsExceeded) {
@@ -696,6 +709,9 @@ TEST(BookGraspTest, RejectsParametersThatCannotWork) {
   EXPECT_THROW(BookGrasp{p}, InputError);
   p = {};
   p.first_dip_skip = -0.001;
+  EXPECT_THROW(BookGrasp{p}, InputError);
+  p = {};
+  p.min_bare_strip = 0.0;  // the book held by no depth of its side
   EXPECT_THROW(BookGrasp{p}, InputError);
 }
 

@@ -130,7 +130,14 @@ struct GraspParameters {
   double wedge_force_rate = 4.0;   ///< N/s
   double wedge_lean_force = 0.5;   ///< N sideways, toward the neighbour
   double wedge_depth = 0.003;      ///< m, past the 2 mm bevel
-  double wedge_timeout = 3.0;      ///< s: the books do not part
+  /// s: the books do not part, and the grasp stops; but for a right wedge beside a neighbour
+  /// standing back at least min_bare_strip from the book, where the nails close on the strip
+  /// of the book's side it leaves bare
+  double wedge_timeout = 3.0;
+  /// m: the least depth of the book's side, bare in front of a recessed right neighbour, that
+  /// the nails grip the book by (pressed seed 2 `PQ548 .K1 1962`, 2.3 mm, and default seed 3
+  /// `PN236 .D2 D59 1957`, 1.3 mm, come out by theirs). The nail's 2 mm bevel lies on less.
+  double min_bare_strip = 0.001;
   /// N: the wedge has parted the books once it is wedge_depth in and its push has fallen below
   /// this (between parted books the nail drags 0.1-0.7 N). A push that stays up while the nail
   /// goes on in is the book itself sliding back under the wedge: a light book on a slippery
@@ -313,8 +320,11 @@ class BookGrasp {
   // from a neighbour standing back from the book, back to the book's side, then the wedge
   GraspOutput return_left_nail(const GraspInputs& in);
   // the wedge's push (rising from the approach's force) and its checks, for either nail: it has
-  // parted the books once wedge_depth past entry_z; false once failed
-  bool wedge(const GraspInputs& in, double start, double entry_z, const std::string& side, GraspOutput& out);
+  // parted the books once wedge_depth past entry_z. A timeout is the caller's to report
+  // (fail_unparted), as the right nail beside a recessed neighbour may still grip the book
+  enum class WedgeStatus { going, timed_out, failed };
+  WedgeStatus wedge(const GraspInputs& in, double start, double entry_z, const std::string& side, GraspOutput& out);
+  void fail_unparted(const GraspInputs& in, double start, const std::string& side);
   // the speed toward the books that holds a push of `force` (the force law, at most `speed`)
   double press(const GraspInputs& in, double force, double speed);
   double press_in_gap(const GraspInputs& in);
@@ -385,9 +395,13 @@ class BookGrasp {
   std::optional<double> dropped_z_;           // tcp z where the right nail last dropped off a spine
   std::optional<double> right_wedge_start_;   // time the right nail began to wedge
   double opening_speed_ = 0.0;
-  // the right nail met a neighbour standing this far back from the book's spine (m)
-  bool right_on_recess_ = false;
-  double right_recess_ = 0.0;
+  // m: the jaws, closing back to the book's side, that stop this far short of their target
+  // stopped on it (and not on nothing)
+  static constexpr double kSideStopMargin = 0.001;
+  bool right_on_recess_ = false;      // the right wedge began at a neighbour standing back from the book
+  double right_return_target_ = 0.0;  // m, the opening the jaws closed toward from there
+  bool right_side_met_ = false;       // and they stopped on the book's side
+  bool easing_ = false;               // the wedge's push eases before the nails grip the bare strip
   bool returning_ = false;  // the right nail goes back from a neighbour to the book's side
   double drag_sum_ = 0.0;
   int drag_cycles_ = 0;
