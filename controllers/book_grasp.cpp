@@ -63,7 +63,7 @@ BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_
   require(p_.blocked_force < p_.approach.desired_force, "blocked_force must be below the desired force");
   require(p_.left_nail_depth > 0.0 && p_.both_nails_depth > p_.left_nail_depth,
           "the nail depths must be positive and increasing");
-  require(p_.slide_speed > 0.0 && p_.open_speed > 0.0 && p_.insert_speed > 0.0 && p_.pull_speed > 0.0 &&
+  require(p_.slide_speed > 0.0 && p_.lift_speed > 0.0 && p_.open_speed > 0.0 && p_.insert_speed > 0.0 && p_.pull_speed > 0.0 &&
               p_.pull_out_speed > 0.0 &&
               p_.close_speed > 0.0,
           "speeds must be positive");
@@ -737,7 +737,7 @@ GraspOutput BookGrasp::pull_out(const GraspInputs& in) {
   GraspOutput out;
   if (!lifted_) {
     const double remaining = (phase_entry_position_.y() - p_.lift) - in.position.y();
-    out.twist[axis::vy] = braking_speed(remaining, 0.02, p_.move_acceleration);
+    out.twist[axis::vy] = braking_speed(remaining, p_.lift_speed, p_.move_acceleration);
     if (std::abs(remaining) < 0.0005) lifted_ = true;
     return out;
   }

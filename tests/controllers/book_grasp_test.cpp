@@ -167,6 +167,13 @@ FakeShelf book_of_width(double width) {
   return shelf;
 }
 
+// a 35 mm book whose right seam, 0.2 mm, is narrower than the nail (its left gap is 3 mm)
+FakeShelf narrow_right_seam() {
+  FakeShelf shelf = book_of_width(0.035);
+  shelf.right_gap = 0.0002;
+  return shelf;
+}
+
 constexpr double kCycle = 0.002;  // s, the controller's period
 
 // one control cycle as a test watches it: the phase before the step, what went in and out
@@ -488,8 +495,7 @@ TEST(BookGraspTest, WhereARecessedRightNeighbourDoesNotPartTheNailsGripTheSideIt
   // a 0.2 mm right seam beside a neighbour standing 2 mm back, which does not part: the right
   // nail drops off the spine's edge, meets the neighbour, closes back onto the book's side and
   // wedges; when the wedge times out, the nails grip the book by the bare 2 mm of its side
-  FakeShelf shelf = book_of_width(0.035);
-  shelf.right_gap = 0.0002;
+  FakeShelf shelf = narrow_right_seam();
   shelf.right_recess = 0.002;
   const GraspParameters p;
   BookGrasp grasp(p, shelf.right - shelf.left);
@@ -502,8 +508,7 @@ TEST(BookGraspTest, WhereARecessedRightNeighbourDoesNotPartTheNailsGripTheSideIt
 
   // standing back by less than the least strip, the neighbour leaves too little to grip by:
   // the wedge that does not part ends the grasp
-  FakeShelf shallow = book_of_width(0.035);
-  shallow.right_gap = 0.0002;
+  FakeShelf shallow = narrow_right_seam();
   shallow.right_recess = 0.0006;
   BookGrasp too_little(p, shallow.right - shallow.left);
   run(too_little, shallow);
@@ -514,8 +519,7 @@ TEST(BookGraspTest, WhereARecessedRightNeighbourDoesNotPartTheNailsGripTheSideIt
 
   // a seam beside a neighbour level with the book leaves no side bare: the nail wedges there
   // past the book's side, and the wedge that does not part ends the grasp
-  FakeShelf level = book_of_width(0.035);
-  level.right_gap = 0.0002;
+  FakeShelf level = narrow_right_seam();
   BookGrasp flush(p, level.right - level.left);
   run(flush, level);
   EXPECT_TRUE(noted(flush, "past the book's right side"));
@@ -608,8 +612,7 @@ TEST(BookGraspTest, ARightNailBlockedPastTheBooksSideWedgesThere) {
   // a 0.2 mm right gap whose neighbour gives way: past the book's recorded right side the
   // nail is on the seam, not on the spine, and it wedges there instead of opening on to the
   // width bound and pushing the neighbour along
-  FakeShelf shelf = book_of_width(0.035);
-  shelf.right_gap = 0.0002;
+  FakeShelf shelf = narrow_right_seam();
   shelf.right_part_force = 3.0;
   const GraspParameters p;
   BookGrasp grasp(p, shelf.right - shelf.left);
@@ -712,6 +715,9 @@ TEST(BookGraspTest, RejectsParametersThatCannotWork) {
   EXPECT_THROW(BookGrasp{p}, InputError);
   p = {};
   p.min_bare_strip = 0.0;  // the book held by no depth of its side
+  EXPECT_THROW(BookGrasp{p}, InputError);
+  p = {};
+  p.lift_speed = 0.0;
   EXPECT_THROW(BookGrasp{p}, InputError);
 }
 

@@ -202,6 +202,10 @@ struct GraspParameters {
   /// their first few centimetres, turned more in the pads (31 degrees against 25)
   double pull_out_acceleration = 2.0;
   double lift = 0.005;           ///< m, raised before pulling out
+  /// m/s, the lift's. At 5 cm/s the grasps took 0.14-0.25 s less, but the heaviest wide book
+  /// (`LB730 .T354 1960 v.1`, 1.9 kg) turned 28 degrees in the pads, 3 more, near the 30 that
+  /// fail
+  double lift_speed = 0.02;
   double pull_out = 0.25;        ///< m: with the first pull, more than the deepest book (0.26 m)
   double hold_time = 0.5;        ///< s
   double retreat_distance = 0.08;///< m
