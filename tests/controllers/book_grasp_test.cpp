@@ -514,8 +514,7 @@ TEST(BookGraspTest, WhereARecessedRightNeighbourDoesNotPartTheNailsGripTheSideIt
   run(too_little, shallow);
   EXPECT_TRUE(noted(too_little, "behind the spine: back to the book's side and wedging"));
   EXPECT_EQ(too_little.phase(), GraspPhase::failed);
-  EXPECT_NE(too_little.failure().find("no gap at the right of the book: the books do not part"), std::string::npos)
-      << too_little.failure();
+  EXPECT_NE(too_little.failure().find("the recessed neighbour leaves only"), std::string::npos) << too_little.failure();
 
   // a seam beside a neighbour level with the book leaves no side bare: the nail wedges there
   // past the book's side, and the wedge that does not part ends the grasp

@@ -130,13 +130,16 @@ struct GraspParameters {
   double wedge_force_rate = 4.0;   ///< N/s
   double wedge_lean_force = 0.5;   ///< N sideways, toward the neighbour
   double wedge_depth = 0.003;      ///< m, past the 2 mm bevel
-  /// s: the books do not part, and the grasp stops; but for a right wedge beside a neighbour
-  /// standing back at least min_bare_strip from the book, where the nails close on the strip
-  /// of the book's side it leaves bare
+  /// s: the books do not part, and the grasp stops; but for a right wedge that began at a
+  /// neighbour standing back from the book, after jaws that stopped on the book's side: there
+  /// the push eases off the neighbour and, with a strip of side at least min_bare_strip deep
+  /// bare in front of it, the nails close on the book by that strip
   double wedge_timeout = 3.0;
   /// m: the least depth of the book's side, bare in front of a recessed right neighbour, that
-  /// the nails grip the book by (pressed seed 2 `PQ548 .K1 1962`, 2.3 mm, and default seed 3
-  /// `PN236 .D2 D59 1957`, 1.3 mm, come out by theirs). The nail's 2 mm bevel lies on less.
+  /// the nails grip the book by, measured once the push has eased (the nail's depth past its
+  /// drop off the spine's edge). Pressed seed 2 `PQ548 .K1 1962` (2.6 mm) and default seed 3
+  /// `PN236 .D2 D59 1957` (3.1 mm: the wedge pushed its neighbour back) come out by theirs.
+  /// The nail's 2 mm bevel would lie on less than 2 mm.
   double min_bare_strip = 0.001;
   /// N: the wedge has parted the books once it is wedge_depth in and its push has fallen below
   /// this (between parted books the nail drags 0.1-0.7 N). A push that stays up while the nail
