@@ -429,7 +429,7 @@ BookGrasp::WedgeStatus BookGrasp::wedge(const GraspInputs& in, double start, dou
                                          GraspOutput& out) {
   // push harder, a little at a time; once in, the books squeeze the nail and the same push
   // carries it on
-  const double force = std::min(p_.wedge_force, p_.approach.desired_force + p_.wedge_force_rate * (in.time - start));
+  const double force = wedge_push(in, start);
   // parted, the nail goes on under the in-gap law's gain: under the approach's (2 mm/s per N)
   // the squeezed nail crept its last 17 mm at about 1 cm/s
   const double parted_speed = std::clamp(p_.gap_push_gain * (force - push(in)), 0.0, p_.insert_speed);
@@ -456,9 +456,13 @@ BookGrasp::WedgeStatus BookGrasp::wedge(const GraspInputs& in, double start, dou
   return WedgeStatus::going;
 }
 
+double BookGrasp::wedge_push(const GraspInputs& in, double start) const {
+  return std::min(p_.wedge_force, p_.approach.desired_force + p_.wedge_force_rate * (in.time - start));
+}
+
 void BookGrasp::fail_unparted(const GraspInputs& in, double start, const std::string& side) {
-  const double force = std::min(p_.wedge_force, p_.approach.desired_force + p_.wedge_force_rate * (in.time - start));
-  fail("no gap at the " + side + " of the book: the books do not part at " + std::to_string(force) + " N", in.time);
+  fail("no gap at the " + side + " of the book: the books do not part at " + std::to_string(wedge_push(in, start)) + " N",
+       in.time);
 }
 
 GraspOutput BookGrasp::wedge_left_nail(const GraspInputs& in) {
@@ -634,23 +638,7 @@ GraspOutput BookGrasp::wedge_right_nail(const GraspInputs& in, double right_cont
     return out;
   }
   if (easing_) {
-    // the wedge's push eases off the neighbour before the nails close on the strip
-    out.twist[axis::vz] = press(in, p_.free_force, p_.contact_zone_speed);
-    if (push(in) < p_.blocked_force) {
-      // the strip is as deep as the nail now stands past its drop off the spine's edge (the
-      // wedge may have pushed the neighbour back, baring more)
-      const double strip = in.position.z() - *dropped_z_;
-      if (strip < p_.min_bare_strip) {
-        fail("no gap at the right of the book: the books do not part, and the recessed neighbour leaves only " +
-                 std::to_string(strip * 1000.0) + " mm of its side bare",
-             in.time);
-        return out;
-      }
-      out.gripper = hal::GripperCommand{in.gripper_width, p_.open_speed, 20.0};
-      enter(GraspPhase::close, in.time,
-            "the recessed neighbour does not part: the nails grip the book by the " + std::to_string(strip * 1000.0) +
-                " mm of its side left bare");
-    }
+    ease_onto_bare_strip(in, out);
     return out;
   }
   const WedgeStatus status = wedge(in, *right_wedge_start_, std::max(wedge_z_, right_contact_z), "right", out);
@@ -676,6 +664,25 @@ GraspOutput BookGrasp::wedge_right_nail(const GraspInputs& in, double right_cont
     enter(GraspPhase::close, in.time, wedged_in_ ? "both nails in, wedged" : "both nails in");
   }
   return out;
+}
+
+void BookGrasp::ease_onto_bare_strip(const GraspInputs& in, GraspOutput& out) {
+  // the wedge's push eases off the neighbour before the nails close on the strip
+  out.twist[axis::vz] = press(in, p_.free_force, p_.contact_zone_speed);
+  if (push(in) >= p_.blocked_force) return;
+  // the strip is as deep as the nail now stands past its drop off the spine's edge (the wedge
+  // may have pushed the neighbour back, baring more)
+  const double strip = in.position.z() - *dropped_z_;
+  if (strip < p_.min_bare_strip) {
+    fail("no gap at the right of the book: the books do not part, and the recessed neighbour leaves only " +
+             std::to_string(strip * 1000.0) + " mm of its side bare",
+         in.time);
+    return;
+  }
+  out.gripper = hal::GripperCommand{in.gripper_width, p_.open_speed, 20.0};
+  enter(GraspPhase::close, in.time,
+        "the recessed neighbour does not part: the nails grip the book by the " + std::to_string(strip * 1000.0) +
+            " mm of its side left bare");
 }
 
 GraspOutput BookGrasp::squeeze(const GraspInputs& in, GraspPhase next) {

@@ -331,7 +331,11 @@ class BookGrasp {
   // (fail_unparted), as the right nail beside a recessed neighbour may still grip the book
   enum class WedgeStatus { going, timed_out, failed };
   WedgeStatus wedge(const GraspInputs& in, double start, double entry_z, const std::string& side, GraspOutput& out);
+  double wedge_push(const GraspInputs& in, double start) const;  // N, the push a wedge begun at `start` holds
   void fail_unparted(const GraspInputs& in, double start, const std::string& side);
+  // where a recessed right neighbour does not part: the push eases, then the nails close on
+  // the strip of the book's side it leaves bare, if deep enough
+  void ease_onto_bare_strip(const GraspInputs& in, GraspOutput& out);
   // the speed toward the books that holds a push of `force` (the force law, at most `speed`)
   double press(const GraspInputs& in, double force, double speed);
   double press_in_gap(const GraspInputs& in);
