@@ -786,7 +786,8 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
       "eval-grasp",
       "The grasp benchmark: grasp books of each scene and seed (free books nearest the view target) and report the "
       "success rate, the time per cm of book, forces, slip and the servo's convergence.");
-  command->add_option("--scene", *scenes, "Scene YAML files (repeat for several; the benchmark set is scenes/default.yaml and scenes/grasp/*.yaml)")
+  command->add_option("--scene", *scenes, "Scene YAML files (repeat for several; the benchmark set is scenes/default.yaml and scenes/grasp/*.yaml, "
+                      "of which the README's headline figures leave out tilted_books.yaml)")
       ->required();
   command->add_option("--seeds", *seeds, "Seeds A..B (default 1..2)");
   command->add_option("--books", *per_seed, "Books per scene and seed (default 2)")->check(CLI::Range(1, 50));
