@@ -537,7 +537,6 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
     start_right_wedge(in, "on a neighbour " + std::to_string((in.position.z() - *dropped_z_) * 1000.0) +
                               " mm behind the spine: back to the book's side and wedging");
     returning_ = true;
-    right_on_recess_ = true;
     right_return_target_ = std::max(in.gripper_width - 0.003, 0.0);
     out.gripper = hal::GripperCommand{right_return_target_, p_.seam_slide_speed, p_.wedge_grip_force};
     return out;
@@ -647,7 +646,7 @@ GraspOutput BookGrasp::wedge_right_nail(const GraspInputs& in, double right_cont
     // a neighbour standing back leaves the book's side bare in front of its spine, and the
     // right nail lies on that strip: deep enough, the nails pull the book out by it (the
     // first pull), and the pads then regrasp it
-    if (!right_on_recess_ || !right_side_met_) {
+    if (!right_side_met_) {
       fail_unparted(in, *right_wedge_start_, "right");
       return out;
     }

@@ -409,9 +409,11 @@ class BookGrasp {
   // m: the jaws, closing back to the book's side, that stop this far short of their target
   // stopped on it (and not on nothing)
   static constexpr double kSideStopMargin = 0.001;
-  bool right_on_recess_ = false;      // the right wedge began at a neighbour standing back from the book
-  double right_return_target_ = 0.0;  // m, the opening the jaws closed toward from there
-  bool right_side_met_ = false;       // and they stopped on the book's side
+  // m: the opening the jaws closed toward from a neighbour standing back from the book
+  double right_return_target_ = 0.0;
+  // they stopped on the book's side on the way (set only by that return: the bare-strip grip
+  // is for a right wedge that began at a recessed neighbour)
+  bool right_side_met_ = false;
   bool easing_ = false;               // the wedge's push eases before the nails grip the bare strip
   bool returning_ = false;  // the right nail goes back from a neighbour to the book's side
   double drag_sum_ = 0.0;
