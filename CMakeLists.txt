@@ -91,7 +91,7 @@ librarian_add_library(controllers
           controllers/wrench_processing.cpp controllers/hybrid_control.cpp controllers/redundancy.cpp
           controllers/book_grasp.cpp controllers/grasp_episode.cpp controllers/grasp_limits.cpp
   PUBLIC_DEPS librarian_hal librarian_kinematics librarian_vision
-  PRIVATE_DEPS librarian_common)
+  PRIVATE_DEPS librarian_common opencv_imgproc)
 librarian_add_library(scene
   SOURCES src/scene/scene_description.cpp src/scene/mjcf_writer.cpp src/scene/collection.cpp
           src/scene/procedural_library.cpp src/scene/label_art.cpp src/scene/manifest.cpp

@@ -147,11 +147,15 @@ double BookGrasp::nail_lead() const {
 }
 
 void BookGrasp::level(const GraspInputs& in, Twist& twist) const {
-  // w about x turns the tool's axis toward the task's z; about the tip, the tcp also moves
-  const Eigen::Vector3d w(braking_speed(in.pitch, p_.level_rate, p_.level_deceleration), 0.0, 0.0);
-  const Eigen::Vector3d axis_of_tool(0.0, std::sin(in.pitch), std::cos(in.pitch));
+  // w about the tool's x turns its axis toward the task's z; about the tip, the tcp also moves.
+  // The tool's x and its down lie in the task's x-y plane, turned by the roll
+  const Eigen::Vector3d tool_x(std::cos(in.roll), std::sin(in.roll), 0.0);
+  const Eigen::Vector3d down(-std::sin(in.roll), std::cos(in.roll), 0.0);
+  const Eigen::Vector3d w = braking_speed(in.pitch, p_.level_rate, p_.level_deceleration) * tool_x;
+  const Eigen::Vector3d axis_of_tool = std::sin(in.pitch) * down + std::cos(in.pitch) * Eigen::Vector3d::UnitZ();
   twist.head<3>() += w.cross(-p_.gripper.left_nail_lead * axis_of_tool);
   twist[axis::wx] = w.x();
+  twist[axis::wy] = w.y();
 }
 
 void BookGrasp::enter(GraspPhase phase, double time, std::string note) {
@@ -295,8 +299,10 @@ GraspOutput BookGrasp::reach(const GraspInputs& in) {
   if (touching && in.vision_converged && std::abs(in.pitch) < p_.level_tolerance) {
     contact_z_ = in.position.z();
     contact_pitch_ = in.pitch;
+    contact_roll_ = in.roll;
     enter(GraspPhase::left_nail, in.time,
-          "contact made, visual servo converged, tool " + std::to_string(in.pitch * 180.0 / M_PI) + " deg off level");
+          "contact made, visual servo converged, tool " + std::to_string(in.pitch * 180.0 / M_PI) + " deg off level, rolled " +
+              std::to_string(in.roll * 180.0 / M_PI) + " deg");
     blocked_z_ = in.position.z();
     slide_start_x_ = in.position.x();
   }
@@ -591,10 +597,14 @@ double BookGrasp::pre_open(const GraspInputs& in, GraspOutput& out) {
   // open toward the book's recorded width; the tool follows half the opening so that the
   // inserted left nail stays where it is
   const bool short_of_spine = in.position.z() < *contact_z_ + nail_lead() - p_.contact_zone;
-  if (recorded_width_ && short_of_spine && !pre_opening_ && !opening_ && !dropped_z_ &&
-      *recorded_width_ - p_.pre_open_margin > in.gripper_width + 0.0005) {
+  // a leaning book's right nail goes past its right side, not onto its spine: opening against
+  // the spine drags it upright (under 0.7 N of push a 0.35 kg book leaning 6 degrees stood up as
+  // the jaws opened 4 mm, and came with the nail)
+  const double target = leaning() && right_side_known() ? right_side_width(in) + p_.lean_clearance
+                                                        : (recorded_width_ ? *recorded_width_ - p_.pre_open_margin : 0.0);
+  if (recorded_width_ && short_of_spine && !pre_opening_ && !opening_ && !dropped_z_ && target > in.gripper_width + 0.0005) {
     pre_opening_ = true;
-    out.gripper = hal::GripperCommand{*recorded_width_ - p_.pre_open_margin, p_.open_speed, 20.0};
+    out.gripper = hal::GripperCommand{target, p_.open_speed, 20.0};
   }
   return pre_opening_ && !opening_ ? 0.5 * std::max(in.gripper_speed, 0.0) : 0.0;
 }

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "librarian/common/error.h"
 #include "librarian/kinematics/librarian_arm.h"
@@ -39,6 +40,7 @@ struct ServoState {
   double last_grab = -1e9;
   std::optional<Twist> last_vision;   // the servo's twist from the latest frame
   double drift_per_forward = 0.0;     // its lateral speed per forward speed, smoothed
+  std::optional<double> lean;         // the book's lean (rad), smoothed over frames
 };
 
 // the devices' cycle: every read and write goes through here, so one failure ends the grasp
@@ -95,6 +97,51 @@ Eigen::Isometry3d approach_pose(const Eigen::Matrix3d& frame_axes, const Eigen::
                               geometry.tip_above_label * y - geometry.start_gap * z;
   pose.translation() = tip - geometry.gripper.left_nail_lead * z_tool;
   return pose;
+}
+
+std::optional<double> label_lean(const vision::LabelQuad& label, const vision::PlaneEstimate& plane, const Eigen::Matrix3d& k,
+                                 const Eigen::Matrix3d& task_R_camera) {
+  const std::optional<Eigen::Vector3d> top = point_on_plane(plane, k, label.corners[0]);
+  const std::optional<Eigen::Vector3d> bottom = point_on_plane(plane, k, label.corners[3]);
+  if (!top || !bottom) return std::nullopt;
+  const Eigen::Vector3d down = task_R_camera * (*bottom - *top);
+  if (!(down.head<2>().norm() > 0.0)) return std::nullopt;
+  // upright, the edge runs down the task's y; leaning right, its top is further along x
+  return std::atan2(-down.x(), down.y());
+}
+
+double tool_roll(const Eigen::Matrix3d& task_R_tcp) { return std::atan2(task_R_tcp(1, 0), task_R_tcp(0, 0)); }
+
+double tool_pitch(const Eigen::Matrix3d& task_R_tcp) {
+  const double roll = tool_roll(task_R_tcp);
+  const Eigen::Vector3d down(-std::sin(roll), std::cos(roll), 0.0);
+  const Eigen::Vector3d axis = task_R_tcp.col(2);
+  return std::atan2(down.dot(axis), axis.z());
+}
+
+double image_roll(const Eigen::Matrix3d& task_R_camera) {
+  const Eigen::Vector3d along = task_R_camera.transpose() * Eigen::Vector3d::UnitX();
+  return std::atan2(along.y(), along.x());
+}
+
+std::vector<vision::LabelQuad> segment_level_labels(const cv::Mat& frame, double roll, const Eigen::Matrix3d& k) {
+  constexpr double kLevel = 0.005;
+  if (std::abs(roll) < kLevel) return vision::segment_labels(frame);
+  // turned by +roll (counter-clockwise on the screen, y down), the books' horizontal, which
+  // runs down to the right at roll, comes level
+  const cv::Point2f centre(static_cast<float>(k(0, 2)), static_cast<float>(k(1, 2)));
+  const cv::Mat level_from_frame = cv::getRotationMatrix2D(centre, roll * 180.0 / M_PI, 1.0);
+  cv::Mat level;
+  cv::warpAffine(frame, level, level_from_frame, frame.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  cv::Mat frame_from_level;
+  cv::invertAffineTransform(level_from_frame, frame_from_level);
+  std::vector<vision::LabelQuad> labels = vision::segment_labels(level);
+  for (vision::LabelQuad& label : labels) {
+    std::vector<cv::Point2f> corners(label.corners.begin(), label.corners.end());
+    cv::transform(corners, corners, frame_from_level);
+    std::copy(corners.begin(), corners.end(), label.corners.begin());
+  }
+  return labels;
 }
 
 cv::Point2d edge_centre(const vision::LabelQuad& label) {
@@ -162,6 +209,10 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
   }
   if (!(setup.feature_target.depth > 0.0) || !std::isfinite(setup.feature_target.x)) {
     throw InputError("grasp setup: the feature target needs a positive depth and a finite x");
+  }
+  if (!(options.roll.gain > 0.0) || !(options.roll.max_rate > 0.0) || !(options.roll.upright_band >= 0.0) ||
+      !(options.roll_converged > 0.0) || !(options.lean_smoothing > 0.0 && options.lean_smoothing <= 1.0)) {
+    throw InputError("grasp options: the roll servo's gain, rate and convergence must be positive, its smoothing in (0, 1]");
   }
   if (!(options.servo.gain > 0.0) || !(options.servo.max_speed > 0.0) || !(options.hold_gain >= 0.0) ||
       options.converged_frames < 1 || options.lost_frames < 1 || !(options.max_duration > 0.0)) {
@@ -267,7 +318,8 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     in.gripper_width = robot.gripper->gripper_state().width;
     in.gripper_speed = robot.gripper->gripper_state().speed;
     in.vision_converged = servo.converged;
-    in.pitch = std::atan2(task_T_tcp.linear()(1, 2), task_T_tcp.linear()(2, 2));
+    in.pitch = tool_pitch(task_T_tcp.linear());
+    in.roll = tool_roll(task_T_tcp.linear());
     if (servo.lost && servo.converged) in.drift_per_forward = servo.drift_per_forward;
     {
       // the books' plane in the task frame gives how far the long nail still has to go
@@ -286,6 +338,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     sample.force = in.force;
     sample.torque = in.torque;
     sample.gripper_width = in.gripper_width;
+    sample.roll = in.roll;
 
     // the visual servo, at the camera's rate, while the reach wants it
     cv::Mat frame;
@@ -301,7 +354,8 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     }
     if (servoing && !frame.empty()) {
       {
-        const std::vector<vision::LabelQuad> labels = vision::segment_labels(frame);
+        const Eigen::Matrix3d task_R_camera = task_T_base.linear() * (base_T_tcp * calibration.ee_T_left).linear();
+        const std::vector<vision::LabelQuad> labels = segment_level_labels(frame, image_roll(task_R_camera), k);
         // until a frame has had it, the target is the set-up's, seen or predicted from where
         // the arm stands still (the reach waits for it): it is sought only near there
         const std::optional<std::size_t> found =
@@ -321,11 +375,23 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
           const double y = (e.y - k(1, 2)) / k(1, 1);
           const Eigen::Isometry3d base_T_camera = base_T_tcp * calibration.ee_T_left;
           const std::optional<double> z = depth_on_plane(setup.plane, base_T_camera.inverse() * base_T_camera_start, x, y);
+          const Eigen::Isometry3d task_T_camera = task_T_base * base_T_camera;
+          const std::optional<double> lean =
+              label_lean(servo.target, move_plane(setup.plane, base_T_camera.inverse() * base_T_camera_start), k,
+                         task_T_camera.linear());
+          if (lean) servo.lean = servo.lean ? *servo.lean + options.lean_smoothing * (*lean - *servo.lean) : *lean;
           if (z) {
             const Twist camera_twist = lateral_visual_servo(x, setup.feature_target, *z, options.servo);
-            const Eigen::Isometry3d task_T_camera = task_T_base * base_T_camera;
             Twist task_twist = Twist::Zero();
             task_twist.head<3>() = task_T_camera.linear() * camera_twist.head<3>();
+            // a tilted book: the roll, about the long nail's tip (the lateral servo has put it
+            // where it must be; with the tool and the book turned alike, s* still holds)
+            if (servo.lean) {
+              const Twist roll = roll_visual_servo(*servo.lean, in.roll, options.roll);
+              const Eigen::Vector3d w = roll.tail<3>();
+              task_twist.tail<3>() = w;
+              task_twist.head<3>() += w.cross(-options.grasp.gripper.left_nail_lead * task_T_tcp.linear().col(2));
+            }
             in.vision = task_twist;
             servo.last_vision = task_twist;
             const double desired = setup.feature_target.at_depth(*z);
@@ -333,7 +399,10 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
             sample.desired_feature = desired;
             sample.lateral_error = (x - desired) * *z;
             sample.feature_depth = *z;
-            servo.frames_converged = std::abs(*sample.lateral_error) < options.converged_error ? servo.frames_converged + 1 : 0;
+            sample.lean = servo.lean;
+            const bool rolled = !servo.lean || std::abs(roll_target(*servo.lean, options.roll) - in.roll) < options.roll_converged;
+            servo.frames_converged =
+                std::abs(*sample.lateral_error) < options.converged_error && rolled ? servo.frames_converged + 1 : 0;
             if (servo.frames_converged >= options.converged_frames) servo.converged = true;
           }
         }

@@ -52,6 +52,20 @@ Twist lateral_visual_servo(double feature, const FeatureTarget& target, double d
   return twist;
 }
 
+double roll_target(double lean, const RollServoParameters& parameters) {
+  return std::abs(lean) < parameters.upright_band ? 0.0 : lean;
+}
+
+Twist roll_visual_servo(double lean, double roll, const RollServoParameters& parameters) {
+  if (!std::isfinite(lean) || !std::isfinite(roll)) throw InputError("roll servo: the lean and the roll must be finite");
+  if (!(parameters.gain > 0.0) || !(parameters.max_rate > 0.0) || !(parameters.upright_band >= 0.0)) {
+    throw InputError("roll servo: gain and max_rate must be positive, upright_band not negative");
+  }
+  Twist twist = Twist::Zero();
+  twist[axis::wz] = std::clamp(parameters.gain * (roll_target(lean, parameters) - roll), -parameters.max_rate, parameters.max_rate);
+  return twist;
+}
+
 double force_law(double pushing_force, const ForceLawParameters& parameters) {
   const double v = parameters.gain * (parameters.desired_force - pushing_force);
   return std::clamp(v, -parameters.max_speed, parameters.max_speed);

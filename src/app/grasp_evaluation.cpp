@@ -66,7 +66,13 @@ struct BookFrame {
 BookFrame book_frame(const scene::GeneratedBook& book) {
   const Eigen::Vector3d label = 0.25 * (vec(book.label_corners[0]) + vec(book.label_corners[1]) +
                                         vec(book.label_corners[2]) + vec(book.label_corners[3]));
-  Eigen::Vector3d into = vec(book.position) - label;
+  // the book's depth axis, toward its back: a tilted book's centre is off its label sideways
+  // (the label is low on the spine), so the line from one to the other is not square to the
+  // shelf, and the set-up stood 8 degrees askew in front of a book leaning 8
+  const std::array<double, 4>& q = book.quaternion;
+  Eigen::Vector3d into =
+      Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix().col(1);
+  if (into.dot(vec(book.position) - label) < 0.0) into = -into;
   into.z() = 0.0;
   BookFrame f;
   f.z = into.normalized();
@@ -330,7 +336,8 @@ FeatureCalibration load_feature_calibration(const std::filesystem::path& file) {
   }
 }
 
-std::vector<std::string> benchmark_books(const std::optional<std::filesystem::path>& scene_file, std::uint64_t seed, int count) {
+std::vector<std::string> benchmark_books(const std::optional<std::filesystem::path>& scene_file, std::uint64_t seed, int count,
+                                         bool leaning_only) {
   const scene::SceneDescription scene = load_scene(scene_file);
   const scene::World world = scene::build_world(scene, seed);
   const Eigen::Vector3d target = vec(scene.robot.view.target);
@@ -344,6 +351,7 @@ std::vector<std::string> benchmark_books(const std::optional<std::filesystem::pa
     const bool same_shelf = left.shelf == b.shelf && right.shelf == b.shelf && left.bookcase == b.bookcase &&
                             right.bookcase == b.bookcase && left.module == b.module && right.module == b.module;
     if (!same_shelf || b.flags.missing || !b.dynamic || !left.dynamic || !right.dynamic) continue;
+    if (leaning_only && !b.flags.tilted) continue;
     order.emplace_back((vec(b.position) - target).norm(), i);
   }
   std::sort(order.begin(), order.end());
@@ -581,9 +589,13 @@ GraspReport run_grasp(const GraspRunOptions& options) {
       const Eigen::Isometry3d world_T_left = world_T_base(world.base_pose()) *
                                              arm.forward(world.arm_position(), calibration.end_effector_frame) * calibration.ee_T_left;
       const Eigen::Vector3d edge_true = world_T_left.inverse() * book_frame(book).edge;
-      spdlog::debug("t {:.3f} servo: s {:.4f} (true {:.4f}) s* {:.4f} lateral error {:+.2f} mm, depth {:.4f} (true {:.4f}) X {:.4f} (true {:.4f})",
+      const Eigen::Matrix3d book_axes = world.body_pose(target_body).linear();
+      const double true_lean = std::atan2(book_axes.col(2).dot(e.frame.x), -book_axes.col(2).dot(e.frame.y));
+      spdlog::debug("t {:.3f} servo: s {:.4f} (true {:.4f}) s* {:.4f} lateral error {:+.2f} mm, depth {:.4f} (true {:.4f}) X {:.4f} "
+                    "(true {:.4f}); lean {:+.2f} deg (true {:+.2f}), roll {:+.2f} deg",
                     s.time, *s.feature, edge_true.x() / edge_true.z(), *s.desired_feature, *s.lateral_error * 1000.0,
-                    *s.feature_depth, edge_true.z(), *s.feature * *s.feature_depth, edge_true.x());
+                    *s.feature_depth, edge_true.z(), *s.feature * *s.feature_depth, edge_true.x(),
+                    s.lean ? *s.lean * 180.0 / M_PI : 0.0, true_lean * 180.0 / M_PI, s.roll * 180.0 / M_PI);
       errors.emplace_back(s.time, *s.lateral_error);
       trace.error_t.push_back(s.time);
       trace.error_mm.push_back(*s.lateral_error * 1000.0);
@@ -610,10 +622,11 @@ GraspReport run_grasp(const GraspRunOptions& options) {
       const double right_of_side = (book_pose_inverse * right_centre).x() - 0.5 * book.size[0];
       const double spine = (centre - e.frame.edge).dot(e.frame.z) - 0.5 * book.size[1];
       spdlog::debug("t {:.2f} {}: left nail face {:+.1f} mm from the book's left side, right nail centre {:+.1f} mm from its right "
-                    "side; tcp {:+.1f} mm past the spine (spine moved {:+.1f} mm, turned {:+.2f} deg); push {:.2f} N lateral {:.2f} N down {:.2f} N width {:.1f} mm; task x {:.1f} mm scale {:.2f}",
+                    "side; tcp {:+.1f} mm past the spine (spine moved {:+.1f} mm, turned {:+.2f} deg, leaning {:+.2f} deg); push {:.2f} N lateral {:.2f} N down {:.2f} N width {:.1f} mm; task x {:.1f} mm scale {:.2f}",
                     s.time, controllers::to_string(s.phase), left_of_side * 1000.0, right_of_side * 1000.0,
                     ((world.site_pose(tcp_site).translation() - e.frame.edge).dot(e.frame.z) - spine) * 1000.0, spine * 1000.0,
                     std::atan2(book_pose.linear().col(0).dot(e.frame.z), book_pose.linear().col(0).dot(e.frame.x)) * 180.0 / M_PI,
+                    std::atan2(book_pose.linear().col(2).dot(e.frame.x), -book_pose.linear().col(2).dot(e.frame.y)) * 180.0 / M_PI,
                     -s.force.z(), s.force.x(), s.force.y(), s.gripper_width * 1000.0, s.position.x() * 1000.0, s.velocity_scale);
       if (spdlog::should_log(spdlog::level::trace)) {
         // what the gripper's geoms touch
@@ -781,6 +794,7 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
   auto seeds = std::make_shared<std::string>("1..2");
   auto per_seed = std::make_shared<int>(2);
   auto json = std::make_shared<bool>(false);
+  auto leaning = std::make_shared<bool>(false);
   auto base = std::make_shared<GraspRunOptions>();
   CLI::App* command = app.add_subcommand(
       "eval-grasp",
@@ -795,7 +809,10 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 0.03));
   command->add_option("--gl", base->gl, "Off-screen GL backend: osmesa or egl")->check(CLI::IsMember({"osmesa", "egl"}));
   command->add_flag("--json", *json, "Print every grasp and the summary as JSON");
-  return [scenes, seeds, per_seed, json, base] {
+  command->add_flag("--leaning", *leaning,
+                    "Grasp only books that lean on a neighbour (nearest the view target first), as in "
+                    "scenes/grasp/tilted_books.yaml");
+  return [scenes, seeds, per_seed, json, leaning, base] {
     const SeedRange range = parse_seed_range(*seeds, "--seeds");
     nlohmann::json all = nlohmann::json::array();
     int attempts = 0, successes = 0, refusals = 0, wrong_refusals = 0, missed_refusals = 0, limit_violations = 0;
@@ -806,7 +823,7 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
       for (std::uint64_t seed = range.first; seed <= range.last; ++seed) {
         // the ground truth the refusals are scored against
         const scene::World generated = scene::build_world(load_scene(std::filesystem::path(scene)), seed);
-        for (const std::string& code : benchmark_books(std::filesystem::path(scene), seed, *per_seed)) {
+        for (const std::string& code : benchmark_books(std::filesystem::path(scene), seed, *per_seed, *leaning)) {
           GraspRunOptions options = *base;
           options.scene = scene;
           options.seed = seed;

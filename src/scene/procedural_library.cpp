@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "librarian/common/error.h"
@@ -74,6 +75,38 @@ struct Slot {
   bool pressed;
 };
 
+// a leaning book's top corner stands this far off the side of the book it leans on (it
+// starts without overlapping), and at least this far below that book's top (on its side, not
+// its edge)
+constexpr double kLeanContactGap = 2e-4;
+constexpr double kLeanContactBelowTop = 0.005;
+// a leaning book rests on a neighbour only when its centre of mass lies past the bottom corner
+// it stands on, tan(tilt) > width / height: a thicker book, or a smaller lean, stands back up.
+// The lean is raised to that, and kLeanPastBalance more, where tilt_max allows, or the book
+// stands upright; a pose the physics does not keep would put the ground truth off the
+// simulation. Barely past its balance, a book is knocked upright by any touch: a degree past,
+// a 0.4 kg book 21 cm tall stood up under the 0.3 N a sliding fingertip drags
+constexpr double kLeanPastBalance = 3.0 * kDegree;
+double resting_tilt(double tilt, double width, double height, double tilt_max) {
+  if (tilt == 0.0) return 0.0;
+  const double least = std::atan(width / height) + kLeanPastBalance;
+  if (std::abs(tilt) >= least) return tilt;
+  return least <= tilt_max ? std::copysign(least, tilt) : 0.0;
+}
+
+double before_right(const Slot& s) {
+  const double footprint = s.size[0] * std::cos(std::abs(s.tilt)) + s.size[2] * std::sin(std::abs(s.tilt));
+  return s.centre_in_bookcase[0] + footprint / 2;
+}
+
+void stand_upright(Slot& s) {
+  const double left = before_right(s) - (s.size[0] * std::cos(std::abs(s.tilt)) + s.size[2] * std::sin(std::abs(s.tilt)));
+  const double rest_height = s.size[2] * std::cos(s.tilt) + s.size[0] * std::sin(std::abs(s.tilt));
+  s.centre_in_bookcase[0] = left + s.size[0] / 2;
+  s.centre_in_bookcase[2] += (s.size[2] - rest_height) / 2;
+  s.tilt = 0.0;
+}
+
 std::vector<Slot> fill_shelves(const library::LibraryDescription& library, const BookParameters& p, Draw& draw) {
   std::vector<Slot> slots;
   for (const auto& placed : library.bookcases()) {
@@ -91,14 +124,32 @@ std::vector<Slot> fill_shelves(const library::LibraryDescription& library, const
         double x = left + draw.uniform(0.001, 0.01);
         int pressed_left = 0;
         int slot = 0;
+        // the book before on this shelf, for one that leans on it or that it leans on
+        std::optional<std::size_t> previous;
         for (;;) {
           const double w = draw.triangular(p.width_min, p.width_mode, p.width_max);
-          const double h = draw.uniform(p.height_min, max_height);
+          double h = draw.uniform(p.height_min, max_height);
           const double d = draw.uniform(p.depth_min, max_depth);
           double tilt = 0.0;
           if (pressed_left == 0 && draw.chance(p.tilt_probability)) {
             tilt = (draw.chance(0.5) ? 1 : -1) * draw.uniform(0.5 * p.tilt_max, p.tilt_max);
           }
+          const Slot* before = previous ? &slots[*previous] : nullptr;
+          const bool leaned_on = before && before->tilt > 0.0;
+          if (leaned_on) {
+            // the book before leans on this one: it stands upright, tall enough that the
+            // corner rests on its side
+            tilt = 0.0;
+            h = std::max(h, std::min(before->size[2] * std::cos(before->tilt) + kLeanContactBelowTop, max_height));
+          }
+          tilt = resting_tilt(tilt, w, h, p.tilt_max);
+          if (tilt < 0.0 && !(before && before->tilt == 0.0 &&
+                              before->size[2] >= h * std::cos(tilt) + kLeanContactBelowTop)) {
+            tilt = 0.0;  // nothing upright and tall enough at its left to lean on
+          }
+          // the book at its right, drawn next, is made tall enough, as the shelf allows
+          if (tilt > 0.0 && h * std::cos(tilt) + kLeanContactBelowTop > max_height) tilt = 0.0;
+          if (tilt < 0.0) x = before_right(*before) + kLeanContactGap;  // its top corner on that book's side
           const double footprint = w * std::cos(std::abs(tilt)) + h * std::sin(std::abs(tilt));
           if (x + footprint > end) break;
           if (pressed_left == 0 && draw.chance(p.pressed_run_probability)) pressed_left = p.pressed_run_length;
@@ -106,11 +157,15 @@ std::vector<Slot> fill_shelves(const library::LibraryDescription& library, const
           const double rest_height = h * std::cos(tilt) + w * std::sin(std::abs(tilt));
           const Vec3 centre{x + footprint / 2, kSpineInset + draw.uniform(0.0, 0.003) + d / 2,
                             b.shelf_top(shelf) + rest_height / 2 + kRestClearance};
+          previous = slots.size();
           slots.push_back({&b, bookcase_pose, module, shelf, slot++, centre, {w, d, h}, tilt, pressed});
-          // pressed books keep a 0.2 mm gap so they start without overlapping
-          x += footprint + (pressed ? 2e-4 : draw.uniform(5e-4, std::max(5e-4, p.gap_max)));
+          // pressed books keep a 0.2 mm gap so they start without overlapping; the next book
+          // stands as near one leaning right on it
+          const double gap = pressed ? 2e-4 : draw.uniform(5e-4, std::max(5e-4, p.gap_max));
+          x += footprint + (tilt > 0.0 ? kLeanContactGap : gap);
           if (pressed_left > 0) --pressed_left;
         }
+        if (previous && slots[*previous].tilt > 0.0) stand_upright(slots[*previous]);  // no book at its right
         if (slot == 0) {
           throw InputError("library: bookcase '" + b.id + "' module " + std::to_string(module) +
                            " is too narrow for a single book");

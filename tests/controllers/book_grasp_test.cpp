@@ -585,6 +585,57 @@ TEST(BookGraspTest, TheJawsOpenTowardTheRecordedWidthBeforeTheRightNailTouches) 
   EXPECT_TRUE(shelf.in_right_gap());
 }
 
+TEST(BookGraspTest, ALeaningBooksJawsOpenPastItsRightSideBeforeTheRightNailReachesTheSpine) {
+  // the tool rolled 7 degrees at the reach's end: the book leans, and opening against its spine
+  // would drag it upright; the right nail goes straight past its side into the gap
+  for (const double roll : {0.0, 0.12}) {
+    FakeShelf shelf = book_of_width(0.035);
+    const GraspParameters p;
+    BookGrasp grasp(p, shelf.right - shelf.left);
+    std::optional<double> width_at_spine;  // as the right nail's tip reaches the spines' depth
+    bool right_nail_pressed_spine = false;
+    for (double t = 0.0; t < 60.0 && !grasp.finished() && grasp.phase() != GraspPhase::close; t += kCycle) {
+      GraspInputs in = shelf.inputs(t);
+      in.vision_converged = true;
+      in.roll = roll;
+      const GraspPhase before = grasp.phase();
+      const GraspOutput out = grasp.step(in);
+      if (before == GraspPhase::right_nail) {
+        if (!width_at_spine && shelf.tool.z() >= shelf.spine) width_at_spine = shelf.width;
+        right_nail_pressed_spine = right_nail_pressed_spine || (shelf.tool.z() > shelf.spine && !shelf.in_right_gap());
+      }
+      shelf.apply(out, kCycle);
+    }
+    EXPECT_EQ(grasp.phase(), GraspPhase::close) << "roll " << roll << ": " << grasp.failure();
+    ASSERT_TRUE(width_at_spine);
+    if (roll == 0.0) {
+      EXPECT_LE(*width_at_spine, 0.035 - p.pre_open_margin + 1e-6);
+      EXPECT_TRUE(right_nail_pressed_spine);
+    } else {
+      EXPECT_GE(*width_at_spine, 0.035 + p.lean_clearance - 0.0005);
+      EXPECT_FALSE(right_nail_pressed_spine);
+    }
+  }
+}
+
+TEST(BookGraspTest, LevellingTurnsAboutTheToolsOwnXAndKeepsItsRoll) {
+  const BookGrasp grasp;
+  GraspInputs in;
+  in.pitch = 0.3;
+  in.roll = 0.12;  // rolled for a book leaning 7 degrees
+  Twist twist = Twist::Zero();
+  grasp.level(in, twist);
+  const Eigen::Vector3d w = twist.tail<3>();
+  ASSERT_GT(w.norm(), 0.0);
+  EXPECT_NEAR(w.normalized().dot(Eigen::Vector3d(std::cos(in.roll), std::sin(in.roll), 0.0)), 1.0, 1e-12);
+  EXPECT_EQ(w.z(), 0.0);
+  // about the long nail's tip: the tip itself does not move
+  const Eigen::Vector3d down(-std::sin(in.roll), std::cos(in.roll), 0.0);
+  const Eigen::Vector3d axis = std::sin(in.pitch) * down + std::cos(in.pitch) * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d tip_velocity = twist.head<3>() + w.cross(grasp.parameters().gripper.left_nail_lead * axis);
+  EXPECT_NEAR(tip_velocity.norm(), 0.0, 1e-12);
+}
+
 TEST(BookGraspTest, TheRightNailWaitsShortOfTheSpineWhileTheJawsStillOpenFast) {
   // a 70 mm book: opening 60 mm at open_speed takes longer than the tool's 25 mm to the spine.
   // The right nail must not meet the spine while the jaws still sweep (on a real spine the

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "librarian/common/error.h"
 
@@ -132,6 +133,94 @@ TEST(GraspEpisodeTest, TheApproachPutsTheLongNailBeforeTheLabel) {
   // the left nail's left face just right of the label's edge
   const double left_face = tip.x() - 0.5 * width - g.gripper.nail_thickness;
   EXPECT_NEAR(left_face, edge.x() + g.nail_inside_label, 1e-12);
+}
+
+// a camera square to the books, 0.3 m before them: its frame is the task frame
+vision::PlaneEstimate books_ahead(double distance) {
+  vision::PlaneEstimate plane;
+  plane.valid = true;
+  plane.normal = -Eigen::Vector3d::UnitZ();
+  plane.distance = distance;
+  return plane;
+}
+
+Eigen::Matrix3d intrinsics() {
+  Eigen::Matrix3d k;
+  k << 555, 0, 320, 0, 555, 120, 0, 0, 1;
+  return k;
+}
+
+// rotation about the task's z that turns x toward y (a book leaning right by `angle`)
+Eigen::Matrix3d turned(double angle) { return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+
+TEST(GraspEpisodeTest, TheLeanIsTheLabelEdgesDirectionOnTheBooksPlane) {
+  const Eigen::Matrix3d k = intrinsics();
+  // a label leaning right by 6 degrees: its top corner A right of its bottom corner D
+  const double lean = 6.0 * M_PI / 180.0;
+  vision::LabelQuad label = quad(300, 60, 40, 60);
+  label.corners[0] = cv::Point2f(300.0f + static_cast<float>(60.0 * std::tan(lean)), 60.0f);
+  const std::optional<double> upright_camera = label_lean(label, books_ahead(0.3), k, Eigen::Matrix3d::Identity());
+  ASSERT_TRUE(upright_camera);
+  EXPECT_NEAR(*upright_camera, lean, 1e-6);
+  // seen from a camera rolled by 4 degrees with the tool, the image slants by 4 less, and the
+  // lean on the plane, in the task frame, is the same
+  const double roll = 4.0 * M_PI / 180.0;
+  vision::LabelQuad seen = label;
+  const cv::Mat camera_from_level = cv::getRotationMatrix2D(cv::Point2f(320, 120), roll * 180.0 / M_PI, 1.0);
+  for (cv::Point2f& c : seen.corners) {
+    std::vector<cv::Point2f> one{c};
+    cv::transform(one, one, camera_from_level);
+    c = one[0];
+  }
+  const std::optional<double> rolled_camera = label_lean(seen, books_ahead(0.3), k, turned(roll));
+  ASSERT_TRUE(rolled_camera);
+  EXPECT_NEAR(*rolled_camera, lean, 1e-4);
+  // no plane ahead (it is behind the camera), no lean
+  vision::PlaneEstimate behind = books_ahead(0.3);
+  behind.normal = Eigen::Vector3d::UnitZ();
+  EXPECT_FALSE(label_lean(label, behind, k, Eigen::Matrix3d::Identity()));
+}
+
+TEST(GraspEpisodeTest, RollAndPitchAreMeasuredApartWhateverTheOther) {
+  const double pitch = 30.0 * M_PI / 180.0, roll = -7.0 * M_PI / 180.0;
+  // the approach's pitch about the tool's x, then the roll about the task's z
+  const Eigen::Matrix3d pitched = Eigen::AngleAxisd(-pitch, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  EXPECT_NEAR(tool_pitch(pitched), pitch, 1e-12);
+  EXPECT_NEAR(tool_roll(pitched), 0.0, 1e-12);
+  const Eigen::Matrix3d both = turned(roll) * pitched;
+  EXPECT_NEAR(tool_roll(both), roll, 1e-12);
+  EXPECT_NEAR(tool_pitch(both), pitch, 1e-12);
+  // a camera rolled with the tool sees the books' horizontal turned the other way
+  EXPECT_NEAR(image_roll(turned(roll)), -roll, 1e-12);
+}
+
+TEST(GraspEpisodeTest, ARolledCamerasLabelsAreFoundInALevelledImage) {
+  // a row of six light labels on dark spines, level, then the view rolled 8 degrees: the
+  // segmentation's bands cross the slanted row, the levelled image's do not
+  cv::Mat level(240, 640, CV_8UC3, cv::Scalar(60, 40, 30));
+  for (int i = 0; i < 6; ++i) {
+    const int x = 30 + 100 * i;
+    cv::rectangle(level, cv::Rect(x - 10, 0, 80, 240), cv::Scalar(40 + 20 * i, 80, 120 - 10 * i), cv::FILLED);
+    cv::rectangle(level, cv::Rect(x, 90, 50, 60), cv::Scalar(225, 225, 225), cv::FILLED);
+    cv::putText(level, "QA", cv::Point(x + 10, 115), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(20, 20, 20), 1);
+  }
+  const Eigen::Matrix3d k = intrinsics();
+  const double roll = 8.0 * M_PI / 180.0;
+  // the camera turned by -roll on the screen shows the books' horizontal running down to the right
+  const cv::Mat camera_from_level = cv::getRotationMatrix2D(cv::Point2f(320, 120), -roll * 180.0 / M_PI, 1.0);
+  cv::Mat rolled;
+  cv::warpAffine(level, rolled, camera_from_level, level.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  const std::vector<vision::LabelQuad> found = segment_level_labels(rolled, roll, k);
+  ASSERT_EQ(found.size(), 6u);
+  for (int i = 0; i < 6; ++i) {
+    std::vector<cv::Point2f> a{cv::Point2f(30.0f + 100.0f * i, 90.0f)};
+    cv::transform(a, a, camera_from_level);
+    double nearest = 1e9;
+    for (const vision::LabelQuad& q : found) nearest = std::min(nearest, static_cast<double>(std::hypot(q.corners[0].x - a[0].x, q.corners[0].y - a[0].y)));
+    EXPECT_LT(nearest, 2.5) << "label " << i << "'s corner A, in the rolled frame's pixels";
+  }
+  // level within a third of a degree: the frame as it is
+  EXPECT_EQ(segment_level_labels(level, 0.004, k).size(), vision::segment_labels(level).size());
 }
 
 }  // namespace

@@ -82,5 +82,34 @@ TEST(ForceLawTest, DrivesThePushToTheDesiredForce) {
   EXPECT_NEAR(force_law(-10.0, p), 0.03, 1e-12); // clipped
 }
 
+TEST(RollServoTest, TurnsTheToolToTheBooksLeanAndLeavesAnUprightOneAlone) {
+  RollServoParameters p;
+  p.gain = 4.0;
+  p.max_rate = 1.0;
+  const double lean = 0.12;  // about 7 degrees, top to the right
+  const Twist t = roll_visual_servo(lean, 0.02, p);
+  EXPECT_NEAR(t[axis::wz], 4.0 * (0.12 - 0.02), 1e-12);
+  EXPECT_EQ(t.head<5>().norm(), 0.0);
+  // the lean is measured in the task frame: integrated, the roll decays as exp(-gain t)
+  double roll = 0.0;
+  for (int i = 0; i < 250; ++i) roll += 0.002 * roll_visual_servo(lean, roll, p)[axis::wz];
+  EXPECT_NEAR(lean - roll, lean * std::exp(-4.0 * 0.5), 2e-3);
+  // within the upright band the target is upright: a rolled tool turns back
+  EXPECT_EQ(roll_target(0.5 * p.upright_band, p), 0.0);
+  EXPECT_LT(roll_visual_servo(0.5 * p.upright_band, 0.05, p)[axis::wz], 0.0);
+  EXPECT_EQ(roll_target(-lean, p), -lean);
+}
+
+TEST(RollServoTest, ClipsAndRejectsBadInput) {
+  RollServoParameters p;
+  p.max_rate = 0.1;
+  EXPECT_DOUBLE_EQ(roll_visual_servo(1.0, 0.0, p)[axis::wz], 0.1);
+  EXPECT_DOUBLE_EQ(roll_visual_servo(-1.0, 0.0, p)[axis::wz], -0.1);
+  EXPECT_THROW(roll_visual_servo(NAN, 0.0, p), InputError);
+  EXPECT_THROW(roll_visual_servo(0.0, INFINITY, p), InputError);
+  p.gain = 0.0;
+  EXPECT_THROW(roll_visual_servo(0.0, 0.0, p), InputError);
+}
+
 }  // namespace
 }  // namespace librarian::controllers

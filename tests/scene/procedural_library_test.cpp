@@ -96,11 +96,45 @@ TEST(ProceduralLibraryTest, LabelsSitOnTheSpineFacingOut) {
   }
 }
 
+TEST(ProceduralLibraryTest, ALeaningBookRestsOnAnUprightNeighbourPastItsBalance) {
+  BookParameters params;
+  params.tilt_probability = 1.0;
+  params.tilt_max = 10.0 * M_PI / 180.0;
+  const GeneratedLibrary library = generate_books(one_bookcase(), params, {}, 3);
+  int leaning = 0;
+  const auto footprint = [](const GeneratedBook& b) {
+    return b.size[0] * std::cos(b.tilt) + b.size[2] * std::sin(std::abs(b.tilt));
+  };
+  for (std::size_t i = 0; i < library.books.size(); ++i) {
+    const GeneratedBook& b = library.books[i];
+    if (b.tilt == 0.0) continue;
+    ++leaning;
+    EXPECT_TRUE(b.flags.tilted);
+    EXPECT_LE(std::abs(b.tilt), params.tilt_max + 1e-12);
+    // its centre of mass 3 degrees past the bottom corner it stands on
+    EXPECT_GE(std::abs(b.tilt), std::atan(b.size[0] / b.size[2]) + 3.0 * M_PI / 180.0 - 1e-9);
+    // the neighbour it leans toward is on its shelf, upright, and tall enough that the top
+    // corner rests on its side 0.2 mm away (along the shelf, world -y here)
+    const std::size_t other = b.tilt > 0.0 ? i + 1 : i - 1;
+    ASSERT_LT(other, library.books.size());
+    const GeneratedBook& n = library.books[other];
+    ASSERT_EQ(n.shelf, b.shelf);
+    ASSERT_EQ(n.module, b.module);
+    EXPECT_EQ(n.tilt, 0.0);
+    EXPECT_GE(n.size[2], b.size[2] * std::cos(b.tilt) + 0.005 - 1e-9);
+    const double side_gap = b.tilt > 0.0 ? (-n.position[1] - n.size[0] / 2) - (-b.position[1] + footprint(b) / 2)
+                                         : (-b.position[1] - footprint(b) / 2) - (-n.position[1] + n.size[0] / 2);
+    EXPECT_NEAR(side_gap, 2e-4, 1e-9) << b.call_number;
+  }
+  EXPECT_GT(leaning, 10);
+}
+
 TEST(ProceduralLibraryTest, FlagsFollowTheirFractions) {
   BookParameters params;
   params.misplaced_fraction = 0.04;
   params.missing_fraction = 0.03;
-  params.tilt_probability = 0.1;
+  params.tilt_probability = 0.3;
+  params.tilt_max = 10.0 * M_PI / 180.0;  // the default 2.9 degrees is short of any book's balance
   LabelParameters labels;
   labels.aged_fraction = 0.2;
   const GeneratedLibrary library = generate_books(one_bookcase(), params, labels, 2);
@@ -118,7 +152,9 @@ TEST(ProceduralLibraryTest, FlagsFollowTheirFractions) {
   }
   EXPECT_NEAR(misplaced / n, 0.04, 0.015);
   EXPECT_NEAR(missing / n, 0.03, 0.015);
-  EXPECT_NEAR(tilted / n, 0.1, 0.05);
+  // a book leans only where it can rest on a neighbour (the test above): fewer than are drawn
+  EXPECT_GT(tilted, 0);
+  EXPECT_LT(tilted / n, 0.3);
   EXPECT_NEAR(faded / n, 0.2, 0.06);
   EXPECT_GT(pressed, 0);
 }

@@ -96,7 +96,9 @@ FeatureCalibration calibrate_grasp_feature(const std::optional<std::filesystem::
 
 /// Call numbers of the books the benchmark grasps in a scene and seed: free books near the
 /// view target whose neighbours are free too, in shelf order, at most `count`.
-std::vector<std::string> benchmark_books(const std::optional<std::filesystem::path>& scene, std::uint64_t seed, int count);
+/// With `leaning_only`, only books that lean on a neighbour (the ground truth's tilted flag).
+std::vector<std::string> benchmark_books(const std::optional<std::filesystem::path>& scene, std::uint64_t seed, int count,
+                                         bool leaning_only = false);
 
 std::function<int()> add_grasp_command(CLI::App& app);
 std::function<int()> add_calibrate_grasp_command(CLI::App& app);

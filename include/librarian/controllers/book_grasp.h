@@ -185,6 +185,12 @@ struct GraspParameters {
   /// m the jaws may open, or hold, beyond the book's recorded width: the left nail may stand
   /// off the book's side by up to its gap (5 mm at most), and the right nail must clear the spine
   double width_tolerance = 0.006;
+  /// rad: a tool rolled more than this when the reach ends is on a leaning book (the roll
+  /// servo leaves the tool upright for an upright one)
+  double leaning_roll = 0.02;
+  /// m: a leaning book's jaws open this far past its right side before the right nail reaches
+  /// the spines (its gaps open up with the lean, 5 mm and more at the nails' height)
+  double lean_clearance = 0.001;
   double lateral_force_gain = 0.004;  ///< m/s per N of lateral force (its minimisation)
   double insert_speed = 0.05;    ///< m/s, the force law's speed limit once a nail is in
   double grip_force = 35.0;      ///< N
@@ -243,8 +249,11 @@ struct GraspInputs {
   /// After the label left the view: the lateral speed per forward speed the servo last
   /// needed (the approach direction's error), kept as a feed-forward.
   std::optional<double> drift_per_forward;
-  /// Tool axis below the task's z (rad, about the task's x).
+  /// Tool axis below the task's z (rad, about the tool's own x: see tool_pitch).
   double pitch = 0.0;
+  /// The tool's roll about the task's z (rad, positive turns its x toward the task's y, as
+  /// for a book leaning right: see tool_roll).
+  double roll = 0.0;
   /// Expected distance from the long nail's leading point to the spines (m, from the books'
   /// plane), when known.
   std::optional<double> distance_to_books;
@@ -308,7 +317,8 @@ class BookGrasp {
   const GraspParameters& parameters() const { return p_; }
   /// How far ahead of the tcp, along the task's z, the long nail's foremost point is.
   double nail_lead() const;
-  /// The tool's turn toward level about the long nail's tip (zero once level), added to `twist`.
+  /// The tool's turn toward level about the long nail's tip (zero once level), added to `twist`:
+  /// about the tool's own x, so that a roll for a tilted book is kept.
   void level(const GraspInputs& in, Twist& twist) const;
 
  private:
@@ -383,6 +393,8 @@ class BookGrasp {
   bool lifted_ = false;
   bool refused_ = false;
   double contact_pitch_ = 0.0;
+  double contact_roll_ = 0.0;  // the tool's roll when the reach ended: the book's lean
+  bool leaning() const { return std::abs(contact_roll_) > p_.leaning_roll; }
   int touching_cycles_ = 0;
   double forward_speed_ = 0.0;  // the last speed toward the books toward_books gave
   double forward_time_ = 0.0;

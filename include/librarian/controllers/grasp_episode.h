@@ -50,6 +50,11 @@ struct GraspSetup {
 struct GraspOptions {
   GraspParameters grasp;
   VisualServoParameters servo;
+  RollServoParameters roll;        ///< the tool's roll to a tilted book's lean
+  double roll_converged = 0.01;    ///< rad: the roll counts as converged within this of its target
+  /// The lean is smoothed over frames by this factor (the segmentation's corners are whole
+  /// pixels: 1 px over a 50 px edge is a degree)
+  double lean_smoothing = 0.3;
   RedundancyParameters redundancy;
   WrenchProcessingOptions wrench;  ///< tool load, filter; sample_period is the control period
   double control_period = 0.002;   ///< s (500 Hz)
@@ -86,6 +91,8 @@ struct GraspSample {
   std::optional<double> desired_feature;
   std::optional<double> lateral_error;
   std::optional<double> feature_depth;  ///< Z of the feature's point (m), from the books' plane
+  std::optional<double> lean;           ///< the book's lean (rad), smoothed, on those cycles
+  double roll = 0.0;                    ///< the tool's roll (rad), every cycle
   double velocity_scale = 1.0;  ///< how much the joint velocities had to be scaled
 };
 
@@ -183,6 +190,36 @@ std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& la
 /// recorded thickness allows (`margin` m more): it then takes in a neighbour's label or
 /// spine. Exposed for tests.
 bool wider_than_book(double label_width, double recorded_width, double margin);
+
+/// The lean of the book that carries `label` (rad, positive with its top to the right): the
+/// direction of its edge AD on the books' `plane` (both in the left optical frame, intrinsics
+/// `k`), turned into the task frame by `task_R_camera`. On the plane, not in the image: the
+/// pitched camera's perspective slants the image of a vertical edge by its distance from the
+/// image's centre. nullopt when a corner's ray misses the plane.
+std::optional<double> label_lean(const vision::LabelQuad& label, const vision::PlaneEstimate& plane, const Eigen::Matrix3d& k,
+                                 const Eigen::Matrix3d& task_R_camera);
+
+/// The tool's roll about the task's z (rad): the angle of its x axis in the task's x-y plane.
+/// The roll servo turns the tool about the task's z, and levelling turns it about its own x,
+/// so that axis stays in that plane.
+double tool_roll(const Eigen::Matrix3d& task_R_tcp);
+
+/// The tool's axis below the task's z (rad), about its own x: below level for a pitched tool,
+/// however it is rolled.
+double tool_pitch(const Eigen::Matrix3d& task_R_tcp);
+
+/// How far (rad) the books' horizontal is turned in the image of a camera whose orientation in
+/// the task frame is `task_R_camera`: the angle of the task's x axis at the image's centre
+/// (positive when it runs down to the right).
+double image_roll(const Eigen::Matrix3d& task_R_camera);
+
+/// The labels of `frame` (see vision::segment_labels) from a camera that rolls with the tool by
+/// `roll` (rad, image_roll), in `frame`'s pixels. The segmentation seeds labels along the
+/// lightest row of each band of rows, so a row of labels slanted across the image loses those
+/// its band's row misses (at 7.5 degrees the labels right of the centre stood 50-80 px above
+/// the left ones' row): the frame is turned level about the principal point (intrinsics `k`)
+/// first, and the corners turned back. Within 0.3 degrees of level it is segmented as it is.
+std::vector<vision::LabelQuad> segment_level_labels(const cv::Mat& frame, double roll, const Eigen::Matrix3d& k);
 
 /// Centre of the edge AD (eq. 14's E), pixels.
 cv::Point2d edge_centre(const vision::LabelQuad& label);

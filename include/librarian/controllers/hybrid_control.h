@@ -53,6 +53,28 @@ struct FeatureTarget {
 Twist lateral_visual_servo(double feature, const FeatureTarget& target, double depth,
                            const VisualServoParameters& parameters = {});
 
+/// Tuning of the roll servo: the one more degree of freedom a tilted book takes (paper 001,
+/// section 5.1), the tool's roll about the direction into the books.
+struct RollServoParameters {
+  double gain = 4.0;       ///< 1/s: the roll error decays as exp(-gain t)
+  double max_rate = 0.5;   ///< rad/s, the roll rate is clipped here
+  /// rad: a lean measured smaller than this is an upright book's label seen through the
+  /// segmentation's pixel corners, and the tool stays upright. The generator's leaning books
+  /// lean 4 degrees at least (they rest on a neighbour only past atan(width / height)).
+  double upright_band = 0.026;
+};
+
+/// The roll the tool should have for a book leaning `lean` (rad, positive with its top to the
+/// right, measured on the books' plane from the label's edge AD): the lean itself, or 0 within
+/// the upright band.
+double roll_target(double lean, const RollServoParameters& parameters = {});
+
+/// The roll law: w_z = gain (roll_target(lean) - roll), clipped to max_rate, about the task's
+/// z (into the books), for a tool rolled `roll` (rad) about that axis. The lean is measured in
+/// the task frame, so it does not change as the tool rolls: the error decays exponentially.
+/// @throws InputError for a non-finite lean or roll, or a non-positive gain or rate.
+Twist roll_visual_servo(double lean, double roll, const RollServoParameters& parameters = {});
+
 /// Tuning of the force law along the direction perpendicular to the books.
 struct ForceLawParameters {
   double desired_force = 1.0;  ///< f*, N, the push on the books

@@ -25,6 +25,10 @@ struct BookParameters {
   double gap_max = 0.005;         ///< gaps between books are drawn in [0.5 mm, gap_max]
   double pressed_run_probability = 0.03;  ///< a book starts a run pressed against its neighbours
   int pressed_run_length = 6;
+  /// A book drawn to lean leans on its upright neighbour, its top corner against that book's
+  /// side, and only past its balance (tan(tilt) > width / height, by 3 degrees): its lean is
+  /// raised to that, or it stands upright where tilt_max does not allow it. Under the default
+  /// 0.05 rad no book leans; scenes set tilt_max (up to 10 degrees) for leaning books.
   double tilt_probability = 0.04;
   double tilt_max = 0.05;         ///< rad
   double misplaced_fraction = 0.01;
