@@ -1,12 +1,14 @@
-# Vision benchmark: many tilted books (labels rotated up to 8 degrees), jittered label heights.
+# Vision benchmark: leaning books (labels rotated 4-10 degrees), jittered label heights. Every
+# book is drawn to lean; one leans where it can rest on an upright neighbour past its balance
+# (thin books, about one in ten).
 name: vision_tilted_books
 robot:
   base: [0.0, 0.0, 0.0]
   view: {target: [1.19, 0.0, 0.93], distance: 0.45}
 library: ../libraries/one_bookcase.yaml
 books:
-  tilt_probability: 0.3
-  tilt_max: 8
+  tilt_probability: 1.0
+  tilt_max: 10
 labels:
   jitter: 0.01
 physics: {dynamic: none}

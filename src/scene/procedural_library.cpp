@@ -142,6 +142,9 @@ std::vector<Slot> fill_shelves(const library::LibraryDescription& library, const
             tilt = 0.0;
             h = std::max(h, std::min(before->size[2] * std::cos(before->tilt) + kLeanContactBelowTop, max_height));
           }
+          // the room the book takes on the shelf as drawn: where it cannot rest leaning, it
+          // stands upright in it (the rest of the shelf is laid out as drawn)
+          const double room = w * std::cos(std::abs(tilt)) + h * std::sin(std::abs(tilt));
           tilt = resting_tilt(tilt, w, h, p.tilt_max);
           if (tilt < 0.0 && !(before && before->tilt == 0.0 &&
                               before->size[2] >= h * std::cos(tilt) + kLeanContactBelowTop)) {
@@ -150,7 +153,7 @@ std::vector<Slot> fill_shelves(const library::LibraryDescription& library, const
           // the book at its right, drawn next, is made tall enough, as the shelf allows
           if (tilt > 0.0 && h * std::cos(tilt) + kLeanContactBelowTop > max_height) tilt = 0.0;
           if (tilt < 0.0) x = before_right(*before) + kLeanContactGap;  // its top corner on that book's side
-          const double footprint = w * std::cos(std::abs(tilt)) + h * std::sin(std::abs(tilt));
+          const double footprint = tilt != 0.0 ? w * std::cos(std::abs(tilt)) + h * std::sin(std::abs(tilt)) : room;
           if (x + footprint > end) break;
           if (pressed_left == 0 && draw.chance(p.pressed_run_probability)) pressed_left = p.pressed_run_length;
           const bool pressed = pressed_left > 0;
