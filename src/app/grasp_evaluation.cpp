@@ -311,6 +311,27 @@ std::optional<std::size_t> identify_target(const std::vector<SeenLabel>& labels,
       }
     }
   }
+  // a run of unread labels between two read ones, as many as the catalog has books between
+  // those two: the shelf's order puts the target at its place in the run (its neighbour was
+  // misread as well, beyond the near rule; a missing or misplaced book changes the count)
+  const auto place = [&](const std::string& entry) {
+    return std::find(catalog_in_order.begin(), catalog_in_order.end(), entry) - catalog_in_order.begin();
+  };
+  const auto target_place = place(canonical);
+  if (target_place < static_cast<std::ptrdiff_t>(catalog_in_order.size())) {
+    std::optional<std::size_t> last_read;
+    for (std::size_t j = 0; j < labels.size(); ++j) {
+      if (!labels[j].entry) continue;
+      if (last_read) {
+        const auto left = place(*labels[*last_read].entry), right = place(*labels[j].entry);
+        const auto between = static_cast<std::ptrdiff_t>(j - *last_read - 1);
+        if (left < target_place && target_place < right && right - left - 1 == between) {
+          return *last_read + static_cast<std::size_t>(target_place - left);
+        }
+      }
+      last_read = j;
+    }
+  }
   // a label that matched a catalog entry (not the target's) is another book's
   std::vector<bool> other_book(labels.size());
   std::vector<std::string> as_read(labels.size());

@@ -46,6 +46,19 @@ TEST(IdentifyTargetTest, ANeighbourMisreadTooStillPlacesTheTarget) {
   EXPECT_FALSE(identify_target(both_misread, "PQ585 .P83 2013 v.1", kShelfOrder).has_value());
 }
 
+TEST(IdentifyTargetTest, ARunOfUnreadLabelsAsLongAsTheCatalogsGapPlacesTheTargetInIt) {
+  // narrow seed 4: H971 read confidently as "Q83 .H0 I98", the target as "PQ .Z I5 w1"; between
+  // H568 and P83 v.2, read exactly, the catalog has two books and the view two unread labels
+  const std::vector<SeenLabel> seen = {{"PQ585 .H568 2021", "PQ585 .H568 2021"}, {std::nullopt, "Q83 .H0 I98"},
+                                       {std::nullopt, "PQ .Z I5 w1"}, {"PQ585 .P83 2013 v.2", "PQ585 .P83 2013 v.2"}};
+  EXPECT_EQ(identify_target(seen, "PQ585 .P83 2013 v.1", kShelfOrder), 2u);
+  // one unread label more than the catalog's books between (a book out of place): no answer
+  // from the order, and the readings are far from the call number
+  std::vector<SeenLabel> one_more = seen;
+  one_more.insert(one_more.begin() + 2, {std::nullopt, "ZZ"});
+  EXPECT_FALSE(identify_target(one_more, "PQ585 .P83 2013 v.1", kShelfOrder).has_value());
+}
+
 // the whole grasp as a user runs it: reach, nails, regrasp, extraction, in simulation
 TEST(GraspCommandTest, GraspsAndExtractsABookOfTheDefaultScene) {
   TempDir dir("grasp_default");

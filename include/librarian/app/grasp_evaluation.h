@@ -83,7 +83,9 @@ struct SeenLabel {
 /// The target (call number `canonical`) among labels seen left to right: the one whose entry
 /// it is; else, as the search reasons, the unread label whose neighbours read as the target's
 /// neighbours in the catalog's shelf order (`catalog_in_order`), both exactly, or one exactly
-/// and the other within 40% of its characters; else the reading nearest the call number
+/// and the other within 40% of its characters; else, in a run of unread labels between two
+/// read exactly with as many labels as the catalog has books between those two, the one at the
+/// target's place in that order; else the reading nearest the call number
 /// (lcc::nearest_to_sought). Exposed for tests.
 std::optional<std::size_t> identify_target(const std::vector<SeenLabel>& labels, const std::string& canonical,
                                            const std::vector<std::string>& catalog_in_order);
