@@ -627,6 +627,11 @@ GraspReport run_grasp(const GraspRunOptions& options) {
       const Eigen::Vector3d face = world.body_pose(target_body).inverse() * true_left_nail_face(world);
       const double label_left = book.label_centre_in_book[0] - 0.5 * book.label_size[0];
       report.lateral_error_at_contact_mm = (face.x() - label_left - controllers::ApproachGeometry{}.nail_inside_label) * 1000.0;
+      // the book's lean and the tool's roll, both as the turn of their x axes from the shelf's
+      const auto turn_of = [&](const Eigen::Vector3d& x) { return std::atan2(x.dot(e.frame.y), x.dot(e.frame.x)); };
+      const double lean = turn_of(world.body_pose(target_body).linear().col(0));
+      report.book_lean_deg = lean * 180.0 / M_PI;
+      report.roll_error_at_contact_deg = (turn_of(world.site_pose(tcp_site).linear().col(0)) - lean) * 180.0 / M_PI;
     }
     if (spdlog::should_log(spdlog::level::debug) && (s.phase != last_phase || cycle % 25 == 0)) {
       // where the nails really are against the book's sides and spine
@@ -742,6 +747,8 @@ nlohmann::json to_json(const GraspReport& r) {
   j["neighbour_displacement_mm"] = r.neighbour_displacement_mm;
   j["lateral_error_at_contact_mm"] = r.lateral_error_at_contact_mm ? nlohmann::json(*r.lateral_error_at_contact_mm) : nlohmann::json();
   j["servo_time_constant_s"] = r.servo_time_constant_s ? nlohmann::json(*r.servo_time_constant_s) : nlohmann::json();
+  j["book_lean_deg"] = r.book_lean_deg ? nlohmann::json(*r.book_lean_deg) : nlohmann::json();
+  j["roll_error_at_contact_deg"] = r.roll_error_at_contact_deg ? nlohmann::json(*r.roll_error_at_contact_deg) : nlohmann::json();
   nlohmann::json events = nlohmann::json::array();
   for (const controllers::GraspEvent& ev : r.events) {
     events.push_back({{"t", ev.time}, {"phase", controllers::to_string(ev.phase)}, {"note", ev.note}});

@@ -85,6 +85,20 @@ TEST(GraspCommandTest, GraspsAndExtractsABookOfTheDefaultScene) {
   }
 }
 
+// a book leaning on its neighbour: the roll servo turns the nails to its lean before contact
+TEST(GraspCommandTest, ALeaningBookIsGraspedWithTheNailsRolledToItsLean) {
+  const std::string scene = (testing::source_dir() / "scenes/grasp/tilted_books.yaml").string();
+  const auto result = run_librarian("grasp --scene " + scene + " --seed 1 --book \"QC512.97 .B234 1989 v.3\"");
+  ASSERT_EQ(result.exit_code, 0) << result.stdout_text << result.stderr_text;
+  const nlohmann::json j = nlohmann::json::parse(result.stdout_text);
+  EXPECT_TRUE(j["success"].get<bool>()) << j.dump(2);
+  ASSERT_TRUE(j["book_lean_deg"].is_number()) << j.dump(2);
+  EXPECT_GT(std::abs(j["book_lean_deg"].get<double>()), 5.0);
+  EXPECT_LT(std::abs(j["roll_error_at_contact_deg"].get<double>()), 1.5);
+  EXPECT_LT(std::abs(j["lateral_error_at_contact_mm"].get<double>()), 2.0);
+  EXPECT_LT(j["neighbour_displacement_mm"].get<double>(), 10.0);
+}
+
 // the catalog records these as beyond the gripper's limits: nothing moves, the reason is given
 TEST(GraspCommandTest, RefusesBeforeTheAttemptBooksBeyondTheGrippersLimits) {
   const std::string scene = (testing::source_dir() / "scenes/grasp/beyond_limits.yaml").string();

@@ -67,6 +67,10 @@ struct GraspReport {
   double neighbour_displacement_mm = 0.0;  ///< largest displacement of any other book
   std::optional<double> lateral_error_at_contact_mm;  ///< true nail position against the desired one
   std::optional<double> servo_time_constant_s;        ///< fitted to the feature error's decay
+  /// at first contact, from the true poses: the book's lean (degrees, positive with its top to
+  /// the right) and the tool's roll less that lean
+  std::optional<double> book_lean_deg;
+  std::optional<double> roll_error_at_contact_deg;
   std::vector<controllers::GraspEvent> events;
 };
 

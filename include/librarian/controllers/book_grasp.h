@@ -160,8 +160,9 @@ struct GraspParameters {
   /// m: a nail blocked this much deeper than where it dropped off the spine's edge is on a
   /// neighbour standing back from the book, past the seam. At 0.5 mm a neighbour 0.79 mm back
   /// was missed: the nail's bevel caught its corner 0.4 mm deeper, the slide went on along it
-  /// and found no gap (narrow seed 3 `NA506.6 .Q9 1998`)
-  double recess_step = 0.0003;
+  /// and found no gap (narrow seed 3 `NA506.6 .Q9 1998`). At 0.3 mm it was missed again once
+  /// the set-up stood square to the book: the bevel caught that corner 0.29 mm deeper
+  double recess_step = 0.0002;
   double left_nail_depth = 0.02; ///< m past first contact: the left nail is in
   double both_nails_depth = 0.04;///< m past first contact: both nails are in
   /// m/s, opening while the right nail is blocked, until the jaws are right_seam_zone short
