@@ -94,16 +94,22 @@ double resting_tilt(double tilt, double width, double height, double tilt_max) {
   return least <= tilt_max ? std::copysign(least, tilt) : 0.0;
 }
 
+// the shelf's width a book tilted by `tilt` takes, and its height above the board
+double footprint(double width, double height, double tilt) {
+  return width * std::cos(std::abs(tilt)) + height * std::sin(std::abs(tilt));
+}
+double rest_height(double width, double height, double tilt) {
+  return height * std::cos(tilt) + width * std::sin(std::abs(tilt));
+}
+
 double before_right(const Slot& s) {
-  const double footprint = s.size[0] * std::cos(std::abs(s.tilt)) + s.size[2] * std::sin(std::abs(s.tilt));
-  return s.centre_in_bookcase[0] + footprint / 2;
+  return s.centre_in_bookcase[0] + footprint(s.size[0], s.size[2], s.tilt) / 2;
 }
 
 void stand_upright(Slot& s) {
-  const double left = before_right(s) - (s.size[0] * std::cos(std::abs(s.tilt)) + s.size[2] * std::sin(std::abs(s.tilt)));
-  const double rest_height = s.size[2] * std::cos(s.tilt) + s.size[0] * std::sin(std::abs(s.tilt));
+  const double left = before_right(s) - footprint(s.size[0], s.size[2], s.tilt);
   s.centre_in_bookcase[0] = left + s.size[0] / 2;
-  s.centre_in_bookcase[2] += (s.size[2] - rest_height) / 2;
+  s.centre_in_bookcase[2] += (s.size[2] - rest_height(s.size[0], s.size[2], s.tilt)) / 2;
   s.tilt = 0.0;
 }
 
@@ -144,7 +150,7 @@ std::vector<Slot> fill_shelves(const library::LibraryDescription& library, const
           }
           // the room the book takes on the shelf as drawn: where it cannot rest leaning, it
           // stands upright in it (the rest of the shelf is laid out as drawn)
-          const double room = w * std::cos(std::abs(tilt)) + h * std::sin(std::abs(tilt));
+          const double room = footprint(w, h, tilt);
           tilt = resting_tilt(tilt, w, h, p.tilt_max);
           if (tilt < 0.0 && !(before && before->tilt == 0.0 &&
                               before->size[2] >= h * std::cos(tilt) + kLeanContactBelowTop)) {
@@ -153,19 +159,18 @@ std::vector<Slot> fill_shelves(const library::LibraryDescription& library, const
           // the book at its right, drawn next, is made tall enough, as the shelf allows
           if (tilt > 0.0 && h * std::cos(tilt) + kLeanContactBelowTop > max_height) tilt = 0.0;
           if (tilt < 0.0) x = before_right(*before) + kLeanContactGap;  // its top corner on that book's side
-          const double footprint = tilt != 0.0 ? w * std::cos(std::abs(tilt)) + h * std::sin(std::abs(tilt)) : room;
-          if (x + footprint > end) break;
+          const double taken = tilt != 0.0 ? footprint(w, h, tilt) : room;
+          if (x + taken > end) break;
           if (pressed_left == 0 && draw.chance(p.pressed_run_probability)) pressed_left = p.pressed_run_length;
           const bool pressed = pressed_left > 0;
-          const double rest_height = h * std::cos(tilt) + w * std::sin(std::abs(tilt));
-          const Vec3 centre{x + footprint / 2, kSpineInset + draw.uniform(0.0, 0.003) + d / 2,
-                            b.shelf_top(shelf) + rest_height / 2 + kRestClearance};
+          const Vec3 centre{x + taken / 2, kSpineInset + draw.uniform(0.0, 0.003) + d / 2,
+                            b.shelf_top(shelf) + rest_height(w, h, tilt) / 2 + kRestClearance};
           previous = slots.size();
           slots.push_back({&b, bookcase_pose, module, shelf, slot++, centre, {w, d, h}, tilt, pressed});
           // pressed books keep a 0.2 mm gap so they start without overlapping; the next book
           // stands as near one leaning right on it
           const double gap = pressed ? 2e-4 : draw.uniform(5e-4, std::max(5e-4, p.gap_max));
-          x += footprint + (tilt > 0.0 ? kLeanContactGap : gap);
+          x += taken + (tilt > 0.0 ? kLeanContactGap : gap);
           if (pressed_left > 0) --pressed_left;
         }
         if (previous && slots[*previous].tilt > 0.0) stand_upright(slots[*previous]);  // no book at its right
