@@ -41,6 +41,7 @@ struct ServoState {
   std::optional<Twist> last_vision;   // the servo's twist from the latest frame
   double drift_per_forward = 0.0;     // its lateral speed per forward speed, smoothed
   std::optional<double> lean;         // the book's lean (rad), smoothed over frames
+  double lateral_speed = 0.0;         // the lateral servo's part of the last twist (m/s, task x)
 };
 
 // the devices' cycle: every read and write goes through here, so one failure ends the grasp
@@ -384,8 +385,10 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
             const Twist camera_twist = lateral_visual_servo(x, setup.feature_target, *z, options.servo);
             Twist task_twist = Twist::Zero();
             task_twist.head<3>() = task_T_camera.linear() * camera_twist.head<3>();
-            // a tilted book: the roll, about the long nail's tip (the lateral servo has put it
-            // where it must be; with the tool and the book turned alike, s* still holds)
+            servo.lateral_speed = task_twist[axis::vx];
+            // a leaning book: the roll, about the point a nail's lead ahead of the tcp (between
+            // the jaws, level with the long nail's tip: the lateral servo is putting it where it
+            // must be, and with the tool and the book turned alike about it, s* still holds)
             if (servo.lean) {
               const Twist roll = roll_visual_servo(*servo.lean, in.roll, options.roll);
               const Eigen::Vector3d w = roll.tail<3>();
@@ -414,7 +417,8 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     if (!in.vision && servoing && servo.last_vision && servo.frames_lost == 0) in.vision = servo.last_vision;
     const GraspOutput out = grasp.step(in);
     if (in.vision && out.twist[axis::vz] > 0.005) {
-      servo.drift_per_forward += 0.02 * ((*in.vision)[axis::vx] / out.twist[axis::vz] - servo.drift_per_forward);
+      // the lateral servo's own speed: the roll's sideways term is no drift of the approach
+      servo.drift_per_forward += 0.02 * (servo.lateral_speed / out.twist[axis::vz] - servo.drift_per_forward);
     }
     if (grasp.finished()) break;
 
@@ -429,6 +433,13 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
         twist[a] += options.hold_gain * (reference_position[a] - in.position[a]);
         reference_position[a] += out.twist[a] * options.control_period;
       }
+    }
+    // the roll to a leaning book is closed by vision on the tool's measured roll: its reference
+    // follows that roll, or a reference that ran ahead of an arm slowed into its velocity limits
+    // carried the tool past the lean (15.7 degrees for a book leaning 9.7)
+    if (servoing && servo.lean && roll_target(*servo.lean, options.roll) != 0.0) {
+      const double lead = tool_roll(reference_orientation) - tool_roll(task_R_tcp);
+      reference_orientation = Eigen::AngleAxisd(-lead, Eigen::Vector3d::UnitZ()).toRotationMatrix() * reference_orientation;
     }
     const Eigen::Vector3d turn = rotation_vector(reference_orientation * task_R_tcp.transpose());
     twist.tail<3>() += options.hold_gain * turn;

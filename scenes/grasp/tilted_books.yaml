@@ -1,5 +1,7 @@
-# Grasp benchmark: books that lean on their neighbours, half of them tilted 4-8 degrees about
-# their depth axis (the vision variation's range), on the default bookcase.
+# Grasp benchmark: books leaning on their neighbours, on the default bookcase. Every book is
+# drawn to lean up to 10 degrees about its depth axis; about one in ten can rest so (thin books,
+# past their balance) and leans, the others stand upright in the room their lean took.
+# `eval-grasp --leaning` grasps the leaning ones.
 name: grasp_tilted_books
 robot:
   base: [0.0, 0.0, 0.0]

@@ -1,4 +1,4 @@
-# Vision benchmark: leaning books (labels rotated 4-10 degrees), jittered label heights. Every
+# Vision benchmark: leaning books (labels rotated 5-10 degrees), jittered label heights. Every
 # book is drawn to lean; one leans where it can rest on an upright neighbour past its balance
 # (thin books, about one in ten).
 name: vision_tilted_books

@@ -313,7 +313,9 @@ std::optional<std::size_t> identify_target(const std::vector<SeenLabel>& labels,
   }
   // a run of unread labels between two read ones, as many as the catalog has books between
   // those two: the shelf's order puts the target at its place in the run (its neighbour was
-  // misread as well, beyond the near rule; a missing or misplaced book changes the count)
+  // misread as well, beyond the near rule). A missing book, or one out of place, among them
+  // changes the count; two books swapped with each other there do not, and the rule then
+  // takes the place, as the one-label rule above does)
   const auto place = [&](const std::string& entry) {
     return std::find(catalog_in_order.begin(), catalog_in_order.end(), entry) - catalog_in_order.begin();
   };
@@ -325,7 +327,8 @@ std::optional<std::size_t> identify_target(const std::vector<SeenLabel>& labels,
       if (last_read) {
         const auto left = place(*labels[*last_read].entry), right = place(*labels[j].entry);
         const auto between = static_cast<std::ptrdiff_t>(j - *last_read - 1);
-        if (left < target_place && target_place < right && right - left - 1 == between) {
+        const auto known = static_cast<std::ptrdiff_t>(catalog_in_order.size());
+        if (left < target_place && target_place < right && right < known && right - left - 1 == between) {
           return *last_read + static_cast<std::size_t>(target_place - left);
         }
       }
@@ -829,7 +832,7 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
       "The grasp benchmark: grasp books of each scene and seed (free books nearest the view target) and report the "
       "success rate, the time per cm of book, forces, slip and the servo's convergence.");
   command->add_option("--scene", *scenes, "Scene YAML files (repeat for several; the benchmark set is scenes/default.yaml and scenes/grasp/*.yaml, "
-                      "of which the README's headline figures leave out tilted_books.yaml)")
+                      "of which the README's headline figures leave out tilted_books.yaml, whose leaning books --leaning picks)")
       ->required();
   command->add_option("--seeds", *seeds, "Seeds A..B (default 1..2)");
   command->add_option("--books", *per_seed, "Books per scene and seed (default 2)")->check(CLI::Range(1, 50));

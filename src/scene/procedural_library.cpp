@@ -259,8 +259,15 @@ GeneratedLibrary generate_books(const library::LibraryDescription& library, cons
   }
   const auto missing = static_cast<std::size_t>(std::lround(n * params.missing_fraction));
   for (std::size_t k = 0; k < missing && n > 0; ++k) {
-    GeneratedBook& book = result.books[static_cast<std::size_t>(draw.integer(0, static_cast<int>(n) - 1))];
-    if (!book.flags.misplaced) book.flags.missing = true;
+    const auto i = static_cast<std::size_t>(draw.integer(0, static_cast<int>(n) - 1));
+    GeneratedBook& book = result.books[i];
+    // a book another leans on stays: without it the leaning book would fall
+    const auto same_shelf = [&](std::size_t j) {
+      return slots[j].bookcase == slots[i].bookcase && slots[j].module == slots[i].module && slots[j].shelf == slots[i].shelf;
+    };
+    const bool leaned_on = (i > 0 && same_shelf(i - 1) && slots[i - 1].tilt > 0.0) ||
+                           (i + 1 < n && same_shelf(i + 1) && slots[i + 1].tilt < 0.0);
+    if (!book.flags.misplaced && !leaned_on) book.flags.missing = true;
   }
 
   // world poses of the books and of their labels' corners

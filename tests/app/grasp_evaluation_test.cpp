@@ -52,6 +52,16 @@ TEST(IdentifyTargetTest, ARunOfUnreadLabelsAsLongAsTheCatalogsGapPlacesTheTarget
   const std::vector<SeenLabel> seen = {{"PQ585 .H568 2021", "PQ585 .H568 2021"}, {std::nullopt, "Q83 .H0 I98"},
                                        {std::nullopt, "PQ .Z I5 w1"}, {"PQ585 .P83 2013 v.2", "PQ585 .P83 2013 v.2"}};
   EXPECT_EQ(identify_target(seen, "PQ585 .P83 2013 v.1", kShelfOrder), 2u);
+  // the target first in the run, and a run whose right end is no catalog entry: no answer
+  const std::vector<std::string> longer = {"PQ585 .H568 2021", "PQ585 .P83 2013 v.1", "PQ585 .P83 2013 v.2",
+                                           "PQ585 .P83 2013 v.3", "PQ585 .P9 2020"};
+  const std::vector<SeenLabel> first = {{"PQ585 .H568 2021", "PQ585 .H568 2021"}, {std::nullopt, "PQ .Z I5 w1"},
+                                        {std::nullopt, "ZZ 9"}, {std::nullopt, "ZZ 8"},
+                                        {"PQ585 .P9 2020", "PQ585 .P9 2020"}};
+  EXPECT_EQ(identify_target(first, "PQ585 .P83 2013 v.1", longer), 1u);
+  std::vector<SeenLabel> unknown_end = first;
+  unknown_end[4] = {"QA1 .A1 2000", "QA1 .A1 2000"};
+  EXPECT_FALSE(identify_target(unknown_end, "PQ585 .P83 2013 v.1", longer).has_value());
   // one unread label more than the catalog's books between (a book out of place): no answer
   // from the order, and the readings are far from the call number
   std::vector<SeenLabel> one_more = seen;
