@@ -403,9 +403,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
             sample.lateral_error = (x - desired) * *z;
             sample.feature_depth = *z;
             sample.lean = servo.lean;
-            // (an upright book's roll is held, not servoed: nothing to converge)
-            const bool rolled = !servo.lean || roll_target(*servo.lean, options.roll) == 0.0 ||
-                                std::abs(roll_target(*servo.lean, options.roll) - in.roll) < options.roll_converged;
+            const bool rolled = !servo.lean || std::abs(roll_target(*servo.lean, options.roll) - in.roll) < options.roll_converged;
             servo.frames_converged =
                 std::abs(*sample.lateral_error) < options.converged_error && rolled ? servo.frames_converged + 1 : 0;
             if (servo.frames_converged >= options.converged_frames) servo.converged = true;

@@ -62,10 +62,7 @@ Twist roll_visual_servo(double lean, double roll, const RollServoParameters& par
     throw InputError("roll servo: gain and max_rate must be positive, upright_band not negative");
   }
   Twist twist = Twist::Zero();
-  // an upright book's roll is not servoed: it stays where the set-up put it
-  const double target = roll_target(lean, parameters);
-  if (target == 0.0) return twist;
-  twist[axis::wz] = std::clamp(parameters.gain * (target - roll), -parameters.max_rate, parameters.max_rate);
+  twist[axis::wz] = std::clamp(parameters.gain * (roll_target(lean, parameters) - roll), -parameters.max_rate, parameters.max_rate);
   return twist;
 }
 

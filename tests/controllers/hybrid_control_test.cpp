@@ -94,9 +94,9 @@ TEST(RollServoTest, TurnsTheToolToTheBooksLeanAndLeavesAnUprightOneAlone) {
   double roll = 0.0;
   for (int i = 0; i < 250; ++i) roll += 0.002 * roll_visual_servo(lean, roll, p)[axis::wz];
   EXPECT_NEAR(lean - roll, lean * std::exp(-4.0 * 0.5), 2e-3);
-  // within the upright band the book is upright: the roll is not servoed, but held
+  // within the upright band the target is upright: a rolled tool turns back
   EXPECT_EQ(roll_target(0.5 * p.upright_band, p), 0.0);
-  EXPECT_EQ(roll_visual_servo(0.5 * p.upright_band, 0.05, p).norm(), 0.0);
+  EXPECT_LT(roll_visual_servo(0.5 * p.upright_band, 0.05, p)[axis::wz], 0.0);
   EXPECT_EQ(roll_target(-lean, p), -lean);
 }
 

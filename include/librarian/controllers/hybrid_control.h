@@ -73,10 +73,9 @@ struct RollServoParameters {
 /// the upright band.
 double roll_target(double lean, const RollServoParameters& parameters = {});
 
-/// The roll law: w_z = gain (lean - roll), clipped to max_rate, about the task's z (into the
-/// books), for a tool rolled `roll` (rad) about that axis. The lean is measured in the task
-/// frame, so it does not change as the tool rolls: the error decays exponentially. Within the
-/// upright band it commands nothing: an upright book's roll is held where the set-up put it.
+/// The roll law: w_z = gain (roll_target(lean) - roll), clipped to max_rate, about the task's
+/// z (into the books), for a tool rolled `roll` (rad) about that axis. The lean is measured in
+/// the task frame, so it does not change as the tool rolls: the error decays exponentially.
 /// @throws InputError for a non-finite lean or roll, or a non-positive gain or rate.
 Twist roll_visual_servo(double lean, double roll, const RollServoParameters& parameters = {});
 
