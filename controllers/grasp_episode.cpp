@@ -417,8 +417,12 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     if (!in.vision && servoing && servo.last_vision && servo.frames_lost == 0) in.vision = servo.last_vision;
     const GraspOutput out = grasp.step(in);
     if (in.vision && out.twist[axis::vz] > 0.005) {
-      // the lateral servo's own speed: the roll's sideways term is no drift of the approach
-      servo.drift_per_forward += 0.02 * (servo.lateral_speed / out.twist[axis::vz] - servo.drift_per_forward);
+      // the lateral servo's own speed while the tool turns to a lean: the turn's sideways term
+      // is no drift of the approach (for an upright book the servo holds the roll at the task's,
+      // and that term is nil)
+      const bool turning = servo.lean && roll_target(*servo.lean, options.roll) != 0.0;
+      const double lateral = turning ? servo.lateral_speed : (*in.vision)[axis::vx];
+      servo.drift_per_forward += 0.02 * (lateral / out.twist[axis::vz] - servo.drift_per_forward);
     }
     if (grasp.finished()) break;
 
