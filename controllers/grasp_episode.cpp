@@ -355,8 +355,10 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     }
     if (servoing && !frame.empty()) {
       {
-        const Eigen::Matrix3d task_R_camera = task_T_base.linear() * (base_T_tcp * calibration.ee_T_left).linear();
-        const std::vector<vision::LabelQuad> labels = segment_level_labels(frame, image_roll(task_R_camera), k);
+        const Eigen::Isometry3d base_T_camera = base_T_tcp * calibration.ee_T_left;
+        const Eigen::Isometry3d task_T_camera = task_T_base * base_T_camera;
+        const Eigen::Isometry3d now_T_start = base_T_camera.inverse() * base_T_camera_start;
+        const std::vector<vision::LabelQuad> labels = segment_level_labels(frame, image_roll(task_T_camera.linear()), k);
         // until a frame has had it, the target is the set-up's, seen or predicted from where
         // the arm stands still (the reach waits for it): it is sought only near there
         const std::optional<std::size_t> found =
@@ -374,12 +376,9 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
           const cv::Point2d e = edge_centre(servo.target);
           const double x = (e.x - k(0, 2)) / k(0, 0);
           const double y = (e.y - k(1, 2)) / k(1, 1);
-          const Eigen::Isometry3d base_T_camera = base_T_tcp * calibration.ee_T_left;
-          const std::optional<double> z = depth_on_plane(setup.plane, base_T_camera.inverse() * base_T_camera_start, x, y);
-          const Eigen::Isometry3d task_T_camera = task_T_base * base_T_camera;
+          const std::optional<double> z = depth_on_plane(setup.plane, now_T_start, x, y);
           const std::optional<double> lean =
-              label_lean(servo.target, move_plane(setup.plane, base_T_camera.inverse() * base_T_camera_start), k,
-                         task_T_camera.linear());
+              label_lean(servo.target, move_plane(setup.plane, now_T_start), k, task_T_camera.linear());
           if (lean) servo.lean = servo.lean ? *servo.lean + options.lean_smoothing * (*lean - *servo.lean) : *lean;
           if (z) {
             const Twist camera_twist = lateral_visual_servo(x, setup.feature_target, *z, options.servo);
@@ -412,6 +411,8 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
       }
     }
 
+    // the servo turns the tool to a lean (for an upright book it holds the roll at the task's)
+    const bool turning = servoing && servo.lean && roll_target(*servo.lean, options.roll) != 0.0;
     in.awaiting_target = servoing && !servo.taken_up;
     // between frames the servo's last twist stands (the camera runs slower than the loop)
     if (!in.vision && servoing && servo.last_vision && servo.frames_lost == 0) in.vision = servo.last_vision;
@@ -420,7 +421,6 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
       // the lateral servo's own speed while the tool turns to a lean: the turn's sideways term
       // is no drift of the approach (for an upright book the servo holds the roll at the task's,
       // and that term is nil)
-      const bool turning = servo.lean && roll_target(*servo.lean, options.roll) != 0.0;
       const double lateral = turning ? servo.lateral_speed : (*in.vision)[axis::vx];
       servo.drift_per_forward += 0.02 * (lateral / out.twist[axis::vz] - servo.drift_per_forward);
     }
@@ -441,7 +441,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     // the roll to a leaning book is closed by vision on the tool's measured roll: its reference
     // follows that roll, or a reference that ran ahead of an arm slowed into its velocity limits
     // carried the tool past the lean (15.7 degrees for a book leaning 9.7)
-    if (servoing && servo.lean && roll_target(*servo.lean, options.roll) != 0.0) {
+    if (turning) {
       const double lead = tool_roll(reference_orientation) - tool_roll(task_R_tcp);
       reference_orientation = Eigen::AngleAxisd(-lead, Eigen::Vector3d::UnitZ()).toRotationMatrix() * reference_orientation;
     }
