@@ -41,7 +41,6 @@ struct ServoState {
   std::optional<Twist> last_vision;   // the servo's twist from the latest frame
   double drift_per_forward = 0.0;     // its lateral speed per forward speed, smoothed
   std::optional<double> lean;         // the book's lean (rad), smoothed over frames
-  double lateral_speed = 0.0;         // the lateral servo's part of the last twist (m/s, task x)
 };
 
 // the devices' cycle: every read and write goes through here, so one failure ends the grasp
@@ -384,7 +383,6 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
             const Twist camera_twist = lateral_visual_servo(x, setup.feature_target, *z, options.servo);
             Twist task_twist = Twist::Zero();
             task_twist.head<3>() = task_T_camera.linear() * camera_twist.head<3>();
-            servo.lateral_speed = task_twist[axis::vx];
             // a leaning book: the roll, about the point a nail's lead ahead of the tcp (between
             // the jaws, level with the long nail's tip: the lateral servo is putting it where it
             // must be, and with the tool and the book turned alike about it, s* still holds)
@@ -417,12 +415,12 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     // between frames the servo's last twist stands (the camera runs slower than the loop)
     if (!in.vision && servoing && servo.last_vision && servo.frames_lost == 0) in.vision = servo.last_vision;
     const GraspOutput out = grasp.step(in);
-    if (in.vision && out.twist[axis::vz] > 0.005) {
-      // the lateral servo's own speed while the tool turns to a lean: the turn's sideways term
-      // is no drift of the approach (for an upright book the servo holds the roll at the task's,
-      // and that term is nil)
-      const double lateral = turning ? servo.lateral_speed : (*in.vision)[axis::vx];
-      servo.drift_per_forward += 0.02 * (lateral / out.twist[axis::vz] - servo.drift_per_forward);
+    // the approach's drift, kept once the label leaves the view: the servo's lateral speed per
+    // forward speed. Not for a tool turned to a lean: there the servo's last speeds still
+    // correct the sideways swing of the turn, and carried on blind they put the nail of
+    // PQ548 .C764 1981 v.2 (leaning -9.7 degrees) 2.36 mm off at contact, 0.43 mm without
+    if (in.vision && out.twist[axis::vz] > 0.005 && !turning) {
+      servo.drift_per_forward += 0.02 * ((*in.vision)[axis::vx] / out.twist[axis::vz] - servo.drift_per_forward);
     }
     if (grasp.finished()) break;
 
