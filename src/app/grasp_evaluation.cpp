@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -546,6 +547,19 @@ GraspReport run_grasp(const GraspRunOptions& options) {
     return report;
   }
 
+  // the scene must be at rest: a book that tipped or slid since it was generated (a lean its
+  // neighbour did not hold) makes the set-up's view stale and the ground truth wrong
+  for (const scene::GeneratedBook& b : e.session->ground_truth().library.books) {
+    if (!b.dynamic || b.flags.missing) continue;
+    const Eigen::Isometry3d now = world.body_pose(body_of(world, b));
+    const Eigen::Quaterniond generated(b.quaternion[0], b.quaternion[1], b.quaternion[2], b.quaternion[3]);
+    const double turned = Eigen::AngleAxisd(generated.normalized().toRotationMatrix().transpose() * now.linear()).angle();
+    const double moved = (now.translation() - vec(b.position)).norm();
+    if (turned > 1.0 * M_PI / 180.0 || moved > 0.003) {
+      spdlog::warn("the scene is not at rest: '{}' has turned {:.1f} degrees and moved {:.1f} mm since it was generated",
+                   b.call_number, turned * 180.0 / M_PI, moved * 1000.0);
+    }
+  }
   // there, the label again: where the plane and the arm's motion say it must be
   const Eigen::VectorXd q0 = robot.arm->joint_state().position;
   const Eigen::Isometry3d base_T_tcp = arm.forward(q0, kinematics::frames::kTcp);
@@ -568,7 +582,16 @@ GraspReport run_grasp(const GraspRunOptions& options) {
   if (at_start.seen) {
     spdlog::debug("the target's label found again at the approach's start, {:.1f} px from where it must be", at_start.miss);
   } else {
-    spdlog::debug("the target's label is not found alone at the approach's start: the servo starts from where it must be");
+    // the nearest quad's edge, to tell a prediction that missed from a label not segmented
+    const cv::Point2d expected = controllers::edge_centre(at_start.quad);
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const vision::LabelQuad& quad : approach_labels) {
+      const cv::Point2d d = controllers::edge_centre(quad) - expected;
+      nearest = std::min(nearest, std::hypot(d.x, d.y));
+    }
+    spdlog::debug("the target's label is not found alone at the approach's start (its edge expected at ({:.1f}, {:.1f}) px, "
+                  "the nearest quad's {:.1f} px away, {:.1f} px allowed): the servo starts from where it must be",
+                  expected.x, expected.y, nearest, controllers::start_match_bound(at_start.quad));
   }
 
   controllers::GraspSetup setup;

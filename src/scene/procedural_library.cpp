@@ -94,6 +94,21 @@ double resting_tilt(double tilt, double width, double height, double tilt_max) {
   return least <= tilt_max ? std::copysign(least, tilt) : 0.0;
 }
 
+// the upright book leaned on must not tip over in turn: the leaning book's push on its side
+// turns it about its far bottom corner with the leaning book's own overturning moment,
+// m g ((h/2) sin|tilt| - (w/2) cos tilt), which the leaned-on book's weight, m' g w'/2, must
+// hold kLeanSupportMargin times over. Held 1.57 times, tilted seed 1's `QA2169 .X698 P28 1994`
+// (15.4 mm, 7.3 degrees) pushed its 18.2 mm neighbour over to 5.5 degrees and itself to 12.9
+// before the grasp began; held 2.14 and 2.87 times, two others settled 0.8 and 0.4 degrees.
+// Densities are alike, so volumes stand in for masses.
+constexpr double kLeanSupportMargin = 2.0;
+bool holds_lean(const Vec3& leaning, double tilt, const Vec3& support) {
+  const double w = leaning[0], h = leaning[2];
+  const double overturning = w * leaning[1] * h * (0.5 * h * std::sin(std::abs(tilt)) - 0.5 * w * std::cos(tilt));
+  const double holding = support[0] * support[1] * support[2] * 0.5 * support[0];
+  return kLeanSupportMargin * overturning <= holding;
+}
+
 // the shelf's width a book tilted by `tilt` takes, and its height above the board
 double footprint(double width, double height, double tilt) {
   return width * std::cos(std::abs(tilt)) + height * std::sin(std::abs(tilt));
@@ -144,17 +159,20 @@ std::vector<Slot> fill_shelves(const library::LibraryDescription& library, const
           const bool leaned_on = before && before->tilt > 0.0;
           if (leaned_on) {
             // the book before leans on this one: it stands upright, tall enough that the
-            // corner rests on its side
+            // corner rests on its side, and heavy enough not to tip under it (else the book
+            // before stands upright in its room)
             tilt = 0.0;
             h = std::max(h, std::min(before->size[2] * std::cos(before->tilt) + kLeanContactBelowTop, max_height));
+            if (!holds_lean(before->size, before->tilt, {w, d, h})) stand_upright(slots[*previous]);
           }
           // the room the book takes on the shelf as drawn: where it cannot rest leaning, it
           // stands upright in it (the rest of the shelf is laid out as drawn)
           const double room = footprint(w, h, tilt);
           tilt = resting_tilt(tilt, w, h, p.tilt_max);
           if (tilt < 0.0 && !(before && before->tilt == 0.0 &&
-                              before->size[2] >= h * std::cos(tilt) + kLeanContactBelowTop)) {
-            tilt = 0.0;  // nothing upright and tall enough at its left to lean on
+                              before->size[2] >= h * std::cos(tilt) + kLeanContactBelowTop &&
+                              holds_lean({w, d, h}, tilt, before->size))) {
+            tilt = 0.0;  // nothing upright, tall and heavy enough at its left to lean on
           }
           // the book at its right, drawn next, is made tall enough, as the shelf allows
           if (tilt > 0.0 && h * std::cos(tilt) + kLeanContactBelowTop > max_height) tilt = 0.0;

@@ -96,37 +96,46 @@ TEST(ProceduralLibraryTest, LabelsSitOnTheSpineFacingOut) {
   }
 }
 
-TEST(ProceduralLibraryTest, ALeaningBookRestsOnAnUprightNeighbourPastItsBalance) {
+TEST(ProceduralLibraryTest, ALeaningBookRestsPastItsBalanceOnAnUprightNeighbourThatHoldsIt) {
   BookParameters params;
   params.tilt_probability = 1.0;
   params.tilt_max = 10.0 * M_PI / 180.0;
-  const GeneratedLibrary library = generate_books(one_bookcase(), params, {}, 3);
-  int leaning = 0;
-  const auto footprint = [](const GeneratedBook& b) {
-    return b.size[0] * std::cos(b.tilt) + b.size[2] * std::sin(std::abs(b.tilt));
-  };
-  for (std::size_t i = 0; i < library.books.size(); ++i) {
-    const GeneratedBook& b = library.books[i];
-    if (b.tilt == 0.0) continue;
-    ++leaning;
-    EXPECT_TRUE(b.flags.tilted);
-    EXPECT_LE(std::abs(b.tilt), params.tilt_max + 1e-12);
-    // its centre of mass 3 degrees past the bottom corner it stands on
-    EXPECT_GE(std::abs(b.tilt), std::atan(b.size[0] / b.size[2]) + 3.0 * M_PI / 180.0 - 1e-9);
-    // the neighbour it leans toward is on its shelf, upright, and tall enough that the top
-    // corner rests on its side 0.2 mm away (along the shelf, world -y here)
-    const std::size_t other = b.tilt > 0.0 ? i + 1 : i - 1;
-    ASSERT_LT(other, library.books.size());
-    const GeneratedBook& n = library.books[other];
-    ASSERT_EQ(n.shelf, b.shelf);
-    ASSERT_EQ(n.module, b.module);
-    EXPECT_EQ(n.tilt, 0.0);
-    EXPECT_GE(n.size[2], b.size[2] * std::cos(b.tilt) + 0.005 - 1e-9);
-    const double side_gap = b.tilt > 0.0 ? (-n.position[1] - n.size[0] / 2) - (-b.position[1] + footprint(b) / 2)
-                                         : (-b.position[1] - footprint(b) / 2) - (-n.position[1] + n.size[0] / 2);
-    EXPECT_NEAR(side_gap, 2e-4, 1e-9) << b.call_number;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const GeneratedLibrary library = generate_books(one_bookcase(), params, {}, seed);
+    int leaning = 0;
+    const auto footprint = [](const GeneratedBook& b) {
+      return b.size[0] * std::cos(b.tilt) + b.size[2] * std::sin(std::abs(b.tilt));
+    };
+    for (std::size_t i = 0; i < library.books.size(); ++i) {
+      const GeneratedBook& b = library.books[i];
+      if (b.tilt == 0.0) continue;
+      ++leaning;
+      EXPECT_TRUE(b.flags.tilted);
+      EXPECT_LE(std::abs(b.tilt), params.tilt_max + 1e-12);
+      // its centre of mass 3 degrees past the bottom corner it stands on
+      EXPECT_GE(std::abs(b.tilt), std::atan(b.size[0] / b.size[2]) + 3.0 * M_PI / 180.0 - 1e-9);
+      // the neighbour it leans toward is on its shelf, upright, and tall enough that the top
+      // corner rests on its side 0.2 mm away (along the shelf, world -y here)
+      const std::size_t other = b.tilt > 0.0 ? i + 1 : i - 1;
+      ASSERT_LT(other, library.books.size());
+      const GeneratedBook& n = library.books[other];
+      ASSERT_EQ(n.shelf, b.shelf);
+      ASSERT_EQ(n.module, b.module);
+      EXPECT_EQ(n.tilt, 0.0);
+      EXPECT_GE(n.size[2], b.size[2] * std::cos(b.tilt) + 0.005 - 1e-9);
+      const double side_gap = b.tilt > 0.0 ? (-n.position[1] - n.size[0] / 2) - (-b.position[1] + footprint(b) / 2)
+                                           : (-b.position[1] - footprint(b) / 2) - (-n.position[1] + n.size[0] / 2);
+      EXPECT_NEAR(side_gap, 2e-4, 1e-9) << b.call_number;
+      // and heavy enough not to tip under it: the leaning book's overturning moment about its
+      // corner, held twice over by the neighbour's weight about its far corner (volumes for
+      // masses: one density)
+      const double overturning = b.size[0] * b.size[1] * b.size[2] *
+                                 (0.5 * b.size[2] * std::sin(std::abs(b.tilt)) - 0.5 * b.size[0] * std::cos(b.tilt));
+      EXPECT_GT(overturning, 0.0) << b.call_number;
+      EXPECT_LE(2.0 * overturning, n.size[0] * n.size[1] * n.size[2] * 0.5 * n.size[0] + 1e-15) << b.call_number;
+    }
+    EXPECT_GT(leaning, 5) << "seed " << seed;
   }
-  EXPECT_GT(leaning, 10);
 }
 
 TEST(ProceduralLibraryTest, FlagsFollowTheirFractions) {
