@@ -17,6 +17,7 @@ namespace librarian::app {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::run_librarian;
 using testing::TempDir;
 
@@ -95,18 +96,24 @@ TEST(GraspCommandTest, GraspsAndExtractsABookOfTheDefaultScene) {
   }
 }
 
-// a book leaning on its neighbour: the roll servo turns the nails to its lean before contact
+// a book leaning on its neighbour: the roll servo turns the nails to its lean before contact.
+// One leaning each way; seed 2's nail met the spine 2.36 mm off while the blind approach
+// still carried the servo's last speeds as a drift (before 4f1a3f8)
 TEST(GraspCommandTest, ALeaningBookIsGraspedWithTheNailsRolledToItsLean) {
   const std::string scene = (testing::source_dir() / "scenes/grasp/tilted_books.yaml").string();
-  const auto result = run_librarian("grasp --scene " + scene + " --seed 1 --book \"QC512.97 .B234 1989 v.3\"");
-  ASSERT_EQ(result.exit_code, 0) << result.stdout_text << result.stderr_text;
-  const nlohmann::json j = nlohmann::json::parse(result.stdout_text);
-  EXPECT_TRUE(j["success"].get<bool>()) << j.dump(2);
-  ASSERT_TRUE(j["book_lean_deg"].is_number()) << j.dump(2);
-  EXPECT_GT(std::abs(j["book_lean_deg"].get<double>()), 5.0);
-  EXPECT_LT(std::abs(j["roll_error_at_contact_deg"].get<double>()), 1.5);
-  EXPECT_LT(std::abs(j["lateral_error_at_contact_mm"].get<double>()), 2.0);
-  EXPECT_LT(j["neighbour_displacement_mm"].get<double>(), 10.0);
+  const std::pair<const char*, const char*> cases[] = {{"1", "QC512.97 .B234 1989 v.3"}, {"2", "PQ548 .C764 1981 v.2"}};
+  for (const auto& [seed, book] : cases) {
+    const auto result = run_librarian("grasp --scene " + scene + " --seed " + seed + " --book \"" + book + "\"");
+    ASSERT_EQ(result.exit_code, 0) << result.stdout_text << result.stderr_text;
+    const nlohmann::json j = nlohmann::json::parse(result.stdout_text);
+    EXPECT_TRUE(j["success"].get<bool>()) << j.dump(2);
+    ASSERT_TRUE(j["book_lean_deg"].is_number()) << j.dump(2);
+    EXPECT_GT(std::abs(j["book_lean_deg"].get<double>()), 5.0) << book;
+    EXPECT_LT(std::abs(j["roll_error_at_contact_deg"].get<double>()), 1.5) << book;
+    EXPECT_LT(std::abs(j["lateral_error_at_contact_mm"].get<double>()), 2.0) << book;
+    EXPECT_LT(j["neighbour_displacement_mm"].get<double>(), 10.0) << book;
+    EXPECT_THAT(result.stderr_text, Not(HasSubstr("not at rest"))) << book;
+  }
 }
 
 // the catalog records these as beyond the gripper's limits: nothing moves, the reason is given
