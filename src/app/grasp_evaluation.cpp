@@ -6,10 +6,10 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <limits>
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <random>
 
@@ -548,16 +548,18 @@ GraspReport run_grasp(const GraspRunOptions& options) {
   }
 
   // the scene must be at rest: a book that tipped or slid since it was generated (a lean its
-  // neighbour did not hold) makes the set-up's view stale and the ground truth wrong
+  // neighbour did not hold) makes the set-up's view stale and the ground truth wrong. A book
+  // that settles a degree is at rest enough (a lean held 2.14 times over settles 0.8)
   for (const scene::GeneratedBook& b : e.session->ground_truth().library.books) {
     if (!b.dynamic || b.flags.missing) continue;
     const Eigen::Isometry3d now = world.body_pose(body_of(world, b));
     const Eigen::Quaterniond generated(b.quaternion[0], b.quaternion[1], b.quaternion[2], b.quaternion[3]);
     const double turned = Eigen::AngleAxisd(generated.normalized().toRotationMatrix().transpose() * now.linear()).angle();
     const double moved = (now.translation() - vec(b.position)).norm();
-    if (turned > 1.0 * M_PI / 180.0 || moved > 0.003) {
+    if (turned > 2.0 * M_PI / 180.0 || moved > 0.005) {
       spdlog::warn("the scene is not at rest: '{}' has turned {:.1f} degrees and moved {:.1f} mm since it was generated",
                    b.call_number, turned * 180.0 / M_PI, moved * 1000.0);
+      report.unsettled_books.push_back(b.call_number);
     }
   }
   // there, the label again: where the plane and the arm's motion say it must be
@@ -582,16 +584,22 @@ GraspReport run_grasp(const GraspRunOptions& options) {
   if (at_start.seen) {
     spdlog::debug("the target's label found again at the approach's start, {:.1f} px from where it must be", at_start.miss);
   } else {
-    // the nearest quad's edge, to tell a prediction that missed from a label not segmented
+    // the nearest quad's edge of a plausible height (as follow_label takes them), to tell a
+    // prediction that missed from a label not segmented
     const cv::Point2d expected = controllers::edge_centre(at_start.quad);
-    double nearest = std::numeric_limits<double>::infinity();
+    const double height = std::max(vision::label_height(at_start.quad), 1.0);
+    std::optional<double> nearest;
     for (const vision::LabelQuad& quad : approach_labels) {
+      const double ratio = vision::label_height(quad) / height;
+      if (ratio < 0.6 || ratio > 1.7) continue;
       const cv::Point2d d = controllers::edge_centre(quad) - expected;
-      nearest = std::min(nearest, std::hypot(d.x, d.y));
+      if (!nearest || std::hypot(d.x, d.y) < *nearest) nearest = std::hypot(d.x, d.y);
     }
-    spdlog::debug("the target's label is not found alone at the approach's start (its edge expected at ({:.1f}, {:.1f}) px, "
-                  "the nearest quad's {:.1f} px away, {:.1f} px allowed): the servo starts from where it must be",
-                  expected.x, expected.y, nearest, controllers::start_match_bound(at_start.quad));
+    spdlog::debug("the target's label is not found alone at the approach's start (its edge expected at ({:.1f}, {:.1f}) px, {}, "
+                  "{:.1f} px allowed): the servo starts from where it must be",
+                  expected.x, expected.y,
+                  nearest ? fmt::format("the nearest quad of its height {:.1f} px away", *nearest) : std::string("no quad of its height"),
+                  controllers::start_match_bound(at_start.quad));
   }
 
   controllers::GraspSetup setup;
@@ -775,6 +783,7 @@ nlohmann::json to_json(const GraspReport& r) {
   j["servo_time_constant_s"] = r.servo_time_constant_s ? nlohmann::json(*r.servo_time_constant_s) : nlohmann::json();
   j["book_lean_deg"] = r.book_lean_deg ? nlohmann::json(*r.book_lean_deg) : nlohmann::json();
   j["roll_error_at_contact_deg"] = r.roll_error_at_contact_deg ? nlohmann::json(*r.roll_error_at_contact_deg) : nlohmann::json();
+  j["unsettled_books"] = r.unsettled_books;
   nlohmann::json events = nlohmann::json::array();
   for (const controllers::GraspEvent& ev : r.events) {
     events.push_back({{"t", ev.time}, {"phase", controllers::to_string(ev.phase)}, {"note", ev.note}});

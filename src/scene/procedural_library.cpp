@@ -163,6 +163,7 @@ std::vector<Slot> fill_shelves(const library::LibraryDescription& library, const
             // before stands upright in its room)
             tilt = 0.0;
             h = std::max(h, std::min(before->size[2] * std::cos(before->tilt) + kLeanContactBelowTop, max_height));
+            // (this book stays as tall as the lean asked; no draw depends on it)
             if (!holds_lean(before->size, before->tilt, {w, d, h})) stand_upright(slots[*previous]);
           }
           // the room the book takes on the shelf as drawn: where it cannot rest leaning, it

@@ -17,7 +17,6 @@ namespace librarian::app {
 namespace {
 
 using ::testing::HasSubstr;
-using ::testing::Not;
 using testing::run_librarian;
 using testing::TempDir;
 
@@ -112,7 +111,7 @@ TEST(GraspCommandTest, ALeaningBookIsGraspedWithTheNailsRolledToItsLean) {
     EXPECT_LT(std::abs(j["roll_error_at_contact_deg"].get<double>()), 1.5) << book;
     EXPECT_LT(std::abs(j["lateral_error_at_contact_mm"].get<double>()), 2.0) << book;
     EXPECT_LT(j["neighbour_displacement_mm"].get<double>(), 10.0) << book;
-    EXPECT_THAT(result.stderr_text, Not(HasSubstr("not at rest"))) << book;
+    EXPECT_TRUE(j["unsettled_books"].empty()) << j["unsettled_books"].dump();
   }
 }
 

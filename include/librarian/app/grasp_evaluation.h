@@ -71,6 +71,9 @@ struct GraspReport {
   /// the right) and the tool's roll less that lean
   std::optional<double> book_lean_deg;
   std::optional<double> roll_error_at_contact_deg;
+  /// Free books that, as the reach starts, had turned more than 2 degrees or moved more than
+  /// 5 mm since they were generated: the scene was not at rest (empty when it was)
+  std::vector<std::string> unsettled_books;
   std::vector<controllers::GraspEvent> events;
 };
 
