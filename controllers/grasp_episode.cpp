@@ -39,7 +39,7 @@ struct ServoState {
   bool lost = false;
   double last_grab = -1e9;
   std::optional<Twist> last_vision;   // the servo's twist from the latest frame
-  double drift_per_forward = 0.0;     // its lateral speed per forward speed, smoothed
+  ApproachDrift drift;                // its lateral speed per forward speed
   std::optional<double> lean;         // the book's lean (rad), smoothed over frames
 };
 
@@ -196,6 +196,11 @@ std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& la
   return best;
 }
 
+void ApproachDrift::observe(double lateral_speed, double forward_speed, bool turning) {
+  if (turning || !(forward_speed > kMinForwardSpeed) || !std::isfinite(lateral_speed) || !std::isfinite(forward_speed)) return;
+  per_forward_ += smoothing_ * (lateral_speed / forward_speed - per_forward_);
+}
+
 bool wider_than_book(double label_width, double recorded_width, double margin) { return label_width > recorded_width + margin; }
 
 GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, const GraspSetup& setup,
@@ -320,7 +325,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     in.vision_converged = servo.converged;
     in.pitch = tool_pitch(task_T_tcp.linear());
     in.roll = tool_roll(task_T_tcp.linear());
-    if (servo.lost && servo.converged) in.drift_per_forward = servo.drift_per_forward;
+    if (servo.lost && servo.converged) in.drift_per_forward = servo.drift.per_forward();
     {
       // the books' plane in the task frame gives how far the long nail still has to go
       const Eigen::Isometry3d task_T_camera_start = task_T_base * base_T_camera_start;
@@ -415,13 +420,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     // between frames the servo's last twist stands (the camera runs slower than the loop)
     if (!in.vision && servoing && servo.last_vision && servo.frames_lost == 0) in.vision = servo.last_vision;
     const GraspOutput out = grasp.step(in);
-    // the approach's drift, kept once the label leaves the view: the servo's lateral speed per
-    // forward speed. Not for a tool turned to a lean: there the servo's last speeds still
-    // correct the sideways swing of the turn, and carried on blind they put the nail of
-    // PQ548 .C764 1981 v.2 (leaning -9.7 degrees) 2.36 mm off at contact, 0.43 mm without
-    if (in.vision && out.twist[axis::vz] > 0.005 && !turning) {
-      servo.drift_per_forward += 0.02 * ((*in.vision)[axis::vx] / out.twist[axis::vz] - servo.drift_per_forward);
-    }
+    if (in.vision) servo.drift.observe((*in.vision)[axis::vx], out.twist[axis::vz], turning);
     if (grasp.finished()) break;
 
     // the pose the twist integrates to is tracked on the directions that are not force

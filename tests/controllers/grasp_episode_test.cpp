@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 #include "librarian/common/error.h"
@@ -221,6 +222,27 @@ TEST(GraspEpisodeTest, ARolledCamerasLabelsAreFoundInALevelledImage) {
   }
   // level within a third of a degree: the frame as it is
   EXPECT_EQ(segment_level_labels(level, 0.004, k).size(), vision::segment_labels(level).size());
+}
+
+TEST(GraspEpisodeTest, TheApproachsDriftIsTheServosSpeedPerForwardSpeedButNotWhileTheToolTurns) {
+  ApproachDrift drift;
+  // a steady 1 mm/s sideways at 10 cm/s toward the books: 0.01 per forward, within 0.1 s
+  // (50 cycles of 0.02) to 1/e, and within 1% after 5 time constants
+  for (int cycle = 0; cycle < 250; ++cycle) drift.observe(0.001, 0.1, false);
+  EXPECT_NEAR(drift.per_forward(), 0.01, 1e-4);
+  // while the tool turns to a lean the servo corrects the turn's swing: nothing is taken
+  for (int cycle = 0; cycle < 250; ++cycle) drift.observe(0.02, 0.1, true);
+  EXPECT_NEAR(drift.per_forward(), 0.01, 1e-4);
+  // nor from cycles hardly moving toward the books, nor from samples that are not finite
+  const double before = drift.per_forward();
+  drift.observe(0.02, ApproachDrift::kMinForwardSpeed, false);
+  drift.observe(0.02, -0.1, false);
+  drift.observe(std::nan(""), 0.1, false);
+  drift.observe(0.02, std::numeric_limits<double>::infinity(), false);
+  EXPECT_EQ(drift.per_forward(), before);
+  // one sample moves it by the smoothing's share
+  drift.observe(0.003, 0.1, false);
+  EXPECT_NEAR(drift.per_forward(), before + 0.02 * (0.03 - before), 1e-12);
 }
 
 }  // namespace

@@ -186,6 +186,27 @@ StartTarget find_label_at_start(const std::vector<vision::LabelQuad>& labels, co
 std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& labels, const vision::LabelQuad& previous,
                                         std::optional<double> max_distance = std::nullopt);
 
+/// The approach's drift, kept as a feed-forward once the label leaves the view: the lateral
+/// servo's speed per speed toward the books, smoothed over the cycles that move toward them.
+/// Cycles where the tool turns to a lean are left out: the servo's speed then corrects the
+/// turn's sideways swing, no drift of the approach (carried on blind, it put the nail of tilted
+/// seed 2's `PQ548 .C764 1981 v.2` 2.36 mm off at contact, 0.43 mm without). Inside the control
+/// cycle: a sample that is not finite is left out, nothing throws.
+class ApproachDrift {
+ public:
+  /// `smoothing`: the share of each new sample, per cycle (0.02 at 500 Hz: 0.1 s)
+  explicit ApproachDrift(double smoothing = 0.02) : smoothing_(smoothing) {}
+  /// One cycle's lateral and forward speeds (m/s, task x and z), and whether the tool turns.
+  void observe(double lateral_speed, double forward_speed, bool turning);
+  double per_forward() const { return per_forward_; }
+  /// Below this speed toward the books (m/s) a cycle says nothing of the drift.
+  static constexpr double kMinForwardSpeed = 0.005;
+
+ private:
+  double smoothing_;
+  double per_forward_ = 0.0;
+};
+
 /// Whether a label seen `label_width` wide (m, on the books' plane) is wider than its book's
 /// recorded thickness allows (`margin` m more): it then takes in a neighbour's label or
 /// spine. Exposed for tests.
