@@ -878,7 +878,7 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
   return [scenes, seeds, per_seed, json, leaning, base] {
     const SeedRange range = parse_seed_range(*seeds, "--seeds");
     nlohmann::json all = nlohmann::json::array();
-    int attempts = 0, successes = 0, refusals = 0, wrong_refusals = 0, missed_refusals = 0, limit_violations = 0;
+    int attempts = 0, successes = 0, refusals = 0, wrong_refusals = 0, missed_refusals = 0, limit_violations = 0, unsettled = 0;
     const controllers::GraspLimits limits = controllers::grasp_limits(controllers::GraspParameters{});
     double time = 0.0, width = 0.0;
     std::vector<double> contact_errors;
@@ -909,6 +909,7 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
           const bool beyond = beyond_limits(find_book(generated.library, code), limits);
           j["beyond_limits"] = beyond;
           all.push_back(j);
+          if (!r.unsettled_books.empty()) ++unsettled;
           if (r.refused && beyond) {
             ++refusals;
             continue;
@@ -945,7 +946,8 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
                                   {"success_rate", rate},
                                   {"s_per_cm", per_cm},
                                   {"limit_violations", limit_violations},
-                                  {"max_lateral_error_at_contact_mm", worst_contact}}
+                                  {"max_lateral_error_at_contact_mm", worst_contact},
+                                  {"grasps_in_scenes_not_at_rest", unsettled}}
                        .dump(2)
                 << std::endl;
     } else {
@@ -957,6 +959,7 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
       std::cout << fmt::format("| safety-limit violations | {} | - | 0 |\n", limit_violations);
       std::cout << fmt::format("| time per cm of book (successes) | {:.2f} s | 1.5 s | <= 0.75 s |\n", per_cm);
       std::cout << fmt::format("| lateral error at contact, max | {:.2f} mm | - | < 2 mm |\n", worst_contact);
+      std::cout << fmt::format("| grasps whose scene was not at rest (`unsettled_books`) | {} | - | 0 |\n", unsettled);
     }
     return static_cast<int>(kSuccess);
   };
