@@ -584,16 +584,13 @@ GraspReport run_grasp(const GraspRunOptions& options) {
   if (at_start.seen) {
     spdlog::debug("the target's label found again at the approach's start, {:.1f} px from where it must be", at_start.miss);
   } else {
-    // the nearest quad's edge of a plausible height (as follow_label takes them), to tell a
-    // prediction that missed from a label not segmented
+    // the nearest quad of the label's height (follow_label's choice with no distance bound),
+    // to tell a prediction that missed from a label not segmented
     const cv::Point2d expected = controllers::edge_centre(at_start.quad);
-    const double height = std::max(vision::label_height(at_start.quad), 1.0);
     std::optional<double> nearest;
-    for (const vision::LabelQuad& quad : approach_labels) {
-      const double ratio = vision::label_height(quad) / height;
-      if (ratio < 0.6 || ratio > 1.7) continue;
-      const cv::Point2d d = controllers::edge_centre(quad) - expected;
-      if (!nearest || std::hypot(d.x, d.y) < *nearest) nearest = std::hypot(d.x, d.y);
+    if (const auto i = controllers::follow_label(approach_labels, at_start.quad, std::numeric_limits<double>::infinity())) {
+      const cv::Point2d d = controllers::edge_centre(approach_labels[*i]) - expected;
+      nearest = std::hypot(d.x, d.y);
     }
     spdlog::debug("the target's label is not found alone at the approach's start (its edge expected at ({:.1f}, {:.1f}) px, {}, "
                   "{:.1f} px allowed): the servo starts from where it must be",
