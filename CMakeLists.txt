@@ -65,7 +65,7 @@ librarian_add_library(common
           ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_resources.cpp
   PUBLIC_DEPS yaml-cpp)
 librarian_add_library(lcc
-  SOURCES src/lcc/call_number.cpp src/lcc/shelf_key.cpp src/lcc/ocr_repair.cpp src/lcc/catalog_index.cpp)
+  SOURCES src/lcc/call_number.cpp src/lcc/shelf_key.cpp src/lcc/shelf_order.cpp src/lcc/ocr_repair.cpp src/lcc/catalog_index.cpp)
 find_package(SQLite3 REQUIRED)
 librarian_add_library(library
   SOURCES src/library/library_description.cpp src/library/library_database.cpp

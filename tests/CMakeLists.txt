@@ -102,6 +102,7 @@ set_tests_properties(models.generated_scene_testxml PROPERTIES FIXTURES_REQUIRED
   PASS_REGULAR_EXPRESSION "Comparison of original and saved model" FAIL_REGULAR_EXPRESSION "Error|error")
 librarian_add_test(vision label_segmentation LIBS librarian_vision opencv_imgproc)
 librarian_add_test(lcc catalog_index LIBS librarian_lcc)
+librarian_add_test(lcc shelf_order LIBS librarian_lcc)
 librarian_add_test(vision label_tracker LIBS librarian_vision opencv_imgproc)
 librarian_add_test(vision glyph_shape LIBS librarian_vision opencv_imgproc)
 librarian_add_test(vision label_reader LIBS librarian_vision librarian_scene opencv_imgproc)

@@ -25,6 +25,7 @@
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/lcc/call_number.h"
 #include "librarian/lcc/catalog_index.h"
+#include "librarian/lcc/shelf_order.h"
 #include "librarian/scene/mjcf_writer.h"
 #include "librarian/scene/scene_description.h"
 #include "librarian/sim/sim_backend.h"
@@ -314,27 +315,12 @@ std::optional<std::size_t> identify_target(const std::vector<SeenLabel>& labels,
   }
   // a run of unread labels between two read ones, as many as the catalog has books between
   // those two: the shelf's order puts the target at its place in the run (its neighbour was
-  // misread as well, beyond the near rule). A missing book, or one out of place, among them
-  // changes the count; two books swapped with each other there do not, and the rule then
-  // takes the place, as the one-label rule above does)
-  const auto place = [&](const std::string& entry) {
-    return std::find(catalog_in_order.begin(), catalog_in_order.end(), entry) - catalog_in_order.begin();
-  };
-  const auto target_place = place(canonical);
-  if (target_place < static_cast<std::ptrdiff_t>(catalog_in_order.size())) {
-    std::optional<std::size_t> last_read;
-    for (std::size_t j = 0; j < labels.size(); ++j) {
-      if (!labels[j].entry) continue;
-      if (last_read) {
-        const auto left = place(*labels[*last_read].entry), right = place(*labels[j].entry);
-        const auto between = static_cast<std::ptrdiff_t>(j - *last_read - 1);
-        const auto known = static_cast<std::ptrdiff_t>(catalog_in_order.size());
-        if (left < target_place && target_place < right && right < known && right - left - 1 == between) {
-          return *last_read + static_cast<std::size_t>(target_place - left);
-        }
-      }
-      last_read = j;
-    }
+  // misread as well, beyond the near rule)
+  std::vector<std::optional<std::string>> matched;
+  for (const SeenLabel& label : labels) matched.push_back(label.entry);
+  const std::vector<std::optional<std::string>> placed = lcc::entries_from_shelf_order(matched, catalog_in_order);
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    if (!labels[i].entry && placed[i] == canonical) return i;
   }
   // a label that matched a catalog entry (not the target's) is another book's
   std::vector<bool> other_book(labels.size());
@@ -495,10 +481,7 @@ GraspReport run_grasp(const GraspRunOptions& options) {
   }
   std::vector<std::string> catalog_numbers;
   for (const scene::GeneratedBook& b : e.session->ground_truth().library.books) catalog_numbers.push_back(b.call_number);
-  std::vector<std::string> in_order = catalog_numbers;
-  std::sort(in_order.begin(), in_order.end(), [](const std::string& a, const std::string& b) {
-    return lcc::compare(lcc::parse_or_throw(a), lcc::parse_or_throw(b)) < 0;
-  });
+  const std::vector<std::string> in_order = lcc::in_shelf_order(catalog_numbers);
   const lcc::CatalogIndex catalog(std::move(catalog_numbers));
   vision::LabelReader reader(*engine);
   reader.set_catalog(&catalog);

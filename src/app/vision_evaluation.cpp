@@ -25,6 +25,7 @@
 #include "librarian/controllers/joint_motion.h"
 #include "librarian/kinematics/inverse_kinematics.h"
 #include "librarian/lcc/catalog_index.h"
+#include "librarian/lcc/shelf_order.h"
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/scene/mjcf_writer.h"
 #include "librarian/scene/scene_description.h"
@@ -94,6 +95,35 @@ Eigen::Vector3d true_book_normal(const scene::GeneratedLibrary& library, const s
     sum -= (b - a).cross(d - a).normalized();
   }
   return sum.normalized();
+}
+
+// the labels of a view by shelf, each shelf's left to right: a label joins the row whose last
+// label's centre is within a label's height of its own, else starts a row of its own
+std::vector<std::vector<std::size_t>> shelf_rows(const std::vector<vision::LabelQuad>& labels) {
+  const auto centre = [&](std::size_t i) {
+    cv::Point2f sum(0.0f, 0.0f);
+    for (const cv::Point2f& corner : labels[i].corners) sum += corner;
+    return sum * 0.25f;
+  };
+  const auto height = [&](std::size_t i) {
+    const auto& c = labels[i].corners;
+    return 0.5f * (cv::norm(c[3] - c[0]) + cv::norm(c[2] - c[1]));
+  };
+  std::vector<std::size_t> by_x(labels.size());
+  for (std::size_t i = 0; i < by_x.size(); ++i) by_x[i] = i;
+  std::sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) { return centre(a).x < centre(b).x; });
+  std::vector<std::vector<std::size_t>> rows;
+  for (std::size_t i : by_x) {
+    const auto row = std::find_if(rows.begin(), rows.end(), [&](const std::vector<std::size_t>& r) {
+      return std::abs(centre(r.back()).y - centre(i).y) < std::max(height(r.back()), height(i));
+    });
+    if (row == rows.end()) {
+      rows.push_back({i});
+    } else {
+      row->push_back(i);
+    }
+  }
+  return rows;
 }
 
 int best_match(const Quad& found, const std::vector<TruthLabel>& truth, double threshold) {
@@ -216,16 +246,33 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
   const std::vector<vision::LabelQuad> found = vision::segment_labels(aligned.left);
   std::vector<std::string> catalog_numbers;
   for (const scene::GeneratedBook& book : truth.library.books) catalog_numbers.push_back(book.call_number);
+  const std::vector<std::string> catalog_in_order = lcc::in_shelf_order(catalog_numbers);
   const lcc::CatalogIndex catalog(std::move(catalog_numbers));
   // "as read" is the OCR alone, as a reader without the catalog has it; "with catalog" is
-  // how the robot reads (its retries stop once the catalog takes an entry clearly)
+  // how the robot reads (its retries stop once the catalog takes an entry clearly), each
+  // label alone; "with the shelf order" adds what the order of its neighbours says
   const vision::LabelReader plain_reader(engine);
   vision::LabelReader reader(engine);
   reader.set_catalog(&catalog);
+  std::vector<vision::LabelReading> readings;
+  for (const vision::LabelQuad& label : found) {
+    const auto start = std::chrono::steady_clock::now();
+    readings.push_back(reader.read(aligned.left, label));
+    e.ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  }
+  e.ocr_labels += static_cast<int>(found.size());
+  std::vector<std::optional<std::string>> placed(found.size());
+  for (const std::vector<std::size_t>& row : shelf_rows(found)) {
+    std::vector<std::optional<std::string>> matched;
+    for (std::size_t i : row) matched.push_back(readings[i].catalog_entry);
+    const std::vector<std::optional<std::string>> entries = lcc::entries_from_shelf_order(matched, catalog_in_order);
+    for (std::size_t k = 0; k < row.size(); ++k) placed[row[k]] = entries[k];
+  }
   std::vector<bool> used(labels.size(), false);
   e.true_labels += static_cast<int>(labels.size());
   e.segmented += static_cast<int>(found.size());
-  for (const vision::LabelQuad& label : found) {
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    const vision::LabelQuad& label = found[i];
     const int t = best_match(corners_of(label), labels, 0.7);
     if (t < 0 || used[static_cast<std::size_t>(t)]) {
       spdlog::debug("{}segmented label at ({:.0f}, {:.0f}) matches no true label", tag, label.corners[0].x, label.corners[0].y);
@@ -233,16 +280,19 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
     }
     used[static_cast<std::size_t>(t)] = true;
     ++e.matched;
-    const auto start = std::chrono::steady_clock::now();
-    const vision::LabelReading reading = reader.read(aligned.left, label);
-    e.ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const vision::LabelReading& reading = readings[i];
     const std::string& true_text = truth.library.books[labels[static_cast<std::size_t>(t)].book].call_number;
+    const auto start = std::chrono::steady_clock::now();
     const vision::LabelReading plain = plain_reader.read(aligned.left, label);
-    spdlog::debug("{}label at ({:.0f}, {:.0f}): true '{}', read '{}' (lines '{}'), catalog '{}' (from '{}'), confidence {:.2f}", tag,
+    e.plain_ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const std::string& identified = placed[i] ? *placed[i] : reading.text();
+    spdlog::debug("{}label at ({:.0f}, {:.0f}): true '{}', read '{}' (lines '{}'), catalog '{}' (from '{}'), confidence {:.2f}{}", tag,
                   label.corners[0].x, label.corners[0].y, true_text, plain.as_read(), fmt::join(plain.lines, "|"),
-                  reading.catalog_entry.value_or("-"), reading.as_read(), reading.confidence);
+                  reading.catalog_entry.value_or("-"), reading.as_read(), reading.confidence,
+                  placed[i] != reading.catalog_entry ? ", by the shelf order '" + identified + "'" : std::string());
     e.as_read.add(character_errors(plain.as_read(), true_text));
     e.with_catalog.add(character_errors(reading.text(), true_text));
+    e.with_shelf_order.add(character_errors(identified, true_text));
   }
   for (std::size_t t = 0; t < labels.size(); ++t) {
     if (!used[t]) spdlog::debug("{}missed the label of '{}' at ({:.0f}, {:.0f})", tag, truth.library.books[labels[t].book].call_number, labels[t].corners[0].x, labels[t].corners[0].y);
@@ -392,8 +442,11 @@ VisionEvaluation evaluate_vision(const VisionEvaluationOptions& options) {
 
 nlohmann::json to_json(const VisionEvaluation& e) {
   const auto share = [](int part, int whole) { return whole ? static_cast<double>(part) / whole : 0.0; };
-  nlohmann::json ocr = {{"as_read", e.as_read.to_json()}, {"with_catalog", e.with_catalog.to_json()},
-                        {"ms_per_label", e.as_read.read ? e.ocr_milliseconds / e.as_read.read : 0.0}};
+  nlohmann::json ocr = {{"as_read", e.as_read.to_json()},
+                        {"with_catalog", e.with_catalog.to_json()},
+                        {"with_catalog_and_shelf_order", e.with_shelf_order.to_json()},
+                        {"ms_per_label", e.ocr_labels ? e.ocr_milliseconds / e.ocr_labels : 0.0},
+                        {"ms_per_label_as_read", e.as_read.read ? e.plain_ocr_milliseconds / e.as_read.read : 0.0}};
   return {
       {"segmentation", {{"true_labels", e.true_labels}, {"segmented", e.segmented}, {"matched", e.matched},
                         {"precision", e.precision()}, {"recall", e.recall()}}},
@@ -413,14 +466,16 @@ std::string format_table(const VisionEvaluation& e, const std::string& engine) {
   const auto per_label = [](const OcrScore& s) { return s.read ? static_cast<double>(s.wrong_characters) / s.read : 0.0; };
   std::string out;
   const auto row = [&](const std::string& name, const std::string& ours, const std::string& papers) {
-    out += fmt::format("{:<44} {:<22} {}\n", name, ours, papers);
+    out += fmt::format("{:<50} {:<22} {}\n", name, ours, papers);
   };
   const auto ratio = [&](int part, int whole) { return fmt::format("{:.3f} ({}/{})", share(part, whole), part, whole); };
   row("measure", "ours", "papers");
   row("segmentation precision", ratio(e.matched, e.segmented), "-");
   row("segmentation recall", ratio(e.matched, e.true_labels), "-");
   row("books tracked under one id (sweep)", ratio(e.tracked, e.swept_books), "0.91 (22/24)");
-  for (const auto& [name, score] : {std::pair<std::string, const OcrScore*>{"as read", &e.as_read}, {"with catalog", &e.with_catalog}}) {
+  for (const auto& [name, score] : {std::pair<std::string, const OcrScore*>{"as read", &e.as_read},
+                                    {"with catalog", &e.with_catalog},
+                                    {"with catalog and order", &e.with_shelf_order}}) {
     row("labels read fully, " + engine + ", " + name, ratio(score->read_fully, score->read), "0.50");
     row("  with 1-2 wrong characters", ratio(score->one_or_two_wrong, score->read), "0.30");
     row("  with more wrong", ratio(score->more_wrong, score->read), "0.20");
@@ -430,7 +485,10 @@ std::string format_table(const VisionEvaluation& e, const std::string& engine) {
   row("plane normal error, deg (mean / max)", fmt::format("{:.2f} / {:.2f}", mean(e.plane_errors), maximum(e.plane_errors)), "-");
   row("camera off parallel after alignment, deg", fmt::format("{:.2f} / {:.2f}", mean(e.aligned_tilts), maximum(e.aligned_tilts)), "-");
   row("segmentation + tracking, ms/frame", fmt::format("{:.2f}", e.frames ? e.segmentation_tracking_milliseconds / e.frames : 0.0), "42");
-  row("OCR, ms/label", fmt::format("{:.1f}", e.as_read.read ? e.ocr_milliseconds / e.as_read.read : 0.0), "130");
+  row("OCR, ms/label, with catalog / as read",
+      fmt::format("{:.1f} / {:.1f}", e.ocr_labels ? e.ocr_milliseconds / e.ocr_labels : 0.0,
+                  e.as_read.read ? e.plain_ocr_milliseconds / e.as_read.read : 0.0),
+      "130");
   for (const std::string& note : e.notes) out += "note: " + note + "\n";
   return out;
 }

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/paths.h"
 #include "support/run_command.h"
 
 namespace librarian::app {
@@ -31,11 +32,30 @@ TEST(VisionEvaluationTest, EndToEndOnTheDefaultSceneMeetsTheTargets) {
   EXPECT_GE(e["segmentation"]["recall"].get<double>(), 0.99) << e.dump(2);
   EXPECT_GE(e["ocr"]["with_catalog"]["read_fully"].get<double>(), 0.95) << e.dump(2);
   EXPECT_LE(e["ocr"]["with_catalog"]["wrong_characters_per_label"].get<double>(), 0.1) << e.dump(2);
+  EXPECT_GE(e["ocr"]["with_catalog_and_shelf_order"]["read_fully"].get<double>(),
+            e["ocr"]["with_catalog"]["read_fully"].get<double>()) << e.dump(2);
+  EXPECT_GT(e["ocr"]["ms_per_label_as_read"].get<double>(), 0.0) << e.dump(2);
   EXPECT_LE(e["plane"]["normal_error_deg_max"].get<double>(), 1.0) << e.dump(2);
   EXPECT_LE(e["plane"]["aligned_tilt_deg_max"].get<double>(), 2.0) << e.dump(2);
   EXPECT_GE(e["tracking"]["tracked_fraction"].get<double>(), 0.99) << e.dump(2);
   EXPECT_GT(e["tracking"]["books"].get<int>(), 10);
   EXPECT_TRUE(e["notes"].empty()) << e.dump(2);
+}
+
+// dim light, seed 3: the label of a 1 cm book, its characters 2-3 px high in the reading view,
+// reads as nothing; its neighbours read as the catalog's entries on either side of its own,
+// so the shelf order says which book it is. Each label alone, the catalog cannot.
+TEST(VisionEvaluationTest, TheShelfOrderIdentifiesALabelTooSmallToRead) {
+  const std::string scene = (testing::source_dir() / "scenes/vision/dim_light.yaml").string();
+  const auto result = run_librarian("eval-vision --scene " + scene + " --seeds 3..3 --sweep-seconds 0 --json");
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const nlohmann::json ocr = nlohmann::json::parse(result.stdout_text)["ocr"];
+  const int labels = ocr["with_catalog"]["labels"].get<int>();
+  ASSERT_GT(labels, 5) << ocr.dump(2);
+  EXPECT_LT(ocr["with_catalog"]["read_fully"].get<double>(), 1.0) << ocr.dump(2);
+  EXPECT_EQ(ocr["with_catalog_and_shelf_order"]["labels"].get<int>(), labels) << ocr.dump(2);
+  EXPECT_EQ(ocr["with_catalog_and_shelf_order"]["read_fully"].get<double>(), 1.0) << ocr.dump(2);
+  EXPECT_EQ(ocr["with_catalog_and_shelf_order"]["wrong_characters_per_label"].get<double>(), 0.0) << ocr.dump(2);
 }
 
 TEST(VisionEvaluationTest, BadOptionsAreInputErrors) {

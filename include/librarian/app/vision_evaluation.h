@@ -49,10 +49,15 @@ struct VisionEvaluation {
   int segmented = 0;
   int matched = 0;
   // OCR of the labels segmented in the aligned views: as the engine and the LCC grammar
-  // read them with no catalog, and as the robot reads them, against the library's catalog
+  // read them with no catalog; as the robot reads them, against the library's catalog, each
+  // label alone; and with what the shelf order says of those the catalog did not take
+  // (lcc::entries_from_shelf_order over each shelf's labels, left to right)
   OcrScore as_read;
   OcrScore with_catalog;
-  double ocr_milliseconds = 0.0;  ///< in total, reading against the catalog
+  OcrScore with_shelf_order;
+  int ocr_labels = 0;                   ///< labels read against the catalog (every one segmented)
+  double ocr_milliseconds = 0.0;        ///< in total, reading against the catalog
+  double plain_ocr_milliseconds = 0.0;  ///< in total, reading without it (the as_read labels)
   // plane estimate at arrival, and the camera's tilt after the alignment
   std::vector<double> plane_errors;    ///< degrees
   std::vector<double> aligned_tilts;   ///< degrees
