@@ -2,6 +2,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -109,12 +110,86 @@ void read_labels(benchmark::State& state, const char* engine_name, bool with_cat
   state.counters["labels"] = static_cast<double>(labels.size());
   state.counters["parsed"] = static_cast<double>(parsed) / static_cast<double>(reads);
 }
+
+// the five reading views of eval-vision on the default scene (seeds 1..5), each with its
+// bookcase's catalog: 37 labels, of which two six-line labels of thin books (one in seed 1's
+// view of 7) and a few more that are read again at other heights and thresholds
+struct ReadingView {
+  cv::Mat frame;
+  std::vector<vision::LabelQuad> labels;
+  lcc::CatalogIndex catalog;
+};
+const std::vector<ReadingView>& reading_views() {
+  static const std::vector<ReadingView> views = [] {
+    app::VisionEvaluationOptions options;
+    options.first_seed = 1;
+    options.last_seed = 5;
+    options.sweep_seconds = 0.0;
+    options.save_views = std::filesystem::temp_directory_path() / "librarian_vision_benchmark_five_views";
+    app::evaluate_vision(options);
+    const scene::SceneDescription scene = scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene");
+    std::vector<ReadingView> result;
+    for (std::uint64_t seed = options.first_seed; seed <= options.last_seed; ++seed) {
+      cv::Mat frame = cv::imread((*options.save_views / ("seed" + std::to_string(seed) + "_aligned_left.png")).string());
+      std::vector<std::string> numbers;
+      for (const scene::GeneratedBook& book : scene::generate_books(*scene.library, scene.books, scene.labels, seed).books) {
+        numbers.push_back(book.call_number);
+      }
+      std::vector<vision::LabelQuad> labels = vision::segment_labels(frame);
+      result.push_back({std::move(frame), std::move(labels), lcc::CatalogIndex(std::move(numbers))});
+    }
+    return result;
+  }();
+  return views;
+}
+
+// OCR of every label of the five views, each iteration all 37 (three rounds); the time
+// reported is the mean per label over them (manual time: the iteration's over its labels),
+// where BM_ReadLabelTesseract reads the labels of seed 1's view alone
+void read_five_views(benchmark::State& state, bool with_catalog) {
+  cv::setNumThreads(1);
+  const auto engine = vision::make_ocr_engine("tesseract");
+  std::vector<std::pair<const ReadingView*, const vision::LabelQuad*>> labels;
+  std::vector<vision::LabelReader> readers;
+  for (const ReadingView& view : reading_views()) {
+    readers.emplace_back(*engine);
+    if (with_catalog) readers.back().set_catalog(&view.catalog);
+  }
+  std::vector<std::size_t> reader_of;
+  for (std::size_t v = 0; v < reading_views().size(); ++v) {
+    for (const vision::LabelQuad& label : reading_views()[v].labels) {
+      labels.emplace_back(&reading_views()[v], &label);
+      reader_of.push_back(v);
+    }
+  }
+  if (labels.empty()) {
+    state.SkipWithError("no labels in the reading views");
+    return;
+  }
+  std::size_t parsed = 0, reads = 0;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      parsed += readers[reader_of[i]].read(labels[i].first->frame, *labels[i].second).call_number ? 1 : 0;
+      ++reads;
+    }
+    const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+    state.SetIterationTime(elapsed.count() / static_cast<double>(labels.size()));
+  }
+  state.counters["labels"] = static_cast<double>(labels.size());
+  state.counters["parsed"] = static_cast<double>(parsed) / static_cast<double>(reads);
+}
+
 void BM_ReadLabelTesseract(benchmark::State& state) { read_labels(state, "tesseract"); }
 void BM_ReadLabelTesseractWithCatalog(benchmark::State& state) { read_labels(state, "tesseract", true); }
 void BM_ReadLabelGocr(benchmark::State& state) { read_labels(state, "gocr"); }
 BENCHMARK(BM_ReadLabelTesseract)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadLabelTesseractWithCatalog)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadLabelGocr)->Unit(benchmark::kMillisecond)->Iterations(20);
+void BM_ReadLabelTesseractFiveViews(benchmark::State& state) { read_five_views(state, false); }
+void BM_ReadLabelTesseractFiveViewsWithCatalog(benchmark::State& state) { read_five_views(state, true); }
+BENCHMARK(BM_ReadLabelTesseractFiveViews)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(3);
+BENCHMARK(BM_ReadLabelTesseractFiveViewsWithCatalog)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(3);
 
 // the plane from the default render's stereo pair
 void BM_EstimatePlane(benchmark::State& state) {
