@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <opencv2/imgproc.hpp>
 
 #include "librarian/common/error.h"
@@ -328,6 +329,31 @@ bool better_reading(const LabelReading& reading, const std::optional<lcc::Catalo
   return reading.confidence > best.confidence;
 }
 
+// without a catalog, the call number that comes back most, at other thresholds and heights,
+// by the confidence summed over its readings (the engine's confidence alone does not tell a
+// wrong reading from a right one: wrong ones read 0.87-0.97 too); its surest reading. Ties
+// keep `best`'s
+LabelReading most_agreed(std::vector<LabelReading> readings, LabelReading best) {
+  std::map<std::string, double> agreement;
+  for (const LabelReading& reading : readings) {
+    if (reading.call_number) agreement[*reading.call_number] += reading.confidence;
+  }
+  std::optional<std::string> winner = best.call_number;
+  double top = winner && agreement.count(*winner) ? agreement[*winner] : -1.0;
+  for (const auto& [number, sum] : agreement) {
+    if (sum > top + 1e-9) {
+      top = sum;
+      winner = number;
+    }
+  }
+  if (!winner || winner == best.call_number) return best;
+  std::optional<LabelReading> surest;
+  for (LabelReading& reading : readings) {
+    if (reading.call_number == winner && (!surest || reading.confidence > surest->confidence)) surest = std::move(reading);
+  }
+  return std::move(*surest);
+}
+
 }  // namespace
 
 std::optional<lcc::CatalogMatch> LabelReader::match_catalog(const LabelReading& reading) const {
@@ -348,10 +374,12 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
   factors.insert(factors.end(), parameters_.retry_threshold_factors.begin(), parameters_.retry_threshold_factors.end());
   LabelReading best;
   std::optional<lcc::CatalogMatch> match;
+  std::vector<LabelReading> readings;
   for (double factor : factors) {
     bool accepted = false;
     for (double height : parameters_.label_heights) {
       LabelReading reading = read_at(grey, label, height, factor);
+      if (!catalog_) readings.push_back(reading);
       std::optional<lcc::CatalogMatch> reading_match = match_catalog(reading);
       if (better_reading(reading, reading_match, best, match)) {
         best = std::move(reading);
@@ -366,6 +394,7 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
     }
     if (accepted) break;
   }
+  if (readings.size() > 1) best = most_agreed(std::move(readings), std::move(best));
   if (match) {
     // the catalog holds what the label can say: a clear match is believed, and its
     // confidence falls with the edits it took and rises with its lead over the next entry

@@ -226,6 +226,62 @@ TEST(LabelReaderCatalogTest, AnEntryWithANearRivalIsTriedAgain) {
   EXPECT_EQ(attempts, 2u);
 }
 
+// an engine that reads one script of lines per reading of the label, in turn, each with its
+// own confidence
+class ConfidentAttemptEngine : public OcrEngine {
+ public:
+  using Attempt = std::pair<std::vector<std::string>, double>;
+  explicit ConfidentAttemptEngine(std::vector<Attempt> attempts) : attempts_(std::move(attempts)) {}
+  std::string name() const override { return "confident attempts"; }
+  std::size_t attempts_read() const { return attempt_; }
+  LineReading read_line(const cv::Mat&, std::string_view) override {
+    const Attempt& attempt = attempts_[attempt_ % attempts_.size()];
+    LineReading reading;
+    reading.text = line_ < attempt.first.size() ? attempt.first[line_] : "";
+    reading.confidence = attempt.second;
+    if (++line_ == attempt.first.size()) {
+      line_ = 0;
+      ++attempt_;
+    }
+    return reading;
+  }
+
+ private:
+  std::vector<Attempt> attempts_;
+  std::size_t attempt_ = 0, line_ = 0;
+};
+
+TEST(LabelReaderRetryTest, WithoutACatalogTheCallNumberReadMostStands) {
+  // no reading is sure, so all nine are made: one at 0.75 reads a cutter .P64, the other
+  // eight at 0.6 read .P641. The surest alone would keep .P64; the readings agree on .P641
+  const std::vector<std::string> lost = {"QA", "791", ".84", ".P64", "X3", "2013"};
+  const std::vector<std::string> right = {"QA", "791", ".84", ".P641", "X3", "2013"};
+  ConfidentAttemptEngine engine({{lost, 0.75}, {right, 0.6}, {right, 0.6}, {right, 0.6}, {right, 0.6},
+                                 {right, 0.6}, {right, 0.6}, {right, 0.6}, {right, 0.6}});
+  LabelQuad quad;
+  const cv::Mat image = six_line_label(quad);
+  const LabelReader reader(engine);
+  const LabelReading reading = reader.read(image, quad);
+  EXPECT_EQ(engine.attempts_read(), 9u);
+  ASSERT_TRUE(reading.call_number) << "read " << reading.raw;
+  EXPECT_EQ(*reading.call_number, "QA791.84 .P641 X3 2013");
+  EXPECT_DOUBLE_EQ(reading.confidence, 0.6);
+}
+
+TEST(LabelReaderRetryTest, WithoutACatalogASureFirstReadingStands) {
+  // the first reading is sure: it is the only one made, whatever the others would say
+  const std::vector<std::string> lost = {"QA", "791", ".84", ".P64", "X3", "2013"};
+  const std::vector<std::string> right = {"QA", "791", ".84", ".P641", "X3", "2013"};
+  ConfidentAttemptEngine engine({{lost, 0.9}, {right, 0.6}, {right, 0.6}});
+  LabelQuad quad;
+  const cv::Mat image = six_line_label(quad);
+  const LabelReader reader(engine);
+  const LabelReading reading = reader.read(image, quad);
+  EXPECT_EQ(engine.attempts_read(), 1u);
+  ASSERT_TRUE(reading.call_number) << "read " << reading.raw;
+  EXPECT_EQ(*reading.call_number, "QA791.84 .P64 X3 2013");
+}
+
 TEST_F(LabelReaderTest, ABlankLabelReadsNothingWithNoConfidence) {
   const LabelReader reader(*engine_);
   cv::Mat image(240, 640, CV_8UC3, cv::Scalar(40, 60, 90));
