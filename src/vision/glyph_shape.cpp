@@ -58,9 +58,11 @@ char digit_by_shape(char c, const GlyphShape& glyph, const ShapeLimits& limits) 
 // I is as wide below as above. A 1 there is a letter misread, unless the place may hold a
 // stacked class decimal (".15"), where some fonts' 1, a flag and no foot, is as wide on top
 // as a small T.
-char letter_by_shape(char c, const GlyphShape& glyph, bool decimal_may_stand, const ShapeLimits& limits) {
-  const bool stem = c == 'I' || c == 'l' || (c == '1' && !decimal_may_stand);
-  return stem && glyph.holes == 0 && glyph.top_to_bottom >= limits.min_t_top_to_bottom ? 'T' : c;
+// `unsure_place`: a 1 there may be a digit of some fonts' (a flag and no foot)
+char letter_by_shape(char c, const GlyphShape& glyph, bool unsure_place, const ShapeLimits& limits) {
+  const bool stem = c == 'I' || c == 'l' || c == '1';
+  const double min_top_to_bottom = unsure_place ? limits.min_t_top_to_bottom_unsure : limits.min_t_top_to_bottom;
+  return stem && glyph.holes == 0 && glyph.top_to_bottom >= min_top_to_bottom ? 'T' : c;
 }
 
 }  // namespace
@@ -125,7 +127,10 @@ std::string undo_shape_misreads(const cv::Mat& line, const LineReading& reading,
     // a cutter's letter stands after a period, unless the period follows a part's word
     // ("v.1"); the class letters' first opens the first line
     const bool after_period = i > 0 && text[i - 1] == '.' && !(i > 1 && std::islower(static_cast<unsigned char>(text[i - 2])));
-    const bool cutter_letter = (line_index == 0 && i == 0) || (line_index >= 2 && after_period);
+    // the first line below the class number opens with the first cutter, its period perhaps
+    // lost; or with a stacked class decimal, or (no cutter) a year
+    const bool line_opening = line_index == 2 && i == 0;
+    const bool cutter_letter = (line_index == 0 && i == 0) || (line_index >= 2 && after_period) || line_opening;
     // the digits: the class number's line, and the rest of the words below it (a word's
     // first character there may be a cutter's letter, G read as 6)
     const bool digit = line_index == 1 || (line_index >= 2 && !word_start);
@@ -138,7 +143,8 @@ std::string undo_shape_misreads(const cv::Mat& line, const LineReading& reading,
     if (!glyph) continue;
     // on a stacked label the third line may be the class number's decimal
     const bool decimal_may_stand = line_index == 2 && line_count >= 4;
-    out[i] = cutter_letter ? letter_by_shape(text[i], *glyph, decimal_may_stand, limits) : digit_by_shape(text[i], *glyph, limits);
+    out[i] = cutter_letter ? letter_by_shape(text[i], *glyph, decimal_may_stand || line_opening, limits)
+                           : digit_by_shape(text[i], *glyph, limits);
   }
   return out;
 }

@@ -138,9 +138,28 @@ TEST(GlyphShapeTest, ACuttersTReadAsIIsToldByItsBar) {
   EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".12"), 2, 3), ".T2");
   EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".12"), 3, 5), ".T2");
   EXPECT_EQ(undo_shape_misreads(i_line, engine_reading(i_line, ".I2"), 2, 4), ".I2");
-  // where a stacked label's class decimal may stand (".12"), a 1 stays a 1: some fonts' 1
-  // has a flag and no foot
-  EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".12"), 2, 4), ".12");
+  // where a digit may stand too, only a glyph far wider at its top is a T: a stacked label's
+  // class decimal (".12", the third of four lines), and the third line's opening when its
+  // cutter's period was not read ("12"); this font's own 1 (a flag, no foot) stays a 1
+  cv::Mat one_line = blank_line(90), bare_t = blank_line(90), bare_one = blank_line(90);
+  draw_character(one_line, '.', 0);
+  draw_character(one_line, '1', 24);
+  draw_character(one_line, '2', 50);
+  draw_character(bare_t, 'T', 4);
+  draw_character(bare_one, '1', 4);
+  for (cv::Mat* line : {&bare_t, &bare_one}) draw_character(*line, '2', 40);
+  const std::vector<GlyphShape> one_glyphs = glyph_shapes(one_line);
+  ASSERT_EQ(one_glyphs.size(), 3u);
+  EXPECT_GT(one_glyphs[1].top_to_bottom, 1.25);
+  EXPECT_LT(one_glyphs[1].top_to_bottom, 2.5);
+  EXPECT_GT(t_glyphs[1].top_to_bottom, 2.5);
+  EXPECT_EQ(undo_shape_misreads(one_line, engine_reading(one_line, ".12"), 2, 4), ".12");
+  EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".12"), 2, 4), ".T2");
+  EXPECT_EQ(undo_shape_misreads(bare_one, engine_reading(bare_one, "12"), 2, 3), "12");
+  EXPECT_EQ(undo_shape_misreads(bare_t, engine_reading(bare_t, "12"), 2, 3), "T2");
+  EXPECT_EQ(undo_shape_misreads(bare_t, engine_reading(bare_t, "I2"), 2, 4), "T2");
+  // below the third line a line's opening may be a year's: left as read
+  EXPECT_EQ(undo_shape_misreads(bare_t, engine_reading(bare_t, "12"), 3, 5), "12");
   // a digit's place holds no T: the class number's line, and a part's number ("v.I")
   EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".I2"), 1, 4), ".I2");
   cv::Mat part = blank_line(90);

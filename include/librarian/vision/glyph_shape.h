@@ -52,6 +52,11 @@ struct ShapeLimits {
   /// top than at its foot, is a T: Ts measure 1.33-3.4 (tilted books and five fonts), 1s at
   /// most 1.17 there; an I's head and foot are as wide.
   double min_t_top_to_bottom = 1.25;
+  /// Where a digit may stand as well (a stacked label's class decimal, `.15`; a line whose
+  /// cutter's period was not read, which may be a year), a glyph read as 1 is a T only this
+  /// much wider at its top: some fonts' 1 has a flag and no foot (Hershey's measures 2.0).
+  /// The Ts read 1 there in dim light and tilted books measure 3.3 and 3.8.
+  double min_t_top_to_bottom_unsure = 2.5;
 };
 
 /// The glyphs of a binarised line (ink 0, paper 255, 8-bit), left to right. Components of
@@ -67,15 +72,17 @@ bool zero_shaped(const GlyphShape& glyph, const ShapeLimits& limits = {});
 ///   which the line's normalisation makes a 0 there) whose glyph's one hole sits well above
 ///   (below) its middle is 9 (6);
 /// - in a cutter letter's place, an I (or l, or 1) much wider at its top than at its foot is
-///   T; a 1 is left alone where a stacked label's class decimal may stand (the third of four
-///   or more lines: `.15`), for some fonts' 1 has a flag and no foot.
+///   T; where a digit may stand too (a stacked label's class decimal, the third of four or
+///   more lines: `.15`; the first character of the third line, its period not read), only a
+///   glyph far wider at its top (`min_t_top_to_bottom_unsure`), for some fonts' 1 has a flag
+///   and no foot.
 /// A character's glyph is the one its box (`LineReading::character_boxes`) overlaps by at
 /// least half (intersection over union); characters whose box falls on no single glyph (two
 /// glyphs run together, or one split) are left as read, and so is the whole text of an
 /// engine that gives no boxes. `line_index` is the line's place on the label, of
 /// `line_count` lines. The cutter letter places are the first line's first character (the
-/// class letters') and, below the class number, a character after a period that does not
-/// follow a part's word (`v.1`).
+/// class letters'), the third line's first, and, below the class number, a character after a
+/// period that does not follow a part's word (`v.1`).
 /// The digit places are the class number's line and, below it, every character but a word's
 /// first (which may be a cutter's letter: G read as 6). The rest is left as read.
 std::string undo_shape_misreads(const cv::Mat& line, const LineReading& reading, int line_index, int line_count,
