@@ -167,11 +167,14 @@ std::string normalise_extra(const std::string& text) {
   return out;
 }
 
-// a line after `index` that starts with a period (a cutter on a stacked label)
+// a line after `index` that holds a cutter (on a stacked label)
 bool later_cutter(const std::vector<std::string>& read, std::size_t index) {
   for (std::size_t i = index + 1; i < read.size(); ++i) {
     const std::size_t first = read[i].find_first_not_of(' ');
-    if (first != std::string::npos && read[i][first] == '.') return true;
+    if (first == std::string::npos) continue;
+    // its period, or (the period lost) a capital and a digit: "X56"
+    const char c = read[i][first];
+    if (c == '.' || (c >= 'A' && c <= 'Z' && first + 1 < read[i].size() && is_digit(read[i][first + 1]))) return true;
   }
   return false;
 }
@@ -217,6 +220,12 @@ std::vector<std::string> normalise_lines(const std::vector<std::string>& read, b
       std::string decimal = ".";
       for (char c : text.substr(1)) decimal += as_digit(c);
       out.back() += decimal;
+      continue;
+    } else if (index == 2 && !text.empty() && text.size() <= 4 && std::all_of(text.begin(), text.end(), is_digit) &&
+               !out.empty() && later_cutter(read, index)) {
+      // digits alone, a cutter after them: the class decimal, its period not read (a cutter
+      // opens with a letter)
+      out.back() += "." + text;
       continue;
     } else if (!text.empty() && text.front() >= 'a' && text.front() <= 'z') {
       line = normalise_extra(text);
@@ -437,8 +446,10 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
   if (maybe_stacked_decimal(reading.lines)) {
     const std::vector<std::string> decimal = normalise_lines(reading.lines, true);
     std::string joined;
-    for (const std::string& line : decimal) {
-      if (!line.empty()) joined += (joined.empty() ? "" : " ") + line;
+    for (std::size_t i = 0; i < decimal.size(); ++i) {
+      if (decimal[i].empty()) continue;
+      // the decimal belongs to the class number: "791.84", not "791 .84"
+      joined += (joined.empty() || i == 2 ? "" : " ") + decimal[i];
     }
     const lcc::ParseResult parsed = lcc::parse(joined);
     reading.stacked_decimal = parsed.ok() ? parsed.value->canonical() : joined;
@@ -453,6 +464,14 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
   const lcc::ParseResult parsed = lcc::parse(reading.raw);
   if (parsed.ok()) {
     reading.call_number = parsed.value->canonical();
+    reading.confidence = worst;
+    return reading;
+  }
+  // the third line read as a cutter has no digits (".T" for ".7"), which no cutter lacks,
+  // and read as the class decimal the whole parses: the grammar has chosen, no repair needed
+  const bool digitless_cutter = reading.lines.size() > 2 && std::none_of(reading.lines[2].begin(), reading.lines[2].end(), is_digit);
+  if (reading.stacked_decimal && digitless_cutter && lcc::parse(*reading.stacked_decimal).ok()) {
+    reading.call_number = *reading.stacked_decimal;
     reading.confidence = worst;
     return reading;
   }

@@ -145,6 +145,22 @@ TEST(LabelReaderCatalogTest, TheCatalogTellsAStackedClassDecimalFromAFirstCutter
   EXPECT_EQ(*reading.catalog_entry, "QA791 .B4 P641 X3 2013");
 }
 
+TEST(LabelReaderCatalogTest, WithoutACatalogTheGrammarTellsAStackedClassDecimalWhenOnlyItParses) {
+  // ".7" read ".T": as a cutter it has no digits and parses not; as the class decimal it does
+  ScriptedEngine decimal_engine({"QA", "791", ".T", "P64", "X3", "2013"});
+  LabelQuad quad;
+  const cv::Mat image = six_line_label(quad);
+  const LabelReading decimal = LabelReader(decimal_engine).read(image, quad);
+  ASSERT_TRUE(decimal.call_number) << "read " << decimal.raw;
+  EXPECT_EQ(*decimal.call_number, "QA791.7 .P64 X3 2013");
+  EXPECT_DOUBLE_EQ(decimal.confidence, 0.6);
+  // ".B4" parses either way: the cutter stands, as the grammar takes it
+  ScriptedEngine cutter_engine({"QA", "791", ".B4", "P64", "X3", "2013"});
+  const LabelReading cutter = LabelReader(cutter_engine).read(image, quad);
+  ASSERT_TRUE(cutter.call_number) << "read " << cutter.raw;
+  EXPECT_EQ(*cutter.call_number, "QA791 .B4 P64 X3 2013");
+}
+
 TEST(LabelReaderCatalogTest, AQuadThatTakesInTheSpineStillFindsTheLines) {
   // the quad reaches 12 px onto the dark spine left of the paper: every row has ink
   ScriptedEngine engine({"QA", "791", ".B4", "P64", "X3", "2013"});
