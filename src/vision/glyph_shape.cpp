@@ -33,6 +33,34 @@ double top_to_bottom_of(const cv::Mat& filled) {
   return bottom > 0 ? static_cast<double>(top) / bottom : 0.0;
 }
 
+// share of the rows of the middle 80% of the filled outline whose first ink lies within a
+// tenth of its width (a pixel at least) of its left edge: a stem's rows all do, a bowl's few
+double left_straightness_of(const cv::Mat& filled) {
+  const int first = static_cast<int>(0.1 * filled.rows), last = static_cast<int>(std::ceil(0.9 * filled.rows));
+  const int reach = std::max(1, static_cast<int>(std::lround(0.1 * filled.cols)));
+  int rows = 0, straight = 0;
+  for (int y = first; y < last; ++y) {
+    const unsigned char* row = filled.ptr<unsigned char>(y);
+    int x = 0;
+    while (x < filled.cols && row[x] == 0) ++x;
+    if (x == filled.cols) continue;
+    ++rows;
+    if (x < reach) ++straight;
+  }
+  return rows > 0 ? static_cast<double>(straight) / rows : 0.0;
+}
+
+// the emptier of the filled outline's top-left and bottom-left corners, each a fifth of its
+// width and height: a stem meets its bars square (D, B, E), a bowl leaves them empty (O, C)
+double left_corners_of(const cv::Mat& filled) {
+  const int w = std::max(1, static_cast<int>(std::lround(0.2 * filled.cols)));
+  const int h = std::max(1, static_cast<int>(std::lround(0.2 * filled.rows)));
+  const double area = static_cast<double>(w) * h;
+  const double top = cv::countNonZero(filled(cv::Rect(0, 0, w, h))) / area;
+  const double bottom = cv::countNonZero(filled(cv::Rect(0, filled.rows - h, w, h))) / area;
+  return std::min(top, bottom);
+}
+
 // the glyph of a character's box: the one it overlaps by half (intersection over union)
 const GlyphShape* glyph_in(const cv::Rect& box, const std::vector<GlyphShape>& glyphs) {
   for (const GlyphShape& glyph : glyphs) {
@@ -90,6 +118,8 @@ std::vector<GlyphShape> glyph_shapes(const cv::Mat& line, double min_area) {
                      -glyph.box.tl());
     glyph.waist = waist_of(filled);
     glyph.top_to_bottom = top_to_bottom_of(filled);
+    glyph.left_straightness = left_straightness_of(filled);
+    glyph.left_corners = left_corners_of(filled);
     int top = std::numeric_limits<int>::max(), bottom = std::numeric_limits<int>::min();
     for (int hole = hierarchy[i][2]; hole >= 0; hole = hierarchy[static_cast<std::size_t>(hole)][0]) {
       // a hole of a pixel or two is a pinhole in a stroke, not a counter
@@ -108,6 +138,10 @@ std::vector<GlyphShape> glyph_shapes(const cv::Mat& line, double min_area) {
   }
   std::sort(glyphs.begin(), glyphs.end(), [](const GlyphShape& a, const GlyphShape& b) { return a.box.x < b.box.x; });
   return glyphs;
+}
+
+bool stem_shaped(const GlyphShape& glyph, const ShapeLimits& limits) {
+  return glyph.left_straightness >= limits.min_d_left_straightness && glyph.left_corners >= limits.min_d_left_corners;
 }
 
 bool zero_shaped(const GlyphShape& glyph, const ShapeLimits& limits) {
@@ -134,6 +168,16 @@ std::string undo_shape_misreads(const cv::Mat& line, const LineReading& reading,
     // the digits: the class number's line, and the rest of the words below it (a word's
     // first character there may be a cutter's letter, G read as 6)
     const bool digit = line_index == 1 || (line_index >= 2 && !word_start);
+    // a word's opening below the class number, but a part's number ("v.1"): no 0 opens
+    // anything there (a decimal opens with its period, a year with 1 or 2), so an O or 0 is a
+    // cutter's letter, and a D when its left side is a stem
+    const bool part_number = i > 1 && text[i - 1] == '.' && std::islower(static_cast<unsigned char>(text[i - 2]));
+    if (line_index >= 2 && word_start && !part_number && (text[i] == 'O' || text[i] == '0')) {
+      if (!glyphs) glyphs = glyph_shapes(line);
+      const GlyphShape* glyph = glyph_in(reading.character_boxes[i], *glyphs);
+      if (glyph && stem_shaped(*glyph, limits)) out[i] = 'D';
+      continue;
+    }
     if (!cutter_letter && !digit) continue;
     // only these can be read otherwise
     const std::string_view changeable = cutter_letter ? "Il1" : "0O689";

@@ -169,6 +169,36 @@ TEST(GlyphShapeTest, ACuttersTReadAsIIsToldByItsBar) {
   EXPECT_EQ(undo_shape_misreads(part, engine_reading(part, "v.I"), 3, 4), "v.I");
 }
 
+TEST(GlyphShapeTest, ACuttersDReadAsOIsToldByItsStem) {
+  // ".D2" and ".O2"; and a second cutter "D6" on a line of its own, its period not read
+  cv::Mat d_line = blank_line(90), o_line = blank_line(90), bare_d = blank_line(90);
+  for (cv::Mat* line : {&d_line, &o_line}) {
+    draw_character(*line, '.', 0);
+    draw_character(*line, '2', 50);
+  }
+  draw_character(d_line, 'D', 18);
+  draw_character(o_line, 'O', 18);
+  draw_character(bare_d, 'D', 4);
+  draw_character(bare_d, '6', 34);
+  const std::vector<GlyphShape> d_glyphs = glyph_shapes(d_line), o_glyphs = glyph_shapes(o_line);
+  ASSERT_EQ(d_glyphs.size(), 3u);
+  ASSERT_EQ(o_glyphs.size(), 3u);
+  EXPECT_TRUE(stem_shaped(d_glyphs[1]));
+  EXPECT_FALSE(stem_shaped(o_glyphs[1]));
+  EXPECT_LT(o_glyphs[1].left_corners, 0.4);
+  EXPECT_EQ(undo_shape_misreads(d_line, engine_reading(d_line, ".O2"), 2, 4), ".D2");
+  EXPECT_EQ(undo_shape_misreads(d_line, engine_reading(d_line, ".02"), 3, 5), ".D2");
+  EXPECT_EQ(undo_shape_misreads(o_line, engine_reading(o_line, ".O2"), 2, 4), ".O2");
+  EXPECT_EQ(undo_shape_misreads(bare_d, engine_reading(bare_d, "06"), 4, 6), "D6");
+  // no letter's place: the class number's line, and a part's number
+  EXPECT_EQ(undo_shape_misreads(bare_d, engine_reading(bare_d, "06"), 1, 4), "06");
+  cv::Mat part = blank_line(90);
+  draw_character(part, 'v', 0);
+  draw_character(part, '.', 22);
+  draw_character(part, 'D', 40);
+  EXPECT_EQ(undo_shape_misreads(part, engine_reading(part, "v.0"), 3, 4), "v.0");
+}
+
 TEST(GlyphShapeTest, AYearsFirstDigitIsNoCuttersLetter) {
   // a font whose 1 has a flag and no foot: as wide at the top as a low-resolution T
   const cv::Mat year = printed_line("1987");

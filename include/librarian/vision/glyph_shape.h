@@ -34,6 +34,12 @@ struct GlyphShape {
   double hole_offset = 0.0;
   /// The widest filled row of the glyph's top fifth over the widest of its bottom fifth.
   double top_to_bottom = 0.0;
+  /// The share of the rows of the middle 80% of its height whose first ink lies within a
+  /// tenth of its width of its left edge: about 1 for a stem (D, B), less for a bowl (O).
+  double left_straightness = 0.0;
+  /// The filled share of the emptier of its top-left and bottom-left corners (a fifth of its
+  /// width and height each): high where a stem meets its bars (D), low for a bowl (O).
+  double left_corners = 0.0;
 };
 
 /// The limits of the shapes told apart. A zero's were measured on the five vision scenes
@@ -57,11 +63,19 @@ struct ShapeLimits {
   /// much wider at its top: some fonts' 1 has a flag and no foot (Hershey's measures 2.0).
   /// The Ts read 1 there in dim light and tilted books measure 3.3 and 3.8.
   double min_t_top_to_bottom_unsure = 2.5;
+  /// A glyph read as O (or 0) in a cutter letter's place whose left side is a stem with
+  /// square corners is a D. Over the five vision scenes the Ds read O or 0 there measure
+  /// straightness 1.00 and corners 0.73-0.87, the Os 0.60-0.89 and 0.05-0.35.
+  double min_d_left_straightness = 0.95;
+  double min_d_left_corners = 0.6;
 };
 
 /// The glyphs of a binarised line (ink 0, paper 255, 8-bit), left to right. Components of
 /// fewer than `min_area` pixels are noise, not glyphs.
 std::vector<GlyphShape> glyph_shapes(const cv::Mat& line, double min_area = 4.0);
+
+/// Whether `glyph` has a D's left side: a straight stem with square corners.
+bool stem_shaped(const GlyphShape& glyph, const ShapeLimits& limits = {});
 
 /// Whether `glyph` has a zero's shape (see ShapeLimits).
 bool zero_shaped(const GlyphShape& glyph, const ShapeLimits& limits = {});
@@ -75,7 +89,9 @@ bool zero_shaped(const GlyphShape& glyph, const ShapeLimits& limits = {});
 ///   T; where a digit may stand too (a stacked label's class decimal, the third of four or
 ///   more lines: `.15`; the first character of the third line, its period not read), only a
 ///   glyph far wider at its top (`min_t_top_to_bottom_unsure`), for some fonts' 1 has a flag
-///   and no foot.
+///   and no foot;
+/// - at a word's opening below the class number (but a part's number, `v.1`), where no 0
+///   opens anything, an O or 0 whose left side is a stem with square corners is D.
 /// A character's glyph is the one its box (`LineReading::character_boxes`) overlaps by at
 /// least half (intersection over union); characters whose box falls on no single glyph (two
 /// glyphs run together, or one split) are left as read, and so is the whole text of an
