@@ -120,15 +120,28 @@ TEST(GlyphShapeTest, NinesAndSixesReadAsZerosAreToldByTheirHoles) {
   EXPECT_EQ(undo_shape_misreads(line, engine_reading(line, "960"), 1, 4), "960");
 }
 
+// a part's number, "v." and `number`, printed
+cv::Mat part_number_line(char number) {
+  cv::Mat part = blank_line(90);
+  draw_character(part, 'v', 0);
+  draw_character(part, '.', 22);
+  draw_character(part, number, 40);
+  return part;
+}
+
+// a cutter's line, "." `letter` "2", the letter `letter_x` from the left; without the period,
+// the letter at the line's start
+cv::Mat cutter_line(char letter, int letter_x, bool period = true) {
+  cv::Mat line = blank_line(90);
+  if (period) draw_character(line, '.', 0);
+  draw_character(line, letter, period ? letter_x : 4);
+  draw_character(line, '2', period ? 50 : 40);
+  return line;
+}
+
 TEST(GlyphShapeTest, ACuttersTReadAsIIsToldByItsBar) {
   // ".T2" and ".I2"
-  cv::Mat t_line = blank_line(90), i_line = blank_line(90);
-  for (cv::Mat* line : {&t_line, &i_line}) {
-    draw_character(*line, '.', 0);
-    draw_character(*line, '2', 50);
-  }
-  draw_character(t_line, 'T', 18);
-  draw_character(i_line, 'I', 24);
+  const cv::Mat t_line = cutter_line('T', 18), i_line = cutter_line('I', 24);
   const std::vector<GlyphShape> t_glyphs = glyph_shapes(t_line), i_glyphs = glyph_shapes(i_line);
   ASSERT_EQ(t_glyphs.size(), 3u);
   ASSERT_EQ(i_glyphs.size(), 3u);
@@ -141,13 +154,7 @@ TEST(GlyphShapeTest, ACuttersTReadAsIIsToldByItsBar) {
   // where a digit may stand too, only a glyph far wider at its top is a T: a stacked label's
   // class decimal (".12", the third of four lines), and the third line's opening when its
   // cutter's period was not read ("12"); this font's own 1 (a flag, no foot) stays a 1
-  cv::Mat one_line = blank_line(90), bare_t = blank_line(90), bare_one = blank_line(90);
-  draw_character(one_line, '.', 0);
-  draw_character(one_line, '1', 24);
-  draw_character(one_line, '2', 50);
-  draw_character(bare_t, 'T', 4);
-  draw_character(bare_one, '1', 4);
-  for (cv::Mat* line : {&bare_t, &bare_one}) draw_character(*line, '2', 40);
+  const cv::Mat one_line = cutter_line('1', 24), bare_t = cutter_line('T', 0, false), bare_one = cutter_line('1', 0, false);
   const std::vector<GlyphShape> one_glyphs = glyph_shapes(one_line);
   ASSERT_EQ(one_glyphs.size(), 3u);
   EXPECT_GT(one_glyphs[1].top_to_bottom, 1.25);
@@ -162,22 +169,14 @@ TEST(GlyphShapeTest, ACuttersTReadAsIIsToldByItsBar) {
   EXPECT_EQ(undo_shape_misreads(bare_t, engine_reading(bare_t, "12"), 3, 5), "12");
   // a digit's place holds no T: the class number's line, and a part's number ("v.I")
   EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".I2"), 1, 4), ".I2");
-  cv::Mat part = blank_line(90);
-  draw_character(part, 'v', 0);
-  draw_character(part, '.', 22);
-  draw_character(part, 'T', 40);
+  const cv::Mat part = part_number_line('T');
   EXPECT_EQ(undo_shape_misreads(part, engine_reading(part, "v.I"), 3, 4), "v.I");
 }
 
 TEST(GlyphShapeTest, ACuttersDReadAsOIsToldByItsStem) {
   // ".D2" and ".O2"; and a second cutter "D6" on a line of its own, its period not read
-  cv::Mat d_line = blank_line(90), o_line = blank_line(90), bare_d = blank_line(90);
-  for (cv::Mat* line : {&d_line, &o_line}) {
-    draw_character(*line, '.', 0);
-    draw_character(*line, '2', 50);
-  }
-  draw_character(d_line, 'D', 18);
-  draw_character(o_line, 'O', 18);
+  const cv::Mat d_line = cutter_line('D', 18), o_line = cutter_line('O', 18);
+  cv::Mat bare_d = blank_line(90);
   draw_character(bare_d, 'D', 4);
   draw_character(bare_d, '6', 34);
   const std::vector<GlyphShape> d_glyphs = glyph_shapes(d_line), o_glyphs = glyph_shapes(o_line);
@@ -192,10 +191,7 @@ TEST(GlyphShapeTest, ACuttersDReadAsOIsToldByItsStem) {
   EXPECT_EQ(undo_shape_misreads(bare_d, engine_reading(bare_d, "06"), 4, 6), "D6");
   // no letter's place: the class number's line, and a part's number
   EXPECT_EQ(undo_shape_misreads(bare_d, engine_reading(bare_d, "06"), 1, 4), "06");
-  cv::Mat part = blank_line(90);
-  draw_character(part, 'v', 0);
-  draw_character(part, '.', 22);
-  draw_character(part, 'D', 40);
+  const cv::Mat part = part_number_line('D');
   EXPECT_EQ(undo_shape_misreads(part, engine_reading(part, "v.0"), 3, 4), "v.0");
 }
 

@@ -267,17 +267,24 @@ class ConfidentAttemptEngine : public OcrEngine {
   std::size_t attempt_ = 0, line_ = 0;
 };
 
+// the six-line label's lines with its cutter's last digit lost, and read right
+const std::vector<std::string> kLostDigit = {"QA", "791", ".84", ".P64", "X3", "2013"};
+const std::vector<std::string> kReadRight = {"QA", "791", ".84", ".P641", "X3", "2013"};
+
+// the six-line label read without a catalog
+LabelReading read_without_catalog(OcrEngine& engine) {
+  LabelQuad quad;
+  const cv::Mat image = six_line_label(quad);
+  return LabelReader(engine).read(image, quad);
+}
+
 TEST(LabelReaderRetryTest, WithoutACatalogTheCallNumberReadMostStands) {
   // no reading is sure, so all nine are made: one at 0.75 reads a cutter .P64, the other
   // eight at 0.6 read .P641. The surest alone would keep .P64; the readings agree on .P641
-  const std::vector<std::string> lost = {"QA", "791", ".84", ".P64", "X3", "2013"};
-  const std::vector<std::string> right = {"QA", "791", ".84", ".P641", "X3", "2013"};
-  ConfidentAttemptEngine engine({{lost, 0.75}, {right, 0.6}, {right, 0.6}, {right, 0.6}, {right, 0.6},
-                                 {right, 0.6}, {right, 0.6}, {right, 0.6}, {right, 0.6}});
-  LabelQuad quad;
-  const cv::Mat image = six_line_label(quad);
-  const LabelReader reader(engine);
-  const LabelReading reading = reader.read(image, quad);
+  std::vector<ConfidentAttemptEngine::Attempt> attempts(9, {kReadRight, 0.6});
+  attempts.front() = {kLostDigit, 0.75};
+  ConfidentAttemptEngine engine(attempts);
+  const LabelReading reading = read_without_catalog(engine);
   EXPECT_EQ(engine.attempts_read(), 9u);
   ASSERT_TRUE(reading.call_number) << "read " << reading.raw;
   EXPECT_EQ(*reading.call_number, "QA791.84 .P641 X3 2013");
@@ -286,13 +293,8 @@ TEST(LabelReaderRetryTest, WithoutACatalogTheCallNumberReadMostStands) {
 
 TEST(LabelReaderRetryTest, WithoutACatalogASureFirstReadingStands) {
   // the first reading is sure: it is the only one made, whatever the others would say
-  const std::vector<std::string> lost = {"QA", "791", ".84", ".P64", "X3", "2013"};
-  const std::vector<std::string> right = {"QA", "791", ".84", ".P641", "X3", "2013"};
-  ConfidentAttemptEngine engine({{lost, 0.9}, {right, 0.6}, {right, 0.6}});
-  LabelQuad quad;
-  const cv::Mat image = six_line_label(quad);
-  const LabelReader reader(engine);
-  const LabelReading reading = reader.read(image, quad);
+  ConfidentAttemptEngine engine({{kLostDigit, 0.9}, {kReadRight, 0.6}, {kReadRight, 0.6}});
+  const LabelReading reading = read_without_catalog(engine);
   EXPECT_EQ(engine.attempts_read(), 1u);
   ASSERT_TRUE(reading.call_number) << "read " << reading.raw;
   EXPECT_EQ(*reading.call_number, "QA791.84 .P64 X3 2013");
