@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 
 #include "librarian/lcc/call_number.h"
@@ -32,14 +33,22 @@ std::vector<std::optional<std::string>> entries_from_shelf_order(const std::vect
   std::unordered_map<std::string, std::size_t> place;
   for (std::size_t i = 0; i < catalog_in_order.size(); ++i) place.emplace(catalog_in_order[i], i);
   std::vector<std::optional<std::string>> entries = matched;
+  // a book matched elsewhere in the row is not in a run as well
+  std::unordered_set<std::string> seen;
+  for (const std::optional<std::string>& entry : matched) {
+    if (entry) seen.insert(*entry);
+  }
   std::optional<std::size_t> last_matched;
   for (std::size_t j = 0; j < matched.size(); ++j) {
     if (!matched[j]) continue;
     if (last_matched && j - *last_matched > 1) {
       const auto left = place.find(*matched[*last_matched]), right = place.find(*matched[j]);
       const std::size_t run = j - *last_matched - 1;
-      if (left != place.end() && right != place.end() && right->second > left->second &&
-          right->second - left->second - 1 == run) {
+      const bool fits = left != place.end() && right != place.end() && right->second > left->second &&
+                        right->second - left->second - 1 == run;
+      bool taken = false;
+      for (std::size_t k = 1; fits && k <= run; ++k) taken = taken || seen.count(catalog_in_order[left->second + k]) > 0;
+      if (fits && !taken) {
         for (std::size_t k = 1; k <= run; ++k) entries[*last_matched + k] = catalog_in_order[left->second + k];
       }
     }

@@ -86,10 +86,12 @@ char digit_by_shape(char c, const GlyphShape& glyph, const ShapeLimits& limits) 
 // I is as wide below as above. A 1 there is a letter misread, unless the place may hold a
 // stacked class decimal (".15"), where some fonts' 1, a flag and no foot, is as wide on top
 // as a small T.
-// `unsure_place`: a 1 there may be a digit of some fonts' (a flag and no foot)
-char letter_by_shape(char c, const GlyphShape& glyph, bool unsure_place, const ShapeLimits& limits) {
+// `decimal_may_stand`: a 1 there may be a class decimal's digit of some fonts' (a flag and no
+// foot); `line_opening`: any stem there may be a year's 1 (a line whose period was not read)
+char letter_by_shape(char c, const GlyphShape& glyph, bool decimal_may_stand, bool line_opening, const ShapeLimits& limits) {
   const bool stem = c == 'I' || c == 'l' || c == '1';
-  const double min_top_to_bottom = unsure_place ? limits.min_t_top_to_bottom_unsure : limits.min_t_top_to_bottom;
+  const bool unsure = line_opening || (decimal_may_stand && c == '1');
+  const double min_top_to_bottom = unsure ? limits.min_t_top_to_bottom_unsure : limits.min_t_top_to_bottom;
   return stem && glyph.holes == 0 && glyph.top_to_bottom >= min_top_to_bottom ? 'T' : c;
 }
 
@@ -168,9 +170,10 @@ std::string undo_shape_misreads(const cv::Mat& line, const LineReading& reading,
     // the digits: the class number's line, and the rest of the words below it (a word's
     // first character there may be a cutter's letter, G read as 6)
     const bool digit = line_index == 1 || (line_index >= 2 && !word_start);
-    // a word's opening below the class number, but a part's number ("v.1"): no 0 opens
-    // anything there (a decimal opens with its period, a year with 1 or 2), so an O or 0 is a
-    // cutter's letter, and a D when its left side is a stem
+    // a word's opening below the class number, but a part's number ("v.1"): there an O or 0
+    // opens a cutter (a year opens with 1 or 2), or, after the period of a stacked class
+    // decimal, is its digit (".05"); a D when its left side is a stem with square corners,
+    // which no zero of the fonts seen has
     const bool part_number = i > 1 && text[i - 1] == '.' && std::islower(static_cast<unsigned char>(text[i - 2]));
     if (line_index >= 2 && word_start && !part_number && (text[i] == 'O' || text[i] == '0')) {
       if (!glyphs) glyphs = glyph_shapes(line);
@@ -187,7 +190,7 @@ std::string undo_shape_misreads(const cv::Mat& line, const LineReading& reading,
     if (!glyph) continue;
     // on a stacked label the third line may be the class number's decimal
     const bool decimal_may_stand = line_index == 2 && line_count >= 4;
-    out[i] = cutter_letter ? letter_by_shape(text[i], *glyph, decimal_may_stand || line_opening, limits)
+    out[i] = cutter_letter ? letter_by_shape(text[i], *glyph, decimal_may_stand, line_opening, limits)
                            : digit_by_shape(text[i], *glyph, limits);
   }
   return out;

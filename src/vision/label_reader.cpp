@@ -167,30 +167,32 @@ std::string normalise_extra(const std::string& text) {
   return out;
 }
 
-// a line after `index` that holds a cutter (on a stacked label)
-bool later_cutter(const std::vector<std::string>& read, std::size_t index) {
-  for (std::size_t i = index + 1; i < read.size(); ++i) {
-    const std::size_t first = read[i].find_first_not_of(' ');
-    if (first == std::string::npos) continue;
-    // its period, or (the period lost) a capital and a digit: "X56"
-    const char c = read[i][first];
-    if (c == '.' || (c >= 'A' && c <= 'Z' && first + 1 < read[i].size() && is_digit(read[i][first + 1]))) return true;
-  }
-  return false;
-}
-
 std::string trimmed(std::string text) {
   while (!text.empty() && text.front() == ' ') text.erase(text.begin());
   while (!text.empty() && text.back() == ' ') text.pop_back();
   return text;
 }
 
-// the third line is a period and characters that are digits or read for digits (".B4"):
-// on a stacked label that is the class decimal (".84") or the first cutter (".B4"), and
-// the image alone does not tell them apart
+// a line after `index` that holds a cutter (on a stacked label): its period, or, the period
+// lost, a capital and a digit ("X56") on a line that could not be a year ("I987")
+bool later_cutter(const std::vector<std::string>& read, std::size_t index) {
+  for (std::size_t i = index + 1; i < read.size(); ++i) {
+    const std::string text = trimmed(read[i]);
+    if (text.empty()) continue;
+    if (text.front() == '.') return true;
+    if (is_upper(text.front()) && text.size() > 1 && is_digit(text[1]) && !looks_like_year(text)) return true;
+  }
+  return false;
+}
+
+// the third line is a period and characters that are digits or read for digits (".B4"), or
+// digits alone ("7", the period lost): on a stacked label that is the class decimal (".84")
+// or the first cutter (".B4", its letter read as a digit), and the image alone does not tell
+// them apart
 bool maybe_stacked_decimal(const std::vector<std::string>& read) {
   if (read.size() < 4) return false;
   const std::string text = trimmed(read[2]);
+  if (!text.empty() && std::all_of(text.begin(), text.end(), is_digit)) return true;
   if (text.size() < 2 || text.front() != '.') return false;
   return std::all_of(text.begin() + 1, text.end(), [](char c) { return is_digit(as_digit(c)); });
 }
@@ -221,10 +223,10 @@ std::vector<std::string> normalise_lines(const std::vector<std::string>& read, b
       for (char c : text.substr(1)) decimal += as_digit(c);
       out.back() += decimal;
       continue;
-    } else if (index == 2 && !text.empty() && text.size() <= 4 && std::all_of(text.begin(), text.end(), is_digit) &&
-               !out.empty() && later_cutter(read, index)) {
+    } else if (index == 2 && !text.empty() && std::all_of(text.begin(), text.end(), is_digit) && !out.empty() &&
+               (stacked_decimal || later_cutter(read, index))) {
       // digits alone, a cutter after them: the class decimal, its period not read (a cutter
-      // opens with a letter)
+      // would have lost its period and had its letter read as a digit too)
       out.back() += "." + text;
       continue;
     } else if (!text.empty() && text.front() >= 'a' && text.front() <= 'z') {
@@ -384,8 +386,8 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
   LabelReading best;
   std::optional<lcc::CatalogMatch> match;
   std::vector<LabelReading> readings;
+  bool accepted = false;
   for (double factor : factors) {
-    bool accepted = false;
     for (double height : parameters_.label_heights) {
       LabelReading reading = read_at(grey, label, height, factor);
       if (!catalog_) readings.push_back(reading);
@@ -394,8 +396,8 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
         best = std::move(reading);
         match = std::move(reading_match);
       }
-      // sure, and (with a catalog) an entry read exactly: no other reading can do better;
-      // or an entry the catalog takes with a clear lead over the next, which no retry has
+      // the retries stop at a sure reading (with a catalog, only an entry read exactly), or
+      // at an entry the catalog takes with a clear lead over the next, which no retry has
       // been seen to change
       const bool sure = best.confidence >= parameters_.accept_confidence && (!catalog_ || (match && match->cost == 0.0));
       accepted = sure || (match && match->runner_up_cost - match->cost >= parameters_.catalog_stop_lead);
@@ -403,6 +405,9 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
     }
     if (accepted) break;
   }
+  // without a catalog, a sure reading stops the retries (to save their time), but the
+  // readings made before it still weigh against it: the engine's sureness does not tell a
+  // wrong reading from a right one, their agreement does better
   if (readings.size() > 1) best = most_agreed(std::move(readings), std::move(best));
   if (match) {
     // the catalog holds what the label can say: a clear match is believed, and its
@@ -446,10 +451,8 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
   if (maybe_stacked_decimal(reading.lines)) {
     const std::vector<std::string> decimal = normalise_lines(reading.lines, true);
     std::string joined;
-    for (std::size_t i = 0; i < decimal.size(); ++i) {
-      if (decimal[i].empty()) continue;
-      // the decimal belongs to the class number: "791.84", not "791 .84"
-      joined += (joined.empty() || i == 2 ? "" : " ") + decimal[i];
+    for (const std::string& line : decimal) {
+      if (!line.empty()) joined += (joined.empty() ? "" : " ") + line;
     }
     const lcc::ParseResult parsed = lcc::parse(joined);
     reading.stacked_decimal = parsed.ok() ? parsed.value->canonical() : joined;
@@ -464,14 +467,6 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
   const lcc::ParseResult parsed = lcc::parse(reading.raw);
   if (parsed.ok()) {
     reading.call_number = parsed.value->canonical();
-    reading.confidence = worst;
-    return reading;
-  }
-  // the third line read as a cutter has no digits (".T" for ".7"), which no cutter lacks,
-  // and read as the class decimal the whole parses: the grammar has chosen, no repair needed
-  const bool digitless_cutter = reading.lines.size() > 2 && std::none_of(reading.lines[2].begin(), reading.lines[2].end(), is_digit);
-  if (reading.stacked_decimal && digitless_cutter && lcc::parse(*reading.stacked_decimal).ok()) {
-    reading.call_number = *reading.stacked_decimal;
     reading.confidence = worst;
     return reading;
   }

@@ -55,6 +55,9 @@ TEST(ShelfOrderTest, ARunWhoseCountOrEndsDisagreeIsLeftUnread) {
   // an end the catalog does not hold
   const Entries unknown_end = {"PC6500 .G306 1972", std::nullopt, "QA1 .A1 2000"};
   EXPECT_EQ(entries_from_shelf_order(unknown_end, kShelf), unknown_end);
+  // a book another label of the row matched (a second copy, a wrong match) is in no run
+  const Entries taken = {"PC6500 .G306 1972", std::nullopt, "PC6500 .G599 1963", "PC6500 .G4 2018"};
+  EXPECT_EQ(entries_from_shelf_order(taken, kShelf), taken);
   // a run at the view's edge has one end only
   const Entries open = {std::nullopt, "PC6500 .G306 1972"};
   EXPECT_EQ(entries_from_shelf_order(open, kShelf), open);

@@ -161,6 +161,8 @@ TEST(GlyphShapeTest, ACuttersTReadAsIIsToldByItsBar) {
   EXPECT_LT(one_glyphs[1].top_to_bottom, 2.5);
   EXPECT_GT(t_glyphs[1].top_to_bottom, 2.5);
   EXPECT_EQ(undo_shape_misreads(one_line, engine_reading(one_line, ".12"), 2, 4), ".12");
+  // read as I there it is no digit: the usual limit holds
+  EXPECT_EQ(undo_shape_misreads(one_line, engine_reading(one_line, ".I2"), 2, 4), ".T2");
   EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".12"), 2, 4), ".T2");
   EXPECT_EQ(undo_shape_misreads(bare_one, engine_reading(bare_one, "12"), 2, 3), "12");
   EXPECT_EQ(undo_shape_misreads(bare_t, engine_reading(bare_t, "12"), 2, 3), "T2");

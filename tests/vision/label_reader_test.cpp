@@ -145,15 +145,23 @@ TEST(LabelReaderCatalogTest, TheCatalogTellsAStackedClassDecimalFromAFirstCutter
   EXPECT_EQ(*reading.catalog_entry, "QA791 .B4 P641 X3 2013");
 }
 
-TEST(LabelReaderCatalogTest, WithoutACatalogTheGrammarTellsAStackedClassDecimalWhenOnlyItParses) {
-  // ".7" read ".T": as a cutter it has no digits and parses not; as the class decimal it does
-  ScriptedEngine decimal_engine({"QA", "791", ".T", "P64", "X3", "2013"});
+TEST(LabelReaderCatalogTest, DigitsAloneUnderTheClassNumberAreItsDecimalWhenACutterFollows) {
   LabelQuad quad;
   const cv::Mat image = six_line_label(quad);
-  const LabelReading decimal = LabelReader(decimal_engine).read(image, quad);
-  ASSERT_TRUE(decimal.call_number) << "read " << decimal.raw;
-  EXPECT_EQ(*decimal.call_number, "QA791.7 .P64 X3 2013");
-  EXPECT_DOUBLE_EQ(decimal.confidence, 0.6);
+  // "64" with the cutter .P64 after it: the class decimal, its period lost (a cutter would
+  // have lost its period and had its letter read as a digit as well)
+  ScriptedEngine bare_engine({"QA", "791", "64", "P64", "X3", "2013"});
+  const LabelReading bare = LabelReader(bare_engine).read(image, quad);
+  ASSERT_TRUE(bare.call_number) << "read " << bare.raw;
+  EXPECT_EQ(*bare.call_number, "QA791.64 .P64 X3 2013");
+  // a catalog that holds the cutter .G4 instead still finds it, a few edits away
+  ScriptedEngine catalog_engine({"QA", "791", "64", "P64", "X3", "2013"});
+  LabelReader reader(catalog_engine);
+  const lcc::CatalogIndex cutter_catalog({"QA791 .G4 P64 X3 2013", "QA76.73 .C15 1995"});
+  reader.set_catalog(&cutter_catalog);
+  const LabelReading matched = reader.read(image, quad);
+  ASSERT_TRUE(matched.catalog_entry) << "read " << matched.as_read();
+  EXPECT_EQ(*matched.catalog_entry, "QA791 .G4 P64 X3 2013");
   // ".B4" parses either way: the cutter stands, as the grammar takes it
   ScriptedEngine cutter_engine({"QA", "791", ".B4", "P64", "X3", "2013"});
   const LabelReading cutter = LabelReader(cutter_engine).read(image, quad);

@@ -11,7 +11,8 @@
 
 namespace librarian::lcc {
 
-/// `call_numbers` sorted into shelf order (lcc::compare), duplicates kept once.
+/// `call_numbers` sorted into shelf order (lcc::compare); numbers equal in that order
+/// (`QA76.7`, `QA76.70`) are kept once, as the first of them by text.
 /// @throws InputError naming the first that does not parse
 std::vector<std::string> in_shelf_order(std::vector<std::string> call_numbers);
 
@@ -22,7 +23,8 @@ std::vector<std::string> in_shelf_order(std::vector<std::string> call_numbers);
 /// is long, the entry at its place in that run (the k-th label of the run is the k-th book
 /// after the left one); else none. A run whose count disagrees (a book missing, one out of
 /// place, a label not seen) or whose ends are out of order is left unmatched, as is one with
-/// an end the catalog does not hold. Two books swapped with each other inside a run keep the
+/// an end the catalog does not hold, or one that would take a book another label of the row
+/// matched. Two books swapped with each other inside a run keep the
 /// count and are taken at their places: the order cannot tell them apart.
 std::vector<std::optional<std::string>> entries_from_shelf_order(const std::vector<std::optional<std::string>>& matched,
                                                                  const std::vector<std::string>& catalog_in_order);

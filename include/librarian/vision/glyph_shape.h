@@ -58,10 +58,11 @@ struct ShapeLimits {
   /// top than at its foot, is a T: Ts measure 1.33-3.4 (tilted books and five fonts), 1s at
   /// most 1.17 there; an I's head and foot are as wide.
   double min_t_top_to_bottom = 1.25;
-  /// Where a digit may stand as well (a stacked label's class decimal, `.15`; a line whose
-  /// cutter's period was not read, which may be a year), a glyph read as 1 is a T only this
-  /// much wider at its top: some fonts' 1 has a flag and no foot (Hershey's measures 2.0).
-  /// The Ts read 1 there in dim light and tilted books measure 3.3 and 3.8.
+  /// Where a digit may stand as well, a glyph is a T only this much wider at its top: some
+  /// fonts' 1 has a flag and no foot (Hershey's measures 2.0). That is a glyph read as 1
+  /// where a stacked label's class decimal may stand (`.15`; an I or l there keeps the limit
+  /// above), and any stem opening the third line when its period was not read (which may be
+  /// a year). The Ts read 1 there in dim light and tilted books measure 3.3 and 3.8.
   double min_t_top_to_bottom_unsure = 2.5;
   /// A glyph read as O (or 0) in a cutter letter's place whose left side is a stem with
   /// square corners is a D. Over the five vision scenes the Ds read O or 0 there measure
@@ -86,12 +87,13 @@ bool zero_shaped(const GlyphShape& glyph, const ShapeLimits& limits = {});
 ///   which the line's normalisation makes a 0 there) whose glyph's one hole sits well above
 ///   (below) its middle is 9 (6);
 /// - in a cutter letter's place, an I (or l, or 1) much wider at its top than at its foot is
-///   T; where a digit may stand too (a stacked label's class decimal, the third of four or
-///   more lines: `.15`; the first character of the third line, its period not read), only a
-///   glyph far wider at its top (`min_t_top_to_bottom_unsure`), for some fonts' 1 has a flag
-///   and no foot;
-/// - at a word's opening below the class number (but a part's number, `v.1`), where no 0
-///   opens anything, an O or 0 whose left side is a stem with square corners is D.
+///   T; where a digit may stand too (a 1 where a stacked label's class decimal may, the third
+///   of four or more lines: `.15`; the first character of the third line, its period not
+///   read), only a glyph far wider at its top (`min_t_top_to_bottom_unsure`), for some fonts'
+///   1 has a flag and no foot;
+/// - at a word's opening below the class number (but a part's number, `v.1`), an O or 0
+///   whose left side is a stem with square corners is D (a stacked decimal's 0, `.05`, is a
+///   bowl).
 /// A character's glyph is the one its box (`LineReading::character_boxes`) overlaps by at
 /// least half (intersection over union); characters whose box falls on no single glyph (two
 /// glyphs run together, or one split) are left as read, and so is the whole text of an
