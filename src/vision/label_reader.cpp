@@ -405,10 +405,9 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
     }
     if (accepted) break;
   }
-  // without a catalog, a sure reading stops the retries (to save their time), but the
-  // readings made before it still weigh against it: the engine's sureness does not tell a
-  // wrong reading from a right one, their agreement does better
-  if (readings.size() > 1) best = most_agreed(std::move(readings), std::move(best));
+  // a sure reading that stopped the retries stands, as a sure first one does; when none was
+  // sure, without a catalog, the readings' agreement chooses
+  if (!accepted && readings.size() > 1) best = most_agreed(std::move(readings), std::move(best));
   if (match) {
     // the catalog holds what the label can say: a clear match is believed, and its
     // confidence falls with the edits it took and rises with its lead over the next entry
