@@ -36,8 +36,9 @@ struct ReaderParameters {
   /// Thresholds (times Otsu's) tried, at each height, when no reading at `threshold_factor`
   /// is sure (and, with a catalog, none matches an entry exactly): on low contrast or dark
   /// paper one threshold breaks strokes or fills holes that another keeps. The reading
-  /// nearest to a catalog entry is kept; without a catalog, the call number read most, by
-  /// the confidence summed over its readings, and its surest reading.
+  /// nearest to a catalog entry is kept; without a catalog, a sure reading stops the retries
+  /// and stands, and when none is sure the call number read most, by the confidence summed
+  /// over its readings, and its surest reading.
   std::vector<double> retry_threshold_factors = {1.0, 0.7};
   /// With a catalog, the retries stop at the first reading whose catalog entry leads the next
   /// entry by at least this edit cost (twice the catalog's own margin): over 183 labels of the
