@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -76,17 +77,19 @@ void BM_SegmentAndTrack(benchmark::State& state) {
 }
 BENCHMARK(BM_SegmentAndTrack)->Unit(benchmark::kMillisecond);
 
-// the call numbers of the reading view's bookcase (the default scene, seed 1): the catalog
-// the robot reads against
+// the catalog the robot reads against: the call numbers of the default scene's bookcase
+lcc::CatalogIndex default_catalog(std::uint64_t seed) {
+  const scene::SceneDescription scene = scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene");
+  std::vector<std::string> numbers;
+  for (const scene::GeneratedBook& book : scene::generate_books(*scene.library, scene.books, scene.labels, seed).books) {
+    numbers.push_back(book.call_number);
+  }
+  return lcc::CatalogIndex(std::move(numbers));
+}
+
+// the reading view's catalog (seed 1)
 const lcc::CatalogIndex& reading_catalog() {
-  static const lcc::CatalogIndex catalog = [] {
-    const scene::SceneDescription scene = scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene");
-    std::vector<std::string> numbers;
-    for (const scene::GeneratedBook& book : scene::generate_books(*scene.library, scene.books, scene.labels, 1).books) {
-      numbers.push_back(book.call_number);
-    }
-    return lcc::CatalogIndex(std::move(numbers));
-  }();
+  static const lcc::CatalogIndex catalog = default_catalog(1);
   return catalog;
 }
 
@@ -127,16 +130,11 @@ const std::vector<ReadingView>& reading_views() {
     options.sweep_seconds = 0.0;
     options.save_views = std::filesystem::temp_directory_path() / "librarian_vision_benchmark_five_views";
     app::evaluate_vision(options);
-    const scene::SceneDescription scene = scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene");
     std::vector<ReadingView> result;
     for (std::uint64_t seed = options.first_seed; seed <= options.last_seed; ++seed) {
       cv::Mat frame = cv::imread((*options.save_views / ("seed" + std::to_string(seed) + "_aligned_left.png")).string());
-      std::vector<std::string> numbers;
-      for (const scene::GeneratedBook& book : scene::generate_books(*scene.library, scene.books, scene.labels, seed).books) {
-        numbers.push_back(book.call_number);
-      }
       std::vector<vision::LabelQuad> labels = vision::segment_labels(frame);
-      result.push_back({std::move(frame), std::move(labels), lcc::CatalogIndex(std::move(numbers))});
+      result.push_back({std::move(frame), std::move(labels), default_catalog(seed)});
     }
     return result;
   }();

@@ -100,22 +100,20 @@ Eigen::Vector3d true_book_normal(const scene::GeneratedLibrary& library, const s
 // the labels of a view by shelf, each shelf's left to right: a label joins the row whose last
 // label's centre is within a label's height of its own, else starts a row of its own
 std::vector<std::vector<std::size_t>> shelf_rows(const std::vector<vision::LabelQuad>& labels) {
-  const auto centre = [&](std::size_t i) {
-    cv::Point2f sum(0.0f, 0.0f);
-    for (const cv::Point2f& corner : labels[i].corners) sum += corner;
-    return sum * 0.25f;
-  };
-  const auto height = [&](std::size_t i) {
+  std::vector<cv::Point2f> centre(labels.size());
+  std::vector<double> height(labels.size());
+  for (std::size_t i = 0; i < labels.size(); ++i) {
     const auto& c = labels[i].corners;
-    return 0.5f * (cv::norm(c[3] - c[0]) + cv::norm(c[2] - c[1]));
-  };
+    centre[i] = 0.25F * (c[0] + c[1] + c[2] + c[3]);
+    height[i] = 0.5 * (cv::norm(c[3] - c[0]) + cv::norm(c[2] - c[1]));
+  }
   std::vector<std::size_t> by_x(labels.size());
   for (std::size_t i = 0; i < by_x.size(); ++i) by_x[i] = i;
-  std::sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) { return centre(a).x < centre(b).x; });
+  std::sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) { return centre[a].x < centre[b].x; });
   std::vector<std::vector<std::size_t>> rows;
   for (std::size_t i : by_x) {
     const auto row = std::find_if(rows.begin(), rows.end(), [&](const std::vector<std::size_t>& r) {
-      return std::abs(centre(r.back()).y - centre(i).y) < std::max(height(r.back()), height(i));
+      return std::abs(centre[r.back()].y - centre[i].y) < std::max(height[r.back()], height[i]);
     });
     if (row == rows.end()) {
       rows.push_back({i});
