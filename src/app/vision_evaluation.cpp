@@ -177,6 +177,101 @@ bool move_camera_to(hal::Robot& robot, const kinematics::ArmModel& arm, const Ei
   return true;
 }
 
+void back_to(hal::Robot& robot, const Eigen::VectorXd& aligned_q, const std::string& tag) {
+  const controllers::LoopResult back = controllers::move_arm_to(robot, aligned_q);
+  if (!back.ok()) {
+    throw RuntimeError(tag + "the arm did not come back to the aligned view: " + controllers::to_string(back.outcome) + ": " + back.detail);
+  }
+}
+
+struct Readers {
+  const vision::LabelReader& with_catalog;
+  const vision::LabelReader& plain;
+};
+
+// the labels of the aligned view whose text is too small read again, each from a view as
+// close as it needs (vision::closer_look_distance) that the arm reaches; the reading of the
+// closer view replaces the aligned view's. The arm comes back to the aligned view after.
+void closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal::StereoCalibration& calibration,
+                  const StereoPair& aligned, const std::vector<vision::LabelQuad>& found, const Readers& readers, std::uint64_t seed,
+                  const VisionEvaluationOptions& options, VisionEvaluation& e, std::vector<vision::LabelReading>& readings,
+                  std::vector<vision::LabelReading>& plains) {
+  const std::string tag = "seed " + std::to_string(seed) + ": ";
+  vision::PlaneParameters plane_parameters;
+  plane_parameters.seed = seed;
+  const vision::PlaneEstimate plane = vision::estimate_label_plane(aligned.left, aligned.right, calibration, plane_parameters);
+  if (!plane.valid) {
+    e.notes.push_back(tag + "no plane in the aligned view: no closer looks");
+    return;
+  }
+  const Eigen::VectorXd aligned_q = robot.arm->joint_state().position;
+  const Eigen::Isometry3d base_T_ee = arm.forward(aligned_q, calibration.end_effector_frame);
+  const Eigen::Vector2d principal(calibration.left.K(0, 2), calibration.left.K(1, 2));
+  bool moved = false;
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    const vision::LabelQuad& label = found[i];
+    const cv::Point2f centre = 0.25f * (label.corners[0] + label.corners[1] + label.corners[2] + label.corners[3]);
+    // the label's depth along the optical axis, from the plane
+    const Eigen::Vector3d ray = calibration.left.K.inverse() * Eigen::Vector3d(centre.x, centre.y, 1.0);
+    const double depth = -plane.distance / plane.normal.dot(ray);
+    if (!(depth > 0.0)) continue;
+    std::optional<double> distance = vision::closer_look_distance(plains[i], depth, options.closer_look);
+    if (!distance) continue;
+    // each look starts from the aligned view: a joint path from one close view to the next
+    // can swing the hand into the books. A view the arm does not reach (the hand against a
+    // book that stands out) is tried again from farther, while that is still closer
+    bool reached = false;
+    while (distance && !reached) {
+      if (moved) back_to(robot, aligned_q, tag);
+      moved = true;
+      std::string why;
+      const Eigen::Isometry3d goal = base_T_ee * vision::closer_look_motion(plane, calibration, Eigen::Vector2d(centre.x, centre.y), *distance);
+      reached = move_camera_to(robot, arm, goal, calibration.end_effector_frame, why);
+      if (reached) break;
+      spdlog::debug("{}closer look at ({:.0f}, {:.0f}) from {:.3f} m: {}", tag, centre.x, centre.y, *distance, why);
+      ++e.closer_looks_failed;
+      *distance += options.closer_look.back_off;
+      if (*distance >= depth) distance.reset();
+    }
+    if (!reached) continue;
+    const StereoPair close = capture_pair(robot);
+    if (options.save_views) save_view(*options.save_views, seed, fmt::format("closer{:02d}", i), close.left);
+    // the label is the one seen nearest the principal point, as big as the look makes it
+    const double scale = depth / *distance;
+    int nearest = -1;
+    double best = 0.5 * scale * std::min(vision::label_width(label), vision::label_height(label));
+    const std::vector<vision::LabelQuad> seen = vision::segment_labels(close.left);
+    for (std::size_t j = 0; j < seen.size(); ++j) {
+      const cv::Point2f c = 0.25f * (seen[j].corners[0] + seen[j].corners[1] + seen[j].corners[2] + seen[j].corners[3]);
+      const double d = std::hypot(c.x - principal.x(), c.y - principal.y());
+      if (d < best) {
+        best = d;
+        nearest = static_cast<int>(j);
+      }
+    }
+    ++e.closer_looks;
+    if (nearest < 0) {
+      spdlog::debug("{}closer look at ({:.0f}, {:.0f}) from {:.3f} m: no label near the image centre", tag, centre.x, centre.y, *distance);
+      continue;
+    }
+    const vision::LabelQuad& there = seen[static_cast<std::size_t>(nearest)];
+    auto start = std::chrono::steady_clock::now();
+    vision::LabelReading reading = readers.with_catalog.read(close.left, there);
+    e.ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    start = std::chrono::steady_clock::now();
+    vision::LabelReading plain = readers.plain.read(close.left, there);
+    e.plain_ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    ++e.ocr_labels;
+    ++e.plain_ocr_labels;
+    spdlog::debug("{}closer look at ({:.0f}, {:.0f}) from {:.3f} m (text {:.1f} px): read '{}' for '{}' (text {:.1f} px), catalog '{}' for '{}'", tag,
+                  centre.x, centre.y, *distance, plains[i].text_height, plain.as_read(), plains[i].as_read(), plain.text_height,
+                  reading.catalog_entry.value_or("-"), readings[i].catalog_entry.value_or("-"));
+    readings[i] = std::move(reading);
+    plains[i] = std::move(plain);
+  }
+  if (moved) back_to(robot, aligned_q, tag);
+}
+
 // one seed: arrive off parallel, estimate the plane, align, read; then sweep along the shelf
 void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationOptions& options, std::uint64_t seed,
                    vision::OcrEngine& engine, VisionEvaluation& e) {
@@ -252,13 +347,20 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
   const vision::LabelReader plain_reader(engine);
   vision::LabelReader reader(engine);
   reader.set_catalog(&catalog);
-  std::vector<vision::LabelReading> readings;
+  std::vector<vision::LabelReading> readings, plains;
   for (const vision::LabelQuad& label : found) {
-    const auto start = std::chrono::steady_clock::now();
+    auto start = std::chrono::steady_clock::now();
     readings.push_back(reader.read(aligned.left, label));
     e.ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    start = std::chrono::steady_clock::now();
+    plains.push_back(plain_reader.read(aligned.left, label));
+    e.plain_ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
   e.ocr_labels += static_cast<int>(found.size());
+  e.plain_ocr_labels += static_cast<int>(found.size());
+  if (options.closer_looks) {
+    closer_looks(robot, arm, calibration, aligned, found, {reader, plain_reader}, seed, options, e, readings, plains);
+  }
   std::vector<std::optional<std::string>> placed(found.size());
   for (const std::vector<std::size_t>& row : shelf_rows(found)) {
     std::vector<std::optional<std::string>> matched;
@@ -279,14 +381,12 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
     used[static_cast<std::size_t>(t)] = true;
     ++e.matched;
     const vision::LabelReading& reading = readings[i];
+    const vision::LabelReading& plain = plains[i];
     const std::string& true_text = truth.library.books[labels[static_cast<std::size_t>(t)].book].call_number;
-    const auto start = std::chrono::steady_clock::now();
-    const vision::LabelReading plain = plain_reader.read(aligned.left, label);
-    e.plain_ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     const std::string& identified = placed[i] ? *placed[i] : reading.text();
-    spdlog::debug("{}label at ({:.0f}, {:.0f}): true '{}', read '{}' (lines '{}'), catalog '{}' (from '{}'), confidence {:.2f}{}", tag,
+    spdlog::debug("{}label at ({:.0f}, {:.0f}): true '{}', read '{}' (lines '{}'), catalog '{}' (from '{}'), confidence {:.2f}, text {:.1f} px{}", tag,
                   label.corners[0].x, label.corners[0].y, true_text, plain.as_read(), fmt::join(plain.lines, "|"),
-                  reading.catalog_entry.value_or("-"), reading.as_read(), reading.confidence,
+                  reading.catalog_entry.value_or("-"), reading.as_read(), reading.confidence, plain.text_height,
                   placed[i] != reading.catalog_entry ? ", by the shelf order '" + identified + "'" : std::string());
     e.as_read.add(character_errors(plain.as_read(), true_text));
     e.with_catalog.add(character_errors(reading.text(), true_text));
@@ -444,7 +544,9 @@ nlohmann::json to_json(const VisionEvaluation& e) {
                         {"with_catalog", e.with_catalog.to_json()},
                         {"with_catalog_and_shelf_order", e.with_shelf_order.to_json()},
                         {"ms_per_label", e.ocr_labels ? e.ocr_milliseconds / e.ocr_labels : 0.0},
-                        {"ms_per_label_as_read", e.as_read.read ? e.plain_ocr_milliseconds / e.as_read.read : 0.0}};
+                        {"ms_per_label_as_read", e.plain_ocr_labels ? e.plain_ocr_milliseconds / e.plain_ocr_labels : 0.0},
+                        {"closer_looks", e.closer_looks},
+                        {"closer_looks_unreached", e.closer_looks_failed}};
   return {
       {"segmentation", {{"true_labels", e.true_labels}, {"segmented", e.segmented}, {"matched", e.matched},
                         {"precision", e.precision()}, {"recall", e.recall()}}},
@@ -483,9 +585,10 @@ std::string format_table(const VisionEvaluation& e, const std::string& engine) {
   row("plane normal error, deg (mean / max)", fmt::format("{:.2f} / {:.2f}", mean(e.plane_errors), maximum(e.plane_errors)), "-");
   row("camera off parallel after alignment, deg", fmt::format("{:.2f} / {:.2f}", mean(e.aligned_tilts), maximum(e.aligned_tilts)), "-");
   row("segmentation + tracking, ms/frame", fmt::format("{:.2f}", e.frames ? e.segmentation_tracking_milliseconds / e.frames : 0.0), "42");
+  row("labels read again from closer (arm did not reach)", fmt::format("{} ({})", e.closer_looks, e.closer_looks_failed), "-");
   row("OCR, ms/label, with catalog / as read",
       fmt::format("{:.1f} / {:.1f}", e.ocr_labels ? e.ocr_milliseconds / e.ocr_labels : 0.0,
-                  e.as_read.read ? e.plain_ocr_milliseconds / e.as_read.read : 0.0),
+                  e.plain_ocr_labels ? e.plain_ocr_milliseconds / e.plain_ocr_labels : 0.0),
       "130");
   for (const std::string& note : e.notes) out += "note: " + note + "\n";
   return out;
@@ -511,11 +614,16 @@ std::function<int()> add_eval_vision_command(CLI::App& app) {
   command->add_option("--sweep-speed", options->sweep_speed, "Speed of the sweep, m/s (default 0.01)")->check(CLI::PositiveNumber);
   command->add_option("--fps", options->frame_rate, "Frames per second seen in the sweep (default 24)");
   command->add_option("--gl", options->gl, "Off-screen GL backend: osmesa or egl")->check(CLI::IsMember({"osmesa", "egl"}));
+  auto single_view = std::make_shared<bool>(false);
+  command->add_flag("--no-closer-looks", *single_view,
+                    "Read every label from the aligned view only (by default, labels whose text lines are under 9 px high "
+                    "are read again from a view as close as 0.16 m)");
   command->add_flag("--json", *json, "Print the figures as JSON instead of a table");
   auto save = std::make_shared<std::string>();
-  command->add_option("--save-views", *save, "Write each seed's arrival, aligned and sweep left images to this folder");
-  return [options, scene, seeds, json, save] {
+  command->add_option("--save-views", *save, "Write each seed's arrival, aligned, closer and sweep left images to this folder");
+  return [options, scene, seeds, json, save, single_view] {
     if (!scene->empty()) options->scene = *scene;
+    options->closer_looks = !*single_view;
     if (!save->empty()) options->save_views = *save;
     const SeedRange range = parse_seed_range(*seeds, "--seeds");
     options->first_seed = range.first;

@@ -438,6 +438,13 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
     clear_edge_ink(binary);
     bands = find_text_lines(binary, parameters_.min_line_fraction);
   }
+  // the lines' median height, in the image's pixels: what says whether a closer view would help
+  if (!bands.empty()) {
+    std::vector<int> heights;
+    for (const auto& band : bands) heights.push_back(band.second - band.first);
+    std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
+    reading.text_height = heights[heights.size() / 2] * label_height(label) / height;
+  }
   const int count = static_cast<int>(bands.size());
   if (count < 2) return reading;
   double worst = 1.0;
@@ -485,6 +492,21 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
   const bool tie = candidates.size() > 1 && candidates[1].cost - candidates[0].cost < 1e-9;
   reading.confidence = tie ? 0.0 : worst * std::exp2(-candidates.front().cost);
   return reading;
+}
+
+std::optional<double> closer_look_distance(const LabelReading& reading, double distance,
+                                           const CloserLookParameters& parameters) {
+  if (!(distance > 0.0)) throw InputError("closer look: the distance must be positive");
+  if (!(parameters.min_text_height > 0.0) || !(parameters.wanted_text_height > 0.0) || !(parameters.min_distance > 0.0) ||
+      !(parameters.back_off > 0.0)) {
+    throw InputError("closer look: the text heights, the least distance and the back-off must be positive");
+  }
+  const bool unread = !reading.call_number || reading.text_height <= 0.0;
+  if (!unread && reading.text_height >= parameters.min_text_height) return std::nullopt;
+  const double wanted = unread ? 0.0 : distance * reading.text_height / parameters.wanted_text_height;
+  const double closer = std::max(wanted, parameters.min_distance);
+  if (closer >= distance) return std::nullopt;
+  return closer;
 }
 
 }  // namespace librarian::vision

@@ -30,6 +30,10 @@ TEST(VisionEvaluationTest, EndToEndOnTheDefaultSceneMeetsTheTargets) {
   const nlohmann::json e = nlohmann::json::parse(result.stdout_text);
   EXPECT_GE(e["segmentation"]["precision"].get<double>(), 0.99) << e.dump(2);
   EXPECT_GE(e["segmentation"]["recall"].get<double>(), 0.99) << e.dump(2);
+  EXPECT_GE(e["ocr"]["as_read"]["read_fully"].get<double>(), 0.95) << e.dump(2);
+  EXPECT_LE(e["ocr"]["as_read"]["wrong_characters_per_label"].get<double>(), 0.1) << e.dump(2);
+  EXPECT_GT(e["ocr"]["closer_looks"].get<int>(), 0) << e.dump(2);
+  EXPECT_EQ(e["ocr"]["closer_looks_unreached"].get<int>(), 0) << e.dump(2);
   EXPECT_GE(e["ocr"]["with_catalog"]["read_fully"].get<double>(), 0.95) << e.dump(2);
   EXPECT_LE(e["ocr"]["with_catalog"]["wrong_characters_per_label"].get<double>(), 0.1) << e.dump(2);
   EXPECT_GE(e["ocr"]["with_catalog_and_shelf_order"]["read_fully"].get<double>(),
@@ -47,7 +51,8 @@ TEST(VisionEvaluationTest, EndToEndOnTheDefaultSceneMeetsTheTargets) {
 // so the shelf order says which book it is. Each label alone, the catalog cannot.
 TEST(VisionEvaluationTest, TheShelfOrderIdentifiesALabelTooSmallToRead) {
   const std::string scene = (testing::source_dir() / "scenes/vision/dim_light.yaml").string();
-  const auto result = run_librarian("eval-vision --scene " + scene + " --seeds 3..3 --sweep-seconds 0 --json");
+  // from the aligned view alone: a closer look may read it, and this is the order's test
+  const auto result = run_librarian("eval-vision --scene " + scene + " --seeds 3..3 --sweep-seconds 0 --no-closer-looks --json");
   ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
   const nlohmann::json ocr = nlohmann::json::parse(result.stdout_text)["ocr"];
   const int labels = ocr["with_catalog"]["labels"].get<int>();

@@ -308,6 +308,51 @@ TEST(LabelReaderRetryTest, WithoutACatalogASureFirstReadingStands) {
   EXPECT_EQ(*reading.call_number, "QA791.84 .P64 X3 2013");
 }
 
+TEST(LabelReaderRetryTest, TheTextHeightIsTheLinesHeightInTheImage) {
+  // the six bars are 10 px high in the image, whatever height the label is read at
+  ConfidentAttemptEngine engine({{kReadRight, 0.9}});
+  const LabelReading reading = read_without_catalog(engine);
+  ASSERT_TRUE(reading.call_number) << "read " << reading.raw;
+  EXPECT_NEAR(reading.text_height, 10.0, 1.0);
+}
+
+LabelReading read_as(const std::string& call_number, double text_height) {
+  LabelReading reading;
+  reading.raw = call_number;
+  if (!call_number.empty()) reading.call_number = call_number;
+  reading.text_height = text_height;
+  return reading;
+}
+
+TEST(CloserLookTest, SmallTextIsReadAgainFromAsCloseAsItNeeds) {
+  const CloserLookParameters p;  // under 9 px, brought to 11 px, no closer than 0.16 m
+  // tall enough: no closer look
+  EXPECT_FALSE(closer_look_distance(read_as("QA76 .C15 1995", 9.5), 0.30, p));
+  // 8 px at 0.30 m reach 11 px at 0.30 * 8 / 11 m
+  const std::optional<double> near = closer_look_distance(read_as("QA76 .C15 1995", 8.0), 0.30, p);
+  ASSERT_TRUE(near);
+  EXPECT_NEAR(*near, 0.30 * 8.0 / 11.0, 1e-9);
+  // 4 px would need 0.109 m: the least distance instead
+  EXPECT_EQ(closer_look_distance(read_as("QA76 .C15 1995", 4.0), 0.30, p), std::optional<double>(0.16));
+  // nothing read, or no line found: from the least distance, whatever the lines' height
+  EXPECT_EQ(closer_look_distance(read_as("", 12.0), 0.30, p), std::optional<double>(0.16));
+  EXPECT_EQ(closer_look_distance(read_as("QA76 .C15 1995", 0.0), 0.30, p), std::optional<double>(0.16));
+  // already as close as it may come: no look
+  EXPECT_FALSE(closer_look_distance(read_as("QA76 .C15 1995", 4.0), 0.16, p));
+  EXPECT_FALSE(closer_look_distance(read_as("", 0.0), 0.15, p));
+}
+
+TEST(CloserLookTest, BadParametersAreInputErrors) {
+  const LabelReading reading = read_as("QA76 .C15 1995", 8.0);
+  EXPECT_THROW(closer_look_distance(reading, 0.0), InputError);
+  for (double CloserLookParameters::*field : {&CloserLookParameters::min_text_height, &CloserLookParameters::wanted_text_height,
+                                              &CloserLookParameters::min_distance, &CloserLookParameters::back_off}) {
+    CloserLookParameters p;
+    p.*field = 0.0;
+    EXPECT_THROW(closer_look_distance(reading, 0.30, p), InputError);
+  }
+}
+
 TEST_F(LabelReaderTest, ABlankLabelReadsNothingWithNoConfidence) {
   const LabelReader reader(*engine_);
   cv::Mat image(240, 640, CV_8UC3, cv::Scalar(40, 60, 90));

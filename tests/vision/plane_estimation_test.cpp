@@ -95,6 +95,41 @@ TEST(PlaneEstimationTest, AKnownTiltedPlaneIsFoundWithinADegreeAndTheAlignmentFa
   }
 }
 
+TEST(PlaneEstimationTest, ACloserLookPutsTheCameraInFrontOfThePixelsPoint) {
+  const hal::StereoCalibration c = calibration();
+  for (double tilt : {0.0, 10.0}) {
+    PlaneEstimate plane;
+    plane.valid = true;
+    plane.normal = Eigen::AngleAxisd(tilt * kDegrees, Eigen::Vector3d::UnitY()) * -Eigen::Vector3d::UnitZ();
+    plane.distance = 0.30;
+    const Eigen::Vector2d pixel(419.5, 80.0);
+    const Eigen::Vector3d ray = c.left.K.inverse() * Eigen::Vector3d(pixel.x(), pixel.y(), 1.0);
+    const Eigen::Vector3d point = (-plane.distance / plane.normal.dot(ray)) * ray;
+    const Eigen::Isometry3d motion = closer_look_motion(plane, c, pixel, 0.18);
+    const Eigen::Isometry3d left_T_new = c.ee_T_left.inverse() * motion * c.ee_T_left;
+    // turned as before, 0.18 m straight behind the point: it is seen at the principal point
+    EXPECT_TRUE(left_T_new.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-12)) << "tilt " << tilt;
+    const Eigen::Vector3d seen = left_T_new.inverse() * point;
+    EXPECT_NEAR(seen.x(), 0.0, 1e-12) << "tilt " << tilt;
+    EXPECT_NEAR(seen.y(), 0.0, 1e-12) << "tilt " << tilt;
+    EXPECT_NEAR(seen.z(), 0.18, 1e-12) << "tilt " << tilt;
+  }
+}
+
+TEST(PlaneEstimationTest, ACloserLookNeedsAPlaneInFrontAndAPositiveDistance) {
+  const hal::StereoCalibration c = calibration();
+  PlaneEstimate plane;
+  plane.distance = 0.30;
+  EXPECT_THROW(closer_look_motion(plane, c, {320.0, 120.0}, 0.2), InputError);  // not valid
+  plane.valid = true;
+  EXPECT_THROW(closer_look_motion(plane, c, {320.0, 120.0}, 0.0), InputError);
+  plane.distance = -0.30;  // behind the camera
+  EXPECT_THROW(closer_look_motion(plane, c, {320.0, 120.0}, 0.2), InputError);
+  plane.distance = 0.30;
+  plane.normal = Eigen::Vector3d::UnitX();  // seen edge-on: the centre ray runs along it
+  EXPECT_THROW(closer_look_motion(plane, c, {319.5, 119.5}, 0.2), InputError);
+}
+
 LabelQuad box(float x, float y, float width, float height) {
   return LabelQuad{{cv::Point2f(x, y), cv::Point2f(x + width, y), cv::Point2f(x + width, y + height), cv::Point2f(x, y + height)},
                    width * height, 0};

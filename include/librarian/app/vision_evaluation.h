@@ -14,6 +14,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "librarian/vision/label_reader.h"
+
 namespace librarian::app {
 
 struct VisionEvaluationOptions {
@@ -27,6 +29,9 @@ struct VisionEvaluationOptions {
   double sweep_seconds = 80.0;     ///< the tracking experiment: a sweep parallel to the shelf ...
   double sweep_speed = 0.01;       ///< ... at this speed (m/s) ...
   double frame_rate = 24.0;        ///< ... seen at this rate (frames/s); 0 seconds skips it
+  /// Labels whose text is too small in the aligned view are read again from closer.
+  bool closer_looks = true;
+  vision::CloserLookParameters closer_look;
   /// When set, the arrival, aligned and sweep left images of each seed are written here.
   std::optional<std::filesystem::path> save_views;
 };
@@ -55,9 +60,12 @@ struct VisionEvaluation {
   OcrScore as_read;
   OcrScore with_catalog;
   OcrScore with_shelf_order;
-  int ocr_labels = 0;                   ///< labels read against the catalog (every one segmented)
+  int ocr_labels = 0;                   ///< readings against the catalog (every label segmented, and again from closer)
   double ocr_milliseconds = 0.0;        ///< in total, reading against the catalog
-  double plain_ocr_milliseconds = 0.0;  ///< in total, reading without it (the as_read labels)
+  int plain_ocr_labels = 0;             ///< readings without the catalog (as ocr_labels)
+  double plain_ocr_milliseconds = 0.0;  ///< in total, reading without it
+  int closer_looks = 0;                 ///< labels read again from a closer view
+  int closer_looks_failed = 0;          ///< closer views the arm did not reach
   // plane estimate at arrival, and the camera's tilt after the alignment
   std::vector<double> plane_errors;    ///< degrees
   std::vector<double> aligned_tilts;   ///< degrees

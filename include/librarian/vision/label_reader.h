@@ -63,6 +63,8 @@ struct LabelReading {
   /// 0-1: the engine's confidence in its worst line, lowered by the repairs made.
   double confidence = 0.0;
   int repairs = 0;  ///< characters the grammar repair changed
+  /// The median height of its text lines in the image read, pixels (0: no line found).
+  double text_height = 0.0;
   /// The catalog's entry the reading matched, when a catalog was given and one matched
   /// clearly (see lcc::CatalogIndex), and its edit cost.
   std::optional<std::string> catalog_entry;
@@ -75,6 +77,25 @@ struct LabelReading {
   /// The reading without the catalog: the canonical call number, else the raw text.
   const std::string& as_read() const { return call_number ? *call_number : raw; }
 };
+
+/// When a label's text is too small to read well, the camera comes closer to read it again.
+/// Over the 174 labels of the default and variation scenes (seeds 1-5, read at 0.30 m),
+/// 22 of the 48 whose lines were under 8.2 px high were misread, and 7 of the 126 above.
+struct CloserLookParameters {
+  double min_text_height = 9.0;      ///< px: a label whose lines are lower is read again from closer
+  double wanted_text_height = 11.0;  ///< px: the height the closer view brings its lines to
+  double min_distance = 0.16;        ///< m: the closest the camera comes to the books
+  double back_off = 0.04;            ///< m: how much farther a view the arm did not reach is tried again from
+};
+
+/// The distance, m along the optical axis, to read again the label of `reading` from, now
+/// read from `distance`: its lines brought to the wanted height (image size goes as one over
+/// distance), no closer than the least distance; none when its lines are tall enough, or when
+/// it would come no closer. A label where no call number was read (no line found, or none
+/// that parses or can be repaired) is looked at from the least distance.
+/// @throws InputError for parameters or a distance that are not positive
+std::optional<double> closer_look_distance(const LabelReading& reading, double distance,
+                                           const CloserLookParameters& parameters = {});
 
 /// Angle alpha of a label (eq. 13), radians, positive when B is higher than A on screen.
 double label_angle(const LabelQuad& label);

@@ -97,4 +97,13 @@ PlaneEstimate estimate_label_plane(const cv::Mat& left, const cv::Mat& right, co
 Eigen::Isometry3d alignment_motion(const PlaneEstimate& plane, const hal::StereoCalibration& calibration,
                                    double working_distance);
 
+/// The end-effector motion, in the current end-effector frame, that carries the left camera,
+/// turned as it is, to `distance` (m, along its optical axis) from the point of the plane seen
+/// now at `pixel`, so that the point is then seen at the principal point: a closer look at
+/// one label.
+/// @throws InputError for an invalid plane, a pixel whose ray misses the plane in front of
+/// the camera, or a distance that is not positive
+Eigen::Isometry3d closer_look_motion(const PlaneEstimate& plane, const hal::StereoCalibration& calibration,
+                                     const Eigen::Vector2d& pixel, double distance);
+
 }  // namespace librarian::vision
