@@ -177,11 +177,13 @@ bool move_camera_to(hal::Robot& robot, const kinematics::ArmModel& arm, const Ei
   return true;
 }
 
-void back_to(hal::Robot& robot, const Eigen::VectorXd& aligned_q, const std::string& tag) {
+// false, with a note, when the arm did not come back
+bool back_to(hal::Robot& robot, const Eigen::VectorXd& aligned_q, const std::string& tag, VisionEvaluation& e) {
   const controllers::LoopResult back = controllers::move_arm_to(robot, aligned_q);
-  if (!back.ok()) {
-    throw RuntimeError(tag + "the arm did not come back to the aligned view: " + controllers::to_string(back.outcome) + ": " + back.detail);
-  }
+  if (back.ok()) return true;
+  e.notes.push_back(tag + "the arm did not come back to the aligned view from a closer look (" + controllers::to_string(back.outcome) + ": " +
+                    back.detail + "): no more looks, no sweep");
+  return false;
 }
 
 struct Readers {
@@ -190,9 +192,10 @@ struct Readers {
 };
 
 // the labels of the aligned view whose text is too small read again, each from a view as
-// close as it needs (vision::closer_look_distance) that the arm reaches; the reading of the
-// closer view replaces the aligned view's. The arm comes back to the aligned view after.
-void closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal::StereoCalibration& calibration,
+// close as it needs (vision::closer_look_distance) that the arm reaches; the closer view's
+// reading replaces the aligned view's unless it read nothing where the aligned view read
+// something. The arm comes back to the aligned view after; false (with a note) when it did not.
+bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal::StereoCalibration& calibration,
                   const StereoPair& aligned, const std::vector<vision::LabelQuad>& found, const Readers& readers, std::uint64_t seed,
                   const VisionEvaluationOptions& options, VisionEvaluation& e, std::vector<vision::LabelReading>& readings,
                   std::vector<vision::LabelReading>& plains) {
@@ -202,7 +205,7 @@ void closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal:
   const vision::PlaneEstimate plane = vision::estimate_label_plane(aligned.left, aligned.right, calibration, plane_parameters);
   if (!plane.valid) {
     e.notes.push_back(tag + "no plane in the aligned view: no closer looks");
-    return;
+    return true;
   }
   const Eigen::VectorXd aligned_q = robot.arm->joint_state().position;
   const Eigen::Isometry3d base_T_ee = arm.forward(aligned_q, calibration.end_effector_frame);
@@ -222,18 +225,20 @@ void closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal:
     // book that stands out) is tried again from farther, while that is still closer
     bool reached = false;
     while (distance && !reached) {
-      if (moved) back_to(robot, aligned_q, tag);
+      if (moved && !back_to(robot, aligned_q, tag, e)) return false;
       moved = true;
       std::string why;
       const Eigen::Isometry3d goal = base_T_ee * vision::closer_look_motion(plane, calibration, Eigen::Vector2d(centre.x, centre.y), *distance);
       reached = move_camera_to(robot, arm, goal, calibration.end_effector_frame, why);
       if (reached) break;
       spdlog::debug("{}closer look at ({:.0f}, {:.0f}) from {:.3f} m: {}", tag, centre.x, centre.y, *distance, why);
-      ++e.closer_looks_failed;
       *distance += options.closer_look.back_off;
       if (*distance >= depth) distance.reset();
     }
-    if (!reached) continue;
+    if (!reached) {
+      ++e.closer_looks_missed;
+      continue;
+    }
     const StereoPair close = capture_pair(robot);
     if (options.save_views) save_view(*options.save_views, seed, fmt::format("closer{:02d}", i), close.left);
     // the label is the one seen nearest the principal point, as big as the look makes it
@@ -249,11 +254,12 @@ void closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal:
         nearest = static_cast<int>(j);
       }
     }
-    ++e.closer_looks;
     if (nearest < 0) {
       spdlog::debug("{}closer look at ({:.0f}, {:.0f}) from {:.3f} m: no label near the image centre", tag, centre.x, centre.y, *distance);
+      ++e.closer_looks_missed;
       continue;
     }
+    ++e.closer_looks;
     const vision::LabelQuad& there = seen[static_cast<std::size_t>(nearest)];
     auto start = std::chrono::steady_clock::now();
     vision::LabelReading reading = readers.with_catalog.read(close.left, there);
@@ -266,10 +272,10 @@ void closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal:
     spdlog::debug("{}closer look at ({:.0f}, {:.0f}) from {:.3f} m (text {:.1f} px): read '{}' for '{}' (text {:.1f} px), catalog '{}' for '{}'", tag,
                   centre.x, centre.y, *distance, plains[i].text_height, plain.as_read(), plains[i].as_read(), plain.text_height,
                   reading.catalog_entry.value_or("-"), readings[i].catalog_entry.value_or("-"));
-    readings[i] = std::move(reading);
-    plains[i] = std::move(plain);
+    if (reading.catalog_entry || !readings[i].catalog_entry) readings[i] = std::move(reading);
+    if (plain.call_number || !plains[i].call_number) plains[i] = std::move(plain);
   }
-  if (moved) back_to(robot, aligned_q, tag);
+  return !moved || back_to(robot, aligned_q, tag, e);
 }
 
 // one seed: arrive off parallel, estimate the plane, align, read; then sweep along the shelf
@@ -358,9 +364,8 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
   }
   e.ocr_labels += static_cast<int>(found.size());
   e.plain_ocr_labels += static_cast<int>(found.size());
-  if (options.closer_looks) {
-    closer_looks(robot, arm, calibration, aligned, found, {reader, plain_reader}, seed, options, e, readings, plains);
-  }
+  const bool arm_back =
+      !options.closer_looks || closer_looks(robot, arm, calibration, aligned, found, {reader, plain_reader}, seed, options, e, readings, plains);
   std::vector<std::optional<std::string>> placed(found.size());
   for (const std::vector<std::size_t>& row : shelf_rows(found)) {
     std::vector<std::optional<std::string>> matched;
@@ -395,7 +400,7 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
   for (std::size_t t = 0; t < labels.size(); ++t) {
     if (!used[t]) spdlog::debug("{}missed the label of '{}' at ({:.0f}, {:.0f})", tag, truth.library.books[labels[t].book].call_number, labels[t].corners[0].x, labels[t].corners[0].y);
   }
-  if (options.sweep_seconds <= 0.0) return;
+  if (options.sweep_seconds <= 0.0 || !arm_back) return;
 
   // the tracking experiment: the base carries the camera along the shelf
   const Eigen::Vector3d right = (world_T_base(robot.base->odometry().pose).inverse().linear() * world_T_aligned.linear().col(0));
@@ -546,7 +551,7 @@ nlohmann::json to_json(const VisionEvaluation& e) {
                         {"ms_per_label", e.ocr_labels ? e.ocr_milliseconds / e.ocr_labels : 0.0},
                         {"ms_per_label_as_read", e.plain_ocr_labels ? e.plain_ocr_milliseconds / e.plain_ocr_labels : 0.0},
                         {"closer_looks", e.closer_looks},
-                        {"closer_looks_unreached", e.closer_looks_failed}};
+                        {"closer_looks_missed", e.closer_looks_missed}};
   return {
       {"segmentation", {{"true_labels", e.true_labels}, {"segmented", e.segmented}, {"matched", e.matched},
                         {"precision", e.precision()}, {"recall", e.recall()}}},
@@ -585,7 +590,7 @@ std::string format_table(const VisionEvaluation& e, const std::string& engine) {
   row("plane normal error, deg (mean / max)", fmt::format("{:.2f} / {:.2f}", mean(e.plane_errors), maximum(e.plane_errors)), "-");
   row("camera off parallel after alignment, deg", fmt::format("{:.2f} / {:.2f}", mean(e.aligned_tilts), maximum(e.aligned_tilts)), "-");
   row("segmentation + tracking, ms/frame", fmt::format("{:.2f}", e.frames ? e.segmentation_tracking_milliseconds / e.frames : 0.0), "42");
-  row("labels read again from closer (arm did not reach)", fmt::format("{} ({})", e.closer_looks, e.closer_looks_failed), "-");
+  row("labels read again from closer (missed)", fmt::format("{} ({})", e.closer_looks, e.closer_looks_missed), "-");
   row("OCR, ms/label, with catalog / as read",
       fmt::format("{:.1f} / {:.1f}", e.ocr_labels ? e.ocr_milliseconds / e.ocr_labels : 0.0,
                   e.plain_ocr_labels ? e.plain_ocr_milliseconds / e.plain_ocr_labels : 0.0),

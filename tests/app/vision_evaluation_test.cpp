@@ -33,7 +33,7 @@ TEST(VisionEvaluationTest, EndToEndOnTheDefaultSceneMeetsTheTargets) {
   EXPECT_GE(e["ocr"]["as_read"]["read_fully"].get<double>(), 0.95) << e.dump(2);
   EXPECT_LE(e["ocr"]["as_read"]["wrong_characters_per_label"].get<double>(), 0.1) << e.dump(2);
   EXPECT_GT(e["ocr"]["closer_looks"].get<int>(), 0) << e.dump(2);
-  EXPECT_EQ(e["ocr"]["closer_looks_unreached"].get<int>(), 0) << e.dump(2);
+  EXPECT_EQ(e["ocr"]["closer_looks_missed"].get<int>(), 0) << e.dump(2);
   EXPECT_GE(e["ocr"]["with_catalog"]["read_fully"].get<double>(), 0.95) << e.dump(2);
   EXPECT_LE(e["ocr"]["with_catalog"]["wrong_characters_per_label"].get<double>(), 0.1) << e.dump(2);
   EXPECT_GE(e["ocr"]["with_catalog_and_shelf_order"]["read_fully"].get<double>(),

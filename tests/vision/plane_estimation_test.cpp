@@ -96,7 +96,9 @@ TEST(PlaneEstimationTest, AKnownTiltedPlaneIsFoundWithinADegreeAndTheAlignmentFa
 }
 
 TEST(PlaneEstimationTest, ACloserLookPutsTheCameraInFrontOfThePixelsPoint) {
-  const hal::StereoCalibration c = calibration();
+  // the camera turned on the end effector, so that the motion must be conjugated to be right
+  hal::StereoCalibration c = calibration();
+  c.ee_T_left = c.ee_T_left * Eigen::AngleAxisd(0.4, Eigen::Vector3d(1.0, 2.0, 0.5).normalized());
   for (double tilt : {0.0, 10.0}) {
     PlaneEstimate plane;
     plane.valid = true;
@@ -105,8 +107,10 @@ TEST(PlaneEstimationTest, ACloserLookPutsTheCameraInFrontOfThePixelsPoint) {
     const Eigen::Vector2d pixel(419.5, 80.0);
     const Eigen::Vector3d ray = c.left.K.inverse() * Eigen::Vector3d(pixel.x(), pixel.y(), 1.0);
     const Eigen::Vector3d point = (-plane.distance / plane.normal.dot(ray)) * ray;
+    // the end effector moved by the motion carries the camera to left_T_new
     const Eigen::Isometry3d motion = closer_look_motion(plane, c, pixel, 0.18);
     const Eigen::Isometry3d left_T_new = c.ee_T_left.inverse() * motion * c.ee_T_left;
+    EXPECT_FALSE(motion.isApprox(left_T_new, 1e-3)) << "tilt " << tilt << ": the test's turn does not show the conjugation";
     // turned as before, 0.18 m straight behind the point: it is seen at the principal point
     EXPECT_TRUE(left_T_new.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-12)) << "tilt " << tilt;
     const Eigen::Vector3d seen = left_T_new.inverse() * point;

@@ -65,7 +65,9 @@ struct VisionEvaluation {
   int plain_ocr_labels = 0;             ///< readings without the catalog (as ocr_labels)
   double plain_ocr_milliseconds = 0.0;  ///< in total, reading without it
   int closer_looks = 0;                 ///< labels read again from a closer view
-  int closer_looks_failed = 0;          ///< closer views the arm did not reach
+  /// labels whose closer view the arm reached from no distance, or where no label was seen
+  /// near the image centre
+  int closer_looks_missed = 0;
   // plane estimate at arrival, and the camera's tilt after the alignment
   std::vector<double> plane_errors;    ///< degrees
   std::vector<double> aligned_tilts;   ///< degrees
