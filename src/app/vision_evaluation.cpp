@@ -191,10 +191,79 @@ struct Readers {
   const vision::LabelReader& plain;
 };
 
+// what the closer looks of one seed share: the robot, the aligned view they start from, and
+// its plane
+struct LookContext {
+  hal::Robot& robot;
+  const kinematics::ArmModel& arm;
+  const hal::StereoCalibration& calibration;
+  const vision::PlaneEstimate& plane;
+  const Readers& readers;
+  const VisionEvaluationOptions& options;
+  std::uint64_t seed;
+  std::string tag;
+  Eigen::VectorXd aligned_q;
+  Eigen::Isometry3d base_T_ee;
+  bool moved = false;  // the arm has left the aligned view
+};
+
+enum class LookOutcome { read, unreached, nothing_seen, arm_lost };
+
+struct CloserReading {
+  vision::LabelReading with_catalog, plain;
+};
+
+// one closer view, from the aligned joints, `distance` in front of the label seen at
+// `centre` (`depth` away now); the label seen nearest the principal point there (its centre
+// within half the label's expected smaller side) read with both readers
+LookOutcome look_from(LookContext& look, const vision::LabelQuad& label, cv::Point2f centre, double depth, double distance,
+                      const std::string& view_name, VisionEvaluation& e, CloserReading& out) {
+  if (look.moved && !back_to(look.robot, look.aligned_q, look.tag, e)) return LookOutcome::arm_lost;
+  look.moved = true;
+  std::string why;
+  const Eigen::Isometry3d goal =
+      look.base_T_ee * vision::closer_look_motion(look.plane, look.calibration, Eigen::Vector2d(centre.x, centre.y), distance);
+  if (!move_camera_to(look.robot, look.arm, goal, look.calibration.end_effector_frame, why)) {
+    spdlog::debug("{}closer look at ({:.0f}, {:.0f}) from {:.3f} m: {}", look.tag, centre.x, centre.y, distance, why);
+    return LookOutcome::unreached;
+  }
+  const StereoPair close = capture_pair(look.robot);
+  if (look.options.save_views) save_view(*look.options.save_views, look.seed, view_name, close.left);
+  const cv::Point2f principal(static_cast<float>(look.calibration.left.K(0, 2)), static_cast<float>(look.calibration.left.K(1, 2)));
+  int nearest = -1;
+  double best = 0.5 * depth / distance * std::min(vision::label_width(label), vision::label_height(label));
+  const std::vector<vision::LabelQuad> seen = vision::segment_labels(close.left);
+  for (std::size_t j = 0; j < seen.size(); ++j) {
+    const cv::Point2f c = 0.25f * (seen[j].corners[0] + seen[j].corners[1] + seen[j].corners[2] + seen[j].corners[3]);
+    const double d = std::hypot(c.x - principal.x, c.y - principal.y);
+    if (d < best) {
+      best = d;
+      nearest = static_cast<int>(j);
+    }
+  }
+  if (nearest < 0) {
+    spdlog::debug("{}closer look at ({:.0f}, {:.0f}) from {:.3f} m: no label near the image centre", look.tag, centre.x, centre.y, distance);
+    return LookOutcome::nothing_seen;
+  }
+  const vision::LabelQuad& there = seen[static_cast<std::size_t>(nearest)];
+  auto start = std::chrono::steady_clock::now();
+  out.with_catalog = look.readers.with_catalog.read(close.left, there);
+  e.ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  start = std::chrono::steady_clock::now();
+  out.plain = look.readers.plain.read(close.left, there);
+  e.plain_ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  ++e.ocr_labels;
+  ++e.plain_ocr_labels;
+  return LookOutcome::read;
+}
+
 // the labels of the aligned view whose text is too small read again, each from a view as
-// close as it needs (vision::closer_look_distance) that the arm reaches; the closer view's
-// reading replaces the aligned view's unless it read nothing where the aligned view read
-// something. The arm comes back to the aligned view after; false (with a note) when it did not.
+// close as it needs (vision::closer_look_distance) that the arm reaches. Where the closer
+// view reads another call number than the aligned view, a second view 0.02 m nearer (or
+// farther, at the least distance) breaks the tie: two views that agree stand, else the first
+// closer view's reading. A closer reading replaces the aligned view's unless it read nothing
+// where the aligned view read something. The arm comes back to the aligned view after; false
+// (with a note) when it did not.
 bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal::StereoCalibration& calibration,
                   const StereoPair& aligned, const std::vector<vision::LabelQuad>& found, const Readers& readers, std::uint64_t seed,
                   const VisionEvaluationOptions& options, VisionEvaluation& e, std::vector<vision::LabelReading>& readings,
@@ -208,9 +277,9 @@ bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal:
     return true;
   }
   const Eigen::VectorXd aligned_q = robot.arm->joint_state().position;
-  const Eigen::Isometry3d base_T_ee = arm.forward(aligned_q, calibration.end_effector_frame);
-  const Eigen::Vector2d principal(calibration.left.K(0, 2), calibration.left.K(1, 2));
-  bool moved = false;
+  LookContext look{robot, arm, calibration, plane, readers, options, seed, tag, aligned_q,
+                   arm.forward(aligned_q, calibration.end_effector_frame)};
+  const vision::CloserLookParameters& p = options.closer_look;
   for (std::size_t i = 0; i < found.size(); ++i) {
     const vision::LabelQuad& label = found[i];
     const cv::Point2f centre = 0.25f * (label.corners[0] + label.corners[1] + label.corners[2] + label.corners[3]);
@@ -218,64 +287,46 @@ bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal:
     const Eigen::Vector3d ray = calibration.left.K.inverse() * Eigen::Vector3d(centre.x, centre.y, 1.0);
     const double depth = -plane.distance / plane.normal.dot(ray);
     if (!(depth > 0.0)) continue;
-    std::optional<double> distance = vision::closer_look_distance(plains[i], depth, options.closer_look);
+    const std::optional<double> distance = vision::closer_look_distance(plains[i], depth, p);
     if (!distance) continue;
     // each look starts from the aligned view: a joint path from one close view to the next
     // can swing the hand into the books. A view the arm does not reach (the hand against a
     // book that stands out) is tried again from farther, while that is still closer
-    bool reached = false;
-    while (distance && !reached) {
-      if (moved && !back_to(robot, aligned_q, tag, e)) return false;
-      moved = true;
-      std::string why;
-      const Eigen::Isometry3d goal = base_T_ee * vision::closer_look_motion(plane, calibration, Eigen::Vector2d(centre.x, centre.y), *distance);
-      reached = move_camera_to(robot, arm, goal, calibration.end_effector_frame, why);
-      if (reached) break;
-      spdlog::debug("{}closer look at ({:.0f}, {:.0f}) from {:.3f} m: {}", tag, centre.x, centre.y, *distance, why);
-      *distance += options.closer_look.back_off;
-      if (*distance >= depth) distance.reset();
+    CloserReading first;
+    LookOutcome outcome = LookOutcome::unreached;
+    double from = *distance;
+    while (from < depth) {
+      outcome = look_from(look, label, centre, depth, from, fmt::format("closer{:02d}", i), e, first);
+      if (outcome != LookOutcome::unreached) break;
+      from += p.back_off;
     }
-    if (!reached) {
-      ++e.closer_looks_missed;
-      continue;
-    }
-    const StereoPair close = capture_pair(robot);
-    if (options.save_views) save_view(*options.save_views, seed, fmt::format("closer{:02d}", i), close.left);
-    // the label is the one seen nearest the principal point, as big as the look makes it
-    const double scale = depth / *distance;
-    int nearest = -1;
-    double best = 0.5 * scale * std::min(vision::label_width(label), vision::label_height(label));
-    const std::vector<vision::LabelQuad> seen = vision::segment_labels(close.left);
-    for (std::size_t j = 0; j < seen.size(); ++j) {
-      const cv::Point2f c = 0.25f * (seen[j].corners[0] + seen[j].corners[1] + seen[j].corners[2] + seen[j].corners[3]);
-      const double d = std::hypot(c.x - principal.x(), c.y - principal.y());
-      if (d < best) {
-        best = d;
-        nearest = static_cast<int>(j);
-      }
-    }
-    if (nearest < 0) {
-      spdlog::debug("{}closer look at ({:.0f}, {:.0f}) from {:.3f} m: no label near the image centre", tag, centre.x, centre.y, *distance);
+    if (outcome == LookOutcome::arm_lost) return false;
+    if (outcome != LookOutcome::read) {
       ++e.closer_looks_missed;
       continue;
     }
     ++e.closer_looks;
-    const vision::LabelQuad& there = seen[static_cast<std::size_t>(nearest)];
-    auto start = std::chrono::steady_clock::now();
-    vision::LabelReading reading = readers.with_catalog.read(close.left, there);
-    e.ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    start = std::chrono::steady_clock::now();
-    vision::LabelReading plain = readers.plain.read(close.left, there);
-    e.plain_ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    ++e.ocr_labels;
-    ++e.plain_ocr_labels;
-    spdlog::debug("{}closer look at ({:.0f}, {:.0f}) from {:.3f} m (text {:.1f} px): read '{}' for '{}' (text {:.1f} px), catalog '{}' for '{}'", tag,
-                  centre.x, centre.y, *distance, plains[i].text_height, plain.as_read(), plains[i].as_read(), plain.text_height,
-                  reading.catalog_entry.value_or("-"), readings[i].catalog_entry.value_or("-"));
-    if (reading.catalog_entry || !readings[i].catalog_entry) readings[i] = std::move(reading);
-    if (plain.call_number || !plains[i].call_number) plains[i] = std::move(plain);
+    CloserReading chosen = first;
+    std::string second_text = "-";
+    if (first.plain.as_read() != plains[i].as_read()) {
+      const double nearer = from - p.tie_step;
+      CloserReading second;
+      outcome = look_from(look, label, centre, depth, nearer >= p.min_distance ? nearer : from + p.tie_step,
+                          fmt::format("closer{:02d}b", i), e, second);
+      if (outcome == LookOutcome::arm_lost) return false;
+      if (outcome == LookOutcome::read) {
+        ++e.closer_tie_looks;
+        second_text = second.plain.as_read();
+        if (second.plain.as_read() == plains[i].as_read()) chosen.plain = plains[i];
+      }
+    }
+    spdlog::debug("{}closer look at ({:.0f}, {:.0f}) from {:.3f} m (text {:.1f} px): read '{}' for '{}' (text {:.1f} px; second view '{}'), catalog '{}' for '{}'",
+                  tag, centre.x, centre.y, from, plains[i].text_height, first.plain.as_read(), plains[i].as_read(), first.plain.text_height,
+                  second_text, first.with_catalog.catalog_entry.value_or("-"), readings[i].catalog_entry.value_or("-"));
+    if (chosen.with_catalog.catalog_entry || !readings[i].catalog_entry) readings[i] = std::move(chosen.with_catalog);
+    if (chosen.plain.call_number || !plains[i].call_number) plains[i] = std::move(chosen.plain);
   }
-  return !moved || back_to(robot, aligned_q, tag, e);
+  return !look.moved || back_to(robot, aligned_q, tag, e);
 }
 
 // one seed: arrive off parallel, estimate the plane, align, read; then sweep along the shelf
@@ -551,7 +602,8 @@ nlohmann::json to_json(const VisionEvaluation& e) {
                         {"ms_per_label", e.ocr_labels ? e.ocr_milliseconds / e.ocr_labels : 0.0},
                         {"ms_per_label_as_read", e.plain_ocr_labels ? e.plain_ocr_milliseconds / e.plain_ocr_labels : 0.0},
                         {"closer_looks", e.closer_looks},
-                        {"closer_looks_missed", e.closer_looks_missed}};
+                        {"closer_looks_missed", e.closer_looks_missed},
+                        {"closer_tie_looks", e.closer_tie_looks}};
   return {
       {"segmentation", {{"true_labels", e.true_labels}, {"segmented", e.segmented}, {"matched", e.matched},
                         {"precision", e.precision()}, {"recall", e.recall()}}},
@@ -590,7 +642,7 @@ std::string format_table(const VisionEvaluation& e, const std::string& engine) {
   row("plane normal error, deg (mean / max)", fmt::format("{:.2f} / {:.2f}", mean(e.plane_errors), maximum(e.plane_errors)), "-");
   row("camera off parallel after alignment, deg", fmt::format("{:.2f} / {:.2f}", mean(e.aligned_tilts), maximum(e.aligned_tilts)), "-");
   row("segmentation + tracking, ms/frame", fmt::format("{:.2f}", e.frames ? e.segmentation_tracking_milliseconds / e.frames : 0.0), "42");
-  row("labels read again from closer (missed)", fmt::format("{} ({})", e.closer_looks, e.closer_looks_missed), "-");
+  row("labels read again from closer (missed; second views)", fmt::format("{} ({}; {})", e.closer_looks, e.closer_looks_missed, e.closer_tie_looks), "-");
   row("OCR, ms/label, with catalog / as read",
       fmt::format("{:.1f} / {:.1f}", e.ocr_labels ? e.ocr_milliseconds / e.ocr_labels : 0.0,
                   e.plain_ocr_labels ? e.plain_ocr_milliseconds / e.plain_ocr_labels : 0.0),

@@ -498,8 +498,8 @@ std::optional<double> closer_look_distance(const LabelReading& reading, double d
                                            const CloserLookParameters& parameters) {
   if (!(distance > 0.0)) throw InputError("closer look: the distance must be positive");
   if (!(parameters.min_text_height > 0.0) || !(parameters.wanted_text_height > 0.0) || !(parameters.min_distance > 0.0) ||
-      !(parameters.back_off > 0.0)) {
-    throw InputError("closer look: the text heights, the least distance and the back-off must be positive");
+      !(parameters.back_off > 0.0) || !(parameters.tie_step > 0.0)) {
+    throw InputError("closer look: the text heights, the least distance, the back-off and the tie step must be positive");
   }
   const bool unread = !reading.call_number || reading.text_height <= 0.0;
   if (!unread && reading.text_height >= parameters.min_text_height) return std::nullopt;

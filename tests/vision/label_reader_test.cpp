@@ -346,7 +346,8 @@ TEST(CloserLookTest, BadParametersAreInputErrors) {
   const LabelReading reading = read_as("QA76 .C15 1995", 8.0);
   EXPECT_THROW(closer_look_distance(reading, 0.0), InputError);
   for (double CloserLookParameters::*field : {&CloserLookParameters::min_text_height, &CloserLookParameters::wanted_text_height,
-                                              &CloserLookParameters::min_distance, &CloserLookParameters::back_off}) {
+                                              &CloserLookParameters::min_distance, &CloserLookParameters::back_off,
+                                              &CloserLookParameters::tie_step}) {
     CloserLookParameters p;
     p.*field = 0.0;
     EXPECT_THROW(closer_look_distance(reading, 0.30, p), InputError);

@@ -68,6 +68,7 @@ struct VisionEvaluation {
   /// labels whose closer view the arm reached from no distance, or where no label was seen
   /// near the image centre
   int closer_looks_missed = 0;
+  int closer_tie_looks = 0;  ///< second closer views, where the first disagreed with the aligned view
   // plane estimate at arrival, and the camera's tilt after the alignment
   std::vector<double> plane_errors;    ///< degrees
   std::vector<double> aligned_tilts;   ///< degrees

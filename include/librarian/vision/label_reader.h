@@ -86,6 +86,9 @@ struct CloserLookParameters {
   double wanted_text_height = 11.0;  ///< px: the height the closer view brings its lines to
   double min_distance = 0.16;        ///< m: the closest the camera comes to the books
   double back_off = 0.04;            ///< m: how much farther a view the arm did not reach is tried again from
+  /// m: where the closer view and the first disagree, how much nearer (farther, at the least
+  /// distance) a second closer view is taken from, to break the tie
+  double tie_step = 0.02;
 };
 
 /// The distance, m along the optical axis, to read again the label of `reading` from, now
