@@ -283,10 +283,9 @@ bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal:
   for (std::size_t i = 0; i < found.size(); ++i) {
     const vision::LabelQuad& label = found[i];
     const cv::Point2f centre = 0.25f * (label.corners[0] + label.corners[1] + label.corners[2] + label.corners[3]);
-    // the label's depth along the optical axis, from the plane
-    const Eigen::Vector3d ray = calibration.left.K.inverse() * Eigen::Vector3d(centre.x, centre.y, 1.0);
-    const double depth = -plane.distance / plane.normal.dot(ray);
-    if (!(depth > 0.0)) continue;
+    const std::optional<double> seen_at = vision::plane_depth_at(plane, calibration, Eigen::Vector2d(centre.x, centre.y));
+    if (!seen_at) continue;
+    const double depth = *seen_at;
     const std::optional<double> distance = vision::closer_look_distance(plains[i], depth, p);
     if (!distance) continue;
     // each look starts from the aligned view: a joint path from one close view to the next

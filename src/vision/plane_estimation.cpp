@@ -411,17 +411,26 @@ Eigen::Isometry3d alignment_motion(const PlaneEstimate& plane, const hal::Stereo
   return calibration.ee_T_left * left_T_new * calibration.ee_T_left.inverse();
 }
 
+std::optional<double> plane_depth_at(const PlaneEstimate& plane, const hal::StereoCalibration& calibration,
+                                     const Eigen::Vector2d& pixel) {
+  if (!plane.valid) throw InputError("plane depth: the plane estimate is not valid");
+  // the pixel's ray (z = 1) meets the plane n.x + d = 0 at x = t ray, t = -d / n.ray
+  const Eigen::Vector3d ray = calibration.left.K.inverse() * Eigen::Vector3d(pixel.x(), pixel.y(), 1.0);
+  const double along = plane.normal.dot(ray);
+  const double t = std::abs(along) > 1e-9 ? -plane.distance / along : -1.0;
+  if (!(t > 0.0)) return std::nullopt;
+  return t;
+}
+
 Eigen::Isometry3d closer_look_motion(const PlaneEstimate& plane, const hal::StereoCalibration& calibration,
                                      const Eigen::Vector2d& pixel, double distance) {
   if (!plane.valid) throw InputError("closer look: the plane estimate is not valid");
   if (!(distance > 0.0)) throw InputError("closer look: the distance must be positive");
-  // the pixel's ray meets the plane n.x + d = 0 at x = t ray, t = -d / n.ray
+  const std::optional<double> depth = plane_depth_at(plane, calibration, pixel);
+  if (!depth) throw InputError("closer look: the pixel's ray does not meet the plane in front of the camera");
   const Eigen::Vector3d ray = calibration.left.K.inverse() * Eigen::Vector3d(pixel.x(), pixel.y(), 1.0);
-  const double along = plane.normal.dot(ray);
-  const double t = std::abs(along) > 1e-9 ? -plane.distance / along : -1.0;
-  if (!(t > 0.0)) throw InputError("closer look: the pixel's ray does not meet the plane in front of the camera");
   Eigen::Isometry3d left_T_new = Eigen::Isometry3d::Identity();
-  left_T_new.translation() = t * ray - distance * Eigen::Vector3d::UnitZ();
+  left_T_new.translation() = *depth * ray - distance * Eigen::Vector3d::UnitZ();
   return calibration.ee_T_left * left_T_new * calibration.ee_T_left.inverse();
 }
 

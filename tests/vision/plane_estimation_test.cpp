@@ -107,6 +107,8 @@ TEST(PlaneEstimationTest, ACloserLookPutsTheCameraInFrontOfThePixelsPoint) {
     const Eigen::Vector2d pixel(419.5, 80.0);
     const Eigen::Vector3d ray = c.left.K.inverse() * Eigen::Vector3d(pixel.x(), pixel.y(), 1.0);
     const Eigen::Vector3d point = (-plane.distance / plane.normal.dot(ray)) * ray;
+    ASSERT_TRUE(plane_depth_at(plane, c, pixel)) << "tilt " << tilt;
+    EXPECT_NEAR(*plane_depth_at(plane, c, pixel), point.z(), 1e-12) << "tilt " << tilt;
     // the end effector moved by the motion carries the camera to left_T_new
     const Eigen::Isometry3d motion = closer_look_motion(plane, c, pixel, 0.18);
     const Eigen::Isometry3d left_T_new = c.ee_T_left.inverse() * motion * c.ee_T_left;
@@ -128,6 +130,7 @@ TEST(PlaneEstimationTest, ACloserLookNeedsAPlaneInFrontAndAPositiveDistance) {
   plane.valid = true;
   EXPECT_THROW(closer_look_motion(plane, c, {320.0, 120.0}, 0.0), InputError);
   plane.distance = -0.30;  // behind the camera
+  EXPECT_FALSE(plane_depth_at(plane, c, {320.0, 120.0}));
   EXPECT_THROW(closer_look_motion(plane, c, {320.0, 120.0}, 0.2), InputError);
   plane.distance = 0.30;
   plane.normal = Eigen::Vector3d::UnitX();  // seen edge-on: the centre ray runs along it

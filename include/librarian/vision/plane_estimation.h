@@ -7,6 +7,7 @@
 /// plane, the end-effector displacement that puts the camera parallel to the books.
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -96,6 +97,12 @@ PlaneEstimate estimate_label_plane(const cv::Mat& left, const cv::Mat& right, co
 /// its axis meets now, keeping its x axis as close to the present one as it can.
 Eigen::Isometry3d alignment_motion(const PlaneEstimate& plane, const hal::StereoCalibration& calibration,
                                    double working_distance);
+
+/// The depth, m along the left camera's optical axis, of the plane's point seen at `pixel`;
+/// none when the pixel's ray does not meet the plane in front of the camera.
+/// @throws InputError for an invalid plane
+std::optional<double> plane_depth_at(const PlaneEstimate& plane, const hal::StereoCalibration& calibration,
+                                     const Eigen::Vector2d& pixel);
 
 /// The end-effector motion, in the current end-effector frame, that carries the left camera,
 /// turned as it is, to `distance` (m, along its optical axis) from the point of the plane seen
