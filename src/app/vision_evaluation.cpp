@@ -188,7 +188,7 @@ bool back_to(hal::Robot& robot, const Eigen::VectorXd& aligned_q, const std::str
 
 struct Readers {
   const vision::LabelReader& with_catalog;
-  const vision::LabelReader& plain;
+  const vision::LabelReader& plain;  // without the catalog: a closer view's (until two readings agree)
 };
 
 // what the closer looks of one seed share: the robot, the aligned view they start from, and
@@ -258,11 +258,13 @@ LookOutcome look_from(LookContext& look, const vision::LabelQuad& label, cv::Poi
 }
 
 // the labels of the aligned view whose text is too small read again, each from a view as
-// close as it needs (vision::closer_look_distance) that the arm reaches. Where the closer
-// view reads another call number than the aligned view, a second view 0.02 m nearer (or
-// farther, at the least distance) breaks the tie: two views that agree stand, else the first
-// closer view's reading. A closer reading replaces the aligned view's unless it read nothing
-// where the aligned view read something. The arm comes back to the aligned view after; false
+// close as it needs (vision::closer_look_distance) that the arm reaches, without the catalog
+// until two readings agree (vision::closer_view_reader_parameters). Where the closer view
+// reads another call number than the aligned view, a second view 0.02 m nearer (or farther,
+// at the least distance) breaks the tie: of the three readings the one nearest the other two
+// stands (two that agree outvote the third), a tie going to the first closer view's. A
+// closer reading replaces the aligned view's unless it read nothing where the aligned view
+// read something. The arm comes back to the aligned view after; false
 // (with a note) when it did not.
 bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal::StereoCalibration& calibration,
                   const StereoPair& aligned, const std::vector<vision::LabelQuad>& found, const Readers& readers, std::uint64_t seed,
@@ -305,7 +307,11 @@ bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal:
       continue;
     }
     ++e.closer_looks;
+    // where the closer view reads another call number than the aligned view, a second
+    // closer view; the reading nearest the others stands (vision::median_reading), a tie
+    // going to the first closer view
     CloserReading chosen = first;
+    std::vector<vision::LabelReading> views = {plains[i], first.plain};
     std::string second_text = "-";
     if (first.plain.as_read() != plains[i].as_read()) {
       const double nearer = from - p.tie_step;
@@ -316,9 +322,10 @@ bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal:
       if (outcome == LookOutcome::read) {
         ++e.closer_tie_looks;
         second_text = second.plain.as_read();
-        if (second.plain.as_read() == plains[i].as_read()) chosen.plain = plains[i];
+        views.push_back(std::move(second.plain));
       }
     }
+    chosen.plain = views[vision::median_reading(views, 1)];
     spdlog::debug("{}closer look at ({:.0f}, {:.0f}) from {:.3f} m (text {:.1f} px): read '{}' for '{}' (text {:.1f} px; second view '{}'), catalog '{}' for '{}'",
                   tag, centre.x, centre.y, from, plains[i].text_height, first.plain.as_read(), plains[i].as_read(), first.plain.text_height,
                   second_text, first.with_catalog.catalog_entry.value_or("-"), readings[i].catalog_entry.value_or("-"));
@@ -401,6 +408,9 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
   // how the robot reads (its retries stop once the catalog takes an entry clearly), each
   // label alone; "with the shelf order" adds what the order of its neighbours says
   const vision::LabelReader plain_reader(engine);
+  // a closer view's reading without the catalog stops at two readings that agree, not at a
+  // sure one (vision::closer_view_reader_parameters)
+  const vision::LabelReader closer_plain_reader(engine, vision::closer_view_reader_parameters());
   vision::LabelReader reader(engine);
   reader.set_catalog(&catalog);
   std::vector<vision::LabelReading> readings, plains;
@@ -415,7 +425,7 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
   e.ocr_labels += static_cast<int>(found.size());
   e.plain_ocr_labels += static_cast<int>(found.size());
   const bool arm_back =
-      !options.closer_looks || closer_looks(robot, arm, calibration, aligned, found, {reader, plain_reader}, seed, options, e, readings, plains);
+      !options.closer_looks || closer_looks(robot, arm, calibration, aligned, found, {reader, closer_plain_reader}, seed, options, e, readings, plains);
   std::vector<std::optional<std::string>> placed(found.size());
   for (const std::vector<std::size_t>& row : shelf_rows(found)) {
     std::vector<std::optional<std::string>> matched;
@@ -439,9 +449,9 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
     const vision::LabelReading& plain = plains[i];
     const std::string& true_text = truth.library.books[labels[static_cast<std::size_t>(t)].book].call_number;
     const std::string& identified = placed[i] ? *placed[i] : reading.text();
-    spdlog::debug("{}label at ({:.0f}, {:.0f}): true '{}', read '{}' (lines '{}'), catalog '{}' (from '{}'), confidence {:.2f}, text {:.1f} px{}", tag,
+    spdlog::debug("{}label at ({:.0f}, {:.0f}): true '{}', read '{}' (lines '{}'), catalog '{}' (from '{}'), confidence {:.2f} (as read {:.2f}), text {:.1f} px{}", tag,
                   label.corners[0].x, label.corners[0].y, true_text, plain.as_read(), fmt::join(plain.lines, "|"),
-                  reading.catalog_entry.value_or("-"), reading.as_read(), reading.confidence, plain.text_height,
+                  reading.catalog_entry.value_or("-"), reading.as_read(), reading.confidence, plain.confidence, plain.text_height,
                   placed[i] != reading.catalog_entry ? ", by the shelf order '" + identified + "'" : std::string());
     e.as_read.add(character_errors(plain.as_read(), true_text));
     e.with_catalog.add(character_errors(reading.text(), true_text));

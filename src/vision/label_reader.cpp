@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <opencv2/imgproc.hpp>
 
@@ -387,6 +388,7 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
   std::optional<lcc::CatalogMatch> match;
   std::vector<LabelReading> readings;
   bool accepted = false;
+  bool agreed = false;
   for (double factor : factors) {
     for (double height : parameters_.label_heights) {
       LabelReading reading = read_at(grey, label, height, factor);
@@ -402,11 +404,18 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
       const bool sure = best.confidence >= parameters_.accept_confidence && (!catalog_ || (match && match->cost == 0.0));
       accepted = sure || (match && match->runner_up_cost - match->cost >= parameters_.catalog_stop_lead);
       if (accepted) break;
+      if (!catalog_ && parameters_.agreeing_readings > 0 && readings.back().call_number &&
+          std::count_if(readings.begin(), readings.end(), [&](const LabelReading& r) { return r.call_number == readings.back().call_number; }) >=
+              parameters_.agreeing_readings) {
+        agreed = true;
+        break;
+      }
     }
-    if (accepted) break;
+    if (accepted || agreed) break;
   }
   // a sure reading that stopped the retries stands, as a sure first one does; when none was
-  // sure, without a catalog, the readings' agreement chooses
+  // sure (or readings that agree stopped them), without a catalog, the readings' agreement
+  // chooses
   if (!accepted && readings.size() > 1) best = most_agreed(std::move(readings), std::move(best));
   if (match) {
     // the catalog holds what the label can say: a clear match is believed, and its
@@ -507,6 +516,26 @@ std::optional<double> closer_look_distance(const LabelReading& reading, double d
   const double closer = std::max(wanted, parameters.min_distance);
   if (closer >= distance) return std::nullopt;
   return closer;
+}
+
+ReaderParameters closer_view_reader_parameters(ReaderParameters parameters) {
+  parameters.accept_confidence = std::numeric_limits<double>::infinity();
+  parameters.agreeing_readings = 2;
+  return parameters;
+}
+
+std::size_t median_reading(const std::vector<LabelReading>& readings, std::size_t preferred) {
+  if (readings.empty()) throw InputError("median reading: no readings");
+  if (preferred >= readings.size()) throw InputError("median reading: the preferred reading is out of range");
+  std::vector<double> spread(readings.size(), 0.0);
+  for (std::size_t i = 0; i < readings.size(); ++i) {
+    for (std::size_t j = 0; j < readings.size(); ++j) {
+      if (i != j) spread[i] += lcc::ocr_edit_cost(readings[i].as_read(), readings[j].as_read(), 1.0);
+    }
+  }
+  const double least = *std::min_element(spread.begin(), spread.end());
+  if (spread[preferred] <= least) return preferred;
+  return static_cast<std::size_t>(std::find(spread.begin(), spread.end(), least) - spread.begin());
 }
 
 }  // namespace librarian::vision

@@ -280,10 +280,10 @@ const std::vector<std::string> kLostDigit = {"QA", "791", ".84", ".P64", "X3", "
 const std::vector<std::string> kReadRight = {"QA", "791", ".84", ".P641", "X3", "2013"};
 
 // the six-line label read without a catalog
-LabelReading read_without_catalog(OcrEngine& engine) {
+LabelReading read_without_catalog(OcrEngine& engine, const ReaderParameters& parameters = {}) {
   LabelQuad quad;
   const cv::Mat image = six_line_label(quad);
-  return LabelReader(engine).read(image, quad);
+  return LabelReader(engine, parameters).read(image, quad);
 }
 
 TEST(LabelReaderRetryTest, WithoutACatalogTheCallNumberReadMostStands) {
@@ -306,6 +306,21 @@ TEST(LabelReaderRetryTest, WithoutACatalogASureFirstReadingStands) {
   EXPECT_EQ(engine.attempts_read(), 1u);
   ASSERT_TRUE(reading.call_number) << "read " << reading.raw;
   EXPECT_EQ(*reading.call_number, "QA791.84 .P64 X3 2013");
+}
+
+TEST(LabelReaderRetryTest, InACloserViewTwoReadingsThatAgreeStopTheRetriesAndNotASureOne) {
+  // a sure misread first, then a right reading, another misread, and the right one again:
+  // the fourth agrees with the second, and the retries stop there
+  const std::vector<std::string> wrong_year = {"QA", "791", ".84", ".P641", "X3", "2018"};
+  ConfidentAttemptEngine engine({{kLostDigit, 0.95}, {kReadRight, 0.7}, {wrong_year, 0.6}, {kReadRight, 0.9}, {kLostDigit, 0.99}});
+  const LabelReading reading = read_without_catalog(engine, closer_view_reader_parameters());
+  EXPECT_EQ(engine.attempts_read(), 4u);
+  ASSERT_TRUE(reading.call_number) << "read " << reading.raw;
+  EXPECT_EQ(*reading.call_number, "QA791.84 .P641 X3 2013");
+  // the same engine with the default parameters stops at the sure misread
+  ConfidentAttemptEngine again({{kLostDigit, 0.95}, {kReadRight, 0.7}});
+  EXPECT_EQ(read_without_catalog(again).call_number, std::optional<std::string>("QA791.84 .P64 X3 2013"));
+  EXPECT_EQ(again.attempts_read(), 1u);
 }
 
 TEST(LabelReaderRetryTest, TheTextHeightIsTheLinesHeightInTheImage) {
@@ -340,6 +355,24 @@ TEST(CloserLookTest, SmallTextIsReadAgainFromAsCloseAsItNeeds) {
   // already as close as it may come: no look
   EXPECT_FALSE(closer_look_distance(read_as("QA76 .C15 1995", 4.0), 0.16, p));
   EXPECT_FALSE(closer_look_distance(read_as("", 0.0), 0.15, p));
+}
+
+TEST(MedianReadingTest, TheReadingNearestTheOthersStandsAndTiesGoToThePreferred) {
+  // two that agree outvote the third, whichever is preferred
+  EXPECT_EQ(median_reading({read_as("PQ548 .C589", 10), read_as("PQ48 .C589", 10), read_as("PQ548 .C589", 10)}, 1), 0u);
+  // three that all disagree: the one between the others (one edit from each)
+  EXPECT_EQ(median_reading({read_as("PQ5438 .C589", 10), read_as("PQ48 .C589", 10), read_as("PQ548 .C589", 10)}, 1), 2u);
+  // each one edit from the others: the preferred
+  EXPECT_EQ(median_reading({read_as("QA2169 1984", 10), read_as("QA2169 1934", 10), read_as("QA2169 1994", 10)}, 1), 1u);
+  // two readings that differ: the preferred; one: itself
+  EXPECT_EQ(median_reading({read_as("QA76", 10), read_as("QA77", 10)}, 0), 0u);
+  EXPECT_EQ(median_reading({read_as("QA76", 10)}, 0), 0u);
+  // an unparsed reading counts by its raw text
+  LabelReading unparsed;
+  unparsed.raw = "0A76";
+  EXPECT_EQ(median_reading({read_as("QA76", 10), unparsed, read_as("QA76", 10)}, 1), 0u);
+  EXPECT_THROW(median_reading({}, 0), InputError);
+  EXPECT_THROW(median_reading({read_as("QA76", 10)}, 1), InputError);
 }
 
 TEST(CloserLookTest, BadParametersAreInputErrors) {

@@ -52,7 +52,16 @@ struct ReaderParameters {
   double repair_max_cost = 6.0;
   /// White border, in pixels, around each line passed to the engine.
   int line_padding = 10;
+  /// Without a catalog, the retries also stop once this many readings give the same call
+  /// number, which the readings' agreement then chooses; 0: only a sure reading stops them.
+  int agreeing_readings = 0;
 };
+
+/// The reader's parameters for a closer view (CloserLookParameters): there the engine's
+/// confidence does not tell a wrong reading from a right one (over the default and variation
+/// scenes the closer views' misreads read 0.82-0.99 sure), so no reading stops the retries on
+/// its own, and two readings that agree do.
+ReaderParameters closer_view_reader_parameters(ReaderParameters parameters = {});
 
 /// What a label says, as read.
 struct LabelReading {
@@ -99,6 +108,13 @@ struct CloserLookParameters {
 /// @throws InputError for parameters or a distance that are not positive
 std::optional<double> closer_look_distance(const LabelReading& reading, double distance,
                                            const CloserLookParameters& parameters = {});
+
+/// Of several readings of one label (from several views), the index of the one whose text as
+/// read is nearest to the others', by their edit distances summed (the set median): where two
+/// agree they outvote a third, and of three that all disagree, the one between the other two
+/// stands. A tie goes to `preferred`, when it is among the nearest, else to the first of them.
+/// @throws InputError for no readings, or `preferred` out of range
+std::size_t median_reading(const std::vector<LabelReading>& readings, std::size_t preferred);
 
 /// Angle alpha of a label (eq. 13), radians, positive when B is higher than A on screen.
 double label_angle(const LabelQuad& label);
