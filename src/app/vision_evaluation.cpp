@@ -264,8 +264,8 @@ LookOutcome look_from(LookContext& look, const vision::LabelQuad& label, cv::Poi
 // at the least distance) breaks the tie: of the three readings the one nearest the other two
 // stands (two that agree outvote the third), a tie going to the first closer view's. A
 // closer reading replaces the aligned view's unless it read nothing where the aligned view
-// read something. The arm comes back to the aligned view after; false
-// (with a note) when it did not.
+// read something. The arm comes back to the aligned view after; false (with a note) when it
+// did not.
 bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal::StereoCalibration& calibration,
                   const StereoPair& aligned, const std::vector<vision::LabelQuad>& found, const Readers& readers, std::uint64_t seed,
                   const VisionEvaluationOptions& options, VisionEvaluation& e, std::vector<vision::LabelReading>& readings,
