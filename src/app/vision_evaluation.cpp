@@ -309,10 +309,8 @@ bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal:
     ++e.closer_looks;
     // where the closer view reads another call number than the aligned view, a second
     // closer view; the reading nearest the others stands (vision::median_reading), a tie
-    // going to the first closer view
-    CloserReading chosen = first;
+    // going to the first closer view. The reading with the catalog is the first closer view's
     std::vector<vision::LabelReading> views = {plains[i], first.plain};
-    std::string second_text = "-";
     if (first.plain.as_read() != plains[i].as_read()) {
       const double nearer = from - p.tie_step;
       CloserReading second;
@@ -321,16 +319,15 @@ bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal:
       if (outcome == LookOutcome::arm_lost) return false;
       if (outcome == LookOutcome::read) {
         ++e.closer_tie_looks;
-        second_text = second.plain.as_read();
         views.push_back(std::move(second.plain));
       }
     }
-    chosen.plain = views[vision::median_reading(views, 1)];
+    vision::LabelReading plain = views[vision::median_reading(views, 1)];
     spdlog::debug("{}closer look at ({:.0f}, {:.0f}) from {:.3f} m (text {:.1f} px): read '{}' for '{}' (text {:.1f} px; second view '{}'), catalog '{}' for '{}'",
                   tag, centre.x, centre.y, from, plains[i].text_height, first.plain.as_read(), plains[i].as_read(), first.plain.text_height,
-                  second_text, first.with_catalog.catalog_entry.value_or("-"), readings[i].catalog_entry.value_or("-"));
-    if (chosen.with_catalog.catalog_entry || !readings[i].catalog_entry) readings[i] = std::move(chosen.with_catalog);
-    if (chosen.plain.call_number || !plains[i].call_number) plains[i] = std::move(chosen.plain);
+                  views.size() > 2 ? views[2].as_read() : "-", first.with_catalog.catalog_entry.value_or("-"), readings[i].catalog_entry.value_or("-"));
+    if (first.with_catalog.catalog_entry || !readings[i].catalog_entry) readings[i] = std::move(first.with_catalog);
+    if (plain.call_number || !plains[i].call_number) plains[i] = std::move(plain);
   }
   return !look.moved || back_to(robot, aligned_q, tag, e);
 }
