@@ -49,6 +49,35 @@ cv::Mat line_image(const cv::Mat& binary, std::pair<int, int> rows, int padding)
   return line;
 }
 
+// the reading with a space where the engine's boxes leave a gap of at least `min_gap` line
+// heights between two characters (ReaderParameters::min_word_gap); a space has confidence 1
+// and no box, as the engines give them
+LineReading with_word_spaces(const LineReading& read, int line_height, double min_gap) {
+  if (read.character_boxes.size() != read.text.size() || line_height <= 0) return read;
+  LineReading out = read;
+  out.text.clear();
+  out.character_confidence.clear();
+  out.character_boxes.clear();
+  const cv::Rect* previous = nullptr;
+  for (std::size_t i = 0; i < read.text.size(); ++i) {
+    const cv::Rect& box = read.character_boxes[i];
+    if (read.text[i] == ' ') {
+      previous = nullptr;
+    } else if (!box.empty()) {
+      if (previous && box.x - (previous->x + previous->width) >= min_gap * line_height) {
+        out.text += ' ';
+        out.character_confidence.push_back(1.0);
+        out.character_boxes.emplace_back();
+      }
+      previous = &box;
+    }
+    out.text += read.text[i];
+    out.character_confidence.push_back(i < read.character_confidence.size() ? read.character_confidence[i] : 1.0);
+    out.character_boxes.push_back(box);
+  }
+  return out;
+}
+
 // the usual OCR confusions, resolved by what the place in the line must hold
 char as_digit(char c) {
   switch (c) {
@@ -459,7 +488,9 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
   double worst = 1.0;
   for (int i = 0; i < count; ++i) {
     const cv::Mat line = line_image(binary, bands[i], parameters_.line_padding);
-    const LineReading read = line.empty() ? LineReading{} : engine_.read_line(line, allowed_characters(i, count));
+    LineReading read = line.empty() ? LineReading{} : engine_.read_line(line, allowed_characters(i, count));
+    // below the class number, a word gap the engine read no space for parts two cutters
+    if (i >= 2) read = with_word_spaces(read, bands[i].second - bands[i].first, parameters_.min_word_gap);
     reading.lines.push_back(line.empty() ? read.text : undo_shape_misreads(line, read, i, count));
     worst = std::min(worst, read.text.empty() ? 0.0 : read.confidence);
   }

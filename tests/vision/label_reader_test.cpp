@@ -339,6 +339,68 @@ LabelReading read_as(const std::string& call_number, double text_height) {
   return reading;
 }
 
+// an engine that reads its script of lines in turn, sure, each character with a box: half
+// the line image's height wide, one pixel apart, but `gap` pixels before the character at
+// `gap_before` of `gap_line`
+class BoxedEngine : public OcrEngine {
+ public:
+  BoxedEngine(std::vector<std::string> lines, std::size_t gap_line, std::size_t gap_before, int gap)
+      : lines_(std::move(lines)), gap_line_(gap_line), gap_before_(gap_before), gap_(gap) {}
+  std::string name() const override { return "boxed"; }
+  LineReading read_line(const cv::Mat& line, std::string_view) override {
+    const std::size_t index = next_;
+    next_ = (next_ + 1) % lines_.size();
+    LineReading reading;
+    reading.text = lines_[index];
+    reading.confidence = 0.9;
+    const int width = line.rows / 2;
+    int x = 10;
+    for (std::size_t i = 0; i < reading.text.size(); ++i) {
+      if (index == gap_line_ && i == gap_before_) x += gap_;
+      reading.character_boxes.emplace_back(x, 10, width, line.rows - 20);
+      reading.character_confidence.push_back(0.9);
+      x += width + 1;
+    }
+    return reading;
+  }
+
+ private:
+  std::vector<std::string> lines_;
+  std::size_t gap_line_, gap_before_, next_ = 0;
+  int gap_;
+};
+
+// a white label with four dark bars, the text lines of a call number
+cv::Mat four_line_label(LabelQuad& quad) {
+  cv::Mat image(240, 640, CV_8UC3, cv::Scalar(40, 60, 90));
+  cv::rectangle(image, cv::Rect(300, 60, 60, 110), cv::Scalar(240, 240, 240), cv::FILLED);
+  for (int line = 0; line < 4; ++line) cv::rectangle(image, cv::Rect(308, 70 + 24 * line, 44, 10), cv::Scalar(20, 20, 20), cv::FILLED);
+  quad = {{cv::Point2f(300, 60), cv::Point2f(359, 60), cv::Point2f(359, 169), cv::Point2f(300, 169)}, 6600, 0};
+  return image;
+}
+
+TEST(LabelReaderWordGapTest, AWordGapTheEngineReadNoSpaceForPartsTwoCutters) {
+  // ".A301 I63" read as ".A301163": the second cutter's I read as 1, its space lost. The
+  // characters' boxes still show the gap before it, as wide as the line image is high
+  LabelQuad quad;
+  const cv::Mat image = four_line_label(quad);
+  const std::vector<std::string> lines = {"QA", "791", ".A301163", "1959"};
+  BoxedEngine gapped(lines, 2, 5, image.rows);
+  const LabelReading split = LabelReader(gapped).read(image, quad);
+  ASSERT_TRUE(split.call_number) << "read " << split.raw;
+  EXPECT_EQ(*split.call_number, "QA791 .A301 I63 1959");
+  // one pixel apart, as within a word, the characters stay one cutter
+  BoxedEngine glued(lines, 2, 5, 0);
+  const LabelReading one = LabelReader(glued).read(image, quad);
+  ASSERT_TRUE(one.call_number) << "read " << one.raw;
+  EXPECT_EQ(*one.call_number, "QA791 .A301163 1959");
+  // and a gap on the class number's line is no cutter's
+  BoxedEngine class_gap({"QA", "7911", ".A301", "1959"}, 1, 3, image.rows);
+  const LabelReading class_number = LabelReader(class_gap).read(image, quad);
+  ASSERT_TRUE(class_number.call_number) << "read " << class_number.raw;
+  EXPECT_EQ(*class_number.call_number, "QA7911 .A301 1959");
+}
+
 TEST(CloserLookTest, SmallTextIsReadAgainFromAsCloseAsItNeeds) {
   const CloserLookParameters p;  // under 9 px, brought to 11 px, no closer than 0.16 m
   // tall enough: no closer look

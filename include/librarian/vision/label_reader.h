@@ -52,6 +52,13 @@ struct ReaderParameters {
   double repair_max_cost = 6.0;
   /// White border, in pixels, around each line passed to the engine.
   int line_padding = 10;
+  /// Below the class number, a gap between two characters the engine read as one word (its
+  /// boxes) at least this share of the line's height is a space it did not read: a second
+  /// cutter begins there, whose letter it may have read as a digit (".A301163" for
+  /// ".A301 I63"). Over every reading of the five vision scenes (seeds 1-5, five fonts), the
+  /// gaps within a word measured up to 0.62 of the line's height, those between two cutters
+  /// 0.82-1.09; the engine read no space on those lines.
+  double min_word_gap = 0.72;
   /// Without a catalog, the retries also stop once this many readings give the same call
   /// number, which the readings' agreement then chooses; 0: only a sure reading stops them.
   int agreeing_readings = 0;
