@@ -307,6 +307,24 @@ void clear_edge_ink(cv::Mat& binary) {
   }
 }
 
+// whether the ink of the text band `rows` runs to a side of `binary`
+bool runs_to_side(const cv::Mat& binary, std::pair<int, int> rows) {
+  const cv::Mat band = binary.rowRange(rows.first, rows.second);
+  return cv::countNonZero(band.col(0)) < band.rows || cv::countNonZero(band.col(band.cols - 1)) < band.rows;
+}
+
+// the label's quad widened by `share` of its width on each side, along AB and DC
+LabelQuad widened(const LabelQuad& label, double share) {
+  LabelQuad out = label;
+  const cv::Point2f top = static_cast<float>(share) * (label.corners[1] - label.corners[0]);
+  const cv::Point2f bottom = static_cast<float>(share) * (label.corners[2] - label.corners[3]);
+  out.corners[0] -= top;
+  out.corners[1] += top;
+  out.corners[2] += bottom;
+  out.corners[3] -= bottom;
+  return out;
+}
+
 }  // namespace
 
 double label_angle(const LabelQuad& label) {
@@ -332,6 +350,29 @@ cv::Mat upright_label(const cv::Mat& grey, const LabelQuad& label, double height
   cv::warpAffine(grey, upright, transform, size, cv::INTER_CUBIC, cv::BORDER_REPLICATE);
   return upright;
 }
+
+namespace {
+
+// the line at band `rows` of the label's inner part, which starts `top_offset` rows down the
+// upright label, taken from the label widened by `share` of its width each side (upright at
+// `height`, binarised at `threshold`), less the ink that reaches the band's edges: the label's
+// side, the shelf behind it
+cv::Mat widened_line(const cv::Mat& grey, const LabelQuad& label, double height, double threshold, int top_offset,
+                     std::pair<int, int> rows, double share, int padding) {
+  const cv::Mat wide = upright_label(grey, widened(label, share), height);
+  if (wide.empty()) return {};
+  // the band's rows, padded as line_image pads them
+  const int pad_rows = std::max(1, (rows.second - rows.first) / 6);
+  const int top = std::clamp(top_offset + rows.first - pad_rows, 0, wide.rows - 1);
+  const int bottom = std::clamp(top_offset + rows.second + pad_rows, top + 1, wide.rows);
+  cv::Mat band;
+  cv::threshold(wide.rowRange(top, bottom), band, threshold, 255, cv::THRESH_BINARY);
+  remove_enclosed_specks(band);
+  clear_edge_ink(band);
+  return line_image(band, {top_offset + rows.first - top, top_offset + rows.second - top}, padding);
+}
+
+}  // namespace
 
 std::vector<std::pair<int, int>> find_text_lines(const cv::Mat& binary, double min_line_fraction) {
   std::vector<std::pair<int, int>> bands;
@@ -467,7 +508,8 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
   // the local binarisation: Otsu's threshold on this label alone
   cv::Mat binary;
   const double otsu = cv::threshold(inner, binary, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
-  if (threshold_factor != 1.0) cv::threshold(inner, binary, otsu * threshold_factor, 255, cv::THRESH_BINARY);
+  const double threshold = otsu * threshold_factor;
+  if (threshold_factor != 1.0) cv::threshold(inner, binary, threshold, 255, cv::THRESH_BINARY);
   remove_enclosed_specks(binary);
 
   std::vector<std::pair<int, int>> bands = find_text_lines(binary, parameters_.min_line_fraction);
@@ -487,7 +529,11 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
   if (count < 2) return reading;
   double worst = 1.0;
   for (int i = 0; i < count; ++i) {
-    const cv::Mat line = line_image(binary, bands[i], parameters_.line_padding);
+    // a label printer fits the text to the label's width: where a line's ink runs to the
+    // side of the inner part, the margin or the quad cut into its characters
+    const cv::Mat line = runs_to_side(binary, bands[i])
+                             ? widened_line(grey, label, height, threshold, my, bands[i], parameters_.widened_line_share, parameters_.line_padding)
+                             : line_image(binary, bands[i], parameters_.line_padding);
     LineReading read = line.empty() ? LineReading{} : engine_.read_line(line, allowed_characters(i, count));
     // below the class number, a word gap the engine read no space for parts two cutters
     if (i >= 2) read = with_word_spaces(read, bands[i].second - bands[i].first, parameters_.min_word_gap);

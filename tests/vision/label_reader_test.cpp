@@ -88,6 +88,20 @@ TEST_F(LabelReaderTest, ReadsOtherFontsAndMultiVolumeLabels) {
   }
 }
 
+TEST_F(LabelReaderTest, ALineTheQuadCutsIsTakenFromTheWidenedLabel) {
+  // the quad ends short of the label's right side, inside the widest line's last character
+  const PlacedLabel label{"PR907 .O958 2008", {320, 120}, {80, 110}, 0.0};
+  const cv::Mat image = testing::shelf_with_labels(printer_, {label});
+  LabelQuad cut = testing::true_quad(label);
+  for (int corner : {1, 2}) cut.corners[static_cast<std::size_t>(corner)].x -= 9.0F;
+  const LabelReading reading = LabelReader(*engine_).read(image, cut);
+  EXPECT_EQ(reading.as_read(), "PR907 .O958 2008") << "lines read " << reading.raw;
+  // not widened, the line is the quad's, and its cut 8 is lost
+  ReaderParameters quad_alone;
+  quad_alone.widened_line_share = 0.0;
+  EXPECT_EQ(LabelReader(*engine_, quad_alone).read(image, cut).as_read(), "PR907 .O95 2008");
+}
+
 TEST_F(LabelReaderTest, AReadingFoundInTheCatalogIsMarkedAsItsEntry) {
   LabelReader reader(*engine_);
   const lcc::CatalogIndex catalog({"QA76.73 .C15 1995", "QA76.73 .C16 1995", "TK5105 .A1 2001"});

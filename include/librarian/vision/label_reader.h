@@ -50,6 +50,10 @@ struct ReaderParameters {
   /// unparsed readings of the default and variation scenes this bound changed no repair and
   /// cut the repairs' time from 450 ms to 56 ms (a hopeless one took 50 ms alone).
   double repair_max_cost = 6.0;
+  /// A line whose ink runs to a side of the label's inner part (the quad less the margin) is
+  /// cut there: it is taken again from the label widened by this share of its width on each
+  /// side, less the ink that reaches the band's edges (the label's side, the shelf behind).
+  double widened_line_share = 0.15;
   /// White border, in pixels, around each line passed to the engine.
   int line_padding = 10;
   /// Below the class number, a gap between two characters the engine read as one word (its
