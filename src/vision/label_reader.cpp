@@ -78,6 +78,27 @@ LineReading with_word_spaces(const LineReading& read, int line_height, double mi
   return out;
 }
 
+// whether the engine read more characters on a line than its glyphs (the ink's connected
+// parts) hold: it read one glyph twice (".O088" for ".O88"). A glyph holds one character, or
+// as many as fit its width (touching characters join into one glyph), a character taken as
+// `character_width` times the tallest glyph's height wide
+bool more_characters_than_glyphs(const cv::Mat& line, const std::string& text, double character_width) {
+  const auto characters = std::count_if(text.begin(), text.end(), [](char c) { return c != ' '; });
+  cv::Mat labels, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(255 - line, labels, stats, centroids, 8);
+  std::vector<cv::Size> glyphs;
+  int tallest = 0;
+  for (int i = 1; i < count; ++i) {
+    if (stats.at<int>(i, cv::CC_STAT_AREA) < 4) continue;  // a speck, not a glyph
+    glyphs.emplace_back(stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
+    tallest = std::max(tallest, glyphs.back().height);
+  }
+  if (glyphs.empty()) return false;
+  long held = 0;
+  for (const cv::Size& glyph : glyphs) held += std::max(1L, std::lround(glyph.width / (character_width * tallest)));
+  return characters > held;
+}
+
 // the usual OCR confusions, resolved by what the place in the line must hold
 char as_digit(char c) {
   switch (c) {
@@ -538,7 +559,8 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
     // below the class number, a word gap the engine read no space for parts two cutters
     if (i >= 2) read = with_word_spaces(read, bands[i].second - bands[i].first, parameters_.min_word_gap);
     reading.lines.push_back(line.empty() ? read.text : undo_shape_misreads(line, read, i, count));
-    worst = std::min(worst, read.text.empty() ? 0.0 : read.confidence);
+    const double believed = !line.empty() && more_characters_than_glyphs(line, read.text, parameters_.character_width) ? 0.5 * read.confidence : read.confidence;
+    worst = std::min(worst, read.text.empty() ? 0.0 : believed);
   }
   if (maybe_stacked_decimal(reading.lines)) {
     const std::vector<std::string> decimal = normalise_lines(reading.lines, true);

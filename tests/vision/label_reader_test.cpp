@@ -131,11 +131,14 @@ class ScriptedEngine : public OcrEngine {
   std::size_t next_ = 0;
 };
 
-// a white label with six dark bars, the text lines of a stacked label
+// a white label with six lines of eight dark glyphs each (narrow blocks, two pixels apart),
+// the text lines of a stacked label
 cv::Mat six_line_label(LabelQuad& quad) {
   cv::Mat image(240, 640, CV_8UC3, cv::Scalar(40, 60, 90));
   cv::rectangle(image, cv::Rect(300, 40, 40, 160), cv::Scalar(240, 240, 240), cv::FILLED);
-  for (int line = 0; line < 6; ++line) cv::rectangle(image, cv::Rect(308, 52 + 24 * line, 24, 10), cv::Scalar(20, 20, 20), cv::FILLED);
+  for (int line = 0; line < 6; ++line) {
+    for (int glyph = 0; glyph < 8; ++glyph) cv::rectangle(image, cv::Rect(306 + 4 * glyph, 52 + 24 * line, 2, 10), cv::Scalar(20, 20, 20), cv::FILLED);
+  }
   quad = {{cv::Point2f(300, 40), cv::Point2f(339, 40), cv::Point2f(339, 199), cv::Point2f(300, 199)}, 6400, 0};
   return image;
 }
@@ -413,6 +416,36 @@ TEST(LabelReaderWordGapTest, AWordGapTheEngineReadNoSpaceForPartsTwoCutters) {
   const LabelReading class_number = LabelReader(class_gap).read(image, quad);
   ASSERT_TRUE(class_number.call_number) << "read " << class_number.raw;
   EXPECT_EQ(*class_number.call_number, "QA7911 .A301 1959");
+}
+
+// a white label of four lines: bars, but the third line four glyphs, a period and three
+// characters (".O88")
+cv::Mat label_with_four_glyphs(LabelQuad& quad) {
+  cv::Mat image(240, 640, CV_8UC3, cv::Scalar(40, 60, 90));
+  cv::rectangle(image, cv::Rect(300, 60, 60, 110), cv::Scalar(240, 240, 240), cv::FILLED);
+  for (int line : {0, 1, 3}) cv::rectangle(image, cv::Rect(308, 70 + 24 * line, 44, 10), cv::Scalar(20, 20, 20), cv::FILLED);
+  cv::rectangle(image, cv::Rect(310, 125, 3, 3), cv::Scalar(20, 20, 20), cv::FILLED);
+  for (int x : {318, 329, 340}) cv::rectangle(image, cv::Rect(x, 118, 7, 10), cv::Scalar(20, 20, 20), cv::FILLED);
+  quad = {{cv::Point2f(300, 60), cv::Point2f(359, 60), cv::Point2f(359, 169), cv::Point2f(300, 169)}, 6600, 0};
+  return image;
+}
+
+TEST(LabelReaderGlyphCountTest, ALineReadWithMoreCharactersThanItsGlyphsIsReadAgain) {
+  // the first reading has five characters for the line's four glyphs, one glyph read twice
+  // (".O088"), and is sure; the next reads the four
+  LabelQuad quad;
+  const cv::Mat image = label_with_four_glyphs(quad);
+  ConfidentAttemptEngine engine({{{"PR", "907", ".O088", "1984"}, 0.9}, {{"PR", "907", ".O88", "1984"}, 0.9}});
+  const LabelReading reading = LabelReader(engine).read(image, quad);
+  EXPECT_EQ(engine.attempts_read(), 2u);
+  EXPECT_EQ(reading.as_read(), "PR907 .O88 1984");
+  EXPECT_DOUBLE_EQ(reading.confidence, 0.9);
+  // were every glyph taken to hold several characters, the first reading would stand
+  ConfidentAttemptEngine believing({{{"PR", "907", ".O088", "1984"}, 0.9}, {{"PR", "907", ".O88", "1984"}, 0.9}});
+  ReaderParameters wide_glyphs;
+  wide_glyphs.character_width = 0.1;
+  EXPECT_EQ(LabelReader(believing, wide_glyphs).read(image, quad).as_read(), "PR907 .O088 1984");
+  EXPECT_EQ(believing.attempts_read(), 1u);
 }
 
 TEST(CloserLookTest, SmallTextIsReadAgainFromAsCloseAsItNeeds) {

@@ -54,6 +54,11 @@ struct ReaderParameters {
   /// cut there: it is taken again from the label widened by this share of its width on each
   /// side, less the ink that reaches the band's edges (the label's side, the shelf behind).
   double widened_line_share = 0.15;
+  /// A line read with more characters than its glyphs hold (one glyph read twice) is
+  /// believed half its confidence, so that another threshold or height reads it again. A
+  /// glyph holds one character, or as many as fit its width, a character taken as this share
+  /// of the tallest glyph's height wide (touching characters join into one glyph).
+  double character_width = 0.8;
   /// White border, in pixels, around each line passed to the engine.
   int line_padding = 10;
   /// Below the class number, a gap between two characters the engine read as one word (its
