@@ -419,7 +419,11 @@ std::string allowed_characters(int index, int count) {
   return kCutters;
 }
 
-LabelReader::LabelReader(OcrEngine& engine, ReaderParameters parameters) : engine_(engine), parameters_(parameters) {}
+LabelReader::LabelReader(OcrEngine& engine, ReaderParameters parameters) : engine_(engine), parameters_(parameters) {
+  if (!(parameters_.character_width > 0.0) || !(parameters_.min_word_gap > 0.0) || !(parameters_.widened_line_share >= 0.0)) {
+    throw InputError("label reader: character_width and min_word_gap must be positive, widened_line_share not negative");
+  }
+}
 
 namespace {
 

@@ -448,6 +448,23 @@ TEST(LabelReaderGlyphCountTest, ALineReadWithMoreCharactersThanItsGlyphsIsReadAg
   EXPECT_EQ(believing.attempts_read(), 1u);
 }
 
+TEST(LabelReaderGlyphCountTest, BadLineParametersAreInputErrors) {
+  ScriptedEngine engine({"QA"});
+  for (double ReaderParameters::*field : {&ReaderParameters::character_width, &ReaderParameters::min_word_gap}) {
+    for (double bad : {0.0, -1.0, std::nan("")}) {
+      ReaderParameters parameters;
+      parameters.*field = bad;
+      EXPECT_THROW(LabelReader(engine, parameters), InputError) << bad;
+    }
+  }
+  ReaderParameters negative_share;
+  negative_share.widened_line_share = -0.1;
+  EXPECT_THROW(LabelReader(engine, negative_share), InputError);
+  ReaderParameters no_widening;
+  no_widening.widened_line_share = 0.0;
+  EXPECT_NO_THROW(LabelReader(engine, no_widening));
+}
+
 TEST(CloserLookTest, SmallTextIsReadAgainFromAsCloseAsItNeeds) {
   const CloserLookParameters p;  // under 9 px, brought to 11 px, no closer than 0.16 m
   // tall enough: no closer look

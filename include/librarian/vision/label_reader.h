@@ -148,6 +148,8 @@ std::string allowed_characters(int index, int count);
 /// Reads labels with one OCR engine. Keeps a reference to the engine.
 class LabelReader {
  public:
+  /// @throws InputError for a `character_width` or `min_word_gap` that is not positive, or
+  /// a negative `widened_line_share`
   explicit LabelReader(OcrEngine& engine, ReaderParameters parameters = {});
   /// Reads `label` in `image` (8-bit grey or BGR).
   LabelReading read(const cv::Mat& image, const LabelQuad& label) const;
