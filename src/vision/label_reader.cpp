@@ -31,10 +31,16 @@ cv::Mat to_grey(const cv::Mat& image) {
   throw InputError("label reading: the image must be 8-bit grey or BGR");
 }
 
+// a text band's rows with a sixth of its height (one row at least) above and below, within
+// an image of `rows` rows
+std::pair<int, int> padded_rows(std::pair<int, int> band, int rows) {
+  const int pad = std::max(1, (band.second - band.first) / 6);
+  return {std::max(0, band.first - pad), std::min(rows, band.second + pad)};
+}
+
 // a line's dark extent across, with padding, as the engine wants it
 cv::Mat line_image(const cv::Mat& binary, std::pair<int, int> rows, int padding) {
-  const int pad_rows = std::max(1, (rows.second - rows.first) / 6);
-  const int top = std::max(0, rows.first - pad_rows), bottom = std::min(binary.rows, rows.second + pad_rows);
+  const auto [top, bottom] = padded_rows(rows, binary.rows);
   cv::Mat band = binary.rowRange(top, bottom);
   int left = band.cols, right = -1;
   for (int c = 0; c < band.cols; ++c) {
@@ -382,15 +388,15 @@ cv::Mat widened_line(const cv::Mat& grey, const LabelQuad& label, double height,
                      std::pair<int, int> rows, double share, int padding) {
   const cv::Mat wide = upright_label(grey, widened(label, share), height);
   if (wide.empty()) return {};
-  // the band's rows, padded as line_image pads them
-  const int pad_rows = std::max(1, (rows.second - rows.first) / 6);
-  const int top = std::clamp(top_offset + rows.first - pad_rows, 0, wide.rows - 1);
-  const int bottom = std::clamp(top_offset + rows.second + pad_rows, top + 1, wide.rows);
+  // the band's rows in the widened upright, padded as line_image pads them
+  const std::pair<int, int> shifted(top_offset + rows.first, top_offset + rows.second);
+  const auto [top, bottom] = padded_rows(shifted, wide.rows);
+  if (top >= bottom) return {};
   cv::Mat band;
   cv::threshold(wide.rowRange(top, bottom), band, threshold, 255, cv::THRESH_BINARY);
   remove_enclosed_specks(band);
   clear_edge_ink(band);
-  return line_image(band, {top_offset + rows.first - top, top_offset + rows.second - top}, padding);
+  return line_image(band, {shifted.first - top, shifted.second - top}, padding);
 }
 
 }  // namespace
