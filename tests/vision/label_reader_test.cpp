@@ -411,7 +411,8 @@ TEST(LabelReaderWordGapTest, AWordGapTheEngineReadNoSpaceForPartsTwoCutters) {
   const LabelReading one = LabelReader(glued).read(image, quad);
   ASSERT_TRUE(one.call_number) << "read " << one.raw;
   EXPECT_EQ(*one.call_number, "QA791 .A301163 1959");
-  // and a gap on the class number's line is no cutter's
+  // and the class number stays one number whatever gap its boxes show (the reader looks for
+  // word gaps below it only, and the class number's normalisation drops spaces anyway)
   BoxedEngine class_gap({"QA", "7911", ".A301", "1959"}, 1, 3, image.rows);
   const LabelReading class_number = LabelReader(class_gap).read(image, quad);
   ASSERT_TRUE(class_number.call_number) << "read " << class_number.raw;
