@@ -28,6 +28,7 @@ struct ReadOptions {
   std::string left;
   std::string right;
   std::string calibration;
+  std::string still;
   std::string sequence;
   std::string engine = "tesseract";
   std::string catalog;
@@ -95,6 +96,18 @@ nlohmann::json plane_json(const vision::PlaneEstimate& plane, const hal::StereoC
   return out;
 }
 
+// how many times finer than `left` a still of the same view is, each way; a still that is no
+// whole multiple of it, the same both ways, is an error naming its file
+int still_fineness(const cv::Mat& left, const cv::Mat& still, const std::string& path) {
+  const bool whole = still.cols % left.cols == 0 && still.rows % left.rows == 0 && still.cols / left.cols == still.rows / left.rows;
+  if (!whole) {
+    throw InputError(path + ": a still is " + std::to_string(still.cols) + "x" + std::to_string(still.rows) +
+                     ", not a whole multiple of LEFT's " + std::to_string(left.cols) + "x" + std::to_string(left.rows) +
+                     " the same both ways (a full read-out of the same view)");
+  }
+  return still.cols / left.cols;
+}
+
 int read_single(const ReadOptions& options) {
   if (options.right.empty() != options.calibration.empty()) {
     throw InputError("--right and --calibration go together: the plane needs both images and the calibration");
@@ -119,11 +132,15 @@ int read_single(const ReadOptions& options) {
   const std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine(options.engine);
   vision::LabelReader reader(*engine);
   if (catalog) reader.set_catalog(&*catalog);
+  // the labels are found in LEFT, and read in the still when there is one
+  const cv::Mat still = options.still.empty() ? left : load_image(options.still);
+  const int fineness = options.still.empty() ? 1 : still_fineness(left, still, options.still);
   const std::vector<vision::LabelQuad> labels = vision::segment_labels(left);
   nlohmann::json out = {{"image", options.left}, {"width", left.cols}, {"height", left.rows}, {"engine", options.engine}, {"labels", nlohmann::json::array()}};
+  out["still"] = options.still.empty() ? nlohmann::json(nullptr) : nlohmann::json(options.still);
   int id = 1;
   for (const vision::LabelQuad& label : labels) {
-    const vision::LabelReading reading = reader.read(left, label);
+    const vision::LabelReading reading = reader.read(still, vision::finer_quad(label, fineness));
     out["labels"].push_back({{"id", id++},
                              {"corners", corners_json(label)},
                              {"text", reading.text()},
@@ -218,6 +235,9 @@ std::function<int()> add_read_command(CLI::App& app) {
   command->add_option("LEFT", options->left, "Image to read (the left camera's, for a pair)");
   command->add_option("--right", options->right, "The right camera's image, for the plane estimate");
   command->add_option("--calibration", options->calibration, "calibration.json of the pair (as `librarian render` writes it)");
+  command->add_option("--still", options->still,
+                      "A full read-out of LEFT's view (a whole multiple of its size; `eval-vision --save-views` writes them): "
+                      "labels are found in LEFT and read in the still. Corners stay in LEFT's pixels");
   command->add_option("--sequence", options->sequence, "Folder of frames, read in name order, to track labels over");
   command->add_option("--engine", options->engine, "OCR engine (default tesseract)")->check(CLI::IsMember(vision::ocr_engine_names()));
   command->add_option("--catalog", options->catalog,
@@ -235,6 +255,7 @@ std::function<int()> add_read_command(CLI::App& app) {
     if (!options->sequence.empty() && (!options->right.empty() || !options->calibration.empty())) {
       throw InputError("read: --right and --calibration are for one stereo pair, not for --sequence");
     }
+    if (!options->sequence.empty() && !options->still.empty()) throw InputError("read: --still is for one image, not for --sequence");
     return options->sequence.empty() ? read_single(*options) : read_sequence(*options);
   };
 }

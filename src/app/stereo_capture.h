@@ -25,6 +25,20 @@ inline StereoPair capture_pair(hal::Robot& robot) {
   return pair;
 }
 
+// the left camera's still at `readout` (a video frame when decimated), the camera back at the
+// decimated read-out after; any failure is a runtime error
+inline cv::Mat capture_still(hal::Robot& robot, hal::Readout readout) {
+  if (readout == hal::Readout::decimated) return capture_pair(robot).left;
+  if (robot.camera->set_readout(readout) != hal::ReturnStatus::ok) throw RuntimeError("the stereo camera refused its full read-out");
+  cv::Mat still;
+  const bool grabbed = robot.camera->grab() == hal::ReturnStatus::ok &&
+                       robot.camera->retrieve(hal::CameraSide::left, still) == hal::ReturnStatus::ok;
+  if (robot.camera->set_readout(hal::Readout::decimated) != hal::ReturnStatus::ok || !grabbed) {
+    throw RuntimeError("the stereo camera failed to grab a still");
+  }
+  return still;
+}
+
 // x, y (m) and yaw (rad) on the floor
 inline Eigen::Isometry3d planar_pose(double x, double y, double yaw) {
   return Eigen::Translation3d(x, y, 0.0) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());

@@ -228,7 +228,11 @@ LookOutcome look_from(LookContext& look, const vision::LabelQuad& label, cv::Poi
     return LookOutcome::unreached;
   }
   const StereoPair close = capture_pair(look.robot);
-  if (look.options.save_views) save_view(*look.options.save_views, look.seed, view_name, close.left);
+  const cv::Mat still = capture_still(look.robot, look.options.reading_readout);
+  if (look.options.save_views) {
+    save_view(*look.options.save_views, look.seed, view_name, close.left);
+    if (still.data != close.left.data) save_view(*look.options.save_views, look.seed, view_name + "_still", still);
+  }
   const cv::Point2f principal(static_cast<float>(look.calibration.left.K(0, 2)), static_cast<float>(look.calibration.left.K(1, 2)));
   int nearest = -1;
   double best = 0.5 * depth / distance * std::min(vision::label_width(label), vision::label_height(label));
@@ -245,12 +249,13 @@ LookOutcome look_from(LookContext& look, const vision::LabelQuad& label, cv::Poi
     spdlog::debug("{}closer look at ({:.0f}, {:.0f}) from {:.3f} m: no label near the image centre", look.tag, centre.x, centre.y, distance);
     return LookOutcome::nothing_seen;
   }
-  const vision::LabelQuad& there = seen[static_cast<std::size_t>(nearest)];
+  // found in the video frame, read in the still taken where it was
+  const vision::LabelQuad there = vision::finer_quad(seen[static_cast<std::size_t>(nearest)], still.cols / close.left.cols);
   auto start = std::chrono::steady_clock::now();
-  out.with_catalog = look.readers.with_catalog.read(close.left, there);
+  out.with_catalog = look.readers.with_catalog.read(still, there);
   e.ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   start = std::chrono::steady_clock::now();
-  out.plain = look.readers.plain.read(close.left, there);
+  out.plain = look.readers.plain.read(still, there);
   e.plain_ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   ++e.ocr_labels;
   ++e.plain_ocr_labels;
@@ -267,9 +272,9 @@ LookOutcome look_from(LookContext& look, const vision::LabelQuad& label, cv::Poi
 // read something. The arm comes back to the aligned view after; false (with a note) when it
 // did not.
 bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal::StereoCalibration& calibration,
-                  const StereoPair& aligned, const std::vector<vision::LabelQuad>& found, const Readers& readers, std::uint64_t seed,
-                  const VisionEvaluationOptions& options, VisionEvaluation& e, std::vector<vision::LabelReading>& readings,
-                  std::vector<vision::LabelReading>& plains) {
+                  const StereoPair& aligned, int fineness, const std::vector<vision::LabelQuad>& found, const Readers& readers,
+                  std::uint64_t seed, const VisionEvaluationOptions& options, VisionEvaluation& e,
+                  std::vector<vision::LabelReading>& readings, std::vector<vision::LabelReading>& plains) {
   const std::string tag = "seed " + std::to_string(seed) + ": ";
   vision::PlaneParameters plane_parameters;
   plane_parameters.seed = seed;
@@ -288,7 +293,7 @@ bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal:
     const std::optional<double> seen_at = vision::plane_depth_at(plane, calibration, Eigen::Vector2d(centre.x, centre.y));
     if (!seen_at) continue;
     const double depth = *seen_at;
-    const std::optional<double> distance = vision::closer_look_distance(plains[i], depth, p);
+    const std::optional<double> distance = vision::closer_look_distance(plains[i], depth, p, fineness);
     if (!distance) continue;
     // each look starts from the aligned view: a joint path from one close view to the next
     // can swing the hand into the books. A view the arm does not reach (the hand against a
@@ -394,7 +399,13 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
 
   // segmentation and OCR of the aligned view
   const StereoPair aligned = capture_pair(robot);
-  if (options.save_views) save_view(*options.save_views, seed, "aligned", aligned.left);
+  // the labels are found in the video frame and read in a still taken where it was
+  const cv::Mat still = capture_still(robot, options.reading_readout);
+  const int fineness = still.cols / aligned.left.cols;
+  if (options.save_views) {
+    save_view(*options.save_views, seed, "aligned", aligned.left);
+    if (fineness > 1) save_view(*options.save_views, seed, "aligned_still", still);
+  }
   const std::vector<TruthLabel> labels = visible_labels(truth.library, world_T_aligned, calibration.left, 1.0);
   const std::vector<vision::LabelQuad> found = vision::segment_labels(aligned.left);
   std::vector<std::string> catalog_numbers;
@@ -412,17 +423,18 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
   reader.set_catalog(&catalog);
   std::vector<vision::LabelReading> readings, plains;
   for (const vision::LabelQuad& label : found) {
+    const vision::LabelQuad there = vision::finer_quad(label, fineness);
     auto start = std::chrono::steady_clock::now();
-    readings.push_back(reader.read(aligned.left, label));
+    readings.push_back(reader.read(still, there));
     e.ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     start = std::chrono::steady_clock::now();
-    plains.push_back(plain_reader.read(aligned.left, label));
+    plains.push_back(plain_reader.read(still, there));
     e.plain_ocr_milliseconds += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
   e.ocr_labels += static_cast<int>(found.size());
   e.plain_ocr_labels += static_cast<int>(found.size());
   const bool arm_back =
-      !options.closer_looks || closer_looks(robot, arm, calibration, aligned, found, {reader, closer_plain_reader}, seed, options, e, readings, plains);
+      !options.closer_looks || closer_looks(robot, arm, calibration, aligned, fineness, found, {reader, closer_plain_reader}, seed, options, e, readings, plains);
   std::vector<std::optional<std::string>> placed(found.size());
   for (const std::vector<std::size_t>& row : shelf_rows(found)) {
     std::vector<std::optional<std::string>> matched;
@@ -681,11 +693,18 @@ std::function<int()> add_eval_vision_command(CLI::App& app) {
   command->add_flag("--no-closer-looks", *single_view,
                     "Read every label from the aligned view only (by default, labels whose text lines are under 9 px high "
                     "are read again from a view as close as 0.16 m)");
+  auto readout = std::make_shared<std::string>("full");
+  command->add_option("--readout", *readout,
+                      "The camera read-out labels are read from: full, a still at twice the pixels each way taken where the "
+                      "video frame was (the camera held still); decimated, the 640x240 video frame itself, as the papers read "
+                      "(default full). Labels are found in the video frame either way")
+      ->check(CLI::IsMember({"full", "decimated"}));
   command->add_flag("--json", *json, "Print the figures as JSON instead of a table");
   auto save = std::make_shared<std::string>();
   command->add_option("--save-views", *save, "Write each seed's arrival, aligned, closer and sweep left images to this folder");
-  return [options, scene, seeds, json, save, single_view] {
+  return [options, scene, seeds, json, save, single_view, readout] {
     if (!scene->empty()) options->scene = *scene;
+    options->reading_readout = *readout == "full" ? hal::Readout::full : hal::Readout::decimated;
     options->closer_looks = !*single_view;
     if (!save->empty()) options->save_views = *save;
     const SeedRange range = parse_seed_range(*seeds, "--seeds");

@@ -1,5 +1,7 @@
 #include "librarian/scene/label_art.h"
 
+#include <utility>
+
 #include <opencv2/freetype.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -83,15 +85,10 @@ int fitted_text_height(const std::vector<std::string>& lines, cv::freetype::Free
   return text;
 }
 
-}  // namespace
-
-cv::Mat LabelPrinter::print(const std::vector<std::string>& given_lines, const std::string& font, int width, int height,
-                            double brightness) {
-  // paper: white, a little warm when aged
-  const double paper = 255.0 * std::clamp(brightness, 0.0, 1.0);
-  cv::Mat label(height, width, CV_8UC3, cv::Scalar(paper * 0.93, paper * 0.97, paper));
-  cv::freetype::FreeType2& face = fonts_->get(font);
-  // the layout with the largest text: the four lines, or stacked further on narrow labels
+// the layout with the largest text: the four lines, or stacked further on narrow labels;
+// its lines and font size
+std::pair<std::vector<std::string>, int> layout(const std::vector<std::string>& given_lines, cv::freetype::FreeType2& face,
+                                                int width, int height) {
   std::vector<std::string> lines = given_lines;
   int text = fitted_text_height(lines, face, width, height);
   for (const std::vector<std::string>& stacked :
@@ -102,6 +99,22 @@ cv::Mat LabelPrinter::print(const std::vector<std::string>& given_lines, const s
       text = candidate;
     }
   }
+  return {lines, text};
+}
+
+}  // namespace
+
+int LabelPrinter::text_size(const std::vector<std::string>& lines, const std::string& font, int width, int height) {
+  return layout(lines, fonts_->get(font), width, height).second;
+}
+
+cv::Mat LabelPrinter::print(const std::vector<std::string>& given_lines, const std::string& font, int width, int height,
+                            double brightness) {
+  // paper: white, a little warm when aged
+  const double paper = 255.0 * std::clamp(brightness, 0.0, 1.0);
+  cv::Mat label(height, width, CV_8UC3, cv::Scalar(paper * 0.93, paper * 0.97, paper));
+  cv::freetype::FreeType2& face = fonts_->get(font);
+  const auto [lines, text] = layout(given_lines, face, width, height);
   const int count = std::max<int>(1, static_cast<int>(lines.size()));
   const int margin = std::max(1, width / 14);
   const double line_pitch = static_cast<double>(height - 2 * margin) / count;

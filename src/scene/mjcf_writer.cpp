@@ -1,5 +1,6 @@
 #include "librarian/scene/mjcf_writer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <opencv2/imgcodecs.hpp>
@@ -218,6 +219,9 @@ static std::string world_mjcf_text(const SceneDescription& scene, const World& w
 
 std::string world_mjcf(const SceneDescription& scene) { return build_world(scene, 0).mjcf; }
 
+// the most a label's art resolution is raised for its small text (LabelParameters::min_text_pixels)
+constexpr int kMaxLabelArtScale = 8;
+
 World build_world(const SceneDescription& scene, std::uint64_t seed) {
   World world;
   std::vector<AtlasPlacement> placements;
@@ -235,8 +239,15 @@ World build_world(const SceneDescription& scene, std::uint64_t seed) {
       book.touchable = book.dynamic || (!book.flags.missing && scene.physics.is_touchable(book.position, scene.robot.view.target));
       const int width = std::max(4, static_cast<int>(std::lround(book.label_size[0] * ppm)));
       const int height = std::max(4, static_cast<int>(std::lround(book.label_size[1] * ppm)));
+      // small text printed finer, so that the art is never what blurs it: the least multiple
+      // of the resolution that brings it to the size
+      int scale = 1;
+      while (scale < kMaxLabelArtScale &&
+             printer.text_size(book.label_lines, book.font, width * scale, height * scale) < scene.labels.min_text_pixels) {
+        ++scale;
+      }
       try {
-        placements.push_back(atlas.add(printer.print(book.label_lines, book.font, width, height, book.label_brightness)));
+        placements.push_back(atlas.add(printer.print(book.label_lines, book.font, width * scale, height * scale, book.label_brightness)));
       } catch (const InputError& e) {
         throw InputError(scene.source + ": labels: " + e.what());
       }
@@ -261,8 +272,8 @@ static std::string world_mjcf_text(const SceneDescription& scene, const World& w
   out << "<mujoco model=\"" << scene.name << "\">\n"
       << "  <include file=\"" << kRobotModelFile << "\"/>\n"
       << "  <visual>\n"
-      << "    <global offwidth=\"" << scene.camera.width << "\" offheight=\"" << scene.camera.height
-      << "\"/>\n"
+      << "    <global offwidth=\"" << scene.camera.width * scene.camera.full_readout_factor << "\" offheight=\""
+      << scene.camera.height * scene.camera.full_readout_factor << "\"/>\n"
       << "    <headlight active=\"0\"/>\n"
       << "    <quality shadowsize=\"2048\"/>\n"
       << "  </visual>\n";

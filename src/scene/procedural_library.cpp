@@ -341,7 +341,7 @@ BookParameters read_book_parameters(const YamlFields& f) {
 
 LabelParameters read_label_parameters(const YamlFields& f) {
   f.allow_only({"bottom", "jitter", "height", "max_width", "margin", "aged_fraction", "aged_brightness", "fonts",
-                "pixels_per_metre"});
+                "pixels_per_metre", "min_text_pixels"});
   LabelParameters p;
   p.bottom = f.number_in("bottom", p.bottom, 0.0, 0.3);
   p.jitter = f.number_in("jitter", p.jitter, 0.0, 0.03);
@@ -364,6 +364,7 @@ LabelParameters read_label_parameters(const YamlFields& f) {
     }
   }
   p.pixels_per_metre = f.integer_in("pixels_per_metre", p.pixels_per_metre, 500, 10000);
+  p.min_text_pixels = f.integer_in("min_text_pixels", p.min_text_pixels, 1, 64);
   return p;
 }
 

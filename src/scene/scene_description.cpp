@@ -26,10 +26,11 @@ std::array<double, 3> read_color(const YamlFields& fields, const std::array<doub
 }
 
 CameraSettings read_camera(const YamlFields& fields) {
-  fields.allow_only({"width", "height"});
+  fields.allow_only({"width", "height", "full_readout_factor"});
   CameraSettings camera;
   camera.width = fields.integer_in("width", camera.width, 16, 4096);
   camera.height = fields.integer_in("height", camera.height, 16, 4096);
+  camera.full_readout_factor = fields.integer_in("full_readout_factor", camera.full_readout_factor, 1, 4);
   return camera;
 }
 

@@ -41,23 +41,36 @@ Renderer::~Renderer() {
   mjv_freeScene(&scene_);
 }
 
-cv::Mat Renderer::render(Data& data, int camera_id) {
+cv::Mat Renderer::render(Data& data, int camera_id) { return render(data, camera_id, 1); }
+
+cv::Mat Renderer::render(Data& data, int camera_id, int scale) {
   const mjModel* m = model_->get();
   if (camera_id < 0 || camera_id >= m->ncam) {
     throw InputError("renderer: camera id " + std::to_string(camera_id) + " is not in the model");
+  }
+  if (scale < 1) throw InputError("renderer: scale " + std::to_string(scale) + " is below 1");
+  const int width = width_ * scale, height = height_ * scale;
+  if (m->vis.global.offwidth < width || m->vis.global.offheight < height) {
+    throw InputError("model's off-screen buffer is " + std::to_string(m->vis.global.offwidth) + "x" +
+                     std::to_string(m->vis.global.offheight) + ", smaller than the image " + std::to_string(width) +
+                     "x" + std::to_string(height) + " (set <visual><global offwidth offheight>)");
   }
   gl_->make_current();
   mjvCamera camera;
   mjv_defaultCamera(&camera);
   camera.type = mjCAMERA_FIXED;
   camera.fixedcamid = camera_id;
-  const mjrRect viewport{0, 0, width_, height_};
+  // the camera's fovy spans the viewport's height, so a larger viewport sees the same field
+  const mjrRect viewport{0, 0, width, height};
+  cv::Mat scaled_rgb;
+  cv::Mat& rgb = scale == 1 ? rgb_ : scaled_rgb;
+  rgb.create(height, width, CV_8UC3);
   mjv_updateScene(m, data.get(), &option_, nullptr, &camera, mjCAT_ALL, &scene_);
   mjr_render(viewport, &scene_, &context_);
-  mjr_readPixels(rgb_.data, nullptr, viewport, &context_);
+  mjr_readPixels(rgb.data, nullptr, viewport, &context_);
   // OpenGL's rows start at the bottom; images start at the top
   cv::Mat bgr;
-  cv::flip(rgb_, bgr, 0);
+  cv::flip(rgb, bgr, 0);
   cv::cvtColor(bgr, bgr, cv::COLOR_RGB2BGR);
   return bgr;
 }

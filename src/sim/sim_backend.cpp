@@ -208,13 +208,23 @@ class SimStereoCamera final : public hal::StereoCamera {
   explicit SimStereoCamera(std::shared_ptr<SimSession> session)
       : hal::StereoCamera("sim stereo camera"), session_(std::move(session)) {}
 
-  const hal::StereoCalibration& calibration() const override { return calibration_; }
+  using hal::StereoCamera::calibration;
+  const hal::StereoCalibration& calibration(hal::Readout readout) const override {
+    return readout == hal::Readout::full ? full_calibration_ : calibration_;
+  }
+  hal::ReturnStatus set_readout(hal::Readout readout) override {
+    if (state() == hal::LifecycleState::unconfigured) return hal::ReturnStatus::error;
+    readout_ = readout;
+    return hal::ReturnStatus::ok;
+  }
+  hal::Readout readout() const override { return readout_; }
   hal::ReturnStatus grab() override {
     if (state() != hal::LifecycleState::active) return hal::ReturnStatus::error;
     try {
       Renderer& renderer = session_->renderer();
-      left_ = renderer.render(session_->world().data(), left_id_);
-      right_ = renderer.render(session_->world().data(), right_id_);
+      const int scale = readout_ == hal::Readout::full ? session_->options().scene.camera.full_readout_factor : 1;
+      left_ = renderer.render(session_->world().data(), left_id_, scale);
+      right_ = renderer.render(session_->world().data(), right_id_, scale);
     } catch (const std::exception&) {
       return hal::ReturnStatus::error;
     }
@@ -243,6 +253,8 @@ class SimStereoCamera final : public hal::StereoCamera {
     calibration_.end_effector_frame = kinematics::frames::kTcp;
     calibration_.ee_T_left = tcp.inverse() * world.camera_optical_pose(left_id_);
     calibration_.ee_T_right = tcp.inverse() * world.camera_optical_pose(right_id_);
+    full_calibration_ = hal::finer_calibration(calibration_, settings.full_readout_factor);
+    readout_ = hal::Readout::decimated;
     session_->renderer();  // start GL now: a missing backend is a setup error, not a cycle error
   }
   hal::ReturnStatus on_read(hal::Time, hal::Duration) override { return hal::ReturnStatus::ok; }
@@ -264,7 +276,9 @@ class SimStereoCamera final : public hal::StereoCamera {
   std::shared_ptr<SimSession> session_;
   int left_id_ = -1;
   int right_id_ = -1;
-  hal::StereoCalibration calibration_;
+  hal::StereoCalibration calibration_;       // the decimated read-out's
+  hal::StereoCalibration full_calibration_;  // the full read-out's
+  hal::Readout readout_ = hal::Readout::decimated;
   cv::Mat left_;
   cv::Mat right_;
   hal::Time stamp_{0.0};

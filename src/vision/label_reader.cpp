@@ -613,15 +613,17 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
 }
 
 std::optional<double> closer_look_distance(const LabelReading& reading, double distance,
-                                           const CloserLookParameters& parameters) {
+                                           const CloserLookParameters& parameters, int fineness) {
   if (!(distance > 0.0)) throw InputError("closer look: the distance must be positive");
+  if (fineness < 1) throw InputError("closer look: the fineness " + std::to_string(fineness) + " is below 1");
   if (!(parameters.min_text_height > 0.0) || !(parameters.wanted_text_height > 0.0) || !(parameters.min_distance > 0.0) ||
       !(parameters.back_off > 0.0) || !(parameters.tie_step > 0.0)) {
     throw InputError("closer look: the text heights, the least distance, the back-off and the tie step must be positive");
   }
-  const bool unread = !reading.call_number || reading.text_height <= 0.0;
-  if (!unread && reading.text_height >= parameters.min_text_height) return std::nullopt;
-  const double wanted = unread ? 0.0 : distance * reading.text_height / parameters.wanted_text_height;
+  const double text_height = reading.text_height / fineness;  // in the video frame's pixels
+  const bool unread = !reading.call_number || text_height <= 0.0;
+  if (!unread && text_height >= parameters.min_text_height) return std::nullopt;
+  const double wanted = unread ? 0.0 : distance * text_height / parameters.wanted_text_height;
   const double closer = std::max(wanted, parameters.min_distance);
   if (closer >= distance) return std::nullopt;
   return closer;

@@ -71,6 +71,17 @@ double label_height(const LabelQuad& label) {
   return 0.5 * (cv::norm(label.corners[3] - label.corners[0]) + cv::norm(label.corners[2] - label.corners[1]));
 }
 
+LabelQuad finer_quad(const LabelQuad& label, int factor) {
+  if (factor < 1) throw InputError("finer_quad: factor " + std::to_string(factor) + " is below 1");
+  // pixel u covers finer pixels factor*u .. factor*u + factor - 1 (hal::finer_intrinsics)
+  const float f = static_cast<float>(factor);
+  const float shift = 0.5f * static_cast<float>(factor - 1);
+  LabelQuad fine = label;
+  for (cv::Point2f& corner : fine.corners) corner = cv::Point2f(f * corner.x + shift, f * corner.y + shift);
+  fine.area = label.area * factor * factor;
+  return fine;
+}
+
 std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationParameters& parameters) {
   const cv::Mat gray = to_gray(image);
   // label paper is white or grey, spines are coloured: the saturation ((max - min) / max of

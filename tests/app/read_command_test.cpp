@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "support/paths.h"
 #include "support/run_command.h"
@@ -55,6 +56,52 @@ TEST(ReadCommandTest, ReadsTheLabelsOfAnImageAsJson) {
   const auto table = run_librarian("read " + image);
   ASSERT_EQ(table.exit_code, 0);
   EXPECT_THAT(table.stdout_text, HasSubstr("QA76.9 .D3 1988"));
+}
+
+TEST(ReadCommandTest, LabelsFoundInAFrameAreReadInItsStill) {
+  // the shelf as a full read-out, and the frame it decimates to (each 2x2 block averaged):
+  // in the frame the labels' text is 4-5 px high
+  TempDir dir("read_still");
+  scene::LabelPrinter printer;
+  const cv::Mat still = vision::testing::shelf_with_labels(printer, kLabels);
+  cv::Mat frame;
+  cv::resize(still, frame, cv::Size(still.cols / 2, still.rows / 2), 0.0, 0.0, cv::INTER_AREA);
+  const std::string still_file = (dir.path() / "still.png").string(), frame_file = (dir.path() / "frame.png").string();
+  ASSERT_TRUE(cv::imwrite(still_file, still));
+  ASSERT_TRUE(cv::imwrite(frame_file, frame));
+  const auto result = run_librarian("read " + frame_file + " --still " + still_file + " --json");
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const nlohmann::json out = nlohmann::json::parse(result.stdout_text);
+  EXPECT_EQ(out.at("still").get<std::string>(), still_file);
+  ASSERT_EQ(out.at("labels").size(), kLabels.size());
+  for (std::size_t i = 0; i < kLabels.size(); ++i) {
+    const nlohmann::json& label = out["labels"][i];
+    EXPECT_EQ(label.at("text").get<std::string>(), kLabels[i].call_number);
+    // the corners are the frame's: a still's pixel 2u + 0.5 is the frame's u
+    const auto truth = vision::testing::true_quad(kLabels[i]);
+    for (std::size_t k = 0; k < 4; ++k) {
+      EXPECT_NEAR(label["corners"][k][0].get<double>(), (truth.corners[k].x - 0.5) / 2.0, 1.5);
+      EXPECT_NEAR(label["corners"][k][1].get<double>(), (truth.corners[k].y - 0.5) / 2.0, 1.5);
+    }
+  }
+  // the frame alone does not read them all
+  const auto alone = run_librarian("read " + frame_file + " --json");
+  ASSERT_EQ(alone.exit_code, 0) << alone.stderr_text;
+  int right = 0;
+  const nlohmann::json frame_only = nlohmann::json::parse(alone.stdout_text);
+  for (std::size_t i = 0; i < frame_only.at("labels").size() && i < kLabels.size(); ++i) {
+    right += frame_only["labels"][i].at("text").get<std::string>() == kLabels[i].call_number ? 1 : 0;
+  }
+  EXPECT_LT(right, static_cast<int>(kLabels.size()));
+  // a still of another view's size is an error naming it
+  cv::Mat odd;
+  cv::resize(still, odd, cv::Size(still.cols, still.rows * 3 / 2));
+  const std::string odd_file = (dir.path() / "odd_still.png").string();
+  ASSERT_TRUE(cv::imwrite(odd_file, odd));
+  const auto bad = run_librarian("read " + frame_file + " --still " + odd_file);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.stderr_text, HasSubstr("odd_still.png"));
+  EXPECT_THAT(bad.stderr_text, HasSubstr("whole multiple"));
 }
 
 TEST(ReadCommandTest, APairWithItsCalibrationGivesThePlaneAndTheAlignment) {

@@ -3,6 +3,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include "librarian/scene/label_art.h"
 #include "librarian/sim/sim_backend.h"
 
 namespace librarian::scene {
@@ -22,9 +29,13 @@ TEST(MjcfWriterTest, WorldLoadsInMujocoWithShelfBoxesAndBuffer) {
   EXPECT_GE(mj_name2id(m, mjOBJ_GEOM, "box_a"), 0);
   EXPECT_GE(mj_name2id(m, mjOBJ_GEOM, "shelf_board2"), 0);
   EXPECT_LT(mj_name2id(m, mjOBJ_GEOM, "shelf_board3"), 0);
-  EXPECT_EQ(m->vis.global.offwidth, 800);
-  EXPECT_EQ(m->vis.global.offheight, 300);
+  // the buffer holds the camera's full read-out, twice the video frame each way
+  EXPECT_EQ(m->vis.global.offwidth, 1600);
+  EXPECT_EQ(m->vis.global.offheight, 600);
   EXPECT_GE(mj_name2id(m, mjOBJ_CAMERA, "camera_left"), 0);
+  const auto plain = sim::load_scene_model(load_scene_string("camera: {width: 800, height: 300, full_readout_factor: 1}\n", "s"));
+  EXPECT_EQ(plain->get()->vis.global.offwidth, 800);
+  EXPECT_EQ(plain->get()->vis.global.offheight, 300);
 }
 
 TEST(MjcfWriterTest, BoxesStandOnTheirBoard) {
@@ -39,6 +50,61 @@ TEST(MjcfWriterTest, BoxesStandOnTheirBoard) {
   EXPECT_NEAR(center[0], 2.0 - 0.5 + 0.02 + 0.1 + 0.05, 1e-9);
   EXPECT_NEAR(center[1], 1.0 + 0.01 + 0.1, 1e-9);
   EXPECT_NEAR(center[2], scene.board_top(2) + 0.15, 1e-9);
+}
+
+// the art's width in pixels of each label, from its mesh's texture coordinates
+std::map<int, int> label_art_widths(const World& world) {
+  std::map<int, int> widths;
+  const std::regex mesh("<mesh name=\"label_(\\d+)\"[^>]*texcoord=\"([^\"]*)\"");
+  for (auto it = std::sregex_iterator(world.mjcf.begin(), world.mjcf.end(), mesh); it != std::sregex_iterator(); ++it) {
+    std::istringstream uv((*it)[2].str());
+    double u0 = 1.0, u1 = 0.0, u = 0.0, v = 0.0;
+    while (uv >> u >> v) {
+      u0 = std::min(u0, u);
+      u1 = std::max(u1, u);
+    }
+    widths[std::stoi((*it)[1].str())] = static_cast<int>(std::lround((u1 - u0) * 2048));
+  }
+  return widths;
+}
+
+TEST(MjcfWriterTest, SmallLabelTextIsPrintedFiner) {
+  SceneDescription scene = load_scene_string(default_scene_yaml(), "default");
+  const double ppm = scene.labels.pixels_per_metre;
+  LabelPrinter printer;
+  int finer = 0;
+  const World world = build_world(scene, 3);
+  const std::map<int, int> widths = label_art_widths(world);
+  for (const GeneratedBook& book : world.library.books) {
+    if (book.flags.missing) continue;
+    const int base_width = static_cast<int>(std::lround(book.label_size[0] * ppm));
+    const int base_height = static_cast<int>(std::lround(book.label_size[1] * ppm));
+    ASSERT_EQ(widths.count(book.id), 1u) << book.id;
+    const int width = widths.at(book.id);
+    ASSERT_EQ(width % base_width, 0) << book.id << ": art " << width << " px wide, not a multiple of " << base_width;
+    const int scale = width / base_width;
+    const int text = printer.text_size(book.label_lines, book.font, width, base_height * scale);
+    if (scale == 1) {
+      EXPECT_GE(text, scene.labels.min_text_pixels) << book.call_number;
+    } else {
+      ++finer;
+      // the least multiple that brings the text to the size
+      EXPECT_GE(text, scene.labels.min_text_pixels) << book.call_number;
+      EXPECT_LT(printer.text_size(book.label_lines, book.font, base_width * (scale - 1), base_height * (scale - 1)),
+                scene.labels.min_text_pixels)
+          << book.call_number;
+    }
+  }
+  EXPECT_GT(finer, 0);  // the default bookcase has narrow books
+
+  // with no least size, every label is printed at the scene's resolution
+  scene.labels.min_text_pixels = 1;
+  const World plain = build_world(scene, 3);
+  const std::map<int, int> plain_widths = label_art_widths(plain);
+  for (const GeneratedBook& book : plain.library.books) {
+    if (book.flags.missing) continue;
+    EXPECT_EQ(plain_widths.at(book.id), static_cast<int>(std::lround(book.label_size[0] * ppm))) << book.call_number;
+  }
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
+
 #include "librarian/common/error.h"
 #include "support/paths.h"
 
@@ -149,6 +151,40 @@ TEST(SimBackendTest, GrabsASynchronisedPair) {
   EXPECT_EQ(left.size(), cv::Size(640, 240));
   EXPECT_EQ(right.size(), cv::Size(640, 240));
   EXPECT_GT(cv::norm(left, right, cv::NORM_L1), 0.0);  // two viewpoints, two images
+}
+
+TEST(SimBackendTest, AFullReadoutSeesTheSameFieldTwiceAsFinely) {
+  hal::Robot robot = make_default_robot();
+  EXPECT_EQ(robot.camera->set_readout(hal::Readout::full), hal::ReturnStatus::error);  // not configured
+  robot.start();
+  EXPECT_EQ(robot.camera->readout(), hal::Readout::decimated);
+  cv::Mat video, still;
+  ASSERT_EQ(robot.camera->grab(), hal::ReturnStatus::ok);
+  ASSERT_EQ(robot.camera->retrieve(hal::CameraSide::left, video), hal::ReturnStatus::ok);
+  ASSERT_EQ(robot.camera->set_readout(hal::Readout::full), hal::ReturnStatus::ok);
+  EXPECT_EQ(robot.camera->readout(), hal::Readout::full);
+  ASSERT_EQ(robot.camera->grab(), hal::ReturnStatus::ok);
+  ASSERT_EQ(robot.camera->retrieve(hal::CameraSide::left, still), hal::ReturnStatus::ok);
+  ASSERT_EQ(still.size(), cv::Size(1280, 480));
+  const hal::StereoCalibration& full = robot.camera->calibration(hal::Readout::full);
+  EXPECT_EQ(full.left.width, 1280);
+  EXPECT_TRUE(full.left.K.isApprox(hal::finer_calibration(robot.camera->calibration(), 2).left.K));
+  EXPECT_TRUE(robot.camera->calibration().left.K.isApprox(robot.camera->calibration(hal::Readout::decimated).left.K));
+  // averaged over each 2x2 block, the still is the video frame, edges aside
+  cv::Mat averaged;
+  cv::resize(still, averaged, video.size(), 0.0, 0.0, cv::INTER_AREA);
+  cv::Mat difference;
+  cv::absdiff(averaged, video, difference);
+  EXPECT_LT(cv::mean(difference)[0], 3.0);
+  // shifted by one video pixel, the two differ clearly: the test can tell a misplaced field
+  cv::Mat shifted;
+  cv::absdiff(averaged(cv::Rect(1, 0, 639, 240)), video(cv::Rect(0, 0, 639, 240)), shifted);
+  EXPECT_GT(cv::mean(shifted)[0], 2.0 * cv::mean(difference)[0]);
+  ASSERT_EQ(robot.camera->set_readout(hal::Readout::decimated), hal::ReturnStatus::ok);
+  ASSERT_EQ(robot.camera->grab(), hal::ReturnStatus::ok);
+  ASSERT_EQ(robot.camera->retrieve(hal::CameraSide::left, still), hal::ReturnStatus::ok);
+  EXPECT_EQ(still.size(), cv::Size(640, 240));
+  EXPECT_EQ(cv::norm(still, video, cv::NORM_INF), 0.0);  // the video frame as before
 }
 
 }  // namespace

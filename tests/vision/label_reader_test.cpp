@@ -482,6 +482,12 @@ TEST(CloserLookTest, SmallTextIsReadAgainFromAsCloseAsItNeeds) {
   // already as close as it may come: no look
   EXPECT_FALSE(closer_look_distance(read_as("QA76 .C15 1995", 4.0), 0.16, p));
   EXPECT_FALSE(closer_look_distance(read_as("", 0.0), 0.15, p));
+  // read in a still twice as fine as the video frame: 16 px there are 8 in the frame
+  const std::optional<double> from_still = closer_look_distance(read_as("QA76 .C15 1995", 16.0), 0.30, p, 2);
+  ASSERT_TRUE(from_still);
+  EXPECT_NEAR(*from_still, 0.30 * 8.0 / 11.0, 1e-9);
+  EXPECT_FALSE(closer_look_distance(read_as("QA76 .C15 1995", 19.0), 0.30, p, 2));
+  EXPECT_THROW(closer_look_distance(read_as("QA76 .C15 1995", 8.0), 0.30, p, 0), InputError);
 }
 
 TEST(MedianReadingTest, TheReadingNearestTheOthersStandsAndTiesGoToThePreferred) {

@@ -54,6 +54,27 @@ TEST(LabelSegmentationTest, FindsLabelsAtKnownPlacesWithTheirCorners) {
   EXPECT_LT(found[0].corners[0].y, found[0].corners[3].y);
 }
 
+TEST(LabelSegmentationTest, AFinerQuadIsTheLabelInTheFinerReadoutsPixels) {
+  // a label found in a frame, seen in the same scene read out twice as finely: each corner
+  // lands on the middle of the finer pixels its pixel covers
+  const std::vector<cv::RotatedRect> truth = {{{200, 140}, {36, 48}, 6}};
+  const std::vector<LabelQuad> found = segment_labels(shelf_image(truth));
+  ASSERT_EQ(found.size(), 1u);
+  const LabelQuad fine = finer_quad(found[0], 2);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_FLOAT_EQ(fine.corners[i].x, 2.0f * found[0].corners[i].x + 0.5f) << i;
+    EXPECT_FLOAT_EQ(fine.corners[i].y, 2.0f * found[0].corners[i].y + 0.5f) << i;
+  }
+  EXPECT_DOUBLE_EQ(fine.area, 4.0 * found[0].area);
+  EXPECT_EQ(fine.interval, found[0].interval);
+  // pixel (0, 0) of the frame covers finer pixels (0..1, 0..1), centred at (0.5, 0.5)
+  LabelQuad origin;
+  const LabelQuad moved = finer_quad(origin, 3);
+  EXPECT_FLOAT_EQ(moved.corners[0].x, 1.0f);
+  EXPECT_FLOAT_EQ(finer_quad(found[0], 1).corners[2].y, found[0].corners[2].y);
+  EXPECT_THROW(finer_quad(found[0], 0), InputError);
+}
+
 TEST(LabelSegmentationTest, TiltedLabelsKeepTheirCornerOrder) {
   const std::vector<cv::RotatedRect> truth = {{{200, 140}, {36, 48}, 6}, {{420, 140}, {36, 48}, -7}};
   const auto found = segment_labels(shelf_image(truth));

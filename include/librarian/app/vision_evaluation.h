@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "librarian/hal/stereo_camera.h"
 #include "librarian/vision/label_reader.h"
 
 namespace librarian::app {
@@ -29,6 +30,11 @@ struct VisionEvaluationOptions {
   double sweep_seconds = 80.0;     ///< the tracking experiment: a sweep parallel to the shelf ...
   double sweep_speed = 0.01;       ///< ... at this speed (m/s) ...
   double frame_rate = 24.0;        ///< ... seen at this rate (frames/s); 0 seconds skips it
+  /// The read-out labels are read from: `full`, a still at the camera's full read-out
+  /// (twice the pixels each way) taken where the video frame was, the camera held still; or
+  /// `decimated`, the video frame itself, as the papers read. Labels are found in the video
+  /// frame either way.
+  hal::Readout reading_readout = hal::Readout::full;
   /// Labels whose text is too small in the aligned view are read again from closer.
   bool closer_looks = true;
   vision::CloserLookParameters closer_look;

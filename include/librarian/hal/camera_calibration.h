@@ -18,6 +18,13 @@ struct CameraIntrinsics {
   Eigen::Vector2d project(const Eigen::Vector3d& point_in_camera) const;
 };
 
+/// The intrinsics of the same camera read out `factor` times finer in each direction over
+/// the same field of view (an imager decimated less): focal lengths and size times
+/// `factor`, the principal point moved so that each coarse pixel's centre stays the centre
+/// of the fine pixels it covers.
+/// @throws InputError for a factor below 1
+CameraIntrinsics finer_intrinsics(const CameraIntrinsics& intrinsics, int factor);
+
 /// Calibration of an eye-in-hand stereo pair.
 struct StereoCalibration {
   CameraIntrinsics left;
@@ -31,5 +38,10 @@ struct StereoCalibration {
   /// Distance between the two optical centres (m).
   double baseline() const { return (ee_T_right.translation() - ee_T_left.translation()).norm(); }
 };
+
+/// Both cameras' intrinsics read out `factor` times finer (finer_intrinsics); the
+/// extrinsics are the same.
+/// @throws InputError for a factor below 1
+StereoCalibration finer_calibration(const StereoCalibration& calibration, int factor);
 
 }  // namespace librarian::hal

@@ -34,6 +34,9 @@ class LabelPrinter {
   /// class number, whichever layout prints the largest text.
   cv::Mat print(const std::vector<std::string>& lines, const std::string& font, int width, int height,
                 double brightness);
+  /// The font size, in pixels, that print() gives the text of `lines` on a `width` x
+  /// `height` label (the layout it chooses).
+  int text_size(const std::vector<std::string>& lines, const std::string& font, int width, int height);
 
  private:
   struct Fonts;

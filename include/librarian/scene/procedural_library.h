@@ -53,6 +53,12 @@ struct LabelParameters {
   std::vector<std::string> fonts{"DejaVuSans-Bold.ttf", "LiberationSans-Bold.ttf", "DejaVuSansMono-Bold.ttf",
                                  "LiberationMono-Bold.ttf"};
   int pixels_per_metre = 2400;    ///< resolution of the label art
+  /// A label whose text would print smaller than this font size, in pixels of the art, at
+  /// `pixels_per_metre` is printed at a whole multiple of that resolution (up to 8 times)
+  /// that brings it there: the art must resolve the characters more finely than the camera
+  /// at its closest. At 2400 px/m a 6 mm label's digits are 4 px high, a blur from any
+  /// distance, where a printed label's are sharp.
+  int min_text_pixels = 16;
 };
 
 /// Ground truth flags of one book.

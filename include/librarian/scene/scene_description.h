@@ -14,10 +14,12 @@
 
 namespace librarian::scene {
 
-/// Image size of each camera of the stereo pair (pixels).
+/// Image size of each camera of the stereo pair (pixels), in its decimated (video)
+/// read-out, and how many times finer its full read-out is in each direction.
 struct CameraSettings {
   int width = 640;
   int height = 240;
+  int full_readout_factor = 2;
 };
 
 /// Where the camera looks when the run starts: its centre C is `distance` metres in front of

@@ -26,6 +26,10 @@ class Renderer {
   /// Renders camera `camera_id` of the model in state `data` as 8-bit BGR, row 0 on top.
   /// `data` is not changed (MuJoCo's API takes it non-const).
   cv::Mat render(Data& data, int camera_id);
+  /// The same at `scale` times the image size in each direction, over the same field of view.
+  /// @throws InputError when the model's off-screen buffer is smaller than that image, or a
+  ///         scale below 1
+  cv::Mat render(Data& data, int camera_id, int scale);
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -39,7 +43,7 @@ class Renderer {
   mjvScene scene_;
   mjvOption option_;
   mjrContext context_;
-  cv::Mat rgb_;  // reused read-back buffer
+  cv::Mat rgb_;  // reused read-back buffer, at the image size
 };
 
 }  // namespace librarian::sim

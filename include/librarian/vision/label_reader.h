@@ -104,8 +104,10 @@ struct LabelReading {
 };
 
 /// When a label's text is too small to read well, the camera comes closer to read it again.
-/// Over the 174 labels of the default and variation scenes (seeds 1-5, read at 0.30 m),
-/// 22 of the 48 whose lines were under 8.2 px high were misread, and 7 of the 126 above.
+/// Over the 174 labels of the default and variation scenes (seeds 1-5, read at 0.30 m from
+/// the video frame), 22 of the 48 whose lines were under 8.2 px high were misread, and 7 of
+/// the 126 above. The heights are in pixels of the video frame (the camera's decimated
+/// read-out).
 struct CloserLookParameters {
   double min_text_height = 9.0;      ///< px: a label whose lines are lower is read again from closer
   double wanted_text_height = 11.0;  ///< px: the height the closer view brings its lines to
@@ -120,10 +122,13 @@ struct CloserLookParameters {
 /// read from `distance`: its lines brought to the wanted height (image size goes as one over
 /// distance), no closer than the least distance; none when its lines are tall enough, or when
 /// it would come no closer. A label where no call number was read (no line found, or none
-/// that parses or can be repaired) is looked at from the least distance.
-/// @throws InputError for parameters or a distance that are not positive
+/// that parses or can be repaired) is looked at from the least distance. `fineness`: how
+/// many times finer than the video frame the image read was, each way (2 for a still of the
+/// full read-out), for the reading's text heights are in its pixels.
+/// @throws InputError for parameters or a distance that are not positive, or a fineness
+///         below 1
 std::optional<double> closer_look_distance(const LabelReading& reading, double distance,
-                                           const CloserLookParameters& parameters = {});
+                                           const CloserLookParameters& parameters = {}, int fineness = 1);
 
 /// Of several readings of one label (from several views), the index of the one whose text as
 /// read is nearest to the others', by their edit distances summed (the set median): where two

@@ -84,6 +84,12 @@ double label_width(const LabelQuad& label);
 /// A label's height: the mean length of its sides AD and BC, pixels.
 double label_height(const LabelQuad& label);
 
+/// The same label in an image `factor` times finer over the same field of view (the full
+/// read-out of a camera held still, hal::finer_intrinsics): each corner moved as that
+/// pixel's centre moves, the area scaled.
+/// @throws InputError for a factor below 1
+LabelQuad finer_quad(const LabelQuad& label, int factor);
+
 /// Orders four corners as A, B, C, D (top-left first, clockwise on screen).
 std::array<cv::Point2f, 4> order_corners(const std::array<cv::Point2f, 4>& corners);
 
