@@ -56,6 +56,16 @@ const cv::Mat& reading_frame() {
   return frame;
 }
 
+// the still of the same view, at the camera's full read-out, where eval-vision reads the
+// labels it finds in the frame
+const cv::Mat& reading_still() {
+  static const cv::Mat still = [] {
+    reading_frame();
+    return cv::imread((std::filesystem::temp_directory_path() / "librarian_vision_benchmark_views" / "seed1_aligned_still_left.png").string());
+  }();
+  return still;
+}
+
 // segmentation and tracking of a sweep: the reading view moved 1 px a frame
 void BM_SegmentAndTrack(benchmark::State& state) {
   cv::setNumThreads(1);
@@ -95,19 +105,21 @@ const lcc::CatalogIndex& reading_catalog() {
 
 // OCR of one label of the reading view (each iteration the next label); with the catalog, as
 // the robot reads, a reading that matches an entry exactly needs no retry
-void read_labels(benchmark::State& state, const char* engine_name, bool with_catalog = false) {
+void read_labels(benchmark::State& state, const char* engine_name, bool with_catalog = false, bool from_still = false) {
   cv::setNumThreads(1);
-  const std::vector<vision::LabelQuad> labels = vision::segment_labels(reading_frame());
-  if (labels.empty()) {
-    state.SkipWithError("no labels in the reading view");
+  std::vector<vision::LabelQuad> labels = vision::segment_labels(reading_frame());
+  if (labels.empty() || (from_still && reading_still().empty())) {
+    state.SkipWithError("no labels in the reading view, or no still of it");
     return;
   }
+  const cv::Mat& image = from_still ? reading_still() : reading_frame();
+  for (vision::LabelQuad& label : labels) label = vision::finer_quad(label, image.cols / reading_frame().cols);
   const auto engine = vision::make_ocr_engine(engine_name);
   vision::LabelReader reader(*engine);
   if (with_catalog) reader.set_catalog(&reading_catalog());
   std::size_t next = 0, parsed = 0, reads = 0;
   for (auto _ : state) {
-    parsed += reader.read(reading_frame(), labels[next++ % labels.size()]).call_number ? 1 : 0;
+    parsed += reader.read(image, labels[next++ % labels.size()]).call_number ? 1 : 0;
     ++reads;
   }
   state.counters["labels"] = static_cast<double>(labels.size());
@@ -121,6 +133,8 @@ struct ReadingView {
   cv::Mat frame;
   std::vector<vision::LabelQuad> labels;
   lcc::CatalogIndex catalog;
+  cv::Mat still;                                ///< the same view at the full read-out
+  std::vector<vision::LabelQuad> still_labels;  ///< the labels found in the frame, in the still's pixels
 };
 const std::vector<ReadingView>& reading_views() {
   static const std::vector<ReadingView> views = [] {
@@ -134,7 +148,10 @@ const std::vector<ReadingView>& reading_views() {
     for (std::uint64_t seed = options.first_seed; seed <= options.last_seed; ++seed) {
       cv::Mat frame = cv::imread((*options.save_views / ("seed" + std::to_string(seed) + "_aligned_left.png")).string());
       std::vector<vision::LabelQuad> labels = vision::segment_labels(frame);
-      result.push_back({std::move(frame), std::move(labels), default_catalog(seed)});
+      cv::Mat still = cv::imread((*options.save_views / ("seed" + std::to_string(seed) + "_aligned_still_left.png")).string());
+      std::vector<vision::LabelQuad> still_labels;
+      for (const vision::LabelQuad& label : labels) still_labels.push_back(vision::finer_quad(label, still.cols / frame.cols));
+      result.push_back({std::move(frame), std::move(labels), default_catalog(seed), std::move(still), std::move(still_labels)});
     }
     return result;
   }();
@@ -144,7 +161,7 @@ const std::vector<ReadingView>& reading_views() {
 // OCR of every label of the five views, each iteration all 37 (three rounds); the time
 // reported is the mean per label over them (manual time: the iteration's over its labels),
 // where BM_ReadLabelTesseract reads the labels of seed 1's view alone
-void read_five_views(benchmark::State& state, bool with_catalog) {
+void read_five_views(benchmark::State& state, bool with_catalog, bool from_stills = false) {
   cv::setNumThreads(1);
   const auto engine = vision::make_ocr_engine("tesseract");
   std::vector<std::pair<const ReadingView*, const vision::LabelQuad*>> labels;
@@ -155,8 +172,13 @@ void read_five_views(benchmark::State& state, bool with_catalog) {
   }
   std::vector<std::size_t> reader_of;
   for (std::size_t v = 0; v < reading_views().size(); ++v) {
-    for (const vision::LabelQuad& label : reading_views()[v].labels) {
-      labels.emplace_back(&reading_views()[v], &label);
+    const ReadingView& view = reading_views()[v];
+    if (from_stills && view.still.empty()) {
+      state.SkipWithError("a reading view has no still");
+      return;
+    }
+    for (const vision::LabelQuad& label : from_stills ? view.still_labels : view.labels) {
+      labels.emplace_back(&view, &label);
       reader_of.push_back(v);
     }
   }
@@ -168,7 +190,8 @@ void read_five_views(benchmark::State& state, bool with_catalog) {
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
     for (std::size_t i = 0; i < labels.size(); ++i) {
-      parsed += readers[reader_of[i]].read(labels[i].first->frame, *labels[i].second).call_number ? 1 : 0;
+      const cv::Mat& image = from_stills ? labels[i].first->still : labels[i].first->frame;
+      parsed += readers[reader_of[i]].read(image, *labels[i].second).call_number ? 1 : 0;
       ++reads;
     }
     const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
@@ -182,12 +205,20 @@ void BM_ReadLabelTesseract(benchmark::State& state) { read_labels(state, "tesser
 void BM_ReadLabelTesseractWithCatalog(benchmark::State& state) { read_labels(state, "tesseract", true); }
 void BM_ReadLabelGocr(benchmark::State& state) { read_labels(state, "gocr"); }
 BENCHMARK(BM_ReadLabelTesseract)->Unit(benchmark::kMillisecond);
+// the same labels read in the view's still, as eval-vision reads them
+void BM_ReadLabelTesseractStill(benchmark::State& state) { read_labels(state, "tesseract", false, true); }
+BENCHMARK(BM_ReadLabelTesseractStill)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadLabelTesseractWithCatalog)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadLabelGocr)->Unit(benchmark::kMillisecond)->Iterations(20);
 void BM_ReadLabelTesseractFiveViews(benchmark::State& state) { read_five_views(state, false); }
 void BM_ReadLabelTesseractFiveViewsWithCatalog(benchmark::State& state) { read_five_views(state, true); }
 BENCHMARK(BM_ReadLabelTesseractFiveViews)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(3);
 BENCHMARK(BM_ReadLabelTesseractFiveViewsWithCatalog)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(3);
+// the same labels read in the views' stills, as eval-vision reads them
+void BM_ReadLabelTesseractFiveStills(benchmark::State& state) { read_five_views(state, false, true); }
+void BM_ReadLabelTesseractFiveStillsWithCatalog(benchmark::State& state) { read_five_views(state, true, true); }
+BENCHMARK(BM_ReadLabelTesseractFiveStills)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(3);
+BENCHMARK(BM_ReadLabelTesseractFiveStillsWithCatalog)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(3);
 
 // the plane from the default render's stereo pair
 void BM_EstimatePlane(benchmark::State& state) {

@@ -131,9 +131,11 @@ std::optional<double> closer_look_distance(const LabelReading& reading, double d
                                            const CloserLookParameters& parameters = {}, int fineness = 1);
 
 /// Of several readings of one label (from several views), the index of the one whose text as
-/// read is nearest to the others', by their edit distances summed (the set median): where two
-/// agree they outvote a third, and of three that all disagree, the one between the other two
-/// stands. A tie goes to `preferred`, when it is among the nearest, else to the first of them.
+/// read is nearest to the others', by their edit distances summed (the set median), each
+/// weighed by the other reading's text height: where two agree they outvote a third, of three
+/// that all disagree the one between the other two stands, and a view that saw the text
+/// larger counts more. A reading that gave no call number may stand but weighs nothing. A tie
+/// goes to `preferred`, when it is among the nearest, else to the first of them.
 /// @throws InputError for no readings, or `preferred` out of range
 std::size_t median_reading(const std::vector<LabelReading>& readings, std::size_t preferred);
 
