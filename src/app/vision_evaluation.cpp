@@ -266,8 +266,9 @@ LookOutcome look_from(LookContext& look, const vision::LabelQuad& label, cv::Poi
 // close as it needs (vision::closer_look_distance) that the arm reaches, without the catalog
 // until two readings agree (vision::closer_view_reader_parameters). Where the closer view
 // reads another call number than the aligned view, a second view 0.02 m nearer (or farther,
-// at the least distance) breaks the tie: of the three readings the one nearest the other two
-// stands (two that agree outvote the third), a tie going to the first closer view's. A
+// at the least distance) breaks the tie: of the three readings the one nearest the other two,
+// each weighed by its view's scale, stands (two that agree outvote the third), a tie going
+// to the first closer view's. A
 // closer reading replaces the aligned view's unless it read nothing where the aligned view
 // read something. The arm comes back to the aligned view after; false (with a note) when it
 // did not.
@@ -315,19 +316,22 @@ bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal:
     // where the closer view reads another call number than the aligned view, a second
     // closer view; the reading nearest the others stands (vision::median_reading), a tie
     // going to the first closer view. The reading with the catalog is the first closer view's
+    // each view's reading counts as the scale it saw the label at, one over its distance
     std::vector<vision::LabelReading> views = {plains[i], first.plain};
+    std::vector<double> scales = {1.0 / depth, 1.0 / from};
     if (first.plain.as_read() != plains[i].as_read()) {
       const double nearer = from - p.tie_step;
+      const double second_from = nearer >= p.min_distance ? nearer : from + p.tie_step;
       CloserReading second;
-      outcome = look_from(look, label, centre, depth, nearer >= p.min_distance ? nearer : from + p.tie_step,
-                          fmt::format("closer{:02d}b", i), e, second);
+      outcome = look_from(look, label, centre, depth, second_from, fmt::format("closer{:02d}b", i), e, second);
       if (outcome == LookOutcome::arm_lost) return false;
       if (outcome == LookOutcome::read) {
         ++e.closer_tie_looks;
         views.push_back(std::move(second.plain));
+        scales.push_back(1.0 / second_from);
       }
     }
-    vision::LabelReading plain = views[vision::median_reading(views, 1)];
+    vision::LabelReading plain = views[vision::median_reading(views, 1, scales)];
     spdlog::debug("{}closer look at ({:.0f}, {:.0f}) from {:.3f} m (text {:.1f} px): read '{}' for '{}' (text {:.1f} px; second view '{}'), catalog '{}' for '{}'",
                   tag, centre.x, centre.y, from, plains[i].text_height, first.plain.as_read(), plains[i].as_read(), first.plain.text_height,
                   views.size() > 2 ? views[2].as_read() : "-", first.with_catalog.catalog_entry.value_or("-"), readings[i].catalog_entry.value_or("-"));

@@ -635,15 +635,19 @@ ReaderParameters closer_view_reader_parameters(ReaderParameters parameters) {
   return parameters;
 }
 
-std::size_t median_reading(const std::vector<LabelReading>& readings, std::size_t preferred) {
+std::size_t median_reading(const std::vector<LabelReading>& readings, std::size_t preferred, const std::vector<double>& weights) {
   if (readings.empty()) throw InputError("median reading: no readings");
   if (preferred >= readings.size()) throw InputError("median reading: the preferred reading is out of range");
-  // each other reading's distance weighed by its text height: more pixels a character, the
-  // surer the reading; one that gave no call number has nothing to vote for
+  if (!weights.empty() && weights.size() != readings.size()) throw InputError("median reading: one weight a reading, or none");
+  for (double w : weights) {
+    if (!(w >= 0.0) || !std::isfinite(w)) throw InputError("median reading: a weight is negative or not finite");
+  }
+  // each other reading's distance weighed by how much it counts; one that gave no call
+  // number has nothing to vote for
   std::vector<double> spread(readings.size(), 0.0);
   for (std::size_t i = 0; i < readings.size(); ++i) {
     for (std::size_t j = 0; j < readings.size(); ++j) {
-      const double weight = readings[j].call_number ? std::max(0.0, readings[j].text_height) : 0.0;
+      const double weight = !readings[j].call_number ? 0.0 : weights.empty() ? 1.0 : weights[j];
       if (i != j && weight > 0.0) spread[i] += weight * lcc::ocr_edit_cost(readings[i].as_read(), readings[j].as_read(), 1.0);
     }
   }

@@ -503,13 +503,19 @@ TEST(MedianReadingTest, TheReadingNearestTheOthersStandsAndTiesGoToThePreferred)
   // an unparsed reading is compared by its raw text, and weighs nothing
   LabelReading unparsed;
   unparsed.raw = "0A76";
-  unparsed.text_height = 40;
   EXPECT_EQ(median_reading({read_as("QA76", 10), unparsed, read_as("QA76", 10)}, 1), 0u);
-  EXPECT_EQ(median_reading({unparsed, read_as("0A76", 10), read_as("QA77", 11)}, 0), 2u);
-  // a view that saw the text larger counts more: the closer view's reading stands against
-  // the farther view's, where the unweighted sums (2 and 2) tie and go to the preferred
-  EXPECT_EQ(median_reading({read_as("PC6500 .G4 Z01", 10.7), read_as("PC6500 .G4 2018", 11.9)}, 0), 1u);
-  EXPECT_EQ(median_reading({read_as("PC2500 .G4 O1", 7.7), read_as("PC50 .Z01", 11.6), read_as("PC6500 .G4 2018", 12.9)}, 1), 2u);
+  EXPECT_EQ(median_reading({unparsed, read_as("0A76", 10), read_as("QA77", 10)}, 0, {5.0, 1.0, 1.2}), 2u);
+  // weighed by the scale of each view (one over its distance): the nearer view's reading
+  // stands against the farther one's, where alike they tie and go to the preferred
+  EXPECT_EQ(median_reading({read_as("PC6500 .G4 Z01", 10), read_as("PC6500 .G4 2018", 10)}, 0), 0u);
+  EXPECT_EQ(median_reading({read_as("PC6500 .G4 Z01", 10), read_as("PC6500 .G4 2018", 10)}, 0, {1 / 0.20, 1 / 0.18}), 1u);
+  // of three that all disagree, alike the one between the others (4 and 6 edits from them)
+  // stands; weighed, the two closer views outweigh the aligned one
+  const std::vector<LabelReading> three = {read_as("PC2500 .G4 O1", 8), read_as("PC50 .Z01", 8), read_as("PC6500 .G4 2018", 8)};
+  EXPECT_EQ(median_reading(three, 1), 0u);
+  EXPECT_EQ(median_reading(three, 1, {1 / 0.30, 1 / 0.20, 1 / 0.18}), 2u);
+  EXPECT_THROW(median_reading(three, 1, {1.0, 1.0}), InputError);
+  EXPECT_THROW(median_reading(three, 1, {1.0, -1.0, 1.0}), InputError);
   EXPECT_THROW(median_reading({}, 0), InputError);
   EXPECT_THROW(median_reading({read_as("QA76", 10)}, 1), InputError);
 }

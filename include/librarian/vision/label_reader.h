@@ -132,12 +132,16 @@ std::optional<double> closer_look_distance(const LabelReading& reading, double d
 
 /// Of several readings of one label (from several views), the index of the one whose text as
 /// read is nearest to the others', by their edit distances summed (the set median), each
-/// weighed by the other reading's text height: where two agree they outvote a third, of three
-/// that all disagree the one between the other two stands, and a view that saw the text
-/// larger counts more. A reading that gave no call number may stand but weighs nothing. A tie
-/// goes to `preferred`, when it is among the nearest, else to the first of them.
-/// @throws InputError for no readings, or `preferred` out of range
-std::size_t median_reading(const std::vector<LabelReading>& readings, std::size_t preferred);
+/// weighed by the other reading's weight: where two agree they outvote a third, and of three
+/// that all disagree the one between the other two stands. `weights` (one a reading, or none
+/// for all alike) say how much each counts, such as the scale its view saw the label at, so
+/// that a closer view outweighs a farther one. A reading that gave no call number may stand
+/// but weighs nothing. A tie goes to `preferred`, when it is among the nearest, else to the
+/// first of them.
+/// @throws InputError for no readings, `preferred` out of range, or weights that are not one
+///         a reading, or negative
+std::size_t median_reading(const std::vector<LabelReading>& readings, std::size_t preferred,
+                           const std::vector<double>& weights = {});
 
 /// Angle alpha of a label (eq. 13), radians, positive when B is higher than A on screen.
 double label_angle(const LabelQuad& label);
