@@ -695,8 +695,8 @@ std::function<int()> add_eval_vision_command(CLI::App& app) {
   command->add_option("--gl", options->gl, "Off-screen GL backend: osmesa or egl")->check(CLI::IsMember({"osmesa", "egl"}));
   auto single_view = std::make_shared<bool>(false);
   command->add_flag("--no-closer-looks", *single_view,
-                    "Read every label from the aligned view only (by default, labels whose text lines are under 9 px high "
-                    "are read again from a view as close as 0.16 m)");
+                    "Read every label from the aligned view only (by default, labels whose text lines are under 9.5 px high "
+                    "in the video frame are read again from a view as close as 0.16 m)");
   auto readout = std::make_shared<std::string>("full");
   command->add_option("--readout", *readout,
                       "The camera read-out labels are read from: full, a still at twice the pixels each way taken where the "

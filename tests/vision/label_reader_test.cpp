@@ -467,7 +467,7 @@ TEST(LabelReaderGlyphCountTest, BadLineParametersAreInputErrors) {
 }
 
 TEST(CloserLookTest, SmallTextIsReadAgainFromAsCloseAsItNeeds) {
-  const CloserLookParameters p;  // under 9 px, brought to 11 px, no closer than 0.16 m
+  const CloserLookParameters p;  // under 9.5 px, brought to 11 px, no closer than 0.16 m
   // tall enough: no closer look
   EXPECT_FALSE(closer_look_distance(read_as("QA76 .C15 1995", 9.5), 0.30, p));
   // 8 px at 0.30 m reach 11 px at 0.30 * 8 / 11 m

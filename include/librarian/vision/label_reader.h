@@ -104,12 +104,13 @@ struct LabelReading {
 };
 
 /// When a label's text is too small to read well, the camera comes closer to read it again.
-/// Over the 174 labels of the default and variation scenes (seeds 1-5, read at 0.30 m from
-/// the video frame), 22 of the 48 whose lines were under 8.2 px high were misread, and 7 of
-/// the 126 above. The heights are in pixels of the video frame (the camera's decimated
-/// read-out).
+/// The heights are in pixels of the video frame (the camera's decimated read-out). Over the
+/// 174 labels of the default and variation scenes (seeds 1-5, read at 0.30 m in the still of
+/// the full read-out), 7 of the 40 whose lines were under 8 video px high were misread, 3 of
+/// the 87 at 8-9.5 px, and of the 47 above only the 1 cm book's, whose lines were not found
+/// (one 55 px band).
 struct CloserLookParameters {
-  double min_text_height = 9.0;      ///< px: a label whose lines are lower is read again from closer
+  double min_text_height = 9.5;      ///< px: a label whose lines are lower is read again from closer
   double wanted_text_height = 11.0;  ///< px: the height the closer view brings its lines to
   double min_distance = 0.16;        ///< m: the closest the camera comes to the books
   double back_off = 0.04;            ///< m: how much farther a view the arm did not reach is tried again from
