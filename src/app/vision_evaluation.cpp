@@ -411,6 +411,13 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
     if (fineness > 1) save_view(*options.save_views, seed, "aligned_still", still);
   }
   const std::vector<TruthLabel> labels = visible_labels(truth.library, world_T_aligned, calibration.left, 1.0);
+  // labels in the image but within a pixel of its edge are neither wanted nor wrong: a quad
+  // found on one is left out of the score (a benchmark's "don't care")
+  std::vector<TruthLabel> at_edge;
+  for (TruthLabel& label : visible_labels(truth.library, world_T_aligned, calibration.left, 0.0)) {
+    const bool scored = std::any_of(labels.begin(), labels.end(), [&](const TruthLabel& l) { return l.book == label.book; });
+    if (!scored) at_edge.push_back(std::move(label));
+  }
   const std::vector<vision::LabelQuad> found = vision::segment_labels(aligned.left);
   std::vector<std::string> catalog_numbers;
   for (const scene::GeneratedBook& book : truth.library.books) catalog_numbers.push_back(book.call_number);
@@ -452,6 +459,11 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
   for (std::size_t i = 0; i < found.size(); ++i) {
     const vision::LabelQuad& label = found[i];
     const int t = best_match(corners_of(label), labels, 0.7);
+    if (t < 0 && best_match(corners_of(label), at_edge, 0.7) >= 0) {
+      spdlog::debug("{}segmented label at ({:.0f}, {:.0f}) is a label at the image's edge: not scored", tag, label.corners[0].x, label.corners[0].y);
+      --e.segmented;
+      continue;
+    }
     if (t < 0 || used[static_cast<std::size_t>(t)]) {
       spdlog::debug("{}segmented label at ({:.0f}, {:.0f}) matches no true label", tag, label.corners[0].x, label.corners[0].y);
       continue;
