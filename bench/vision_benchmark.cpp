@@ -113,7 +113,7 @@ void read_labels(benchmark::State& state, const char* engine_name, bool with_cat
     return;
   }
   const cv::Mat& image = from_still ? reading_still() : reading_frame();
-  for (vision::LabelQuad& label : labels) label = vision::finer_quad(label, image.cols / reading_frame().cols);
+  for (vision::LabelQuad& label : labels) label = vision::finer_quad(label, std::max(1, image.cols / reading_frame().cols));
   const auto engine = vision::make_ocr_engine(engine_name);
   vision::LabelReader reader(*engine);
   if (with_catalog) reader.set_catalog(&reading_catalog());
@@ -150,7 +150,11 @@ const std::vector<ReadingView>& reading_views() {
       std::vector<vision::LabelQuad> labels = vision::segment_labels(frame);
       cv::Mat still = cv::imread((*options.save_views / ("seed" + std::to_string(seed) + "_aligned_still_left.png")).string());
       std::vector<vision::LabelQuad> still_labels;
-      for (const vision::LabelQuad& label : labels) still_labels.push_back(vision::finer_quad(label, still.cols / frame.cols));
+      if (!frame.empty() && !still.empty()) {
+        for (const vision::LabelQuad& label : labels) still_labels.push_back(vision::finer_quad(label, still.cols / frame.cols));
+      } else {
+        still = cv::Mat();  // read_five_views skips the stills' benchmarks then
+      }
       result.push_back({std::move(frame), std::move(labels), default_catalog(seed), std::move(still), std::move(still_labels)});
     }
     return result;

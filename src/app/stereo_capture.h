@@ -25,10 +25,11 @@ inline StereoPair capture_pair(hal::Robot& robot) {
   return pair;
 }
 
-// the left camera's still at `readout` (a video frame when decimated), the camera back at the
-// decimated read-out after; any failure is a runtime error
-inline cv::Mat capture_still(hal::Robot& robot, hal::Readout readout) {
-  if (readout == hal::Readout::decimated) return capture_pair(robot).left;
+// the left camera's still at `readout`, where `frame` was grabbed (the frame's left image
+// itself when decimated), the camera back at the decimated read-out after (its latched
+// frames stay the still's until the next grab); any failure is a runtime error
+inline cv::Mat capture_still(hal::Robot& robot, hal::Readout readout, const StereoPair& frame) {
+  if (readout == hal::Readout::decimated) return frame.left;
   if (robot.camera->set_readout(readout) != hal::ReturnStatus::ok) throw RuntimeError("the stereo camera refused its full read-out");
   cv::Mat still;
   const bool grabbed = robot.camera->grab() == hal::ReturnStatus::ok &&

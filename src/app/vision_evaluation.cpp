@@ -228,10 +228,10 @@ LookOutcome look_from(LookContext& look, const vision::LabelQuad& label, cv::Poi
     return LookOutcome::unreached;
   }
   const StereoPair close = capture_pair(look.robot);
-  const cv::Mat still = capture_still(look.robot, look.options.reading_readout);
+  const cv::Mat still = capture_still(look.robot, look.options.reading_readout, close);
   if (look.options.save_views) {
     save_view(*look.options.save_views, look.seed, view_name, close.left);
-    if (still.data != close.left.data) save_view(*look.options.save_views, look.seed, view_name + "_still", still);
+    if (still.cols != close.left.cols) save_view(*look.options.save_views, look.seed, view_name + "_still", still);
   }
   const cv::Point2f principal(static_cast<float>(look.calibration.left.K(0, 2)), static_cast<float>(look.calibration.left.K(1, 2)));
   int nearest = -1;
@@ -332,7 +332,7 @@ bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal:
       }
     }
     vision::LabelReading plain = views[vision::median_reading(views, 1, scales)];
-    spdlog::debug("{}closer look at ({:.0f}, {:.0f}) from {:.3f} m (text {:.1f} px): read '{}' for '{}' (text {:.1f} px; second view '{}'), catalog '{}' for '{}'",
+    spdlog::debug("{}closer look at ({:.0f}, {:.0f}) from {:.3f} m (text {:.1f} px in the image read): read '{}' for '{}' (text {:.1f} px; second view '{}'), catalog '{}' for '{}'",
                   tag, centre.x, centre.y, from, plains[i].text_height, first.plain.as_read(), plains[i].as_read(), first.plain.text_height,
                   views.size() > 2 ? views[2].as_read() : "-", first.with_catalog.catalog_entry.value_or("-"), readings[i].catalog_entry.value_or("-"));
     if (first.with_catalog.catalog_entry || !readings[i].catalog_entry) readings[i] = std::move(first.with_catalog);
@@ -404,7 +404,7 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
   // segmentation and OCR of the aligned view
   const StereoPair aligned = capture_pair(robot);
   // the labels are found in the video frame and read in a still taken where it was
-  const cv::Mat still = capture_still(robot, options.reading_readout);
+  const cv::Mat still = capture_still(robot, options.reading_readout, aligned);
   const int fineness = still.cols / aligned.left.cols;
   if (options.save_views) {
     save_view(*options.save_views, seed, "aligned", aligned.left);
@@ -474,7 +474,7 @@ void evaluate_seed(const scene::SceneDescription& scene, const VisionEvaluationO
     const vision::LabelReading& plain = plains[i];
     const std::string& true_text = truth.library.books[labels[static_cast<std::size_t>(t)].book].call_number;
     const std::string& identified = placed[i] ? *placed[i] : reading.text();
-    spdlog::debug("{}label at ({:.0f}, {:.0f}): true '{}', read '{}' (lines '{}'), catalog '{}' (from '{}'), confidence {:.2f} (as read {:.2f}), text {:.1f} px{}", tag,
+    spdlog::debug("{}label at ({:.0f}, {:.0f}): true '{}', read '{}' (lines '{}'), catalog '{}' (from '{}'), confidence {:.2f} (as read {:.2f}), text {:.1f} px in the image read{}", tag,
                   label.corners[0].x, label.corners[0].y, true_text, plain.as_read(), fmt::join(plain.lines, "|"),
                   reading.catalog_entry.value_or("-"), reading.as_read(), reading.confidence, plain.confidence, plain.text_height,
                   placed[i] != reading.catalog_entry ? ", by the shelf order '" + identified + "'" : std::string());
@@ -711,9 +711,10 @@ std::function<int()> add_eval_vision_command(CLI::App& app) {
                     "in the video frame are read again from a view as close as 0.16 m)");
   auto readout = std::make_shared<std::string>("full");
   command->add_option("--readout", *readout,
-                      "The camera read-out labels are read from: full, a still at twice the pixels each way taken where the "
-                      "video frame was (the camera held still); decimated, the 640x240 video frame itself, as the papers read "
-                      "(default full). Labels are found in the video frame either way")
+                      "The camera read-out labels are read from: full, a still of the full read-out (the scene's "
+                      "camera.full_readout_factor times the video frame's pixels each way, 2 by default) taken where the video "
+                      "frame was, the camera held still; decimated, the video frame itself, as the papers read (default full). "
+                      "Labels are found in the video frame either way")
       ->check(CLI::IsMember({"full", "decimated"}));
   command->add_flag("--json", *json, "Print the figures as JSON instead of a table");
   auto save = std::make_shared<std::string>();

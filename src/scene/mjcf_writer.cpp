@@ -239,14 +239,14 @@ World build_world(const SceneDescription& scene, std::uint64_t seed) {
       book.touchable = book.dynamic || (!book.flags.missing && scene.physics.is_touchable(book.position, scene.robot.view.target));
       const int width = std::max(4, static_cast<int>(std::lround(book.label_size[0] * ppm)));
       const int height = std::max(4, static_cast<int>(std::lround(book.label_size[1] * ppm)));
-      // small text printed finer, so that the art is never what blurs it: the least multiple
-      // of the resolution that brings it to the size
-      int scale = 1;
-      while (scale < kMaxLabelArtScale &&
-             printer.text_size(book.label_lines, book.font, width * scale, height * scale) < scene.labels.min_text_pixels) {
-        ++scale;
-      }
       try {
+        // small text printed finer, so that the art is never what blurs it: the least multiple
+        // of the resolution that brings it to the size, within a page
+        int scale = 1;
+        while (scale < kMaxLabelArtScale && std::max(width, height) * (scale + 1) <= atlas.page_size() - atlas.padding() &&
+               printer.text_size(book.label_lines, book.font, width * scale, height * scale) < scene.labels.min_text_pixels) {
+          ++scale;
+        }
         placements.push_back(atlas.add(printer.print(book.label_lines, book.font, width * scale, height * scale, book.label_brightness)));
       } catch (const InputError& e) {
         throw InputError(scene.source + ": labels: " + e.what());
@@ -259,7 +259,8 @@ World build_world(const SceneDescription& scene, std::uint64_t seed) {
     }
     if (world.files.size() > 80) {
       throw InputError(scene.source + ": " + std::to_string(world.files.size()) +
-                       " label atlas pages; MuJoCo 2.2.2 renders at most 100 textures. Lower labels.pixels_per_metre");
+                       " label atlas pages; MuJoCo 2.2.2 renders at most 100 textures. Lower labels.pixels_per_metre or "
+                       "labels.min_text_pixels");
     }
   }
   world.mjcf = world_mjcf_text(scene, world, placements);

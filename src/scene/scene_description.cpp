@@ -31,6 +31,13 @@ CameraSettings read_camera(const YamlFields& fields) {
   camera.width = fields.integer_in("width", camera.width, 16, 4096);
   camera.height = fields.integer_in("height", camera.height, 16, 4096);
   camera.full_readout_factor = fields.integer_in("full_readout_factor", camera.full_readout_factor, 1, 4);
+  // the off-screen buffer holds the full read-out; past 8192 px GL drivers refuse it
+  constexpr int kLargestBuffer = 8192;
+  if (std::max(camera.width, camera.height) * camera.full_readout_factor > kLargestBuffer) {
+    fields.fail("full_readout_factor", "the full read-out, " + std::to_string(camera.width * camera.full_readout_factor) + "x" +
+                                           std::to_string(camera.height * camera.full_readout_factor) + ", is larger than " +
+                                           std::to_string(kLargestBuffer) + " px a side");
+  }
   return camera;
 }
 

@@ -255,6 +255,14 @@ class SimStereoCamera final : public hal::StereoCamera {
     calibration_.ee_T_right = tcp.inverse() * world.camera_optical_pose(right_id_);
     full_calibration_ = hal::finer_calibration(calibration_, settings.full_readout_factor);
     readout_ = hal::Readout::decimated;
+    // a still that cannot render is a setup error, not a failed grab in the cycle
+    const mjModel* m = model.get();
+    if (m->vis.global.offwidth < full_calibration_.left.width || m->vis.global.offheight < full_calibration_.left.height) {
+      throw hal::SetupError("sim stereo camera: the model's off-screen buffer is " + std::to_string(m->vis.global.offwidth) + "x" +
+                            std::to_string(m->vis.global.offheight) + ", smaller than the full read-out's " +
+                            std::to_string(full_calibration_.left.width) + "x" + std::to_string(full_calibration_.left.height) +
+                            " (<visual><global offwidth offheight>)");
+    }
     session_->renderer();  // start GL now: a missing backend is a setup error, not a cycle error
   }
   hal::ReturnStatus on_read(hal::Time, hal::Duration) override { return hal::ReturnStatus::ok; }

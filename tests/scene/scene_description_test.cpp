@@ -73,6 +73,10 @@ TEST(SceneDescriptionTest, WrongTypesAreNamed) {
 TEST(SceneDescriptionTest, ImpossibleSizesAreRejected) {
   EXPECT_THAT(error_of("shelf: {depth: -0.3}\n"), HasSubstr("shelf.depth: value -0.3 is outside"));
   EXPECT_THAT(error_of("camera: {width: 0}\n"), HasSubstr("camera.width"));
+  // the off-screen buffer holds the full read-out
+  EXPECT_THAT(error_of("camera: {width: 4096, full_readout_factor: 4}\n"), HasSubstr("camera.full_readout_factor"));
+  EXPECT_THAT(error_of("camera: {full_readout_factor: 0}\n"), HasSubstr("camera.full_readout_factor"));
+  EXPECT_EQ(load_scene_string("camera: {width: 2048, height: 960, full_readout_factor: 4}\n", "s").camera.full_readout_factor, 4);
   EXPECT_THAT(error_of("shelf: {height: 0.5, boards: 10}\n"), HasSubstr("shelf.boards"));
 }
 

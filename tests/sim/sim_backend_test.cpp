@@ -167,19 +167,26 @@ TEST(SimBackendTest, AFullReadoutSeesTheSameFieldTwiceAsFinely) {
   ASSERT_EQ(robot.camera->retrieve(hal::CameraSide::left, still), hal::ReturnStatus::ok);
   ASSERT_EQ(still.size(), cv::Size(1280, 480));
   const hal::StereoCalibration& full = robot.camera->calibration(hal::Readout::full);
+  const hal::CameraIntrinsics& video_k = robot.camera->calibration().left;
   EXPECT_EQ(full.left.width, 1280);
-  EXPECT_TRUE(full.left.K.isApprox(hal::finer_calibration(robot.camera->calibration(), 2).left.K));
-  EXPECT_TRUE(robot.camera->calibration().left.K.isApprox(robot.camera->calibration(hal::Readout::decimated).left.K));
-  // averaged over each 2x2 block, the still is the video frame, edges aside
-  cv::Mat averaged;
-  cv::resize(still, averaged, video.size(), 0.0, 0.0, cv::INTER_AREA);
-  cv::Mat difference;
-  cv::absdiff(averaged, video, difference);
-  EXPECT_LT(cv::mean(difference)[0], 3.0);
-  // shifted by one video pixel, the two differ clearly: the test can tell a misplaced field
-  cv::Mat shifted;
-  cv::absdiff(averaged(cv::Rect(1, 0, 639, 240)), video(cv::Rect(0, 0, 639, 240)), shifted);
-  EXPECT_GT(cv::mean(shifted)[0], 2.0 * cv::mean(difference)[0]);
+  EXPECT_EQ(full.left.height, 480);
+  EXPECT_DOUBLE_EQ(full.left.K(0, 0), 2.0 * video_k.K(0, 0));
+  EXPECT_DOUBLE_EQ(full.left.K(0, 2), 639.5);  // the image's middle, as the video frame's 319.5
+  EXPECT_DOUBLE_EQ(full.left.K(1, 2), 239.5);
+  EXPECT_TRUE(full.ee_T_left.isApprox(robot.camera->calibration().ee_T_left));
+  // averaged over each 2x2 block, the still is the video frame; averaged over blocks one
+  // still pixel (half a video pixel) off, it is not: the still sees the frame's field, to
+  // within less than half a video pixel
+  const auto mean_difference = [&](int shift) {
+    cv::Mat averaged, difference;
+    cv::resize(still(cv::Rect(shift, 0, 1278, 480)), averaged, cv::Size(639, 240), 0.0, 0.0, cv::INTER_AREA);
+    cv::absdiff(averaged, video(cv::Rect(0, 0, 639, 240)), difference);
+    const cv::Scalar per_channel = cv::mean(difference);
+    return per_channel[0] + per_channel[1] + per_channel[2];
+  };
+  EXPECT_LT(mean_difference(0), 0.5);  // grey levels, summed over B, G, R
+  EXPECT_GT(mean_difference(1), 3.0 * mean_difference(0));
+  EXPECT_GT(mean_difference(2), 3.0 * mean_difference(0));
   ASSERT_EQ(robot.camera->set_readout(hal::Readout::decimated), hal::ReturnStatus::ok);
   ASSERT_EQ(robot.camera->grab(), hal::ReturnStatus::ok);
   ASSERT_EQ(robot.camera->retrieve(hal::CameraSide::left, still), hal::ReturnStatus::ok);

@@ -57,6 +57,8 @@ class Atlas {
   /// @throws InputError when the image is larger than a page.
   AtlasPlacement add(const cv::Mat& image);
   const std::vector<cv::Mat>& pages() const { return pages_; }
+  int page_size() const { return page_size_; }
+  int padding() const { return padding_; }  ///< pixels kept free right of and below each image
 
  private:
   int page_size_;

@@ -140,7 +140,7 @@ std::optional<double> closer_look_distance(const LabelReading& reading, double d
 /// but weighs nothing. A tie goes to `preferred`, when it is among the nearest, else to the
 /// first of them.
 /// @throws InputError for no readings, `preferred` out of range, or weights that are not one
-///         a reading, or negative
+///         a reading, or negative or not finite
 std::size_t median_reading(const std::vector<LabelReading>& readings, std::size_t preferred,
                            const std::vector<double>& weights = {});
 
