@@ -63,6 +63,22 @@ TEST(VisionEvaluationTest, TheShelfOrderIdentifiesALabelTooSmallToRead) {
   EXPECT_EQ(ocr["with_catalog_and_shelf_order"]["wrong_characters_per_label"].get<double>(), 0.0) << ocr.dump(2);
 }
 
+// the same label read from the stills of closer looks: at 0.18-0.20 m its characters are
+// 10-12 px high in the full read-out, 5-6 px in the video frame, where it stays misread
+TEST(VisionEvaluationTest, StillsOfCloserLooksReadALabelTheVideoFramesDoNot) {
+  const std::string scene = (testing::source_dir() / "scenes/vision/dim_light.yaml").string();
+  const auto stills = run_librarian("eval-vision --scene " + scene + " --seeds 3..3 --sweep-seconds 0 --json");
+  ASSERT_EQ(stills.exit_code, 0) << stills.stderr_text;
+  const nlohmann::json ocr = nlohmann::json::parse(stills.stdout_text)["ocr"];
+  EXPECT_GT(ocr["closer_looks"].get<int>(), 0) << ocr.dump(2);
+  EXPECT_EQ(ocr["as_read"]["read_fully"].get<double>(), 1.0) << ocr.dump(2);
+  EXPECT_EQ(ocr["with_catalog"]["read_fully"].get<double>(), 1.0) << ocr.dump(2);
+  const auto frames = run_librarian("eval-vision --scene " + scene + " --seeds 3..3 --sweep-seconds 0 --readout decimated --json");
+  ASSERT_EQ(frames.exit_code, 0) << frames.stderr_text;
+  const nlohmann::json video = nlohmann::json::parse(frames.stdout_text)["ocr"];
+  EXPECT_LT(video["as_read"]["read_fully"].get<double>(), 1.0) << video.dump(2);
+}
+
 TEST(VisionEvaluationTest, BadOptionsAreInputErrors) {
   EXPECT_EQ(run_librarian("eval-vision --seeds 5..2").exit_code, 2);
   EXPECT_EQ(run_librarian("eval-vision --seeds x").exit_code, 2);
@@ -70,6 +86,7 @@ TEST(VisionEvaluationTest, BadOptionsAreInputErrors) {
   EXPECT_EQ(run_librarian("eval-vision --seeds 1..5x").exit_code, 2);
   EXPECT_EQ(run_librarian("eval-vision --misalignment -3").exit_code, 2);
   EXPECT_EQ(run_librarian("eval-vision --engine ocrad").exit_code, 2);
+  EXPECT_EQ(run_librarian("eval-vision --readout half").exit_code, 2);
   const auto missing = run_librarian("eval-vision --scene /nonexistent/scene.yaml");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_THAT(missing.stderr_text, HasSubstr("/nonexistent/scene.yaml"));
