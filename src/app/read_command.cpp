@@ -236,7 +236,7 @@ std::function<int()> add_read_command(CLI::App& app) {
   command->add_option("--right", options->right, "The right camera's image, for the plane estimate");
   command->add_option("--calibration", options->calibration, "calibration.json of the pair (as `librarian render` writes it)");
   command->add_option("--still", options->still,
-                      "A full read-out of LEFT's view (a whole multiple of its size; `eval-vision --save-views` writes them): "
+                      "A full read-out of LEFT's view (a whole multiple of its size, as `render --still` writes): "
                       "labels are found in LEFT and read in the still. Corners stay in LEFT's pixels");
   command->add_option("--sequence", options->sequence, "Folder of frames, read in name order, to track labels over");
   command->add_option("--engine", options->engine, "OCR engine (default tesseract)")->check(CLI::IsMember(vision::ocr_engine_names()));

@@ -74,6 +74,17 @@ RenderReport render_stereo_view(const RenderOptions& options) {
   cv::Mat left, right;
   robot.camera->retrieve(hal::CameraSide::left, left);
   robot.camera->retrieve(hal::CameraSide::right, right);
+  // the same view at the full read-out, the arm still
+  cv::Mat left_still, right_still;
+  if (options.stills) {
+    const bool grabbed = robot.camera->set_readout(hal::Readout::full) == hal::ReturnStatus::ok &&
+                         robot.camera->grab() == hal::ReturnStatus::ok &&
+                         robot.camera->retrieve(hal::CameraSide::left, left_still) == hal::ReturnStatus::ok &&
+                         robot.camera->retrieve(hal::CameraSide::right, right_still) == hal::ReturnStatus::ok;
+    if (robot.camera->set_readout(hal::Readout::decimated) != hal::ReturnStatus::ok || !grabbed) {
+      throw RuntimeError("the stereo camera failed to grab the full read-out");
+    }
+  }
 
   RenderReport report;
   report.left = options.out / "left.png";
@@ -87,13 +98,26 @@ RenderReport render_stereo_view(const RenderOptions& options) {
   for (int r = 0; r < 4; ++r) {
     pose.push_back({base_T_ee.matrix()(r, 0), base_T_ee.matrix()(r, 1), base_T_ee.matrix()(r, 2), base_T_ee.matrix()(r, 3)});
   }
-  calibration["capture"] = {{"base_T_ee", pose},
-                            {"base_odometry", {robot.base->odometry().pose.x, robot.base->odometry().pose.y, robot.base->odometry().pose.yaw}},
-                            {"robot_time_s", report.robot_time}};
+  const nlohmann::json capture = {{"base_T_ee", pose},
+                                  {"base_odometry", {robot.base->odometry().pose.x, robot.base->odometry().pose.y, robot.base->odometry().pose.yaw}},
+                                  {"robot_time_s", report.robot_time}};
+  calibration["capture"] = capture;
   // encode everything, then write the set as one: a failure leaves the earlier set whole
-  const std::string left_png = encode_png(left, "the left image");
-  const std::string right_png = encode_png(right, "the right image");
-  write_files_atomically({{report.left, left_png}, {report.right, right_png}, {report.calibration, calibration.dump(2) + "\n"}});
+  std::vector<std::pair<std::filesystem::path, std::string>> files = {
+      {report.left, encode_png(left, "the left image")},
+      {report.right, encode_png(right, "the right image")},
+      {report.calibration, calibration.dump(2) + "\n"}};
+  if (options.stills) {
+    report.left_still = options.out / "left_still.png";
+    report.right_still = options.out / "right_still.png";
+    report.still_calibration = options.out / "calibration_still.json";
+    nlohmann::json still_calibration = hal::calibration_to_json(robot.camera->calibration(hal::Readout::full));
+    still_calibration["capture"] = capture;
+    files.emplace_back(*report.left_still, encode_png(left_still, "the left still"));
+    files.emplace_back(*report.right_still, encode_png(right_still, "the right still"));
+    files.emplace_back(*report.still_calibration, still_calibration.dump(2) + "\n");
+  }
+  write_files_atomically(files);
   return report;
 }
 
@@ -108,13 +132,21 @@ std::function<int()> add_render_command(CLI::App& app) {
       ->check(CLI::IsMember({"osmesa", "egl"}));
   command->add_option("--driver", options->backend, "Robot backend")->check(CLI::IsMember({"sim"}));
   command->add_option("--seed", options->seed, "Seed of the scene's procedural books")->check(CLI::NonNegativeNumber);
+  command->add_flag("--still", options->stills,
+                    "Also grab the view at the camera's full read-out (the scene's camera.full_readout_factor times the "
+                    "pixels each way, the same field): DIR/left_still.png, DIR/right_still.png and DIR/calibration_still.json");
   return [options, scene] {
     if (!scene->empty()) options->scene = *scene;
     const RenderReport report = render_stereo_view(*options);
-    const nlohmann::json summary = {{"left", report.left.string()},
-                                    {"right", report.right.string()},
-                                    {"calibration", report.calibration.string()},
-                                    {"robot_time_s", report.robot_time}};
+    nlohmann::json summary = {{"left", report.left.string()},
+                              {"right", report.right.string()},
+                              {"calibration", report.calibration.string()},
+                              {"robot_time_s", report.robot_time}};
+    if (report.left_still) {
+      summary["left_still"] = report.left_still->string();
+      summary["right_still"] = report.right_still->string();
+      summary["still_calibration"] = report.still_calibration->string();
+    }
     std::cout << summary.dump() << std::endl;
     return static_cast<int>(kSuccess);
   };

@@ -114,6 +114,31 @@ TEST(RenderCommandTest, KnownPointProjectsWhereTheCalibrationSaysInBothCameras) 
   }
 }
 
+// the full read-out: the marker is where the still's own calibration says, to a pixel of the
+// still (half a video pixel), in both cameras
+TEST(RenderCommandTest, AStillSeesTheMarkerWhereItsCalibrationSays) {
+  TempDir dir("render_still");
+  const auto scene = dir.path() / "marker.yaml";
+  std::ofstream(scene) << kMarkerScene;
+  const auto result = run_librarian("render --still --scene " + scene.string() + " --out " + dir.path().string());
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const nlohmann::json summary = nlohmann::json::parse(result.stdout_text);
+  EXPECT_EQ(summary.at("left_still").get<std::string>(), (dir.path() / "left_still.png").string());
+  const nlohmann::json json = nlohmann::json::parse(testing::read_file(dir.path() / "calibration_still.json"));
+  const hal::StereoCalibration calibration = hal::calibration_from_json(json, "calibration_still.json");
+  EXPECT_EQ(calibration.left.width, 1280);
+  EXPECT_EQ(calibration.left.height, 480);
+  const Eigen::Isometry3d world_T_ee = world_T_ee_at_capture(json);
+  for (const auto& [name, intrinsics, ee_T_camera] : {std::tuple{"left_still", calibration.left, calibration.ee_T_left},
+                                                      std::tuple{"right_still", calibration.right, calibration.ee_T_right}}) {
+    const cv::Mat image = cv::imread((dir.path() / (std::string(name) + ".png")).string());
+    ASSERT_EQ(image.size(), cv::Size(1280, 480)) << name;
+    const Eigen::Vector2d expected = intrinsics.project((world_T_ee * ee_T_camera).inverse() * kMarkerCentre);
+    const Eigen::Vector2d seen = red_centroid(image);
+    EXPECT_LT((expected - seen).norm(), 1.0) << name << ": expected " << expected.transpose() << ", seen " << seen.transpose();
+  }
+}
+
 // the manifest's label corners are where the labels appear: a check of the ground truth the
 // vision evaluation scores against
 TEST(RenderCommandTest, LabelsAppearWhereTheGroundTruthPutsThem) {

@@ -17,6 +17,8 @@ struct RenderOptions {
   std::string gl;                              ///< empty: LIBRARIAN_GL, else osmesa
   std::string backend = "sim";
   int seed = 1;                                ///< of the scene's procedural books
+  /// Also grab the same view at the camera's full read-out (hal::Readout::full).
+  bool stills = false;
 };
 
 /// What one render wrote.
@@ -24,11 +26,14 @@ struct RenderReport {
   std::filesystem::path left;
   std::filesystem::path right;
   std::filesystem::path calibration;
+  /// With RenderOptions::stills: the full read-out's images and calibration.
+  std::optional<std::filesystem::path> left_still, right_still, still_calibration;
   double robot_time = 0.0;  ///< s of robot time from start to capture
 };
 
 /// Starts the robot from the backend registry, moves the camera to the scene's view through
-/// the hardware interfaces, grabs the pair and writes left.png, right.png, calibration.json.
+/// the hardware interfaces, grabs the pair and writes left.png, right.png, calibration.json;
+/// with `stills`, also left_still.png, right_still.png and calibration_still.json.
 /// @throws InputError for bad input, RuntimeError or hal::SetupError for failures.
 RenderReport render_stereo_view(const RenderOptions& options);
 
