@@ -71,6 +71,26 @@ const GlyphShape* glyph_in(const cv::Rect& box, const std::vector<GlyphShape>& g
   return nullptr;
 }
 
+// of the glyphs mostly inside `box`, the right one when they are two and the left is a dot
+// at its foot: a cutter's period and its letter, which the engine read as one character
+const GlyphShape* letter_after_dot(const cv::Rect& box, const std::vector<GlyphShape>& glyphs) {
+  std::vector<const GlyphShape*> inside;
+  for (const GlyphShape& glyph : glyphs) {
+    if ((box & glyph.box).area() >= 0.8 * glyph.box.area()) inside.push_back(&glyph);
+  }
+  if (inside.size() != 2) return nullptr;
+  const cv::Rect dot = inside[0]->box, letter = inside[1]->box;
+  const bool dot_sized = dot.height <= 0.4 * letter.height && dot.width <= 0.4 * letter.height;
+  const bool at_foot = std::abs((dot.y + dot.height) - (letter.y + letter.height)) <= 0.2 * letter.height;
+  return dot_sized && at_foot && dot.x + dot.width <= letter.x ? inside[1] : nullptr;
+}
+
+// a bar: no hole, narrow, as wide at its top as at its foot (an I; an A is a wide triangle)
+bool bar_shaped(const GlyphShape& glyph, const ShapeLimits& limits) {
+  return glyph.holes == 0 && glyph.box.height > 0 && glyph.box.width <= limits.max_i_width * glyph.box.height &&
+         glyph.top_to_bottom <= limits.max_i_taper && glyph.top_to_bottom * limits.max_i_taper >= 1.0;
+}
+
 // what the glyph's shape says a character read as `c` in a digit's place is, where it says
 // so clearly
 char digit_by_shape(char c, const GlyphShape& glyph, const ShapeLimits& limits) {
@@ -89,6 +109,7 @@ char digit_by_shape(char c, const GlyphShape& glyph, const ShapeLimits& limits) 
 // `decimal_may_stand`: a 1 there may be a class decimal's digit of some fonts' (a flag and no
 // foot); `line_opening`: any stem there may be a year's 1 (a line whose period was not read)
 char letter_by_shape(char c, const GlyphShape& glyph, bool decimal_may_stand, bool line_opening, const ShapeLimits& limits) {
+  if (c == 'A') return bar_shaped(glyph, limits) ? 'I' : c;
   const bool stem = c == 'I' || c == 'l' || c == '1';
   const bool unsure = line_opening || (decimal_may_stand && c == '1');
   const double min_top_to_bottom = unsure ? limits.min_t_top_to_bottom_unsure : limits.min_t_top_to_bottom;
@@ -183,10 +204,17 @@ std::string undo_shape_misreads(const cv::Mat& line, const LineReading& reading,
     }
     if (!cutter_letter && !digit) continue;
     // only these can be read otherwise
-    const std::string_view changeable = cutter_letter ? "Il1" : "0O689";
+    const std::string_view changeable = cutter_letter ? "AIl1" : "0O689";
     if (changeable.find(text[i]) == std::string_view::npos) continue;
     if (!glyphs) glyphs = glyph_shapes(line);
     const GlyphShape* glyph = glyph_in(reading.character_boxes[i], *glyphs);
+    // an A read over a cutter's period and a bar: the period and an I (the line's
+    // normalisation gives the period back)
+    if (!glyph && cutter_letter && text[i] == 'A') {
+      const GlyphShape* letter = letter_after_dot(reading.character_boxes[i], *glyphs);
+      if (letter && bar_shaped(*letter, limits)) out[i] = 'I';
+      continue;
+    }
     if (!glyph) continue;
     // on a stacked label the third line may be the class number's decimal
     const bool decimal_may_stand = line_index == 2 && line_count >= 4;

@@ -175,6 +175,36 @@ TEST(GlyphShapeTest, ACuttersTReadAsIIsToldByItsBar) {
   EXPECT_EQ(undo_shape_misreads(part, engine_reading(part, "v.I"), 3, 4), "v.I");
 }
 
+TEST(GlyphShapeTest, ACuttersIReadAsAIsToldByItsBar) {
+  // ".I2" read ".A2": a bar, no triangle; a real A, read A, stays
+  const cv::Mat i_line = cutter_line('I', 24), a_line = cutter_line('A', 18);
+  const std::vector<GlyphShape> i_glyphs = glyph_shapes(i_line), a_glyphs = glyph_shapes(a_line);
+  ASSERT_EQ(i_glyphs.size(), 3u);
+  ASSERT_EQ(a_glyphs.size(), 3u);
+  EXPECT_LT(i_glyphs[1].box.width, 0.45 * i_glyphs[1].box.height);
+  EXPECT_GT(a_glyphs[1].box.width, 0.6 * a_glyphs[1].box.height);
+  EXPECT_EQ(undo_shape_misreads(i_line, engine_reading(i_line, ".A2"), 2, 4), ".I2");
+  EXPECT_EQ(undo_shape_misreads(i_line, engine_reading(i_line, "QA2"), 0, 4), "QA2");  // not a letter's place there
+  EXPECT_EQ(undo_shape_misreads(a_line, engine_reading(a_line, ".A2"), 2, 4), ".A2");
+  // a T's bar is no I's: wider at its top, read A it stays A
+  const cv::Mat t_line = cutter_line('T', 18);
+  EXPECT_EQ(undo_shape_misreads(t_line, engine_reading(t_line, ".A2"), 2, 4), ".A2");
+  // in a digit's place an A is left as read
+  EXPECT_EQ(undo_shape_misreads(i_line, engine_reading(i_line, ".A2"), 1, 4), ".A2");
+  // the period and the I read as one A, its box over both
+  const std::vector<GlyphShape> dot_and_bar = glyph_shapes(i_line);
+  LineReading merged;
+  merged.text = "A2";
+  merged.character_boxes = {dot_and_bar[0].box | dot_and_bar[1].box, dot_and_bar[2].box};
+  EXPECT_EQ(undo_shape_misreads(i_line, merged, 2, 4), "I2");
+  // over a dot and a real A it stays an A, and over the I and the 2 (no dot) too
+  const std::vector<GlyphShape> dot_and_a = glyph_shapes(a_line);
+  merged.character_boxes = {dot_and_a[0].box | dot_and_a[1].box, dot_and_a[2].box};
+  EXPECT_EQ(undo_shape_misreads(a_line, merged, 2, 4), "A2");
+  merged.character_boxes = {dot_and_bar[1].box | dot_and_bar[2].box, cv::Rect()};
+  EXPECT_EQ(undo_shape_misreads(i_line, merged, 2, 4), "A2");
+}
+
 TEST(GlyphShapeTest, ACuttersDReadAsOIsToldByItsStem) {
   // ".D2" and ".O2"; and a second cutter "D6" on a line of its own, its period not read
   const cv::Mat d_line = cutter_line('D', 18), o_line = cutter_line('O', 18);

@@ -69,6 +69,14 @@ struct ShapeLimits {
   /// straightness 1.00 and corners 0.73-0.87, the Os 0.60-0.89 and 0.05-0.35.
   double min_d_left_straightness = 0.95;
   double min_d_left_corners = 0.6;
+  /// A glyph read as A in a cutter letter's place that has no hole, is at most this wide for
+  /// its height and as wide at its top as at its foot (within `max_i_taper`) is an I: an A is
+  /// a wide triangle (0.76-1.12 of its height in the scenes' eight fonts), a sans-serif I a
+  /// bar (0.14-0.24; the serif and mono Is, 0.50-0.69, are not told). So is an A whose box holds two glyphs, a dot at the foot of such a bar: on
+  /// tilted books the engine read `.I5`'s period and I as one A, 0.98 sure, in all three
+  /// views.
+  double max_i_width = 0.45;
+  double max_i_taper = 1.25;
 };
 
 /// The glyphs of a binarised line (ink 0, paper 255, 8-bit), left to right. Components of
@@ -86,7 +94,9 @@ bool zero_shaped(const GlyphShape& glyph, const ShapeLimits& limits = {});
 /// - in a digit's place, a 6, 8 or 9 whose glyph has a zero's shape is 0, and a 0 (or O,
 ///   which the line's normalisation makes a 0 there) whose glyph's one hole sits well above
 ///   (below) its middle is 9 (6);
-/// - in a cutter letter's place, an I (or l, or 1) much wider at its top than at its foot is
+/// - in a cutter letter's place, an A whose glyph is a bar (no hole, narrow, as wide at its
+///   top as at its foot), or whose box holds a dot and such a bar (the period and the I read
+///   as one), is I, and an I (or l, or 1) much wider at its top than at its foot is
 ///   T; where a digit may stand too (a 1 where a stacked label's class decimal may, the third
 ///   of four or more lines: `.15`; the first character of the third line, its period not
 ///   read), only a glyph far wider at its top (`min_t_top_to_bottom_unsure`), for some fonts'
