@@ -84,11 +84,16 @@ TEST(RenderCommandTest, DefaultSceneWritesAStereoPairAndCalibration) {
   EXPECT_EQ(calibration.left.width, 640);
 }
 
-TEST(RenderCommandTest, KnownPointProjectsWhereTheCalibrationSaysInBothCameras) {
-  TempDir dir("render_marker");
+// the marker scene rendered into `dir`, `flags` added to the command
+auto render_marker(const TempDir& dir, const std::string& flags = "") {
   const auto scene = dir.path() / "marker.yaml";
   std::ofstream(scene) << kMarkerScene;
-  const auto result = run_librarian("render --scene " + scene.string() + " --out " + dir.path().string());
+  return run_librarian("render " + flags + "--scene " + scene.string() + " --out " + dir.path().string());
+}
+
+TEST(RenderCommandTest, KnownPointProjectsWhereTheCalibrationSaysInBothCameras) {
+  TempDir dir("render_marker");
+  const auto result = render_marker(dir);
   ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
 
   const nlohmann::json json = nlohmann::json::parse(testing::read_file(dir.path() / "calibration.json"));
@@ -118,9 +123,7 @@ TEST(RenderCommandTest, KnownPointProjectsWhereTheCalibrationSaysInBothCameras) 
 // still (half a video pixel), in both cameras
 TEST(RenderCommandTest, AStillSeesTheMarkerWhereItsCalibrationSays) {
   TempDir dir("render_still");
-  const auto scene = dir.path() / "marker.yaml";
-  std::ofstream(scene) << kMarkerScene;
-  const auto result = run_librarian("render --still --scene " + scene.string() + " --out " + dir.path().string());
+  const auto result = render_marker(dir, "--still ");
   ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
   const nlohmann::json summary = nlohmann::json::parse(result.stdout_text);
   EXPECT_EQ(summary.at("left_still").get<std::string>(), (dir.path() / "left_still.png").string());
