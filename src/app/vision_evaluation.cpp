@@ -268,9 +268,8 @@ LookOutcome look_from(LookContext& look, const vision::LabelQuad& label, cv::Poi
 // reads another call number than the aligned view, a second view 0.02 m nearer (or farther,
 // at the least distance) breaks the tie: of the three readings the one nearest the other two,
 // each weighed by its view's scale, stands (two that agree outvote the third), a tie going
-// to the first closer view's. A
-// closer reading replaces the aligned view's unless it read nothing where the aligned view
-// read something. The arm comes back to the aligned view after; false (with a note) when it
+// to the first closer view's. A closer reading replaces the aligned view's unless it read
+// nothing where the aligned view read something. The arm comes back to the aligned view after; false (with a note) when it
 // did not.
 bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal::StereoCalibration& calibration,
                   const StereoPair& aligned, int fineness, const std::vector<vision::LabelQuad>& found, const Readers& readers,
@@ -315,8 +314,8 @@ bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const hal:
     ++e.closer_looks;
     // where the closer view reads another call number than the aligned view, a second
     // closer view; the reading nearest the others stands (vision::median_reading), a tie
-    // going to the first closer view. The reading with the catalog is the first closer view's
-    // each view's reading counts as the scale it saw the label at, one over its distance
+    // going to the first closer view. The reading with the catalog is the first closer view's.
+    // Each view's reading counts as the scale it saw the label at, one over its distance
     std::vector<vision::LabelReading> views = {plains[i], first.plain};
     std::vector<double> scales = {1.0 / depth, 1.0 / from};
     if (first.plain.as_read() != plains[i].as_read()) {
