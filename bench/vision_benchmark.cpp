@@ -44,14 +44,17 @@ void BM_SegmentLabels(benchmark::State& state) {
 }
 BENCHMARK(BM_SegmentLabels)->Unit(benchmark::kMillisecond);
 
+// where the reading view's images go: eval-vision's saved views of seed 1
+std::filesystem::path reading_view_folder() { return std::filesystem::temp_directory_path() / "librarian_vision_benchmark_views"; }
+
 // the reading view of eval-vision (camera aligned with the books at 0.30 m), seed 1
 const cv::Mat& reading_frame() {
   static const cv::Mat frame = [] {
     app::VisionEvaluationOptions options;
     options.sweep_seconds = 0.0;
-    options.save_views = std::filesystem::temp_directory_path() / "librarian_vision_benchmark_views";
+    options.save_views = reading_view_folder();
     app::evaluate_vision(options);
-    return cv::imread((*options.save_views / "seed1_aligned_left.png").string());
+    return cv::imread((reading_view_folder() / "seed1_aligned_left.png").string());
   }();
   return frame;
 }
@@ -61,7 +64,7 @@ const cv::Mat& reading_frame() {
 const cv::Mat& reading_still() {
   static const cv::Mat still = [] {
     reading_frame();
-    return cv::imread((std::filesystem::temp_directory_path() / "librarian_vision_benchmark_views" / "seed1_aligned_still_left.png").string());
+    return cv::imread((reading_view_folder() / "seed1_aligned_still_left.png").string());
   }();
   return still;
 }

@@ -8,6 +8,7 @@
 
 #include "librarian/app/cli.h"
 #include "robot_session.h"
+#include "stereo_capture.h"
 #include "librarian/common/atomic_file.h"
 #include "librarian/common/error.h"
 #include "librarian/controllers/joint_motion.h"
@@ -70,21 +71,9 @@ RenderReport render_stereo_view(const RenderOptions& options) {
   if (!move.ok()) {
     throw RuntimeError(std::string("arm motion to the view: ") + controllers::to_string(move.outcome) + ": " + move.detail);
   }
-  if (robot.camera->grab() != hal::ReturnStatus::ok) throw RuntimeError("the stereo camera failed to grab");
-  cv::Mat left, right;
-  robot.camera->retrieve(hal::CameraSide::left, left);
-  robot.camera->retrieve(hal::CameraSide::right, right);
+  const StereoPair pair = capture_pair(robot);
   // the same view at the full read-out, the arm still
-  cv::Mat left_still, right_still;
-  if (options.stills) {
-    const bool grabbed = robot.camera->set_readout(hal::Readout::full) == hal::ReturnStatus::ok &&
-                         robot.camera->grab() == hal::ReturnStatus::ok &&
-                         robot.camera->retrieve(hal::CameraSide::left, left_still) == hal::ReturnStatus::ok &&
-                         robot.camera->retrieve(hal::CameraSide::right, right_still) == hal::ReturnStatus::ok;
-    if (robot.camera->set_readout(hal::Readout::decimated) != hal::ReturnStatus::ok || !grabbed) {
-      throw RuntimeError("the stereo camera failed to grab the full read-out");
-    }
-  }
+  const StereoPair stills = options.stills ? capture_full_pair(robot) : StereoPair{};
 
   RenderReport report;
   report.left = options.out / "left.png";
@@ -104,8 +93,8 @@ RenderReport render_stereo_view(const RenderOptions& options) {
   calibration["capture"] = capture;
   // encode everything, then write the set as one: a failure leaves the earlier set whole
   std::vector<std::pair<std::filesystem::path, std::string>> files = {
-      {report.left, encode_png(left, "the left image")},
-      {report.right, encode_png(right, "the right image")},
+      {report.left, encode_png(pair.left, "the left image")},
+      {report.right, encode_png(pair.right, "the right image")},
       {report.calibration, calibration.dump(2) + "\n"}};
   if (options.stills) {
     report.left_still = options.out / "left_still.png";
@@ -113,8 +102,8 @@ RenderReport render_stereo_view(const RenderOptions& options) {
     report.still_calibration = options.out / "calibration_still.json";
     nlohmann::json still_calibration = hal::calibration_to_json(robot.camera->calibration(hal::Readout::full));
     still_calibration["capture"] = capture;
-    files.emplace_back(*report.left_still, encode_png(left_still, "the left still"));
-    files.emplace_back(*report.right_still, encode_png(right_still, "the right still"));
+    files.emplace_back(*report.left_still, encode_png(stills.left, "the left still"));
+    files.emplace_back(*report.right_still, encode_png(stills.right, "the right still"));
     files.emplace_back(*report.still_calibration, still_calibration.dump(2) + "\n");
   }
   write_files_atomically(files);

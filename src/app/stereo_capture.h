@@ -25,19 +25,26 @@ inline StereoPair capture_pair(hal::Robot& robot) {
   return pair;
 }
 
-// the left camera's still at `readout`, where `frame` was grabbed (the frame's left image
-// itself when decimated), the camera back at the decimated read-out after (its latched
-// frames stay the still's until the next grab); any failure is a runtime error
-inline cv::Mat capture_still(hal::Robot& robot, hal::Readout readout, const StereoPair& frame) {
-  if (readout == hal::Readout::decimated) return frame.left;
-  if (robot.camera->set_readout(readout) != hal::ReturnStatus::ok) throw RuntimeError("the stereo camera refused its full read-out");
-  cv::Mat still;
-  const bool grabbed = robot.camera->grab() == hal::ReturnStatus::ok &&
-                       robot.camera->retrieve(hal::CameraSide::left, still) == hal::ReturnStatus::ok;
-  if (robot.camera->set_readout(hal::Readout::decimated) != hal::ReturnStatus::ok || !grabbed) {
-    throw RuntimeError("the stereo camera failed to grab a still");
+// the pair at the full read-out, the camera back at the decimated read-out after (its
+// latched frames stay the full ones until the next grab); any failure is a runtime error
+inline StereoPair capture_full_pair(hal::Robot& robot) {
+  if (robot.camera->set_readout(hal::Readout::full) != hal::ReturnStatus::ok) {
+    throw RuntimeError("the stereo camera refused its full read-out");
   }
-  return still;
+  StereoPair pair;
+  const bool grabbed = robot.camera->grab() == hal::ReturnStatus::ok &&
+                       robot.camera->retrieve(hal::CameraSide::left, pair.left) == hal::ReturnStatus::ok &&
+                       robot.camera->retrieve(hal::CameraSide::right, pair.right) == hal::ReturnStatus::ok;
+  if (robot.camera->set_readout(hal::Readout::decimated) != hal::ReturnStatus::ok || !grabbed) {
+    throw RuntimeError("the stereo camera failed to grab at its full read-out");
+  }
+  return pair;
+}
+
+// the left camera's still at `readout`, where `frame` was grabbed (the frame's left image
+// itself when decimated)
+inline cv::Mat capture_still(hal::Robot& robot, hal::Readout readout, const StereoPair& frame) {
+  return readout == hal::Readout::decimated ? frame.left : capture_full_pair(robot).left;
 }
 
 // x, y (m) and yaw (rad) on the floor

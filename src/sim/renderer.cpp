@@ -6,16 +6,23 @@
 #include "librarian/common/error.h"
 
 namespace librarian::sim {
+namespace {
+
+// MuJoCo renders into its off-screen buffer, which must hold the image
+void check_buffer(const mjModel* m, int width, int height) {
+  if (m->vis.global.offwidth < width || m->vis.global.offheight < height) {
+    throw InputError("model's off-screen buffer is " + std::to_string(m->vis.global.offwidth) + "x" +
+                     std::to_string(m->vis.global.offheight) + ", smaller than the image " + std::to_string(width) + "x" +
+                     std::to_string(height) + " (set <visual><global offwidth offheight>)");
+  }
+}
+
+}  // namespace
 
 Renderer::Renderer(std::shared_ptr<const Model> model, GlBackend backend, int width, int height)
     : model_(std::move(model)), gl_(make_gl_context(backend)), width_(width), height_(height) {
   const mjModel* m = model_->get();
-  if (m->vis.global.offwidth < width || m->vis.global.offheight < height) {
-    throw InputError("model's off-screen buffer is " + std::to_string(m->vis.global.offwidth) + "x" +
-                     std::to_string(m->vis.global.offheight) + ", smaller than the image " +
-                     std::to_string(width) + "x" + std::to_string(height) +
-                     " (set <visual><global offwidth offheight>)");
-  }
+  check_buffer(m, width, height);
   mjv_defaultScene(&scene_);
   mjv_defaultOption(&option_);
   mjr_defaultContext(&context_);
@@ -50,11 +57,7 @@ cv::Mat Renderer::render(Data& data, int camera_id, int scale) {
   }
   if (scale < 1) throw InputError("renderer: scale " + std::to_string(scale) + " is below 1");
   const int width = width_ * scale, height = height_ * scale;
-  if (m->vis.global.offwidth < width || m->vis.global.offheight < height) {
-    throw InputError("model's off-screen buffer is " + std::to_string(m->vis.global.offwidth) + "x" +
-                     std::to_string(m->vis.global.offheight) + ", smaller than the image " + std::to_string(width) +
-                     "x" + std::to_string(height) + " (set <visual><global offwidth offheight>)");
-  }
+  check_buffer(m, width, height);
   gl_->make_current();
   mjvCamera camera;
   mjv_defaultCamera(&camera);

@@ -72,9 +72,9 @@ struct ShapeLimits {
   /// A glyph read as A in a cutter letter's place that has no hole, is at most this wide for
   /// its height and as wide at its top as at its foot (within `max_i_taper`) is an I: an A is
   /// a wide triangle (0.76-1.12 of its height in the scenes' eight fonts), a sans-serif I a
-  /// bar (0.14-0.24; the serif and mono Is, 0.50-0.69, are not told). So is an A whose box holds two glyphs, a dot at the foot of such a bar: on
-  /// tilted books the engine read `.I5`'s period and I as one A, 0.98 sure, in all three
-  /// views.
+  /// bar (0.14-0.24; the serif and mono Is, 0.50-0.69, are not told). So is an A whose box
+  /// holds two glyphs, a dot at the foot of such a bar: on tilted books the engine read
+  /// `.I5`'s period and I as one A, 0.98 sure, in all three views.
   double max_i_width = 0.45;
   double max_i_taper = 1.25;
 };
