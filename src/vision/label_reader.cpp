@@ -426,8 +426,11 @@ std::string allowed_characters(int index, int count) {
 }
 
 LabelReader::LabelReader(OcrEngine& engine, ReaderParameters parameters) : engine_(engine), parameters_(parameters) {
-  if (!(parameters_.character_width > 0.0) || !(parameters_.min_word_gap > 0.0) || !(parameters_.widened_line_share >= 0.0)) {
-    throw InputError("label reader: character_width and min_word_gap must be positive, widened_line_share not negative");
+  if (!(parameters_.character_width > 0.0) || !(parameters_.min_word_gap > 0.0) || !(parameters_.widened_line_share >= 0.0) ||
+      !(parameters_.min_retry_text_height >= 0.0)) {
+    throw InputError(
+        "label reader: character_width and min_word_gap must be positive, widened_line_share and min_retry_text_height not "
+        "negative");
   }
 }
 
@@ -490,9 +493,12 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
   std::vector<LabelReading> readings;
   bool accepted = false;
   bool agreed = false;
+  bool too_small = false;
+  bool first = true;
   for (double factor : factors) {
     for (double height : parameters_.label_heights) {
       LabelReading reading = read_at(grey, label, height, factor);
+      const double text_height = reading.text_height;
       if (!catalog_) readings.push_back(reading);
       std::optional<lcc::CatalogMatch> reading_match = match_catalog(reading);
       if (better_reading(reading, reading_match, best, match)) {
@@ -505,6 +511,13 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
       const bool sure = best.confidence >= parameters_.accept_confidence && (!catalog_ || (match && match->cost == 0.0));
       accepted = sure || (match && match->runner_up_cost - match->cost >= parameters_.catalog_stop_lead);
       if (accepted) break;
+      // text too small for any height or threshold: without a catalog to land a garbled
+      // reading on its entry, a closer view reads it, not a retry
+      if (!catalog_ && first && text_height > 0.0 && text_height < parameters_.min_retry_text_height) {
+        too_small = true;
+        break;
+      }
+      first = false;
       if (!catalog_ && parameters_.agreeing_readings > 0 && readings.back().call_number &&
           std::count_if(readings.begin(), readings.end(), [&](const LabelReading& r) { return r.call_number == readings.back().call_number; }) >=
               parameters_.agreeing_readings) {
@@ -512,7 +525,7 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
         break;
       }
     }
-    if (accepted || agreed) break;
+    if (accepted || agreed || too_small) break;
   }
   // a sure reading that stopped the retries stands, as a sure first one does; when none was
   // sure (or readings that agree stopped them), without a catalog, the readings' agreement
@@ -632,6 +645,7 @@ std::optional<double> closer_look_distance(const LabelReading& reading, double d
 ReaderParameters closer_view_reader_parameters(ReaderParameters parameters) {
   parameters.accept_confidence = std::numeric_limits<double>::infinity();
   parameters.agreeing_readings = 2;
+  parameters.min_retry_text_height = 0.0;
   return parameters;
 }
 

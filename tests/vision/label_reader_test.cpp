@@ -131,13 +131,15 @@ class ScriptedEngine : public OcrEngine {
   std::size_t next_ = 0;
 };
 
-// a white label with six lines of eight dark glyphs each (narrow blocks, two pixels apart),
-// the text lines of a stacked label
-cv::Mat six_line_label(LabelQuad& quad) {
+// a white label with six lines of eight dark glyphs each (narrow blocks, two pixels apart,
+// `glyph_height` high), the text lines of a stacked label
+cv::Mat six_line_label(LabelQuad& quad, int glyph_height = 10) {
   cv::Mat image(240, 640, CV_8UC3, cv::Scalar(40, 60, 90));
   cv::rectangle(image, cv::Rect(300, 40, 40, 160), cv::Scalar(240, 240, 240), cv::FILLED);
   for (int line = 0; line < 6; ++line) {
-    for (int glyph = 0; glyph < 8; ++glyph) cv::rectangle(image, cv::Rect(306 + 4 * glyph, 52 + 24 * line, 2, 10), cv::Scalar(20, 20, 20), cv::FILLED);
+    for (int glyph = 0; glyph < 8; ++glyph) {
+      cv::rectangle(image, cv::Rect(306 + 4 * glyph, 52 + 24 * line, 2, glyph_height), cv::Scalar(20, 20, 20), cv::FILLED);
+    }
   }
   quad = {{cv::Point2f(300, 40), cv::Point2f(339, 40), cv::Point2f(339, 199), cv::Point2f(300, 199)}, 6400, 0};
   return image;
@@ -297,9 +299,9 @@ const std::vector<std::string> kLostDigit = {"QA", "791", ".84", ".P64", "X3", "
 const std::vector<std::string> kReadRight = {"QA", "791", ".84", ".P641", "X3", "2013"};
 
 // the six-line label read without a catalog
-LabelReading read_without_catalog(OcrEngine& engine, const ReaderParameters& parameters = {}) {
+LabelReading read_without_catalog(OcrEngine& engine, const ReaderParameters& parameters = {}, int glyph_height = 10) {
   LabelQuad quad;
-  const cv::Mat image = six_line_label(quad);
+  const cv::Mat image = six_line_label(quad, glyph_height);
   return LabelReader(engine, parameters).read(image, quad);
 }
 
@@ -346,6 +348,37 @@ TEST(LabelReaderRetryTest, TheTextHeightIsTheLinesHeightInTheImage) {
   const LabelReading reading = read_without_catalog(engine);
   ASSERT_TRUE(reading.call_number) << "read " << reading.raw;
   EXPECT_NEAR(reading.text_height, 10.0, 1.0);
+}
+
+TEST(LabelReaderRetryTest, WithoutACatalogTextTooSmallForAnyHeightIsNotReadAgain) {
+  // no reading is sure: without a catalog, lines 10 px high are read at all nine heights
+  // and thresholds, lines 5 px high once
+  const std::vector<ConfidentAttemptEngine::Attempt> unsure(9, {kLostDigit, 0.6});
+  ConfidentAttemptEngine tall(unsure);
+  read_without_catalog(tall, {}, 10);
+  EXPECT_EQ(tall.attempts_read(), 9u);
+  ConfidentAttemptEngine small(unsure);
+  const LabelReading reading = read_without_catalog(small, {}, 5);
+  EXPECT_EQ(small.attempts_read(), 1u);
+  EXPECT_NEAR(reading.text_height, 5.0, 1.0);
+  EXPECT_EQ(reading.call_number, std::optional<std::string>("QA791.84 .P64 X3 2013"));
+  // with a catalog whose nearest entry has a near rival, the small text is read again: a
+  // retry may land on the entry exactly
+  ConfidentAttemptEngine small_with_catalog(unsure);
+  LabelQuad quad;
+  const cv::Mat image = six_line_label(quad, 5);
+  LabelReader reader(small_with_catalog);
+  const lcc::CatalogIndex catalog({"QA791.84 .P641 X3 2013", "QA791.84 .P6 X3 2012"});
+  reader.set_catalog(&catalog);
+  reader.read(image, quad);
+  EXPECT_EQ(small_with_catalog.attempts_read(), 9u);
+  // 0 retries every label, as a closer view does, which is the last
+  ReaderParameters always;
+  always.min_retry_text_height = 0.0;
+  ConfidentAttemptEngine small_always(unsure);
+  read_without_catalog(small_always, always, 5);
+  EXPECT_EQ(small_always.attempts_read(), 9u);
+  EXPECT_EQ(closer_view_reader_parameters().min_retry_text_height, 0.0);
 }
 
 LabelReading read_as(const std::string& call_number, double text_height) {
@@ -464,6 +497,11 @@ TEST(LabelReaderGlyphCountTest, BadLineParametersAreInputErrors) {
   ReaderParameters no_widening;
   no_widening.widened_line_share = 0.0;
   EXPECT_NO_THROW(LabelReader(engine, no_widening));
+  for (double bad : {-1.0, std::nan("")}) {
+    ReaderParameters retry_height;
+    retry_height.min_retry_text_height = bad;
+    EXPECT_THROW(LabelReader(engine, retry_height), InputError) << bad;
+  }
 }
 
 TEST(CloserLookTest, SmallTextIsReadAgainFromAsCloseAsItNeeds) {

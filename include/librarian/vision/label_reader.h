@@ -71,12 +71,22 @@ struct ReaderParameters {
   /// Without a catalog, the retries also stop once this many readings give the same call
   /// number, which the readings' agreement then chooses; 0: only a sure reading stops them.
   int agreeing_readings = 0;
+  /// Without a catalog, a label whose lines the first reading finds lower than this, pixels
+  /// of the image read, is not read again at the other heights and thresholds: its text is
+  /// too small for any of them, their best reading is a wrong one believed (a closer view is
+  /// what reads it: closer_look_distance), and they cost five times the one. With a catalog
+  /// the retries go on, since a garbled reading of small text may still land on the label's
+  /// entry. 0: every label is retried. docs/vision.md, Speed, has the measurements behind
+  /// 6.3 px.
+  double min_retry_text_height = 6.3;
 };
 
 /// The reader's parameters for a closer view (CloserLookParameters): there the engine's
 /// confidence does not tell a wrong reading from a right one (over the default and variation
 /// scenes the closer views' misreads read 0.82-0.99 sure), so no reading stops the retries on
-/// its own, and two readings that agree do.
+/// its own, and two readings that agree do. A closer view is the last one, so its small text
+/// is retried too (`min_retry_text_height` 0): the 1 cm book's label, 2-3 px high in the video
+/// frame from 0.30 m, is still under 6.3 px from the least distance.
 ReaderParameters closer_view_reader_parameters(ReaderParameters parameters = {});
 
 /// What a label says, as read.
@@ -161,7 +171,7 @@ std::string allowed_characters(int index, int count);
 class LabelReader {
  public:
   /// @throws InputError for a `character_width` or `min_word_gap` that is not positive, or
-  /// a negative `widened_line_share`
+  /// a negative `widened_line_share` or `min_retry_text_height`
   explicit LabelReader(OcrEngine& engine, ReaderParameters parameters = {});
   /// Reads `label` in `image` (8-bit grey or BGR).
   LabelReading read(const cv::Mat& image, const LabelQuad& label) const;
