@@ -297,8 +297,10 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
   };
   // a region as one label, or as the labels it joins (split at a dark column, else at a step
   // in its paper's grey; each part may be split once more)
-  // (`open`: the region's pixels before the closing, of the region's size)
-  const auto labels_of = [&](const cv::Mat& region, const cv::Mat& open, cv::Point origin, int interval) {
+  // (`open`: the region's pixels before the closing, of the region's size; `cut`: a side
+  // border cuts the region, so one part of a split at a dark column may be a label the border
+  // cuts, whatever its shape, and the other is kept alone)
+  const auto labels_of = [&](const cv::Mat& region, const cv::Mat& open, cv::Point origin, int interval, bool cut) {
     const auto split = [&](const auto& self, const cv::Mat& part, int depth) -> std::vector<LabelQuad> {
       // (`stepped`: split where the paper's grey steps; there a part may be a sliver of the
       // neighbour's label, too small to pass for one, and the other is kept alone)
@@ -321,7 +323,7 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
           if (auto label = shape_of(left, origin, interval)) a.push_back(*label);
           if (auto label = shape_of(right, origin, interval)) b.push_back(*label);
         }
-        if (stepped ? a.empty() && b.empty() : a.empty() || b.empty()) return std::vector<LabelQuad>{};
+        if (stepped || cut ? a.empty() && b.empty() : a.empty() || b.empty()) return std::vector<LabelQuad>{};
         a.insert(a.end(), b.begin(), b.end());
         return a;
       };
@@ -340,8 +342,20 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
   // the region of `mask` grown from `seed`, as a label if it is one; marks it in `claimed`
   const auto trace = [&](const cv::Mat& mask, cv::Point seed, int interval, cv::Rect& box, int value) {
     cv::floodFill(mask, claimed, seed, 255, &box, 0, 0, 4 | cv::FLOODFILL_MASK_ONLY | (value << 8));
-    if (!whole(box) || box.area() < parameters.min_area) return std::vector<LabelQuad>{};
-    return labels_of(region_of(box, value), open_binary(box), box.tl(), interval);
+    // a region the border cuts is no whole label, but one that only the left or right border
+    // cuts may join one to the label the border cuts (labels side by side, joined across the
+    // line between them, as a sweep brings them in): of its parts, those clear of the border
+    // are labels. Regions the top or bottom border cuts (shelf boards, spines) are not split:
+    // they are most of the cut ones, and a label beside one would be cut too.
+    const bool cut_at_a_side = box.y > 0 && box.y + box.height < rows;
+    if ((!whole(box) && !cut_at_a_side) || box.area() < parameters.min_area) return std::vector<LabelQuad>{};
+    std::vector<LabelQuad> found = labels_of(region_of(box, value), open_binary(box), box.tl(), interval, !whole(box));
+    if (!whole(box)) {
+      std::erase_if(found, [&](const LabelQuad& label) {
+        return !whole(cv::boundingRect(std::vector<cv::Point2f>(label.corners.begin(), label.corners.end())));
+      });
+    }
+    return found;
   };
   // (`label_row` < 0: each interval's lightest row, where it seeds; else that row everywhere)
   // (`refine`: a region that is no label is binarised again, see below; `columns`, when not
@@ -403,7 +417,7 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
           const cv::Mat piece = part_mask == 255;
           part_mask.setTo(254, piece);
           if (!whole(global)) continue;
-          const std::vector<LabelQuad> found = labels_of(piece, strict_open(part), global.tl(), k);
+          const std::vector<LabelQuad> found = labels_of(piece, strict_open(part), global.tl(), k, false);
           labels.insert(labels.end(), found.begin(), found.end());
         }
       }

@@ -140,6 +140,20 @@ TEST(LabelSegmentationTest, TwoLabelsJoinedAcrossTheLineBetweenSpinesAreSplit) {
   EXPECT_EQ(segment_labels(image, no_split).size(), 1u);
 }
 
+TEST(LabelSegmentationTest, ALabelJoinedToOneTheSideBorderCutsIsFound) {
+  // as a sweep brings a label in at the right border (or takes one out at the left), it is
+  // joined across the line between spines to its neighbour: the whole one is found, alone
+  for (const bool right : {true, false}) {
+    const cv::RotatedRect whole = right ? cv::RotatedRect({600, 150}, {36, 48}, 0) : cv::RotatedRect({40, 150}, {36, 48}, 0);
+    const cv::RotatedRect cut = right ? cv::RotatedRect({637, 150}, {36, 48}, 0) : cv::RotatedRect({3, 150}, {36, 48}, 0);
+    cv::Mat image = shelf_image({whole, cut});
+    image.col(right ? 618 : 21).rowRange(120, 180).setTo(60);
+    const auto found = segment_labels(image);
+    ASSERT_EQ(found.size(), 1u) << (right ? "right" : "left");
+    EXPECT_LT(corner_error(found[0], whole), 2.5) << (right ? "right" : "left");
+  }
+}
+
 TEST(LabelSegmentationTest, TwoTouchingLabelsWithNoLineBetweenThemAreSplitWhereTheirPaperSteps) {
   // pressed books whose labels fill their spines: the two papers touch at x = 318 with no
   // dark line, and only their grey tells them apart (the right one 8.5 % darker, with two
