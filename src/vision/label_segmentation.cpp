@@ -347,10 +347,11 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
     // line between them, as a sweep brings them in): of its parts, those clear of the border
     // are labels. Regions the top or bottom border cuts (shelf boards, spines) are not split:
     // they are most of the cut ones, and a label beside one would be cut too.
-    const bool cut_at_a_side = box.y > 0 && box.y + box.height < rows;
-    if ((!whole(box) && !cut_at_a_side) || box.area() < parameters.min_area) return std::vector<LabelQuad>{};
-    std::vector<LabelQuad> found = labels_of(region_of(box, value), open_binary(box), box.tl(), interval, !whole(box));
-    if (!whole(box)) {
+    const bool cut = !whole(box);
+    const bool clear_of_top_and_bottom = box.y > 0 && box.y + box.height < rows;
+    if ((cut && !clear_of_top_and_bottom) || box.area() < parameters.min_area) return std::vector<LabelQuad>{};
+    std::vector<LabelQuad> found = labels_of(region_of(box, value), open_binary(box), box.tl(), interval, cut);
+    if (cut) {
       std::erase_if(found, [&](const LabelQuad& label) {
         return !whole(cv::boundingRect(std::vector<cv::Point2f>(label.corners.begin(), label.corners.end())));
       });
