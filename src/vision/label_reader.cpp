@@ -494,11 +494,9 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
   bool accepted = false;
   bool agreed = false;
   bool too_small = false;
-  bool first = true;
   for (double factor : factors) {
     for (double height : parameters_.label_heights) {
       LabelReading reading = read_at(grey, label, height, factor);
-      const double text_height = reading.text_height;
       if (!catalog_) readings.push_back(reading);
       std::optional<lcc::CatalogMatch> reading_match = match_catalog(reading);
       if (better_reading(reading, reading_match, best, match)) {
@@ -512,12 +510,12 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
       accepted = sure || (match && match->runner_up_cost - match->cost >= parameters_.catalog_stop_lead);
       if (accepted) break;
       // text too small for any height or threshold: without a catalog to land a garbled
-      // reading on its entry, a closer view reads it, not a retry
-      if (!catalog_ && first && text_height > 0.0 && text_height < parameters_.min_retry_text_height) {
+      // reading on its entry, a closer view reads it, not a retry (decided on the first)
+      if (!catalog_ && readings.size() == 1 && readings.front().text_height > 0.0 &&
+          readings.front().text_height < parameters_.min_retry_text_height) {
         too_small = true;
         break;
       }
-      first = false;
       if (!catalog_ && parameters_.agreeing_readings > 0 && readings.back().call_number &&
           std::count_if(readings.begin(), readings.end(), [&](const LabelReading& r) { return r.call_number == readings.back().call_number; }) >=
               parameters_.agreeing_readings) {
