@@ -89,7 +89,7 @@ librarian_add_library(vision
 librarian_add_library(controllers
   SOURCES controllers/control_loop.cpp controllers/joint_motion.cpp controllers/low_pass_filter.cpp
           controllers/wrench_processing.cpp controllers/hybrid_control.cpp controllers/redundancy.cpp
-          controllers/book_grasp.cpp controllers/grasp_episode.cpp controllers/grasp_limits.cpp
+          controllers/book_grasp.cpp controllers/grasp_episode.cpp controllers/grasp_limits.cpp controllers/grasp_failure.cpp
   PUBLIC_DEPS librarian_hal librarian_kinematics librarian_vision
   PRIVATE_DEPS librarian_common opencv_imgproc)
 librarian_add_library(scene

@@ -54,7 +54,7 @@ Eigen::VectorXd kGraspPosture() {
 }
 
 scene::SceneDescription load_scene(const std::optional<std::filesystem::path>& file) {
-  return file ? scene::load_scene_file(*file) : scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene");
+  return scene::load_scene_or_default(file);
 }
 
 Eigen::Vector3d vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }

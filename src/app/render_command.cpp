@@ -31,9 +31,7 @@ std::string encode_png(const cv::Mat& image, const std::string& what) {
 
 RenderReport render_stereo_view(const RenderOptions& options) {
   // read the scene first: bad input fails before anything starts
-  const scene::SceneDescription scene =
-      options.scene ? scene::load_scene_file(*options.scene)
-                    : scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene");
+  const scene::SceneDescription scene = scene::load_scene_or_default(options.scene);
   if (!options.gl.empty()) sim::parse_gl_backend(options.gl);
   std::error_code error;
   if (std::filesystem::exists(options.out, error) && !std::filesystem::is_directory(options.out, error)) {

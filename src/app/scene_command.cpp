@@ -15,8 +15,7 @@ namespace librarian::app {
 SceneReport generate_scene(const std::filesystem::path& scene_file, std::uint64_t seed, const std::filesystem::path& out) {
   const auto start = std::chrono::steady_clock::now();
   const scene::SceneDescription scene =
-      scene_file.empty() ? scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene")
-                         : scene::load_scene_file(scene_file);
+      scene::load_scene_or_default(scene_file.empty() ? std::nullopt : std::optional(scene_file));
   std::error_code error;
   if (std::filesystem::exists(out, error) && !std::filesystem::is_directory(out, error)) {
     throw InputError(out.string() + ": --out names a file; it must be a folder");

@@ -607,9 +607,7 @@ VisionEvaluation evaluate_vision(const VisionEvaluationOptions& options) {
   if (options.sweep_seconds > 0.0 && !(options.frame_rate > 0.0 && options.frame_rate <= 100.0)) {
     throw InputError("--fps must be in (0, 100]");
   }
-  const scene::SceneDescription scene =
-      options.scene ? scene::load_scene_file(*options.scene)
-                    : scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene");
+  const scene::SceneDescription scene = scene::load_scene_or_default(options.scene);
   if (!options.gl.empty()) sim::parse_gl_backend(options.gl);
   if (options.save_views) {
     std::error_code error;

@@ -235,4 +235,8 @@ SceneDescription load_scene_string(const std::string& yaml, const std::string& s
 
 std::string default_scene_yaml() { return std::string(resources::default_scene_yaml()); }
 
+SceneDescription load_scene_or_default(const std::optional<std::filesystem::path>& file) {
+  return file ? load_scene_file(*file) : load_scene_string(default_scene_yaml(), "built-in default scene");
+}
+
 }  // namespace librarian::scene

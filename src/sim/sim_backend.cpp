@@ -362,8 +362,8 @@ void register_sim_backend(hal::BackendRegistry& registry) {
     fields.allow_only({"scene", "gl", "seed"});
     SimBackendOptions options;
     const std::string scene_file = fields.text("scene", "");
-    options.scene = scene_file.empty() ? scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene")
-                                       : scene::load_scene_file(scene_file);
+    options.scene =
+        scene::load_scene_or_default(scene_file.empty() ? std::nullopt : std::optional<std::filesystem::path>(scene_file));
     const int seed = fields.integer("seed", 1);
     fields.check_range("seed", seed, 0, 2147483647);
     options.seed = static_cast<std::uint64_t>(seed);

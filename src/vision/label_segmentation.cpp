@@ -71,6 +71,11 @@ double label_height(const LabelQuad& label) {
   return 0.5 * (cv::norm(label.corners[3] - label.corners[0]) + cv::norm(label.corners[2] - label.corners[1]));
 }
 
+cv::Point2f label_centre(const LabelQuad& label) {
+  const auto& c = label.corners;
+  return 0.25F * (c[0] + c[1] + c[2] + c[3]);
+}
+
 LabelQuad finer_quad(const LabelQuad& label, int factor) {
   if (factor < 1) throw InputError("finer_quad: factor " + std::to_string(factor) + " is below 1");
   // pixel u covers finer pixels factor*u .. factor*u + factor - 1 (hal::finer_intrinsics)

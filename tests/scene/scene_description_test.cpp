@@ -38,6 +38,14 @@ TEST(SceneDescriptionTest, BuiltInDefaultEqualsTheFileInScenes) {
   EXPECT_NEAR(built_in.robot.arm[1], 30 * M_PI / 180, 1e-12);  // degrees in the file, radians inside
 }
 
+TEST(SceneDescriptionTest, NoFileMeansTheBuiltInDefault) {
+  EXPECT_EQ(world_mjcf(load_scene_or_default(std::nullopt)),
+            world_mjcf(load_scene_string(default_scene_yaml(), "built-in")));
+  const std::filesystem::path plain = testing::source_dir() / "scenes/vision/dim_light.yaml";
+  EXPECT_EQ(world_mjcf(load_scene_or_default(plain)), world_mjcf(load_scene_file(plain)));
+  EXPECT_THROW(load_scene_or_default(std::filesystem::path("no/such/scene.yaml")), InputError);
+}
+
 TEST(SceneDescriptionTest, PlainShelfSceneHasBoxesAndNoBooks) {
   const SceneDescription plain = testing::plain_scene();
   EXPECT_TRUE(plain.has_shelf);

@@ -75,6 +75,18 @@ TEST(LabelSegmentationTest, AFinerQuadIsTheLabelInTheFinerReadoutsPixels) {
   EXPECT_THROW(finer_quad(found[0], 0), InputError);
 }
 
+TEST(LabelSegmentationTest, ALabelsSizeAndCentreComeFromItsCorners) {
+  LabelQuad label;
+  label.corners = {cv::Point2f(10, 20), cv::Point2f(40, 20), cv::Point2f(40, 60), cv::Point2f(10, 60)};
+  EXPECT_DOUBLE_EQ(label_width(label), 30.0);
+  EXPECT_DOUBLE_EQ(label_height(label), 40.0);
+  EXPECT_FLOAT_EQ(label_centre(label).x, 25.0f);
+  EXPECT_FLOAT_EQ(label_centre(label).y, 40.0f);
+  label.corners[2] = cv::Point2f(48, 64);  // a corner off the rectangle moves the centre by a quarter of its offset
+  EXPECT_FLOAT_EQ(label_centre(label).x, 27.0f);
+  EXPECT_FLOAT_EQ(label_centre(label).y, 41.0f);
+}
+
 TEST(LabelSegmentationTest, TiltedLabelsKeepTheirCornerOrder) {
   const std::vector<cv::RotatedRect> truth = {{{200, 140}, {36, 48}, 6}, {{420, 140}, {36, 48}, -7}};
   const auto found = segment_labels(shelf_image(truth));

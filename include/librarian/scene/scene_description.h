@@ -135,5 +135,8 @@ SceneDescription load_scene_string(const std::string& yaml, const std::string& s
 
 /// The default scene built into the program (the same text as scenes/default.yaml).
 std::string default_scene_yaml();
+/// The scene of `file`, or the built-in default scene when there is none (what every
+/// command's `--scene` means). @throws InputError as load_scene_file.
+SceneDescription load_scene_or_default(const std::optional<std::filesystem::path>& file);
 
 }  // namespace librarian::scene

@@ -83,6 +83,8 @@ std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationPa
 double label_width(const LabelQuad& label);
 /// A label's height: the mean length of its sides AD and BC, pixels.
 double label_height(const LabelQuad& label);
+/// A label's centre: the mean of its four corners, pixels.
+cv::Point2f label_centre(const LabelQuad& label);
 
 /// The same label in an image `factor` times finer over the same field of view (the full
 /// read-out of a camera held still, hal::finer_intrinsics): each corner moved as that
