@@ -104,11 +104,28 @@ librarian_add_library(sim
   PUBLIC_DEPS mujoco::mujoco librarian_hal librarian_scene librarian_kinematics opencv_core
   PRIVATE_DEPS librarian_common opencv_imgproc spdlog::spdlog ${CMAKE_DL_LIBS})
 
-# the command line
+# the task layer: the episodes written once over the hardware interfaces (no simulator, no
+# generator: tests/tasks checks its includes and its link closure)
+librarian_add_library(tasks
+  SOURCES src/tasks/robot_session.cpp src/tasks/stereo_capture.cpp src/tasks/camera_motion.cpp src/tasks/catalog.cpp
+          src/tasks/target_identification.cpp src/tasks/feature_calibration.cpp src/tasks/grasp_task.cpp
+          src/tasks/shelf_reading.cpp
+  PUBLIC_DEPS librarian_controllers librarian_vision librarian_kinematics librarian_hal librarian_lcc
+              nlohmann_json::nlohmann_json
+  PRIVATE_DEPS librarian_common spdlog::spdlog)
+
+# the referee, on the simulator's side: set-ups and scores from the ground truth
+librarian_add_library(evaluation
+  SOURCES src/evaluation/grasp_referee.cpp src/evaluation/grasp_benchmark.cpp src/evaluation/vision_evaluation.cpp
+  PUBLIC_DEPS librarian_tasks librarian_sim librarian_scene nlohmann_json::nlohmann_json
+  PRIVATE_DEPS librarian_common opencv_imgcodecs opencv_imgproc spdlog::spdlog)
+
+# the command line: parses, calls the tasks and the referee, prints
 librarian_add_library(app
-  SOURCES src/app/cli.cpp src/app/render_command.cpp src/app/lcc_command.cpp src/app/scene_command.cpp
-          src/app/read_command.cpp src/app/vision_evaluation.cpp src/app/grasp_evaluation.cpp src/app/plot.cpp src/app/video_writer.cpp
-  PUBLIC_DEPS CLI11::CLI11 opencv_core librarian_controllers
+  SOURCES src/app/cli.cpp src/app/common_options.cpp src/app/render_command.cpp src/app/lcc_command.cpp
+          src/app/scene_command.cpp src/app/read_command.cpp src/app/vision_command.cpp src/app/grasp_command.cpp
+          src/app/grasp_recording.cpp src/app/plot.cpp src/app/video_writer.cpp
+  PUBLIC_DEPS CLI11::CLI11 opencv_core librarian_evaluation librarian_tasks
   PRIVATE_DEPS librarian_sim librarian_vision librarian_lcc librarian_common opencv_imgcodecs opencv_imgproc opencv_videoio spdlog::spdlog)
 add_executable(librarian src/app/main.cpp)
 target_link_libraries(librarian PRIVATE librarian_app)

@@ -2,7 +2,7 @@ find_package(benchmark REQUIRED)
 
 # not part of ctest: `cmake --build build --target bench` runs them
 add_executable(librarian_bench foundation_benchmark.cpp bookcase_benchmark.cpp vision_benchmark.cpp)
-target_link_libraries(librarian_bench PRIVATE librarian_sim librarian_kinematics librarian_vision librarian_app opencv_imgcodecs benchmark::benchmark)
+target_link_libraries(librarian_bench PRIVATE librarian_sim librarian_kinematics librarian_vision librarian_evaluation librarian_app opencv_imgcodecs benchmark::benchmark)
 target_compile_options(librarian_bench PRIVATE ${LIBRARIAN_WARNINGS})
 target_compile_definitions(librarian_bench PRIVATE LIBRARIAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_custom_target(bench

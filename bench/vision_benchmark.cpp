@@ -13,7 +13,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "librarian/app/render_command.h"
-#include "librarian/app/vision_evaluation.h"
+#include "librarian/app/common_options.h"
+#include "librarian/evaluation/vision_evaluation.h"
 #include "librarian/hal/calibration_io.h"
 #include "librarian/lcc/catalog_index.h"
 #include "librarian/scene/scene_description.h"
@@ -50,10 +51,10 @@ std::filesystem::path reading_view_folder() { return std::filesystem::temp_direc
 // the reading view of eval-vision (camera aligned with the books at 0.30 m), seed 1
 const cv::Mat& reading_frame() {
   static const cv::Mat frame = [] {
-    app::VisionEvaluationOptions options;
+    evaluation::VisionEvaluationOptions options;
     options.sweep_seconds = 0.0;
     options.save_views = reading_view_folder();
-    app::evaluate_vision(options);
+    evaluation::evaluate_vision(app::robot_maker(app::DriverOptions{}, ""), options);
     return cv::imread((reading_view_folder() / "seed1_aligned_left.png").string());
   }();
   return frame;
@@ -141,12 +142,12 @@ struct ReadingView {
 };
 const std::vector<ReadingView>& reading_views() {
   static const std::vector<ReadingView> views = [] {
-    app::VisionEvaluationOptions options;
+    evaluation::VisionEvaluationOptions options;
     options.first_seed = 1;
     options.last_seed = 5;
     options.sweep_seconds = 0.0;
     options.save_views = std::filesystem::temp_directory_path() / "librarian_vision_benchmark_five_views";
-    app::evaluate_vision(options);
+    evaluation::evaluate_vision(app::robot_maker(app::DriverOptions{}, ""), options);
     std::vector<ReadingView> result;
     for (std::uint64_t seed = options.first_seed; seed <= options.last_seed; ++seed) {
       cv::Mat frame = cv::imread((*options.save_views / ("seed" + std::to_string(seed) + "_aligned_left.png")).string());

@@ -1,20 +1,31 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# shared test helpers: a listener that fails any test during which MuJoCo or spdlog warned
-add_library(librarian_test_support STATIC support/warning_guard.cpp support/run_command.cpp support/test_main.cpp)
+# shared test helpers: a listener that fails any test during which the logger (or, in tests
+# that link the simulator, MuJoCo) warned; the command runner; a fake robot without a simulator
+add_library(librarian_test_support STATIC support/warning_guard.cpp support/run_command.cpp support/test_main.cpp
+            support/fake_robot.cpp)
 target_include_directories(librarian_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(librarian_test_support PUBLIC GTest::gtest GTest::gmock mujoco::mujoco spdlog::spdlog librarian_scene)
+target_link_libraries(librarian_test_support PUBLIC GTest::gtest GTest::gmock spdlog::spdlog librarian_hal
+                      librarian_kinematics opencv_imgproc)
 target_compile_definitions(librarian_test_support PUBLIC
   LIBRARIAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LIBRARIAN_BINARY="$<TARGET_FILE:librarian>")
+add_library(librarian_test_mujoco_hook OBJECT support/mujoco_warning_hook.cpp)
+target_include_directories(librarian_test_mujoco_hook PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(librarian_test_mujoco_hook PUBLIC mujoco::mujoco GTest::gtest)
 
-# librarian_add_test(module name LIBS ...): tests/<module>/<name>_test.cpp
+# librarian_add_test(module name LIBS ... [NO_SIMULATOR]): tests/<module>/<name>_test.cpp. With
+# NO_SIMULATOR the test links neither MuJoCo nor the scene generator (the task layer's tests).
 function(librarian_add_test module name)
-  cmake_parse_arguments(ARG "" "" "LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "NO_SIMULATOR" "" "LIBS;LABELS" ${ARGN})
   set(target ${module}_${name}_test)
   add_executable(${target} ${module}/${name}_test.cpp)
   target_link_libraries(${target} PRIVATE librarian_test_support ${ARG_LIBS})
+  if(NOT ARG_NO_SIMULATOR)
+    target_sources(${target} PRIVATE $<TARGET_OBJECTS:librarian_test_mujoco_hook>)
+    target_link_libraries(${target} PRIVATE mujoco::mujoco librarian_scene)
+  endif()
   target_compile_options(${target} PRIVATE ${LIBRARIAN_WARNINGS})
   add_dependencies(${target} librarian)
   # one label per test: gtest_discover_tests writes PROPERTIES as key-value pairs, so a list of
@@ -56,6 +67,8 @@ librarian_add_test(controllers grasp_failure LIBS librarian_controllers)
 librarian_add_test(controllers low_pass_filter LIBS librarian_controllers)
 librarian_add_test(controllers wrench_processing LIBS librarian_controllers librarian_sim librarian_kinematics)
 librarian_add_test(app cli LIBS librarian_app)
+librarian_add_test(app common_options LIBS librarian_app librarian_sim librarian_common)
+librarian_add_test(app grasp_recording LIBS librarian_app librarian_common opencv_imgcodecs)
 librarian_add_test(app render_command LIBS librarian_app librarian_kinematics librarian_hal librarian_scene nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
 librarian_add_test(app plot LIBS librarian_app librarian_common opencv_imgcodecs opencv_imgproc)
 librarian_add_test(app video_writer LIBS librarian_app librarian_common opencv_videoio opencv_imgproc)
@@ -73,6 +86,52 @@ add_test(NAME core.no_simulator_headers
   COMMAND sh -c "! grep -rlE '#include *[<\"](mujoco/|GL/|EGL/)' src/common src/lcc src/library src/kinematics src/hal src/scene controllers include/librarian/common include/librarian/lcc include/librarian/library include/librarian/kinematics include/librarian/hal include/librarian/scene include/librarian/controllers src/vision include/librarian/vision"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(core.no_simulator_headers PROPERTIES LABELS core)
+
+# the task layer: its tests link it alone, without the simulator (NO_SIMULATOR)
+set(LIBRARIAN_TASK_TESTS robot_session stereo_capture camera_motion catalog target_identification
+    feature_calibration grasp_task shelf_reading)
+set(task_test_binaries)
+foreach(name IN LISTS LIBRARIAN_TASK_TESTS)
+  librarian_add_test(tasks ${name} NO_SIMULATOR LIBS librarian_tasks librarian_common)
+  list(APPEND task_test_binaries $<TARGET_FILE:tasks_${name}_test>)
+endforeach()
+# the layer's link closure, from the targets' link properties
+function(librarian_link_closure target out)
+  set(seen ${${out}})
+  get_target_property(type ${target} TYPE)
+  set(properties INTERFACE_LINK_LIBRARIES)
+  if(NOT type STREQUAL "INTERFACE_LIBRARY")
+    list(APPEND properties LINK_LIBRARIES)
+  endif()
+  foreach(property IN LISTS properties)
+    get_target_property(libraries ${target} ${property})
+    if(NOT libraries)
+      continue()
+    endif()
+    foreach(library IN LISTS libraries)
+      string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" library "${library}")
+      if(library IN_LIST seen)
+        continue()
+      endif()
+      list(APPEND seen ${library})
+      if(TARGET ${library})
+        librarian_link_closure(${library} seen)
+      endif()
+    endforeach()
+  endforeach()
+  set(${out} ${seen} PARENT_SCOPE)
+endfunction()
+set(tasks_closure)
+librarian_link_closure(librarian_tasks tasks_closure)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/tasks_link_closure.txt "${tasks_closure}")
+add_test(NAME tasks.layering
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DCLOSURE_FILE=${CMAKE_CURRENT_BINARY_DIR}/tasks_link_closure.txt
+          "-DBINARIES=${task_test_binaries}" -P ${CMAKE_CURRENT_SOURCE_DIR}/tasks/layering.cmake)
+set_tests_properties(tasks.layering PROPERTIES LABELS tasks)
+
+librarian_add_test(evaluation grasp_referee LIBS librarian_evaluation librarian_common)
+librarian_add_test(evaluation grasp_benchmark LIBS librarian_evaluation librarian_common)
+librarian_add_test(evaluation vision_evaluation LIBS librarian_evaluation librarian_common)
 
 # find_package(librarian) works from an install prefix
 add_test(NAME package.find_package
@@ -112,5 +171,5 @@ librarian_add_test(vision ocr_engine LIBS librarian_vision librarian_scene openc
 librarian_add_test(vision plane_estimation LIBS librarian_vision librarian_hal opencv_imgproc)
 librarian_add_test(vision vision_pipeline LIBS librarian_vision librarian_scene opencv_imgproc)
 librarian_add_test(app read_command LIBS librarian_app librarian_vision librarian_scene nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
-librarian_add_test(app grasp_evaluation LIBS librarian_app librarian_common nlohmann_json::nlohmann_json opencv_imgcodecs LABELS slow)
-librarian_add_test(app vision_evaluation LIBS librarian_app nlohmann_json::nlohmann_json LABELS slow)
+librarian_add_test(app grasp_command LIBS librarian_app librarian_common nlohmann_json::nlohmann_json opencv_imgcodecs LABELS slow)
+librarian_add_test(app vision_command LIBS librarian_app nlohmann_json::nlohmann_json LABELS slow)

@@ -12,12 +12,12 @@
 #include <utility>
 #include <vector>
 
-#include "librarian/app/grasp_evaluation.h"
+#include "librarian/app/grasp_command.h"
 #include "librarian/app/lcc_command.h"
 #include "librarian/app/read_command.h"
 #include "librarian/app/render_command.h"
-#include "librarian/app/vision_evaluation.h"
 #include "librarian/app/scene_command.h"
+#include "librarian/app/vision_command.h"
 #include "librarian/common/error.h"
 #include "librarian/hal/status.h"
 #include "librarian/sim/mujoco_messages.h"

@@ -154,32 +154,53 @@ void dashed_line(cv::Mat& image, cv::Point2d from, cv::Point2d to, const cv::Sca
 
 }  // namespace
 
-cv::Mat draw_plot(const std::vector<PlotSeries>& series, const PlotOptions& options) {
-  check_inputs(series, options);
-  const bool log_y = options.log_y;
+namespace {
 
-  // data ranges, with the marker lines inside them
-  constexpr double inf = std::numeric_limits<double>::infinity();
-  double x_low = inf, x_high = -inf, y_low = inf, y_high = -inf;
+// the data's extent, with the marker lines inside it
+struct Ranges {
+  double x_low, x_high, y_low, y_high;
   std::size_t points = 0;
-  for (const PlotSeries& one : series) {
-    points += one.x.size();
-    for (double x : one.x) x_low = std::min(x_low, x), x_high = std::max(x_high, x);
-    for (double y : one.y) y_low = std::min(y_low, y), y_high = std::max(y_high, y);
-  }
-  for (const auto& line : options.vertical_lines) x_low = std::min(x_low, line.first), x_high = std::max(x_high, line.first);
-  for (const auto& line : options.horizontal_lines) y_low = std::min(y_low, line.first), y_high = std::max(y_high, line.first);
-  if (x_low > x_high) x_low = 0.0, x_high = 1.0;
-  if (y_low > y_high) y_low = log_y ? 1.0 : 0.0, y_high = log_y ? 10.0 : 1.0;
+};
 
-  // layout: the y axis first, since its labels' width sets the left margin and so the x axis
+Ranges data_ranges(const std::vector<PlotSeries>& series, const PlotOptions& options) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  Ranges r{inf, -inf, inf, -inf};
+  for (const PlotSeries& one : series) {
+    r.points += one.x.size();
+    for (double x : one.x) r.x_low = std::min(r.x_low, x), r.x_high = std::max(r.x_high, x);
+    for (double y : one.y) r.y_low = std::min(r.y_low, y), r.y_high = std::max(r.y_high, y);
+  }
+  for (const auto& line : options.vertical_lines) r.x_low = std::min(r.x_low, line.first), r.x_high = std::max(r.x_high, line.first);
+  for (const auto& line : options.horizontal_lines) r.y_low = std::min(r.y_low, line.first), r.y_high = std::max(r.y_high, line.first);
+  if (r.x_low > r.x_high) r.x_low = 0.0, r.x_high = 1.0;
+  if (r.y_low > r.y_high) r.y_low = options.log_y ? 1.0 : 0.0, r.y_high = options.log_y ? 10.0 : 1.0;
+  return r;
+}
+
+// the plot area and its axes, and where a value lands in the image
+struct Frame {
+  cv::Rect area;
+  Axis x_axis, y_axis;
+  bool log_y = false;
+  double to_x(double x) const { return area.x + (x - x_axis.low) / (x_axis.high - x_axis.low) * (area.width - 1); }
+  // ticks are in axis units (log10 on a log axis)
+  double tick_y(double tick) const {
+    return area.y + area.height - 1 - (tick - y_axis.low) / (y_axis.high - y_axis.low) * (area.height - 1);
+  }
+  double to_y(double y) const { return tick_y(log_y ? std::log10(y) : y); }
+};
+
+// the y axis first, since its labels' width sets the left margin and so the x axis
+Frame layout(const Ranges& r, const PlotOptions& options) {
+  Frame f;
+  f.log_y = options.log_y;
   const int top = options.title.empty() ? 16 : 38;
   const int bottom = options.x_label.empty() ? 30 : 54;
   const int plot_height = options.height - top - bottom;
   const int y_ticks = std::max(2, plot_height / 45);
-  const Axis y_axis = log_y ? log_axis(y_low, y_high, y_ticks) : linear_axis(y_low, y_high, y_ticks);
+  f.y_axis = options.log_y ? log_axis(r.y_low, r.y_high, y_ticks) : linear_axis(r.y_low, r.y_high, y_ticks);
   int label_width = 0;
-  for (const std::string& label : y_axis.labels) label_width = std::max(label_width, text_size(label, kTickScale).width);
+  for (const std::string& label : f.y_axis.labels) label_width = std::max(label_width, text_size(label, kTickScale).width);
   int y_label_height = 0;
   if (!options.y_label.empty()) {
     int baseline = 0;
@@ -187,31 +208,26 @@ cv::Mat draw_plot(const std::vector<PlotSeries>& series, const PlotOptions& opti
   }
   const int left = std::min(options.width / 3, 10 + label_width + (y_label_height > 0 ? y_label_height + 10 : 0));
   const int right = 20;
-  const cv::Rect area(left, top, options.width - left - right, plot_height);
-  const Axis x_axis = linear_axis(x_low, x_high, std::max(2, area.width / 90));
+  f.area = cv::Rect(left, top, options.width - left - right, plot_height);
+  f.x_axis = linear_axis(r.x_low, r.x_high, std::max(2, f.area.width / 90));
+  return f;
+}
 
-  auto to_x = [&](double x) { return area.x + (x - x_axis.low) / (x_axis.high - x_axis.low) * (area.width - 1); };
-  auto to_y = [&](double y) {
-    const double v = log_y ? std::log10(y) : y;
-    return area.y + area.height - 1 - (v - y_axis.low) / (y_axis.high - y_axis.low) * (area.height - 1);
-  };
-  // ticks are in axis units (log10 on a log axis)
-  auto tick_y = [&](double tick) {
-    return area.y + area.height - 1 - (tick - y_axis.low) / (y_axis.high - y_axis.low) * (area.height - 1);
-  };
-
-  cv::Mat image(options.height, options.width, CV_8UC3, cv::Scalar(255, 255, 255));
-  for (double tick : x_axis.ticks) {
-    const int px = static_cast<int>(std::lround(to_x(tick)));
-    cv::line(image, {px, area.y}, {px, area.y + area.height - 1}, kGrid, 1);
+void draw_grid(cv::Mat& image, const Frame& f) {
+  for (double tick : f.x_axis.ticks) {
+    const int px = static_cast<int>(std::lround(f.to_x(tick)));
+    cv::line(image, {px, f.area.y}, {px, f.area.y + f.area.height - 1}, kGrid, 1);
   }
-  for (double tick : y_axis.ticks) {
-    const int py = static_cast<int>(std::lround(tick_y(tick)));
-    cv::line(image, {area.x, py}, {area.x + area.width - 1, py}, kGrid, 1);
+  for (double tick : f.y_axis.ticks) {
+    const int py = static_cast<int>(std::lround(f.tick_y(tick)));
+    cv::line(image, {f.area.x, py}, {f.area.x + f.area.width - 1, py}, kGrid, 1);
   }
+}
 
+void draw_marker_lines(cv::Mat& image, const Frame& f, const PlotOptions& options) {
+  const cv::Rect& area = f.area;
   for (const auto& [x, label] : options.vertical_lines) {
-    const double px = to_x(x);
+    const double px = f.to_x(x);
     dashed_line(image, {px, static_cast<double>(area.y)}, {px, static_cast<double>(area.y + area.height - 1)}, kMarker);
     const int width = text_size(label, kTickScale).width;
     // beside the line, on the side with room
@@ -219,88 +235,109 @@ cv::Mat draw_plot(const std::vector<PlotSeries>& series, const PlotOptions& opti
     put_text(image, label, {tx, area.y + 14}, kTickScale, kMarker);
   }
   for (const auto& [y, label] : options.horizontal_lines) {
-    const double py = to_y(y);
+    const double py = f.to_y(y);
     dashed_line(image, {static_cast<double>(area.x), py}, {static_cast<double>(area.x + area.width - 1), py}, kMarker);
     const int height = text_size(label, kTickScale).height;
     const int ty = py - 4 - height > area.y ? static_cast<int>(py) - 4 : static_cast<int>(py) + 4 + height;
     put_text(image, label, {area.x + 4, ty}, kTickScale, kMarker);
   }
+}
 
+void draw_series(cv::Mat& image, const Frame& f, const std::vector<PlotSeries>& series, std::size_t points) {
   for (const PlotSeries& one : series) {
     if (one.x.size() == 1) {
-      cv::circle(image, fixed(to_x(one.x[0]), to_y(one.y[0])), 3 << kShift, one.colour, cv::FILLED, cv::LINE_AA, kShift);
+      cv::circle(image, fixed(f.to_x(one.x[0]), f.to_y(one.y[0])), 3 << kShift, one.colour, cv::FILLED, cv::LINE_AA, kShift);
     }
     for (std::size_t i = 1; i < one.x.size(); ++i) {
-      cv::line(image, fixed(to_x(one.x[i - 1]), to_y(one.y[i - 1])), fixed(to_x(one.x[i]), to_y(one.y[i])), one.colour, 2,
-               cv::LINE_AA, kShift);
+      cv::line(image, fixed(f.to_x(one.x[i - 1]), f.to_y(one.y[i - 1])), fixed(f.to_x(one.x[i]), f.to_y(one.y[i])),
+               one.colour, 2, cv::LINE_AA, kShift);
     }
   }
-  if (points == 0) {
-    const cv::Size size = text_size("no data", kTitleScale);
-    const cv::Point origin(area.x + (area.width - size.width) / 2, area.y + (area.height + size.height) / 2);
-    // on a clear patch: the marker lines may cross the middle
-    cv::rectangle(image, cv::Rect(origin.x - 6, origin.y - size.height - 6, size.width + 12, size.height + 12),
-                  cv::Scalar(255, 255, 255), cv::FILLED);
-    put_text(image, "no data", origin, kTitleScale, kMarker);
-  }
+  if (points != 0) return;
+  const cv::Size size = text_size("no data", kTitleScale);
+  const cv::Point origin(f.area.x + (f.area.width - size.width) / 2, f.area.y + (f.area.height + size.height) / 2);
+  // on a clear patch: the marker lines may cross the middle
+  cv::rectangle(image, cv::Rect(origin.x - 6, origin.y - size.height - 6, size.width + 12, size.height + 12),
+                cv::Scalar(255, 255, 255), cv::FILLED);
+  put_text(image, "no data", origin, kTitleScale, kMarker);
+}
 
-  // axes, ticks and their labels
+// the axes, their ticks and the ticks' labels
+void draw_axes(cv::Mat& image, const Frame& f) {
+  const cv::Rect& area = f.area;
   cv::rectangle(image, area, kBlack, 1);
-  for (std::size_t i = 0; i < x_axis.ticks.size(); ++i) {
-    const int px = static_cast<int>(std::lround(to_x(x_axis.ticks[i])));
+  for (std::size_t i = 0; i < f.x_axis.ticks.size(); ++i) {
+    const int px = static_cast<int>(std::lround(f.to_x(f.x_axis.ticks[i])));
     const int bottom_edge = area.y + area.height - 1;
     cv::line(image, {px, bottom_edge}, {px, bottom_edge + 5}, kBlack, 1);
-    const cv::Size size = text_size(x_axis.labels[i], kTickScale);
-    put_text(image, x_axis.labels[i], {px - size.width / 2, bottom_edge + 9 + size.height}, kTickScale, kBlack);
+    const cv::Size size = text_size(f.x_axis.labels[i], kTickScale);
+    put_text(image, f.x_axis.labels[i], {px - size.width / 2, bottom_edge + 9 + size.height}, kTickScale, kBlack);
   }
-  for (std::size_t i = 0; i < y_axis.ticks.size(); ++i) {
-    const int py = static_cast<int>(std::lround(tick_y(y_axis.ticks[i])));
+  for (std::size_t i = 0; i < f.y_axis.ticks.size(); ++i) {
+    const int py = static_cast<int>(std::lround(f.tick_y(f.y_axis.ticks[i])));
     cv::line(image, {area.x - 5, py}, {area.x, py}, kBlack, 1);
-    const cv::Size size = text_size(y_axis.labels[i], kTickScale);
-    put_text(image, y_axis.labels[i], {area.x - 8 - size.width, py + size.height / 2}, kTickScale, kBlack);
+    const cv::Size size = text_size(f.y_axis.labels[i], kTickScale);
+    put_text(image, f.y_axis.labels[i], {area.x - 8 - size.width, py + size.height / 2}, kTickScale, kBlack);
   }
+}
 
+void draw_titles(cv::Mat& image, const Frame& f, const PlotOptions& options) {
   if (!options.title.empty()) {
     const cv::Size size = text_size(options.title, kTitleScale);
     put_text(image, options.title, {(options.width - size.width) / 2, 12 + size.height}, kTitleScale, kBlack);
   }
   if (!options.x_label.empty()) {
     const cv::Size size = text_size(options.x_label, kLabelScale);
-    put_text(image, options.x_label, {area.x + (area.width - size.width) / 2, options.height - 10}, kLabelScale, kBlack);
+    put_text(image, options.x_label, {f.area.x + (f.area.width - size.width) / 2, options.height - 10}, kLabelScale, kBlack);
   }
-  if (!options.y_label.empty()) {
-    // putText draws only horizontally: draw the label flat, then turn it a quarter
-    int baseline = 0;
-    const cv::Size size = text_size(options.y_label, kLabelScale, &baseline);
-    cv::Mat flat(size.height + baseline + 2, size.width + 2, CV_8UC3, cv::Scalar(255, 255, 255));
-    put_text(flat, options.y_label, {1, size.height + 1}, kLabelScale, kBlack);
-    cv::Mat turned;
-    cv::rotate(flat, turned, cv::ROTATE_90_COUNTERCLOCKWISE);
-    const cv::Point origin(6, area.y + (area.height - turned.rows) / 2);
-    // a label longer than the image is cut, not an error
-    const cv::Rect place = cv::Rect(origin, turned.size()) & cv::Rect(0, 0, image.cols, image.rows);
-    if (place.area() > 0) turned(place - origin).copyTo(image(place));
-  }
+  if (options.y_label.empty()) return;
+  // putText draws only horizontally: draw the label flat, then turn it a quarter
+  int baseline = 0;
+  const cv::Size size = text_size(options.y_label, kLabelScale, &baseline);
+  cv::Mat flat(size.height + baseline + 2, size.width + 2, CV_8UC3, cv::Scalar(255, 255, 255));
+  put_text(flat, options.y_label, {1, size.height + 1}, kLabelScale, kBlack);
+  cv::Mat turned;
+  cv::rotate(flat, turned, cv::ROTATE_90_COUNTERCLOCKWISE);
+  const cv::Point origin(6, f.area.y + (f.area.height - turned.rows) / 2);
+  // a label longer than the image is cut, not an error
+  const cv::Rect place = cv::Rect(origin, turned.size()) & cv::Rect(0, 0, image.cols, image.rows);
+  if (place.area() > 0) turned(place - origin).copyTo(image(place));
+}
 
-  // legend, upper right inside the plot area
+// upper right inside the plot area
+void draw_legend(cv::Mat& image, const Frame& f, const std::vector<PlotSeries>& series) {
   std::vector<const PlotSeries*> named;
   for (const PlotSeries& one : series) {
     if (!one.name.empty()) named.push_back(&one);
   }
-  if (!named.empty()) {
-    constexpr int sample = 24, row = 18, pad = 6;
-    int width = 0;
-    for (const PlotSeries* one : named) width = std::max(width, text_size(one->name, kTickScale).width);
-    const cv::Rect box(area.x + area.width - 8 - (pad + sample + 6 + width + pad), area.y + 8, pad + sample + 6 + width + pad,
-                       pad + row * static_cast<int>(named.size()) + pad / 2);
-    cv::rectangle(image, box, cv::Scalar(255, 255, 255), cv::FILLED);
-    cv::rectangle(image, box, cv::Scalar(160, 160, 160), 1);
-    for (std::size_t i = 0; i < named.size(); ++i) {
-      const int middle = box.y + pad + row * static_cast<int>(i) + row / 2 - 2;
-      cv::line(image, {box.x + pad, middle}, {box.x + pad + sample, middle}, named[i]->colour, 2, cv::LINE_AA);
-      put_text(image, named[i]->name, {box.x + pad + sample + 6, middle + 5}, kTickScale, kBlack);
-    }
+  if (named.empty()) return;
+  constexpr int sample = 24, row = 18, pad = 6;
+  int width = 0;
+  for (const PlotSeries* one : named) width = std::max(width, text_size(one->name, kTickScale).width);
+  const cv::Rect box(f.area.x + f.area.width - 8 - (pad + sample + 6 + width + pad), f.area.y + 8,
+                     pad + sample + 6 + width + pad, pad + row * static_cast<int>(named.size()) + pad / 2);
+  cv::rectangle(image, box, cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::rectangle(image, box, cv::Scalar(160, 160, 160), 1);
+  for (std::size_t i = 0; i < named.size(); ++i) {
+    const int middle = box.y + pad + row * static_cast<int>(i) + row / 2 - 2;
+    cv::line(image, {box.x + pad, middle}, {box.x + pad + sample, middle}, named[i]->colour, 2, cv::LINE_AA);
+    put_text(image, named[i]->name, {box.x + pad + sample + 6, middle + 5}, kTickScale, kBlack);
   }
+}
+
+}  // namespace
+
+cv::Mat draw_plot(const std::vector<PlotSeries>& series, const PlotOptions& options) {
+  check_inputs(series, options);
+  const Ranges ranges = data_ranges(series, options);
+  const Frame frame = layout(ranges, options);
+  cv::Mat image(options.height, options.width, CV_8UC3, cv::Scalar(255, 255, 255));
+  draw_grid(image, frame);
+  draw_marker_lines(image, frame, options);
+  draw_series(image, frame, series, ranges.points);
+  draw_axes(image, frame);
+  draw_titles(image, frame, options);
+  draw_legend(image, frame, series);
   return image;
 }
 

@@ -16,6 +16,7 @@
 #include "librarian/hal/calibration_io.h"
 #include "librarian/lcc/call_number.h"
 #include "librarian/lcc/catalog_index.h"
+#include "librarian/tasks/catalog.h"
 #include "librarian/vision/label_reader.h"
 #include "librarian/vision/label_segmentation.h"
 #include "librarian/vision/plane_estimation.h"
@@ -44,28 +45,10 @@ cv::Mat load_image(const std::filesystem::path& path) {
   return image;
 }
 
-// the call numbers of a catalog file: one a line, blank lines and '#' comments aside; a line
-// that is no call number is an error naming it, for a misspelt catalog would match wrongly
-std::optional<lcc::CatalogIndex> load_catalog(const std::string& path) {
+// the catalog of --catalog, if given
+std::optional<tasks::Catalog> load_catalog(const std::string& path) {
   if (path.empty()) return std::nullopt;
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the catalog file");
-  std::vector<std::string> numbers;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    const std::size_t comment = line.find('#');
-    if (comment != std::string::npos) line.erase(comment);
-    const auto first = line.find_first_not_of(" \t\r"), last = line.find_last_not_of(" \t\r");
-    if (first == std::string::npos) continue;
-    const std::string text = line.substr(first, last - first + 1);
-    const lcc::ParseResult parsed = lcc::parse(text);
-    if (!parsed.ok()) {
-      throw InputError(path + ":" + std::to_string(number) + ": '" + text + "' is not a call number: " + parsed.error.reason);
-    }
-    numbers.push_back(parsed.value->canonical());
-  }
-  if (numbers.empty()) throw InputError(path + ": the catalog file lists no call numbers");
-  return lcc::CatalogIndex(std::move(numbers));
+  return tasks::Catalog::load_file(path);
 }
 
 nlohmann::json corners_json(const vision::LabelQuad& label) {
@@ -128,10 +111,10 @@ int read_single(const ReadOptions& options) {
     calibration = hal::calibration_from_json(json, options.calibration);
     plane = vision::estimate_label_plane(left, right, calibration);
   }
-  const std::optional<lcc::CatalogIndex> catalog = load_catalog(options.catalog);
+  const std::optional<tasks::Catalog> catalog = load_catalog(options.catalog);
   const std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine(options.engine);
   vision::LabelReader reader(*engine);
-  if (catalog) reader.set_catalog(&*catalog);
+  if (catalog) reader.set_catalog(&catalog->index());
   // the labels are found in LEFT, and read in the still when there is one
   const cv::Mat still = options.still.empty() ? left : load_image(options.still);
   const int fineness = options.still.empty() ? 1 : still_fineness(left, still, options.still);
@@ -189,10 +172,10 @@ int read_sequence(const ReadOptions& options) {
   }
   if (frames.empty()) throw InputError(options.sequence + ": no images (.png, .jpg, .bmp, .pgm, .ppm) in the folder");
   std::sort(frames.begin(), frames.end());
-  const std::optional<lcc::CatalogIndex> catalog = load_catalog(options.catalog);
+  const std::optional<tasks::Catalog> catalog = load_catalog(options.catalog);
   const std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine(options.engine);
   vision::VisionPipeline pipeline(*engine);
-  if (catalog) pipeline.set_catalog(&*catalog);
+  if (catalog) pipeline.set_catalog(&catalog->index());
   cv::Size size;
   for (const std::filesystem::path& frame : frames) {
     const cv::Mat image = load_image(frame);

@@ -7,8 +7,6 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "librarian/app/cli.h"
-#include "robot_session.h"
-#include "stereo_capture.h"
 #include "librarian/common/atomic_file.h"
 #include "librarian/common/error.h"
 #include "librarian/controllers/joint_motion.h"
@@ -16,7 +14,9 @@
 #include "librarian/kinematics/inverse_kinematics.h"
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/scene/scene_description.h"
-#include "librarian/sim/sim_backend.h"
+#include "librarian/sim/gl_context.h"
+#include "librarian/tasks/robot_session.h"
+#include "librarian/tasks/stereo_capture.h"
 
 namespace librarian::app {
 namespace {
@@ -27,32 +27,8 @@ std::string encode_png(const cv::Mat& image, const std::string& what) {
   return std::string(bytes.begin(), bytes.end());
 }
 
-}  // namespace
-
-RenderReport render_stereo_view(const RenderOptions& options) {
-  // read the scene first: bad input fails before anything starts
-  const scene::SceneDescription scene = scene::load_scene_or_default(options.scene);
-  if (!options.gl.empty()) sim::parse_gl_backend(options.gl);
-  std::error_code error;
-  if (std::filesystem::exists(options.out, error) && !std::filesystem::is_directory(options.out, error)) {
-    throw InputError(options.out.string() + ": --out names a file; it must be a folder");
-  }
-
-  hal::BackendRegistry registry;
-  sim::register_sim_backend(registry);
-  YAML::Node config(YAML::NodeType::Map);
-  if (options.scene) config["scene"] = options.scene->string();
-  if (!options.gl.empty()) config["gl"] = options.gl;
-  config["seed"] = options.seed;
-  RobotSession session(registry.create(options.backend, config));
-  hal::Robot& robot = session.robot;
-  robot.start();
-
-  const hal::Duration period(0.002);
-  if (robot.read_all(robot.clock->now(), period) != hal::ReturnStatus::ok) {
-    throw RuntimeError("the robot's first read failed");
-  }
-  const kinematics::ArmModel arm = kinematics::librarian_arm_model();
+// the camera where the scene's robot.view puts it, through the arm's own motion
+void move_camera_to_view(hal::Robot& robot, const kinematics::ArmModel& arm, const scene::SceneDescription& scene) {
   const Eigen::Vector3d target(scene.robot.view.target[0], scene.robot.view.target[1], scene.robot.view.target[2]);
   const Eigen::Isometry3d camera_goal =
       controllers::look_at_from_base(target, scene.robot.view.distance, robot.base->odometry().pose);
@@ -69,25 +45,45 @@ RenderReport render_stereo_view(const RenderOptions& options) {
   if (!move.ok()) {
     throw RuntimeError(std::string("arm motion to the view: ") + controllers::to_string(move.outcome) + ": " + move.detail);
   }
-  const StereoPair pair = capture_pair(robot);
+}
+
+// where the view was taken, as the robot believed it from its own readings
+nlohmann::json capture_json(hal::Robot& robot, const kinematics::ArmModel& arm, double robot_time) {
+  const Eigen::Isometry3d base_T_ee = arm.forward(robot.arm->joint_state().position, kinematics::frames::kTcp);
+  nlohmann::json pose = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) {
+    pose.push_back({base_T_ee.matrix()(r, 0), base_T_ee.matrix()(r, 1), base_T_ee.matrix()(r, 2), base_T_ee.matrix()(r, 3)});
+  }
+  const hal::Pose2d& base = robot.base->odometry().pose;
+  return {{"base_T_ee", pose}, {"base_odometry", {base.x, base.y, base.yaw}}, {"robot_time_s", robot_time}};
+}
+
+}  // namespace
+
+RenderReport render_stereo_view(const RenderOptions& options) {
+  // read the scene first: bad input fails before anything starts
+  const scene::SceneDescription scene = scene::load_scene_or_default(options.scene.scene_file());
+  if (!options.scene.gl.empty()) sim::parse_gl_backend(options.scene.gl);
+  std::error_code error;
+  if (std::filesystem::exists(options.out, error) && !std::filesystem::is_directory(options.out, error)) {
+    throw InputError(options.out.string() + ": --out names a file; it must be a folder");
+  }
+  tasks::RobotSession session(robot_maker(options.driver, options.scene.gl)(options.scene.scene_file(), options.scene.seed));
+  hal::Robot& robot = session.robot();
+  tasks::start_robot(robot);
+  const kinematics::ArmModel arm = kinematics::librarian_arm_model();
+  move_camera_to_view(robot, arm, scene);
+  const tasks::StereoPair pair = tasks::capture_pair(robot);
   // the same view at the full read-out, the arm still
-  const StereoPair stills = options.stills ? capture_full_pair(robot) : StereoPair{};
+  const tasks::StereoPair stills = options.stills ? tasks::capture_full_pair(robot) : tasks::StereoPair{};
 
   RenderReport report;
   report.left = options.out / "left.png";
   report.right = options.out / "right.png";
   report.calibration = options.out / "calibration.json";
   report.robot_time = robot.clock->now().count();
+  const nlohmann::json capture = capture_json(robot, arm, report.robot_time);
   nlohmann::json calibration = hal::calibration_to_json(robot.camera->calibration());
-  // where the robot believed its end effector was, from its own joint readings
-  const Eigen::Isometry3d base_T_ee = arm.forward(robot.arm->joint_state().position, kinematics::frames::kTcp);
-  nlohmann::json pose = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r) {
-    pose.push_back({base_T_ee.matrix()(r, 0), base_T_ee.matrix()(r, 1), base_T_ee.matrix()(r, 2), base_T_ee.matrix()(r, 3)});
-  }
-  const nlohmann::json capture = {{"base_T_ee", pose},
-                                  {"base_odometry", {robot.base->odometry().pose.x, robot.base->odometry().pose.y, robot.base->odometry().pose.yaw}},
-                                  {"robot_time_s", report.robot_time}};
   calibration["capture"] = capture;
   // encode everything, then write the set as one: a failure leaves the earlier set whole
   std::vector<std::pair<std::filesystem::path, std::string>> files = {
@@ -110,20 +106,15 @@ RenderReport render_stereo_view(const RenderOptions& options) {
 
 std::function<int()> add_render_command(CLI::App& app) {
   auto options = std::make_shared<RenderOptions>();
-  auto scene = std::make_shared<std::string>();
   CLI::App* command = app.add_subcommand(
       "render", "Render the robot's stereo view of a scene to DIR/left.png, DIR/right.png and DIR/calibration.json.");
-  command->add_option("--scene", *scene, "Scene YAML file (default: the built-in default scene, scenes/default.yaml)");
+  add_scene_options(*command, options->scene);
+  add_driver_options(*command, options->driver);
   command->add_option("--out", options->out, "Output folder (created if missing)")->required();
-  command->add_option("--gl", options->gl, "Off-screen GL backend: osmesa (CPU) or egl (GPU); default: $LIBRARIAN_GL or osmesa")
-      ->check(CLI::IsMember({"osmesa", "egl"}));
-  command->add_option("--driver", options->backend, "Robot backend")->check(CLI::IsMember({"sim"}));
-  command->add_option("--seed", options->seed, "Seed of the scene's procedural books")->check(CLI::NonNegativeNumber);
   command->add_flag("--still", options->stills,
                     "Also grab the view at the camera's full read-out (the scene's camera.full_readout_factor times the "
                     "pixels each way, the same field): DIR/left_still.png, DIR/right_still.png and DIR/calibration_still.json");
-  return [options, scene] {
-    if (!scene->empty()) options->scene = *scene;
+  return [options] {
     const RenderReport report = render_stereo_view(*options);
     nlohmann::json summary = {{"left", report.left.string()},
                               {"right", report.right.string()},

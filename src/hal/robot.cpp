@@ -1,5 +1,7 @@
 #include "librarian/hal/robot.h"
 
+#include "librarian/common/error.h"
+
 namespace librarian::hal {
 
 std::vector<HardwareComponent*> Robot::components() const {
@@ -61,14 +63,14 @@ void BackendRegistry::add(const std::string& name, BackendFactory factory) {
   }
 }
 
-Robot BackendRegistry::create(const std::string& name, const YAML::Node& config) const {
+Robot BackendRegistry::create(const std::string& name, const YAML::Node& config, const std::string& source) const {
   const auto found = factories_.find(name);
   if (found == factories_.end()) {
     std::string known;
     for (const auto& [key, factory] : factories_) known += (known.empty() ? "" : ", ") + key;
-    throw SetupError("unknown robot backend '" + name + "' (known: " + known + ")");
+    throw InputError("unknown robot backend '" + name + "' (registered: " + known + ")");
   }
-  return found->second(config);
+  return found->second(config, source);
 }
 
 std::vector<std::string> BackendRegistry::names() const {

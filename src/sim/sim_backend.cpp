@@ -244,16 +244,8 @@ class SimStereoCamera final : public hal::StereoCamera {
     const Model& model = session_->world().model();
     left_id_ = model.id(mjOBJ_CAMERA, "camera_left");
     right_id_ = model.id(mjOBJ_CAMERA, "camera_right");
-    const scene::CameraSettings& settings = session_->options().scene.camera;
-    calibration_.left = intrinsics(left_id_, settings);
-    calibration_.right = intrinsics(right_id_, settings);
-    // extrinsics relative to the tcp: a rigid pair, so any posture gives the same answer
-    const RobotWorld& world = session_->world();
-    const Eigen::Isometry3d tcp = world.site_pose(model.id(mjOBJ_SITE, "tcp"));
-    calibration_.end_effector_frame = kinematics::frames::kTcp;
-    calibration_.ee_T_left = tcp.inverse() * world.camera_optical_pose(left_id_);
-    calibration_.ee_T_right = tcp.inverse() * world.camera_optical_pose(right_id_);
-    full_calibration_ = hal::finer_calibration(calibration_, settings.full_readout_factor);
+    calibration_ = session_->camera_calibration(hal::Readout::decimated);
+    full_calibration_ = session_->camera_calibration(hal::Readout::full);
     readout_ = hal::Readout::decimated;
     // a still that cannot render is a setup error, not a failed grab in the cycle
     const mjModel* m = model.get();
@@ -269,18 +261,6 @@ class SimStereoCamera final : public hal::StereoCamera {
   hal::ReturnStatus on_write(hal::Time, hal::Duration) override { return hal::ReturnStatus::ok; }
 
  private:
-  hal::CameraIntrinsics intrinsics(int camera_id, const scene::CameraSettings& settings) const {
-    const mjModel* m = session_->world().model().get();
-    // MuJoCo's fovy is vertical and its pixels are square
-    const double fovy = m->cam_fovy[camera_id] * M_PI / 180.0;
-    const double f = 0.5 * settings.height / std::tan(0.5 * fovy);
-    hal::CameraIntrinsics k;
-    k.width = settings.width;
-    k.height = settings.height;
-    k.K << f, 0.0, 0.5 * (settings.width - 1), 0.0, f, 0.5 * (settings.height - 1), 0.0, 0.0, 1.0;
-    return k;
-  }
-
   std::shared_ptr<SimSession> session_;
   int left_id_ = -1;
   int right_id_ = -1;
@@ -335,6 +315,38 @@ SimSession::SimSession(SimBackendOptions options)
   }
 }
 
+hal::CameraIntrinsics SimSession::camera_intrinsics(int camera_id) const {
+  const mjModel* m = world_.model().get();
+  const scene::CameraSettings& settings = options_.scene.camera;
+  // MuJoCo's fovy is vertical and its pixels are square
+  const double fovy = m->cam_fovy[camera_id] * M_PI / 180.0;
+  const double f = 0.5 * settings.height / std::tan(0.5 * fovy);
+  hal::CameraIntrinsics k;
+  k.width = settings.width;
+  k.height = settings.height;
+  k.K << f, 0.0, 0.5 * (settings.width - 1), 0.0, f, 0.5 * (settings.height - 1), 0.0, 0.0, 1.0;
+  return k;
+}
+
+const hal::StereoCalibration& SimSession::camera_calibration(hal::Readout readout) {
+  if (!calibration_) {
+    const Model& model = world_.model();
+    const int left = model.id(mjOBJ_CAMERA, "camera_left");
+    const int right = model.id(mjOBJ_CAMERA, "camera_right");
+    hal::StereoCalibration c;
+    c.left = camera_intrinsics(left);
+    c.right = camera_intrinsics(right);
+    // extrinsics relative to the tcp: a rigid pair, so any posture gives the same answer
+    const Eigen::Isometry3d tcp = world_.site_pose(model.id(mjOBJ_SITE, "tcp"));
+    c.end_effector_frame = kinematics::frames::kTcp;
+    c.ee_T_left = tcp.inverse() * world_.camera_optical_pose(left);
+    c.ee_T_right = tcp.inverse() * world_.camera_optical_pose(right);
+    full_calibration_ = hal::finer_calibration(c, options_.scene.camera.full_readout_factor);
+    calibration_ = std::move(c);
+  }
+  return readout == hal::Readout::full ? *full_calibration_ : *calibration_;
+}
+
 Renderer& SimSession::renderer() {
   if (!renderer_) {
     renderer_ = std::make_unique<Renderer>(world_.shared_model(), options_.gl, options_.scene.camera.width,
@@ -355,10 +367,14 @@ hal::Robot make_sim_robot(std::shared_ptr<SimSession> session) {
   return robot;
 }
 
+std::shared_ptr<SimSession> find_session(const hal::Robot& robot) {
+  return std::dynamic_pointer_cast<SimSession>(robot.backend_state);
+}
+
 void register_sim_backend(hal::BackendRegistry& registry) {
-  registry.add("sim", [](const YAML::Node& config) {
+  registry.add("sim", [](const YAML::Node& config, const std::string& source) {
     const YamlFields fields(config.IsDefined() && !config.IsNull() ? config : YAML::Node(YAML::NodeType::Map),
-                            "sim backend configuration", "");
+                            source.empty() ? "sim backend configuration" : source, "");
     fields.allow_only({"scene", "gl", "seed"});
     SimBackendOptions options;
     const std::string scene_file = fields.text("scene", "");

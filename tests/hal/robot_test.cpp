@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "librarian/common/error.h"
+
 namespace librarian::hal {
 namespace {
 
@@ -71,23 +73,28 @@ TEST(RobotTest, ReadAllNamesTheFailingDevice) {
 TEST(BackendRegistryTest, CreatesByNameAndListsTheKnownOnes) {
   BackendRegistry registry;
   int made = 0;
-  registry.add("mock", [&](const YAML::Node&) {
+  std::string source_seen;
+  registry.add("mock", [&](const YAML::Node&, const std::string& source) {
     ++made;
+    source_seen = source;
     Robot robot;
     robot.arm = std::make_unique<EchoArm>();
     return robot;
   });
   EXPECT_EQ(registry.names(), std::vector<std::string>{"mock"});
-  Robot robot = registry.create("mock", YAML::Node());
+  EXPECT_TRUE(registry.has("mock"));
+  EXPECT_FALSE(registry.has("lcm"));
+  Robot robot = registry.create("mock", YAML::Node(), "robot.yaml");
   EXPECT_EQ(made, 1);
+  EXPECT_EQ(source_seen, "robot.yaml");
   EXPECT_NE(robot.arm, nullptr);
   try {
     registry.create("lcm", YAML::Node());
     FAIL() << "an unknown backend must throw";
-  } catch (const SetupError& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("unknown robot backend 'lcm' (known: mock)"));
+  } catch (const InputError& e) {  // a name the user gave: bad input
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("unknown robot backend 'lcm' (registered: mock)"));
   }
-  EXPECT_THROW(registry.add("mock", [](const YAML::Node&) { return Robot{}; }), SetupError);
+  EXPECT_THROW(registry.add("mock", [](const YAML::Node&, const std::string&) { return Robot{}; }), SetupError);
 }
 
 }  // namespace

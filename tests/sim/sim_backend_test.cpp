@@ -29,6 +29,17 @@ TEST(SimBackendTest, RegistersSimAndChecksItsConfiguration) {
               ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("unknown key 'secne'")));
   EXPECT_THROW(registry.create("sim", YAML::Load("{scene: /nonexistent.yaml}")), InputError);
   EXPECT_THROW(registry.create("sim", YAML::Load("{gl: directx}")), InputError);
+  // a configuration from a file is named by it
+  EXPECT_THAT([&] { registry.create("sim", YAML::Load("{secne: x.yaml}"), "robot.yaml"); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("robot.yaml:1:")));
+}
+
+TEST(SimBackendTest, TheSimulatedWorldIsFoundBehindASimRobotOnly) {
+  hal::Robot robot = make_default_robot();
+  const std::shared_ptr<SimSession> session = find_session(robot);
+  ASSERT_NE(session, nullptr);
+  EXPECT_GT(session->world().model().get()->nbody, 1);
+  EXPECT_EQ(find_session(hal::Robot{}), nullptr);
 }
 
 TEST(SimBackendTest, DevicesFollowTheLifecycleAndReportState) {

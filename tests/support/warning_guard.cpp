@@ -1,6 +1,5 @@
 #include "support/warning_guard.h"
 
-#include <mujoco/mujoco.h>
 #include <spdlog/sinks/base_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -21,24 +20,23 @@ GuardState& state() {
   return s;
 }
 
-void record(const std::string& message) {
-  state().warnings.push_back(message);
-  if (state().allowed == 0) state().unexpected.push_back(message);
-}
-
-void on_mujoco_warning(const char* message) { record(std::string("MuJoCo: ") + message); }
 
 class RecordingSink : public spdlog::sinks::base_sink<std::mutex> {
  protected:
   void sink_it_(const spdlog::details::log_msg& message) override {
     if (message.level >= spdlog::level::warn) {
-      record(std::string("log: ") + std::string(message.payload.data(), message.payload.size()));
+      record_warning(std::string("log: ") + std::string(message.payload.data(), message.payload.size()));
     }
   }
   void flush_() override {}
 };
 
 }  // namespace
+
+void record_warning(const std::string& message) {
+  state().warnings.push_back(message);
+  if (state().allowed == 0) state().unexpected.push_back(message);
+}
 
 const std::vector<std::string>& warnings_seen() { return state().warnings; }
 
@@ -56,7 +54,6 @@ void WarningGuard::OnTestEnd(const ::testing::TestInfo&) {
 }
 
 void install_warning_guard() {
-  mju_user_warning = on_mujoco_warning;
   auto logger = std::make_shared<spdlog::logger>(
       "test", spdlog::sinks_init_list{std::make_shared<spdlog::sinks::stderr_color_sink_mt>(),
                                       std::make_shared<RecordingSink>()});

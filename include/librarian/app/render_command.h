@@ -9,14 +9,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include "librarian/app/common_options.h"
+
 namespace librarian::app {
 
 struct RenderOptions {
-  std::optional<std::filesystem::path> scene;  ///< empty: the built-in default scene
+  SceneOptions scene;    ///< the scene, its seed and the GL backend
+  DriverOptions driver;  ///< the robot
   std::filesystem::path out;
-  std::string gl;                              ///< empty: LIBRARIAN_GL, else osmesa
-  std::string backend = "sim";
-  int seed = 1;                                ///< of the scene's procedural books
   /// Also grab the same view at the camera's full read-out (hal::Readout::full).
   bool stills = false;
 };

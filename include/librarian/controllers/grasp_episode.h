@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "librarian/controllers/book_grasp.h"
+#include "librarian/controllers/grasp_failure.h"
 #include "librarian/controllers/hybrid_control.h"
 #include "librarian/controllers/redundancy.h"
 #include "librarian/controllers/wrench_processing.h"
@@ -103,6 +104,7 @@ using GraspObserver = std::function<void(const GraspSample& sample, const cv::Ma
 struct GraspOutcome {
   bool success = false;
   bool refused = false;   ///< stopped on purpose: the book is beyond the gripper's limits
+  GraspFailure failure = GraspFailure::none;  ///< why it failed, as a code
   std::string reason;     ///< why it failed; "book held" on success
   double duration = 0.0;  ///< s from the start of the reach to the end
   std::optional<double> contact_time;

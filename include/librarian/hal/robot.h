@@ -19,6 +19,14 @@
 
 namespace librarian::hal {
 
+/// What a backend shares among the devices of one robot (a connection, a simulated world).
+/// Code above the interfaces never looks inside; a backend's own tools may find theirs with
+/// dynamic_cast.
+class BackendState {
+ public:
+  virtual ~BackendState() = default;
+};
+
 /// Every device of the librarian robot, behind its interface. Vision, search and the
 /// controllers see the robot only through this.
 struct Robot {
@@ -29,7 +37,7 @@ struct Robot {
   std::unique_ptr<StereoCamera> camera;
   std::unique_ptr<Clock> clock;
   /// Keeps whatever the backend shares among its devices alive as long as they are.
-  std::shared_ptr<void> backend_state;
+  std::shared_ptr<BackendState> backend_state;
 
   /// The devices in lifecycle order (base, arm, gripper, sensor, camera).
   std::vector<HardwareComponent*> components() const;
@@ -44,8 +52,9 @@ struct Robot {
   ReturnStatus write_all(Time now, Duration period, std::string* failed = nullptr);
 };
 
-/// Builds a Robot from a backend's configuration (a YAML mapping; its keys are the backend's).
-using BackendFactory = std::function<Robot(const YAML::Node& config)>;
+/// Builds a Robot from a backend's configuration: a YAML mapping whose keys are the
+/// backend's, and the name of where it came from (a file, for messages; empty when built in).
+using BackendFactory = std::function<Robot(const YAML::Node& config, const std::string& source)>;
 
 /// Backends by name, chosen at run time (OpenCV videoio's registry). The application owns
 /// one and registers what it links; there is no global instance.
@@ -53,8 +62,11 @@ class BackendRegistry {
  public:
   /// @throws SetupError when `name` is taken.
   void add(const std::string& name, BackendFactory factory);
-  /// @throws SetupError naming the known backends when `name` is unknown.
-  Robot create(const std::string& name, const YAML::Node& config) const;
+  /// The robot of backend `name`, not yet started. @throws InputError naming the registered
+  /// backends when `name` is not one of them, and whatever the backend's factory throws
+  /// (InputError for a bad configuration, naming `source`).
+  Robot create(const std::string& name, const YAML::Node& config, const std::string& source = "") const;
+  bool has(const std::string& name) const { return factories_.count(name) != 0; }
   std::vector<std::string> names() const;
 
  private:

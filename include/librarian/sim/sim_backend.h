@@ -34,7 +34,7 @@ std::shared_ptr<const Model> load_world_model(const scene::World& world, const s
 std::shared_ptr<const Model> load_scene_model(const scene::SceneDescription& scene, std::uint64_t seed = 1);
 
 /// The shared state of one simulated robot: the world, and the renderer once a camera asks.
-class SimSession {
+class SimSession final : public hal::BackendState {
  public:
   explicit SimSession(SimBackendOptions options);
 
@@ -46,17 +46,28 @@ class SimSession {
   const scene::World& ground_truth() const { return world_files_; }
   /// The renderer, made on first use (GL context included). @throws RuntimeError.
   Renderer& renderer();
+  /// The stereo camera's calibration at `readout`, computed from the model on first use (the
+  /// camera device asks when it is configured): exact, as the simulation renders it.
+  const hal::StereoCalibration& camera_calibration(hal::Readout readout = hal::Readout::decimated);
 
  private:
+  hal::CameraIntrinsics camera_intrinsics(int camera_id) const;
+
   SimBackendOptions options_;
   kinematics::ArmModel arm_model_;
   scene::World world_files_;
   RobotWorld world_;
   std::unique_ptr<Renderer> renderer_;
+  std::optional<hal::StereoCalibration> calibration_;       // the decimated read-out's
+  std::optional<hal::StereoCalibration> full_calibration_;  // the full read-out's
 };
 
 /// The robot's devices over `session`. The session stays alive as long as the Robot.
 hal::Robot make_sim_robot(std::shared_ptr<SimSession> session);
+
+/// The simulated world behind `robot`, or nullptr when its backend is not the simulator. For
+/// the referee and the simulation's own tools only: tasks never look behind the interfaces.
+std::shared_ptr<SimSession> find_session(const hal::Robot& robot);
 
 /// Registers "sim". Its configuration keys: `scene` (a scene file; omitted: the built-in
 /// default scene), `seed` (of the scene's books; default 1) and `gl` (osmesa or egl;

@@ -1,4 +1,4 @@
-#include "librarian/app/vision_evaluation.h"
+#include "librarian/app/vision_command.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -14,17 +14,9 @@ namespace {
 using ::testing::HasSubstr;
 using testing::run_librarian;
 
-TEST(VisionEvaluationTest, CharacterErrorsAreTheEditDistanceWithoutSpaces) {
-  EXPECT_EQ(character_errors("QA76.73 .C15 1995", "QA76.73 .C15 1995"), 0);
-  EXPECT_EQ(character_errors("QA 76.73 .C15 1995", "QA76.73 .C15 1995"), 0);
-  EXPECT_EQ(character_errors("QA76.73 .C16 1995", "QA76.73 .C15 1995"), 1);
-  EXPECT_EQ(character_errors("QA76.73 1995", "QA76.73 .C15 1995"), 4);
-  EXPECT_EQ(character_errors("", "QA76"), 4);
-}
-
 // the whole evaluation on the default scene, two seeds and a short sweep, held to the
 // issue's targets where this small run can show them
-TEST(VisionEvaluationTest, EndToEndOnTheDefaultSceneMeetsTheTargets) {
+TEST(VisionCommandTest, EndToEndOnTheDefaultSceneMeetsTheTargets) {
   const auto result = run_librarian("eval-vision --seeds 1..2 --sweep-seconds 8 --fps 12 --json");
   ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
   const nlohmann::json e = nlohmann::json::parse(result.stdout_text);
@@ -49,7 +41,7 @@ TEST(VisionEvaluationTest, EndToEndOnTheDefaultSceneMeetsTheTargets) {
 // dim light, seed 3: the label of a 1 cm book, its characters 2-3 px high in the reading view,
 // reads as nothing; its neighbours read as the catalog's entries on either side of its own,
 // so the shelf order says which book it is. Each label alone, the catalog cannot.
-TEST(VisionEvaluationTest, TheShelfOrderIdentifiesALabelTooSmallToRead) {
+TEST(VisionCommandTest, TheShelfOrderIdentifiesALabelTooSmallToRead) {
   const std::string scene = (testing::source_dir() / "scenes/vision/dim_light.yaml").string();
   // from the aligned view alone: a closer look may read it, and this is the order's test
   const auto result = run_librarian("eval-vision --scene " + scene + " --seeds 3..3 --sweep-seconds 0 --no-closer-looks --json");
@@ -65,7 +57,7 @@ TEST(VisionEvaluationTest, TheShelfOrderIdentifiesALabelTooSmallToRead) {
 
 // the same label read from the stills of closer looks: at 0.18-0.20 m its characters are
 // 10-12 px high in the full read-out, 5-6 px in the video frame, where it stays misread
-TEST(VisionEvaluationTest, StillsOfCloserLooksReadALabelTheVideoFramesDoNot) {
+TEST(VisionCommandTest, StillsOfCloserLooksReadALabelTheVideoFramesDoNot) {
   const std::string scene = (testing::source_dir() / "scenes/vision/dim_light.yaml").string();
   const auto stills = run_librarian("eval-vision --scene " + scene + " --seeds 3..3 --sweep-seconds 0 --json");
   ASSERT_EQ(stills.exit_code, 0) << stills.stderr_text;
@@ -79,7 +71,7 @@ TEST(VisionEvaluationTest, StillsOfCloserLooksReadALabelTheVideoFramesDoNot) {
   EXPECT_LT(video["as_read"]["read_fully"].get<double>(), 1.0) << video.dump(2);
 }
 
-TEST(VisionEvaluationTest, BadOptionsAreInputErrors) {
+TEST(VisionCommandTest, BadOptionsAreInputErrors) {
   EXPECT_EQ(run_librarian("eval-vision --seeds 5..2").exit_code, 2);
   EXPECT_EQ(run_librarian("eval-vision --seeds x").exit_code, 2);
   EXPECT_EQ(run_librarian("eval-vision --seeds 1..-1").exit_code, 2);

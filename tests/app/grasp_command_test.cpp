@@ -1,4 +1,4 @@
-#include "librarian/app/grasp_evaluation.h"
+#include "librarian/app/grasp_command.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "librarian/common/error.h"
+#include "librarian/tasks/feature_calibration.h"
 #include "support/paths.h"
 #include "support/run_command.h"
 
@@ -22,52 +23,6 @@ using testing::TempDir;
 
 // a 1.8 cm book of the default scene, seed 1, in front of the robot's view
 constexpr const char* kBook = "QA791.84 .P641 X3 2013";
-
-// the shelf order around narrow seed 4's PQ585 .P83 2013 v.1, as the catalog sorts it
-const std::vector<std::string> kShelfOrder = {"PQ585 .H568 2021", "PQ585 .H971 1954", "PQ585 .P83 2013 v.1",
-                                              "PQ585 .P83 2013 v.2", "PQ585 .P83 2013 v.3"};
-
-TEST(IdentifyTargetTest, AnUnreadLabelBetweenTheTargetsNeighboursIsTheTarget) {
-  const std::vector<SeenLabel> seen = {
-      {"PQ585 .H568 2021", "PQ585 .H568 2021"}, {"PQ585 .H971 1954", "PQ585 .H971 1954"}, {std::nullopt, "PQ .L 3 w1"},
-      {"PQ585 .P83 2013 v.2", "PQ585 .P83 2013 v.2"}};
-  EXPECT_EQ(identify_target(seen, "PQ585 .P83 2013 v.1", kShelfOrder), 2u);
-}
-
-TEST(IdentifyTargetTest, ANeighbourMisreadTooStillPlacesTheTarget) {
-  // the left neighbour read "PQ5 .M971 1934" (4 edits from PQ585 .H971 1954), the right exactly
-  const std::vector<SeenLabel> seen = {
-      {"PQ585 .H568 2021", "PQ585 .H568 2021"}, {std::nullopt, "PQ5 .M971 1934"}, {std::nullopt, "PQ .L 3 w1"},
-      {"PQ585 .P83 2013 v.2", "PQ585 .P83 2013 v.2"}};
-  EXPECT_EQ(identify_target(seen, "PQ585 .P83 2013 v.1", kShelfOrder), 2u);
-  // with neither neighbour read exactly, nothing says which unread label it is
-  std::vector<SeenLabel> both_misread = seen;
-  both_misread[3] = {std::nullopt, "Q5 .R 2 v"};
-  EXPECT_FALSE(identify_target(both_misread, "PQ585 .P83 2013 v.1", kShelfOrder).has_value());
-}
-
-TEST(IdentifyTargetTest, ARunOfUnreadLabelsAsLongAsTheCatalogsGapPlacesTheTargetInIt) {
-  // narrow seed 4: H971 read confidently as "Q83 .H0 I98", the target as "PQ .Z I5 w1"; between
-  // H568 and P83 v.2, read exactly, the catalog has two books and the view two unread labels
-  const std::vector<SeenLabel> seen = {{"PQ585 .H568 2021", "PQ585 .H568 2021"}, {std::nullopt, "Q83 .H0 I98"},
-                                       {std::nullopt, "PQ .Z I5 w1"}, {"PQ585 .P83 2013 v.2", "PQ585 .P83 2013 v.2"}};
-  EXPECT_EQ(identify_target(seen, "PQ585 .P83 2013 v.1", kShelfOrder), 2u);
-  // the target first in the run, and a run whose right end is no catalog entry: no answer
-  const std::vector<std::string> longer = {"PQ585 .H568 2021", "PQ585 .P83 2013 v.1", "PQ585 .P83 2013 v.2",
-                                           "PQ585 .P83 2013 v.3", "PQ585 .P9 2020"};
-  const std::vector<SeenLabel> first = {{"PQ585 .H568 2021", "PQ585 .H568 2021"}, {std::nullopt, "PQ .Z I5 w1"},
-                                        {std::nullopt, "ZZ 9"}, {std::nullopt, "ZZ 8"},
-                                        {"PQ585 .P9 2020", "PQ585 .P9 2020"}};
-  EXPECT_EQ(identify_target(first, "PQ585 .P83 2013 v.1", longer), 1u);
-  std::vector<SeenLabel> unknown_end = first;
-  unknown_end[4] = {"QA1 .A1 2000", "QA1 .A1 2000"};
-  EXPECT_FALSE(identify_target(unknown_end, "PQ585 .P83 2013 v.1", longer).has_value());
-  // one unread label more than the catalog's books between (a book out of place): no answer
-  // from the order, and the readings are far from the call number
-  std::vector<SeenLabel> one_more = seen;
-  one_more.insert(one_more.begin() + 2, {std::nullopt, "ZZ"});
-  EXPECT_FALSE(identify_target(one_more, "PQ585 .P83 2013 v.1", kShelfOrder).has_value());
-}
 
 // the whole grasp as a user runs it: reach, nails, regrasp, extraction, in simulation
 TEST(GraspCommandTest, GraspsAndExtractsABookOfTheDefaultScene) {
@@ -161,37 +116,23 @@ TEST(GraspCommandTest, BadBooksAreClearErrors) {
   EXPECT_THAT(result.stderr_text, HasSubstr("--book"));
 }
 
-TEST(GraspCommandTest, TheBuiltInFeatureTargetIsWhatTheCalibrationLearns) {
-  const FeatureCalibration learned = calibrate_grasp_feature(std::nullopt, 1, "");
-  const FeatureCalibration built_in = default_feature_calibration();
-  EXPECT_NEAR(learned.x, built_in.x, 1e-6);
-  EXPECT_NEAR(learned.depth, built_in.depth, 1e-6);
-  EXPECT_DOUBLE_EQ(learned.width, built_in.width);
-}
-
 TEST(GraspCommandTest, ACalibrationFileIsReadAndCheckedFieldByField) {
   TempDir dir("grasp_calibration");
   const auto out = dir.path() / "feature.json";
   ASSERT_EQ(run_librarian("calibrate-grasp --out " + out.string()).exit_code, 0);
-  const FeatureCalibration c = load_feature_calibration(out);
-  EXPECT_NEAR(c.x, default_feature_calibration().x, 1e-6);
+  const tasks::FeatureCalibration c = tasks::load_feature_calibration(out);
+  EXPECT_NEAR(c.x, tasks::default_feature_calibration().x, 1e-6);
   const auto bad = dir.path() / "bad.json";
   std::ofstream(bad) << R"({"x": 0.1, "depth": -1, "width": 0.01})";
   try {
-    load_feature_calibration(bad);
+    tasks::load_feature_calibration(bad);
     FAIL() << "a negative depth was accepted";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("'depth'"));
     EXPECT_THAT(e.what(), HasSubstr("bad.json"));
   }
   std::ofstream(bad) << "{ not json";
-  EXPECT_THROW(load_feature_calibration(bad), InputError);
-}
-
-TEST(GraspCommandTest, BenchmarkBooksHaveFreeNeighbours) {
-  const std::vector<std::string> books = benchmark_books(std::nullopt, 1, 3);
-  ASSERT_EQ(books.size(), 3u);
-  EXPECT_EQ(books.front(), kBook);
+  EXPECT_THROW(tasks::load_feature_calibration(bad), InputError);
 }
 
 }  // namespace

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
-/// `librarian eval-vision`: renders views of generated bookcases, runs the vision pipeline
-/// on them through the robot's interfaces, and scores it against the generator's ground
-/// truth. This is evaluation code: it alone (with the simulator) reads the ground truth.
+/// The vision benchmark (`librarian eval-vision`): the simulated robot arrives before a
+/// generated bookcase, the shelf-reading task (tasks/shelf_reading.h) aligns, reads and
+/// sweeps through the robot's interfaces, and the referee scores what it found against the
+/// generator's ground truth. Only this referee (with the simulator) reads the ground truth.
 
 #include <cstdint>
 #include <filesystem>
@@ -11,25 +12,24 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "librarian/evaluation/grasp_benchmark.h"
 #include "librarian/hal/stereo_camera.h"
 #include "librarian/vision/label_reader.h"
 
-namespace librarian::app {
+namespace librarian::evaluation {
 
 struct VisionEvaluationOptions {
   std::optional<std::filesystem::path> scene;  ///< empty: the built-in default scene
   std::uint64_t first_seed = 1;
   std::uint64_t last_seed = 1;
   std::string engine = "tesseract";
-  std::string gl;                  ///< empty: LIBRARIAN_GL, else osmesa
-  double working_distance = 0.30;  ///< m, camera to books for reading (d in the paper's Figure 9)
-  double misalignment = 6.0;       ///< degrees: the arriving camera is off parallel by up to this
-  double sweep_seconds = 80.0;     ///< the tracking experiment: a sweep parallel to the shelf ...
+  double working_distance = 0.30;  ///< m, camera to books for reading (d in the paper's Figure 9), in (0.1, 1.5)
+  double misalignment = 6.0;       ///< degrees in [0, 30]: the arriving camera is off parallel by up to this
+  double sweep_seconds = 80.0;     ///< s >= 0, the tracking experiment: a sweep parallel to the shelf ...
   double sweep_speed = 0.01;       ///< ... at this speed (m/s) ...
-  double frame_rate = 24.0;        ///< ... seen at this rate (frames/s); 0 seconds skips it
+  double frame_rate = 24.0;        ///< ... seen at this rate (frames/s, in (0, 100]); 0 seconds skips it
   /// The read-out labels are read from: `full`, a still at the camera's full read-out
   /// (twice the pixels each way) taken where the video frame was, the camera held still; or
   /// `decimated`, the video frame itself, as the papers read. Labels are found in the video
@@ -91,8 +91,9 @@ struct VisionEvaluation {
   double recall() const { return true_labels ? static_cast<double>(matched) / true_labels : 0.0; }
 };
 
-/// Runs the evaluation. @throws InputError for a bad scene or options.
-VisionEvaluation evaluate_vision(const VisionEvaluationOptions& options);
+/// Runs the evaluation on robots from `make_robot` (which must be simulated).
+/// @throws InputError for a bad scene or options.
+VisionEvaluation evaluate_vision(const RobotMaker& make_robot, const VisionEvaluationOptions& options);
 
 nlohmann::json to_json(const VisionEvaluation& evaluation);
 /// The figures as a table, beside the papers' figures.
@@ -101,6 +102,4 @@ std::string format_table(const VisionEvaluation& evaluation, const std::string& 
 /// Edit distance between two texts, spaces ignored (the wrong characters of a reading).
 int character_errors(const std::string& read, const std::string& truth);
 
-std::function<int()> add_eval_vision_command(CLI::App& app);
-
-}  // namespace librarian::app
+}  // namespace librarian::evaluation

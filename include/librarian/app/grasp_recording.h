@@ -1,0 +1,48 @@
+#pragma once
+/// @file
+/// A grasp recorded for people: the left camera's video and plots of the wrist force, the
+/// visual servo's error and the tool's motion. It watches the episode through the task's
+/// observer interface, so it records a real robot's grasp as well as a simulated one.
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "librarian/app/video_writer.h"
+#include "librarian/controllers/book_grasp.h"
+#include "librarian/tasks/grasp_task.h"
+
+namespace librarian::app {
+
+class GraspRecorder final : public tasks::GraspTaskObserver {
+ public:
+  /// `plot_dir`: where force.png, feature_error.png and motion.png go (created if missing);
+  /// `video`: an .mp4 or .avi file of the left camera at `frame_rate` frames/s. Either may be
+  /// absent. @throws InputError for a plot folder that is a file or a video of another type.
+  GraspRecorder(std::optional<std::filesystem::path> plot_dir, std::optional<std::filesystem::path> video,
+                double frame_rate);
+
+  void on_grasp_start(const cv::Mat& first_view) override;
+  void on_cycle(const controllers::GraspSample& sample, const cv::Mat* frame) override;
+
+  /// Closes the video (when it has frames) and, when the grasp started, writes the plots with
+  /// `parameters`' f*.
+  void finish(const controllers::GraspParameters& parameters);
+
+ private:
+  std::optional<std::filesystem::path> plot_dir_;
+  std::optional<std::filesystem::path> video_path_;
+  double frame_rate_;
+  std::unique_ptr<VideoFile> video_;
+  // the samples the plots show
+  std::vector<double> t_, push_, lateral_, width_, depth_, error_t_, error_mm_;
+  std::vector<std::pair<double, std::string>> phases_;
+  bool started_ = false;
+  controllers::GraspPhase last_phase_ = controllers::GraspPhase::reach;
+  int cycle_ = 0;
+};
+
+}  // namespace librarian::app

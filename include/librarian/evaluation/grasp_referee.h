@@ -1,0 +1,134 @@
+#pragma once
+/// @file
+/// The grasp's referee: on the simulator's side, it alone reads the generator's ground truth.
+/// It places the robot where a search would have left it (the benchmark's set-up), watches
+/// the episode through the task's observer interface without feeding anything back, and
+/// scores the result against the true poses of the books.
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "librarian/controllers/grasp_failure.h"
+#include "librarian/scene/procedural_library.h"
+#include "librarian/sim/sim_backend.h"
+#include "librarian/tasks/catalog.h"
+#include "librarian/tasks/grasp_task.h"
+
+namespace librarian::evaluation {
+
+/// Why the referee scores as failed a grasp whose controller ended holding the book.
+enum class ScoredFailure {
+  none,
+  not_clear_of_shelf,  ///< the book's back is not 1 cm clear of the shelf's front
+  dropped,             ///< the book is not in the gripper
+  turned_in_grip,      ///< the book turned more than kMaxTurnInGrip in the pads
+  neighbour_moved,     ///< another book moved more than 1 cm
+  error,               ///< the episode could not be set up or run (an exception)
+};
+const char* to_string(ScoredFailure failure);
+
+/// Degrees the held book may turn in the pads and still count as held.
+inline constexpr double kMaxTurnInGrip = 30.0;
+
+/// One refereed grasp: the episode's own result, and what the ground truth says of it.
+struct GraspReport {
+  tasks::GraspTaskResult episode;  ///< the episode as the robot knows it
+  bool success = false;  ///< held, clear of the shelf, firm, and no neighbour moved 1 cm
+  ScoredFailure scored_failure = ScoredFailure::none;  ///< the referee's, where it overrides the episode's success
+  std::string reason;    ///< the episode's, or the referee's where it overrides
+  double s_per_cm = 0.0;       ///< the episode's time per cm of the book's true width
+  double book_width_cm = 0.0;  ///< true
+  double book_mass_kg = 0.0;   ///< true
+  double slip_mm = 0.0;   ///< of the book's point under the tcp, from the pads' grip to the end
+  double slip_deg = 0.0;  ///< the book's turn in the gripper over the same time
+  double neighbour_displacement_mm = 0.0;  ///< largest displacement of any other free book
+  std::optional<double> lateral_error_at_contact_mm;  ///< true nail position against the desired one
+  /// at first contact, from the true poses: the book's lean (degrees, positive with its top to
+  /// the right) and the tool's roll less that lean
+  std::optional<double> book_lean_deg;
+  std::optional<double> roll_error_at_contact_deg;
+  /// free books that, as the reach starts, had turned more than 2 degrees or moved more than
+  /// 5 mm since they were generated: the scene was not at rest (empty when it was)
+  std::vector<std::string> unsettled_books;
+};
+
+/// The report as JSON: the episode's (tasks::to_json) with the referee's success and reason,
+/// and the fields above; `failure` is the referee's code where it overrides the episode's,
+/// else the episode's ("none" for a success).
+nlohmann::json to_json(const GraspReport& report);
+
+/// The library's catalog of a generated library: every book's call number, with its
+/// thickness recorded to the millimetre and its weight to 10 g.
+tasks::Catalog library_catalog(const scene::GeneratedLibrary& library);
+
+/// The book of `code` on the shelves of `library`. @throws lcc::InvalidCallNumber for a code
+/// that does not parse, InputError for a book not on any shelf or welded to its shelf.
+const scene::GeneratedBook& find_book(const scene::GeneratedLibrary& library, const std::string& code);
+
+/// The book's true task frame: x along the shelf to the right, y down, z into the shelf
+/// (level), and the centre of its label's left edge.
+struct BookFrame {
+  Eigen::Vector3d x, y, z, edge;
+  Eigen::Matrix3d axes() const;
+};
+BookFrame book_frame(const scene::GeneratedBook& book);
+
+/// The sideways error (m) of a seed's set-up: uniform in [-setup_error, setup_error].
+double setup_offset(std::uint64_t seed, double setup_error);
+
+/// Teleports the simulated robot, not yet started, so that its arm frame `frame` (the tcp or
+/// the camera) is at `world_T_goal`, the base square to `book` where the approach to it is
+/// comfortable for the arm, the jaws open `width` (m). Set-up, not control.
+/// @throws InputError when the arm cannot reach the goal.
+void place_robot(sim::SimSession& session, const scene::GeneratedBook& book, const Eigen::Isometry3d& world_T_goal,
+                 const std::string& frame, double width);
+
+/// Watches one grasp of `book` in `session` and scores it. It reads the simulator only.
+class GraspReferee final : public tasks::GraspTaskObserver {
+ public:
+  /// @throws as find_book.
+  GraspReferee(std::shared_ptr<sim::SimSession> session, const std::string& book);
+
+  const scene::GeneratedBook& book() const { return *book_; }
+  /// The set-up: the robot, not yet started, with its camera level before the target's
+  /// label at the reading distance (0.30 m), off sideways by `offset` (m).
+  /// @throws InputError when the arm cannot reach that view.
+  void place_at_reading_view(double offset);
+
+  void on_approach_planned(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& base_T_task) override;
+  void on_approach_reached() override;
+  void on_grasp_start(const cv::Mat& first_view) override;
+  void on_cycle(const controllers::GraspSample& sample, const cv::Mat* frame) override;
+
+  /// The episode scored against the truth.
+  GraspReport score(const tasks::GraspTaskResult& episode) const;
+
+ private:
+  void log_servo_against_truth(const controllers::GraspSample& s) const;
+  void log_nails_against_truth(const controllers::GraspSample& s) const;
+  void record_contact();
+
+  std::shared_ptr<sim::SimSession> session_;
+  const scene::GeneratedBook* book_ = nullptr;
+  BookFrame frame_;
+  int target_body_ = -1;
+  int tcp_site_ = -1;
+  std::vector<std::string> unsettled_books_;
+  std::vector<std::pair<int, Eigen::Vector3d>> others_;  // every other free book's body and start
+  bool contact_seen_ = false;
+  std::optional<double> lateral_error_at_contact_mm_;
+  std::optional<double> book_lean_deg_;
+  std::optional<double> roll_error_at_contact_deg_;
+  std::optional<Eigen::Isometry3d> tcp_T_book_gripped_;
+  controllers::GraspPhase last_phase_ = controllers::GraspPhase::reach;
+  int cycle_ = 0;
+};
+
+}  // namespace librarian::evaluation

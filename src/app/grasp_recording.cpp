@@ -1,0 +1,83 @@
+#include "librarian/app/grasp_recording.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "librarian/app/plot.h"
+#include "librarian/common/error.h"
+
+namespace librarian::app {
+
+GraspRecorder::GraspRecorder(std::optional<std::filesystem::path> plot_dir, std::optional<std::filesystem::path> video,
+                             double frame_rate)
+    : plot_dir_(std::move(plot_dir)), video_path_(std::move(video)), frame_rate_(frame_rate) {
+  if (plot_dir_ && std::filesystem::exists(*plot_dir_) && !std::filesystem::is_directory(*plot_dir_)) {
+    throw InputError("--plot " + plot_dir_->string() + ": exists and is not a folder");
+  }
+  if (video_path_) {
+    const std::string extension = video_path_->extension().string();
+    if (extension != ".mp4" && extension != ".avi") {
+      throw InputError("--video " + video_path_->string() + ": must end in .mp4 or .avi");
+    }
+  }
+}
+
+void GraspRecorder::on_grasp_start(const cv::Mat& first_view) {
+  started_ = true;
+  if (video_path_) video_ = std::make_unique<VideoFile>(*video_path_, frame_rate_, first_view.size());
+}
+
+void GraspRecorder::on_cycle(const controllers::GraspSample& s, const cv::Mat* frame) {
+  if (frame && video_) video_->add(*frame);
+  if (s.lateral_error) {
+    error_t_.push_back(s.time);
+    error_mm_.push_back(*s.lateral_error * 1000.0);
+  }
+  if (s.phase != last_phase_) {
+    phases_.emplace_back(s.time, controllers::to_string(s.phase));
+    last_phase_ = s.phase;
+  }
+  if (cycle_++ % 5 == 0) {
+    t_.push_back(s.time);
+    push_.push_back(-s.force.z());
+    lateral_.push_back(s.force.x());
+    width_.push_back(s.gripper_width * 1000.0);
+    depth_.push_back(s.position.z() * 1000.0);
+  }
+}
+
+void GraspRecorder::finish(const controllers::GraspParameters& p) {
+  if (video_ && video_->frames() > 0) video_->finish();
+  if (!plot_dir_ || !started_) return;
+  std::filesystem::create_directories(*plot_dir_);
+  PlotOptions force;
+  force.title = "Wrist force (task frame, contact only)";
+  force.x_label = "time (s)";
+  force.y_label = "force (N)";
+  force.horizontal_lines = {{p.approach.desired_force, "f*"}};
+  force.vertical_lines = phases_;
+  write_plot(*plot_dir_ / "force.png",
+             {{"push on the books (-f_z)", t_, push_, cv::Scalar(200, 60, 30)},
+              {"lateral (f_x)", t_, lateral_, cv::Scalar(40, 150, 40)}},
+             force);
+  PlotOptions error;
+  error.title = "Visual servoing: lateral error of the feature";
+  error.x_label = "time (s)";
+  error.y_label = "|error| (mm)";
+  error.log_y = true;
+  error.horizontal_lines = {{2.0, "2 mm"}};
+  std::vector<double> magnitude;
+  for (double e : error_mm_) magnitude.push_back(std::max(std::abs(e), 1e-3));
+  write_plot(*plot_dir_ / "feature_error.png", {{"|s - s*| Z", error_t_, magnitude, cv::Scalar(30, 30, 200)}}, error);
+  PlotOptions motion;
+  motion.title = "Tool depth past first contact and gripper opening";
+  motion.x_label = "time (s)";
+  motion.y_label = "mm";
+  motion.vertical_lines = phases_;
+  write_plot(*plot_dir_ / "motion.png",
+             {{"tcp depth (task z)", t_, depth_, cv::Scalar(160, 40, 160)},
+              {"gripper opening", t_, width_, cv::Scalar(20, 140, 200)}},
+             motion);
+}
+
+}  // namespace librarian::app

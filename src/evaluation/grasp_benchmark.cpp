@@ -1,0 +1,239 @@
+#include "librarian/evaluation/grasp_benchmark.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "librarian/common/error.h"
+#include "librarian/controllers/grasp_limits.h"
+#include "librarian/kinematics/librarian_arm.h"
+#include "librarian/scene/mjcf_writer.h"
+#include "librarian/scene/scene_description.h"
+#include "librarian/tasks/robot_session.h"
+#include "librarian/tasks/stereo_capture.h"
+#include "librarian/vision/label_segmentation.h"
+
+namespace librarian::evaluation {
+namespace {
+
+Eigen::Vector3d vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+
+// the simulated world behind a robot the maker made
+std::shared_ptr<sim::SimSession> simulated(const hal::Robot& robot, const char* what) {
+  std::shared_ptr<sim::SimSession> session = sim::find_session(robot);
+  if (!session) {
+    throw InputError(std::string(what) +
+                     " needs the simulator (its referee reads the ground truth): choose --driver sim");
+  }
+  return session;
+}
+
+// the report of a book refused before its set-up
+GraspReport refused_report(const scene::GeneratedBook& book, const tasks::GraspTaskResult& refusal) {
+  GraspReport report;
+  report.episode = refusal;
+  report.reason = refusal.reason;
+  report.book_width_cm = book.size[0] * 100.0;
+  report.book_mass_kg = book.mass;
+  return report;
+}
+
+// the true size and weight beyond the gripper's limits (for scoring the refusals)
+bool beyond_limits(const scene::GeneratedBook& book, const controllers::GraspLimits& limits) {
+  return book.size[0] > limits.max_width || book.mass > limits.max_mass;
+}
+
+// one book of the benchmark, scored into its totals
+void score_book(const GraspReport& r, bool beyond, GraspBenchmark& b) {
+  if (!r.unsettled_books.empty()) ++b.unsettled;
+  // a refusal is right only for a book truly beyond the gripper's limits; attempting such a
+  // book is a missed refusal, not a grasp to count
+  const bool refused = r.episode.refused;
+  if (refused && beyond) {
+    ++b.refusals;
+    return;
+  }
+  if (beyond) {
+    ++b.missed_refusals;
+    return;
+  }
+  if (refused) ++b.wrong_refusals;
+  ++b.attempts;
+  if (r.success) {
+    ++b.successes;
+    b.time_s += r.episode.time_s;
+    b.width_cm += r.book_width_cm;
+  }
+  if (controllers::is_safety_limit(r.episode.failure)) ++b.limit_violations;
+  if (r.lateral_error_at_contact_mm) b.contact_errors_mm.push_back(std::abs(*r.lateral_error_at_contact_mm));
+}
+
+}  // namespace
+
+GraspReport run_refereed_grasp(const RobotMaker& make_robot, const RefereedGraspOptions& options,
+                               tasks::GraspTaskObserver* observer) {
+  if (!(options.setup_error >= 0.0 && options.setup_error <= 0.03)) throw InputError("--setup-error must be in [0, 0.03] m");
+  const scene::SceneDescription scene = scene::load_scene_or_default(options.scene);
+  const scene::World generated = scene::build_world(scene, options.seed);
+  const scene::GeneratedBook& book = find_book(generated.library, options.book);
+  const tasks::Catalog catalog = library_catalog(generated.library);
+  // a book the catalog records as beyond the gripper's limits is not attempted at all
+  if (const auto refusal = tasks::refusal_before_grasp(*catalog.find(book.call_number), options.task.grasp.grasp)) {
+    return refused_report(book, *refusal);
+  }
+  const std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine(options.engine);
+  tasks::RobotSession robot(make_robot(options.scene, options.seed));
+  GraspReferee referee(simulated(robot.robot(), "a refereed grasp"), book.call_number);
+  const double offset = setup_offset(options.seed, options.setup_error);
+  referee.place_at_reading_view(offset);
+  tasks::start_robot(robot.robot());
+
+  tasks::GraspTaskOptions task = options.task;
+  task.approach_offset = offset;
+  task.plane_seed = options.seed;
+  tasks::GraspTaskObservers observers;
+  observers.add(&referee);
+  observers.add(observer);
+  const kinematics::ArmModel arm = kinematics::librarian_arm_model();
+  const tasks::GraspTaskResult result =
+      tasks::run_grasp_task(robot.robot(), arm, catalog, book.call_number, *engine, task, &observers);
+  return referee.score(result);
+}
+
+tasks::FeatureCalibration calibrate_grasp_feature(const RobotMaker& make_robot,
+                                                  const std::optional<std::filesystem::path>& scene, std::uint64_t seed) {
+  const std::vector<std::string> books = benchmark_books(scene, seed, 1);
+  if (books.empty()) throw InputError("calibrate-grasp: the scene has no free book near its view target");
+  tasks::RobotSession session(make_robot(scene, seed));
+  hal::Robot& robot = session.robot();
+  const std::shared_ptr<sim::SimSession> sim = simulated(robot, "calibrate-grasp");
+  const scene::GeneratedBook& book = find_book(sim->ground_truth().library, books.front());
+  const BookFrame frame = book_frame(book);
+  place_robot(*sim, book, controllers::approach_pose(frame.axes(), frame.edge, tasks::kCalibrationWidth),
+              kinematics::frames::kTcp, tasks::kCalibrationWidth);
+  tasks::start_robot(robot);
+  sim->world().advance(0.2);
+  robot.read_all(robot.clock->now(), hal::Duration(0.002));
+  const tasks::StereoPair view = tasks::capture_pair(robot);
+  const hal::StereoCalibration calibration = robot.camera->calibration();
+  const Eigen::Isometry3d world_T_left = tasks::planar_pose(sim->world().base_pose().x(), sim->world().base_pose().y(),
+                                                            sim->world().base_pose().z()) *
+                                         sim->arm_model().forward(robot.arm->joint_state().position,
+                                                                  calibration.end_effector_frame) *
+                                         calibration.ee_T_left;
+  // where the true edge centre projects: the label found nearest it is the book's
+  const Eigen::Vector3d edge = world_T_left.inverse() * frame.edge;
+  const Eigen::Matrix3d& k = calibration.left.K;
+  const cv::Point2d expected(k(0, 0) * edge.x() / edge.z() + k(0, 2), k(1, 1) * edge.y() / edge.z() + k(1, 2));
+  double best = 15.0;
+  std::optional<cv::Point2d> found;
+  for (const vision::LabelQuad& label : vision::segment_labels(view.left)) {
+    const cv::Point2d c = controllers::edge_centre(label);
+    if (std::hypot(c.x - expected.x, c.y - expected.y) < best) {
+      best = std::hypot(c.x - expected.x, c.y - expected.y);
+      found = c;
+    }
+  }
+  if (!found) throw RuntimeError("calibrate-grasp: the calibration book's label was not segmented in view");
+  return {(found->x - k(0, 2)) / k(0, 0), edge.z(), tasks::kCalibrationWidth};
+}
+
+std::vector<std::string> benchmark_books(const std::optional<std::filesystem::path>& scene_file, std::uint64_t seed,
+                                         int count, bool leaning_only) {
+  const scene::SceneDescription scene = scene::load_scene_or_default(scene_file);
+  const scene::World world = scene::build_world(scene, seed);
+  const Eigen::Vector3d target = vec(scene.robot.view.target);
+  const auto& books = world.library.books;
+  // books of the shelf nearest the view target, nearest first, with free neighbours
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t i = 1; i + 1 < books.size(); ++i) {
+    const auto& b = books[i];
+    const auto& left = books[i - 1];
+    const auto& right = books[i + 1];
+    const bool same_shelf = left.shelf == b.shelf && right.shelf == b.shelf && left.bookcase == b.bookcase &&
+                            right.bookcase == b.bookcase && left.module == b.module && right.module == b.module;
+    if (!same_shelf || b.flags.missing || !b.dynamic || !left.dynamic || !right.dynamic) continue;
+    if (leaning_only && !b.flags.tilted) continue;
+    order.emplace_back((vec(b.position) - target).norm(), i);
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<std::string> codes;
+  for (const auto& [distance, i] : order) {
+    if (static_cast<int>(codes.size()) >= count) break;
+    codes.push_back(books[i].call_number);
+  }
+  return codes;
+}
+
+double GraspBenchmark::worst_contact_error_mm() const {
+  return contact_errors_mm.empty() ? 0.0 : *std::max_element(contact_errors_mm.begin(), contact_errors_mm.end());
+}
+
+GraspBenchmark run_grasp_benchmark(const RobotMaker& make_robot, const GraspBenchmarkOptions& options) {
+  if (options.last_seed < options.first_seed) throw InputError("--seeds: the range A..B must have A <= B");
+  if (options.books_per_seed < 1 || options.books_per_seed > 50) throw InputError("--books must be in [1, 50]");
+  GraspBenchmark b;
+  const controllers::GraspLimits limits = controllers::grasp_limits(controllers::GraspParameters{});
+  for (const std::filesystem::path& scene : options.scenes) {
+    for (std::uint64_t seed = options.first_seed; seed <= options.last_seed; ++seed) {
+      // the ground truth the refusals are scored against
+      const scene::World generated = scene::build_world(scene::load_scene_file(scene), seed);
+      for (const std::string& code : benchmark_books(scene, seed, options.books_per_seed, options.leaning_only)) {
+        RefereedGraspOptions grasp = options.grasp;
+        grasp.scene = scene;
+        grasp.seed = seed;
+        grasp.book = code;
+        GraspReport r;
+        try {
+          r = run_refereed_grasp(make_robot, grasp);
+        } catch (const std::exception& e) {
+          // one book that cannot be set up or run is a failure of that book, not of the benchmark
+          r.episode.book = code;
+          r.scored_failure = ScoredFailure::error;
+          r.reason = std::string("error: ") + e.what();
+        }
+        spdlog::info("{} seed {} '{}' ({:.1f} cm): {} in {:.2f} s: {}", scene.string(), seed, code, r.book_width_cm,
+                     r.success ? "held" : r.episode.refused ? "refused" : "FAILED", r.episode.time_s, r.reason);
+        nlohmann::json j = to_json(r);
+        j["scene"] = scene.string();
+        j["seed"] = seed;
+        const bool beyond = beyond_limits(find_book(generated.library, code), limits);
+        j["beyond_limits"] = beyond;
+        b.grasps.push_back(j);
+        score_book(r, beyond, b);
+      }
+    }
+  }
+  return b;
+}
+
+nlohmann::json to_json(const GraspBenchmark& b) {
+  return {{"grasps", b.grasps},
+          {"attempts", b.attempts},
+          {"successes", b.successes},
+          {"refusals", b.refusals},
+          {"wrong_refusals", b.wrong_refusals},
+          {"missed_refusals", b.missed_refusals},
+          {"success_rate", b.success_rate()},
+          {"s_per_cm", b.s_per_cm()},
+          {"limit_violations", b.limit_violations},
+          {"max_lateral_error_at_contact_mm", b.worst_contact_error_mm()},
+          {"grasps_in_scenes_not_at_rest", b.unsettled}};
+}
+
+std::string format_table(const GraspBenchmark& b) {
+  std::string out = "| measure | ours | papers | target |\n|---|---|---|---|\n";
+  out += fmt::format("| grasp success | {:.3f} ({}/{}) | - | >= 0.95 |\n", b.success_rate(), b.successes, b.attempts);
+  out += fmt::format("| refused before the attempt, beyond the gripper's limits | {} | - | all of them |\n", b.refusals);
+  out += fmt::format("| attempted although beyond the limits | {} | - | 0 |\n", b.missed_refusals);
+  out += fmt::format("| refused although within the limits (counted as failures) | {} | - | 0 |\n", b.wrong_refusals);
+  out += fmt::format("| safety-limit violations | {} | - | 0 |\n", b.limit_violations);
+  out += fmt::format("| time per cm of book (successes) | {:.2f} s | 1.5 s | <= 0.75 s |\n", b.s_per_cm());
+  out += fmt::format("| lateral error at contact, max | {:.2f} mm | - | < 2 mm |\n", b.worst_contact_error_mm());
+  out += fmt::format("| grasps whose scene was not at rest (`unsettled_books`) | {} | - | 0 |\n", b.unsettled);
+  return out;
+}
+
+}  // namespace librarian::evaluation

@@ -1,0 +1,345 @@
+#include "librarian/tasks/grasp_task.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "librarian/common/error.h"
+#include "librarian/controllers/grasp_limits.h"
+#include "librarian/controllers/joint_motion.h"
+#include "librarian/controllers/wrench_processing.h"
+#include "librarian/kinematics/inverse_kinematics.h"
+#include "librarian/kinematics/librarian_arm.h"
+#include "librarian/lcc/call_number.h"
+#include "librarian/tasks/stereo_capture.h"
+#include "librarian/tasks/target_identification.h"
+#include "librarian/vision/label_reader.h"
+#include "librarian/vision/plane_estimation.h"
+
+namespace librarian::tasks {
+namespace {
+
+using controllers::GraspFailure;
+
+// the episode's state between its stages
+struct Episode {
+  hal::Robot& robot;
+  const kinematics::ArmModel& arm;
+  const GraspTaskOptions& options;
+  GraspTaskObserver& observer;
+  hal::StereoCalibration calibration;
+  GraspTaskResult result;
+
+  // ends the episode with `failure`; false, for the stage to return
+  bool fail(GraspFailure failure, std::string reason) {
+    result.failure = failure;
+    result.reason = std::move(reason);
+    return false;
+  }
+};
+
+// the view the episode starts from: its labels and the books' plane
+struct ReadingView {
+  StereoPair images;
+  std::vector<vision::LabelQuad> labels;
+  vision::PlaneEstimate plane;
+};
+
+// the approach's start, planned on the books' plane from the target's label
+struct ApproachPlan {
+  std::size_t target = 0;
+  Eigen::Isometry3d base_T_left_reading = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d edge_left = Eigen::Vector3d::Zero();  // the label's edge on the plane, left optical frame
+  double label_width = 0.0;                             // m, as seen
+  double width = 0.0;                                   // m, the approach's opening
+  Eigen::VectorXd q;                                    // the posture that reaches the start
+};
+
+// the band of the image the labels occupy, a little wider
+cv::Rect label_row(const std::vector<vision::LabelQuad>& labels, cv::Size size) {
+  if (labels.empty()) return {};
+  float top = static_cast<float>(size.height), bottom = 0.0F;
+  for (const vision::LabelQuad& label : labels) {
+    for (const cv::Point2f& c : label.corners) {
+      top = std::min(top, c.y);
+      bottom = std::max(bottom, c.y);
+    }
+  }
+  const int margin = 8;
+  const int y0 = std::max(0, static_cast<int>(top) - margin);
+  const int y1 = std::min(size.height, static_cast<int>(bottom) + margin);
+  return {0, y0, size.width, std::max(1, y1 - y0)};
+}
+
+bool look_at_books(Episode& e, ReadingView& view) {
+  view.images = capture_pair(e.robot);
+  view.labels = vision::segment_labels(view.images.left);
+  vision::PlaneParameters plane_parameters;
+  plane_parameters.seed = e.options.plane_seed;
+  plane_parameters.region = label_row(view.labels, view.images.left.size());
+  view.plane = vision::estimate_plane(view.images.left, view.images.right, e.calibration, plane_parameters);
+  if (!view.plane.valid) return e.fail(GraspFailure::no_plane, "no plane estimate of the books in the reading view");
+  return true;
+}
+
+bool identify(Episode& e, const ReadingView& view, const Catalog& catalog, vision::OcrEngine& engine,
+              std::size_t& target) {
+  vision::LabelReader reader(engine);
+  reader.set_catalog(&catalog.index());
+  std::string seen;
+  const std::optional<std::size_t> found =
+      read_until_target(view.labels, view.images.left, e.result.book, catalog.in_shelf_order(), reader, seen);
+  if (!found) {
+    return e.fail(GraspFailure::target_not_identified,
+                  "the target's label was not identified in view (read: " + (seen.empty() ? "nothing" : seen) + ")");
+  }
+  target = *found;
+  return true;
+}
+
+// the approach's start, from what was seen: the label's edge on the plane, the opening a
+// little under the label's width so the right nail lands on the spine, off sideways by the
+// options' error
+bool plan_approach(Episode& e, const ReadingView& view, ApproachPlan& plan) {
+  const Eigen::Matrix3d& k = e.calibration.left.K;
+  plan.base_T_left_reading =
+      e.arm.forward(e.robot.arm->joint_state().position, e.calibration.end_effector_frame) * e.calibration.ee_T_left;
+  const vision::LabelQuad& label = view.labels[plan.target];
+  const std::optional<Eigen::Vector3d> edge_left =
+      controllers::point_on_plane(view.plane, k, controllers::edge_centre(label));
+  if (!edge_left) return e.fail(GraspFailure::label_off_plane, "the target's label is not on the books' plane");
+  plan.edge_left = *edge_left;
+  plan.label_width = vision::label_width(label) / k(0, 0) * edge_left->z();
+  plan.width = std::clamp(plan.label_width - 0.003, 0.002, 0.09);
+  const Eigen::Vector3d edge_base = plan.base_T_left_reading * *edge_left;
+  const Eigen::Isometry3d task_axes =
+      controllers::books_task_frame(view.plane, plan.base_T_left_reading, Eigen::Vector3d::Zero());
+  e.observer.on_approach_planned(view.plane, Eigen::Translation3d(edge_base) * task_axes);
+  const Eigen::Isometry3d base_T_approach = Eigen::Translation3d(e.options.approach_offset * task_axes.linear().col(0)) *
+                                            controllers::approach_pose(task_axes.linear(), edge_base, plan.width);
+  kinematics::IkOptions approach_ik;
+  approach_ik.posture = e.robot.arm->joint_state().position;
+  approach_ik.posture_gain = 0.5;
+  const kinematics::IkResult ik = kinematics::solve_ik(e.arm, base_T_approach, kinematics::frames::kTcp,
+                                                       e.robot.arm->joint_state().position, approach_ik);
+  if (!ik.converged) return e.fail(GraspFailure::approach_out_of_reach, "the approach's start is out of reach");
+  spdlog::debug("approach posture: {}", fmt::join(std::vector<double>(ik.q.data(), ik.q.data() + ik.q.size()), " "));
+  plan.q = ik.q;
+  return true;
+}
+
+bool reach_approach(Episode& e, const ApproachPlan& plan) {
+  const controllers::LoopResult move = controllers::move_arm_to(e.robot, plan.q);
+  if (!move.ok()) {
+    return e.fail(GraspFailure::approach_move_failed, std::string("the move to the approach failed: ") +
+                                                          controllers::to_string(move.outcome) + " " + move.detail);
+  }
+  e.observer.on_approach_reached();
+  return true;
+}
+
+void log_start_target(const controllers::StartTarget& at_start, const std::vector<vision::LabelQuad>& labels) {
+  if (at_start.seen) {
+    spdlog::debug("the target's label found again at the approach's start, {:.1f} px from where it must be",
+                  at_start.miss);
+    return;
+  }
+  // the nearest quad of the label's height (follow_label's choice with no distance bound), to
+  // tell a prediction that missed from a label not segmented
+  const cv::Point2d expected = controllers::edge_centre(at_start.quad);
+  std::optional<double> nearest;
+  if (const auto i = controllers::follow_label(labels, at_start.quad, std::numeric_limits<double>::infinity())) {
+    const cv::Point2d d = controllers::edge_centre(labels[*i]) - expected;
+    nearest = std::hypot(d.x, d.y);
+  }
+  spdlog::debug(
+      "the target's label is not found alone at the approach's start (its edge expected at ({:.1f}, {:.1f}) px, {}, "
+      "{:.1f} px allowed): the servo starts from where it must be",
+      expected.x, expected.y,
+      nearest ? fmt::format("the nearest quad of its height {:.1f} px away", *nearest)
+              : std::string("no quad of its height"),
+      controllers::start_match_bound(at_start.quad));
+}
+
+// there, the label again: where the plane and the arm's motion say it must be. The arm is
+// still, so the label is there to a pixel or two; where this view's segmentation has no quad
+// there, the servo starts from the prediction and the reach waits for a frame that has one
+bool set_up_grasp(Episode& e, const ReadingView& view, const ApproachPlan& plan, const CatalogRecord& record,
+                  controllers::GraspSetup& setup, cv::Mat& first_view) {
+  const Eigen::Matrix3d& k = e.calibration.left.K;
+  const Eigen::VectorXd q0 = e.robot.arm->joint_state().position;
+  const Eigen::Isometry3d base_T_tcp = e.arm.forward(q0, kinematics::frames::kTcp);
+  const Eigen::Isometry3d base_T_left = base_T_tcp * e.calibration.ee_T_left;
+  const Eigen::Isometry3d now_T_reading = base_T_left.inverse() * plan.base_T_left_reading;
+  const Eigen::Vector3d predicted = now_T_reading * plan.edge_left;
+  const StereoPair approach_view = capture_pair(e.robot);
+  const std::vector<vision::LabelQuad> approach_labels = vision::segment_labels(approach_view.left);
+  if (!(predicted.z() > 0.0)) {
+    return e.fail(GraspFailure::label_behind_camera, "the target's label is behind the camera at the approach's start");
+  }
+  const controllers::StartTarget at_start = controllers::find_label_at_start(
+      approach_labels, view.labels[plan.target],
+      {k(0, 0) * predicted.x() / predicted.z() + k(0, 2), k(1, 1) * predicted.y() / predicted.z() + k(1, 2)},
+      plan.edge_left.z(), predicted.z());
+  log_start_target(at_start, approach_labels);
+
+  setup.base_T_task = controllers::books_task_frame(view.plane, plan.base_T_left_reading, base_T_tcp.translation());
+  setup.target = at_start.quad;
+  setup.plane = controllers::move_plane(view.plane, now_T_reading);
+  setup.initial_width = plan.width;
+  setup.recorded_width = record.width;
+  setup.label_width = plan.label_width;
+  // s* moves by half the change of opening: the left nail is half the opening off the centre
+  const FeatureCalibration& c = e.options.feature;
+  const double lateral = c.x * c.depth - 0.5 * (setup.initial_width - c.width);
+  setup.feature_target = {lateral / c.depth, c.depth};
+  first_view = approach_view.left;
+  return true;
+}
+
+// the grasp itself; the servo's errors are kept for the fit of its time constant
+void grasp(Episode& e, const controllers::GraspSetup& setup, const cv::Mat& first_view) {
+  e.observer.on_grasp_start(first_view);
+  std::vector<std::pair<double, double>> errors;
+  const controllers::GraspObserver on_cycle = [&](const controllers::GraspSample& s, const cv::Mat* frame) {
+    if (s.lateral_error) errors.emplace_back(s.time, *s.lateral_error);
+    e.observer.on_cycle(s, frame);
+  };
+  const controllers::GraspOutcome outcome =
+      controllers::run_book_grasp(e.robot, e.arm, setup, e.options.grasp, on_cycle);
+  GraspTaskResult& r = e.result;
+  r.grasp_ran = true;
+  r.success = outcome.success;
+  r.refused = outcome.refused;
+  r.failure = outcome.failure;
+  r.reason = outcome.reason;
+  // a grasp ends with the book clear of the shelf; the hold after it only checks the grip
+  r.time_s = outcome.success && outcome.clear_time ? *outcome.clear_time : outcome.duration;
+  if (outcome.contact_time && outcome.gripped_time) r.grasp_time_s = *outcome.gripped_time - *outcome.contact_time;
+  r.peak_force_n = outcome.peak_force;
+  r.payload_kg = outcome.payload.mass;
+  r.events = outcome.events;
+  const double tau = fit_time_constant(errors);
+  if (tau > 0.0) r.servo_time_constant_s = tau;
+}
+
+const CatalogRecord& record_of(const Catalog& catalog, const std::string& book) {
+  const lcc::ParseResult parsed = lcc::parse(book);
+  if (!parsed.ok()) throw lcc::InvalidCallNumber(book, parsed.error);
+  const CatalogRecord* record = catalog.find(parsed.value->canonical());
+  if (record == nullptr) throw InputError("book '" + parsed.value->canonical() + "' is not in the catalog");
+  return *record;
+}
+
+}  // namespace
+
+Eigen::VectorXd grasp_posture() {
+  Eigen::VectorXd q(7);
+  q << 0.0, 0.3, 0.0, 1.9, 0.0, -0.9, 0.0;
+  return q;
+}
+
+GraspTaskOptions default_grasp_task_options() {
+  GraspTaskOptions options;
+  options.grasp.wrench.tool = controllers::librarian_tool_load();
+  options.grasp.posture = grasp_posture();
+  return options;
+}
+
+void GraspTaskObservers::add(GraspTaskObserver* observer) {
+  if (observer != nullptr) observers_.push_back(observer);
+}
+void GraspTaskObservers::on_approach_planned(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& base_T_task) {
+  for (GraspTaskObserver* o : observers_) o->on_approach_planned(plane, base_T_task);
+}
+void GraspTaskObservers::on_approach_reached() {
+  for (GraspTaskObserver* o : observers_) o->on_approach_reached();
+}
+void GraspTaskObservers::on_grasp_start(const cv::Mat& first_view) {
+  for (GraspTaskObserver* o : observers_) o->on_grasp_start(first_view);
+}
+void GraspTaskObservers::on_cycle(const controllers::GraspSample& sample, const cv::Mat* frame) {
+  for (GraspTaskObserver* o : observers_) o->on_cycle(sample, frame);
+}
+
+std::optional<GraspTaskResult> refusal_before_grasp(const CatalogRecord& record,
+                                                    const controllers::GraspParameters& parameters) {
+  const controllers::BookDescription recorded{record.width, record.mass};
+  const controllers::GraspLimits limits = controllers::grasp_limits(parameters);
+  const std::optional<std::string> refusal = controllers::refusal_reason(recorded, limits);
+  if (!refusal) return std::nullopt;
+  GraspTaskResult result;
+  result.book = record.call_number;
+  result.refused = true;
+  result.failure = recorded.width && *recorded.width > limits.max_width ? GraspFailure::refused_too_wide
+                                                                        : GraspFailure::refused_too_heavy;
+  result.reason = *refusal;
+  result.events.push_back({0.0, controllers::GraspPhase::failed, *refusal});
+  return result;
+}
+
+GraspTaskResult run_grasp_task(hal::Robot& robot, const kinematics::ArmModel& arm, const Catalog& catalog,
+                               const std::string& book, vision::OcrEngine& engine, const GraspTaskOptions& options,
+                               GraspTaskObserver* observer) {
+  if (!(std::abs(options.approach_offset) <= 0.03)) throw InputError("grasp task: the approach offset must be in [-0.03, 0.03] m");
+  if (!(options.feature.depth > 0.0)) throw InputError("the grasp's feature calibration is missing: run calibrate-grasp");
+  const CatalogRecord& record = record_of(catalog, book);
+  if (std::optional<GraspTaskResult> refused = refusal_before_grasp(record, options.grasp.grasp)) return *refused;
+  GraspTaskObserver none;
+  Episode e{robot, arm, options, observer != nullptr ? *observer : none, robot.camera->calibration(), {}};
+  e.result.book = record.call_number;
+  ReadingView view;
+  ApproachPlan plan;
+  controllers::GraspSetup setup;
+  cv::Mat first_view;
+  if (look_at_books(e, view) && identify(e, view, catalog, engine, plan.target) && plan_approach(e, view, plan) &&
+      reach_approach(e, plan) && set_up_grasp(e, view, plan, record, setup, first_view)) {
+    grasp(e, setup, first_view);
+  }
+  return e.result;
+}
+
+nlohmann::json to_json(const GraspTaskResult& r) {
+  nlohmann::json events = nlohmann::json::array();
+  for (const controllers::GraspEvent& ev : r.events) {
+    events.push_back({{"t", ev.time}, {"phase", controllers::to_string(ev.phase)}, {"note", ev.note}});
+  }
+  return {{"book", r.book},
+          {"success", r.success},
+          {"refused", r.refused},
+          {"failure", controllers::to_string(r.failure)},
+          {"reason", r.reason},
+          {"time_s", r.time_s},
+          {"grasp_time_s", r.grasp_time_s},
+          {"peak_force_n", r.peak_force_n},
+          {"payload_kg", r.payload_kg},
+          {"servo_time_constant_s", r.servo_time_constant_s ? nlohmann::json(*r.servo_time_constant_s) : nlohmann::json()},
+          {"events", events}};
+}
+
+double fit_time_constant(const std::vector<std::pair<double, double>>& errors) {
+  // least squares of log|e| against t over the decay, from the first sample until the error
+  // reaches the noise floor (0.3 mm)
+  std::vector<std::pair<double, double>> use;
+  for (const auto& [t, e] : errors) {
+    if (std::abs(e) < 3e-4) break;
+    use.emplace_back(t, std::log(std::abs(e)));
+  }
+  if (use.size() < 3) return 0.0;
+  double st = 0, sl = 0, stt = 0, stl = 0;
+  for (const auto& [t, l] : use) {
+    st += t;
+    sl += l;
+    stt += t * t;
+    stl += t * l;
+  }
+  const double n = static_cast<double>(use.size());
+  const double slope = (n * stl - st * sl) / (n * stt - st * st);
+  return slope < 0.0 ? -1.0 / slope : 0.0;
+}
+
+}  // namespace librarian::tasks

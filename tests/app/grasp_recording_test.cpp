@@ -1,0 +1,48 @@
+#include "librarian/app/grasp_recording.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "librarian/common/error.h"
+#include "support/paths.h"
+
+namespace librarian::app {
+namespace {
+
+TEST(GraspRecordingTest, PlotsAndVideoOfAGraspThatRan) {
+  testing::TempDir dir("grasp_recording");
+  GraspRecorder recorder(dir.path() / "plots", dir.path() / "grasp.avi", 24.0);
+  const cv::Mat frame(240, 640, CV_8UC3, cv::Scalar(60, 120, 180));
+  recorder.on_grasp_start(frame);
+  for (int i = 0; i < 50; ++i) {
+    controllers::GraspSample s;
+    s.time = 0.002 * i;
+    s.phase = i < 25 ? controllers::GraspPhase::reach : controllers::GraspPhase::left_nail;
+    s.force = Eigen::Vector3d(0.1, 0.0, -0.5);
+    s.gripper_width = 0.01;
+    if (i % 10 == 0) s.lateral_error = 0.002 * std::exp(-0.1 * i);
+    recorder.on_cycle(s, i % 10 == 0 ? &frame : nullptr);
+  }
+  recorder.finish(controllers::GraspParameters{});
+  for (const char* png : {"force.png", "feature_error.png", "motion.png"}) {
+    EXPECT_FALSE(cv::imread((dir.path() / "plots" / png).string()).empty()) << png;
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "grasp.avi"));
+}
+
+TEST(GraspRecordingTest, NoPlotsForAGraspThatNeverStartedAndBadPathsAreInputErrors) {
+  testing::TempDir dir("grasp_recording_none");
+  GraspRecorder recorder(dir.path() / "plots", std::nullopt, 24.0);
+  recorder.finish(controllers::GraspParameters{});
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "plots"));
+  EXPECT_THROW(GraspRecorder(std::nullopt, dir.path() / "grasp.gif", 24.0), InputError);
+  std::ofstream(dir.path() / "file") << "x";
+  EXPECT_THROW(GraspRecorder(dir.path() / "file", std::nullopt, 24.0), InputError);
+}
+
+}  // namespace
+}  // namespace librarian::app

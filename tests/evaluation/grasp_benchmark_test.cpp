@@ -1,0 +1,101 @@
+#include "librarian/evaluation/grasp_benchmark.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "librarian/common/error.h"
+#include "librarian/sim/sim_backend.h"
+#include "support/paths.h"
+
+namespace librarian::evaluation {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr const char* kBook = "QA791.84 .P641 X3 2013";
+
+// robots of the sim backend, as the command line makes them; counts how many
+struct SimMaker {
+  int made = 0;
+  RobotMaker maker() {
+    return [this](const std::optional<std::filesystem::path>& scene, std::uint64_t seed) {
+      ++made;
+      hal::BackendRegistry registry;
+      sim::register_sim_backend(registry);
+      YAML::Node config(YAML::NodeType::Map);
+      if (scene) config["scene"] = scene->string();
+      config["seed"] = seed;
+      return registry.create("sim", config);
+    };
+  }
+};
+
+RobotMaker not_simulated() {
+  return [](const std::optional<std::filesystem::path>&, std::uint64_t) { return hal::Robot{}; };
+}
+
+TEST(GraspBenchmarkTest, BenchmarkBooksAreFreeAndHaveFreeNeighbours) {
+  const std::vector<std::string> books = benchmark_books(std::nullopt, 1, 3);
+  ASSERT_EQ(books.size(), 3u);
+  EXPECT_EQ(books.front(), kBook);
+  const std::string tilted = (testing::source_dir() / "scenes/grasp/tilted_books.yaml").string();
+  EXPECT_FALSE(benchmark_books(std::filesystem::path(tilted), 1, 3, true).empty());
+}
+
+TEST(GraspBenchmarkTest, TheBuiltInFeatureTargetIsWhatTheCalibrationLearns) {
+  SimMaker sim;
+  const tasks::FeatureCalibration learned = calibrate_grasp_feature(sim.maker(), std::nullopt, 1);
+  const tasks::FeatureCalibration built_in = tasks::default_feature_calibration();
+  EXPECT_NEAR(learned.x, built_in.x, 1e-6);
+  EXPECT_NEAR(learned.depth, built_in.depth, 1e-6);
+  EXPECT_DOUBLE_EQ(learned.width, built_in.width);
+  EXPECT_EQ(sim.made, 1);
+}
+
+// a book the catalog records beyond the limits is refused before any robot is made
+TEST(GraspBenchmarkTest, ARefusalNeedsNoRobot) {
+  SimMaker sim;
+  RefereedGraspOptions options;
+  options.scene = testing::source_dir() / "scenes/grasp/beyond_limits.yaml";
+  options.book = "L2133.99 .M7 2007";
+  const GraspReport report = run_refereed_grasp(sim.maker(), options);
+  EXPECT_TRUE(report.episode.refused);
+  EXPECT_EQ(report.episode.failure, controllers::GraspFailure::refused_too_wide);
+  EXPECT_GT(report.book_width_cm, 9.5);
+  EXPECT_EQ(sim.made, 0);
+  EXPECT_EQ(to_json(report)["failure"], "refused_too_wide");
+}
+
+TEST(GraspBenchmarkTest, TheRefereeNeedsTheSimulatorAndGoodOptions) {
+  RefereedGraspOptions options;
+  options.book = kBook;
+  EXPECT_THAT([&] { run_refereed_grasp(not_simulated(), options); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("needs the simulator")));
+  EXPECT_THROW(calibrate_grasp_feature(not_simulated(), std::nullopt, 1), InputError);
+  options.setup_error = 0.5;
+  EXPECT_THROW(run_refereed_grasp(not_simulated(), options), InputError);
+  GraspBenchmarkOptions benchmark;
+  benchmark.first_seed = 3;
+  benchmark.last_seed = 2;
+  EXPECT_THROW(run_grasp_benchmark(not_simulated(), benchmark), InputError);
+}
+
+// the totals count by code: a grasp that errs is that book's failure, and the table shows it
+TEST(GraspBenchmarkTest, ABookThatCannotBeSetUpIsAFailureOfThatBookOnly) {
+  GraspBenchmarkOptions options;
+  options.scenes = {testing::source_dir() / "scenes/default.yaml"};
+  options.first_seed = options.last_seed = 1;
+  options.books_per_seed = 1;
+  const GraspBenchmark b = run_grasp_benchmark(not_simulated(), options);
+  EXPECT_EQ(b.attempts, 1);
+  EXPECT_EQ(b.successes, 0);
+  ASSERT_EQ(b.grasps.size(), 1u);
+  EXPECT_EQ(b.grasps[0]["failure"], "error");
+  EXPECT_THAT(b.grasps[0]["reason"].get<std::string>(), HasSubstr("error: "));
+  EXPECT_EQ(b.grasps[0]["scene"], options.scenes[0].string());
+  EXPECT_THAT(format_table(b), HasSubstr("| grasp success | 0.000 (0/1) |"));
+  EXPECT_EQ(to_json(b)["attempts"], 1);
+}
+
+}  // namespace
+}  // namespace librarian::evaluation

@@ -1,0 +1,123 @@
+#include "librarian/evaluation/grasp_referee.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "librarian/common/error.h"
+#include "librarian/kinematics/librarian_arm.h"
+#include "librarian/lcc/call_number.h"
+#include "librarian/scene/mjcf_writer.h"
+#include "librarian/scene/scene_description.h"
+#include "librarian/tasks/robot_session.h"
+#include "librarian/tasks/stereo_capture.h"
+#include "support/paths.h"
+
+namespace librarian::evaluation {
+namespace {
+
+using ::testing::HasSubstr;
+
+// a 1.8 cm book of the default scene, seed 1, in front of the robot's view
+constexpr const char* kBook = "QA791.84 .P641 X3 2013";
+
+const scene::World& default_world() {
+  static const scene::World world = scene::build_world(scene::load_scene_or_default(std::nullopt), 1);
+  return world;
+}
+
+TEST(GraspRefereeTest, BooksAreFoundOnTheirShelvesOrTheErrorSaysWhy) {
+  const scene::GeneratedLibrary& library = default_world().library;
+  EXPECT_EQ(find_book(library, "QA 791.84 .P641 X3 2013").call_number, kBook);
+  EXPECT_THROW(find_book(library, "76 QA"), lcc::InvalidCallNumber);
+  EXPECT_THAT([&] { find_book(library, "ZZ9999 .A1 2000"); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("not on any shelf")));
+  const auto welded = std::find_if(library.books.begin(), library.books.end(),
+                                   [](const scene::GeneratedBook& b) { return !b.dynamic && !b.flags.missing; });
+  ASSERT_NE(welded, library.books.end());
+  EXPECT_THAT([&] { find_book(library, welded->call_number); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("welded to its shelf")));
+}
+
+TEST(GraspRefereeTest, TheBooksFrameIsLevelAndSquareToItsSpine) {
+  const scene::GeneratedBook& book = find_book(default_world().library, kBook);
+  const BookFrame f = book_frame(book);
+  EXPECT_NEAR(f.z.z(), 0.0, 1e-12);                 // level
+  EXPECT_NEAR(f.y.z(), -1.0, 1e-9);                 // down
+  EXPECT_TRUE(f.axes().isUnitary(1e-9));
+  EXPECT_NEAR(f.x.dot(f.z.cross(Eigen::Vector3d::UnitZ()).normalized()), 1.0, 1e-12);
+  // the edge is the middle of the label's left side
+  const auto& c = book.label_corners;
+  EXPECT_NEAR(f.edge.z(), 0.5 * (c[0][2] + c[3][2]), 1e-12);
+  // the book's back is along z, behind its label
+  EXPECT_GT((Eigen::Vector3d(book.position[0], book.position[1], book.position[2]) - f.edge).dot(f.z), 0.0);
+}
+
+TEST(GraspRefereeTest, TheSetUpsErrorIsSeededAndBounded) {
+  EXPECT_EQ(setup_offset(7, 0.01), setup_offset(7, 0.01));
+  EXPECT_NE(setup_offset(7, 0.01), setup_offset(8, 0.01));
+  for (std::uint64_t seed = 0; seed < 50; ++seed) EXPECT_LE(std::abs(setup_offset(seed, 0.01)), 0.01);
+  EXPECT_EQ(setup_offset(3, 0.0), 0.0);
+}
+
+TEST(GraspRefereeTest, TheLibrarysCatalogRecordsThicknessToTheMillimetreAndWeightTo10Grams) {
+  const scene::GeneratedLibrary& library = default_world().library;
+  const tasks::Catalog catalog = library_catalog(library);
+  EXPECT_EQ(catalog.size(), library.books.size());
+  const scene::GeneratedBook& book = find_book(library, kBook);
+  const tasks::CatalogRecord* record = catalog.find(kBook);
+  ASSERT_NE(record, nullptr);
+  ASSERT_TRUE(record->width && record->mass);
+  EXPECT_NEAR(*record->width, book.size[0], 0.0005 + 1e-12);
+  EXPECT_NEAR(*record->mass, book.mass, 0.005 + 1e-12);
+  EXPECT_DOUBLE_EQ(std::round(*record->width * 1000.0), *record->width * 1000.0);
+}
+
+TEST(GraspRefereeTest, AScoredFailureOverridesTheEpisodesCodeInTheJson) {
+  GraspReport report;
+  report.episode.book = kBook;
+  report.episode.success = true;
+  report.episode.reason = "book held";
+  report.reason = "the book was dropped";
+  report.scored_failure = ScoredFailure::dropped;
+  nlohmann::json j = to_json(report);
+  EXPECT_EQ(j["failure"], "dropped");
+  EXPECT_EQ(j["success"], false);
+  EXPECT_EQ(j["reason"], "the book was dropped");
+  EXPECT_TRUE(j["lateral_error_at_contact_mm"].is_null());
+  report.scored_failure = ScoredFailure::none;
+  report.episode.failure = controllers::GraspFailure::force_limit;
+  EXPECT_EQ(to_json(report)["failure"], "force_limit");
+  EXPECT_STREQ(to_string(ScoredFailure::not_clear_of_shelf), "not_clear_of_shelf");
+  EXPECT_STREQ(to_string(ScoredFailure::error), "error");
+}
+
+// the set-up: the camera level before the label at the reading distance, where the search
+// would leave it; the label's edge is then where the truth projects it
+TEST(GraspRefereeTest, TheReadingViewPutsTheCameraLevelBeforeTheLabel) {
+  sim::SimBackendOptions options;
+  options.scene = scene::load_scene_or_default(std::nullopt);
+  auto session = std::make_shared<sim::SimSession>(options);
+  tasks::RobotSession robot(sim::make_sim_robot(session));
+  GraspReferee referee(session, kBook);
+  referee.place_at_reading_view(0.0);
+  tasks::start_robot(robot.robot());
+  const BookFrame f = book_frame(referee.book());
+  const hal::StereoCalibration& calibration = session->camera_calibration();
+  const kinematics::ArmModel arm = kinematics::librarian_arm_model();
+  const Eigen::Isometry3d world_T_left =
+      tasks::world_T_frame(tasks::readings_of(robot.robot()), arm, calibration.end_effector_frame, calibration.ee_T_left);
+  const Eigen::Vector3d edge = world_T_left.inverse() * f.edge;
+  EXPECT_NEAR(edge.z(), 0.30, 0.01);                            // the reading distance
+  EXPECT_LT(std::abs(world_T_left.linear().col(2).z()), 0.01);  // level
+  EXPECT_GT(world_T_left.linear().col(2).dot(f.z), 0.999);      // square to the books
+  EXPECT_FALSE(referee.score(tasks::GraspTaskResult{}).success);
+  // a view no arm reaches is an input error
+  EXPECT_THROW(place_robot(*session, referee.book(), Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, 9.0)),
+                           kinematics::frames::kCamera, 0.01),
+               InputError);
+}
+
+}  // namespace
+}  // namespace librarian::evaluation

@@ -1,0 +1,62 @@
+#include "librarian/tasks/catalog.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "librarian/common/error.h"
+#include "support/paths.h"
+
+namespace librarian::tasks {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(CatalogTest, RecordsAreFoundByCallNumberAndOrderedAsTheShelves) {
+  const Catalog catalog({{"QA76.73 .C15 1995", 0.021, 0.45}, {"PQ585 .H568 2021", std::nullopt, std::nullopt},
+                         {"QA76.5 .B3", 0.03, std::nullopt}});
+  EXPECT_EQ(catalog.size(), 3u);
+  ASSERT_NE(catalog.find("QA76.73 .C15 1995"), nullptr);
+  EXPECT_EQ(catalog.find("QA76.73 .C15 1995")->width, std::optional<double>(0.021));
+  EXPECT_EQ(catalog.find("QA76.73 .C15 1995")->mass, std::optional<double>(0.45));
+  EXPECT_EQ(catalog.find("QA 76.73 .C15 1995"), nullptr);  // canonical numbers only
+  EXPECT_EQ(catalog.find("ZZ1 .A1"), nullptr);
+  EXPECT_EQ(catalog.in_shelf_order(),
+            (std::vector<std::string>{"PQ585 .H568 2021", "QA76.5 .B3", "QA76.73 .C15 1995"}));
+  // the index matches a misread against the records
+  const auto match = catalog.index().match("QA76.73 .C1S 1995");
+  ASSERT_TRUE(match.has_value());
+  EXPECT_EQ(match->call_number, "QA76.73 .C15 1995");
+}
+
+TEST(CatalogTest, ARecordThatIsNoCanonicalCallNumberIsAnInputError) {
+  EXPECT_THROW(Catalog({{"QA 76.73 .C15 1995", std::nullopt, std::nullopt}}), InputError);
+  EXPECT_THROW(Catalog({{"not a call number", std::nullopt, std::nullopt}}), InputError);
+  // a number listed twice is found as its first record
+  const Catalog twice({{"QA76 .A1", 0.01, std::nullopt}, {"QA76 .A1", 0.02, std::nullopt}});
+  EXPECT_EQ(twice.find("QA76 .A1")->width, std::optional<double>(0.01));
+}
+
+TEST(CatalogTest, AFileListsCallNumbersOneALineAndNamesTheLineOfABadOne) {
+  testing::TempDir dir("catalog");
+  const auto file = dir.path() / "codes.txt";
+  std::ofstream(file) << "# the shelf\nQA 76.73 .C15 1995\n\n  PQ585 .H568 2021  # a comment\n";
+  const Catalog catalog = Catalog::load_file(file);
+  EXPECT_EQ(catalog.size(), 2u);
+  EXPECT_NE(catalog.find("QA76.73 .C15 1995"), nullptr);
+  EXPECT_FALSE(catalog.find("QA76.73 .C15 1995")->width.has_value());
+  std::ofstream(file) << "QA76 .A1\nQQ .\n";
+  try {
+    Catalog::load_file(file);
+    FAIL() << "a bad line was accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("codes.txt:2"));
+  }
+  std::ofstream(file) << "# nothing\n";
+  EXPECT_THAT([&] { Catalog::load_file(file); }, ::testing::ThrowsMessage<InputError>(HasSubstr("lists no call numbers")));
+  EXPECT_THROW(Catalog::load_file(dir.path() / "missing.txt"), InputError);
+}
+
+}  // namespace
+}  // namespace librarian::tasks
