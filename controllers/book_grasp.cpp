@@ -19,6 +19,66 @@ void require(bool condition, const std::string& what) {
   if (!condition) throw InputError("grasp parameters: " + what);
 }
 
+// the ranges of GraspParameters, in the order they are checked
+void check_forces_and_speeds(const GraspParameters& p) {
+  require(p.right_nail.width_tolerance > 0.0, "right_nail.width_tolerance must be positive");
+  require(p.right_nail.seam_zone >= 0.0 && p.right_nail.pre_open_margin >= p.right_nail.seam_zone,
+          "right_nail.seam_zone must not be negative and right_nail.pre_open_margin must be at least as large");
+  require(p.push.law.desired_force > 0.0 && p.push.law.gain > 0.0 && p.push.law.max_speed > 0.0,
+          "push.law's force, gain and speed must be positive");
+  require(p.push.free_force < p.push.blocked_force, "push.free_force must be below push.blocked_force");
+  require(p.reach.contact_force > p.push.free_force, "reach.contact_force must be above push.free_force");
+  require(p.push.blocked_force < p.push.law.desired_force, "push.blocked_force must be below the desired force");
+  require(p.push.left_nail_depth > 0.0 && p.push.both_nails_depth > p.push.left_nail_depth,
+          "the nail depths must be positive and increasing");
+  require(p.slide.speed > 0.0 && p.extraction.lift_speed > 0.0 && p.right_nail.open_speed > 0.0 &&
+              p.push.insert_speed > 0.0 && p.extraction.pull_speed > 0.0 && p.extraction.pull_out_speed > 0.0 &&
+              p.extraction.close_speed > 0.0,
+          "speeds must be positive");
+  require(p.extraction.grip_force > 0.0 && p.limits.max_force > 0.0 && p.limits.max_torque > 0.0,
+          "grip force and limits must be positive");
+  require(p.limits.phase_timeout > 0.0 && p.extraction.settle_time > 0.0 && p.extraction.settle_speed > 0.0 &&
+              p.extraction.hold_time >= 0.0,
+          "timeouts and the settling speed must be positive");
+  require(p.reach.free_speed >= p.push.law.max_speed && p.reach.servo_speed >= p.push.law.max_speed,
+          "reach.free_speed and reach.servo_speed must be at least the force law's speed");
+  require(p.reach.level_rate > 0.0 && p.reach.level_deceleration > 0.0 && p.reach.contact_cycles > 0,
+          "levelling and contact counts must be positive");
+}
+
+void check_motions_and_slide(const GraspParameters& p) {
+  const ExtractionParameters& x = p.extraction;
+  require(x.first_pull > 0.0 && x.lift >= 0.0 && x.pull_out > 0.0 && x.retreat_distance > 0.0 && p.gripper.max_width > 0.0,
+          "extraction distances and the gripper's width must be positive");
+  require(p.limits.max_carry_torque > 0.0 && p.limits.max_payload > 0.0, "carrying limits must be positive");
+  require(x.move_acceleration > 0.0 && x.regrasp_acceleration > 0.0 && x.pull_out_acceleration > 0.0 &&
+              p.reach.deceleration > 0.0,
+          "extraction.move_acceleration, regrasp_acceleration, pull_out_acceleration and reach.deceleration must be "
+          "positive");
+  require(p.push.acceleration > 0.0 && p.push.contact_zone >= 0.0 && p.push.contact_zone_speed > 0.0,
+          "push.acceleration must be positive and push.contact_zone not negative");
+  require(p.slide.max_side_force > 0.0 && p.slide.max_side_force < p.slide.speed / p.push.lateral_force_gain,
+          "slide.max_side_force must be below the force at which the sideways admittance stops the slide");
+  require(p.slide.first_dip_skip >= 0.0 && p.right_nail.drop_zone >= 0.0,
+          "slide.first_dip_skip and right_nail.drop_zone must not be negative");
+  require(p.right_nail.min_bare_strip > 0.0, "right_nail.min_bare_strip must be positive");
+  require(p.slide.seam_speed > 0.0 && p.slide.seam_speed <= p.slide.speed && p.slide.seam_zone >= 0.0,
+          "slide.seam_speed must be positive and at most slide.speed, slide.seam_zone not negative");
+  require(p.slide.caught_force > 0.0 && p.slide.caught_force < p.slide.stall_force &&
+              p.slide.stall_force < p.slide.max_side_force,
+          "slide.caught_force must be positive and below slide.stall_force, and that below slide.max_side_force");
+}
+
+void check_wedge(const GraspParameters& p) {
+  const WedgeParameters& w = p.wedge;
+  require(p.push.gap_force > p.push.blocked_force && p.push.gap_force < w.max_force && p.push.gap_gain > 0.0,
+          "push.gap_force must lie between the blocked force and the wedge's, and its gain be positive");
+  require(w.max_force >= p.push.law.desired_force && w.max_force < p.limits.max_force && w.force_rate > 0.0 &&
+              w.lean_force >= 0.0 && w.lean_force < p.slide.caught_force && w.depth > 0.0 && w.timeout > 0.0 &&
+              w.max_side_force > p.slide.caught_force && w.parted_push > p.push.blocked_force && w.give_way > 0.0,
+          "the wedge's force must lie between the force law's and the force limit, its lean below the seam's force");
+}
+
 }  // namespace
 
 const char* to_string(GraspPhase phase) {
@@ -41,63 +101,21 @@ const char* to_string(GraspPhase phase) {
 }
 
 BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_width, std::optional<double> label_width)
-    : p_(parameters), recorded_width_(recorded_width), max_slide_(parameters.max_slide) {
+    : p_(parameters), recorded_width_(recorded_width), max_slide_(parameters.slide.max_distance) {
   require(!recorded_width_ || (std::isfinite(*recorded_width_) && *recorded_width_ > 0.0),
           "the book's recorded width must be positive");
   require(!label_width || (std::isfinite(*label_width) && *label_width > 0.0), "the label's width must be positive");
-  require(p_.slide_margin > 0.0, "slide_margin must be positive");
+  require(p_.slide.margin > 0.0, "slide.margin must be positive");
+  check_forces_and_speeds(p_);
+  check_motions_and_slide(p_);
+  check_wedge(p_);
   if (recorded_width_ && label_width) {
-    max_slide_ = std::min(max_slide_, std::max(*recorded_width_ - *label_width, 0.0) + p_.slide_margin);
+    max_slide_ = std::min(max_slide_, std::max(*recorded_width_ - *label_width, 0.0) + p_.slide.margin);
     // the label is on the spine, about centred: its side is half the difference left of the
     // label's edge
-    fast_slide_ = std::max(0.5 * (*recorded_width_ - *label_width) - p_.seam_zone, 0.0);
+    fast_slide_ = std::max(0.5 * (*recorded_width_ - *label_width) - p_.slide.seam_zone, 0.0);
     side_expected_ = true;
   }
-  require(p_.width_tolerance > 0.0, "width_tolerance must be positive");
-  require(p_.right_seam_zone >= 0.0 && p_.pre_open_margin >= p_.right_seam_zone,
-          "right_seam_zone must not be negative and pre_open_margin must be at least as large");
-  require(p_.approach.desired_force > 0.0 && p_.approach.gain > 0.0 && p_.approach.max_speed > 0.0,
-          "approach force, gain and speed must be positive");
-  require(p_.free_force < p_.blocked_force, "free_force must be below blocked_force");
-  require(p_.contact_force > p_.free_force, "contact_force must be above free_force");
-  require(p_.blocked_force < p_.approach.desired_force, "blocked_force must be below the desired force");
-  require(p_.left_nail_depth > 0.0 && p_.both_nails_depth > p_.left_nail_depth,
-          "the nail depths must be positive and increasing");
-  require(p_.slide_speed > 0.0 && p_.lift_speed > 0.0 && p_.open_speed > 0.0 && p_.insert_speed > 0.0 && p_.pull_speed > 0.0 &&
-              p_.pull_out_speed > 0.0 &&
-              p_.close_speed > 0.0,
-          "speeds must be positive");
-  require(p_.grip_force > 0.0 && p_.force_limit > 0.0 && p_.torque_limit > 0.0,
-          "grip force and limits must be positive");
-  require(p_.phase_timeout > 0.0 && p_.settle_time > 0.0 && p_.settle_speed > 0.0 && p_.hold_time >= 0.0,
-          "timeouts and the settling speed must be positive");
-  require(p_.free_speed >= p_.approach.max_speed && p_.servo_speed >= p_.approach.max_speed,
-          "free_speed and servo_speed must be at least the approach's speed");
-  require(p_.level_rate > 0.0 && p_.level_deceleration > 0.0 && p_.contact_cycles > 0, "levelling and contact counts must be positive");
-  require(p_.first_pull > 0.0 && p_.lift >= 0.0 && p_.pull_out > 0.0 && p_.retreat_distance > 0.0 &&
-              p_.gripper.max_width > 0.0,
-          "extraction distances and the gripper's width must be positive");
-  require(p_.carry_torque_limit > 0.0 && p_.max_payload_force > 0.0, "carrying limits must be positive");
-  require(p_.move_acceleration > 0.0 && p_.regrasp_acceleration > 0.0 && p_.pull_out_acceleration > 0.0 && p_.reach_deceleration > 0.0,
-          "move_acceleration, regrasp_acceleration, pull_out_acceleration and reach_deceleration must be positive");
-  require(p_.forward_acceleration > 0.0 && p_.contact_zone >= 0.0 && p_.contact_zone_speed > 0.0,
-          "forward_acceleration must be positive and contact_zone not negative");
-  require(p_.slide_force_limit > 0.0 && p_.slide_force_limit < p_.slide_speed / p_.lateral_force_gain,
-          "slide_force_limit must be below the force at which the sideways admittance stops the slide");
-  require(p_.first_dip_skip >= 0.0 && p_.drop_zone >= 0.0, "first_dip_skip and drop_zone must not be negative");
-  require(p_.min_bare_strip > 0.0, "min_bare_strip must be positive");
-  require(p_.seam_slide_speed > 0.0 && p_.seam_slide_speed <= p_.slide_speed && p_.seam_zone >= 0.0,
-          "seam_slide_speed must be positive and at most slide_speed, seam_zone not negative");
-  require(p_.seam_caught_force > 0.0 && p_.seam_caught_force < p_.seam_stall_force &&
-              p_.seam_stall_force < p_.slide_force_limit,
-          "seam_caught_force must be positive and below seam_stall_force, and that below slide_force_limit");
-  require(p_.gap_push_force > p_.blocked_force && p_.gap_push_force < p_.wedge_force && p_.gap_push_gain > 0.0,
-          "gap_push_force must lie between the blocked force and the wedge's, and its gain be positive");
-  require(p_.wedge_force >= p_.approach.desired_force && p_.wedge_force < p_.force_limit && p_.wedge_force_rate > 0.0 &&
-              p_.wedge_lean_force >= 0.0 && p_.wedge_lean_force < p_.seam_caught_force && p_.wedge_depth > 0.0 &&
-              p_.wedge_timeout > 0.0 && p_.wedge_side_force_limit > p_.seam_caught_force &&
-              p_.wedge_parted_push > p_.blocked_force && p_.wedge_give_way > 0.0,
-          "the wedge's force must lie between the approach's and the force limit, its lean below the seam's force");
   events_.push_back({0.0, GraspPhase::reach, "reach the book"});
 }
 
@@ -106,19 +124,19 @@ double BookGrasp::toward_books(const GraspInputs& in, double speed, std::optiona
   // no faster than contact_zone_speed even when nothing pushes back; only clear of both at the
   // phase's speed. A nail that bounces off a spine must not come back at full speed, or the
   // push becomes a limit cycle of hard knocks that drives the book into the shelf
-  if (push(in) > p_.blocked_force) blocked_z_ = std::max(blocked_z_.value_or(in.position.z()), in.position.z());
+  if (push(in) > p_.push.blocked_force) blocked_z_ = std::max(blocked_z_.value_or(in.position.z()), in.position.z());
   const double z = in.position.z();
-  const bool near_blocked = blocked_z_ && z < *blocked_z_ + p_.contact_zone;
-  const bool near_expected = expected_contact && z > *expected_contact - p_.contact_zone &&
-                             z < *expected_contact + p_.contact_zone;
-  double v = near_blocked || near_expected ? std::min(speed, p_.contact_zone_speed) : speed;
-  if (push(in) >= p_.free_force) {
-    ForceLawParameters law = p_.approach;
+  const bool near_blocked = blocked_z_ && z < *blocked_z_ + p_.push.contact_zone;
+  const bool near_expected = expected_contact && z > *expected_contact - p_.push.contact_zone &&
+                             z < *expected_contact + p_.push.contact_zone;
+  double v = near_blocked || near_expected ? std::min(speed, p_.push.contact_zone_speed) : speed;
+  if (push(in) >= p_.push.free_force) {
+    ForceLawParameters law = p_.push.law;
     law.max_speed = speed;
     v = force_law(push(in), law);
   }
   // and the speed toward the books rises at a bounded rate (it drops at once)
-  return limit_z_speed(in, v, p_.forward_acceleration, false);
+  return limit_z_speed(in, v, p_.push.acceleration, false);
 }
 
 namespace {
@@ -151,7 +169,7 @@ void BookGrasp::level(const GraspInputs& in, Twist& twist) const {
   // The tool's x and its down lie in the task's x-y plane, turned by the roll
   const Eigen::Vector3d tool_x(std::cos(in.roll), std::sin(in.roll), 0.0);
   const Eigen::Vector3d down(-std::sin(in.roll), std::cos(in.roll), 0.0);
-  const Eigen::Vector3d w = braking_speed(in.pitch, p_.level_rate, p_.level_deceleration) * tool_x;
+  const Eigen::Vector3d w = braking_speed(in.pitch, p_.reach.level_rate, p_.reach.level_deceleration) * tool_x;
   const Eigen::Vector3d axis_of_tool = std::sin(in.pitch) * down + std::cos(in.pitch) * Eigen::Vector3d::UnitZ();
   twist.head<3>() += w.cross(-p_.gripper.left_nail_lead * axis_of_tool);
   twist[axis::wx] = w.x();
@@ -185,12 +203,12 @@ void BookGrasp::abort(const std::string& reason, double time) {
 }
 
 bool BookGrasp::jaws_settled(const GraspInputs& in) {
-  if (in.time - phase_start_ < p_.settle_time || std::abs(in.gripper_speed) > p_.settle_speed) {
+  if (in.time - phase_start_ < p_.extraction.settle_time || std::abs(in.gripper_speed) > p_.extraction.settle_speed) {
     settled_since_ = -1.0;
     return false;
   }
   if (settled_since_ < 0.0) settled_since_ = in.time;
-  return in.time - settled_since_ >= p_.settle_time;
+  return in.time - settled_since_ >= p_.extraction.settle_time;
 }
 
 GraspOutput BookGrasp::step(const GraspInputs& in) {
@@ -200,23 +218,23 @@ GraspOutput BookGrasp::step(const GraspInputs& in) {
     // once the book is lifted its weight hangs on the tool: that is a payload, not a contact
     const bool carrying = phase_ == GraspPhase::pull_out || phase_ == GraspPhase::hold;
     const Eigen::Vector3d contact(in.force.x(), carrying ? 0.0 : in.force.y(), in.force.z());
-    if (carrying && in.force.y() > p_.max_payload_force) {
+    if (carrying && in.force.y() > p_.limits.max_payload) {
       refused_ = true;
       fail("refused: the book weighs more than the gripper holds safely (" + std::to_string(in.force.y()) +
-               " N > " + std::to_string(p_.max_payload_force) + " N)",
+               " N > " + std::to_string(p_.limits.max_payload) + " N)",
            in.time);
-    } else if (contact.norm() > p_.force_limit) {
-      fail("force limit: " + std::to_string(contact.norm()) + " N > " + std::to_string(p_.force_limit) + " N in " +
+    } else if (contact.norm() > p_.limits.max_force) {
+      fail("force limit: " + std::to_string(contact.norm()) + " N > " + std::to_string(p_.limits.max_force) + " N in " +
                to_string(phase_),
            in.time);
-    } else if (const double limit = carrying ? p_.carry_torque_limit : p_.torque_limit; in.torque.norm() > limit) {
+    } else if (const double limit = carrying ? p_.limits.max_carry_torque : p_.limits.max_torque; in.torque.norm() > limit) {
       fail("torque limit: " + std::to_string(in.torque.norm()) + " N m > " + std::to_string(limit) + " N m in " +
                to_string(phase_),
            in.time);
-    } else if (in.time - phase_start_ > p_.phase_timeout) {
+    } else if (in.time - phase_start_ > p_.limits.phase_timeout) {
       fail(std::string("timeout in ") + to_string(phase_), in.time);
     }
-  } else if (in.time - phase_start_ > p_.phase_timeout) {
+  } else if (in.time - phase_start_ > p_.limits.phase_timeout) {
     enter(GraspPhase::failed, in.time, "retreat timed out");
     return {};
   }
@@ -228,19 +246,19 @@ GraspOutput BookGrasp::step(const GraspInputs& in) {
     case GraspPhase::left_nail: out = left_nail(in); break;
     case GraspPhase::right_nail: out = right_nail(in); break;
     case GraspPhase::close: out = squeeze(in, GraspPhase::extract); break;
-    case GraspPhase::extract: out = move_to_depth(in, grasp_z_ - p_.first_pull, p_.pull_speed, p_.move_acceleration, GraspPhase::release); break;
+    case GraspPhase::extract: out = move_to_depth(in, grasp_z_ - p_.extraction.first_pull, p_.extraction.pull_speed, p_.extraction.move_acceleration, GraspPhase::release); break;
     case GraspPhase::release: out = release(in); break;
     case GraspPhase::regrasp: {
       // opened barely wider than the book and still centred on it, the nails slide back along
       // its sides into the gaps they came out of, so the pads reach deep enough into a first
       // pull short enough to leave a shallow book's centre of mass on the board
       // (contact_z_ is the tcp where the long nail's tip touched the spines)
-      out = move_to_depth(in, *contact_z_ + p_.regrasp_reentry, p_.pull_speed, p_.regrasp_acceleration, GraspPhase::grip);
+      out = move_to_depth(in, *contact_z_ + p_.extraction.regrasp_reentry, p_.extraction.pull_speed, p_.extraction.regrasp_acceleration, GraspPhase::grip);
       // the book came out less than pulled, or stands proud: the pads stop where they touch
       // (the release's own jolt is not contact: the push must last, after some travel)
-      touching_cycles_ = push(in) > p_.regrasp_force ? touching_cycles_ + 1 : 0;
+      touching_cycles_ = push(in) > p_.extraction.regrasp_force ? touching_cycles_ + 1 : 0;
       const bool travelled = in.position.z() - phase_entry_position_.z() > 0.005;
-      if (phase_ == GraspPhase::regrasp && travelled && touching_cycles_ >= 2 * p_.contact_cycles) {
+      if (phase_ == GraspPhase::regrasp && travelled && touching_cycles_ >= 2 * p_.reach.contact_cycles) {
         out.twist[axis::vz] = 0.0;
         enter(GraspPhase::grip, in.time, "pads stopped by contact");
       }
@@ -249,7 +267,7 @@ GraspOutput BookGrasp::step(const GraspInputs& in) {
     case GraspPhase::grip: out = squeeze(in, GraspPhase::pull_out); break;
     case GraspPhase::pull_out: out = pull_out(in); break;
     case GraspPhase::hold:
-      if (in.time - phase_start_ >= p_.hold_time) enter(GraspPhase::done, in.time, "holding the book");
+      if (in.time - phase_start_ >= p_.extraction.hold_time) enter(GraspPhase::done, in.time, "holding the book");
       break;
     case GraspPhase::retreat: out = retreat(in); break;
     case GraspPhase::done:
@@ -270,14 +288,14 @@ GraspOutput BookGrasp::reach(const GraspInputs& in) {
   // the TFF split (Figure 10): vision along the books (and their tilt), force toward them;
   // far from the books (by their plane) the force law may go faster, it has nothing to feel
   Twist force_twist = Twist::Zero();
-  force_twist[axis::vz] = toward_books(in, p_.approach.max_speed);
-  const bool far = in.distance_to_books && *in.distance_to_books > p_.slow_down_distance;
-  if (far && push(in) < p_.blocked_force * 4.0) {
+  force_twist[axis::vz] = toward_books(in, p_.push.law.max_speed);
+  const bool far = in.distance_to_books && *in.distance_to_books > p_.reach.slow_down_distance;
+  if (far && push(in) < p_.push.blocked_force * 4.0) {
     // a guarded move: nothing to feel yet, so go faster, slowing to the force law's speed
     // while the servo has not converged the approach leaves it time to
-    const double fastest = in.vision_converged ? p_.free_speed : p_.servo_speed;
+    const double fastest = in.vision_converged ? p_.reach.free_speed : p_.reach.servo_speed;
     force_twist[axis::vz] = std::min(
-        p_.approach.max_speed + braking_speed(*in.distance_to_books - p_.slow_down_distance, fastest, p_.reach_deceleration),
+        p_.push.law.max_speed + braking_speed(*in.distance_to_books - p_.reach.slow_down_distance, fastest, p_.reach.deceleration),
         fastest);
   }
   Twist vision_twist = servoing ? *in.vision : Twist::Zero();
@@ -288,15 +306,15 @@ GraspOutput BookGrasp::reach(const GraspInputs& in) {
   if (levelling) level(in, out.twist);
   out.compliant = compliant({axis::vz});
   // far from the books (by their plane) a push is the tool's own inertia, not contact
-  touching_cycles_ = push(in) >= p_.contact_force && !far ? touching_cycles_ + 1 : 0;
-  const bool touching = touching_cycles_ >= p_.contact_cycles;
+  touching_cycles_ = push(in) >= p_.reach.contact_force && !far ? touching_cycles_ + 1 : 0;
+  const bool touching = touching_cycles_ >= p_.reach.contact_cycles;
   if (touching && !contact_time_) {
     contact_time_ = in.time;
     events_.push_back({in.time, GraspPhase::reach, "first contact"});
   }
   // both laws converged, the nails level: vision is dropped, force alone goes on; depths
   // are counted from here
-  if (touching && in.vision_converged && std::abs(in.pitch) < p_.level_tolerance) {
+  if (touching && in.vision_converged && std::abs(in.pitch) < p_.reach.level_tolerance) {
     contact_z_ = in.position.z();
     contact_pitch_ = in.pitch;
     contact_roll_ = in.roll;
@@ -310,15 +328,15 @@ GraspOutput BookGrasp::reach(const GraspInputs& in) {
 }
 
 double BookGrasp::press_in_gap(const GraspInputs& in) {
-  const double v = std::clamp(p_.gap_push_gain * (p_.gap_push_force - push(in)), -p_.insert_speed, p_.insert_speed);
-  return limit_z_speed(in, v, p_.forward_acceleration, false);
+  const double v = std::clamp(p_.push.gap_gain * (p_.push.gap_force - push(in)), -p_.push.insert_speed, p_.push.insert_speed);
+  return limit_z_speed(in, v, p_.push.acceleration, false);
 }
 
 double BookGrasp::press(const GraspInputs& in, double force, double speed) {
-  ForceLawParameters law = p_.approach;
+  ForceLawParameters law = p_.push.law;
   law.desired_force = force;
   law.max_speed = speed;
-  return limit_z_speed(in, force_law(push(in), law), p_.forward_acceleration, false);
+  return limit_z_speed(in, force_law(push(in), law), p_.push.acceleration, false);
 }
 
 GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
@@ -328,15 +346,15 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
   GraspOutput out;
   // 3 mm past the contact depth the nail is in its gap: what it feels then is the books'
   // sides dragging, not a spine to follow or to stop at
-  const bool in_gap = in.position.z() > *contact_z_ + p_.wedge_depth;
+  const bool in_gap = in.position.z() > *contact_z_ + p_.wedge.depth;
   // the nail dropped off the spine's edge and is blocked again further in, short of its gap:
   // it may be on a neighbour standing back from the book, past the seam at the book's side
-  if (!in_gap && !left_drop_z_ && push(in) < p_.free_force) {
+  if (!in_gap && !left_drop_z_ && push(in) < p_.push.free_force) {
     left_drop_z_ = in.position.z();
     left_drop_x_ = in.position.x();
     left_side_x_ = left_nail_x(in);
-  } else if (!in_gap && left_drop_z_ && !left_returned_ && push(in) > p_.blocked_force) {
-    if (in.position.z() > *left_drop_z_ + p_.recess_step) {
+  } else if (!in_gap && left_drop_z_ && !left_returned_ && push(in) > p_.push.blocked_force) {
+    if (in.position.z() > *left_drop_z_ + p_.push.recess_step) {
       left_returning_ = true;
       events_.push_back({in.time, GraspPhase::left_nail,
                          "on a neighbour " + std::to_string((in.position.z() - *left_drop_z_) * 1000.0) +
@@ -349,31 +367,31 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
     // (not the push's bounce off the spine right after the first contact, within
     // first_dip_skip of the slide's start)
     const double slid = slide_start_x_ - left_drop_x_;
-    if (!flush_seam_x_ && side_expected_ && slid >= std::max(fast_slide_, p_.first_dip_skip)) flush_seam_x_ = left_drop_x_;
+    if (!flush_seam_x_ && side_expected_ && slid >= std::max(fast_slide_, p_.slide.first_dip_skip)) flush_seam_x_ = left_drop_x_;
     left_drop_z_.reset();
   }
-  out.twist[axis::vz] = in_gap ? press_in_gap(in) : toward_books(in, p_.insert_speed);
+  out.twist[axis::vz] = in_gap ? press_in_gap(in) : toward_books(in, p_.push.insert_speed);
   // blocked by the spine: follow it to the left, slowly where its side is expected
   // (an admittance sideways: if the spine drags, the slide gives way rather than pushing the
   // books along)
   // anything ahead that is not clearly free is a spine to follow: a push between the free and
   // the blocked force is a book that yields (turns) under the nail
-  const bool blocked = push(in) > p_.free_force;
+  const bool blocked = push(in) > p_.push.free_force;
   const bool fast = slide_start_x_ - in.position.x() < fast_slide_;
   // the slow slide stalls at seam_stall_force sideways, so that a seam's hold can be felt
-  const double speed = fast ? p_.slide_speed : p_.seam_slide_speed;
-  const double gain = fast ? p_.lateral_force_gain : p_.seam_slide_speed / p_.seam_stall_force;
+  const double speed = fast ? p_.slide.speed : p_.slide.seam_speed;
+  const double gain = fast ? p_.push.lateral_force_gain : p_.slide.seam_speed / p_.slide.stall_force;
   if (blocked && !in_gap) out.twist[axis::vx] = -speed + gain * in.force.x();
   if (in_gap) out.twist[axis::vx] += pre_open(in, out);
   out.compliant = compliant({axis::vx, axis::vz});
   // held sideways by a neighbour's side, or by its corner with the wedge's edge sunk into the
   // seam: a gap narrower than the nail, to be parted
-  if (in.force.x() > p_.seam_caught_force && slide_start_x_ - in.position.x() <= max_slide_) {
+  if (in.force.x() > p_.slide.caught_force && slide_start_x_ - in.position.x() <= max_slide_) {
     start_left_wedge(in, "caught in a seam " + std::to_string((slide_start_x_ - in.position.x()) * 1000.0) +
                              " mm along the spine: wedging");
     return out;
   }
-  if (std::abs(in.force.x()) > p_.slide_force_limit) {
+  if (std::abs(in.force.x()) > p_.slide.max_side_force) {
     // the nail drags the neighbours along instead of dropping into a gap: stop before they move
     fail("no gap at the left of the book: the nail pushes the books aside (" + std::to_string(in.force.x()) +
              " N sideways)",
@@ -392,7 +410,7 @@ GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
                            " mm along the spine, a seam beside a flush neighbour"});
   } else if (slide_start_x_ - in.position.x() > max_slide_) {
     fail("no gap at the left of the book within " + std::to_string(max_slide_ * 1000.0) + " mm", in.time);
-  } else if (in.position.z() >= *contact_z_ + p_.left_nail_depth) {
+  } else if (in.position.z() >= *contact_z_ + p_.push.left_nail_depth) {
     enter(GraspPhase::right_nail, in.time, "left nail in");
   }
   return out;
@@ -402,18 +420,18 @@ GraspOutput BookGrasp::return_left_nail(const GraspInputs& in) {
   GraspOutput out;
   // back to the right along the neighbour, lightly pressed, until the book's side holds the
   // nail: its edge then lies over the seam, and the wedge parts the neighbour from there
-  out.twist[axis::vz] = press(in, p_.approach.desired_force, p_.contact_zone_speed);
+  out.twist[axis::vz] = press(in, p_.push.law.desired_force, p_.push.contact_zone_speed);
   // (fast while still a seam zone short of the drop: from the slide's bound, back to a flush
   // seam; a hold met on the way is another book's seam, not this one's side)
-  const bool near_drop = in.position.x() >= left_drop_x_ - p_.seam_zone;
-  out.twist[axis::vx] = (near_drop ? p_.seam_slide_speed : p_.slide_speed) +
-                        p_.seam_slide_speed / p_.seam_stall_force * in.force.x();
+  const bool near_drop = in.position.x() >= left_drop_x_ - p_.slide.seam_zone;
+  out.twist[axis::vx] = (near_drop ? p_.slide.seam_speed : p_.slide.speed) +
+                        p_.slide.seam_speed / p_.slide.stall_force * in.force.x();
   out.compliant = compliant({axis::vx, axis::vz});
-  if (in.force.x() < -p_.seam_caught_force && near_drop) {
+  if (in.force.x() < -p_.slide.caught_force && near_drop) {
     left_returning_ = false;
     start_left_wedge(in, "at the book's side, " + std::to_string((in.position.x() - left_drop_x_) * 1000.0) +
                              " mm right of the drop: wedging");
-  } else if (in.position.x() > left_drop_x_ + p_.seam_zone) {
+  } else if (in.position.x() > left_drop_x_ + p_.slide.seam_zone) {
     // no side: the drop was the book itself turning or giving way (a light narrow book does),
     // not a neighbour standing back; the slide goes on to the left, and does not come back again
     left_returning_ = false;
@@ -438,32 +456,32 @@ BookGrasp::WedgeStatus BookGrasp::wedge(const GraspInputs& in, double start, dou
   const double force = wedge_push(in, start);
   // parted, the nail goes on under the in-gap law's gain: under the approach's (2 mm/s per N)
   // the squeezed nail crept its last 17 mm at about 1 cm/s
-  const double parted_speed = std::clamp(p_.gap_push_gain * (force - push(in)), 0.0, p_.insert_speed);
-  out.twist[axis::vz] = wedged_in_ ? limit_z_speed(in, parted_speed, p_.forward_acceleration, false)
-                                   : press(in, force, p_.contact_zone_speed);
-  if (!wedged_in_ && in.position.z() > entry_z + p_.wedge_depth && push(in) < p_.wedge_parted_push) {
+  const double parted_speed = std::clamp(p_.push.gap_gain * (force - push(in)), 0.0, p_.push.insert_speed);
+  out.twist[axis::vz] = wedged_in_ ? limit_z_speed(in, parted_speed, p_.push.acceleration, false)
+                                   : press(in, force, p_.push.contact_zone_speed);
+  if (!wedged_in_ && in.position.z() > entry_z + p_.wedge.depth && push(in) < p_.wedge.parted_push) {
     wedged_in_ = true;
     events_.push_back({in.time, phase_, "the wedge parted the books"});
   }
-  if (!wedged_in_ && in.position.z() > entry_z + p_.wedge_depth + p_.wedge_give_way) {
+  if (!wedged_in_ && in.position.z() > entry_z + p_.wedge.depth + p_.wedge.give_way) {
     fail("no gap at the " + side + " of the book: it slides back under the wedge (" +
              std::to_string((in.position.z() - entry_z) * 1000.0) + " mm in, still pushing " + std::to_string(push(in)) +
              " N)",
          in.time);
     return WedgeStatus::failed;
   }
-  if (std::abs(in.force.x()) > p_.wedge_side_force_limit) {
+  if (std::abs(in.force.x()) > p_.wedge.max_side_force) {
     fail("no gap at the " + side + " of the book: parting it moves the books aside (" + std::to_string(in.force.x()) +
              " N sideways)",
          in.time);
     return WedgeStatus::failed;
   }
-  if (!wedged_in_ && in.time - start > p_.wedge_timeout) return WedgeStatus::timed_out;
+  if (!wedged_in_ && in.time - start > p_.wedge.timeout) return WedgeStatus::timed_out;
   return WedgeStatus::going;
 }
 
 double BookGrasp::wedge_push(const GraspInputs& in, double start) const {
-  return std::min(p_.wedge_force, p_.approach.desired_force + p_.wedge_force_rate * (in.time - start));
+  return std::min(p_.wedge.max_force, p_.push.law.desired_force + p_.wedge.force_rate * (in.time - start));
 }
 
 void BookGrasp::fail_unparted(const GraspInputs& in, double start, const std::string& side) {
@@ -476,13 +494,13 @@ GraspOutput BookGrasp::wedge_left_nail(const GraspInputs& in) {
   GraspOutput out;
   // the lean holds the nail on the neighbour's side, so its edge stays in the seam; a
   // neighbour that gives way is not chased
-  const double lean = wedged_in_ || in.force.x() < 0.5 * p_.wedge_lean_force ? 0.0 : p_.wedge_lean_force;
-  out.twist[axis::vx] = in.force.x() > 0.0 || wedged_in_ ? p_.lateral_force_gain * (in.force.x() - lean) : 0.0;
+  const double lean = wedged_in_ || in.force.x() < 0.5 * p_.wedge.lean_force ? 0.0 : p_.wedge.lean_force;
+  out.twist[axis::vx] = in.force.x() > 0.0 || wedged_in_ ? p_.push.lateral_force_gain * (in.force.x() - lean) : 0.0;
   out.compliant = compliant({axis::vx, axis::vz});
   const WedgeStatus status = wedge(in, *wedge_start_, wedge_z_, "left", out);
   if (status == WedgeStatus::timed_out) {
     fail_unparted(in, *wedge_start_, "left");
-  } else if (status == WedgeStatus::going && in.position.z() >= *contact_z_ + p_.left_nail_depth) {
+  } else if (status == WedgeStatus::going && in.position.z() >= *contact_z_ + p_.push.left_nail_depth) {
     enter(GraspPhase::right_nail, in.time, wedged_in_ ? "left nail in, wedged" : "left nail in");
   }
   return out;
@@ -495,7 +513,7 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
   // it is near, the push is the left nail's drag between the books (a wedged nail's is up to
   // 1 N), which the rest of the phase does not count as the right nail's
   const double right_contact_z = *contact_z_ + nail_lead();
-  if (in.position.z() < right_contact_z - p_.contact_zone && !opening_) {
+  if (in.position.z() < right_contact_z - p_.push.contact_zone && !opening_) {
     drag_sum_ += std::max(-in.force.z(), 0.0);
     ++drag_cycles_;
     push_offset_ = drag_sum_ / drag_cycles_;
@@ -503,39 +521,39 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
   if (right_wedge_start_) return wedge_right_nail(in, right_contact_z);
   const double pre_open_follow = pre_open(in, out);
   // as for the left nail: past the spine by wedge_depth, the right nail is in its gap too
-  const bool in_gap = !opening_ && in.position.z() > right_contact_z + p_.wedge_depth;
-  out.twist[axis::vz] = in_gap ? press_in_gap(in) : toward_books(in, p_.insert_speed, right_contact_z);
+  const bool in_gap = !opening_ && in.position.z() > right_contact_z + p_.wedge.depth;
+  out.twist[axis::vz] = in_gap ? press_in_gap(in) : toward_books(in, p_.push.insert_speed, right_contact_z);
   // the right nail meets the spine only once the jaws have stopped pre-opening: met while
   // they still open at open_speed, its knock on the spine and their sweep along it read as a
   // seam's hold, and the wedge then pushes on the spine's face, which never parts
-  const bool jaws_sweeping = pre_opening_ && !opening_ && in.gripper_speed > p_.seam_slide_speed;
-  const double wait_z = right_contact_z - p_.contact_zone;
-  if (!in_gap && jaws_sweeping && push(in) <= p_.blocked_force && in.position.z() < wait_z + 1e-4) {
-    out.twist[axis::vz] = std::min(out.twist[axis::vz], braking_speed(wait_z - in.position.z(), p_.insert_speed, p_.move_acceleration));
+  const bool jaws_sweeping = pre_opening_ && !opening_ && in.gripper_speed > p_.slide.seam_speed;
+  const double wait_z = right_contact_z - p_.push.contact_zone;
+  if (!in_gap && jaws_sweeping && push(in) <= p_.push.blocked_force && in.position.z() < wait_z + 1e-4) {
+    out.twist[axis::vz] = std::min(out.twist[axis::vz], braking_speed(wait_z - in.position.z(), p_.push.insert_speed, p_.extraction.move_acceleration));
   }
   // the lateral force is minimised; while opening, the tool also follows half the opening
   // so that the inserted left nail stays where it is
-  out.twist[axis::vx] = p_.lateral_force_gain * in.force.x();
-  const bool blocked = push(in) > p_.blocked_force;
+  out.twist[axis::vx] = p_.push.lateral_force_gain * in.force.x();
+  const bool blocked = push(in) > p_.push.blocked_force;
   // near the recorded width the right nail's edge is near the book's side: open slowly there
-  const bool near_side = recorded_width_ && in.gripper_width > *recorded_width_ - p_.right_seam_zone;
-  const double speed = near_side ? p_.seam_slide_speed : p_.open_speed;
-  if (opening_ && in.force.x() < -p_.seam_caught_force) {
+  const bool near_side = recorded_width_ && in.gripper_width > *recorded_width_ - p_.right_nail.seam_zone;
+  const double speed = near_side ? p_.slide.seam_speed : p_.right_nail.open_speed;
+  if (opening_ && in.force.x() < -p_.slide.caught_force) {
     // a neighbour's side or corner holds the right nail: a gap narrower than the nail
     start_right_wedge(in, "caught in a seam at " + std::to_string(in.gripper_width * 1000.0) + " mm: wedging");
-    out.gripper = hal::GripperCommand{std::min(in.gripper_width + 0.002, p_.gripper.max_width), p_.seam_slide_speed,
-                                      p_.wedge_grip_force};
+    out.gripper = hal::GripperCommand{std::min(in.gripper_width + 0.002, p_.gripper.max_width), p_.slide.seam_speed,
+                                      p_.wedge.grip_force};
     return out;
   }
   const double past_side = right_side_known() ? in.gripper_width - right_side_width(in) : 0.0;
-  if (opening_ && blocked && past_side > p_.past_side_margin) {
+  if (opening_ && blocked && past_side > p_.right_nail.past_side_margin) {
     // past the book's side and still blocked: the nail presses a neighbour's side, which gives
     // way (a neighbour standing proud of the book), and opening on would push it along
     start_right_wedge(in, "blocked " + std::to_string(past_side * 1000.0) + " mm past the book's right side: wedging");
-    out.gripper = hal::GripperCommand{in.gripper_width, p_.seam_slide_speed, p_.wedge_grip_force};
+    out.gripper = hal::GripperCommand{in.gripper_width, p_.slide.seam_speed, p_.wedge.grip_force};
     return out;
   }
-  if (blocked && dropped_z_ && in.position.z() > *dropped_z_ + p_.recess_step) {
+  if (blocked && dropped_z_ && in.position.z() > *dropped_z_ + p_.push.recess_step) {
     // the nail dropped off the spine's edge and met another spine further in: a neighbour
     // standing back from the book. The seam is at the book's side, behind the nail: close
     // onto the side, gently, and part the neighbour from there (or, should it not part, grip
@@ -544,18 +562,18 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
                               " mm behind the spine: back to the book's side and wedging");
     returning_ = true;
     right_return_target_ = std::max(in.gripper_width - 0.003, 0.0);
-    out.gripper = hal::GripperCommand{right_return_target_, p_.seam_slide_speed, p_.wedge_grip_force};
+    out.gripper = hal::GripperCommand{right_return_target_, p_.slide.seam_speed, p_.wedge.grip_force};
     return out;
   }
   if (!opening_ && blocked) {
     opening_ = true;
     opening_speed_ = speed;
     out.gripper = hal::GripperCommand{p_.gripper.max_width, speed, 20.0};
-  } else if (opening_ && push(in) < p_.free_force && !short_of_right_side(in)) {
+  } else if (opening_ && push(in) < p_.push.free_force && !short_of_right_side(in)) {
     // the nail dropped off the spine's edge: into the gap, or onto a neighbour further in
     opening_ = false;
     dropped_z_ = in.position.z();
-    out.gripper = hal::GripperCommand{in.gripper_width, p_.open_speed, 20.0};
+    out.gripper = hal::GripperCommand{in.gripper_width, p_.right_nail.open_speed, 20.0};
   } else if (opening_ && speed != opening_speed_) {
     opening_speed_ = speed;
     out.gripper = hal::GripperCommand{p_.gripper.max_width, speed, 20.0};
@@ -565,13 +583,13 @@ GraspOutput BookGrasp::right_nail(const GraspInputs& in) {
   out.compliant = compliant({axis::vx, axis::vz});
   if (in.gripper_width >= p_.gripper.max_width - 0.002) {
     fail("the book is wider than the gripper opens", in.time);
-  } else if (opening_ && recorded_width_ && in.gripper_width > *recorded_width_ + p_.width_tolerance) {
+  } else if (opening_ && recorded_width_ && in.gripper_width > *recorded_width_ + p_.right_nail.width_tolerance) {
     fail("no gap at the right of the book: the jaws are " +
              std::to_string((in.gripper_width - *recorded_width_) * 1000.0) +
              " mm wider than its recorded width and the right nail is still blocked",
          in.time);
-  } else if (in.position.z() >= *contact_z_ + p_.both_nails_depth) {
-    out.gripper = hal::GripperCommand{in.gripper_width, p_.open_speed, 20.0};
+  } else if (in.position.z() >= *contact_z_ + p_.push.both_nails_depth) {
+    out.gripper = hal::GripperCommand{in.gripper_width, p_.right_nail.open_speed, 20.0};
     enter(GraspPhase::close, in.time, "both nails in");
   }
   return out;
@@ -584,7 +602,7 @@ bool BookGrasp::right_side_known() const { return recorded_width_ && left_side_x
 bool BookGrasp::short_of_right_side(const GraspInputs& in) const {
   // a push that falls with the jaws well short of the book's right side is not the spine's
   // edge: a light touch on the spine, or the book giving way under it
-  return right_side_known() && in.gripper_width < right_side_width(in) - p_.drop_zone;
+  return right_side_known() && in.gripper_width < right_side_width(in) - p_.right_nail.drop_zone;
 }
 
 double BookGrasp::right_side_width(const GraspInputs& in) const {
@@ -596,15 +614,15 @@ double BookGrasp::pre_open(const GraspInputs& in, GraspOutput& out) {
   // once the left nail is in its gap and while the right nail is short of the spine, the jaws
   // open toward the book's recorded width; the tool follows half the opening so that the
   // inserted left nail stays where it is
-  const bool short_of_spine = in.position.z() < *contact_z_ + nail_lead() - p_.contact_zone;
+  const bool short_of_spine = in.position.z() < *contact_z_ + nail_lead() - p_.push.contact_zone;
   // a leaning book's right nail goes past its right side, not onto its spine: opening against
   // the spine drags it upright (under 0.7 N of push a 0.35 kg book leaning 6 degrees stood up as
   // the jaws opened 4 mm, and came with the nail)
-  const double target = leaning() && right_side_known() ? right_side_width(in) + p_.lean_clearance
-                                                        : (recorded_width_ ? *recorded_width_ - p_.pre_open_margin : 0.0);
+  const double target = leaning() && right_side_known() ? right_side_width(in) + p_.right_nail.lean_clearance
+                                                        : (recorded_width_ ? *recorded_width_ - p_.right_nail.pre_open_margin : 0.0);
   if (recorded_width_ && short_of_spine && !pre_opening_ && !opening_ && !dropped_z_ && target > in.gripper_width + 0.0005) {
     pre_opening_ = true;
-    out.gripper = hal::GripperCommand{target, p_.open_speed, 20.0};
+    out.gripper = hal::GripperCommand{target, p_.right_nail.open_speed, 20.0};
   }
   return pre_opening_ && !opening_ ? 0.5 * std::max(in.gripper_speed, 0.0) : 0.0;
 }
@@ -629,13 +647,13 @@ GraspOutput BookGrasp::wedge_right_nail(const GraspInputs& in, double right_cont
   GraspOutput out;
   // the jaws lean the nail on the seam with a small force (the command given when the wedge
   // started); the tool gives way sideways; the push rises as for the left nail
-  out.twist[axis::vx] = p_.lateral_force_gain * in.force.x();
+  out.twist[axis::vx] = p_.push.lateral_force_gain * in.force.x();
   out.compliant = compliant({axis::vx, axis::vz});
   if (returning_) {
     // back to the book's side: the nail barely touches the neighbour's spine, or its friction
     // holds the gently closing jaws; the wedge starts once they stop on the side
-    out.twist[axis::vz] = press(in, p_.free_force, p_.contact_zone_speed);
-    if (in.time - *right_wedge_start_ > p_.settle_time && jaws_settled(in)) {
+    out.twist[axis::vz] = press(in, p_.push.free_force, p_.push.contact_zone_speed);
+    if (in.time - *right_wedge_start_ > p_.extraction.settle_time && jaws_settled(in)) {
       returning_ = false;
       // stopped well short of where they were sent: on the book's side, not on nothing
       right_side_met_ = in.gripper_width > right_return_target_ + kSideStopMargin;
@@ -661,15 +679,15 @@ GraspOutput BookGrasp::wedge_right_nail(const GraspInputs& in, double right_cont
       return out;
     }
     easing_ = true;
-    out.twist[axis::vz] = press(in, p_.free_force, p_.contact_zone_speed);
+    out.twist[axis::vz] = press(in, p_.push.free_force, p_.push.contact_zone_speed);
     return out;
   }
-  if (recorded_width_ && in.gripper_width > *recorded_width_ + p_.width_tolerance) {
+  if (recorded_width_ && in.gripper_width > *recorded_width_ + p_.right_nail.width_tolerance) {
     fail("no gap at the right of the book: the jaws are " +
              std::to_string((in.gripper_width - *recorded_width_) * 1000.0) + " mm wider than its recorded width",
          in.time);
-  } else if (in.position.z() >= *contact_z_ + p_.both_nails_depth) {
-    out.gripper = hal::GripperCommand{in.gripper_width, p_.open_speed, 20.0};
+  } else if (in.position.z() >= *contact_z_ + p_.push.both_nails_depth) {
+    out.gripper = hal::GripperCommand{in.gripper_width, p_.right_nail.open_speed, 20.0};
     enter(GraspPhase::close, in.time, wedged_in_ ? "both nails in, wedged" : "both nails in");
   }
   return out;
@@ -677,18 +695,18 @@ GraspOutput BookGrasp::wedge_right_nail(const GraspInputs& in, double right_cont
 
 void BookGrasp::ease_onto_bare_strip(const GraspInputs& in, GraspOutput& out) {
   // the wedge's push eases off the neighbour before the nails close on the strip
-  out.twist[axis::vz] = press(in, p_.free_force, p_.contact_zone_speed);
-  if (push(in) >= p_.blocked_force) return;
+  out.twist[axis::vz] = press(in, p_.push.free_force, p_.push.contact_zone_speed);
+  if (push(in) >= p_.push.blocked_force) return;
   // the strip is as deep as the nail now stands past its drop off the spine's edge (the wedge
   // may have pushed the neighbour back, baring more)
   const double strip = in.position.z() - *dropped_z_;
-  if (strip < p_.min_bare_strip) {
+  if (strip < p_.right_nail.min_bare_strip) {
     fail("no gap at the right of the book: the books do not part, and the recessed neighbour leaves only " +
              std::to_string(strip * 1000.0) + " mm of its side bare",
          in.time);
     return;
   }
-  out.gripper = hal::GripperCommand{in.gripper_width, p_.open_speed, 20.0};
+  out.gripper = hal::GripperCommand{in.gripper_width, p_.right_nail.open_speed, 20.0};
   enter(GraspPhase::close, in.time,
         "the recessed neighbour does not part: the nails grip the book by the " + std::to_string(strip * 1000.0) +
             " mm of its side left bare");
@@ -697,18 +715,18 @@ void BookGrasp::ease_onto_bare_strip(const GraspInputs& in, GraspOutput& out) {
 GraspOutput BookGrasp::squeeze(const GraspInputs& in, GraspPhase next) {
   GraspOutput out;
   if (phase_fresh_) {
-    out.gripper = hal::GripperCommand{0.0, p_.close_speed, p_.grip_force};
+    out.gripper = hal::GripperCommand{0.0, p_.extraction.close_speed, p_.extraction.grip_force};
     phase_fresh_ = false;
   }
   // the jaws centre themselves on the book: give way to the lateral force
-  out.twist[axis::vx] = p_.lateral_force_gain * in.force.x();
+  out.twist[axis::vx] = p_.push.lateral_force_gain * in.force.x();
   out.compliant = compliant({axis::vx});
   if (!jaws_settled(in)) return out;
-  if (in.gripper_width < p_.empty_width) {
+  if (in.gripper_width < p_.extraction.empty_width) {
     fail(std::string(phase_ == GraspPhase::grip ? "the pads" : "the nails") + " closed on nothing", in.time);
     return out;
   }
-  if (phase_ == GraspPhase::close && recorded_width_ && in.gripper_width > *recorded_width_ + p_.width_tolerance) {
+  if (phase_ == GraspPhase::close && recorded_width_ && in.gripper_width > *recorded_width_ + p_.right_nail.width_tolerance) {
     fail("the nails hold more than the book: " + std::to_string(in.gripper_width * 1000.0) + " mm against its recorded " +
              std::to_string(*recorded_width_ * 1000.0) + " mm",
          in.time);
@@ -739,7 +757,7 @@ GraspOutput BookGrasp::move_to_depth(const GraspInputs& in, double target_z, dou
 
 GraspOutput BookGrasp::release(const GraspInputs& in) {
   GraspOutput out;
-  const double target = std::min(held_width_ + p_.release_clearance, p_.gripper.max_width);
+  const double target = std::min(held_width_ + p_.extraction.release_clearance, p_.gripper.max_width);
   if (phase_fresh_) {
     out.gripper = hal::GripperCommand{target, 0.05, 20.0};
     phase_fresh_ = false;
@@ -752,14 +770,14 @@ GraspOutput BookGrasp::pull_out(const GraspInputs& in) {
   phase_fresh_ = false;
   GraspOutput out;
   if (!lifted_) {
-    const double remaining = (phase_entry_position_.y() - p_.lift) - in.position.y();
-    out.twist[axis::vy] = braking_speed(remaining, p_.lift_speed, p_.move_acceleration);
+    const double remaining = (phase_entry_position_.y() - p_.extraction.lift) - in.position.y();
+    out.twist[axis::vy] = braking_speed(remaining, p_.extraction.lift_speed, p_.extraction.move_acceleration);
     if (std::abs(remaining) < 0.0005) lifted_ = true;
     return out;
   }
-  const double remaining = (phase_entry_position_.z() - p_.pull_out) - in.position.z();
-  out.twist[axis::vz] = limit_z_speed(in, braking_speed(remaining, p_.pull_out_speed, p_.pull_out_acceleration),
-                                      p_.pull_out_acceleration, true);
+  const double remaining = (phase_entry_position_.z() - p_.extraction.pull_out) - in.position.z();
+  out.twist[axis::vz] = limit_z_speed(in, braking_speed(remaining, p_.extraction.pull_out_speed, p_.extraction.pull_out_acceleration),
+                                      p_.extraction.pull_out_acceleration, true);
   if (std::abs(remaining) < 0.002) {
     clear_time_ = in.time;
     enter(GraspPhase::hold, in.time, "book clear of the shelf");
@@ -773,7 +791,7 @@ GraspOutput BookGrasp::retreat(const GraspInputs& in) {
     out.gripper = hal::GripperCommand{std::min(in.gripper_width + 0.01, p_.gripper.max_width), 0.05, 20.0};
     phase_fresh_ = false;
   }
-  const double remaining = (phase_entry_position_.z() - p_.retreat_distance) - in.position.z();
+  const double remaining = (phase_entry_position_.z() - p_.extraction.retreat_distance) - in.position.z();
   out.twist[axis::vz] = std::clamp(4.0 * remaining, -0.03, 0.03);
   if (std::abs(remaining) < 0.002) enter(GraspPhase::failed, in.time, failure_);
   return out;

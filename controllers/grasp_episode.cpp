@@ -216,11 +216,11 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     throw InputError("grasp setup: the feature target needs a positive depth and a finite x");
   }
   if (!(options.roll.gain > 0.0) || !(options.roll.max_rate > 0.0) || !(options.roll.upright_band >= 0.0) ||
-      !(options.roll_converged > 0.0) || !(options.lean_smoothing > 0.0 && options.lean_smoothing <= 1.0)) {
+      !(options.tracking.converged_roll > 0.0) || !(options.tracking.lean_smoothing > 0.0 && options.tracking.lean_smoothing <= 1.0)) {
     throw InputError("grasp options: the roll servo's gain, rate and convergence must be positive, its smoothing in (0, 1]");
   }
   if (!(options.servo.gain > 0.0) || !(options.servo.max_speed > 0.0) || !(options.hold_gain >= 0.0) ||
-      options.converged_frames < 1 || options.lost_frames < 1 || !(options.max_duration > 0.0)) {
+      options.tracking.converged_frames < 1 || options.tracking.lost_frames < 1 || !(options.max_duration > 0.0)) {
     throw InputError("grasp options: servo gain and speed, hold gain, frame counts and duration must be positive");
   }
   const hal::StereoCalibration calibration = robot.camera->calibration();
@@ -292,7 +292,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     const auto abort_once = [&](const std::string& why) {
       if (grasp.phase() != GraspPhase::retreat) grasp.abort(why, t);
     };
-    if (t > options.max_duration + options.grasp.phase_timeout) {
+    if (t > options.max_duration + options.grasp.limits.phase_timeout) {
       grasp.abort("the retreat took too long", t);
       break;
     }
@@ -369,7 +369,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
             follow_label(labels, servo.target, servo.taken_up ? std::nullopt : std::optional(start_match_bound(servo.target)));
         if (!found) {
           // near the books the label leaves the view: expected once the servo has converged
-          if (++servo.frames_lost >= options.lost_frames) {
+          if (++servo.frames_lost >= options.tracking.lost_frames) {
             servo.lost = true;
             if (!servo.converged) abort_once("the target's label was lost before the visual servo converged");
           }
@@ -383,7 +383,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
           const std::optional<double> z = depth_on_plane(setup.plane, now_T_start, x, y);
           const std::optional<double> lean =
               label_lean(servo.target, move_plane(setup.plane, now_T_start), k, task_T_camera.linear());
-          if (lean) servo.lean = servo.lean ? *servo.lean + options.lean_smoothing * (*lean - *servo.lean) : *lean;
+          if (lean) servo.lean = servo.lean ? *servo.lean + options.tracking.lean_smoothing * (*lean - *servo.lean) : *lean;
           if (z) {
             const Twist camera_twist = lateral_visual_servo(x, setup.feature_target, *z, options.servo);
             Twist task_twist = Twist::Zero();
@@ -405,10 +405,10 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
             sample.lateral_error = (x - desired) * *z;
             sample.feature_depth = *z;
             sample.lean = servo.lean;
-            const bool rolled = !servo.lean || std::abs(roll_target(*servo.lean, options.roll) - in.roll) < options.roll_converged;
+            const bool rolled = !servo.lean || std::abs(roll_target(*servo.lean, options.roll) - in.roll) < options.tracking.converged_roll;
             servo.frames_converged =
-                std::abs(*sample.lateral_error) < options.converged_error && rolled ? servo.frames_converged + 1 : 0;
-            if (servo.frames_converged >= options.converged_frames) servo.converged = true;
+                std::abs(*sample.lateral_error) < options.tracking.converged_error && rolled ? servo.frames_converged + 1 : 0;
+            if (servo.frames_converged >= options.tracking.converged_frames) servo.converged = true;
           }
         }
       }

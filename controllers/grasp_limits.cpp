@@ -23,7 +23,7 @@ GraspLimits grasp_limits(const GraspParameters& parameters, double width_margin,
   if (!(width_margin >= 0.0) || !(width_margin < parameters.gripper.max_width)) {
     throw InputError("grasp limits: the width margin must be in [0, the gripper's widest opening)");
   }
-  return {parameters.gripper.max_width - width_margin, payload_share * parameters.max_payload_force / gravity};
+  return {parameters.gripper.max_width - width_margin, payload_share * parameters.limits.max_payload / gravity};
 }
 
 std::optional<std::string> refusal_reason(const BookDescription& book, const GraspLimits& limits) {

@@ -248,7 +248,7 @@ void write_plots(const std::filesystem::path& dir, const Trace& trace, const con
   force.title = "Wrist force (task frame, contact only)";
   force.x_label = "time (s)";
   force.y_label = "force (N)";
-  force.horizontal_lines = {{p.approach.desired_force, "f*"}};
+  force.horizontal_lines = {{p.push.law.desired_force, "f*"}};
   force.vertical_lines = trace.phases;
   write_plot(dir / "force.png",
              {{"push on the books (-f_z)", trace.t, trace.push, cv::Scalar(200, 60, 30)},

@@ -256,7 +256,7 @@ TEST(BookGraspTest, TheLeftNailFollowsTheSpineIntoTheGap) {
   // in the gap, 2 cm past first contact
   EXPECT_TRUE(shelf.in_left_gap());
   EXPECT_LT(x_when_in, shelf.left);
-  EXPECT_NEAR(shelf.tool.z(), *grasp.contact_depth() + p.left_nail_depth, 0.002);
+  EXPECT_NEAR(shelf.tool.z(), *grasp.contact_depth() + p.push.left_nail_depth, 0.002);
 }
 
 TEST(BookGraspTest, TheRightNailOpensTheGripperUntilItFindsItsGap) {
@@ -272,7 +272,7 @@ TEST(BookGraspTest, TheRightNailOpensTheGripperUntilItFindsItsGap) {
   EXPECT_TRUE(shelf.in_left_gap());
   EXPECT_TRUE(shelf.in_right_gap());
   EXPECT_GT(shelf.width, 0.035);
-  EXPECT_NEAR(shelf.tool.z(), *grasp.contact_depth() + GraspParameters{}.both_nails_depth, 0.002);
+  EXPECT_NEAR(shelf.tool.z(), *grasp.contact_depth() + GraspParameters{}.push.both_nails_depth, 0.002);
 }
 
 TEST(BookGraspTest, ThePushNeverComesBackAtFullSpeedNearASpine) {
@@ -287,12 +287,12 @@ TEST(BookGraspTest, ThePushNeverComesBackAtFullSpeedNearASpine) {
   drive(grasp, shelf, [&](const Cycle& c) {
     const double vz = c.out.twist[axis::vz];
     if (c.before == GraspPhase::left_nail || c.before == GraspPhase::right_nail) {
-      EXPECT_LE(vz - previous_vz, p.forward_acceleration * kCycle + 1e-12) << "t " << c.t;
-      const bool free = -c.in.force.z() < p.free_force;
+      EXPECT_LE(vz - previous_vz, p.push.acceleration * kCycle + 1e-12) << "t " << c.t;
+      const bool free = -c.in.force.z() < p.push.free_force;
       const double right_spine = *grasp.contact_depth() + grasp.nail_lead();
-      if (free && std::abs(c.in.position.z() - right_spine) < p.contact_zone - 1e-4) {
+      if (free && std::abs(c.in.position.z() - right_spine) < p.push.contact_zone - 1e-4) {
         ++near_spine_and_free;
-        EXPECT_LE(vz, p.contact_zone_speed + 1e-12) << "t " << c.t;
+        EXPECT_LE(vz, p.push.contact_zone_speed + 1e-12) << "t " << c.t;
       }
     }
     previous_vz = vz;
@@ -312,7 +312,7 @@ TEST(BookGraspTest, TheRegraspSlidesTheNailsBackBesideTheBook) {
   drive(grasp, shelf, [&](const Cycle& c) {
     if (c.before == GraspPhase::extract) {
       // the pull starts and stops gently: a held book's inertia would slip the nails
-      EXPECT_LE(std::abs(c.out.twist[axis::vz] - previous_vz), p.move_acceleration * kCycle + 1e-12) << "t " << c.t;
+      EXPECT_LE(std::abs(c.out.twist[axis::vz] - previous_vz), p.extraction.move_acceleration * kCycle + 1e-12) << "t " << c.t;
     }
     if (c.before != GraspPhase::release && grasp.phase() == GraspPhase::release) pulled_at_release = shelf.book_z;
     if (c.before == GraspPhase::regrasp) width_at_regrasp = std::max(width_at_regrasp.value_or(0.0), shelf.width);
@@ -322,10 +322,10 @@ TEST(BookGraspTest, TheRegraspSlidesTheNailsBackBesideTheBook) {
   });
   ASSERT_EQ(grasp.phase(), GraspPhase::done) << grasp.failure();
   ASSERT_TRUE(pulled_at_release && tool_z_at_grip && width_at_regrasp);
-  EXPECT_NEAR(*pulled_at_release, p.first_pull, 0.002);
+  EXPECT_NEAR(*pulled_at_release, p.extraction.first_pull, 0.002);
   // barely wider than the book, so the nails go back into their gaps
-  EXPECT_NEAR(*width_at_regrasp, grasp.held_width() + p.release_clearance, 1e-6);
-  EXPECT_NEAR(*tool_z_at_grip, *grasp.contact_depth() + p.regrasp_reentry, 0.002);
+  EXPECT_NEAR(*width_at_regrasp, grasp.held_width() + p.extraction.release_clearance, 1e-6);
+  EXPECT_NEAR(*tool_z_at_grip, *grasp.contact_depth() + p.extraction.regrasp_reentry, 0.002);
 }
 
 TEST(BookGraspTest, StopsOpeningPastTheRecordedWidthWhenTheRightGapIsTooNarrow) {
@@ -343,7 +343,7 @@ TEST(BookGraspTest, StopsOpeningPastTheRecordedWidthWhenTheRightGapIsTooNarrow) 
   });
   EXPECT_EQ(grasp.phase(), GraspPhase::failed);
   EXPECT_NE(grasp.failure().find("no gap at the right"), std::string::npos) << grasp.failure();
-  EXPECT_LE(widest_before_retreat, recorded + GraspParameters{}.width_tolerance + 0.001);
+  EXPECT_LE(widest_before_retreat, recorded + GraspParameters{}.right_nail.width_tolerance + 0.001);
   EXPECT_THROW(BookGrasp(GraspParameters{}, 0.0), InputError);
 }
 
@@ -360,7 +360,7 @@ TEST(BookGraspTest, TheSlideStopsWhereTheBooksLeftSideMustBe) {
     return true;
   });
   EXPECT_NE(grasp.failure().find("no gap at the left of the book within 9.0"), std::string::npos) << grasp.failure();
-  EXPECT_LE(start_x - leftmost, 0.005 + p.slide_margin + 0.0005);
+  EXPECT_LE(start_x - leftmost, 0.005 + p.slide.margin + 0.0005);
   EXPECT_THROW(BookGrasp(p, 0.02, -0.01), InputError);
 }
 
@@ -373,7 +373,7 @@ TEST(BookGraspTest, TheSlideSlowsWhereTheBooksSideIsExpected) {
   double start_x = 0.0, fastest_near_side = 0.0;
   drive(grasp, shelf, [&](const Cycle& c) {
     if (c.before == GraspPhase::reach) start_x = shelf.tool.x();
-    if (c.before == GraspPhase::left_nail && start_x - shelf.tool.x() > 0.0025 - p.seam_zone + 1e-4) {
+    if (c.before == GraspPhase::left_nail && start_x - shelf.tool.x() > 0.0025 - p.slide.seam_zone + 1e-4) {
       fastest_near_side = std::max(fastest_near_side, -c.out.twist[axis::vx]);
     }
     return c.before != GraspPhase::right_nail;
@@ -381,7 +381,7 @@ TEST(BookGraspTest, TheSlideSlowsWhereTheBooksSideIsExpected) {
   EXPECT_EQ(grasp.phase(), GraspPhase::right_nail) << grasp.failure();
   EXPECT_TRUE(shelf.in_left_gap());
   EXPECT_GT(fastest_near_side, 0.0);
-  EXPECT_LE(fastest_near_side, p.seam_slide_speed + 1e-9);
+  EXPECT_LE(fastest_near_side, p.slide.seam_speed + 1e-9);
 }
 
 TEST(BookGraspTest, ANailHeldInASeamNarrowerThanItWedgesTheBooksApart) {
@@ -391,7 +391,7 @@ TEST(BookGraspTest, ANailHeldInASeamNarrowerThanItWedgesTheBooksApart) {
   shelf.part_force = 3.0;
   // the jaws open from where they are: the fake's parted seam is only a hair wider than the nail
   GraspParameters p;
-  p.pre_open_margin = 0.03;
+  p.right_nail.pre_open_margin = 0.03;
   BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
   double hardest_push = 0.0, previous_push = 0.0, steepest_rise = 0.0;
   drive(grasp, shelf, [&](const Cycle& c) {
@@ -418,12 +418,12 @@ TEST(BookGraspTest, ABookThatSlidesBackUnderTheWedgeStopsTheGraspSoon) {
   shelf.part_force = 50.0;
   shelf.slide_back_force = 2.4;
   GraspParameters p;
-  p.pre_open_margin = 0.03;
+  p.right_nail.pre_open_margin = 0.03;
   BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
   run(grasp, shelf);
   EXPECT_EQ(grasp.phase(), GraspPhase::failed);
   EXPECT_NE(grasp.failure().find("slides back under the wedge"), std::string::npos) << grasp.failure();
-  EXPECT_LT(shelf.spine_moved, p.wedge_depth + p.wedge_give_way + 0.001);
+  EXPECT_LT(shelf.spine_moved, p.wedge.depth + p.wedge.give_way + 0.001);
   EXPECT_FALSE(std::any_of(grasp.events().begin(), grasp.events().end(),
                            [](const GraspEvent& e) { return e.note == "the wedge parted the books"; }));
 }
@@ -434,7 +434,7 @@ TEST(BookGraspTest, ALeftNailThatDropsOntoARecessedNeighbourGoesBackToTheSeamAnd
   // parts the books there (a slide that went on along the neighbour found no gap)
   FakeShelf shelf = seam_beside_recess(0.0015);
   GraspParameters p;
-  p.pre_open_margin = 0.03;  // as in the other seam tests: the parted seam is a hair wider than the nail
+  p.right_nail.pre_open_margin = 0.03;  // as in the other seam tests: the parted seam is a hair wider than the nail
   BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
   run(grasp, shelf);
   EXPECT_TRUE(noted(grasp, "on a neighbour")) << grasp.failure();
@@ -452,8 +452,8 @@ TEST(BookGraspTest, WithNoGapTheLeftNailGoesBackToTheSeamBesideAFlushNeighbourAn
   // the least it tells apart)
   FakeShelf shelf = seam_beside_recess(0.0009);
   GraspParameters p;
-  p.pre_open_margin = 0.03;  // as in the other seam tests: the parted seam is a hair wider than the nail
-  p.recess_step = 0.0015;
+  p.right_nail.pre_open_margin = 0.03;  // as in the other seam tests: the parted seam is a hair wider than the nail
+  p.push.recess_step = 0.0015;
   BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
   // where the wedge starts: the left nail's right face against the book's side
   std::optional<double> wedge_face;
@@ -541,7 +541,7 @@ TEST(BookGraspTest, BooksThatDoNotPartEndTheGraspBeforeTheWedgeForceIsExceeded) 
   EXPECT_EQ(grasp.phase(), GraspPhase::failed);
   EXPECT_NE(grasp.failure().find("the books do not part"), std::string::npos) << grasp.failure();
   EXPECT_TRUE(visited(grasp, GraspPhase::retreat));
-  EXPECT_LT(hardest_push, p.wedge_force + 0.5);
+  EXPECT_LT(hardest_push, p.wedge.max_force + 0.5);
 }
 
 TEST(BookGraspTest, TheLeftNailsDragIsNotTakenForTheRightNailsPush) {
@@ -550,7 +550,7 @@ TEST(BookGraspTest, TheLeftNailsDragIsNotTakenForTheRightNailsPush) {
   FakeShelf shelf = book_of_width(0.035);
   shelf.left_drag = 0.6;
   GraspParameters p;
-  p.pre_open_margin = 0.03;  // no opening toward the recorded width: only the drag could open
+  p.right_nail.pre_open_margin = 0.03;  // no opening toward the recorded width: only the drag could open
   BookGrasp grasp(p, shelf.right - shelf.left);
   double width_before_spine = 1.0;
   drive(grasp, shelf, [&](const Cycle& c) {
@@ -573,7 +573,7 @@ TEST(BookGraspTest, TheJawsOpenTowardTheRecordedWidthBeforeTheRightNailTouches) 
   drive(grasp, shelf, [&](const Cycle& c) {
     if (c.before == GraspPhase::right_nail) {
       left_nail_stayed = left_nail_stayed && shelf.in_left_gap();
-      if (shelf.tool.z() < shelf.spine - p.contact_zone) width_at_spine = shelf.width;
+      if (shelf.tool.z() < shelf.spine - p.push.contact_zone) width_at_spine = shelf.width;
     }
     return c.before != GraspPhase::close;
   });
@@ -581,7 +581,7 @@ TEST(BookGraspTest, TheJawsOpenTowardTheRecordedWidthBeforeTheRightNailTouches) 
   EXPECT_TRUE(left_nail_stayed);
   // 22 mm of travel from the left nail's gap to the right spine open most of the 22 mm
   EXPECT_GT(width_at_spine, 0.025);
-  EXPECT_LE(width_at_spine, 0.035 - p.pre_open_margin + 1e-6);
+  EXPECT_LE(width_at_spine, 0.035 - p.right_nail.pre_open_margin + 1e-6);
   EXPECT_TRUE(shelf.in_right_gap());
 }
 
@@ -609,10 +609,10 @@ TEST(BookGraspTest, ALeaningBooksJawsOpenPastItsRightSideBeforeTheRightNailReach
     EXPECT_EQ(grasp.phase(), GraspPhase::close) << "roll " << roll << ": " << grasp.failure();
     ASSERT_TRUE(width_at_spine);
     if (roll == 0.0) {
-      EXPECT_LE(*width_at_spine, 0.035 - p.pre_open_margin + 1e-6);
+      EXPECT_LE(*width_at_spine, 0.035 - p.right_nail.pre_open_margin + 1e-6);
       EXPECT_TRUE(right_nail_pressed_spine);
     } else {
-      EXPECT_GE(*width_at_spine, 0.035 + p.lean_clearance - 0.0005);
+      EXPECT_GE(*width_at_spine, 0.035 + p.right_nail.lean_clearance - 0.0005);
       EXPECT_FALSE(right_nail_pressed_spine);
     }
   }
@@ -653,8 +653,8 @@ TEST(BookGraspTest, TheRightNailWaitsShortOfTheSpineWhileTheJawsStillOpenFast) {
   });
   EXPECT_EQ(grasp.phase(), GraspPhase::close) << grasp.failure();
   ASSERT_TRUE(width_at_touch.has_value());
-  EXPECT_GE(*width_at_touch, 0.070 - p.pre_open_margin - 0.0005);
-  EXPECT_LE(*rate_at_touch, p.seam_slide_speed + 1e-9);
+  EXPECT_GE(*width_at_touch, 0.070 - p.right_nail.pre_open_margin - 0.0005);
+  EXPECT_LE(*rate_at_touch, p.slide.seam_speed + 1e-9);
   EXPECT_TRUE(shelf.in_right_gap());
 }
 
@@ -672,7 +672,7 @@ TEST(BookGraspTest, ARightNailBlockedPastTheBooksSideWedgesThere) {
     return c.before != GraspPhase::close;
   });
   EXPECT_EQ(grasp.phase(), GraspPhase::close) << grasp.failure();
-  EXPECT_LE(widest, 0.035 + p.past_side_margin + 0.0005);
+  EXPECT_LE(widest, 0.035 + p.right_nail.past_side_margin + 0.0005);
   EXPECT_TRUE(std::any_of(grasp.events().begin(), grasp.events().end(), [](const GraspEvent& e) {
     return e.note.find("past the book's right side") != std::string::npos;
   }));
@@ -686,7 +686,7 @@ TEST(BookGraspTest, WaitsForTheVisualServoBeforeInserting) {
   EXPECT_EQ(grasp.phase(), GraspPhase::reach);
   ASSERT_TRUE(grasp.contact_time());
   // held at the desired push, not pressing on
-  EXPECT_NEAR(-shelf.inputs(8.0).force.z(), GraspParameters{}.approach.desired_force, 0.05);
+  EXPECT_NEAR(-shelf.inputs(8.0).force.z(), GraspParameters{}.push.law.desired_force, 0.05);
 }
 
 TEST(BookGraspTest, TheReachWaitsStillUntilAFrameHasTheTarget) {
@@ -752,22 +752,22 @@ TEST(BookGraspTest, TimesOutAPhaseThatNeverEnds) {
 
 TEST(BookGraspTest, RejectsParametersThatCannotWork) {
   GraspParameters p;
-  p.free_force = 1.0;  // above blocked_force
+  p.push.free_force = 1.0;  // above blocked_force
   EXPECT_THROW(BookGrasp{p}, InputError);
   p = {};
-  p.both_nails_depth = 0.01;  // before the left nail's
+  p.push.both_nails_depth = 0.01;  // before the left nail's
   EXPECT_THROW(BookGrasp{p}, InputError);
   p = {};
-  p.drop_zone = -0.001;
+  p.right_nail.drop_zone = -0.001;
   EXPECT_THROW(BookGrasp{p}, InputError);
   p = {};
-  p.first_dip_skip = -0.001;
+  p.slide.first_dip_skip = -0.001;
   EXPECT_THROW(BookGrasp{p}, InputError);
   p = {};
-  p.min_bare_strip = 0.0;  // the book held by no depth of its side
+  p.right_nail.min_bare_strip = 0.0;  // the book held by no depth of its side
   EXPECT_THROW(BookGrasp{p}, InputError);
   p = {};
-  p.lift_speed = 0.0;
+  p.extraction.lift_speed = 0.0;
   EXPECT_THROW(BookGrasp{p}, InputError);
 }
 

@@ -13,7 +13,7 @@ namespace {
 TEST(GraspLimitsTest, ComeFromTheJawsAndThePayloadRefusal) {
   GraspParameters p;
   p.gripper.max_width = 0.1;
-  p.max_payload_force = 35.0;
+  p.limits.max_payload = 35.0;
   const GraspLimits limits = grasp_limits(p, 0.005, 1.0, 10.0);
   EXPECT_DOUBLE_EQ(limits.max_width, 0.095);
   EXPECT_DOUBLE_EQ(limits.max_mass, 3.5);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "librarian/controllers/grasp_parameters.h"
 #include "librarian/controllers/hybrid_control.h"
 #include "librarian/hal/gripper.h"
 
@@ -36,200 +37,6 @@ enum class GraspPhase {
 };
 
 const char* to_string(GraspPhase phase);
-
-/// Geometry of the gripper the grasp needs (see docs/robot.md).
-struct GripperGeometry {
-  double left_nail_lead = 0.025;  ///< m, the left nail's tip ahead of the tcp (the right nail's tip)
-  double pad_setback = 0.030;     ///< m, the pads' front ends behind the tcp
-  /// m: spring-steel plates 0.3 mm thick, so that they enter the generator's narrowest free
-  /// gaps (0.5 mm), with a wedge tip that parts pressed books (see docs/grasp.md)
-  double nail_thickness = 0.0003;
-  double nail_half_height = 0.015; ///< m, the nails and pads reach this far above and below the tool axis
-  double max_width = 0.1;         ///< m, widest opening
-};
-
-/// Tuning of the grasp; the defaults are the benchmark's.
-struct GraspParameters {
-  GripperGeometry gripper;
-  /// rad/s^2: once vision is done the tool turns level about the long nail's tip, braking at
-  /// this to stop level (a proportional law's tail took 0.6 s over the last 10 degrees)
-  double level_deceleration = 2.0;
-  double level_tolerance = 0.03;  ///< rad: the nails count as level within this
-  double level_rate = 1.0;        ///< rad/s at most, so the turn's inertia does not read as contact
-  int contact_cycles = 5;         ///< the push must last this many cycles to count as contact
-  double free_speed = 0.25;       ///< m/s, toward the books while they are known to be far
-  double servo_speed = 0.08;      ///< m/s, the same while the visual servo has not converged
-  /// m: nearer than this to the books' plane, the force law's speed. Spines stand up to 3 mm
-  /// off their neighbours' and the plane is within 1.5 mm: a book proud of the plane is met at
-  /// no more than about 3 cm/s
-  double slow_down_distance = 0.006;
-  /// m/s^2: the guarded move brakes at this down to the force law's speed at slow_down_distance
-  double reach_deceleration = 1.0;
-  /// N: the nails, sliding back beside the book, met something (a neighbour that closed the
-  /// gap): the regrasp stops advancing before it pushes that book into the shelf
-  double regrasp_force = 0.8;
-  /// m, how far the long nail's tip goes back into the row, beside the book, in the regrasp
-  double regrasp_reentry = 0.04;
-  /// f* 0.8 N, under the sliding friction of the lightest books; 2 mm/s per N (at 5 the push
-  /// on a stiff spine bounced between 0 and 8 N); 2 cm/s until contact.
-  ForceLawParameters approach{0.8, 0.002, 0.02};
-  /// m/s^2: the force law's speed toward the books rises no faster than this (it may drop
-  /// at once)
-  double forward_acceleration = 0.2;
-  /// m/s^2, the extraction's starts and stops: a 2 kg book at 1 m/s^2 pulls 2 N on the
-  /// nails' grip (a jump to 10 cm/s pulled 18 N and slipped the nails)
-  double move_acceleration = 1.0;
-  /// m/s^2, the regrasp's: at 1 m/s^2 the tool's own inertia read as the pads meeting the
-  /// book (regrasp_force) and stopped them 60 mm short
-  double regrasp_acceleration = 0.5;
-  /// m: within this of the depth where a spine was felt, or where one is expected, the tool
-  /// moves slowly even when nothing pushes back
-  double contact_zone = 0.003;
-  double contact_zone_speed = 0.01;  ///< m/s at most there while nothing pushes back
-  double contact_force = 0.35;   ///< N, push that counts as first contact
-  double blocked_force = 0.45;   ///< N, push above which a nail is on a spine
-  double free_force = 0.2;       ///< N, push below which nothing is ahead
-  /// m/s, sideways search of the left gap on the book's own spine, short of where its side is
-  /// expected (a 7 cm book's nail slides 15 mm there)
-  double slide_speed = 0.04;
-  /// m the slide may go beyond the book's recorded width less its label's: the nail starts
-  /// 1 mm inside the label's edge and must pass the book's side by its own thickness,
-  /// and the label's width as seen may be 1-2 mm off
-  double slide_margin = 0.004;
-  /// m, no left gap within this: the grasp fails (a wide book's 36 mm label may stand 26 mm
-  /// from its left side)
-  double max_slide = 0.035;
-  /// N sideways while following the spine: the books move, not the nail. Below
-  /// slide_speed / lateral_force_gain (5 N), where the admittance would stall the slide.
-  double slide_force_limit = 3.0;
-  /// m/s, the slide near where the book's side is expected (its recorded width less its
-  /// label's, halved, from the label's edge): a 0.5 mm gap passes under the nail in 0.1 s, long
-  /// enough for the push to fall and the nail to drop in; at slide_speed a 0.74 mm gap was
-  /// passed in 25 ms
-  double seam_slide_speed = 0.005;
-  /// m before the expected side at which the slide slows to seam_slide_speed
-  double seam_zone = 0.002;
-  /// m: a dip in the push this near the slide's start is its bounce off the spine after the
-  /// first contact, not a seam beside a flush neighbour (a narrow book's slide is all slow)
-  double first_dip_skip = 0.0005;
-  /// N sideways at which the slow slide's admittance stalls
-  double seam_stall_force = 1.5;
-  /// N sideways that stops the slide at a seam: a neighbour's side or corner holds the nail
-  /// (a pressed run's 0.2 mm gap, or a neighbour standing proud of the book)
-  double seam_caught_force = 1.0;
-  /// m: a right nail still blocked with the jaws this far past the book's right side (its
-  /// recorded width, plus how far the left nail now stands left of where it found the left
-  /// side) is past the seam, pressing a neighbour that gives way sideways (one standing proud
-  /// of the book): it wedges there rather than open on
-  double past_side_margin = 0.001;
-  /// The wedge: at a seam narrower than the nail, its wedge tip (two bevels, edge centred)
-  /// parts the book from its neighbour. The push toward the books rises at wedge_force_rate
-  /// up to wedge_force while the tool leans on the neighbour with wedge_lean_force; the nail
-  /// is in once it is wedge_depth past where it was caught.
-  double wedge_force = 6.0;        ///< N, the most the wedge pushes
-  double wedge_force_rate = 4.0;   ///< N/s
-  double wedge_lean_force = 0.5;   ///< N sideways, toward the neighbour
-  double wedge_depth = 0.003;      ///< m, past the 2 mm bevel
-  /// s: the books do not part, and the grasp stops; but for a right wedge that began at a
-  /// neighbour standing back from the book, after jaws that stopped on the book's side: there
-  /// the push eases off the neighbour and, with a strip of side at least min_bare_strip deep
-  /// bare in front of it, the nails close on the book by that strip
-  double wedge_timeout = 3.0;
-  /// m: the least depth of the book's side, bare in front of a recessed right neighbour, that
-  /// the nails grip the book by, measured once the push has eased (the nail's depth past its
-  /// drop off the spine's edge). Pressed seed 2 `PQ548 .K1 1962` (2.6 mm) and default seed 3
-  /// `PN236 .D2 D59 1957` (3.1 mm: the wedge pushed its neighbour back) come out by theirs.
-  /// The nail's 2 mm bevel would lie on less than 2 mm.
-  double min_bare_strip = 0.001;
-  /// N: the wedge has parted the books once it is wedge_depth in and its push has fallen below
-  /// this (between parted books the nail drags 0.1-0.7 N). A push that stays up while the nail
-  /// goes on in is the book itself sliding back under the wedge: a light book on a slippery
-  /// board went 40 mm into the shelf at 2.4 N, and the nails then closed on nothing
-  double wedge_parted_push = 1.5;
-  /// m past wedge_depth that a wedge may go in with its push still up before the grasp stops
-  double wedge_give_way = 0.002;
-  /// Once a nail is in its gap (wedge_depth past the contact depth) its sides drag on the
-  /// books: the force law there holds gap_push_force, with a gain that reaches insert_speed
-  /// when nothing drags. Under the 0.8 N of the approach's law a 0.6 N drag left the nail
-  /// creeping at 0.4 mm/s.
-  double gap_push_force = 3.0;     ///< N
-  double gap_push_gain = 0.025;    ///< m/s per N
-  double wedge_side_force_limit = 8.0;  ///< N sideways: the wedge moves more than two books
-  /// N, the jaws' force while the right nail wedges: it leans the nail on the seam
-  double wedge_grip_force = 1.0;
-  /// m: a nail blocked this much deeper than where it dropped off the spine's edge is on a
-  /// neighbour standing back from the book, past the seam. At 0.5 mm a neighbour 0.79 mm back
-  /// was missed: the nail's bevel caught its corner 0.4 mm deeper, the slide went on along it
-  /// and found no gap (narrow seed 3 `NA506.6 .Q9 1998`). At 0.3 mm it was missed again once
-  /// the set-up stood square to the book: the bevel caught that corner 0.29 mm deeper
-  double recess_step = 0.0002;
-  double left_nail_depth = 0.02; ///< m past first contact: the left nail is in
-  double both_nails_depth = 0.04;///< m past first contact: both nails are in
-  /// m/s, opening while the right nail is blocked, until the jaws are right_seam_zone short
-  /// of the recorded width; then at seam_slide_speed
-  double open_speed = 0.04;
-  /// m: while the right nail is still short of the spine the jaws open to the recorded width
-  /// less this (at least right_seam_zone, so that all the opening against the spine is slow);
-  /// a 7 cm book's opening took 1 s at open_speed. The right nail waits 3 mm short of the spine
-  /// while the jaws still open faster than seam_slide_speed
-  double pre_open_margin = 0.002;
-  /// m: the right nail's edge is near the book's right side once the jaws are this short of
-  /// its recorded width (the width is recorded to 0.5 mm, and the left nail stands at or left
-  /// of the left side, never right of it); opened at open_speed there, the jaws' sweep along
-  /// the spine read as a seam's hold
-  double right_seam_zone = 0.002;
-  /// m: the right nail's push falling with the jaws more than this short of the book's right
-  /// side is no drop off the spine's edge (the width is recorded to 0.5 mm). Counted as one, a
-  /// light touch 2 mm inside the side read as a neighbour standing back, and the nail wedged
-  /// on the book's own spine (wide seed 2 `PQ548 .C419 1952`)
-  double drop_zone = 0.001;
-  /// m the jaws may open, or hold, beyond the book's recorded width: the left nail may stand
-  /// off the book's side by up to its gap (5 mm at most), and the right nail must clear the spine
-  double width_tolerance = 0.006;
-  /// rad: a tool rolled more than this when the reach ends is on a leaning book (the roll
-  /// servo leaves the tool upright for an upright one)
-  double leaning_roll = 0.02;
-  /// m: a leaning book's jaws open this far past its right side before the right nail reaches
-  /// the spines (its gaps open up with the lean, 5 mm and more at the nails' height)
-  double lean_clearance = 0.001;
-  double lateral_force_gain = 0.004;  ///< m/s per N of lateral force (its minimisation)
-  double insert_speed = 0.05;    ///< m/s, the force law's speed limit once a nail is in
-  double grip_force = 35.0;      ///< N
-  double close_speed = 0.04;     ///< m/s
-  double empty_width = 0.003;    ///< m: closed narrower than this, nothing is held
-  /// m, the extraction before the regrasp. The shallowest books (12 cm, spines 1 cm behind
-  /// the board's edge) tip off the board beyond 70 mm; the pads (55 mm behind the long nail's
-  /// tip) then reach 65 - 55 + regrasp_reentry = 30 mm of book
-  double first_pull = 0.065;
-  /// m, opening added for the regrasp: the nails clear the book's sides but stay in line with
-  /// their gaps (at 2 mm a nail 1 mm off the book's side met the corner of a neighbour 2 mm
-  /// away, and the pads held only 1 cm of the book)
-  double release_clearance = 0.0003;
-  double pull_speed = 0.15;      ///< m/s, the first pull (by the nails) and the regrasp
-  double pull_out_speed = 0.60;  ///< m/s, drawing the book clear once the pads hold it
-  /// m/s^2, its start and stop: the rubber pads hold 35 N, a 2 kg book pulls 4 N more at this.
-  /// At 1 m/s^2 and 40 cm/s the pull-out took 1.2 s, and the heaviest wide books, held by
-  /// their first few centimetres, turned more in the pads (31 degrees against 25)
-  double pull_out_acceleration = 2.0;
-  double lift = 0.005;           ///< m, raised before pulling out
-  /// m/s, the lift's. At 5 cm/s the grasps took 0.14-0.25 s less, but the heaviest wide book
-  /// (`LB730 .T354 1960 v.1`, 1.9 kg) turned 28 degrees in the pads, 3 more, near the 30 that
-  /// fail
-  double lift_speed = 0.02;
-  double pull_out = 0.25;        ///< m: with the first pull, more than the deepest book (0.26 m)
-  double hold_time = 0.5;        ///< s
-  double retreat_distance = 0.08;///< m
-  double settle_speed = 0.002;   ///< m/s: the jaws count as stopped below this
-  double settle_time = 0.12;     ///< s
-  double force_limit = 40.0;     ///< N, any |force| beyond aborts
-  double torque_limit = 4.0;     ///< N m while in contact
-  double carry_torque_limit = 10.0;  ///< N m once the book hangs on the tool (the sensor's 12 N m range, less a margin)
-  /// N: a lifted book pulling down harder than this is refused: the grasp opens and backs
-  /// away (the book drops the 5 mm it was lifted). The grip's friction capacity at a pad
-  /// friction of 0.5 is 2 x 0.5 x 35 N = 35 N.
-  double max_payload_force = 35.0;
-  double phase_timeout = 12.0;   ///< s in any one phase
-};
 
 /// What the controller knows this cycle, in the task frame (x along the books to the right,
 /// y down, z into the shelf, fixed when the grasp starts).
@@ -283,8 +90,8 @@ class BookGrasp {
   /// `recorded_width`: the book's thickness as the library records it, when known; the jaws
   /// then do not open, or close on, much more than that (a right gap narrower than the nail
   /// would otherwise send the right nail on to the next gap, round a neighbour).
-  /// @throws InputError for parameters that cannot work (non-positive speeds, depths out of
-  /// order) or a recorded width that is not positive.
+  /// @throws InputError for parameters out of their ranges (see GraspParameters) or a
+  /// recorded width that is not positive.
   /// `label_width`: the target label's width as seen (m). With the recorded width it bounds
   /// the left nail's slide: the label is on the spine, so the book's left side is at most
   /// their difference left of the label's edge; a longer slide has passed the gap and would go
@@ -395,7 +202,7 @@ class BookGrasp {
   bool refused_ = false;
   double contact_pitch_ = 0.0;
   double contact_roll_ = 0.0;  // the tool's roll when the reach ended: the book's lean
-  bool leaning() const { return std::abs(contact_roll_) > p_.leaning_roll; }
+  bool leaning() const { return std::abs(contact_roll_) > p_.right_nail.leaning_roll; }
   int touching_cycles_ = 0;
   double forward_speed_ = 0.0;  // the last speed toward the books toward_books gave
   double forward_time_ = 0.0;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "librarian/common/units.h"
 #include "librarian/controllers/book_grasp.h"
 #include "librarian/controllers/hybrid_control.h"
 #include "librarian/controllers/redundancy.h"
@@ -31,7 +32,7 @@ struct GraspSetup {
   /// The target's label in the left image grabbed when the grasp starts, or where it must be
   /// in it when that image's segmentation has no quad there (`find_label_at_start`). Until a
   /// frame of the servo has a quad within `start_match_bound` of this, the reach waits, still
-  /// (at most `GraspOptions::lost_frames` frames).
+  /// (at most `ServoTracking::lost_frames` frames).
   vision::LabelQuad target;
   /// The books' plane in the left optical frame at that moment (gives the feature's depth).
   vision::PlaneEstimate plane;
@@ -46,32 +47,42 @@ struct GraspSetup {
   std::optional<double> label_width;
 };
 
+/// How the visual servo's frames are judged: when the servo has converged, when its target
+/// is lost, and how the book's lean is smoothed.
+struct ServoTracking {
+  /// m: a frame whose lateral error of the feature (on the books' plane) is under this counts
+  /// toward convergence. Range: > 0 (not checked).
+  double converged_error = 0.001;
+  /// rad: for a leaning book, the tool's roll must also be within this of its target. Range:
+  /// > 0.
+  double converged_roll = 0.01;
+  /// Frames in a row that must count toward convergence. Range: >= 1.
+  int converged_frames = 3;
+  /// Frames in a row without the target after which it counts as lost (the grasp stops if the
+  /// servo has not converged). Range: >= 1.
+  int lost_frames = 6;
+  /// The share of each frame's lean in the smoothed lean. Range: (0, 1].
+  double lean_smoothing = 0.3;
+};
+
 /// Tuning of the episode around the state machine.
 struct GraspOptions {
   GraspParameters grasp;
-  VisualServoParameters servo;
-  RollServoParameters roll;        ///< the tool's roll to a tilted book's lean
-  double roll_converged = 0.01;    ///< rad: the roll counts as converged within this of its target
-  /// The lean is smoothed over frames by this factor (the segmentation's corners are whole
-  /// pixels: 1 px over a 50 px edge is a degree)
-  double lean_smoothing = 0.3;
+  VisualServoParameters servo;  ///< the lateral servo
+  RollServoParameters roll;     ///< the tool's roll to a tilted book's lean
+  ServoTracking tracking;       ///< the servo's convergence and its target's loss
   RedundancyParameters redundancy;
   WrenchProcessingOptions wrench;  ///< tool load, filter; sample_period is the control period
-  double control_period = 0.002;   ///< s (500 Hz)
-  double camera_period = 1.0 / 24.0;  ///< s between frames while the servo runs
-  double converged_error = 0.001;  ///< m, lateral error under which the servo counts as converged
-  int converged_frames = 3;        ///< for this many frames in a row
-  int lost_frames = 6;             ///< frames without the target before the feature counts as lost
-  /// m the target's label may be seen wider than its book's recorded thickness at set-up (a
-  /// pixel of the view, and the record's 0.5 mm): a wider one takes in a neighbour's label or
-  /// spine, its left edge need not be the book's, and the grasp is not attempted. (Checked in
-  /// every servo frame as well, it lost narrow seed 4 `PQ585 .P83 2013 v.1`, whose merged
-  /// outline still had the label's left edge.)
+  double control_period = 0.002;   ///< s (500 Hz). Range: > 0.
+  double camera_period = 1.0 / 24.0;  ///< s between frames while the servo runs. Range: >= control_period.
+  /// m the target's label may be seen wider than its book's recorded thickness at set-up: a
+  /// wider one takes in a neighbour's label or spine, its left edge need not be the book's,
+  /// and the grasp is not attempted. Checked at set-up only. Range: any (not checked).
   double label_width_margin = 0.0015;
-  double hold_gain = 4.0;          ///< 1/s, on the directions the task leaves alone
-  double joint_limit_margin = 0.01;///< rad: closer to a limit aborts
-  double tare_time = 0.1;          ///< s of samples averaged by the tare
-  double max_duration = 60.0;      ///< s for the whole grasp
+  double hold_gain = 4.0;           ///< 1/s, on the directions the task leaves alone. Range: >= 0.
+  double joint_limit_margin = 0.01; ///< rad: closer to a joint limit, moving toward it, aborts. Range: any (not checked).
+  double tare_time = 0.1;           ///< s of samples averaged by the tare. Range: > 0 (else the tare fails).
+  double max_duration = 60.0;       ///< s for the whole grasp, the retreat after it aside. Range: > 0.
   /// The null space's preferred posture (rad); empty: the posture the grasp starts in.
   Eigen::VectorXd posture;
   /// Grab frames for the observer all along (video), not only while the servo runs.
@@ -123,13 +134,13 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
 /// camera, 100 mm above it, keeps the label (near the bottom of the spine) in view until the
 /// nails are about 13 cm from the books.
 struct ApproachGeometry {
-  double pitch = 30.0 * 3.14159265358979323846 / 180.0;  ///< rad, tool axis below horizontal
+  double pitch = units::radians(30.0);  ///< rad, tool axis below horizontal. Range: (0, pi/2).
   double tip_above_label = 0.01;   ///< m, the long nail's tip above the centre of the label's edge
-  double start_gap = 0.24;         ///< m, from that tip to the spines
+  double start_gap = 0.24;         ///< m, from that tip to the spines. Range: > 0.
   /// m: the left nail's left face this far right of the label's left edge, on the spine, so
-  /// that following the spine to the left finds the gap.
+  /// that following the spine to the left finds the gap. Range: >= 0.
   double nail_inside_label = 0.001;
-  GripperGeometry gripper;
+  GripperGeometry gripper;  ///< the nails' lead and thickness place the tcp
 };
 
 /// The task frame of the books in the arm's base frame from their plane (in the left optical
@@ -158,9 +169,7 @@ vision::LabelQuad predict_label(const vision::LabelQuad& seen, const cv::Point2d
 
 /// How far (px) from where the arm's motion and the books' plane put a label, in a view taken
 /// with the arm still, a quad may be and still be that label: a tenth of its height, 4 px at
-/// least. In 39 of the benchmark's 40 set-ups the labels were 0.2-2.3 px off their
-/// predictions (the 40th had none near it); a neighbour's edge is a book's width away (15 px
-/// for a 1 cm book at 38 cm, less where the labels stand off their spines' centres).
+/// least (a neighbour's edge is a book's width away).
 double start_match_bound(const vision::LabelQuad& predicted);
 
 /// The target's label in the view where the approach starts.
@@ -189,9 +198,8 @@ std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& la
 /// The approach's drift, kept as a feed-forward once the label leaves the view: the lateral
 /// servo's speed per speed toward the books, smoothed over the cycles that move toward them.
 /// Cycles where the tool turns to a lean are left out: the servo's speed then corrects the
-/// turn's sideways swing, no drift of the approach (carried on blind, it put the nail of tilted
-/// seed 2's `PQ548 .C764 1981 v.2` 2.36 mm off at contact, 0.43 mm without). Inside the control
-/// cycle: a sample that is not finite is left out, nothing throws.
+/// turn's sideways swing, no drift of the approach. Inside the control cycle: a sample that is
+/// not finite is left out, nothing throws.
 class ApproachDrift {
  public:
   /// `smoothing`: the share of each new sample, per cycle (0.02 at 500 Hz: 0.1 s)

@@ -30,8 +30,7 @@ struct GraspLimits {
 /// From the gripper and the grasp: the jaws must open past the book by `width_margin` (the
 /// right nail clears the spine's side, the in-grasp check fires 2 mm short of the widest
 /// opening), and the lifted book's weight must stay under `payload_share` of the payload
-/// refusal (the lift's acceleration and the sensor's noise take the rest: a 3.56 kg book,
-/// 99.8% of it, tripped the in-grasp check).
+/// refusal (the lift's acceleration and the sensor's noise take the rest; see docs/grasp.md).
 /// @throws InputError for a non-positive gravity, a share outside (0, 1], or a margin that
 /// leaves no width.
 GraspLimits grasp_limits(const GraspParameters& parameters, double width_margin = 0.005, double payload_share = 0.9,

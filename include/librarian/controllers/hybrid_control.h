@@ -8,6 +8,8 @@
 #include <Eigen/Geometry>
 #include <initializer_list>
 
+#include "librarian/common/units.h"
+
 namespace librarian::controllers {
 
 /// A twist [v; w]: linear velocity (m/s) then angular velocity (rad/s).
@@ -58,14 +60,9 @@ Twist lateral_visual_servo(double feature, const FeatureTarget& target, double d
 struct RollServoParameters {
   double gain = 4.0;       ///< 1/s: the roll error decays as exp(-gain t)
   double max_rate = 0.5;   ///< rad/s, the roll rate is clipped here
-  /// rad: a lean measured smaller than this is an upright book's, and the tool stays upright.
-  /// Clean quads read upright books within 0.3 degrees, but a label cut out of its touching
-  /// neighbours (heavy seed 3 `PN236 .D7 1951`) had its edge AD 2.2-3.6 degrees off, and the
-  /// nails, rolled 3.2 degrees, lost the seam. A book rests leaning only past its balance,
-  /// atan(width / height), which is 1.9 degrees for the generator's thinnest and tallest
-  /// (1 by 30 cm) and 5 or more for its leaning books; one leaning less rests jammed, and the
-  /// nails' 30 mm height is then at most 2 mm off its side.
-  double upright_band = 4.0 * 3.14159265358979323846 / 180.0;
+  /// rad: a lean measured smaller than this is an upright book's, and the tool stays upright
+  /// (see docs/grasp.md for why 4 degrees). Range: >= 0.
+  double upright_band = units::radians(4.0);
 };
 
 /// The roll the tool should have for a book leaning `lean` (rad, positive with its top to the
