@@ -7,6 +7,8 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <variant>
+#include <vector>
 
 #include "librarian/common/error.h"
 
@@ -436,7 +438,17 @@ TEST(BookGraspTest, ALeftNailThatDropsOntoARecessedNeighbourGoesBackToTheSeamAnd
   GraspParameters p;
   p.right_nail.pre_open_margin = 0.03;  // as in the other seam tests: the parted seam is a hair wider than the nail
   BookGrasp grasp(p, shelf.right - shelf.left, 0.015);
-  run(grasp, shelf);
+  // the left nail's steps, in the order taken
+  std::vector<std::size_t> steps;
+  drive(grasp, shelf, [&](const Cycle&) {
+    const std::size_t step = grasp.left_nail_step().index();
+    if (grasp.phase() == GraspPhase::left_nail && (steps.empty() || steps.back() != step)) steps.push_back(step);
+    return true;
+  });
+  const std::size_t slide = 0, back_to_side = 1, wedge = 3;
+  EXPECT_EQ(steps, (std::vector<std::size_t>{slide, back_to_side, wedge}));
+  EXPECT_TRUE(std::holds_alternative<grasp_steps::Wedge>(grasp.left_nail_step()));
+  EXPECT_TRUE(std::get<grasp_steps::Wedge>(grasp.left_nail_step()).parted);
   EXPECT_TRUE(noted(grasp, "on a neighbour")) << grasp.failure();
   EXPECT_TRUE(noted(grasp, "at the book's side"));
   EXPECT_TRUE(noted(grasp, "the wedge parted the books"));

@@ -9,8 +9,10 @@
 /// task-frame twist and the gripper. Nothing here knows about the robot or the simulator.
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "librarian/controllers/grasp_parameters.h"
@@ -85,24 +87,88 @@ struct GraspEvent {
   std::string note;
 };
 
+/// The steps within BookGrasp's phases, each with what it needs (what outlives a step is
+/// BookGrasp's own).
+namespace grasp_steps {
+
+/// Left nail: follows the spine to the left, until the nail drops into the gap or is caught
+/// in a seam.
+struct LeftSlide {
+  std::optional<double> drop_z;        ///< tcp z where the sliding nail's push last fell
+  double drop_x = 0.0;                 ///< tcp x then
+  std::optional<double> flush_seam_x;  ///< tcp x at the slow slide's first dip, where no recess followed
+  bool after_return = false;           ///< a return found no side: the nail does not go back again
+};
+/// Left nail: from a neighbour standing back from the book, back right to where the push fell.
+struct LeftReturnToSide {
+  double drop_x = 0.0;  ///< tcp x
+};
+/// Left nail: from the slide's bound, back right to its first dip, a seam beside a flush
+/// neighbour.
+struct LeftReturnToFlushSeam {
+  double seam_x = 0.0;  ///< tcp x
+};
+/// Either nail at a seam narrower than it: the push rises until the books part.
+struct Wedge {
+  double start = 0.0;     ///< s, when the nail was caught
+  double caught_z = 0.0;  ///< tcp z then
+  bool parted = false;    ///< the books have parted
+};
+using LeftNailStep = std::variant<LeftSlide, LeftReturnToSide, LeftReturnToFlushSeam, Wedge>;
+
+/// Right nail: on toward the spine (the jaws may be pre-opening), or on past its edge after a
+/// drop.
+struct RightApproach {};
+/// Right nail: blocked on the spine, the jaws open.
+struct RightOpening {
+  double speed = 0.0;  ///< m/s, the opening's
+};
+/// Right nail: on a neighbour standing back from the book, the jaws close back onto the
+/// book's side.
+struct RightReturnToSide {
+  double start = 0.0;         ///< s
+  double target_width = 0.0;  ///< m, the opening the jaws were sent to
+};
+/// Right nail: the wedge.
+struct RightWedge {
+  Wedge wedge;
+  /// Begun after jaws that stopped on the book's side on their way back from a recessed
+  /// neighbour: should it not part, the nails may grip the strip of side left bare.
+  bool side_met = false;
+};
+/// Right nail: the unparted wedge's push eases off the recessed neighbour before the nails
+/// grip the strip of side it leaves bare.
+struct RightEase {};
+using RightNailStep = std::variant<RightApproach, RightOpening, RightReturnToSide, RightWedge, RightEase>;
+
+/// Pull-out: the lift, then the draw out of the shelf.
+enum class PullOutStep { lift, draw };
+
+}  // namespace grasp_steps
+
+/// The state machine. Its phase changes only through enter(), which logs the change as a
+/// GraspEvent; within the nails' phases and the pull-out the step is explicit
+/// (grasp_steps), each phase's steps changing in that phase's own functions. A failure ends
+/// any phase with its message, then the retreat.
 class BookGrasp {
  public:
   /// `recorded_width`: the book's thickness as the library records it, when known; the jaws
   /// then do not open, or close on, much more than that (a right gap narrower than the nail
   /// would otherwise send the right nail on to the next gap, round a neighbour).
-  /// @throws InputError for parameters out of their ranges (see GraspParameters) or a
-  /// recorded width that is not positive.
   /// `label_width`: the target label's width as seen (m). With the recorded width it bounds
   /// the left nail's slide: the label is on the spine, so the book's left side is at most
   /// their difference left of the label's edge; a longer slide has passed the gap and would go
   /// on round the neighbour.
+  /// @throws InputError for parameters out of their ranges (see GraspParameters) or a
+  /// recorded or label width that is not positive.
   explicit BookGrasp(GraspParameters parameters = {}, std::optional<double> recorded_width = {},
                      std::optional<double> label_width = {});
 
   /// One control cycle. Never throws.
   GraspOutput step(const GraspInputs& inputs);
   /// Stops the grasp for `reason` (a safety check outside: joint limits, a device error):
-  /// the gripper retreats, then the grasp ends as failed.
+  /// the gripper retreats, then the grasp ends as failed; during the retreat it ends at once.
+  /// The first failure's reason is the one kept.
   void abort(const std::string& reason, double time);
 
   GraspPhase phase() const { return phase_; }
@@ -128,116 +194,157 @@ class BookGrasp {
   /// The tool's turn toward level about the long nail's tip (zero once level), added to `twist`:
   /// about the tool's own x, so that a roll for a tilted book is kept.
   void level(const GraspInputs& in, Twist& twist) const;
+  /// The step within the left and the right nail's phases, and the pull-out's.
+  const grasp_steps::LeftNailStep& left_nail_step() const { return left_step_; }
+  const grasp_steps::RightNailStep& right_nail_step() const { return right_step_; }
+  grasp_steps::PullOutStep pull_out_step() const { return pull_out_step_; }
 
  private:
+  using LeftSlide = grasp_steps::LeftSlide;
+  using LeftReturnToSide = grasp_steps::LeftReturnToSide;
+  using LeftReturnToFlushSeam = grasp_steps::LeftReturnToFlushSeam;
+  using Wedge = grasp_steps::Wedge;
+  using RightApproach = grasp_steps::RightApproach;
+  using RightOpening = grasp_steps::RightOpening;
+  using RightReturnToSide = grasp_steps::RightReturnToSide;
+  using RightWedge = grasp_steps::RightWedge;
+  using RightEase = grasp_steps::RightEase;
+  using PullOutStep = grasp_steps::PullOutStep;
+
+  // what a wedge's cycle came to; a timeout is the caller's to report, as the right nail
+  // beside a recessed neighbour may still grip the book
+  enum class WedgeStatus { going, timed_out, failed };
+
+  // phases and their bookkeeping
   void enter(GraspPhase phase, double time, std::string note = {});
   void fail(const std::string& reason, double time);
+  // the safety limits and the phase timeout; false once the grasp has ended
+  bool check_limits(const GraspInputs& in);
+  GraspOutput step_phase(const GraspInputs& in);
   bool jaws_settled(const GraspInputs& in);
+
+  // the push and the speed toward the books
   // toward the tool along its axis, less what the phase knows is not contact ahead
   double push(const GraspInputs& in) const { return -in.force.z() - push_offset_; }
   double toward_books(const GraspInputs& in, double speed, std::optional<double> expected_contact = {});
   // the speed along the task's z, changed by at most `acceleration` per second (only its rise
   // unless both_ways); every phase's z speed passes here, so the bound holds across phases
   double limit_z_speed(const GraspInputs& in, double v, double acceleration, bool both_ways);
-  GraspOutput reach(const GraspInputs& in);
-  GraspOutput left_nail(const GraspInputs& in);
-  GraspOutput wedge_left_nail(const GraspInputs& in);
-  // from a neighbour standing back from the book, back to the book's side, then the wedge
-  GraspOutput return_left_nail(const GraspInputs& in);
-  // the wedge's push (rising from the approach's force) and its checks, for either nail: it has
-  // parted the books once wedge_depth past entry_z. A timeout is the caller's to report
-  // (fail_unparted), as the right nail beside a recessed neighbour may still grip the book
-  enum class WedgeStatus { going, timed_out, failed };
-  WedgeStatus wedge(const GraspInputs& in, double start, double entry_z, const std::string& side, GraspOutput& out);
-  double wedge_push(const GraspInputs& in, double start) const;  // N, the push a wedge begun at `start` holds
-  void fail_unparted(const GraspInputs& in, double start, const std::string& side);
-  // where a recessed right neighbour does not part: the push eases, then the nails close on
-  // the strip of the book's side it leaves bare, if deep enough
-  void ease_onto_bare_strip(const GraspInputs& in, GraspOutput& out);
   // the speed toward the books that holds a push of `force` (the force law, at most `speed`)
   double press(const GraspInputs& in, double force, double speed);
   double press_in_gap(const GraspInputs& in);
+
+  // the reach
+  GraspOutput reach(const GraspInputs& in);
+  double guarded_speed(const GraspInputs& in, double force_law_speed, bool far) const;
+
+  // the left nail
+  GraspOutput left_nail(const GraspInputs& in);
+  GraspOutput slide_left_nail(const GraspInputs& in, LeftSlide& slide);
+  // where the sliding nail's push falls and comes back; true when it came back on a neighbour
+  // standing back from the book
+  bool track_left_drop(const GraspInputs& in, LeftSlide& slide);
+  void end_slide_step(const GraspInputs& in, LeftSlide& slide);
+  GraspOutput return_left_nail(const GraspInputs& in, double target_x, bool to_flush_seam);
+  void start_left_wedge(const GraspInputs& in, std::string note);
+  GraspOutput wedge_left_nail(const GraspInputs& in, Wedge& wedging);
+
+  // either nail's wedge: the push (rising from the force law's f*) and its checks; it has
+  // parted the books once wedge.depth past entry_z
+  WedgeStatus wedge(const GraspInputs& in, Wedge& wedging, double entry_z, const std::string& side, GraspOutput& out);
+  double wedge_push(const GraspInputs& in, double start) const;  // N, the push a wedge begun at `start` holds
+  void fail_unparted(const GraspInputs& in, double start, const std::string& side);
+
+  // the right nail
   GraspOutput right_nail(const GraspInputs& in);
+  // the left nail's drag, measured while the right nail is short of its spine
+  void measure_left_drag(const GraspInputs& in, double right_contact_z);
+  GraspOutput approach_right_nail(const GraspInputs& in, double right_contact_z);
+  // the seam checks of the approach and the opening; true when the right nail starts to wedge
+  bool start_right_wedge_if_held(const GraspInputs& in, bool blocked, GraspOutput& out);
+  void start_right_wedge(const GraspInputs& in, std::string note);
+  void open_or_drop(const GraspInputs& in, bool blocked, double speed, GraspOutput& out);
+  void end_right_step(const GraspInputs& in, GraspOutput& out);
   // the jaws' opening toward the recorded width before the right nail touches; returns the
   // tool's sideways speed that keeps the left nail where it is
   double pre_open(const GraspInputs& in, GraspOutput& out);
+  GraspOutput wedge_right_nail(const GraspInputs& in, double right_contact_z);
+  void return_right_nail(const GraspInputs& in, RightReturnToSide back, GraspOutput& out);
+  // where a recessed right neighbour does not part: the push eases, then the nails close on
+  // the strip of the book's side it leaves bare, if deep enough
+  void ease_onto_bare_strip(const GraspInputs& in, GraspOutput& out);
+  bool opening() const { return std::holds_alternative<RightOpening>(right_step_); }
   static double left_nail_x(const GraspInputs& in);
   bool right_side_known() const;
   // the jaws are more than drop_zone short of the book's right side (false when not known)
   bool short_of_right_side(const GraspInputs& in) const;
-  /// The jaws' opening that puts the right nail at the book's right side.
+  // the jaws' opening that puts the right nail at the book's right side
   double right_side_width(const GraspInputs& in) const;
-  void start_left_wedge(const GraspInputs& in, std::string note);
-  void start_right_wedge(const GraspInputs& in, std::string note);
-  GraspOutput wedge_right_nail(const GraspInputs& in, double right_contact_z);
+  bool leaning() const { return std::abs(contact_roll_) > p_.right_nail.leaning_roll; }
+
+  // the extraction
   GraspOutput squeeze(const GraspInputs& in, GraspPhase next);
   GraspOutput move_to_depth(const GraspInputs& in, double target_z, double speed, double acceleration, GraspPhase next);
   GraspOutput release(const GraspInputs& in);
+  GraspOutput regrasp(const GraspInputs& in);
   GraspOutput pull_out(const GraspInputs& in);
+  GraspOutput hold(const GraspInputs& in);
   GraspOutput retreat(const GraspInputs& in);
 
   GraspParameters p_;
+
+  // the book, as the library and the view know it
   std::optional<double> recorded_width_;
-  double max_slide_ = 0.0;  // the slide's bound for this book
-  double fast_slide_ = 0.0; // the slide goes at slide_speed this far, then at seam_slide_speed
+  double max_slide_ = 0.0;      // the slide's bound for this book
+  double fast_slide_ = 0.0;     // the slide goes at slide.speed this far, then at slide.seam_speed
   bool side_expected_ = false;  // the recorded and label widths say where the left side is
-  std::optional<double> flush_seam_x_;  // tcp x at the slow slide's first dip, where no recess followed
+
+  // the phase
   GraspPhase phase_ = GraspPhase::reach;
   double phase_start_ = 0.0;
   bool phase_fresh_ = true;  // the first cycle of a phase issues its gripper command
+  Eigen::Vector3d phase_entry_position_ = Eigen::Vector3d::Zero();
+  double settled_since_ = -1.0;
+  int touching_cycles_ = 0;
+  // the inserted left nail's drag, measured before the right nail can touch (its push is not
+  // the right nail's)
+  double push_offset_ = 0.0;
+
+  // the steps within the phases
+  grasp_steps::LeftNailStep left_step_;
+  grasp_steps::RightNailStep right_step_;
+  PullOutStep pull_out_step_ = PullOutStep::lift;
+
+  // the push toward the books
+  std::optional<double> blocked_z_;  // deepest tcp z at which a nail was last blocked
+  double forward_speed_ = 0.0;       // the last speed toward the books commanded
+  double forward_time_ = 0.0;        // s, when
+
+  // facts that outlive a step
+  double contact_pitch_ = 0.0;
+  double contact_roll_ = 0.0;    // the tool's roll when the reach ended: the book's lean
+  double slide_start_x_ = 0.0;   // tcp x where the left nail's slide started
+  // the left nail's x (its inner face, as the jaws' opening puts it) where it found the book's
+  // left side: its drop off the spine's edge, or the seam it wedged in
+  std::optional<double> left_side_x_;
+  std::optional<double> right_drop_z_;  // tcp z where the right nail last dropped off a spine
+  bool pre_opened_ = false;  // the jaws were sent toward the recorded width before the right nail touched
+  double drag_sum_ = 0.0;    // the left nail's drag (N), summed over drag_cycles_
+  int drag_cycles_ = 0;
+  // m: the jaws, closing back to the book's side, that stop this far short of their target
+  // stopped on it (and not on nothing)
+  static constexpr double kSideStopMargin = 0.001;
+
+  // the outcome
   std::vector<GraspEvent> events_;
   std::string failure_;
+  bool refused_ = false;
   std::optional<double> contact_z_;
   std::optional<double> contact_time_;
   std::optional<double> gripped_time_;
   std::optional<double> clear_time_;
-  Eigen::Vector3d phase_entry_position_ = Eigen::Vector3d::Zero();
-  double slide_start_x_ = 0.0;
-  bool opening_ = false;
-  bool pre_opening_ = false;  // the jaws open toward the recorded width before the right nail touches
-  double settled_since_ = -1.0;
   double held_width_ = 0.0;
-  double grasp_z_ = 0.0;
-  bool lifted_ = false;
-  bool refused_ = false;
-  double contact_pitch_ = 0.0;
-  double contact_roll_ = 0.0;  // the tool's roll when the reach ended: the book's lean
-  bool leaning() const { return std::abs(contact_roll_) > p_.right_nail.leaning_roll; }
-  int touching_cycles_ = 0;
-  double forward_speed_ = 0.0;  // the last speed toward the books toward_books gave
-  double forward_time_ = 0.0;
-  std::optional<double> blocked_z_;  // deepest tcp z at which a nail was last blocked
-  std::optional<double> wedge_start_;  // time the left nail was caught in a seam
-  double wedge_z_ = 0.0;               // tcp z then
-  bool wedged_in_ = false;             // the wedge has parted the books
-  // the inserted left nail's drag, measured before the right nail can touch (its push is not
-  // the right nail's)
-  double push_offset_ = 0.0;
-  std::optional<double> left_drop_z_;  // tcp z where the sliding left nail's push last fell
-  double left_drop_x_ = 0.0;           // tcp x then
-  // the left nail's x (its inner face, as the jaws' opening puts it) where it found the book's
-  // left side: its drop off the spine's edge, or the seam it wedged in
-  std::optional<double> left_side_x_;
-  bool left_returning_ = false;        // the left nail goes back from a neighbour to the book's side
-  // it went back once and found no side there (from a recessed neighbour, or to a flush
-  // seam): it does not go back again, by either way
-  bool left_returned_ = false;
-  bool flush_returning_ = false;       // the way back is to a flush seam, from the slide's bound
-  std::optional<double> dropped_z_;           // tcp z where the right nail last dropped off a spine
-  std::optional<double> right_wedge_start_;   // time the right nail began to wedge
-  double opening_speed_ = 0.0;
-  // m: the jaws, closing back to the book's side, that stop this far short of their target
-  // stopped on it (and not on nothing)
-  static constexpr double kSideStopMargin = 0.001;
-  // m: the opening the jaws closed toward from a neighbour standing back from the book
-  double right_return_target_ = 0.0;
-  // they stopped on the book's side on the way (set only by that return: the bare-strip grip
-  // is for a right wedge that began at a recessed neighbour)
-  bool right_side_met_ = false;
-  bool easing_ = false;               // the wedge's push eases before the nails grip the bare strip
-  bool returning_ = false;  // the right nail goes back from a neighbour to the book's side
-  double drag_sum_ = 0.0;
-  int drag_cycles_ = 0;
+  double grasp_z_ = 0.0;  // tcp z when the nails held the book
 };
 
 }  // namespace librarian::controllers
