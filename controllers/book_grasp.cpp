@@ -157,19 +157,25 @@ void BookGrasp::enter(GraspPhase phase, double time, std::string note) {
   events_.push_back({time, phase, std::move(note)});
 }
 
-void BookGrasp::fail(const std::string& reason, double time) {
-  if (failure_.empty()) failure_ = reason;
+void BookGrasp::fail(GraspFailure failure, const std::string& reason, double time) {
+  if (failure_.empty()) {
+    failure_ = reason;
+    failure_code_ = failure;
+  }
   enter(GraspPhase::retreat, time, reason);
 }
 
-void BookGrasp::abort(const std::string& reason, double time) {
+void BookGrasp::abort(GraspFailure failure, const std::string& reason, double time) {
   if (finished()) return;
   if (phase_ == GraspPhase::retreat) {
-    if (failure_.empty()) failure_ = reason;
+    if (failure_.empty()) {
+      failure_ = reason;
+      failure_code_ = failure;
+    }
     enter(GraspPhase::failed, time, reason);
     return;
   }
-  fail(reason, time);
+  fail(failure, reason, time);
 }
 
 bool BookGrasp::jaws_settled(const GraspInputs& in) {
@@ -206,20 +212,22 @@ bool BookGrasp::check_limits(const GraspInputs& in) {
   const bool carrying = phase_ == GraspPhase::pull_out || phase_ == GraspPhase::hold;
   const Eigen::Vector3d contact(in.force.x(), carrying ? 0.0 : in.force.y(), in.force.z());
   if (carrying && in.force.y() > limits.max_payload) {
-    refused_ = true;
-    fail("refused: the book weighs more than the gripper holds safely (" + std::to_string(in.force.y()) + " N > " +
+    fail(GraspFailure::refused_too_heavy,
+         "refused: the book weighs more than the gripper holds safely (" + std::to_string(in.force.y()) + " N > " +
              std::to_string(limits.max_payload) + " N)",
          in.time);
   } else if (contact.norm() > limits.max_force) {
-    fail("force limit: " + std::to_string(contact.norm()) + " N > " + std::to_string(limits.max_force) + " N in " +
+    fail(GraspFailure::force_limit,
+         "force limit: " + std::to_string(contact.norm()) + " N > " + std::to_string(limits.max_force) + " N in " +
              to_string(phase_),
          in.time);
   } else if (const double limit = carrying ? limits.max_carry_torque : limits.max_torque; in.torque.norm() > limit) {
-    fail("torque limit: " + std::to_string(in.torque.norm()) + " N m > " + std::to_string(limit) + " N m in " +
+    fail(GraspFailure::torque_limit,
+         "torque limit: " + std::to_string(in.torque.norm()) + " N m > " + std::to_string(limit) + " N m in " +
              to_string(phase_),
          in.time);
   } else if (in.time - phase_start_ > limits.phase_timeout) {
-    fail(std::string("timeout in ") + to_string(phase_), in.time);
+    fail(GraspFailure::phase_timeout, std::string("timeout in ") + to_string(phase_), in.time);
   }
   return true;
 }
@@ -423,7 +431,8 @@ void BookGrasp::end_slide_step(const GraspInputs& in, LeftSlide& slide) {
   }
   if (std::abs(in.force.x()) > s.max_side_force) {
     // the nail drags the neighbours along instead of dropping into a gap: stop before they move
-    fail("no gap at the left of the book: the nail pushes the books aside (" + std::to_string(in.force.x()) +
+    fail(GraspFailure::books_pushed_aside,
+         "no gap at the left of the book: the nail pushes the books aside (" + std::to_string(in.force.x()) +
              " N sideways)",
          in.time);
   } else if (slid > max_slide_ && slide.flush_seam_x && !slide.after_return) {
@@ -437,7 +446,7 @@ void BookGrasp::end_slide_step(const GraspInputs& in, LeftSlide& slide) {
                            std::to_string((slide_start_x_ - seam_x) * 1000.0) +
                            " mm along the spine, a seam beside a flush neighbour"});
   } else if (slid > max_slide_) {
-    fail("no gap at the left of the book within " + std::to_string(max_slide_ * 1000.0) + " mm",
+    fail(GraspFailure::no_gap, "no gap at the left of the book within " + std::to_string(max_slide_ * 1000.0) + " mm",
          in.time);
   } else if (in.position.z() >= *contact_z_ + p_.push.left_nail_depth) {
     enter(GraspPhase::right_nail, in.time, "left nail in");
@@ -463,7 +472,8 @@ GraspOutput BookGrasp::return_left_nail(const GraspInputs& in, double target_x, 
     // back; the slide goes on to the left, and does not come back again
     if (to_flush_seam) {
       // the slide has been to its bound already: there is no gap
-      fail("no gap at the left of the book within " + std::to_string(max_slide_ * 1000.0) +
+      fail(GraspFailure::no_gap,
+           "no gap at the left of the book within " + std::to_string(max_slide_ * 1000.0) +
                " mm, nor a side at its first dip",
            in.time);
       return out;
@@ -519,14 +529,16 @@ BookGrasp::WedgeStatus BookGrasp::wedge(const GraspInputs& in, Wedge& wedging, d
     events_.push_back({in.time, phase_, "the wedge parted the books"});
   }
   if (!wedging.parted && in.position.z() > entry_z + w.depth + w.give_way) {
-    fail("no gap at the " + side + " of the book: it slides back under the wedge (" +
+    fail(GraspFailure::book_slides_back,
+         "no gap at the " + side + " of the book: it slides back under the wedge (" +
              std::to_string((in.position.z() - entry_z) * 1000.0) + " mm in, still pushing " + std::to_string(push(in)) +
              " N)",
          in.time);
     return WedgeStatus::failed;
   }
   if (std::abs(in.force.x()) > w.max_side_force) {
-    fail("no gap at the " + side + " of the book: parting it moves the books aside (" + std::to_string(in.force.x()) +
+    fail(GraspFailure::books_pushed_aside,
+         "no gap at the " + side + " of the book: parting it moves the books aside (" + std::to_string(in.force.x()) +
              " N sideways)",
          in.time);
     return WedgeStatus::failed;
@@ -540,7 +552,8 @@ double BookGrasp::wedge_push(const GraspInputs& in, double start) const {
 }
 
 void BookGrasp::fail_unparted(const GraspInputs& in, double start, const std::string& side) {
-  fail("no gap at the " + side + " of the book: the books do not part at " + std::to_string(wedge_push(in, start)) + " N",
+  fail(GraspFailure::books_do_not_part,
+       "no gap at the " + side + " of the book: the books do not part at " + std::to_string(wedge_push(in, start)) + " N",
        in.time);
 }
 
@@ -653,9 +666,10 @@ void BookGrasp::open_or_drop(const GraspInputs& in, bool blocked, double speed, 
 
 void BookGrasp::end_right_step(const GraspInputs& in, GraspOutput& out) {
   if (in.gripper_width >= p_.gripper.max_width - 0.002) {
-    fail("the book is wider than the gripper opens", in.time);
+    fail(GraspFailure::wider_than_jaws, "the book is wider than the gripper opens", in.time);
   } else if (opening() && recorded_width_ && in.gripper_width > *recorded_width_ + p_.right_nail.width_tolerance) {
-    fail("no gap at the right of the book: the jaws are " +
+    fail(GraspFailure::no_gap,
+         "no gap at the right of the book: the jaws are " +
              std::to_string((in.gripper_width - *recorded_width_) * 1000.0) +
              " mm wider than its recorded width and the right nail is still blocked",
          in.time);
@@ -728,7 +742,8 @@ GraspOutput BookGrasp::wedge_right_nail(const GraspInputs& in, double right_cont
     return out;
   }
   if (recorded_width_ && in.gripper_width > *recorded_width_ + p_.right_nail.width_tolerance) {
-    fail("no gap at the right of the book: the jaws are " +
+    fail(GraspFailure::no_gap,
+         "no gap at the right of the book: the jaws are " +
              std::to_string((in.gripper_width - *recorded_width_) * 1000.0) + " mm wider than its recorded width",
          in.time);
   } else if (in.position.z() >= *contact_z_ + p_.push.both_nails_depth) {
@@ -759,7 +774,8 @@ void BookGrasp::ease_onto_bare_strip(const GraspInputs& in, GraspOutput& out) {
   // may have pushed the neighbour back, baring more)
   const double strip = in.position.z() - *right_drop_z_;
   if (strip < p_.right_nail.min_bare_strip) {
-    fail("no gap at the right of the book: the books do not part, and the recessed neighbour leaves only " +
+    fail(GraspFailure::books_do_not_part,
+         "no gap at the right of the book: the books do not part, and the recessed neighbour leaves only " +
              std::to_string(strip * 1000.0) + " mm of its side bare",
          in.time);
     return;
@@ -784,11 +800,13 @@ GraspOutput BookGrasp::squeeze(const GraspInputs& in, GraspPhase next) {
   out.compliant = compliant({axis::vx});
   if (!jaws_settled(in)) return out;
   if (in.gripper_width < x.empty_width) {
-    fail(std::string(phase_ == GraspPhase::grip ? "the pads" : "the nails") + " closed on nothing", in.time);
+    fail(GraspFailure::closed_on_nothing,
+         std::string(phase_ == GraspPhase::grip ? "the pads" : "the nails") + " closed on nothing", in.time);
     return out;
   }
   if (phase_ == GraspPhase::close && recorded_width_ && in.gripper_width > *recorded_width_ + p_.right_nail.width_tolerance) {
-    fail("the nails hold more than the book: " + std::to_string(in.gripper_width * 1000.0) + " mm against its recorded " +
+    fail(GraspFailure::holds_more_than_book,
+         "the nails hold more than the book: " + std::to_string(in.gripper_width * 1000.0) + " mm against its recorded " +
              std::to_string(*recorded_width_ * 1000.0) + " mm",
          in.time);
     return out;

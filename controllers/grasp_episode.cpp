@@ -46,7 +46,7 @@ struct ServoState {
 // the devices' cycle: every read and write goes through here, so one failure ends the grasp
 bool cycle_ok(hal::ReturnStatus status, const std::string& failed, BookGrasp& grasp, const char* what, double time) {
   if (status == hal::ReturnStatus::ok) return true;
-  grasp.abort(std::string("device error: ") + failed + " failed to " + what, time);
+  grasp.abort(GraspFailure::device_error, std::string("device error: ") + failed + " failed to " + what, time);
   return false;
 }
 
@@ -236,6 +236,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
   if (setup.recorded_width && setup.label_width &&
       wider_than_book(*setup.label_width, *setup.recorded_width, options.label_width_margin)) {
     // the servo would follow an edge that is not the book's: the nail lands beside it
+    outcome.failure = GraspFailure::label_wider_than_book;
     outcome.reason = "the target's label is seen " + std::to_string(*setup.label_width * 1000.0) +
                      " mm wide, wider than its book (" + std::to_string(*setup.recorded_width * 1000.0) +
                      " mm): it takes in a neighbour's; not attempted";
@@ -271,6 +272,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     robot.clock->wait_until(now + period);
   }
   if (!grasp.failure().empty() || tare_samples.empty()) {
+    outcome.failure = grasp.failure().empty() ? GraspFailure::tare_failed : grasp.failure_code();
     outcome.reason = grasp.failure().empty() ? "the tare had no samples" : grasp.failure();
     return outcome;
   }
@@ -289,14 +291,14 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
     const hal::Time now = robot.clock->now();
     const double t = now.count() - grasp_start;
     // abort once: a second abort would end the retreat too
-    const auto abort_once = [&](const std::string& why) {
-      if (grasp.phase() != GraspPhase::retreat) grasp.abort(why, t);
+    const auto abort_once = [&](GraspFailure failure, const std::string& why) {
+      if (grasp.phase() != GraspPhase::retreat) grasp.abort(failure, why, t);
     };
     if (t > options.max_duration + options.grasp.limits.phase_timeout) {
-      grasp.abort("the retreat took too long", t);
+      grasp.abort(GraspFailure::retreat_timeout, "the retreat took too long", t);
       break;
     }
-    if (t > options.max_duration) abort_once("the grasp took longer than " + std::to_string(options.max_duration) + " s");
+    if (t > options.max_duration) abort_once(GraspFailure::grasp_timeout, "the grasp took longer than " + std::to_string(options.max_duration) + " s");
     if (!read(t)) continue;
 
     // where the tool is, and what it feels
@@ -354,7 +356,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
           robot.camera->retrieve(hal::CameraSide::left, frame) != hal::ReturnStatus::ok) {
         frame.release();
         // only the servo needs the frame; a recording just loses one
-        if (servoing) abort_once("device error: the camera failed to grab");
+        if (servoing) abort_once(GraspFailure::device_error, "device error: the camera failed to grab");
       }
     }
     if (servoing && !frame.empty()) {
@@ -371,7 +373,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
           // near the books the label leaves the view: expected once the servo has converged
           if (++servo.frames_lost >= options.tracking.lost_frames) {
             servo.lost = true;
-            if (!servo.converged) abort_once("the target's label was lost before the visual servo converged");
+            if (!servo.converged) abort_once(GraspFailure::label_lost, "the target's label was lost before the visual servo converged");
           }
         } else {
           servo.frames_lost = 0;
@@ -465,16 +467,16 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
       const bool at_lower = q[j] < limit.lower + options.joint_limit_margin && joints.velocity[j] < 0.0;
       const bool at_upper = q[j] > limit.upper - options.joint_limit_margin && joints.velocity[j] > 0.0;
       if (at_lower || at_upper) {
-        abort_once("joint limit: " + arm.joint_names()[static_cast<std::size_t>(j)]);
+        abort_once(GraspFailure::joint_limit, "joint limit: " + arm.joint_names()[static_cast<std::size_t>(j)]);
         joints.velocity.setZero();  // nothing more toward the limit, not even this cycle
       }
     }
     if (robot.arm->set_velocity_command(joints.velocity) != hal::ReturnStatus::ok) {
-      abort_once("velocity limit: the arm rejected the joint velocities");
+      abort_once(GraspFailure::velocity_limit, "velocity limit: the arm rejected the joint velocities");
       robot.arm->set_velocity_command(still);
     }
     if (out.gripper && robot.gripper->set_command(*out.gripper) != hal::ReturnStatus::ok) {
-      abort_once("the gripper rejected a command");
+      abort_once(GraspFailure::gripper_rejected, "the gripper rejected a command");
     }
     sample.phase = grasp.phase();
     if (!write(t)) continue;
@@ -487,6 +489,7 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
   robot.write_all(robot.clock->now(), period);
   outcome.success = grasp.succeeded();
   outcome.refused = grasp.refused();
+  outcome.failure = grasp.failure_code();
   outcome.reason = grasp.succeeded() ? "book held" : grasp.failure();
   outcome.duration = robot.clock->now().count() - grasp_start;
   outcome.contact_time = grasp.contact_time();

@@ -239,6 +239,7 @@ TEST(BookGraspTest, InsertsBothNailsExtractsRegraspsAndHolds) {
   EXPECT_NEAR(grasp.held_width(), shelf.right - shelf.left, 1e-6);
   EXPECT_TRUE(grasp.succeeded());
   EXPECT_FALSE(grasp.refused());
+  EXPECT_EQ(grasp.failure_code(), GraspFailure::none);
 }
 
 TEST(BookGraspTest, TheLeftNailFollowsTheSpineIntoTheGap) {
@@ -344,7 +345,8 @@ TEST(BookGraspTest, StopsOpeningPastTheRecordedWidthWhenTheRightGapIsTooNarrow) 
     return true;
   });
   EXPECT_EQ(grasp.phase(), GraspPhase::failed);
-  EXPECT_NE(grasp.failure().find("no gap at the right"), std::string::npos) << grasp.failure();
+  EXPECT_NE(grasp.failure().find("no gap at the right of the book: the books do not part"), std::string::npos) << grasp.failure();
+  EXPECT_EQ(grasp.failure_code(), GraspFailure::books_do_not_part) << grasp.failure();
   EXPECT_LE(widest_before_retreat, recorded + GraspParameters{}.right_nail.width_tolerance + 0.001);
   EXPECT_THROW(BookGrasp(GraspParameters{}, 0.0), InputError);
 }
@@ -362,6 +364,7 @@ TEST(BookGraspTest, TheSlideStopsWhereTheBooksLeftSideMustBe) {
     return true;
   });
   EXPECT_NE(grasp.failure().find("no gap at the left of the book within 9.0"), std::string::npos) << grasp.failure();
+  EXPECT_EQ(grasp.failure_code(), GraspFailure::no_gap);
   EXPECT_LE(start_x - leftmost, 0.005 + p.slide.margin + 0.0005);
   EXPECT_THROW(BookGrasp(p, 0.02, -0.01), InputError);
 }
@@ -425,6 +428,7 @@ TEST(BookGraspTest, ABookThatSlidesBackUnderTheWedgeStopsTheGraspSoon) {
   run(grasp, shelf);
   EXPECT_EQ(grasp.phase(), GraspPhase::failed);
   EXPECT_NE(grasp.failure().find("slides back under the wedge"), std::string::npos) << grasp.failure();
+  EXPECT_EQ(grasp.failure_code(), GraspFailure::book_slides_back);
   EXPECT_LT(shelf.spine_moved, p.wedge.depth + p.wedge.give_way + 0.001);
   EXPECT_FALSE(std::any_of(grasp.events().begin(), grasp.events().end(),
                            [](const GraspEvent& e) { return e.note == "the wedge parted the books"; }));
@@ -488,6 +492,7 @@ TEST(BookGraspTest, WithNoGapTheLeftNailGoesBackToTheSeamBesideAFlushNeighbourAn
   run(blind, unknown);
   EXPECT_FALSE(noted(blind, "back to the first dip"));
   EXPECT_EQ(blind.phase(), GraspPhase::failed);
+  EXPECT_EQ(blind.failure_code(), GraspFailure::no_gap);
 }
 
 TEST(BookGraspTest, ARightNailsPushFallingWellShortOfTheBooksSideIsNoDropOffItsEdge) {
@@ -527,6 +532,7 @@ TEST(BookGraspTest, WhereARecessedRightNeighbourDoesNotPartTheNailsGripTheSideIt
   EXPECT_TRUE(noted(too_little, "behind the spine: back to the book's side and wedging"));
   EXPECT_EQ(too_little.phase(), GraspPhase::failed);
   EXPECT_NE(too_little.failure().find("the recessed neighbour leaves only"), std::string::npos) << too_little.failure();
+  EXPECT_EQ(too_little.failure_code(), GraspFailure::books_do_not_part);
 
   // a seam beside a neighbour level with the book leaves no side bare: the nail wedges there
   // past the book's side, and the wedge that does not part ends the grasp
@@ -537,6 +543,7 @@ TEST(BookGraspTest, WhereARecessedRightNeighbourDoesNotPartTheNailsGripTheSideIt
   EXPECT_EQ(flush.phase(), GraspPhase::failed);
   EXPECT_NE(flush.failure().find("no gap at the right of the book: the books do not part"), std::string::npos)
       << flush.failure();
+  EXPECT_EQ(flush.failure_code(), GraspFailure::books_do_not_part);
   EXPECT_FALSE(noted(flush, "the nails grip the book by the"));
 }
 
@@ -552,6 +559,7 @@ TEST(BookGraspTest, BooksThatDoNotPartEndTheGraspBeforeTheWedgeForceIsExceeded) 
   });
   EXPECT_EQ(grasp.phase(), GraspPhase::failed);
   EXPECT_NE(grasp.failure().find("the books do not part"), std::string::npos) << grasp.failure();
+  EXPECT_EQ(grasp.failure_code(), GraspFailure::books_do_not_part);
   EXPECT_TRUE(visited(grasp, GraspPhase::retreat));
   EXPECT_LT(hardest_push, p.wedge.max_force + 0.5);
 }
@@ -726,6 +734,7 @@ TEST(BookGraspTest, FailsAndRetreatsWhenThereIsNoGap) {
   BookGrasp grasp;
   EXPECT_EQ(run(grasp, shelf), GraspPhase::failed);
   EXPECT_NE(grasp.failure().find("no gap"), std::string::npos) << grasp.failure();
+  EXPECT_EQ(grasp.failure_code(), GraspFailure::no_gap);
   EXPECT_TRUE(visited(grasp, GraspPhase::retreat));
   EXPECT_LT(shelf.tool.z(), *grasp.contact_depth());
 }
@@ -737,6 +746,7 @@ TEST(BookGraspTest, RefusesABookTooHeavyToHold) {
   BookGrasp grasp;
   EXPECT_EQ(run(grasp, shelf), GraspPhase::failed);
   EXPECT_TRUE(grasp.refused());
+  EXPECT_EQ(grasp.failure_code(), GraspFailure::refused_too_heavy);
   EXPECT_NE(grasp.failure().find("weighs more"), std::string::npos) << grasp.failure();
 }
 
@@ -747,9 +757,74 @@ TEST(BookGraspTest, AbortsOnExcessiveForce) {
   grasp.step(in);
   EXPECT_EQ(grasp.phase(), GraspPhase::retreat);
   EXPECT_NE(grasp.failure().find("force limit"), std::string::npos);
-  grasp.abort("again", 0.1);  // an abort during the retreat ends it
+  EXPECT_EQ(grasp.failure_code(), GraspFailure::force_limit);
+  EXPECT_FALSE(grasp.refused());
+  grasp.abort(GraspFailure::joint_limit, "again", 0.1);  // an abort during the retreat ends it
   EXPECT_EQ(grasp.phase(), GraspPhase::failed);
   EXPECT_NE(grasp.failure().find("force limit"), std::string::npos);  // the first reason stays
+  EXPECT_EQ(grasp.failure_code(), GraspFailure::force_limit);          // and its code
+}
+
+TEST(BookGraspTest, AbortsOnExcessiveTorqueWithTheCarryingLimitOnceLifted) {
+  BookGrasp grasp;
+  GraspInputs in;
+  in.torque = {5.0, 0.0, 0.0};  // above the 4 N m in contact
+  grasp.step(in);
+  EXPECT_EQ(grasp.phase(), GraspPhase::retreat);
+  EXPECT_EQ(grasp.failure_code(), GraspFailure::torque_limit);
+  EXPECT_NE(grasp.failure().find("torque limit"), std::string::npos) << grasp.failure();
+}
+
+TEST(BookGraspTest, AnAbortFromOutsideCarriesItsCode) {
+  BookGrasp grasp;
+  grasp.step(GraspInputs{});
+  grasp.abort(GraspFailure::device_error, "device error: arm failed to read", 0.002);
+  EXPECT_EQ(grasp.phase(), GraspPhase::retreat);
+  EXPECT_EQ(grasp.failure_code(), GraspFailure::device_error);
+  EXPECT_EQ(grasp.failure(), "device error: arm failed to read");
+  EXPECT_EQ(grasp.events().back().note, "device error: arm failed to read");
+}
+
+TEST(BookGraspTest, ABookWiderThanTheJawsOpenEndsTheGrasp) {
+  FakeShelf shelf = book_of_width(0.12);  // no recorded width: nothing refused it before
+  BookGrasp grasp;
+  run(grasp, shelf);
+  EXPECT_EQ(grasp.phase(), GraspPhase::failed);
+  EXPECT_EQ(grasp.failure_code(), GraspFailure::wider_than_jaws);
+  EXPECT_EQ(grasp.failure(), "the book is wider than the gripper opens");
+}
+
+TEST(BookGraspTest, NailsThatCloseOnNothingOrOnMoreThanTheBookEndTheGrasp) {
+  // the book is gone once the nails are in: they close on nothing
+  FakeShelf shelf = book_of_width(0.035);
+  BookGrasp grasp(GraspParameters{}, 0.035);
+  drive(grasp, shelf, [&](const Cycle& c) {
+    if (c.before == GraspPhase::close) {
+      shelf.left = shelf.right = shelf.tool.x();
+      shelf.gap = 0.06;
+      shelf.right_gap = 0.06;
+    }
+    return true;
+  });
+  EXPECT_EQ(grasp.phase(), GraspPhase::failed);
+  EXPECT_EQ(grasp.failure_code(), GraspFailure::closed_on_nothing);
+  EXPECT_EQ(grasp.failure(), "the nails closed on nothing");
+
+  // the nails took in a neighbour as well: 10 mm more than the book's recorded width
+  FakeShelf two_books = book_of_width(0.035);
+  BookGrasp more(GraspParameters{}, 0.035);
+  bool widened = false;
+  drive(more, two_books, [&](const Cycle& c) {
+    if (c.before == GraspPhase::close && !widened) {
+      two_books.right += 0.01;
+      two_books.width += 0.01;
+      widened = true;
+    }
+    return true;
+  });
+  EXPECT_EQ(more.phase(), GraspPhase::failed);
+  EXPECT_EQ(more.failure_code(), GraspFailure::holds_more_than_book);
+  EXPECT_NE(more.failure().find("the nails hold more than the book"), std::string::npos) << more.failure();
 }
 
 TEST(BookGraspTest, TimesOutAPhaseThatNeverEnds) {
@@ -760,6 +835,7 @@ TEST(BookGraspTest, TimesOutAPhaseThatNeverEnds) {
     grasp.step(in);  // nothing ever touches: the reach never ends
   }
   EXPECT_NE(grasp.failure().find("timeout in reach"), std::string::npos) << grasp.failure();
+  EXPECT_EQ(grasp.failure_code(), GraspFailure::phase_timeout);
 }
 
 TEST(BookGraspTest, RejectsParametersThatCannotWork) {

@@ -15,6 +15,7 @@
 #include <variant>
 #include <vector>
 
+#include "librarian/controllers/grasp_failure.h"
 #include "librarian/controllers/grasp_parameters.h"
 #include "librarian/controllers/hybrid_control.h"
 #include "librarian/hal/gripper.h"
@@ -149,7 +150,7 @@ enum class PullOutStep { lift, draw };
 /// The state machine. Its phase changes only through enter(), which logs the change as a
 /// GraspEvent; within the nails' phases and the pull-out the step is explicit
 /// (grasp_steps), each phase's steps changing in that phase's own functions. A failure ends
-/// any phase with its message, then the retreat.
+/// any phase with its code and message, then the retreat.
 class BookGrasp {
  public:
   /// `recorded_width`: the book's thickness as the library records it, when known; the jaws
@@ -166,18 +167,20 @@ class BookGrasp {
 
   /// One control cycle. Never throws.
   GraspOutput step(const GraspInputs& inputs);
-  /// Stops the grasp for `reason` (a safety check outside: joint limits, a device error):
-  /// the gripper retreats, then the grasp ends as failed; during the retreat it ends at once.
-  /// The first failure's reason is the one kept.
-  void abort(const std::string& reason, double time);
+  /// Stops the grasp with `failure` and `reason` (a safety check outside: joint limits, a
+  /// device error): the gripper retreats, then the grasp ends as failed; during the retreat
+  /// it ends at once. The first failure's code and reason are the ones kept.
+  void abort(GraspFailure failure, const std::string& reason, double time);
 
   GraspPhase phase() const { return phase_; }
   bool finished() const { return phase_ == GraspPhase::done || phase_ == GraspPhase::failed; }
   bool succeeded() const { return phase_ == GraspPhase::done; }
   /// The grasp stopped on purpose because the book is beyond the gripper's limits.
-  bool refused() const { return refused_; }
-  /// Why it failed; empty otherwise.
+  bool refused() const { return is_refusal(failure_code_); }
+  /// Why it failed, for people; empty otherwise.
   const std::string& failure() const { return failure_; }
+  /// Why it failed, as a code; GraspFailure::none otherwise.
+  GraspFailure failure_code() const { return failure_code_; }
   const std::vector<GraspEvent>& events() const { return events_; }
   /// Task z of the tcp at first contact, once made.
   std::optional<double> contact_depth() const { return contact_z_; }
@@ -217,7 +220,7 @@ class BookGrasp {
 
   // phases and their bookkeeping
   void enter(GraspPhase phase, double time, std::string note = {});
-  void fail(const std::string& reason, double time);
+  void fail(GraspFailure failure, const std::string& reason, double time);
   // the safety limits and the phase timeout; false once the grasp has ended
   bool check_limits(const GraspInputs& in);
   GraspOutput step_phase(const GraspInputs& in);
@@ -338,7 +341,7 @@ class BookGrasp {
   // the outcome
   std::vector<GraspEvent> events_;
   std::string failure_;
-  bool refused_ = false;
+  GraspFailure failure_code_ = GraspFailure::none;
   std::optional<double> contact_z_;
   std::optional<double> contact_time_;
   std::optional<double> gripped_time_;

@@ -14,6 +14,7 @@
 
 #include "librarian/common/units.h"
 #include "librarian/controllers/book_grasp.h"
+#include "librarian/controllers/grasp_failure.h"
 #include "librarian/controllers/hybrid_control.h"
 #include "librarian/controllers/redundancy.h"
 #include "librarian/controllers/wrench_processing.h"
@@ -114,7 +115,8 @@ using GraspObserver = std::function<void(const GraspSample& sample, const cv::Ma
 struct GraspOutcome {
   bool success = false;
   bool refused = false;   ///< stopped on purpose: the book is beyond the gripper's limits
-  std::string reason;     ///< why it failed; "book held" on success
+  GraspFailure failure = GraspFailure::none;  ///< why it failed, as a code; none on success
+  std::string reason;     ///< why it failed, for people; "book held" on success
   double duration = 0.0;  ///< s from the start of the reach to the end
   std::optional<double> contact_time;
   std::optional<double> gripped_time;
@@ -126,7 +128,8 @@ struct GraspOutcome {
 
 /// Runs the grasp until the book is held clear of the shelf or the grasp fails. Devices must
 /// be active. Control-cycle problems (a device error, a joint limit) end the grasp with a
-/// reason; only setup errors (a setup the robot cannot follow) throw, as InputError.
+/// failure code and a reason; only setup errors (a setup the robot cannot follow) throw, as
+/// InputError.
 GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, const GraspSetup& setup,
                             const GraspOptions& options = {}, const GraspObserver& observer = {});
 
