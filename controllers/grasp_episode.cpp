@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "librarian/common/error.h"
+#include "librarian/common/units.h"
 #include "librarian/kinematics/librarian_arm.h"
 
 namespace librarian::controllers {
@@ -28,26 +29,6 @@ std::optional<double> depth_on_plane(const vision::PlaneEstimate& plane, const E
   const double z = normal.dot(point) / along;
   if (!(z > 0.0)) return std::nullopt;
   return z;
-}
-
-struct ServoState {
-  vision::LabelQuad target;
-  bool taken_up = false;  // a frame has had the target; before, it is the set-up's
-  int frames_lost = 0;
-  int frames_converged = 0;
-  bool converged = false;
-  bool lost = false;
-  double last_grab = -1e9;
-  std::optional<Twist> last_vision;   // the servo's twist from the latest frame
-  ApproachDrift drift;                // its lateral speed per forward speed
-  std::optional<double> lean;         // the book's lean (rad), smoothed over frames
-};
-
-// the devices' cycle: every read and write goes through here, so one failure ends the grasp
-bool cycle_ok(hal::ReturnStatus status, const std::string& failed, BookGrasp& grasp, const char* what, double time) {
-  if (status == hal::ReturnStatus::ok) return true;
-  grasp.abort(GraspFailure::device_error, std::string("device error: ") + failed + " failed to " + what, time);
-  return false;
 }
 
 }  // namespace
@@ -130,7 +111,7 @@ std::vector<vision::LabelQuad> segment_level_labels(const cv::Mat& frame, double
   // turned by +roll (counter-clockwise on the screen, y down), the books' horizontal, which
   // runs down to the right at roll, comes level
   const cv::Point2f centre(static_cast<float>(k(0, 2)), static_cast<float>(k(1, 2)));
-  const cv::Mat level_from_frame = cv::getRotationMatrix2D(centre, roll * 180.0 / M_PI, 1.0);
+  const cv::Mat level_from_frame = cv::getRotationMatrix2D(centre, units::degrees(roll), 1.0);
   cv::Mat level;
   cv::warpAffine(frame, level, level_from_frame, frame.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   cv::Mat frame_from_level;
@@ -203,8 +184,87 @@ void ApproachDrift::observe(double lateral_speed, double forward_speed, bool tur
 
 bool wider_than_book(double label_width, double recorded_width, double margin) { return label_width > recorded_width + margin; }
 
-GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, const GraspSetup& setup,
-                            const GraspOptions& options, const GraspObserver& observer) {
+
+namespace {
+
+// the visual servo's state across frames
+struct ServoState {
+  vision::LabelQuad target;
+  bool taken_up = false;  // a frame has had the target; before, it is the set-up's
+  int frames_lost = 0;
+  int frames_converged = 0;
+  bool converged = false;
+  bool lost = false;
+  double last_grab = -1e9;
+  std::optional<Twist> last_vision;  // the servo's twist from the latest frame
+  ApproachDrift drift;               // its lateral speed per forward speed
+  std::optional<double> lean;        // the book's lean (rad), smoothed over frames
+};
+
+// what the loop runs on, fixed for the grasp
+struct Episode {
+  hal::Robot& robot;
+  const kinematics::ArmModel& arm;
+  const GraspSetup& setup;
+  const GraspOptions& options;
+  hal::StereoCalibration calibration;
+  hal::Duration period;
+  Eigen::Isometry3d task_T_base;
+  Eigen::VectorXd start_posture;
+  Eigen::VectorXd posture;  // the null space's preferred posture
+  Eigen::Isometry3d base_T_camera_start;
+  Eigen::VectorXd still;  // zero joint velocities
+};
+
+// the loop's state across cycles
+struct LoopState {
+  ServoState servo;
+  // the pose the commanded twist integrates to, tracked on the axes that are not compliant
+  Eigen::Matrix3d reference_orientation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d reference_position = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> sensor_positions;  // the last three, for the sensor's acceleration
+  std::vector<hal::Wrench> payload_samples;       // the held book, while it is held still
+  std::vector<Eigen::Matrix3d> payload_orientations;
+  double peak_force = 0.0;   // N, before the book is lifted
+  double grasp_start = 0.0;  // s, on the robot's clock
+};
+
+// one cycle's measurements
+struct Sensed {
+  Eigen::VectorXd q;
+  Eigen::Isometry3d base_T_tcp = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d task_T_tcp = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d base_T_sensor = Eigen::Isometry3d::Identity();
+  hal::Wrench contact;  // processed, in the sensor frame
+};
+
+const std::string kTcpFrame = kinematics::frames::kTcp;
+const std::string kSensorFrame = kinematics::frames::kWristSensor;
+
+// a second abort would end the retreat too
+void abort_once(BookGrasp& grasp, GraspFailure failure, const std::string& why, double t) {
+  if (grasp.phase() != GraspPhase::retreat) grasp.abort(failure, why, t);
+}
+
+// the devices' cycle: every read and write goes through here, so one failure ends the grasp
+bool cycle_ok(hal::ReturnStatus status, const std::string& failed, BookGrasp& grasp, const char* what, double time) {
+  if (status == hal::ReturnStatus::ok) return true;
+  grasp.abort(GraspFailure::device_error, std::string("device error: ") + failed + " failed to " + what, time);
+  return false;
+}
+
+bool read_devices(const Episode& e, BookGrasp& grasp, double t) {
+  std::string failed;
+  return cycle_ok(e.robot.read_all(e.robot.clock->now(), e.period, &failed), failed, grasp, "read", t);
+}
+
+bool write_devices(const Episode& e, BookGrasp& grasp, double t) {
+  std::string failed;
+  return cycle_ok(e.robot.write_all(e.robot.clock->now(), e.period, &failed), failed, grasp, "write", t);
+}
+
+// the set-up and options the loop cannot follow
+void check_setup(const GraspSetup& setup, const GraspOptions& options) {
   if (!setup.plane.valid) throw InputError("grasp setup: the books' plane is not known");
   if (!(setup.initial_width >= 0.0 && setup.initial_width <= options.grasp.gripper.max_width)) {
     throw InputError("grasp setup: the initial opening is outside the gripper's range");
@@ -215,291 +275,384 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
   if (!(setup.feature_target.depth > 0.0) || !std::isfinite(setup.feature_target.x)) {
     throw InputError("grasp setup: the feature target needs a positive depth and a finite x");
   }
+  const ServoTracking& tracking = options.tracking;
   if (!(options.roll.gain > 0.0) || !(options.roll.max_rate > 0.0) || !(options.roll.upright_band >= 0.0) ||
-      !(options.tracking.converged_roll > 0.0) || !(options.tracking.lean_smoothing > 0.0 && options.tracking.lean_smoothing <= 1.0)) {
+      !(tracking.converged_roll > 0.0) || !(tracking.lean_smoothing > 0.0 && tracking.lean_smoothing <= 1.0)) {
     throw InputError("grasp options: the roll servo's gain, rate and convergence must be positive, its smoothing in (0, 1]");
   }
   if (!(options.servo.gain > 0.0) || !(options.servo.max_speed > 0.0) || !(options.hold_gain >= 0.0) ||
-      options.tracking.converged_frames < 1 || options.tracking.lost_frames < 1 || !(options.max_duration > 0.0)) {
+      tracking.converged_frames < 1 || tracking.lost_frames < 1 || !(options.max_duration > 0.0)) {
     throw InputError("grasp options: servo gain and speed, hold gain, frame counts and duration must be positive");
   }
-  const hal::StereoCalibration calibration = robot.camera->calibration();
-  const Eigen::Matrix3d& k = calibration.left.K;
-  const std::string tcp = kinematics::frames::kTcp;
-  const std::string sensor = kinematics::frames::kWristSensor;
-  if (calibration.end_effector_frame != tcp) throw InputError("grasp setup: the camera is calibrated to '" + calibration.end_effector_frame + "', not the tcp");
-  WrenchProcessingOptions wrench_options = options.wrench;
-  wrench_options.sample_period = options.control_period;
-  WrenchProcessor wrench(wrench_options);
-  BookGrasp grasp(options.grasp, setup.recorded_width, setup.label_width);
-  GraspOutcome outcome;
-  if (setup.recorded_width && setup.label_width &&
-      wider_than_book(*setup.label_width, *setup.recorded_width, options.label_width_margin)) {
-    // the servo would follow an edge that is not the book's: the nail lands beside it
-    outcome.failure = GraspFailure::label_wider_than_book;
-    outcome.reason = "the target's label is seen " + std::to_string(*setup.label_width * 1000.0) +
-                     " mm wide, wider than its book (" + std::to_string(*setup.recorded_width * 1000.0) +
-                     " mm): it takes in a neighbour's; not attempted";
-    outcome.events.push_back({0.0, GraspPhase::failed, outcome.reason});
-    return outcome;
-  }
+}
 
-  const hal::Duration period(options.control_period);
-  const Eigen::Isometry3d task_T_base = setup.base_T_task.inverse();
+// the servo would follow an edge that is not the book's: the nail lands beside it
+GraspOutcome not_attempted(const GraspSetup& setup) {
+  GraspOutcome outcome;
+  outcome.failure = GraspFailure::label_wider_than_book;
+  outcome.reason = "the target's label is seen " + std::to_string(*setup.label_width * 1000.0) +
+                   " mm wide, wider than its book (" + std::to_string(*setup.recorded_width * 1000.0) +
+                   " mm): it takes in a neighbour's; not attempted";
+  outcome.events.push_back({0.0, GraspPhase::failed, outcome.reason});
+  return outcome;
+}
+
+Episode start_episode(hal::Robot& robot, const kinematics::ArmModel& arm, const GraspSetup& setup,
+                      const GraspOptions& options, const hal::StereoCalibration& calibration) {
   const Eigen::VectorXd start_posture = robot.arm->joint_state().position;
   if (options.posture.size() != 0 && options.posture.size() != start_posture.size()) {
     throw InputError("grasp options: the posture has " + std::to_string(options.posture.size()) + " joints, the arm " +
                      std::to_string(start_posture.size()));
   }
-  const Eigen::VectorXd posture = options.posture.size() != 0 ? options.posture : start_posture;
-  const Eigen::Isometry3d base_T_camera_start = arm.forward(start_posture, tcp) * calibration.ee_T_left;
+  return Episode{robot,
+                 arm,
+                 setup,
+                 options,
+                 calibration,
+                 hal::Duration(options.control_period),
+                 setup.base_T_task.inverse(),
+                 start_posture,
+                 options.posture.size() != 0 ? options.posture : start_posture,
+                 arm.forward(start_posture, kTcpFrame) * calibration.ee_T_left,
+                 Eigen::VectorXd::Zero(robot.arm->dof())};
+}
 
-  // the approach opening, then the tare, at rest and out of contact
-  std::string failed;
-  auto read = [&](double t) { return cycle_ok(robot.read_all(robot.clock->now(), period, &failed), failed, grasp, "read", t); };
-  auto write = [&](double t) { return cycle_ok(robot.write_all(robot.clock->now(), period, &failed), failed, grasp, "write", t); };
-  const Eigen::VectorXd still = Eigen::VectorXd::Zero(robot.arm->dof());
-  robot.arm->set_velocity_command(still);
-  if (robot.gripper->set_command({setup.initial_width, 0.05, 20.0}) != hal::ReturnStatus::ok) {
+// the approach opening, then the tare, at rest and out of contact; the outcome when it fails
+std::optional<GraspOutcome> tare(const Episode& e, BookGrasp& grasp, WrenchProcessor& wrench) {
+  e.robot.arm->set_velocity_command(e.still);
+  if (e.robot.gripper->set_command({e.setup.initial_width, 0.05, 20.0}) != hal::ReturnStatus::ok) {
     throw InputError("grasp setup: the gripper rejected the approach opening");
   }
-  std::vector<hal::Wrench> tare_samples;
+  std::vector<hal::Wrench> samples;
   const double settle = 0.6;
-  for (double t = 0.0; t < settle + options.tare_time; t += options.control_period) {
-    const hal::Time now = robot.clock->now();
-    if (!read(0.0) || !write(0.0)) break;
-    if (t >= settle) tare_samples.push_back(robot.wrist_sensor->wrench());
-    robot.clock->wait_until(now + period);
+  for (double t = 0.0; t < settle + e.options.tare_time; t += e.options.control_period) {
+    const hal::Time now = e.robot.clock->now();
+    if (!read_devices(e, grasp, 0.0) || !write_devices(e, grasp, 0.0)) break;
+    if (t >= settle) samples.push_back(e.robot.wrist_sensor->wrench());
+    e.robot.clock->wait_until(now + e.period);
   }
-  if (!grasp.failure().empty() || tare_samples.empty()) {
+  if (!grasp.failure().empty() || samples.empty()) {
+    GraspOutcome outcome;
     outcome.failure = grasp.failure().empty() ? GraspFailure::tare_failed : grasp.failure_code();
     outcome.reason = grasp.failure().empty() ? "the tare had no samples" : grasp.failure();
     return outcome;
   }
-  wrench.tare(tare_samples, arm.forward(robot.arm->joint_state().position, sensor).linear());
+  wrench.tare(samples, e.arm.forward(e.robot.arm->joint_state().position, kSensorFrame).linear());
+  return std::nullopt;
+}
 
-  ServoState servo;
-  servo.target = setup.target;
-  Eigen::Matrix3d reference_orientation = (task_T_base * arm.forward(start_posture, tcp)).linear();
-  Eigen::Vector3d reference_position = (task_T_base * arm.forward(start_posture, tcp)).translation();
-  std::vector<Eigen::Vector3d> sensor_positions;
-  std::vector<hal::Wrench> payload_samples;
-  std::vector<Eigen::Matrix3d> payload_orientations;
-  const double grasp_start = robot.clock->now().count();
+LoopState start_loop(const Episode& e) {
+  LoopState s;
+  s.servo.target = e.setup.target;
+  s.reference_orientation = (e.task_T_base * e.arm.forward(e.start_posture, kTcpFrame)).linear();
+  s.reference_position = (e.task_T_base * e.arm.forward(e.start_posture, kTcpFrame)).translation();
+  s.grasp_start = e.robot.clock->now().count();
+  return s;
+}
 
-  while (!grasp.finished()) {
-    const hal::Time now = robot.clock->now();
-    const double t = now.count() - grasp_start;
-    // abort once: a second abort would end the retreat too
-    const auto abort_once = [&](GraspFailure failure, const std::string& why) {
-      if (grasp.phase() != GraspPhase::retreat) grasp.abort(failure, why, t);
-    };
-    if (t > options.max_duration + options.grasp.limits.phase_timeout) {
-      grasp.abort(GraspFailure::retreat_timeout, "the retreat took too long", t);
-      break;
-    }
-    if (t > options.max_duration) abort_once(GraspFailure::grasp_timeout, "the grasp took longer than " + std::to_string(options.max_duration) + " s");
-    if (!read(t)) continue;
-
-    // where the tool is, and what it feels
-    const Eigen::VectorXd q = robot.arm->joint_state().position;
-    const Eigen::Isometry3d base_T_tcp = arm.forward(q, tcp);
-    const Eigen::Isometry3d task_T_tcp = task_T_base * base_T_tcp;
-    const Eigen::Isometry3d base_T_sensor = arm.forward(q, sensor);
-    sensor_positions.push_back(base_T_sensor.translation());
-    if (sensor_positions.size() > 3) sensor_positions.erase(sensor_positions.begin());
-    Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
-    const std::size_t n = sensor_positions.size();
-    if (n >= 3) {
-      acceleration = (sensor_positions[n - 1] - 2.0 * sensor_positions[n - 2] + sensor_positions[n - 3]) /
-                     (options.control_period * options.control_period);
-    }
-    const hal::Wrench contact = wrench.update(robot.wrist_sensor->wrench(), base_T_sensor, acceleration);
-    const Eigen::Matrix3d task_R_sensor = task_T_base.linear() * base_T_sensor.linear();
-
-    GraspInputs in;
-    in.time = t;
-    in.position = task_T_tcp.translation();
-    in.force = task_R_sensor * contact.force;
-    in.torque = task_R_sensor * contact.torque;
-    in.gripper_width = robot.gripper->gripper_state().width;
-    in.gripper_speed = robot.gripper->gripper_state().speed;
-    in.vision_converged = servo.converged;
-    in.pitch = tool_pitch(task_T_tcp.linear());
-    in.roll = tool_roll(task_T_tcp.linear());
-    if (servo.lost && servo.converged) in.drift_per_forward = servo.drift.per_forward();
-    {
-      // the books' plane in the task frame gives how far the long nail still has to go
-      const Eigen::Isometry3d task_T_camera_start = task_T_base * base_T_camera_start;
-      const Eigen::Vector3d normal = task_T_camera_start.linear() * setup.plane.normal;
-      const Eigen::Vector3d on_plane = task_T_camera_start * (-setup.plane.distance * setup.plane.normal);
-      const Eigen::Vector3d tool_axis = task_T_tcp.linear().col(2);
-      const Eigen::Vector3d tip = in.position + options.grasp.gripper.left_nail_lead * tool_axis -
-                                  options.grasp.gripper.nail_half_height * task_T_tcp.linear().col(1);
-      if (std::abs(normal.z()) > 0.5) in.distance_to_books = normal.dot(on_plane - tip) / normal.z();
-    }
-
-    GraspSample sample;
-    sample.time = t;
-    sample.position = in.position;
-    sample.force = in.force;
-    sample.torque = in.torque;
-    sample.gripper_width = in.gripper_width;
-    sample.roll = in.roll;
-
-    // the visual servo, at the camera's rate, while the reach wants it
-    cv::Mat frame;
-    const bool servoing = grasp.phase() == GraspPhase::reach && !servo.lost;
-    if ((servoing || options.frames_throughout) && t - servo.last_grab >= options.camera_period - 1e-9) {
-      servo.last_grab = t;
-      if (robot.camera->grab() != hal::ReturnStatus::ok ||
-          robot.camera->retrieve(hal::CameraSide::left, frame) != hal::ReturnStatus::ok) {
-        frame.release();
-        // only the servo needs the frame; a recording just loses one
-        if (servoing) abort_once(GraspFailure::device_error, "device error: the camera failed to grab");
-      }
-    }
-    if (servoing && !frame.empty()) {
-      {
-        const Eigen::Isometry3d base_T_camera = base_T_tcp * calibration.ee_T_left;
-        const Eigen::Isometry3d task_T_camera = task_T_base * base_T_camera;
-        const Eigen::Isometry3d now_T_start = base_T_camera.inverse() * base_T_camera_start;
-        const std::vector<vision::LabelQuad> labels = segment_level_labels(frame, image_roll(task_T_camera.linear()), k);
-        // until a frame has had it, the target is the set-up's, seen or predicted from where
-        // the arm stands still (the reach waits for it): it is sought only near there
-        const std::optional<std::size_t> found =
-            follow_label(labels, servo.target, servo.taken_up ? std::nullopt : std::optional(start_match_bound(servo.target)));
-        if (!found) {
-          // near the books the label leaves the view: expected once the servo has converged
-          if (++servo.frames_lost >= options.tracking.lost_frames) {
-            servo.lost = true;
-            if (!servo.converged) abort_once(GraspFailure::label_lost, "the target's label was lost before the visual servo converged");
-          }
-        } else {
-          servo.frames_lost = 0;
-          servo.target = labels[*found];
-          servo.taken_up = true;
-          const cv::Point2d e = edge_centre(servo.target);
-          const double x = (e.x - k(0, 2)) / k(0, 0);
-          const double y = (e.y - k(1, 2)) / k(1, 1);
-          const std::optional<double> z = depth_on_plane(setup.plane, now_T_start, x, y);
-          const std::optional<double> lean =
-              label_lean(servo.target, move_plane(setup.plane, now_T_start), k, task_T_camera.linear());
-          if (lean) servo.lean = servo.lean ? *servo.lean + options.tracking.lean_smoothing * (*lean - *servo.lean) : *lean;
-          if (z) {
-            const Twist camera_twist = lateral_visual_servo(x, setup.feature_target, *z, options.servo);
-            Twist task_twist = Twist::Zero();
-            task_twist.head<3>() = task_T_camera.linear() * camera_twist.head<3>();
-            // a leaning book: the roll, about the point a nail's lead ahead of the tcp (between
-            // the jaws, level with the long nail's tip: the lateral servo is putting it where it
-            // must be, and with the tool and the book turned alike about it, s* still holds)
-            if (servo.lean) {
-              const Twist roll = roll_visual_servo(*servo.lean, in.roll, options.roll);
-              const Eigen::Vector3d w = roll.tail<3>();
-              task_twist.tail<3>() = w;
-              task_twist.head<3>() += w.cross(-options.grasp.gripper.left_nail_lead * task_T_tcp.linear().col(2));
-            }
-            in.vision = task_twist;
-            servo.last_vision = task_twist;
-            const double desired = setup.feature_target.at_depth(*z);
-            sample.feature = x;
-            sample.desired_feature = desired;
-            sample.lateral_error = (x - desired) * *z;
-            sample.feature_depth = *z;
-            sample.lean = servo.lean;
-            const bool rolled = !servo.lean || std::abs(roll_target(*servo.lean, options.roll) - in.roll) < options.tracking.converged_roll;
-            servo.frames_converged =
-                std::abs(*sample.lateral_error) < options.tracking.converged_error && rolled ? servo.frames_converged + 1 : 0;
-            if (servo.frames_converged >= options.tracking.converged_frames) servo.converged = true;
-          }
-        }
-      }
-    }
-
-    // the servo turns the tool to a lean (for an upright book it holds the roll at the task's)
-    const bool turning = servoing && servo.lean && roll_target(*servo.lean, options.roll) != 0.0;
-    in.awaiting_target = servoing && !servo.taken_up;
-    // between frames the servo's last twist stands (the camera runs slower than the loop)
-    if (!in.vision && servoing && servo.last_vision && servo.frames_lost == 0) in.vision = servo.last_vision;
-    const GraspOutput out = grasp.step(in);
-    if (in.vision) servo.drift.observe((*in.vision)[axis::vx], out.twist[axis::vz], turning);
-    if (grasp.finished()) break;
-
-    // the pose the twist integrates to is tracked on the directions that are not force
-    // controlled: servo lag and integration errors do not accumulate there
-    Twist twist = out.twist;
-    const Eigen::Matrix3d task_R_tcp = task_T_tcp.linear();
-    for (int a = 0; a < 3; ++a) {
-      if (out.compliant[a] > 0.0) {
-        reference_position[a] = in.position[a];
-      } else {
-        twist[a] += options.hold_gain * (reference_position[a] - in.position[a]);
-        reference_position[a] += out.twist[a] * options.control_period;
-      }
-    }
-    // the roll to a leaning book is closed by vision on the tool's measured roll: its reference
-    // follows that roll, or a reference that ran ahead of an arm slowed into its velocity limits
-    // carried the tool past the lean (15.7 degrees for a book leaning 9.7)
-    if (turning) {
-      const double lead = tool_roll(reference_orientation) - tool_roll(task_R_tcp);
-      reference_orientation = Eigen::AngleAxisd(-lead, Eigen::Vector3d::UnitZ()).toRotationMatrix() * reference_orientation;
-    }
-    const Eigen::Vector3d turn = rotation_vector(reference_orientation * task_R_tcp.transpose());
-    twist.tail<3>() += options.hold_gain * turn;
-    const Eigen::Vector3d w = out.twist.tail<3>() * options.control_period;
-    if (w.norm() > 0.0) reference_orientation = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() * reference_orientation;
-    if (grasp.phase() == GraspPhase::hold) {
-      payload_samples.push_back(contact);
-      payload_orientations.push_back(base_T_sensor.linear());
-    }
-    if (grasp.phase() != GraspPhase::pull_out && grasp.phase() != GraspPhase::hold) {
-      outcome.peak_force = std::max(outcome.peak_force, in.force.norm());
-    }
-
-    // task twist to joint velocities, the redundancy in the null space
-    Twist base_twist;
-    base_twist.head<3>() = setup.base_T_task.linear() * twist.head<3>();
-    base_twist.tail<3>() = setup.base_T_task.linear() * twist.tail<3>();
-    JointVelocities joints = resolve_twist(arm.jacobian(q, tcp), base_twist, q, posture, arm.limits(), options.redundancy);
-    sample.velocity_scale = joints.scale;
-    for (int j = 0; j < arm.dof(); ++j) {
-      const kinematics::JointLimits& limit = arm.limits()[static_cast<std::size_t>(j)];
-      const bool at_lower = q[j] < limit.lower + options.joint_limit_margin && joints.velocity[j] < 0.0;
-      const bool at_upper = q[j] > limit.upper - options.joint_limit_margin && joints.velocity[j] > 0.0;
-      if (at_lower || at_upper) {
-        abort_once(GraspFailure::joint_limit, "joint limit: " + arm.joint_names()[static_cast<std::size_t>(j)]);
-        joints.velocity.setZero();  // nothing more toward the limit, not even this cycle
-      }
-    }
-    if (robot.arm->set_velocity_command(joints.velocity) != hal::ReturnStatus::ok) {
-      abort_once(GraspFailure::velocity_limit, "velocity limit: the arm rejected the joint velocities");
-      robot.arm->set_velocity_command(still);
-    }
-    if (out.gripper && robot.gripper->set_command(*out.gripper) != hal::ReturnStatus::ok) {
-      abort_once(GraspFailure::gripper_rejected, "the gripper rejected a command");
-    }
-    sample.phase = grasp.phase();
-    if (!write(t)) continue;
-    if (observer) observer(sample, frame.empty() ? nullptr : &frame);
-    robot.clock->wait_until(now + period);
+// the grasp's time limit, and past it with the retreat's own: false once the loop must end
+bool within_time(const Episode& e, BookGrasp& grasp, double t) {
+  if (t > e.options.max_duration + e.options.grasp.limits.phase_timeout) {
+    grasp.abort(GraspFailure::retreat_timeout, "the retreat took too long", t);
+    return false;
   }
+  if (t > e.options.max_duration) {
+    abort_once(grasp, GraspFailure::grasp_timeout,
+               "the grasp took longer than " + std::to_string(e.options.max_duration) + " s", t);
+  }
+  return true;
+}
 
-  // stop the arm where it is
-  robot.arm->set_velocity_command(still);
-  robot.write_all(robot.clock->now(), period);
+// where the tool is, and what it feels
+Sensed sense(const Episode& e, WrenchProcessor& wrench, LoopState& s) {
+  Sensed now;
+  now.q = e.robot.arm->joint_state().position;
+  now.base_T_tcp = e.arm.forward(now.q, kTcpFrame);
+  now.task_T_tcp = e.task_T_base * now.base_T_tcp;
+  now.base_T_sensor = e.arm.forward(now.q, kSensorFrame);
+  s.sensor_positions.push_back(now.base_T_sensor.translation());
+  if (s.sensor_positions.size() > 3) s.sensor_positions.erase(s.sensor_positions.begin());
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+  const std::size_t n = s.sensor_positions.size();
+  if (n >= 3) {
+    const std::vector<Eigen::Vector3d>& p = s.sensor_positions;
+    acceleration = (p[n - 1] - 2.0 * p[n - 2] + p[n - 3]) / (e.options.control_period * e.options.control_period);
+  }
+  now.contact = wrench.update(e.robot.wrist_sensor->wrench(), now.base_T_sensor, acceleration);
+  return now;
+}
+
+// the books' plane in the task frame gives how far the long nail still has to go
+std::optional<double> distance_to_books(const Episode& e, const Eigen::Isometry3d& task_T_tcp,
+                                        const Eigen::Vector3d& position) {
+  const Eigen::Isometry3d task_T_camera_start = e.task_T_base * e.base_T_camera_start;
+  const Eigen::Vector3d normal = task_T_camera_start.linear() * e.setup.plane.normal;
+  const Eigen::Vector3d on_plane = task_T_camera_start * (-e.setup.plane.distance * e.setup.plane.normal);
+  const Eigen::Vector3d tool_axis = task_T_tcp.linear().col(2);
+  const GripperGeometry& gripper = e.options.grasp.gripper;
+  const Eigen::Vector3d tip =
+      position + gripper.left_nail_lead * tool_axis - gripper.nail_half_height * task_T_tcp.linear().col(1);
+  if (std::abs(normal.z()) > 0.5) return normal.dot(on_plane - tip) / normal.z();
+  return std::nullopt;
+}
+
+// what the state machine knows this cycle, in the task frame, but for the servo's twist
+GraspInputs grasp_inputs(const Episode& e, const Sensed& now, const ServoState& servo, double t) {
+  const Eigen::Matrix3d task_R_sensor = e.task_T_base.linear() * now.base_T_sensor.linear();
+  GraspInputs in;
+  in.time = t;
+  in.position = now.task_T_tcp.translation();
+  in.force = task_R_sensor * now.contact.force;
+  in.torque = task_R_sensor * now.contact.torque;
+  in.gripper_width = e.robot.gripper->gripper_state().width;
+  in.gripper_speed = e.robot.gripper->gripper_state().speed;
+  in.vision_converged = servo.converged;
+  in.pitch = tool_pitch(now.task_T_tcp.linear());
+  in.roll = tool_roll(now.task_T_tcp.linear());
+  if (servo.lost && servo.converged) in.drift_per_forward = servo.drift.per_forward();
+  in.distance_to_books = distance_to_books(e, now.task_T_tcp, in.position);
+  return in;
+}
+
+GraspSample sample_of(const GraspInputs& in) {
+  GraspSample sample;
+  sample.time = in.time;
+  sample.position = in.position;
+  sample.force = in.force;
+  sample.torque = in.torque;
+  sample.gripper_width = in.gripper_width;
+  sample.roll = in.roll;
+  return sample;
+}
+
+// the left image, at the camera's rate, while the servo or a recording wants it; empty when
+// none was grabbed
+cv::Mat grab_frame(const Episode& e, BookGrasp& grasp, ServoState& servo, bool servoing, double t) {
+  cv::Mat frame;
+  if ((servoing || e.options.frames_throughout) && t - servo.last_grab >= e.options.camera_period - 1e-9) {
+    servo.last_grab = t;
+    if (e.robot.camera->grab() != hal::ReturnStatus::ok ||
+        e.robot.camera->retrieve(hal::CameraSide::left, frame) != hal::ReturnStatus::ok) {
+      frame.release();
+      // only the servo needs the frame; a recording just loses one
+      if (servoing) abort_once(grasp, GraspFailure::device_error, "device error: the camera failed to grab", t);
+    }
+  }
+  return frame;
+}
+
+// the servo's twist in the task frame for the feature at normalised x and depth z: lateral,
+// and for a leaning book the roll, about the point a nail's lead ahead of the tcp (between the
+// jaws, level with the long nail's tip: the lateral servo is putting it where it must be, and
+// with the tool and the book turned alike about it, s* still holds)
+Twist servo_twist(const Episode& e, const ServoState& servo, const Eigen::Isometry3d& task_T_camera,
+                  const Eigen::Isometry3d& task_T_tcp, double x, double z, double roll) {
+  const Twist camera_twist = lateral_visual_servo(x, e.setup.feature_target, z, e.options.servo);
+  Twist task_twist = Twist::Zero();
+  task_twist.head<3>() = task_T_camera.linear() * camera_twist.head<3>();
+  if (servo.lean) {
+    const Twist roll_twist = roll_visual_servo(*servo.lean, roll, e.options.roll);
+    const Eigen::Vector3d w = roll_twist.tail<3>();
+    task_twist.tail<3>() = w;
+    task_twist.head<3>() += w.cross(-e.options.grasp.gripper.left_nail_lead * task_T_tcp.linear().col(2));
+  }
+  return task_twist;
+}
+
+// one frame of the visual servo: the target followed, its twist, the lean and the convergence
+void visual_servo(const Episode& e, BookGrasp& grasp, const Sensed& now, const cv::Mat& frame, ServoState& servo,
+                  GraspInputs& in, GraspSample& sample) {
+  const Eigen::Matrix3d& k = e.calibration.left.K;
+  const ServoTracking& tracking = e.options.tracking;
+  const Eigen::Isometry3d base_T_camera = now.base_T_tcp * e.calibration.ee_T_left;
+  const Eigen::Isometry3d task_T_camera = e.task_T_base * base_T_camera;
+  const Eigen::Isometry3d now_T_start = base_T_camera.inverse() * e.base_T_camera_start;
+  const std::vector<vision::LabelQuad> labels = segment_level_labels(frame, image_roll(task_T_camera.linear()), k);
+  // until a frame has had it, the target is the set-up's, seen or predicted from where the
+  // arm stands still (the reach waits for it): it is sought only near there
+  const std::optional<std::size_t> found =
+      follow_label(labels, servo.target, servo.taken_up ? std::nullopt : std::optional(start_match_bound(servo.target)));
+  if (!found) {
+    // near the books the label leaves the view: expected once the servo has converged
+    if (++servo.frames_lost >= tracking.lost_frames) {
+      servo.lost = true;
+      if (!servo.converged) {
+        abort_once(grasp, GraspFailure::label_lost, "the target's label was lost before the visual servo converged",
+                   in.time);
+      }
+    }
+    return;
+  }
+  servo.frames_lost = 0;
+  servo.target = labels[*found];
+  servo.taken_up = true;
+  const cv::Point2d edge = edge_centre(servo.target);
+  const double x = (edge.x - k(0, 2)) / k(0, 0);
+  const double y = (edge.y - k(1, 2)) / k(1, 1);
+  const std::optional<double> z = depth_on_plane(e.setup.plane, now_T_start, x, y);
+  const std::optional<double> lean = label_lean(servo.target, move_plane(e.setup.plane, now_T_start), k, task_T_camera.linear());
+  if (lean) servo.lean = servo.lean ? *servo.lean + tracking.lean_smoothing * (*lean - *servo.lean) : *lean;
+  if (!z) return;
+  const Twist task_twist = servo_twist(e, servo, task_T_camera, now.task_T_tcp, x, *z, in.roll);
+  in.vision = task_twist;
+  servo.last_vision = task_twist;
+  const double desired = e.setup.feature_target.at_depth(*z);
+  sample.feature = x;
+  sample.desired_feature = desired;
+  sample.lateral_error = (x - desired) * *z;
+  sample.feature_depth = *z;
+  sample.lean = servo.lean;
+  const bool rolled = !servo.lean || std::abs(roll_target(*servo.lean, e.options.roll) - in.roll) < tracking.converged_roll;
+  servo.frames_converged =
+      std::abs(*sample.lateral_error) < tracking.converged_error && rolled ? servo.frames_converged + 1 : 0;
+  if (servo.frames_converged >= tracking.converged_frames) servo.converged = true;
+}
+
+// the twist with the pose it integrates to tracked on the directions that are not force
+// controlled: servo lag and integration errors do not accumulate there
+Twist track_pose(const GraspOptions& options, const GraspOutput& out, const Eigen::Vector3d& position,
+                 const Eigen::Matrix3d& task_R_tcp, bool turning, LoopState& s) {
+  Twist twist = out.twist;
+  for (int a = 0; a < 3; ++a) {
+    if (out.compliant[a] > 0.0) {
+      s.reference_position[a] = position[a];
+    } else {
+      twist[a] += options.hold_gain * (s.reference_position[a] - position[a]);
+      s.reference_position[a] += out.twist[a] * options.control_period;
+    }
+  }
+  // the roll to a leaning book is closed by vision on the tool's measured roll: its reference
+  // follows that roll (one that ran ahead of an arm slowed into its velocity limits would carry
+  // the tool past the lean)
+  if (turning) {
+    const double lead = tool_roll(s.reference_orientation) - tool_roll(task_R_tcp);
+    s.reference_orientation = Eigen::AngleAxisd(-lead, Eigen::Vector3d::UnitZ()).toRotationMatrix() * s.reference_orientation;
+  }
+  const Eigen::Vector3d turn = rotation_vector(s.reference_orientation * task_R_tcp.transpose());
+  twist.tail<3>() += options.hold_gain * turn;
+  const Eigen::Vector3d w = out.twist.tail<3>() * options.control_period;
+  if (w.norm() > 0.0) {
+    s.reference_orientation = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() * s.reference_orientation;
+  }
+  return twist;
+}
+
+// the held book's samples for its payload, and the largest force before it is lifted
+void record(const BookGrasp& grasp, const Sensed& now, const GraspInputs& in, LoopState& s) {
+  if (grasp.phase() == GraspPhase::hold) {
+    s.payload_samples.push_back(now.contact);
+    s.payload_orientations.push_back(now.base_T_sensor.linear());
+  }
+  if (grasp.phase() != GraspPhase::pull_out && grasp.phase() != GraspPhase::hold) {
+    s.peak_force = std::max(s.peak_force, in.force.norm());
+  }
+}
+
+// task twist to joint velocities, the redundancy in the null space
+JointVelocities joint_velocities(const Episode& e, const Eigen::VectorXd& q, const Twist& twist) {
+  Twist base_twist;
+  base_twist.head<3>() = e.setup.base_T_task.linear() * twist.head<3>();
+  base_twist.tail<3>() = e.setup.base_T_task.linear() * twist.tail<3>();
+  return resolve_twist(e.arm.jacobian(q, kTcpFrame), base_twist, q, e.posture, e.arm.limits(), e.options.redundancy);
+}
+
+// the joint limits, then the arm's and the gripper's commands
+void send_commands(const Episode& e, BookGrasp& grasp, const Eigen::VectorXd& q, JointVelocities& joints,
+                   const GraspOutput& out, double t) {
+  for (int j = 0; j < e.arm.dof(); ++j) {
+    const kinematics::JointLimits& limit = e.arm.limits()[static_cast<std::size_t>(j)];
+    const bool at_lower = q[j] < limit.lower + e.options.joint_limit_margin && joints.velocity[j] < 0.0;
+    const bool at_upper = q[j] > limit.upper - e.options.joint_limit_margin && joints.velocity[j] > 0.0;
+    if (at_lower || at_upper) {
+      abort_once(grasp, GraspFailure::joint_limit, "joint limit: " + e.arm.joint_names()[static_cast<std::size_t>(j)], t);
+      joints.velocity.setZero();  // nothing more toward the limit, not even this cycle
+    }
+  }
+  if (e.robot.arm->set_velocity_command(joints.velocity) != hal::ReturnStatus::ok) {
+    abort_once(grasp, GraspFailure::velocity_limit, "velocity limit: the arm rejected the joint velocities", t);
+    e.robot.arm->set_velocity_command(e.still);
+  }
+  if (out.gripper && e.robot.gripper->set_command(*out.gripper) != hal::ReturnStatus::ok) {
+    abort_once(grasp, GraspFailure::gripper_rejected, "the gripper rejected a command", t);
+  }
+}
+
+// one control cycle; false once the loop must end
+bool control_cycle(const Episode& e, BookGrasp& grasp, WrenchProcessor& wrench, LoopState& s,
+                   const GraspObserver& observer) {
+  const hal::Time now = e.robot.clock->now();
+  const double t = now.count() - s.grasp_start;
+  if (!within_time(e, grasp, t)) return false;
+  if (!read_devices(e, grasp, t)) return true;
+  const Sensed sensed = sense(e, wrench, s);
+  GraspInputs in = grasp_inputs(e, sensed, s.servo, t);
+  GraspSample sample = sample_of(in);
+  // the visual servo, at the camera's rate, while the reach wants it
+  const bool servoing = grasp.phase() == GraspPhase::reach && !s.servo.lost;
+  const cv::Mat frame = grab_frame(e, grasp, s.servo, servoing, t);
+  if (servoing && !frame.empty()) visual_servo(e, grasp, sensed, frame, s.servo, in, sample);
+  // the servo turns the tool to a lean (for an upright book it holds the roll at the task's)
+  const bool turning = servoing && s.servo.lean && roll_target(*s.servo.lean, e.options.roll) != 0.0;
+  in.awaiting_target = servoing && !s.servo.taken_up;
+  // between frames the servo's last twist stands (the camera runs slower than the loop)
+  if (!in.vision && servoing && s.servo.last_vision && s.servo.frames_lost == 0) in.vision = s.servo.last_vision;
+  const GraspOutput out = grasp.step(in);
+  if (in.vision) s.servo.drift.observe((*in.vision)[axis::vx], out.twist[axis::vz], turning);
+  if (grasp.finished()) return false;
+  const Twist twist = track_pose(e.options, out, in.position, sensed.task_T_tcp.linear(), turning, s);
+  record(grasp, sensed, in, s);
+  JointVelocities joints = joint_velocities(e, sensed.q, twist);
+  sample.velocity_scale = joints.scale;
+  send_commands(e, grasp, sensed.q, joints, out, t);
+  sample.phase = grasp.phase();
+  if (!write_devices(e, grasp, t)) return true;
+  if (observer) observer(sample, frame.empty() ? nullptr : &frame);
+  e.robot.clock->wait_until(now + e.period);
+  return true;
+}
+
+// the arm stopped where it is, and how the grasp went
+GraspOutcome finish(const Episode& e, const BookGrasp& grasp, const LoopState& s, const Eigen::Vector3d& gravity) {
+  e.robot.arm->set_velocity_command(e.still);
+  e.robot.write_all(e.robot.clock->now(), e.period);
+  GraspOutcome outcome;
   outcome.success = grasp.succeeded();
   outcome.refused = grasp.refused();
   outcome.failure = grasp.failure_code();
   outcome.reason = grasp.succeeded() ? "book held" : grasp.failure();
-  outcome.duration = robot.clock->now().count() - grasp_start;
+  outcome.duration = e.robot.clock->now().count() - s.grasp_start;
   outcome.contact_time = grasp.contact_time();
   outcome.gripped_time = grasp.gripped_time();
   outcome.clear_time = grasp.clear_time();
+  outcome.peak_force = s.peak_force;
   outcome.events = grasp.events();
-  if (!payload_samples.empty()) {
-    outcome.payload = estimate_payload(payload_samples, payload_orientations, wrench_options.gravity);
-  }
+  if (!s.payload_samples.empty()) outcome.payload = estimate_payload(s.payload_samples, s.payload_orientations, gravity);
   return outcome;
+}
+
+}  // namespace
+
+GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, const GraspSetup& setup,
+                            const GraspOptions& options, const GraspObserver& observer) {
+  check_setup(setup, options);
+  const hal::StereoCalibration calibration = robot.camera->calibration();
+  if (calibration.end_effector_frame != kTcpFrame) {
+    throw InputError("grasp setup: the camera is calibrated to '" + calibration.end_effector_frame + "', not the tcp");
+  }
+  WrenchProcessingOptions wrench_options = options.wrench;
+  wrench_options.sample_period = options.control_period;
+  WrenchProcessor wrench(wrench_options);
+  BookGrasp grasp(options.grasp, setup.recorded_width, setup.label_width);
+  if (setup.recorded_width && setup.label_width &&
+      wider_than_book(*setup.label_width, *setup.recorded_width, options.label_width_margin)) {
+    return not_attempted(setup);
+  }
+  const Episode episode = start_episode(robot, arm, setup, options, calibration);
+  if (std::optional<GraspOutcome> failed = tare(episode, grasp, wrench)) return *failed;
+  LoopState state = start_loop(episode);
+  while (!grasp.finished() && control_cycle(episode, grasp, wrench, state, observer)) {
+  }
+  return finish(episode, grasp, state, wrench_options.gravity);
 }
 
 }  // namespace librarian::controllers

@@ -130,6 +130,12 @@ struct GraspOutcome {
 /// be active. Control-cycle problems (a device error, a joint limit) end the grasp with a
 /// failure code and a reason; only setup errors (a setup the robot cannot follow) throw, as
 /// InputError.
+///
+/// The set-up is checked and the wrist sensor tared; then each 500 Hz cycle senses the tool's
+/// pose and the contact wrench, runs the visual servo on the cycles with a frame, steps the
+/// state machine, tracks the commanded pose on the axes that are not force controlled,
+/// resolves the twist into joint velocities with the redundancy in the null space, sends the
+/// commands and calls the observer.
 GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, const GraspSetup& setup,
                             const GraspOptions& options = {}, const GraspObserver& observer = {});
 
