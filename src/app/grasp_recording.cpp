@@ -54,7 +54,7 @@ void GraspRecorder::finish(const controllers::GraspParameters& p) {
   force.title = "Wrist force (task frame, contact only)";
   force.x_label = "time (s)";
   force.y_label = "force (N)";
-  force.horizontal_lines = {{p.approach.desired_force, "f*"}};
+  force.horizontal_lines = {{p.push.law.desired_force, "f*"}};
   force.vertical_lines = phases_;
   write_plot(*plot_dir_ / "force.png",
              {{"push on the books (-f_z)", t_, push_, cv::Scalar(200, 60, 30)},
