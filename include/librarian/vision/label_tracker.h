@@ -85,9 +85,6 @@ class LabelTracker {
   void reset();
 
  private:
-  bool has_left(const LabelQuad& label, cv::Size image_size) const;
-  bool improbable_size(const Track& track, const LabelQuad& label) const;
-
   TrackerParameters parameters_;
   std::vector<Track> tracks_;
   cv::Point2f flow_{0.0F, 0.0F};
