@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -98,26 +99,74 @@ struct PatchFit {
   int points = 0;           // on the patches used
 };
 
-PatchFit fit_with_patches(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& use,
-                          const std::vector<int>& patch_of, int min_points, int min_patches) {
-  PatchFit fit;
+// the points of `use` on patches that hold at least `min_points` of them, by patch, in the
+// patches' order, and the rest (those on smaller patches, then those on none)
+struct PatchGroups {
+  std::vector<std::vector<int>> groups;
+  std::vector<int> singles;
+};
+
+PatchGroups group_by_patch(const std::vector<int>& use, const std::vector<int>& patch_of, int min_points) {
+  PatchGroups grouped;
   std::map<int, std::vector<int>> members;
   for (std::size_t k = 0; k < use.size(); ++k) {
     if (patch_of[k] >= 0) members[patch_of[k]].push_back(use[k]);
   }
-  std::vector<std::vector<int>> groups;
-  std::vector<int> singles;
   for (auto& [patch, list] : members) {
     if (static_cast<int>(list.size()) >= min_points) {
-      groups.push_back(std::move(list));
+      grouped.groups.push_back(std::move(list));
     } else {
-      singles.insert(singles.end(), list.begin(), list.end());
+      grouped.singles.insert(grouped.singles.end(), list.begin(), list.end());
     }
   }
   for (std::size_t k = 0; k < use.size(); ++k) {
-    if (patch_of[k] < 0) singles.push_back(use[k]);
+    if (patch_of[k] < 0) grouped.singles.push_back(use[k]);
   }
-  if (static_cast<int>(groups.size()) < std::max(2, min_patches)) return fit;
+  return grouped;
+}
+
+// one point's row of the quasi-demeaned regression (depth on x, y and the intercept), its
+// patch's `mean` taken off in the share `theta`, added to the normal equations
+void add_demeaned(const Eigen::Vector3d& point, const Eigen::Vector3d& mean, double theta, Eigen::Matrix3d& normal_matrix,
+                  Eigen::Vector3d& right_side) {
+  const Eigen::Vector3d row(point.x() - theta * mean.x(), point.y() - theta * mean.y(), 1.0 - theta);
+  normal_matrix += row * row.transpose();
+  right_side += row * (point.z() - theta * mean.z());
+}
+
+// the generalised least-squares plane of the patches (`means`: each group's mean) and the
+// singles for the noise and offset variances se2 and sb2; `count` points are on the patches
+PatchFit quasi_demeaned_fit(const std::vector<Eigen::Vector3d>& points, const PatchGroups& grouped,
+                            const std::vector<Eigen::Vector3d>& means, double se2, double sb2, int count) {
+  PatchFit fit;
+  const std::vector<std::vector<int>>& groups = grouped.groups;
+  Eigen::Matrix3d normal_matrix = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d right_side = Eigen::Vector3d::Zero();
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const double theta = 1.0 - std::sqrt(se2 / (se2 + static_cast<double>(groups[g].size()) * sb2));
+    for (int i : groups[g]) add_demeaned(points[static_cast<std::size_t>(i)], means[g], theta, normal_matrix, right_side);
+  }
+  const double single_theta = 1.0 - std::sqrt(se2 / (se2 + sb2));
+  for (int i : grouped.singles) {
+    add_demeaned(points[static_cast<std::size_t>(i)], points[static_cast<std::size_t>(i)], single_theta, normal_matrix, right_side);
+  }
+  if (std::abs(normal_matrix.determinant()) < 1e-30) return fit;
+  const Eigen::Vector3d abc = normal_matrix.ldlt().solve(right_side);
+  // depth = a x + b y + c  <=>  (a, b, -1) . p + c = 0
+  const double scale = Eigen::Vector3d(abc.x(), abc.y(), -1.0).norm();
+  fit.valid = true;
+  fit.normal = Eigen::Vector3d(abc.x(), abc.y(), -1.0) / scale;
+  fit.offset = abc.z() / scale;
+  fit.within_rms = std::sqrt(se2) / scale;
+  fit.points = count;
+  return fit;
+}
+
+PatchFit fit_with_patches(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& use,
+                          const std::vector<int>& patch_of, int min_points, int min_patches) {
+  const PatchGroups grouped = group_by_patch(use, patch_of, min_points);
+  const std::vector<std::vector<int>>& groups = grouped.groups;
+  if (static_cast<int>(groups.size()) < std::max(2, min_patches)) return {};
   std::vector<Eigen::Vector3d> means;
   for (const std::vector<int>& group : groups) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -136,7 +185,7 @@ PatchFit fit_with_patches(const std::vector<Eigen::Vector3d>& points, const std:
       ++count;
     }
   }
-  if (std::abs(xx.determinant()) < 1e-18) return fit;
+  if (std::abs(xx.determinant()) < 1e-18) return {};
   const Eigen::Vector2d within = xx.ldlt().solve(xz);
   double within_squares = 0.0;
   for (std::size_t g = 0; g < groups.size(); ++g) {
@@ -146,7 +195,7 @@ PatchFit fit_with_patches(const std::vector<Eigen::Vector3d>& points, const std:
     }
   }
   const int freedom = count - static_cast<int>(groups.size()) - 2;
-  if (freedom < 1) return fit;
+  if (freedom < 1) return {};
   const double se2 = std::max(within_squares / freedom, 1e-12);
   // across the patches: the spread of their offsets beyond what the noise explains
   std::vector<double> offsets;
@@ -160,30 +209,178 @@ PatchFit fit_with_patches(const std::vector<Eigen::Vector3d>& points, const std:
   for (double o : offsets) offsets_squares += (o - offsets_mean) * (o - offsets_mean);
   const double patches = static_cast<double>(offsets.size());
   const double sb2 = std::max(0.0, offsets_squares / (patches - 1.0) - noise_share / patches);
-  // the quasi-demeaned regression: depth on x, y and the intercept
-  Eigen::Matrix3d normal_matrix = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d right_side = Eigen::Vector3d::Zero();
-  const auto add = [&](const Eigen::Vector3d& point, const Eigen::Vector3d& mean, double theta) {
-    const Eigen::Vector3d row(point.x() - theta * mean.x(), point.y() - theta * mean.y(), 1.0 - theta);
-    normal_matrix += row * row.transpose();
-    right_side += row * (point.z() - theta * mean.z());
-  };
-  for (std::size_t g = 0; g < groups.size(); ++g) {
-    const double theta = 1.0 - std::sqrt(se2 / (se2 + static_cast<double>(groups[g].size()) * sb2));
-    for (int i : groups[g]) add(points[static_cast<std::size_t>(i)], means[g], theta);
+  return quasi_demeaned_fit(points, grouped, means, se2, sb2, count);
+}
+
+// a feature of the left image and its match along its epipolar line in the right one
+struct Match {
+  cv::Point left;
+  double u;              // the match's column in the right image
+  Eigen::Vector3d line;  // the epipolar line it lies on
+};
+
+// what matching and triangulation need of the rig
+struct StereoGeometry {
+  Projection p, q;        // the projection matrices, in the left optical frame
+  Eigen::Matrix3d f;      // the fundamental matrix
+  double min_disparity;   // pixels: the disparities of [min_depth, max_depth]
+  double max_disparity;
+};
+
+// the triangulated points within the depths searched, and each one's feature in the left image
+struct Correspondences {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<cv::Point> pixels;
+};
+
+// @throws InputError when the (grey) images' sizes are not the calibration's
+void check_sizes(const cv::Mat& left, const cv::Mat& right, const hal::StereoCalibration& calibration) {
+  if (left.cols != calibration.left.width || left.rows != calibration.left.height || right.cols != calibration.right.width ||
+      right.rows != calibration.right.height) {
+    throw InputError("plane estimation: the images are " + std::to_string(left.cols) + "x" + std::to_string(left.rows) + " and " +
+                     std::to_string(right.cols) + "x" + std::to_string(right.rows) + ", the calibration says " +
+                     std::to_string(calibration.left.width) + "x" + std::to_string(calibration.left.height));
   }
-  const double single_theta = 1.0 - std::sqrt(se2 / (se2 + sb2));
-  for (int i : singles) add(points[static_cast<std::size_t>(i)], points[static_cast<std::size_t>(i)], single_theta);
-  if (std::abs(normal_matrix.determinant()) < 1e-30) return fit;
-  const Eigen::Vector3d abc = normal_matrix.ldlt().solve(right_side);
-  // depth = a x + b y + c  <=>  (a, b, -1) . p + c = 0
-  const double scale = Eigen::Vector3d(abc.x(), abc.y(), -1.0).norm();
-  fit.valid = true;
-  fit.normal = Eigen::Vector3d(abc.x(), abc.y(), -1.0) / scale;
-  fit.offset = abc.z() / scale;
-  fit.within_rms = std::sqrt(se2) / scale;
-  fit.points = count;
-  return fit;
+}
+
+StereoGeometry stereo_geometry(const hal::StereoCalibration& calibration, const PlaneParameters& parameters) {
+  StereoGeometry geometry;
+  geometry.p = left_projection(calibration);
+  geometry.q = right_projection(calibration);
+  geometry.f = fundamental_from_projections(geometry.p, geometry.q);
+  const double focal = calibration.left.K(0, 0), baseline = calibration.baseline();
+  geometry.min_disparity = focal * baseline / parameters.max_depth;
+  geometry.max_disparity = focal * baseline / parameters.min_depth;
+  return geometry;
+}
+
+// SIFT features in the left image, within `parameters.region` when it is not empty
+std::vector<cv::KeyPoint> left_features(const cv::Mat& left, const PlaneParameters& parameters) {
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat mask;
+  if (parameters.region.area() > 0) {
+    mask = cv::Mat::zeros(left.size(), CV_8U);
+    mask(parameters.region & cv::Rect(0, 0, left.cols, left.rows)).setTo(255);
+  }
+  cv::SIFT::create(parameters.max_features)->detect(left, keypoints, mask);
+  return keypoints;
+}
+
+// a feature's match: the least SSD along its epipolar line in the right image over the
+// disparities searched, when textured, unique and found, refined to a sub-pixel column
+std::optional<Match> epipolar_match(const cv::KeyPoint& keypoint, const cv::Mat& left, const cv::Mat& right,
+                                    const StereoGeometry& geometry, const PlaneParameters& parameters) {
+  const int r = parameters.ssd_radius;
+  const cv::Point pl(static_cast<int>(std::lround(keypoint.pt.x)), static_cast<int>(std::lround(keypoint.pt.y)));
+  if (pl.x < r || pl.y < r || pl.x >= left.cols - r || pl.y >= left.rows - r) return std::nullopt;
+  cv::Scalar mean, deviation;
+  cv::meanStdDev(left(cv::Rect(pl.x - r, pl.y - r, 2 * r + 1, 2 * r + 1)), mean, deviation);
+  if (deviation[0] < parameters.min_texture) return std::nullopt;
+  const Eigen::Vector3d line = geometry.f * Eigen::Vector3d(pl.x, pl.y, 1.0);
+  if (std::abs(line.y()) < 1e-9) return std::nullopt;  // a vertical epipolar line: not this rig
+  const int u_first = std::max(r, static_cast<int>(std::floor(pl.x - geometry.max_disparity)));
+  const int u_last = std::min(right.cols - 1 - r, static_cast<int>(std::ceil(pl.x - geometry.min_disparity)));
+  std::vector<double> costs;
+  std::vector<cv::Point> places;
+  for (int u = u_first; u <= u_last; ++u) {
+    const int v = static_cast<int>(std::lround(-(line.x() * u + line.z()) / line.y()));
+    if (v < r || v >= right.rows - r) continue;
+    costs.push_back(ssd(left, pl, right, {u, v}, r));
+    places.emplace_back(u, v);
+  }
+  if (costs.size() < 5) return std::nullopt;
+  const std::size_t best = static_cast<std::size_t>(std::min_element(costs.begin(), costs.end()) - costs.begin());
+  double second = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < costs.size(); ++k) {
+    if (std::abs(places[k].x - places[best].x) > 2) second = std::min(second, costs[k]);
+  }
+  if (costs[best] >= parameters.uniqueness * second) return std::nullopt;
+  // sub-pixel: the parabola through the best cost and its neighbours
+  double u_match = places[best].x;
+  if (best > 0 && best + 1 < costs.size()) {
+    const double a = costs[best - 1], b = costs[best], c = costs[best + 1];
+    const double denominator = a - 2 * b + c;
+    if (denominator > 0) u_match += 0.5 * (a - c) / denominator;
+  }
+  return Match{pl, u_match, line};
+}
+
+std::vector<Match> epipolar_matches(const std::vector<cv::KeyPoint>& keypoints, const cv::Mat& left, const cv::Mat& right,
+                                    const StereoGeometry& geometry, const PlaneParameters& parameters) {
+  std::vector<Match> matches;
+  for (const cv::KeyPoint& keypoint : keypoints) {
+    if (std::optional<Match> match = epipolar_match(keypoint, left, right, geometry, parameters)) matches.push_back(*match);
+  }
+  return matches;
+}
+
+Correspondences triangulated(const std::vector<Match>& matches, const StereoGeometry& geometry, const PlaneParameters& parameters) {
+  Correspondences found;
+  for (const Match& m : matches) {
+    const double v_match = -(m.line.x() * m.u + m.line.z()) / m.line.y();
+    const Eigen::Vector3d point = triangulate(geometry.p, geometry.q, {m.left.x, m.left.y}, {m.u, v_match});
+    if (point.z() >= parameters.min_depth && point.z() <= parameters.max_depth) {
+      found.points.push_back(point);
+      found.pixels.push_back(m.left);
+    }
+  }
+  return found;
+}
+
+// RANSAC over three-point planes: the largest set of inliers one of them has
+std::vector<int> ransac_inliers(const std::vector<Eigen::Vector3d>& points, const PlaneParameters& parameters) {
+  std::mt19937_64 random(parameters.seed);
+  std::uniform_int_distribution<std::size_t> pick(0, points.size() - 1);
+  std::vector<int> best_inliers;
+  for (int iteration = 0; iteration < parameters.ransac_iterations; ++iteration) {
+    const std::size_t a = pick(random), b = pick(random), c = pick(random);
+    if (a == b || b == c || a == c) continue;
+    const Eigen::Vector3d normal = (points[b] - points[a]).cross(points[c] - points[a]);
+    if (normal.norm() < 1e-12) continue;
+    const Eigen::Vector3d unit = normal.normalized();
+    std::vector<int> inliers = inliers_of(points, unit, -unit.dot(points[a]), parameters.inlier_distance);
+    if (inliers.size() > best_inliers.size()) best_inliers = std::move(inliers);
+  }
+  return best_inliers;
+}
+
+// the labels stand at their books' depths, a few millimetres in or out of the row: the plane
+// of the inliers fitted as a mixed model in which each patch the inliers fall on has its own
+// offset (invalid where too few patches hold enough of them)
+PatchFit patch_plane(const Correspondences& found, const std::vector<int>& inliers, const PlaneParameters& parameters) {
+  std::vector<int> patch_of;
+  for (int i : inliers) {
+    const cv::Point2f pixel(static_cast<float>(found.pixels[static_cast<std::size_t>(i)].x),
+                            static_cast<float>(found.pixels[static_cast<std::size_t>(i)].y));
+    int patch = -1;
+    for (std::size_t k = 0; k < parameters.patches.size() && patch < 0; ++k) {
+      if (cv::pointPolygonTest(parameters.patches[k], pixel, false) > 0) patch = static_cast<int>(k);
+    }
+    patch_of.push_back(patch);
+  }
+  return fit_with_patches(found.points, inliers, patch_of, parameters.min_patch_points, parameters.min_patches);
+}
+
+// the estimate of the plane n . p + offset = 0 through `inliers`, n turned toward the camera
+// (the camera's side has n . p + c > 0); its residual the patch fit's where there is one
+PlaneEstimate valid_estimate(Eigen::Vector3d normal, double offset, const std::vector<Eigen::Vector3d>& points,
+                             const std::vector<int>& inliers, const PatchFit& patch_fit, const PlaneParameters& parameters) {
+  if (offset < 0.0) {
+    normal = -normal;
+    offset = -offset;
+  }
+  double squares = 0.0;
+  for (int i : inliers) squares += std::pow(normal.dot(points[static_cast<std::size_t>(i)]) + offset, 2);
+  PlaneEstimate estimate;
+  estimate.correspondences = static_cast<int>(points.size());
+  estimate.valid = true;
+  estimate.region = parameters.region;
+  estimate.normal = normal;
+  estimate.distance = offset;
+  estimate.inliers = static_cast<int>(inliers.size());
+  estimate.rms_residual = patch_fit.valid ? patch_fit.within_rms : std::sqrt(squares / static_cast<double>(inliers.size()));
+  estimate.patch_points = patch_fit.points;
+  return estimate;
 }
 
 }  // namespace
@@ -239,139 +436,32 @@ Projection right_projection(const hal::StereoCalibration& calibration) {
 PlaneEstimate estimate_plane(const cv::Mat& left_image, const cv::Mat& right_image, const hal::StereoCalibration& calibration,
                              const PlaneParameters& parameters) {
   const cv::Mat left = grey_of(left_image, "left"), right = grey_of(right_image, "right");
-  if (left.cols != calibration.left.width || left.rows != calibration.left.height || right.cols != calibration.right.width ||
-      right.rows != calibration.right.height) {
-    throw InputError("plane estimation: the images are " + std::to_string(left.cols) + "x" + std::to_string(left.rows) + " and " +
-                     std::to_string(right.cols) + "x" + std::to_string(right.rows) + ", the calibration says " +
-                     std::to_string(calibration.left.width) + "x" + std::to_string(calibration.left.height));
-  }
-  const Projection p = left_projection(calibration), q = right_projection(calibration);
-  const Eigen::Matrix3d f = fundamental_from_projections(p, q);
-  const double focal = calibration.left.K(0, 0), baseline = calibration.baseline();
-  const double min_disparity = focal * baseline / parameters.max_depth, max_disparity = focal * baseline / parameters.min_depth;
-  const int r = parameters.ssd_radius;
-
-  // SIFT features in the left image
-  std::vector<cv::KeyPoint> keypoints;
-  cv::Mat mask;
-  if (parameters.region.area() > 0) {
-    mask = cv::Mat::zeros(left.size(), CV_8U);
-    mask(parameters.region & cv::Rect(0, 0, left.cols, left.rows)).setTo(255);
-  }
-  cv::SIFT::create(parameters.max_features)->detect(left, keypoints, mask);
-
-  // SSD along each feature's epipolar line in the right image
-  struct Match {
-    cv::Point left;
-    double u;              // the match's column in the right image
-    Eigen::Vector3d line;  // the epipolar line it lies on
-  };
-  std::vector<Match> matches;
-  for (const cv::KeyPoint& keypoint : keypoints) {
-    const cv::Point pl(static_cast<int>(std::lround(keypoint.pt.x)), static_cast<int>(std::lround(keypoint.pt.y)));
-    if (pl.x < r || pl.y < r || pl.x >= left.cols - r || pl.y >= left.rows - r) continue;
-    cv::Scalar mean, deviation;
-    cv::meanStdDev(left(cv::Rect(pl.x - r, pl.y - r, 2 * r + 1, 2 * r + 1)), mean, deviation);
-    if (deviation[0] < parameters.min_texture) continue;
-    const Eigen::Vector3d line = f * Eigen::Vector3d(pl.x, pl.y, 1.0);
-    if (std::abs(line.y()) < 1e-9) continue;  // a vertical epipolar line: not this rig
-    const int u_first = std::max(r, static_cast<int>(std::floor(pl.x - max_disparity)));
-    const int u_last = std::min(right.cols - 1 - r, static_cast<int>(std::ceil(pl.x - min_disparity)));
-    std::vector<double> costs;
-    std::vector<cv::Point> places;
-    for (int u = u_first; u <= u_last; ++u) {
-      const int v = static_cast<int>(std::lround(-(line.x() * u + line.z()) / line.y()));
-      if (v < r || v >= right.rows - r) continue;
-      costs.push_back(ssd(left, pl, right, {u, v}, r));
-      places.emplace_back(u, v);
-    }
-    if (costs.size() < 5) continue;
-    const std::size_t best = static_cast<std::size_t>(std::min_element(costs.begin(), costs.end()) - costs.begin());
-    double second = std::numeric_limits<double>::infinity();
-    for (std::size_t k = 0; k < costs.size(); ++k) {
-      if (std::abs(places[k].x - places[best].x) > 2) second = std::min(second, costs[k]);
-    }
-    if (costs[best] >= parameters.uniqueness * second) continue;
-    // sub-pixel: the parabola through the best cost and its neighbours
-    double u_match = places[best].x;
-    if (best > 0 && best + 1 < costs.size()) {
-      const double a = costs[best - 1], b = costs[best], c = costs[best + 1];
-      const double denominator = a - 2 * b + c;
-      if (denominator > 0) u_match += 0.5 * (a - c) / denominator;
-    }
-    matches.push_back({pl, u_match, line});
-  }
-  std::vector<Eigen::Vector3d> points;
-  std::vector<cv::Point> pixels;  // each point's feature in the left image
-  for (const Match& m : matches) {
-    const double v_match = -(m.line.x() * m.u + m.line.z()) / m.line.y();
-    const Eigen::Vector3d point = triangulate(p, q, {m.left.x, m.left.y}, {m.u, v_match});
-    if (point.z() >= parameters.min_depth && point.z() <= parameters.max_depth) {
-      points.push_back(point);
-      pixels.push_back(m.left);
-    }
-  }
-
+  check_sizes(left, right, calibration);
+  const StereoGeometry geometry = stereo_geometry(calibration, parameters);
+  const std::vector<Match> matches = epipolar_matches(left_features(left, parameters), left, right, geometry, parameters);
+  const Correspondences found = triangulated(matches, geometry, parameters);
   PlaneEstimate estimate;
-  estimate.correspondences = static_cast<int>(points.size());
-  if (points.size() < 3) return estimate;
-
-  // RANSAC over three-point planes, then least squares on the inliers
-  std::mt19937_64 random(parameters.seed);
-  std::uniform_int_distribution<std::size_t> pick(0, points.size() - 1);
-  std::vector<int> best_inliers;
-  for (int iteration = 0; iteration < parameters.ransac_iterations; ++iteration) {
-    const std::size_t a = pick(random), b = pick(random), c = pick(random);
-    if (a == b || b == c || a == c) continue;
-    const Eigen::Vector3d normal = (points[b] - points[a]).cross(points[c] - points[a]);
-    if (normal.norm() < 1e-12) continue;
-    const Eigen::Vector3d unit = normal.normalized();
-    std::vector<int> inliers = inliers_of(points, unit, -unit.dot(points[a]), parameters.inlier_distance);
-    if (inliers.size() > best_inliers.size()) best_inliers = std::move(inliers);
-  }
+  estimate.correspondences = static_cast<int>(found.points.size());
+  if (found.points.size() < 3) return estimate;
+  // RANSAC over three-point planes, then least squares on the inliers, twice
+  std::vector<int> inliers = ransac_inliers(found.points, parameters);
   Eigen::Vector3d normal;
   double offset = 0.0;
   for (int refit = 0; refit < 2; ++refit) {
-    if (!fit_plane(points, best_inliers, normal, offset)) return estimate;
-    best_inliers = inliers_of(points, normal, offset, parameters.inlier_distance);
+    if (!fit_plane(found.points, inliers, normal, offset)) return estimate;
+    inliers = inliers_of(found.points, normal, offset, parameters.inlier_distance);
   }
-  if (static_cast<int>(best_inliers.size()) < parameters.min_inliers) {
-    estimate.inliers = static_cast<int>(best_inliers.size());
+  if (static_cast<int>(inliers.size()) < parameters.min_inliers) {
+    estimate.inliers = static_cast<int>(inliers.size());
     return estimate;
   }
-  // the labels stand at their books' depths, a few millimetres in or out of the row: with
-  // patches, the plane is fitted as a mixed model in which each patch has its own offset
-  PatchFit patch_fit;
-  if (!parameters.patches.empty()) {
-    std::vector<int> patch_of;
-    for (int i : best_inliers) {
-      const cv::Point2f pixel(static_cast<float>(pixels[static_cast<std::size_t>(i)].x), static_cast<float>(pixels[static_cast<std::size_t>(i)].y));
-      int found = -1;
-      for (std::size_t k = 0; k < parameters.patches.size() && found < 0; ++k) {
-        if (cv::pointPolygonTest(parameters.patches[k], pixel, false) > 0) found = static_cast<int>(k);
-      }
-      patch_of.push_back(found);
-    }
-    patch_fit = fit_with_patches(points, best_inliers, patch_of, parameters.min_patch_points, parameters.min_patches);
-    if (patch_fit.valid) {
-      normal = patch_fit.normal;
-      offset = patch_fit.offset;
-    }
+  // with patches, the mixed model's plane where it can be fitted
+  const PatchFit patch_fit = parameters.patches.empty() ? PatchFit{} : patch_plane(found, inliers, parameters);
+  if (patch_fit.valid) {
+    normal = patch_fit.normal;
+    offset = patch_fit.offset;
   }
-  if (offset < 0.0) {  // n toward the camera: the camera's side has n . p + c > 0
-    normal = -normal;
-    offset = -offset;
-  }
-  double squares = 0.0;
-  for (int i : best_inliers) squares += std::pow(normal.dot(points[static_cast<std::size_t>(i)]) + offset, 2);
-  estimate.valid = true;
-  estimate.region = parameters.region;
-  estimate.normal = normal;
-  estimate.distance = offset;
-  estimate.inliers = static_cast<int>(best_inliers.size());
-  estimate.rms_residual = patch_fit.valid ? patch_fit.within_rms : std::sqrt(squares / static_cast<double>(best_inliers.size()));
-  estimate.patch_points = patch_fit.points;
-  return estimate;
+  return valid_estimate(normal, offset, found.points, inliers, patch_fit, parameters);
 }
 
 PlaneEstimate estimate_label_plane(const cv::Mat& left, const cv::Mat& right, const hal::StereoCalibration& calibration,
