@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "librarian/common/error.h"
+#include "librarian/common/units.h"
 #include "librarian/lcc/call_number.h"
 #include "librarian/lcc/ocr_repair.h"
 #include "librarian/vision/glyph_shape.h"
@@ -361,13 +362,12 @@ double label_angle(const LabelQuad& label) {
 }
 
 cv::Mat upright_label(const cv::Mat& grey, const LabelQuad& label, double height) {
-  const auto& c = label.corners;
   const double width_px = label_width(label), height_px = label_height(label);
   if (width_px < 2.0 || height_px < 2.0) return {};
   const double scale = height / height_px;
-  const cv::Point2f centre = 0.25f * (c[0] + c[1] + c[2] + c[3]);
+  const cv::Point2f centre = label_centre(label);
   // rotate by -alpha about the centre (OpenCV's positive angle turns counter-clockwise on screen)
-  const double alpha_degrees = label_angle(label) * 180.0 / CV_PI;
+  const double alpha_degrees = units::degrees(label_angle(label));
   cv::Mat transform = cv::getRotationMatrix2D(centre, -alpha_degrees, scale);
   const cv::Size size(static_cast<int>(std::lround(width_px * scale)), static_cast<int>(std::lround(height)));
   if (size.width < 2 || size.height < 2) return {};

@@ -389,7 +389,7 @@ cv::Rect label_row_region(const std::vector<LabelQuad>& labels, cv::Size image_s
   if (labels.empty() || image_size.width <= 0 || image_size.height <= 0) return {};
   std::vector<double> centres, heights;
   for (const LabelQuad& label : labels) {
-    centres.push_back(0.25 * (label.corners[0].y + label.corners[1].y + label.corners[2].y + label.corners[3].y));
+    centres.push_back(label_centre(label).y);
     heights.push_back(label_height(label));
   }
   const auto median = [](std::vector<double> values) {
