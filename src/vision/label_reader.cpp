@@ -447,8 +447,7 @@ bool better_reading(const LabelReading& reading, const std::optional<lcc::Catalo
 
 // without a catalog, the call number that comes back most, at other thresholds and heights,
 // by the confidence summed over its readings (the engine's confidence alone does not tell a
-// wrong reading from a right one: wrong ones read 0.87-0.97 too); its surest reading. Ties
-// keep `best`'s
+// wrong reading from a right one); its surest reading. Ties keep `best`'s
 LabelReading most_agreed(std::vector<LabelReading> readings, LabelReading best) {
   std::map<std::string, double> agreement;
   for (const LabelReading& reading : readings) {
@@ -504,8 +503,7 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
         match = std::move(reading_match);
       }
       // the retries stop at a sure reading (with a catalog, only an entry read exactly), or
-      // at an entry the catalog takes with a clear lead over the next, which no retry has
-      // been seen to change
+      // at an entry the catalog takes with a clear lead over the next (catalog_stop_lead)
       const bool sure = best.confidence >= parameters_.accept_confidence && (!catalog_ || (match && match->cost == 0.0));
       accepted = sure || (match && match->runner_up_cost - match->cost >= parameters_.catalog_stop_lead);
       if (accepted) break;

@@ -17,9 +17,9 @@ namespace {
 class TesseractEngine final : public OcrEngine {
  public:
   TesseractEngine() {
-    // tesseract's LSTM asks OpenMP for 10 threads whatever the machine has; on two cores the
-    // spinning threads make a line 6x slower. Serial regions are the fastest here, and this
-    // is the only OpenMP user in the process.
+    // OpenMP's parallel regions off: tesseract's LSTM asks for 10 threads whatever the machine
+    // has, and their spinning costs more than they bring (docs/vision.md). This is the only
+    // OpenMP user in the process.
     omp_set_max_active_levels(0);
     const char* prefix = std::getenv("TESSDATA_PREFIX");
     if (api_.Init(prefix, "eng", tesseract::OEM_LSTM_ONLY) != 0) {
@@ -31,8 +31,7 @@ class TesseractEngine final : public OcrEngine {
     api_.SetVariable("user_defined_dpi", "300");
     api_.SetVariable("debug_file", "/dev/null");
     // the reader hands over binarised lines, dark text on white: the engine's second look at
-    // an unsure line, inverted (light text on dark), cannot find a label's text, and took
-    // about a fifth of the no-catalog reading benchmark's time
+    // an unsure line, inverted (light text on dark), cannot find a label's text
     api_.SetVariable("tessedit_do_invert", "0");
   }
   ~TesseractEngine() override { api_.End(); }

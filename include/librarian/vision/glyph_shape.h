@@ -42,39 +42,41 @@ struct GlyphShape {
   double left_corners = 0.0;
 };
 
-/// The limits of the shapes told apart. A zero's were measured on the five vision scenes
-/// (five fonts, dim light, aged paper, tilted books) at the reader's three heights and three
-/// thresholds: together they pass 95-100% of 636 zeros and none of 3,017 sixes, eights and
-/// nines.
+/// The limits of the shapes told apart. Each measure is dimensionless, a ratio of the
+/// glyph's own sizes (GlyphShape). docs/vision.md ("Why the parameters have their values")
+/// gives the measurements they were set from.
 struct ShapeLimits {
-  double min_solidity = 0.955;  ///< zeros 0.958-0.993 on the default font; eights up to 0.963
-  double min_waist = 0.875;     ///< zeros 0.889-1.0; eights up to 0.867, sixes 0.846
-  double min_hole_span = 0.5;   ///< a 9's or 6's single hole spans under 0.66
-  double max_hole_offset = 0.1; ///< sixes' holes sit 0.12-0.23 below the centre
-  /// A glyph read as 0 with one hole at least this far above its centre is a 9, below it a
-  /// 6: zeros' holes sit within 0.04 of the centre, nines' 0.11-0.22 above it.
+  /// A zero's outline is at least this solid; in [0, 1].
+  double min_solidity = 0.955;
+  /// A zero's waist is at least this; in [0, 1] (an 8 is narrower at its middle).
+  double min_waist = 0.875;
+  /// A zero's holes span at least this share of its height; in [0, 1].
+  double min_hole_span = 0.5;
+  /// A zero's holes sit at most this far, as a share of its height, from its centre; at least 0.
+  double max_hole_offset = 0.1;
+  /// A glyph read as 0 with one hole at least this far above its centre, as a share of its
+  /// height, is a 9, below it a 6. At least 0.
   double min_nine_six_offset = 0.1;
   /// A glyph read as I (or l, 1) in a cutter letter's place, at least this much wider at its
-  /// top than at its foot, is a T: Ts measure 1.33-3.4 (tilted books and five fonts), 1s at
-  /// most 1.17 there; an I's head and foot are as wide.
+  /// top than at its foot (GlyphShape::top_to_bottom), is a T; an I's head and foot are as
+  /// wide. Above 1.
   double min_t_top_to_bottom = 1.25;
-  /// Where a digit may stand as well, a glyph is a T only this much wider at its top: some
-  /// fonts' 1 has a flag and no foot (Hershey's measures 2.0). That is a glyph read as 1
-  /// where a stacked label's class decimal may stand (`.15`; an I or l there keeps the limit
-  /// above), and any stem opening the third line when its period was not read (which may be
-  /// a year). The Ts read 1 there in dim light and tilted books measure 3.3 and 3.8.
+  /// Where a digit may stand as well, a glyph is a T only this much wider at its top, for
+  /// some fonts' 1 has a flag and no foot: a glyph read as 1 where a stacked label's class
+  /// decimal may stand (`.15`; an I or l there keeps the limit above), and any stem opening
+  /// the third line when its period was not read (which may be a year). Above
+  /// `min_t_top_to_bottom`.
   double min_t_top_to_bottom_unsure = 2.5;
   /// A glyph read as O (or 0) in a cutter letter's place whose left side is a stem with
-  /// square corners is a D. Over the five vision scenes the Ds read O or 0 there measure
-  /// straightness 1.00 and corners 0.73-0.87, the Os 0.60-0.89 and 0.05-0.35.
+  /// square corners is a D: its left straightness at least the first, its left corners at
+  /// least the second. Each in [0, 1].
   double min_d_left_straightness = 0.95;
   double min_d_left_corners = 0.6;
-  /// A glyph read as A in a cutter letter's place that has no hole, is at most this wide for
-  /// its height and as wide at its top as at its foot (within `max_i_taper`) is an I: an A is
-  /// a wide triangle (0.76-1.12 of its height in the scenes' eight fonts), a sans-serif I a
-  /// bar (0.14-0.24; the serif and mono Is, 0.50-0.69, are not told). So is an A whose box
-  /// holds two glyphs, a dot at the foot of such a bar: on tilted books the engine read
-  /// `.I5`'s period and I as one A, 0.98 sure, in all three views.
+  /// A glyph read as A in a cutter letter's place that has no hole, is at most `max_i_width`
+  /// of its height wide and as wide at its top as at its foot within `max_i_taper` (either
+  /// way) is an I: an A is a wide triangle, a sans-serif I a bar. So is an A whose box holds
+  /// two glyphs, a dot at the foot of such a bar (the period and the I read as one). Positive;
+  /// the taper at least 1.
   double max_i_width = 0.45;
   double max_i_taper = 1.25;
 };

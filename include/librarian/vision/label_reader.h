@@ -19,74 +19,73 @@
 
 namespace librarian::vision {
 
+/// The constants of the reader. docs/vision.md ("Why the parameters have their values") gives
+/// the evidence behind their values.
 struct ReaderParameters {
-  /// The upright label is scaled to these heights in pixels before binarisation and OCR, so
-  /// that text lines reach the size OCR engines are trained on. The next is tried while the
-  /// reading stays below `accept_confidence` (engines are brittle to scale on small text).
+  /// Heights, pixels, the upright label is scaled to before binarisation and OCR, so that text
+  /// lines reach the size OCR engines are trained on; the next is tried while the reading
+  /// stays below `accept_confidence` (engines are brittle to scale on small text). Each
+  /// positive; at least one.
   std::vector<double> label_heights = {200.0, 260.0, 320.0};
+  /// A reading at least this confident (0-1) is sure: it stops the retries (with a catalog,
+  /// only when it reads an entry exactly). Above 1 (or infinite): no reading is sure.
   double accept_confidence = 0.8;
   /// Share of the label's width and height cut off each side (the paper's edge and the
-  /// segmentation's boundary pixels).
+  /// segmentation's boundary pixels); in [0, 0.5).
   double margin = 0.05;
-  /// A text line is at least this share of the tallest line found (smaller bands are dust).
+  /// A text line is at least this share of the tallest line found, in height (lower bands
+  /// are dust); in [0, 1].
   double min_line_fraction = 0.35;
   /// The label's own threshold is Otsu's times this: below 1 thins the strokes, which keeps
-  /// the holes of small characters (0, 6, 8, 9) open.
+  /// the holes of small characters (0, 6, 8, 9) open. Positive.
   double threshold_factor = 0.85;
   /// Thresholds (times Otsu's) tried, at each height, when no reading at `threshold_factor`
   /// is sure (and, with a catalog, none matches an entry exactly): on low contrast or dark
   /// paper one threshold breaks strokes or fills holes that another keeps. The reading
   /// nearest to a catalog entry is kept; without a catalog, a sure reading stops the retries
   /// and stands, and when none is sure the call number read most, by the confidence summed
-  /// over its readings, and its surest reading.
+  /// over its readings, and its surest reading. Each positive; empty: no retries.
   std::vector<double> retry_threshold_factors = {1.0, 0.7};
   /// With a catalog, the retries stop at the first reading whose catalog entry leads the next
-  /// entry by at least this edit cost (twice the catalog's own margin): over 183 labels of the
-  /// default and variation scenes no retry after such a reading took another entry, and the
-  /// retries took 2.1-3.4 attempts a label where this takes 1.1-1.6.
+  /// entry by at least this edit cost (twice the catalog's own margin). At least 0.
   double catalog_stop_lead = 2.0;
-  /// A reading that does not parse is repaired (lcc::repair_ocr) only up to this cost. Each
-  /// unit halves the confidence, so a dearer repair could not be believed anyway; over the 86
-  /// unparsed readings of the default and variation scenes this bound changed no repair and
-  /// cut the repairs' time from 450 ms to 56 ms (a hopeless one took 50 ms alone).
+  /// A reading that does not parse is repaired (lcc::repair_ocr) only up to this edit cost.
+  /// Each unit halves the confidence, so a dearer repair could not be believed anyway.
+  /// Positive.
   double repair_max_cost = 6.0;
   /// A line whose ink runs to a side of the label's inner part (the quad less the margin) is
   /// cut there: it is taken again from the label widened by this share of its width on each
   /// side, less the ink that reaches the band's edges (the label's side, the shelf behind).
+  /// At least 0.
   double widened_line_share = 0.15;
   /// A line read with more characters than its glyphs hold (one glyph read twice) is
   /// believed half its confidence, so that another threshold or height reads it again. A
   /// glyph holds one character, or as many as fit its width, a character taken as this share
-  /// of the tallest glyph's height wide (touching characters join into one glyph).
+  /// of the tallest glyph's height wide (touching characters join into one glyph). Positive.
   double character_width = 0.8;
-  /// White border, in pixels, around each line passed to the engine.
+  /// White border, pixels, around each line passed to the engine; at least 0.
   int line_padding = 10;
   /// Below the class number, a gap between two characters the engine read as one word (its
   /// boxes) at least this share of the line's height is a space it did not read: a second
-  /// cutter begins there, whose letter it may have read as a digit (".A301163" for
-  /// ".A301 I63"). Over every reading of the five vision scenes (seeds 1-5, five fonts), the
-  /// gaps within a word measured up to 0.62 of the line's height, those between two cutters
-  /// 0.82-1.09; the engine read no space on those lines.
+  /// cutter begins there, whose letter it may have read as a digit. Positive.
   double min_word_gap = 0.72;
   /// Without a catalog, the retries also stop once this many readings give the same call
-  /// number, which the readings' agreement then chooses; 0: only a sure reading stops them.
+  /// number, which the readings' agreement then chooses. At least 0; 0: only a sure reading
+  /// stops them.
   int agreeing_readings = 0;
   /// Without a catalog, a label whose lines the first reading finds lower than this, pixels
   /// of the image read, is not read again at the other heights and thresholds: its text is
-  /// too small for any of them, their best reading is a wrong one believed (a closer view is
-  /// what reads it: closer_look_distance), and they cost five times the one. With a catalog
-  /// the retries go on, since a garbled reading of small text may still land on the label's
-  /// entry. 0: every label is retried. docs/vision.md, Speed, has the measurements behind
-  /// 6.3 px.
+  /// too small for any of them (a closer view is what reads it: closer_look_distance). With a
+  /// catalog the retries go on, since a garbled reading of small text may still land on the
+  /// label's entry. At least 0; 0: every label is retried.
   double min_retry_text_height = 6.3;
 };
 
 /// The reader's parameters for a closer view (CloserLookParameters): there the engine's
-/// confidence does not tell a wrong reading from a right one (over the default and variation
-/// scenes the closer views' misreads read 0.82-0.99 sure), so no reading stops the retries on
-/// its own, and two readings that agree do. A closer view is the last one, so its small text
-/// is retried too (`min_retry_text_height` 0): the 1 cm book's label, 2-3 px high in the video
-/// frame from 0.30 m, is still under 6.3 px from the least distance.
+/// confidence does not tell a wrong reading from a right one, so no reading stops the retries
+/// on its own (`accept_confidence` infinite), and two readings that agree do
+/// (`agreeing_readings` 2). A closer view is the last one, so its small text is retried too
+/// (`min_retry_text_height` 0).
 ReaderParameters closer_view_reader_parameters(ReaderParameters parameters = {});
 
 /// What a label says, as read.
@@ -114,11 +113,8 @@ struct LabelReading {
 };
 
 /// When a label's text is too small to read well, the camera comes closer to read it again.
-/// The heights are in pixels of the video frame (the camera's decimated read-out). Over the
-/// 174 labels of the default and variation scenes (seeds 1-5, read at 0.30 m in the still of
-/// the full read-out), 7 of the 40 whose lines were under 8 video px high were misread, 3 of
-/// the 87 at 8-9.5 px, and of the 47 above only the 1 cm book's, whose lines were not found
-/// (one 55 px band).
+/// The heights are in pixels of the video frame (the camera's decimated read-out); every
+/// figure is positive.
 struct CloserLookParameters {
   double min_text_height = 9.5;      ///< px: a label whose lines are lower is read again from closer
   double wanted_text_height = 11.0;  ///< px: the height the closer view brings its lines to
