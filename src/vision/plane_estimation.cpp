@@ -81,7 +81,6 @@ std::vector<int> inliers_of(const std::vector<Eigen::Vector3d>& points, const Ei
   return inliers;
 }
 
-
 // A plane whose points lie on patches at their own depths (labels on books that stand a
 // little in or out): depth = a x + b y + c + u_k + e, with u_k the patch's offset (variance
 // sb2) and e the matching noise (variance se2). Generalised least squares weighs the slopes

@@ -14,27 +14,30 @@
 
 namespace librarian::vision {
 
+/// The constants of the tracker.
 struct TrackerParameters {
-  /// sigma of X, the distance between a label and its match (eq. 7), pixels. The match is
-  /// tested against the label moved by the estimated flow, so the distance left is the
-  /// flow's error, which is what sigma models.
+  /// sigma of X, the distance between a label and its match (eq. 7), pixels; positive. The
+  /// match is tested against the label moved by the estimated flow, so the distance left is
+  /// the flow's error, which is what sigma models.
   double match_sigma = 6.0;
-  /// Pairs further than this many sigmas are no match.
+  /// Pairs further apart than this many sigmas are no match; positive.
   double match_gate = 3.0;
-  /// sigma of a label's height H and width W, as a share of the track's mean H and W.
+  /// sigma of a label's height H and width W, as a share of the track's mean H and W; positive.
   double size_sigma = 0.12;
   /// A matched label whose H or W is further than this many sigmas from its track's mean is
-  /// a bad segmentation: the track's good label, moved by the flow, replaces it.
+  /// a bad segmentation: the track's good label, moved by the flow, replaces it. Positive.
   double size_gate = 3.0;
-  /// Frames a label is kept by prediction alone before it is dropped.
+  /// Frames a label is kept by prediction alone before it is dropped; at least 0.
   int max_predicted_frames = 48;
-  /// A label left unmatched by distance is matched to a lost track it overlaps by this share
-  /// of the smaller area; one over a live track is a duplicate or a merge, not a new label.
+  /// A label left unmatched by distance is matched to a lost track it overlaps by at least
+  /// this share of the smaller area; one over a live track is a duplicate or a merge, not a
+  /// new label. In (0, 1].
   double min_overlap = 0.5;
   /// After this many improbable segmentations in a row a track takes the new size: its
-  /// first one was the bad segmentation.
+  /// first one was the bad segmentation. At least 0.
   int max_improbable_run = 12;
-  /// Weight of the newest good measurement in a track's mean H and W.
+  /// Weight of the newest good measurement in a track's mean H and W (an exponential
+  /// average); in [0, 1].
   double size_update = 0.2;
 };
 
@@ -54,8 +57,8 @@ struct Track {
   int frames_seen = 0;        ///< frames in which a segmentation matched it
   int frames_predicted = 0;   ///< consecutive frames it was only predicted
   int improbable_run = 0;     ///< consecutive matches with an improbable size
-  double mean_height = 0.0;   ///< of its good segmentations, pixels
-  double mean_width = 0.0;
+  double mean_height = 0.0;   ///< H of its good segmentations (their running mean), pixels
+  double mean_width = 0.0;    ///< W of its good segmentations (their running mean), pixels
 };
 
 /// M(S_i, S_j): the mean distance of the four corners (eq. 6), pixels.

@@ -18,22 +18,31 @@
 
 namespace librarian::vision {
 
+/// The constants of the plane estimate.
 struct PlaneParameters {
-  int max_features = 600;          ///< SIFT features kept in the left image
-  int ssd_radius = 4;              ///< the SSD window is (2r+1)^2 pixels
-  double min_depth = 0.15;         ///< m: the disparity searched is that of [min, max] depth
-  double max_depth = 2.0;
+  /// SIFT features kept in the left image, the strongest first; 0 keeps them all.
+  int max_features = 600;
+  /// r, pixels: the SSD window is (2r+1)^2 pixels. At least 1.
+  int ssd_radius = 4;
+  /// m: the disparities searched along each epipolar line are those of depths in
+  /// [min_depth, max_depth], and triangulated points outside it are dropped. 0 < min < max.
+  double min_depth = 0.15;
+  double max_depth = 2.0;  ///< m, see `min_depth`
   /// A match is kept when its SSD is below this share of the second-best SSD found more than
-  /// two pixels away (a unique match).
+  /// two pixels away (a unique match). In (0, 1].
   double uniqueness = 0.8;
-  /// Weakest texture, as the window's grey-level standard deviation, a feature may have.
+  /// Weakest texture a feature may have, as its window's grey-level standard deviation (grey
+  /// levels, 0-255); at least 0.
   double min_texture = 6.0;
-  double inlier_distance = 0.004;  ///< m from the plane for a RANSAC inlier
+  /// m: the largest distance from a plane of a RANSAC inlier; positive.
+  double inlier_distance = 0.004;
+  /// Three-point planes RANSAC draws (a draw that repeats a point is skipped); positive.
   int ransac_iterations = 300;
+  /// Fewest inliers a valid estimate has (3 whatever less this says).
   int min_inliers = 12;
-  std::uint64_t seed = 1;          ///< RANSAC's random samples
-  /// Only features inside this part of the left image (empty: all of it). The row of labels
-  /// lies on the spines' plane better than the shelf board and the books' tops do.
+  std::uint64_t seed = 1;  ///< seed of RANSAC's random samples
+  /// Only features inside this part of the left image (pixels; empty: all of it). The row of
+  /// labels lies on the spines' plane better than the shelf board and the books' tops do.
   cv::Rect region;
   /// Parts of the left image (convex polygons, pixels) that each lie on a plane parallel to
   /// the one sought but maybe at their own depth: the labels, as books stand a few millimetres
@@ -41,7 +50,11 @@ struct PlaneParameters {
   /// inliers, the normal comes from the inliers on them, each taken relative to its patch's
   /// mean, so that the books' depths do not tilt it. Empty: one plane through all inliers.
   std::vector<std::vector<cv::Point2f>> patches;
+  /// Fewest inliers on a patch for it to count as one (those of a patch with fewer are taken
+  /// as single points); at least 1.
   int min_patch_points = 6;
+  /// Fewest patches, each holding `min_patch_points` inliers, the patch fit needs (2 whatever
+  /// less this says); with fewer, one plane goes through all inliers.
   int min_patches = 3;
 };
 

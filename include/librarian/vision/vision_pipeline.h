@@ -17,21 +17,24 @@
 
 namespace librarian::vision {
 
+/// The constants of the probabilistic selection: which labels are read, and when.
 struct SelectionParameters {
-  /// A reading this confident is final: the label is not read again.
+  /// A reading at least this confident (0-1) is final: the label is not read again.
   double accept_confidence = 0.8;
-  /// Reads of one label before it is given up.
+  /// Reads of one label before it is given up; at least 0.
   int max_attempts = 4;
-  /// Frames between two reads of one label, so that the next read sees another view.
+  /// Frames between two reads of one label, so that the next read sees another view; at least 0.
   int retry_interval = 4;
-  /// Labels closer than this to the image edge are not read (the view may cut them).
+  /// Labels with a corner closer than this to the image's edge, pixels, are not read (the view
+  /// may cut them); at least 0.
   double edge_margin = 4.0;
-  /// Labels whose width over height is outside this range are improbable labels (two merged,
-  /// a half-segmented one): neither read nor offered for grasping.
+  /// Labels whose width over height is outside [min_aspect, max_aspect] are improbable labels
+  /// (two merged, a half-segmented one): neither read nor offered for grasping. 0 < min < max.
   double min_aspect = 0.35;
-  double max_aspect = 1.6;
+  double max_aspect = 1.6;  ///< see `min_aspect`
 };
 
+/// The constants of every stage of the pipeline.
 struct PipelineParameters {
   SegmentationParameters segmentation;
   TrackerParameters tracking;
