@@ -521,8 +521,10 @@ std::vector<LabelQuad> labels_of_parts(const cv::Mat& strict, const cv::Mat& str
   std::vector<LabelQuad> labels;
   cv::Mat part_claimed(box.height + 2, box.width + 2, CV_8U, cv::Scalar(0));
   for (int y = 0; y < strict.rows; ++y) {
+    const uchar* bright = strict.ptr<uchar>(y);
+    const uchar* traced = part_claimed.ptr<uchar>(y + 1) + 1;  // the mask has a pixel of border
     for (int x = 0; x < strict.cols; ++x) {
-      if (strict.at<uchar>(y, x) == 0 || part_claimed.at<uchar>(y + 1, x + 1) != 0) continue;
+      if (bright[x] == 0 || traced[x] != 0) continue;
       cv::Rect part;
       cv::floodFill(strict, part_claimed, {x, y}, 255, &part, 0, 0, 4 | cv::FLOODFILL_MASK_ONLY | (255 << 8));
       const cv::Rect global = part + box.tl();
