@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "librarian/common/error.h"
+#include "librarian/common/units.h"
 #include "librarian/lcc/call_number.h"
 #include "librarian/lcc/ocr_repair.h"
 #include "librarian/vision/glyph_shape.h"
@@ -361,13 +362,12 @@ double label_angle(const LabelQuad& label) {
 }
 
 cv::Mat upright_label(const cv::Mat& grey, const LabelQuad& label, double height) {
-  const auto& c = label.corners;
   const double width_px = label_width(label), height_px = label_height(label);
   if (width_px < 2.0 || height_px < 2.0) return {};
   const double scale = height / height_px;
-  const cv::Point2f centre = 0.25f * (c[0] + c[1] + c[2] + c[3]);
+  const cv::Point2f centre = label_centre(label);
   // rotate by -alpha about the centre (OpenCV's positive angle turns counter-clockwise on screen)
-  const double alpha_degrees = label_angle(label) * 180.0 / CV_PI;
+  const double alpha_degrees = units::degrees(label_angle(label));
   cv::Mat transform = cv::getRotationMatrix2D(centre, -alpha_degrees, scale);
   const cv::Size size(static_cast<int>(std::lround(width_px * scale)), static_cast<int>(std::lround(height)));
   if (size.width < 2 || size.height < 2) return {};
@@ -447,8 +447,7 @@ bool better_reading(const LabelReading& reading, const std::optional<lcc::Catalo
 
 // without a catalog, the call number that comes back most, at other thresholds and heights,
 // by the confidence summed over its readings (the engine's confidence alone does not tell a
-// wrong reading from a right one: wrong ones read 0.87-0.97 too); its surest reading. Ties
-// keep `best`'s
+// wrong reading from a right one); its surest reading. Ties keep `best`'s
 LabelReading most_agreed(std::vector<LabelReading> readings, LabelReading best) {
   std::map<std::string, double> agreement;
   for (const LabelReading& reading : readings) {
@@ -504,8 +503,7 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
         match = std::move(reading_match);
       }
       // the retries stop at a sure reading (with a catalog, only an entry read exactly), or
-      // at an entry the catalog takes with a clear lead over the next, which no retry has
-      // been seen to change
+      // at an entry the catalog takes with a clear lead over the next (catalog_stop_lead)
       const bool sure = best.confidence >= parameters_.accept_confidence && (!catalog_ || (match && match->cost == 0.0));
       accepted = sure || (match && match->runner_up_cost - match->cost >= parameters_.catalog_stop_lead);
       if (accepted) break;
