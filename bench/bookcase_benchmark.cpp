@@ -8,9 +8,7 @@
 namespace librarian {
 namespace {
 
-scene::SceneDescription full_bookcase() {
-  return scene::load_scene_file(LIBRARIAN_SOURCE_DIR "/scenes/bookcase.yaml");
-}
+scene::SceneDescription full_bookcase() { return scene::load_scene_file(LIBRARIAN_SOURCE_DIR "/scenes/bookcase.yaml"); }
 
 void BM_GenerateFullBookcase(benchmark::State& state) {
   const scene::SceneDescription scene = full_bookcase();
@@ -48,11 +46,10 @@ void BM_StepFullBookcase(benchmark::State& state) {
   while (data->time < 0.5) mj_step(model->get(), data.get());  // settled, in contact
   for (auto _ : state) mj_step(model->get(), data.get());
   state.counters["contacts"] = data->ncon;
-  state.counters["realtime_factor"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * model->get()->opt.timestep, benchmark::Counter::kIsRate);
+  state.counters["realtime_factor"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * model->get()->opt.timestep, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_StepFullBookcase)->Unit(benchmark::kMillisecond)->Iterations(500);
-
 
 }  // namespace
 }  // namespace librarian

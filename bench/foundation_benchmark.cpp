@@ -13,7 +13,9 @@ namespace librarian {
 namespace {
 
 // the robot before a plain shelf: the robot model's own cost
-scene::SceneDescription plain_scene() { return scene::load_scene_file(LIBRARIAN_SOURCE_DIR "/scenes/plain_shelf.yaml"); }
+scene::SceneDescription plain_scene() {
+  return scene::load_scene_file(LIBRARIAN_SOURCE_DIR "/scenes/plain_shelf.yaml");
+}
 
 // grabs and retrieves stereo pairs through the camera interface, OSMesa, 640x240
 void measure_stereo_pairs(benchmark::State& state, scene::SceneDescription scene) {
@@ -29,7 +31,8 @@ void measure_stereo_pairs(benchmark::State& state, scene::SceneDescription scene
     robot.camera->retrieve(hal::CameraSide::right, right);
     benchmark::DoNotOptimize(left.data);
   }
-  state.counters["pairs_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["pairs_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_RenderStereoPair(benchmark::State& state) {
@@ -55,7 +58,8 @@ void BM_PhysicsStep(benchmark::State& state) {
     world.command_arm_velocity(velocity);
     world.advance(world.timestep());
   }
-  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["realtime_factor"] =
       benchmark::Counter(static_cast<double>(state.iterations()) * world.timestep(), benchmark::Counter::kIsRate);
 }
@@ -90,5 +94,3 @@ BENCHMARK(BM_InverseKinematics)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace librarian
-
-

@@ -12,8 +12,8 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "librarian/app/render_command.h"
 #include "librarian/app/common_options.h"
+#include "librarian/app/render_command.h"
 #include "librarian/evaluation/vision_evaluation.h"
 #include "librarian/hal/calibration_io.h"
 #include "librarian/lcc/catalog_index.h"
@@ -46,7 +46,9 @@ void BM_SegmentLabels(benchmark::State& state) {
 BENCHMARK(BM_SegmentLabels)->Unit(benchmark::kMillisecond);
 
 // where the reading view's images go: eval-vision's saved views of seed 1
-std::filesystem::path reading_view_folder() { return std::filesystem::temp_directory_path() / "librarian_vision_benchmark_views"; }
+std::filesystem::path reading_view_folder() {
+  return std::filesystem::temp_directory_path() / "librarian_vision_benchmark_views";
+}
 
 // the reading view of eval-vision (camera aligned with the books at 0.30 m), seed 1
 const cv::Mat& reading_frame() {
@@ -95,7 +97,8 @@ BENCHMARK(BM_SegmentAndTrack)->Unit(benchmark::kMillisecond);
 lcc::CatalogIndex default_catalog(std::uint64_t seed) {
   const scene::SceneDescription scene = scene::load_scene_string(scene::default_scene_yaml(), "built-in default scene");
   std::vector<std::string> numbers;
-  for (const scene::GeneratedBook& book : scene::generate_books(*scene.library, scene.books, scene.labels, seed).books) {
+  for (const scene::GeneratedBook& book :
+       scene::generate_books(*scene.library, scene.books, scene.labels, seed).books) {
     numbers.push_back(book.call_number);
   }
   return lcc::CatalogIndex(std::move(numbers));
@@ -117,7 +120,8 @@ void read_labels(benchmark::State& state, const char* engine_name, bool with_cat
     return;
   }
   const cv::Mat& image = from_still ? reading_still() : reading_frame();
-  for (vision::LabelQuad& label : labels) label = vision::finer_quad(label, std::max(1, image.cols / reading_frame().cols));
+  for (vision::LabelQuad& label : labels)
+    label = vision::finer_quad(label, std::max(1, image.cols / reading_frame().cols));
   const auto engine = vision::make_ocr_engine(engine_name);
   vision::LabelReader reader(*engine);
   if (with_catalog) reader.set_catalog(&reading_catalog());
@@ -150,16 +154,20 @@ const std::vector<ReadingView>& reading_views() {
     evaluation::evaluate_vision(app::robot_maker(app::DriverOptions{}, ""), options);
     std::vector<ReadingView> result;
     for (std::uint64_t seed = options.first_seed; seed <= options.last_seed; ++seed) {
-      cv::Mat frame = cv::imread((*options.save_views / ("seed" + std::to_string(seed) + "_aligned_left.png")).string());
+      cv::Mat frame =
+          cv::imread((*options.save_views / ("seed" + std::to_string(seed) + "_aligned_left.png")).string());
       std::vector<vision::LabelQuad> labels = vision::segment_labels(frame);
-      cv::Mat still = cv::imread((*options.save_views / ("seed" + std::to_string(seed) + "_aligned_still_left.png")).string());
+      cv::Mat still =
+          cv::imread((*options.save_views / ("seed" + std::to_string(seed) + "_aligned_still_left.png")).string());
       std::vector<vision::LabelQuad> still_labels;
       if (!frame.empty() && !still.empty()) {
-        for (const vision::LabelQuad& label : labels) still_labels.push_back(vision::finer_quad(label, still.cols / frame.cols));
+        for (const vision::LabelQuad& label : labels)
+          still_labels.push_back(vision::finer_quad(label, still.cols / frame.cols));
       } else {
         still = cv::Mat();  // read_five_views skips the stills' benchmarks then
       }
-      result.push_back({std::move(frame), std::move(labels), default_catalog(seed), std::move(still), std::move(still_labels)});
+      result.push_back(
+          {std::move(frame), std::move(labels), default_catalog(seed), std::move(still), std::move(still_labels)});
     }
     return result;
   }();
@@ -236,7 +244,8 @@ void BM_EstimatePlane(benchmark::State& state) {
   const app::RenderReport report = app::render_stereo_view(options);
   const cv::Mat left = cv::imread(report.left.string()), right = cv::imread(report.right.string());
   std::ifstream in(report.calibration);
-  const hal::StereoCalibration calibration = hal::calibration_from_json(nlohmann::json::parse(in), report.calibration.string());
+  const hal::StereoCalibration calibration =
+      hal::calibration_from_json(nlohmann::json::parse(in), report.calibration.string());
   int inliers = 0;
   for (auto _ : state) inliers = vision::estimate_plane(left, right, calibration).inliers;
   state.counters["inliers"] = inliers;

@@ -55,8 +55,9 @@ void check_forces_and_speeds(const GraspParameters& p) {
 
 void check_motions_and_slide(const GraspParameters& p) {
   const ExtractionParameters& x = p.extraction;
-  require(x.first_pull > 0.0 && x.lift >= 0.0 && x.pull_out > 0.0 && x.retreat_distance > 0.0 && p.gripper.max_width > 0.0,
-          "extraction distances and the gripper's width must be positive");
+  require(
+      x.first_pull > 0.0 && x.lift >= 0.0 && x.pull_out > 0.0 && x.retreat_distance > 0.0 && p.gripper.max_width > 0.0,
+      "extraction distances and the gripper's width must be positive");
   require(p.limits.max_carry_torque > 0.0 && p.limits.max_payload > 0.0, "carrying limits must be positive");
   require(x.move_acceleration > 0.0 && x.regrasp_acceleration > 0.0 && x.pull_out_acceleration > 0.0 &&
               p.reach.deceleration > 0.0,
@@ -90,24 +91,38 @@ void check_wedge(const GraspParameters& p) {
 
 const char* to_string(GraspPhase phase) {
   switch (phase) {
-    case GraspPhase::reach: return "reach";
-    case GraspPhase::left_nail: return "left_nail";
-    case GraspPhase::right_nail: return "right_nail";
-    case GraspPhase::close: return "close";
-    case GraspPhase::extract: return "extract";
-    case GraspPhase::release: return "release";
-    case GraspPhase::regrasp: return "regrasp";
-    case GraspPhase::grip: return "grip";
-    case GraspPhase::pull_out: return "pull_out";
-    case GraspPhase::hold: return "hold";
-    case GraspPhase::retreat: return "retreat";
-    case GraspPhase::done: return "done";
-    case GraspPhase::failed: return "failed";
+    case GraspPhase::reach:
+      return "reach";
+    case GraspPhase::left_nail:
+      return "left_nail";
+    case GraspPhase::right_nail:
+      return "right_nail";
+    case GraspPhase::close:
+      return "close";
+    case GraspPhase::extract:
+      return "extract";
+    case GraspPhase::release:
+      return "release";
+    case GraspPhase::regrasp:
+      return "regrasp";
+    case GraspPhase::grip:
+      return "grip";
+    case GraspPhase::pull_out:
+      return "pull_out";
+    case GraspPhase::hold:
+      return "hold";
+    case GraspPhase::retreat:
+      return "retreat";
+    case GraspPhase::done:
+      return "done";
+    case GraspPhase::failed:
+      return "failed";
   }
   return "unknown";
 }
 
-BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_width, std::optional<double> label_width)
+BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_width,
+                     std::optional<double> label_width)
     : p_(parameters), recorded_width_(recorded_width), max_slide_(parameters.slide.max_distance) {
   require(!recorded_width_ || (std::isfinite(*recorded_width_) && *recorded_width_ > 0.0),
           "the book's recorded width must be positive");
@@ -235,20 +250,31 @@ bool BookGrasp::check_limits(const GraspInputs& in) {
 GraspOutput BookGrasp::step_phase(const GraspInputs& in) {
   const ExtractionParameters& x = p_.extraction;
   switch (phase_) {
-    case GraspPhase::reach: return reach(in);
-    case GraspPhase::left_nail: return left_nail(in);
-    case GraspPhase::right_nail: return right_nail(in);
-    case GraspPhase::close: return squeeze(in, GraspPhase::extract);
+    case GraspPhase::reach:
+      return reach(in);
+    case GraspPhase::left_nail:
+      return left_nail(in);
+    case GraspPhase::right_nail:
+      return right_nail(in);
+    case GraspPhase::close:
+      return squeeze(in, GraspPhase::extract);
     case GraspPhase::extract:
       return move_to_depth(in, grasp_z_ - x.first_pull, x.pull_speed, x.move_acceleration, GraspPhase::release);
-    case GraspPhase::release: return release(in);
-    case GraspPhase::regrasp: return regrasp(in);
-    case GraspPhase::grip: return squeeze(in, GraspPhase::pull_out);
-    case GraspPhase::pull_out: return pull_out(in);
-    case GraspPhase::hold: return hold(in);
-    case GraspPhase::retreat: return retreat(in);
+    case GraspPhase::release:
+      return release(in);
+    case GraspPhase::regrasp:
+      return regrasp(in);
+    case GraspPhase::grip:
+      return squeeze(in, GraspPhase::pull_out);
+    case GraspPhase::pull_out:
+      return pull_out(in);
+    case GraspPhase::hold:
+      return hold(in);
+    case GraspPhase::retreat:
+      return retreat(in);
     case GraspPhase::done:
-    case GraspPhase::failed: break;
+    case GraspPhase::failed:
+      break;
   }
   return {};
 }
@@ -358,8 +384,10 @@ double BookGrasp::guarded_speed(const GraspInputs& in, double force_law_speed, b
 
 GraspOutput BookGrasp::left_nail(const GraspInputs& in) {
   if (auto* wedging = std::get_if<Wedge>(&left_step_)) return wedge_left_nail(in, *wedging);
-  if (const auto* to_side = std::get_if<LeftReturnToSide>(&left_step_)) return return_left_nail(in, to_side->drop_x, false);
-  if (const auto* to_seam = std::get_if<LeftReturnToFlushSeam>(&left_step_)) return return_left_nail(in, to_seam->seam_x, true);
+  if (const auto* to_side = std::get_if<LeftReturnToSide>(&left_step_))
+    return return_left_nail(in, to_side->drop_x, false);
+  if (const auto* to_seam = std::get_if<LeftReturnToFlushSeam>(&left_step_))
+    return return_left_nail(in, to_seam->seam_x, true);
   return slide_left_nail(in, std::get<LeftSlide>(left_step_));
 }
 
@@ -500,8 +528,7 @@ GraspOutput BookGrasp::wedge_left_nail(const GraspInputs& in, Wedge& wedging) {
   // the lean holds the nail on the neighbour's side, so its edge stays in the seam; a
   // neighbour that gives way is not chased
   const double lean = wedging.parted || in.force.x() < 0.5 * w.lean_force ? 0.0 : w.lean_force;
-  out.twist[axis::vx] =
-      in.force.x() > 0.0 || wedging.parted ? p_.push.lateral_force_gain * (in.force.x() - lean) : 0.0;
+  out.twist[axis::vx] = in.force.x() > 0.0 || wedging.parted ? p_.push.lateral_force_gain * (in.force.x() - lean) : 0.0;
   out.compliant = compliant({axis::vx, axis::vz});
   const WedgeStatus status = wedge(in, wedging, wedging.caught_z, "left", out);
   if (status == WedgeStatus::timed_out) {
@@ -531,8 +558,8 @@ BookGrasp::WedgeStatus BookGrasp::wedge(const GraspInputs& in, Wedge& wedging, d
   if (!wedging.parted && in.position.z() > entry_z + w.depth + w.give_way) {
     fail(GraspFailure::book_slides_back,
          "no gap at the " + side + " of the book: it slides back under the wedge (" +
-             std::to_string((in.position.z() - entry_z) * 1000.0) + " mm in, still pushing " + std::to_string(push(in)) +
-             " N)",
+             std::to_string((in.position.z() - entry_z) * 1000.0) + " mm in, still pushing " +
+             std::to_string(push(in)) + " N)",
          in.time);
     return WedgeStatus::failed;
   }
@@ -553,7 +580,8 @@ double BookGrasp::wedge_push(const GraspInputs& in, double start) const {
 
 void BookGrasp::fail_unparted(const GraspInputs& in, double start, const std::string& side) {
   fail(GraspFailure::books_do_not_part,
-       "no gap at the " + side + " of the book: the books do not part at " + std::to_string(wedge_push(in, start)) + " N",
+       "no gap at the " + side + " of the book: the books do not part at " + std::to_string(wedge_push(in, start)) +
+           " N",
        in.time);
 }
 
@@ -591,8 +619,8 @@ GraspOutput BookGrasp::approach_right_nail(const GraspInputs& in, double right_c
   const bool jaws_sweeping = pre_opened_ && !opening() && in.gripper_speed > p_.slide.seam_speed;
   const double wait_z = right_contact_z - q.contact_zone;
   if (!in_gap && jaws_sweeping && push(in) <= q.blocked_force && in.position.z() < wait_z + 1e-4) {
-    out.twist[axis::vz] = std::min(out.twist[axis::vz], braking_speed(wait_z - in.position.z(), q.insert_speed,
-                                                                      p_.extraction.move_acceleration));
+    out.twist[axis::vz] = std::min(
+        out.twist[axis::vz], braking_speed(wait_z - in.position.z(), q.insert_speed, p_.extraction.move_acceleration));
   }
   // the lateral force is minimised; while opening, the tool also follows half the opening
   // so that the inserted left nail stays where it is
@@ -603,7 +631,8 @@ GraspOutput BookGrasp::approach_right_nail(const GraspInputs& in, double right_c
   const double speed = near_side ? p_.slide.seam_speed : p_.right_nail.open_speed;
   if (start_right_wedge_if_held(in, blocked, out)) return out;
   open_or_drop(in, blocked, speed, out);
-  if (const auto* opening_jaws = std::get_if<RightOpening>(&right_step_)) out.twist[axis::vx] += 0.5 * opening_jaws->speed;
+  if (const auto* opening_jaws = std::get_if<RightOpening>(&right_step_))
+    out.twist[axis::vx] += 0.5 * opening_jaws->speed;
   out.twist[axis::vx] += pre_open_follow;
   out.compliant = compliant({axis::vx, axis::vz});
   end_right_step(in, out);
@@ -702,8 +731,9 @@ double BookGrasp::pre_open(const GraspInputs& in, GraspOutput& out) {
   const bool short_of_spine = in.position.z() < *contact_z_ + nail_lead() - p_.push.contact_zone;
   // a leaning book's right nail goes past its right side, not onto its spine: opening against
   // the spine drags the book upright
-  const double target = leaning() && right_side_known() ? right_side_width(in) + r.lean_clearance
-                                                        : (recorded_width_ ? *recorded_width_ - r.pre_open_margin : 0.0);
+  const double target = leaning() && right_side_known()
+                            ? right_side_width(in) + r.lean_clearance
+                            : (recorded_width_ ? *recorded_width_ - r.pre_open_margin : 0.0);
   if (recorded_width_ && short_of_spine && !pre_opened_ && !opening() && !right_drop_z_ &&
       target > in.gripper_width + 0.0005) {
     pre_opened_ = true;
@@ -804,10 +834,11 @@ GraspOutput BookGrasp::squeeze(const GraspInputs& in, GraspPhase next) {
          std::string(phase_ == GraspPhase::grip ? "the pads" : "the nails") + " closed on nothing", in.time);
     return out;
   }
-  if (phase_ == GraspPhase::close && recorded_width_ && in.gripper_width > *recorded_width_ + p_.right_nail.width_tolerance) {
+  if (phase_ == GraspPhase::close && recorded_width_ &&
+      in.gripper_width > *recorded_width_ + p_.right_nail.width_tolerance) {
     fail(GraspFailure::holds_more_than_book,
-         "the nails hold more than the book: " + std::to_string(in.gripper_width * 1000.0) + " mm against its recorded " +
-             std::to_string(*recorded_width_ * 1000.0) + " mm",
+         "the nails hold more than the book: " + std::to_string(in.gripper_width * 1000.0) +
+             " mm against its recorded " + std::to_string(*recorded_width_ * 1000.0) + " mm",
          in.time);
     return out;
   }

@@ -4,10 +4,14 @@ namespace librarian::controllers {
 
 const char* to_string(LoopOutcome outcome) {
   switch (outcome) {
-    case LoopOutcome::finished: return "finished";
-    case LoopOutcome::timed_out: return "timed out";
-    case LoopOutcome::device_error: return "device error";
-    case LoopOutcome::rejected_command: return "command rejected";
+    case LoopOutcome::finished:
+      return "finished";
+    case LoopOutcome::timed_out:
+      return "timed out";
+    case LoopOutcome::device_error:
+      return "device error";
+    case LoopOutcome::rejected_command:
+      return "command rejected";
   }
   return "unknown";
 }

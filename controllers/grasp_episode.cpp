@@ -19,8 +19,8 @@ Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& r) {
 
 // the feature's depth: the ray through the normalised point (x, y) meets the books' plane,
 // carried from the first frame to this one by the arm's own motion
-std::optional<double> depth_on_plane(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& now_T_start,
-                                     double x, double y) {
+std::optional<double> depth_on_plane(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& now_T_start, double x,
+                                     double y) {
   const Eigen::Vector3d normal = now_T_start.linear() * plane.normal;
   const Eigen::Vector3d point = now_T_start * (-plane.distance * plane.normal);
   const Eigen::Vector3d ray(x, y, 1.0);
@@ -80,8 +80,8 @@ Eigen::Isometry3d approach_pose(const Eigen::Matrix3d& frame_axes, const Eigen::
   return pose;
 }
 
-std::optional<double> label_lean(const vision::LabelQuad& label, const vision::PlaneEstimate& plane, const Eigen::Matrix3d& k,
-                                 const Eigen::Matrix3d& task_R_camera) {
+std::optional<double> label_lean(const vision::LabelQuad& label, const vision::PlaneEstimate& plane,
+                                 const Eigen::Matrix3d& k, const Eigen::Matrix3d& task_R_camera) {
   const std::optional<Eigen::Vector3d> top = point_on_plane(plane, k, label.corners[0]);
   const std::optional<Eigen::Vector3d> bottom = point_on_plane(plane, k, label.corners[3]);
   if (!top || !bottom) return std::nullopt;
@@ -129,7 +129,9 @@ cv::Point2d edge_centre(const vision::LabelQuad& label) {
   return {0.5 * (label.corners[0].x + label.corners[3].x), 0.5 * (label.corners[0].y + label.corners[3].y)};
 }
 
-double start_match_bound(const vision::LabelQuad& predicted) { return std::max(4.0, 0.1 * vision::label_height(predicted)); }
+double start_match_bound(const vision::LabelQuad& predicted) {
+  return std::max(4.0, 0.1 * vision::label_height(predicted));
+}
 
 vision::LabelQuad predict_label(const vision::LabelQuad& seen, const cv::Point2d& edge_now, double scale) {
   if (!(scale > 0.0) || !std::isfinite(scale)) throw InputError("predict_label: the scale must be positive");
@@ -162,7 +164,8 @@ std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& la
   std::optional<std::size_t> best;
   // between two frames the edge moves a few pixels; a neighbour's is a label's width away,
   // which on the narrowest books is under half the label's height
-  if (max_distance && !(*max_distance >= 0.0)) throw InputError("follow_label: the largest distance must not be negative");
+  if (max_distance && !(*max_distance >= 0.0))
+    throw InputError("follow_label: the largest distance must not be negative");
   double best_distance = max_distance ? *max_distance : std::max(8.0, 0.25 * height);
   for (std::size_t i = 0; i < labels.size(); ++i) {
     const double ratio = vision::label_height(labels[i]) / std::max(height, 1.0);
@@ -178,12 +181,14 @@ std::optional<std::size_t> follow_label(const std::vector<vision::LabelQuad>& la
 }
 
 void ApproachDrift::observe(double lateral_speed, double forward_speed, bool turning) {
-  if (turning || !(forward_speed > kMinForwardSpeed) || !std::isfinite(lateral_speed) || !std::isfinite(forward_speed)) return;
+  if (turning || !(forward_speed > kMinForwardSpeed) || !std::isfinite(lateral_speed) || !std::isfinite(forward_speed))
+    return;
   per_forward_ += smoothing_ * (lateral_speed / forward_speed - per_forward_);
 }
 
-bool wider_than_book(double label_width, double recorded_width, double margin) { return label_width > recorded_width + margin; }
-
+bool wider_than_book(double label_width, double recorded_width, double margin) {
+  return label_width > recorded_width + margin;
+}
 
 namespace {
 
@@ -278,7 +283,8 @@ void check_setup(const GraspSetup& setup, const GraspOptions& options) {
   const ServoTracking& tracking = options.tracking;
   if (!(options.roll.gain > 0.0) || !(options.roll.max_rate > 0.0) || !(options.roll.upright_band >= 0.0) ||
       !(tracking.converged_roll > 0.0) || !(tracking.lean_smoothing > 0.0 && tracking.lean_smoothing <= 1.0)) {
-    throw InputError("grasp options: the roll servo's gain, rate and convergence must be positive, its smoothing in (0, 1]");
+    throw InputError(
+        "grasp options: the roll servo's gain, rate and convergence must be positive, its smoothing in (0, 1]");
   }
   if (!(options.servo.gain > 0.0) || !(options.servo.max_speed > 0.0) || !(options.hold_gain >= 0.0) ||
       tracking.converged_frames < 1 || tracking.lost_frames < 1 || !(options.max_duration > 0.0)) {
@@ -470,8 +476,8 @@ void visual_servo(const Episode& e, BookGrasp& grasp, const Sensed& now, const c
   const std::vector<vision::LabelQuad> labels = segment_level_labels(frame, image_roll(task_T_camera.linear()), k);
   // until a frame has had it, the target is the set-up's, seen or predicted from where the
   // arm stands still (the reach waits for it): it is sought only near there
-  const std::optional<std::size_t> found =
-      follow_label(labels, servo.target, servo.taken_up ? std::nullopt : std::optional(start_match_bound(servo.target)));
+  const std::optional<std::size_t> found = follow_label(
+      labels, servo.target, servo.taken_up ? std::nullopt : std::optional(start_match_bound(servo.target)));
   if (!found) {
     // near the books the label leaves the view: expected once the servo has converged
     if (++servo.frames_lost >= tracking.lost_frames) {
@@ -490,7 +496,8 @@ void visual_servo(const Episode& e, BookGrasp& grasp, const Sensed& now, const c
   const double x = (edge.x - k(0, 2)) / k(0, 0);
   const double y = (edge.y - k(1, 2)) / k(1, 1);
   const std::optional<double> z = depth_on_plane(e.setup.plane, now_T_start, x, y);
-  const std::optional<double> lean = label_lean(servo.target, move_plane(e.setup.plane, now_T_start), k, task_T_camera.linear());
+  const std::optional<double> lean =
+      label_lean(servo.target, move_plane(e.setup.plane, now_T_start), k, task_T_camera.linear());
   if (lean) servo.lean = servo.lean ? *servo.lean + tracking.lean_smoothing * (*lean - *servo.lean) : *lean;
   if (!z) return;
   const Twist task_twist = servo_twist(e, servo, task_T_camera, now.task_T_tcp, x, *z, in.roll);
@@ -502,7 +509,8 @@ void visual_servo(const Episode& e, BookGrasp& grasp, const Sensed& now, const c
   sample.lateral_error = (x - desired) * *z;
   sample.feature_depth = *z;
   sample.lean = servo.lean;
-  const bool rolled = !servo.lean || std::abs(roll_target(*servo.lean, e.options.roll) - in.roll) < tracking.converged_roll;
+  const bool rolled =
+      !servo.lean || std::abs(roll_target(*servo.lean, e.options.roll) - in.roll) < tracking.converged_roll;
   servo.frames_converged =
       std::abs(*sample.lateral_error) < tracking.converged_error && rolled ? servo.frames_converged + 1 : 0;
   if (servo.frames_converged >= tracking.converged_frames) servo.converged = true;
@@ -526,7 +534,8 @@ Twist track_pose(const GraspOptions& options, const GraspOutput& out, const Eige
   // the tool past the lean)
   if (turning) {
     const double lead = tool_roll(s.reference_orientation) - tool_roll(task_R_tcp);
-    s.reference_orientation = Eigen::AngleAxisd(-lead, Eigen::Vector3d::UnitZ()).toRotationMatrix() * s.reference_orientation;
+    s.reference_orientation =
+        Eigen::AngleAxisd(-lead, Eigen::Vector3d::UnitZ()).toRotationMatrix() * s.reference_orientation;
   }
   const Eigen::Vector3d turn = rotation_vector(s.reference_orientation * task_R_tcp.transpose());
   twist.tail<3>() += options.hold_gain * turn;
@@ -564,7 +573,8 @@ void send_commands(const Episode& e, BookGrasp& grasp, const Eigen::VectorXd& q,
     const bool at_lower = q[j] < limit.lower + e.options.joint_limit_margin && joints.velocity[j] < 0.0;
     const bool at_upper = q[j] > limit.upper - e.options.joint_limit_margin && joints.velocity[j] > 0.0;
     if (at_lower || at_upper) {
-      abort_once(grasp, GraspFailure::joint_limit, "joint limit: " + e.arm.joint_names()[static_cast<std::size_t>(j)], t);
+      abort_once(grasp, GraspFailure::joint_limit, "joint limit: " + e.arm.joint_names()[static_cast<std::size_t>(j)],
+                 t);
       joints.velocity.setZero();  // nothing more toward the limit, not even this cycle
     }
   }
@@ -626,7 +636,8 @@ GraspOutcome finish(const Episode& e, const BookGrasp& grasp, const LoopState& s
   outcome.clear_time = grasp.clear_time();
   outcome.peak_force = s.peak_force;
   outcome.events = grasp.events();
-  if (!s.payload_samples.empty()) outcome.payload = estimate_payload(s.payload_samples, s.payload_orientations, gravity);
+  if (!s.payload_samples.empty())
+    outcome.payload = estimate_payload(s.payload_samples, s.payload_orientations, gravity);
   return outcome;
 }
 

@@ -57,12 +57,14 @@ double roll_target(double lean, const RollServoParameters& parameters) {
 }
 
 Twist roll_visual_servo(double lean, double roll, const RollServoParameters& parameters) {
-  if (!std::isfinite(lean) || !std::isfinite(roll)) throw InputError("roll servo: the lean and the roll must be finite");
+  if (!std::isfinite(lean) || !std::isfinite(roll))
+    throw InputError("roll servo: the lean and the roll must be finite");
   if (!(parameters.gain > 0.0) || !(parameters.max_rate > 0.0) || !(parameters.upright_band >= 0.0)) {
     throw InputError("roll servo: gain and max_rate must be positive, upright_band not negative");
   }
   Twist twist = Twist::Zero();
-  twist[axis::wz] = std::clamp(parameters.gain * (roll_target(lean, parameters) - roll), -parameters.max_rate, parameters.max_rate);
+  twist[axis::wz] =
+      std::clamp(parameters.gain * (roll_target(lean, parameters) - roll), -parameters.max_rate, parameters.max_rate);
   return twist;
 }
 

@@ -34,13 +34,17 @@ JointVelocities resolve_twist(const kinematics::Jacobian& jacobian, const Twist&
   const double smallest = svd.singularValues()(svd.singularValues().size() - 1);
   double damping = parameters.damping;
   if (smallest < parameters.singular_threshold) {
-    const double closeness = 1.0 - (smallest / parameters.singular_threshold) * (smallest / parameters.singular_threshold);
+    const double closeness =
+        1.0 - (smallest / parameters.singular_threshold) * (smallest / parameters.singular_threshold);
     damping = std::sqrt(damping * damping + closeness * parameters.singular_damping * parameters.singular_damping);
   }
-  const Eigen::Matrix<double, 6, 6> jjt = jacobian * jacobian.transpose() + damping * damping * Eigen::Matrix<double, 6, 6>::Identity();
-  const Eigen::MatrixXd pseudo_inverse = jacobian.transpose() * jjt.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
+  const Eigen::Matrix<double, 6, 6> jjt =
+      jacobian * jacobian.transpose() + damping * damping * Eigen::Matrix<double, 6, 6>::Identity();
+  const Eigen::MatrixXd pseudo_inverse =
+      jacobian.transpose() * jjt.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
   Eigen::VectorXd secondary = parameters.posture_gain * (posture - q);
-  for (Eigen::Index i = 0; i < n; ++i) secondary[i] += limit_repulsion(q[i], limits[static_cast<std::size_t>(i)], parameters);
+  for (Eigen::Index i = 0; i < n; ++i)
+    secondary[i] += limit_repulsion(q[i], limits[static_cast<std::size_t>(i)], parameters);
   const Eigen::MatrixXd null_space = Eigen::MatrixXd::Identity(n, n) - pseudo_inverse * jacobian;
 
   JointVelocities result;

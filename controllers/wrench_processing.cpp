@@ -12,7 +12,8 @@ namespace {
 
 void check_load(const RigidLoad& load, const std::string& what) {
   if (!(load.mass >= 0.0) || !std::isfinite(load.mass) || !load.center_of_mass.allFinite()) {
-    throw InputError("wrench processing: the " + what + " needs a finite, non-negative mass and a finite centre of mass, got " +
+    throw InputError("wrench processing: the " + what +
+                     " needs a finite, non-negative mass and a finite centre of mass, got " +
                      std::to_string(load.mass) + " kg");
   }
 }

@@ -6,9 +6,9 @@
 #include <CLI/CLI.hpp>
 #include <charconv>
 #include <cstdint>
-#include <string>
 #include <functional>
 #include <iostream>
+#include <string>
 #include <utility>
 #include <vector>
 

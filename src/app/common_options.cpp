@@ -17,9 +17,11 @@ std::string registered_names() {
 YAML::Node robot_config(const std::string& file) {
   if (file.empty()) return YAML::Node(YAML::NodeType::Map);
   const YamlFields fields = YamlFields::load_file(file);
-  if (!fields.node().IsMap()) throw InputError(file + ": a robot configuration must be a YAML mapping of the backend's keys");
+  if (!fields.node().IsMap())
+    throw InputError(file + ": a robot configuration must be a YAML mapping of the backend's keys");
   for (const char* key : {"scene", "seed"}) {
-    if (fields.has(key)) fields.fail(key, std::string("give the ") + key + " with --" + key + ", not in the robot configuration");
+    if (fields.has(key))
+      fields.fail(key, std::string("give the ") + key + " with --" + key + ", not in the robot configuration");
   }
   return fields.node();
 }
@@ -32,13 +34,19 @@ std::optional<std::filesystem::path> SceneOptions::scene_file() const {
 }
 
 void add_scene_options(CLI::App& command, SceneOptions& options, bool scene, bool seed, bool gl) {
-  if (scene) command.add_option("--scene", options.scene, "Scene YAML file (default: the built-in default scene, scenes/default.yaml)");
+  if (scene)
+    command.add_option("--scene", options.scene,
+                       "Scene YAML file (default: the built-in default scene, scenes/default.yaml)");
   if (seed) {
-    command.add_option("--seed", options.seed, "Seed of the scene's procedural books; the same seed gives the same scene (default 1)")
+    command
+        .add_option("--seed", options.seed,
+                    "Seed of the scene's procedural books; the same seed gives the same scene (default 1)")
         ->check(CLI::Range(0, 2147483647));
   }
   if (gl) {
-    command.add_option("--gl", options.gl, "Off-screen GL backend: osmesa (CPU) or egl (GPU); default: $LIBRARIAN_GL or osmesa")
+    command
+        .add_option("--gl", options.gl,
+                    "Off-screen GL backend: osmesa (CPU) or egl (GPU); default: $LIBRARIAN_GL or osmesa")
         ->check(CLI::IsMember({"osmesa", "egl"}));
   }
 }
@@ -49,13 +57,14 @@ void add_driver_options(CLI::App& command, DriverOptions& options) {
                   "Robot backend, chosen at run time (registered: " + registered_names() + "; default sim)")
       ->check(CLI::Validator(
           [](std::string& name) {
-            return robot_backends().has(name) ? std::string()
-                                              : "'" + name + "' is not a registered robot backend (registered: " +
-                                                    registered_names() + ")";
+            return robot_backends().has(name)
+                       ? std::string()
+                       : "'" + name + "' is not a registered robot backend (registered: " + registered_names() + ")";
           },
           "BACKEND"));
-  command.add_option("--robot-config", options.robot_config,
-                     "YAML file with the backend's configuration (sim: gl); default: the backend's own defaults")
+  command
+      .add_option("--robot-config", options.robot_config,
+                  "YAML file with the backend's configuration (sim: gl); default: the backend's own defaults")
       ->check(CLI::ExistingFile);
 }
 

@@ -43,13 +43,15 @@ std::optional<std::filesystem::path> path_or_none(const std::string& text) {
 // the grasp on a robot with no referee behind it: it starts where it stands, before the
 // shelf, and the result is the robot's own account
 Outcome grasp_unrefereed(const GraspCommandOptions& o, const tasks::GraspTaskOptions& task, GraspRecorder& recorder) {
-  if (o.catalog.empty()) throw InputError("--driver " + o.driver.driver + " needs --catalog: the library's call numbers");
+  if (o.catalog.empty())
+    throw InputError("--driver " + o.driver.driver + " needs --catalog: the library's call numbers");
   const tasks::Catalog catalog = tasks::Catalog::load_file(o.catalog);
   const std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine(o.engine);
   tasks::RobotSession robot(robot_maker(o.driver, o.scene.gl)(o.scene.scene_file(), o.scene.seed));
   tasks::start_robot(robot.robot());
   const kinematics::ArmModel arm = kinematics::librarian_arm_model();
-  const tasks::GraspTaskResult result = tasks::run_grasp_task(robot.robot(), arm, catalog, o.book, *engine, task, &recorder);
+  const tasks::GraspTaskResult result =
+      tasks::run_grasp_task(robot.robot(), arm, catalog, o.book, *engine, task, &recorder);
   recorder.finish(task.grasp.grasp);
   return {tasks::to_json(result), result.success || result.refused ? kSuccess : kRuntimeFailure};
 }
@@ -74,7 +76,8 @@ int run_grasp_command(const GraspCommandOptions& o) {
   if (!o.feature_target.empty()) task.feature = tasks::load_feature_calibration(o.feature_target);
   task.grasp.frames_throughout = !o.video.empty();
   GraspRecorder recorder(path_or_none(o.plot), path_or_none(o.video), 1.0 / task.grasp.camera_period);
-  const Outcome outcome = o.driver.driver == "sim" ? grasp_refereed(o, task, recorder) : grasp_unrefereed(o, task, recorder);
+  const Outcome outcome =
+      o.driver.driver == "sim" ? grasp_refereed(o, task, recorder) : grasp_unrefereed(o, task, recorder);
   std::cout << outcome.json.dump(2) << std::endl;
   return outcome.exit_code;
 }
@@ -95,11 +98,14 @@ std::function<int()> add_grasp_command(CLI::App& app) {
   command->add_option("--book", o->book, "Call number of the book to fetch")->required();
   command->add_option("--engine", o->engine, "OCR engine that identifies the label (default tesseract)")
       ->check(CLI::IsMember(vision::ocr_engine_names()));
-  command->add_option("--setup-error", o->setup_error, "Largest sideways error of the start pose, m (default 0.01; sim)")
+  command
+      ->add_option("--setup-error", o->setup_error, "Largest sideways error of the start pose, m (default 0.01; sim)")
       ->check(CLI::Range(0.0, 0.03));
-  command->add_option("--feature-target", o->feature_target, "s* from `librarian calibrate-grasp --out` (default: built in)");
-  command->add_option("--catalog", o->catalog,
-                      "The library's call numbers, one a line (needed by drivers other than sim, whose scene has its own)");
+  command->add_option("--feature-target", o->feature_target,
+                      "s* from `librarian calibrate-grasp --out` (default: built in)");
+  command->add_option(
+      "--catalog", o->catalog,
+      "The library's call numbers, one a line (needed by drivers other than sim, whose scene has its own)");
   command->add_option("--video", o->video, "Write the left camera's view of the grasp to this .mp4 or .avi");
   command->add_option("--plot", o->plot, "Write force, feature-error and motion plots (PNG) into this folder");
   return [o] { return run_grasp_command(*o); };
@@ -140,12 +146,18 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
       "eval-grasp",
       "The grasp benchmark: grasp books of each scene and seed (free books nearest the view target) and report the "
       "success rate, the time per cm of book, forces, slip and the servo's convergence.");
-  command->add_option("--scene", *scenes, "Scene YAML files (repeat for several; the benchmark set is scenes/default.yaml and scenes/grasp/*.yaml, "
-                      "of which the headline figures leave out tilted_books.yaml, whose leaning books --leaning picks)")
+  command
+      ->add_option(
+          "--scene", *scenes,
+          "Scene YAML files (repeat for several; the benchmark set is scenes/default.yaml and scenes/grasp/*.yaml, "
+          "of which the headline figures leave out tilted_books.yaml, whose leaning books --leaning picks)")
       ->required();
   command->add_option("--seeds", *seeds, "Seeds A..B (default 1..2)");
-  command->add_option("--books", options->books_per_seed, "Books per scene and seed (default 2)")->check(CLI::Range(1, 50));
-  command->add_option("--setup-error", options->grasp.setup_error, "Largest sideways error of the start pose, m (default 0.01)")
+  command->add_option("--books", options->books_per_seed, "Books per scene and seed (default 2)")
+      ->check(CLI::Range(1, 50));
+  command
+      ->add_option("--setup-error", options->grasp.setup_error,
+                   "Largest sideways error of the start pose, m (default 0.01)")
       ->check(CLI::Range(0.0, 0.03));
   add_scene_options(*command, *scene, false, false, true);
   add_driver_options(*command, *driver);

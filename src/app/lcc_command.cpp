@@ -56,12 +56,14 @@ std::function<int()> add_lcc_command(CLI::App& app) {
 
   auto skip_invalid = std::make_shared<bool>(false);
   CLI::App* sort = lcc->add_subcommand(
-      "sort", "Read call numbers from stdin, one a line, and print them in shelf order (stable for equal ones).\n"
-              "Invalid lines are reported on stderr as 'line N: <reason>'; exit 2 unless --skip-invalid.");
+      "sort",
+      "Read call numbers from stdin, one a line, and print them in shelf order (stable for equal ones).\n"
+      "Invalid lines are reported on stderr as 'line N: <reason>'; exit 2 unless --skip-invalid.");
   sort->add_flag("--skip-invalid", *skip_invalid, "Leave invalid lines out and exit 0");
 
   auto codes = std::make_shared<std::vector<std::string>>();
-  CLI::App* check = lcc->add_subcommand("check", "Print the canonical form of each CODE, or why it is not a call number.");
+  CLI::App* check =
+      lcc->add_subcommand("check", "Print the canonical form of each CODE, or why it is not a call number.");
   check->add_option("CODE", *codes, "Call numbers (quote each one)")->required();
 
   auto key_code = std::make_shared<std::string>();

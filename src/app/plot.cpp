@@ -170,8 +170,10 @@ Ranges data_ranges(const std::vector<PlotSeries>& series, const PlotOptions& opt
     for (double x : one.x) r.x_low = std::min(r.x_low, x), r.x_high = std::max(r.x_high, x);
     for (double y : one.y) r.y_low = std::min(r.y_low, y), r.y_high = std::max(r.y_high, y);
   }
-  for (const auto& line : options.vertical_lines) r.x_low = std::min(r.x_low, line.first), r.x_high = std::max(r.x_high, line.first);
-  for (const auto& line : options.horizontal_lines) r.y_low = std::min(r.y_low, line.first), r.y_high = std::max(r.y_high, line.first);
+  for (const auto& line : options.vertical_lines)
+    r.x_low = std::min(r.x_low, line.first), r.x_high = std::max(r.x_high, line.first);
+  for (const auto& line : options.horizontal_lines)
+    r.y_low = std::min(r.y_low, line.first), r.y_high = std::max(r.y_high, line.first);
   if (r.x_low > r.x_high) r.x_low = 0.0, r.x_high = 1.0;
   if (r.y_low > r.y_high) r.y_low = options.log_y ? 1.0 : 0.0, r.y_high = options.log_y ? 10.0 : 1.0;
   return r;
@@ -200,7 +202,8 @@ Frame layout(const Ranges& r, const PlotOptions& options) {
   const int y_ticks = std::max(2, plot_height / 45);
   f.y_axis = options.log_y ? log_axis(r.y_low, r.y_high, y_ticks) : linear_axis(r.y_low, r.y_high, y_ticks);
   int label_width = 0;
-  for (const std::string& label : f.y_axis.labels) label_width = std::max(label_width, text_size(label, kTickScale).width);
+  for (const std::string& label : f.y_axis.labels)
+    label_width = std::max(label_width, text_size(label, kTickScale).width);
   int y_label_height = 0;
   if (!options.y_label.empty()) {
     int baseline = 0;
@@ -246,7 +249,8 @@ void draw_marker_lines(cv::Mat& image, const Frame& f, const PlotOptions& option
 void draw_series(cv::Mat& image, const Frame& f, const std::vector<PlotSeries>& series, std::size_t points) {
   for (const PlotSeries& one : series) {
     if (one.x.size() == 1) {
-      cv::circle(image, fixed(f.to_x(one.x[0]), f.to_y(one.y[0])), 3 << kShift, one.colour, cv::FILLED, cv::LINE_AA, kShift);
+      cv::circle(image, fixed(f.to_x(one.x[0]), f.to_y(one.y[0])), 3 << kShift, one.colour, cv::FILLED, cv::LINE_AA,
+                 kShift);
     }
     for (std::size_t i = 1; i < one.x.size(); ++i) {
       cv::line(image, fixed(f.to_x(one.x[i - 1]), f.to_y(one.y[i - 1])), fixed(f.to_x(one.x[i]), f.to_y(one.y[i])),
@@ -288,7 +292,8 @@ void draw_titles(cv::Mat& image, const Frame& f, const PlotOptions& options) {
   }
   if (!options.x_label.empty()) {
     const cv::Size size = text_size(options.x_label, kLabelScale);
-    put_text(image, options.x_label, {f.area.x + (f.area.width - size.width) / 2, options.height - 10}, kLabelScale, kBlack);
+    put_text(image, options.x_label, {f.area.x + (f.area.width - size.width) / 2, options.height - 10}, kLabelScale,
+             kBlack);
   }
   if (options.y_label.empty()) return;
   // putText draws only horizontally: draw the label flat, then turn it a quarter

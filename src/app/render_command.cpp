@@ -43,7 +43,8 @@ void move_camera_to_view(hal::Robot& robot, const kinematics::ArmModel& arm, con
   spdlog::info("moving the camera to the view ({} IK iterations)", ik.iterations);
   const controllers::LoopResult move = controllers::move_arm_to(robot, ik.q);
   if (!move.ok()) {
-    throw RuntimeError(std::string("arm motion to the view: ") + controllers::to_string(move.outcome) + ": " + move.detail);
+    throw RuntimeError(std::string("arm motion to the view: ") + controllers::to_string(move.outcome) + ": " +
+                       move.detail);
   }
 }
 
@@ -52,7 +53,8 @@ nlohmann::json capture_json(hal::Robot& robot, const kinematics::ArmModel& arm, 
   const Eigen::Isometry3d base_T_ee = arm.forward(robot.arm->joint_state().position, kinematics::frames::kTcp);
   nlohmann::json pose = nlohmann::json::array();
   for (int r = 0; r < 4; ++r) {
-    pose.push_back({base_T_ee.matrix()(r, 0), base_T_ee.matrix()(r, 1), base_T_ee.matrix()(r, 2), base_T_ee.matrix()(r, 3)});
+    pose.push_back(
+        {base_T_ee.matrix()(r, 0), base_T_ee.matrix()(r, 1), base_T_ee.matrix()(r, 2), base_T_ee.matrix()(r, 3)});
   }
   const hal::Pose2d& base = robot.base->odometry().pose;
   return {{"base_T_ee", pose}, {"base_odometry", {base.x, base.y, base.yaw}}, {"robot_time_s", robot_time}};
@@ -68,7 +70,8 @@ RenderReport render_stereo_view(const RenderOptions& options) {
   if (std::filesystem::exists(options.out, error) && !std::filesystem::is_directory(options.out, error)) {
     throw InputError(options.out.string() + ": --out names a file; it must be a folder");
   }
-  tasks::RobotSession session(robot_maker(options.driver, options.scene.gl)(options.scene.scene_file(), options.scene.seed));
+  tasks::RobotSession session(
+      robot_maker(options.driver, options.scene.gl)(options.scene.scene_file(), options.scene.seed));
   hal::Robot& robot = session.robot();
   tasks::start_robot(robot);
   const kinematics::ArmModel arm = kinematics::librarian_arm_model();
@@ -111,9 +114,10 @@ std::function<int()> add_render_command(CLI::App& app) {
   add_scene_options(*command, options->scene);
   add_driver_options(*command, options->driver);
   command->add_option("--out", options->out, "Output folder (created if missing)")->required();
-  command->add_flag("--still", options->stills,
-                    "Also grab the view at the camera's full read-out (the scene's camera.full_readout_factor times the "
-                    "pixels each way, the same field): DIR/left_still.png, DIR/right_still.png and DIR/calibration_still.json");
+  command->add_flag(
+      "--still", options->stills,
+      "Also grab the view at the camera's full read-out (the scene's camera.full_readout_factor times the "
+      "pixels each way, the same field): DIR/left_still.png, DIR/right_still.png and DIR/calibration_still.json");
   return [options] {
     const RenderReport report = render_stereo_view(*options);
     nlohmann::json summary = {{"left", report.left.string()},

@@ -12,7 +12,8 @@
 
 namespace librarian::app {
 
-SceneReport generate_scene(const std::filesystem::path& scene_file, std::uint64_t seed, const std::filesystem::path& out) {
+SceneReport generate_scene(const std::filesystem::path& scene_file, std::uint64_t seed,
+                           const std::filesystem::path& out) {
   const auto start = std::chrono::steady_clock::now();
   const scene::SceneDescription scene =
       scene::load_scene_or_default(scene_file.empty() ? std::nullopt : std::optional(scene_file));
@@ -41,8 +42,9 @@ std::function<int()> add_scene_command(CLI::App& app) {
   auto seed = std::make_shared<int>(1);
   auto out = std::make_shared<std::string>();
   CLI::App* command = app.add_subcommand(
-      "scene", "Generate a scene from a seed: DIR/scene.xml (loads in MuJoCo's own tools, e.g. mujoco-simulate), its\n"
-               "label atlases and robot model, and DIR/manifest.json with the ground truth of every book.");
+      "scene",
+      "Generate a scene from a seed: DIR/scene.xml (loads in MuJoCo's own tools, e.g. mujoco-simulate), its\n"
+      "label atlases and robot model, and DIR/manifest.json with the ground truth of every book.");
   command->add_option("--scene", *file, "Scene YAML file (default: the built-in default scene)");
   command->add_option("--seed", *seed, "Seed of the procedural books; the same seed gives the same files")
       ->check(CLI::NonNegativeNumber);

@@ -16,7 +16,8 @@ namespace librarian::app {
 namespace {
 
 std::string lower(std::string text) {
-  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return text;
 }
 
@@ -24,8 +25,7 @@ std::string describe(cv::Size size) { return std::to_string(size.width) + "x" + 
 
 }  // namespace
 
-VideoFile::VideoFile(std::filesystem::path path, double fps, cv::Size size)
-    : path_(std::move(path)), size_(size) {
+VideoFile::VideoFile(std::filesystem::path path, double fps, cv::Size size) : path_(std::move(path)), size_(size) {
   const std::string extension = lower(path_.extension().string());
   int fourcc = 0;
   if (extension == ".mp4") {
@@ -35,8 +35,10 @@ VideoFile::VideoFile(std::filesystem::path path, double fps, cv::Size size)
   } else {
     throw InputError(path_.string() + ": a video must end in .mp4 or .avi");
   }
-  if (!(fps > 0.0) || !std::isfinite(fps)) throw InputError(path_.string() + ": fps " + std::to_string(fps) + " must be > 0");
-  if (size.width <= 0 || size.height <= 0) throw InputError(path_.string() + ": frame size " + describe(size) + " is empty");
+  if (!(fps > 0.0) || !std::isfinite(fps))
+    throw InputError(path_.string() + ": fps " + std::to_string(fps) + " must be > 0");
+  if (size.width <= 0 || size.height <= 0)
+    throw InputError(path_.string() + ": frame size " + describe(size) + " is empty");
   if (path_.filename().empty()) throw InputError(path_.string() + ": names a folder, not a video file");
 
   const std::filesystem::path folder = path_.has_parent_path() ? path_.parent_path() : std::filesystem::path(".");
@@ -99,8 +101,9 @@ void VideoFile::add(const cv::Mat& frame) {
     cv::cvtColor(frame, colour, cv::COLOR_GRAY2BGR);
     writer_->write(colour);
   } else {
-    throw InputError(path_.string() + ": frame " + std::to_string(frames_) + " has " + std::to_string(frame.channels()) +
-                     " channels of depth " + std::to_string(frame.depth()) + "; a video takes 8-bit BGR or grey");
+    throw InputError(path_.string() + ": frame " + std::to_string(frames_) + " has " +
+                     std::to_string(frame.channels()) + " channels of depth " + std::to_string(frame.depth()) +
+                     "; a video takes 8-bit BGR or grey");
   }
   ++frames_;
 }

@@ -12,8 +12,7 @@ namespace librarian {
 YamlFields::YamlFields(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
-    throw InputError(location(node_) + (path_.empty() ? "document" : path_) +
-                     ": expected a mapping of keys to values");
+    throw InputError(location(node_) + (path_.empty() ? "document" : path_) + ": expected a mapping of keys to values");
   }
   // keys are plain words, each once: a repeated key would silently hide the other
   if (!node_.IsMap()) return;
@@ -45,8 +44,8 @@ YamlFields YamlFields::load_string(const std::string& text, const std::string& f
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
-                     std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+    throw InputError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                     ": YAML syntax error: " + e.msg);
   }
   if (!root.IsDefined() || root.IsNull()) throw InputError(file + ": the file is empty");
   return YamlFields(root, file, "");
@@ -58,9 +57,7 @@ std::string YamlFields::location(const YAML::Node& at) const {
   return file_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1) + ": ";
 }
 
-std::string YamlFields::key_path(const std::string& key) const {
-  return path_.empty() ? key : path_ + "." + key;
-}
+std::string YamlFields::key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
 YAML::Node YamlFields::child(const std::string& key) const {
   if (!node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
@@ -82,8 +79,7 @@ void YamlFields::allow_only(std::initializer_list<std::string_view> allowed) con
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       std::string known;
       for (std::string_view k : allowed) known += (known.empty() ? "" : ", ") + std::string(k);
-      throw InputError(location(entry.first) + "unknown key '" + key_path(key) +
-                       "' (allowed here: " + known + ")");
+      throw InputError(location(entry.first) + "unknown key '" + key_path(key) + "' (allowed here: " + known + ")");
     }
   }
 }
@@ -131,7 +127,8 @@ std::string YamlFields::plain_name(const std::string& key, const std::string& fa
   const std::string name = text(key, fallback);
   if (name.empty()) fail(key, "is required");
   for (char c : name) {
-    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+    const bool plain =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
     if (!plain) fail(key, "'" + name + "' may hold only letters, digits, '_' and '-'");
   }
   return name;
@@ -146,8 +143,7 @@ bool YamlFields::boolean(const std::string& key, bool fallback) const {
 }
 
 template <size_t N>
-std::array<double, N> YamlFields::numbers(const std::string& key,
-                                          const std::array<double, N>& fallback) const {
+std::array<double, N> YamlFields::numbers(const std::string& key, const std::array<double, N>& fallback) const {
   const YAML::Node value = child(key);
   if (!value.IsDefined()) return fallback;
   if (!value.IsSequence() || value.size() != N) {
@@ -155,8 +151,7 @@ std::array<double, N> YamlFields::numbers(const std::string& key,
   }
   std::array<double, N> result{};
   for (size_t i = 0; i < N; ++i) {
-    if (!value[i].IsScalar() || !YAML::convert<double>::decode(value[i], result[i]) ||
-        !std::isfinite(result[i])) {
+    if (!value[i].IsScalar() || !YAML::convert<double>::decode(value[i], result[i]) || !std::isfinite(result[i])) {
       fail(key, "entry " + std::to_string(i + 1) + " is not a number");
     }
   }

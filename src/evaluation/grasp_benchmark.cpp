@@ -74,7 +74,8 @@ void score_book(const GraspReport& r, bool beyond, GraspBenchmark& b) {
 
 GraspReport run_refereed_grasp(const RobotMaker& make_robot, const RefereedGraspOptions& options,
                                tasks::GraspTaskObserver* observer) {
-  if (!(options.setup_error >= 0.0 && options.setup_error <= 0.03)) throw InputError("--setup-error must be in [0, 0.03] m");
+  if (!(options.setup_error >= 0.0 && options.setup_error <= 0.03))
+    throw InputError("--setup-error must be in [0, 0.03] m");
   const scene::SceneDescription scene = scene::load_scene_or_default(options.scene);
   const scene::World generated = scene::build_world(scene, options.seed);
   const scene::GeneratedBook& book = find_book(generated.library, options.book);
@@ -103,7 +104,8 @@ GraspReport run_refereed_grasp(const RobotMaker& make_robot, const RefereedGrasp
 }
 
 tasks::FeatureCalibration calibrate_grasp_feature(const RobotMaker& make_robot,
-                                                  const std::optional<std::filesystem::path>& scene, std::uint64_t seed) {
+                                                  const std::optional<std::filesystem::path>& scene,
+                                                  std::uint64_t seed) {
   const std::vector<std::string> books = benchmark_books(scene, seed, 1);
   if (books.empty()) throw InputError("calibrate-grasp: the scene has no free book near its view target");
   tasks::RobotSession session(make_robot(scene, seed));
@@ -118,11 +120,10 @@ tasks::FeatureCalibration calibrate_grasp_feature(const RobotMaker& make_robot,
   robot.read_all(robot.clock->now(), hal::Duration(0.002));
   const tasks::StereoPair view = tasks::capture_pair(robot);
   const hal::StereoCalibration calibration = robot.camera->calibration();
-  const Eigen::Isometry3d world_T_left = tasks::planar_pose(sim->world().base_pose().x(), sim->world().base_pose().y(),
-                                                            sim->world().base_pose().z()) *
-                                         sim->arm_model().forward(robot.arm->joint_state().position,
-                                                                  calibration.end_effector_frame) *
-                                         calibration.ee_T_left;
+  const Eigen::Isometry3d world_T_left =
+      tasks::planar_pose(sim->world().base_pose().x(), sim->world().base_pose().y(), sim->world().base_pose().z()) *
+      sim->arm_model().forward(robot.arm->joint_state().position, calibration.end_effector_frame) *
+      calibration.ee_T_left;
   // where the true edge centre projects: the label found nearest it is the book's
   const Eigen::Vector3d edge = world_T_left.inverse() * frame.edge;
   const Eigen::Matrix3d& k = calibration.left.K;
@@ -195,7 +196,10 @@ GraspBenchmark run_grasp_benchmark(const RobotMaker& make_robot, const GraspBenc
           r.reason = std::string("error: ") + e.what();
         }
         spdlog::info("{} seed {} '{}' ({:.1f} cm): {} in {:.2f} s: {}", scene.string(), seed, code, r.book_width_cm,
-                     r.success ? "held" : r.episode.refused ? "refused" : "FAILED", r.episode.time_s, r.reason);
+                     r.success           ? "held"
+                     : r.episode.refused ? "refused"
+                                         : "FAILED",
+                     r.episode.time_s, r.reason);
         nlohmann::json j = to_json(r);
         j["scene"] = scene.string();
         j["seed"] = seed;
@@ -226,7 +230,8 @@ nlohmann::json to_json(const GraspBenchmark& b) {
 std::string format_table(const GraspBenchmark& b) {
   std::string out = "| measure | ours | papers | target |\n|---|---|---|---|\n";
   out += fmt::format("| grasp success | {:.3f} ({}/{}) | - | >= 0.95 |\n", b.success_rate(), b.successes, b.attempts);
-  out += fmt::format("| refused before the attempt, beyond the gripper's limits | {} | - | all of them |\n", b.refusals);
+  out +=
+      fmt::format("| refused before the attempt, beyond the gripper's limits | {} | - | all of them |\n", b.refusals);
   out += fmt::format("| attempted although beyond the limits | {} | - | 0 |\n", b.missed_refusals);
   out += fmt::format("| refused although within the limits (counted as failures) | {} | - | 0 |\n", b.wrong_refusals);
   out += fmt::format("| safety-limit violations | {} | - | 0 |\n", b.limit_violations);

@@ -130,7 +130,8 @@ tasks::Catalog library_catalog(const scene::GeneratedLibrary& library) {
   std::vector<tasks::CatalogRecord> records;
   records.reserve(library.books.size());
   for (const scene::GeneratedBook& book : library.books) {
-    records.push_back({book.call_number, std::round(book.size[0] * 1000.0) / 1000.0, std::round(book.mass * 100.0) / 100.0});
+    records.push_back(
+        {book.call_number, std::round(book.size[0] * 1000.0) / 1000.0, std::round(book.mass * 100.0) / 100.0});
   }
   return tasks::Catalog(std::move(records));
 }
@@ -210,11 +211,13 @@ void GraspReferee::on_approach_reached() {
     if (!b.dynamic || b.flags.missing) continue;
     const Eigen::Isometry3d now = world.body_pose(body_of(world, b));
     const Eigen::Quaterniond generated(b.quaternion[0], b.quaternion[1], b.quaternion[2], b.quaternion[3]);
-    const double turned = Eigen::AngleAxisd(generated.normalized().toRotationMatrix().transpose() * now.linear()).angle();
+    const double turned =
+        Eigen::AngleAxisd(generated.normalized().toRotationMatrix().transpose() * now.linear()).angle();
     const double moved = (now.translation() - vec(b.position)).norm();
     if (turned > 2.0 * M_PI / 180.0 || moved > 0.005) {
-      spdlog::warn("the scene is not at rest: '{}' has turned {:.1f} degrees and moved {:.1f} mm since it was generated",
-                   b.call_number, turned * 180.0 / M_PI, moved * 1000.0);
+      spdlog::warn(
+          "the scene is not at rest: '{}' has turned {:.1f} degrees and moved {:.1f} mm since it was generated",
+          b.call_number, turned * 180.0 / M_PI, moved * 1000.0);
       unsettled_books_.push_back(b.call_number);
     }
   }
@@ -236,17 +239,18 @@ void GraspReferee::log_servo_against_truth(const controllers::GraspSample& s) co
   const sim::RobotWorld& world = session_->world();
   const kinematics::ArmModel& arm = session_->arm_model();
   const hal::StereoCalibration& calibration = session_->camera_calibration();
-  const Eigen::Isometry3d world_T_left =
-      world_T_base(world.base_pose()) * arm.forward(world.arm_position(), calibration.end_effector_frame) * calibration.ee_T_left;
+  const Eigen::Isometry3d world_T_left = world_T_base(world.base_pose()) *
+                                         arm.forward(world.arm_position(), calibration.end_effector_frame) *
+                                         calibration.ee_T_left;
   const Eigen::Vector3d edge_true = world_T_left.inverse() * book_frame(*book_).edge;
   const Eigen::Matrix3d book_axes = world.body_pose(target_body_).linear();
   const double true_lean = std::atan2(book_axes.col(2).dot(frame_.x), -book_axes.col(2).dot(frame_.y));
   spdlog::debug(
       "t {:.3f} servo: s {:.4f} (true {:.4f}) s* {:.4f} lateral error {:+.2f} mm, depth {:.4f} (true {:.4f}) X {:.4f} "
       "(true {:.4f}); lean {:+.2f} deg (true {:+.2f}), roll {:+.2f} deg",
-      s.time, *s.feature, edge_true.x() / edge_true.z(), *s.desired_feature, *s.lateral_error * 1000.0, *s.feature_depth,
-      edge_true.z(), *s.feature * *s.feature_depth, edge_true.x(), s.lean ? *s.lean * 180.0 / M_PI : 0.0,
-      true_lean * 180.0 / M_PI, s.roll * 180.0 / M_PI);
+      s.time, *s.feature, edge_true.x() / edge_true.z(), *s.desired_feature, *s.lateral_error * 1000.0,
+      *s.feature_depth, edge_true.z(), *s.feature * *s.feature_depth, edge_true.x(),
+      s.lean ? *s.lean * 180.0 / M_PI : 0.0, true_lean * 180.0 / M_PI, s.roll * 180.0 / M_PI);
 }
 
 void GraspReferee::record_contact() {
@@ -334,7 +338,8 @@ GraspReport GraspReferee::score(const tasks::GraspTaskResult& episode) const {
     // the book's point that was at the tcp when the pads closed: where is it now, in the tcp's frame
     const Eigen::Vector3d grip_point = tcp_T_book_gripped_->inverse().translation();
     report.slip_mm = ((world_T_tcp.inverse() * world_T_book) * grip_point).norm() * 1000.0;
-    const Eigen::AngleAxisd turn((world_T_tcp.inverse() * world_T_book).linear() * tcp_T_book_gripped_->linear().transpose());
+    const Eigen::AngleAxisd turn((world_T_tcp.inverse() * world_T_book).linear() *
+                                 tcp_T_book_gripped_->linear().transpose());
     report.slip_deg = turn.angle() * 180.0 / M_PI;
   }
   const double rear = (world_T_book.translation() - frame_.edge).dot(frame_.z) + 0.5 * book.size[1];

@@ -64,7 +64,9 @@ std::vector<TruthLabel> visible_labels(const scene::GeneratedLibrary& library, c
         break;
       }
       const Eigen::Vector2d uv = camera.project(p);
-      if (uv.x() < margin || uv.y() < margin || uv.x() > camera.width - 1 - margin || uv.y() > camera.height - 1 - margin) inside = false;
+      if (uv.x() < margin || uv.y() < margin || uv.x() > camera.width - 1 - margin ||
+          uv.y() > camera.height - 1 - margin)
+        inside = false;
       label.corners.emplace_back(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
     }
     if (inside) labels.push_back(std::move(label));
@@ -126,7 +128,6 @@ double maximum(const std::vector<double>& values) {
   return values.empty() ? 0.0 : *std::max_element(values.begin(), values.end());
 }
 
-
 // writes the views a seed grabbed, named by seed and view
 void save_view(const std::filesystem::path& folder, std::uint64_t seed, const std::string& what, const cv::Mat& image) {
   const std::filesystem::path file = folder / ("seed" + std::to_string(seed) + "_" + what + "_left.png");
@@ -140,8 +141,13 @@ class VisionReferee final : public tasks::ShelfReadingObserver {
   VisionReferee(const scene::GeneratedLibrary& library, const kinematics::ArmModel& arm,
                 const hal::StereoCalibration& calibration, std::uint64_t seed, const VisionEvaluationOptions& options,
                 VisionEvaluation& e)
-      : library_(library), arm_(arm), calibration_(calibration), seed_(seed), tag_(fmt::format("seed {}: ", seed)),
-        options_(options), e_(e) {}
+      : library_(library),
+        arm_(arm),
+        calibration_(calibration),
+        seed_(seed),
+        tag_(fmt::format("seed {}: ", seed)),
+        options_(options),
+        e_(e) {}
 
   const std::string& tag() const { return tag_; }
 
@@ -188,8 +194,8 @@ class VisionReferee final : public tasks::ShelfReadingObserver {
       if (t < 0) continue;
       auto& ids = ids_of_book_[in_view[static_cast<std::size_t>(t)].book];
       if (!ids.empty() && !ids.count(label.track.id)) {
-        spdlog::debug("{}frame {}: '{}' now under id {} (state {}, seen {}, at {:.1f},{:.1f} {:.1f}x{:.1f})", tag_, frame,
-                      library_.books[in_view[static_cast<std::size_t>(t)].book].call_number, label.track.id,
+        spdlog::debug("{}frame {}: '{}' now under id {} (state {}, seen {}, at {:.1f},{:.1f} {:.1f}x{:.1f})", tag_,
+                      frame, library_.books[in_view[static_cast<std::size_t>(t)].book].call_number, label.track.id,
                       static_cast<int>(label.track.state), label.track.frames_seen, label.track.label.corners[0].x,
                       label.track.label.corners[0].y, label.track.label.corners[1].x - label.track.label.corners[0].x,
                       label.track.label.corners[3].y - label.track.label.corners[0].y);
@@ -207,7 +213,8 @@ class VisionReferee final : public tasks::ShelfReadingObserver {
     return tasks::world_T_frame(readings, arm_, calibration_.end_effector_frame, calibration_.ee_T_left);
   }
   void score_label(const vision::LabelQuad& label, const tasks::ShelfReading& reading, std::size_t i,
-                   const std::vector<TruthLabel>& labels, const std::vector<TruthLabel>& at_edge, std::vector<bool>& used);
+                   const std::vector<TruthLabel>& labels, const std::vector<TruthLabel>& at_edge,
+                   std::vector<bool>& used);
 
   const scene::GeneratedLibrary& library_;
   const kinematics::ArmModel& arm_;
@@ -251,7 +258,8 @@ void VisionReferee::score_label(const vision::LabelQuad& label, const tasks::She
       "read {:.2f}), text {:.1f} px in the image read{}",
       tag_, label.corners[0].x, label.corners[0].y, true_text, plain.as_read(), fmt::join(plain.lines, "|"),
       with_catalog.catalog_entry.value_or("-"), with_catalog.as_read(), with_catalog.confidence, plain.confidence,
-      plain.text_height, placed != with_catalog.catalog_entry ? ", by the shelf order '" + identified + "'" : std::string());
+      plain.text_height,
+      placed != with_catalog.catalog_entry ? ", by the shelf order '" + identified + "'" : std::string());
   e_.as_read.add(character_errors(plain.as_read(), true_text));
   e_.with_catalog.add(character_errors(with_catalog.text(), true_text));
   e_.with_shelf_order.add(character_errors(identified, true_text));
@@ -263,13 +271,15 @@ void VisionReferee::score_reading(const tasks::ShelfReading& reading) {
   // found on one is left out of the score (a benchmark's "don't care")
   std::vector<TruthLabel> at_edge;
   for (TruthLabel& label : visible_labels(library_, world_T_aligned_, calibration_.left, 0.0)) {
-    const bool scored = std::any_of(labels.begin(), labels.end(), [&](const TruthLabel& l) { return l.book == label.book; });
+    const bool scored =
+        std::any_of(labels.begin(), labels.end(), [&](const TruthLabel& l) { return l.book == label.book; });
     if (!scored) at_edge.push_back(std::move(label));
   }
   std::vector<bool> used(labels.size(), false);
   e_.true_labels += static_cast<int>(labels.size());
   e_.segmented += static_cast<int>(reading.labels.size());
-  for (std::size_t i = 0; i < reading.labels.size(); ++i) score_label(reading.labels[i], reading, i, labels, at_edge, used);
+  for (std::size_t i = 0; i < reading.labels.size(); ++i)
+    score_label(reading.labels[i], reading, i, labels, at_edge, used);
   for (std::size_t t = 0; t < labels.size(); ++t) {
     if (!used[t]) {
       spdlog::debug("{}missed the label of '{}' at ({:.0f}, {:.0f})", tag_, library_.books[labels[t].book].call_number,
@@ -340,7 +350,8 @@ void evaluate_seed(const RobotMaker& make_robot, const scene::SceneDescription& 
   tasks::RobotSession session(make_robot(options.scene, seed));
   hal::Robot& robot = session.robot();
   const std::shared_ptr<sim::SimSession> sim = sim::find_session(robot);
-  if (!sim) throw InputError("eval-vision needs the simulator (its referee reads the ground truth): choose --driver sim");
+  if (!sim)
+    throw InputError("eval-vision needs the simulator (its referee reads the ground truth): choose --driver sim");
   const scene::GeneratedLibrary& library = sim->ground_truth().library;
   tasks::start_robot(robot);
   const kinematics::ArmModel arm = kinematics::librarian_arm_model();
@@ -358,7 +369,8 @@ void evaluate_seed(const RobotMaker& make_robot, const scene::SceneDescription& 
   const bool aligned = tasks::align_to_books(robot, arm, reading_options, stats, referee).has_value();
   if (aligned) {
     const tasks::Catalog catalog = library_catalog(library);
-    const tasks::ShelfReading reading = tasks::read_shelf_view(robot, arm, catalog, engine, reading_options, stats, referee);
+    const tasks::ShelfReading reading =
+        tasks::read_shelf_view(robot, arm, catalog, engine, reading_options, stats, referee);
     referee.score_reading(reading);
     if (options.sweep_seconds > 0.0 && reading.arm_back) {
       // the tracking experiment: the base carries the camera along the shelf
@@ -391,8 +403,11 @@ void OcrScore::add(int errors) {
 
 nlohmann::json OcrScore::to_json() const {
   const auto share = [&](int part) { return read ? static_cast<double>(part) / read : 0.0; };
-  return {{"labels", read}, {"read_fully", share(read_fully)}, {"one_or_two_wrong", share(one_or_two_wrong)},
-          {"more_wrong", share(more_wrong)}, {"wrong_characters_per_label", read ? static_cast<double>(wrong_characters) / read : 0.0}};
+  return {{"labels", read},
+          {"read_fully", share(read_fully)},
+          {"one_or_two_wrong", share(one_or_two_wrong)},
+          {"more_wrong", share(more_wrong)},
+          {"wrong_characters_per_label", read ? static_cast<double>(wrong_characters) / read : 0.0}};
 }
 
 int character_errors(const std::string& read, const std::string& truth) {
@@ -402,7 +417,8 @@ int character_errors(const std::string& read, const std::string& truth) {
 
 VisionEvaluation evaluate_vision(const RobotMaker& make_robot, const VisionEvaluationOptions& options) {
   if (options.last_seed < options.first_seed) throw InputError("--seeds: the range A..B must have A <= B");
-  if (!(options.working_distance > 0.1 && options.working_distance < 1.5)) throw InputError("--distance must be in (0.1, 1.5) m");
+  if (!(options.working_distance > 0.1 && options.working_distance < 1.5))
+    throw InputError("--distance must be in (0.1, 1.5) m");
   if (options.sweep_seconds > 0.0 && !(options.frame_rate > 0.0 && options.frame_rate <= 100.0)) {
     throw InputError("--fps must be in (0, 100]");
   }
@@ -411,7 +427,8 @@ VisionEvaluation evaluate_vision(const RobotMaker& make_robot, const VisionEvalu
     std::error_code error;
     std::filesystem::create_directories(*options.save_views, error);
     if (error || !std::filesystem::is_directory(*options.save_views, error)) {
-      throw InputError(options.save_views->string() + ": --save-views cannot be made a folder (" + error.message() + ")");
+      throw InputError(options.save_views->string() + ": --save-views cannot be made a folder (" + error.message() +
+                       ")");
     }
   }
   const std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine(options.engine);
@@ -425,36 +442,51 @@ VisionEvaluation evaluate_vision(const RobotMaker& make_robot, const VisionEvalu
 
 nlohmann::json to_json(const VisionEvaluation& e) {
   const auto share = [](int part, int whole) { return whole ? static_cast<double>(part) / whole : 0.0; };
-  nlohmann::json ocr = {{"as_read", e.as_read.to_json()},
-                        {"with_catalog", e.with_catalog.to_json()},
-                        {"with_catalog_and_shelf_order", e.with_shelf_order.to_json()},
-                        {"ms_per_label", e.ocr_labels ? e.ocr_milliseconds / e.ocr_labels : 0.0},
-                        {"ms_per_label_as_read", e.plain_ocr_labels ? e.plain_ocr_milliseconds / e.plain_ocr_labels : 0.0},
-                        {"closer_looks", e.closer_looks},
-                        {"closer_looks_missed", e.closer_looks_missed},
-                        {"closer_tie_looks", e.closer_tie_looks}};
-  return {
-      {"segmentation", {{"true_labels", e.true_labels}, {"segmented", e.segmented}, {"matched", e.matched},
-                        {"precision", e.precision()}, {"recall", e.recall()}}},
-      {"ocr", ocr},
-      {"plane", {{"views", e.plane_errors.size()}, {"normal_error_deg_mean", mean(e.plane_errors)},
-                 {"normal_error_deg_max", maximum(e.plane_errors)}, {"aligned_tilt_deg_mean", mean(e.aligned_tilts)},
-                 {"aligned_tilt_deg_max", maximum(e.aligned_tilts)}}},
-      {"tracking", {{"books", e.swept_books}, {"located", e.located}, {"tracked_one_id", e.tracked},
-                    {"tracked_fraction", share(e.tracked, e.swept_books)}, {"frames", e.frames},
-                    {"segmentation_tracking_ms_per_frame", e.frames ? e.segmentation_tracking_milliseconds / e.frames : 0.0},
-                    {"ocr", e.sweep.to_json()}}},
-      {"notes", e.notes}};
+  nlohmann::json ocr = {
+      {"as_read", e.as_read.to_json()},
+      {"with_catalog", e.with_catalog.to_json()},
+      {"with_catalog_and_shelf_order", e.with_shelf_order.to_json()},
+      {"ms_per_label", e.ocr_labels ? e.ocr_milliseconds / e.ocr_labels : 0.0},
+      {"ms_per_label_as_read", e.plain_ocr_labels ? e.plain_ocr_milliseconds / e.plain_ocr_labels : 0.0},
+      {"closer_looks", e.closer_looks},
+      {"closer_looks_missed", e.closer_looks_missed},
+      {"closer_tie_looks", e.closer_tie_looks}};
+  return {{"segmentation",
+           {{"true_labels", e.true_labels},
+            {"segmented", e.segmented},
+            {"matched", e.matched},
+            {"precision", e.precision()},
+            {"recall", e.recall()}}},
+          {"ocr", ocr},
+          {"plane",
+           {{"views", e.plane_errors.size()},
+            {"normal_error_deg_mean", mean(e.plane_errors)},
+            {"normal_error_deg_max", maximum(e.plane_errors)},
+            {"aligned_tilt_deg_mean", mean(e.aligned_tilts)},
+            {"aligned_tilt_deg_max", maximum(e.aligned_tilts)}}},
+          {"tracking",
+           {{"books", e.swept_books},
+            {"located", e.located},
+            {"tracked_one_id", e.tracked},
+            {"tracked_fraction", share(e.tracked, e.swept_books)},
+            {"frames", e.frames},
+            {"segmentation_tracking_ms_per_frame", e.frames ? e.segmentation_tracking_milliseconds / e.frames : 0.0},
+            {"ocr", e.sweep.to_json()}}},
+          {"notes", e.notes}};
 }
 
 std::string format_table(const VisionEvaluation& e, const std::string& engine) {
   const auto share = [](int part, int whole) { return whole ? static_cast<double>(part) / whole : 0.0; };
-  const auto per_label = [](const OcrScore& s) { return s.read ? static_cast<double>(s.wrong_characters) / s.read : 0.0; };
+  const auto per_label = [](const OcrScore& s) {
+    return s.read ? static_cast<double>(s.wrong_characters) / s.read : 0.0;
+  };
   std::string out;
   const auto row = [&](const std::string& name, const std::string& ours, const std::string& papers) {
     out += fmt::format("{:<50} {:<22} {}\n", name, ours, papers);
   };
-  const auto ratio = [&](int part, int whole) { return fmt::format("{:.3f} ({}/{})", share(part, whole), part, whole); };
+  const auto ratio = [&](int part, int whole) {
+    return fmt::format("{:.3f} ({}/{})", share(part, whole), part, whole);
+  };
   row("measure", "ours", "papers");
   row("segmentation precision", ratio(e.matched, e.segmented), "-");
   row("segmentation recall", ratio(e.matched, e.true_labels), "-");
@@ -468,10 +500,14 @@ std::string format_table(const VisionEvaluation& e, const std::string& engine) {
     row("  wrong characters per label", fmt::format("{:.3f}", per_label(*score)), "1.3");
   }
   row("books read fully over the sweep", ratio(e.sweep.read_fully, e.sweep.read), "-");
-  row("plane normal error, deg (mean / max)", fmt::format("{:.2f} / {:.2f}", mean(e.plane_errors), maximum(e.plane_errors)), "-");
-  row("camera off parallel after alignment, deg", fmt::format("{:.2f} / {:.2f}", mean(e.aligned_tilts), maximum(e.aligned_tilts)), "-");
-  row("segmentation + tracking, ms/frame", fmt::format("{:.2f}", e.frames ? e.segmentation_tracking_milliseconds / e.frames : 0.0), "42");
-  row("labels read again from closer (missed; second views)", fmt::format("{} ({}; {})", e.closer_looks, e.closer_looks_missed, e.closer_tie_looks), "-");
+  row("plane normal error, deg (mean / max)",
+      fmt::format("{:.2f} / {:.2f}", mean(e.plane_errors), maximum(e.plane_errors)), "-");
+  row("camera off parallel after alignment, deg",
+      fmt::format("{:.2f} / {:.2f}", mean(e.aligned_tilts), maximum(e.aligned_tilts)), "-");
+  row("segmentation + tracking, ms/frame",
+      fmt::format("{:.2f}", e.frames ? e.segmentation_tracking_milliseconds / e.frames : 0.0), "42");
+  row("labels read again from closer (missed; second views)",
+      fmt::format("{} ({}; {})", e.closer_looks, e.closer_looks_missed, e.closer_tie_looks), "-");
   row("OCR, ms/label, with catalog / as read",
       fmt::format("{:.1f} / {:.1f}", e.ocr_labels ? e.ocr_milliseconds / e.ocr_labels : 0.0,
                   e.plain_ocr_labels ? e.plain_ocr_milliseconds / e.plain_ocr_labels : 0.0),

@@ -6,9 +6,12 @@ namespace librarian::hal {
 
 const char* to_string(LifecycleState state) {
   switch (state) {
-    case LifecycleState::unconfigured: return "unconfigured";
-    case LifecycleState::inactive: return "inactive";
-    case LifecycleState::active: return "active";
+    case LifecycleState::unconfigured:
+      return "unconfigured";
+    case LifecycleState::inactive:
+      return "inactive";
+    case LifecycleState::active:
+      return "active";
   }
   return "unknown";
 }

@@ -6,8 +6,8 @@ namespace librarian::hal {
 
 std::vector<HardwareComponent*> Robot::components() const {
   std::vector<HardwareComponent*> all;
-  for (HardwareComponent* c : std::initializer_list<HardwareComponent*>{
-           base.get(), arm.get(), gripper.get(), wrist_sensor.get(), camera.get()}) {
+  for (HardwareComponent* c : std::initializer_list<HardwareComponent*>{base.get(), arm.get(), gripper.get(),
+                                                                        wrist_sensor.get(), camera.get()}) {
     if (c != nullptr) all.push_back(c);
   }
   return all;
@@ -34,8 +34,7 @@ void Robot::stop() {
 
 namespace {
 template <typename Call>
-ReturnStatus for_each_device(const std::vector<HardwareComponent*>& devices, std::string* failed,
-                             Call call) {
+ReturnStatus for_each_device(const std::vector<HardwareComponent*>& devices, std::string* failed, Call call) {
   ReturnStatus status = ReturnStatus::ok;
   for (HardwareComponent* c : devices) {
     if (call(*c) != ReturnStatus::ok && status == ReturnStatus::ok) {
@@ -48,13 +47,11 @@ ReturnStatus for_each_device(const std::vector<HardwareComponent*>& devices, std
 }  // namespace
 
 ReturnStatus Robot::read_all(Time now, Duration period, std::string* failed) {
-  return for_each_device(components(), failed,
-                         [&](HardwareComponent& c) { return c.read(now, period); });
+  return for_each_device(components(), failed, [&](HardwareComponent& c) { return c.read(now, period); });
 }
 
 ReturnStatus Robot::write_all(Time now, Duration period, std::string* failed) {
-  return for_each_device(components(), failed,
-                         [&](HardwareComponent& c) { return c.write(now, period); });
+  return for_each_device(components(), failed, [&](HardwareComponent& c) { return c.write(now, period); });
 }
 
 void BackendRegistry::add(const std::string& name, BackendFactory factory) {

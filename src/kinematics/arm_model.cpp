@@ -28,8 +28,8 @@ bool is_rotational(const urdf::Joint& joint) {
 
 }  // namespace
 
-ArmModel ArmModel::from_urdf_string(const std::string& urdf_xml, std::string_view base_link,
-                                    std::string_view tip_link, std::string_view source_name) {
+ArmModel ArmModel::from_urdf_string(const std::string& urdf_xml, std::string_view base_link, std::string_view tip_link,
+                                    std::string_view source_name) {
   const std::string where(source_name);
   const urdf::ModelInterfaceSharedPtr urdf_model = urdf::parseURDF(urdf_xml);
   if (!urdf_model) throw InputError(where + ": not a valid URDF (urdfdom could not parse it)");
@@ -43,8 +43,7 @@ ArmModel ArmModel::from_urdf_string(const std::string& urdf_xml, std::string_vie
   for (auto link = tip; link != base;) {
     const auto joint = link->parent_joint;
     if (!joint) {
-      throw InputError(where + ": link '" + std::string(tip_link) + "' is not below '" +
-                       std::string(base_link) + "'");
+      throw InputError(where + ": link '" + std::string(tip_link) + "' is not below '" + std::string(base_link) + "'");
     }
     path.push_back(joint);
     link = urdf_model->getLink(joint->parent_link_name);
@@ -72,8 +71,7 @@ ArmModel ArmModel::from_urdf_string(const std::string& urdf_xml, std::string_vie
     model.joint_names_.push_back(joint.name);
     JointLimits limits{-M_PI, M_PI, 0.0, 0.0};
     if (joint.limits) {
-      limits = {joint.limits->lower, joint.limits->upper, joint.limits->velocity,
-                joint.limits->effort};
+      limits = {joint.limits->lower, joint.limits->upper, joint.limits->velocity, joint.limits->effort};
     }
     if (joint.type == urdf::Joint::CONTINUOUS) {
       limits.lower = -std::numeric_limits<double>::infinity();
@@ -126,8 +124,8 @@ const ArmModel::Frame& ArmModel::frame_or_throw(std::string_view frame) const {
 
 void ArmModel::check_size(const Eigen::VectorXd& q) const {
   if (q.size() != dof()) {
-    throw InputError("kinematics: joint vector has " + std::to_string(q.size()) +
-                     " entries, the arm has " + std::to_string(dof()) + " joints");
+    throw InputError("kinematics: joint vector has " + std::to_string(q.size()) + " entries, the arm has " +
+                     std::to_string(dof()) + " joints");
   }
 }
 
@@ -154,8 +152,7 @@ Jacobian ArmModel::jacobian(const Eigen::VectorXd& q, std::string_view frame) co
   check_size(q);
   const Frame& f = frame_or_throw(frame);
   const auto poses = joint_poses(q, f.joint_count);
-  const Eigen::Vector3d point =
-      (f.joint_count == 0 ? f.offset : poses.back() * f.offset).translation();
+  const Eigen::Vector3d point = (f.joint_count == 0 ? f.offset : poses.back() * f.offset).translation();
   Jacobian jac = Jacobian::Zero(6, dof());
   for (int i = 0; i < f.joint_count; ++i) {
     const Eigen::Isometry3d& pose = poses[static_cast<size_t>(i)];
@@ -166,13 +163,12 @@ Jacobian ArmModel::jacobian(const Eigen::VectorXd& q, std::string_view frame) co
   return jac;
 }
 
-Eigen::Isometry3d ArmModel::fixed_transform(std::string_view reference,
-                                            std::string_view frame) const {
+Eigen::Isometry3d ArmModel::fixed_transform(std::string_view reference, std::string_view frame) const {
   const Frame& a = frame_or_throw(reference);
   const Frame& b = frame_or_throw(frame);
   if (a.joint_count != b.joint_count) {
-    throw InputError("kinematics: the pose of '" + std::string(frame) + "' relative to '" +
-                     std::string(reference) + "' depends on the joints");
+    throw InputError("kinematics: the pose of '" + std::string(frame) + "' relative to '" + std::string(reference) +
+                     "' depends on the joints");
   }
   return a.offset.inverse() * b.offset;
 }

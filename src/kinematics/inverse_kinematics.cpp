@@ -38,8 +38,8 @@ struct Attempt {
 };
 
 // one damped least-squares descent from q
-Attempt descend(const ArmModel& model, const Eigen::Isometry3d& target, std::string_view frame,
-                Eigen::VectorXd q, const Eigen::VectorXd& posture, const IkOptions& options) {
+Attempt descend(const ArmModel& model, const Eigen::Isometry3d& target, std::string_view frame, Eigen::VectorXd q,
+                const Eigen::VectorXd& posture, const IkOptions& options) {
   const int n = model.dof();
   Attempt attempt{q, 0.0, 0.0, 0};
   for (int iteration = 0; iteration <= options.max_iterations; ++iteration) {
@@ -87,8 +87,7 @@ Attempt descend(const ArmModel& model, const Eigen::Isometry3d& target, std::str
 
 }  // namespace
 
-Eigen::Matrix<double, 6, 1> pose_error(const Eigen::Isometry3d& target,
-                                       const Eigen::Isometry3d& current) {
+Eigen::Matrix<double, 6, 1> pose_error(const Eigen::Isometry3d& target, const Eigen::Isometry3d& current) {
   Eigen::Matrix<double, 6, 1> error;
   error.head<3>() = target.translation() - current.translation();
   const Eigen::AngleAxisd rotation(target.linear() * current.linear().transpose());
@@ -111,15 +110,15 @@ IkResult solve_ik(const ArmModel& model, const Eigen::Isometry3d& target, std::s
   for (int attempt_index = 0; attempt_index <= options.restarts; ++attempt_index) {
     const Attempt attempt = descend(model, target, frame, start, posture, options);
     best.iterations += attempt.iterations;
-    const bool better = attempt.position_error + attempt.orientation_error <
-                        best.position_error + best.orientation_error;
+    const bool better =
+        attempt.position_error + attempt.orientation_error < best.position_error + best.orientation_error;
     if (better) {
       best.q = attempt.q;
       best.position_error = attempt.position_error;
       best.orientation_error = attempt.orientation_error;
     }
-    best.converged = best.position_error < options.position_tolerance &&
-                     best.orientation_error < options.orientation_tolerance;
+    best.converged =
+        best.position_error < options.position_tolerance && best.orientation_error < options.orientation_tolerance;
     if (best.converged) break;
     start = random_configuration(model, rng);
   }

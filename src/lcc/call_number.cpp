@@ -121,7 +121,8 @@ class Parser {
     std::string suffix;
     while (is_lower(peek())) suffix += text_[pos_++];
     // LC writes 2d and 3d as well as 2nd and 3rd
-    const bool ordinal = run.size() <= 3 && (suffix == "st" || suffix == "nd" || suffix == "rd" || suffix == "th" || suffix == "d");
+    const bool ordinal =
+        run.size() <= 3 && (suffix == "st" || suffix == "nd" || suffix == "rd" || suffix == "th" || suffix == "d");
     if (!number.year.empty() || !number.extras.empty()) fail_at("unexpected number " + run + suffix, start);
     // a date before the first cutter belongs to the class part
     if (number.cutters.empty() && number.class_date.empty() && (ordinal || cutter_follows(pos_))) {
@@ -140,8 +141,8 @@ class Parser {
     const std::size_t start = pos_;
     ExtraPart part;
     while (is_letter(peek())) part.word += lower(text_[pos_++]);
-    constexpr std::string_view kParts[] = {"v", "vol", "c", "cop", "copy", "pt", "no", "nos", "suppl", "bk",
-                                           "ser", "ed", "t", "fasc", "index", "atlas", "disc", "ref"};
+    constexpr std::string_view kParts[] = {"v",  "vol", "c",  "cop", "copy", "pt",    "no",    "nos",  "suppl",
+                                           "bk", "ser", "ed", "t",   "fasc", "index", "atlas", "disc", "ref"};
     if (std::find(std::begin(kParts), std::end(kParts), part.word) == std::end(kParts)) {
       fail_at("'" + part.word + "' is not a call-number part (v., c., pt., no., suppl., ...)", start);
     }
@@ -166,9 +167,7 @@ std::string_view trim_zeros(std::string_view digits) {
 }
 
 // "nothing before something", then the values
-std::strong_ordering compare_optional_text(std::string_view a, std::string_view b) {
-  return a.compare(b) <=> 0;
-}
+std::strong_ordering compare_optional_text(std::string_view a, std::string_view b) { return a.compare(b) <=> 0; }
 
 // a class date or year: its number, then any letters after it
 std::strong_ordering compare_dates(const std::string& a, const std::string& b) {
@@ -251,7 +250,8 @@ std::strong_ordering compare(const CallNumber& a, const CallNumber& b) {
       break;
     }
     if (a.cutters[i].letter != b.cutters[i].letter) return a.cutters[i].letter <=> b.cutters[i].letter;
-    if (auto c = compare_optional_text(trim_zeros(a.cutters[i].digits), trim_zeros(b.cutters[i].digits)); c != 0) return c;
+    if (auto c = compare_optional_text(trim_zeros(a.cutters[i].digits), trim_zeros(b.cutters[i].digits)); c != 0)
+      return c;
   }
   if (auto c = compare_dates(a.year, b.year); c != 0) return c;
   const std::size_t common = std::min(a.extras.size(), b.extras.size());

@@ -20,8 +20,8 @@ std::string without_spaces(std::string_view text) {
 
 // pairs OCR engines confuse on spine labels (dotted zeros read as 6, 8 or 9 among them)
 bool confusable(char a, char b) {
-  constexpr std::string_view kPairs[] = {"0O", "0D", "0Q", "1I", "1l", "1J", "2Z", "5S", "6G", "8B", "4A", "7T",
-                                         "06", "08", "09", "38", "56", "69", ".,"};
+  constexpr std::string_view kPairs[] = {"0O", "0D", "0Q", "1I", "1l", "1J", "2Z", "5S", "6G", "8B",
+                                         "4A", "7T", "06", "08", "09", "38", "56", "69", ".,"};
   for (std::string_view pair : kPairs) {
     if ((a == pair[0] && b == pair[1]) || (a == pair[1] && b == pair[0])) return true;
   }
@@ -81,8 +81,9 @@ std::optional<CatalogMatch> CatalogIndex::match(std::string_view read, const Cat
   return CatalogMatch{found->call_number, best, second};
 }
 
-std::optional<std::size_t> nearest_to_sought(const std::vector<std::string>& readings, const std::vector<bool>& other_book,
-                                             std::string_view sought, const SoughtMatchOptions& options) {
+std::optional<std::size_t> nearest_to_sought(const std::vector<std::string>& readings,
+                                             const std::vector<bool>& other_book, std::string_view sought,
+                                             const SoughtMatchOptions& options) {
   if (readings.size() != other_book.size()) {
     throw InputError("nearest_to_sought: " + std::to_string(readings.size()) + " readings but " +
                      std::to_string(other_book.size()) + " other-book marks");

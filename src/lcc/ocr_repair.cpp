@@ -45,7 +45,9 @@ std::vector<Option> options_at(std::string_view read, std::size_t i,
     const auto known = [&](std::size_t j) { return j < read.size() && !unreadable(read[j]) ? read[j] : '\0'; };
     const char before = i > 0 ? known(i - 1) : '\0', after = known(i + 1);
     // a neighbour that is itself a likely misread digit (I for 1, O for 0, ...) counts as one
-    const auto digit = [](char x) { return (x >= '0' && x <= '9') || std::string_view("IlOSBZ").find(x) != std::string_view::npos; };
+    const auto digit = [](char x) {
+      return (x >= '0' && x <= '9') || std::string_view("IlOSBZ").find(x) != std::string_view::npos;
+    };
     const auto letter = [](char x) { return (x >= 'A' && x <= 'Z') || (x >= 'a' && x <= 'z'); };
     const bool letters = before == '.' || letter(before) || letter(after) || (!digit(before) && !digit(after));
     const bool digits = before != '.' && (digit(before) || digit(after) || !letter(before));
@@ -75,7 +77,8 @@ double plausibility_cost(const CallNumber& number, std::string_view text, const 
     if (year < 1450 || year > 2100) cost += settings.implausible_year_cost;
   }
   for (std::size_t i = 1; i < text.size(); ++i) {
-    if (text[i - 1] >= '0' && text[i - 1] <= '9' && text[i] >= 'A' && text[i] <= 'Z') cost += settings.glued_cutter_cost;
+    if (text[i - 1] >= '0' && text[i - 1] <= '9' && text[i] >= 'A' && text[i] <= 'Z')
+      cost += settings.glued_cutter_cost;
   }
   return cost;
 }
@@ -84,9 +87,7 @@ struct Partial {
   double cost;
   std::string text;
   int changes;
-  bool operator>(const Partial& other) const {
-    return cost != other.cost ? cost > other.cost : text > other.text;
-  }
+  bool operator>(const Partial& other) const { return cost != other.cost ? cost > other.cost : text > other.text; }
 };
 
 }  // namespace
@@ -112,7 +113,8 @@ std::vector<RepairCandidate> repair_ocr(std::string_view read, const std::vector
     if (partial.text.size() == read.size()) {
       const ParseResult parsed = parse(partial.text);
       if (!parsed.ok()) continue;
-      RepairCandidate candidate{*parsed.value, partial.text, partial.cost + plausibility_cost(*parsed.value, partial.text, options),
+      RepairCandidate candidate{*parsed.value, partial.text,
+                                partial.cost + plausibility_cost(*parsed.value, partial.text, options),
                                 partial.changes};
       const std::string key = candidate.number.canonical();
       const auto existing = found.find(key);
@@ -123,7 +125,8 @@ std::vector<RepairCandidate> repair_ocr(std::string_view read, const std::vector
         // rank among them
         std::vector<double> costs;
         for (const auto& [text, found_candidate] : found) costs.push_back(found_candidate.cost);
-        std::nth_element(costs.begin(), costs.begin() + static_cast<std::ptrdiff_t>(options.max_candidates - 1), costs.end());
+        std::nth_element(costs.begin(), costs.begin() + static_cast<std::ptrdiff_t>(options.max_candidates - 1),
+                         costs.end());
         cutoff = costs[options.max_candidates - 1];
       }
       continue;

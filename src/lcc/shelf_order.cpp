@@ -47,7 +47,8 @@ std::vector<std::optional<std::string>> entries_from_shelf_order(const std::vect
       const bool fits = left != place.end() && right != place.end() && right->second > left->second &&
                         right->second - left->second - 1 == run;
       bool taken = false;
-      for (std::size_t k = 1; fits && k <= run; ++k) taken = taken || seen.count(catalog_in_order[left->second + k]) > 0;
+      for (std::size_t k = 1; fits && k <= run; ++k)
+        taken = taken || seen.count(catalog_in_order[left->second + k]) > 0;
       if (fits && !taken) {
         for (std::size_t k = 1; k <= run; ++k) entries[*last_matched + k] = catalog_in_order[left->second + k];
       }

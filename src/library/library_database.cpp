@@ -209,8 +209,8 @@ LibraryDatabase LibraryDatabase::open(const std::filesystem::path& path) {
   }
   Statement quick_check(handle, "PRAGMA quick_check", db.path_);
   if (!quick_check.step() || column_text(quick_check.statement, 0) != "ok") {
-    throw InputError(path.string() + ": the library database is corrupt (quick_check: " +
-                     column_text(quick_check.statement, 0) + ")");
+    throw InputError(path.string() +
+                     ": the library database is corrupt (quick_check: " + column_text(quick_check.statement, 0) + ")");
   }
   db.execute("PRAGMA foreign_keys = ON");
   // another process writing: wait for it rather than fail at once
@@ -268,9 +268,8 @@ std::vector<CatalogEntry> LibraryDatabase::find_title(const std::string& title) 
 }
 
 std::optional<CatalogEntry> LibraryDatabase::find_call_number(const lcc::CallNumber& number) const {
-  Statement query(db_,
-                  "SELECT title, author, call_number, COALESCE(home_bookcase, '') FROM catalog WHERE shelf_key = ?",
-                  path_);
+  Statement query(
+      db_, "SELECT title, author, call_number, COALESCE(home_bookcase, '') FROM catalog WHERE shelf_key = ?", path_);
   query.bind(1, lcc::shelf_key(number));
   if (!query.step()) return std::nullopt;
   return CatalogEntry{column_text(query.statement, 0), column_text(query.statement, 1), column_text(query.statement, 2),
@@ -342,7 +341,8 @@ std::vector<Observation> LibraryDatabase::observations(const std::string& bookca
   query.bind(1, bookcase).bind(2, module).bind(3, shelf);
   std::vector<Observation> seen;
   while (query.step()) {
-    seen.push_back({bookcase, module, shelf, column_text(query.statement, 0), sqlite3_column_double(query.statement, 1)});
+    seen.push_back(
+        {bookcase, module, shelf, column_text(query.statement, 0), sqlite3_column_double(query.statement, 1)});
   }
   return seen;
 }

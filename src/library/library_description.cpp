@@ -90,9 +90,7 @@ Floor read_floor(const YamlFields& f, std::set<std::string>& bookcase_ids) {
 
 }  // namespace
 
-double Bookcase::shelf_clearance() const {
-  return (height - plinth - board_thickness) / shelves - board_thickness;
-}
+double Bookcase::shelf_clearance() const { return (height - plinth - board_thickness) / shelves - board_thickness; }
 
 double Bookcase::shelf_top(int shelf) const {
   const double spacing = (height - plinth - board_thickness) / shelves;
@@ -139,7 +137,9 @@ LibraryDescription read_library(const YamlFields& f) {
   return library;
 }
 
-LibraryDescription load_library_file(const std::filesystem::path& file) { return read_library(YamlFields::load_file(file)); }
+LibraryDescription load_library_file(const std::filesystem::path& file) {
+  return read_library(YamlFields::load_file(file));
+}
 
 LibraryDescription load_library_string(const std::string& yaml, const std::string& source_name) {
   return read_library(YamlFields::load_string(yaml, source_name));

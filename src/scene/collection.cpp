@@ -15,20 +15,20 @@ struct ClassWeight {
   int weight;
 };
 constexpr ClassWeight kClasses[] = {
-    {"B", 3}, {"BF", 4}, {"BJ", 1}, {"D", 2}, {"DP", 3}, {"E", 1}, {"F", 1}, {"G", 2}, {"GE", 1}, {"H", 1},
-    {"HB", 4}, {"HC", 2}, {"HD", 5}, {"HF", 4}, {"HM", 2}, {"HQ", 2}, {"J", 1}, {"JA", 1}, {"K", 2}, {"KJ", 1},
-    {"L", 1}, {"LB", 3}, {"M", 1}, {"N", 1}, {"NA", 1}, {"P", 2}, {"PC", 3}, {"PE", 2}, {"PN", 3}, {"PQ", 4},
-    {"PR", 2}, {"Q", 3}, {"QA", 10}, {"QB", 1}, {"QC", 4}, {"QD", 3}, {"QH", 3}, {"QK", 1}, {"QL", 2}, {"QP", 2},
-    {"R", 1}, {"RC", 2}, {"S", 1}, {"T", 3}, {"TA", 5}, {"TJ", 5}, {"TK", 6}, {"TL", 1}, {"TP", 2}, {"TS", 2},
-    {"U", 1}, {"Z", 1}};
+    {"B", 3},  {"BF", 4}, {"BJ", 1}, {"D", 2},  {"DP", 3}, {"E", 1},   {"F", 1},  {"G", 2},  {"GE", 1},
+    {"H", 1},  {"HB", 4}, {"HC", 2}, {"HD", 5}, {"HF", 4}, {"HM", 2},  {"HQ", 2}, {"J", 1},  {"JA", 1},
+    {"K", 2},  {"KJ", 1}, {"L", 1},  {"LB", 3}, {"M", 1},  {"N", 1},   {"NA", 1}, {"P", 2},  {"PC", 3},
+    {"PE", 2}, {"PN", 3}, {"PQ", 4}, {"PR", 2}, {"Q", 3},  {"QA", 10}, {"QB", 1}, {"QC", 4}, {"QD", 3},
+    {"QH", 3}, {"QK", 1}, {"QL", 2}, {"QP", 2}, {"R", 1},  {"RC", 2},  {"S", 1},  {"T", 3},  {"TA", 5},
+    {"TJ", 5}, {"TK", 6}, {"TL", 1}, {"TP", 2}, {"TS", 2}, {"U", 1},   {"Z", 1}};
 
 constexpr std::array<const char*, 24> kTitleWords = {
-    "Introduction", "Robotics", "Vision", "Control", "Systems", "Theory", "Analysis", "Methods",
-    "Handbook",     "Modern",   "Applied", "Principles", "Design", "Mechanics", "History", "Economics",
-    "Language",     "Networks", "Signals", "Structures", "Learning", "Geometry", "Algebra", "Society"};
-constexpr std::array<const char*, 16> kAuthors = {"Garcia", "Martinez", "Smith", "Sanz", "Chaumette", "Corke",
-                                                  "Craig",  "Hartley",  "Szeliski", "Siciliano", "Khatib",
-                                                  "Spong",  "Murray",   "Lopez", "Fernandez", "Mason"};
+    "Introduction", "Robotics", "Vision",  "Control",    "Systems",  "Theory",    "Analysis", "Methods",
+    "Handbook",     "Modern",   "Applied", "Principles", "Design",   "Mechanics", "History",  "Economics",
+    "Language",     "Networks", "Signals", "Structures", "Learning", "Geometry",  "Algebra",  "Society"};
+constexpr std::array<const char*, 16> kAuthors = {"Garcia", "Martinez", "Smith",     "Sanz",      "Chaumette", "Corke",
+                                                  "Craig",  "Hartley",  "Szeliski",  "Siciliano", "Khatib",    "Spong",
+                                                  "Murray", "Lopez",    "Fernandez", "Mason"};
 
 class Drawer {
  public:
@@ -51,7 +51,8 @@ class Drawer {
     std::string t = kTitleWords[static_cast<std::size_t>(integer(0, kTitleWords.size() - 1))];
     t += " of ";
     t += kTitleWords[static_cast<std::size_t>(integer(0, kTitleWords.size() - 1))];
-    if (chance(0.5)) t += std::string(" and ") + kTitleWords[static_cast<std::size_t>(integer(0, kTitleWords.size() - 1))];
+    if (chance(0.5))
+      t += std::string(" and ") + kTitleWords[static_cast<std::size_t>(integer(0, kTitleWords.size() - 1))];
     return t;
   }
   std::string author() { return kAuthors[static_cast<std::size_t>(integer(0, kAuthors.size() - 1))]; }
@@ -75,7 +76,8 @@ void add_run(Drawer& draw, std::vector<CollectionItem>& items) {
     if (draw.chance(0.15)) n.class_decimal = draw.digits(draw.integer(1, 2));
     const char letter = draw.chance(0.7) ? cutter_letter : static_cast<char>('A' + draw.integer(0, 25));
     n.cutters.push_back({letter, draw.digits(draw.integer(1, 3))});
-    if (draw.chance(0.25)) n.cutters.push_back({static_cast<char>('A' + draw.integer(0, 25)), draw.digits(draw.integer(1, 2))});
+    if (draw.chance(0.25))
+      n.cutters.push_back({static_cast<char>('A' + draw.integer(0, 25)), draw.digits(draw.integer(1, 2))});
     if (draw.chance(0.9)) n.year = std::to_string(draw.integer(1950, 2024));
     const std::string title = draw.title();
     const std::string author = draw.author();
@@ -104,7 +106,8 @@ std::vector<CollectionItem> generate_collection(std::size_t count, std::uint64_t
     items.clear();
     add_run(draw, items);
     for (CollectionItem& item : items) {
-      if (unique.size() < count && keys.insert(lcc::shelf_key(item.call_number)).second) unique.push_back(std::move(item));
+      if (unique.size() < count && keys.insert(lcc::shelf_key(item.call_number)).second)
+        unique.push_back(std::move(item));
     }
   }
   std::stable_sort(unique.begin(), unique.end(), [](const CollectionItem& a, const CollectionItem& b) {

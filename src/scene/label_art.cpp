@@ -21,7 +21,8 @@ std::filesystem::path find_font(const std::string& name) {
       if (it->path().filename() == name) return it->path();
     }
   }
-  throw InputError("font '" + name + "' is not in /usr/share/fonts (the defaults come from Debian's fonts-dejavu-core "
+  throw InputError("font '" + name +
+                   "' is not in /usr/share/fonts (the defaults come from Debian's fonts-dejavu-core "
                    "and fonts-liberation)");
 }
 
@@ -87,8 +88,8 @@ int fitted_text_height(const std::vector<std::string>& lines, cv::freetype::Free
 
 // the layout with the largest text: the four lines, or stacked further on narrow labels;
 // its lines and font size
-std::pair<std::vector<std::string>, int> layout(const std::vector<std::string>& given_lines, cv::freetype::FreeType2& face,
-                                                int width, int height) {
+std::pair<std::vector<std::string>, int> layout(const std::vector<std::string>& given_lines,
+                                                cv::freetype::FreeType2& face, int width, int height) {
   std::vector<std::string> lines = given_lines;
   int text = fitted_text_height(lines, face, width, height);
   for (const std::vector<std::string>& stacked :

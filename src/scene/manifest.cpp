@@ -5,7 +5,8 @@ namespace librarian::scene {
 nlohmann::json manifest_json(const SceneDescription& scene, const World& world, std::uint64_t seed) {
   using nlohmann::json;
   json bookcases = json::array();
-  for (const auto& [id, first] : world.library.first_call_numbers) bookcases.push_back({{"id", id}, {"first_call_number", first}});
+  for (const auto& [id, first] : world.library.first_call_numbers)
+    bookcases.push_back({{"id", id}, {"first_call_number", first}});
   json books = json::array();
   for (const GeneratedBook& b : world.library.books) {
     json corners = json::array();

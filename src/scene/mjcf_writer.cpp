@@ -36,10 +36,10 @@ class MjcfStream {
 // on a board or against a side. With the default 1.0 every book had 1.0 on the boards.
 constexpr const char* kFurnitureFriction = "0.05 0.005 0.0001";
 
-void write_box_geom(MjcfStream& out, const std::string& name, double cx, double cy, double cz,
-                    double hx, double hy, double hz, const std::array<double, 3>& color) {
-  out << "      <geom name=\"" << name << "\" type=\"box\" pos=\"" << cx << " " << cy << " " << cz
-      << "\" size=\"" << hx << " " << hy << " " << hz << "\" friction=\"" << kFurnitureFriction << "\" rgba=\"";
+void write_box_geom(MjcfStream& out, const std::string& name, double cx, double cy, double cz, double hx, double hy,
+                    double hz, const std::array<double, 3>& color) {
+  out << "      <geom name=\"" << name << "\" type=\"box\" pos=\"" << cx << " " << cy << " " << cz << "\" size=\"" << hx
+      << " " << hy << " " << hz << "\" friction=\"" << kFurnitureFriction << "\" rgba=\"";
   out.vec(color.data(), 3) << " 1\"/>\n";
 }
 
@@ -48,24 +48,24 @@ void write_shelf(MjcfStream& out, const SceneDescription& scene) {
   const double t = s.board_thickness;
   const double hw = s.width / 2.0;
   const double hd = s.depth / 2.0;
-  out << "    <body name=\"shelf\" pos=\"" << s.position[0] << " " << s.position[1]
-      << " 0\" euler=\"0 0 " << s.yaw << "\">\n";
+  out << "    <body name=\"shelf\" pos=\"" << s.position[0] << " " << s.position[1] << " 0\" euler=\"0 0 " << s.yaw
+      << "\">\n";
   write_box_geom(out, "shelf_side_left", -hw + t / 2, hd, s.height / 2, t / 2, hd, s.height / 2, s.color);
   write_box_geom(out, "shelf_side_right", hw - t / 2, hd, s.height / 2, t / 2, hd, s.height / 2, s.color);
   write_box_geom(out, "shelf_back", 0, s.depth - t / 2, s.height / 2, hw, t / 2, s.height / 2, s.color);
   write_box_geom(out, "shelf_top", 0, hd, s.height - t / 2, hw, hd, t / 2, s.color);
-  write_box_geom(out, "shelf_plinth", 0, hd, (scene.board_top(0) - t) / 2, hw - t, hd,
-                 (scene.board_top(0) - t) / 2, s.color);
+  write_box_geom(out, "shelf_plinth", 0, hd, (scene.board_top(0) - t) / 2, hw - t, hd, (scene.board_top(0) - t) / 2,
+                 s.color);
   for (int i = 0; i < s.boards; ++i) {
-    write_box_geom(out, "shelf_board" + std::to_string(i), 0, hd, scene.board_top(i) - t / 2,
-                   hw - t, hd - t / 2, t / 2, s.color);
+    write_box_geom(out, "shelf_board" + std::to_string(i), 0, hd, scene.board_top(i) - t / 2, hw - t, hd - t / 2, t / 2,
+                   s.color);
   }
   // boxes stand 1 cm behind the front edge, welded to the shelf for now
   for (const ShelfBox& box : s.boxes) {
     const double left = -hw + t + box.offset;
     write_box_geom(out, "box_" + box.name, left + box.size[0] / 2, 0.01 + box.size[1] / 2,
-                   scene.board_top(box.board) + box.size[2] / 2, box.size[0] / 2, box.size[1] / 2,
-                   box.size[2] / 2, box.color);
+                   scene.board_top(box.board) + box.size[2] / 2, box.size[0] / 2, box.size[1] / 2, box.size[2] / 2,
+                   box.color);
   }
   out << "    </body>\n";
 }
@@ -73,9 +73,8 @@ void write_shelf(MjcfStream& out, const SceneDescription& scene) {
 void write_light(MjcfStream& out, const Light& light, size_t index) {
   out << "    <light name=\"light" << index << "\" pos=\"";
   out.vec(light.position.data(), 3) << "\" dir=\"";
-  out.vec(light.direction.data(), 3) << "\" diffuse=\"" << light.diffuse << " " << light.diffuse
-                                     << " " << light.diffuse << "\" ambient=\"" << light.ambient
-                                     << " " << light.ambient << " " << light.ambient
+  out.vec(light.direction.data(), 3) << "\" diffuse=\"" << light.diffuse << " " << light.diffuse << " " << light.diffuse
+                                     << "\" ambient=\"" << light.ambient << " " << light.ambient << " " << light.ambient
                                      << "\" specular=\"0.1 0.1 0.1\" directional=\""
                                      << (light.directional ? "true" : "false") << "\" castshadow=\""
                                      << (light.cast_shadow ? "true" : "false") << "\"/>\n";
@@ -117,9 +116,11 @@ void write_bookcase(MjcfStream& out, const library::Bookcase& b, const World& wo
   const double half_width = b.width() / 2;
   for (int side = 0; side <= b.modules; ++side) {
     const double x = -half_width + st / 2 + side * (b.module_width + st);
-    write_box_geom(out, "bookcase_" + b.id + "_side" + std::to_string(side), x, hd, b.height / 2, st / 2, hd, b.height / 2, wood);
+    write_box_geom(out, "bookcase_" + b.id + "_side" + std::to_string(side), x, hd, b.height / 2, st / 2, hd,
+                   b.height / 2, wood);
   }
-  write_box_geom(out, "bookcase_" + b.id + "_back", 0, b.depth - t / 2, b.height / 2, half_width, t / 2, b.height / 2, wood);
+  write_box_geom(out, "bookcase_" + b.id + "_back", 0, b.depth - t / 2, b.height / 2, half_width, t / 2, b.height / 2,
+                 wood);
   write_box_geom(out, "bookcase_" + b.id + "_top", 0, hd, b.height - t / 2, half_width, hd, t / 2, wood);
   for (int m = 0; m < b.modules; ++m) {
     const double centre = b.module_left(m) + b.module_width / 2;
@@ -136,7 +137,8 @@ void write_bookcase(MjcfStream& out, const library::Bookcase& b, const World& wo
       bool opened = false;
       for (std::size_t i = 0; i < world.library.books.size(); ++i) {
         const GeneratedBook& book = world.library.books[i];
-        if (book.bookcase != b.id || book.module != m || book.shelf != shelf || book.dynamic || book.flags.missing) continue;
+        if (book.bookcase != b.id || book.module != m || book.shelf != shelf || book.dynamic || book.flags.missing)
+          continue;
         if (!opened) {
           out << "      <body name=\"shelf_" << b.id << "_" << m << "_" << shelf << "\" pos=\"" << origin[0] << " "
               << origin[1] << " " << origin[2] << "\">\n";
@@ -159,13 +161,14 @@ void write_label_mesh(MjcfStream& out, const GeneratedBook& book, const AtlasPla
   const auto& uv = place.uv;
   // A B C D in front, then behind; texcoords put the art upright on the front face
   out << "    <mesh name=\"label_" << book.id << "\" vertex=\"" << x0 << " " << front << " " << z1 << "  " << x1 << " "
-      << front << " " << z1 << "  " << x1 << " " << front << " " << z0 << "  " << x0 << " " << front << " " << z0 << "  "
-      << x0 << " " << back << " " << z1 << "  " << x1 << " " << back << " " << z1 << "  " << x1 << " " << back << " "
-      << z0 << "  " << x0 << " " << back << " " << z0 << "\" face=\"0 3 2  0 2 1  4 5 6  4 6 7  0 1 5  0 5 4  3 7 6  3 6 2"
+      << front << " " << z1 << "  " << x1 << " " << front << " " << z0 << "  " << x0 << " " << front << " " << z0
+      << "  " << x0 << " " << back << " " << z1 << "  " << x1 << " " << back << " " << z1 << "  " << x1 << " " << back
+      << " " << z0 << "  " << x0 << " " << back << " " << z0
+      << "\" face=\"0 3 2  0 2 1  4 5 6  4 6 7  0 1 5  0 5 4  3 7 6  3 6 2"
       << "  0 4 7  0 7 3  1 2 6  1 6 5\" texcoord=\"";
   const double u0 = uv[0], v0 = uv[1], u1 = uv[2], v1 = uv[3];
-  out << u0 << " " << v0 << "  " << u1 << " " << v0 << "  " << u1 << " " << v1 << "  " << u0 << " " << v1 << "  " << u0 << " "
-      << v0 << "  " << u1 << " " << v0 << "  " << u1 << " " << v1 << "  " << u0 << " " << v1 << "\"/>\n";
+  out << u0 << " " << v0 << "  " << u1 << " " << v0 << "  " << u1 << " " << v1 << "  " << u0 << " " << v1 << "  " << u0
+      << " " << v0 << "  " << u1 << " " << v0 << "  " << u1 << " " << v1 << "  " << u0 << " " << v1 << "\"/>\n";
 }
 
 // the book's box and label geoms, at `pos`/`quat` in the enclosing body
@@ -173,13 +176,13 @@ void write_book_geoms(MjcfStream& out, const GeneratedBook& book, int label_page
                       const std::array<double, 4>& quat, const char* indent) {
   const double w = book.size[0], d = book.size[1], h = book.size[2];
   std::ostringstream frame;
-  frame << std::setprecision(9) << "pos=\"" << pos[0] << " " << pos[1] << " " << pos[2] << "\" quat=\"" << quat[0] << " "
-        << quat[1] << " " << quat[2] << " " << quat[3] << "\"";
+  frame << std::setprecision(9) << "pos=\"" << pos[0] << " " << pos[1] << " " << pos[2] << "\" quat=\"" << quat[0]
+        << " " << quat[1] << " " << quat[2] << " " << quat[3] << "\"";
   out << indent << "<geom name=\"book_" << book.id << "\" type=\"box\" " << frame.str() << " size=\"" << w / 2 << " "
-      << d / 2 << " " << h / 2 << "\" material=\"book_" << book.id << "\" friction=\"" << book.friction << " 0.005 0.0001\""
-      << (book.touchable ? "" : " contype=\"0\" conaffinity=\"0\"") << "/>\n";
-  out << indent << "<geom name=\"label_" << book.id << "\" type=\"mesh\" mesh=\"label_" << book.id << "\" " << frame.str()
-      << " material=\"labels" << label_page << "\" contype=\"0\" conaffinity=\"0\" group=\"1\"/>\n";
+      << d / 2 << " " << h / 2 << "\" material=\"book_" << book.id << "\" friction=\"" << book.friction
+      << " 0.005 0.0001\"" << (book.touchable ? "" : " contype=\"0\" conaffinity=\"0\"") << "/>\n";
+  out << indent << "<geom name=\"label_" << book.id << "\" type=\"mesh\" mesh=\"label_" << book.id << "\" "
+      << frame.str() << " material=\"labels" << label_page << "\" contype=\"0\" conaffinity=\"0\" group=\"1\"/>\n";
 }
 
 // a free book: its own body with a free joint
@@ -187,8 +190,8 @@ void write_free_book(MjcfStream& out, const GeneratedBook& book, int label_page)
   const auto& p = book.position;
   const auto& q = book.quaternion;
   const double w = book.size[0], d = book.size[1], h = book.size[2], m = book.mass;
-  out << "    <body name=\"book_" << book.id << "\" pos=\"" << p[0] << " " << p[1] << " " << p[2] << "\" quat=\"" << q[0]
-      << " " << q[1] << " " << q[2] << " " << q[3] << "\">\n";
+  out << "    <body name=\"book_" << book.id << "\" pos=\"" << p[0] << " " << p[1] << " " << p[2] << "\" quat=\""
+      << q[0] << " " << q[1] << " " << q[2] << " " << q[3] << "\">\n";
   out << "      <freejoint name=\"book_" << book.id << "\"/>\n";
   out << "      <inertial pos=\"0 0 0\" mass=\"" << m << "\" diaginertia=\"" << m * (d * d + h * h) / 12 << " "
       << m * (w * w + h * h) / 12 << " " << m * (w * w + d * d) / 12 << "\"/>\n";
@@ -208,7 +211,8 @@ void write_welded_book(MjcfStream& out, const GeneratedBook& book, int label_pag
   // q_local = q_z(-yaw) * q
   const double cz = std::cos(b.pose.yaw / 2), sz = -std::sin(b.pose.yaw / 2);
   const auto& q = book.quaternion;
-  const std::array<double, 4> quat{cz * q[0] - sz * q[3], cz * q[1] - sz * q[2], cz * q[2] + sz * q[1], cz * q[3] + sz * q[0]};
+  const std::array<double, 4> quat{cz * q[0] - sz * q[3], cz * q[1] - sz * q[2], cz * q[2] + sz * q[1],
+                                   cz * q[3] + sz * q[0]};
   write_book_geoms(out, book, label_page, local, quat, "        ");
 }
 
@@ -235,19 +239,24 @@ World build_world(const SceneDescription& scene, std::uint64_t seed) {
     Atlas atlas;
     const double ppm = scene.labels.pixels_per_metre;
     for (GeneratedBook& book : world.library.books) {
-      book.dynamic = !book.flags.missing && scene.physics.is_dynamic(book.bookcase, book.position, scene.robot.view.target);
-      book.touchable = book.dynamic || (!book.flags.missing && scene.physics.is_touchable(book.position, scene.robot.view.target));
+      book.dynamic =
+          !book.flags.missing && scene.physics.is_dynamic(book.bookcase, book.position, scene.robot.view.target);
+      book.touchable =
+          book.dynamic || (!book.flags.missing && scene.physics.is_touchable(book.position, scene.robot.view.target));
       const int width = std::max(4, static_cast<int>(std::lround(book.label_size[0] * ppm)));
       const int height = std::max(4, static_cast<int>(std::lround(book.label_size[1] * ppm)));
       try {
         // small text printed finer, so that the art is never what blurs it: the least multiple
         // of the resolution that brings it to the size, within a page
         int scale = 1;
-        while (scale < kMaxLabelArtScale && std::max(width, height) * (scale + 1) <= atlas.page_size() - atlas.padding() &&
-               printer.text_size(book.label_lines, book.font, width * scale, height * scale) < scene.labels.min_text_pixels) {
+        while (scale < kMaxLabelArtScale &&
+               std::max(width, height) * (scale + 1) <= atlas.page_size() - atlas.padding() &&
+               printer.text_size(book.label_lines, book.font, width * scale, height * scale) <
+                   scene.labels.min_text_pixels) {
           ++scale;
         }
-        placements.push_back(atlas.add(printer.print(book.label_lines, book.font, width * scale, height * scale, book.label_brightness)));
+        placements.push_back(atlas.add(
+            printer.print(book.label_lines, book.font, width * scale, height * scale, book.label_brightness)));
       } catch (const InputError& e) {
         throw InputError(scene.source + ": labels: " + e.what());
       }
@@ -258,9 +267,10 @@ World build_world(const SceneDescription& scene, std::uint64_t seed) {
       world.files.emplace_back("labels" + std::to_string(page) + ".png", std::string(png.begin(), png.end()));
     }
     if (world.files.size() > 80) {
-      throw InputError(scene.source + ": " + std::to_string(world.files.size()) +
-                       " label atlas pages; MuJoCo 2.2.2 renders at most 100 textures. Lower labels.pixels_per_metre or "
-                       "labels.min_text_pixels");
+      throw InputError(
+          scene.source + ": " + std::to_string(world.files.size()) +
+          " label atlas pages; MuJoCo 2.2.2 renders at most 100 textures. Lower labels.pixels_per_metre or "
+          "labels.min_text_pixels");
     }
   }
   world.mjcf = world_mjcf_text(scene, world, placements);

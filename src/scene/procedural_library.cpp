@@ -13,9 +13,9 @@ namespace librarian::scene {
 namespace {
 
 constexpr double kDegree = M_PI / 180.0;
-constexpr double kSpineInset = 0.01;    // spines stand 1 cm behind the bookcase's front edge
+constexpr double kSpineInset = 0.01;     // spines stand 1 cm behind the bookcase's front edge
 constexpr double kLabelStandoff = 3e-4;  // label art floats this far in front of the spine
-constexpr double kRestClearance = 0.0;  // books start on the board: no drop, no burst of contacts
+constexpr double kRestClearance = 0.0;   // books start on the board: no drop, no burst of contacts
 
 using Vec3 = std::array<double, 3>;
 
@@ -117,9 +117,7 @@ double rest_height(double width, double height, double tilt) {
   return height * std::cos(tilt) + width * std::sin(std::abs(tilt));
 }
 
-double before_right(const Slot& s) {
-  return s.centre_in_bookcase[0] + footprint(s.size[0], s.size[2], s.tilt) / 2;
-}
+double before_right(const Slot& s) { return s.centre_in_bookcase[0] + footprint(s.size[0], s.size[2], s.tilt) / 2; }
 
 void stand_upright(Slot& s) {
   const double left = before_right(s) - footprint(s.size[0], s.size[2], s.tilt);
@@ -136,7 +134,8 @@ std::vector<Slot> fill_shelves(const library::LibraryDescription& library, const
     const double max_height = std::min(p.height_max, b.shelf_clearance() - 0.01);
     const double max_depth = std::min(p.depth_max, b.depth - b.board_thickness - kSpineInset - 0.005);
     if (max_height < p.height_min || max_depth < p.depth_min) {
-      throw InputError("library: bookcase '" + b.id + "' has shelves too low or too shallow for the books (books.height, books.depth)");
+      throw InputError("library: bookcase '" + b.id +
+                       "' has shelves too low or too shallow for the books (books.height, books.depth)");
     }
     for (int module = 0; module < b.modules; ++module) {
       for (int shelf = 0; shelf < b.shelves; ++shelf) {
@@ -170,9 +169,9 @@ std::vector<Slot> fill_shelves(const library::LibraryDescription& library, const
           // stands upright in it (the rest of the shelf is laid out as drawn)
           const double room = footprint(w, h, tilt);
           tilt = resting_tilt(tilt, w, h, p.tilt_max);
-          if (tilt < 0.0 && !(before && before->tilt == 0.0 &&
-                              before->size[2] >= h * std::cos(tilt) + kLeanContactBelowTop &&
-                              holds_lean({w, d, h}, tilt, before->size))) {
+          if (tilt < 0.0 &&
+              !(before && before->tilt == 0.0 && before->size[2] >= h * std::cos(tilt) + kLeanContactBelowTop &&
+                holds_lean({w, d, h}, tilt, before->size))) {
             tilt = 0.0;  // nothing upright, tall and heavy enough at its left to lean on
           }
           // the book at its right, drawn next, is made tall enough, as the shelf allows
@@ -250,8 +249,9 @@ GeneratedLibrary generate_books(const library::LibraryDescription& library, cons
     book.friction = draw.uniform(params.friction_min, params.friction_max);
     book.font = labels.fonts[static_cast<std::size_t>(draw.integer(0, static_cast<int>(labels.fonts.size()) - 1))];
     book.flags.faded_label = draw.chance(labels.aged_fraction);
-    book.label_brightness = book.flags.faded_label ? draw.uniform(labels.aged_brightness_min, labels.aged_brightness_max)
-                                                   : draw.uniform(0.93, 1.0);
+    book.label_brightness = book.flags.faded_label
+                                ? draw.uniform(labels.aged_brightness_min, labels.aged_brightness_max)
+                                : draw.uniform(0.93, 1.0);
     place_label(book, labels, draw);
     result.books.push_back(std::move(book));
     if (result.first_call_numbers.empty() || result.first_call_numbers.back().first != s.bookcase->id) {
@@ -282,7 +282,8 @@ GeneratedLibrary generate_books(const library::LibraryDescription& library, cons
     GeneratedBook& book = result.books[i];
     // a book another leans on stays: without it the leaning book would fall
     const auto same_shelf = [&](std::size_t j) {
-      return slots[j].bookcase == slots[i].bookcase && slots[j].module == slots[i].module && slots[j].shelf == slots[i].shelf;
+      return slots[j].bookcase == slots[i].bookcase && slots[j].module == slots[i].module &&
+             slots[j].shelf == slots[i].shelf;
     };
     const bool leaned_on = (i > 0 && same_shelf(i - 1) && slots[i - 1].tilt > 0.0) ||
                            (i + 1 < n && same_shelf(i + 1) && slots[i + 1].tilt < 0.0);
@@ -311,7 +312,8 @@ GeneratedLibrary generate_books(const library::LibraryDescription& library, cons
 
 BookParameters read_book_parameters(const YamlFields& f) {
   f.allow_only({"width", "height", "depth", "width_mode", "gap_max", "pressed_run_probability", "pressed_run_length",
-                "tilt_probability", "tilt_max", "misplaced_fraction", "missing_fraction", "fill", "density", "friction"});
+                "tilt_probability", "tilt_max", "misplaced_fraction", "missing_fraction", "fill", "density",
+                "friction"});
   BookParameters p;
   const auto range = [&](const char* key, double& lo, double& hi, double min_allowed, double max_allowed) {
     const auto values = f.numbers<2>(key, {lo, hi});

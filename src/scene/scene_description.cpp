@@ -34,9 +34,10 @@ CameraSettings read_camera(const YamlFields& fields) {
   // the off-screen buffer holds the full read-out; past 8192 px GL drivers refuse it
   constexpr int kLargestBuffer = 8192;
   if (std::max(camera.width, camera.height) * camera.full_readout_factor > kLargestBuffer) {
-    fields.fail("full_readout_factor", "the full read-out, " + std::to_string(camera.width * camera.full_readout_factor) + "x" +
-                                           std::to_string(camera.height * camera.full_readout_factor) + ", is larger than " +
-                                           std::to_string(kLargestBuffer) + " px a side");
+    fields.fail("full_readout_factor", "the full read-out, " +
+                                           std::to_string(camera.width * camera.full_readout_factor) + "x" +
+                                           std::to_string(camera.height * camera.full_readout_factor) +
+                                           ", is larger than " + std::to_string(kLargestBuffer) + " px a side");
   }
   return camera;
 }
@@ -86,8 +87,7 @@ ShelfBox read_box(const YamlFields& fields, const Shelf& shelf, size_t index) {
 }
 
 Shelf read_shelf(const YamlFields& fields) {
-  fields.allow_only({"position", "yaw", "width", "depth", "height", "boards", "board_thickness",
-                     "color", "boxes"});
+  fields.allow_only({"position", "yaw", "width", "depth", "height", "boards", "board_thickness", "color", "boxes"});
   Shelf shelf;
   shelf.position = fields.numbers<2>("position", shelf.position);
   shelf.yaw = fields.number("yaw", -90.0) * kDegree;
@@ -107,7 +107,8 @@ Shelf read_shelf(const YamlFields& fields) {
       if (other.name == box.name) boxes[i].fail("name", "'" + box.name + "' is used by another box");
       const bool overlap = other.board == box.board && box.offset < other.offset + other.size[0] &&
                            other.offset < box.offset + box.size[0];
-      if (overlap) boxes[i].fail("offset", "the box overlaps box '" + other.name + "' on board " + std::to_string(box.board));
+      if (overlap)
+        boxes[i].fail("offset", "the box overlaps box '" + other.name + "' on board " + std::to_string(box.board));
     }
     shelf.boxes.push_back(std::move(box));
   }
@@ -215,7 +216,8 @@ bool PhysicsSettings::is_dynamic(const std::string& bookcase, const std::array<d
   return listed && std::sqrt(dx * dx + dy * dy + dz * dz) <= dynamic_radius;
 }
 
-bool PhysicsSettings::is_touchable(const std::array<double, 3>& position, const std::array<double, 3>& view_target) const {
+bool PhysicsSettings::is_touchable(const std::array<double, 3>& position,
+                                   const std::array<double, 3>& view_target) const {
   const double dx = position[0] - view_target[0], dy = position[1] - view_target[1], dz = position[2] - view_target[2];
   return std::sqrt(dx * dx + dy * dy + dz * dz) <= collision_radius;
 }
@@ -225,9 +227,7 @@ double SceneDescription::board_top(int index) const {
   return kPlinth + index * spacing + shelf.board_thickness;
 }
 
-SceneDescription load_scene_file(const std::filesystem::path& file) {
-  return read_scene(YamlFields::load_file(file));
-}
+SceneDescription load_scene_file(const std::filesystem::path& file) { return read_scene(YamlFields::load_file(file)); }
 
 SceneDescription load_scene_string(const std::string& yaml, const std::string& source_name) {
   return read_scene(YamlFields::load_string(yaml, source_name));

@@ -25,8 +25,8 @@ class SharedLibrary {
     handle_ = dlopen(name, RTLD_NOW | RTLD_GLOBAL | RTLD_NODELETE);
     if (handle_ == nullptr) {
       const char* reason = dlerror();
-      throw RuntimeError(std::string(purpose) + ": cannot load " + name + " (" +
-                         (reason ? reason : "unknown reason") + ")");
+      throw RuntimeError(std::string(purpose) + ": cannot load " + name + " (" + (reason ? reason : "unknown reason") +
+                         ")");
     }
     name_ = name;
   }
@@ -60,10 +60,9 @@ std::string gl_string(GetString get, unsigned int name) {
 class OsmesaContext final : public GlContext {
  public:
   OsmesaContext() : GlContext(GlBackend::osmesa), library_("libOSMesa.so.8", "OSMesa off-screen rendering") {
-    auto create = library_.symbol<OSMesaContext (*)(GLenum, GLint, GLint, GLint, OSMesaContext)>(
-        "OSMesaCreateContextExt");
-    make_current_ = library_.symbol<GLboolean (*)(OSMesaContext, void*, GLenum, GLsizei, GLsizei)>(
-        "OSMesaMakeCurrent");
+    auto create =
+        library_.symbol<OSMesaContext (*)(GLenum, GLint, GLint, GLint, OSMesaContext)>("OSMesaCreateContextExt");
+    make_current_ = library_.symbol<GLboolean (*)(OSMesaContext, void*, GLenum, GLsizei, GLsizei)>("OSMesaMakeCurrent");
     destroy_ = library_.symbol<void (*)(OSMesaContext)>("OSMesaDestroyContext");
     auto get_proc = library_.symbol<OSMESAproc (*)(const char*)>("OSMesaGetProcAddress");
     context_ = create(OSMESA_RGBA, 24, 8, 0, nullptr);
@@ -162,18 +161,35 @@ class EglContext final : public GlContext {
       EGLDisplay display = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
       if (try_initialize(display)) return display;
     }
-    throw RuntimeError("EGL: no display could be initialised (no GPU device and no surfaceless "
-                       "platform; last error 0x" + hex(get_error_()) + "); use --gl osmesa");
+    throw RuntimeError(
+        "EGL: no display could be initialised (no GPU device and no surfaceless "
+        "platform; last error 0x" +
+        hex(get_error_()) + "); use --gl osmesa");
   }
 
   void create_context() {
     const auto choose_config = library_.symbol<PFNEGLCHOOSECONFIGPROC>("eglChooseConfig");
     const auto bind_api = library_.symbol<PFNEGLBINDAPIPROC>("eglBindAPI");
     const auto create = library_.symbol<PFNEGLCREATECONTEXTPROC>("eglCreateContext");
-    const EGLint attributes[] = {EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8,
-                                 EGL_ALPHA_SIZE, 8, EGL_DEPTH_SIZE, 24, EGL_STENCIL_SIZE, 8,
-                                 EGL_COLOR_BUFFER_TYPE, EGL_RGB_BUFFER, EGL_SURFACE_TYPE,
-                                 EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+    const EGLint attributes[] = {EGL_RED_SIZE,
+                                 8,
+                                 EGL_GREEN_SIZE,
+                                 8,
+                                 EGL_BLUE_SIZE,
+                                 8,
+                                 EGL_ALPHA_SIZE,
+                                 8,
+                                 EGL_DEPTH_SIZE,
+                                 24,
+                                 EGL_STENCIL_SIZE,
+                                 8,
+                                 EGL_COLOR_BUFFER_TYPE,
+                                 EGL_RGB_BUFFER,
+                                 EGL_SURFACE_TYPE,
+                                 EGL_PBUFFER_BIT,
+                                 EGL_RENDERABLE_TYPE,
+                                 EGL_OPENGL_BIT,
+                                 EGL_NONE};
     EGLConfig config = nullptr;
     EGLint count = 0;
     if (choose_config(display_, attributes, &config, 1, &count) != EGL_TRUE || count < 1) {

@@ -22,8 +22,7 @@ std::unique_ptr<mjVFS, VfsDeleter> make_vfs() {
   return vfs;
 }
 
-void add_file(mjVFS& vfs, const std::string& name, const std::string& contents,
-              const std::string& source_name) {
+void add_file(mjVFS& vfs, const std::string& name, const std::string& contents, const std::string& source_name) {
   const int status = mj_makeEmptyFileVFS(&vfs, name.c_str(), static_cast<int>(contents.size()));
   if (status != 0) {
     throw InputError(source_name + ": cannot add '" + name + "' to MuJoCo's VFS (" +
@@ -63,8 +62,7 @@ int Model::id(mjtObj type, const std::string& name) const {
   return found;
 }
 
-Data::Data(std::shared_ptr<const Model> model)
-    : model_(std::move(model)), data_(mj_makeData(model_->get())) {
+Data::Data(std::shared_ptr<const Model> model) : model_(std::move(model)), data_(mj_makeData(model_->get())) {
   if (!data_) throw RuntimeError("MuJoCo could not allocate mjData");
 }
 

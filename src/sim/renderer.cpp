@@ -12,8 +12,8 @@ namespace {
 void check_buffer(const mjModel* m, int width, int height) {
   if (m->vis.global.offwidth < width || m->vis.global.offheight < height) {
     throw InputError("model's off-screen buffer is " + std::to_string(m->vis.global.offwidth) + "x" +
-                     std::to_string(m->vis.global.offheight) + ", smaller than the image " + std::to_string(width) + "x" +
-                     std::to_string(height) + " (set <visual><global offwidth offheight>)");
+                     std::to_string(m->vis.global.offheight) + ", smaller than the image " + std::to_string(width) +
+                     "x" + std::to_string(height) + " (set <visual><global offwidth offheight>)");
   }
 }
 

@@ -50,8 +50,7 @@ RobotWorld::RobotWorld(std::shared_ptr<const Model> model, ServoGains gains, Rob
   mj_forward(m, data_.get());
 }
 
-void RobotWorld::set_start(const Eigen::Vector3d& base_pose, const Eigen::VectorXd& arm,
-                           double gripper_width) {
+void RobotWorld::set_start(const Eigen::Vector3d& base_pose, const Eigen::VectorXd& arm, double gripper_width) {
   if (arm.size() != static_cast<Eigen::Index>(arm_.size())) {
     throw InputError("robot start: the arm has " + std::to_string(arm_.size()) + " joints, got " +
                      std::to_string(arm.size()));
@@ -114,8 +113,8 @@ void RobotWorld::integrate_references(double dt) {
   for (size_t i = 0; i < 3; ++i) {
     const auto k = static_cast<Eigen::Index>(i);
     base_reference_[k] += (base_live ? base_command_[k] : 0.0) * dt;
-    base_reference_[k] = std::clamp(base_reference_[k], d->qpos[base_[i].qpos] - kMaxLead,
-                                    d->qpos[base_[i].qpos] + kMaxLead);
+    base_reference_[k] =
+        std::clamp(base_reference_[k], d->qpos[base_[i].qpos] - kMaxLead, d->qpos[base_[i].qpos] + kMaxLead);
   }
   const double step = finger_speed_ * dt;
   finger_reference_ += std::clamp(finger_target_ - finger_reference_, -step, step);
@@ -168,8 +167,8 @@ void RobotWorld::apply_servos() {
     const double error = finger_reference_ - d->qpos[f.qpos];
     const double blocked = std::clamp((std::abs(error) - 0.0005) / 0.001, 0.0, 1.0);
     drive(f, finger_force_);
-    d->ctrl[f.actuator] = std::clamp(d->ctrl[f.actuator] + std::copysign(blocked * finger_force_, error), -finger_force_,
-                                     finger_force_);
+    d->ctrl[f.actuator] =
+        std::clamp(d->ctrl[f.actuator] + std::copysign(blocked * finger_force_, error), -finger_force_, finger_force_);
   }
 }
 
@@ -218,13 +217,9 @@ Eigen::Vector3d RobotWorld::base_velocity() const {
   return {data_->qvel[base_[0].dof], data_->qvel[base_[1].dof], data_->qvel[base_[2].dof]};
 }
 
-double RobotWorld::gripper_width() const {
-  return data_->qpos[fingers_[0].qpos] + data_->qpos[fingers_[1].qpos];
-}
+double RobotWorld::gripper_width() const { return data_->qpos[fingers_[0].qpos] + data_->qpos[fingers_[1].qpos]; }
 
-double RobotWorld::gripper_speed() const {
-  return data_->qvel[fingers_[0].dof] + data_->qvel[fingers_[1].dof];
-}
+double RobotWorld::gripper_speed() const { return data_->qvel[fingers_[0].dof] + data_->qvel[fingers_[1].dof]; }
 
 double RobotWorld::gripper_force() const {
   // closing pushes the fingers inward: a negative drive force is grip force

@@ -101,7 +101,8 @@ class SimBase final : public hal::MobileBase {
     // the base's own frame to the world's: the casters drive in body axes
     const double yaw = session_->world().base_pose()[2];
     const double c = std::cos(yaw), s = std::sin(yaw);
-    session_->world().command_base_velocity({c * command_.vx - s * command_.vy, s * command_.vx + c * command_.vy, command_.wz});
+    session_->world().command_base_velocity(
+        {c * command_.vx - s * command_.vy, s * command_.vx + c * command_.vy, command_.wz});
     return hal::ReturnStatus::ok;
   }
 
@@ -123,7 +124,8 @@ class SimBase final : public hal::MobileBase {
 
 class SimGripper final : public hal::Gripper {
  public:
-  explicit SimGripper(std::shared_ptr<SimSession> session) : hal::Gripper("sim gripper"), session_(std::move(session)) {}
+  explicit SimGripper(std::shared_ptr<SimSession> session)
+      : hal::Gripper("sim gripper"), session_(std::move(session)) {}
 
   const hal::GripperState& gripper_state() const override { return state_; }
   hal::GripperLimits limits() const override { return {0.1, 0.1, session_->world().gripper_force_range()}; }
@@ -249,11 +251,12 @@ class SimStereoCamera final : public hal::StereoCamera {
     readout_ = hal::Readout::decimated;
     // a still that cannot render is a setup error, not a failed grab in the cycle
     const mjModel* m = model.get();
-    if (m->vis.global.offwidth < full_calibration_.left.width || m->vis.global.offheight < full_calibration_.left.height) {
-      throw hal::SetupError("sim stereo camera: the model's off-screen buffer is " + std::to_string(m->vis.global.offwidth) + "x" +
-                            std::to_string(m->vis.global.offheight) + ", smaller than the full read-out's " +
-                            std::to_string(full_calibration_.left.width) + "x" + std::to_string(full_calibration_.left.height) +
-                            " (<visual><global offwidth offheight>)");
+    if (m->vis.global.offwidth < full_calibration_.left.width ||
+        m->vis.global.offheight < full_calibration_.left.height) {
+      throw hal::SetupError("sim stereo camera: the model's off-screen buffer is " +
+                            std::to_string(m->vis.global.offwidth) + "x" + std::to_string(m->vis.global.offheight) +
+                            ", smaller than the full read-out's " + std::to_string(full_calibration_.left.width) + "x" +
+                            std::to_string(full_calibration_.left.height) + " (<visual><global offwidth offheight>)");
     }
     session_->renderer();  // start GL now: a missing backend is a setup error, not a cycle error
   }
@@ -303,8 +306,7 @@ SimSession::SimSession(SimBackendOptions options)
     : options_(std::move(options)),
       arm_model_(kinematics::librarian_arm_model()),
       world_files_(scene::build_world(options_.scene, options_.seed)),
-      world_(load_world_model(world_files_, scene_label(options_.scene)),
-             options_.gains) {
+      world_(load_world_model(world_files_, scene_label(options_.scene)), options_.gains) {
   const scene::RobotStart& start = options_.scene.robot;
   try {
     world_.set_start(Eigen::Vector3d(start.base[0], start.base[1], start.base[2]),
@@ -378,8 +380,8 @@ void register_sim_backend(hal::BackendRegistry& registry) {
     fields.allow_only({"scene", "gl", "seed"});
     SimBackendOptions options;
     const std::string scene_file = fields.text("scene", "");
-    options.scene =
-        scene::load_scene_or_default(scene_file.empty() ? std::nullopt : std::optional<std::filesystem::path>(scene_file));
+    options.scene = scene::load_scene_or_default(scene_file.empty() ? std::nullopt
+                                                                    : std::optional<std::filesystem::path>(scene_file));
     const int seed = fields.integer("seed", 1);
     fields.check_range("seed", seed, 0, 2147483647);
     options.seed = static_cast<std::uint64_t>(seed);

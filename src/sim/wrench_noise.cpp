@@ -34,13 +34,9 @@ const scene::WristSensorSettings& checked(const scene::WristSensorSettings& s) {
 }
 
 // a uniform number in [-1, 1) from the engine's top 53 bits: exact and the same everywhere
-double symmetric_unit(std::mt19937_64& engine) {
-  return static_cast<double>(engine() >> 11) * 0x1.0p-52 - 1.0;
-}
+double symmetric_unit(std::mt19937_64& engine) { return static_cast<double>(engine() >> 11) * 0x1.0p-52 - 1.0; }
 
-Eigen::Vector3d saturated(const Eigen::Vector3d& value, double range) {
-  return value.cwiseMax(-range).cwiseMin(range);
-}
+Eigen::Vector3d saturated(const Eigen::Vector3d& value, double range) { return value.cwiseMax(-range).cwiseMin(range); }
 
 }  // namespace
 
@@ -78,8 +74,8 @@ RawWrench WrenchNoise::apply(const RawWrench& truth, double time) {
   }
 
   RawWrench reading;
-  reading.force = saturated(truth.force + bias_.force + drift_.force + settings_.force_noise * noise_force,
-                            settings_.force_range);
+  reading.force =
+      saturated(truth.force + bias_.force + drift_.force + settings_.force_noise * noise_force, settings_.force_range);
   reading.torque = saturated(truth.torque + bias_.torque + drift_.torque + settings_.torque_noise * noise_torque,
                              settings_.torque_range);
   return reading;

@@ -119,8 +119,9 @@ bool plan_approach(Episode& e, const ReadingView& view, ApproachPlan& plan) {
   const Eigen::Isometry3d task_axes =
       controllers::books_task_frame(view.plane, plan.base_T_left_reading, Eigen::Vector3d::Zero());
   e.observer.on_approach_planned(view.plane, Eigen::Translation3d(edge_base) * task_axes);
-  const Eigen::Isometry3d base_T_approach = Eigen::Translation3d(e.options.approach_offset * task_axes.linear().col(0)) *
-                                            controllers::approach_pose(task_axes.linear(), edge_base, plan.width);
+  const Eigen::Isometry3d base_T_approach =
+      Eigen::Translation3d(e.options.approach_offset * task_axes.linear().col(0)) *
+      controllers::approach_pose(task_axes.linear(), edge_base, plan.width);
   kinematics::IkOptions approach_ik;
   approach_ik.posture = e.robot.arm->joint_state().position;
   approach_ik.posture_gain = 0.5;
@@ -285,8 +286,10 @@ std::optional<GraspTaskResult> refusal_before_grasp(const CatalogRecord& record,
 GraspTaskResult run_grasp_task(hal::Robot& robot, const kinematics::ArmModel& arm, const Catalog& catalog,
                                const std::string& book, vision::OcrEngine& engine, const GraspTaskOptions& options,
                                GraspTaskObserver* observer) {
-  if (!(std::abs(options.approach_offset) <= 0.03)) throw InputError("grasp task: the approach offset must be in [-0.03, 0.03] m");
-  if (!(options.feature.depth > 0.0)) throw InputError("the grasp's feature calibration is missing: run calibrate-grasp");
+  if (!(std::abs(options.approach_offset) <= 0.03))
+    throw InputError("grasp task: the approach offset must be in [-0.03, 0.03] m");
+  if (!(options.feature.depth > 0.0))
+    throw InputError("the grasp's feature calibration is missing: run calibrate-grasp");
   const CatalogRecord& record = record_of(catalog, book);
   if (std::optional<GraspTaskResult> refused = refusal_before_grasp(record, options.grasp.grasp)) return *refused;
   GraspTaskObserver none;
@@ -308,17 +311,18 @@ nlohmann::json to_json(const GraspTaskResult& r) {
   for (const controllers::GraspEvent& ev : r.events) {
     events.push_back({{"t", ev.time}, {"phase", controllers::to_string(ev.phase)}, {"note", ev.note}});
   }
-  return {{"book", r.book},
-          {"success", r.success},
-          {"refused", r.refused},
-          {"failure", controllers::to_string(r.failure)},
-          {"reason", r.reason},
-          {"time_s", r.time_s},
-          {"grasp_time_s", r.grasp_time_s},
-          {"peak_force_n", r.peak_force_n},
-          {"payload_kg", r.payload_kg},
-          {"servo_time_constant_s", r.servo_time_constant_s ? nlohmann::json(*r.servo_time_constant_s) : nlohmann::json()},
-          {"events", events}};
+  return {
+      {"book", r.book},
+      {"success", r.success},
+      {"refused", r.refused},
+      {"failure", controllers::to_string(r.failure)},
+      {"reason", r.reason},
+      {"time_s", r.time_s},
+      {"grasp_time_s", r.grasp_time_s},
+      {"peak_force_n", r.peak_force_n},
+      {"payload_kg", r.payload_kg},
+      {"servo_time_constant_s", r.servo_time_constant_s ? nlohmann::json(*r.servo_time_constant_s) : nlohmann::json()},
+      {"events", events}};
 }
 
 double fit_time_constant(const std::vector<std::pair<double, double>>& errors) {

@@ -117,7 +117,8 @@ LookOutcome look_from(LookContext& look, const vision::LabelQuad& label, cv::Poi
     return LookOutcome::nothing_seen;
   }
   // found in the video frame, read in the still taken where it was
-  const vision::LabelQuad there = vision::finer_quad(seen[static_cast<std::size_t>(nearest)], still.cols / close.left.cols);
+  const vision::LabelQuad there =
+      vision::finer_quad(seen[static_cast<std::size_t>(nearest)], still.cols / close.left.cols);
   read_label(look.readers, still, there, look.stats, out.with_catalog, out.plain);
   return LookOutcome::read;
 }
@@ -181,8 +182,8 @@ bool read_closer(LookContext& look, std::size_t i, const vision::LabelQuad& labe
       "closer look at ({:.0f}, {:.0f}) from {:.3f} m (text {:.1f} px in the image read): read '{}' for '{}' (text "
       "{:.1f} px; second view '{}'), catalog '{}' for '{}'",
       centre.x, centre.y, from, plain_reading.text_height, first.plain.as_read(), plain_reading.as_read(),
-      first.plain.text_height, views.size() > 2 ? views[2].as_read() : "-", first.with_catalog.catalog_entry.value_or("-"),
-      reading.catalog_entry.value_or("-"));
+      first.plain.text_height, views.size() > 2 ? views[2].as_read() : "-",
+      first.with_catalog.catalog_entry.value_or("-"), reading.catalog_entry.value_or("-"));
   if (first.with_catalog.catalog_entry || !reading.catalog_entry) reading = std::move(first.with_catalog);
   if (plain.call_number || !plain_reading.call_number) plain_reading = std::move(plain);
   return true;
@@ -205,8 +206,8 @@ bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const Ster
     return true;
   }
   const Eigen::VectorXd aligned_q = robot.arm->joint_state().position;
-  LookContext look{robot,   arm,      calibration, plane, readers, options, stats, observer, aligned_q,
-                   arm.forward(aligned_q, calibration.end_effector_frame)};
+  LookContext look{robot,   arm,   calibration, plane,     readers,
+                   options, stats, observer,    aligned_q, arm.forward(aligned_q, calibration.end_effector_frame)};
   for (std::size_t i = 0; i < reading.labels.size(); ++i) {
     if (!read_closer(look, i, reading.labels[i], reading.with_catalog[i], reading.as_read[i], fineness)) return false;
   }
@@ -216,8 +217,8 @@ bool closer_looks(hal::Robot& robot, const kinematics::ArmModel& arm, const Ster
 }  // namespace
 
 std::optional<RobotReadings> align_to_books(hal::Robot& robot, const kinematics::ArmModel& arm,
-                                           const ShelfReadingOptions& options, ReadingStats& stats,
-                                           ShelfReadingObserver& observer) {
+                                            const ShelfReadingOptions& options, ReadingStats& stats,
+                                            ShelfReadingObserver& observer) {
   const hal::StereoCalibration calibration = robot.camera->calibration();
   const StereoPair arrival = capture_pair(robot);
   observer.on_view("arrival", arrival.left);
@@ -278,7 +279,8 @@ ShelfReading read_shelf_view(hal::Robot& robot, const kinematics::ArmModel& arm,
 
 SweepResult sweep_shelf(hal::Robot& robot, vision::VisionPipeline& pipeline, const SweepOptions& options,
                         ReadingStats& stats, ShelfReadingObserver& observer) {
-  if (!(options.seconds > 0.0) || !(options.speed > 0.0) || !(options.frame_rate > 0.0 && options.frame_rate <= 100.0)) {
+  if (!(options.seconds > 0.0) || !(options.speed > 0.0) ||
+      !(options.frame_rate > 0.0 && options.frame_rate <= 100.0)) {
     throw InputError("sweep: the length and speed must be positive and the frame rate in (0, 100] frames/s");
   }
   // the direction along the shelf in the base's frame, on the floor
@@ -308,14 +310,16 @@ SweepResult sweep_shelf(hal::Robot& robot, vision::VisionPipeline& pipeline, con
         robot.camera->retrieve(hal::CameraSide::left, left);
         observer.on_view(fmt::format("sweep{:05d}", result.frames), left);
         const std::vector<vision::TrackedLabel>& tracked = pipeline.process(left);
-        result.segmentation_tracking_milliseconds += pipeline.last_timings().segmentation + pipeline.last_timings().tracking;
+        result.segmentation_tracking_milliseconds +=
+            pipeline.last_timings().segmentation + pipeline.last_timings().tracking;
         ++result.frames;
         observer.on_sweep_frame(result.frames, readings_of(robot), tracked);
         return hold;
       },
       0.002, options.seconds + 5.0);
   robot.base->set_twist_command({});
-  if (!failure.empty() || !sweep.ok()) stats.notes.push_back("sweep stopped: " + (failure.empty() ? sweep.detail : failure));
+  if (!failure.empty() || !sweep.ok())
+    stats.notes.push_back("sweep stopped: " + (failure.empty() ? sweep.detail : failure));
   return result;
 }
 

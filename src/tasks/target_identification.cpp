@@ -24,11 +24,12 @@ std::optional<std::size_t> identify_target(const std::vector<SeenLabel>& labels,
     }
     // a neighbour the OCR misread too: read near its call number, and the other read exactly
     const auto near = [&](std::size_t i, const std::string& entry) {
-      return labels[i].entry == entry ||
-             (!labels[i].entry && lcc::ocr_edit_cost(labels[i].as_read, entry, 0.5) <= kNearNeighbourShare * entry.size());
+      return labels[i].entry == entry || (!labels[i].entry && lcc::ocr_edit_cost(labels[i].as_read, entry, 0.5) <=
+                                                                  kNearNeighbourShare * entry.size());
     };
     for (std::size_t i = 1; i + 1 < labels.size(); ++i) {
-      if (!labels[i].entry && ((labels[i - 1].entry == before && near(i + 1, after)) || (near(i - 1, before) && labels[i + 1].entry == after))) {
+      if (!labels[i].entry && ((labels[i - 1].entry == before && near(i + 1, after)) ||
+                               (near(i - 1, before) && labels[i + 1].entry == after))) {
         return i;
       }
     }
@@ -100,7 +101,8 @@ std::vector<std::optional<std::string>> entries_by_shelf_order(const std::vector
   for (const std::vector<std::size_t>& row : shelf_rows(labels)) {
     std::vector<std::optional<std::string>> matched;
     for (std::size_t i : row) matched.push_back(entries[i]);
-    const std::vector<std::optional<std::string>> row_entries = lcc::entries_from_shelf_order(matched, catalog_in_order);
+    const std::vector<std::optional<std::string>> row_entries =
+        lcc::entries_from_shelf_order(matched, catalog_in_order);
     for (std::size_t k = 0; k < row.size(); ++k) placed[row[k]] = row_entries[k];
   }
   return placed;

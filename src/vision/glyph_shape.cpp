@@ -108,7 +108,8 @@ char digit_by_shape(char c, const GlyphShape& glyph, const ShapeLimits& limits) 
 // as a small T.
 // `decimal_may_stand`: a 1 there may be a class decimal's digit of some fonts' (a flag and no
 // foot); `line_opening`: any stem there may be a year's 1 (a line whose period was not read)
-char letter_by_shape(char c, const GlyphShape& glyph, bool decimal_may_stand, bool line_opening, const ShapeLimits& limits) {
+char letter_by_shape(char c, const GlyphShape& glyph, bool decimal_may_stand, bool line_opening,
+                     const ShapeLimits& limits) {
   if (c == 'A') return bar_shaped(glyph, limits) ? 'I' : c;
   const bool stem = c == 'I' || c == 'l' || c == '1';
   const bool unsure = line_opening || (decimal_may_stand && c == '1');
@@ -183,7 +184,8 @@ std::string undo_shape_misreads(const cv::Mat& line, const LineReading& reading,
     const bool word_start = i == 0 || text[i - 1] == ' ' || text[i - 1] == '.';
     // a cutter's letter stands after a period, unless the period follows a part's word
     // ("v.1"); the class letters' first opens the first line
-    const bool after_period = i > 0 && text[i - 1] == '.' && !(i > 1 && std::islower(static_cast<unsigned char>(text[i - 2])));
+    const bool after_period =
+        i > 0 && text[i - 1] == '.' && !(i > 1 && std::islower(static_cast<unsigned char>(text[i - 2])));
     // the first line below the class number opens with the first cutter, its period perhaps
     // lost; or with a stacked class decimal, or (no cutter) a year
     const bool line_opening = line_index == 2 && i == 0;

@@ -76,8 +76,8 @@ class GocrEngine final : public OcrEngine {
     // below which a character counts as unreadable. gocr 0.52 ignores the options after
     // -f and takes the input file last, hence this order and no -f.
     std::string filter(allowed);
-    const std::vector<std::string> args = {program_.string(), "-C", filter, "-u", "_", "-a", "80",
-                                           "-o", text.string(), "-i", image.string()};
+    const std::vector<std::string> args = {program_.string(), "-C", filter,        "-u", "_", "-a", "80", "-o",
+                                           text.string(),     "-i", image.string()};
     std::error_code ignored;
     std::filesystem::remove(text, ignored);  // never the previous line's text
     if (!run(args)) return reading;

@@ -52,7 +52,8 @@ cv::Mat line_image(const cv::Mat& binary, std::pair<int, int> rows, int padding)
   }
   if (right < left) return {};
   cv::Mat line;
-  cv::copyMakeBorder(band.colRange(left, right + 1), line, padding, padding, padding, padding, cv::BORDER_CONSTANT, 255);
+  cv::copyMakeBorder(band.colRange(left, right + 1), line, padding, padding, padding, padding, cv::BORDER_CONSTANT,
+                     255);
   return line;
 }
 
@@ -109,30 +110,60 @@ bool more_characters_than_glyphs(const cv::Mat& line, const std::string& text, d
 // the usual OCR confusions, resolved by what the place in the line must hold
 char as_digit(char c) {
   switch (c) {
-    case 'O': case 'D': case 'Q': case 'o': return '0';
-    case 'I': case 'l': case 'i': case '|': case 'J': return '1';
-    case 'Z': case 'z': return '2';
-    case 'A': return '4';
-    case 'S': case 's': return '5';
-    case 'G': case 'b': return '6';
-    case 'T': return '7';
-    case 'B': return '8';
-    case 'g': case 'q': return '9';
-    default: return c;
+    case 'O':
+    case 'D':
+    case 'Q':
+    case 'o':
+      return '0';
+    case 'I':
+    case 'l':
+    case 'i':
+    case '|':
+    case 'J':
+      return '1';
+    case 'Z':
+    case 'z':
+      return '2';
+    case 'A':
+      return '4';
+    case 'S':
+    case 's':
+      return '5';
+    case 'G':
+    case 'b':
+      return '6';
+    case 'T':
+      return '7';
+    case 'B':
+      return '8';
+    case 'g':
+    case 'q':
+      return '9';
+    default:
+      return c;
   }
 }
 
 char as_letter(char c) {
   switch (c) {
-    case '0': return 'O';
-    case '1': return 'I';
-    case '2': return 'Z';
-    case '4': return 'A';
-    case '5': return 'S';
-    case '6': return 'G';
-    case '7': return 'T';
-    case '8': return 'B';
-    default: return c;
+    case '0':
+      return 'O';
+    case '1':
+      return 'I';
+    case '2':
+      return 'Z';
+    case '4':
+      return 'A';
+    case '5':
+      return 'S';
+    case '6':
+      return 'G';
+    case '7':
+      return 'T';
+    case '8':
+      return 'B';
+    default:
+      return c;
   }
 }
 
@@ -182,7 +213,8 @@ std::string normalise_year(const std::string& text) {
     out += c;
   }
   // engines drop the narrow space before an extra: "1981v.1"
-  if (out.size() > 4 && is_digit(out[3]) && out[4] >= 'a' && out[4] <= 'z') out = out.substr(0, 4) + " " + out.substr(4);
+  if (out.size() > 4 && is_digit(out[3]) && out[4] >= 'a' && out[4] <= 'z')
+    out = out.substr(0, 4) + " " + out.substr(4);
   return out;
 }
 
@@ -213,7 +245,9 @@ std::string normalise_cutters(const std::string& text, bool first_of_label) {
 // a letter and the digits as letters
 std::string normalise_extra(const std::string& text) {
   std::size_t word = 0;
-  while (word < text.size() && text[word] >= 'a' && text[word] <= 'z' && !(word > 0 && is_digit(as_digit(text[word])) && text[word] != 'e')) ++word;
+  while (word < text.size() && text[word] >= 'a' && text[word] <= 'z' &&
+         !(word > 0 && is_digit(as_digit(text[word])) && text[word] != 'e'))
+    ++word;
   if (word == 1 && text.size() >= 3 && text[1] != '.') {
     // one letter, then the period misread: "vel", "v,1"
     std::string out = text.substr(0, 1) + ".";
@@ -426,10 +460,11 @@ std::string allowed_characters(int index, int count) {
 }
 
 LabelReader::LabelReader(OcrEngine& engine, ReaderParameters parameters) : engine_(engine), parameters_(parameters) {
-  if (!(parameters_.character_width > 0.0) || !(parameters_.min_word_gap > 0.0) || !(parameters_.widened_line_share >= 0.0) ||
-      !(parameters_.min_retry_text_height >= 0.0)) {
+  if (!(parameters_.character_width > 0.0) || !(parameters_.min_word_gap > 0.0) ||
+      !(parameters_.widened_line_share >= 0.0) || !(parameters_.min_retry_text_height >= 0.0)) {
     throw InputError(
-        "label reader: character_width and min_word_gap must be positive, widened_line_share and min_retry_text_height not "
+        "label reader: character_width and min_word_gap must be positive, widened_line_share and min_retry_text_height "
+        "not "
         "negative");
   }
 }
@@ -437,8 +472,8 @@ LabelReader::LabelReader(OcrEngine& engine, ReaderParameters parameters) : engin
 namespace {
 
 // a reading nearer to a catalog entry is the better one; between equals, the surer
-bool better_reading(const LabelReading& reading, const std::optional<lcc::CatalogMatch>& match, const LabelReading& best,
-                    const std::optional<lcc::CatalogMatch>& best_match) {
+bool better_reading(const LabelReading& reading, const std::optional<lcc::CatalogMatch>& match,
+                    const LabelReading& best, const std::optional<lcc::CatalogMatch>& best_match) {
   if (best.lines.empty()) return true;
   if (match.has_value() != best_match.has_value()) return match.has_value();
   if (match && match->cost != best_match->cost) return match->cost < best_match->cost;
@@ -464,7 +499,8 @@ LabelReading most_agreed(std::vector<LabelReading> readings, LabelReading best) 
   if (!winner || winner == best.call_number) return best;
   std::optional<LabelReading> surest;
   for (LabelReading& reading : readings) {
-    if (reading.call_number == winner && (!surest || reading.confidence > surest->confidence)) surest = std::move(reading);
+    if (reading.call_number == winner && (!surest || reading.confidence > surest->confidence))
+      surest = std::move(reading);
   }
   return std::move(*surest);
 }
@@ -504,7 +540,8 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
       }
       // the retries stop at a sure reading (with a catalog, only an entry read exactly), or
       // at an entry the catalog takes with a clear lead over the next (catalog_stop_lead)
-      const bool sure = best.confidence >= parameters_.accept_confidence && (!catalog_ || (match && match->cost == 0.0));
+      const bool sure =
+          best.confidence >= parameters_.accept_confidence && (!catalog_ || (match && match->cost == 0.0));
       accepted = sure || (match && match->runner_up_cost - match->cost >= parameters_.catalog_stop_lead);
       if (accepted) break;
       // text too small for any height or threshold: without a catalog to land a garbled
@@ -515,8 +552,9 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
         break;
       }
       if (!catalog_ && parameters_.agreeing_readings > 0 && readings.back().call_number &&
-          std::count_if(readings.begin(), readings.end(), [&](const LabelReading& r) { return r.call_number == readings.back().call_number; }) >=
-              parameters_.agreeing_readings) {
+          std::count_if(readings.begin(), readings.end(), [&](const LabelReading& r) {
+            return r.call_number == readings.back().call_number;
+          }) >= parameters_.agreeing_readings) {
         agreed = true;
         break;
       }
@@ -533,16 +571,19 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
     best.catalog_entry = match->call_number;
     best.catalog_cost = match->cost;
     const double lead = std::min(match->runner_up_cost - match->cost, 4.0);
-    best.confidence = std::max(best.confidence * (match->cost == 0.0 ? 1.0 : 0.0), std::exp2(-match->cost) * (1.0 - std::exp2(-lead)));
+    best.confidence = std::max(best.confidence * (match->cost == 0.0 ? 1.0 : 0.0),
+                               std::exp2(-match->cost) * (1.0 - std::exp2(-lead)));
   }
   return best;
 }
 
-LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, double height, double threshold_factor) const {
+LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, double height,
+                                  double threshold_factor) const {
   LabelReading reading;
   const cv::Mat upright = upright_label(grey, label, height);
   if (upright.empty()) return reading;
-  const int mx = static_cast<int>(upright.cols * parameters_.margin), my = static_cast<int>(upright.rows * parameters_.margin);
+  const int mx = static_cast<int>(upright.cols * parameters_.margin),
+            my = static_cast<int>(upright.rows * parameters_.margin);
   if (upright.cols - 2 * mx < 4 || upright.rows - 2 * my < 4) return reading;
   const cv::Mat inner = upright(cv::Rect(mx, my, upright.cols - 2 * mx, upright.rows - 2 * my));
   // the local binarisation: Otsu's threshold on this label alone
@@ -572,13 +613,16 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
     // a label printer fits the text to the label's width: where a line's ink runs to the
     // side of the inner part, the margin or the quad cut into its characters
     const cv::Mat line = runs_to_side(binary, bands[i])
-                             ? widened_line(grey, label, height, threshold, my, bands[i], parameters_.widened_line_share, parameters_.line_padding)
+                             ? widened_line(grey, label, height, threshold, my, bands[i],
+                                            parameters_.widened_line_share, parameters_.line_padding)
                              : line_image(binary, bands[i], parameters_.line_padding);
     LineReading read = line.empty() ? LineReading{} : engine_.read_line(line, allowed_characters(i, count));
     // below the class number, a word gap the engine read no space for parts two cutters
     if (i >= 2) read = with_word_spaces(read, bands[i].second - bands[i].first, parameters_.min_word_gap);
     reading.lines.push_back(line.empty() ? read.text : undo_shape_misreads(line, read, i, count));
-    const double believed = !line.empty() && more_characters_than_glyphs(line, read.text, parameters_.character_width) ? 0.5 * read.confidence : read.confidence;
+    const double believed = !line.empty() && more_characters_than_glyphs(line, read.text, parameters_.character_width)
+                                ? 0.5 * read.confidence
+                                : read.confidence;
     worst = std::min(worst, read.text.empty() ? 0.0 : believed);
   }
   if (maybe_stacked_decimal(reading.lines)) {
@@ -625,9 +669,10 @@ std::optional<double> closer_look_distance(const LabelReading& reading, double d
                                            const CloserLookParameters& parameters, int fineness) {
   if (!(distance > 0.0)) throw InputError("closer look: the distance must be positive");
   if (fineness < 1) throw InputError("closer look: the fineness " + std::to_string(fineness) + " is below 1");
-  if (!(parameters.min_text_height > 0.0) || !(parameters.wanted_text_height > 0.0) || !(parameters.min_distance > 0.0) ||
-      !(parameters.back_off > 0.0) || !(parameters.tie_step > 0.0)) {
-    throw InputError("closer look: the text heights, the least distance, the back-off and the tie step must be positive");
+  if (!(parameters.min_text_height > 0.0) || !(parameters.wanted_text_height > 0.0) ||
+      !(parameters.min_distance > 0.0) || !(parameters.back_off > 0.0) || !(parameters.tie_step > 0.0)) {
+    throw InputError(
+        "closer look: the text heights, the least distance, the back-off and the tie step must be positive");
   }
   const double text_height = reading.text_height / fineness;  // in the video frame's pixels
   const bool unread = !reading.call_number || text_height <= 0.0;
@@ -645,10 +690,12 @@ ReaderParameters closer_view_reader_parameters(ReaderParameters parameters) {
   return parameters;
 }
 
-std::size_t median_reading(const std::vector<LabelReading>& readings, std::size_t preferred, const std::vector<double>& weights) {
+std::size_t median_reading(const std::vector<LabelReading>& readings, std::size_t preferred,
+                           const std::vector<double>& weights) {
   if (readings.empty()) throw InputError("median reading: no readings");
   if (preferred >= readings.size()) throw InputError("median reading: the preferred reading is out of range");
-  if (!weights.empty() && weights.size() != readings.size()) throw InputError("median reading: one weight a reading, or none");
+  if (!weights.empty() && weights.size() != readings.size())
+    throw InputError("median reading: one weight a reading, or none");
   for (double w : weights) {
     if (!(w >= 0.0) || !std::isfinite(w)) throw InputError("median reading: a weight is negative or not finite");
   }
@@ -658,7 +705,8 @@ std::size_t median_reading(const std::vector<LabelReading>& readings, std::size_
   for (std::size_t i = 0; i < readings.size(); ++i) {
     for (std::size_t j = 0; j < readings.size(); ++j) {
       const double weight = !readings[j].call_number ? 0.0 : weights.empty() ? 1.0 : weights[j];
-      if (i != j && weight > 0.0) spread[i] += weight * lcc::ocr_edit_cost(readings[i].as_read(), readings[j].as_read(), 1.0);
+      if (i != j && weight > 0.0)
+        spread[i] += weight * lcc::ocr_edit_cost(readings[i].as_read(), readings[j].as_read(), 1.0);
     }
   }
   const double least = *std::min_element(spread.begin(), spread.end());

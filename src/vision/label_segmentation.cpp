@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <optional>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "librarian/common/error.h"
 #include "librarian/common/units.h"
@@ -23,7 +23,8 @@ cv::Mat to_gray(const cv::Mat& image) {
   } else if (image.channels() == 4) {
     cv::cvtColor(image, gray, cv::COLOR_BGRA2GRAY);
   } else {
-    throw InputError("label segmentation: images with " + std::to_string(image.channels()) + " channels are not supported");
+    throw InputError("label segmentation: images with " + std::to_string(image.channels()) +
+                     " channels are not supported");
   }
   return gray;
 }
@@ -94,10 +95,10 @@ namespace {
 // label paper, and the method's constants
 struct SegmentationInput {
   const SegmentationParameters& parameters;
-  cv::Mat gray;             // 8-bit, one channel
-  cv::Mat grey_paper;       // 255 where the saturation is at most the limit; empty: no test
+  cv::Mat gray;        // 8-bit, one channel
+  cv::Mat grey_paper;  // 255 where the saturation is at most the limit; empty: no test
   int rows = 0, cols = 0;
-  double max_area = 0.0;    // pixels: the largest area a label may have
+  double max_area = 0.0;  // pixels: the largest area a label may have
 };
 
 // the papers' vertical intervals of the image
@@ -217,8 +218,9 @@ cv::Mat binarise(const SegmentationInput& input, const Intervals& intervals, dou
     const int k0 = std::clamp(static_cast<int>(std::floor(position)), 0, intervals.count - 1);
     const int k1 = std::min(k0 + 1, intervals.count - 1);
     const double t = std::clamp(position - k0, 0.0, 1.0);
-    level.at<uchar>(0, x) = cv::saturate_cast<uchar>(std::floor((1.0 - t) * interval_level(intervals, k0, factor, input.parameters) +
-                                                                t * interval_level(intervals, k1, factor, input.parameters)));
+    level.at<uchar>(0, x) =
+        cv::saturate_cast<uchar>(std::floor((1.0 - t) * interval_level(intervals, k0, factor, input.parameters) +
+                                            t * interval_level(intervals, k1, factor, input.parameters)));
   }
   cv::Mat levels, out;
   cv::repeat(level, rows, 1, levels);
@@ -243,7 +245,8 @@ bool whole(const cv::Rect& box, const SegmentationInput& input) {
 // --- one region ---
 
 // the label a region (a mask whose top-left pixel is at `origin`) outlines, if it is one
-std::optional<LabelQuad> shape_of(const cv::Mat& region, cv::Point origin, int interval, const SegmentationInput& input) {
+std::optional<LabelQuad> shape_of(const cv::Mat& region, cv::Point origin, int interval,
+                                  const SegmentationInput& input) {
   const SegmentationParameters& parameters = input.parameters;
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(region, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, origin);
@@ -260,7 +263,8 @@ std::optional<LabelQuad> shape_of(const cv::Mat& region, cv::Point origin, int i
   std::array<cv::Point2f, 4> corners;
   for (std::size_t i = 0; i < 4; ++i) corners[i] = polygon[i];
   LabelQuad label{order_corners(corners), area, interval};
-  const double width = cv::norm(label.corners[1] - label.corners[0]), height = cv::norm(label.corners[3] - label.corners[0]);
+  const double width = cv::norm(label.corners[1] - label.corners[0]),
+               height = cv::norm(label.corners[3] - label.corners[0]);
   if (height <= 0.0 || width / height < parameters.min_aspect) return std::nullopt;
   return label;
 }
@@ -401,7 +405,8 @@ int step_column(const cv::Mat& region, cv::Point origin, const SegmentationInput
   return paper_step(paper, extent, parameters);
 }
 
-std::vector<LabelQuad> split_labels(const cv::Mat& part, int depth, const SplitRegion& region, const SegmentationInput& input);
+std::vector<LabelQuad> split_labels(const cv::Mat& part, int depth, const SplitRegion& region,
+                                    const SegmentationInput& input);
 
 // the labels of `part` cut at `column`, each half split again while `depth` allows; none unless
 // both halves are labels (one, where the cut is at a step, or the border cuts the region)
@@ -434,7 +439,8 @@ std::vector<LabelQuad> halves_of(const cv::Mat& part, int column, bool stepped, 
 
 // `part` of a region as one label, or as the labels it joins: split at a dark column, else at
 // a step in its paper's grey, each half split again while `depth` allows
-std::vector<LabelQuad> split_labels(const cv::Mat& part, int depth, const SplitRegion& region, const SegmentationInput& input) {
+std::vector<LabelQuad> split_labels(const cv::Mat& part, int depth, const SplitRegion& region,
+                                    const SegmentationInput& input) {
   if (const int gap = gap_column(part, region.open, input.parameters); gap > 0) {
     if (std::vector<LabelQuad> found = halves_of(part, gap, false, depth, region, input); !found.empty()) return found;
   }
@@ -455,8 +461,8 @@ std::vector<LabelQuad> labels_of(const cv::Mat& pixels, const SplitRegion& regio
 
 // the region of `mask` grown from `seed`, marked `value` in `claims` (its box in `box`), as the
 // labels it holds; `open`: the pass's mask before the closing
-std::vector<LabelQuad> trace(const cv::Mat& mask, const cv::Mat& open, cv::Point seed, int interval, cv::Rect& box, int value,
-                             Claims& claims, const SegmentationInput& input) {
+std::vector<LabelQuad> trace(const cv::Mat& mask, const cv::Mat& open, cv::Point seed, int interval, cv::Rect& box,
+                             int value, Claims& claims, const SegmentationInput& input) {
   cv::floodFill(mask, claims.claimed, seed, 255, &box, 0, 0, 4 | cv::FLOODFILL_MASK_ONLY | (value << 8));
   // a region the border cuts is no whole label, but one that only the left or right border
   // cuts may join one to the label the border cuts (labels side by side, joined across the
@@ -516,8 +522,8 @@ bool bright_parts(const cv::Mat& region, const cv::Rect& box, const Segmentation
 
 // the labels of the parts of `strict` (a mask of `box`'s size) clear of the border, each
 // part traced in a mask of its own; the loose region stays claimed
-std::vector<LabelQuad> labels_of_parts(const cv::Mat& strict, const cv::Mat& strict_open, const cv::Rect& box, int interval,
-                                       const SegmentationInput& input) {
+std::vector<LabelQuad> labels_of_parts(const cv::Mat& strict, const cv::Mat& strict_open, const cv::Rect& box,
+                                       int interval, const SegmentationInput& input) {
   std::vector<LabelQuad> labels;
   cv::Mat part_claimed(box.height + 2, box.width + 2, CV_8U, cv::Scalar(0));
   for (int y = 0; y < strict.rows; ++y) {
@@ -559,18 +565,21 @@ std::vector<LabelQuad> refined_labels(const cv::Rect& box, int value, int interv
 // else that row everywhere). `open`: the pass's mask before the closing; `refine`: a region
 // that is no label is binarised again (refined_labels); `columns`, when not empty: only the
 // columns where it is nonzero seed
-void seed_labels(const cv::Mat& mask, const cv::Mat& open, int label_row, bool refine, const std::vector<uchar>& columns,
-                 const Intervals& intervals, const SegmentationInput& input, Claims& claims, std::vector<LabelQuad>& labels) {
+void seed_labels(const cv::Mat& mask, const cv::Mat& open, int label_row, bool refine,
+                 const std::vector<uchar>& columns, const Intervals& intervals, const SegmentationInput& input,
+                 Claims& claims, std::vector<LabelQuad>& labels) {
   const SegmentationParameters& parameters = input.parameters;
   for (int k = 0; k < intervals.count; ++k) {
     if (label_row < 0 && !intervals.seeds[static_cast<std::size_t>(k)]) continue;
     const int row = label_row >= 0 ? label_row : intervals.lightest_row[static_cast<std::size_t>(k)];
-    for (int col = intervals.begin[static_cast<std::size_t>(k)]; col < intervals.begin[static_cast<std::size_t>(k) + 1]; ++col) {
+    for (int col = intervals.begin[static_cast<std::size_t>(k)]; col < intervals.begin[static_cast<std::size_t>(k) + 1];
+         ++col) {
       if (!columns.empty() && columns[static_cast<std::size_t>(col)] == 0) continue;
       if (mask.at<uchar>(row, col) == 0 || claims.claimed.at<uchar>(row + 1, col + 1) != 0) continue;
       cv::Rect box;
       const int value = claims.next_mark();
-      if (const std::vector<LabelQuad> found = trace(mask, open, {col, row}, k, box, value, claims, input); !found.empty()) {
+      if (const std::vector<LabelQuad> found = trace(mask, open, {col, row}, k, box, value, claims, input);
+          !found.empty()) {
         labels.insert(labels.end(), found.begin(), found.end());
         continue;
       }
@@ -627,7 +636,8 @@ void claim_labels(cv::Mat& claimed, cv::Range cleared, const std::vector<LabelQu
   claimed.rowRange(cleared.start, cleared.end + 2).setTo(0);
   for (const LabelQuad& label : labels) {
     std::vector<cv::Point> polygon;
-    for (const cv::Point2f& c : label.corners) polygon.emplace_back(static_cast<int>(std::lround(c.x)) + 1, static_cast<int>(std::lround(c.y)) + 1);
+    for (const cv::Point2f& c : label.corners)
+      polygon.emplace_back(static_cast<int>(std::lround(c.x)) + 1, static_cast<int>(std::lround(c.y)) + 1);
     cv::fillConvexPoly(claimed, polygon, cv::Scalar(255));
     cv::polylines(claimed, polygon, true, cv::Scalar(255), 3);
   }
@@ -652,22 +662,25 @@ void dark_label_pass(const SegmentationInput& input, const Intervals& intervals,
 
 // the columns where the third pass searches
 struct SearchColumns {
-  std::vector<uchar> free;                      // nonzero: no label found covers the column
-  std::vector<std::pair<int, int>> windows;     // [first, end) column ranges searched
+  std::vector<uchar> free;                   // nonzero: no label found covers the column
+  std::vector<std::pair<int, int>> windows;  // [first, end) column ranges searched
 };
 
 // the columns no label found covers, in runs at least as wide as a label may be, and the
 // windows searched: each free run and the margin beside it, up to the labels found (whose
 // outlines stay claimed), merged where they touch
-SearchColumns search_columns(const std::vector<LabelQuad>& labels, const LabelRow& row, const SegmentationInput& input) {
+SearchColumns search_columns(const std::vector<LabelQuad>& labels, const LabelRow& row,
+                             const SegmentationInput& input) {
   const int cols = input.cols;
   SearchColumns search;
   std::vector<uchar>& free = search.free;
   std::vector<std::pair<int, int>>& windows = search.windows;
   free.assign(static_cast<std::size_t>(cols), 1);
   for (const LabelQuad& label : labels) {
-    const int x0 = std::clamp(static_cast<int>(std::floor(std::min(label.corners[0].x, label.corners[3].x))) - 1, 0, cols);
-    const int x1 = std::clamp(static_cast<int>(std::ceil(std::max(label.corners[1].x, label.corners[2].x))) + 2, 0, cols);
+    const int x0 =
+        std::clamp(static_cast<int>(std::floor(std::min(label.corners[0].x, label.corners[3].x))) - 1, 0, cols);
+    const int x1 =
+        std::clamp(static_cast<int>(std::ceil(std::max(label.corners[1].x, label.corners[2].x))) + 2, 0, cols);
     std::fill(free.begin() + x0, free.begin() + x1, uchar{0});
   }
   const int narrowest = std::max(2, static_cast<int>(input.parameters.min_aspect * row.height));
@@ -707,8 +720,8 @@ std::pair<int, int> strip_rows(float from, float to, int rows) {
 
 // the spine's level and colour in each column of the windows, from the strips of rows
 // `strips` above and below the labels
-SpineLevels spine_levels(const std::array<std::pair<int, int>, 2>& strips, const std::vector<std::pair<int, int>>& windows,
-                         const SegmentationInput& input) {
+SpineLevels spine_levels(const std::array<std::pair<int, int>, 2>& strips,
+                         const std::vector<std::pair<int, int>>& windows, const SegmentationInput& input) {
   const int cols = input.cols;
   const cv::Mat& gray = input.gray;
   const cv::Mat& grey_paper = input.grey_paper;
@@ -776,7 +789,8 @@ bool row_shows_paper(const LabelRow& row, const SearchColumns& search, const Spi
   const std::vector<uchar>& free = search.free;
   bool seeded = false;
   const int reach = std::max(input.parameters.close_text, 0);
-  for (int y = std::max(band.y, row.row - reach); !seeded && y <= std::min(band.y + band.height - 1, row.row + reach); ++y) {
+  for (int y = std::max(band.y, row.row - reach); !seeded && y <= std::min(band.y + band.height - 1, row.row + reach);
+       ++y) {
     const uchar* g = input.gray.ptr<uchar>(y);
     const uchar* paper_row = input.grey_paper.empty() ? nullptr : input.grey_paper.ptr<uchar>(y);
     for (int x = 0; x < cols && !seeded; ++x) {
@@ -828,8 +842,8 @@ void paper_masks(const LabelRow& row, const SearchColumns& search, const SpineLe
 // it. Over the labels' row only, each pixel is compared with the darker of the spine's mean
 // brightness in its column a little above and a little below the labels. It looks only where
 // the earlier passes found no label, so it adds labels and never changes those they found
-void local_contrast_pass(const SegmentationInput& input, const Intervals& intervals, const LabelRow& row, PassMasks& masks,
-                         Claims& claims, std::vector<LabelQuad>& labels) {
+void local_contrast_pass(const SegmentationInput& input, const Intervals& intervals, const LabelRow& row,
+                         PassMasks& masks, Claims& claims, std::vector<LabelQuad>& labels) {
   const SearchColumns search = search_columns(labels, row, input);
   // the strips above and below the labels, where their spines show. Both must be in view
   // (half of each at least): with one, the image's border or the shelf board would be
@@ -837,7 +851,8 @@ void local_contrast_pass(const SegmentationInput& input, const Intervals& interv
   const float height = row.height, top = row.top;
   const float above_from = top - 0.45F * height, above_to = top - 0.1F * height;
   const float below_from = top + 1.1F * height, below_to = top + 1.45F * height;
-  const bool both_strips = above_from + above_to >= 0.0F && below_from + below_to <= 2.0F * static_cast<float>(input.rows);
+  const bool both_strips =
+      above_from + above_to >= 0.0F && below_from + below_to <= 2.0F * static_cast<float>(input.rows);
   const std::size_t second_pass = labels.size();
   if (search.windows.empty() || !both_strips) return;
   const std::array<std::pair<int, int>, 2> strips = {strip_rows(above_from, above_to, input.rows),
@@ -861,8 +876,8 @@ void local_contrast_pass(const SegmentationInput& input, const Intervals& interv
 
 std::vector<LabelQuad> segment_labels(const cv::Mat& image, const SegmentationParameters& parameters) {
   const cv::Mat gray = to_gray(image);
-  const SegmentationInput input{parameters, gray, grey_paper_of(image, parameters), gray.rows, gray.cols,
-                                parameters.max_area_fraction * gray.rows * gray.cols};
+  const SegmentationInput input{parameters, gray,      grey_paper_of(image, parameters),
+                                gray.rows,  gray.cols, parameters.max_area_fraction * gray.rows * gray.cols};
   const Intervals intervals = measure_intervals(input.gray, parameters);
   // the first pass: the papers' local thresholds, 3/4 L_k, seeded along the lightest rows
   PassMasks masks;

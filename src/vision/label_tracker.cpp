@@ -27,7 +27,7 @@ Track new_track(int id, const LabelQuad& label) {
 
 // which label each track took
 struct Matching {
-  std::vector<int> label_of_track;       // the label's index, -1: none
+  std::vector<int> label_of_track;        // the label's index, -1: none
   std::vector<bool> matched_by_distance;  // taken by the distance pass (its pair flow counts)
   std::vector<bool> label_taken;          // matched, or over a live track (no new track)
 };
@@ -101,8 +101,8 @@ void match_by_overlap(const std::vector<Track>& tracks, const std::vector<LabelQ
 }
 
 // what is left and lies over a live track is a duplicate or a merge, not a new label
-void take_labels_over_live_tracks(const std::vector<Track>& tracks, const std::vector<LabelQuad>& labels, cv::Point2f flow,
-                                  const TrackerParameters& parameters, Matching& matching) {
+void take_labels_over_live_tracks(const std::vector<Track>& tracks, const std::vector<LabelQuad>& labels,
+                                  cv::Point2f flow, const TrackerParameters& parameters, Matching& matching) {
   for (std::size_t j = 0; j < labels.size(); ++j) {
     if (matching.label_taken[j]) continue;
     for (std::size_t i = 0; i < tracks.size(); ++i) {
@@ -122,7 +122,8 @@ Track measured_track(Track track, const LabelQuad& label, bool by_distance, cv::
   track.frames_predicted = 0;
   // a track keeps its good label through a few improbable ones; a run of them means
   // its first segmentation was the bad one, and it takes the new size
-  const bool improbable = improbable_size(track, label, parameters) && track.improbable_run < parameters.max_improbable_run;
+  const bool improbable =
+      improbable_size(track, label, parameters) && track.improbable_run < parameters.max_improbable_run;
   if (improbable) {
     ++track.improbable_run;
     // the good label, displaced by the flow (the improbable one's own place is not trusted)
@@ -170,7 +171,8 @@ std::vector<Track> followed_tracks(const std::vector<Track>& tracks, const std::
 }
 
 // case 1: the labels no track took get new ids
-void add_new_tracks(const std::vector<LabelQuad>& labels, const Matching& matching, int& next_id, std::vector<Track>& tracks) {
+void add_new_tracks(const std::vector<LabelQuad>& labels, const Matching& matching, int& next_id,
+                    std::vector<Track>& tracks) {
   for (std::size_t j = 0; j < labels.size(); ++j) {
     if (!matching.label_taken[j]) tracks.push_back(new_track(next_id++, labels[j]));
   }
@@ -229,10 +231,12 @@ const std::vector<Track>& LabelTracker::update(const std::vector<LabelQuad>& lab
   match_by_overlap(tracks_, labels, prediction_flow, parameters_, matching);
   take_labels_over_live_tracks(tracks_, labels, prediction_flow, parameters_, matching);
   PairFlows pair_flows;
-  std::vector<Track> next = followed_tracks(tracks_, labels, matching, prediction_flow, image_size, parameters_, pair_flows);
+  std::vector<Track> next =
+      followed_tracks(tracks_, labels, matching, prediction_flow, image_size, parameters_, pair_flows);
   add_new_tracks(labels, matching, next_id_, next);
   flow_ = next_flow(known_flow, pair_flows, flow_);
-  std::sort(next.begin(), next.end(), [](const Track& a, const Track& b) { return a.label.corners[0].x < b.label.corners[0].x; });
+  std::sort(next.begin(), next.end(),
+            [](const Track& a, const Track& b) { return a.label.corners[0].x < b.label.corners[0].x; });
   tracks_ = std::move(next);
   return tracks_;
 }

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <optional>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -27,7 +27,8 @@ Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& v) {
 cv::Mat grey_of(const cv::Mat& image, const char* which) {
   if (image.empty()) throw InputError(std::string("plane estimation: the ") + which + " image is empty");
   if (image.type() == CV_8UC1) return image;
-  if (image.type() != CV_8UC3) throw InputError(std::string("plane estimation: the ") + which + " image must be 8-bit grey or BGR");
+  if (image.type() != CV_8UC3)
+    throw InputError(std::string("plane estimation: the ") + which + " image must be 8-bit grey or BGR");
   cv::Mat grey;
   cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
   return grey;
@@ -46,7 +47,8 @@ double ssd(const cv::Mat& a, cv::Point pa, const cv::Mat& b, cv::Point pb, int r
   return sum;
 }
 
-Eigen::Vector3d triangulate(const Projection& p, const Projection& q, const Eigen::Vector2d& x, const Eigen::Vector2d& y) {
+Eigen::Vector3d triangulate(const Projection& p, const Projection& q, const Eigen::Vector2d& x,
+                            const Eigen::Vector2d& y) {
   Eigen::Matrix4d a;
   a.row(0) = x.x() * p.row(2) - p.row(0);
   a.row(1) = x.y() * p.row(2) - p.row(1);
@@ -65,7 +67,8 @@ bool fit_plane(const std::vector<Eigen::Vector3d>& points, const std::vector<int
   for (int i : use) centroid += points[static_cast<std::size_t>(i)];
   centroid /= static_cast<double>(use.size());
   Eigen::MatrixXd centred(use.size(), 3);
-  for (std::size_t k = 0; k < use.size(); ++k) centred.row(static_cast<Eigen::Index>(k)) = (points[static_cast<std::size_t>(use[k])] - centroid).transpose();
+  for (std::size_t k = 0; k < use.size(); ++k)
+    centred.row(static_cast<Eigen::Index>(k)) = (points[static_cast<std::size_t>(use[k])] - centroid).transpose();
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(centred, Eigen::ComputeThinV);
   normal = svd.matrixV().col(2).normalized();
   offset = -normal.dot(centroid);
@@ -126,8 +129,8 @@ PatchGroups group_by_patch(const std::vector<int>& use, const std::vector<int>& 
 
 // one point's row of the quasi-demeaned regression (depth on x, y and the intercept), its
 // patch's `mean` taken off in the share `theta`, added to the normal equations
-void add_demeaned(const Eigen::Vector3d& point, const Eigen::Vector3d& mean, double theta, Eigen::Matrix3d& normal_matrix,
-                  Eigen::Vector3d& right_side) {
+void add_demeaned(const Eigen::Vector3d& point, const Eigen::Vector3d& mean, double theta,
+                  Eigen::Matrix3d& normal_matrix, Eigen::Vector3d& right_side) {
   const Eigen::Vector3d row(point.x() - theta * mean.x(), point.y() - theta * mean.y(), 1.0 - theta);
   normal_matrix += row * row.transpose();
   right_side += row * (point.z() - theta * mean.z());
@@ -143,11 +146,13 @@ PatchFit quasi_demeaned_fit(const std::vector<Eigen::Vector3d>& points, const Pa
   Eigen::Vector3d right_side = Eigen::Vector3d::Zero();
   for (std::size_t g = 0; g < groups.size(); ++g) {
     const double theta = 1.0 - std::sqrt(se2 / (se2 + static_cast<double>(groups[g].size()) * sb2));
-    for (int i : groups[g]) add_demeaned(points[static_cast<std::size_t>(i)], means[g], theta, normal_matrix, right_side);
+    for (int i : groups[g])
+      add_demeaned(points[static_cast<std::size_t>(i)], means[g], theta, normal_matrix, right_side);
   }
   const double single_theta = 1.0 - std::sqrt(se2 / (se2 + sb2));
   for (int i : grouped.singles) {
-    add_demeaned(points[static_cast<std::size_t>(i)], points[static_cast<std::size_t>(i)], single_theta, normal_matrix, right_side);
+    add_demeaned(points[static_cast<std::size_t>(i)], points[static_cast<std::size_t>(i)], single_theta, normal_matrix,
+                 right_side);
   }
   if (std::abs(normal_matrix.determinant()) < 1e-30) return fit;
   const Eigen::Vector3d abc = normal_matrix.ldlt().solve(right_side);
@@ -220,9 +225,9 @@ struct Match {
 
 // what matching and triangulation need of the rig
 struct StereoGeometry {
-  Projection p, q;        // the projection matrices, in the left optical frame
-  Eigen::Matrix3d f;      // the fundamental matrix
-  double min_disparity;   // pixels: the disparities of [min_depth, max_depth]
+  Projection p, q;       // the projection matrices, in the left optical frame
+  Eigen::Matrix3d f;     // the fundamental matrix
+  double min_disparity;  // pixels: the disparities of [min_depth, max_depth]
   double max_disparity;
 };
 
@@ -234,11 +239,12 @@ struct Correspondences {
 
 // @throws InputError when the (grey) images' sizes are not the calibration's
 void check_sizes(const cv::Mat& left, const cv::Mat& right, const hal::StereoCalibration& calibration) {
-  if (left.cols != calibration.left.width || left.rows != calibration.left.height || right.cols != calibration.right.width ||
-      right.rows != calibration.right.height) {
-    throw InputError("plane estimation: the images are " + std::to_string(left.cols) + "x" + std::to_string(left.rows) + " and " +
-                     std::to_string(right.cols) + "x" + std::to_string(right.rows) + ", the calibration says " +
-                     std::to_string(calibration.left.width) + "x" + std::to_string(calibration.left.height));
+  if (left.cols != calibration.left.width || left.rows != calibration.left.height ||
+      right.cols != calibration.right.width || right.rows != calibration.right.height) {
+    throw InputError("plane estimation: the images are " + std::to_string(left.cols) + "x" + std::to_string(left.rows) +
+                     " and " + std::to_string(right.cols) + "x" + std::to_string(right.rows) +
+                     ", the calibration says " + std::to_string(calibration.left.width) + "x" +
+                     std::to_string(calibration.left.height));
   }
 }
 
@@ -304,16 +310,19 @@ std::optional<Match> epipolar_match(const cv::KeyPoint& keypoint, const cv::Mat&
   return Match{pl, u_match, line};
 }
 
-std::vector<Match> epipolar_matches(const std::vector<cv::KeyPoint>& keypoints, const cv::Mat& left, const cv::Mat& right,
-                                    const StereoGeometry& geometry, const PlaneParameters& parameters) {
+std::vector<Match> epipolar_matches(const std::vector<cv::KeyPoint>& keypoints, const cv::Mat& left,
+                                    const cv::Mat& right, const StereoGeometry& geometry,
+                                    const PlaneParameters& parameters) {
   std::vector<Match> matches;
   for (const cv::KeyPoint& keypoint : keypoints) {
-    if (std::optional<Match> match = epipolar_match(keypoint, left, right, geometry, parameters)) matches.push_back(*match);
+    if (std::optional<Match> match = epipolar_match(keypoint, left, right, geometry, parameters))
+      matches.push_back(*match);
   }
   return matches;
 }
 
-Correspondences triangulated(const std::vector<Match>& matches, const StereoGeometry& geometry, const PlaneParameters& parameters) {
+Correspondences triangulated(const std::vector<Match>& matches, const StereoGeometry& geometry,
+                             const PlaneParameters& parameters) {
   Correspondences found;
   for (const Match& m : matches) {
     const double v_match = -(m.line.x() * m.u + m.line.z()) / m.line.y();
@@ -363,7 +372,8 @@ PatchFit patch_plane(const Correspondences& found, const std::vector<int>& inlie
 // the estimate of the plane n . p + offset = 0 through `inliers`, n turned toward the camera
 // (the camera's side has n . p + c > 0); its residual the patch fit's where there is one
 PlaneEstimate valid_estimate(Eigen::Vector3d normal, double offset, const std::vector<Eigen::Vector3d>& points,
-                             const std::vector<int>& inliers, const PatchFit& patch_fit, const PlaneParameters& parameters) {
+                             const std::vector<int>& inliers, const PatchFit& patch_fit,
+                             const PlaneParameters& parameters) {
   if (offset < 0.0) {
     normal = -normal;
     offset = -offset;
@@ -377,7 +387,8 @@ PlaneEstimate valid_estimate(Eigen::Vector3d normal, double offset, const std::v
   estimate.normal = normal;
   estimate.distance = offset;
   estimate.inliers = static_cast<int>(inliers.size());
-  estimate.rms_residual = patch_fit.valid ? patch_fit.within_rms : std::sqrt(squares / static_cast<double>(inliers.size()));
+  estimate.rms_residual =
+      patch_fit.valid ? patch_fit.within_rms : std::sqrt(squares / static_cast<double>(inliers.size()));
   estimate.patch_points = patch_fit.points;
   return estimate;
 }
@@ -432,12 +443,13 @@ Projection right_projection(const hal::StereoCalibration& calibration) {
   return calibration.right.K * rt;
 }
 
-PlaneEstimate estimate_plane(const cv::Mat& left_image, const cv::Mat& right_image, const hal::StereoCalibration& calibration,
-                             const PlaneParameters& parameters) {
+PlaneEstimate estimate_plane(const cv::Mat& left_image, const cv::Mat& right_image,
+                             const hal::StereoCalibration& calibration, const PlaneParameters& parameters) {
   const cv::Mat left = grey_of(left_image, "left"), right = grey_of(right_image, "right");
   check_sizes(left, right, calibration);
   const StereoGeometry geometry = stereo_geometry(calibration, parameters);
-  const std::vector<Match> matches = epipolar_matches(left_features(left, parameters), left, right, geometry, parameters);
+  const std::vector<Match> matches =
+      epipolar_matches(left_features(left, parameters), left, right, geometry, parameters);
   const Correspondences found = triangulated(matches, geometry, parameters);
   PlaneEstimate estimate;
   estimate.correspondences = static_cast<int>(found.points.size());

@@ -23,9 +23,10 @@ class TesseractEngine final : public OcrEngine {
     omp_set_max_active_levels(0);
     const char* prefix = std::getenv("TESSDATA_PREFIX");
     if (api_.Init(prefix, "eng", tesseract::OEM_LSTM_ONLY) != 0) {
-      throw RuntimeError(std::string("Tesseract cannot load its English data (eng.traineddata") +
-                         (prefix ? std::string(" under TESSDATA_PREFIX=") + prefix : std::string(" in its default folder")) +
-                         "); install the Debian package tesseract-ocr-eng");
+      throw RuntimeError(
+          std::string("Tesseract cannot load its English data (eng.traineddata") +
+          (prefix ? std::string(" under TESSDATA_PREFIX=") + prefix : std::string(" in its default folder")) +
+          "); install the Debian package tesseract-ocr-eng");
     }
     api_.SetPageSegMode(tesseract::PSM_SINGLE_LINE);
     api_.SetVariable("user_defined_dpi", "300");

@@ -52,7 +52,8 @@ bool VisionPipeline::wants_reading(const TrackedLabel& label, cv::Size image_siz
 
 const std::vector<TrackedLabel>& VisionPipeline::process(const cv::Mat& image, std::optional<cv::Point2f> known_flow) {
   if (image.empty()) throw InputError("vision pipeline: empty image");
-  if (image.type() != CV_8UC1 && image.type() != CV_8UC3) throw InputError("vision pipeline: the image must be 8-bit grey or BGR");
+  if (image.type() != CV_8UC1 && image.type() != CV_8UC3)
+    throw InputError("vision pipeline: the image must be 8-bit grey or BGR");
   cv::Mat grey;
   if (image.type() == CV_8UC3) {
     cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);

@@ -33,7 +33,8 @@ TEST(GraspCommandTest, GraspsAndExtractsABookOfTheDefaultScene) {
   const nlohmann::json j = nlohmann::json::parse(result.stdout_text);
   EXPECT_TRUE(j["success"].get<bool>()) << j.dump(2);
   EXPECT_EQ(j["reason"], "book held");
-  for (const char* key : {"time_s", "s_per_cm", "book_width_cm", "peak_force_n", "slip_mm", "neighbour_displacement_mm"}) {
+  for (const char* key :
+       {"time_s", "s_per_cm", "book_width_cm", "peak_force_n", "slip_mm", "neighbour_displacement_mm"}) {
     EXPECT_TRUE(j.contains(key) && j[key].is_number()) << key;
   }
   EXPECT_LT(std::abs(j["lateral_error_at_contact_mm"].get<double>()), 2.0);

@@ -15,10 +15,12 @@ namespace {
 using ::testing::HasSubstr;
 
 TEST(LccCommandTest, SortsInShelfOrderAndStablyForEqualOnes) {
-  std::istringstream in("TJ 211.4 .B87 1992\nQA76.73.C15 1995\nQ 335 .W56 1992\n\nQA 76.73 .C15 1995\nQL 669.2 .I58 1987\n");
+  std::istringstream in(
+      "TJ 211.4 .B87 1992\nQA76.73.C15 1995\nQ 335 .W56 1992\n\nQA 76.73 .C15 1995\nQL 669.2 .I58 1987\n");
   std::ostringstream out, err;
   EXPECT_EQ(sort_call_numbers(in, out, err, false), 0);
-  EXPECT_EQ(out.str(), "Q 335 .W56 1992\nQA76.73.C15 1995\nQA 76.73 .C15 1995\nQL 669.2 .I58 1987\nTJ 211.4 .B87 1992\n");
+  EXPECT_EQ(out.str(),
+            "Q 335 .W56 1992\nQA76.73.C15 1995\nQA 76.73 .C15 1995\nQL 669.2 .I58 1987\nTJ 211.4 .B87 1992\n");
   EXPECT_EQ(err.str(), "");
 }
 

@@ -105,7 +105,8 @@ TEST(PlotTest, ADecayingSeriesIsDrawnOnALogScale) {
   // on a log axis an exponential decay is a straight line: it reaches both the upper and the
   // lower half of the plot, where on a linear axis it would hug the bottom
   const int blue_top = count_colour(image, kBlue, cv::Rect(0, 0, image.cols / 2, image.rows / 2));
-  const int blue_bottom = count_colour(image, kBlue, cv::Rect(image.cols / 2, image.rows / 2, image.cols / 2, image.rows / 2));
+  const int blue_bottom =
+      count_colour(image, kBlue, cv::Rect(image.cols / 2, image.rows / 2, image.cols / 2, image.rows / 2));
   EXPECT_GT(blue_top, 50);
   EXPECT_GT(blue_bottom, 50);
 }
@@ -134,9 +135,13 @@ TEST(PlotTest, BadSeriesThrowNamingTheSeriesAndFile) {
   EXPECT_THAT(unequal, HasSubstr("bad.png"));
   EXPECT_THAT(unequal, HasSubstr("'Fz'"));
   EXPECT_THAT(unequal, HasSubstr("x has 3 values, y has 2"));
-  EXPECT_THAT(input_error_of([&] { draw_plot({ramp("ok", kRed), PlotSeries{"torque", {0, 1}, {0, nan}, kRed}}, {}); }),
+  EXPECT_THAT(input_error_of([&] {
+                draw_plot({ramp("ok", kRed), PlotSeries{"torque", {0, 1}, {0, nan}, kRed}}, {});
+              }),
               HasSubstr("'torque': point 1 is not finite"));
-  EXPECT_THAT(input_error_of([&] { draw_plot({PlotSeries{"err", {0, 1}, {1, 0}, kRed}}, log_options()); }),
+  EXPECT_THAT(input_error_of([&] {
+                draw_plot({PlotSeries{"err", {0, 1}, {1, 0}, kRed}}, log_options());
+              }),
               HasSubstr("'err': point 1 has y = 0"));
   EXPECT_THAT(input_error_of([&] {
                 PlotOptions options = log_options();

@@ -20,7 +20,8 @@ using testing::run_librarian;
 using testing::TempDir;
 using vision::testing::PlacedLabel;
 
-const std::vector<PlacedLabel> kLabels = {{"QA76.73 .C15 1995", {140, 120}}, {"PQ548 .C764 1981 v.2", {330, 120}, {84, 116}},
+const std::vector<PlacedLabel> kLabels = {{"QA76.73 .C15 1995", {140, 120}},
+                                          {"PQ548 .C764 1981 v.2", {330, 120}, {84, 116}},
                                           {"QA76.9 .D3 1988", {500, 120}}};
 
 // the three labels on a shelf, written to DIR/shelf.png (empty when the write fails)
@@ -143,8 +144,9 @@ TEST(ReadCommandTest, ACatalogFileGivesEachLabelItsEntry) {
   const std::string image = write_shelf(dir);
   ASSERT_FALSE(image.empty());
   const std::string catalog = (dir.path() / "catalog.txt").string();
-  std::ofstream(catalog) << "# the shelf's books, and others\n\nQA76.73 .C15 1995\n  PQ548 .C764 1981 v.2  # two lines' parts\n"
-                            "QA76.9 .D3 1988\nQA76.9 .D35 1988\nPR907 .O53 1997\n";
+  std::ofstream(catalog)
+      << "# the shelf's books, and others\n\nQA76.73 .C15 1995\n  PQ548 .C764 1981 v.2  # two lines' parts\n"
+         "QA76.9 .D3 1988\nQA76.9 .D35 1988\nPR907 .O53 1997\n";
   const auto result = run_librarian("read " + image + " --catalog " + catalog + " --json");
   ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
   const nlohmann::json out = nlohmann::json::parse(result.stdout_text);
@@ -176,7 +178,8 @@ TEST(ReadCommandTest, ABadCatalogFileNamesItsLine) {
   result = run_librarian("read " + image + " --catalog " + catalog);
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.stderr_text, HasSubstr("no call numbers"));
-  result = run_librarian("read --sequence " + dir.path().string() + " --catalog " + (dir.path() / "missing.txt").string());
+  result =
+      run_librarian("read --sequence " + dir.path().string() + " --catalog " + (dir.path() / "missing.txt").string());
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.stderr_text, HasSubstr("missing.txt"));
 }

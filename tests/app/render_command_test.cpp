@@ -38,15 +38,17 @@ const Eigen::Vector3d kMarkerCentre(1.21, 0.0, 0.868 + 0.03);
 Eigen::Isometry3d matrix_pose(const nlohmann::json& rows) {
   Eigen::Isometry3d pose;
   for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) pose.matrix()(r, c) = rows[static_cast<size_t>(r)][static_cast<size_t>(c)].get<double>();
+    for (int c = 0; c < 4; ++c)
+      pose.matrix()(r, c) = rows[static_cast<size_t>(r)][static_cast<size_t>(c)].get<double>();
   return pose;
 }
 
 // where the robot was at capture, by its own account: base odometry and forward kinematics
 Eigen::Isometry3d world_T_ee_at_capture(const nlohmann::json& calibration_json) {
   const auto odometry = calibration_json.at("capture").at("base_odometry");
-  const Eigen::Isometry3d world_T_base = Eigen::Translation3d(odometry[0].get<double>(), odometry[1].get<double>(), 0.0) *
-                                         Eigen::AngleAxisd(odometry[2].get<double>(), Eigen::Vector3d::UnitZ());
+  const Eigen::Isometry3d world_T_base =
+      Eigen::Translation3d(odometry[0].get<double>(), odometry[1].get<double>(), 0.0) *
+      Eigen::AngleAxisd(odometry[2].get<double>(), Eigen::Vector3d::UnitZ());
   return world_T_base * matrix_pose(calibration_json.at("capture").at("base_T_ee"));
 }
 
@@ -101,14 +103,15 @@ TEST(RenderCommandTest, KnownPointProjectsWhereTheCalibrationSaysInBothCameras) 
   const Eigen::Isometry3d world_T_ee = world_T_ee_at_capture(json);
 
   double left_u = 0;
-  for (const auto& [name, intrinsics, ee_T_camera] :
-       {std::tuple{"left", calibration.left, calibration.ee_T_left}, std::tuple{"right", calibration.right, calibration.ee_T_right}}) {
+  for (const auto& [name, intrinsics, ee_T_camera] : {std::tuple{"left", calibration.left, calibration.ee_T_left},
+                                                      std::tuple{"right", calibration.right, calibration.ee_T_right}}) {
     const cv::Mat image = cv::imread((dir.path() / (std::string(name) + ".png")).string());
     ASSERT_FALSE(image.empty());
     const Eigen::Vector3d in_camera = (world_T_ee * ee_T_camera).inverse() * kMarkerCentre;
     const Eigen::Vector2d expected = intrinsics.project(in_camera);
     const Eigen::Vector2d seen = red_centroid(image);
-    EXPECT_LT((expected - seen).norm(), 1.0) << name << ": expected " << expected.transpose() << ", seen " << seen.transpose();
+    EXPECT_LT((expected - seen).norm(), 1.0)
+        << name << ": expected " << expected.transpose() << ", seen " << seen.transpose();
     if (std::string(name) == "left") {
       left_u = seen.x();
     } else {
@@ -132,13 +135,15 @@ TEST(RenderCommandTest, AStillSeesTheMarkerWhereItsCalibrationSays) {
   EXPECT_EQ(calibration.left.width, 1280);
   EXPECT_EQ(calibration.left.height, 480);
   const Eigen::Isometry3d world_T_ee = world_T_ee_at_capture(json);
-  for (const auto& [name, intrinsics, ee_T_camera] : {std::tuple{"left_still", calibration.left, calibration.ee_T_left},
-                                                      std::tuple{"right_still", calibration.right, calibration.ee_T_right}}) {
+  for (const auto& [name, intrinsics, ee_T_camera] :
+       {std::tuple{"left_still", calibration.left, calibration.ee_T_left},
+        std::tuple{"right_still", calibration.right, calibration.ee_T_right}}) {
     const cv::Mat image = cv::imread((dir.path() / (std::string(name) + ".png")).string());
     ASSERT_EQ(image.size(), cv::Size(1280, 480)) << name;
     const Eigen::Vector2d expected = intrinsics.project((world_T_ee * ee_T_camera).inverse() * kMarkerCentre);
     const Eigen::Vector2d seen = red_centroid(image);
-    EXPECT_LT((expected - seen).norm(), 1.0) << name << ": expected " << expected.transpose() << ", seen " << seen.transpose();
+    EXPECT_LT((expected - seen).norm(), 1.0)
+        << name << ": expected " << expected.transpose() << ", seen " << seen.transpose();
   }
 }
 
@@ -163,7 +168,8 @@ TEST(RenderCommandTest, LabelsAppearWhereTheGroundTruthPutsThem) {
     const Eigen::Vector2d pixel = calibration.left.project(camera_T_world * centre);
     if (pixel.x() < 5 || pixel.y() < 5 || pixel.x() > gray.cols - 6 || pixel.y() > gray.rows - 6) continue;
     ++visible;
-    const double mean = cv::mean(gray(cv::Rect(static_cast<int>(pixel.x()) - 1, static_cast<int>(pixel.y()) - 1, 3, 3)))[0];
+    const double mean =
+        cv::mean(gray(cv::Rect(static_cast<int>(pixel.x()) - 1, static_cast<int>(pixel.y()) - 1, 3, 3)))[0];
     // paper, or black text printed on it
     const cv::Rect around(static_cast<int>(pixel.x()) - 4, static_cast<int>(pixel.y()) - 4, 9, 9);
     double low = 0, high = 0;

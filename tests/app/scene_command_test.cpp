@@ -51,14 +51,16 @@ TEST(SceneCommandTest, SameSeedGivesByteIdenticalFiles) {
   for (const char* file : {"scene.xml", "manifest.json", "labels0.png", "librarian_robot.xml"}) {
     EXPECT_EQ(testing::read_file(dir.path() / "a" / file), testing::read_file(dir.path() / "b" / file)) << file;
   }
-  EXPECT_NE(testing::read_file(dir.path() / "a" / "manifest.json"), testing::read_file(dir.path() / "c" / "manifest.json"));
+  EXPECT_NE(testing::read_file(dir.path() / "a" / "manifest.json"),
+            testing::read_file(dir.path() / "c" / "manifest.json"));
 }
 
 TEST(SceneCommandTest, BadSceneFilesNameTheFileKeyAndLine) {
   TempDir dir("scene_bad");
   const auto bad = dir.path() / "bad.yaml";
-  std::ofstream(bad) << "name: x\nlibrary:\n  buildings:\n    - id: m\n      floors:\n        - id: g\n          bookcases:\n"
-                        "            - {id: S1, pose: [0, 0, 0], shelfs: 3}\n";
+  std::ofstream(bad)
+      << "name: x\nlibrary:\n  buildings:\n    - id: m\n      floors:\n        - id: g\n          bookcases:\n"
+         "            - {id: S1, pose: [0, 0, 0], shelfs: 3}\n";
   const auto result = run_librarian("scene --scene " + bad.string() + " --out " + (dir.path() / "out").string());
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.stderr_text, HasSubstr(bad.string() + ":8:"));
@@ -66,8 +68,9 @@ TEST(SceneCommandTest, BadSceneFilesNameTheFileKeyAndLine) {
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "out" / "scene.xml"));
 
   const auto crowded = dir.path() / "crowded.yaml";
-  std::ofstream(crowded) << "name: x\nlibrary:\n  buildings:\n    - id: m\n      floors:\n        - id: g\n          bookcases:\n"
-                            "            - {id: S1, pose: [0, 0, 0], module_width: 0.2}\nbooks:\n  width: [0.19, 0.2]\n";
+  std::ofstream(crowded)
+      << "name: x\nlibrary:\n  buildings:\n    - id: m\n      floors:\n        - id: g\n          bookcases:\n"
+         "            - {id: S1, pose: [0, 0, 0], module_width: 0.2}\nbooks:\n  width: [0.19, 0.2]\n";
   const auto too_wide = run_librarian("scene --scene " + crowded.string() + " --out " + (dir.path() / "out").string());
   EXPECT_EQ(too_wide.exit_code, 2);
   EXPECT_THAT(too_wide.stderr_text, HasSubstr("too narrow for a single book"));

@@ -29,7 +29,8 @@ TEST(VisionCommandTest, EndToEndOnTheDefaultSceneMeetsTheTargets) {
   EXPECT_GE(e["ocr"]["with_catalog"]["read_fully"].get<double>(), 0.95) << e.dump(2);
   EXPECT_LE(e["ocr"]["with_catalog"]["wrong_characters_per_label"].get<double>(), 0.1) << e.dump(2);
   EXPECT_GE(e["ocr"]["with_catalog_and_shelf_order"]["read_fully"].get<double>(),
-            e["ocr"]["with_catalog"]["read_fully"].get<double>()) << e.dump(2);
+            e["ocr"]["with_catalog"]["read_fully"].get<double>())
+      << e.dump(2);
   EXPECT_GT(e["ocr"]["ms_per_label_as_read"].get<double>(), 0.0) << e.dump(2);
   EXPECT_LE(e["plane"]["normal_error_deg_max"].get<double>(), 1.0) << e.dump(2);
   EXPECT_LE(e["plane"]["aligned_tilt_deg_max"].get<double>(), 2.0) << e.dump(2);
@@ -44,7 +45,8 @@ TEST(VisionCommandTest, EndToEndOnTheDefaultSceneMeetsTheTargets) {
 TEST(VisionCommandTest, TheShelfOrderIdentifiesALabelTooSmallToRead) {
   const std::string scene = (testing::source_dir() / "scenes/vision/dim_light.yaml").string();
   // from the aligned view alone: a closer look may read it, and this is the order's test
-  const auto result = run_librarian("eval-vision --scene " + scene + " --seeds 3..3 --sweep-seconds 0 --no-closer-looks --json");
+  const auto result =
+      run_librarian("eval-vision --scene " + scene + " --seeds 3..3 --sweep-seconds 0 --no-closer-looks --json");
   ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
   const nlohmann::json ocr = nlohmann::json::parse(result.stdout_text)["ocr"];
   const int labels = ocr["with_catalog"]["labels"].get<int>();
@@ -65,7 +67,8 @@ TEST(VisionCommandTest, StillsOfCloserLooksReadALabelTheVideoFramesDoNot) {
   EXPECT_GT(ocr["closer_looks"].get<int>(), 0) << ocr.dump(2);
   EXPECT_EQ(ocr["as_read"]["read_fully"].get<double>(), 1.0) << ocr.dump(2);
   EXPECT_EQ(ocr["with_catalog"]["read_fully"].get<double>(), 1.0) << ocr.dump(2);
-  const auto frames = run_librarian("eval-vision --scene " + scene + " --seeds 3..3 --sweep-seconds 0 --readout decimated --json");
+  const auto frames =
+      run_librarian("eval-vision --scene " + scene + " --seeds 3..3 --sweep-seconds 0 --readout decimated --json");
   ASSERT_EQ(frames.exit_code, 0) << frames.stderr_text;
   const nlohmann::json video = nlohmann::json::parse(frames.stdout_text)["ocr"];
   EXPECT_LT(video["as_read"]["read_fully"].get<double>(), 1.0) << video.dump(2);

@@ -22,8 +22,8 @@ namespace {
 struct FakeShelf {
   double left = 0.0, right = 0.02, gap = 0.003, spine = 0.05;
   std::optional<double> right_gap;  // when not the same as the left one
-  double stiffness = 3000.0;   // N/m, books and nails
-  bool book_comes_out = true;  // false: the book is stuck, the nails slip
+  double stiffness = 3000.0;        // N/m, books and nails
+  bool book_comes_out = true;       // false: the book is stuck, the nails slip
   // a left gap narrower than the nail: its neighbour stands proud of the spine and holds a nail
   // that slides onto its side; a push of part_force there parts the books (they open to the
   // nail's thickness and a little more); 0: no such seam
@@ -45,14 +45,14 @@ struct FakeShelf {
   // m: the right neighbour's spine stands this far behind the book's, across a seam narrower
   // than the nail (0: level); a right nail past the book's side rests on it, and it never parts
   double right_recess = 0.0;
-  double book_weight = 3.0;    // N, hanging on the tool once lifted
+  double book_weight = 3.0;  // N, hanging on the tool once lifted
   GripperGeometry g;
 
   Eigen::Vector3d tool{0.0, 0.0, 0.0};
   double width = 0.01;
   double width_target = 0.01, width_speed = 0.05, width_force = 20.0;
   double width_rate = 0.0;  // m/s, the opening's rate over the last step, as the jaws' encoder gives it
-  double book_z = 0.0;  // how far the book has come out (m, negative z)
+  double book_z = 0.0;      // how far the book has come out (m, negative z)
   bool held = false;
 
   double left_nail_left() const { return tool.x() - 0.5 * width - g.nail_thickness; }
@@ -92,7 +92,8 @@ struct FakeShelf {
         push += stiffness * right_tip;
       }
       // a nail in its gap that the opening presses on a neighbour
-      if (left_tip > 0.005 && left_nail_left() < left - gap) in.force.x() += stiffness * (left - gap - left_nail_left());
+      if (left_tip > 0.005 && left_nail_left() < left - gap)
+        in.force.x() += stiffness * (left - gap - left_nail_left());
       if (left_tip > 0.005 && in_left_gap()) push += left_drag;
       // at a seam narrower than the nail, the proud neighbour's side holds it
       if (part_force > 0.0 && left_recess == 0.0 && left_tip > -0.002 && left_nail_left() < left - gap) {
@@ -202,7 +203,8 @@ void drive(BookGrasp& grasp, FakeShelf& shelf, const std::function<bool(const Cy
 }
 
 GraspPhase run(BookGrasp& grasp, FakeShelf& shelf, bool converged = true, double limit = 60.0) {
-  drive(grasp, shelf, [](const Cycle&) { return true; }, converged, limit);
+  drive(
+      grasp, shelf, [](const Cycle&) { return true; }, converged, limit);
   return grasp.phase();
 }
 
@@ -221,7 +223,8 @@ bool noted(const BookGrasp& grasp, const std::string& part) {
 }
 
 bool visited(const BookGrasp& grasp, GraspPhase phase) {
-  return std::any_of(grasp.events().begin(), grasp.events().end(), [&](const GraspEvent& e) { return e.phase == phase; });
+  return std::any_of(grasp.events().begin(), grasp.events().end(),
+                     [&](const GraspEvent& e) { return e.phase == phase; });
 }
 
 TEST(BookGraspTest, InsertsBothNailsExtractsRegraspsAndHolds) {
@@ -230,8 +233,9 @@ TEST(BookGraspTest, InsertsBothNailsExtractsRegraspsAndHolds) {
   shelf.width = shelf.width_target = 0.01;
   BookGrasp grasp;
   EXPECT_EQ(run(grasp, shelf), GraspPhase::done) << grasp.failure();
-  for (GraspPhase p : {GraspPhase::left_nail, GraspPhase::right_nail, GraspPhase::close, GraspPhase::extract,
-                       GraspPhase::release, GraspPhase::regrasp, GraspPhase::grip, GraspPhase::pull_out, GraspPhase::hold}) {
+  for (GraspPhase p :
+       {GraspPhase::left_nail, GraspPhase::right_nail, GraspPhase::close, GraspPhase::extract, GraspPhase::release,
+        GraspPhase::regrasp, GraspPhase::grip, GraspPhase::pull_out, GraspPhase::hold}) {
     EXPECT_TRUE(visited(grasp, p)) << to_string(p);
   }
   ASSERT_TRUE(grasp.contact_depth());
@@ -287,20 +291,23 @@ TEST(BookGraspTest, ThePushNeverComesBackAtFullSpeedNearASpine) {
   BookGrasp grasp(p);
   double previous_vz = 0.0;
   int near_spine_and_free = 0;
-  drive(grasp, shelf, [&](const Cycle& c) {
-    const double vz = c.out.twist[axis::vz];
-    if (c.before == GraspPhase::left_nail || c.before == GraspPhase::right_nail) {
-      EXPECT_LE(vz - previous_vz, p.push.acceleration * kCycle + 1e-12) << "t " << c.t;
-      const bool free = -c.in.force.z() < p.push.free_force;
-      const double right_spine = *grasp.contact_depth() + grasp.nail_lead();
-      if (free && std::abs(c.in.position.z() - right_spine) < p.push.contact_zone - 1e-4) {
-        ++near_spine_and_free;
-        EXPECT_LE(vz, p.push.contact_zone_speed + 1e-12) << "t " << c.t;
-      }
-    }
-    previous_vz = vz;
-    return grasp.phase() != GraspPhase::close;
-  }, true, 30.0);
+  drive(
+      grasp, shelf,
+      [&](const Cycle& c) {
+        const double vz = c.out.twist[axis::vz];
+        if (c.before == GraspPhase::left_nail || c.before == GraspPhase::right_nail) {
+          EXPECT_LE(vz - previous_vz, p.push.acceleration * kCycle + 1e-12) << "t " << c.t;
+          const bool free = -c.in.force.z() < p.push.free_force;
+          const double right_spine = *grasp.contact_depth() + grasp.nail_lead();
+          if (free && std::abs(c.in.position.z() - right_spine) < p.push.contact_zone - 1e-4) {
+            ++near_spine_and_free;
+            EXPECT_LE(vz, p.push.contact_zone_speed + 1e-12) << "t " << c.t;
+          }
+        }
+        previous_vz = vz;
+        return grasp.phase() != GraspPhase::close;
+      },
+      true, 30.0);
   EXPECT_EQ(grasp.phase(), GraspPhase::close) << grasp.failure();
   EXPECT_GT(near_spine_and_free, 10);  // the right nail's approach to its spine was checked
 }
@@ -315,7 +322,8 @@ TEST(BookGraspTest, TheRegraspSlidesTheNailsBackBesideTheBook) {
   drive(grasp, shelf, [&](const Cycle& c) {
     if (c.before == GraspPhase::extract) {
       // the pull starts and stops gently: a held book's inertia would slip the nails
-      EXPECT_LE(std::abs(c.out.twist[axis::vz] - previous_vz), p.extraction.move_acceleration * kCycle + 1e-12) << "t " << c.t;
+      EXPECT_LE(std::abs(c.out.twist[axis::vz] - previous_vz), p.extraction.move_acceleration * kCycle + 1e-12)
+          << "t " << c.t;
     }
     if (c.before != GraspPhase::release && grasp.phase() == GraspPhase::release) pulled_at_release = shelf.book_z;
     if (c.before == GraspPhase::regrasp) width_at_regrasp = std::max(width_at_regrasp.value_or(0.0), shelf.width);
@@ -345,7 +353,8 @@ TEST(BookGraspTest, StopsOpeningPastTheRecordedWidthWhenTheRightGapIsTooNarrow) 
     return true;
   });
   EXPECT_EQ(grasp.phase(), GraspPhase::failed);
-  EXPECT_NE(grasp.failure().find("no gap at the right of the book: the books do not part"), std::string::npos) << grasp.failure();
+  EXPECT_NE(grasp.failure().find("no gap at the right of the book: the books do not part"), std::string::npos)
+      << grasp.failure();
   EXPECT_EQ(grasp.failure_code(), GraspFailure::books_do_not_part) << grasp.failure();
   EXPECT_LE(widest_before_retreat, recorded + GraspParameters{}.right_nail.width_tolerance + 0.001);
   EXPECT_THROW(BookGrasp(GraspParameters{}, 0.0), InputError);
@@ -762,7 +771,7 @@ TEST(BookGraspTest, AbortsOnExcessiveForce) {
   grasp.abort(GraspFailure::joint_limit, "again", 0.1);  // an abort during the retreat ends it
   EXPECT_EQ(grasp.phase(), GraspPhase::failed);
   EXPECT_NE(grasp.failure().find("force limit"), std::string::npos);  // the first reason stays
-  EXPECT_EQ(grasp.failure_code(), GraspFailure::force_limit);          // and its code
+  EXPECT_EQ(grasp.failure_code(), GraspFailure::force_limit);         // and its code
 }
 
 TEST(BookGraspTest, AbortsOnExcessiveTorqueWithTheCarryingLimitOnceLifted) {

@@ -97,8 +97,9 @@ TEST(ControlLoopTest, CallsBackEveryPeriodUntilDone) {
 TEST(ControlLoopTest, TimeoutStopsTheArm) {
   FakeRobot fake;
   const LoopResult result = run_arm_velocity_loop(
-      fake.robot, [](const hal::JointState&, double) { return std::optional<Eigen::VectorXd>(Eigen::Vector2d(0.1, 0.1)); },
-      0.002, 0.05);
+      fake.robot,
+      [](const hal::JointState&, double) { return std::optional<Eigen::VectorXd>(Eigen::Vector2d(0.1, 0.1)); }, 0.002,
+      0.05);
   EXPECT_EQ(result.outcome, LoopOutcome::timed_out);
   EXPECT_NEAR(result.duration, 0.05, 0.003);
   EXPECT_EQ(fake.arm_->last_written, Eigen::Vector2d::Zero());
@@ -107,13 +108,15 @@ TEST(ControlLoopTest, TimeoutStopsTheArm) {
 TEST(ControlLoopTest, RejectedCommandAndFailedWriteEndTheLoop) {
   FakeRobot fake;
   const LoopResult rejected = run_arm_velocity_loop(
-      fake.robot, [](const hal::JointState&, double) { return std::optional<Eigen::VectorXd>(Eigen::Vector2d(9.0, 0.0)); },
-      0.002, 1.0);
+      fake.robot,
+      [](const hal::JointState&, double) { return std::optional<Eigen::VectorXd>(Eigen::Vector2d(9.0, 0.0)); }, 0.002,
+      1.0);
   EXPECT_EQ(rejected.outcome, LoopOutcome::rejected_command);
   fake.arm_->fail_writes = true;
   const LoopResult failed = run_arm_velocity_loop(
-      fake.robot, [](const hal::JointState&, double) { return std::optional<Eigen::VectorXd>(Eigen::Vector2d(0.1, 0.0)); },
-      0.002, 1.0);
+      fake.robot,
+      [](const hal::JointState&, double) { return std::optional<Eigen::VectorXd>(Eigen::Vector2d(0.1, 0.0)); }, 0.002,
+      1.0);
   EXPECT_EQ(failed.outcome, LoopOutcome::device_error);
   EXPECT_EQ(failed.detail, "write failed on integrating arm");
 }

@@ -113,8 +113,8 @@ TEST(GraspEpisodeTest, TheTaskFrameIsLevelAndLooksIntoTheBooks) {
   base_T_left.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
   const Eigen::Isometry3d task = books_task_frame(plane, base_T_left, Eigen::Vector3d(1, 2, 3));
   const Eigen::Matrix3d r = task.linear();
-  EXPECT_NEAR(r.col(2).z(), 0.0, 1e-12);               // z level
-  EXPECT_GT(r.col(2).x(), 0.9);                         // into the books
+  EXPECT_NEAR(r.col(2).z(), 0.0, 1e-12);                             // z level
+  EXPECT_GT(r.col(2).x(), 0.9);                                      // into the books
   EXPECT_NEAR(r.col(1).dot(Eigen::Vector3d::UnitZ()), -1.0, 1e-12);  // y down
   EXPECT_NEAR(r.determinant(), 1.0, 1e-12);
   EXPECT_EQ(task.translation(), Eigen::Vector3d(1, 2, 3));
@@ -217,7 +217,8 @@ TEST(GraspEpisodeTest, ARolledCamerasLabelsAreFoundInALevelledImage) {
     std::vector<cv::Point2f> a{cv::Point2f(30.0f + 100.0f * i, 90.0f)};
     cv::transform(a, a, camera_from_level);
     double nearest = 1e9;
-    for (const vision::LabelQuad& q : found) nearest = std::min(nearest, static_cast<double>(std::hypot(q.corners[0].x - a[0].x, q.corners[0].y - a[0].y)));
+    for (const vision::LabelQuad& q : found)
+      nearest = std::min(nearest, static_cast<double>(std::hypot(q.corners[0].x - a[0].x, q.corners[0].y - a[0].y)));
     EXPECT_LT(nearest, 2.5) << "label " << i << "'s corner A, in the rolled frame's pixels";
   }
   // level within a third of a degree: the frame as it is

@@ -76,10 +76,10 @@ TEST(VisualServoTest, TheErrorDecaysExponentially) {
 
 TEST(ForceLawTest, DrivesThePushToTheDesiredForce) {
   const ForceLawParameters p{1.0, 0.02, 0.03};
-  EXPECT_NEAR(force_law(0.0, p), 0.02, 1e-12);   // free space: toward the books
-  EXPECT_NEAR(force_law(1.0, p), 0.0, 1e-12);    // at f*: still
-  EXPECT_NEAR(force_law(2.0, p), -0.02, 1e-12);  // too hard: back off
-  EXPECT_NEAR(force_law(-10.0, p), 0.03, 1e-12); // clipped
+  EXPECT_NEAR(force_law(0.0, p), 0.02, 1e-12);    // free space: toward the books
+  EXPECT_NEAR(force_law(1.0, p), 0.0, 1e-12);     // at f*: still
+  EXPECT_NEAR(force_law(2.0, p), -0.02, 1e-12);   // too hard: back off
+  EXPECT_NEAR(force_law(-10.0, p), 0.03, 1e-12);  // clipped
 }
 
 TEST(RollServoTest, TurnsTheToolToTheBooksLeanAndLeavesAnUprightOneAlone) {

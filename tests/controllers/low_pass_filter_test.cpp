@@ -56,8 +56,10 @@ TEST(LowPassFilterTest, StepResponseSettlesWithTheButterworthOvershoot) {
   for (int n = 0; n < 500; ++n) {
     const double y = filter.update(1.0);
     peak = std::max(peak, y);
-    if (std::abs(y - 1.0) > 0.01) settled_at = -1.0;
-    else if (settled_at < 0.0) settled_at = n * kPeriod;
+    if (std::abs(y - 1.0) > 0.01)
+      settled_at = -1.0;
+    else if (settled_at < 0.0)
+      settled_at = n * kPeriod;
   }
   EXPECT_GT(peak, 1.02);  // a second-order Butterworth overshoots about 4 %
   EXPECT_LT(peak, 1.06);

@@ -65,8 +65,9 @@ TEST(ResolveTwistTest, PushesAwayFromAJointLimit) {
 TEST(ResolveTwistTest, RejectsMismatchedSizes) {
   const kinematics::ArmModel arm = kinematics::librarian_arm_model();
   const Eigen::VectorXd q = posture();
-  EXPECT_THROW(resolve_twist(arm.jacobian(q, kinematics::frames::kTcp), Twist::Zero(), q, Eigen::VectorXd(3), arm.limits()),
-               InputError);
+  EXPECT_THROW(
+      resolve_twist(arm.jacobian(q, kinematics::frames::kTcp), Twist::Zero(), q, Eigen::VectorXd(3), arm.limits()),
+      InputError);
 }
 
 }  // namespace

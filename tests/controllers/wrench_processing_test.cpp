@@ -63,7 +63,9 @@ hal::Wrench settle(WrenchProcessor& p, const hal::Wrench& raw, const Eigen::Matr
 }
 
 double force_error(const hal::Wrench& w, const hal::Wrench& expected = {}) { return (w.force - expected.force).norm(); }
-double torque_error(const hal::Wrench& w, const hal::Wrench& expected = {}) { return (w.torque - expected.torque).norm(); }
+double torque_error(const hal::Wrench& w, const hal::Wrench& expected = {}) {
+  return (w.torque - expected.torque).norm();
+}
 
 TEST(WrenchProcessingTest, ToolLoadIsTheGripperOfTheModel) {
   const RigidLoad tool = librarian_tool_load();
@@ -91,7 +93,8 @@ TEST(WrenchProcessingTest, CompensatesTheToolAtAnotherOrientationAndUnderAcceler
   WrenchProcessor p(tool_options());
   const Eigen::Matrix3d r1 = rotation(0.0, M_PI, 0.0);  // tool pointing down
   p.tare({synthetic_reading(tool, r1, Eigen::Vector3d::Zero(), offset_wrench())}, r1);
-  for (const Eigen::Matrix3d& r2 : {rotation(0.0, M_PI / 2, 0.0), rotation(1.1, -0.4, 2.0), Eigen::Matrix3d::Identity().eval()}) {
+  for (const Eigen::Matrix3d& r2 :
+       {rotation(0.0, M_PI / 2, 0.0), rotation(1.1, -0.4, 2.0), Eigen::Matrix3d::Identity().eval()}) {
     // the raw reading changes by several newtons between these orientations
     const hal::Wrench raw = synthetic_reading(tool, r2, Eigen::Vector3d::Zero(), offset_wrench());
     hal::Wrench out = settle(p, raw, r2);
@@ -171,7 +174,8 @@ TEST(WrenchProcessingTest, EstimatesAPayloadFromSeveralOrientations) {
   std::vector<Eigen::Matrix3d> orientations;
   for (const Eigen::Matrix3d& r : {rotation(0.0, M_PI / 2, 0.0), rotation(0.6, M_PI / 2, 0.2), rotation(0.0, 2.5, -0.4),
                                    rotation(-0.5, 1.9, 1.0)}) {
-    contacts.push_back(settle(p, synthetic_reading(combine(tool, book), r, Eigen::Vector3d::Zero(), offset_wrench()), r));
+    contacts.push_back(
+        settle(p, synthetic_reading(combine(tool, book), r, Eigen::Vector3d::Zero(), offset_wrench()), r));
     orientations.push_back(r);
   }
   const RigidLoad estimate = estimate_payload(contacts, orientations, kGravity);
@@ -180,7 +184,8 @@ TEST(WrenchProcessingTest, EstimatesAPayloadFromSeveralOrientations) {
   // with it as the payload, the held book is compensated everywhere
   p.set_payload(estimate);
   const Eigen::Matrix3d r = rotation(0.9, 1.4, 0.1);
-  const hal::Wrench out = settle(p, synthetic_reading(combine(tool, book), r, Eigen::Vector3d::Zero(), offset_wrench()), r);
+  const hal::Wrench out =
+      settle(p, synthetic_reading(combine(tool, book), r, Eigen::Vector3d::Zero(), offset_wrench()), r);
   EXPECT_LT(force_error(out), 1e-8);
   EXPECT_LT(torque_error(out), 1e-8);
 }
@@ -214,7 +219,8 @@ TEST(WrenchProcessingTest, ReadsTheOtherConventionToo) {
   p.tare({negated(synthetic_reading(tool, r1, Eigen::Vector3d::Zero(), offset_wrench()))}, r1);
   hal::Wrench contact;
   contact.force = Eigen::Vector3d(0.0, 1.0, -5.0);
-  const hal::Wrench out = settle(p, negated(synthetic_reading(tool, r2, Eigen::Vector3d::Zero(), offset_wrench(), contact)), r2);
+  const hal::Wrench out =
+      settle(p, negated(synthetic_reading(tool, r2, Eigen::Vector3d::Zero(), offset_wrench(), contact)), r2);
   EXPECT_LT(force_error(out, contact), 1e-9);
   EXPECT_LT(torque_error(out, contact), 1e-9);
 }

@@ -43,8 +43,8 @@ TEST(GraspRefereeTest, BooksAreFoundOnTheirShelvesOrTheErrorSaysWhy) {
 TEST(GraspRefereeTest, TheBooksFrameIsLevelAndSquareToItsSpine) {
   const scene::GeneratedBook& book = find_book(default_world().library, kBook);
   const BookFrame f = book_frame(book);
-  EXPECT_NEAR(f.z.z(), 0.0, 1e-12);                 // level
-  EXPECT_NEAR(f.y.z(), -1.0, 1e-9);                 // down
+  EXPECT_NEAR(f.z.z(), 0.0, 1e-12);  // level
+  EXPECT_NEAR(f.y.z(), -1.0, 1e-9);  // down
   EXPECT_TRUE(f.axes().isUnitary(1e-9));
   EXPECT_NEAR(f.x.dot(f.z.cross(Eigen::Vector3d::UnitZ()).normalized()), 1.0, 1e-12);
   // the edge is the middle of the label's left side
@@ -106,8 +106,8 @@ TEST(GraspRefereeTest, TheReadingViewPutsTheCameraLevelBeforeTheLabel) {
   const BookFrame f = book_frame(referee.book());
   const hal::StereoCalibration& calibration = session->camera_calibration();
   const kinematics::ArmModel arm = kinematics::librarian_arm_model();
-  const Eigen::Isometry3d world_T_left =
-      tasks::world_T_frame(tasks::readings_of(robot.robot()), arm, calibration.end_effector_frame, calibration.ee_T_left);
+  const Eigen::Isometry3d world_T_left = tasks::world_T_frame(tasks::readings_of(robot.robot()), arm,
+                                                              calibration.end_effector_frame, calibration.ee_T_left);
   const Eigen::Vector3d edge = world_T_left.inverse() * f.edge;
   EXPECT_NEAR(edge.z(), 0.30, 0.01);                            // the reading distance
   EXPECT_LT(std::abs(world_T_left.linear().col(2).z()), 0.01);  // level

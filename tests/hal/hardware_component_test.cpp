@@ -38,7 +38,7 @@ TEST(HardwareComponentTest, FollowsTheLifecycle) {
   EXPECT_EQ(device.write(kNow, kPeriod), ReturnStatus::error);
   device.configure();
   EXPECT_EQ(device.state(), LifecycleState::inactive);
-  EXPECT_EQ(device.read(kNow, kPeriod), ReturnStatus::ok);  // state can be read before activation
+  EXPECT_EQ(device.read(kNow, kPeriod), ReturnStatus::ok);      // state can be read before activation
   EXPECT_EQ(device.write(kNow, kPeriod), ReturnStatus::error);  // but nothing moves
   device.activate();
   EXPECT_EQ(device.state(), LifecycleState::active);

@@ -73,7 +73,8 @@ TEST(InverseKinematicsTest, CameraSeesFromBottomShelfToTopOfTwoMetreBookcase) {
     for (double pitch_deg = 0; pitch_deg <= 45 + 1e-9 && !reachable; pitch_deg += 5) {
       for (double sign : {1.0, -1.0}) {
         // positive pitch looks down: rotate about the camera's x axis
-        const Eigen::Matrix3d rotation = level * Eigen::AngleAxisd(-sign * pitch_deg * M_PI / 180, Eigen::Vector3d::UnitX());
+        const Eigen::Matrix3d rotation =
+            level * Eigen::AngleAxisd(-sign * pitch_deg * M_PI / 180, Eigen::Vector3d::UnitX());
         for (double standoff = 0.8; standoff <= 1.3 + 1e-9 && !reachable; standoff += 0.1) {
           Eigen::Isometry3d view = Eigen::Isometry3d::Identity();
           view.linear() = rotation;

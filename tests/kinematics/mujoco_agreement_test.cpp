@@ -31,8 +31,10 @@ TEST(MujocoAgreementTest, ForwardKinematicsAndJacobianMatchMujocoOver1000Configu
       {kinematics::frames::kCamera, [&] { return world.site_pose(model->id(mjOBJ_SITE, "camera")); }},
       {kinematics::frames::kWristSensor, [&] { return world.site_pose(model->id(mjOBJ_SITE, "ft_frame")); }},
       {kinematics::frames::kFlange, [&] { return world.site_pose(model->id(mjOBJ_SITE, "flange")); }},
-      {kinematics::frames::kLeftOptical, [&] { return world.camera_optical_pose(model->id(mjOBJ_CAMERA, "camera_left")); }},
-      {kinematics::frames::kRightOptical, [&] { return world.camera_optical_pose(model->id(mjOBJ_CAMERA, "camera_right")); }},
+      {kinematics::frames::kLeftOptical,
+       [&] { return world.camera_optical_pose(model->id(mjOBJ_CAMERA, "camera_left")); }},
+      {kinematics::frames::kRightOptical,
+       [&] { return world.camera_optical_pose(model->id(mjOBJ_CAMERA, "camera_right")); }},
   };
   std::mt19937_64 rng(1000);
   double worst_position = 0.0, worst_angle = 0.0, worst_jacobian = 0.0;

@@ -53,8 +53,8 @@ TEST(CallNumberTest, DateOrOrdinalInTheClassPart) {
 }
 
 TEST(CallNumberTest, CatalogueVariantsAndPartsAfterTheYear) {
-  EXPECT_EQ(cn("KF27 2d .A2").class_date, "2d");              // LC's own ordinal spelling
-  EXPECT_EQ(cn("QA76.73 .C15 1995."), cn("QA76.73 .C15 1995"));  // a closing period
+  EXPECT_EQ(cn("KF27 2d .A2").class_date, "2d");                      // LC's own ordinal spelling
+  EXPECT_EQ(cn("QA76.73 .C15 1995."), cn("QA76.73 .C15 1995"));       // a closing period
   EXPECT_EQ(cn("QA76 .C15 1995 V3").extras[0], (ExtraPart{"v", 3}));  // after the year: volume 3, not a cutter
   EXPECT_EQ(cn("QA76 1995d").year, "1995d");
   EXPECT_FALSE(parse("QA76 hello world").ok());  // only call-number parts may trail
@@ -79,8 +79,12 @@ TEST(CallNumberTest, ClassNumbersCompareNumerically) {
 }
 
 TEST(CallNumberTest, NothingSortsBeforeSomething) {
-  const std::vector<std::string> ordered = {"QA76", "QA76 .C15", "QA76 .C15 S65", "QA76 .C15 S65 1995",
-                                            "QA76 .C15 S65 1995 v.1", "QA76 .C15 S65 1995 v.1 c.2"};
+  const std::vector<std::string> ordered = {"QA76",
+                                            "QA76 .C15",
+                                            "QA76 .C15 S65",
+                                            "QA76 .C15 S65 1995",
+                                            "QA76 .C15 S65 1995 v.1",
+                                            "QA76 .C15 S65 1995 v.1 c.2"};
   for (std::size_t i = 0; i + 1 < ordered.size(); ++i) {
     EXPECT_TRUE(before(ordered[i], ordered[i + 1])) << ordered[i] << " < " << ordered[i + 1];
   }
@@ -150,7 +154,8 @@ CallNumber random_call_number(std::mt19937_64& rng) {
   if (pick(0, 2) == 0) n.class_decimal = std::to_string(pick(1, 999));
   if (pick(0, 9) == 0) n.class_date = std::to_string(pick(1900, 2020));
   const int cutters = n.class_date.empty() ? pick(0, 3) : pick(1, 3);
-  for (int i = 0; i < cutters; ++i) n.cutters.push_back({static_cast<char>('A' + pick(0, 25)), std::to_string(pick(1, 999))});
+  for (int i = 0; i < cutters; ++i)
+    n.cutters.push_back({static_cast<char>('A' + pick(0, 25)), std::to_string(pick(1, 999))});
   if (pick(0, 3) > 0) n.year = std::to_string(pick(1450, 2026)) + (pick(0, 9) == 0 ? "b" : "");
   for (int i = pick(0, 2) == 0 ? pick(1, 2) : 0; i > 0; --i) n.extras.push_back({pick(0, 1) ? "v" : "c", pick(1, 30)});
   if (!n.class_date.empty() && n.cutters.empty()) n.class_date.clear();
@@ -180,8 +185,10 @@ TEST(CallNumberPropertyTest, SortByKeyEqualsSortByComparator) {
     numbers.push_back(n);
   }
   std::vector<CallNumber> by_compare = numbers, by_key = numbers;
-  std::stable_sort(by_compare.begin(), by_compare.end(), [](const CallNumber& a, const CallNumber& b) { return compare(a, b) < 0; });
-  std::stable_sort(by_key.begin(), by_key.end(), [](const CallNumber& a, const CallNumber& b) { return shelf_key(a) < shelf_key(b); });
+  std::stable_sort(by_compare.begin(), by_compare.end(),
+                   [](const CallNumber& a, const CallNumber& b) { return compare(a, b) < 0; });
+  std::stable_sort(by_key.begin(), by_key.end(),
+                   [](const CallNumber& a, const CallNumber& b) { return shelf_key(a) < shelf_key(b); });
   for (std::size_t i = 0; i < numbers.size(); ++i) {
     ASSERT_EQ(compare(by_compare[i], by_key[i]), std::strong_ordering::equal)
         << i << ": " << by_compare[i].canonical() << " vs " << by_key[i].canonical();

@@ -56,7 +56,8 @@ TEST(NearestToSoughtTest, AReadingAFewCharactersOffIsTheBookSought) {
 }
 
 TEST(NearestToSoughtTest, NothingNearOrNothingClearlyNearestIsNoAnswer) {
-  EXPECT_EQ(nearest_to_sought({"PN9239 .P3 1971", "PQ25 .G4 Q8 1986"}, {false, false}, "QC6242.76 .L3 1989"), std::nullopt);
+  EXPECT_EQ(nearest_to_sought({"PN9239 .P3 1971", "PQ25 .G4 Q8 1986"}, {false, false}, "QC6242.76 .L3 1989"),
+            std::nullopt);
   // two readings as near as each other
   EXPECT_EQ(nearest_to_sought({"QC6242.76 .L8 1988", "QC6242.76 .L5 1989"}, {false, false}, "QC6242.76 .L3 1989"),
             std::nullopt);
@@ -64,7 +65,8 @@ TEST(NearestToSoughtTest, NothingNearOrNothingClearlyNearestIsNoAnswer) {
 }
 
 TEST(NearestToSoughtTest, TheNearestBeingAnotherBooksLabelIsNoAnswer) {
-  EXPECT_EQ(nearest_to_sought({"QC6242.76 .L8 1989", "PN9239 .P3 1971"}, {true, false}, "QC6242.76 .L3 1989"), std::nullopt);
+  EXPECT_EQ(nearest_to_sought({"QC6242.76 .L8 1989", "PN9239 .P3 1971"}, {true, false}, "QC6242.76 .L3 1989"),
+            std::nullopt);
 }
 
 TEST(NearestToSoughtTest, MismatchedListsAreAnInputError) {

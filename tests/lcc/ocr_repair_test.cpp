@@ -50,10 +50,8 @@ TEST(OcrRepairTest, EveryFigure13MisreadHasTheTrueCallNumberAmongItsRepairs) {
   RepairOptions options;
   options.max_candidates = 400;
   const std::pair<const char*, const char*> misreads[] = {
-      {"QL 669.2 .I58 _987", "QL669.2 .I58 1987"},
-      {"T_ 2I1 .V35 1992", "TJ211 .V35 1992"},
-      {"Q 33_ ._56 1992", "Q335 .W56 1992"},
-      {"QH 313 ._45 2001", "QH313 .S45 2001"},
+      {"QL 669.2 .I58 _987", "QL669.2 .I58 1987"}, {"T_ 2I1 .V35 1992", "TJ211 .V35 1992"},
+      {"Q 33_ ._56 1992", "Q335 .W56 1992"},       {"QH 313 ._45 2001", "QH313 .S45 2001"},
       {"TJ 2I_.4 .B87 1992", "TJ211.4 .B87 1992"},
   };
   for (const auto& [read, truth] : misreads) {

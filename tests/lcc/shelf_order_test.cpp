@@ -33,7 +33,8 @@ TEST(ShelfOrderTest, AnUnparsableNumberIsNamed) {
 
 TEST(ShelfOrderTest, AnUnreadLabelBetweenTwoNeighboursIsTheBookBetweenThem) {
   const Entries seen = {"PC6500 .G306 1972", std::nullopt, "PC6500 .G599 1963"};
-  EXPECT_EQ(entries_from_shelf_order(seen, kShelf), (Entries{"PC6500 .G306 1972", "PC6500 .G4 2018", "PC6500 .G599 1963"}));
+  EXPECT_EQ(entries_from_shelf_order(seen, kShelf),
+            (Entries{"PC6500 .G306 1972", "PC6500 .G4 2018", "PC6500 .G599 1963"}));
 }
 
 TEST(ShelfOrderTest, ARunAsLongAsTheCatalogsGapIsFilledInOrder) {

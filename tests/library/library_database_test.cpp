@@ -59,8 +59,11 @@ TEST(LibraryDatabaseTest, AFailedWriteLeavesNothingHalfWritten) {
   testing::TempDir dir("library_atomic");
   LibraryDatabase db = LibraryDatabase::create(dir.path() / "library.sqlite", three_bookcases());
   db.add_to_catalog({{"First", "A", "QA1", "B2"}});
-  EXPECT_THAT([&] { db.add_to_catalog({{"Second", "B", "QA2", "B2"}, {"Broken", "C", "IA 1", "B2"}}); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("catalog entry 2 ('Broken')")));
+  EXPECT_THAT(
+      [&] {
+        db.add_to_catalog({{"Second", "B", "QA2", "B2"}, {"Broken", "C", "IA 1", "B2"}});
+      },
+      ::testing::ThrowsMessage<InputError>(HasSubstr("catalog entry 2 ('Broken')")));
   EXPECT_EQ(db.catalog_size(), 1u);  // "Second" was rolled back with "Broken"
   EXPECT_THROW(db.add_to_catalog({{"Lost", "D", "QA3", "B9"}}), InputError);
   EXPECT_EQ(db.catalog_size(), 1u);
@@ -75,8 +78,11 @@ TEST(LibraryDatabaseTest, ObservationsUpdateTheRepresentationAndPersist) {
     // the robot saw that B2 really starts earlier
     db.set_first_call_number("B2", cn("QA 70 .A1"));
     EXPECT_THROW(db.set_first_call_number("B9", cn("QA 1")), InputError);
-    EXPECT_THAT([&] { db.record_observations({{"B2", 7, 0, "QA 1", 1.0}}); },
-                ::testing::ThrowsMessage<InputError>(HasSubstr("has no module 7")));
+    EXPECT_THAT(
+        [&] {
+          db.record_observations({{"B2", 7, 0, "QA 1", 1.0}});
+        },
+        ::testing::ThrowsMessage<InputError>(HasSubstr("has no module 7")));
   }
   const LibraryDatabase reopened = LibraryDatabase::open(path);
   const auto seen = reopened.observations("B2", 0, 0);

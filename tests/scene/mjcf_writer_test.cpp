@@ -33,14 +33,16 @@ TEST(MjcfWriterTest, WorldLoadsInMujocoWithShelfBoxesAndBuffer) {
   EXPECT_EQ(m->vis.global.offwidth, 1600);
   EXPECT_EQ(m->vis.global.offheight, 600);
   EXPECT_GE(mj_name2id(m, mjOBJ_CAMERA, "camera_left"), 0);
-  const auto plain = sim::load_scene_model(load_scene_string("camera: {width: 800, height: 300, full_readout_factor: 1}\n", "s"));
+  const auto plain =
+      sim::load_scene_model(load_scene_string("camera: {width: 800, height: 300, full_readout_factor: 1}\n", "s"));
   EXPECT_EQ(plain->get()->vis.global.offwidth, 800);
   EXPECT_EQ(plain->get()->vis.global.offheight, 300);
 }
 
 TEST(MjcfWriterTest, BoxesStandOnTheirBoard) {
   const SceneDescription scene = load_scene_string(
-      "shelf:\n  position: [2, 1]\n  yaw: 0\n  boxes:\n    - {name: a, board: 2, offset: 0.1, size: [0.1, 0.2, 0.3]}\n", "s");
+      "shelf:\n  position: [2, 1]\n  yaw: 0\n  boxes:\n    - {name: a, board: 2, offset: 0.1, size: [0.1, 0.2, 0.3]}\n",
+      "s");
   const auto model = sim::load_scene_model(scene);
   sim::Data data(model);
   mj_forward(model->get(), data.get());

@@ -3,8 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 #include "librarian/common/error.h"
@@ -14,10 +14,11 @@ namespace librarian::scene {
 namespace {
 
 library::LibraryDescription one_bookcase(double yaw_degrees = -90, int modules = 3) {
-  return library::load_library_string("buildings:\n  - id: m\n    floors:\n      - id: g\n        bookcases:\n"
-                                      "          - {id: A1, pose: [1.2, 0.0, " + std::to_string(yaw_degrees) +
-                                          "], modules: " + std::to_string(modules) + "}\n",
-                                      "test");
+  return library::load_library_string(
+      "buildings:\n  - id: m\n    floors:\n      - id: g\n        bookcases:\n"
+      "          - {id: A1, pose: [1.2, 0.0, " +
+          std::to_string(yaw_degrees) + "], modules: " + std::to_string(modules) + "}\n",
+      "test");
 }
 
 TEST(ProceduralLibraryTest, BooksStandInShelfOrderExceptTheMisplacedOnes) {

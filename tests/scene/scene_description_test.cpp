@@ -84,7 +84,9 @@ TEST(SceneDescriptionTest, ImpossibleSizesAreRejected) {
   // the off-screen buffer holds the full read-out
   EXPECT_THAT(error_of("camera: {width: 4096, full_readout_factor: 4}\n"), HasSubstr("camera.full_readout_factor"));
   EXPECT_THAT(error_of("camera: {full_readout_factor: 0}\n"), HasSubstr("camera.full_readout_factor"));
-  EXPECT_EQ(load_scene_string("camera: {width: 2048, height: 960, full_readout_factor: 4}\n", "s").camera.full_readout_factor, 4);
+  EXPECT_EQ(
+      load_scene_string("camera: {width: 2048, height: 960, full_readout_factor: 4}\n", "s").camera.full_readout_factor,
+      4);
   EXPECT_THAT(error_of("shelf: {height: 0.5, boards: 10}\n"), HasSubstr("shelf.boards"));
 }
 
@@ -98,7 +100,8 @@ TEST(SceneDescriptionTest, BoxesThatDoNotFitAreRejectedWithTheirIndex) {
 }
 
 TEST(SceneDescriptionTest, BookSettingsWithoutALibraryNameTheirKey) {
-  EXPECT_THAT(error_of("name: x\nphysics: {dynamic: none}\n"), AllOf(HasSubstr("test.yaml:2:"), HasSubstr("physics: needs a library")));
+  EXPECT_THAT(error_of("name: x\nphysics: {dynamic: none}\n"),
+              AllOf(HasSubstr("test.yaml:2:"), HasSubstr("physics: needs a library")));
 }
 
 TEST(SceneDescriptionTest, RepeatedAndNonWordKeysAreErrors) {
@@ -118,7 +121,8 @@ TEST(SceneDescriptionTest, BoxesMayNotOverlapOrHitThePanels) {
   // the top board has the top panel above it: 0.02 m less room than the others
   const std::string tall = "shelf:\n  boxes:\n    - {board: BOARD, size: [0.1, 0.2, 0.36]}\n";
   EXPECT_EQ(error_of(std::regex_replace(tall, std::regex("BOARD"), "3")), "(no error)");
-  EXPECT_THAT(error_of(std::regex_replace(tall, std::regex("BOARD"), "4")), HasSubstr("taller than the space above board 4"));
+  EXPECT_THAT(error_of(std::regex_replace(tall, std::regex("BOARD"), "4")),
+              HasSubstr("taller than the space above board 4"));
   EXPECT_THAT(error_of("shelf:\n  boxes:\n    - {size: [0.1, 0.28, 0.2]}\n"), HasSubstr("deeper than the shelf"));
 }
 

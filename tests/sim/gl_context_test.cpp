@@ -5,8 +5,8 @@
 
 #include <cstdlib>
 
-#include "librarian/common/error.h"
 #include "librarian/common/embedded_resources.h"
+#include "librarian/common/error.h"
 #include "librarian/sim/renderer.h"
 #include "support/warning_guard.h"
 
@@ -16,8 +16,9 @@ namespace {
 TEST(GlContextTest, ParsesBackendNamesAndRejectsOthers) {
   EXPECT_EQ(parse_gl_backend("osmesa"), GlBackend::osmesa);
   EXPECT_EQ(parse_gl_backend("egl"), GlBackend::egl);
-  EXPECT_THAT([] { parse_gl_backend("glfw"); },
-              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("unknown GL backend 'glfw' (choose osmesa or egl)")));
+  EXPECT_THAT(
+      [] { parse_gl_backend("glfw"); },
+      ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("unknown GL backend 'glfw' (choose osmesa or egl)")));
 }
 
 TEST(GlContextTest, EnvironmentChoosesTheDefault) {
@@ -26,8 +27,7 @@ TEST(GlContextTest, EnvironmentChoosesTheDefault) {
   ::setenv("LIBRARIAN_GL", "egl", 1);
   EXPECT_EQ(default_gl_backend(), GlBackend::egl);
   ::setenv("LIBRARIAN_GL", "vulkan", 1);
-  EXPECT_THAT([] { default_gl_backend(); },
-              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("LIBRARIAN_GL")));
+  EXPECT_THAT([] { default_gl_backend(); }, ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("LIBRARIAN_GL")));
   ::unsetenv("LIBRARIAN_GL");
 }
 

@@ -47,7 +47,7 @@ TEST(RendererTest, ImagesAreBgrWithRowZeroOnTop) {
   const cv::Point2d blue = centroid_where(image, 0);  // channel 0 is blue
   EXPECT_LT(red.y, 50.0 - 10.0);                      // above the middle row
   EXPECT_NEAR(red.x, 99.5, 2.0);
-  EXPECT_GT(blue.x, 99.5 + 10.0);                     // right of the middle column
+  EXPECT_GT(blue.x, 99.5 + 10.0);  // right of the middle column
   EXPECT_NEAR(blue.y, 49.5, 2.0);
 }
 

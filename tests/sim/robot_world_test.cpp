@@ -13,8 +13,7 @@ namespace {
 
 class RobotWorldTest : public ::testing::Test {
  protected:
-  RobotWorldTest()
-      : model_(load_scene_model(testing::plain_scene())), world_(model_) {
+  RobotWorldTest() : model_(load_scene_model(testing::plain_scene())), world_(model_) {
     world_.set_start(Eigen::Vector3d::Zero(), start_, 0.02);
   }
   void TearDown() override { EXPECT_EQ(world_.warning_count(), 0); }

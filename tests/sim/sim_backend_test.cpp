@@ -82,7 +82,8 @@ TEST(SimBackendTest, BaseDrivesInItsOwnFrame) {
   for (int i = 0; i < 1000; ++i) {
     robot.read_all(t, period);
     const double yaw = robot.base->odometry().pose.yaw;
-    ASSERT_EQ(robot.base->set_twist_command({0.0, 0.0, std::clamp(3.0 * (M_PI / 2 - yaw), -1.0, 1.0)}), hal::ReturnStatus::ok);
+    ASSERT_EQ(robot.base->set_twist_command({0.0, 0.0, std::clamp(3.0 * (M_PI / 2 - yaw), -1.0, 1.0)}),
+              hal::ReturnStatus::ok);
     robot.write_all(t, period);
     t += period;
     robot.clock->wait_until(t);

@@ -12,7 +12,8 @@ class FakeArm final : public hal::Arm {
  public:
   FakeArm(const kinematics::ArmModel& arm, const Eigen::VectorXd& q) : hal::Arm("fake arm"), names_(arm.joint_names()) {
     limits_.resize(static_cast<Eigen::Index>(arm.limits().size()));
-    for (std::size_t i = 0; i < arm.limits().size(); ++i) limits_[static_cast<Eigen::Index>(i)] = arm.limits()[i].velocity;
+    for (std::size_t i = 0; i < arm.limits().size(); ++i)
+      limits_[static_cast<Eigen::Index>(i)] = arm.limits()[i].velocity;
     state_.position = q;
     state_.velocity = Eigen::VectorXd::Zero(q.size());
     state_.effort = Eigen::VectorXd::Zero(q.size());
@@ -126,7 +127,9 @@ class FakeWristSensor final : public hal::ForceTorqueSensor {
 class FakeCamera final : public hal::StereoCamera {
  public:
   explicit FakeCamera(std::shared_ptr<FakeWorld> world)
-      : hal::StereoCamera("fake camera"), world_(std::move(world)), calibration_(fake_calibration()),
+      : hal::StereoCamera("fake camera"),
+        world_(std::move(world)),
+        calibration_(fake_calibration()),
         full_(hal::finer_calibration(calibration_, 2)) {}
   using hal::StereoCamera::calibration;
   const hal::StereoCalibration& calibration(hal::Readout readout) const override {
@@ -197,7 +200,8 @@ hal::StereoCalibration fake_calibration() {
   return c;
 }
 
-hal::Robot make_fake_robot(std::shared_ptr<FakeWorld> world, const kinematics::ArmModel& arm, const Eigen::VectorXd& q) {
+hal::Robot make_fake_robot(std::shared_ptr<FakeWorld> world, const kinematics::ArmModel& arm,
+                           const Eigen::VectorXd& q) {
   hal::Robot robot;
   robot.arm = std::make_unique<FakeArm>(arm, q);
   robot.base = std::make_unique<FakeBase>();

@@ -19,14 +19,13 @@ struct FakeWorld {
   bool camera_fails = false;  ///< grab() returns error
   int grabs = 0;              ///< grab()s so far
   hal::Readout readout = hal::Readout::decimated;
-  double time = 0.0;          ///< s, advanced by the clock
+  double time = 0.0;  ///< s, advanced by the clock
 };
 
 /// The librarian's camera calibration for a 640x240 frame (the sim's, rounded), on the tcp.
 hal::StereoCalibration fake_calibration();
 
 /// The fake robot over `world`, its arm at `q` (the arm model's joints). Not started.
-hal::Robot make_fake_robot(std::shared_ptr<FakeWorld> world, const kinematics::ArmModel& arm,
-                           const Eigen::VectorXd& q);
+hal::Robot make_fake_robot(std::shared_ptr<FakeWorld> world, const kinematics::ArmModel& arm, const Eigen::VectorXd& q);
 
 }  // namespace librarian::testing

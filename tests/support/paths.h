@@ -33,6 +33,8 @@ namespace librarian::testing {
 
 /// scenes/plain_shelf.yaml: the robot before a plain shelf with a few boxes, no books; for
 /// tests of the robot itself, fast to load and to step.
-inline scene::SceneDescription plain_scene() { return scene::load_scene_file(source_dir() / "scenes/plain_shelf.yaml"); }
+inline scene::SceneDescription plain_scene() {
+  return scene::load_scene_file(source_dir() / "scenes/plain_shelf.yaml");
+}
 
 }  // namespace librarian::testing

@@ -23,8 +23,8 @@ CommandResult run_librarian(const std::string& arguments, const std::string& env
   TempDir dir("command");
   const auto out = dir.path() / "stdout.txt";
   const auto err = dir.path() / "stderr.txt";
-  const std::string command = environment + (environment.empty() ? "" : " ") + quoted(librarian_binary().string()) + " " +
-                              arguments + " >" + quoted(out.string()) + " 2>" + quoted(err.string()) + " <" +
+  const std::string command = environment + (environment.empty() ? "" : " ") + quoted(librarian_binary().string()) +
+                              " " + arguments + " >" + quoted(out.string()) + " 2>" + quoted(err.string()) + " <" +
                               quoted(input_file);
   const int status = std::system(command.c_str());
   CommandResult result;

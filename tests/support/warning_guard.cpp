@@ -20,7 +20,6 @@ GuardState& state() {
   return s;
 }
 
-
 class RecordingSink : public spdlog::sinks::base_sink<std::mutex> {
  protected:
   void sink_it_(const spdlog::details::log_msg& message) override {
@@ -81,9 +80,8 @@ std::string read_file(const std::filesystem::path& path) {
 }
 
 TempDir::TempDir(const std::string& tag) {
-  path_ = std::filesystem::temp_directory_path() /
-          ("librarian_" + tag + "_" + std::to_string(::getpid()) + "_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  path_ = std::filesystem::temp_directory_path() / ("librarian_" + tag + "_" + std::to_string(::getpid()) + "_" +
+                                                    ::testing::UnitTest::GetInstance()->current_test_info()->name());
   std::filesystem::remove_all(path_);
   std::filesystem::create_directories(path_);
 }

@@ -14,7 +14,8 @@ namespace {
 using ::testing::HasSubstr;
 
 TEST(CatalogTest, RecordsAreFoundByCallNumberAndOrderedAsTheShelves) {
-  const Catalog catalog({{"QA76.73 .C15 1995", 0.021, 0.45}, {"PQ585 .H568 2021", std::nullopt, std::nullopt},
+  const Catalog catalog({{"QA76.73 .C15 1995", 0.021, 0.45},
+                         {"PQ585 .H568 2021", std::nullopt, std::nullopt},
                          {"QA76.5 .B3", 0.03, std::nullopt}});
   EXPECT_EQ(catalog.size(), 3u);
   ASSERT_NE(catalog.find("QA76.73 .C15 1995"), nullptr);
@@ -54,7 +55,8 @@ TEST(CatalogTest, AFileListsCallNumbersOneALineAndNamesTheLineOfABadOne) {
     EXPECT_THAT(e.what(), HasSubstr("codes.txt:2"));
   }
   std::ofstream(file) << "# nothing\n";
-  EXPECT_THAT([&] { Catalog::load_file(file); }, ::testing::ThrowsMessage<InputError>(HasSubstr("lists no call numbers")));
+  EXPECT_THAT([&] { Catalog::load_file(file); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("lists no call numbers")));
   EXPECT_THROW(Catalog::load_file(dir.path() / "missing.txt"), InputError);
 }
 

@@ -7,8 +7,8 @@
 #include <memory>
 
 #include "librarian/common/error.h"
-#include "librarian/lcc/call_number.h"
 #include "librarian/kinematics/librarian_arm.h"
+#include "librarian/lcc/call_number.h"
 #include "librarian/tasks/robot_session.h"
 #include "support/fake_robot.h"
 
@@ -21,7 +21,9 @@ using controllers::GraspFailure;
 class CountingObserver final : public GraspTaskObserver {
  public:
   explicit CountingObserver(std::vector<std::string>* log, std::string name) : log_(log), name_(std::move(name)) {}
-  void on_approach_planned(const vision::PlaneEstimate&, const Eigen::Isometry3d&) override { log_->push_back(name_ + " planned"); }
+  void on_approach_planned(const vision::PlaneEstimate&, const Eigen::Isometry3d&) override {
+    log_->push_back(name_ + " planned");
+  }
   void on_approach_reached() override { log_->push_back(name_ + " reached"); }
   void on_grasp_start(const cv::Mat&) override { log_->push_back(name_ + " start"); }
   void on_cycle(const controllers::GraspSample&, const cv::Mat*) override { log_->push_back(name_ + " cycle"); }

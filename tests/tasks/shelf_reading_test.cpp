@@ -61,7 +61,8 @@ TEST_F(ShelfReadingTest, ABlankShelfViewHasNoLabelsToRead) {
   Recorder recorder;
   const Catalog catalog({{"QA76 .A1", std::nullopt, std::nullopt}});
   const std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine("tesseract");
-  const ShelfReading reading = read_shelf_view(session_.robot(), arm_, catalog, *engine, ShelfReadingOptions{}, stats, recorder);
+  const ShelfReading reading =
+      read_shelf_view(session_.robot(), arm_, catalog, *engine, ShelfReadingOptions{}, stats, recorder);
   EXPECT_TRUE(reading.labels.empty());
   EXPECT_TRUE(reading.arm_back);
   EXPECT_EQ(stats.ocr_labels, 0);

@@ -10,17 +10,19 @@ const std::vector<std::string> kShelfOrder = {"PQ585 .H568 2021", "PQ585 .H971 1
                                               "PQ585 .P83 2013 v.2", "PQ585 .P83 2013 v.3"};
 
 TEST(IdentifyTargetTest, AnUnreadLabelBetweenTheTargetsNeighboursIsTheTarget) {
-  const std::vector<SeenLabel> seen = {
-      {"PQ585 .H568 2021", "PQ585 .H568 2021"}, {"PQ585 .H971 1954", "PQ585 .H971 1954"}, {std::nullopt, "PQ .L 3 w1"},
-      {"PQ585 .P83 2013 v.2", "PQ585 .P83 2013 v.2"}};
+  const std::vector<SeenLabel> seen = {{"PQ585 .H568 2021", "PQ585 .H568 2021"},
+                                       {"PQ585 .H971 1954", "PQ585 .H971 1954"},
+                                       {std::nullopt, "PQ .L 3 w1"},
+                                       {"PQ585 .P83 2013 v.2", "PQ585 .P83 2013 v.2"}};
   EXPECT_EQ(identify_target(seen, "PQ585 .P83 2013 v.1", kShelfOrder), 2u);
 }
 
 TEST(IdentifyTargetTest, ANeighbourMisreadTooStillPlacesTheTarget) {
   // the left neighbour read "PQ5 .M971 1934" (4 edits from PQ585 .H971 1954), the right exactly
-  const std::vector<SeenLabel> seen = {
-      {"PQ585 .H568 2021", "PQ585 .H568 2021"}, {std::nullopt, "PQ5 .M971 1934"}, {std::nullopt, "PQ .L 3 w1"},
-      {"PQ585 .P83 2013 v.2", "PQ585 .P83 2013 v.2"}};
+  const std::vector<SeenLabel> seen = {{"PQ585 .H568 2021", "PQ585 .H568 2021"},
+                                       {std::nullopt, "PQ5 .M971 1934"},
+                                       {std::nullopt, "PQ .L 3 w1"},
+                                       {"PQ585 .P83 2013 v.2", "PQ585 .P83 2013 v.2"}};
   EXPECT_EQ(identify_target(seen, "PQ585 .P83 2013 v.1", kShelfOrder), 2u);
   // with neither neighbour read exactly, nothing says which unread label it is
   std::vector<SeenLabel> both_misread = seen;
@@ -31,14 +33,18 @@ TEST(IdentifyTargetTest, ANeighbourMisreadTooStillPlacesTheTarget) {
 TEST(IdentifyTargetTest, ARunOfUnreadLabelsAsLongAsTheCatalogsGapPlacesTheTargetInIt) {
   // narrow seed 4: H971 read confidently as "Q83 .H0 I98", the target as "PQ .Z I5 w1"; between
   // H568 and P83 v.2, read exactly, the catalog has two books and the view two unread labels
-  const std::vector<SeenLabel> seen = {{"PQ585 .H568 2021", "PQ585 .H568 2021"}, {std::nullopt, "Q83 .H0 I98"},
-                                       {std::nullopt, "PQ .Z I5 w1"}, {"PQ585 .P83 2013 v.2", "PQ585 .P83 2013 v.2"}};
+  const std::vector<SeenLabel> seen = {{"PQ585 .H568 2021", "PQ585 .H568 2021"},
+                                       {std::nullopt, "Q83 .H0 I98"},
+                                       {std::nullopt, "PQ .Z I5 w1"},
+                                       {"PQ585 .P83 2013 v.2", "PQ585 .P83 2013 v.2"}};
   EXPECT_EQ(identify_target(seen, "PQ585 .P83 2013 v.1", kShelfOrder), 2u);
   // the target first in the run, and a run whose right end is no catalog entry: no answer
   const std::vector<std::string> longer = {"PQ585 .H568 2021", "PQ585 .P83 2013 v.1", "PQ585 .P83 2013 v.2",
                                            "PQ585 .P83 2013 v.3", "PQ585 .P9 2020"};
-  const std::vector<SeenLabel> first = {{"PQ585 .H568 2021", "PQ585 .H568 2021"}, {std::nullopt, "PQ .Z I5 w1"},
-                                        {std::nullopt, "ZZ 9"}, {std::nullopt, "ZZ 8"},
+  const std::vector<SeenLabel> first = {{"PQ585 .H568 2021", "PQ585 .H568 2021"},
+                                        {std::nullopt, "PQ .Z I5 w1"},
+                                        {std::nullopt, "ZZ 9"},
+                                        {std::nullopt, "ZZ 8"},
                                         {"PQ585 .P9 2020", "PQ585 .P9 2020"}};
   EXPECT_EQ(identify_target(first, "PQ585 .P83 2013 v.1", longer), 1u);
   std::vector<SeenLabel> unknown_end = first;
@@ -53,7 +59,8 @@ TEST(IdentifyTargetTest, ARunOfUnreadLabelsAsLongAsTheCatalogsGapPlacesTheTarget
 
 vision::LabelQuad quad(float x, float y, float width, float height) {
   vision::LabelQuad label;
-  label.corners = {cv::Point2f(x, y), cv::Point2f(x + width, y), cv::Point2f(x + width, y + height), cv::Point2f(x, y + height)};
+  label.corners = {cv::Point2f(x, y), cv::Point2f(x + width, y), cv::Point2f(x + width, y + height),
+                   cv::Point2f(x, y + height)};
   return label;
 }
 
@@ -69,7 +76,8 @@ TEST(ShelfRowsTest, LabelsGroupByShelfAndRunLeftToRight) {
 }
 
 TEST(ShelfRowsTest, TheShelfOrderPlacesAnUnreadLabelBetweenReadNeighboursOnItsOwnShelf) {
-  const std::vector<std::string> order = {"PQ585 .H568 2021", "PQ585 .H971 1954", "PQ585 .P83 2013 v.1", "QA76 .A1 2000"};
+  const std::vector<std::string> order = {"PQ585 .H568 2021", "PQ585 .H971 1954", "PQ585 .P83 2013 v.1",
+                                          "QA76 .A1 2000"};
   const std::vector<vision::LabelQuad> labels = {quad(10, 40, 20, 30), quad(40, 40, 20, 30), quad(70, 40, 20, 30),
                                                  quad(10, 160, 20, 30)};
   const std::vector<std::optional<std::string>> entries = {"PQ585 .H568 2021", std::nullopt, "PQ585 .P83 2013 v.1",

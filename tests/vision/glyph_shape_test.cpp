@@ -60,7 +60,7 @@ TEST(GlyphShapeTest, PlainZeroIsZeroShapedAndSixEightNineAreNot) {
     const GlyphShape glyph = only_glyph(line);
     EXPECT_GE(glyph.holes, 1) << c;
     EXPECT_EQ(zero_shaped(glyph), c == '0') << c << ": solidity " << glyph.solidity << ", waist " << glyph.waist
-                                             << ", hole span " << glyph.hole_span << ", offset " << glyph.hole_offset;
+                                            << ", hole span " << glyph.hole_span << ", offset " << glyph.hole_offset;
   }
 }
 
@@ -154,7 +154,8 @@ TEST(GlyphShapeTest, ACuttersTReadAsIIsToldByItsBar) {
   // where a digit may stand too, only a glyph far wider at its top is a T: a stacked label's
   // class decimal (".12", the third of four lines), and the third line's opening when its
   // cutter's period was not read ("12"); this font's own 1 (a flag, no foot) stays a 1
-  const cv::Mat one_line = cutter_line('1', 24), bare_t = cutter_line('T', 0, false), bare_one = cutter_line('1', 0, false);
+  const cv::Mat one_line = cutter_line('1', 24), bare_t = cutter_line('T', 0, false),
+                bare_one = cutter_line('1', 0, false);
   const std::vector<GlyphShape> one_glyphs = glyph_shapes(one_line);
   ASSERT_EQ(one_glyphs.size(), 3u);
   EXPECT_GT(one_glyphs[1].top_to_bottom, 1.25);

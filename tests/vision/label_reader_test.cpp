@@ -138,7 +138,8 @@ cv::Mat six_line_label(LabelQuad& quad, int glyph_height = 10) {
   cv::rectangle(image, cv::Rect(300, 40, 40, 160), cv::Scalar(240, 240, 240), cv::FILLED);
   for (int line = 0; line < 6; ++line) {
     for (int glyph = 0; glyph < 8; ++glyph) {
-      cv::rectangle(image, cv::Rect(306 + 4 * glyph, 52 + 24 * line, 2, glyph_height), cv::Scalar(20, 20, 20), cv::FILLED);
+      cv::rectangle(image, cv::Rect(306 + 4 * glyph, 52 + 24 * line, 2, glyph_height), cv::Scalar(20, 20, 20),
+                    cv::FILLED);
     }
   }
   quad = {{cv::Point2f(300, 40), cv::Point2f(339, 40), cv::Point2f(339, 199), cv::Point2f(300, 199)}, 6400, 0};
@@ -331,7 +332,8 @@ TEST(LabelReaderRetryTest, InACloserViewTwoReadingsThatAgreeStopTheRetriesAndNot
   // a sure misread first, then a right reading, another misread, and the right one again:
   // the fourth agrees with the second, and the retries stop there
   const std::vector<std::string> wrong_year = {"QA", "791", ".84", ".P641", "X3", "2018"};
-  ConfidentAttemptEngine engine({{kLostDigit, 0.95}, {kReadRight, 0.7}, {wrong_year, 0.6}, {kReadRight, 0.9}, {kLostDigit, 0.99}});
+  ConfidentAttemptEngine engine(
+      {{kLostDigit, 0.95}, {kReadRight, 0.7}, {wrong_year, 0.6}, {kReadRight, 0.9}, {kLostDigit, 0.99}});
   const LabelReading reading = read_without_catalog(engine, closer_view_reader_parameters());
   EXPECT_EQ(engine.attempts_read(), 4u);
   ASSERT_TRUE(reading.call_number) << "read " << reading.raw;
@@ -424,7 +426,8 @@ class BoxedEngine : public OcrEngine {
 cv::Mat four_line_label(LabelQuad& quad) {
   cv::Mat image(240, 640, CV_8UC3, cv::Scalar(40, 60, 90));
   cv::rectangle(image, cv::Rect(300, 60, 60, 110), cv::Scalar(240, 240, 240), cv::FILLED);
-  for (int line = 0; line < 4; ++line) cv::rectangle(image, cv::Rect(308, 70 + 24 * line, 44, 10), cv::Scalar(20, 20, 20), cv::FILLED);
+  for (int line = 0; line < 4; ++line)
+    cv::rectangle(image, cv::Rect(308, 70 + 24 * line, 44, 10), cv::Scalar(20, 20, 20), cv::FILLED);
   quad = {{cv::Point2f(300, 60), cv::Point2f(359, 60), cv::Point2f(359, 169), cv::Point2f(300, 169)}, 6600, 0};
   return image;
 }
@@ -457,7 +460,8 @@ TEST(LabelReaderWordGapTest, AWordGapTheEngineReadNoSpaceForPartsTwoCutters) {
 cv::Mat label_with_four_glyphs(LabelQuad& quad) {
   cv::Mat image(240, 640, CV_8UC3, cv::Scalar(40, 60, 90));
   cv::rectangle(image, cv::Rect(300, 60, 60, 110), cv::Scalar(240, 240, 240), cv::FILLED);
-  for (int line : {0, 1, 3}) cv::rectangle(image, cv::Rect(308, 70 + 24 * line, 44, 10), cv::Scalar(20, 20, 20), cv::FILLED);
+  for (int line : {0, 1, 3})
+    cv::rectangle(image, cv::Rect(308, 70 + 24 * line, 44, 10), cv::Scalar(20, 20, 20), cv::FILLED);
   cv::rectangle(image, cv::Rect(310, 125, 3, 3), cv::Scalar(20, 20, 20), cv::FILLED);
   for (int x : {318, 329, 340}) cv::rectangle(image, cv::Rect(x, 118, 7, 10), cv::Scalar(20, 20, 20), cv::FILLED);
   quad = {{cv::Point2f(300, 60), cv::Point2f(359, 60), cv::Point2f(359, 169), cv::Point2f(300, 169)}, 6600, 0};
@@ -532,9 +536,11 @@ TEST(MedianReadingTest, TheReadingNearestTheOthersStandsAndTiesGoToThePreferred)
   // two that agree outvote the third, whichever is preferred
   EXPECT_EQ(median_reading({read_as("PQ548 .C589", 10), read_as("PQ48 .C589", 10), read_as("PQ548 .C589", 10)}, 1), 0u);
   // three that all disagree: the one between the others (one edit from each)
-  EXPECT_EQ(median_reading({read_as("PQ5438 .C589", 10), read_as("PQ48 .C589", 10), read_as("PQ548 .C589", 10)}, 1), 2u);
+  EXPECT_EQ(median_reading({read_as("PQ5438 .C589", 10), read_as("PQ48 .C589", 10), read_as("PQ548 .C589", 10)}, 1),
+            2u);
   // each one edit from the others: the preferred
-  EXPECT_EQ(median_reading({read_as("QA2169 1984", 10), read_as("QA2169 1934", 10), read_as("QA2169 1994", 10)}, 1), 1u);
+  EXPECT_EQ(median_reading({read_as("QA2169 1984", 10), read_as("QA2169 1934", 10), read_as("QA2169 1994", 10)}, 1),
+            1u);
   // two readings that differ: the preferred; one: itself
   EXPECT_EQ(median_reading({read_as("QA76", 10), read_as("QA77", 10)}, 0), 0u);
   EXPECT_EQ(median_reading({read_as("QA76", 10)}, 0), 0u);
@@ -546,10 +552,12 @@ TEST(MedianReadingTest, TheReadingNearestTheOthersStandsAndTiesGoToThePreferred)
   // weighed by the scale of each view (one over its distance): the nearer view's reading
   // stands against the farther one's, where alike they tie and go to the preferred
   EXPECT_EQ(median_reading({read_as("PC6500 .G4 Z01", 10), read_as("PC6500 .G4 2018", 10)}, 0), 0u);
-  EXPECT_EQ(median_reading({read_as("PC6500 .G4 Z01", 10), read_as("PC6500 .G4 2018", 10)}, 0, {1 / 0.20, 1 / 0.18}), 1u);
+  EXPECT_EQ(median_reading({read_as("PC6500 .G4 Z01", 10), read_as("PC6500 .G4 2018", 10)}, 0, {1 / 0.20, 1 / 0.18}),
+            1u);
   // of three that all disagree, alike the one between the others (4 and 6 edits from them)
   // stands; weighed, the two closer views outweigh the aligned one
-  const std::vector<LabelReading> three = {read_as("PC2500 .G4 O1", 8), read_as("PC50 .Z01", 8), read_as("PC6500 .G4 2018", 8)};
+  const std::vector<LabelReading> three = {read_as("PC2500 .G4 O1", 8), read_as("PC50 .Z01", 8),
+                                           read_as("PC6500 .G4 2018", 8)};
   EXPECT_EQ(median_reading(three, 1), 0u);
   EXPECT_EQ(median_reading(three, 1, {1 / 0.30, 1 / 0.20, 1 / 0.18}), 2u);
   EXPECT_THROW(median_reading(three, 1, {1.0, 1.0}), InputError);
@@ -561,9 +569,9 @@ TEST(MedianReadingTest, TheReadingNearestTheOthersStandsAndTiesGoToThePreferred)
 TEST(CloserLookTest, BadParametersAreInputErrors) {
   const LabelReading reading = read_as("QA76 .C15 1995", 8.0);
   EXPECT_THROW(closer_look_distance(reading, 0.0), InputError);
-  for (double CloserLookParameters::*field : {&CloserLookParameters::min_text_height, &CloserLookParameters::wanted_text_height,
-                                              &CloserLookParameters::min_distance, &CloserLookParameters::back_off,
-                                              &CloserLookParameters::tie_step}) {
+  for (double CloserLookParameters::*field :
+       {&CloserLookParameters::min_text_height, &CloserLookParameters::wanted_text_height,
+        &CloserLookParameters::min_distance, &CloserLookParameters::back_off, &CloserLookParameters::tie_step}) {
     CloserLookParameters p;
     p.*field = 0.0;
     EXPECT_THROW(closer_look_distance(reading, 0.30, p), InputError);
@@ -574,7 +582,8 @@ TEST_F(LabelReaderTest, ABlankLabelReadsNothingWithNoConfidence) {
   const LabelReader reader(*engine_);
   cv::Mat image(240, 640, CV_8UC3, cv::Scalar(40, 60, 90));
   cv::rectangle(image, cv::Rect(280, 60, 80, 110), cv::Scalar(240, 240, 240), cv::FILLED);
-  const LabelQuad quad{{cv::Point2f(280, 60), cv::Point2f(359, 60), cv::Point2f(359, 169), cv::Point2f(280, 169)}, 8800, 0};
+  const LabelQuad quad{
+      {cv::Point2f(280, 60), cv::Point2f(359, 60), cv::Point2f(359, 169), cv::Point2f(280, 169)}, 8800, 0};
   const LabelReading reading = reader.read(image, quad);
   EXPECT_FALSE(reading.call_number);
   EXPECT_EQ(reading.confidence, 0.0);

@@ -26,7 +26,8 @@ cv::Mat shelf_image(const std::vector<cv::RotatedRect>& labels, double gradient 
     cv::fillConvexPoly(image, polygon, cv::Scalar(235), cv::LINE_AA);
     for (int line = 0; line < 4; ++line) {
       const cv::Point2f centre = r.center + cv::Point2f(0, (line - 1.5f) * r.size.height / 5);
-      cv::line(image, centre - cv::Point2f(r.size.width / 4, 0), centre + cv::Point2f(r.size.width / 4, 0), cv::Scalar(20), 2);
+      cv::line(image, centre - cv::Point2f(r.size.width / 4, 0), centre + cv::Point2f(r.size.width / 4, 0),
+               cv::Scalar(20), 2);
     }
   }
   // light falling off to the right
@@ -44,8 +45,8 @@ double corner_error(const LabelQuad& found, const cv::RotatedRect& truth) {
 }
 
 TEST(LabelSegmentationTest, FindsLabelsAtKnownPlacesWithTheirCorners) {
-  const std::vector<cv::RotatedRect> truth = {{{60, 150}, {36, 48}, 0}, {{180, 140}, {30, 46}, 0},
-                                             {{330, 155}, {40, 50}, 0}, {{520, 150}, {34, 46}, 0}};
+  const std::vector<cv::RotatedRect> truth = {
+      {{60, 150}, {36, 48}, 0}, {{180, 140}, {30, 46}, 0}, {{330, 155}, {40, 50}, 0}, {{520, 150}, {34, 46}, 0}};
   const auto found = segment_labels(shelf_image(truth));
   ASSERT_EQ(found.size(), truth.size());
   for (std::size_t i = 0; i < truth.size(); ++i) EXPECT_LT(corner_error(found[i], truth[i]), 2.0) << "label " << i;
@@ -95,7 +96,8 @@ TEST(LabelSegmentationTest, TiltedLabelsKeepTheirCornerOrder) {
 }
 
 TEST(LabelSegmentationTest, LocalThresholdsCopeWithUnevenLight) {
-  const std::vector<cv::RotatedRect> truth = {{{60, 150}, {36, 48}, 0}, {{320, 150}, {36, 48}, 0}, {{600, 150}, {30, 48}, 0}};
+  const std::vector<cv::RotatedRect> truth = {
+      {{60, 150}, {36, 48}, 0}, {{320, 150}, {36, 48}, 0}, {{600, 150}, {30, 48}, 0}};
   // the right of the image gets 55 % of the light of its left
   const auto found = segment_labels(shelf_image(truth, 0.45));
   ASSERT_EQ(found.size(), truth.size());
@@ -156,8 +158,10 @@ TEST(LabelSegmentationTest, ALabelJoinedToOneTheSideBorderCutsIsFound) {
   // as a sweep brings a label in at the right border (or takes one out at the left), it is
   // joined across the line between spines to its neighbour: the whole one is found, alone
   for (const bool right : {true, false}) {
-    const cv::RotatedRect whole = right ? cv::RotatedRect({600, 150}, {36, 48}, 0) : cv::RotatedRect({40, 150}, {36, 48}, 0);
-    const cv::RotatedRect cut = right ? cv::RotatedRect({637, 150}, {36, 48}, 0) : cv::RotatedRect({3, 150}, {36, 48}, 0);
+    const cv::RotatedRect whole =
+        right ? cv::RotatedRect({600, 150}, {36, 48}, 0) : cv::RotatedRect({40, 150}, {36, 48}, 0);
+    const cv::RotatedRect cut =
+        right ? cv::RotatedRect({637, 150}, {36, 48}, 0) : cv::RotatedRect({3, 150}, {36, 48}, 0);
     cv::Mat image = shelf_image({whole, cut});
     image.col(right ? 618 : 21).rowRange(120, 180).setTo(60);
     const auto found = segment_labels(image);
@@ -234,7 +238,8 @@ TEST(LabelSegmentationTest, ALabelNoWiderThanALabelMayBeIsNotSplitWhereItsPaperS
 }
 
 TEST(LabelSegmentationTest, AnAgedGreyLabelIsFoundByTheDarkerPass) {
-  const std::vector<cv::RotatedRect> truth = {{{100, 150}, {36, 48}, 0}, {{180, 150}, {30, 48}, 0}, {{500, 150}, {36, 48}, 0}};
+  const std::vector<cv::RotatedRect> truth = {
+      {{100, 150}, {36, 48}, 0}, {{180, 150}, {30, 48}, 0}, {{500, 150}, {36, 48}, 0}};
   cv::Mat image = shelf_image(truth);
   // the middle label's paper has aged to 45 % of the others' brightness (on a dark spine: in
   // a grey image, grey paper beside a spine as bright is one region)
@@ -251,7 +256,8 @@ TEST(LabelSegmentationTest, AnAgedGreyLabelIsFoundByTheDarkerPass) {
 }
 
 TEST(LabelSegmentationTest, ALabelUnderBothThresholdsIsFoundAgainstItsOwnSpine) {
-  const std::vector<cv::RotatedRect> truth = {{{100, 150}, {36, 48}, 0}, {{300, 150}, {30, 48}, 0}, {{500, 150}, {36, 48}, 0}};
+  const std::vector<cv::RotatedRect> truth = {
+      {{100, 150}, {36, 48}, 0}, {{300, 150}, {30, 48}, 0}, {{500, 150}, {36, 48}, 0}};
   cv::Mat image = shelf_image(truth);
   // the middle label's paper at 30 % of the others' (aged, in a shadow), under both passes'
   // thresholds, on a spine of 40 that shows above and below it
@@ -289,7 +295,8 @@ TEST(LabelSegmentationTest, TheThirdPassAddsLabelsAndKeepsTheOthersAsFound) {
   ASSERT_EQ(before.size(), 2u);
   ASSERT_EQ(after.size(), 3u);
   for (const LabelQuad& label : before) {
-    const bool kept = std::any_of(after.begin(), after.end(), [&](const LabelQuad& other) { return other.corners == label.corners; });
+    const bool kept =
+        std::any_of(after.begin(), after.end(), [&](const LabelQuad& other) { return other.corners == label.corners; });
     EXPECT_TRUE(kept) << "the label at x " << label.corners[0].x << " changed";
   }
 }

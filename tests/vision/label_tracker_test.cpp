@@ -10,7 +10,8 @@ namespace {
 const cv::Size kImage(640, 240);
 
 LabelQuad box(float x, float y, float w = 40.0F, float h = 70.0F) {
-  return LabelQuad{{cv::Point2f(x, y), cv::Point2f(x + w, y), cv::Point2f(x + w, y + h), cv::Point2f(x, y + h)}, w * h, 0};
+  return LabelQuad{
+      {cv::Point2f(x, y), cv::Point2f(x + w, y), cv::Point2f(x + w, y + h), cv::Point2f(x, y + h)}, w * h, 0};
 }
 
 // labels at `xs`, shifted by `shift` pixels

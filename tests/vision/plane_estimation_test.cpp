@@ -27,8 +27,8 @@ hal::StereoCalibration calibration() {
 }
 
 // what a camera at `left_T_camera` (in the left frame) sees of a textured plane n.p + d = 0
-cv::Mat view_of_plane(const hal::CameraIntrinsics& camera, const Eigen::Isometry3d& left_T_camera, const Eigen::Vector3d& n,
-                      double d, const cv::Mat& texture) {
+cv::Mat view_of_plane(const hal::CameraIntrinsics& camera, const Eigen::Isometry3d& left_T_camera,
+                      const Eigen::Vector3d& n, double d, const cv::Mat& texture) {
   // plane coordinates: two axes in the plane, 0.5 mm per texture pixel
   const Eigen::Vector3d u_axis = n.cross(Eigen::Vector3d::UnitY()).normalized(), v_axis = n.cross(u_axis).normalized();
   const Eigen::Vector3d origin = -d * n;
@@ -62,7 +62,8 @@ TEST(PlaneEstimationTest, TheFundamentalMatrixOfEquationTwoHoldsForProjectedPoin
   const hal::StereoCalibration c = calibration();
   const Eigen::Matrix<double, 3, 4> p = left_projection(c), q = right_projection(c);
   const Eigen::Matrix3d f = fundamental_from_projections(p, q);
-  for (const Eigen::Vector3d& point : {Eigen::Vector3d(0.1, 0.05, 0.5), Eigen::Vector3d(-0.2, 0.1, 1.3), Eigen::Vector3d(0.0, -0.1, 0.3)}) {
+  for (const Eigen::Vector3d& point :
+       {Eigen::Vector3d(0.1, 0.05, 0.5), Eigen::Vector3d(-0.2, 0.1, 1.3), Eigen::Vector3d(0.0, -0.1, 0.3)}) {
     const Eigen::Vector3d x = p * point.homogeneous(), y = q * point.homogeneous();
     EXPECT_NEAR((y / y.z()).dot(f * (x / x.z())) / f.norm(), 0.0, 1e-9);
   }
@@ -112,7 +113,8 @@ TEST(PlaneEstimationTest, ACloserLookPutsTheCameraInFrontOfThePixelsPoint) {
     // the end effector moved by the motion carries the camera to left_T_new
     const Eigen::Isometry3d motion = closer_look_motion(plane, c, pixel, 0.18);
     const Eigen::Isometry3d left_T_new = c.ee_T_left.inverse() * motion * c.ee_T_left;
-    EXPECT_FALSE(motion.isApprox(left_T_new, 1e-3)) << "tilt " << tilt << ": the test's turn does not show the conjugation";
+    EXPECT_FALSE(motion.isApprox(left_T_new, 1e-3))
+        << "tilt " << tilt << ": the test's turn does not show the conjugation";
     // turned as before, 0.18 m straight behind the point: it is seen at the principal point
     EXPECT_TRUE(left_T_new.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-12)) << "tilt " << tilt;
     const Eigen::Vector3d seen = left_T_new.inverse() * point;
@@ -138,18 +140,21 @@ TEST(PlaneEstimationTest, ACloserLookNeedsAPlaneInFrontAndAPositiveDistance) {
 }
 
 LabelQuad box(float x, float y, float width, float height) {
-  return LabelQuad{{cv::Point2f(x, y), cv::Point2f(x + width, y), cv::Point2f(x + width, y + height), cv::Point2f(x, y + height)},
-                   width * height, 0};
+  return LabelQuad{
+      {cv::Point2f(x, y), cv::Point2f(x + width, y), cv::Point2f(x + width, y + height), cv::Point2f(x, y + height)},
+      width * height,
+      0};
 }
 
 TEST(PlaneEstimationTest, TheLabelRowIsTheLabelsBandWithoutAStrayLabel) {
   // three labels 60 px tall from row 80 (one 4 px lower), and a stray one on a board below
-  const std::vector<LabelQuad> labels = {box(100, 80, 40, 60), box(200, 84, 40, 60), box(300, 80, 40, 60), box(400, 190, 40, 40)};
+  const std::vector<LabelQuad> labels = {box(100, 80, 40, 60), box(200, 84, 40, 60), box(300, 80, 40, 60),
+                                         box(400, 190, 40, 40)};
   const cv::Rect row = label_row_region(labels, {640, 240});
   EXPECT_EQ(row.x, 0);
   EXPECT_EQ(row.width, 640);
-  EXPECT_EQ(row.y, 65);                   // 80 - 0.25 * 60
-  EXPECT_EQ(row.y + row.height, 159);     // 144 + 0.25 * 60
+  EXPECT_EQ(row.y, 65);                // 80 - 0.25 * 60
+  EXPECT_EQ(row.y + row.height, 159);  // 144 + 0.25 * 60
   // the band stays inside the image
   const cv::Rect edge = label_row_region({box(10, 2, 40, 60), box(60, 4, 40, 60)}, {640, 240});
   EXPECT_EQ(edge.y, 0);
@@ -162,15 +167,22 @@ struct TwoPlaneScene {
   Eigen::Vector3d books = Eigen::AngleAxisd(8.0 * kDegrees, Eigen::Vector3d::UnitY()) * -Eigen::Vector3d::UnitZ();
   Eigen::Vector3d board = Eigen::AngleAxisd(25.0 * kDegrees, Eigen::Vector3d::UnitX()) * -Eigen::Vector3d::UnitZ();
   cv::Mat left, right;
-  TwoPlaneScene(const hal::StereoCalibration& c, const cv::Mat& books_art, const cv::Mat& board_art, int top, int bottom) {
+  TwoPlaneScene(const hal::StereoCalibration& c, const cv::Mat& books_art, const cv::Mat& board_art, int top,
+                int bottom) {
     const Eigen::Isometry3d left_T_right = c.ee_T_left.inverse() * c.ee_T_right;
     left = view_of_plane(c.left, Eigen::Isometry3d::Identity(), board, 0.40, board_art);
     right = view_of_plane(c.right, left_T_right, board, 0.40, board_art);
     if (bottom <= top) return;
-    view_of_plane(c.left, Eigen::Isometry3d::Identity(), books, 0.42, books_art).rowRange(top, bottom).copyTo(left.rowRange(top, bottom));
-    view_of_plane(c.right, left_T_right, books, 0.42, books_art).rowRange(top, bottom).copyTo(right.rowRange(top, bottom));
+    view_of_plane(c.left, Eigen::Isometry3d::Identity(), books, 0.42, books_art)
+        .rowRange(top, bottom)
+        .copyTo(left.rowRange(top, bottom));
+    view_of_plane(c.right, left_T_right, books, 0.42, books_art)
+        .rowRange(top, bottom)
+        .copyTo(right.rowRange(top, bottom));
   }
-  double books_error(const PlaneEstimate& plane) const { return std::acos(std::min(1.0, plane.normal.dot(books))) / kDegrees; }
+  double books_error(const PlaneEstimate& plane) const {
+    return std::acos(std::min(1.0, plane.normal.dot(books))) / kDegrees;
+  }
 };
 
 TEST(PlaneEstimationTest, TheLabelRowAloneGivesTheBooksPlaneWhereTheBoardIsLarger) {
@@ -226,11 +238,16 @@ TEST(PlaneEstimationTest, BooksAtTheirOwnDepthsDoNotTiltTheNormalWhenTheLabelsAr
   for (int book = 0; book < 8; ++book) {
     // the label: the middle of the book's face in the left image
     const double t = depth_of(book);  // near enough for a patch well inside the book
-    const double x0 = 555.0 * (-0.24 + 0.06 * book + 0.012) / t + 319.5, x1 = 555.0 * (-0.18 + 0.06 * book - 0.012) / t + 319.5;
-    parameters.patches.push_back({{static_cast<float>(x0), 60.0F}, {static_cast<float>(x1), 60.0F},
-                                  {static_cast<float>(x1), 180.0F}, {static_cast<float>(x0), 180.0F}});
+    const double x0 = 555.0 * (-0.24 + 0.06 * book + 0.012) / t + 319.5,
+                 x1 = 555.0 * (-0.18 + 0.06 * book - 0.012) / t + 319.5;
+    parameters.patches.push_back({{static_cast<float>(x0), 60.0F},
+                                  {static_cast<float>(x1), 60.0F},
+                                  {static_cast<float>(x1), 180.0F},
+                                  {static_cast<float>(x0), 180.0F}});
   }
-  const auto error = [&](const PlaneEstimate& plane) { return std::acos(std::min(1.0, plane.normal.dot(n))) / kDegrees; };
+  const auto error = [&](const PlaneEstimate& plane) {
+    return std::acos(std::min(1.0, plane.normal.dot(n))) / kDegrees;
+  };
   PlaneParameters one_plane = parameters;
   one_plane.patches.clear();
   one_plane.inlier_distance = 0.02;  // every book an inlier, as books a few mm apart are

@@ -22,7 +22,8 @@ struct PlacedLabel {
 
 /// The label's true corners, A, B, C, D.
 inline LabelQuad true_quad(const PlacedLabel& label) {
-  const cv::RotatedRect r(label.centre, cv::Size2f(static_cast<float>(label.size.width), static_cast<float>(label.size.height)),
+  const cv::RotatedRect r(label.centre,
+                          cv::Size2f(static_cast<float>(label.size.width), static_cast<float>(label.size.height)),
                           static_cast<float>(-label.angle_degrees));
   cv::Point2f p[4];
   r.points(p);
@@ -41,7 +42,8 @@ inline cv::Mat shelf_with_labels(scene::LabelPrinter& printer, const std::vector
     const cv::Mat art = printer.print(lcc::parse_or_throw(label.call_number).label_lines(), font, label.size.width,
                                       label.size.height, 1.0);
     const cv::Point2f centre = label.centre + shift;
-    cv::Mat transform = cv::getRotationMatrix2D(cv::Point2f(art.cols / 2.0F, art.rows / 2.0F), label.angle_degrees, 1.0);
+    cv::Mat transform =
+        cv::getRotationMatrix2D(cv::Point2f(art.cols / 2.0F, art.rows / 2.0F), label.angle_degrees, 1.0);
     transform.at<double>(0, 2) += centre.x - art.cols / 2.0;
     transform.at<double>(1, 2) += centre.y - art.rows / 2.0;
     cv::Mat warped, mask;

@@ -12,8 +12,8 @@ using testing::PlacedLabel;
 
 TEST(VisionPipelineTest, EachLabelIsTrackedUnderOneIdAndReadOnceWhenTheReadingIsGood) {
   scene::LabelPrinter printer;
-  const std::vector<PlacedLabel> labels = {{"QA76.73 .C15 1995", {150, 120}}, {"QA76.73 .C16 2001", {300, 120}},
-                                           {"QA76.9 .D3 1988", {450, 120}}};
+  const std::vector<PlacedLabel> labels = {
+      {"QA76.73 .C15 1995", {150, 120}}, {"QA76.73 .C16 2001", {300, 120}}, {"QA76.9 .D3 1988", {450, 120}}};
   const auto engine = make_ocr_engine("tesseract");
   VisionPipeline pipeline(*engine);
   int reads = 0;

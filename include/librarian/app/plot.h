@@ -13,7 +13,7 @@ namespace librarian::app {
 
 /// One line of a plot: the points (x[i], y[i]) joined in order.
 struct PlotSeries {
-  std::string name;       ///< shown in the legend and named in errors
+  std::string name;  ///< shown in the legend and named in errors
   std::vector<double> x;
   std::vector<double> y;  ///< as many values as x
   cv::Scalar colour;      ///< BGR
@@ -26,9 +26,10 @@ struct PlotOptions {
   std::string y_label;
   int width = 800;   ///< px, at least 200
   int height = 450;  ///< px, at least 150
-  std::vector<std::pair<double, std::string>> horizontal_lines;  ///< y value and a label (targets, limits), drawn dashed
-  std::vector<std::pair<double, std::string>> vertical_lines;    ///< x value and a label (phase changes)
-  bool log_y = false;  ///< log scale for an error decaying exponentially
+  std::vector<std::pair<double, std::string>>
+      horizontal_lines;                                        ///< y value and a label (targets, limits), drawn dashed
+  std::vector<std::pair<double, std::string>> vertical_lines;  ///< x value and a label (phase changes)
+  bool log_y = false;                                          ///< log scale for an error decaying exponentially
 };
 
 /// Draws a line plot with axes, "nice" tick values and labels, a legend, and writes it as PNG,

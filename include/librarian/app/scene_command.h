@@ -21,7 +21,8 @@ struct SceneReport {
 /// Writes DIR/scene.xml, DIR/librarian_robot.xml, DIR/labels<N>.png and DIR/manifest.json for
 /// `scene_file` (empty: the built-in default scene) and `seed`. The set is written whole or
 /// not at all. @throws InputError for bad input, RuntimeError when files cannot be written.
-SceneReport generate_scene(const std::filesystem::path& scene_file, std::uint64_t seed, const std::filesystem::path& out);
+SceneReport generate_scene(const std::filesystem::path& scene_file, std::uint64_t seed,
+                           const std::filesystem::path& out);
 
 std::function<int()> add_scene_command(CLI::App& app);
 

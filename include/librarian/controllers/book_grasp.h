@@ -24,17 +24,17 @@ namespace librarian::controllers {
 
 /// The steps of Figure 12.
 enum class GraspPhase {
-  reach,        ///< hybrid law: vision laterally, force toward the books (a)
-  left_nail,    ///< follow the spine to the left until the long nail drops into the gap (b, c)
-  right_nail,   ///< push on; open while the right nail is blocked (d, e)
-  close,        ///< squeeze the book between the nails
-  extract,      ///< pull it part way out (f)
-  release,      ///< open a little (g)
-  regrasp,      ///< advance so the pads reach the part that sticks out (h)
-  grip,         ///< squeeze with the pads
-  pull_out,     ///< lift a few millimetres and draw the book clear of the shelf (i)
-  hold,         ///< stay still with the book
-  retreat,      ///< after an abort: open and back away
+  reach,       ///< hybrid law: vision laterally, force toward the books (a)
+  left_nail,   ///< follow the spine to the left until the long nail drops into the gap (b, c)
+  right_nail,  ///< push on; open while the right nail is blocked (d, e)
+  close,       ///< squeeze the book between the nails
+  extract,     ///< pull it part way out (f)
+  release,     ///< open a little (g)
+  regrasp,     ///< advance so the pads reach the part that sticks out (h)
+  grip,        ///< squeeze with the pads
+  pull_out,    ///< lift a few millimetres and draw the book clear of the shelf (i)
+  hold,        ///< stay still with the book
+  retreat,     ///< after an abort: open and back away
   done,
   failed
 };
@@ -78,7 +78,7 @@ struct GraspOutput {
   /// at zero is held where it is).
   Eigen::Matrix<double, 6, 1> compliant = Eigen::Matrix<double, 6, 1>::Zero();
   std::optional<hal::GripperCommand> gripper;  ///< a new gripper command, when one is due
-  bool wants_vision = false;    ///< the visual servo is still in the loop
+  bool wants_vision = false;                   ///< the visual servo is still in the loop
 };
 
 /// A phase change, for logs and plots.
@@ -325,14 +325,14 @@ class BookGrasp {
 
   // facts that outlive a step
   double contact_pitch_ = 0.0;
-  double contact_roll_ = 0.0;    // the tool's roll when the reach ended: the book's lean
-  double slide_start_x_ = 0.0;   // tcp x where the left nail's slide started
+  double contact_roll_ = 0.0;   // the tool's roll when the reach ended: the book's lean
+  double slide_start_x_ = 0.0;  // tcp x where the left nail's slide started
   // the left nail's x (its inner face, as the jaws' opening puts it) where it found the book's
   // left side: its drop off the spine's edge, or the seam it wedged in
   std::optional<double> left_side_x_;
   std::optional<double> right_drop_z_;  // tcp z where the right nail last dropped off a spine
-  bool pre_opened_ = false;  // the jaws were sent toward the recorded width before the right nail touched
-  double drag_sum_ = 0.0;    // the left nail's drag (N), summed over drag_cycles_
+  bool pre_opened_ = false;             // the jaws were sent toward the recorded width before the right nail touched
+  double drag_sum_ = 0.0;               // the left nail's drag (N), summed over drag_cycles_
   int drag_cycles_ = 0;
   // m: the jaws, closing back to the book's side, that stop this far short of their target
   // stopped on it (and not on nothing)

@@ -19,7 +19,7 @@ struct LoopResult {
   LoopOutcome outcome = LoopOutcome::finished;
   double duration = 0.0;  ///< s of robot time
   int cycles = 0;
-  std::string detail;     ///< what went wrong, empty when finished
+  std::string detail;  ///< what went wrong, empty when finished
   bool ok() const { return outcome == LoopOutcome::finished; }
 };
 
@@ -28,8 +28,7 @@ using ArmVelocityCallback = std::function<std::optional<Eigen::VectorXd>(const h
 
 /// Runs `callback` every `period` seconds until it returns nullopt, a device fails, or
 /// `timeout` seconds pass. The arm gets a zero command when the loop ends for any reason.
-LoopResult run_arm_velocity_loop(hal::Robot& robot, const ArmVelocityCallback& callback, double period,
-                                 double timeout);
+LoopResult run_arm_velocity_loop(hal::Robot& robot, const ArmVelocityCallback& callback, double period, double timeout);
 
 const char* to_string(LoopOutcome outcome);
 

@@ -7,8 +7,8 @@
 
 #include <Eigen/Geometry>
 #include <functional>
-#include <optional>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,17 +73,18 @@ struct GraspOptions {
   RollServoParameters roll;     ///< the tool's roll to a tilted book's lean
   ServoTracking tracking;       ///< the servo's convergence and its target's loss
   RedundancyParameters redundancy;
-  WrenchProcessingOptions wrench;  ///< tool load, filter; sample_period is the control period
-  double control_period = 0.002;   ///< s (500 Hz). Range: > 0.
+  WrenchProcessingOptions wrench;     ///< tool load, filter; sample_period is the control period
+  double control_period = 0.002;      ///< s (500 Hz). Range: > 0.
   double camera_period = 1.0 / 24.0;  ///< s between frames while the servo runs. Range: >= control_period.
   /// m the target's label may be seen wider than its book's recorded thickness at set-up: a
   /// wider one takes in a neighbour's label or spine, its left edge need not be the book's,
   /// and the grasp is not attempted. Checked at set-up only. Range: any (not checked).
   double label_width_margin = 0.0015;
-  double hold_gain = 4.0;           ///< 1/s, on the directions the task leaves alone. Range: >= 0.
-  double joint_limit_margin = 0.01; ///< rad: closer to a joint limit, moving toward it, aborts. Range: any (not checked).
-  double tare_time = 0.1;           ///< s of samples averaged by the tare. Range: > 0 (else the tare fails).
-  double max_duration = 60.0;       ///< s for the whole grasp, the retreat after it aside. Range: > 0.
+  double hold_gain = 4.0;  ///< 1/s, on the directions the task leaves alone. Range: >= 0.
+  double joint_limit_margin =
+      0.01;                    ///< rad: closer to a joint limit, moving toward it, aborts. Range: any (not checked).
+  double tare_time = 0.1;      ///< s of samples averaged by the tare. Range: > 0 (else the tare fails).
+  double max_duration = 60.0;  ///< s for the whole grasp, the retreat after it aside. Range: > 0.
   /// The null space's preferred posture (rad); empty: the posture the grasp starts in.
   Eigen::VectorXd posture;
   /// Grab frames for the observer all along (video), not only while the servo runs.
@@ -105,7 +106,7 @@ struct GraspSample {
   std::optional<double> feature_depth;  ///< Z of the feature's point (m), from the books' plane
   std::optional<double> lean;           ///< the book's lean (rad), smoothed, on those cycles
   double roll = 0.0;                    ///< the tool's roll (rad), every cycle
-  double velocity_scale = 1.0;  ///< how much the joint velocities had to be scaled
+  double velocity_scale = 1.0;          ///< how much the joint velocities had to be scaled
 };
 
 /// Called after every cycle; `frame` is the left image when one was grabbed this cycle.
@@ -114,16 +115,16 @@ using GraspObserver = std::function<void(const GraspSample& sample, const cv::Ma
 /// How the grasp went.
 struct GraspOutcome {
   bool success = false;
-  bool refused = false;   ///< stopped on purpose: the book is beyond the gripper's limits
+  bool refused = false;                       ///< stopped on purpose: the book is beyond the gripper's limits
   GraspFailure failure = GraspFailure::none;  ///< why it failed, as a code; none on success
-  std::string reason;     ///< why it failed, for people; "book held" on success
-  double duration = 0.0;  ///< s from the start of the reach to the end
+  std::string reason;                         ///< why it failed, for people; "book held" on success
+  double duration = 0.0;                      ///< s from the start of the reach to the end
   std::optional<double> contact_time;
   std::optional<double> gripped_time;
   std::optional<double> clear_time;  ///< s, the book drawn clear of the shelf
-  double peak_force = 0.0;  ///< N, largest contact force before the book was lifted
+  double peak_force = 0.0;           ///< N, largest contact force before the book was lifted
   std::vector<GraspEvent> events;
-  RigidLoad payload;      ///< the held book, estimated from the wrist sensor
+  RigidLoad payload;  ///< the held book, estimated from the wrist sensor
 };
 
 /// Runs the grasp until the book is held clear of the shelf or the grasp fails. Devices must
@@ -144,8 +145,8 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
 /// nails are about 13 cm from the books.
 struct ApproachGeometry {
   double pitch = units::radians(30.0);  ///< rad, tool axis below horizontal. Range: (0, pi/2).
-  double tip_above_label = 0.01;   ///< m, the long nail's tip above the centre of the label's edge
-  double start_gap = 0.24;         ///< m, from that tip to the spines. Range: > 0.
+  double tip_above_label = 0.01;        ///< m, the long nail's tip above the centre of the label's edge
+  double start_gap = 0.24;              ///< m, from that tip to the spines. Range: > 0.
   /// m: the left nail's left face this far right of the label's left edge, on the spine, so
   /// that following the spine to the left finds the gap. Range: >= 0.
   double nail_inside_label = 0.001;
@@ -183,9 +184,9 @@ double start_match_bound(const vision::LabelQuad& predicted);
 
 /// The target's label in the view where the approach starts.
 struct StartTarget {
-  vision::LabelQuad quad;   ///< the view's quad for it, or its prediction where none is near
-  bool seen = false;        ///< the view's segmentation had a quad near the prediction
-  double miss = 0.0;        ///< px from the prediction to that quad's edge, when seen
+  vision::LabelQuad quad;  ///< the view's quad for it, or its prediction where none is near
+  bool seen = false;       ///< the view's segmentation had a quad near the prediction
+  double miss = 0.0;       ///< px from the prediction to that quad's edge, when seen
 };
 
 /// Finds, in `labels` (the segmentation of a view taken with the arm still), the label seen
@@ -234,8 +235,8 @@ bool wider_than_book(double label_width, double recorded_width, double margin);
 /// `k`), turned into the task frame by `task_R_camera`. On the plane, not in the image: the
 /// pitched camera's perspective slants the image of a vertical edge by its distance from the
 /// image's centre. nullopt when a corner's ray misses the plane.
-std::optional<double> label_lean(const vision::LabelQuad& label, const vision::PlaneEstimate& plane, const Eigen::Matrix3d& k,
-                                 const Eigen::Matrix3d& task_R_camera);
+std::optional<double> label_lean(const vision::LabelQuad& label, const vision::PlaneEstimate& plane,
+                                 const Eigen::Matrix3d& k, const Eigen::Matrix3d& task_R_camera);
 
 /// The tool's roll about the task's z (rad): the angle of its x axis in the task's x-y plane.
 /// The roll servo turns the tool about the task's z, and levelling turns it about its own x,

@@ -16,13 +16,13 @@ enum class GraspFailure {
   refused_too_wide,   ///< recorded wider than the jaws take
   refused_too_heavy,  ///< recorded, or felt once lifted, heavier than the grip holds
   // before anything touches the books: what the robot sees does not allow an attempt
-  label_wider_than_book,   ///< the target's label is seen wider than its book: it takes in a neighbour's
-  no_plane,                ///< no estimate of the books' plane in the reading view
-  target_not_identified,   ///< no label in view is the target's
-  label_off_plane,         ///< the target's label is not on the books' plane
-  label_behind_camera,     ///< the label is behind the camera where the approach starts
-  approach_out_of_reach,   ///< no arm posture reaches the approach's start
-  approach_move_failed,    ///< the arm did not arrive at the approach's start
+  label_wider_than_book,  ///< the target's label is seen wider than its book: it takes in a neighbour's
+  no_plane,               ///< no estimate of the books' plane in the reading view
+  target_not_identified,  ///< no label in view is the target's
+  label_off_plane,        ///< the target's label is not on the books' plane
+  label_behind_camera,    ///< the label is behind the camera where the approach starts
+  approach_out_of_reach,  ///< no arm posture reaches the approach's start
+  approach_move_failed,   ///< the arm did not arrive at the approach's start
   // in the control cycle
   tare_failed,       ///< the wrist sensor's tare had no samples
   device_error,      ///< a device failed to read, write or grab

@@ -58,8 +58,8 @@ Twist lateral_visual_servo(double feature, const FeatureTarget& target, double d
 /// Tuning of the roll servo: the one more degree of freedom a tilted book takes (paper 001,
 /// section 5.1), the tool's roll about the direction into the books.
 struct RollServoParameters {
-  double gain = 4.0;       ///< 1/s: the roll error decays as exp(-gain t)
-  double max_rate = 0.5;   ///< rad/s, the roll rate is clipped here
+  double gain = 4.0;      ///< 1/s: the roll error decays as exp(-gain t)
+  double max_rate = 0.5;  ///< rad/s, the roll rate is clipped here
   /// rad: a lean measured smaller than this is an upright book's, and the tool stays upright
   /// (see docs/grasp.md for why 4 degrees). Range: >= 0.
   double upright_band = units::radians(4.0);

@@ -11,12 +11,12 @@
 namespace librarian::controllers {
 
 struct JointMoveOptions {
-  double gain = 4.0;               ///< 1/s, velocity = gain * error
-  double speed_fraction = 0.8;     ///< of each joint's velocity limit
-  double tolerance = 1e-4;         ///< rad, on every joint
-  double settle_velocity = 1e-3;   ///< rad/s, on every joint
-  double period = 0.002;           ///< s (the PA-10's 500 Hz)
-  double timeout = 20.0;           ///< s
+  double gain = 4.0;              ///< 1/s, velocity = gain * error
+  double speed_fraction = 0.8;    ///< of each joint's velocity limit
+  double tolerance = 1e-4;        ///< rad, on every joint
+  double settle_velocity = 1e-3;  ///< rad/s, on every joint
+  double period = 0.002;          ///< s (the PA-10's 500 Hz)
+  double timeout = 20.0;          ///< s
 };
 
 /// Drives the arm to `target` (rad) with velocity commands and waits until it settles there.

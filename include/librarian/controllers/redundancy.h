@@ -13,12 +13,12 @@ namespace librarian::controllers {
 
 /// Tuning of resolve_twist.
 struct RedundancyParameters {
-  double damping = 0.005;       ///< lambda of the damped pseudo-inverse J^T (J J^T + lambda^2 I)^-1
+  double damping = 0.005;            ///< lambda of the damped pseudo-inverse J^T (J J^T + lambda^2 I)^-1
   double singular_threshold = 0.03;  ///< below this smallest singular value of J the damping grows ...
   double singular_damping = 0.02;    ///< ... up to this at the singularity itself
-  double posture_gain = 0.5;    ///< 1/s, null-space pull toward the posture
-  double limit_margin = 0.2;    ///< rad: within this of a limit the repulsion starts
-  double limit_gain = 2.0;      ///< rad/s at the limit itself
+  double posture_gain = 0.5;         ///< 1/s, null-space pull toward the posture
+  double limit_margin = 0.2;         ///< rad: within this of a limit the repulsion starts
+  double limit_gain = 2.0;           ///< rad/s at the limit itself
 };
 
 /// The joint velocities and how much they had to be scaled down.

@@ -45,10 +45,11 @@ enum class ReadingConvention {
 };
 
 struct WrenchProcessingOptions {
-  RigidLoad tool;                        ///< what hangs below the sensor when nothing is held
-  double cutoff_frequency = 15.0;        ///< Hz, of the low-pass filter (second-order Butterworth)
-  double sample_period = 0.002;          ///< s (the 500 Hz control loop)
-  Eigen::Vector3d gravity{0, 0, -9.81};  ///< m/s^2 in the frame poses are given in (the arm's base frame; the base stands level)
+  RigidLoad tool;                  ///< what hangs below the sensor when nothing is held
+  double cutoff_frequency = 15.0;  ///< Hz, of the low-pass filter (second-order Butterworth)
+  double sample_period = 0.002;    ///< s (the 500 Hz control loop)
+  Eigen::Vector3d gravity{
+      0, 0, -9.81};  ///< m/s^2 in the frame poses are given in (the arm's base frame; the base stands level)
   ReadingConvention convention = ReadingConvention::sensor_on_tool;  ///< of the raw reading
 };
 
@@ -89,7 +90,8 @@ class WrenchProcessor {
   /// the angular terms). Returns the filtered contact wrench, stamped as `raw`. Does not
   /// throw; before a tare the offset is zero. A non-finite input leaves the filter as it was
   /// and returns the previous result.
-  hal::Wrench update(const hal::Wrench& raw, const Eigen::Isometry3d& base_T_sensor, const Eigen::Vector3d& acceleration);
+  hal::Wrench update(const hal::Wrench& raw, const Eigen::Isometry3d& base_T_sensor,
+                     const Eigen::Vector3d& acceleration);
   /// Last update()'s result (zero before the first).
   const hal::Wrench& contact() const { return contact_; }
 

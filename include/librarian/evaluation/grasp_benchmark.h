@@ -49,7 +49,8 @@ GraspReport run_refereed_grasp(const RobotMaker& make_robot, const RefereedGrasp
 /// the feature read there. @throws InputError when the scene has no such book, RuntimeError
 /// when its label is not segmented.
 tasks::FeatureCalibration calibrate_grasp_feature(const RobotMaker& make_robot,
-                                                  const std::optional<std::filesystem::path>& scene, std::uint64_t seed);
+                                                  const std::optional<std::filesystem::path>& scene,
+                                                  std::uint64_t seed);
 
 /// Call numbers of the books the benchmark grasps in a scene and seed: free books nearest
 /// the scene's view target whose neighbours on the shelf are free too, at most `count`.
@@ -69,15 +70,15 @@ struct GraspBenchmarkOptions {
 /// The benchmark's totals, scored from the ground truth.
 struct GraspBenchmark {
   nlohmann::json grasps = nlohmann::json::array();  ///< every grasp's report, with scene, seed and beyond_limits
-  int attempts = 0;         ///< books within the limits (a wrong refusal counts as a failed attempt)
+  int attempts = 0;  ///< books within the limits (a wrong refusal counts as a failed attempt)
   int successes = 0;
-  int refusals = 0;         ///< refused, and truly beyond the limits
-  int wrong_refusals = 0;   ///< refused although within the limits
-  int missed_refusals = 0;  ///< attempted although beyond the limits
-  int limit_violations = 0;  ///< attempts that ended at a safety limit
-  int unsettled = 0;        ///< grasps whose scene was not at rest
-  double time_s = 0.0;      ///< over the successes
-  double width_cm = 0.0;    ///< over the successes
+  int refusals = 0;                       ///< refused, and truly beyond the limits
+  int wrong_refusals = 0;                 ///< refused although within the limits
+  int missed_refusals = 0;                ///< attempted although beyond the limits
+  int limit_violations = 0;               ///< attempts that ended at a safety limit
+  int unsettled = 0;                      ///< grasps whose scene was not at rest
+  double time_s = 0.0;                    ///< over the successes
+  double width_cm = 0.0;                  ///< over the successes
   std::vector<double> contact_errors_mm;  ///< |lateral error at contact| of every grasp that touched
 
   double success_rate() const { return attempts ? static_cast<double>(successes) / attempts : 0.0; }

@@ -39,15 +39,15 @@ inline constexpr double kMaxTurnInGrip = 30.0;
 
 /// One refereed grasp: the episode's own result, and what the ground truth says of it.
 struct GraspReport {
-  tasks::GraspTaskResult episode;  ///< the episode as the robot knows it
-  bool success = false;  ///< held, clear of the shelf, firm, and no neighbour moved 1 cm
+  tasks::GraspTaskResult episode;                      ///< the episode as the robot knows it
+  bool success = false;                                ///< held, clear of the shelf, firm, and no neighbour moved 1 cm
   ScoredFailure scored_failure = ScoredFailure::none;  ///< the referee's, where it overrides the episode's success
-  std::string reason;    ///< the episode's, or the referee's where it overrides
-  double s_per_cm = 0.0;       ///< the episode's time per cm of the book's true width
-  double book_width_cm = 0.0;  ///< true
-  double book_mass_kg = 0.0;   ///< true
-  double slip_mm = 0.0;   ///< of the book's point under the tcp, from the pads' grip to the end
-  double slip_deg = 0.0;  ///< the book's turn in the gripper over the same time
+  std::string reason;                                  ///< the episode's, or the referee's where it overrides
+  double s_per_cm = 0.0;                               ///< the episode's time per cm of the book's true width
+  double book_width_cm = 0.0;                          ///< true
+  double book_mass_kg = 0.0;                           ///< true
+  double slip_mm = 0.0;                    ///< of the book's point under the tcp, from the pads' grip to the end
+  double slip_deg = 0.0;                   ///< the book's turn in the gripper over the same time
   double neighbour_displacement_mm = 0.0;  ///< largest displacement of any other free book
   std::optional<double> lateral_error_at_contact_mm;  ///< true nail position against the desired one
   /// at first contact, from the true poses: the book's lean (degrees, positive with its top to

@@ -76,16 +76,16 @@ struct VisionEvaluation {
   int closer_looks_missed = 0;
   int closer_tie_looks = 0;  ///< second closer views, where the first disagreed with the aligned view
   // plane estimate at arrival, and the camera's tilt after the alignment
-  std::vector<double> plane_errors;    ///< degrees
-  std::vector<double> aligned_tilts;   ///< degrees
+  std::vector<double> plane_errors;   ///< degrees
+  std::vector<double> aligned_tilts;  ///< degrees
   // the sweep
-  int swept_books = 0;     ///< books wholly in view in at least one frame
-  int located = 0;         ///< of them, matched by a track in some frame
-  int tracked = 0;         ///< of them, matched by one track id only
-  OcrScore sweep;          ///< the best reading of each tracked book, with the catalog
+  int swept_books = 0;  ///< books wholly in view in at least one frame
+  int located = 0;      ///< of them, matched by a track in some frame
+  int tracked = 0;      ///< of them, matched by one track id only
+  OcrScore sweep;       ///< the best reading of each tracked book, with the catalog
   int frames = 0;
   double segmentation_tracking_milliseconds = 0.0;  ///< in total over the frames
-  std::vector<std::string> notes;  ///< per-seed remarks (IK failures, invalid planes)
+  std::vector<std::string> notes;                   ///< per-seed remarks (IK failures, invalid planes)
 
   double precision() const { return segmented ? static_cast<double>(matched) / segmented : 0.0; }
   double recall() const { return true_labels ? static_cast<double>(matched) / true_labels : 0.0; }

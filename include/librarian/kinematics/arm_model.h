@@ -34,8 +34,7 @@ class ArmModel {
   /// chain of movable joints (every other frame must hang off this chain).
   /// @throws InputError naming `source_name` when the URDF does not parse, a link is missing,
   ///         or the chain is not serial.
-  static ArmModel from_urdf_string(const std::string& urdf_xml, std::string_view base_link,
-                                   std::string_view tip_link,
+  static ArmModel from_urdf_string(const std::string& urdf_xml, std::string_view base_link, std::string_view tip_link,
                                    std::string_view source_name = "<urdf string>");
 
   /// Reads and parses a URDF file (see from_urdf_string).
@@ -75,8 +74,8 @@ class ArmModel {
     Eigen::Vector3d axis;      // in this joint's frame, unit length
   };
   struct Frame {
-    int joint_count = 0;        // how many chain joints precede the frame
-    Eigen::Isometry3d offset;   // frame pose in the child frame of joint (joint_count - 1)
+    int joint_count = 0;       // how many chain joints precede the frame
+    Eigen::Isometry3d offset;  // frame pose in the child frame of joint (joint_count - 1)
   };
 
   ArmModel() = default;

@@ -44,7 +44,6 @@ IkResult solve_ik(const ArmModel& model, const Eigen::Isometry3d& target, std::s
                   const Eigen::VectorXd& q_start, const IkOptions& options = {});
 
 /// Pose error [position; rotation vector] of `current` toward `target`, in the base frame.
-Eigen::Matrix<double, 6, 1> pose_error(const Eigen::Isometry3d& target,
-                                       const Eigen::Isometry3d& current);
+Eigen::Matrix<double, 6, 1> pose_error(const Eigen::Isometry3d& target, const Eigen::Isometry3d& current);
 
 }  // namespace librarian::kinematics

@@ -8,11 +8,11 @@ namespace librarian::kinematics {
 
 /// Frame names of the librarian arm (links of models/pa10.urdf).
 namespace frames {
-inline constexpr const char* kBase = "base_link";          ///< mobile base, on the floor
-inline constexpr const char* kArmBase = "pa10_base";       ///< arm mount
+inline constexpr const char* kBase = "base_link";     ///< mobile base, on the floor
+inline constexpr const char* kArmBase = "pa10_base";  ///< arm mount
 inline constexpr const char* kFlange = "link7";
-inline constexpr const char* kTcp = "tcp";                 ///< tool centre point, the end effector
-inline constexpr const char* kCamera = "camera";           ///< stereo head centre C
+inline constexpr const char* kTcp = "tcp";        ///< tool centre point, the end effector
+inline constexpr const char* kCamera = "camera";  ///< stereo head centre C
 inline constexpr const char* kLeftOptical = "camera_left_optical";
 inline constexpr const char* kRightOptical = "camera_right_optical";
 inline constexpr const char* kWristSensor = "ft_frame";

@@ -36,12 +36,12 @@ struct ExtraPart {
 
 /// A parsed call number. Build one with parse() or parse_or_throw().
 struct CallNumber {
-  std::string class_letters;   ///< "QA"
-  int class_integer = 0;       ///< 76
-  std::string class_decimal;   ///< "73" for 76.73; empty when there is none
-  std::string class_date;      ///< a year or an ordinal in the class part ("1929", "5th"); often empty
-  std::vector<Cutter> cutters; ///< at most three
-  std::string year;            ///< "1995", "1995b"; often empty
+  std::string class_letters;    ///< "QA"
+  int class_integer = 0;        ///< 76
+  std::string class_decimal;    ///< "73" for 76.73; empty when there is none
+  std::string class_date;       ///< a year or an ordinal in the class part ("1929", "5th"); often empty
+  std::vector<Cutter> cutters;  ///< at most three
+  std::string year;             ///< "1995", "1995b"; often empty
   std::vector<ExtraPart> extras;
 
   /// The canonical text: "QA76.73 .C15 S65 1995 v.3". parse(canonical()) gives this back.

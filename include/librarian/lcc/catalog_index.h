@@ -64,7 +64,8 @@ struct SoughtMatchOptions {
 /// every other. `other_book[i]` marks a reading known to be another book's label (it matched
 /// another catalog entry); when that one is the nearest there is no answer.
 /// @throws InputError when the two lists differ in length.
-std::optional<std::size_t> nearest_to_sought(const std::vector<std::string>& readings, const std::vector<bool>& other_book,
-                                             std::string_view sought, const SoughtMatchOptions& options = {});
+std::optional<std::size_t> nearest_to_sought(const std::vector<std::string>& readings,
+                                             const std::vector<bool>& other_book, std::string_view sought,
+                                             const SoughtMatchOptions& options = {});
 
 }  // namespace librarian::lcc

@@ -22,9 +22,9 @@ struct CharacterChoice {
 /// A valid call number the text could be. Lower cost is more likely.
 struct RepairCandidate {
   CallNumber number;
-  std::string text;      ///< the repaired text, before canonicalisation
-  double cost = 0.0;     ///< sum of the changes' costs (negative log-likelihoods)
-  int changes = 0;       ///< characters that differ from what was read
+  std::string text;   ///< the repaired text, before canonicalisation
+  double cost = 0.0;  ///< sum of the changes' costs (negative log-likelihoods)
+  int changes = 0;    ///< characters that differ from what was read
 };
 
 struct RepairOptions {

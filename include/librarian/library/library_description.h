@@ -55,12 +55,12 @@ struct Bookcase {
   MapPose pose;
   int modules = 3;
   int shelves = 7;
-  double module_width = 0.9;   ///< inner width of one module (m)
+  double module_width = 0.9;  ///< inner width of one module (m)
   double depth = 0.3;
   double height = 2.0;
   double board_thickness = 0.02;
   double side_thickness = 0.02;
-  double plinth = 0.08;        ///< height of the bottom board's underside
+  double plinth = 0.08;  ///< height of the bottom board's underside
   /// The call number of its first book, as entered by hand; may be absent.
   std::optional<std::string> first_call_number;
 

@@ -15,14 +15,14 @@ namespace librarian::scene {
 
 /// How books are drawn (lengths in metres, angles in degrees in YAML, radians here).
 struct BookParameters {
-  double width_min = 0.01;        ///< spine width
+  double width_min = 0.01;  ///< spine width
   double width_max = 0.08;
-  double width_mode = 0.025;      ///< most common spine width (triangular distribution)
+  double width_mode = 0.025;  ///< most common spine width (triangular distribution)
   double height_min = 0.16;
-  double height_max = 0.30;       ///< capped by each shelf's clearance
+  double height_max = 0.30;  ///< capped by each shelf's clearance
   double depth_min = 0.12;
-  double depth_max = 0.26;        ///< capped by the bookcase's depth
-  double gap_max = 0.005;         ///< gaps between books are drawn in [0.5 mm, gap_max]
+  double depth_max = 0.26;                ///< capped by the bookcase's depth
+  double gap_max = 0.005;                 ///< gaps between books are drawn in [0.5 mm, gap_max]
   double pressed_run_probability = 0.03;  ///< a book starts a run pressed against its neighbours
   int pressed_run_length = 6;
   /// A book drawn to lean leans on its upright neighbour, its top corner against that book's
@@ -30,29 +30,29 @@ struct BookParameters {
   /// raised to that, or it stands upright where tilt_max does not allow it. Under the default
   /// 0.05 rad no book leans; scenes set tilt_max (up to 10 degrees) for leaning books.
   double tilt_probability = 0.04;
-  double tilt_max = 0.05;         ///< rad
+  double tilt_max = 0.05;  ///< rad
   double misplaced_fraction = 0.01;
   double missing_fraction = 0.01;
-  double fill = 0.9;              ///< fraction of each shelf's width filled
-  double density = 600.0;         ///< kg/m^3, paper and board
+  double fill = 0.9;       ///< fraction of each shelf's width filled
+  double density = 600.0;  ///< kg/m^3, paper and board
   double friction_min = 0.4;
   double friction_max = 0.6;
 };
 
 /// How labels look.
 struct LabelParameters {
-  double bottom = 0.015;          ///< label's lower edge above the book's bottom (m)
-  double jitter = 0.004;          ///< +- on that height and on the sideways position (m)
+  double bottom = 0.015;  ///< label's lower edge above the book's bottom (m)
+  double jitter = 0.004;  ///< +- on that height and on the sideways position (m)
   double height = 0.042;
   double max_width = 0.036;
-  double margin = 0.002;          ///< spine left free on each side of the label (m)
-  double aged_fraction = 0.1;     ///< labels darkened by age
+  double margin = 0.002;       ///< spine left free on each side of the label (m)
+  double aged_fraction = 0.1;  ///< labels darkened by age
   double aged_brightness_min = 0.55;
   double aged_brightness_max = 0.8;
   /// Font files (in Debian's font packages) the labels are printed with, chosen per book.
   std::vector<std::string> fonts{"DejaVuSans-Bold.ttf", "LiberationSans-Bold.ttf", "DejaVuSansMono-Bold.ttf",
                                  "LiberationMono-Bold.ttf"};
-  int pixels_per_metre = 2400;    ///< resolution of the label art
+  int pixels_per_metre = 2400;  ///< resolution of the label art
   /// A label whose text would print smaller than this font size, in pixels of the art, at
   /// `pixels_per_metre` is printed at a whole multiple of that resolution (up to 8 times)
   /// that brings it there: the art must resolve the characters more finely than the camera
@@ -63,38 +63,39 @@ struct LabelParameters {
 
 /// Ground truth flags of one book.
 struct BookFlags {
-  bool misplaced = false;     ///< not where its call number says it belongs
+  bool misplaced = false;  ///< not where its call number says it belongs
   bool tilted = false;
-  bool pressed = false;       ///< in a run without gaps
+  bool pressed = false;  ///< in a run without gaps
   bool faded_label = false;
-  bool missing = false;       ///< its place is empty: the book is not on the shelf
+  bool missing = false;  ///< its place is empty: the book is not on the shelf
 };
 
 /// One generated book, in the world frame (metres, quaternions w x y z).
 struct GeneratedBook {
   int id = 0;
-  std::string call_number;    ///< canonical
+  std::string call_number;  ///< canonical
   std::vector<std::string> label_lines;
   std::string title;
   std::string author;
   std::string bookcase;
   int module = 0;
-  int shelf = 0;              ///< 0 is the top shelf
-  int slot = 0;               ///< 0 is the leftmost book of the shelf
+  int shelf = 0;  ///< 0 is the top shelf
+  int slot = 0;   ///< 0 is the leftmost book of the shelf
   std::array<double, 3> position{};
   std::array<double, 4> quaternion{1, 0, 0, 0};
   std::array<double, 3> size{};  ///< width along the shelf, depth, height
-  std::array<std::array<double, 3>, 4> label_corners{};  ///< A top-left, B top-right, C bottom-right, D bottom-left, seen from the front
+  std::array<std::array<double, 3>, 4>
+      label_corners{};                 ///< A top-left, B top-right, C bottom-right, D bottom-left, seen from the front
   std::array<double, 2> label_size{};  ///< width, height (m)
   std::array<double, 3> label_centre_in_book{};  ///< in the book's own frame
   std::array<double, 3> color{};
   double label_brightness = 1.0;
   std::string font;
-  double tilt = 0.0;          ///< rad about the depth axis, positive leans right
+  double tilt = 0.0;  ///< rad about the depth axis, positive leans right
   double mass = 0.0;
   double friction = 0.5;
-  bool dynamic = true;        ///< a free body, or welded to its shelf
-  bool touchable = true;      ///< false: welded and visual only, nothing collides with it
+  bool dynamic = true;    ///< a free body, or welded to its shelf
+  bool touchable = true;  ///< false: welded and visual only, nothing collides with it
   BookFlags flags;
 };
 

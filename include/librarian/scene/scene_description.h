@@ -34,7 +34,8 @@ struct CameraView {
 /// positions (rad), the gripper opening (m) and the first view.
 struct RobotStart {
   std::array<double, 3> base{0.0, 0.0, 0.0};
-  std::array<double, 7> arm{0.0, 0.5235987755982988, 0.0, 1.2217304763960306, 0.0, 1.0471975511965976, 0.0};  // 0 30 0 70 0 60 0 degrees
+  std::array<double, 7> arm{0.0, 0.5235987755982988, 0.0, 1.2217304763960306,
+                            0.0, 1.0471975511965976, 0.0};  // 0 30 0 70 0 60 0 degrees
   double gripper_width = 0.02;
   CameraView view;
 };
@@ -42,8 +43,8 @@ struct RobotStart {
 /// A box standing on one board of the shelf.
 struct ShelfBox {
   std::string name;
-  int board = 0;                             ///< 0 is the bottom board
-  double offset = 0.0;                       ///< from the shelf's left inner side to the box's left face (m)
+  int board = 0;                               ///< 0 is the bottom board
+  double offset = 0.0;                         ///< from the shelf's left inner side to the box's left face (m)
   std::array<double, 3> size{0.1, 0.2, 0.25};  ///< width along the shelf, depth, height (m)
   std::array<double, 3> color{0.6, 0.2, 0.2};
 };
@@ -82,7 +83,7 @@ struct PhysicsSettings {
   double dynamic_radius = 1e9;                 ///< m
   /// Welded books farther than this from the view target cannot be touched at all (visual
   /// only): MuJoCo 2.2.2 checks every moving geom against every static one each step.
-  double collision_radius = 1.5;               ///< m
+  double collision_radius = 1.5;  ///< m
   bool is_dynamic(const std::string& bookcase, const std::array<double, 3>& position,
                   const std::array<double, 3>& view_target) const;
   bool is_touchable(const std::array<double, 3>& position, const std::array<double, 3>& view_target) const;

@@ -25,7 +25,7 @@ struct ServoGains {
   double gripper_bandwidth = 60.0;  ///< rad/s
   /// The arm brakes (holds its position) when no command came for this long, as the PA-10
   /// does after three missed 2 ms cycles.
-  double command_timeout = 0.006;   ///< s
+  double command_timeout = 0.006;  ///< s
 };
 
 /// Names of the robot's joints in the MJCF, in interface order.
@@ -45,8 +45,7 @@ class RobotWorld {
  public:
   /// Binds the robot's joints, actuators and sensors in `model`.
   /// @throws InputError when the model lacks one of them.
-  explicit RobotWorld(std::shared_ptr<const Model> model, ServoGains gains = {},
-                      RobotJointNames names = {});
+  explicit RobotWorld(std::shared_ptr<const Model> model, ServoGains gains = {}, RobotJointNames names = {});
 
   const Model& model() const { return *model_; }
   std::shared_ptr<const Model> shared_model() const { return model_; }

@@ -82,9 +82,9 @@ class GraspTaskObservers final : public GraspTaskObserver {
 
 /// The episode as the robot knows it.
 struct GraspTaskResult {
-  std::string book;        ///< the canonical call number sought
-  bool success = false;    ///< the controller holds the book clear of the shelf
-  bool refused = false;    ///< not attempted, or put back: the book is beyond the gripper's limits
+  std::string book;      ///< the canonical call number sought
+  bool success = false;  ///< the controller holds the book clear of the shelf
+  bool refused = false;  ///< not attempted, or put back: the book is beyond the gripper's limits
   controllers::GraspFailure failure = controllers::GraspFailure::none;
   std::string reason;      ///< for people: "book held", or why not
   bool grasp_ran = false;  ///< the grasp's control loop ran (the reach started)

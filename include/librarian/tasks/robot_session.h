@@ -47,7 +47,8 @@ Eigen::Isometry3d planar_pose(double x, double y, double yaw);
 Eigen::Isometry3d world_T_base(const hal::Pose2d& pose);
 /// The pose in the world of a frame `base_T_frame` carried by the arm, from the readings
 /// (`arm` gives the kinematics, `frame` names the arm's frame the transform starts from).
-Eigen::Isometry3d world_T_frame(const RobotReadings& readings, const kinematics::ArmModel& arm, const std::string& frame,
+Eigen::Isometry3d world_T_frame(const RobotReadings& readings, const kinematics::ArmModel& arm,
+                                const std::string& frame,
                                 const Eigen::Isometry3d& frame_T_target = Eigen::Isometry3d::Identity());
 
 }  // namespace librarian::tasks

@@ -70,14 +70,14 @@ struct ReadingStats {
 /// it at the working distance. Returns the readings there; nullopt, with a note in `stats`,
 /// when there is no plane or the arm cannot get there.
 std::optional<RobotReadings> align_to_books(hal::Robot& robot, const kinematics::ArmModel& arm,
-                                           const ShelfReadingOptions& options, ReadingStats& stats,
-                                           ShelfReadingObserver& observer);
+                                            const ShelfReadingOptions& options, ReadingStats& stats,
+                                            ShelfReadingObserver& observer);
 
 /// The labels of the aligned view, read.
 struct ShelfReading {
-  std::vector<vision::LabelQuad> labels;              ///< in the video frame, left to right
-  std::vector<vision::LabelReading> with_catalog;     ///< each label read against the catalog
-  std::vector<vision::LabelReading> as_read;          ///< each read without it
+  std::vector<vision::LabelQuad> labels;                   ///< in the video frame, left to right
+  std::vector<vision::LabelReading> with_catalog;          ///< each label read against the catalog
+  std::vector<vision::LabelReading> as_read;               ///< each read without it
   std::vector<std::optional<std::string>> by_shelf_order;  ///< entries_by_shelf_order of with_catalog
   bool arm_back = true;  ///< the arm is back at the aligned view after the closer looks
 };

@@ -23,9 +23,9 @@ namespace librarian::vision {
 
 /// The outline of one dark glyph (a connected component of ink).
 struct GlyphShape {
-  cv::Rect box;            ///< in the line image
-  int holes = 0;           ///< enclosed paper regions larger than a speck
-  double solidity = 0.0;   ///< the filled outline's area over its convex hull's
+  cv::Rect box;           ///< in the line image
+  int holes = 0;          ///< enclosed paper regions larger than a speck
+  double solidity = 0.0;  ///< the filled outline's area over its convex hull's
   /// The narrowest filled row in the middle 30% of the glyph's height over its widest row.
   double waist = 0.0;
   double hole_span = 0.0;  ///< the holes' joint height over the glyph's height

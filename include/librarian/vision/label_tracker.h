@@ -52,13 +52,13 @@ enum class TrackState {
 /// A label followed through the frames under one id.
 struct Track {
   int id = 0;
-  LabelQuad label;            ///< where it is in the last frame (measured or predicted)
+  LabelQuad label;  ///< where it is in the last frame (measured or predicted)
   TrackState state = TrackState::created;
-  int frames_seen = 0;        ///< frames in which a segmentation matched it
-  int frames_predicted = 0;   ///< consecutive frames it was only predicted
-  int improbable_run = 0;     ///< consecutive matches with an improbable size
-  double mean_height = 0.0;   ///< H of its good segmentations (their running mean), pixels
-  double mean_width = 0.0;    ///< W of its good segmentations (their running mean), pixels
+  int frames_seen = 0;       ///< frames in which a segmentation matched it
+  int frames_predicted = 0;  ///< consecutive frames it was only predicted
+  int improbable_run = 0;    ///< consecutive matches with an improbable size
+  double mean_height = 0.0;  ///< H of its good segmentations (their running mean), pixels
+  double mean_width = 0.0;   ///< W of its good segmentations (their running mean), pixels
 };
 
 /// M(S_i, S_j): the mean distance of the four corners (eq. 6), pixels.

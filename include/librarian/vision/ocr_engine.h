@@ -15,7 +15,7 @@ namespace librarian::vision {
 
 /// What an engine read on one line.
 struct LineReading {
-  std::string text;    ///< characters read; '_' marks one the engine could not read
+  std::string text;         ///< characters read; '_' marks one the engine could not read
   double confidence = 0.0;  ///< 0-1, the engine's own
   /// Per character of `text`, the engine's confidence in it (0-1; 1 for the spaces).
   std::vector<double> character_confidence;

@@ -63,12 +63,12 @@ struct PlaneParameters {
 struct PlaneEstimate {
   bool valid = false;
   Eigen::Vector3d normal = -Eigen::Vector3d::UnitZ();
-  double distance = 0.0;       ///< m, from the left optical centre
-  int correspondences = 0;     ///< stereo matches triangulated
-  int inliers = 0;             ///< of them, on the plane
-  double rms_residual = 0.0;   ///< m, of the inliers
-  cv::Rect region;             ///< the part of the left image the features came from (empty: all)
-  int patch_points = 0;        ///< inliers on the patches that set the normal (0: all inliers did)
+  double distance = 0.0;      ///< m, from the left optical centre
+  int correspondences = 0;    ///< stereo matches triangulated
+  int inliers = 0;            ///< of them, on the plane
+  double rms_residual = 0.0;  ///< m, of the inliers
+  cv::Rect region;            ///< the part of the left image the features came from (empty: all)
+  int patch_points = 0;       ///< inliers on the patches that set the normal (0: all inliers did)
   /// Angle between the optical axis and the plane's normal, radians (0: camera parallel).
   double tilt() const;
 };
@@ -102,8 +102,7 @@ PlaneEstimate estimate_plane(const cv::Mat& left, const cv::Mat& right, const ha
 /// the row holds too little texture for a plane, the whole image is fitted instead.
 /// @throws InputError as estimate_plane
 PlaneEstimate estimate_label_plane(const cv::Mat& left, const cv::Mat& right, const hal::StereoCalibration& calibration,
-                                   PlaneParameters parameters = {},
-                                   const SegmentationParameters& segmentation = {});
+                                   PlaneParameters parameters = {}, const SegmentationParameters& segmentation = {});
 
 /// The end-effector motion, in the current end-effector frame, that turns the left camera's
 /// optical axis along -normal and puts it `working_distance` from the plane, on the point
