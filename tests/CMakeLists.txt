@@ -133,6 +133,14 @@ librarian_add_test(evaluation grasp_referee LIBS librarian_evaluation librarian_
 librarian_add_test(evaluation grasp_benchmark LIBS librarian_evaluation librarian_common)
 librarian_add_test(evaluation vision_evaluation LIBS librarian_evaluation librarian_common)
 
+# the house style: clang-format's layout, and functions of about a screen
+add_test(NAME style.clang_format
+  COMMAND ${CMAKE_COMMAND} -DCHECK=format -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/style/style.cmake)
+add_test(NAME style.function_length
+  COMMAND ${CMAKE_COMMAND} -DCHECK=function_length -DMAX_LINES=100 -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/style/style.cmake)
+set_tests_properties(style.clang_format style.function_length PROPERTIES LABELS style)
+
 # find_package(librarian) works from an install prefix
 add_test(NAME package.find_package
   COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
