@@ -97,10 +97,8 @@ double resting_tilt(double tilt, double width, double height, double tilt_max) {
 // the upright book leaned on must not tip over in turn: the leaning book's push on its side
 // turns it about its far bottom corner with the leaning book's own overturning moment,
 // m g ((h/2) sin|tilt| - (w/2) cos tilt), which the leaned-on book's weight, m' g w'/2, must
-// hold kLeanSupportMargin times over. Held 1.57 times, tilted seed 1's `QA2169 .X698 P28 1994`
-// (15.4 mm, 7.3 degrees) pushed its 18.2 mm neighbour over to 5.5 degrees and itself to 12.9
-// before the grasp began; held 2.14 and 2.87 times, two others settled 0.8 and 0.4 degrees.
-// Densities are alike, so volumes stand in for masses.
+// hold kLeanSupportMargin times over (why twice: docs/scenes.md, leaning books). Densities are
+// alike, so volumes stand in for masses.
 constexpr double kLeanSupportMargin = 2.0;
 bool holds_lean(const Vec3& leaning, double tilt, const Vec3& support) {
   const double w = leaning[0], h = leaning[2];
