@@ -13,6 +13,7 @@
 
 #include "librarian/app/cli.h"
 #include "librarian/common/error.h"
+#include "librarian/common/units.h"
 #include "librarian/hal/calibration_io.h"
 #include "librarian/lcc/call_number.h"
 #include "librarian/lcc/catalog_index.h"
@@ -65,7 +66,7 @@ nlohmann::json plane_json(const vision::PlaneEstimate& plane, const hal::StereoC
   out["frame"] = "left camera optical (x right, y down, z forward)";
   out["normal"] = {plane.normal.x(), plane.normal.y(), plane.normal.z()};
   out["distance_m"] = plane.distance;
-  out["tilt_deg"] = plane.tilt() * 180.0 / M_PI;
+  out["tilt_deg"] = units::degrees(plane.tilt());
   out["rms_residual_m"] = plane.rms_residual;
   Eigen::Isometry3d motion;
   try {
@@ -158,7 +159,7 @@ int read_single(const ReadOptions& options) {
     if (plane->valid) {
       std::printf("plane: normal (%.3f, %.3f, %.3f), %.3f m away, %.2f deg off parallel, %d of %d matches on it\n",
                   plane->normal.x(), plane->normal.y(), plane->normal.z(), plane->distance,
-                  plane->tilt() * 180.0 / M_PI, plane->inliers, plane->correspondences);
+                  units::degrees(plane->tilt()), plane->inliers, plane->correspondences);
     } else {
       std::printf("plane: not found (%d matches, %d on a plane)\n", plane->correspondences, plane->inliers);
     }

@@ -199,7 +199,7 @@ void GraspReferee::on_approach_planned(const vision::PlaneEstimate& plane, const
       "plane: {} inliers; into the books (world) {:.4f} {:.4f} {:.4f}; the book's own {:.4f} {:.4f} {:.4f}: {:.2f} "
       "degrees apart",
       plane.inliers, z_world.x(), z_world.y(), z_world.z(), frame_.z.x(), frame_.z.y(), frame_.z.z(),
-      std::acos(std::clamp(z_world.dot(frame_.z), -1.0, 1.0)) * 180.0 / M_PI);
+      units::degrees(std::acos(std::clamp(z_world.dot(frame_.z), -1.0, 1.0))));
 }
 
 void GraspReferee::on_approach_reached() {
@@ -214,10 +214,10 @@ void GraspReferee::on_approach_reached() {
     const double turned =
         Eigen::AngleAxisd(generated.normalized().toRotationMatrix().transpose() * now.linear()).angle();
     const double moved = (now.translation() - vec(b.position)).norm();
-    if (turned > 2.0 * M_PI / 180.0 || moved > 0.005) {
+    if (turned > units::radians(2.0) || moved > 0.005) {
       spdlog::warn(
           "the scene is not at rest: '{}' has turned {:.1f} degrees and moved {:.1f} mm since it was generated",
-          b.call_number, turned * 180.0 / M_PI, moved * 1000.0);
+          b.call_number, units::degrees(turned), moved * 1000.0);
       unsettled_books_.push_back(b.call_number);
     }
   }
@@ -250,7 +250,7 @@ void GraspReferee::log_servo_against_truth(const controllers::GraspSample& s) co
       "(true {:.4f}); lean {:+.2f} deg (true {:+.2f}), roll {:+.2f} deg",
       s.time, *s.feature, edge_true.x() / edge_true.z(), *s.desired_feature, *s.lateral_error * 1000.0,
       *s.feature_depth, edge_true.z(), *s.feature * *s.feature_depth, edge_true.x(),
-      s.lean ? *s.lean * 180.0 / M_PI : 0.0, true_lean * 180.0 / M_PI, s.roll * 180.0 / M_PI);
+      s.lean ? units::degrees(*s.lean) : 0.0, units::degrees(true_lean), units::degrees(s.roll));
 }
 
 void GraspReferee::record_contact() {
@@ -263,8 +263,8 @@ void GraspReferee::record_contact() {
   // the book's lean and the tool's roll, both as the turn of their x axes from the shelf's
   const auto turn_of = [&](const Eigen::Vector3d& x) { return std::atan2(x.dot(frame_.y), x.dot(frame_.x)); };
   const double lean = turn_of(world.body_pose(target_body_).linear().col(0));
-  book_lean_deg_ = lean * 180.0 / M_PI;
-  roll_error_at_contact_deg_ = (turn_of(world.site_pose(tcp_site_).linear().col(0)) - lean) * 180.0 / M_PI;
+  book_lean_deg_ = units::degrees(lean);
+  roll_error_at_contact_deg_ = units::degrees(turn_of(world.site_pose(tcp_site_).linear().col(0)) - lean);
 }
 
 // where the nails really are against the book's sides and spine
@@ -290,8 +290,8 @@ void GraspReferee::log_nails_against_truth(const controllers::GraspSample& s) co
       "{:.2f} N lateral {:.2f} N down {:.2f} N width {:.1f} mm; task x {:.1f} mm scale {:.2f}",
       s.time, controllers::to_string(s.phase), left_of_side * 1000.0, right_of_side * 1000.0,
       ((world.site_pose(tcp_site_).translation() - frame_.edge).dot(frame_.z) - spine) * 1000.0, spine * 1000.0,
-      std::atan2(book_pose.linear().col(0).dot(frame_.z), book_pose.linear().col(0).dot(frame_.x)) * 180.0 / M_PI,
-      std::atan2(book_pose.linear().col(2).dot(frame_.x), -book_pose.linear().col(2).dot(frame_.y)) * 180.0 / M_PI,
+      units::degrees(std::atan2(book_pose.linear().col(0).dot(frame_.z), book_pose.linear().col(0).dot(frame_.x))),
+      units::degrees(std::atan2(book_pose.linear().col(2).dot(frame_.x), -book_pose.linear().col(2).dot(frame_.y))),
       -s.force.z(), s.force.x(), s.force.y(), s.gripper_width * 1000.0, s.position.x() * 1000.0, s.velocity_scale);
   if (spdlog::should_log(spdlog::level::trace)) log_gripper_contacts(world);
 }
@@ -340,7 +340,7 @@ GraspReport GraspReferee::score(const tasks::GraspTaskResult& episode) const {
     report.slip_mm = ((world_T_tcp.inverse() * world_T_book) * grip_point).norm() * 1000.0;
     const Eigen::AngleAxisd turn((world_T_tcp.inverse() * world_T_book).linear() *
                                  tcp_T_book_gripped_->linear().transpose());
-    report.slip_deg = turn.angle() * 180.0 / M_PI;
+    report.slip_deg = units::degrees(turn.angle());
   }
   const double rear = (world_T_book.translation() - frame_.edge).dot(frame_.z) + 0.5 * book.size[1];
   const bool clear = rear < -0.01;

@@ -4,12 +4,13 @@
 #include <set>
 
 #include "librarian/common/error.h"
+#include "librarian/common/units.h"
 #include "librarian/lcc/call_number.h"
 
 namespace librarian::library {
 namespace {
 
-constexpr double kDegree = M_PI / 180.0;
+constexpr double kDegree = units::kRadiansPerDegree;
 
 Point2 read_point(const YamlFields& fields, const std::string& key) {
   if (!fields.has(key)) fields.fail(key, "is required");

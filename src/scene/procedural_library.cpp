@@ -6,13 +6,14 @@
 #include <random>
 
 #include "librarian/common/error.h"
+#include "librarian/common/units.h"
 #include "librarian/lcc/call_number.h"
 #include "librarian/scene/collection.h"
 
 namespace librarian::scene {
 namespace {
 
-constexpr double kDegree = M_PI / 180.0;
+constexpr double kDegree = units::kRadiansPerDegree;
 constexpr double kSpineInset = 0.01;     // spines stand 1 cm behind the bookcase's front edge
 constexpr double kLabelStandoff = 3e-4;  // label art floats this far in front of the spine
 constexpr double kRestClearance = 0.0;   // books start on the board: no drop, no burst of contacts

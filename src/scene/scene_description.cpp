@@ -5,12 +5,13 @@
 
 #include "librarian/common/embedded_resources.h"
 #include "librarian/common/error.h"
+#include "librarian/common/units.h"
 #include "librarian/common/yaml_fields.h"
 
 namespace librarian::scene {
 namespace {
 
-constexpr double kDegree = M_PI / 180.0;
+constexpr double kDegree = units::kRadiansPerDegree;
 constexpr double kPlinth = 0.08;  // height of the bottom board's underside
 
 template <size_t N>

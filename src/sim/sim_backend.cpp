@@ -4,6 +4,7 @@
 
 #include "librarian/common/embedded_resources.h"
 #include "librarian/common/error.h"
+#include "librarian/common/units.h"
 #include "librarian/common/yaml_fields.h"
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/scene/mjcf_writer.h"
@@ -321,7 +322,7 @@ hal::CameraIntrinsics SimSession::camera_intrinsics(int camera_id) const {
   const mjModel* m = world_.model().get();
   const scene::CameraSettings& settings = options_.scene.camera;
   // MuJoCo's fovy is vertical and its pixels are square
-  const double fovy = m->cam_fovy[camera_id] * M_PI / 180.0;
+  const double fovy = units::radians(m->cam_fovy[camera_id]);
   const double f = 0.5 * settings.height / std::tan(0.5 * fovy);
   hal::CameraIntrinsics k;
   k.width = settings.width;

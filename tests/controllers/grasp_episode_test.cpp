@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "librarian/common/error.h"
+#include "librarian/common/units.h"
 
 namespace librarian::controllers {
 namespace {
@@ -157,7 +158,7 @@ Eigen::Matrix3d turned(double angle) { return Eigen::AngleAxisd(angle, Eigen::Ve
 TEST(GraspEpisodeTest, TheLeanIsTheLabelEdgesDirectionOnTheBooksPlane) {
   const Eigen::Matrix3d k = intrinsics();
   // a label leaning right by 6 degrees: its top corner A right of its bottom corner D
-  const double lean = 6.0 * M_PI / 180.0;
+  const double lean = units::radians(6.0);
   vision::LabelQuad label = quad(300, 60, 40, 60);
   label.corners[0] = cv::Point2f(300.0f + static_cast<float>(60.0 * std::tan(lean)), 60.0f);
   const std::optional<double> upright_camera = label_lean(label, books_ahead(0.3), k, Eigen::Matrix3d::Identity());
@@ -165,9 +166,9 @@ TEST(GraspEpisodeTest, TheLeanIsTheLabelEdgesDirectionOnTheBooksPlane) {
   EXPECT_NEAR(*upright_camera, lean, 1e-6);
   // seen from a camera rolled by 4 degrees with the tool, the image slants by 4 less, and the
   // lean on the plane, in the task frame, is the same
-  const double roll = 4.0 * M_PI / 180.0;
+  const double roll = units::radians(4.0);
   vision::LabelQuad seen = label;
-  const cv::Mat camera_from_level = cv::getRotationMatrix2D(cv::Point2f(320, 120), roll * 180.0 / M_PI, 1.0);
+  const cv::Mat camera_from_level = cv::getRotationMatrix2D(cv::Point2f(320, 120), units::degrees(roll), 1.0);
   for (cv::Point2f& c : seen.corners) {
     std::vector<cv::Point2f> one{c};
     cv::transform(one, one, camera_from_level);
@@ -183,7 +184,7 @@ TEST(GraspEpisodeTest, TheLeanIsTheLabelEdgesDirectionOnTheBooksPlane) {
 }
 
 TEST(GraspEpisodeTest, RollAndPitchAreMeasuredApartWhateverTheOther) {
-  const double pitch = 30.0 * M_PI / 180.0, roll = -7.0 * M_PI / 180.0;
+  const double pitch = units::radians(30.0), roll = units::radians(-7.0);
   // the approach's pitch about the tool's x, then the roll about the task's z
   const Eigen::Matrix3d pitched = Eigen::AngleAxisd(-pitch, Eigen::Vector3d::UnitX()).toRotationMatrix();
   EXPECT_NEAR(tool_pitch(pitched), pitch, 1e-12);
@@ -206,9 +207,9 @@ TEST(GraspEpisodeTest, ARolledCamerasLabelsAreFoundInALevelledImage) {
     cv::putText(level, "QA", cv::Point(x + 10, 115), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(20, 20, 20), 1);
   }
   const Eigen::Matrix3d k = intrinsics();
-  const double roll = 8.0 * M_PI / 180.0;
+  const double roll = units::radians(8.0);
   // the camera turned by -roll on the screen shows the books' horizontal running down to the right
-  const cv::Mat camera_from_level = cv::getRotationMatrix2D(cv::Point2f(320, 120), -roll * 180.0 / M_PI, 1.0);
+  const cv::Mat camera_from_level = cv::getRotationMatrix2D(cv::Point2f(320, 120), units::degrees(-roll), 1.0);
   cv::Mat rolled;
   cv::warpAffine(level, rolled, camera_from_level, level.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   const std::vector<vision::LabelQuad> found = segment_level_labels(rolled, roll, k);

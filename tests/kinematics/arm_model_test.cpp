@@ -6,13 +6,14 @@
 #include <random>
 
 #include "librarian/common/error.h"
+#include "librarian/common/units.h"
 #include "librarian/kinematics/librarian_arm.h"
 #include "support/paths.h"
 
 namespace librarian::kinematics {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kDeg = units::kRadiansPerDegree;
 
 TEST(ArmModelTest, ReadsThePa10ChainAndItsLimits) {
   const ArmModel arm = librarian_arm_model();

@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "librarian/common/units.h"
 #include "librarian/kinematics/librarian_arm.h"
 
 namespace librarian::kinematics {
@@ -74,7 +75,7 @@ TEST(InverseKinematicsTest, CameraSeesFromBottomShelfToTopOfTwoMetreBookcase) {
       for (double sign : {1.0, -1.0}) {
         // positive pitch looks down: rotate about the camera's x axis
         const Eigen::Matrix3d rotation =
-            level * Eigen::AngleAxisd(-sign * pitch_deg * M_PI / 180, Eigen::Vector3d::UnitX());
+            level * Eigen::AngleAxisd(units::radians(-sign * pitch_deg), Eigen::Vector3d::UnitX());
         for (double standoff = 0.8; standoff <= 1.3 + 1e-9 && !reachable; standoff += 0.1) {
           Eigen::Isometry3d view = Eigen::Isometry3d::Identity();
           view.linear() = rotation;

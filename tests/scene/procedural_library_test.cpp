@@ -8,6 +8,7 @@
 #include <map>
 
 #include "librarian/common/error.h"
+#include "librarian/common/units.h"
 #include "librarian/lcc/call_number.h"
 
 namespace librarian::scene {
@@ -100,7 +101,7 @@ TEST(ProceduralLibraryTest, LabelsSitOnTheSpineFacingOut) {
 TEST(ProceduralLibraryTest, ALeaningBookRestsPastItsBalanceOnAnUprightNeighbourThatHoldsIt) {
   BookParameters params;
   params.tilt_probability = 1.0;
-  params.tilt_max = 10.0 * M_PI / 180.0;
+  params.tilt_max = units::radians(10.0);
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     const GeneratedLibrary library = generate_books(one_bookcase(), params, {}, seed);
     int leaning = 0;
@@ -114,7 +115,7 @@ TEST(ProceduralLibraryTest, ALeaningBookRestsPastItsBalanceOnAnUprightNeighbourT
       EXPECT_TRUE(b.flags.tilted);
       EXPECT_LE(std::abs(b.tilt), params.tilt_max + 1e-12);
       // its centre of mass 3 degrees past the bottom corner it stands on
-      EXPECT_GE(std::abs(b.tilt), std::atan(b.size[0] / b.size[2]) + 3.0 * M_PI / 180.0 - 1e-9);
+      EXPECT_GE(std::abs(b.tilt), std::atan(b.size[0] / b.size[2]) + units::radians(3.0) - 1e-9);
       // the neighbour it leans toward is on its shelf, upright, and tall enough that the top
       // corner rests on its side 0.2 mm away (along the shelf, world -y here)
       const std::size_t other = b.tilt > 0.0 ? i + 1 : i - 1;
@@ -144,7 +145,7 @@ TEST(ProceduralLibraryTest, FlagsFollowTheirFractions) {
   params.misplaced_fraction = 0.04;
   params.missing_fraction = 0.03;
   params.tilt_probability = 0.3;
-  params.tilt_max = 10.0 * M_PI / 180.0;  // the default 2.9 degrees is short of any book's balance
+  params.tilt_max = units::radians(10.0);  // the default 2.9 degrees is short of any book's balance
   LabelParameters labels;
   labels.aged_fraction = 0.2;
   const GeneratedLibrary library = generate_books(one_bookcase(), params, labels, 2);
@@ -223,7 +224,7 @@ TEST(ProceduralLibraryTest, ParametersReadFromYamlWithRanges) {
   const YamlFields books = YamlFields::load_string("width: [0.02, 0.05]\ntilt_max: 4\n", "s.yaml");
   const BookParameters p = read_book_parameters(books);
   EXPECT_DOUBLE_EQ(p.width_min, 0.02);
-  EXPECT_NEAR(p.tilt_max, 4 * M_PI / 180, 1e-12);
+  EXPECT_NEAR(p.tilt_max, units::radians(4.0), 1e-12);
   EXPECT_THROW(read_book_parameters(YamlFields::load_string("width: [0.05, 0.02]\n", "s.yaml")), InputError);
   EXPECT_THROW(read_book_parameters(YamlFields::load_string("colour: red\n", "s.yaml")), InputError);
   EXPECT_THROW(read_label_parameters(YamlFields::load_string("fonts: []\n", "s.yaml")), InputError);

@@ -7,6 +7,7 @@
 #include <regex>
 
 #include "librarian/common/error.h"
+#include "librarian/common/units.h"
 #include "librarian/scene/mjcf_writer.h"
 #include "support/paths.h"
 
@@ -35,7 +36,7 @@ TEST(SceneDescriptionTest, BuiltInDefaultEqualsTheFileInScenes) {
   ASSERT_TRUE(built_in.library.has_value());  // one UJI bookcase
   EXPECT_EQ(built_in.library->bookcases().size(), 1u);
   EXPECT_FALSE(built_in.has_shelf);
-  EXPECT_NEAR(built_in.robot.arm[1], 30 * M_PI / 180, 1e-12);  // degrees in the file, radians inside
+  EXPECT_NEAR(built_in.robot.arm[1], units::radians(30.0), 1e-12);  // degrees in the file, radians inside
 }
 
 TEST(SceneDescriptionTest, NoFileMeansTheBuiltInDefault) {

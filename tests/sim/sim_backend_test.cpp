@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "librarian/common/error.h"
+#include "librarian/common/units.h"
 #include "support/paths.h"
 
 namespace librarian::sim {
@@ -50,7 +51,7 @@ TEST(SimBackendTest, DevicesFollowTheLifecycleAndReportState) {
   const hal::Duration period(0.002);
   ASSERT_EQ(robot.read_all(robot.clock->now(), period), hal::ReturnStatus::ok);
   EXPECT_EQ(robot.arm->dof(), 7);
-  EXPECT_NEAR(robot.arm->joint_state().position[1], 30 * M_PI / 180, 1e-6);  // the scene's start
+  EXPECT_NEAR(robot.arm->joint_state().position[1], units::radians(30.0), 1e-6);  // the scene's start
   EXPECT_NEAR(robot.gripper->gripper_state().width, 0.02, 1e-6);
   EXPECT_EQ(robot.camera->calibration().end_effector_frame, "tcp");
   EXPECT_NEAR(robot.camera->calibration().baseline(), 0.090, 1e-9);

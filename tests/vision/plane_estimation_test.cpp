@@ -6,11 +6,12 @@
 #include <opencv2/imgproc.hpp>
 
 #include "librarian/common/error.h"
+#include "librarian/common/units.h"
 
 namespace librarian::vision {
 namespace {
 
-constexpr double kDegrees = M_PI / 180.0;
+constexpr double kRadiansPerDegree = units::kRadiansPerDegree;
 
 hal::StereoCalibration calibration() {
   hal::StereoCalibration c;
@@ -77,21 +78,22 @@ TEST(PlaneEstimationTest, AKnownTiltedPlaneIsFoundWithinADegreeAndTheAlignmentFa
   const cv::Mat art = texture();
   for (double tilt : {0.0, 8.0, -6.0}) {
     // n toward the camera, turned about the vertical axis, 0.42 m away
-    const Eigen::Vector3d n = Eigen::AngleAxisd(tilt * kDegrees, Eigen::Vector3d::UnitY()) * -Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d n =
+        Eigen::AngleAxisd(tilt * kRadiansPerDegree, Eigen::Vector3d::UnitY()) * -Eigen::Vector3d::UnitZ();
     const double d = 0.42;
     const Eigen::Isometry3d left_T_right = c.ee_T_left.inverse() * c.ee_T_right;
     const cv::Mat left = view_of_plane(c.left, Eigen::Isometry3d::Identity(), n, d, art);
     const cv::Mat right = view_of_plane(c.right, left_T_right, n, d, art);
     const PlaneEstimate plane = estimate_plane(left, right, c);
     ASSERT_TRUE(plane.valid) << "tilt " << tilt;
-    EXPECT_LT(std::acos(std::min(1.0, plane.normal.dot(n))), 1.0 * kDegrees) << "tilt " << tilt;
+    EXPECT_LT(std::acos(std::min(1.0, plane.normal.dot(n))), 1.0 * kRadiansPerDegree) << "tilt " << tilt;
     EXPECT_NEAR(plane.distance, d, 0.005);
-    EXPECT_NEAR(plane.tilt(), std::abs(tilt) * kDegrees, 1.0 * kDegrees);
+    EXPECT_NEAR(plane.tilt(), std::abs(tilt) * kRadiansPerDegree, 1.0 * kRadiansPerDegree);
     EXPECT_GT(plane.inliers, 50);
     // after the motion, the left camera looks along -n from 0.30 m
     const Eigen::Isometry3d motion = alignment_motion(plane, c, 0.30);
     const Eigen::Isometry3d left_T_new = c.ee_T_left.inverse() * motion * c.ee_T_left;
-    EXPECT_LT(std::acos(std::min(1.0, left_T_new.linear().col(2).dot(-n))), 1.0 * kDegrees);
+    EXPECT_LT(std::acos(std::min(1.0, left_T_new.linear().col(2).dot(-n))), 1.0 * kRadiansPerDegree);
     EXPECT_NEAR(n.dot(left_T_new.translation()) + d, 0.30, 0.005);
   }
 }
@@ -103,7 +105,7 @@ TEST(PlaneEstimationTest, ACloserLookPutsTheCameraInFrontOfThePixelsPoint) {
   for (double tilt : {0.0, 10.0}) {
     PlaneEstimate plane;
     plane.valid = true;
-    plane.normal = Eigen::AngleAxisd(tilt * kDegrees, Eigen::Vector3d::UnitY()) * -Eigen::Vector3d::UnitZ();
+    plane.normal = Eigen::AngleAxisd(tilt * kRadiansPerDegree, Eigen::Vector3d::UnitY()) * -Eigen::Vector3d::UnitZ();
     plane.distance = 0.30;
     const Eigen::Vector2d pixel(419.5, 80.0);
     const Eigen::Vector3d ray = c.left.K.inverse() * Eigen::Vector3d(pixel.x(), pixel.y(), 1.0);
@@ -164,8 +166,10 @@ TEST(PlaneEstimationTest, TheLabelRowIsTheLabelsBandWithoutAStrayLabel) {
 
 // the books' plane in rows [top, bottom) of both views and a board, another plane, in the rest
 struct TwoPlaneScene {
-  Eigen::Vector3d books = Eigen::AngleAxisd(8.0 * kDegrees, Eigen::Vector3d::UnitY()) * -Eigen::Vector3d::UnitZ();
-  Eigen::Vector3d board = Eigen::AngleAxisd(25.0 * kDegrees, Eigen::Vector3d::UnitX()) * -Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d books =
+      Eigen::AngleAxisd(8.0 * kRadiansPerDegree, Eigen::Vector3d::UnitY()) * -Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d board =
+      Eigen::AngleAxisd(25.0 * kRadiansPerDegree, Eigen::Vector3d::UnitX()) * -Eigen::Vector3d::UnitZ();
   cv::Mat left, right;
   TwoPlaneScene(const hal::StereoCalibration& c, const cv::Mat& books_art, const cv::Mat& board_art, int top,
                 int bottom) {
@@ -181,7 +185,7 @@ struct TwoPlaneScene {
         .copyTo(right.rowRange(top, bottom));
   }
   double books_error(const PlaneEstimate& plane) const {
-    return std::acos(std::min(1.0, plane.normal.dot(books))) / kDegrees;
+    return std::acos(std::min(1.0, plane.normal.dot(books))) / kRadiansPerDegree;
   }
 };
 
@@ -207,8 +211,9 @@ TEST(PlaneEstimationTest, BooksAtTheirOwnDepthsDoNotTiltTheNormalWhenTheLabelsAr
   // within the target
   const hal::StereoCalibration c = calibration();
   const cv::Mat art = texture();
-  const Eigen::Vector3d n = Eigen::AngleAxisd(4.0 * kDegrees, Eigen::Vector3d::UnitY()) *
-                            Eigen::AngleAxisd(5.0 * kDegrees, Eigen::Vector3d::UnitX()) * -Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d n = Eigen::AngleAxisd(4.0 * kRadiansPerDegree, Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(5.0 * kRadiansPerDegree, Eigen::Vector3d::UnitX()) *
+                            -Eigen::Vector3d::UnitZ();
   const Eigen::Isometry3d left_T_right = c.ee_T_left.inverse() * c.ee_T_right;
   // book k spans x in [-0.24 + 0.06 k, -0.18 + 0.06 k) m of the left frame at 0.42 + 0.002 k m
   const auto depth_of = [](int book) { return 0.42 + 0.002 * book; };
@@ -246,7 +251,7 @@ TEST(PlaneEstimationTest, BooksAtTheirOwnDepthsDoNotTiltTheNormalWhenTheLabelsAr
                                   {static_cast<float>(x0), 180.0F}});
   }
   const auto error = [&](const PlaneEstimate& plane) {
-    return std::acos(std::min(1.0, plane.normal.dot(n))) / kDegrees;
+    return std::acos(std::min(1.0, plane.normal.dot(n))) / kRadiansPerDegree;
   };
   PlaneParameters one_plane = parameters;
   one_plane.patches.clear();
@@ -293,7 +298,7 @@ TEST(PlaneEstimationTest, TheLabelPlaneFindsItsRowFromTheSegmentedLabels) {
   const PlaneEstimate fallback = estimate_label_plane(board.left, board.right, c);
   ASSERT_TRUE(fallback.valid);
   EXPECT_EQ(fallback.region.area(), 0);
-  EXPECT_LT(std::acos(std::min(1.0, fallback.normal.dot(board.board))) / kDegrees, 1.0);
+  EXPECT_LT(std::acos(std::min(1.0, fallback.normal.dot(board.board))) / kRadiansPerDegree, 1.0);
 }
 
 TEST(PlaneEstimationTest, NoTextureGivesNoPlaneAndBadInputIsAnError) {

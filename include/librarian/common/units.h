@@ -10,6 +10,8 @@ namespace librarian::units {
 inline constexpr double kPi = 3.14159265358979323846;
 /// Degrees in one radian (180 / pi).
 inline constexpr double kDegreesPerRadian = 180.0 / kPi;
+/// Radians in one degree (pi / 180): `x * kRadiansPerDegree` rounds as `x * (pi / 180)`.
+inline constexpr double kRadiansPerDegree = kPi / 180.0;
 
 /// Radians to degrees.
 constexpr double degrees(double radians) { return radians * 180.0 / kPi; }
