@@ -52,7 +52,6 @@ Outcome grasp_unrefereed(const GraspCommandOptions& o, const tasks::GraspTaskOpt
   const kinematics::ArmModel arm = kinematics::librarian_arm_model();
   const tasks::GraspTaskResult result =
       tasks::run_grasp_task(robot.robot(), arm, catalog, o.book, *engine, task, &recorder);
-  recorder.finish(task.grasp.grasp);
   return {tasks::to_json(result), result.success || result.refused ? kSuccess : kRuntimeFailure};
 }
 
@@ -67,7 +66,6 @@ Outcome grasp_refereed(const GraspCommandOptions& o, const tasks::GraspTaskOptio
   refereed.task = task;
   const evaluation::GraspReport report =
       evaluation::run_refereed_grasp(robot_maker(o.driver, o.scene.gl), refereed, &recorder);
-  recorder.finish(task.grasp.grasp);
   return {evaluation::to_json(report), report.success || report.episode.refused ? kSuccess : kRuntimeFailure};
 }
 
@@ -78,7 +76,9 @@ int run_grasp_command(const GraspCommandOptions& o) {
   GraspRecorder recorder(path_or_none(o.plot), path_or_none(o.video), 1.0 / task.grasp.camera_period);
   const Outcome outcome =
       o.driver.driver == "sim" ? grasp_refereed(o, task, recorder) : grasp_unrefereed(o, task, recorder);
+  // the result first: a plot or video that cannot be written does not lose it
   std::cout << outcome.json.dump(2) << std::endl;
+  recorder.finish(task.grasp.grasp);
   return outcome.exit_code;
 }
 

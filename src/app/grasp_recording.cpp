@@ -3,10 +3,27 @@
 #include <algorithm>
 #include <cmath>
 
+#include <unistd.h>
+
 #include "librarian/app/plot.h"
 #include "librarian/common/error.h"
 
 namespace librarian::app {
+namespace {
+
+// files can be written in `folder`: its nearest existing folder is one this process may write
+// in (`what` names the option and its value in the error)
+void check_can_write_in(const std::filesystem::path& folder, const std::string& what) {
+  std::filesystem::path existing = std::filesystem::absolute(folder);
+  std::error_code error;
+  while (!std::filesystem::exists(existing, error) && existing != existing.root_path())
+    existing = existing.parent_path();
+  if (!std::filesystem::is_directory(existing, error) || ::access(existing.c_str(), W_OK) != 0) {
+    throw InputError(what + ": " + existing.string() + " is not a folder this process may write in");
+  }
+}
+
+}  // namespace
 
 GraspRecorder::GraspRecorder(std::optional<std::filesystem::path> plot_dir, std::optional<std::filesystem::path> video,
                              double frame_rate)
@@ -14,11 +31,13 @@ GraspRecorder::GraspRecorder(std::optional<std::filesystem::path> plot_dir, std:
   if (plot_dir_ && std::filesystem::exists(*plot_dir_) && !std::filesystem::is_directory(*plot_dir_)) {
     throw InputError("--plot " + plot_dir_->string() + ": exists and is not a folder");
   }
+  if (plot_dir_) check_can_write_in(*plot_dir_, "--plot " + plot_dir_->string());
   if (video_path_) {
     const std::string extension = video_path_->extension().string();
     if (extension != ".mp4" && extension != ".avi") {
       throw InputError("--video " + video_path_->string() + ": must end in .mp4 or .avi");
     }
+    check_can_write_in(std::filesystem::absolute(*video_path_).parent_path(), "--video " + video_path_->string());
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 
 #include "librarian/common/error.h"
 #include "librarian/controllers/grasp_limits.h"
@@ -175,8 +176,21 @@ double GraspBenchmark::worst_contact_error_mm() const {
 GraspBenchmark run_grasp_benchmark(const RobotMaker& make_robot, const GraspBenchmarkOptions& options) {
   if (options.last_seed < options.first_seed) throw InputError("--seeds: the range A..B must have A <= B");
   if (options.books_per_seed < 1 || options.books_per_seed > 50) throw InputError("--books must be in [1, 50]");
+  // every scene file is read before the first grasp: a typo in the last is found at once
+  for (const std::filesystem::path& scene : options.scenes) scene::load_scene_file(scene);
+  // a robot that cannot be made (a bad --robot-config, a scene the backend refuses) ends the
+  // benchmark; anything after that is the book's own failure
+  std::exception_ptr robot_failure;
+  const RobotMaker checked_maker = [&](const std::optional<std::filesystem::path>& scene, std::uint64_t seed) {
+    try {
+      return make_robot(scene, seed);
+    } catch (...) {
+      robot_failure = std::current_exception();
+      throw;
+    }
+  };
   GraspBenchmark b;
-  const controllers::GraspLimits limits = controllers::grasp_limits(controllers::GraspParameters{});
+  const controllers::GraspLimits limits = controllers::grasp_limits(options.grasp.task.grasp.grasp);
   for (const std::filesystem::path& scene : options.scenes) {
     for (std::uint64_t seed = options.first_seed; seed <= options.last_seed; ++seed) {
       // the ground truth the refusals are scored against
@@ -188,8 +202,9 @@ GraspBenchmark run_grasp_benchmark(const RobotMaker& make_robot, const GraspBenc
         grasp.book = code;
         GraspReport r;
         try {
-          r = run_refereed_grasp(make_robot, grasp);
+          r = run_refereed_grasp(checked_maker, grasp);
         } catch (const std::exception& e) {
+          if (robot_failure) std::rethrow_exception(robot_failure);
           // one book that cannot be set up or run is a failure of that book, not of the benchmark
           r.episode.book = code;
           r.scored_failure = ScoredFailure::error;

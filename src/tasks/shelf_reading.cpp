@@ -107,8 +107,8 @@ LookOutcome look_from(LookContext& look, const vision::LabelQuad& label, cv::Poi
   }
   const StereoPair close = capture_pair(look.robot);
   const cv::Mat still = capture_still(look.robot, look.options.reading_readout, close);
-  look.observer.on_view(view_name, close.left);
-  if (still.cols != close.left.cols) look.observer.on_view(view_name + "_still", still);
+  look.observer.on_view(view_name, close.left.clone());
+  if (still.cols != close.left.cols) look.observer.on_view(view_name + "_still", still.clone());
   const std::vector<vision::LabelQuad> seen = vision::segment_labels(close.left);
   const int nearest = label_at_centre(seen, look.calibration.left, label, depth, distance);
   if (nearest < 0) {
@@ -221,7 +221,7 @@ std::optional<RobotReadings> align_to_books(hal::Robot& robot, const kinematics:
                                             ShelfReadingObserver& observer) {
   const hal::StereoCalibration calibration = robot.camera->calibration();
   const StereoPair arrival = capture_pair(robot);
-  observer.on_view("arrival", arrival.left);
+  observer.on_view("arrival", arrival.left.clone());
   vision::PlaneParameters plane_parameters;
   plane_parameters.seed = options.plane_seed;
   const vision::PlaneEstimate plane =
@@ -251,8 +251,8 @@ ShelfReading read_shelf_view(hal::Robot& robot, const kinematics::ArmModel& arm,
   // the labels are found in the video frame and read in a still taken where it was
   const cv::Mat still = capture_still(robot, options.reading_readout, aligned);
   const int fineness = still.cols / aligned.left.cols;
-  observer.on_view("aligned", aligned.left);
-  if (fineness > 1) observer.on_view("aligned_still", still);
+  observer.on_view("aligned", aligned.left.clone());
+  if (fineness > 1) observer.on_view("aligned_still", still.clone());
   ShelfReading reading;
   reading.labels = vision::segment_labels(aligned.left);
   // "as read" is the OCR alone, as a reader without the catalog has it; "with catalog" is how
@@ -307,8 +307,11 @@ SweepResult sweep_shelf(hal::Robot& robot, vision::VisionPipeline& pipeline, con
           return std::nullopt;
         }
         cv::Mat left;
-        robot.camera->retrieve(hal::CameraSide::left, left);
-        observer.on_view(fmt::format("sweep{:05d}", result.frames), left);
+        if (robot.camera->retrieve(hal::CameraSide::left, left) != hal::ReturnStatus::ok || left.empty()) {
+          failure = "the camera grabbed but gave no image";
+          return std::nullopt;
+        }
+        observer.on_view(fmt::format("sweep{:05d}", result.frames), left.clone());
         const std::vector<vision::TrackedLabel>& tracked = pipeline.process(left);
         result.segmentation_tracking_milliseconds +=
             pipeline.last_timings().segmentation + pipeline.last_timings().tracking;
@@ -317,7 +320,9 @@ SweepResult sweep_shelf(hal::Robot& robot, vision::VisionPipeline& pipeline, con
         return hold;
       },
       0.002, options.seconds + 5.0);
+  // the base stops now, not at some later write
   robot.base->set_twist_command({});
+  robot.write_all(robot.clock->now(), hal::Duration(0.002));
   if (!failure.empty() || !sweep.ok())
     stats.notes.push_back("sweep stopped: " + (failure.empty() ? sweep.detail : failure));
   return result;

@@ -62,6 +62,17 @@ TEST(CommonOptionsTest, TheRobotConfigurationComesFromItsFileWithTheCommandLines
               ::testing::ThrowsMessage<InputError>(HasSubstr("unknown key 'colour'")));
   std::ofstream(file) << "- a list\n";
   EXPECT_THROW(robot_maker(driver, ""), InputError);
+  // a configuration the backend refuses ends the benchmark before its first grasp, exit 2
+  std::ofstream(file) << "colour: red\n";
+  const auto benchmark =
+      run_librarian("eval-grasp --scene " + (testing::source_dir() / "scenes/default.yaml").string() +
+                    " --seeds 1..1 --books 1 --robot-config " + file.string());
+  EXPECT_EQ(benchmark.exit_code, 2);
+  EXPECT_THAT(benchmark.stderr_text, HasSubstr("unknown key 'colour'"));
+  const auto typo = run_librarian("eval-grasp --scene " + (testing::source_dir() / "scenes/default.yaml").string() +
+                                  " --scene " + (dir.path() / "no_such_scene.yaml").string() + " --seeds 1..1");
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_THAT(typo.stderr_text, HasSubstr("no_such_scene.yaml"));
   const auto missing = run_librarian("render --out " + (dir.path() / "out").string() + " --robot-config /no/such.yaml");
   EXPECT_EQ(missing.exit_code, 2);
 }

@@ -1,5 +1,6 @@
 #include "librarian/app/grasp_recording.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -42,6 +43,12 @@ TEST(GraspRecordingTest, NoPlotsForAGraspThatNeverStartedAndBadPathsAreInputErro
   EXPECT_THROW(GraspRecorder(std::nullopt, dir.path() / "grasp.gif", 24.0), InputError);
   std::ofstream(dir.path() / "file") << "x";
   EXPECT_THROW(GraspRecorder(dir.path() / "file", std::nullopt, 24.0), InputError);
+  // a folder that could never be made is found before the grasp, not after it
+  EXPECT_THAT([&] { GraspRecorder(dir.path() / "file" / "plots", std::nullopt, 24.0); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("is not a folder this process may write in")));
+  EXPECT_THROW(GraspRecorder(std::nullopt, dir.path() / "file" / "grasp.mp4", 24.0), InputError);
+  EXPECT_NO_THROW(GraspRecorder(dir.path() / "new" / "plots", dir.path() / "new" / "grasp.mp4", 24.0));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "new"));
 }
 
 }  // namespace

@@ -73,28 +73,60 @@ TEST(GraspBenchmarkTest, TheRefereeNeedsTheSimulatorAndGoodOptions) {
               ::testing::ThrowsMessage<InputError>(HasSubstr("needs the simulator")));
   EXPECT_THROW(calibrate_grasp_feature(not_simulated(), std::nullopt, 1), InputError);
   options.setup_error = 0.5;
-  EXPECT_THROW(run_refereed_grasp(not_simulated(), options), InputError);
+  EXPECT_THAT([&] { run_refereed_grasp(not_simulated(), options); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("--setup-error")));
   GraspBenchmarkOptions benchmark;
   benchmark.first_seed = 3;
   benchmark.last_seed = 2;
   EXPECT_THROW(run_grasp_benchmark(not_simulated(), benchmark), InputError);
 }
 
-// the totals count by code: a grasp that errs is that book's failure, and the table shows it
-TEST(GraspBenchmarkTest, ABookThatCannotBeSetUpIsAFailureOfThatBookOnly) {
+// the totals count by code: a grasp that errs after its robot is made (here the referee
+// refuses a robot that is not simulated) is that book's failure, and the next book is tried
+TEST(GraspBenchmarkTest, ABookThatCannotBeRunIsAFailureOfThatBookAlone) {
   GraspBenchmarkOptions options;
   options.scenes = {testing::source_dir() / "scenes/default.yaml"};
   options.first_seed = options.last_seed = 1;
-  options.books_per_seed = 1;
-  const GraspBenchmark b = run_grasp_benchmark(not_simulated(), options);
-  EXPECT_EQ(b.attempts, 1);
+  options.books_per_seed = 2;
+  int made = 0;
+  const RobotMaker counted = [&](const std::optional<std::filesystem::path>&, std::uint64_t) {
+    ++made;
+    return hal::Robot{};
+  };
+  const GraspBenchmark b = run_grasp_benchmark(counted, options);
+  EXPECT_EQ(made, 2);
+  EXPECT_EQ(b.attempts, 2);
   EXPECT_EQ(b.successes, 0);
-  ASSERT_EQ(b.grasps.size(), 1u);
-  EXPECT_EQ(b.grasps[0]["failure"], "error");
-  EXPECT_THAT(b.grasps[0]["reason"].get<std::string>(), HasSubstr("error: "));
-  EXPECT_EQ(b.grasps[0]["scene"], options.scenes[0].string());
-  EXPECT_THAT(format_table(b), HasSubstr("| grasp success | 0.000 (0/1) |"));
-  EXPECT_EQ(to_json(b)["attempts"], 1);
+  ASSERT_EQ(b.grasps.size(), 2u);
+  for (const nlohmann::json& grasp : b.grasps) {
+    EXPECT_EQ(grasp["failure"], "error");
+    EXPECT_THAT(grasp["reason"].get<std::string>(), HasSubstr("error: "));
+    EXPECT_EQ(grasp["scene"], options.scenes[0].string());
+  }
+  EXPECT_NE(b.grasps[0]["book"], b.grasps[1]["book"]);
+  EXPECT_THAT(format_table(b), HasSubstr("| grasp success | 0.000 (0/2) |"));
+  EXPECT_EQ(to_json(b)["attempts"], 2);
+}
+
+// a robot that cannot be made is the benchmark's failure, not every book's; a scene that
+// does not load is found before any robot is made
+TEST(GraspBenchmarkTest, ARobotThatCannotBeMadeOrASceneThatDoesNotLoadEndsTheBenchmark) {
+  GraspBenchmarkOptions options;
+  options.scenes = {testing::source_dir() / "scenes/default.yaml"};
+  options.first_seed = 1;
+  options.last_seed = 2;
+  int made = 0;
+  const RobotMaker refusing = [&](const std::optional<std::filesystem::path>&, std::uint64_t) -> hal::Robot {
+    ++made;
+    throw InputError("robot.yaml: unknown key 'colour'");
+  };
+  EXPECT_THAT([&] { run_grasp_benchmark(refusing, options); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("unknown key 'colour'")));
+  EXPECT_EQ(made, 1);
+  options.scenes.push_back(testing::source_dir() / "scenes/no_such_scene.yaml");
+  EXPECT_THAT([&] { run_grasp_benchmark(refusing, options); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("no_such_scene.yaml")));
+  EXPECT_EQ(made, 1);
 }
 
 }  // namespace

@@ -112,7 +112,16 @@ TEST(GraspRefereeTest, TheReadingViewPutsTheCameraLevelBeforeTheLabel) {
   EXPECT_NEAR(edge.z(), 0.30, 0.01);                            // the reading distance
   EXPECT_LT(std::abs(world_T_left.linear().col(2).z()), 0.01);  // level
   EXPECT_GT(world_T_left.linear().col(2).dot(f.z), 0.999);      // square to the books
-  EXPECT_FALSE(referee.score(tasks::GraspTaskResult{}).success);
+  // an episode that says it holds the book while the truth has it still on the shelf
+  referee.on_grasp_start(cv::Mat());
+  tasks::GraspTaskResult claimed;
+  claimed.book = kBook;
+  claimed.success = claimed.grasp_ran = true;
+  claimed.time_s = 5.0;
+  const GraspReport scored = referee.score(claimed);
+  EXPECT_FALSE(scored.success);
+  EXPECT_EQ(scored.scored_failure, ScoredFailure::not_clear_of_shelf);
+  EXPECT_EQ(scored.neighbour_displacement_mm, 0.0);
   // a view no arm reaches is an input error
   EXPECT_THROW(place_robot(*session, referee.book(), Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, 9.0)),
                            kinematics::frames::kCamera, 0.01),

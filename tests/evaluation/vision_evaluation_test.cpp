@@ -36,11 +36,13 @@ TEST(VisionEvaluationTest, TheRefereeNeedsTheSimulatorAndGoodOptions) {
   EXPECT_THAT([&] { evaluate_vision(none, options); },
               ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("needs the simulator")));
   options.working_distance = 3.0;
-  EXPECT_THROW(evaluate_vision(none, options), InputError);
+  EXPECT_THAT([&] { evaluate_vision(none, options); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("--distance")));
   options.working_distance = 0.3;
   options.first_seed = 4;
   options.last_seed = 2;
-  EXPECT_THROW(evaluate_vision(none, options), InputError);
+  EXPECT_THAT([&] { evaluate_vision(none, options); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("--seeds")));
   const VisionEvaluation empty;
   EXPECT_EQ(empty.precision(), 0.0);
   EXPECT_THAT(format_table(empty, "tesseract"), ::testing::HasSubstr("segmentation precision"));

@@ -89,6 +89,9 @@ TEST_F(ShelfReadingTest, TheSweepMovesTheBaseAlongTheShelfAndSeesEveryFrame) {
   EXPECT_TRUE(stats.notes.empty());
   EXPECT_NEAR(session_.robot().base->odometry().pose.x, 0.02, 1e-3);
   EXPECT_NEAR(session_.robot().base->odometry().pose.y, 0.0, 1e-12);
+  // and the base was told to stop when the sweep ended
+  EXPECT_EQ(session_.robot().base->odometry().twist.vx, 0.0);
+  EXPECT_EQ(session_.robot().base->odometry().twist.vy, 0.0);
   options.frame_rate = 0.0;
   EXPECT_THROW(sweep_shelf(session_.robot(), pipeline, options, stats, recorder), InputError);
 }

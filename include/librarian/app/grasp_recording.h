@@ -21,7 +21,8 @@ class GraspRecorder final : public tasks::GraspTaskObserver {
  public:
   /// `plot_dir`: where force.png, feature_error.png and motion.png go (created if missing);
   /// `video`: an .mp4 or .avi file of the left camera at `frame_rate` frames/s. Either may be
-  /// absent. @throws InputError for a plot folder that is a file or a video of another type.
+  /// absent. Nothing is written before finish(). @throws InputError for a plot folder that is
+  /// a file, a video of another type, or either where no folder could be made or written.
   GraspRecorder(std::optional<std::filesystem::path> plot_dir, std::optional<std::filesystem::path> video,
                 double frame_rate);
 

@@ -86,8 +86,10 @@ struct GraspBenchmark {
   double worst_contact_error_mm() const;
 };
 
-/// Runs the benchmark. A book that cannot be set up or run is that book's failure, not the
-/// benchmark's. @throws InputError for bad options or scenes.
+/// Runs the benchmark. Every scene file is read before the first grasp. A book that cannot be
+/// set up or run is that book's failure, not the benchmark's; a robot that `make_robot` cannot
+/// make ends the benchmark with its exception. Refusals are scored against the limits of
+/// `options.grasp`'s grasp parameters. @throws InputError for bad options or scenes.
 GraspBenchmark run_grasp_benchmark(const RobotMaker& make_robot, const GraspBenchmarkOptions& options);
 
 nlohmann::json to_json(const GraspBenchmark& benchmark);

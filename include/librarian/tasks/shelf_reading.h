@@ -38,7 +38,8 @@ struct ShelfReadingOptions {
 };
 
 /// What the reading saw, for those who watch it (a referee, a recorder). Observers watch; they
-/// cannot change what the task does.
+/// cannot change what the task does: images come as copies, the rest as const references.
+/// An observer that throws ends the task with its exception.
 class ShelfReadingObserver {
  public:
   virtual ~ShelfReadingObserver() = default;
