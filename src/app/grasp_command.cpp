@@ -57,6 +57,8 @@ Outcome grasp_unrefereed(const GraspCommandOptions& o, const tasks::GraspTaskOpt
 
 // the grasp in the simulator, set up and scored by the referee
 Outcome grasp_refereed(const GraspCommandOptions& o, const tasks::GraspTaskOptions& task, GraspRecorder& recorder) {
+  if (!o.catalog.empty())
+    throw InputError("--catalog is for drivers other than sim: the simulator's referee reads the scene's own books");
   evaluation::RefereedGraspOptions refereed;
   refereed.scene = o.scene.scene_file();
   refereed.seed = o.scene.seed;

@@ -115,6 +115,11 @@ TEST(GraspCommandTest, BadBooksAreClearErrors) {
   result = run_librarian("grasp");
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.stderr_text, HasSubstr("--book"));
+  // the simulator's referee reads the scene's own catalog: another one is not silently ignored
+  result = run_librarian("grasp --book \"QA76.73 .C15 1995\" --catalog " +
+                         (testing::source_dir() / "scenes/default.yaml").string());
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.stderr_text, HasSubstr("--catalog is for drivers other than sim"));
 }
 
 TEST(GraspCommandTest, ACalibrationFileIsReadAndCheckedFieldByField) {

@@ -50,7 +50,9 @@ struct GraspTaskOptions {
 GraspTaskOptions default_grasp_task_options();
 
 /// What happened to the books and the tool, as the task's observers see it. Observers watch;
-/// they cannot change what the episode does.
+/// they cannot change what the episode does. They run inside the episode, on_cycle inside its
+/// 500 Hz control cycle, so a slow observer slows the cycle on a real clock; one that throws
+/// ends the episode with its exception.
 class GraspTaskObserver {
  public:
   virtual ~GraspTaskObserver() = default;
