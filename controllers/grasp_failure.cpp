@@ -11,6 +11,8 @@ const char* to_string(GraspFailure failure) {
       return "refused_too_wide";
     case GraspFailure::refused_too_heavy:
       return "refused_too_heavy";
+    case GraspFailure::refused_out_of_reach:
+      return "refused_out_of_reach";
     case GraspFailure::label_wider_than_book:
       return "label_wider_than_book";
     case GraspFailure::no_plane:
@@ -21,8 +23,6 @@ const char* to_string(GraspFailure failure) {
       return "label_off_plane";
     case GraspFailure::label_behind_camera:
       return "label_behind_camera";
-    case GraspFailure::approach_out_of_reach:
-      return "approach_out_of_reach";
     case GraspFailure::approach_move_failed:
       return "approach_move_failed";
     case GraspFailure::tare_failed:
@@ -74,7 +74,8 @@ std::optional<GraspFailure> grasp_failure_from_string(std::string_view name) {
 }
 
 bool is_refusal(GraspFailure failure) {
-  return failure == GraspFailure::refused_too_wide || failure == GraspFailure::refused_too_heavy;
+  return failure == GraspFailure::refused_too_wide || failure == GraspFailure::refused_too_heavy ||
+         failure == GraspFailure::refused_out_of_reach;
 }
 
 bool is_safety_limit(GraspFailure failure) {

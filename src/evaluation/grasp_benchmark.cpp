@@ -41,6 +41,17 @@ GraspReport refused_report(const scene::GeneratedBook& book, const tasks::GraspT
   return report;
 }
 
+// a refusal before anything moves: the reading view in front of the book is out of reach
+tasks::GraspTaskResult out_of_reach(const scene::GeneratedBook& book, const std::string& why) {
+  tasks::GraspTaskResult result;
+  result.book = book.call_number;
+  result.refused = true;
+  result.failure = controllers::GraspFailure::refused_out_of_reach;
+  result.reason = std::string("out of reach: ") + why;
+  result.events.push_back({0.0, controllers::GraspPhase::failed, result.reason});
+  return result;
+}
+
 // the true size and weight beyond the gripper's limits (for scoring the refusals)
 bool beyond_limits(const scene::GeneratedBook& book, const controllers::GraspLimits& limits) {
   return book.size[0] > limits.max_width || book.mass > limits.max_mass;
@@ -89,7 +100,11 @@ GraspReport run_refereed_grasp(const RobotMaker& make_robot, const RefereedGrasp
   tasks::RobotSession robot(make_robot(options.scene, options.seed));
   GraspReferee referee(simulated(robot.robot(), "a refereed grasp"), book.call_number);
   const double offset = setup_offset(options.seed, options.setup_error);
-  referee.place_at_reading_view(offset);
+  try {
+    referee.place_at_reading_view(offset);
+  } catch (const OutOfReachError& e) {
+    return refused_report(book, out_of_reach(book, e.what()));
+  }
   tasks::start_robot(robot.robot());
 
   tasks::GraspTaskOptions task = options.task;

@@ -171,8 +171,9 @@ void place_robot(sim::SimSession& session, const scene::GeneratedBook& book, con
   const kinematics::IkResult ik = kinematics::solve_ik(session.arm_model(), world_T_base(base).inverse() * world_T_goal,
                                                        frame, tasks::grasp_posture(), ik_options);
   if (!ik.converged) {
-    throw InputError(fmt::format("book '{}': the start pose in front of it is out of the arm's reach ({:.1f} mm off)",
-                                 book.call_number, ik.position_error * 1000.0));
+    throw OutOfReachError(
+        fmt::format("book '{}': the start pose in front of it is out of the arm's reach ({:.1f} mm off)",
+                    book.call_number, ik.position_error * 1000.0));
   }
   spdlog::debug("set-up posture: {}", fmt::join(std::vector<double>(ik.q.data(), ik.q.data() + ik.q.size()), " "));
   session.world().set_start(base, ik.q, width);

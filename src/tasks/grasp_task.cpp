@@ -127,7 +127,13 @@ bool plan_approach(Episode& e, const ReadingView& view, ApproachPlan& plan) {
   approach_ik.posture_gain = 0.5;
   const kinematics::IkResult ik = kinematics::solve_ik(e.arm, base_T_approach, kinematics::frames::kTcp,
                                                        e.robot.arm->joint_state().position, approach_ik);
-  if (!ik.converged) return e.fail(GraspFailure::approach_out_of_reach, "the approach's start is out of reach");
+  if (!ik.converged) {
+    // an answer, not an error: the book is where this arm, from where it stands, cannot go
+    e.result.refused = true;
+    return e.fail(GraspFailure::refused_out_of_reach,
+                  fmt::format("out of reach: no arm posture reaches the approach's start ({:.1f} mm off)",
+                              ik.position_error * 1000.0));
+  }
   spdlog::debug("approach posture: {}", fmt::join(std::vector<double>(ik.q.data(), ik.q.data() + ik.q.size()), " "));
   plan.q = ik.q;
   return true;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <sstream>
 
 #include "librarian/common/error.h"
 #include "librarian/tasks/feature_calibration.h"
@@ -102,6 +103,31 @@ TEST(GraspCommandTest, ALabelTouchingItsNeighboursWithNoLineBetweenIsCutOutAndIt
   ASSERT_TRUE(j["lateral_error_at_contact_mm"].is_number()) << j.dump(2);
   EXPECT_LT(std::abs(j["lateral_error_at_contact_mm"].get<double>()), 2.0);
   EXPECT_LT(j["neighbour_displacement_mm"].get<double>(), 1.0);
+}
+
+// the default scene with the books of every shelf of the middle module free; seed 1's
+// bottom-shelf book, whose reading view the arm cannot reach from its placement, and its
+// top-shelf book, whose approach it cannot reach, are refusals with a reason: answers, exit 0
+TEST(GraspCommandTest, ABookNoPlacementReachesIsARefusalNotAnError) {
+  testing::TempDir dir("grasp_out_of_reach");
+  const auto scene = dir.path() / "every_shelf.yaml";
+  std::ifstream in(testing::source_dir() / "scenes/default.yaml");
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string radius = "dynamic_radius: 0.5";
+  ASSERT_NE(yaml.find(radius), std::string::npos);
+  yaml.replace(yaml.find(radius), radius.size(), "dynamic_radius: 1.2");
+  std::ofstream(scene) << yaml;
+  for (const char* book : {"QC2356.8 .X7 D5 1959", "PC208 .J62 1973"}) {
+    const auto result = run_librarian("grasp --scene " + scene.string() + " --book \"" + book + "\"");
+    ASSERT_EQ(result.exit_code, 0) << book << result.stderr_text;
+    const nlohmann::json j = nlohmann::json::parse(result.stdout_text);
+    EXPECT_FALSE(j["success"]) << book;
+    EXPECT_TRUE(j["refused"]) << book;
+    EXPECT_EQ(j["failure"], "refused_out_of_reach") << book;
+    EXPECT_EQ(j["reason"].get<std::string>().rfind("out of reach: ", 0), 0u) << j["reason"];
+  }
 }
 
 TEST(GraspCommandTest, BadBooksAreClearErrors) {

@@ -25,6 +25,7 @@ TEST(GraspFailureTest, EveryCodeHasItsOwnNameThatReadsBack) {
 TEST(GraspFailureTest, RefusalsAndSafetyLimitsAreTheirOwnKinds) {
   EXPECT_TRUE(is_refusal(GraspFailure::refused_too_wide));
   EXPECT_TRUE(is_refusal(GraspFailure::refused_too_heavy));
+  EXPECT_TRUE(is_refusal(GraspFailure::refused_out_of_reach));
   EXPECT_FALSE(is_refusal(GraspFailure::label_wider_than_book));
   EXPECT_FALSE(is_refusal(GraspFailure::none));
   for (GraspFailure f : {GraspFailure::force_limit, GraspFailure::torque_limit, GraspFailure::joint_limit,

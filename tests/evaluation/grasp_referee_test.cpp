@@ -122,10 +122,10 @@ TEST(GraspRefereeTest, TheReadingViewPutsTheCameraLevelBeforeTheLabel) {
   EXPECT_FALSE(scored.success);
   EXPECT_EQ(scored.scored_failure, ScoredFailure::not_clear_of_shelf);
   EXPECT_EQ(scored.neighbour_displacement_mm, 0.0);
-  // a view no arm reaches is an input error
+  // a view no arm reaches is out of reach: a refusal for a grasp, an input error elsewhere
   EXPECT_THROW(place_robot(*session, referee.book(), Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, 9.0)),
                            kinematics::frames::kCamera, 0.01),
-               InputError);
+               OutOfReachError);
 }
 
 }  // namespace

@@ -12,16 +12,16 @@ namespace librarian::controllers {
 /// message for people (the figures behind it); the code is what programs test.
 enum class GraspFailure {
   none,  ///< the book is held (or the grasp has not ended)
-  // refusals: the book is beyond the gripper's limits; nothing is forced
-  refused_too_wide,   ///< recorded wider than the jaws take
-  refused_too_heavy,  ///< recorded, or felt once lifted, heavier than the grip holds
+  // refusals: the book is beyond the gripper's limits or the arm's reach; nothing is forced
+  refused_too_wide,      ///< recorded wider than the jaws take
+  refused_too_heavy,     ///< recorded, or felt once lifted, heavier than the grip holds
+  refused_out_of_reach,  ///< no placement of the base and arm reaches the reading view or the approach
   // before anything touches the books: what the robot sees does not allow an attempt
   label_wider_than_book,  ///< the target's label is seen wider than its book: it takes in a neighbour's
   no_plane,               ///< no estimate of the books' plane in the reading view
   target_not_identified,  ///< no label in view is the target's
   label_off_plane,        ///< the target's label is not on the books' plane
   label_behind_camera,    ///< the label is behind the camera where the approach starts
-  approach_out_of_reach,  ///< no arm posture reaches the approach's start
   approach_move_failed,   ///< the arm did not arrive at the approach's start
   // in the control cycle
   tare_failed,       ///< the wrist sensor's tare had no samples
@@ -53,7 +53,8 @@ const char* to_string(GraspFailure failure);
 /// The code named `name` (as to_string gives it), or nullopt.
 std::optional<GraspFailure> grasp_failure_from_string(std::string_view name);
 
-/// A refusal: the book is beyond the gripper's limits, an answer rather than a failure.
+/// A refusal: the book is beyond the gripper's limits or the arm's reach, an answer rather
+/// than a failure.
 bool is_refusal(GraspFailure failure);
 /// A safety limit was reached (force, torque, joint or velocity).
 bool is_safety_limit(GraspFailure failure);

@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "librarian/common/error.h"
 #include "librarian/controllers/grasp_failure.h"
 #include "librarian/scene/procedural_library.h"
 #include "librarian/sim/sim_backend.h"
@@ -80,13 +81,20 @@ struct BookFrame {
 };
 BookFrame book_frame(const scene::GeneratedBook& book);
 
+/// The set-up's goal is beyond the arm's reach from the base's placement: for a grasp, a
+/// refusal (GraspFailure::refused_out_of_reach) rather than an error.
+class OutOfReachError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 /// The sideways error (m) of a seed's set-up: uniform in [-setup_error, setup_error].
 double setup_offset(std::uint64_t seed, double setup_error);
 
 /// Teleports the simulated robot, not yet started, so that its arm frame `frame` (the tcp or
 /// the camera) is at `world_T_goal`, the base square to `book` where the approach to it is
 /// comfortable for the arm, the jaws open `width` (m). Set-up, not control.
-/// @throws InputError when the arm cannot reach the goal.
+/// @throws OutOfReachError when the arm cannot reach the goal.
 void place_robot(sim::SimSession& session, const scene::GeneratedBook& book, const Eigen::Isometry3d& world_T_goal,
                  const std::string& frame, double width);
 
@@ -99,7 +107,7 @@ class GraspReferee final : public tasks::GraspTaskObserver {
   const scene::GeneratedBook& book() const { return *book_; }
   /// The set-up: the robot, not yet started, with its camera level before the target's
   /// label at the reading distance (0.30 m), off sideways by `offset` (m).
-  /// @throws InputError when the arm cannot reach that view.
+  /// @throws OutOfReachError when the arm cannot reach that view.
   void place_at_reading_view(double offset);
 
   void on_approach_planned(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& base_T_task) override;
