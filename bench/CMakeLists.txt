@@ -10,3 +10,8 @@ add_custom_target(bench
   DEPENDS librarian_bench
   USES_TERMINAL
   COMMENT "Running the benchmarks")
+
+# which reading views and approaches the arm reaches on each shelf (kinematics only)
+add_executable(reach_map reach_map.cpp)
+target_link_libraries(reach_map PRIVATE librarian_evaluation librarian_kinematics)
+target_compile_options(reach_map PRIVATE ${LIBRARIAN_WARNINGS})
