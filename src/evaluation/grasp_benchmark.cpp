@@ -57,13 +57,16 @@ bool beyond_limits(const scene::GeneratedBook& book, const controllers::GraspLim
   return book.size[0] > limits.max_width || book.mass > limits.max_mass;
 }
 
-// one book of the benchmark, scored into its totals
-void score_book(const GraspReport& r, bool beyond, GraspBenchmark& b) {
+}  // namespace
+
+void add_to_totals(const GraspReport& r, bool beyond, GraspBenchmark& b) {
   if (!r.unsettled_books.empty()) ++b.unsettled;
-  // a refusal is right only for a book truly beyond the gripper's limits; attempting such a
-  // book is a missed refusal, not a grasp to count
+  // a refusal is right only for a book truly beyond the gripper's limits, for that reason;
+  // attempting such a book is a missed refusal, not a grasp to count
+  const bool out_of_reach = r.episode.failure == controllers::GraspFailure::refused_out_of_reach;
+  if (out_of_reach) ++b.out_of_reach;
   const bool refused = r.episode.refused;
-  if (refused && beyond) {
+  if (refused && beyond && !out_of_reach) {
     ++b.refusals;
     return;
   }
@@ -71,7 +74,7 @@ void score_book(const GraspReport& r, bool beyond, GraspBenchmark& b) {
     ++b.missed_refusals;
     return;
   }
-  if (refused) ++b.wrong_refusals;
+  if (refused && !out_of_reach) ++b.wrong_refusals;
   ++b.attempts;
   if (r.success) {
     ++b.successes;
@@ -81,8 +84,6 @@ void score_book(const GraspReport& r, bool beyond, GraspBenchmark& b) {
   if (controllers::is_safety_limit(r.episode.failure)) ++b.limit_violations;
   if (r.lateral_error_at_contact_mm) b.contact_errors_mm.push_back(std::abs(*r.lateral_error_at_contact_mm));
 }
-
-}  // namespace
 
 GraspReport run_refereed_grasp(const RobotMaker& make_robot, const RefereedGraspOptions& options,
                                tasks::GraspTaskObserver* observer) {
@@ -236,7 +237,7 @@ GraspBenchmark run_grasp_benchmark(const RobotMaker& make_robot, const GraspBenc
         const bool beyond = beyond_limits(find_book(generated.library, code), limits);
         j["beyond_limits"] = beyond;
         b.grasps.push_back(j);
-        score_book(r, beyond, b);
+        add_to_totals(r, beyond, b);
       }
     }
   }
@@ -250,6 +251,7 @@ nlohmann::json to_json(const GraspBenchmark& b) {
           {"refusals", b.refusals},
           {"wrong_refusals", b.wrong_refusals},
           {"missed_refusals", b.missed_refusals},
+          {"out_of_reach", b.out_of_reach},
           {"success_rate", b.success_rate()},
           {"s_per_cm", b.s_per_cm()},
           {"limit_violations", b.limit_violations},
@@ -264,6 +266,7 @@ std::string format_table(const GraspBenchmark& b) {
       fmt::format("| refused before the attempt, beyond the gripper's limits | {} | - | all of them |\n", b.refusals);
   out += fmt::format("| attempted although beyond the limits | {} | - | 0 |\n", b.missed_refusals);
   out += fmt::format("| refused although within the limits (counted as failures) | {} | - | 0 |\n", b.wrong_refusals);
+  out += fmt::format("| refused out of reach (counted as failures) | {} | - | 0 |\n", b.out_of_reach);
   out += fmt::format("| safety-limit violations | {} | - | 0 |\n", b.limit_violations);
   out += fmt::format("| time per cm of book (successes) | {:.2f} s | 1.5 s | <= 0.75 s |\n", b.s_per_cm());
   out += fmt::format("| lateral error at contact, max | {:.2f} mm | - | < 2 mm |\n", b.worst_contact_error_mm());

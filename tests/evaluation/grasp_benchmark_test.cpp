@@ -129,5 +129,31 @@ TEST(GraspBenchmarkTest, ARobotThatCannotBeMadeOrASceneThatDoesNotLoadEndsTheBen
   EXPECT_EQ(made, 1);
 }
 
+// every refusal explained: only a refusal for size or mass of a book truly beyond the limits
+// is right; out of reach is a failure on the benchmark, counted apart
+TEST(GraspBenchmarkTest, RefusalsAreScoredByTheirReason) {
+  const auto report = [](controllers::GraspFailure failure) {
+    GraspReport r;
+    r.episode.refused = controllers::is_refusal(failure);
+    r.episode.failure = failure;
+    return r;
+  };
+  GraspBenchmark b;
+  add_to_totals(report(controllers::GraspFailure::refused_too_wide), true, b);
+  EXPECT_EQ(b.refusals, 1);
+  add_to_totals(report(controllers::GraspFailure::refused_too_wide), false, b);
+  EXPECT_EQ(b.wrong_refusals, 1);
+  add_to_totals(report(controllers::GraspFailure::refused_out_of_reach), false, b);
+  add_to_totals(report(controllers::GraspFailure::refused_out_of_reach), true, b);
+  EXPECT_EQ(b.out_of_reach, 2);
+  EXPECT_EQ(b.refusals, 1);
+  EXPECT_EQ(b.wrong_refusals, 1);
+  EXPECT_EQ(b.missed_refusals, 1);
+  EXPECT_EQ(b.attempts, 2);  // the wrong refusal and the book within the limits out of reach
+  EXPECT_EQ(b.successes, 0);
+  EXPECT_EQ(to_json(b)["out_of_reach"], 2);
+  EXPECT_THAT(format_table(b), HasSubstr("| refused out of reach (counted as failures) | 2 |"));
+}
+
 }  // namespace
 }  // namespace librarian::evaluation

@@ -72,19 +72,26 @@ struct GraspBenchmark {
   nlohmann::json grasps = nlohmann::json::array();  ///< every grasp's report, with scene, seed and beyond_limits
   int attempts = 0;  ///< books within the limits (a wrong refusal counts as a failed attempt)
   int successes = 0;
-  int refusals = 0;                       ///< refused, and truly beyond the limits
-  int wrong_refusals = 0;                 ///< refused although within the limits
-  int missed_refusals = 0;                ///< attempted although beyond the limits
-  int limit_violations = 0;               ///< attempts that ended at a safety limit
-  int unsettled = 0;                      ///< grasps whose scene was not at rest
-  double time_s = 0.0;                    ///< over the successes
-  double width_cm = 0.0;                  ///< over the successes
+  int refusals = 0;          ///< refused, and truly beyond the limits
+  int wrong_refusals = 0;    ///< refused for size or mass although within the limits
+  int missed_refusals = 0;   ///< attempted although beyond the limits
+  int out_of_reach = 0;      ///< refused out of reach: a failure here (the benchmark's books are meant to be reached)
+  int limit_violations = 0;  ///< attempts that ended at a safety limit
+  int unsettled = 0;         ///< grasps whose scene was not at rest
+  double time_s = 0.0;       ///< over the successes
+  double width_cm = 0.0;     ///< over the successes
   std::vector<double> contact_errors_mm;  ///< |lateral error at contact| of every grasp that touched
 
   double success_rate() const { return attempts ? static_cast<double>(successes) / attempts : 0.0; }
   double s_per_cm() const { return width_cm > 0.0 ? time_s / width_cm : 0.0; }
   double worst_contact_error_mm() const;
 };
+
+/// Scores one grasp into `totals`, against `beyond_limits`, whether the book is truly beyond
+/// the gripper's limits. A refusal is right only for such a book and only for its size or
+/// mass; refused out of reach, a book within the limits is a failed attempt and one beyond
+/// them a missed refusal.
+void add_to_totals(const GraspReport& report, bool beyond_limits, GraspBenchmark& totals);
 
 /// Runs the benchmark. Every scene file is read before the first grasp. A book that cannot be
 /// set up or run is that book's failure, not the benchmark's; a robot that `make_robot` cannot
