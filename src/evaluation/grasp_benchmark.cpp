@@ -41,17 +41,6 @@ GraspReport refused_report(const scene::GeneratedBook& book, const tasks::GraspT
   return report;
 }
 
-// a refusal before anything moves: the reading view in front of the book is out of reach
-tasks::GraspTaskResult out_of_reach(const scene::GeneratedBook& book, const std::string& why) {
-  tasks::GraspTaskResult result;
-  result.book = book.call_number;
-  result.refused = true;
-  result.failure = controllers::GraspFailure::refused_out_of_reach;
-  result.reason = std::string("out of reach: ") + why;
-  result.events.push_back({0.0, controllers::GraspPhase::failed, result.reason});
-  return result;
-}
-
 // the true size and weight beyond the gripper's limits (for scoring the refusals)
 bool beyond_limits(const scene::GeneratedBook& book, const controllers::GraspLimits& limits) {
   return book.size[0] > limits.max_width || book.mass > limits.max_mass;
@@ -104,7 +93,10 @@ GraspReport run_refereed_grasp(const RobotMaker& make_robot, const RefereedGrasp
   try {
     referee.place_at_reading_view(offset);
   } catch (const OutOfReachError& e) {
-    return refused_report(book, out_of_reach(book, e.what()));
+    // a refusal before anything moves: the reading view in front of the book is out of reach
+    return refused_report(
+        book, tasks::refused_before_moving(book.call_number, controllers::GraspFailure::refused_out_of_reach,
+                                           std::string("out of reach: ") + e.what()));
   }
   tasks::start_robot(robot.robot());
 
@@ -193,7 +185,8 @@ GraspBenchmark run_grasp_benchmark(const RobotMaker& make_robot, const GraspBenc
   if (options.last_seed < options.first_seed) throw InputError("--seeds: the range A..B must have A <= B");
   if (options.books_per_seed < 1 || options.books_per_seed > 50) throw InputError("--books must be in [1, 50]");
   // every scene file is read before the first grasp: a typo in the last is found at once
-  for (const std::filesystem::path& scene : options.scenes) scene::load_scene_file(scene);
+  std::vector<scene::SceneDescription> descriptions;
+  for (const std::filesystem::path& scene : options.scenes) descriptions.push_back(scene::load_scene_file(scene));
   // a robot that cannot be made (a bad --robot-config, a scene the backend refuses) ends the
   // benchmark; anything after that is the book's own failure
   std::exception_ptr robot_failure;
@@ -207,10 +200,11 @@ GraspBenchmark run_grasp_benchmark(const RobotMaker& make_robot, const GraspBenc
   };
   GraspBenchmark b;
   const controllers::GraspLimits limits = controllers::grasp_limits(options.grasp.task.grasp.grasp);
-  for (const std::filesystem::path& scene : options.scenes) {
+  for (std::size_t s = 0; s < options.scenes.size(); ++s) {
+    const std::filesystem::path& scene = options.scenes[s];
     for (std::uint64_t seed = options.first_seed; seed <= options.last_seed; ++seed) {
       // the ground truth the refusals are scored against
-      const scene::World generated = scene::build_world(scene::load_scene_file(scene), seed);
+      const scene::World generated = scene::build_world(descriptions[s], seed);
       for (const std::string& code : benchmark_books(scene, seed, options.books_per_seed, options.leaning_only)) {
         RefereedGraspOptions grasp = options.grasp;
         grasp.scene = scene;

@@ -34,8 +34,9 @@ struct Episode {
   hal::StereoCalibration calibration;
   GraspTaskResult result;
 
-  // ends the episode with `failure`; false, for the stage to return
+  // ends the episode with `failure` (a refusal when it is one); false, for the stage to return
   bool fail(GraspFailure failure, std::string reason) {
+    result.refused = controllers::is_refusal(failure);
     result.failure = failure;
     result.reason = std::move(reason);
     return false;
@@ -129,7 +130,6 @@ bool plan_approach(Episode& e, const ReadingView& view, ApproachPlan& plan) {
                                                        e.robot.arm->joint_state().position, approach_ik);
   if (!ik.converged) {
     // an answer, not an error: the book is where this arm, from where it stands, cannot go
-    e.result.refused = true;
     return e.fail(GraspFailure::refused_out_of_reach,
                   fmt::format("out of reach: no arm posture reaches the approach's start ({:.1f} mm off)",
                               ik.position_error * 1000.0));
@@ -279,13 +279,19 @@ std::optional<GraspTaskResult> refusal_before_grasp(const CatalogRecord& record,
   const controllers::GraspLimits limits = controllers::grasp_limits(parameters);
   const std::optional<std::string> refusal = controllers::refusal_reason(recorded, limits);
   if (!refusal) return std::nullopt;
+  return refused_before_moving(record.call_number,
+                               recorded.width && *recorded.width > limits.max_width ? GraspFailure::refused_too_wide
+                                                                                    : GraspFailure::refused_too_heavy,
+                               *refusal);
+}
+
+GraspTaskResult refused_before_moving(const std::string& book, GraspFailure refusal, const std::string& reason) {
   GraspTaskResult result;
-  result.book = record.call_number;
+  result.book = book;
   result.refused = true;
-  result.failure = recorded.width && *recorded.width > limits.max_width ? GraspFailure::refused_too_wide
-                                                                        : GraspFailure::refused_too_heavy;
-  result.reason = *refusal;
-  result.events.push_back({0.0, controllers::GraspPhase::failed, *refusal});
+  result.failure = refusal;
+  result.reason = reason;
+  result.events.push_back({0.0, controllers::GraspPhase::failed, reason});
   return result;
 }
 

@@ -193,10 +193,8 @@ hal::StereoCalibration fake_calibration() {
   }
   c.end_effector_frame = "tcp";
   // the camera 10 cm above the tool, looking along it (optical z = tool z), the right one 90 mm to its right
-  Eigen::Matrix3d r;
-  r << 1, 0, 0, 0, 1, 0, 0, 0, 1;
-  c.ee_T_left = Eigen::Translation3d(-0.045, -0.10, 0.0) * Eigen::Isometry3d(r);
-  c.ee_T_right = Eigen::Translation3d(0.045, -0.10, 0.0) * Eigen::Isometry3d(r);
+  c.ee_T_left = Eigen::Translation3d(-0.045, -0.10, 0.0) * Eigen::Isometry3d::Identity();
+  c.ee_T_right = Eigen::Translation3d(0.045, -0.10, 0.0) * Eigen::Isometry3d::Identity();
   return c;
 }
 

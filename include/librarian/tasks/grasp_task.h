@@ -111,6 +111,11 @@ nlohmann::json to_json(const GraspTaskResult& result);
 std::optional<GraspTaskResult> refusal_before_grasp(const CatalogRecord& record,
                                                     const controllers::GraspParameters& parameters);
 
+/// The result of a refusal before anything moved: `book`, `refusal` (a code for which
+/// controllers::is_refusal holds) and its `reason`, as one event at t = 0.
+GraspTaskResult refused_before_moving(const std::string& book, controllers::GraspFailure refusal,
+                                      const std::string& reason);
+
 /// The episode. The robot is started, its left camera sees the target's label from about
 /// the reading distance (0.30 m), level; `book` is a call number of `catalog`. Failures of
 /// the episode come back as a result with a code.
