@@ -17,10 +17,31 @@ struct Failure {
   ParseError error;
 };
 
+// captions of the common form, and the work numbers of music (opus and thematic catalogues:
+// Koechel, Burghauser, Deutsch, Bach-Werke-Verzeichnis), which need their number
+constexpr std::string_view kCaptions[] = {"v",  "vol", "c",  "cop", "copy", "pt",    "no",    "nos",  "suppl",
+                                          "bk", "ser", "ed", "t",   "fasc", "index", "atlas", "disc", "ref"};
+// captions of the shelflisting grammar: other languages' volume and issue words (Band,
+// Heft, Nummer, Jahrgang, Abteilung, vypusk), sections and map sheets
+constexpr std::string_view kMoreCaptions[] = {"bd", "heft", "nr", "jahrg", "abt", "vyp", "sect", "sheet"};
+// the work numbers of music: opus and thematic catalogues (Koechel, Burghauser, Deutsch,
+// Schmieder's BWV and his S.); each needs its number
+constexpr std::string_view kWorkNumbers[] = {"op", "k", "b", "d", "bwv", "s"};
+
+template <std::size_t N>
+bool listed(const std::string_view (&words)[N], std::string_view word) {
+  return std::find(std::begin(words), std::end(words), word) != std::end(words);
+}
+
+bool is_ordinal_suffix(std::string_view suffix) {
+  // LC writes 2d and 3d as well as 2nd and 3rd
+  return suffix == "st" || suffix == "nd" || suffix == "rd" || suffix == "th" || suffix == "d";
+}
+
 // a cursor over the text with the grammar's pieces; errors throw Failure, caught in parse()
 class Parser {
  public:
-  explicit Parser(std::string_view text) : text_(text) {}
+  Parser(std::string_view text, Grammar grammar) : text_(text), shelflisting_(grammar == Grammar::shelflisting) {}
 
   CallNumber run() {
     CallNumber number;
@@ -31,8 +52,10 @@ class Parser {
     while (true) {
       skip_spaces();
       if (at_end()) break;
-      if (after_year_ && peek() == '.' && is_letter(peek(1))) fail("a cutter cannot follow the year");
-      if (starts_cutter()) {
+      if (!shelflisting_ && after_year_ && peek() == '.' && is_letter(peek(1))) fail("a cutter cannot follow the year");
+      if (shelflisting_ && peek() == ',' && (peek(1) == ' ' || pos_ + 1 == text_.size())) {
+        ++pos_;  // "op. 66, 2007", "vol. 33, no. 4": a comma between parts is a space
+      } else if (starts_cutter()) {
         cutter(number);
       } else if (is_digit(peek())) {
         date_or_year(number);
@@ -85,17 +108,26 @@ class Parser {
   }
 
   // a cutter starts with an optional period and a letter followed by a digit; a lowercase
-  // letter only counts after a period ("v3" is a volume, ".c15" a cutter)
+  // letter only counts after a period ("v3" is a volume, ".c15" a cutter). Past a date, the
+  // strict grammar takes only parts; the full one takes a cutter (maps: "1922 .S3", "1863 W5")
+  // except V, C and T with digits, which stay volume, copy and tome ("1995 V3")
   bool starts_cutter() const {
-    if (after_year_) return false;  // past the year only parts follow ("V3" is volume 3)
-    if (peek() == '.') return is_letter(peek(1)) && is_digit(peek(2));
-    return is_upper(peek()) && is_digit(peek(1));
+    if (peek() == '.') return (!after_year_ || shelflisting_) && is_letter(peek(1)) && is_digit(peek(2));
+    if (!is_upper(peek()) || !is_digit(peek(1))) return false;
+    if (!after_year_) return true;
+    return shelflisting_ && std::string_view("VCT").find(peek()) == std::string_view::npos;
   }
 
   void cutter(CallNumber& number) {
-    if (!number.year.empty()) fail("a cutter cannot follow the year");
+    if (!number.year.empty() && (!shelflisting_ || number.cutters.empty())) fail("a cutter cannot follow the year");
     if (!number.extras.empty()) fail("a cutter cannot follow " + number.extras.back().word);
-    if (number.cutters.size() == 3) fail("more than three cutters");
+    // LC's call numbers hold three; maps' add a fourth (an item cutter after subject ones)
+    if (number.cutters.size() == (shelflisting_ ? 4u : 3u))
+      fail(shelflisting_ ? "more than four cutters" : "more than three cutters");
+    // the date read as the year belongs to the cutter before this one
+    if (!number.year.empty()) number.cutters.back().date = std::move(number.year);
+    number.year.clear();
+    after_year_ = false;
     if (peek() == '.') ++pos_;
     Cutter c;
     c.letter = upper(text_[pos_++]);
@@ -104,7 +136,7 @@ class Parser {
   }
 
   bool cutter_follows(std::size_t from) const {
-    Parser ahead(text_);
+    Parser ahead(text_, Grammar::strict);
     ahead.pos_ = from;
     while (!ahead.at_end()) {
       ahead.skip_spaces();
@@ -115,14 +147,38 @@ class Parser {
     return false;
   }
 
+  // letters glued to a number: an ordinal's or a date's suffix. The strict grammar takes
+  // lowercase ones; the full one any case, unless a digit or a period and a digit follow
+  // them (then they begin a cutter or a caption: "1922S3", "2I1", "1995B.64"; in "28TH.M3"
+  // the period begins the cutter)
+  std::string number_suffix() {
+    const auto takes = [this](char c) { return shelflisting_ ? is_letter(c) : is_lower(c); };
+    std::size_t end = pos_;
+    while (end < text_.size() && takes(text_[end])) ++end;
+    const auto at = [this](std::size_t i) { return i < text_.size() ? text_[i] : '\0'; };
+    if (shelflisting_ && (is_digit(at(end)) || (at(end) == '.' && is_digit(at(end + 1))))) return "";
+    std::string suffix;
+    for (; pos_ < end; ++pos_) suffix += lower(text_[pos_]);
+    return suffix;
+  }
+
+  // the rest of a date that spans years: "-1971", "/1962", "/76", "-1913/1915"
+  std::string date_range() {
+    std::string range;
+    while (shelflisting_ && (peek() == '-' || peek() == '/') && is_digit(peek(1))) {
+      range += text_[pos_++];
+      range += digits();
+      while (is_lower(peek())) range += text_[pos_++];
+    }
+    return range;
+  }
+
   void date_or_year(CallNumber& number) {
     const std::size_t start = pos_;
     std::string run = digits();
-    std::string suffix;
-    while (is_lower(peek())) suffix += text_[pos_++];
-    // LC writes 2d and 3d as well as 2nd and 3rd
-    const bool ordinal =
-        run.size() <= 3 && (suffix == "st" || suffix == "nd" || suffix == "rd" || suffix == "th" || suffix == "d");
+    const std::string suffix = number_suffix();
+    const bool ordinal = run.size() <= 3 && is_ordinal_suffix(suffix);
+    if (shelflisting_ && !number.extras.empty()) return caption_date(number, run, suffix, start);
     if (!number.year.empty() || !number.extras.empty()) fail_at("unexpected number " + run + suffix, start);
     // a date before the first cutter belongs to the class part
     if (number.cutters.empty() && number.class_date.empty() && (ordinal || cutter_follows(pos_))) {
@@ -131,20 +187,37 @@ class Parser {
       number.class_date = run + suffix;
       return;
     }
-    if (run.size() != 4) fail_at("a year has four digits, got '" + run + "'", start);
-    if (suffix.size() > 1) fail_at("a year may end in one letter, got '" + suffix + "'", start + 4);
-    number.year = run + suffix;
+    number.year = date(run, suffix, start);
     after_year_ = true;
+  }
+
+  // a date: four digits, a letter or two ("1995b"; "2001eb", an electronic copy, in the
+  // shelflisting grammar only), and a range after them
+  std::string date(const std::string& run, const std::string& suffix, std::size_t start) {
+    if (run.size() != 4) fail_at("a year has four digits, got '" + run + "'", start);
+    if (suffix.size() > (shelflisting_ ? 2u : 1u)) {
+      fail_at(
+          std::string("a year may end in ") + (shelflisting_ ? "two letters" : "one letter") + ", got '" + suffix + "'",
+          start + 4);
+    }
+    return run + suffix + date_range();
+  }
+
+  // a date after a caption's number ("op.12 1990", "v.3 1995")
+  void caption_date(CallNumber& number, const std::string& run, const std::string& suffix, std::size_t start) {
+    ExtraPart& part = number.extras.back();
+    if (!part.number || !part.date.empty()) fail_at("unexpected number " + run + suffix, start);
+    part.date = date(run, suffix, start);
   }
 
   void extra(CallNumber& number) {
     const std::size_t start = pos_;
     ExtraPart part;
     while (is_letter(peek())) part.word += lower(text_[pos_++]);
-    constexpr std::string_view kParts[] = {"v",  "vol", "c",  "cop", "copy", "pt",    "no",    "nos",  "suppl",
-                                           "bk", "ser", "ed", "t",   "fasc", "index", "atlas", "disc", "ref"};
-    if (std::find(std::begin(kParts), std::end(kParts), part.word) == std::end(kParts)) {
-      fail_at("'" + part.word + "' is not a call-number part (v., c., pt., no., suppl., ...)", start);
+    const bool caption = listed(kCaptions, part.word) || (shelflisting_ && listed(kMoreCaptions, part.word));
+    const bool work = shelflisting_ && listed(kWorkNumbers, part.word);
+    if (!caption && !work) {
+      fail_at("'" + part.word + "' is not a call-number part (v., c., pt., no., suppl., op., K., ...)", start);
     }
     if (peek() == '.') ++pos_;
     skip_spaces();
@@ -152,12 +225,21 @@ class Parser {
       const std::string run = digits();
       if (run.size() > 9) fail_at("number in '" + part.word + "' is too long", start);
       part.number = std::stol(run);
+      if (shelflisting_ && (peek() == '-' || peek() == '/') && is_digit(peek(1))) {
+        ++pos_;  // a range of volumes or issues: "v.1-2", "no.243-271", "V.6/10"
+        const std::string last = digits();
+        if (last.size() > 9) fail_at("number in '" + part.word + "' is too long", start);
+        part.through = std::stol(last);
+      }
+    } else if (work) {
+      fail_at("the work number '" + part.word + "' needs its number", start);
     }
     number.extras.push_back(std::move(part));
   }
 
   std::string_view text_;
   std::size_t pos_ = 0;
+  bool shelflisting_ = true;
   bool after_year_ = false;
 };
 
@@ -189,34 +271,75 @@ InvalidCallNumber::InvalidCallNumber(const std::string& text, ParseError error)
     : InputError("'" + text + "': " + error.reason + " at character " + std::to_string(error.position + 1)),
       error_(std::move(error)) {}
 
-ParseResult parse(std::string_view text) {
+ParseResult parse(std::string_view text, Grammar grammar) {
   ParseResult result;
   try {
-    result.value = Parser(text).run();
+    result.value = Parser(text, grammar).run();
   } catch (const Failure& failure) {
     result.error = failure.error;
   }
   return result;
 }
 
-CallNumber parse_or_throw(std::string_view text) {
-  ParseResult result = parse(text);
+CallNumber parse_or_throw(std::string_view text, Grammar grammar) {
+  ParseResult result = parse(text, grammar);
   if (!result.ok()) throw InvalidCallNumber(std::string(text), result.error);
   return std::move(*result.value);
 }
+
+namespace {
+
+// the cutters and the dates among them: ".C6 1922 .S3"; a cutter after a date keeps its
+// period, so that "1995 .C2" is not read as copy 2
+std::string cutter_text(const std::vector<Cutter>& cutters) {
+  std::string text;
+  for (std::size_t i = 0; i < cutters.size(); ++i) {
+    if (i > 0) text += " ";
+    if (i == 0 || !cutters[i - 1].date.empty()) text += ".";
+    text += cutters[i].letter + cutters[i].digits;
+    if (!cutters[i].date.empty()) text += " " + cutters[i].date;
+  }
+  return text;
+}
+
+// a caption as catalogues print it: "v.3", "op.12", "K.331", "BWV 1007", then its date
+std::string caption_text(const ExtraPart& part) {
+  std::string text;
+  if (part.word == "bwv") {
+    text = "BWV ";
+  } else if (part.word == "k" || part.word == "b" || part.word == "d") {
+    text = std::string(1, upper(part.word[0])) + ".";
+  } else {
+    text = part.word + ".";
+  }
+  if (part.number) text += std::to_string(*part.number);
+  if (part.through) {
+    text.push_back('-');
+    text.append(std::to_string(*part.through));
+  }
+  if (!part.date.empty()) text += " " + part.date;
+  return text;
+}
+
+std::string year_and_captions(const CallNumber& number) {
+  std::string text = number.year;
+  for (const ExtraPart& part : number.extras) {
+    if (!text.empty()) text.push_back(' ');
+    text.append(caption_text(part));
+  }
+  return text;
+}
+
+}  // namespace
 
 std::string CallNumber::canonical() const {
   std::string text = class_letters + std::to_string(class_integer);
   if (!class_decimal.empty()) text += "." + class_decimal;
   if (!class_date.empty()) text += " " + class_date;
-  for (std::size_t i = 0; i < cutters.size(); ++i) {
-    text += i == 0 ? " ." : " ";
-    text += cutters[i].letter + cutters[i].digits;
-  }
-  if (!year.empty()) text += " " + year;
-  for (const ExtraPart& part : extras) {
-    text += " " + part.word + ".";
-    if (part.number) text += std::to_string(*part.number);
+  for (const std::string& part : {cutter_text(cutters), year_and_captions(*this)}) {
+    if (part.empty()) continue;
+    text.push_back(' ');
+    text.append(part);
   }
   return text;
 }
@@ -225,42 +348,75 @@ std::vector<std::string> CallNumber::label_lines() const {
   std::string number = std::to_string(class_integer);
   if (!class_decimal.empty()) number += "." + class_decimal;
   if (!class_date.empty()) number += " " + class_date;
-  std::string cutter_line;
-  for (std::size_t i = 0; i < cutters.size(); ++i) {
-    cutter_line += i == 0 ? "." : " ";
-    cutter_line += cutters[i].letter + cutters[i].digits;
-  }
-  std::string last = year;
-  for (const ExtraPart& part : extras) {
-    last += (last.empty() ? "" : " ") + part.word + ".";
-    if (part.number) last += std::to_string(*part.number);
-  }
-  return {class_letters, number, cutter_line, last};
+  return {class_letters, number, cutter_text(cutters), year_and_captions(*this)};
 }
+
+namespace {
+
+// one element of the sequence of cutters and dates after the class part
+struct Element {
+  const Cutter* cutter = nullptr;  ///< a cutter, or else
+  const std::string* date = nullptr;
+};
+
+std::vector<Element> cutters_and_dates(const CallNumber& number) {
+  std::vector<Element> elements;
+  for (const Cutter& cutter : number.cutters) {
+    elements.push_back({&cutter, nullptr});
+    if (!cutter.date.empty()) elements.push_back({nullptr, &cutter.date});
+  }
+  if (!number.year.empty()) elements.push_back({nullptr, &number.year});
+  return elements;
+}
+
+// nothing before a date, a date before a cutter; dates chronologically, cutters as decimals
+std::strong_ordering compare_elements(const std::vector<Element>& a, const std::vector<Element>& b) {
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    const bool cutter_a = a[i].cutter != nullptr, cutter_b = b[i].cutter != nullptr;
+    if (cutter_a != cutter_b) return cutter_a <=> cutter_b;
+    if (!cutter_a) {
+      if (auto c = compare_dates(*a[i].date, *b[i].date); c != 0) return c;
+      continue;
+    }
+    if (a[i].cutter->letter != b[i].cutter->letter) return a[i].cutter->letter <=> b[i].cutter->letter;
+    if (auto c = compare_optional_text(trim_zeros(a[i].cutter->digits), trim_zeros(b[i].cutter->digits)); c != 0)
+      return c;
+  }
+  return a.size() <=> b.size();
+}
+
+// captions, each by its word and number, then the date after it: nothing before a date, a
+// date before the next caption ("op.59 1990" < "op.59 no.1")
+std::strong_ordering compare_captions(const std::vector<ExtraPart>& a, const std::vector<ExtraPart>& b) {
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    if (auto c = a[i].word.compare(b[i].word) <=> 0; c != 0) return c;
+    const long na = a[i].number.value_or(-1), nb = b[i].number.value_or(-1);
+    if (na != nb) return na <=> nb;
+    const long ta = a[i].through.value_or(-1), tb = b[i].through.value_or(-1);
+    if (ta != tb) return ta <=> tb;
+    const bool dated_a = !a[i].date.empty(), dated_b = !b[i].date.empty();
+    if (dated_a && dated_b) {
+      if (auto c = compare_dates(a[i].date, b[i].date); c != 0) return c;
+    } else if (dated_a != dated_b) {
+      // the date against what follows the other's caption: nothing, or another caption
+      const bool caption_follows = dated_a ? i + 1 < b.size() : i + 1 < a.size();
+      const std::strong_ordering a_first =
+          caption_follows == dated_a ? std::strong_ordering::less : std::strong_ordering::greater;
+      return a_first;
+    }
+  }
+  return a.size() <=> b.size();
+}
+
+}  // namespace
 
 std::strong_ordering compare(const CallNumber& a, const CallNumber& b) {
   if (auto c = compare_optional_text(a.class_letters, b.class_letters); c != 0) return c;
   if (a.class_integer != b.class_integer) return a.class_integer <=> b.class_integer;
   if (auto c = compare_optional_text(trim_zeros(a.class_decimal), trim_zeros(b.class_decimal)); c != 0) return c;
   if (auto c = compare_dates(a.class_date, b.class_date); c != 0) return c;
-  for (std::size_t i = 0; i < 3; ++i) {
-    const bool has_a = i < a.cutters.size(), has_b = i < b.cutters.size();
-    if (!has_a || !has_b) {
-      if (has_a != has_b) return has_a <=> has_b;
-      break;
-    }
-    if (a.cutters[i].letter != b.cutters[i].letter) return a.cutters[i].letter <=> b.cutters[i].letter;
-    if (auto c = compare_optional_text(trim_zeros(a.cutters[i].digits), trim_zeros(b.cutters[i].digits)); c != 0)
-      return c;
-  }
-  if (auto c = compare_dates(a.year, b.year); c != 0) return c;
-  const std::size_t common = std::min(a.extras.size(), b.extras.size());
-  for (std::size_t i = 0; i < common; ++i) {
-    if (auto c = a.extras[i].word.compare(b.extras[i].word) <=> 0; c != 0) return c;
-    const long na = a.extras[i].number.value_or(-1), nb = b.extras[i].number.value_or(-1);
-    if (na != nb) return na <=> nb;
-  }
-  return a.extras.size() <=> b.extras.size();
+  if (auto c = compare_elements(cutters_and_dates(a), cutters_and_dates(b)); c != 0) return c;
+  return compare_captions(a.extras, b.extras);
 }
 
 }  // namespace librarian::lcc

@@ -72,10 +72,14 @@ std::vector<Option> options_at(std::string_view read, std::size_t i,
 // ("2I1") is more likely a misread digit than a cutter
 double plausibility_cost(const CallNumber& number, std::string_view text, const RepairOptions& settings) {
   double cost = 0.0;
-  if (!number.year.empty()) {
-    const int year = std::stoi(number.year.substr(0, 4));
+  const auto date = [&](const std::string& written) {
+    if (written.empty()) return;
+    const int year = std::stoi(written.substr(0, 4));
     if (year < 1450 || year > 2100) cost += settings.implausible_year_cost;
-  }
+  };
+  date(number.year);
+  for (const Cutter& cutter : number.cutters) date(cutter.date);
+  for (const ExtraPart& part : number.extras) date(part.date);
   for (std::size_t i = 1; i < text.size(); ++i) {
     if (text[i - 1] >= '0' && text[i - 1] <= '9' && text[i] >= 'A' && text[i] <= 'Z')
       cost += settings.glued_cutter_cost;

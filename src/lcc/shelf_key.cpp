@@ -38,18 +38,22 @@ std::string shelf_key(const CallNumber& number) {
   field(padded(number.class_integer, 4));
   field(without_trailing_zeros(number.class_decimal));
   field(date_field(number.class_date));
-  for (std::size_t i = 0; i < 3; ++i) {
-    std::string cutter;
-    if (i < number.cutters.size()) {
-      cutter.push_back(number.cutters[i].letter);
-      cutter.append(without_trailing_zeros(number.cutters[i].digits));
-    }
-    field(cutter);
+  // cutters and dates as one sequence, a field each: a date starts with a digit, which sorts
+  // below a cutter's letter; the empty field that closes the sequence sorts below both
+  for (const Cutter& cutter : number.cutters) {
+    field(cutter.letter + without_trailing_zeros(cutter.digits));
+    if (!cutter.date.empty()) field(date_field(cutter.date));
   }
-  field(date_field(number.year));
+  if (!number.year.empty()) field(date_field(number.year));
+  field("");
   for (const ExtraPart& part : number.extras) {
     field(part.word);
-    field(part.number ? padded(*part.number, 9) : "");
+    // a range's end after a hyphen, which sorts above the field's closing space
+    std::string count = part.number ? padded(*part.number, 9) : "";
+    if (part.through) count.append("-").append(padded(*part.through, 9));
+    field(count);
+    // a date starts with a digit: below the next caption's word, above the key's end
+    if (!part.date.empty()) field(date_field(part.date));
   }
   return key;
 }

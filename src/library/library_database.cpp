@@ -12,7 +12,7 @@ namespace librarian::library {
 namespace {
 
 constexpr const char* kSchemaName = "librarian-library";
-constexpr const char* kSchemaVersion = "1";
+constexpr const char* kSchemaVersion = "2";
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);

@@ -62,8 +62,89 @@ class Drawer {
   std::vector<int> weights_;
 };
 
+// the forms of LC's shelflisting practice that a general collection holds in a few
+// subjects: maps (G3160-G9999: a place cutter, the date of the map, an author cutter),
+// scores (M: a composer cutter and a work number, sometimes its date) and classes with an
+// ordinal (D570.3: a unit's number, "77th", then a cutter). Drawn from their own stream, so
+// that a collection without them is the one the seed always gave.
+class FormDrawer {
+ public:
+  FormDrawer(std::uint64_t seed, double fraction) : rng_(seed ^ 0x5bd1e9955bd1e995ULL), fraction_(fraction) {}
+
+  // the form of the next run; none when the fraction is 0 (nothing is drawn then)
+  CallNumberForm next_run() {
+    if (!(fraction_ > 0.0) || !chance(fraction_)) return CallNumberForm::common;
+    run_integer_ = 0;
+    switch (integer(0, 2)) {
+      case 0:
+        run_integer_ = integer(3160, 9999);
+        run_cutter_ = {static_cast<char>('A' + integer(0, 25)), std::to_string(integer(1, 9)), ""};
+        return CallNumberForm::map;
+      case 1:
+        run_integer_ = integer(1, 1999);
+        return CallNumberForm::score;
+      default:
+        run_integer_ = integer(501, 810);
+        return CallNumberForm::ordinal;
+    }
+  }
+
+  // `n`, drawn as a common call number, remade in `form`: its class replaced, its cutters
+  // and year kept where the form has them
+  void remake(CallNumberForm form, lcc::CallNumber& n) {
+    if (form == CallNumberForm::common) return;
+    const lcc::Cutter author = {n.cutters.front().letter, n.cutters.front().digits, ""};
+    n.class_integer = run_integer_;
+    n.class_decimal.clear();
+    n.cutters.clear();
+    if (form == CallNumberForm::map) {
+      n.class_letters = "G";
+      lcc::Cutter place = run_cutter_;
+      place.date = std::to_string(integer(1750, 2024));
+      n.cutters = {place, author};
+      n.year.clear();
+    } else if (form == CallNumberForm::score) {
+      n.class_letters = "M";
+      n.cutters = {author};
+      constexpr std::array<std::pair<const char*, int>, 5> kWorks = {
+          {{"op", 130}, {"k", 626}, {"b", 206}, {"d", 998}, {"bwv", 1120}}};
+      const auto& [word, last] = kWorks[static_cast<std::size_t>(integer(0, kWorks.size() - 1))];
+      n.extras.insert(n.extras.begin(), lcc::ExtraPart{word, integer(1, last), chance(0.7) ? n.year : ""});
+      n.year.clear();
+    } else {
+      n.class_letters = "D";
+      n.class_decimal = std::to_string(integer(1, 9));
+      const int unit = integer(1, 120);
+      n.class_date = std::to_string(unit) + ordinal_suffix(unit);
+      n.cutters = {author};
+    }
+  }
+
+ private:
+  int integer(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng_); }
+  bool chance(double p) { return std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < p; }
+  // as LC prints them: 1st, 2d, 3d, 4th, 11th, 21st, 22d
+  static const char* ordinal_suffix(int n) {
+    if (n % 100 >= 11 && n % 100 <= 13) return "th";
+    switch (n % 10) {
+      case 1:
+        return "st";
+      case 2:
+      case 3:
+        return "d";
+      default:
+        return "th";
+    }
+  }
+
+  std::mt19937_64 rng_;
+  double fraction_;
+  int run_integer_ = 0;
+  lcc::Cutter run_cutter_;
+};
+
 // a run of books on one subject: same class, cutters around one letter
-void add_run(Drawer& draw, std::vector<CollectionItem>& items) {
+void add_run(Drawer& draw, CallNumberForm form, FormDrawer& forms, std::vector<CollectionItem>& items) {
   lcc::CallNumber base;
   base.class_letters = draw.class_letters();
   base.class_integer = draw.chance(0.5) ? draw.integer(1, 999) : draw.integer(1000, 9999);
@@ -75,10 +156,11 @@ void add_run(Drawer& draw, std::vector<CollectionItem>& items) {
     // sub-topics: sometimes the decimal moves on within a run
     if (draw.chance(0.15)) n.class_decimal = draw.digits(draw.integer(1, 2));
     const char letter = draw.chance(0.7) ? cutter_letter : static_cast<char>('A' + draw.integer(0, 25));
-    n.cutters.push_back({letter, draw.digits(draw.integer(1, 3))});
+    n.cutters.push_back({letter, draw.digits(draw.integer(1, 3)), ""});
     if (draw.chance(0.25))
-      n.cutters.push_back({static_cast<char>('A' + draw.integer(0, 25)), draw.digits(draw.integer(1, 2))});
+      n.cutters.push_back({static_cast<char>('A' + draw.integer(0, 25)), draw.digits(draw.integer(1, 2)), ""});
     if (draw.chance(0.9)) n.year = std::to_string(draw.integer(1950, 2024));
+    forms.remake(form, n);
     const std::string title = draw.title();
     const std::string author = draw.author();
     if (draw.chance(0.06)) {
@@ -86,7 +168,7 @@ void add_run(Drawer& draw, std::vector<CollectionItem>& items) {
       const int volumes = draw.integer(2, 5);
       for (int v = 1; v <= volumes; ++v) {
         lcc::CallNumber volume = n;
-        volume.extras.push_back({"v", v});
+        volume.extras.push_back({"v", v, ""});
         items.push_back({volume, title + ", volume " + std::to_string(v), author});
       }
     } else {
@@ -97,14 +179,16 @@ void add_run(Drawer& draw, std::vector<CollectionItem>& items) {
 
 }  // namespace
 
-std::vector<CollectionItem> generate_collection(std::size_t count, std::uint64_t seed) {
+std::vector<CollectionItem> generate_collection(std::size_t count, std::uint64_t seed, double shelflisting_forms) {
   Drawer draw(seed);
+  FormDrawer forms(seed, shelflisting_forms);
   std::vector<CollectionItem> items;
   std::set<std::string> keys;
   std::vector<CollectionItem> unique;
   while (unique.size() < count) {
     items.clear();
-    add_run(draw, items);
+    const CallNumberForm form = forms.next_run();
+    add_run(draw, form, forms, items);
     for (CollectionItem& item : items) {
       if (unique.size() < count && keys.insert(lcc::shelf_key(item.call_number)).second)
         unique.push_back(std::move(item));

@@ -223,7 +223,8 @@ GeneratedLibrary generate_books(const library::LibraryDescription& library, cons
   if (labels.fonts.empty()) throw InputError("labels.fonts is empty");
   Draw draw(seed);
   const std::vector<Slot> slots = fill_shelves(library, params, draw);
-  const std::vector<CollectionItem> collection = generate_collection(slots.size(), seed * 7919 + 17);
+  const std::vector<CollectionItem> collection =
+      generate_collection(slots.size(), seed * 7919 + 17, params.shelflisting_forms);
 
   GeneratedLibrary result;
   result.books.reserve(slots.size());
@@ -311,8 +312,8 @@ GeneratedLibrary generate_books(const library::LibraryDescription& library, cons
 
 BookParameters read_book_parameters(const YamlFields& f) {
   f.allow_only({"width", "height", "depth", "width_mode", "gap_max", "pressed_run_probability", "pressed_run_length",
-                "tilt_probability", "tilt_max", "misplaced_fraction", "missing_fraction", "fill", "density",
-                "friction"});
+                "tilt_probability", "tilt_max", "misplaced_fraction", "missing_fraction", "fill", "density", "friction",
+                "shelflisting_forms"});
   BookParameters p;
   const auto range = [&](const char* key, double& lo, double& hi, double min_allowed, double max_allowed) {
     const auto values = f.numbers<2>(key, {lo, hi});
@@ -337,6 +338,7 @@ BookParameters read_book_parameters(const YamlFields& f) {
   p.missing_fraction = f.number_in("missing_fraction", p.missing_fraction, 0.0, 0.5);
   p.fill = f.number_in("fill", p.fill, 0.1, 0.99);
   p.density = f.number_in("density", p.density, 50.0, 3000.0);
+  p.shelflisting_forms = f.number_in("shelflisting_forms", p.shelflisting_forms, 0.0, 1.0);
   return p;
 }
 

@@ -58,5 +58,25 @@ TEST(LccCommandTest, CommandLineSortCheckAndKey) {
   EXPECT_THAT(bad.stderr_text, HasSubstr("expected a class number"));
 }
 
+TEST(LccCommandTest, TheRarerFormsSortAndStrictRefusesThem) {
+  const std::string codes = "M452 .B42 op.59 1990\nG4364 .C6 1950\nD570.3 77TH .K5\nG4364 .C6 1922 .S3\n";
+  std::istringstream in(codes);
+  std::ostringstream out, err;
+  EXPECT_EQ(sort_call_numbers(in, out, err, false), 0) << err.str();
+  EXPECT_EQ(out.str(), "D570.3 77TH .K5\nG4364 .C6 1922 .S3\nG4364 .C6 1950\nM452 .B42 op.59 1990\n");
+  std::istringstream strict_in(codes);
+  std::ostringstream strict_out, strict_err;
+  EXPECT_EQ(sort_call_numbers(strict_in, strict_out, strict_err, true, lcc::Grammar::strict), 0);
+  EXPECT_EQ(strict_out.str(), "G4364 .C6 1950\n");
+  EXPECT_THAT(strict_err.str(), HasSubstr("line 4: a cutter cannot follow the year at character 16"));
+
+  const auto check = testing::run_librarian("lcc check 'M3.1 .M6 k 331' 'G4364 .C6 1922 S3'");
+  EXPECT_EQ(check.exit_code, 0) << check.stderr_text;
+  EXPECT_EQ(check.stdout_text, "M3.1 .M6 K.331\nG4364 .C6 1922 .S3\n");
+  const auto strict = testing::run_librarian("lcc check --strict 'M3.1 .M6 K.331'");
+  EXPECT_EQ(strict.exit_code, 2);
+  EXPECT_THAT(strict.stderr_text, HasSubstr("'k' is not a call-number part"));
+}
+
 }  // namespace
 }  // namespace librarian::app

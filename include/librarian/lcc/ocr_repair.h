@@ -40,7 +40,8 @@ struct RepairOptions {
   double confusion_cost = 2.0;
   /// Cost of each possible character at an unreadable position ('_' or '?').
   double unknown_cost = 2.5;
-  /// Added when the year is not between 1450 and 2100: such labels are rare.
+  /// Added for each date (the year, a date after a cutter or a caption) not between 1450 and
+  /// 2100: such labels are rare.
   double implausible_year_cost = 3.0;
   /// Added for each cutter letter glued to the digits before it ("2I1"), which labels do not
   /// print: it is more often a misread digit.

@@ -37,6 +37,11 @@ struct BookParameters {
   double density = 600.0;  ///< kg/m^3, paper and board
   double friction_min = 0.4;
   double friction_max = 0.6;
+  /// Fraction (0-1) of the collection's subject runs whose call numbers take the rarer forms
+  /// of LC's shelflisting practice: maps with a date between cutters, scores with work
+  /// numbers, classes with an ordinal (scene::CallNumberForm). 0 keeps every call number in
+  /// the common form, as the benchmark scenes print them.
+  double shelflisting_forms = 0.0;
 };
 
 /// How labels look.
