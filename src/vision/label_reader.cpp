@@ -1,11 +1,14 @@
 #include "librarian/vision/label_reader.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <map>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <string_view>
 
 #include "librarian/common/error.h"
 #include "librarian/common/units.h"
@@ -20,6 +23,8 @@ constexpr const char* kLetters = "ABCDEFGHIJKLMNOPQRSTUVWXYZ";
 constexpr const char* kClassNumber = "0123456789.";
 constexpr const char* kCutters = ".ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
 constexpr const char* kLastLine = "0123456789.abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ";
+// a class number with an ordinal after it ("570.3 77th"), or an ordinal on its own line
+constexpr const char* kOrdinal = "0123456789.dhnrstDHNRST";
 
 cv::Mat to_grey(const cv::Mat& image) {
   if (image.empty()) throw InputError("label reading: empty image");
@@ -170,6 +175,70 @@ char as_letter(char c) {
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
 bool is_upper(char c) { return c >= 'A' && c <= 'Z'; }
 
+std::string lowercase(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+// the words of a line, split at spaces
+std::vector<std::string> words_of(const std::string& text) {
+  std::vector<std::string> words;
+  std::istringstream in(text);
+  for (std::string word; in >> word;) words.push_back(word);
+  return words;
+}
+
+// the first word of a line; empty when it has none
+std::string first_word_of(const std::string& text) {
+  const std::vector<std::string> words = words_of(text);
+  return words.empty() ? std::string() : words.front();
+}
+
+// an ordinal as LC prints it in the class part: "77th", "2d", "32D", "1st"
+bool ordinal_word(const std::string& word) {
+  std::size_t digits = 0;
+  while (digits < word.size() && is_digit(word[digits])) ++digits;
+  if (digits == 0 || digits > 3) return false;
+  const std::string suffix = lowercase(word.substr(digits));
+  return suffix == "st" || suffix == "nd" || suffix == "rd" || suffix == "th" || suffix == "d";
+}
+
+// a work number as musicians write it: a thematic catalogue's siglum and its number ("K.331",
+// "B.64", "D.759", "S.814", "BWV1007"); docs/call_numbers.md
+bool siglum_word(const std::string& word) {
+  const bool bwv = word.rfind("BWV", 0) == 0 && word.size() > 3;
+  const bool single = word.size() > 2 && std::string_view("KBDS").find(word[0]) != std::string_view::npos &&
+                      word[1] == '.' && is_digit(as_digit(word[2]));
+  return bwv || single;
+}
+
+// a caption read where a cutter was expected: a lowercase word, its period and a number
+// ("op.59", "v.3", "no.12")
+bool caption_line(const std::string& text) {
+  const std::vector<std::string> words = words_of(text);
+  if (words.empty()) return false;
+  const std::string& word = words.front();
+  if (siglum_word(word)) return true;
+  std::size_t letters = 0;
+  while (letters < word.size() && word[letters] >= 'a' && word[letters] <= 'z') ++letters;
+  constexpr std::string_view kCaptions[] = {"op", "v", "vol", "no", "pt", "c", "bd", "nr", "suppl", "t"};
+  const std::string_view caption = std::string_view(word).substr(0, letters);
+  const bool listed = std::find(std::begin(kCaptions), std::end(kCaptions), caption) != std::end(kCaptions);
+  return letters > 0 && listed && letters < word.size() && (word[letters] == '.' || is_digit(word[letters]));
+}
+
+// a cutter read as one ("C6", ".K5", ".G306 B2") or a year: the shapes a first reading stands by
+bool cutter_or_year_line(const std::string& text) {
+  for (const std::string& word : words_of(text)) {
+    const std::size_t start = word.front() == '.' ? 1 : 0;
+    const bool cutter = word.size() > start + 1 && is_upper(word[start]) &&
+                        std::all_of(word.begin() + static_cast<std::ptrdiff_t>(start) + 1, word.end(), is_digit);
+    const bool year = word.size() == 4 && std::all_of(word.begin(), word.end(), is_digit);
+    if (!cutter && !year) return false;
+  }
+  return true;
+}
+
 // a cutter: a letter, then digits ("G306"); the letter is where the engine most often reads
 // a digit (G/6, O/0, I/1), the digits where it reads letters
 std::string normalise_cutter(const std::string& token) {
@@ -218,6 +287,14 @@ std::string normalise_year(const std::string& text) {
   return out;
 }
 
+// a date between a map's cutters ("C6 1922 S3"): four digits of a plausible year after a
+// cutter; a cutter whose letter was read as a digit ("6306" for G306) rarely is one
+bool map_date(const std::string& word) {
+  if (word.size() != 4 || !std::all_of(word.begin(), word.end(), is_digit)) return false;
+  const int year = std::stoi(word);
+  return year >= 1450 && year <= 2100;
+}
+
 std::string normalise_cutters(const std::string& text, bool first_of_label) {
   // split glued cutters ("R326W28"), then fix each one's letter and digits
   std::string spaced;
@@ -231,13 +308,29 @@ std::string normalise_cutters(const std::string& text, bool first_of_label) {
     std::size_t end = spaced.find(' ', start);
     if (end == std::string::npos) end = spaced.size();
     if (end > start) {
+      const std::string word = spaced.substr(start, end - start);
       if (!out.empty()) out.push_back(' ');
-      out.append(normalise_cutter(spaced.substr(start, end - start)));
+      out.append(!out.empty() && map_date(word) ? word : normalise_cutter(word));
     }
     start = end + 1;
   }
   // the first cutter of the label starts with its period
   if (first_of_label && !out.empty() && out.front() != '.') out = "." + out;
+  return out;
+}
+
+// a caption's number with a date glued to it, the narrow space not read ("K.1271995",
+// "op.591990"): a number of five digits or more after a caption's period whose last four are
+// a plausible year is split before them (no work or volume number runs that long)
+std::string with_date_apart(const std::string& text) {
+  std::string out = text;
+  for (std::size_t start = out.find('.'); start != std::string::npos; start = out.find('.', start + 1)) {
+    std::size_t end = start + 1;
+    while (end < out.size() && is_digit(out[end])) ++end;
+    if (end - start - 1 < 5 || (end < out.size() && out[end] != ' ')) continue;
+    const int year = std::stoi(out.substr(end - 4, 4));
+    if (year >= 1450 && year <= 2100) out.insert(out.begin() + static_cast<std::ptrdiff_t>(end - 4), ' ');
+  }
   return out;
 }
 
@@ -256,7 +349,7 @@ std::string normalise_extra(const std::string& text) {
   }
   std::string out = text.substr(0, word);
   for (char c : text.substr(word)) out += c == '.' || c == ' ' ? c : as_digit(c);
-  return out;
+  return with_date_apart(out);
 }
 
 std::string trimmed(std::string text) {
@@ -289,6 +382,45 @@ bool maybe_stacked_decimal(const std::vector<std::string>& read) {
   return std::all_of(text.begin() + 1, text.end(), [](char c) { return is_digit(as_digit(c)); });
 }
 
+// the class number's digits; a word after a space that is an ordinal or a date stays apart
+// ("570.3 77th", "3717 1929"), else spaces are the engine's and go
+std::string normalise_class_number(const std::string& text) {
+  std::vector<std::string> words = words_of(text);
+  std::string date;
+  if (words.size() > 1 && (ordinal_word(words.back()) || (words.back().size() == 4 && looks_like_year(words.back())))) {
+    date = ordinal_word(words.back()) ? lowercase(words.back()) : normalise_year(words.back());
+    words.pop_back();
+  }
+  std::string line;
+  for (const std::string& word : words) {
+    for (char c : word) line += c == '.' ? c : as_digit(c);
+  }
+  if (!date.empty()) line.append(" ").append(date);
+  return line;
+}
+
+// a line of a stacked label, before any cutter, that is the class part's ordinal ("77th"),
+// or its date: four digits of a plausible year with a cutter after them ("1929")
+bool class_part_date(const std::vector<std::string>& read, std::size_t index, const std::string& text,
+                     bool stacked_decimal) {
+  if (index < 2 || text.empty()) return false;
+  if (ordinal_word(text)) return true;
+  if (stacked_decimal || text.size() != 4 || !std::all_of(text.begin(), text.end(), is_digit)) return false;
+  const int year = std::stoi(text);
+  return year >= 1450 && year <= 2100 && later_cutter(read, index);
+}
+
+// a work number's siglum kept, its digits as digits ("K.33l" is K.331)
+std::string normalise_siglum(const std::string& text) {
+  std::string out;
+  bool number = false;
+  for (char c : text) {
+    number = number || c == '.' || is_digit(c) || c == ' ';
+    out += number && c != '.' && c != ' ' ? as_digit(c) : c;
+  }
+  return with_date_apart(out);
+}
+
 // what the lines' places and forms say they are: class letters; the class number (and, on
 // narrow labels, its decimal on the next line); cutters, each a letter and digits; the year
 // (digits) and its extras (lowercase words and numbers)
@@ -305,9 +437,12 @@ std::vector<std::string> normalise_lines(const std::vector<std::string>& read, b
         if (c != ' ') line += as_letter(c);
       }
     } else if (index == 1) {
-      for (char c : text) {
-        if (c != ' ') line += c == '.' ? c : as_digit(c);
-      }
+      line = normalise_class_number(text);
+    } else if (!cutter_seen && !out.empty() && class_part_date(read, index, text, stacked_decimal)) {
+      // an ordinal or a date of the class part stacked under the class number
+      out.back().push_back(' ');
+      out.back().append(lowercase(text));
+      continue;
     } else if (index == 2 && text.size() >= 2 && text.front() == '.' && !out.empty() &&
                (stacked_decimal || (is_digit(text[1]) && later_cutter(read, index)))) {
       // the class decimal stacked under the class number
@@ -323,6 +458,8 @@ std::vector<std::string> normalise_lines(const std::vector<std::string>& read, b
       continue;
     } else if (!text.empty() && text.front() >= 'a' && text.front() <= 'z') {
       line = normalise_extra(text);
+    } else if (cutter_seen && siglum_word(first_word_of(text))) {
+      line = normalise_siglum(text);
     } else if (cutter_seen && looks_like_year(text)) {
       line = normalise_year(text);
     } else {
@@ -577,6 +714,29 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
   return best;
 }
 
+LineReading LabelReader::read_line(const cv::Mat& line, int index, int count) const {
+  LineReading first = engine_.read_line(line, allowed_characters(index, count));
+  const std::string text = trimmed(first.text);
+  if (text.empty()) return first;
+  const bool all_digits = std::all_of(text.begin(), text.end(), is_digit);
+  // a second word beside the class number, or digits alone under it: perhaps an ordinal
+  if ((index == 1 && words_of(text).size() > 1) || (index == 2 && all_digits && text.size() <= 3)) {
+    LineReading again = engine_.read_line(line, kOrdinal);
+    const std::vector<std::string> words = words_of(again.text);
+    if (!words.empty() && ordinal_word(words.back())) return again;
+    return first;
+  }
+  // a word and a number after its period where cutters stand ("0.59", "0P.59"): a cutter's
+  // period comes first, so perhaps a caption, which has lowercase letters
+  const std::string first_word = first_word_of(text);
+  const std::size_t period = first_word.find('.');
+  if (index >= 2 && index < count - 1 && period != std::string::npos && period > 0 && !cutter_or_year_line(text)) {
+    LineReading again = engine_.read_line(line, kLastLine);
+    if (caption_line(trimmed(again.text))) return again;
+  }
+  return first;
+}
+
 LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, double height,
                                   double threshold_factor) const {
   LabelReading reading;
@@ -616,7 +776,7 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
                              ? widened_line(grey, label, height, threshold, my, bands[i],
                                             parameters_.widened_line_share, parameters_.line_padding)
                              : line_image(binary, bands[i], parameters_.line_padding);
-    LineReading read = line.empty() ? LineReading{} : engine_.read_line(line, allowed_characters(i, count));
+    LineReading read = line.empty() ? LineReading{} : read_line(line, i, count);
     // below the class number, a word gap the engine read no space for parts two cutters
     if (i >= 2) read = with_word_spaces(read, bands[i].second - bands[i].first, parameters_.min_word_gap);
     reading.lines.push_back(line.empty() ? read.text : undo_shape_misreads(line, read, i, count));

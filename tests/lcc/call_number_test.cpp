@@ -24,6 +24,21 @@ struct Invalid {
   std::size_t position;
 };
 
+// `c.text` is refused by `grammar` with its reason and position
+void expect_refused(const Invalid& c, Grammar grammar = Grammar::shelflisting) {
+  const ParseResult result = parse(c.text, grammar);
+  ASSERT_FALSE(result.ok()) << c.text;
+  EXPECT_THAT(result.error.reason, HasSubstr(c.reason)) << c.text;
+  EXPECT_EQ(result.error.position, c.position) << c.text << ": " << result.error.reason;
+}
+
+// each call number of `ordered` stands before the next
+void expect_in_shelf_order(const std::vector<std::string>& ordered) {
+  for (std::size_t i = 0; i + 1 < ordered.size(); ++i) {
+    EXPECT_TRUE(before(ordered[i], ordered[i + 1])) << ordered[i] << " < " << ordered[i + 1];
+  }
+}
+
 TEST(CallNumberTest, ParsesEveryPart) {
   const CallNumber n = cn("QA 76.73 .C15 S65 1995 v.3 c.2");
   EXPECT_EQ(n.class_letters, "QA");
@@ -95,9 +110,7 @@ TEST(CallNumberTest, DatesAmongCuttersFileChronologicallyAndBeforeCutters) {
   const std::vector<std::string> ordered = {
       "G4364 .C6",           "G4364 .C6 1850 .S3", "G4364 .C6 1922", "G4364 .C6 1922 .A2", "G4364 .C6 1922 .S3",
       "G4364 .C6 1922b .A1", "G4364 .C6 1950",     "G4364 .C6 .A2",  "G4364 .C6 .S3 1900", "G4364 .C7 1800 .A1"};
-  for (std::size_t i = 0; i + 1 < ordered.size(); ++i) {
-    EXPECT_TRUE(before(ordered[i], ordered[i + 1])) << ordered[i] << " < " << ordered[i + 1];
-  }
+  expect_in_shelf_order(ordered);
 }
 
 // ordinals in the class part: LC prints 1st, 2d, 3d, 4th (CSM G 140); catalogues also
@@ -113,9 +126,7 @@ TEST(CallNumberTest, OrdinalsInTheClassPartInEitherCase) {
   // by the ordinal's number, and all after the class number without one
   const std::vector<std::string> ordered = {"D570.3 .A1", "D570.3 2d .K5", "D570.3 32d .H4 2001", "D570.3 77th .K5",
                                             "D570.3 1917 .A1"};
-  for (std::size_t i = 0; i + 1 < ordered.size(); ++i) {
-    EXPECT_TRUE(before(ordered[i], ordered[i + 1])) << ordered[i] << " < " << ordered[i + 1];
-  }
+  expect_in_shelf_order(ordered);
   // a capital a digit follows is a cutter glued to the number, not an ordinal's
   EXPECT_FALSE(parse("T1 2I1").ok());
 }
@@ -137,9 +148,7 @@ TEST(CallNumberTest, WorkNumbersOfMusicAfterTheCutter) {
   const std::vector<std::string> ordered = {"M452 .B42 op.18",      "M452 .B42 op.59",      "M452 .B42 op.59 1990",
                                             "M452 .B42 op.59 2001", "M452 .B42 op.59 no.1", "M452 .B42 op.59 no.2",
                                             "M452 .B42 op.130"};
-  for (std::size_t i = 0; i + 1 < ordered.size(); ++i) {
-    EXPECT_TRUE(before(ordered[i], ordered[i + 1])) << ordered[i] << " < " << ordered[i + 1];
-  }
+  expect_in_shelf_order(ordered);
   for (const auto& text : {"M452 .B42 op.59 1990", "M3.1 .M6 K.331 1985 v.2", "M1010 .B3 BWV 1007"}) {
     EXPECT_EQ(cn(cn(text).canonical()), cn(text)) << text;
   }
@@ -171,9 +180,7 @@ TEST(CallNumberTest, RangesAndCaptionsOfVolumesAndIssues) {
   // a volume before the volumes it begins a range of; ranges by their last volume
   const std::vector<std::string> ordered = {"QA76 .C15 v.1", "QA76 .C15 v.1-2",         "QA76 .C15 v.1-10",
                                             "QA76 .C15 v.2", "QA76 .C15 v.2 1999-2000", "QA76 .C15 v.2 2001"};
-  for (std::size_t i = 0; i + 1 < ordered.size(); ++i) {
-    EXPECT_TRUE(before(ordered[i], ordered[i + 1])) << ordered[i] << " < " << ordered[i + 1];
-  }
+  expect_in_shelf_order(ordered);
   // a comma ends a part only before a space; a list of volumes is a holding, not a call number
   EXPECT_FALSE(parse("HV71 .P5 v.5,7,9").ok());
 }
@@ -235,10 +242,7 @@ TEST(CallNumberTest, TheStrictGrammarKeepsToTheCommonForm) {
       {"QA76 .C15 2001eb", "a year may end in one letter, got 'eb'", 14},
   };
   for (const Invalid& c : cases) {
-    const ParseResult result = parse(c.text, Grammar::strict);
-    ASSERT_FALSE(result.ok()) << c.text;
-    EXPECT_THAT(result.error.reason, HasSubstr(c.reason)) << c.text;
-    EXPECT_EQ(result.error.position, c.position) << c.text << ": " << result.error.reason;
+    expect_refused(c, Grammar::strict);
     EXPECT_TRUE(parse(c.text).ok()) << c.text;
   }
   EXPECT_EQ(parse_or_throw("QA76.73 .C15 S65 1995 v.3", Grammar::strict), cn("QA76.73 .C15 S65 1995 v.3"));
@@ -269,9 +273,7 @@ TEST(CallNumberTest, NothingSortsBeforeSomething) {
                                             "QA76 .C15 S65 1995",
                                             "QA76 .C15 S65 1995 v.1",
                                             "QA76 .C15 S65 1995 v.1 c.2"};
-  for (std::size_t i = 0; i + 1 < ordered.size(); ++i) {
-    EXPECT_TRUE(before(ordered[i], ordered[i + 1])) << ordered[i] << " < " << ordered[i + 1];
-  }
+  expect_in_shelf_order(ordered);
   EXPECT_TRUE(before("HB3717 .E37", "HB3717 1929 .E37"));
 }
 
@@ -313,12 +315,7 @@ TEST(CallNumberTest, InvalidInputSaysWhyAndWhere) {
       {"QA76 .C15 #2", "unexpected character '#'", 10},
       {"12 QA", "expected class letters", 0},
   };
-  for (const Invalid& c : cases) {
-    const ParseResult result = parse(c.text);
-    ASSERT_FALSE(result.ok()) << c.text;
-    EXPECT_THAT(result.error.reason, HasSubstr(c.reason)) << c.text;
-    EXPECT_EQ(result.error.position, c.position) << c.text << ": " << result.error.reason;
-  }
+  for (const Invalid& c : cases) expect_refused(c);
   try {
     parse_or_throw("QA76 .C15 95");
     FAIL();

@@ -33,6 +33,23 @@ TEST(CatalogIndexTest, CommonConfusionsAreCheap) {
   EXPECT_DOUBLE_EQ(ocr_edit_cost("QA76.73 .CX5 1995", "QA76.73 .C15 1995", 0.5), 1.0);
 }
 
+// the rarer forms of docs/call_numbers.md match as the common one does
+TEST(CatalogIndexTest, TheRarerFormsMatchToo) {
+  const CatalogIndex catalog({"G4364 .C6 1922 .S3", "G4364 .C6 1950 .S3", "M452 .B42 op.59 1990", "M3.1 .M6 K.331",
+                              "D570.3 77th .K5", "D570.3 78th .K5"});
+  const auto map = catalog.match("G4364 .C6 I922 .S3");
+  ASSERT_TRUE(map);
+  EXPECT_EQ(map->call_number, "G4364 .C6 1922 .S3");
+  // a narrow space the engine did not read costs nothing: spaces are ignored
+  const auto opus = catalog.match("M452 .B42 op.591990");
+  ASSERT_TRUE(opus);
+  EXPECT_EQ(opus->call_number, "M452 .B42 op.59 1990");
+  EXPECT_DOUBLE_EQ(opus->cost, 0.0);
+  EXPECT_EQ(catalog.match("M3.1 .M6 K.33l").value_or(CatalogMatch{}).call_number, "M3.1 .M6 K.331");
+  // ordinals one apart are neighbours too close for a reading that lost the digit
+  EXPECT_FALSE(catalog.match("D570.3 7_th .K5"));
+}
+
 TEST(CatalogIndexTest, NeighboursTooCloseToTellApartGiveNoMatch) {
   // "v.l" is as near to v.1 as a confusion, and only half a step further from v.2
   EXPECT_FALSE(kCatalog.match("PQ548 .C764 1981 v.l"));

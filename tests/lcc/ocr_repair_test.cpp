@@ -72,6 +72,25 @@ TEST(OcrRepairTest, RepairsDearerThanTheBoundAreNotSearched) {
   EXPECT_TRUE(repair_ocr("QL 669.2 .I58 _987", {}, options).empty());
 }
 
+// the grammar repairs the rarer forms as it repairs the common one (docs/call_numbers.md)
+TEST(OcrRepairTest, TheRarerFormsAreRepairedToo) {
+  const std::pair<const char*, const char*> misreads[] = {
+      {"G4364 .C6 l922 .S3", "G4364 .C6 1922 .S3"},      // a map's date between its cutters
+      {"M452 .B42 op.S9 1990", "M452 .B42 op.59 1990"},  // an opus number
+      {"M3.1 .M6 K.33I", "M3.1 .M6 K.331"},              // a Koechel number
+      {"D570.3 77th .KS", "D570.3 77th .K5"},            // a cutter after an ordinal
+  };
+  for (const auto& [read, truth] : misreads) {
+    const std::vector<RepairCandidate> candidates = repair_ocr(read);
+    ASSERT_FALSE(candidates.empty()) << read;
+    EXPECT_EQ(candidates.front().number.canonical(), truth) << read;
+  }
+  // an implausible date between cutters costs as the year does
+  const std::vector<RepairCandidate> dated = repair_ocr("G4364 .C6 7922 .S3");
+  ASSERT_FALSE(dated.empty());
+  EXPECT_GT(dated.front().cost, 0.0);
+}
+
 TEST(OcrRepairTest, NothingValidNearbyGivesNoCandidates) {
   EXPECT_TRUE(repair_ocr("#### %%%").empty());
   EXPECT_TRUE(repair_ocr("").empty());

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sqlite3.h>
+
 #include <fstream>
 
 #include "librarian/common/error.h"
@@ -112,6 +114,29 @@ TEST(LibraryDatabaseTest, MissingForeignAndCorruptFilesAreClearErrors) {
   EXPECT_THROW(LibraryDatabase::open(good), InputError);
   EXPECT_THAT([&] { LibraryDatabase::create(good, three_bookcases()); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("already there")));
+}
+
+TEST(LibraryDatabaseTest, TheRarerFormsAreFoundByTheirKeysAndAFormerSchemaIsRefused) {
+  testing::TempDir dir("library_forms");
+  const auto path = dir.path() / "library.sqlite";
+  {
+    LibraryDatabase db = LibraryDatabase::create(path, three_bookcases());
+    db.add_to_catalog({{"Atlas of the Nile", "Smith", "G4364.C6 1922 .S3", "B1"},
+                       {"String quartets", "Beethoven", "M452 .B42 op.59 1990", "B1"},
+                       {"The 77th Division", "Keane", "D570.3 77TH .K5", "B1"}});
+    EXPECT_EQ(db.find_call_number(cn("G4364 .C6 1922 S3"))->title, "Atlas of the Nile");
+    EXPECT_EQ(db.find_call_number(cn("M452.B42 OP. 59, 1990"))->author, "Beethoven");
+    EXPECT_EQ(db.find_call_number(cn("D570.3 77th .K5"))->call_number, "D570.3 77th .K5");
+    EXPECT_FALSE(db.find_call_number(cn("G4364 .C6 1923 .S3")).has_value());
+  }
+  // a database written with the keys of schema version 1 is not read with today's keys
+  sqlite3* handle = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &handle), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(handle, "UPDATE meta SET value = '1' WHERE key = 'version'", nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(handle);
+  EXPECT_THAT([&] { LibraryDatabase::open(path); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("another schema version (this program reads version 2)")));
 }
 
 }  // namespace

@@ -48,5 +48,39 @@ TEST(CollectionTest, SameSeedSameCollection) {
   EXPECT_TRUE(differs);
 }
 
+TEST(CollectionTest, ShelflistingFormsAreDrawnApartAndFileInOrder) {
+  // at 0 the collection is the one the seed gave before the forms (they draw from their own stream)
+  const auto plain = generate_collection(300, 42), zero = generate_collection(300, 42, 0.0);
+  for (std::size_t i = 0; i < plain.size(); ++i) EXPECT_EQ(plain[i].call_number, zero[i].call_number);
+  const auto items = generate_collection(1500, 7, 0.5);
+  int maps = 0, scores = 0, ordinals = 0;
+  std::set<std::string> keys;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const lcc::CallNumber& n = items[i].call_number;
+    EXPECT_TRUE(keys.insert(lcc::shelf_key(n)).second) << n.canonical();
+    if (i > 0) {
+      EXPECT_TRUE(lcc::compare(items[i - 1].call_number, n) < 0) << n.canonical();
+    }
+    // what the label prints reads back as the same call number
+    const lcc::ParseResult back = lcc::parse(n.canonical());
+    ASSERT_TRUE(back.ok()) << n.canonical() << ": " << back.error.reason;
+    EXPECT_EQ(*back.value, n) << n.canonical();
+    std::string printed;
+    for (const std::string& line : n.label_lines()) {
+      if (line.empty()) continue;
+      if (!printed.empty()) printed.push_back(' ');
+      printed.append(line);
+    }
+    EXPECT_EQ(lcc::parse_or_throw(printed), n) << printed;
+    maps += n.class_letters == "G" && n.cutters.size() == 2 && !n.cutters[0].date.empty();
+    scores += n.class_letters == "M" && !n.extras.empty() &&
+              std::string_view("op k b d bwv").find(n.extras.front().word) != std::string_view::npos;
+    ordinals += n.class_letters == "D" && !n.class_date.empty() && n.class_date.back() >= 'a';
+  }
+  EXPECT_GT(maps, 50);
+  EXPECT_GT(scores, 50);
+  EXPECT_GT(ordinals, 50);
+}
+
 }  // namespace
 }  // namespace librarian::scene

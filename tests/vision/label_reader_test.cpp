@@ -88,6 +88,38 @@ TEST_F(LabelReaderTest, ReadsOtherFontsAndMultiVolumeLabels) {
   }
 }
 
+// maps' dates among the cutters, ordinals beside the class number, music's work numbers
+// (docs/call_numbers.md): read as printed on stacked labels, and found in the catalog in
+// every font, where a narrow word space the engine did not read is no matter
+TEST_F(LabelReaderTest, ReadsTheRarerFormsOfCallNumbers) {
+  const std::vector<std::string> texts = {"G4364 .C6 1922 .S3",   "G3804 .N4 E73 1935 .N42", "D570.3 77th .K5",
+                                          "D570.33 32d .H4 2001", "HB3717 1929 .E37 1988",   "M452 .B42 op.59 1990",
+                                          "M3.1 .M6 K.331",       "M1001 .D8 B.64",          "M23 .S38 D.759 2004",
+                                          "M1010 .B3 BWV 1007"};
+  std::vector<std::string> entries;
+  for (const std::string& text : texts) entries.push_back(lcc::parse_or_throw(text).canonical());
+  // near neighbours, so that a match is earned: another date, ordinal or work number
+  for (const char* near : {"G4364 .C6 1923 .S3", "D570.3 78th .K5", "M452 .B42 op.58 1990", "M3.1 .M6 K.332"}) {
+    entries.push_back(near);
+  }
+  const lcc::CatalogIndex catalog(entries);
+  LabelReader as_read(*engine_);
+  LabelReader against_catalog(*engine_);
+  against_catalog.set_catalog(&catalog);
+  for (const std::string& text : texts) {
+    const std::string canonical = lcc::parse_or_throw(text).canonical();
+    const PlacedLabel label{text, {320, 120}, {84, 116}, 0.0};
+    const cv::Mat stacked = testing::shelf_with_labels(printer_, {label}, {0, 0}, "DejaVuSans-Bold.ttf");
+    const LabelReading reading = as_read.read(stacked, testing::true_quad(label));
+    EXPECT_EQ(reading.text(), canonical) << "lines read " << reading.raw;
+    for (const char* font : {"DejaVuSans-Bold.ttf", "LiberationSans-Bold.ttf", "DejaVuSansMono-Bold.ttf"}) {
+      const cv::Mat image = testing::shelf_with_labels(printer_, {label}, {0, 0}, font);
+      const LabelReading matched = against_catalog.read(image, testing::true_quad(label));
+      EXPECT_EQ(matched.catalog_entry.value_or("none"), canonical) << font << ": lines read " << matched.raw;
+    }
+  }
+}
+
 TEST_F(LabelReaderTest, ALineTheQuadCutsIsTakenFromTheWidenedLabel) {
   // the quad ends short of the label's right side, inside the widest line's last character
   const PlacedLabel label{"PR907 .O958 2008", {320, 120}, {80, 110}, 0.0};
@@ -165,17 +197,43 @@ TEST(LabelReaderCatalogTest, TheCatalogTellsAStackedClassDecimalFromAFirstCutter
   EXPECT_EQ(*reading.catalog_entry, "QA791 .B4 P641 X3 2013");
 }
 
+// each script is what the engine reads, call by call: the lines of a four-line label, and
+// the second reading where the reader looks again for a rarer form
+TEST(LabelReaderShapeTest, TheRarerFormsAreTakenByTheirShapes) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      // an ordinal beside the class number, its letters read on the second look
+      {{"D", "570.3 77", "570.3 77th", ".K5", "2001"}, "D570.3 77th .K5 2001"},
+      // a work number's date glued to it, the narrow space not read
+      {{"M", "452", ".B42", "op.591990"}, "M452 .B42 op.59 1990"},
+      {{"M", "609", ".C7", "K.I271995"}, "M609 .C7 K.127 1995"},
+      // a date between a map's cutters
+      {{"G", "4364", ".C6 1922", ".S3"}, "G4364 .C6 1922 .S3"},
+      // a line read as nothing after a cutter
+      {{"QA", "76", ".C15", ""}, "QA76 .C15"},
+  };
+  for (const auto& [script, expected] : cases) {
+    ScriptedEngine engine(script);
+    LabelQuad quad;
+    cv::Mat image = six_line_label(quad);
+    // four lines only: the label's last two rows of glyphs painted over
+    cv::rectangle(image, cv::Rect(300, 148, 40, 50), cv::Scalar(240, 240, 240), cv::FILLED);
+    const LabelReading reading = LabelReader(engine).read(image, quad);
+    EXPECT_EQ(reading.call_number.value_or("none"), expected) << "read " << reading.raw;
+  }
+}
+
 TEST(LabelReaderCatalogTest, DigitsAloneUnderTheClassNumberAreItsDecimalWhenACutterFollows) {
   LabelQuad quad;
   const cv::Mat image = six_line_label(quad);
   // "64" with the cutter .P64 after it: the class decimal, its period lost (a cutter would
   // have lost its period and had its letter read as a digit as well)
-  ScriptedEngine bare_engine({"QA", "791", "64", "P64", "X3", "2013"});
+  // (digits alone under the class number are read twice: the second time for an ordinal)
+  ScriptedEngine bare_engine({"QA", "791", "64", "64", "P64", "X3", "2013"});
   const LabelReading bare = LabelReader(bare_engine).read(image, quad);
   ASSERT_TRUE(bare.call_number) << "read " << bare.raw;
   EXPECT_EQ(*bare.call_number, "QA791.64 .P64 X3 2013");
   // a catalog that holds the cutter .G4 instead still finds it, a few edits away
-  ScriptedEngine catalog_engine({"QA", "791", "64", "P64", "X3", "2013"});
+  ScriptedEngine catalog_engine({"QA", "791", "64", "64", "P64", "X3", "2013"});
   LabelReader reader(catalog_engine);
   const lcc::CatalogIndex cutter_catalog({"QA791 .G4 P64 X3 2013", "QA76.73 .C15 1995"});
   reader.set_catalog(&cutter_catalog);

@@ -177,6 +177,10 @@ class LabelReader {
 
  private:
   LabelReading read_at(const cv::Mat& grey, const LabelQuad& label, double height, double threshold_factor) const;
+  /// Line `index` of `count` read with the characters of its place; read again with those of
+  /// a rarer form (an ordinal, a work number, a caption) where the first reading's shape
+  /// says its place was another's.
+  LineReading read_line(const cv::Mat& line, int index, int count) const;
   std::optional<lcc::CatalogMatch> match_catalog(const LabelReading& reading) const;
 
   OcrEngine& engine_;
