@@ -38,6 +38,13 @@ bool is_ordinal_suffix(std::string_view suffix) {
   return suffix == "st" || suffix == "nd" || suffix == "rd" || suffix == "th" || suffix == "d";
 }
 
+// "5th", "32d", "101st": digits (at most three) and an ordinal's suffix
+bool is_ordinal(std::string_view text) {
+  std::size_t digits = 0;
+  while (digits < text.size() && is_digit(text[digits])) ++digits;
+  return digits > 0 && digits <= 3 && is_ordinal_suffix(text.substr(digits));
+}
+
 // a cursor over the text with the grammar's pieces; errors throw Failure, caught in parse()
 class Parser {
  public:
@@ -66,6 +73,11 @@ class Parser {
       } else {
         fail(std::string("unexpected character '") + peek() + "'");
       }
+    }
+    // the look ahead that took a date for the class part's saw a cutter that a date before
+    // it made a caption ("QA76 1922 1999 C61": copy 61)
+    if (number.cutters.empty() && !number.class_date.empty() && !is_ordinal(number.class_date)) {
+      fail_at("a date in the class part needs a cutter after it", class_date_at_);
     }
     return number;
   }
@@ -177,7 +189,7 @@ class Parser {
     const std::size_t start = pos_;
     std::string run = digits();
     const std::string suffix = number_suffix();
-    const bool ordinal = run.size() <= 3 && is_ordinal_suffix(suffix);
+    const bool ordinal = is_ordinal(run + suffix);
     if (shelflisting_ && !number.extras.empty()) return caption_date(number, run, suffix, start);
     if (!number.year.empty() || !number.extras.empty()) fail_at("unexpected number " + run + suffix, start);
     // a date before the first cutter belongs to the class part
@@ -185,6 +197,7 @@ class Parser {
       if (!ordinal && run.size() != 4) fail_at("a date in the class part has four digits or an ordinal", start);
       if (run.size() > 4) fail_at("an ordinal in the class part has at most four digits", start);
       number.class_date = run + suffix;
+      class_date_at_ = start;
       return;
     }
     number.year = date(run, suffix, start);
@@ -241,6 +254,7 @@ class Parser {
   std::size_t pos_ = 0;
   bool shelflisting_ = true;
   bool after_year_ = false;
+  std::size_t class_date_at_ = 0;
 };
 
 std::string_view trim_zeros(std::string_view digits) {

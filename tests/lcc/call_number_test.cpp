@@ -312,6 +312,7 @@ TEST(CallNumberTest, InvalidInputSaysWhyAndWhere) {
       {"G4364 .C6 1922 .S3 .T4 .U5 .V6", "more than four cutters", 27},
       {"QA76 .C15 1995abc", "a year may end in two letters, got 'abc'", 14},
       {"QA76 hello", "not a call-number part", 5},
+      {"QA76 1922 1999 C61", "needs a cutter after it", 5},  // C61 after a year is copy 61
       {"QA76 .C15 #2", "unexpected character '#'", 10},
       {"12 QA", "expected class letters", 0},
   };
@@ -495,6 +496,37 @@ TEST(CallNumberPropertyTest, ShelflistingFormsRoundTripAndKeysAgreeWithTheOrder)
     const auto by_bytes = shelf_key(numbers[i]).compare(shelf_key(numbers[i + 1])) <=> 0;
     EXPECT_EQ(by_order, by_bytes) << numbers[i].canonical() << " / " << numbers[i + 1].canonical();
     EXPECT_EQ(compare(numbers[i + 1], numbers[i]), 0 <=> by_order);
+  }
+}
+
+// text made of the parts catalogues write, in any order and spacing: whatever parses prints
+// a canonical form that parses back to it, and its key files where the order puts it
+TEST(CallNumberPropertyTest, AnyAcceptedMixOfPartsRoundTrips) {
+  const std::vector<std::string> classes = {"G4364", "M452", "D570.3", "QA76.73", "HB3717"};
+  const std::vector<std::string> parts = {
+      ".C6",  "C61",      "1922",  "1922b", "2001eb", ".S3",    "S3",  "op.59", "OP. 5", "K.331",     "k 12",
+      "B.64", "BWV 1007", "D.759", "S.814", "v.1-2",  "V.6/10", "v.3", "c.2",   "no.4",  "1968-1971", "1972/76",
+      "77th", "2d",       "32D",   ",",     "Bd. 3",  "suppl.", "T2",  "V3",    ".A1",   "A12"};
+  std::mt19937_64 rng(18);
+  const auto pick = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
+  std::vector<CallNumber> accepted;
+  for (int i = 0; i < 30000; ++i) {
+    std::string text = classes[pick(classes.size())];
+    for (std::size_t k = pick(6) + 1; k > 0; --k) text += (pick(4) ? " " : "") + parts[pick(parts.size())];
+    const ParseResult parsed = parse(text);
+    if (!parsed.ok()) {
+      EXPECT_LE(parsed.error.position, text.size()) << text;
+      continue;
+    }
+    const ParseResult back = parse(parsed.value->canonical());
+    ASSERT_TRUE(back.ok()) << text << " -> " << parsed.value->canonical() << ": " << back.error.reason;
+    EXPECT_EQ(*back.value, *parsed.value) << text << " -> " << parsed.value->canonical();
+    if (accepted.size() < 1500) accepted.push_back(*parsed.value);
+  }
+  EXPECT_GT(accepted.size(), 1000u);
+  for (std::size_t i = 0; i + 1 < accepted.size(); ++i) {
+    EXPECT_EQ(compare(accepted[i], accepted[i + 1]), shelf_key(accepted[i]).compare(shelf_key(accepted[i + 1])) <=> 0)
+        << accepted[i].canonical() << " / " << accepted[i + 1].canonical();
   }
 }
 
