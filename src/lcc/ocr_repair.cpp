@@ -68,10 +68,23 @@ std::vector<Option> options_at(std::string_view read, std::size_t i,
   return options;
 }
 
+// the largest number of each thematic catalogue (Koechel, Burghauser, Deutsch, Schmieder's
+// BWV and S.); beyond it a work number is more likely a misread
+long last_work_number(const std::string& word) {
+  if (word == "k") return 626;
+  if (word == "b") return 206;
+  if (word == "d") return 998;
+  if (word == "bwv" || word == "s") return 1128;
+  return std::numeric_limits<long>::max();
+}
+
 // labels print a period or a space before a cutter; a letter glued to the digits before it
-// ("2I1") is more likely a misread digit than a cutter
+// ("2I1") is more likely a misread digit than a cutter; the rarer forms are rare
 double plausibility_cost(const CallNumber& number, std::string_view text, const RepairOptions& settings) {
-  double cost = 0.0;
+  double cost = parse(text, Grammar::strict).ok() ? 0.0 : settings.rare_form_cost;
+  for (const ExtraPart& part : number.extras) {
+    if (part.number && *part.number > last_work_number(part.word)) cost += settings.implausible_year_cost;
+  }
   const auto date = [&](const std::string& written) {
     if (written.empty()) return;
     const int year = std::stoi(written.substr(0, 4));

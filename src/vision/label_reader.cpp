@@ -800,8 +800,10 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
     reading.raw += (reading.raw.empty() ? "" : " ") + line;
   }
   if (reading.raw.empty()) return reading;
-  // a reading that parses stands as read: the grammar repair is for those that do not
-  const lcc::ParseResult parsed = lcc::parse(reading.raw);
+  // a reading that parses in the common form stands as read; the grammar repair is for
+  // those that do not, and for the rarer forms, which it weighs against the common ones
+  // near them (lcc::RepairOptions::rare_form_cost)
+  const lcc::ParseResult parsed = lcc::parse(reading.raw, lcc::Grammar::strict);
   if (parsed.ok()) {
     reading.call_number = parsed.value->canonical();
     reading.confidence = worst;

@@ -85,10 +85,20 @@ TEST(OcrRepairTest, TheRarerFormsAreRepairedToo) {
     ASSERT_FALSE(candidates.empty()) << read;
     EXPECT_EQ(candidates.front().number.canonical(), truth) << read;
   }
-  // an implausible date between cutters costs as the year does
-  const std::vector<RepairCandidate> dated = repair_ocr("G4364 .C6 7922 .S3");
-  ASSERT_FALSE(dated.empty());
-  EXPECT_GT(dated.front().cost, 0.0);
+  // a clean reading of a rarer form stands, at the prior of its form
+  const std::vector<RepairCandidate> map = repair_ocr("G4364 .C6 1922 .S3");
+  ASSERT_FALSE(map.empty());
+  EXPECT_EQ(map.front().number.canonical(), "G4364 .C6 1922 .S3");
+  EXPECT_DOUBLE_EQ(map.front().cost, RepairOptions{}.rare_form_cost);
+  // an implausible date between cutters loses to the common form one confusion away
+  // (G949 read 6949, its period lost)
+  const std::vector<RepairCandidate> misread = repair_ocr("PC6500 .Z4 6949 .O67 1996");
+  ASSERT_FALSE(misread.empty());
+  EXPECT_EQ(misread.front().number.canonical(), "PC6500 .Z4 G949 O67 1996");
+  // a work number past its catalogue's end costs as an implausible year does
+  const std::vector<RepairCandidate> schmieder = repair_ocr("PC6134.5 .X8 X5 s.1977");
+  ASSERT_FALSE(schmieder.empty());
+  EXPECT_GE(schmieder.front().cost, RepairOptions{}.rare_form_cost + RepairOptions{}.implausible_year_cost);
 }
 
 TEST(OcrRepairTest, NothingValidNearbyGivesNoCandidates) {

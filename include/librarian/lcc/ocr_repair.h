@@ -41,8 +41,14 @@ struct RepairOptions {
   /// Cost of each possible character at an unreadable position ('_' or '?').
   double unknown_cost = 2.5;
   /// Added for each date (the year, a date after a cutter or a caption) not between 1450 and
-  /// 2100: such labels are rare.
+  /// 2100, and each work number beyond its thematic catalogue's last (K. 626, B. 206,
+  /// D. 998, BWV and S. 1128): such labels are rare.
   double implausible_year_cost = 3.0;
+  /// Added once to a reading that parses only in the shelflisting grammar, not in the common
+  /// form (Grammar::strict): a date between cutters, a work number, a fourth cutter, ... A
+  /// general collection holds few; half the cheapest confusion, so that a clean reading of
+  /// one still beats a common form one confusion away ("1922" read as the cutter "I922").
+  double rare_form_cost = 0.5;
   /// Added for each cutter letter glued to the digits before it ("2I1"), which labels do not
   /// print: it is more often a misread digit.
   double glued_cutter_cost = 1.5;
