@@ -175,6 +175,13 @@ char as_letter(char c) {
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
 bool is_upper(char c) { return c >= 'A' && c <= 'Z'; }
 
+// four digits of a year a label plausibly prints (the repair's range, lcc::RepairOptions)
+bool plausible_year(const std::string& four) {
+  if (four.size() != 4 || !std::all_of(four.begin(), four.end(), is_digit)) return false;
+  const int year = std::stoi(four);
+  return year >= 1450 && year <= 2100;
+}
+
 std::string lowercase(std::string text) {
   for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return text;
@@ -289,11 +296,7 @@ std::string normalise_year(const std::string& text) {
 
 // a date between a map's cutters ("C6 1922 S3"): four digits of a plausible year after a
 // cutter; a cutter whose letter was read as a digit ("6306" for G306) rarely is one
-bool map_date(const std::string& word) {
-  if (word.size() != 4 || !std::all_of(word.begin(), word.end(), is_digit)) return false;
-  const int year = std::stoi(word);
-  return year >= 1450 && year <= 2100;
-}
+bool map_date(const std::string& word) { return plausible_year(word); }
 
 std::string normalise_cutters(const std::string& text, bool first_of_label) {
   // split glued cutters ("R326W28"), then fix each one's letter and digits
@@ -328,8 +331,7 @@ std::string with_date_apart(const std::string& text) {
     std::size_t end = start + 1;
     while (end < out.size() && is_digit(out[end])) ++end;
     if (end - start - 1 < 5 || (end < out.size() && out[end] != ' ')) continue;
-    const int year = std::stoi(out.substr(end - 4, 4));
-    if (year >= 1450 && year <= 2100) out.insert(out.begin() + static_cast<std::ptrdiff_t>(end - 4), ' ');
+    if (plausible_year(out.substr(end - 4, 4))) out.insert(out.begin() + static_cast<std::ptrdiff_t>(end - 4), ' ');
   }
   return out;
 }
@@ -387,9 +389,13 @@ bool maybe_stacked_decimal(const std::vector<std::string>& read) {
 std::string normalise_class_number(const std::string& text) {
   std::vector<std::string> words = words_of(text);
   std::string date;
-  if (words.size() > 1 && (ordinal_word(words.back()) || (words.back().size() == 4 && looks_like_year(words.back())))) {
-    date = ordinal_word(words.back()) ? lowercase(words.back()) : normalise_year(words.back());
-    words.pop_back();
+  if (words.size() > 1) {
+    const std::string& last = words.back();
+    if (ordinal_word(last))
+      date = lowercase(last);
+    else if (last.size() == 4 && looks_like_year(last))
+      date = normalise_year(last);
+    if (!date.empty()) words.pop_back();
   }
   std::string line;
   for (const std::string& word : words) {
@@ -405,9 +411,7 @@ bool class_part_date(const std::vector<std::string>& read, std::size_t index, co
                      bool stacked_decimal) {
   if (index < 2 || text.empty()) return false;
   if (ordinal_word(text)) return true;
-  if (stacked_decimal || text.size() != 4 || !std::all_of(text.begin(), text.end(), is_digit)) return false;
-  const int year = std::stoi(text);
-  return year >= 1450 && year <= 2100 && later_cutter(read, index);
+  return !stacked_decimal && plausible_year(text) && later_cutter(read, index);
 }
 
 // a work number's siglum kept, its digits as digits ("K.33l" is K.331)
