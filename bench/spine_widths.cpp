@@ -1,0 +1,139 @@
+// spine_widths: how well the spine's width is measured in the grasp's reading view.
+//
+// For the benchmark books of each scene and seed (the free books nearest the view target, as
+// eval-grasp picks them), it puts the robot at the grasp's reading view (camera level, 0.30 m
+// before the label, off sideways as eval-grasp sets it up), grabs the left image, finds the target's label (the
+// segmented quad nearest where the true label's edge projects), measures the spine
+// (vision::measure_spine) and compares the width, taken on the label's depth, with the true
+// one. Prints one line a book and a summary; the referee's truth is read here only.
+//
+//   build/bench/spine_widths SEEDS BOOKS SCENE...     e.g. 1..5 4 scenes/default.yaml
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+#include <vector>
+
+#include "librarian/app/common_options.h"
+#include "librarian/evaluation/grasp_benchmark.h"
+#include "librarian/evaluation/grasp_referee.h"
+#include "librarian/kinematics/librarian_arm.h"
+#include "librarian/sim/sim_backend.h"
+#include "librarian/tasks/grasp_task.h"
+#include "librarian/tasks/robot_session.h"
+#include "librarian/tasks/stereo_capture.h"
+#include "librarian/vision/spine_measurement.h"
+
+namespace {
+
+using namespace librarian;
+
+struct Measured {
+  bool segmented = false;
+  std::optional<double> width;  // m
+};
+
+Measured measure_one(const evaluation::RobotMaker& make, const std::string& scene, std::uint64_t seed,
+                     const std::string& code, double& truth) {
+  tasks::RobotSession session(make(scene, seed));
+  const std::shared_ptr<sim::SimSession> sim = sim::find_session(session.robot());
+  evaluation::GraspReferee referee(sim, code);
+  truth = referee.book().size[0];
+  referee.place_at_reading_view(evaluation::setup_offset(seed, 0.01));
+  hal::Robot& robot = session.robot();
+  tasks::start_robot(robot);
+  const tasks::StereoPair view = tasks::capture_pair(robot);
+  const hal::StereoCalibration calibration = robot.camera->calibration();
+  const Eigen::Isometry3d world_T_left =
+      tasks::planar_pose(sim->world().base_pose().x(), sim->world().base_pose().y(), sim->world().base_pose().z()) *
+      sim->arm_model().forward(robot.arm->joint_state().position, calibration.end_effector_frame) *
+      calibration.ee_T_left;
+  const Eigen::Vector3d edge = world_T_left.inverse() * evaluation::book_frame(referee.book()).edge;
+  const Eigen::Matrix3d& k = calibration.left.K;
+  const cv::Point2d expected(k(0, 0) * edge.x() / edge.z() + k(0, 2), k(1, 1) * edge.y() / edge.z() + k(1, 2));
+  double best = 15.0;
+  const vision::LabelQuad* found = nullptr;
+  const std::vector<vision::LabelQuad> labels = vision::segment_labels(view.left);
+  for (const vision::LabelQuad& label : labels) {
+    const cv::Point2d c = controllers::edge_centre(label);
+    if (std::hypot(c.x - expected.x, c.y - expected.y) < best) {
+      best = std::hypot(c.x - expected.x, c.y - expected.y);
+      found = &label;
+    }
+  }
+  Measured m;
+  if (found == nullptr) return m;
+  m.segmented = true;
+  vision::SpineParameters p;
+  if (const char* v = std::getenv("SPINE_CONTRAST")) p.contrast = std::atof(v);
+  if (const char* v = std::getenv("SPINE_MIN")) p.min_difference = std::atof(v);
+  if (const char* v = std::getenv("SPINE_SMOOTH")) p.smoothing = std::atoi(v);
+  p.reach = 0.095 / (edge.z() / k(0, 0));  // the jaws' widest opening, as the grasp task looks
+  const vision::SpineSides sides = vision::measure_spine(view.left, *found, p);
+  if (sides.width()) m.width = *sides.width() / k(0, 0) * edge.z();
+  if (std::getenv("SPINE_DEBUG") != nullptr) {
+    std::printf("  label %.1f..%.1f row %.1f sides %s %s\n", found->corners[0].x, found->corners[1].x, sides.row,
+                sides.left ? fmt::format("{:.1f}", *sides.left).c_str() : "-",
+                sides.right ? fmt::format("{:.1f}", *sides.right).c_str() : "-");
+    cv::imwrite(fmt::format("/tmp/w/spine_{}.png", code), view.left);
+  }
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: spine_widths A..B BOOKS SCENE...\n");
+    return 2;
+  }
+  spdlog::set_level(spdlog::level::warn);
+  const std::string seeds = argv[1];
+  const std::uint64_t first = std::stoull(seeds.substr(0, seeds.find(".."))),
+                      last = std::stoull(seeds.substr(seeds.find("..") + 2));
+  const int books = std::stoi(argv[2]);
+  const evaluation::RobotMaker make = app::robot_maker(app::DriverOptions{}, "");
+  std::vector<double> errors;
+  int total = 0, unsegmented = 0, unmeasured = 0;
+  for (int s = 3; s < argc; ++s) {
+    for (std::uint64_t seed = first; seed <= last; ++seed) {
+      for (const std::string& code : evaluation::benchmark_books(std::string(argv[s]), seed, books)) {
+        ++total;
+        double truth = 0.0;
+        const Measured m = measure_one(make, argv[s], seed, code, truth);
+        if (!m.segmented) ++unsegmented;
+        if (m.segmented && !m.width) ++unmeasured;
+        if (m.width) errors.push_back(*m.width - truth);
+        std::printf("%s %llu '%s' true %.1f mm measured %s\n", argv[s], static_cast<unsigned long long>(seed),
+                    code.c_str(), truth * 1000.0,
+                    m.width ? fmt::format("{:.1f} mm ({:+.1f})", *m.width * 1000.0, (*m.width - truth) * 1000.0).c_str()
+                            : (m.segmented ? "no side" : "label not segmented"));
+      }
+    }
+  }
+  std::vector<double> absolute;
+  for (double e : errors) absolute.push_back(std::abs(e));
+  std::sort(absolute.begin(), absolute.end());
+  const auto share = [&](double bound) {
+    return absolute.empty()
+               ? 0.0
+               : static_cast<double>(std::upper_bound(absolute.begin(), absolute.end(), bound) - absolute.begin()) /
+                     static_cast<double>(absolute.size());
+  };
+  double mean = 0.0;
+  for (double e : errors) mean += e / static_cast<double>(errors.size());
+  std::printf("books %d, label not segmented %d, a side not found %d, measured %zu\n", total, unsegmented, unmeasured,
+              errors.size());
+  if (!absolute.empty()) {
+    std::printf("error: mean %+.2f mm, median |e| %.2f mm, p90 %.2f mm, max %.2f mm; within 1 mm %.2f, 2 mm %.2f\n",
+                mean * 1000.0, absolute[absolute.size() / 2] * 1000.0,
+                absolute[static_cast<std::size_t>(0.9 * static_cast<double>(absolute.size() - 1))] * 1000.0,
+                absolute.back() * 1000.0, share(0.001), share(0.002));
+  }
+  return 0;
+}
