@@ -1,7 +1,10 @@
 #include "librarian/controllers/book_grasp.h"
 
+#include "librarian/controllers/grasp_limits.h"
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "librarian/common/error.h"
 #include "librarian/common/units.h"
@@ -14,6 +17,14 @@ Eigen::Matrix<double, 6, 1> compliant(std::initializer_list<int> axes) {
   Eigen::Matrix<double, 6, 1> mask = Eigen::Matrix<double, 6, 1>::Zero();
   for (int a : axes) mask[a] = 1.0;
   return mask;
+}
+
+constexpr double kGravity = 9.81;  // m/s^2, as grasp_limits takes it
+
+std::string fixed(double value, int decimals) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
+  return text;
 }
 
 void require(bool condition, const std::string& what) {
@@ -111,6 +122,8 @@ const char* to_string(GraspPhase phase) {
       return "pull_out";
     case GraspPhase::hold:
       return "hold";
+    case GraspPhase::put_back:
+      return "put_back";
     case GraspPhase::retreat:
       return "retreat";
     case GraspPhase::done:
@@ -121,21 +134,28 @@ const char* to_string(GraspPhase phase) {
   return "unknown";
 }
 
-BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> recorded_width,
-                     std::optional<double> label_width)
-    : p_(parameters), recorded_width_(recorded_width), max_slide_(parameters.slide.max_distance) {
-  require(!recorded_width_ || (std::isfinite(*recorded_width_) && *recorded_width_ > 0.0),
-          "the book's recorded width must be positive");
+BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> seen_width, std::optional<double> label_width,
+                     double seen_width_uncertainty)
+    : p_(parameters),
+      seen_width_(seen_width),
+      width_uncertainty_(seen_width_uncertainty),
+      max_slide_(parameters.slide.max_distance),
+      max_book_mass_(grasp_limits(parameters).max_mass) {
+  require(!seen_width_ || (std::isfinite(*seen_width_) && *seen_width_ > 0.0),
+          "the spine's seen width must be positive");
   require(!label_width || (std::isfinite(*label_width) && *label_width > 0.0), "the label's width must be positive");
+  require(std::isfinite(seen_width_uncertainty) && seen_width_uncertainty >= 0.0 && seen_width_uncertainty < 0.01,
+          "the seen width's uncertainty must be in [0, 10) mm");
   require(p_.slide.margin > 0.0, "slide.margin must be positive");
   check_forces_and_speeds(p_);
   check_motions_and_slide(p_);
   check_wedge(p_);
-  if (recorded_width_ && label_width) {
-    max_slide_ = std::min(max_slide_, std::max(*recorded_width_ - *label_width, 0.0) + p_.slide.margin);
+  if (seen_width_ && label_width) {
+    max_slide_ =
+        std::min(max_slide_, std::max(*seen_width_ - *label_width, 0.0) + p_.slide.margin + width_uncertainty_);
     // the label is on the spine, about centred: its side is half the difference left of the
     // label's edge
-    fast_slide_ = std::max(0.5 * (*recorded_width_ - *label_width) - p_.slide.seam_zone, 0.0);
+    fast_slide_ = std::max(0.5 * (*seen_width_ - *label_width - width_uncertainty_) - p_.slide.seam_zone, 0.0);
     side_expected_ = true;
   }
   events_.push_back({0.0, GraspPhase::reach, "reach the book"});
@@ -224,9 +244,13 @@ bool BookGrasp::check_limits(const GraspInputs& in) {
     return true;
   }
   // once the book is lifted its weight hangs on the tool: that is a payload, not a contact
-  const bool carrying = phase_ == GraspPhase::pull_out || phase_ == GraspPhase::hold;
+  const bool carrying = phase_ == GraspPhase::pull_out || phase_ == GraspPhase::hold || phase_ == GraspPhase::put_back;
   const Eigen::Vector3d contact(in.force.x(), carrying ? 0.0 : in.force.y(), in.force.z());
-  if (carrying && in.force.y() > limits.max_payload) {
+  const bool on_the_board = phase_ == GraspPhase::pull_out && pull_out_step_ != PullOutStep::draw;
+  if (carrying && on_the_board && in.force.y() > limits.max_payload) {
+    // lifting or weighing, the book is still over its place: it goes back there
+    start_put_back(in, "more than " + fixed(limits.max_payload / kGravity, 2));
+  } else if (carrying && phase_ != GraspPhase::put_back && in.force.y() > limits.max_payload) {
     fail(GraspFailure::refused_too_heavy,
          "refused: the book weighs more than the gripper holds safely (" + std::to_string(in.force.y()) + " N > " +
              std::to_string(limits.max_payload) + " N)",
@@ -270,6 +294,8 @@ GraspOutput BookGrasp::step_phase(const GraspInputs& in) {
       return pull_out(in);
     case GraspPhase::hold:
       return hold(in);
+    case GraspPhase::put_back:
+      return put_back(in);
     case GraspPhase::retreat:
       return retreat(in);
     case GraspPhase::done:
@@ -626,8 +652,8 @@ GraspOutput BookGrasp::approach_right_nail(const GraspInputs& in, double right_c
   // so that the inserted left nail stays where it is
   out.twist[axis::vx] = q.lateral_force_gain * in.force.x();
   const bool blocked = push(in) > q.blocked_force;
-  // near the recorded width the right nail's edge is near the book's side: open slowly there
-  const bool near_side = recorded_width_ && in.gripper_width > *recorded_width_ - p_.right_nail.seam_zone;
+  // near the seen width the right nail's edge is near the book's side: open slowly there
+  const bool near_side = seen_width_ && in.gripper_width > *seen_width_ - p_.right_nail.seam_zone - width_uncertainty_;
   const double speed = near_side ? p_.slide.seam_speed : p_.right_nail.open_speed;
   if (start_right_wedge_if_held(in, blocked, out)) return out;
   open_or_drop(in, blocked, speed, out);
@@ -649,7 +675,7 @@ bool BookGrasp::start_right_wedge_if_held(const GraspInputs& in, bool blocked, G
     return true;
   }
   const double past_side = right_side_known() ? in.gripper_width - right_side_width(in) : 0.0;
-  if (opening() && blocked && past_side > p_.right_nail.past_side_margin) {
+  if (opening() && blocked && past_side > p_.right_nail.past_side_margin + width_uncertainty_) {
     // past the book's side and still blocked: the nail presses a neighbour's side, which gives
     // way (a neighbour standing proud of the book), and opening on would push it along
     start_right_wedge(in, "blocked " + std::to_string(past_side * 1000.0) + " mm past the book's right side: wedging");
@@ -696,11 +722,10 @@ void BookGrasp::open_or_drop(const GraspInputs& in, bool blocked, double speed, 
 void BookGrasp::end_right_step(const GraspInputs& in, GraspOutput& out) {
   if (in.gripper_width >= p_.gripper.max_width - 0.002) {
     fail(GraspFailure::wider_than_jaws, "the book is wider than the gripper opens", in.time);
-  } else if (opening() && recorded_width_ && in.gripper_width > *recorded_width_ + p_.right_nail.width_tolerance) {
+  } else if (opening() && seen_width_ && in.gripper_width > *seen_width_ + p_.right_nail.width_tolerance) {
     fail(GraspFailure::no_gap,
-         "no gap at the right of the book: the jaws are " +
-             std::to_string((in.gripper_width - *recorded_width_) * 1000.0) +
-             " mm wider than its recorded width and the right nail is still blocked",
+         "no gap at the right of the book: the jaws are " + std::to_string((in.gripper_width - *seen_width_) * 1000.0) +
+             " mm wider than its spine was seen and the right nail is still blocked",
          in.time);
   } else if (in.position.z() >= *contact_z_ + p_.push.both_nails_depth) {
     out.gripper = hal::GripperCommand{in.gripper_width, p_.right_nail.open_speed, 20.0};
@@ -710,22 +735,22 @@ void BookGrasp::end_right_step(const GraspInputs& in, GraspOutput& out) {
 
 double BookGrasp::left_nail_x(const GraspInputs& in) { return in.position.x() - 0.5 * in.gripper_width; }
 
-bool BookGrasp::right_side_known() const { return recorded_width_ && left_side_x_; }
+bool BookGrasp::right_side_known() const { return seen_width_ && left_side_x_; }
 
 bool BookGrasp::short_of_right_side(const GraspInputs& in) const {
   // a push that falls with the jaws well short of the book's right side is not the spine's
   // edge: a light touch on the spine, or the book giving way under it
-  return right_side_known() && in.gripper_width < right_side_width(in) - p_.right_nail.drop_zone;
+  return right_side_known() && in.gripper_width < right_side_width(in) - p_.right_nail.drop_zone - width_uncertainty_;
 }
 
 double BookGrasp::right_side_width(const GraspInputs& in) const {
   // the left nail stands at the left side, or left of it by what it moved since it found it
-  return *recorded_width_ + std::max(0.0, *left_side_x_ - left_nail_x(in));
+  return *seen_width_ + std::max(0.0, *left_side_x_ - left_nail_x(in));
 }
 
 double BookGrasp::pre_open(const GraspInputs& in, GraspOutput& out) {
   // once the left nail is in its gap and while the right nail is short of the spine, the jaws
-  // open toward the book's recorded width; the tool follows half the opening so that the
+  // open toward the spine's seen width; the tool follows half the opening so that the
   // inserted left nail stays where it is
   const RightNailParameters& r = p_.right_nail;
   const bool short_of_spine = in.position.z() < *contact_z_ + nail_lead() - p_.push.contact_zone;
@@ -733,8 +758,8 @@ double BookGrasp::pre_open(const GraspInputs& in, GraspOutput& out) {
   // the spine drags the book upright
   const double target = leaning() && right_side_known()
                             ? right_side_width(in) + r.lean_clearance
-                            : (recorded_width_ ? *recorded_width_ - r.pre_open_margin : 0.0);
-  if (recorded_width_ && short_of_spine && !pre_opened_ && !opening() && !right_drop_z_ &&
+                            : (seen_width_ ? *seen_width_ - r.pre_open_margin - width_uncertainty_ : 0.0);
+  if (seen_width_ && short_of_spine && !pre_opened_ && !opening() && !right_drop_z_ &&
       target > in.gripper_width + 0.0005) {
     pre_opened_ = true;
     out.gripper = hal::GripperCommand{target, r.open_speed, 20.0};
@@ -771,10 +796,10 @@ GraspOutput BookGrasp::wedge_right_nail(const GraspInputs& in, double right_cont
     out.twist[axis::vz] = press(in, p_.push.free_force, p_.push.contact_zone_speed);
     return out;
   }
-  if (recorded_width_ && in.gripper_width > *recorded_width_ + p_.right_nail.width_tolerance) {
+  if (seen_width_ && in.gripper_width > *seen_width_ + p_.right_nail.width_tolerance) {
     fail(GraspFailure::no_gap,
-         "no gap at the right of the book: the jaws are " +
-             std::to_string((in.gripper_width - *recorded_width_) * 1000.0) + " mm wider than its recorded width",
+         "no gap at the right of the book: the jaws are " + std::to_string((in.gripper_width - *seen_width_) * 1000.0) +
+             " mm wider than its spine was seen",
          in.time);
   } else if (in.position.z() >= *contact_z_ + p_.push.both_nails_depth) {
     out.gripper = hal::GripperCommand{in.gripper_width, p_.right_nail.open_speed, 20.0};
@@ -834,11 +859,10 @@ GraspOutput BookGrasp::squeeze(const GraspInputs& in, GraspPhase next) {
          std::string(phase_ == GraspPhase::grip ? "the pads" : "the nails") + " closed on nothing", in.time);
     return out;
   }
-  if (phase_ == GraspPhase::close && recorded_width_ &&
-      in.gripper_width > *recorded_width_ + p_.right_nail.width_tolerance) {
+  if (phase_ == GraspPhase::close && seen_width_ && in.gripper_width > *seen_width_ + p_.right_nail.width_tolerance) {
     fail(GraspFailure::holds_more_than_book,
          "the nails hold more than the book: " + std::to_string(in.gripper_width * 1000.0) +
-             " mm against its recorded " + std::to_string(*recorded_width_ * 1000.0) + " mm",
+             " mm against its spine seen " + std::to_string(*seen_width_ * 1000.0) + " mm",
          in.time);
     return out;
   }
@@ -869,6 +893,7 @@ GraspOutput BookGrasp::release(const GraspInputs& in) {
   GraspOutput out;
   const double target = std::min(held_width_ + p_.extraction.release_clearance, p_.gripper.max_width);
   if (phase_fresh_) {
+    drawn_ = grasp_z_ - in.position.z();
     out.gripper = hal::GripperCommand{target, 0.05, 20.0};
     phase_fresh_ = false;
   }
@@ -902,15 +927,62 @@ GraspOutput BookGrasp::pull_out(const GraspInputs& in) {
   if (pull_out_step_ == PullOutStep::lift) {
     const double remaining = (phase_entry_position_.y() - x.lift) - in.position.y();
     out.twist[axis::vy] = braking_speed(remaining, x.lift_speed, x.move_acceleration);
-    if (std::abs(remaining) < 0.0005) pull_out_step_ = PullOutStep::draw;
+    if (std::abs(remaining) < 0.0005) pull_out_step_ = PullOutStep::weigh;
     return out;
   }
+  if (pull_out_step_ == PullOutStep::weigh && (weigh(in) || phase_ == GraspPhase::put_back)) return out;
   const double remaining = (phase_entry_position_.z() - x.pull_out) - in.position.z();
   out.twist[axis::vz] = limit_z_speed(in, braking_speed(remaining, x.pull_out_speed, x.pull_out_acceleration),
                                       x.pull_out_acceleration, true);
   if (std::abs(remaining) < 0.002) {
     clear_time_ = in.time;
     enter(GraspPhase::hold, in.time, "book clear of the shelf");
+  }
+  return out;
+}
+
+// true while weighing; false once weighed: the draw goes on, or the put-back has started
+bool BookGrasp::weigh(const GraspInputs& in) {
+  // the lifted book hangs on the pads: its weight is the force down, averaged while still
+  if (!weigh_start_) weigh_start_ = in.time;
+  weight_sum_ += in.force.y();
+  ++weight_cycles_;
+  if (in.time - *weigh_start_ < p_.extraction.weigh_time) return true;
+  const double mass = weight_sum_ / weight_cycles_ / kGravity;
+  weighed_mass_ = mass;
+  if (mass <= max_book_mass_) {
+    pull_out_step_ = PullOutStep::draw;
+    events_.push_back({in.time, GraspPhase::pull_out, "weighed " + fixed(mass, 2) + " kg"});
+    return false;
+  }
+  start_put_back(in, fixed(mass, 2));
+  return false;
+}
+
+void BookGrasp::start_put_back(const GraspInputs& in, const std::string& weight) {
+  board_y_ = phase_entry_position_.y();  // where the lift started: the book on the board
+  put_back_reason_ = "refused: the book weighs " + weight + " kg on the wrist sensor, the grip holds at most " +
+                     fixed(max_book_mass_, 2) + " kg; put back";
+  enter(GraspPhase::put_back, in.time, "weighed " + weight + " kg, more than the grip holds: putting it back");
+}
+
+GraspOutput BookGrasp::put_back(const GraspInputs& in) {
+  const ExtractionParameters& x = p_.extraction;
+  phase_fresh_ = false;
+  GraspOutput out;
+  if (put_back_step_ == PutBackStep::lower) {
+    const double remaining = board_y_ - in.position.y();
+    out.twist[axis::vy] = braking_speed(remaining, x.lift_speed, x.move_acceleration);
+    if (std::abs(remaining) < 0.0005) put_back_step_ = PutBackStep::push;
+    return out;
+  }
+  // back in as far as the first pull drew it, or until it stands against its old place
+  const double remaining = (phase_entry_position_.z() + drawn_) - in.position.z();
+  out.twist[axis::vz] =
+      limit_z_speed(in, braking_speed(remaining, x.pull_speed, x.move_acceleration), x.move_acceleration, true);
+  if (std::abs(remaining) < 0.0015 || push(in) > x.put_back_force) {
+    out.twist[axis::vz] = 0.0;
+    fail(GraspFailure::refused_too_heavy, put_back_reason_, in.time);
   }
   return out;
 }

@@ -186,9 +186,7 @@ void ApproachDrift::observe(double lateral_speed, double forward_speed, bool tur
   per_forward_ += smoothing_ * (lateral_speed / forward_speed - per_forward_);
 }
 
-bool wider_than_book(double label_width, double recorded_width, double margin) {
-  return label_width > recorded_width + margin;
-}
+bool wider_than_book(double label_width, double seen_width, double margin) { return label_width > seen_width + margin; }
 
 namespace {
 
@@ -297,7 +295,7 @@ GraspOutcome not_attempted(const GraspSetup& setup) {
   GraspOutcome outcome;
   outcome.failure = GraspFailure::label_wider_than_book;
   outcome.reason = "the target's label is seen " + std::to_string(*setup.label_width * 1000.0) +
-                   " mm wide, wider than its book (" + std::to_string(*setup.recorded_width * 1000.0) +
+                   " mm wide, wider than its book (" + std::to_string(*setup.seen_width * 1000.0) +
                    " mm): it takes in a neighbour's; not attempted";
   outcome.events.push_back({0.0, GraspPhase::failed, outcome.reason});
   return outcome;
@@ -653,9 +651,9 @@ GraspOutcome run_book_grasp(hal::Robot& robot, const kinematics::ArmModel& arm, 
   WrenchProcessingOptions wrench_options = options.wrench;
   wrench_options.sample_period = options.control_period;
   WrenchProcessor wrench(wrench_options);
-  BookGrasp grasp(options.grasp, setup.recorded_width, setup.label_width);
-  if (setup.recorded_width && setup.label_width &&
-      wider_than_book(*setup.label_width, *setup.recorded_width, options.label_width_margin)) {
+  BookGrasp grasp(options.grasp, setup.seen_width, setup.label_width, setup.seen_width_uncertainty);
+  if (setup.seen_width && setup.label_width &&
+      wider_than_book(*setup.label_width, *setup.seen_width, options.label_width_margin)) {
     return not_attempted(setup);
   }
   const Episode episode = start_episode(robot, arm, setup, options, calibration);

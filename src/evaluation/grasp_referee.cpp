@@ -130,8 +130,13 @@ tasks::Catalog library_catalog(const scene::GeneratedLibrary& library) {
   std::vector<tasks::CatalogRecord> records;
   records.reserve(library.books.size());
   for (const scene::GeneratedBook& book : library.books) {
+    // what a catalog records: the year of the call number's date, the height rounded up to
+    // the centimetre (MARC 300); not the thickness or the mass
+    const lcc::ParseResult parsed = lcc::parse(book.call_number);
+    std::optional<int> year;
+    if (parsed.ok() && parsed.value->year.size() >= 4) year = std::stoi(parsed.value->year.substr(0, 4));
     records.push_back(
-        {book.call_number, std::round(book.size[0] * 1000.0) / 1000.0, std::round(book.mass * 100.0) / 100.0});
+        {book.call_number, book.title, book.author, year, static_cast<int>(std::ceil(book.size[2] * 100.0 - 1e-9))});
   }
   return tasks::Catalog(std::move(records));
 }

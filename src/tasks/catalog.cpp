@@ -40,6 +40,9 @@ Catalog::Catalog(std::vector<CatalogRecord> records)
     if (!parsed.ok() || parsed.value->canonical() != number) {
       throw InputError("catalog: '" + number + "' is not a canonical call number");
     }
+    if (const std::optional<int>& h = records_[i].height_cm; h && !(*h > 0 && *h < 1000)) {
+      throw InputError("catalog: '" + number + "' has a height of " + std::to_string(*h) + " cm, not in 1..999");
+    }
     by_call_number_.emplace(number, i);  // a number listed twice is found as its first record
   }
 }
@@ -51,7 +54,7 @@ Catalog Catalog::load_file(const std::filesystem::path& file) {
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     if (auto call_number = catalog_line(line, file.string() + ":" + std::to_string(number))) {
-      records.push_back({std::move(*call_number), std::nullopt, std::nullopt});
+      records.push_back({std::move(*call_number), {}, {}, std::nullopt, std::nullopt});
     }
   }
   if (records.empty()) throw InputError(file.string() + ": the catalog file lists no call numbers");

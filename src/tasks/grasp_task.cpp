@@ -19,6 +19,7 @@
 #include "librarian/tasks/target_identification.h"
 #include "librarian/vision/label_reader.h"
 #include "librarian/vision/plane_estimation.h"
+#include "librarian/vision/spine_measurement.h"
 
 namespace librarian::tasks {
 namespace {
@@ -56,6 +57,7 @@ struct ApproachPlan {
   Eigen::Isometry3d base_T_left_reading = Eigen::Isometry3d::Identity();
   Eigen::Vector3d edge_left = Eigen::Vector3d::Zero();  // the label's edge on the plane, left optical frame
   double label_width = 0.0;                             // m, as seen
+  std::optional<double> spine_width;                    // m, as seen, when both sides were found
   double width = 0.0;                                   // m, the approach's opening
   Eigen::VectorXd q;                                    // the posture that reaches the start
 };
@@ -102,21 +104,50 @@ bool identify(Episode& e, const ReadingView& view, const Catalog& catalog, visio
   return true;
 }
 
-// the approach's start, from what was seen: the label's edge on the plane, the opening a
-// little under the label's width so the right nail lands on the spine, off sideways by the
-// options' error
-bool plan_approach(Episode& e, const ReadingView& view, ApproachPlan& plan) {
+// the target's label and spine on the books' plane: the label's edge and width, the spine's
+// width between its sides (vision::measure_spine, looked for as far as the jaws open). A
+// spine seen wider than the jaws take is a refusal before anything touches it
+bool measure_book(Episode& e, const ReadingView& view, ApproachPlan& plan) {
   const Eigen::Matrix3d& k = e.calibration.left.K;
-  plan.base_T_left_reading =
-      e.arm.forward(e.robot.arm->joint_state().position, e.calibration.end_effector_frame) * e.calibration.ee_T_left;
   const vision::LabelQuad& label = view.labels[plan.target];
   const std::optional<Eigen::Vector3d> edge_left =
       controllers::point_on_plane(view.plane, k, controllers::edge_centre(label));
   if (!edge_left) return e.fail(GraspFailure::label_off_plane, "the target's label is not on the books' plane");
   plan.edge_left = *edge_left;
-  plan.label_width = vision::label_width(label) / k(0, 0) * edge_left->z();
+  const double metres_per_pixel = edge_left->z() / k(0, 0);
+  plan.label_width = vision::label_width(label) * metres_per_pixel;
+  const controllers::GraspLimits limits = controllers::grasp_limits(e.options.grasp.grasp);
+  vision::SpineParameters spine = e.options.spine;
+  spine.reach = limits.max_width / metres_per_pixel;
+  const vision::SpineSides sides = vision::measure_spine(view.images.left, label, spine);
+  if (sides.width()) plan.spine_width = *sides.width() * metres_per_pixel;
+  e.result.seen_width_m = plan.spine_width;
+  if (sides.left_past_reach || sides.right_past_reach) {
+    return e.fail(GraspFailure::refused_too_wide,
+                  fmt::format("refused before touching: the spine goes on past {:.0f} mm beside its label, the "
+                              "gripper takes at most {:.0f} mm",
+                              limits.max_width * 1000.0, limits.max_width * 1000.0));
+  }
+  if (plan.spine_width && *plan.spine_width > limits.max_width) {
+    return e.fail(GraspFailure::refused_too_wide,
+                  fmt::format("refused before touching: the spine is seen {:.0f} mm wide, the gripper takes at most "
+                              "{:.0f} mm",
+                              *plan.spine_width * 1000.0, limits.max_width * 1000.0));
+  }
+  spdlog::debug(
+      "the target's label seen {:.1f} mm wide, its spine {}", plan.label_width * 1000.0,
+      plan.spine_width ? fmt::format("{:.1f} mm", *plan.spine_width * 1000.0) : std::string("with a side not found"));
+  return true;
+}
+
+// the approach's start, from what was seen: the label's edge on the plane, the opening a
+// little under the label's width so the right nail lands on the spine, off sideways by the
+// options' error
+bool plan_approach(Episode& e, const ReadingView& view, ApproachPlan& plan) {
+  plan.base_T_left_reading =
+      e.arm.forward(e.robot.arm->joint_state().position, e.calibration.end_effector_frame) * e.calibration.ee_T_left;
   plan.width = std::clamp(plan.label_width - 0.003, 0.002, 0.09);
-  const Eigen::Vector3d edge_base = plan.base_T_left_reading * *edge_left;
+  const Eigen::Vector3d edge_base = plan.base_T_left_reading * plan.edge_left;
   const Eigen::Isometry3d task_axes =
       controllers::books_task_frame(view.plane, plan.base_T_left_reading, Eigen::Vector3d::Zero());
   e.observer.on_approach_planned(view.plane, Eigen::Translation3d(edge_base) * task_axes);
@@ -175,8 +206,8 @@ void log_start_target(const controllers::StartTarget& at_start, const std::vecto
 // there, the label again: where the plane and the arm's motion say it must be. The arm is
 // still, so the label is there to a pixel or two; where this view's segmentation has no quad
 // there, the servo starts from the prediction and the reach waits for a frame that has one
-bool set_up_grasp(Episode& e, const ReadingView& view, const ApproachPlan& plan, const CatalogRecord& record,
-                  controllers::GraspSetup& setup, cv::Mat& first_view) {
+bool set_up_grasp(Episode& e, const ReadingView& view, const ApproachPlan& plan, controllers::GraspSetup& setup,
+                  cv::Mat& first_view) {
   const Eigen::Matrix3d& k = e.calibration.left.K;
   const Eigen::VectorXd q0 = e.robot.arm->joint_state().position;
   const Eigen::Isometry3d base_T_tcp = e.arm.forward(q0, kinematics::frames::kTcp);
@@ -198,7 +229,9 @@ bool set_up_grasp(Episode& e, const ReadingView& view, const ApproachPlan& plan,
   setup.target = at_start.quad;
   setup.plane = controllers::move_plane(view.plane, now_T_reading);
   setup.initial_width = plan.width;
-  setup.recorded_width = record.width;
+  setup.seen_width = plan.spine_width;
+  // each side is found to about a pixel
+  setup.seen_width_uncertainty = 2.0 * plan.edge_left.z() / e.calibration.left.K(0, 0);
   setup.label_width = plan.label_width;
   // s* moves by half the change of opening: the left nail is half the opening off the centre
   const FeatureCalibration& c = e.options.feature;
@@ -273,18 +306,6 @@ void GraspTaskObservers::on_cycle(const controllers::GraspSample& sample, const 
   for (GraspTaskObserver* o : observers_) o->on_cycle(sample, frame);
 }
 
-std::optional<GraspTaskResult> refusal_before_grasp(const CatalogRecord& record,
-                                                    const controllers::GraspParameters& parameters) {
-  const controllers::BookDescription recorded{record.width, record.mass};
-  const controllers::GraspLimits limits = controllers::grasp_limits(parameters);
-  const std::optional<std::string> refusal = controllers::refusal_reason(recorded, limits);
-  if (!refusal) return std::nullopt;
-  return refused_before_moving(record.call_number,
-                               recorded.width && *recorded.width > limits.max_width ? GraspFailure::refused_too_wide
-                                                                                    : GraspFailure::refused_too_heavy,
-                               *refusal);
-}
-
 GraspTaskResult refused_before_moving(const std::string& book, GraspFailure refusal, const std::string& reason) {
   GraspTaskResult result;
   result.book = book;
@@ -303,7 +324,6 @@ GraspTaskResult run_grasp_task(hal::Robot& robot, const kinematics::ArmModel& ar
   if (!(options.feature.depth > 0.0))
     throw InputError("the grasp's feature calibration is missing: run calibrate-grasp");
   const CatalogRecord& record = record_of(catalog, book);
-  if (std::optional<GraspTaskResult> refused = refusal_before_grasp(record, options.grasp.grasp)) return *refused;
   GraspTaskObserver none;
   Episode e{robot, arm, options, observer != nullptr ? *observer : none, robot.camera->calibration(), {}};
   e.result.book = record.call_number;
@@ -311,8 +331,8 @@ GraspTaskResult run_grasp_task(hal::Robot& robot, const kinematics::ArmModel& ar
   ApproachPlan plan;
   controllers::GraspSetup setup;
   cv::Mat first_view;
-  if (look_at_books(e, view) && identify(e, view, catalog, engine, plan.target) && plan_approach(e, view, plan) &&
-      reach_approach(e, plan) && set_up_grasp(e, view, plan, record, setup, first_view)) {
+  if (look_at_books(e, view) && identify(e, view, catalog, engine, plan.target) && measure_book(e, view, plan) &&
+      plan_approach(e, view, plan) && reach_approach(e, plan) && set_up_grasp(e, view, plan, setup, first_view)) {
     grasp(e, setup, first_view);
   }
   return e.result;
@@ -333,6 +353,7 @@ nlohmann::json to_json(const GraspTaskResult& r) {
       {"grasp_time_s", r.grasp_time_s},
       {"peak_force_n", r.peak_force_n},
       {"payload_kg", r.payload_kg},
+      {"seen_width_mm", r.seen_width_m ? nlohmann::json(*r.seen_width_m * 1000.0) : nlohmann::json()},
       {"servo_time_constant_s", r.servo_time_constant_s ? nlohmann::json(*r.servo_time_constant_s) : nlohmann::json()},
       {"events", events}};
 }

@@ -73,20 +73,19 @@ TEST(GraspCommandTest, ALeaningBookIsGraspedWithTheNailsRolledToItsLean) {
 }
 
 // the catalog records these as beyond the gripper's limits: nothing moves, the reason is given
-TEST(GraspCommandTest, RefusesBeforeTheAttemptBooksBeyondTheGrippersLimits) {
+// the catalog records neither thickness nor mass: the spine is seen too wide before anything
+// touches it
+TEST(GraspCommandTest, RefusesABookSeenWiderThanTheJawsBeforeTouchingIt) {
   const std::string scene = (testing::source_dir() / "scenes/grasp/beyond_limits.yaml").string();
-  const std::pair<const char*, const char*> cases[] = {{"L2133.99 .M7 2007", "100 mm wide"},
-                                                       {"QA2169.2 .X4 v.3", "weighs 3.93 kg"}};
-  for (const auto& [book, why] : cases) {
-    const auto result = run_librarian("grasp --scene " + scene + " --seed 1 --book \"" + book + "\"");
-    ASSERT_EQ(result.exit_code, 0) << result.stdout_text << result.stderr_text;
-    const nlohmann::json j = nlohmann::json::parse(result.stdout_text);
-    EXPECT_TRUE(j["refused"].get<bool>()) << j.dump(2);
-    EXPECT_FALSE(j["success"].get<bool>());
-    EXPECT_THAT(j["reason"].get<std::string>(), HasSubstr("refused before the attempt"));
-    EXPECT_THAT(j["reason"].get<std::string>(), HasSubstr(why));
-    EXPECT_EQ(j["time_s"].get<double>(), 0.0);
-  }
+  const auto result = run_librarian("grasp --scene " + scene + " --seed 1 --book \"L2133.99 .M7 2007\"");
+  ASSERT_EQ(result.exit_code, 0) << result.stdout_text << result.stderr_text;
+  const nlohmann::json j = nlohmann::json::parse(result.stdout_text);
+  EXPECT_TRUE(j["refused"].get<bool>()) << j.dump(2);
+  EXPECT_FALSE(j["success"].get<bool>());
+  EXPECT_EQ(j["failure"], "refused_too_wide");
+  EXPECT_THAT(j["reason"].get<std::string>(), HasSubstr("refused before touching: the spine is seen 100 mm wide"));
+  EXPECT_NEAR(j["seen_width_mm"].get<double>(), 10.0 * j["book_width_cm"].get<double>(), 2.0);
+  EXPECT_EQ(j["time_s"].get<double>(), 0.0);
 }
 
 // heavy_slippery seed 3: this label touches its neighbour's with no dark line between them.

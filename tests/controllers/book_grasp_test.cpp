@@ -147,7 +147,8 @@ struct FakeShelf {
     if (next > book + 1e-4) held = false;
     width_rate = (next - width) / dt;
     width = next;
-    if (held && book_comes_out && out.twist[axis::vz] < 0.0) book_z -= out.twist[axis::vz] * dt;
+    // held, the book comes out with the tool, and goes back in with it (no further than it stood)
+    if (held && book_comes_out) book_z = std::max(0.0, book_z - out.twist[axis::vz] * dt);
   }
 };
 
@@ -707,6 +708,23 @@ TEST(BookGraspTest, ARightNailBlockedPastTheBooksSideWedgesThere) {
   }));
 }
 
+TEST(BookGraspTest, ASeenWidthWidensTheRightSidesZonesByItsUncertainty) {
+  // the spine seen 1.1 mm narrower than it is: still blocked on its own spine 1 mm past where
+  // the seen width puts its right side, the nail took the spine for a seam and wedged there
+  const double seen = 0.035 - 0.0011;
+  FakeShelf exact = book_of_width(0.035);
+  BookGrasp unaware(GraspParameters{}, seen);
+  run(unaware, exact);
+  EXPECT_TRUE(noted(unaware, "past the book's right side")) << unaware.failure();
+  // told the width may be 1.1 mm off, it opens on to the gap
+  FakeShelf shelf = book_of_width(0.035);
+  BookGrasp grasp(GraspParameters{}, seen, std::nullopt, 0.0011);
+  run(grasp, shelf);
+  EXPECT_EQ(grasp.phase(), GraspPhase::done) << grasp.failure();
+  EXPECT_FALSE(noted(grasp, "past the book's right side"));
+  EXPECT_THROW(BookGrasp(GraspParameters{}, seen, std::nullopt, -0.001), InputError);
+}
+
 TEST(BookGraspTest, WaitsForTheVisualServoBeforeInserting) {
   FakeShelf shelf;
   shelf.tool = {0.01, 0.0, -0.05};
@@ -757,6 +775,35 @@ TEST(BookGraspTest, RefusesABookTooHeavyToHold) {
   EXPECT_TRUE(grasp.refused());
   EXPECT_EQ(grasp.failure_code(), GraspFailure::refused_too_heavy);
   EXPECT_NE(grasp.failure().find("weighs more"), std::string::npos) << grasp.failure();
+}
+
+TEST(BookGraspTest, ABookWeighedHeavierThanTheGripHoldsIsPutBackAndRefused) {
+  FakeShelf shelf;
+  shelf.book_weight = 33.0;  // N: 3.36 kg, under the payload stop (35 N), over the 3.21 kg the grip holds
+  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
+  BookGrasp grasp;
+  EXPECT_EQ(run(grasp, shelf), GraspPhase::failed);
+  EXPECT_TRUE(grasp.refused());
+  EXPECT_EQ(grasp.failure_code(), GraspFailure::refused_too_heavy);
+  EXPECT_TRUE(visited(grasp, GraspPhase::put_back));
+  ASSERT_TRUE(grasp.weighed_mass());
+  EXPECT_NEAR(*grasp.weighed_mass(), 33.0 / 9.81, 0.01);
+  EXPECT_NE(grasp.failure().find("weighs 3.36 kg on the wrist sensor"), std::string::npos) << grasp.failure();
+  EXPECT_NE(grasp.failure().find("put back"), std::string::npos) << grasp.failure();
+  // back where it stood, and let go
+  EXPECT_NEAR(shelf.book_z, 0.0, 0.003);
+  EXPECT_FALSE(shelf.held);
+}
+
+TEST(BookGraspTest, ABookWithinTheGripIsWeighedAndDrawnOut) {
+  FakeShelf shelf;
+  shelf.tool = {0.0035 + 0.005 + 0.0015, 0.0, -0.05};
+  BookGrasp grasp;
+  EXPECT_EQ(run(grasp, shelf), GraspPhase::done);
+  ASSERT_TRUE(grasp.weighed_mass());
+  EXPECT_NEAR(*grasp.weighed_mass(), 3.0 / 9.81, 0.01);
+  EXPECT_TRUE(noted(grasp, "weighed 0.31 kg"));
+  EXPECT_FALSE(visited(grasp, GraspPhase::put_back));
 }
 
 TEST(BookGraspTest, AbortsOnExcessiveForce) {

@@ -53,7 +53,9 @@ TEST(GraspBenchmarkTest, TheBuiltInFeatureTargetIsWhatTheCalibrationLearns) {
 }
 
 // a book the catalog records beyond the limits is refused before any robot is made
-TEST(GraspBenchmarkTest, ARefusalNeedsNoRobot) {
+// the catalog does not record a book's thickness: the robot sees the spine before it
+// refuses it, and nothing touches the book
+TEST(GraspBenchmarkTest, ABookSeenTooWideIsRefusedBeforeAnythingTouchesIt) {
   SimMaker sim;
   RefereedGraspOptions options;
   options.scene = testing::source_dir() / "scenes/grasp/beyond_limits.yaml";
@@ -61,8 +63,12 @@ TEST(GraspBenchmarkTest, ARefusalNeedsNoRobot) {
   const GraspReport report = run_refereed_grasp(sim.maker(), options);
   EXPECT_TRUE(report.episode.refused);
   EXPECT_EQ(report.episode.failure, controllers::GraspFailure::refused_too_wide);
+  EXPECT_THAT(report.episode.reason, HasSubstr("refused before touching: the spine is seen 100 mm wide"));
+  EXPECT_FALSE(report.episode.grasp_ran);
+  ASSERT_TRUE(report.episode.seen_width_m);
+  EXPECT_NEAR(*report.episode.seen_width_m * 100.0, report.book_width_cm, 0.2);
   EXPECT_GT(report.book_width_cm, 9.5);
-  EXPECT_EQ(sim.made, 0);
+  EXPECT_EQ(sim.made, 1);
   EXPECT_EQ(to_json(report)["failure"], "refused_too_wide");
 }
 

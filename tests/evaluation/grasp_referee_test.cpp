@@ -61,17 +61,19 @@ TEST(GraspRefereeTest, TheSetUpsErrorIsSeededAndBounded) {
   EXPECT_EQ(setup_offset(3, 0.0), 0.0);
 }
 
-TEST(GraspRefereeTest, TheLibrarysCatalogRecordsThicknessToTheMillimetreAndWeightTo10Grams) {
+TEST(GraspRefereeTest, TheLibrarysCatalogRecordsWhatACatalogDoesAndNotTheThicknessOrMass) {
   const scene::GeneratedLibrary& library = default_world().library;
   const tasks::Catalog catalog = library_catalog(library);
   EXPECT_EQ(catalog.size(), library.books.size());
   const scene::GeneratedBook& book = find_book(library, kBook);
   const tasks::CatalogRecord* record = catalog.find(kBook);
   ASSERT_NE(record, nullptr);
-  ASSERT_TRUE(record->width && record->mass);
-  EXPECT_NEAR(*record->width, book.size[0], 0.0005 + 1e-12);
-  EXPECT_NEAR(*record->mass, book.mass, 0.005 + 1e-12);
-  EXPECT_DOUBLE_EQ(std::round(*record->width * 1000.0), *record->width * 1000.0);
+  EXPECT_EQ(record->title, book.title);
+  EXPECT_EQ(record->author, book.author);
+  EXPECT_EQ(record->year, 2013);
+  ASSERT_TRUE(record->height_cm);
+  EXPECT_GE(*record->height_cm, book.size[2] * 100.0);
+  EXPECT_LT(*record->height_cm, book.size[2] * 100.0 + 1.0);
 }
 
 TEST(GraspRefereeTest, AScoredFailureOverridesTheEpisodesCodeInTheJson) {

@@ -14,13 +14,13 @@ namespace {
 using ::testing::HasSubstr;
 
 TEST(CatalogTest, RecordsAreFoundByCallNumberAndOrderedAsTheShelves) {
-  const Catalog catalog({{"QA76.73 .C15 1995", 0.021, 0.45},
-                         {"PQ585 .H568 2021", std::nullopt, std::nullopt},
-                         {"QA76.5 .B3", 0.03, std::nullopt}});
+  const Catalog catalog({{"QA76.73 .C15 1995", "Programming in C", "Kernighan", 1995, 24},
+                         {"PQ585 .H568 2021", {}, {}, std::nullopt, std::nullopt},
+                         {"QA76.5 .B3", "Computers", {}, std::nullopt, 31}});
   EXPECT_EQ(catalog.size(), 3u);
   ASSERT_NE(catalog.find("QA76.73 .C15 1995"), nullptr);
-  EXPECT_EQ(catalog.find("QA76.73 .C15 1995")->width, std::optional<double>(0.021));
-  EXPECT_EQ(catalog.find("QA76.73 .C15 1995")->mass, std::optional<double>(0.45));
+  EXPECT_EQ(catalog.find("QA76.73 .C15 1995")->title, "Programming in C");
+  EXPECT_EQ(catalog.find("QA76.73 .C15 1995")->height_cm, std::optional<int>(24));
   EXPECT_EQ(catalog.find("QA 76.73 .C15 1995"), nullptr);  // canonical numbers only
   EXPECT_EQ(catalog.find("ZZ1 .A1"), nullptr);
   EXPECT_EQ(catalog.in_shelf_order(),
@@ -32,11 +32,16 @@ TEST(CatalogTest, RecordsAreFoundByCallNumberAndOrderedAsTheShelves) {
 }
 
 TEST(CatalogTest, ARecordThatIsNoCanonicalCallNumberIsAnInputError) {
-  EXPECT_THROW(Catalog({{"QA 76.73 .C15 1995", std::nullopt, std::nullopt}}), InputError);
-  EXPECT_THROW(Catalog({{"not a call number", std::nullopt, std::nullopt}}), InputError);
+  EXPECT_THROW(Catalog({{"QA 76.73 .C15 1995", {}, {}, std::nullopt, std::nullopt}}), InputError);
+  EXPECT_THROW(Catalog({{"not a call number", {}, {}, std::nullopt, std::nullopt}}), InputError);
+  EXPECT_THAT(
+      [] {
+        Catalog({{"QA76 .A1", {}, {}, std::nullopt, 0}});
+      },
+      ::testing::ThrowsMessage<InputError>(HasSubstr("a height of 0 cm")));
   // a number listed twice is found as its first record
-  const Catalog twice({{"QA76 .A1", 0.01, std::nullopt}, {"QA76 .A1", 0.02, std::nullopt}});
-  EXPECT_EQ(twice.find("QA76 .A1")->width, std::optional<double>(0.01));
+  const Catalog twice({{"QA76 .A1", "first", {}, std::nullopt, 20}, {"QA76 .A1", "second", {}, std::nullopt, 21}});
+  EXPECT_EQ(twice.find("QA76 .A1")->title, "first");
 }
 
 TEST(CatalogTest, AFileListsCallNumbersOneALineAndNamesTheLineOfABadOne) {
@@ -46,7 +51,7 @@ TEST(CatalogTest, AFileListsCallNumbersOneALineAndNamesTheLineOfABadOne) {
   const Catalog catalog = Catalog::load_file(file);
   EXPECT_EQ(catalog.size(), 2u);
   EXPECT_NE(catalog.find("QA76.73 .C15 1995"), nullptr);
-  EXPECT_FALSE(catalog.find("QA76.73 .C15 1995")->width.has_value());
+  EXPECT_FALSE(catalog.find("QA76.73 .C15 1995")->height_cm.has_value());
   std::ofstream(file) << "QA76 .A1\nQQ .\n";
   try {
     Catalog::load_file(file);

@@ -51,7 +51,7 @@ class GraspTaskTest : public ::testing::Test {
   std::shared_ptr<testing::FakeWorld> world_;
   kinematics::ArmModel arm_;
   RobotSession session_;
-  const Catalog catalog_{{{"QA76.73 .C15 1995", 0.021, 0.45}, {"QA76.8 .B2 2001", 0.12, 0.5}, {"QA77 .H5", 0.03, 4.5}}};
+  const Catalog catalog_{{{"QA76.73 .C15 1995", {}, {}, 1995, 24}, {"QA77 .H5", {}, {}, std::nullopt, 30}}};
 };
 
 // the same episode on a robot with no simulator behind it: a camera that sees a blank wall
@@ -71,22 +71,6 @@ TEST_F(GraspTaskTest, ABlankViewEndsTheEpisodeWithNoPlaneBeforeTheArmMoves) {
   EXPECT_TRUE(seen.empty());
   EXPECT_EQ(session_.robot().arm->joint_state().position, before);
   EXPECT_EQ(to_json(r)["failure"], "no_plane");
-}
-
-TEST_F(GraspTaskTest, ABookRecordedBeyondTheGrippersLimitsIsRefusedBeforeAnythingIsSeen) {
-  GraspTaskResult wide = grasp(catalog_, "QA76.8 .B2 2001", default_grasp_task_options());
-  EXPECT_TRUE(wide.refused);
-  EXPECT_EQ(wide.failure, GraspFailure::refused_too_wide);
-  EXPECT_THAT(wide.reason, ::testing::HasSubstr("refused before the attempt: the book is 120 mm wide"));
-  ASSERT_EQ(wide.events.size(), 1u);
-  EXPECT_EQ(wide.events[0].phase, controllers::GraspPhase::failed);
-  const GraspTaskResult heavy = grasp(catalog_, "QA77 .H5", default_grasp_task_options());
-  EXPECT_EQ(heavy.failure, GraspFailure::refused_too_heavy);
-  EXPECT_TRUE(controllers::is_refusal(heavy.failure));
-  EXPECT_EQ(world_->grabs, 0);  // nothing looked at, nothing moved
-  // a record without a width or mass rules nothing out
-  EXPECT_FALSE(refusal_before_grasp({"QA1 .A1", std::nullopt, std::nullopt}, controllers::GraspParameters{}));
-  EXPECT_THROW(refusal_before_grasp({"QA1 .A1", -0.01, std::nullopt}, controllers::GraspParameters{}), InputError);
 }
 
 TEST_F(GraspTaskTest, BadRequestsAreInputErrors) {

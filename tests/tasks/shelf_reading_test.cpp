@@ -59,7 +59,7 @@ TEST_F(ShelfReadingTest, NoPlaneInABlankViewIsANoteAndNoMotion) {
 TEST_F(ShelfReadingTest, ABlankShelfViewHasNoLabelsToRead) {
   ReadingStats stats;
   Recorder recorder;
-  const Catalog catalog({{"QA76 .A1", std::nullopt, std::nullopt}});
+  const Catalog catalog({{"QA76 .A1", {}, {}, std::nullopt, std::nullopt}});
   const std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine("tesseract");
   const ShelfReading reading =
       read_shelf_view(session_.robot(), arm_, catalog, *engine, ShelfReadingOptions{}, stats, recorder);

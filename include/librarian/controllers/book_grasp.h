@@ -34,6 +34,7 @@ enum class GraspPhase {
   grip,        ///< squeeze with the pads
   pull_out,    ///< lift a few millimetres and draw the book clear of the shelf (i)
   hold,        ///< stay still with the book
+  put_back,    ///< weighed too heavy: lower the book and push it back in, then the retreat
   retreat,     ///< after an abort: open and back away
   done,
   failed
@@ -142,8 +143,11 @@ struct RightWedge {
 struct RightEase {};
 using RightNailStep = std::variant<RightApproach, RightOpening, RightReturnToSide, RightWedge, RightEase>;
 
-/// Pull-out: the lift, then the draw out of the shelf.
-enum class PullOutStep { lift, draw };
+/// Pull-out: the lift, the weighing (the book hangs on the pads), then the draw out of the
+/// shelf.
+enum class PullOutStep { lift, weigh, draw };
+/// Put-back: lower the book onto the board, then push it back in.
+enum class PutBackStep { lower, push };
 
 }  // namespace grasp_steps
 
@@ -153,17 +157,19 @@ enum class PullOutStep { lift, draw };
 /// any phase with its code and message, then the retreat.
 class BookGrasp {
  public:
-  /// `recorded_width`: the book's thickness as the library records it, when known; the jaws
+  /// `seen_width`: the spine's width as the camera saw it (m), when measured; the jaws
   /// then do not open, or close on, much more than that (a right gap narrower than the nail
   /// would otherwise send the right nail on to the next gap, round a neighbour).
-  /// `label_width`: the target label's width as seen (m). With the recorded width it bounds
+  /// `label_width`: the target label's width as seen (m). With the seen width it bounds
   /// the left nail's slide: the label is on the spine, so the book's left side is at most
   /// their difference left of the label's edge; a longer slide has passed the gap and would go
   /// on round the neighbour.
   /// @throws InputError for parameters out of their ranges (see GraspParameters) or a
-  /// recorded or label width that is not positive.
-  explicit BookGrasp(GraspParameters parameters = {}, std::optional<double> recorded_width = {},
-                     std::optional<double> label_width = {});
+  /// seen or label width that is not positive, or an uncertainty outside [0, 10) mm.
+  /// `seen_width_uncertainty` (m): how far the seen width may be off; every bound the seen
+  /// width sets on the nails (the slide's, the right side's zones, the pre-opening) widens by it.
+  explicit BookGrasp(GraspParameters parameters = {}, std::optional<double> seen_width = {},
+                     std::optional<double> label_width = {}, double seen_width_uncertainty = 0.0);
 
   /// One control cycle. Never throws.
   GraspOutput step(const GraspInputs& inputs);
@@ -201,6 +207,8 @@ class BookGrasp {
   const grasp_steps::LeftNailStep& left_nail_step() const { return left_step_; }
   const grasp_steps::RightNailStep& right_nail_step() const { return right_step_; }
   grasp_steps::PullOutStep pull_out_step() const { return pull_out_step_; }
+  /// kg, the book as weighed once lifted, when it has been.
+  std::optional<double> weighed_mass() const { return weighed_mass_; }
 
  private:
   using LeftSlide = grasp_steps::LeftSlide;
@@ -213,6 +221,7 @@ class BookGrasp {
   using RightWedge = grasp_steps::RightWedge;
   using RightEase = grasp_steps::RightEase;
   using PullOutStep = grasp_steps::PullOutStep;
+  using PutBackStep = grasp_steps::PutBackStep;
 
   // what a wedge's cycle came to; a timeout is the caller's to report, as the right nail
   // beside a recessed neighbour may still grip the book
@@ -268,7 +277,7 @@ class BookGrasp {
   void start_right_wedge(const GraspInputs& in, std::string note);
   void open_or_drop(const GraspInputs& in, bool blocked, double speed, GraspOutput& out);
   void end_right_step(const GraspInputs& in, GraspOutput& out);
-  // the jaws' opening toward the recorded width before the right nail touches; returns the
+  // the jaws' opening toward the seen width before the right nail touches; returns the
   // tool's sideways speed that keeps the left nail where it is
   double pre_open(const GraspInputs& in, GraspOutput& out);
   GraspOutput wedge_right_nail(const GraspInputs& in, double right_contact_z);
@@ -292,15 +301,21 @@ class BookGrasp {
   GraspOutput regrasp(const GraspInputs& in);
   GraspOutput pull_out(const GraspInputs& in);
   GraspOutput hold(const GraspInputs& in);
+  // weighs the lifted book; false when it is too heavy and the put-back has started
+  bool weigh(const GraspInputs& in);
+  GraspOutput put_back(const GraspInputs& in);
+  // `weight`: in kg, as the reason gives it
+  void start_put_back(const GraspInputs& in, const std::string& weight);
   GraspOutput retreat(const GraspInputs& in);
 
   GraspParameters p_;
 
   // the book, as the library and the view know it
-  std::optional<double> recorded_width_;
-  double max_slide_ = 0.0;      // the slide's bound for this book
-  double fast_slide_ = 0.0;     // the slide goes at slide.speed this far, then at slide.seam_speed
-  bool side_expected_ = false;  // the recorded and label widths say where the left side is
+  std::optional<double> seen_width_;
+  double width_uncertainty_ = 0.0;  // m the seen width may be off
+  double max_slide_ = 0.0;          // the slide's bound for this book
+  double fast_slide_ = 0.0;         // the slide goes at slide.speed this far, then at slide.seam_speed
+  bool side_expected_ = false;      // the seen and label widths say where the left side is
 
   // the phase
   GraspPhase phase_ = GraspPhase::reach;
@@ -317,6 +332,7 @@ class BookGrasp {
   grasp_steps::LeftNailStep left_step_;
   grasp_steps::RightNailStep right_step_;
   PullOutStep pull_out_step_ = PullOutStep::lift;
+  PutBackStep put_back_step_ = PutBackStep::lower;
 
   // the push toward the books
   std::optional<double> blocked_z_;  // deepest tcp z at which a nail was last blocked
@@ -331,12 +347,22 @@ class BookGrasp {
   // left side: its drop off the spine's edge, or the seam it wedged in
   std::optional<double> left_side_x_;
   std::optional<double> right_drop_z_;  // tcp z where the right nail last dropped off a spine
-  bool pre_opened_ = false;             // the jaws were sent toward the recorded width before the right nail touched
+  bool pre_opened_ = false;             // the jaws were sent toward the seen width before the right nail touched
   double drag_sum_ = 0.0;               // the left nail's drag (N), summed over drag_cycles_
   int drag_cycles_ = 0;
   // m: the jaws, closing back to the book's side, that stop this far short of their target
   // stopped on it (and not on nothing)
   static constexpr double kSideStopMargin = 0.001;
+
+  // the weighing and the put-back
+  double max_book_mass_ = 0.0;         // kg, grasp_limits' heaviest book
+  std::optional<double> weigh_start_;  // s
+  double weight_sum_ = 0.0;            // N down, summed over weight_cycles_
+  int weight_cycles_ = 0;
+  std::optional<double> weighed_mass_;
+  double drawn_ = 0.0;    // m the first pull drew the book out
+  double board_y_ = 0.0;  // tcp y with the book on the board, before the lift
+  std::string put_back_reason_;
 
   // the outcome
   std::vector<GraspEvent> events_;

@@ -42,10 +42,13 @@ struct GraspSetup {
   /// Gripper opening for the approach (m): narrower than the book, so the right nail lands on
   /// its spine.
   double initial_width = 0.01;
-  /// The book's thickness as the library's catalog records it, when known (m).
-  std::optional<double> recorded_width;
+  /// The spine's width as seen in the reading view (m), when both its sides were found
+  /// (vision::measure_spine). A library's catalog does not record it.
+  std::optional<double> seen_width;
   /// The target label's width as seen (m), when measured.
   std::optional<double> label_width;
+  /// m the seen width may be off (a pixel at each side, at the label's depth). Range: [0, 0.01).
+  double seen_width_uncertainty = 0.0;
 };
 
 /// How the visual servo's frames are judged: when the servo has converged, when its target
@@ -76,7 +79,7 @@ struct GraspOptions {
   WrenchProcessingOptions wrench;     ///< tool load, filter; sample_period is the control period
   double control_period = 0.002;      ///< s (500 Hz). Range: > 0.
   double camera_period = 1.0 / 24.0;  ///< s between frames while the servo runs. Range: >= control_period.
-  /// m the target's label may be seen wider than its book's recorded thickness at set-up: a
+  /// m the target's label may be seen wider than its spine at set-up: a
   /// wider one takes in a neighbour's label or spine, its left edge need not be the book's,
   /// and the grasp is not attempted. Checked at set-up only. Range: any (not checked).
   double label_width_margin = 0.0015;
@@ -225,10 +228,10 @@ class ApproachDrift {
   double per_forward_ = 0.0;
 };
 
-/// Whether a label seen `label_width` wide (m, on the books' plane) is wider than its book's
-/// recorded thickness allows (`margin` m more): it then takes in a neighbour's label or
+/// Whether a label seen `label_width` wide (m, on the books' plane) is wider than its spine,
+/// seen `seen_width` wide, allows (`margin` m more): it then takes in a neighbour's label or
 /// spine. Exposed for tests.
-bool wider_than_book(double label_width, double recorded_width, double margin);
+bool wider_than_book(double label_width, double seen_width, double margin);
 
 /// The lean of the book that carries `label` (rad, positive with its top to the right): the
 /// direction of its edge AD on the books' `plane` (both in the left optical frame, intrinsics

@@ -13,8 +13,8 @@ namespace librarian::controllers {
 enum class GraspFailure {
   none,  ///< the book is held (or the grasp has not ended)
   // refusals: the book is beyond the gripper's limits or the arm's reach; nothing is forced
-  refused_too_wide,      ///< recorded wider than the jaws take
-  refused_too_heavy,     ///< recorded, or felt once lifted, heavier than the grip holds
+  refused_too_wide,      ///< seen wider than the jaws take
+  refused_too_heavy,     ///< weighed once lifted, heavier than the grip holds
   refused_out_of_reach,  ///< no placement of the base and arm reaches the reading view or the approach
   // before anything touches the books: what the robot sees does not allow an attempt
   label_wider_than_book,  ///< the target's label is seen wider than its book: it takes in a neighbour's
@@ -42,7 +42,7 @@ enum class GraspFailure {
   books_do_not_part,     ///< the wedge does not part the book from its neighbour
   wider_than_jaws,       ///< the jaws reached their widest with the right nail still blocked
   closed_on_nothing,     ///< the nails or pads closed on nothing
-  holds_more_than_book,  ///< the nails hold more than the book's recorded width
+  holds_more_than_book,  ///< the nails hold more than the spine's seen width
 };
 
 /// The last code (for iterating over all of them).

@@ -113,7 +113,7 @@ struct SlideParameters {
   /// m before the expected side at which the slide slows to seam_speed (and, on a return, the
   /// reach of the search for the side about its target). Range: >= 0.
   double seam_zone = 0.002;
-  /// m the slide may go beyond the book's recorded width less its label's. Range: > 0.
+  /// m the slide may go beyond the spine's seen width less its label's. Range: > 0.
   double margin = 0.004;
   /// m, the longest slide (where the widths do not bound it more). Range: > 0 (not checked).
   double max_distance = 0.035;
@@ -167,12 +167,12 @@ struct WedgeParameters {
 /// right side, and what it meets there.
 struct RightNailParameters {
   /// m/s, the jaws' opening: before the right nail touches, and while it is blocked short of
-  /// seam_zone from the recorded width. Range: > 0.
+  /// seam_zone from the seen width. Range: > 0.
   double open_speed = 0.04;
-  /// m: before the right nail touches, the jaws open to the recorded width less this. Range:
+  /// m: before the right nail touches, the jaws open to the seen width less this. Range:
   /// >= seam_zone.
   double pre_open_margin = 0.002;
-  /// m short of the recorded width from which the blocked jaws open at slide.seam_speed.
+  /// m short of the seen width from which the blocked jaws open at slide.seam_speed.
   /// Range: >= 0.
   double seam_zone = 0.002;
   /// m: a fall of the push with the jaws more than this short of the book's right side is no
@@ -181,7 +181,7 @@ struct RightNailParameters {
   /// m: a right nail still blocked with the jaws this far past the book's right side is on the
   /// seam beside a neighbour that gives way, and wedges there. Range: >= 0 (not checked).
   double past_side_margin = 0.001;
-  /// m the jaws may open, or hold, beyond the book's recorded width: past it the grasp stops.
+  /// m the jaws may open, or hold, beyond the spine's seen width: past it the grasp stops.
   /// Range: > 0.
   double width_tolerance = 0.006;
   /// m, the least depth of the book's side, bare in front of a recessed right neighbour that
@@ -239,6 +239,12 @@ struct ExtractionParameters {
   double hold_time = 0.5;
   /// m, how far the retreat after a failure backs away. Range: > 0.
   double retreat_distance = 0.08;
+  /// s the lifted book is held still and weighed on the wrist sensor before it is drawn out: a
+  /// book heavier than the grip holds (grasp_limits) is put back. Range: > 0.
+  double weigh_time = 0.1;
+  /// N: a book being put back is pushed in until the push reaches this (it stands on its old
+  /// place, against the shelf's back) or it is in as far as the first pull drew it. Range: > 0.
+  double put_back_force = 6.0;
 };
 
 /// The safety limits: past any of them the grasp stops and retreats.
@@ -249,8 +255,8 @@ struct SafetyLimits {
   double max_torque = 4.0;
   /// N m, the largest torque once the book hangs on the tool. Range: > 0.
   double max_carry_torque = 10.0;
-  /// N: a lifted book pulling down harder than this is refused (the grasp opens and backs
-  /// away). Range: > 0.
+  /// N: a lifted book pulling down harder than this stops the grasp at once (it opens and
+  /// backs away); the weighing before the draw refuses lighter ones already. Range: > 0.
   double max_payload = 35.0;
   /// s, the longest any one phase may take. Range: > 0.
   double phase_timeout = 12.0;

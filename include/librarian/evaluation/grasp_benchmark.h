@@ -81,6 +81,7 @@ struct GraspBenchmark {
   double time_s = 0.0;       ///< over the successes
   double width_cm = 0.0;     ///< over the successes
   std::vector<double> contact_errors_mm;  ///< |lateral error at contact| of every grasp that touched
+  std::vector<double> width_errors_mm;    ///< the spine's width as seen less the true one, every book seen
 
   double success_rate() const { return attempts ? static_cast<double>(successes) / attempts : 0.0; }
   double s_per_cm() const { return width_cm > 0.0 ? time_s / width_cm : 0.0; }

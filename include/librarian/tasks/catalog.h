@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The library's catalog as the robot holds it: every catalogued book, on the shelves or
-/// not, with what the library records of it. The robot reads labels against it and reasons
+/// not, with what the library records of it (not its thickness or mass). The robot reads labels against it and reasons
 /// with its shelf order; it is what a real library gives the robot too.
 
 #include <cstddef>
@@ -15,11 +15,15 @@
 
 namespace librarian::tasks {
 
-/// What the library records of one book.
+/// What a library's catalog records of one book (a MARC record's call number, title,
+/// author, date and, from its physical description, the height in centimetres). A catalog
+/// records neither a book's thickness nor its weight: the grasp measures both itself.
 struct CatalogRecord {
-  std::string call_number;      ///< canonical
-  std::optional<double> width;  ///< m, the spine's width (the book's thickness), when recorded
-  std::optional<double> mass;   ///< kg, when recorded
+  std::string call_number;       ///< canonical
+  std::string title;             ///< may be empty
+  std::string author;            ///< may be empty
+  std::optional<int> year;       ///< of publication, when recorded
+  std::optional<int> height_cm;  ///< the book's height, rounded up to the centimetre, when recorded
 };
 
 /// An immutable catalog: the records, their call numbers ready for matching readings

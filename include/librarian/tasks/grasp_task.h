@@ -24,6 +24,7 @@
 #include "librarian/tasks/feature_calibration.h"
 #include "librarian/vision/ocr_engine.h"
 #include "librarian/vision/plane_estimation.h"
+#include "librarian/vision/spine_measurement.h"
 
 namespace librarian::tasks {
 
@@ -43,6 +44,9 @@ struct GraspTaskOptions {
   /// visual servo must correct. 0 on a real robot; benchmarks of the servo set it. Within
   /// [-0.03, 0.03].
   double approach_offset = 0.0;
+  /// How the target's spine is measured in the reading view (its `reach` is set from the
+  /// jaws' widest opening).
+  vision::SpineParameters spine;
 };
 
 /// The options of this robot: controllers::GraspOptions with the librarian's tool load and
@@ -99,17 +103,13 @@ struct GraspTaskResult {
   /// s, the visual servo's lateral error's time constant, fitted to its decay
   std::optional<double> servo_time_constant_s;
   std::vector<controllers::GraspEvent> events;
+  /// m, the spine's width as seen in the reading view, when both its sides were found
+  std::optional<double> seen_width_m;
 };
 
 /// The result as JSON: every field above, `failure` by its name (controllers::to_string),
 /// optional figures null when absent, and each event's time, phase and note.
 nlohmann::json to_json(const GraspTaskResult& result);
-
-/// A refusal before anything moves: the catalog records the book beyond what the gripper
-/// takes (controllers::grasp_limits of `parameters`). nullopt when it is within them or not
-/// recorded. @throws InputError for a record whose width or mass is not positive.
-std::optional<GraspTaskResult> refusal_before_grasp(const CatalogRecord& record,
-                                                    const controllers::GraspParameters& parameters);
 
 /// The result of a refusal before anything moved: `book`, `refusal` (a code for which
 /// controllers::is_refusal holds) and its `reason`, as one event at t = 0.
