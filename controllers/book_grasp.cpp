@@ -70,6 +70,8 @@ void check_motions_and_slide(const GraspParameters& p) {
       x.first_pull > 0.0 && x.lift >= 0.0 && x.pull_out > 0.0 && x.retreat_distance > 0.0 && p.gripper.max_width > 0.0,
       "extraction distances and the gripper's width must be positive");
   require(p.limits.max_carry_torque > 0.0 && p.limits.max_payload > 0.0, "carrying limits must be positive");
+  require(x.weigh_settle >= 0.0 && (x.hold_time == 0.0 || x.weigh_settle < x.hold_time) && x.put_back_force > 0.0,
+          "extraction.weigh_settle must be in [0, hold_time) and put_back_force positive");
   require(x.move_acceleration > 0.0 && x.regrasp_acceleration > 0.0 && x.pull_out_acceleration > 0.0 &&
               p.reach.deceleration > 0.0,
           "extraction.move_acceleration, regrasp_acceleration, pull_out_acceleration and reach.deceleration must be "
@@ -155,7 +157,7 @@ BookGrasp::BookGrasp(GraspParameters parameters, std::optional<double> seen_widt
         std::min(max_slide_, std::max(*seen_width_ - *label_width, 0.0) + p_.slide.margin + width_uncertainty_);
     // the label is on the spine, about centred: its side is half the difference left of the
     // label's edge
-    fast_slide_ = std::max(0.5 * (*seen_width_ - *label_width - width_uncertainty_) - p_.slide.seam_zone, 0.0);
+    fast_slide_ = std::max(0.5 * (*seen_width_ - *label_width) - p_.slide.seam_zone, 0.0);
     side_expected_ = true;
   }
   events_.push_back({0.0, GraspPhase::reach, "reach the book"});
@@ -246,15 +248,9 @@ bool BookGrasp::check_limits(const GraspInputs& in) {
   // once the book is lifted its weight hangs on the tool: that is a payload, not a contact
   const bool carrying = phase_ == GraspPhase::pull_out || phase_ == GraspPhase::hold || phase_ == GraspPhase::put_back;
   const Eigen::Vector3d contact(in.force.x(), carrying ? 0.0 : in.force.y(), in.force.z());
-  const bool on_the_board = phase_ == GraspPhase::pull_out && pull_out_step_ != PullOutStep::draw;
-  if (carrying && on_the_board && in.force.y() > limits.max_payload) {
-    // lifting or weighing, the book is still over its place: it goes back there
+  if (carrying && phase_ != GraspPhase::put_back && in.force.y() > limits.max_payload) {
+    // too heavy to carry: back where it came from
     start_put_back(in, "more than " + fixed(limits.max_payload / kGravity, 2));
-  } else if (carrying && phase_ != GraspPhase::put_back && in.force.y() > limits.max_payload) {
-    fail(GraspFailure::refused_too_heavy,
-         "refused: the book weighs more than the gripper holds safely (" + std::to_string(in.force.y()) + " N > " +
-             std::to_string(limits.max_payload) + " N)",
-         in.time);
   } else if (contact.norm() > limits.max_force) {
     fail(GraspFailure::force_limit,
          "force limit: " + std::to_string(contact.norm()) + " N > " + std::to_string(limits.max_force) + " N in " +
@@ -653,7 +649,7 @@ GraspOutput BookGrasp::approach_right_nail(const GraspInputs& in, double right_c
   out.twist[axis::vx] = q.lateral_force_gain * in.force.x();
   const bool blocked = push(in) > q.blocked_force;
   // near the seen width the right nail's edge is near the book's side: open slowly there
-  const bool near_side = seen_width_ && in.gripper_width > *seen_width_ - p_.right_nail.seam_zone - width_uncertainty_;
+  const bool near_side = seen_width_ && in.gripper_width > *seen_width_ - p_.right_nail.seam_zone;
   const double speed = near_side ? p_.slide.seam_speed : p_.right_nail.open_speed;
   if (start_right_wedge_if_held(in, blocked, out)) return out;
   open_or_drop(in, blocked, speed, out);
@@ -756,9 +752,8 @@ double BookGrasp::pre_open(const GraspInputs& in, GraspOutput& out) {
   const bool short_of_spine = in.position.z() < *contact_z_ + nail_lead() - p_.push.contact_zone;
   // a leaning book's right nail goes past its right side, not onto its spine: opening against
   // the spine drags the book upright
-  const double target = leaning() && right_side_known()
-                            ? right_side_width(in) + r.lean_clearance
-                            : (seen_width_ ? *seen_width_ - r.pre_open_margin - width_uncertainty_ : 0.0);
+  const double target = leaning() && right_side_known() ? right_side_width(in) + r.lean_clearance
+                                                        : (seen_width_ ? *seen_width_ - r.pre_open_margin : 0.0);
   if (seen_width_ && short_of_spine && !pre_opened_ && !opening() && !right_drop_z_ &&
       target > in.gripper_width + 0.0005) {
     pre_opened_ = true;
@@ -922,15 +917,15 @@ GraspOutput BookGrasp::regrasp(const GraspInputs& in) {
 
 GraspOutput BookGrasp::pull_out(const GraspInputs& in) {
   const ExtractionParameters& x = p_.extraction;
+  if (phase_fresh_) pull_out_start_ = in.position;
   phase_fresh_ = false;
   GraspOutput out;
   if (pull_out_step_ == PullOutStep::lift) {
     const double remaining = (phase_entry_position_.y() - x.lift) - in.position.y();
     out.twist[axis::vy] = braking_speed(remaining, x.lift_speed, x.move_acceleration);
-    if (std::abs(remaining) < 0.0005) pull_out_step_ = PullOutStep::weigh;
+    if (std::abs(remaining) < 0.0005) pull_out_step_ = PullOutStep::draw;
     return out;
   }
-  if (pull_out_step_ == PullOutStep::weigh && (weigh(in) || phase_ == GraspPhase::put_back)) return out;
   const double remaining = (phase_entry_position_.z() - x.pull_out) - in.position.z();
   out.twist[axis::vz] = limit_z_speed(in, braking_speed(remaining, x.pull_out_speed, x.pull_out_acceleration),
                                       x.pull_out_acceleration, true);
@@ -941,43 +936,65 @@ GraspOutput BookGrasp::pull_out(const GraspInputs& in) {
   return out;
 }
 
-// true while weighing; false once weighed: the draw goes on, or the put-back has started
-bool BookGrasp::weigh(const GraspInputs& in) {
-  // the lifted book hangs on the pads: its weight is the force down, averaged while still
-  if (!weigh_start_) weigh_start_ = in.time;
-  weight_sum_ += in.force.y();
-  ++weight_cycles_;
-  if (in.time - *weigh_start_ < p_.extraction.weigh_time) return true;
+GraspOutput BookGrasp::hold(const GraspInputs& in) {
+  // clear of the shelf, the book hangs on the pads: once the draw's braking has died out its
+  // weight is the force down, averaged to the hold's end
+  const ExtractionParameters& x = p_.extraction;
+  if (in.time - phase_start_ >= x.weigh_settle) {
+    weight_sum_ += in.force.y();
+    ++weight_cycles_;
+  }
+  if (in.time - phase_start_ < x.hold_time) return {};
+  if (weight_cycles_ == 0) {
+    enter(GraspPhase::done, in.time, "holding the book");
+    return {};
+  }
   const double mass = weight_sum_ / weight_cycles_ / kGravity;
   weighed_mass_ = mass;
-  if (mass <= max_book_mass_) {
-    pull_out_step_ = PullOutStep::draw;
-    events_.push_back({in.time, GraspPhase::pull_out, "weighed " + fixed(mass, 2) + " kg"});
-    return false;
+  if (mass > max_book_mass_) {
+    start_put_back(in, fixed(mass, 2));
+  } else {
+    enter(GraspPhase::done, in.time, "holding the book, weighed " + fixed(mass, 2) + " kg");
   }
-  start_put_back(in, fixed(mass, 2));
-  return false;
+  return {};
 }
 
 void BookGrasp::start_put_back(const GraspInputs& in, const std::string& weight) {
-  board_y_ = phase_entry_position_.y();  // where the lift started: the book on the board
   put_back_reason_ = "refused: the book weighs " + weight + " kg on the wrist sensor, the grip holds at most " +
                      fixed(max_book_mass_, 2) + " kg; put back";
   enter(GraspPhase::put_back, in.time, "weighed " + weight + " kg, more than the grip holds: putting it back");
 }
 
 GraspOutput BookGrasp::put_back(const GraspInputs& in) {
+  // the pull-out backwards: in to where it started, down onto the board; then the first
+  // pull's draw pushed back, until the book stands against its old place
   const ExtractionParameters& x = p_.extraction;
   phase_fresh_ = false;
   GraspOutput out;
-  if (put_back_step_ == PutBackStep::lower) {
-    const double remaining = board_y_ - in.position.y();
-    out.twist[axis::vy] = braking_speed(remaining, x.lift_speed, x.move_acceleration);
-    if (std::abs(remaining) < 0.0005) put_back_step_ = PutBackStep::push;
+  if (put_back_step_ == PutBackStep::back_in) {
+    const double remaining = pull_out_start_.z() - in.position.z();
+    out.twist[axis::vz] =
+        limit_z_speed(in, braking_speed(remaining, x.pull_speed, x.move_acceleration), x.move_acceleration, true);
+    // a book that slipped out in the grip meets its old place before the tool is back: home
+    // (only near the end: a heavy book swinging in the pads pushes and pulls on the way)
+    const bool home = remaining < x.first_pull && push(in) > x.put_back_force;
+    if (home) drawn_ = 0.0;
+    if (std::abs(remaining) < 0.0015 || home) {
+      out.twist[axis::vz] = 0.0;
+      put_back_step_ = PutBackStep::lower;
+    }
     return out;
   }
-  // back in as far as the first pull drew it, or until it stands against its old place
-  const double remaining = (phase_entry_position_.z() + drawn_) - in.position.z();
+  if (put_back_step_ == PutBackStep::lower) {
+    const double remaining = pull_out_start_.y() - in.position.y();
+    out.twist[axis::vy] = braking_speed(remaining, x.lift_speed, x.move_acceleration);
+    if (std::abs(remaining) < 0.0005) {
+      put_back_step_ = PutBackStep::push;
+      push_start_z_ = in.position.z();
+    }
+    return out;
+  }
+  const double remaining = push_start_z_ + drawn_ - in.position.z();
   out.twist[axis::vz] =
       limit_z_speed(in, braking_speed(remaining, x.pull_speed, x.move_acceleration), x.move_acceleration, true);
   if (std::abs(remaining) < 0.0015 || push(in) > x.put_back_force) {
@@ -985,11 +1002,6 @@ GraspOutput BookGrasp::put_back(const GraspInputs& in) {
     fail(GraspFailure::refused_too_heavy, put_back_reason_, in.time);
   }
   return out;
-}
-
-GraspOutput BookGrasp::hold(const GraspInputs& in) {
-  if (in.time - phase_start_ >= p_.extraction.hold_time) enter(GraspPhase::done, in.time, "holding the book");
-  return {};
 }
 
 GraspOutput BookGrasp::retreat(const GraspInputs& in) {

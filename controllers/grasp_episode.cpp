@@ -550,7 +550,8 @@ void record(const BookGrasp& grasp, const Sensed& now, const GraspInputs& in, Lo
     s.payload_samples.push_back(now.contact);
     s.payload_orientations.push_back(now.base_T_sensor.linear());
   }
-  if (grasp.phase() != GraspPhase::pull_out && grasp.phase() != GraspPhase::hold) {
+  if (grasp.phase() != GraspPhase::pull_out && grasp.phase() != GraspPhase::hold &&
+      grasp.phase() != GraspPhase::put_back) {
     s.peak_force = std::max(s.peak_force, in.force.norm());
   }
 }

@@ -56,6 +56,11 @@ void add_to_totals(const GraspReport& r, bool beyond, GraspBenchmark& b) {
   const bool out_of_reach = r.episode.failure == controllers::GraspFailure::refused_out_of_reach;
   if (out_of_reach) ++b.out_of_reach;
   const bool refused = r.episode.refused;
+  if (refused && r.episode.grasp_ran && r.episode.failure == controllers::GraspFailure::refused_too_heavy) {
+    ++b.put_backs;
+    if (r.book_displacement_mm && *r.book_displacement_mm <= 10.0 && r.neighbour_displacement_mm <= 10.0)
+      ++b.clean_put_backs;
+  }
   if (refused && beyond && !out_of_reach) {
     ++b.refusals;
     return;
@@ -246,6 +251,8 @@ nlohmann::json to_json(const GraspBenchmark& b) {
           {"success_rate", b.success_rate()},
           {"s_per_cm", b.s_per_cm()},
           {"limit_violations", b.limit_violations},
+          {"put_backs", b.put_backs},
+          {"clean_put_backs", b.clean_put_backs},
           {"max_lateral_error_at_contact_mm", b.worst_contact_error_mm()},
           {"spine_width_errors_mm", b.width_errors_mm},
           {"grasps_in_scenes_not_at_rest", b.unsettled}};
@@ -259,6 +266,10 @@ std::string format_table(const GraspBenchmark& b) {
       "| all of them |\n",
       b.refusals);
   out += fmt::format("| attempted although beyond the limits | {} | - | 0 |\n", b.missed_refusals);
+  out += fmt::format(
+      "| weighed too heavy and put back: within 1 cm of its place, no neighbour moved 1 cm | {} of {} "
+      "| - | all of them |\n",
+      b.clean_put_backs, b.put_backs);
   out += fmt::format("| refused although within the limits (counted as failures) | {} | - | 0 |\n", b.wrong_refusals);
   out += fmt::format("| refused out of reach (counted as failures) | {} | - | 0 |\n", b.out_of_reach);
   out += fmt::format("| safety-limit violations | {} | - | 0 |\n", b.limit_violations);

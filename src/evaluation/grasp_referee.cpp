@@ -340,6 +340,7 @@ GraspReport GraspReferee::score(const tasks::GraspTaskResult& episode) const {
   }
   const Eigen::Isometry3d world_T_book = world.body_pose(target_body_);
   const Eigen::Isometry3d world_T_tcp = world.site_pose(tcp_site_);
+  report.book_displacement_mm = (world_T_book.translation() - vec(book.position)).norm() * 1000.0;
   if (tcp_T_book_gripped_) {
     // the book's point that was at the tcp when the pads closed: where is it now, in the tcp's frame
     const Eigen::Vector3d grip_point = tcp_T_book_gripped_->inverse().translation();
@@ -376,6 +377,7 @@ nlohmann::json to_json(const GraspReport& r) {
   j["slip_mm"] = r.slip_mm;
   j["slip_deg"] = r.slip_deg;
   j["neighbour_displacement_mm"] = r.neighbour_displacement_mm;
+  j["book_displacement_mm"] = r.book_displacement_mm ? nlohmann::json(*r.book_displacement_mm) : nlohmann::json();
   j["lateral_error_at_contact_mm"] = optional(r.lateral_error_at_contact_mm);
   j["book_lean_deg"] = optional(r.book_lean_deg);
   j["roll_error_at_contact_deg"] = optional(r.roll_error_at_contact_deg);

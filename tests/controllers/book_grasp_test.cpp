@@ -802,7 +802,7 @@ TEST(BookGraspTest, ABookWithinTheGripIsWeighedAndDrawnOut) {
   EXPECT_EQ(run(grasp, shelf), GraspPhase::done);
   ASSERT_TRUE(grasp.weighed_mass());
   EXPECT_NEAR(*grasp.weighed_mass(), 3.0 / 9.81, 0.01);
-  EXPECT_TRUE(noted(grasp, "weighed 0.31 kg"));
+  EXPECT_TRUE(noted(grasp, "holding the book, weighed 0.31 kg"));
   EXPECT_FALSE(visited(grasp, GraspPhase::put_back));
 }
 

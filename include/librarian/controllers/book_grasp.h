@@ -34,7 +34,7 @@ enum class GraspPhase {
   grip,        ///< squeeze with the pads
   pull_out,    ///< lift a few millimetres and draw the book clear of the shelf (i)
   hold,        ///< stay still with the book
-  put_back,    ///< weighed too heavy: lower the book and push it back in, then the retreat
+  put_back,    ///< weighed too heavy: the book back in, down and pushed home, then the retreat
   retreat,     ///< after an abort: open and back away
   done,
   failed
@@ -143,11 +143,10 @@ struct RightWedge {
 struct RightEase {};
 using RightNailStep = std::variant<RightApproach, RightOpening, RightReturnToSide, RightWedge, RightEase>;
 
-/// Pull-out: the lift, the weighing (the book hangs on the pads), then the draw out of the
-/// shelf.
-enum class PullOutStep { lift, weigh, draw };
-/// Put-back: lower the book onto the board, then push it back in.
-enum class PutBackStep { lower, push };
+/// Pull-out: the lift, then the draw out of the shelf.
+enum class PullOutStep { lift, draw };
+/// Put-back: the draw backwards, the book lowered onto the board, then pushed back in.
+enum class PutBackStep { back_in, lower, push };
 
 }  // namespace grasp_steps
 
@@ -166,8 +165,10 @@ class BookGrasp {
   /// on round the neighbour.
   /// @throws InputError for parameters out of their ranges (see GraspParameters) or a
   /// seen or label width that is not positive, or an uncertainty outside [0, 10) mm.
-  /// `seen_width_uncertainty` (m): how far the seen width may be off; every bound the seen
-  /// width sets on the nails (the slide's, the right side's zones, the pre-opening) widens by it.
+  /// `seen_width_uncertainty` (m): how far the seen width may be off. The decisions the seen
+  /// width bounds widen by it (the slide's length, where a drop off the right spine's edge
+  /// may be, how far past the right side a blocked nail wedges); where the moves slow down
+  /// does not (its zones are wider than the uncertainty already).
   explicit BookGrasp(GraspParameters parameters = {}, std::optional<double> seen_width = {},
                      std::optional<double> label_width = {}, double seen_width_uncertainty = 0.0);
 
@@ -301,8 +302,6 @@ class BookGrasp {
   GraspOutput regrasp(const GraspInputs& in);
   GraspOutput pull_out(const GraspInputs& in);
   GraspOutput hold(const GraspInputs& in);
-  // weighs the lifted book; false when it is too heavy and the put-back has started
-  bool weigh(const GraspInputs& in);
   GraspOutput put_back(const GraspInputs& in);
   // `weight`: in kg, as the reason gives it
   void start_put_back(const GraspInputs& in, const std::string& weight);
@@ -332,7 +331,7 @@ class BookGrasp {
   grasp_steps::LeftNailStep left_step_;
   grasp_steps::RightNailStep right_step_;
   PullOutStep pull_out_step_ = PullOutStep::lift;
-  PutBackStep put_back_step_ = PutBackStep::lower;
+  PutBackStep put_back_step_ = PutBackStep::back_in;
 
   // the push toward the books
   std::optional<double> blocked_z_;  // deepest tcp z at which a nail was last blocked
@@ -355,13 +354,13 @@ class BookGrasp {
   static constexpr double kSideStopMargin = 0.001;
 
   // the weighing and the put-back
-  double max_book_mass_ = 0.0;         // kg, grasp_limits' heaviest book
-  std::optional<double> weigh_start_;  // s
-  double weight_sum_ = 0.0;            // N down, summed over weight_cycles_
+  double max_book_mass_ = 0.0;  // kg, grasp_limits' heaviest book
+  double weight_sum_ = 0.0;     // N down, summed over weight_cycles_
   int weight_cycles_ = 0;
   std::optional<double> weighed_mass_;
-  double drawn_ = 0.0;    // m the first pull drew the book out
-  double board_y_ = 0.0;  // tcp y with the book on the board, before the lift
+  double drawn_ = 0.0;                                        // m the first pull drew the book out
+  Eigen::Vector3d pull_out_start_ = Eigen::Vector3d::Zero();  // tcp where the lift started
+  double push_start_z_ = 0.0;                                 // tcp z where the put-back's push started
   std::string put_back_reason_;
 
   // the outcome

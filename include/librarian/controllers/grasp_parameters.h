@@ -239,12 +239,14 @@ struct ExtractionParameters {
   double hold_time = 0.5;
   /// m, how far the retreat after a failure backs away. Range: > 0.
   double retreat_distance = 0.08;
-  /// s the lifted book is held still and weighed on the wrist sensor before it is drawn out: a
-  /// book heavier than the grip holds (grasp_limits) is put back. Range: > 0.
-  double weigh_time = 0.1;
-  /// N: a book being put back is pushed in until the push reaches this (it stands on its old
-  /// place, against the shelf's back) or it is in as far as the first pull drew it. Range: > 0.
-  double put_back_force = 6.0;
+  /// s into the hold after which the held book is weighed on the wrist sensor (the force down
+  /// averaged to the hold's end, once the draw's braking has died out): a book heavier than
+  /// the grip holds (grasp_limits) is put back. Range: [0, hold_time).
+  double weigh_settle = 0.2;
+  /// N: a book being put back goes in until the push reaches this within first_pull of where
+  /// it stood (it meets its old place, or the shelf's back), or until it is in as far as the
+  /// first pull drew it. Range: > 0.
+  double put_back_force = 10.0;
 };
 
 /// The safety limits: past any of them the grasp stops and retreats.
@@ -255,8 +257,8 @@ struct SafetyLimits {
   double max_torque = 4.0;
   /// N m, the largest torque once the book hangs on the tool. Range: > 0.
   double max_carry_torque = 10.0;
-  /// N: a lifted book pulling down harder than this stops the grasp at once (it opens and
-  /// backs away); the weighing before the draw refuses lighter ones already. Range: > 0.
+  /// N: a lifted book pulling down harder than this is put back at once, wherever the
+  /// pull-out is; the weighing in the hold refuses lighter ones. Range: > 0.
   double max_payload = 35.0;
   /// s, the longest any one phase may take. Range: > 0.
   double phase_timeout = 12.0;

@@ -77,6 +77,8 @@ struct GraspBenchmark {
   int missed_refusals = 0;   ///< attempted although beyond the limits
   int out_of_reach = 0;      ///< refused out of reach: a failure here (the benchmark's books are meant to be reached)
   int limit_violations = 0;  ///< attempts that ended at a safety limit
+  int put_backs = 0;         ///< books refused too heavy once weighed, and put back
+  int clean_put_backs = 0;   ///< of them, left within 1 cm of their place, no neighbour moved 1 cm
   int unsettled = 0;         ///< grasps whose scene was not at rest
   double time_s = 0.0;       ///< over the successes
   double width_cm = 0.0;     ///< over the successes

@@ -50,6 +50,9 @@ struct GraspReport {
   double slip_mm = 0.0;                    ///< of the book's point under the tcp, from the pads' grip to the end
   double slip_deg = 0.0;                   ///< the book's turn in the gripper over the same time
   double neighbour_displacement_mm = 0.0;  ///< largest displacement of any other free book
+  /// mm the book stands from where it was generated at the end, when the grasp ran (for a
+  /// book put back: how far from its place it was left)
+  std::optional<double> book_displacement_mm;
   std::optional<double> lateral_error_at_contact_mm;  ///< true nail position against the desired one
   /// at first contact, from the true poses: the book's lean (degrees, positive with its top to
   /// the right) and the tool's roll less that lean
@@ -65,8 +68,9 @@ struct GraspReport {
 /// else the episode's ("none" for a success).
 nlohmann::json to_json(const GraspReport& report);
 
-/// The library's catalog of a generated library: every book's call number, with its
-/// thickness recorded to the millimetre and its weight to 10 g.
+/// The library's catalog of a generated library: every book's call number, title, author,
+/// year (its call number's date) and height rounded up to the centimetre; neither its
+/// thickness nor its mass, which a library's catalog does not record.
 tasks::Catalog library_catalog(const scene::GeneratedLibrary& library);
 
 /// The book of `code` on the shelves of `library`. @throws lcc::InvalidCallNumber for a code
