@@ -88,6 +88,23 @@ TEST(GraspCommandTest, RefusesABookSeenWiderThanTheJawsBeforeTouchingIt) {
   EXPECT_EQ(j["time_s"].get<double>(), 0.0);
 }
 
+// nor its mass: a book within the jaws is grasped, weighed clear of the shelf and, heavier
+// than the grip holds, put back and refused (an answer, exit 0)
+TEST(GraspCommandTest, RefusesABookWeighedHeavierThanTheGripHoldsAndPutsItBack) {
+  const std::string scene = (testing::source_dir() / "scenes/grasp/beyond_limits.yaml").string();
+  const auto result = run_librarian("grasp --scene " + scene + " --seed 2 --book \"PN9239 .L26\"");
+  ASSERT_EQ(result.exit_code, 0) << result.stdout_text << result.stderr_text;
+  const nlohmann::json j = nlohmann::json::parse(result.stdout_text);
+  EXPECT_TRUE(j["refused"].get<bool>()) << j.dump(2);
+  EXPECT_EQ(j["failure"], "refused_too_heavy");
+  EXPECT_THAT(j["reason"].get<std::string>(), HasSubstr("on the wrist sensor"));
+  EXPECT_THAT(j["reason"].get<std::string>(), HasSubstr("put back"));
+  EXPECT_GT(j["book_mass_kg"].get<double>(), 3.21);
+  bool put_back = false;
+  for (const auto& e : j["events"]) put_back = put_back || e["phase"] == "put_back";
+  EXPECT_TRUE(put_back);
+}
+
 // heavy_slippery seed 3: this label touches its neighbour's with no dark line between them.
 // Once no view of the approach segmented it alone near where it must be, and the grasp
 // stopped before contact (before that, it servoed on a quad that took in the neighbour's
