@@ -48,34 +48,21 @@ Measured measure_one(const evaluation::RobotMaker& make, const std::string& scen
   hal::Robot& robot = session.robot();
   tasks::start_robot(robot);
   const tasks::StereoPair view = tasks::capture_pair(robot);
-  const hal::StereoCalibration calibration = robot.camera->calibration();
-  const Eigen::Isometry3d world_T_left =
-      tasks::planar_pose(sim->world().base_pose().x(), sim->world().base_pose().y(), sim->world().base_pose().z()) *
-      sim->arm_model().forward(robot.arm->joint_state().position, calibration.end_effector_frame) *
-      calibration.ee_T_left;
-  const Eigen::Vector3d edge = world_T_left.inverse() * evaluation::book_frame(referee.book()).edge;
-  const Eigen::Matrix3d& k = calibration.left.K;
-  const cv::Point2d expected(k(0, 0) * edge.x() / edge.z() + k(0, 2), k(1, 1) * edge.y() / edge.z() + k(1, 2));
-  double best = 15.0;
-  const vision::LabelQuad* found = nullptr;
-  const std::vector<vision::LabelQuad> labels = vision::segment_labels(view.left);
-  for (const vision::LabelQuad& label : labels) {
-    const cv::Point2d c = controllers::edge_centre(label);
-    if (std::hypot(c.x - expected.x, c.y - expected.y) < best) {
-      best = std::hypot(c.x - expected.x, c.y - expected.y);
-      found = &label;
-    }
-  }
+  const std::optional<evaluation::LabelInView> in_view =
+      evaluation::find_label_in_view(*sim, robot, referee.book(), view.left);
+  const Eigen::Matrix3d& k = robot.camera->calibration().left.K;
   Measured m;
-  if (found == nullptr) return m;
+  if (!in_view) return m;
   m.segmented = true;
+  const vision::LabelQuad* found = &in_view->label;
+  const double depth = in_view->depth;
   vision::SpineParameters p;
   if (const char* v = std::getenv("SPINE_CONTRAST")) p.contrast = std::atof(v);
   if (const char* v = std::getenv("SPINE_MIN")) p.min_difference = std::atof(v);
   if (const char* v = std::getenv("SPINE_SMOOTH")) p.smoothing = std::atoi(v);
-  p.reach = 0.095 / (edge.z() / k(0, 0));  // the jaws' widest opening, as the grasp task looks
+  p.reach = 0.095 / (depth / k(0, 0));  // the jaws' widest opening, as the grasp task looks
   const vision::SpineSides sides = vision::measure_spine(view.left, *found, p);
-  if (sides.width()) m.width = *sides.width() / k(0, 0) * edge.z();
+  if (sides.width()) m.width = *sides.width() / k(0, 0) * depth;
   if (std::getenv("SPINE_DEBUG") != nullptr) {
     std::printf("  label %.1f..%.1f row %.1f sides %s %s\n", found->corners[0].x, found->corners[1].x, sides.row,
                 sides.left ? fmt::format("{:.1f}", *sides.left).c_str() : "-",

@@ -114,6 +114,29 @@ GraspReport run_refereed_grasp(const RobotMaker& make_robot, const RefereedGrasp
   return referee.score(result);
 }
 
+std::optional<LabelInView> find_label_in_view(const sim::SimSession& sim, const hal::Robot& robot,
+                                              const scene::GeneratedBook& book, const cv::Mat& left) {
+  const hal::StereoCalibration calibration = robot.camera->calibration();
+  const Eigen::Isometry3d world_T_left =
+      tasks::planar_pose(sim.world().base_pose().x(), sim.world().base_pose().y(), sim.world().base_pose().z()) *
+      sim.arm_model().forward(robot.arm->joint_state().position, calibration.end_effector_frame) *
+      calibration.ee_T_left;
+  // where the true edge centre projects: the label found nearest it is the book's
+  const Eigen::Vector3d edge = world_T_left.inverse() * book_frame(book).edge;
+  const Eigen::Matrix3d& k = calibration.left.K;
+  const cv::Point2d expected(k(0, 0) * edge.x() / edge.z() + k(0, 2), k(1, 1) * edge.y() / edge.z() + k(1, 2));
+  double best = 15.0;
+  std::optional<LabelInView> found;
+  for (const vision::LabelQuad& label : vision::segment_labels(left)) {
+    const cv::Point2d c = controllers::edge_centre(label);
+    if (std::hypot(c.x - expected.x, c.y - expected.y) < best) {
+      best = std::hypot(c.x - expected.x, c.y - expected.y);
+      found = LabelInView{label, edge.z()};
+    }
+  }
+  return found;
+}
+
 tasks::FeatureCalibration calibrate_grasp_feature(const RobotMaker& make_robot,
                                                   const std::optional<std::filesystem::path>& scene,
                                                   std::uint64_t seed) {
@@ -130,26 +153,10 @@ tasks::FeatureCalibration calibrate_grasp_feature(const RobotMaker& make_robot,
   sim->world().advance(0.2);
   robot.read_all(robot.clock->now(), hal::Duration(0.002));
   const tasks::StereoPair view = tasks::capture_pair(robot);
-  const hal::StereoCalibration calibration = robot.camera->calibration();
-  const Eigen::Isometry3d world_T_left =
-      tasks::planar_pose(sim->world().base_pose().x(), sim->world().base_pose().y(), sim->world().base_pose().z()) *
-      sim->arm_model().forward(robot.arm->joint_state().position, calibration.end_effector_frame) *
-      calibration.ee_T_left;
-  // where the true edge centre projects: the label found nearest it is the book's
-  const Eigen::Vector3d edge = world_T_left.inverse() * frame.edge;
-  const Eigen::Matrix3d& k = calibration.left.K;
-  const cv::Point2d expected(k(0, 0) * edge.x() / edge.z() + k(0, 2), k(1, 1) * edge.y() / edge.z() + k(1, 2));
-  double best = 15.0;
-  std::optional<cv::Point2d> found;
-  for (const vision::LabelQuad& label : vision::segment_labels(view.left)) {
-    const cv::Point2d c = controllers::edge_centre(label);
-    if (std::hypot(c.x - expected.x, c.y - expected.y) < best) {
-      best = std::hypot(c.x - expected.x, c.y - expected.y);
-      found = c;
-    }
-  }
+  const std::optional<LabelInView> found = find_label_in_view(*sim, robot, book, view.left);
   if (!found) throw RuntimeError("calibrate-grasp: the calibration book's label was not segmented in view");
-  return {(found->x - k(0, 2)) / k(0, 0), edge.z(), tasks::kCalibrationWidth};
+  const Eigen::Matrix3d& k = robot.camera->calibration().left.K;
+  return {(controllers::edge_centre(found->label).x - k(0, 2)) / k(0, 0), found->depth, tasks::kCalibrationWidth};
 }
 
 std::vector<std::string> benchmark_books(const std::optional<std::filesystem::path>& scene_file, std::uint64_t seed,

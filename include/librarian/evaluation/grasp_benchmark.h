@@ -37,12 +37,21 @@ struct RefereedGraspOptions {
 };
 
 /// Sets up the simulated robot before `options.book` as a search would leave it, runs the
-/// grasp episode with `observer` watching beside the referee, and scores it. A book the
-/// catalog records beyond the gripper's limits is refused before the robot is set up.
+/// grasp episode with `observer` watching beside the referee, and scores it.
 /// @throws InputError for a bad scene, an unknown, missing or welded book, a set-up out of
 /// the arm's reach, or a robot that is not simulated.
 GraspReport run_refereed_grasp(const RobotMaker& make_robot, const RefereedGraspOptions& options,
                                tasks::GraspTaskObserver* observer = nullptr);
+
+/// A book's label as the referee finds it in the left image of a simulated robot: the
+/// segmented label whose edge centre is nearest (within 15 px) where the true label's edge
+/// centre projects, and the depth of that true point in the left camera's frame (m).
+struct LabelInView {
+  vision::LabelQuad label;
+  double depth = 0.0;
+};
+std::optional<LabelInView> find_label_in_view(const sim::SimSession& sim, const hal::Robot& robot,
+                                              const scene::GeneratedBook& book, const cv::Mat& left);
 
 /// The calibration routine: the gripper placed where it should be in front of the first
 /// benchmark book of the scene (from the ground truth: the offline teaching of the paper),
