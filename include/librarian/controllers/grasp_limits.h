@@ -1,25 +1,12 @@
 #pragma once
 /// @file
-/// The gripper's physical limits for a book, and the refusal before an attempt: a book the
-/// library records as wider than the jaws take, or heavier than the grip holds, is not tried.
-///
-/// The description is what the library knows of the book (its catalog record: thickness and
-/// weight, entered when the book was catalogued), not what the simulator knows. A part that is
-/// not recorded rules nothing out; the checks inside the grasp (the jaws at their widest, the
-/// payload once lifted) still stop it.
-
-#include <optional>
-#include <string>
+/// The gripper's physical limits for a book: the widest spine its jaws take and the heaviest
+/// book its grip holds. The grasp task refuses a spine seen wider before touching it; the
+/// grasp weighs the book in the hold and puts back one heavier (docs/grasp.md).
 
 #include "librarian/controllers/book_grasp.h"
 
 namespace librarian::controllers {
-
-/// A book's size and weight as the library records them; either may be unknown.
-struct BookDescription {
-  std::optional<double> width;  ///< m, the spine's width (the book's thickness)
-  std::optional<double> mass;   ///< kg
-};
 
 /// The widest and heaviest book the grasp takes.
 struct GraspLimits {
@@ -35,9 +22,5 @@ struct GraspLimits {
 /// leaves no width.
 GraspLimits grasp_limits(const GraspParameters& parameters, double width_margin = 0.005, double payload_share = 0.9,
                          double gravity = 9.81);
-
-/// Why the book must not be attempted, or nullopt when nothing recorded rules it out.
-/// @throws InputError for a recorded width or mass that is not positive and finite.
-std::optional<std::string> refusal_reason(const BookDescription& book, const GraspLimits& limits);
 
 }  // namespace librarian::controllers
