@@ -18,5 +18,5 @@ target_compile_options(reach_map PRIVATE ${LIBRARIAN_WARNINGS})
 
 # how well the spine's width is measured in the grasp's reading view (against the truth)
 add_executable(spine_widths spine_widths.cpp)
-target_link_libraries(spine_widths PRIVATE librarian_evaluation librarian_app librarian_vision opencv_imgcodecs)
+target_link_libraries(spine_widths PRIVATE librarian_evaluation librarian_app librarian_vision)
 target_compile_options(spine_widths PRIVATE ${LIBRARIAN_WARNINGS})

@@ -6,8 +6,10 @@
 // segmented quad nearest where the true label's edge projects), measures the spine
 // (vision::measure_spine) and compares the width, taken on the label's depth, with the true
 // one. Prints one line a book and a summary; the referee's truth is read here only.
+// SPINE_CONTRAST, SPINE_MIN and SPINE_SMOOTH in the environment override the parameters of
+// the same meaning (vision::SpineParameters), for tuning on the development seeds.
 //
-//   build/bench/spine_widths SEEDS BOOKS SCENE...     e.g. 1..5 4 scenes/default.yaml
+//   build/bench/spine_widths SEEDS BOOKS SCENE...     e.g. 11..16 3 scenes/default.yaml
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -15,14 +17,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
 
 #include "librarian/app/common_options.h"
+#include "librarian/controllers/grasp_limits.h"
 #include "librarian/evaluation/grasp_benchmark.h"
 #include "librarian/evaluation/grasp_referee.h"
-#include "librarian/kinematics/librarian_arm.h"
 #include "librarian/sim/sim_backend.h"
 #include "librarian/tasks/grasp_task.h"
 #include "librarian/tasks/robot_session.h"
@@ -54,21 +55,16 @@ Measured measure_one(const evaluation::RobotMaker& make, const std::string& scen
   Measured m;
   if (!in_view) return m;
   m.segmented = true;
-  const vision::LabelQuad* found = &in_view->label;
   const double depth = in_view->depth;
   vision::SpineParameters p;
   if (const char* v = std::getenv("SPINE_CONTRAST")) p.contrast = std::atof(v);
   if (const char* v = std::getenv("SPINE_MIN")) p.min_difference = std::atof(v);
   if (const char* v = std::getenv("SPINE_SMOOTH")) p.smoothing = std::atoi(v);
-  p.reach = 0.095 / (depth / k(0, 0));  // the jaws' widest opening, as the grasp task looks
-  const vision::SpineSides sides = vision::measure_spine(view.left, *found, p);
+  // as far as the jaws open, as the grasp task looks
+  const double max_width = controllers::grasp_limits(tasks::default_grasp_task_options().grasp.grasp).max_width;
+  p.reach = max_width / (depth / k(0, 0));
+  const vision::SpineSides sides = vision::measure_spine(view.left, in_view->label, p);
   if (sides.width()) m.width = *sides.width() / k(0, 0) * depth;
-  if (std::getenv("SPINE_DEBUG") != nullptr) {
-    std::printf("  label %.1f..%.1f row %.1f sides %s %s\n", found->corners[0].x, found->corners[1].x, sides.row,
-                sides.left ? fmt::format("{:.1f}", *sides.left).c_str() : "-",
-                sides.right ? fmt::format("{:.1f}", *sides.right).c_str() : "-");
-    cv::imwrite(fmt::format("/tmp/w/spine_{}.png", code), view.left);
-  }
   return m;
 }
 

@@ -58,6 +58,7 @@ struct ApproachPlan {
   Eigen::Vector3d edge_left = Eigen::Vector3d::Zero();  // the label's edge on the plane, left optical frame
   double label_width = 0.0;                             // m, as seen
   std::optional<double> spine_width;                    // m, as seen, when both sides were found
+  double spine_width_uncertainty = 0.0;                 // m: each side is found to about a pixel
   double width = 0.0;                                   // m, the approach's opening
   Eigen::VectorXd q;                                    // the posture that reaches the start
 };
@@ -121,6 +122,7 @@ bool measure_book(Episode& e, const ReadingView& view, ApproachPlan& plan) {
   spine.reach = limits.max_width / metres_per_pixel;
   const vision::SpineSides sides = vision::measure_spine(view.images.left, label, spine);
   if (sides.width()) plan.spine_width = *sides.width() * metres_per_pixel;
+  plan.spine_width_uncertainty = 2.0 * metres_per_pixel;
   e.result.seen_width_m = plan.spine_width;
   if (sides.left_past_reach || sides.right_past_reach) {
     return e.fail(GraspFailure::refused_too_wide,
@@ -230,8 +232,7 @@ bool set_up_grasp(Episode& e, const ReadingView& view, const ApproachPlan& plan,
   setup.plane = controllers::move_plane(view.plane, now_T_reading);
   setup.initial_width = plan.width;
   setup.seen_width = plan.spine_width;
-  // each side is found to about a pixel
-  setup.seen_width_uncertainty = 2.0 * plan.edge_left.z() / e.calibration.left.K(0, 0);
+  setup.seen_width_uncertainty = plan.spine_width_uncertainty;
   setup.label_width = plan.label_width;
   // s* moves by half the change of opening: the left nail is half the opening off the centre
   const FeatureCalibration& c = e.options.feature;

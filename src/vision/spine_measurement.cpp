@@ -28,7 +28,8 @@ void check(const cv::Mat& image, const SpineParameters& p) {
   if (!(p.band_height > 0.0 && p.band_gap >= 0.0 && p.contrast > 0.0 && p.min_difference > 0.0 && p.reach > 0.0 &&
         p.smoothing >= 0))
     throw InputError(
-        "spine measurement: band_height, contrast, min_difference and reach must be positive, band_gap >= 0");
+        "spine measurement: band_height, contrast, min_difference and reach must be positive, band_gap and "
+        "smoothing not negative");
 }
 
 // dx per dy of the label's left and right sides

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
 /// The library's catalog as the robot holds it: every catalogued book, on the shelves or
-/// not, with what the library records of it (not its thickness or mass). The robot reads labels against it and reasons
-/// with its shelf order; it is what a real library gives the robot too.
+/// not, with what the library records of it (not its thickness or mass). The robot reads
+/// labels against it and reasons with its shelf order; it is what a real library gives the
+/// robot too.
 
 #include <cstddef>
 #include <filesystem>
