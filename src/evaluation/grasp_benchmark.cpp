@@ -114,9 +114,9 @@ GraspReport run_refereed_grasp(const RobotMaker& make_robot, const RefereedGrasp
   return referee.score(result);
 }
 
-std::optional<LabelInView> find_label_in_view(const sim::SimSession& sim, const hal::Robot& robot,
+std::optional<LabelInView> find_label_in_view(sim::SimSession& sim, const hal::Robot& robot,
                                               const scene::GeneratedBook& book, const cv::Mat& left) {
-  const hal::StereoCalibration calibration = robot.camera->calibration();
+  const hal::StereoCalibration calibration = sim.camera_calibration(robot.camera->readout());  // the truth
   const Eigen::Isometry3d world_T_left =
       tasks::planar_pose(sim.world().base_pose().x(), sim.world().base_pose().y(), sim.world().base_pose().z()) *
       sim.arm_model().forward(robot.arm->joint_state().position, calibration.end_effector_frame) *

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "librarian/common/error.h"
+#include "librarian/common/seed_streams.h"
 #include "librarian/common/units.h"
 #include "librarian/controllers/grasp_episode.h"
 #include "librarian/kinematics/inverse_kinematics.h"
@@ -163,8 +164,15 @@ double setup_offset(std::uint64_t seed, double setup_error) {
   return off(random);
 }
 
+Eigen::Vector4d arrival_error(std::uint64_t seed, const scene::ArrivalErrors& errors) {
+  std::mt19937_64 random(stream_seed(seed, streams::kArrival));
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double x = unit(random), y = unit(random), yaw = unit(random), height = unit(random);
+  return {errors.position * x, errors.position * y, errors.yaw * yaw, errors.camera_height * height};
+}
+
 void place_robot(sim::SimSession& session, const scene::GeneratedBook& book, const Eigen::Isometry3d& world_T_goal,
-                 const std::string& frame, double width) {
+                 const std::string& frame, double width, const Eigen::Vector3d& base_error) {
   const BookFrame f = book_frame(book);
   const Eigen::Vector3d base = base_pose_for(controllers::approach_pose(f.axes(), f.edge, width), f);
   // the arm in its vertical plane, elbow up (S2 cannot reach an elbow-down posture): the
@@ -181,7 +189,8 @@ void place_robot(sim::SimSession& session, const scene::GeneratedBook& book, con
                     book.call_number, ik.position_error * 1000.0));
   }
   spdlog::debug("set-up posture: {}", fmt::join(std::vector<double>(ik.q.data(), ik.q.data() + ik.q.size()), " "));
-  session.world().set_start(base, ik.q, width);
+  // the arm where the robot meant it, the base where it truly stopped
+  session.set_start(base + base_error, ik.q, width, base);
 }
 
 GraspReferee::GraspReferee(std::shared_ptr<sim::SimSession> session, const std::string& book)
@@ -190,12 +199,14 @@ GraspReferee::GraspReferee(std::shared_ptr<sim::SimSession> session, const std::
       frame_(book_frame(*book_)) {}
 
 void GraspReferee::place_at_reading_view(double offset) {
+  const Eigen::Vector4d error = arrival_error(session_->options().seed, session_->options().scene.robot.arrival);
   const Eigen::Vector3d label = frame_.edge + 0.5 * book_->label_size[0] * frame_.x;
-  const Eigen::Vector3d camera = label - kReadingDistance * frame_.z + offset * frame_.x;
+  const Eigen::Vector3d camera =
+      label - kReadingDistance * frame_.z + offset * frame_.x + error[3] * Eigen::Vector3d::UnitZ();
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.linear() = frame_.axes();
   pose.translation() = camera;
-  place_robot(*session_, *book_, pose, kinematics::frames::kCamera, 0.01);
+  place_robot(*session_, *book_, pose, kinematics::frames::kCamera, 0.01, error.head<3>());
 }
 
 void GraspReferee::on_approach_planned(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& base_T_task) {

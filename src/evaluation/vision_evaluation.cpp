@@ -138,12 +138,12 @@ void save_view(const std::filesystem::path& folder, std::uint64_t seed, const st
 // against the generated library
 class VisionReferee final : public tasks::ShelfReadingObserver {
  public:
-  VisionReferee(const scene::GeneratedLibrary& library, const kinematics::ArmModel& arm,
-                const hal::StereoCalibration& calibration, std::uint64_t seed, const VisionEvaluationOptions& options,
-                VisionEvaluation& e)
-      : library_(library),
+  VisionReferee(sim::SimSession& sim, const kinematics::ArmModel& arm, std::uint64_t seed,
+                const VisionEvaluationOptions& options, VisionEvaluation& e)
+      : sim_(sim),
+        library_(sim.ground_truth().library),
         arm_(arm),
-        calibration_(calibration),
+        calibration_(sim.camera_calibration()),
         seed_(seed),
         tag_(fmt::format("seed {}: ", seed)),
         options_(options),
@@ -152,8 +152,8 @@ class VisionReferee final : public tasks::ShelfReadingObserver {
   const std::string& tag() const { return tag_; }
 
   // the camera where the set-up put it: false, with a note, when it sees no label
-  bool sees_labels(const tasks::RobotReadings& readings) {
-    arrival_labels_ = visible_labels(library_, world_T_left(readings), calibration_.left, 0.0);
+  bool sees_labels() {
+    arrival_labels_ = visible_labels(library_, world_T_left(), calibration_.left, 0.0);
     if (arrival_labels_.empty()) e_.notes.push_back(tag_ + "no label in view where the camera arrived");
     return !arrival_labels_.empty();
   }
@@ -162,8 +162,8 @@ class VisionReferee final : public tasks::ShelfReadingObserver {
     if (options_.save_views) save_view(*options_.save_views, seed_, name, left);
   }
 
-  void on_arrival(const tasks::RobotReadings& readings, const vision::PlaneEstimate& plane) override {
-    const Eigen::Isometry3d world_T_arrival = world_T_left(readings);
+  void on_arrival(const tasks::RobotReadings&, const vision::PlaneEstimate& plane) override {
+    const Eigen::Isometry3d world_T_arrival = world_T_left();
     normal_world_ = true_book_normal(library_, arrival_labels_);
     const Eigen::Vector3d normal_camera = world_T_arrival.linear().transpose() * normal_world_;
     e_.plane_errors.push_back(std::acos(std::clamp(plane.normal.dot(normal_camera), -1.0, 1.0)) *
@@ -176,15 +176,15 @@ class VisionReferee final : public tasks::ShelfReadingObserver {
         plane.normal.z(), normal_camera.x(), normal_camera.y(), normal_camera.z());
   }
 
-  void on_aligned(const tasks::RobotReadings& readings) override {
-    world_T_aligned_ = world_T_left(readings);
+  void on_aligned(const tasks::RobotReadings&) override {
+    world_T_aligned_ = world_T_left();
     e_.aligned_tilts.push_back(std::acos(std::clamp(-world_T_aligned_.linear().col(2).dot(normal_world_), -1.0, 1.0)) *
                                units::kDegreesPerRadian);
   }
 
-  void on_sweep_frame(int frame, const tasks::RobotReadings& readings,
+  void on_sweep_frame(int frame, const tasks::RobotReadings&,
                       const std::vector<vision::TrackedLabel>& tracked) override {
-    const std::vector<TruthLabel> in_view = visible_labels(library_, world_T_left(readings), calibration_.left, 4.0);
+    const std::vector<TruthLabel> in_view = visible_labels(library_, world_T_left(), calibration_.left, 4.0);
     for (const TruthLabel& label : in_view) {
       swept_.insert(label.book);
       ++frames_in_view_[label.book];
@@ -209,16 +209,22 @@ class VisionReferee final : public tasks::ShelfReadingObserver {
   void score_sweep(const std::map<int, vision::TrackedLabel>& history);
 
  private:
-  Eigen::Isometry3d world_T_left(const tasks::RobotReadings& readings) const {
-    return tasks::world_T_frame(readings, arm_, calibration_.end_effector_frame, calibration_.ee_T_left);
+  // where the left camera truly is: the robot's odometry drifts and its calibration errs
+  Eigen::Isometry3d world_T_left() const {
+    tasks::RobotReadings truth;
+    truth.joints.position = sim_.world().arm_position();
+    const Eigen::Vector3d base = sim_.world().base_pose();
+    truth.odometry.pose = {base[0], base[1], base[2]};
+    return tasks::world_T_frame(truth, arm_, calibration_.end_effector_frame, calibration_.ee_T_left);
   }
   void score_label(const vision::LabelQuad& label, const tasks::ShelfReading& reading, std::size_t i,
                    const std::vector<TruthLabel>& labels, const std::vector<TruthLabel>& at_edge,
                    std::vector<bool>& used);
 
+  sim::SimSession& sim_;
   const scene::GeneratedLibrary& library_;
   const kinematics::ArmModel& arm_;
-  const hal::StereoCalibration& calibration_;
+  const hal::StereoCalibration& calibration_;  // the truth
   std::uint64_t seed_;
   std::string tag_;
   const VisionEvaluationOptions& options_;
@@ -328,7 +334,7 @@ bool arrive_off_parallel(hal::Robot& robot, const kinematics::ArmModel& arm, con
     e.notes.push_back(referee.tag() + move.why);
     return false;
   }
-  return referee.sees_labels(tasks::readings_of(robot));
+  return referee.sees_labels();
 }
 
 void add_stats(const tasks::ReadingStats& stats, const std::string& tag, VisionEvaluation& e) {
@@ -355,8 +361,7 @@ void evaluate_seed(const RobotMaker& make_robot, const scene::SceneDescription& 
   const scene::GeneratedLibrary& library = sim->ground_truth().library;
   tasks::start_robot(robot);
   const kinematics::ArmModel arm = kinematics::librarian_arm_model();
-  const hal::StereoCalibration calibration = robot.camera->calibration();
-  VisionReferee referee(library, arm, calibration, seed, options, e);
+  VisionReferee referee(*sim, arm, seed, options, e);
   if (!arrive_off_parallel(robot, arm, library, scene, options, seed, referee, e)) return;
 
   tasks::ShelfReadingOptions reading_options;

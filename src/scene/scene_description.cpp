@@ -26,9 +26,22 @@ std::array<double, 3> read_color(const YamlFields& fields, const std::array<doub
   return color;
 }
 
+CameraErrors read_camera_errors(const YamlFields& fields) {
+  fields.allow_only({"focal", "principal_point", "hand_eye_position", "hand_eye_rotation", "noise", "blur"});
+  CameraErrors errors;
+  errors.focal = fields.number_in("focal", errors.focal, 0.0, 0.1);
+  errors.principal_point = fields.number_in("principal_point", errors.principal_point, 0.0, 20.0);
+  errors.hand_eye_position = fields.number_in("hand_eye_position", errors.hand_eye_position, 0.0, 0.05);
+  errors.hand_eye_rotation = fields.number_in("hand_eye_rotation", errors.hand_eye_rotation, 0.0, 5.0);
+  errors.noise = fields.number_in("noise", errors.noise, 0.0, 50.0);
+  errors.blur = fields.number_in("blur", errors.blur, 0.0, 5.0);
+  return errors;
+}
+
 CameraSettings read_camera(const YamlFields& fields) {
-  fields.allow_only({"width", "height", "full_readout_factor"});
+  fields.allow_only({"width", "height", "full_readout_factor", "errors"});
   CameraSettings camera;
+  camera.errors = read_camera_errors(fields.mapping("errors"));
   camera.width = fields.integer_in("width", camera.width, 16, 4096);
   camera.height = fields.integer_in("height", camera.height, 16, 4096);
   camera.full_readout_factor = fields.integer_in("full_readout_factor", camera.full_readout_factor, 1, 4);
@@ -43,8 +56,26 @@ CameraSettings read_camera(const YamlFields& fields) {
   return camera;
 }
 
+ArrivalErrors read_arrival(const YamlFields& fields) {
+  fields.allow_only({"position", "yaw", "camera_height"});
+  ArrivalErrors arrival;
+  arrival.position = fields.number_in("position", arrival.position, 0.0, 0.1);
+  arrival.yaw = fields.number_in("yaw", arrival.yaw / kDegree, 0.0, 10.0) * kDegree;
+  arrival.camera_height = fields.number_in("camera_height", arrival.camera_height, 0.0, 0.05);
+  return arrival;
+}
+
+OdometryErrors read_odometry(const YamlFields& fields) {
+  fields.allow_only({"scale", "position_walk", "yaw_walk"});
+  OdometryErrors odometry;
+  odometry.scale = fields.number_in("scale", odometry.scale, 0.0, 0.2);
+  odometry.position_walk = fields.number_in("position_walk", odometry.position_walk, 0.0, 0.1);
+  odometry.yaw_walk = fields.number_in("yaw_walk", odometry.yaw_walk / kDegree, 0.0, 5.0) * kDegree;
+  return odometry;
+}
+
 RobotStart read_robot(const YamlFields& fields) {
-  fields.allow_only({"base", "arm", "gripper_width", "view"});
+  fields.allow_only({"base", "arm", "gripper_width", "view", "arrival", "odometry"});
   RobotStart robot;
   const auto base = fields.numbers<3>("base", {0.0, 0.0, 0.0});
   robot.base = {base[0], base[1], base[2] * kDegree};
@@ -54,6 +85,8 @@ RobotStart read_robot(const YamlFields& fields) {
   view.allow_only({"target", "distance"});
   robot.view.target = view.numbers<3>("target", robot.view.target);
   robot.view.distance = view.number_in("distance", robot.view.distance, 0.1, 1.5);
+  robot.arrival = read_arrival(fields.mapping("arrival"));
+  robot.odometry = read_odometry(fields.mapping("odometry"));
   return robot;
 }
 

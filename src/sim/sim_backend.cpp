@@ -4,10 +4,12 @@
 
 #include "librarian/common/embedded_resources.h"
 #include "librarian/common/error.h"
+#include "librarian/common/seed_streams.h"
 #include "librarian/common/units.h"
 #include "librarian/common/yaml_fields.h"
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/scene/mjcf_writer.h"
+#include "librarian/sim/camera_errors.h"
 #include "librarian/sim/wrench_noise.h"
 
 namespace librarian::sim {
@@ -113,9 +115,12 @@ class SimBase final : public hal::MobileBase {
     const Eigen::Vector3d pose = world.base_pose();
     const Eigen::Vector3d velocity = world.base_velocity();
     const double c = std::cos(pose[2]), s = std::sin(pose[2]);
+    const Eigen::Vector3d read = session_->odometry().read(pose);
+    const Eigen::Vector3d twist = session_->odometry().twist(
+        {c * velocity[0] + s * velocity[1], -s * velocity[0] + c * velocity[1], velocity[2]});
     odometry_.stamp = hal::Time(world.time());
-    odometry_.pose = {pose[0], pose[1], pose[2]};
-    odometry_.twist = {c * velocity[0] + s * velocity[1], -s * velocity[0] + c * velocity[1], velocity[2]};
+    odometry_.pose = {read[0], read[1], read[2]};
+    odometry_.twist = {twist[0], twist[1], twist[2]};
   }
 
   std::shared_ptr<SimSession> session_;
@@ -171,22 +176,12 @@ class SimGripper final : public hal::Gripper {
   hal::GripperState state_;
 };
 
-// the wrist sensor's noise stream: the scene's seed mixed (one splitmix64 step over a fixed
-// constant) so that it differs from the scene generator's stream, which uses the seed as is
-std::uint64_t wrist_sensor_seed(std::uint64_t seed) {
-  std::uint64_t z = seed ^ 0x77726973745f6674ULL;  // "wrist_ft"
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
 class SimWristSensor final : public hal::ForceTorqueSensor {
  public:
   explicit SimWristSensor(std::shared_ptr<SimSession> session)
       : hal::ForceTorqueSensor("sim wrist sensor"),
         session_(std::move(session)),
-        noise_(session_->options().scene.sensor, wrist_sensor_seed(session_->options().seed)) {}
+        noise_(session_->options().scene.sensor, stream_seed(session_->options().seed, streams::kWristSensor)) {}
 
   const hal::Wrench& wrench() const override { return wrench_; }
   Eigen::Vector2d range() const override { return {noise_.settings().force_range, noise_.settings().torque_range}; }
@@ -209,7 +204,10 @@ class SimWristSensor final : public hal::ForceTorqueSensor {
 class SimStereoCamera final : public hal::StereoCamera {
  public:
   explicit SimStereoCamera(std::shared_ptr<SimSession> session)
-      : hal::StereoCamera("sim stereo camera"), session_(std::move(session)) {}
+      : hal::StereoCamera("sim stereo camera"),
+        session_(std::move(session)),
+        image_errors_(session_->options().scene.camera.errors,
+                      stream_seed(session_->options().seed, streams::kCameraImages)) {}
 
   using hal::StereoCamera::calibration;
   const hal::StereoCalibration& calibration(hal::Readout readout) const override {
@@ -228,6 +226,8 @@ class SimStereoCamera final : public hal::StereoCamera {
       const int scale = readout_ == hal::Readout::full ? session_->options().scene.camera.full_readout_factor : 1;
       left_ = renderer.render(session_->world().data(), left_id_, scale);
       right_ = renderer.render(session_->world().data(), right_id_, scale);
+      image_errors_.apply(left_, scale);
+      image_errors_.apply(right_, scale);
     } catch (const std::exception&) {
       return hal::ReturnStatus::error;
     }
@@ -247,8 +247,11 @@ class SimStereoCamera final : public hal::StereoCamera {
     const Model& model = session_->world().model();
     left_id_ = model.id(mjOBJ_CAMERA, "camera_left");
     right_id_ = model.id(mjOBJ_CAMERA, "camera_right");
-    calibration_ = session_->camera_calibration(hal::Readout::decimated);
-    full_calibration_ = session_->camera_calibration(hal::Readout::full);
+    // what the robot is told: the true camera with its calibration's errors
+    const scene::CameraSettings& camera = session_->options().scene.camera;
+    calibration_ = calibration_with_errors(session_->camera_calibration(hal::Readout::decimated), camera.errors,
+                                           stream_seed(session_->options().seed, streams::kCameraCalibration));
+    full_calibration_ = hal::finer_calibration(calibration_, camera.full_readout_factor);
     readout_ = hal::Readout::decimated;
     // a still that cannot render is a setup error, not a failed grab in the cycle
     const mjModel* m = model.get();
@@ -265,7 +268,8 @@ class SimStereoCamera final : public hal::StereoCamera {
   hal::ReturnStatus on_write(hal::Time, hal::Duration) override { return hal::ReturnStatus::ok; }
 
  private:
-  std::shared_ptr<SimSession> session_;
+  std::shared_ptr<SimSession> session_;  // before image_errors_, which is built from it
+  ImageErrors image_errors_;
   int left_id_ = -1;
   int right_id_ = -1;
   hal::StereoCalibration calibration_;       // the decimated read-out's
@@ -307,15 +311,22 @@ SimSession::SimSession(SimBackendOptions options)
     : options_(std::move(options)),
       arm_model_(kinematics::librarian_arm_model()),
       world_files_(scene::build_world(options_.scene, options_.seed)),
-      world_(load_world_model(world_files_, scene_label(options_.scene)), options_.gains) {
+      world_(load_world_model(world_files_, scene_label(options_.scene)), options_.gains),
+      odometry_(options_.scene.robot.odometry, stream_seed(options_.seed, streams::kOdometry)) {
   const scene::RobotStart& start = options_.scene.robot;
+  const Eigen::Vector3d base(start.base[0], start.base[1], start.base[2]);
   try {
-    world_.set_start(Eigen::Vector3d(start.base[0], start.base[1], start.base[2]),
-                     Eigen::Map<const Eigen::VectorXd>(start.arm.data(), static_cast<Eigen::Index>(start.arm.size())),
-                     start.gripper_width);
+    set_start(base, Eigen::Map<const Eigen::VectorXd>(start.arm.data(), static_cast<Eigen::Index>(start.arm.size())),
+              start.gripper_width, base);
   } catch (const InputError& e) {
     throw InputError(scene_label(options_.scene) + ": robot.arm: " + e.what());
   }
+}
+
+void SimSession::set_start(const Eigen::Vector3d& base, const Eigen::VectorXd& arm, double gripper_width,
+                           const Eigen::Vector3d& believed_base) {
+  world_.set_start(base, arm, gripper_width);
+  odometry_.reset(base, believed_base);
 }
 
 hal::CameraIntrinsics SimSession::camera_intrinsics(int camera_id) const {

@@ -22,7 +22,10 @@ using testing::TempDir;
 
 // a thin red plate, fronto-parallel to the camera, whose front face centre is known:
 // shelf middle (world y = 0), 1 cm behind the front plane (x = 1.21), z = board 2 top + 3 cm
+// the camera exact: the marker must project where the calibration says to a pixel
 constexpr const char* kMarkerScene = R"(name: marker
+camera:
+  errors: {focal: 0, principal_point: 0, hand_eye_position: 0, hand_eye_rotation: 0, noise: 0, blur: 0}
 robot:
   view: {target: [1.2, 0.0, 0.95], distance: 0.45}
 shelf:

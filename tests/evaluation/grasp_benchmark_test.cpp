@@ -3,8 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "librarian/common/error.h"
 #include "librarian/sim/sim_backend.h"
+#include "support/exact_camera.h"
 #include "support/paths.h"
 
 namespace librarian::evaluation {
@@ -42,9 +45,13 @@ TEST(GraspBenchmarkTest, BenchmarkBooksAreFreeAndHaveFreeNeighbours) {
   EXPECT_FALSE(benchmark_books(std::filesystem::path(tilted), 1, 3, true).empty());
 }
 
+// taught with the camera as calibrated (exact); each seed's camera then errs around it
 TEST(GraspBenchmarkTest, TheBuiltInFeatureTargetIsWhatTheCalibrationLearns) {
   SimMaker sim;
-  const tasks::FeatureCalibration learned = calibrate_grasp_feature(sim.maker(), std::nullopt, 1);
+  testing::TempDir dir("exact_camera");
+  const std::filesystem::path scene = dir.path() / "default_exact_camera.yaml";
+  std::ofstream(scene) << testing::with_exact_camera(scene::default_scene_yaml());
+  const tasks::FeatureCalibration learned = calibrate_grasp_feature(sim.maker(), scene, 1);
   const tasks::FeatureCalibration built_in = tasks::default_feature_calibration();
   EXPECT_NEAR(learned.x, built_in.x, 1e-6);
   EXPECT_NEAR(learned.depth, built_in.depth, 1e-6);

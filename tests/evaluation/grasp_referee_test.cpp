@@ -61,6 +61,43 @@ TEST(GraspRefereeTest, TheSetUpsErrorIsSeededAndBounded) {
   EXPECT_EQ(setup_offset(3, 0.0), 0.0);
 }
 
+TEST(GraspRefereeTest, TheArrivalsErrorsAreSeededAndBounded) {
+  const scene::ArrivalErrors errors;
+  EXPECT_EQ(arrival_error(7, errors), arrival_error(7, errors));
+  EXPECT_NE(arrival_error(7, errors), arrival_error(8, errors));
+  Eigen::Vector4d largest = Eigen::Vector4d::Zero();
+  for (std::uint64_t seed = 0; seed < 200; ++seed) largest = largest.cwiseMax(arrival_error(seed, errors).cwiseAbs());
+  const Eigen::Vector4d bounds(errors.position, errors.position, errors.yaw, errors.camera_height);
+  EXPECT_TRUE((largest.array() <= bounds.array()).all());
+  EXPECT_TRUE((largest.array() > 0.8 * bounds.array()).all());  // the whole range is drawn
+  EXPECT_EQ(arrival_error(3, scene::ArrivalErrors{0.0, 0.0, 0.0}), Eigen::Vector4d::Zero());
+}
+
+// the robot stands where the arrival's error put it, and believes it stands where it meant
+TEST(GraspRefereeTest, TheReadingViewArrivesWithTheScenesErrorsAndTheOdometryUnaware) {
+  sim::SimBackendOptions options;
+  options.scene = scene::load_scene_or_default(std::nullopt);
+  options.seed = 1;
+  auto session = std::make_shared<sim::SimSession>(options);
+  tasks::RobotSession robot(sim::make_sim_robot(session));
+  GraspReferee referee(session, kBook);
+  referee.place_at_reading_view(0.0);
+  tasks::start_robot(robot.robot());
+  const Eigen::Vector4d error = arrival_error(1, options.scene.robot.arrival);
+  const hal::Pose2d& believed = robot.robot().base->odometry().pose;
+  const Eigen::Vector3d truth = session->world().base_pose();
+  EXPECT_NEAR(truth[0] - believed.x, error[0], 1e-6);
+  EXPECT_NEAR(truth[1] - believed.y, error[1], 1e-6);
+  EXPECT_NEAR(truth[2] - believed.yaw, error[2], 1e-6);
+  // where the robot believes its camera is: at the label's height plus the height's error
+  const hal::StereoCalibration& calibration = session->camera_calibration();
+  const Eigen::Isometry3d world_T_left =
+      tasks::world_T_frame(tasks::readings_of(robot.robot()), kinematics::librarian_arm_model(),
+                           calibration.end_effector_frame, calibration.ee_T_left);
+  const Eigen::Vector3d edge = world_T_left.inverse() * book_frame(referee.book()).edge;
+  EXPECT_NEAR(edge.y(), error[3], 0.002);  // y down: the camera stands error[3] above the label
+}
+
 TEST(GraspRefereeTest, TheLibrarysCatalogRecordsWhatACatalogDoesAndNotTheThicknessOrMass) {
   const scene::GeneratedLibrary& library = default_world().library;
   const tasks::Catalog catalog = library_catalog(library);

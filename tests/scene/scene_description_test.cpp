@@ -171,6 +171,53 @@ TEST(SceneDescriptionTest, BadWristSensorValuesNameTheirKey) {
   EXPECT_THAT(error_of("sensor: [1, 2]\n"), HasSubstr("sensor: expected a mapping"));
 }
 
+TEST(SceneDescriptionTest, CameraArrivalAndOdometryErrorsHaveRealisticDefaults) {
+  const SceneDescription scene = load_scene_string("name: bare\n", "bare.yaml");
+  EXPECT_EQ(scene.camera.errors.focal, 0.003);
+  EXPECT_EQ(scene.camera.errors.principal_point, 1.0);
+  EXPECT_EQ(scene.camera.errors.hand_eye_position, 0.001);
+  EXPECT_EQ(scene.camera.errors.hand_eye_rotation, 0.2);
+  EXPECT_EQ(scene.camera.errors.noise, 1.5);
+  EXPECT_EQ(scene.camera.errors.blur, 0.5);
+  EXPECT_EQ(scene.robot.arrival.position, 0.03);
+  EXPECT_NEAR(scene.robot.arrival.yaw, units::radians(3.0), 1e-15);
+  EXPECT_EQ(scene.robot.arrival.camera_height, 0.01);
+  EXPECT_EQ(scene.robot.odometry.scale, 0.01);
+  EXPECT_EQ(scene.robot.odometry.position_walk, 0.003);
+  EXPECT_NEAR(scene.robot.odometry.yaw_walk, units::radians(0.3), 1e-15);
+}
+
+TEST(SceneDescriptionTest, CameraArrivalAndOdometryErrorsAreReadInDegreesWhereAngles) {
+  const SceneDescription scene = load_scene_string(
+      "camera:\n  errors: {focal: 0.01, principal_point: 2, hand_eye_position: 0.002, hand_eye_rotation: 0.5,"
+      " noise: 0, blur: 1}\n"
+      "robot:\n  arrival: {position: 0.05, yaw: 5, camera_height: 0}\n  odometry: {scale: 0.02, yaw_walk: 1}\n",
+      "errors.yaml");
+  EXPECT_EQ(scene.camera.errors.focal, 0.01);
+  EXPECT_EQ(scene.camera.errors.principal_point, 2.0);
+  EXPECT_EQ(scene.camera.errors.hand_eye_position, 0.002);
+  EXPECT_EQ(scene.camera.errors.hand_eye_rotation, 0.5);  // degrees, as the struct keeps them
+  EXPECT_EQ(scene.camera.errors.noise, 0.0);
+  EXPECT_EQ(scene.camera.errors.blur, 1.0);
+  EXPECT_EQ(scene.camera.width, 640);  // the other camera keys keep their defaults
+  EXPECT_EQ(scene.robot.arrival.position, 0.05);
+  EXPECT_NEAR(scene.robot.arrival.yaw, units::radians(5.0), 1e-15);
+  EXPECT_EQ(scene.robot.arrival.camera_height, 0.0);
+  EXPECT_EQ(scene.robot.odometry.scale, 0.02);
+  EXPECT_EQ(scene.robot.odometry.position_walk, 0.003);
+  EXPECT_NEAR(scene.robot.odometry.yaw_walk, units::radians(1.0), 1e-15);
+}
+
+TEST(SceneDescriptionTest, BadErrorSettingsNameTheirKey) {
+  EXPECT_THAT(error_of("camera:\n  errors:\n    noise: -1\n"),
+              AllOf(HasSubstr("test.yaml:3:"), HasSubstr("camera.errors.noise: value -1 is outside")));
+  EXPECT_THAT(error_of("camera: {errors: {focal: 0.5}}\n"), HasSubstr("camera.errors.focal"));
+  EXPECT_THAT(error_of("camera: {errors: {gain: 1}}\n"), HasSubstr("unknown key 'camera.errors.gain'"));
+  EXPECT_THAT(error_of("robot: {arrival: {yaw: 20}}\n"), HasSubstr("robot.arrival.yaw"));
+  EXPECT_THAT(error_of("robot: {odometry: {scale: .nan}}\n"), HasSubstr("robot.odometry.scale: expected a number"));
+  EXPECT_THAT(error_of("robot: {odometry: [1]}\n"), HasSubstr("robot.odometry: expected a mapping"));
+}
+
 TEST(SceneDescriptionTest, MissingAndMalformedFiles) {
   EXPECT_THAT([] { load_scene_file("/tmp"); }, ::testing::ThrowsMessage<InputError>(HasSubstr("is a folder")));
   EXPECT_THROW(load_scene_file("/nonexistent/scene.yaml"), InputError);

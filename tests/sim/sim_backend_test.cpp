@@ -6,7 +6,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "librarian/common/error.h"
+#include "librarian/common/seed_streams.h"
 #include "librarian/common/units.h"
+#include "librarian/sim/camera_errors.h"
 #include "support/paths.h"
 
 namespace librarian::sim {
@@ -19,6 +21,14 @@ hal::Robot make_default_robot() {
   config["gl"] = "osmesa";
   config["scene"] = (testing::source_dir() / "scenes/plain_shelf.yaml").string();
   return registry.create("sim", config);
+}
+
+// the plain shelf with a perfect camera: no calibration error, noise or blur
+hal::Robot make_exact_camera_robot() {
+  SimBackendOptions options;
+  options.scene = scene::load_scene_file(testing::source_dir() / "scenes/plain_shelf.yaml");
+  options.scene.camera.errors = scene::CameraErrors{0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  return make_sim_robot(std::make_shared<SimSession>(options));
 }
 
 TEST(SimBackendTest, RegistersSimAndChecksItsConfiguration) {
@@ -167,7 +177,7 @@ TEST(SimBackendTest, GrabsASynchronisedPair) {
 }
 
 TEST(SimBackendTest, AFullReadoutSeesTheSameFieldTwiceAsFinely) {
-  hal::Robot robot = make_default_robot();
+  hal::Robot robot = make_exact_camera_robot();
   EXPECT_EQ(robot.camera->set_readout(hal::Readout::full), hal::ReturnStatus::error);  // not configured
   robot.start();
   EXPECT_EQ(robot.camera->readout(), hal::Readout::decimated);
@@ -241,6 +251,63 @@ TEST(SimBackendTest, TheWristSensorIsNoisyAndRepeatable) {
   EXPECT_GT(spread, 0.01);  // the robot holds still: what changes is the noise
   hal::Robot robot = make_default_robot();
   EXPECT_EQ(robot.wrist_sensor->range(), Eigen::Vector2d(200.0, 12.0));
+}
+
+// the robot is told the camera with the scene's calibration errors; the truth renders
+TEST(SimBackendTest, TheCameraIsToldItsCalibrationWithTheScenesErrors) {
+  hal::Robot robot = make_default_robot();
+  robot.start();
+  const std::shared_ptr<SimSession> session = find_session(robot);
+  const hal::StereoCalibration& truth = session->camera_calibration();
+  const hal::StereoCalibration& told = robot.camera->calibration();
+  const hal::StereoCalibration expected = calibration_with_errors(
+      truth, session->options().scene.camera.errors, stream_seed(session->options().seed, streams::kCameraCalibration));
+  EXPECT_EQ(told.left.K, expected.left.K);
+  EXPECT_TRUE(told.ee_T_right.isApprox(expected.ee_T_right, 0.0));
+  EXPECT_NE(told.left.K, truth.left.K);
+  EXPECT_FALSE(told.ee_T_left.isApprox(truth.ee_T_left, 1e-9));
+  EXPECT_EQ(robot.camera->calibration(hal::Readout::full).left.K(0, 0), 2.0 * told.left.K(0, 0));
+}
+
+// a still scene grabbed twice: the noise differs, the same seed repeats it
+TEST(SimBackendTest, ImagesAreNoisyAndRepeatable) {
+  const auto two_grabs = [](hal::Robot robot) {
+    robot.start();
+    std::vector<cv::Mat> images(2);
+    for (cv::Mat& image : images) {
+      EXPECT_EQ(robot.camera->grab(), hal::ReturnStatus::ok);
+      EXPECT_EQ(robot.camera->retrieve(hal::CameraSide::left, image), hal::ReturnStatus::ok);
+    }
+    return images;
+  };
+  const std::vector<cv::Mat> noisy = two_grabs(make_default_robot());
+  const std::vector<cv::Mat> again = two_grabs(make_default_robot());
+  const std::vector<cv::Mat> exact = two_grabs(make_exact_camera_robot());
+  EXPECT_GT(cv::norm(noisy[0], noisy[1], cv::NORM_L1), 0.0);
+  EXPECT_EQ(cv::norm(noisy[0], again[0], cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(noisy[1], again[1], cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(exact[0], exact[1], cv::NORM_INF), 0.0);
+  // 1.5 grey levels of noise and half a pixel of blur on the exact image
+  cv::Mat signed_difference;
+  cv::subtract(noisy[0], exact[0], signed_difference, cv::noArray(), CV_32F);
+  cv::Scalar mean, deviation;
+  cv::meanStdDev(signed_difference.reshape(1), mean, deviation);
+  EXPECT_GT(deviation[0], 1.0);
+  EXPECT_LT(deviation[0], 4.0);
+}
+
+// the odometry reads where the robot believes it stands, the world has it where it is
+TEST(SimBackendTest, TheOdometryReadsTheBelievedPoseAndItsDrift) {
+  hal::Robot robot = make_default_robot();
+  const std::shared_ptr<SimSession> session = find_session(robot);
+  const Eigen::VectorXd arm = session->world().arm_position();
+  session->set_start({0.02, -0.01, 0.03}, arm, 0.02, Eigen::Vector3d::Zero());
+  robot.start();
+  const hal::Pose2d& read = robot.base->odometry().pose;
+  EXPECT_NEAR(read.x, 0.0, 1e-9);
+  EXPECT_NEAR(read.y, 0.0, 1e-9);
+  EXPECT_NEAR(read.yaw, 0.0, 1e-9);
+  EXPECT_NEAR(session->world().base_pose()[0], 0.02, 1e-6);
 }
 
 }  // namespace

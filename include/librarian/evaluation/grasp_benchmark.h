@@ -50,7 +50,7 @@ struct LabelInView {
   vision::LabelQuad label;
   double depth = 0.0;
 };
-std::optional<LabelInView> find_label_in_view(const sim::SimSession& sim, const hal::Robot& robot,
+std::optional<LabelInView> find_label_in_view(sim::SimSession& sim, const hal::Robot& robot,
                                               const scene::GeneratedBook& book, const cv::Mat& left);
 
 /// The calibration routine: the gripper placed where it should be in front of the first

@@ -95,12 +95,18 @@ class OutOfReachError : public InputError {
 /// The sideways error (m) of a seed's set-up: uniform in [-setup_error, setup_error].
 double setup_offset(std::uint64_t seed, double setup_error);
 
+/// The set-up's arrival errors of a seed (scene::ArrivalErrors): the base's x, y (m) and yaw
+/// (rad) and the camera's height (m), each uniform in +-its setting.
+Eigen::Vector4d arrival_error(std::uint64_t seed, const scene::ArrivalErrors& errors);
+
 /// Teleports the simulated robot, not yet started, so that its arm frame `frame` (the tcp or
 /// the camera) is at `world_T_goal`, the base square to `book` where the approach to it is
-/// comfortable for the arm, the jaws open `width` (m). Set-up, not control.
+/// comfortable for the arm, the jaws open `width` (m). Then the base is moved by
+/// `base_error` (x, y m, yaw rad; the arm's joints stay) and its odometry reads where it was
+/// meant to stand: a search's arrival. Set-up, not control.
 /// @throws OutOfReachError when the arm cannot reach the goal.
 void place_robot(sim::SimSession& session, const scene::GeneratedBook& book, const Eigen::Isometry3d& world_T_goal,
-                 const std::string& frame, double width);
+                 const std::string& frame, double width, const Eigen::Vector3d& base_error = Eigen::Vector3d::Zero());
 
 /// Watches one grasp of `book` in `session` and scores it. It reads the simulator only.
 class GraspReferee final : public tasks::GraspTaskObserver {
@@ -110,7 +116,9 @@ class GraspReferee final : public tasks::GraspTaskObserver {
 
   const scene::GeneratedBook& book() const { return *book_; }
   /// The set-up: the robot, not yet started, with its camera level before the target's
-  /// label at the reading distance (0.30 m), off sideways by `offset` (m).
+  /// label at the reading distance (0.30 m), off sideways by `offset` (m), then the scene's
+  /// arrival errors of the session's seed (robot.arrival): the camera's height off, the base
+  /// off in position and yaw with the arm's joints as they were, the odometry unaware.
   /// @throws OutOfReachError when the arm cannot reach that view.
   void place_at_reading_view(double offset);
 

@@ -14,12 +14,44 @@
 
 namespace librarian::scene {
 
+/// The simulated stereo camera's imperfections: how far the calibration the robot is given
+/// is from the camera that renders, and what the images suffer. Each camera's errors are
+/// drawn once from the scene's seed; the noise afresh for every image.
+///
+/// The defaults are those of a calibrated industrial stereo head on an arm (the MEGA-D on
+/// the PA-10): a checkerboard calibration leaves focal lengths about 0.3% and principal
+/// points about a pixel off; a hand-eye calibration leaves the pair's mount about a
+/// millimetre and 0.2 degrees off; a CCD at indoor light shows 1.5 grey levels of noise, and
+/// a lens focused for 0.3 m blurs by about half a pixel.
+struct CameraErrors {
+  /// Relative, standard deviation of each camera's focal-length error: the calibration says
+  /// f (1 + e), e drawn from N(0, focal^2), the same e for both axes. Range [0, 0.1].
+  double focal = 0.003;
+  /// Pixels of the decimated read-out, standard deviation of each principal point's error on
+  /// each axis. Range [0, 20].
+  double principal_point = 1.0;
+  /// m, standard deviation on each axis of the error of the pair's mount on the tool (the
+  /// hand-eye calibration's translation; both cameras move together). Range [0, 0.05].
+  double hand_eye_position = 0.001;
+  /// Degrees, standard deviation about each axis of the mount's rotation error. Range [0, 5].
+  double hand_eye_rotation = 0.2;
+  /// Grey levels (of 255), standard deviation of the white noise on each channel of each
+  /// pixel of every image. Range [0, 50].
+  double noise = 1.5;
+  /// Pixels of the decimated read-out, standard deviation of the Gaussian blur of every
+  /// image (defocus; twice as many pixels of a read-out twice as fine); 0 for none.
+  /// Range [0, 5].
+  double blur = 0.5;
+};
+
 /// Image size of each camera of the stereo pair (pixels), in its decimated (video)
-/// read-out, and how many times finer its full read-out is in each direction.
+/// read-out, how many times finer its full read-out is in each direction, and the
+/// simulated camera's errors.
 struct CameraSettings {
   int width = 640;
   int height = 240;
   int full_readout_factor = 2;
+  CameraErrors errors;
 };
 
 /// Where the camera looks when the run starts: its centre C is `distance` metres in front of
@@ -30,14 +62,45 @@ struct CameraView {
   double distance = 0.45;
 };
 
+/// Where a search leaves the robot before a book, against where it meant to stop: the
+/// errors of the benchmarks' set-up (the referee's), each drawn once from the seed,
+/// uniformly in +-the value. The defaults are the issue's: a holonomic base stops within
+/// 3 cm and 3 degrees, and the view's height, set from the library map's shelf heights and a
+/// book's label, is off by up to a centimetre.
+struct ArrivalErrors {
+  double position = 0.03;            ///< m, on each of the floor's axes. Range [0, 0.1].
+  double yaw = 0.05235987755982988;  ///< rad (3 degrees; the file gives degrees). Range [0, 10 degrees].
+  double camera_height = 0.01;       ///< m, the camera's height against the reading view's. Range [0, 0.05].
+};
+
+/// The simulated base's odometry: what it reads against where the base truly is. The error
+/// at the start is the arrival's (the robot believes it stands where it meant to); as the
+/// base moves, each read integrates the true motion since the last one, in the base's axes,
+/// with a scale error per axis drawn once and a random walk that grows with the distance
+/// travelled. The defaults are those of a mecanum-wheeled base on a library's floor (a 1%
+/// scale error, a few millimetres and a fraction of a degree of walk per metre).
+struct OdometryErrors {
+  /// Standard deviation of each axis's scale error (forward, sideways, turn), drawn once:
+  /// 0.01 reads a metre as 1 +- 0.01 m. Range [0, 0.2].
+  double scale = 0.01;
+  /// m / sqrt(m), the position's random walk per metre travelled. Range [0, 0.1].
+  double position_walk = 0.003;
+  /// rad / sqrt(m) (the file gives degrees), the heading's random walk per metre travelled
+  /// or radian turned. Range [0, 5 degrees].
+  double yaw_walk = 0.005235987755982988;
+};
+
 /// The robot's start: base pose on the floor (x, y in m, yaw in rad), the arm's joint
-/// positions (rad), the gripper opening (m) and the first view.
+/// positions (rad), the gripper opening (m) and the first view; the errors of a set-up that
+/// stands it before a book, and of its odometry.
 struct RobotStart {
   std::array<double, 3> base{0.0, 0.0, 0.0};
   std::array<double, 7> arm{0.0, 0.5235987755982988, 0.0, 1.2217304763960306,
                             0.0, 1.0471975511965976, 0.0};  // 0 30 0 70 0 60 0 degrees
   double gripper_width = 0.02;
   CameraView view;
+  ArrivalErrors arrival;
+  OdometryErrors odometry;
 };
 
 /// A box standing on one board of the shelf.

@@ -11,6 +11,7 @@
 #include "librarian/scene/mjcf_writer.h"
 #include "librarian/scene/scene_description.h"
 #include "librarian/sim/gl_context.h"
+#include "librarian/sim/odometry_errors.h"
 #include "librarian/sim/renderer.h"
 #include "librarian/sim/robot_world.h"
 
@@ -46,9 +47,17 @@ class SimSession final : public hal::BackendState {
   const scene::World& ground_truth() const { return world_files_; }
   /// The renderer, made on first use (GL context included). @throws RuntimeError.
   Renderer& renderer();
-  /// The stereo camera's calibration at `readout`, computed from the model on first use (the
-  /// camera device asks when it is configured): exact, as the simulation renders it.
+  /// The stereo camera's calibration at `readout`, computed from the model on first use:
+  /// exact, as the simulation renders it. The camera device tells the robot this with the
+  /// scene's calibration errors (camera_errors.h); the referee's ground truth is this.
   const hal::StereoCalibration& camera_calibration(hal::Readout readout = hal::Readout::decimated);
+  /// Teleports the robot, not yet started: the base truly at `base` (x, y, yaw), its odometry
+  /// reading `believed_base` from now on, the arm at `arm` and the jaws open `gripper_width`.
+  /// Set-up, not control. @throws InputError as RobotWorld::set_start.
+  void set_start(const Eigen::Vector3d& base, const Eigen::VectorXd& arm, double gripper_width,
+                 const Eigen::Vector3d& believed_base);
+  /// The base's odometry model (its errors), which the base device reads through.
+  OdometryModel& odometry() { return odometry_; }
 
  private:
   hal::CameraIntrinsics camera_intrinsics(int camera_id) const;
@@ -57,6 +66,7 @@ class SimSession final : public hal::BackendState {
   kinematics::ArmModel arm_model_;
   scene::World world_files_;
   RobotWorld world_;
+  OdometryModel odometry_;
   std::unique_ptr<Renderer> renderer_;
   std::optional<hal::StereoCalibration> calibration_;       // the decimated read-out's
   std::optional<hal::StereoCalibration> full_calibration_;  // the full read-out's

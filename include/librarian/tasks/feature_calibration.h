@@ -21,8 +21,9 @@ struct FeatureCalibration {
 /// The gripper's opening the calibration is taught at (m).
 inline constexpr double kCalibrationWidth = 0.01;
 
-/// The calibration built into the program (the output of `librarian calibrate-grasp` on
-/// the built-in default scene, seed 1).
+/// The calibration built into the program: the output of `librarian calibrate-grasp` on
+/// the built-in default scene, seed 1, with the simulated camera exact (`camera.errors` all
+/// 0), the camera as its calibration has it; each seed's camera then errs around that.
 FeatureCalibration default_feature_calibration();
 
 /// Reads a calibration written by `calibrate-grasp --out`.
