@@ -27,10 +27,12 @@ std::array<double, 3> read_color(const YamlFields& fields, const std::array<doub
 }
 
 CameraErrors read_camera_errors(const YamlFields& fields) {
-  fields.allow_only({"focal", "principal_point", "hand_eye_position", "hand_eye_rotation", "noise", "blur"});
+  fields.allow_only(
+      {"focal", "principal_point", "disparity", "hand_eye_position", "hand_eye_rotation", "noise", "blur"});
   CameraErrors errors;
   errors.focal = fields.number_in("focal", errors.focal, 0.0, 0.1);
   errors.principal_point = fields.number_in("principal_point", errors.principal_point, 0.0, 20.0);
+  errors.disparity = fields.number_in("disparity", errors.disparity, 0.0, 5.0);
   errors.hand_eye_position = fields.number_in("hand_eye_position", errors.hand_eye_position, 0.0, 0.05);
   errors.hand_eye_rotation = fields.number_in("hand_eye_rotation", errors.hand_eye_rotation, 0.0, 5.0);
   errors.noise = fields.number_in("noise", errors.noise, 0.0, 50.0);

@@ -20,6 +20,7 @@ void check_setting(const char* name, double value) {
 void check(const scene::CameraErrors& errors) {
   check_setting("focal", errors.focal);
   check_setting("principal_point", errors.principal_point);
+  check_setting("disparity", errors.disparity);
   check_setting("hand_eye_position", errors.hand_eye_position);
   check_setting("hand_eye_rotation", errors.hand_eye_rotation);
   check_setting("noise", errors.noise);
@@ -40,13 +41,11 @@ class Draws {
   std::normal_distribution<double> normal_{0.0, 1.0};
 };
 
-hal::CameraIntrinsics intrinsics_with_errors(hal::CameraIntrinsics k, const scene::CameraErrors& errors, Draws& draws) {
-  const double focal = draws.normal(errors.focal);
-  const double cx = draws.normal(errors.principal_point), cy = draws.normal(errors.principal_point);
+hal::CameraIntrinsics intrinsics_with_errors(hal::CameraIntrinsics k, double focal, const Eigen::Vector2d& principal) {
   k.K(0, 0) *= 1.0 + focal;
   k.K(1, 1) *= 1.0 + focal;
-  k.K(0, 2) += cx;
-  k.K(1, 2) += cy;
+  k.K(0, 2) += principal.x();
+  k.K(1, 2) += principal.y();
   return k;
 }
 
@@ -57,8 +56,12 @@ hal::StereoCalibration calibration_with_errors(const hal::StereoCalibration& tru
   check(errors);
   Draws draws(seed);
   hal::StereoCalibration c = truth;
-  c.left = intrinsics_with_errors(truth.left, errors, draws);
-  c.right = intrinsics_with_errors(truth.right, errors, draws);
+  // the rectified pair's intrinsics, and the right's principal point off by the disparity's
+  const double focal = draws.normal(errors.focal);
+  const double cx = draws.normal(errors.principal_point), cy = draws.normal(errors.principal_point);
+  const double disparity = draws.normal(errors.disparity);
+  c.left = intrinsics_with_errors(truth.left, focal, {cx, cy});
+  c.right = intrinsics_with_errors(truth.right, focal, {cx + disparity, cy});
   // the mount's error, about the pair's midpoint on the tool
   const Eigen::Vector3d shift = draws.normal3(errors.hand_eye_position);
   const Eigen::Vector3d turn = draws.normal3(units::radians(errors.hand_eye_rotation));

@@ -346,6 +346,7 @@ std::vector<int> ransac_inliers(const std::vector<Eigen::Vector3d>& points, cons
     const Eigen::Vector3d normal = (points[b] - points[a]).cross(points[c] - points[a]);
     if (normal.norm() < 1e-12) continue;
     const Eigen::Vector3d unit = normal.normalized();
+    if (std::abs(unit.z()) < std::cos(parameters.max_tilt)) continue;  // not facing the camera
     std::vector<int> inliers = inliers_of(points, unit, -unit.dot(points[a]), parameters.inlier_distance);
     if (inliers.size() > best_inliers.size()) best_inliers = std::move(inliers);
   }
@@ -447,6 +448,8 @@ PlaneEstimate estimate_plane(const cv::Mat& left_image, const cv::Mat& right_ima
                              const hal::StereoCalibration& calibration, const PlaneParameters& parameters) {
   const cv::Mat left = grey_of(left_image, "left"), right = grey_of(right_image, "right");
   check_sizes(left, right, calibration);
+  if (!(parameters.max_tilt > 0.0 && parameters.max_tilt <= 0.5 * M_PI))
+    throw InputError("plane estimation: max_tilt must be in (0, pi/2] rad");
   const StereoGeometry geometry = stereo_geometry(calibration, parameters);
   const std::vector<Match> matches =
       epipolar_matches(left_features(left, parameters), left, right, geometry, parameters);
@@ -462,7 +465,8 @@ PlaneEstimate estimate_plane(const cv::Mat& left_image, const cv::Mat& right_ima
     if (!fit_plane(found.points, inliers, normal, offset)) return estimate;
     inliers = inliers_of(found.points, normal, offset, parameters.inlier_distance);
   }
-  if (static_cast<int>(inliers.size()) < parameters.min_inliers) {
+  if (static_cast<int>(inliers.size()) < parameters.min_inliers ||
+      std::abs(normal.z()) < std::cos(parameters.max_tilt)) {
     estimate.inliers = static_cast<int>(inliers.size());
     return estimate;
   }

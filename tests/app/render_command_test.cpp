@@ -25,7 +25,7 @@ using testing::TempDir;
 // the camera exact: the marker must project where the calibration says to a pixel
 constexpr const char* kMarkerScene = R"(name: marker
 camera:
-  errors: {focal: 0, principal_point: 0, hand_eye_position: 0, hand_eye_rotation: 0, noise: 0, blur: 0}
+  errors: {focal: 0, principal_point: 0, disparity: 0, hand_eye_position: 0, hand_eye_rotation: 0, noise: 0, blur: 0}
 robot:
   view: {target: [1.2, 0.0, 0.95], distance: 0.45}
 shelf:

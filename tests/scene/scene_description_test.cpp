@@ -175,6 +175,7 @@ TEST(SceneDescriptionTest, CameraArrivalAndOdometryErrorsHaveRealisticDefaults) 
   const SceneDescription scene = load_scene_string("name: bare\n", "bare.yaml");
   EXPECT_EQ(scene.camera.errors.focal, 0.003);
   EXPECT_EQ(scene.camera.errors.principal_point, 1.0);
+  EXPECT_EQ(scene.camera.errors.disparity, 0.1);
   EXPECT_EQ(scene.camera.errors.hand_eye_position, 0.001);
   EXPECT_EQ(scene.camera.errors.hand_eye_rotation, 0.2);
   EXPECT_EQ(scene.camera.errors.noise, 1.5);
@@ -189,12 +190,14 @@ TEST(SceneDescriptionTest, CameraArrivalAndOdometryErrorsHaveRealisticDefaults) 
 
 TEST(SceneDescriptionTest, CameraArrivalAndOdometryErrorsAreReadInDegreesWhereAngles) {
   const SceneDescription scene = load_scene_string(
-      "camera:\n  errors: {focal: 0.01, principal_point: 2, hand_eye_position: 0.002, hand_eye_rotation: 0.5,"
+      "camera:\n  errors: {focal: 0.01, principal_point: 2, disparity: 0.3, hand_eye_position: 0.002, "
+      "hand_eye_rotation: 0.5,"
       " noise: 0, blur: 1}\n"
       "robot:\n  arrival: {position: 0.05, yaw: 5, camera_height: 0}\n  odometry: {scale: 0.02, yaw_walk: 1}\n",
       "errors.yaml");
   EXPECT_EQ(scene.camera.errors.focal, 0.01);
   EXPECT_EQ(scene.camera.errors.principal_point, 2.0);
+  EXPECT_EQ(scene.camera.errors.disparity, 0.3);
   EXPECT_EQ(scene.camera.errors.hand_eye_position, 0.002);
   EXPECT_EQ(scene.camera.errors.hand_eye_rotation, 0.5);  // degrees, as the struct keeps them
   EXPECT_EQ(scene.camera.errors.noise, 0.0);

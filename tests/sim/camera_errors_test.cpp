@@ -32,7 +32,7 @@ hal::StereoCalibration true_pair() {
 
 scene::CameraErrors no_errors() {
   scene::CameraErrors e;
-  e.focal = e.principal_point = e.hand_eye_position = e.hand_eye_rotation = e.noise = e.blur = 0.0;
+  e.focal = e.principal_point = e.disparity = e.hand_eye_position = e.hand_eye_rotation = e.noise = e.blur = 0.0;
   return e;
 }
 
@@ -53,19 +53,21 @@ TEST(CameraErrorsTest, WithoutErrorsTheCalibrationIsTheTruth) {
   EXPECT_EQ(told.end_effector_frame, "tcp");
 }
 
-// over many seeds the errors spread as the settings say; the pair stays rigid
-TEST(CameraErrorsTest, TheErrorsSpreadAsSetAndThePairStaysRigid) {
+// over many seeds the errors spread as the settings say; the pair stays a rigid, rectified
+// pair whose disparities are off only by the disparity's error
+TEST(CameraErrorsTest, TheErrorsSpreadAsSetAndThePairStaysRigidAndRectified) {
   const hal::StereoCalibration truth = true_pair();
   const scene::CameraErrors errors;  // the defaults
-  std::vector<double> focal, principal, shift, turn;
+  std::vector<double> focal, principal, disparity, shift, turn;
   for (std::uint64_t seed = 0; seed < 400; ++seed) {
     const hal::StereoCalibration told = calibration_with_errors(truth, errors, seed);
-    for (const hal::CameraIntrinsics* k : {&told.left, &told.right}) {
-      focal.push_back(k->K(0, 0) / 300.0 - 1.0);
-      EXPECT_DOUBLE_EQ(k->K(0, 0), k->K(1, 1));
-      principal.push_back(k->K(0, 2) - 319.5);
-      principal.push_back(k->K(1, 2) - 119.5);
-    }
+    focal.push_back(told.left.K(0, 0) / 300.0 - 1.0);
+    EXPECT_EQ(told.left.K(0, 0), told.left.K(1, 1));
+    EXPECT_EQ(told.left.K(0, 0), told.right.K(0, 0));
+    EXPECT_EQ(told.left.K(1, 2), told.right.K(1, 2));  // rows stay rectified
+    principal.push_back(told.left.K(0, 2) - 319.5);
+    principal.push_back(told.left.K(1, 2) - 119.5);
+    disparity.push_back(told.right.K(0, 2) - told.left.K(0, 2));
     EXPECT_NEAR(told.baseline(), truth.baseline(), 1e-12);
     const Eigen::Isometry3d left_T_right = told.ee_T_left.inverse() * told.ee_T_right;
     EXPECT_TRUE(left_T_right.isApprox(truth.ee_T_left.inverse() * truth.ee_T_right, 1e-12));
@@ -77,6 +79,7 @@ TEST(CameraErrorsTest, TheErrorsSpreadAsSetAndThePairStaysRigid) {
   }
   EXPECT_NEAR(sample_deviation(focal), errors.focal, 0.1 * errors.focal);
   EXPECT_NEAR(sample_deviation(principal), errors.principal_point, 0.1 * errors.principal_point);
+  EXPECT_NEAR(sample_deviation(disparity), errors.disparity, 0.1 * errors.disparity);
   EXPECT_NEAR(sample_deviation(shift), errors.hand_eye_position, 0.1 * errors.hand_eye_position);
   // the angle of three N(0, s^2) axes: Maxwell, mean 2 s sqrt(2 / pi)
   double mean_turn = 0.0;

@@ -27,7 +27,7 @@ hal::Robot make_default_robot() {
 hal::Robot make_exact_camera_robot() {
   SimBackendOptions options;
   options.scene = scene::load_scene_file(testing::source_dir() / "scenes/plain_shelf.yaml");
-  options.scene.camera.errors = scene::CameraErrors{0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  options.scene.camera.errors = scene::CameraErrors{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   return make_sim_robot(std::make_shared<SimSession>(options));
 }
 

@@ -12,7 +12,8 @@ namespace librarian::testing {
 
 /// The key that makes a scene's simulated camera exact: no calibration error, noise or blur.
 inline constexpr const char* kExactCameraErrors =
-    "  errors: {focal: 0, principal_point: 0, hand_eye_position: 0, hand_eye_rotation: 0, noise: 0, blur: 0}\n";
+    "  errors: {focal: 0, principal_point: 0, disparity: 0, hand_eye_position: 0, hand_eye_rotation: 0, noise: 0,"
+    " blur: 0}\n";
 
 /// Scene YAML `yaml` with its camera made exact: the errors key added under its top-level
 /// `camera:` line, or a camera key with it when there is none.

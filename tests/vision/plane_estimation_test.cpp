@@ -301,6 +301,24 @@ TEST(PlaneEstimationTest, TheLabelPlaneFindsItsRowFromTheSegmentedLabels) {
   EXPECT_LT(std::acos(std::min(1.0, fallback.normal.dot(board.board))) / kRadiansPerDegree, 1.0);
 }
 
+// a board's top seen at a grazing angle, 70 degrees from the optical axis: a plane, but not
+// the books' spines, which face the camera
+TEST(PlaneEstimationTest, APlaneSeenAtAGrazingAngleIsNotTheBooks) {
+  const hal::StereoCalibration c = calibration();
+  const Eigen::Vector3d n =
+      Eigen::AngleAxisd(70.0 * kRadiansPerDegree, Eigen::Vector3d::UnitX()) * -Eigen::Vector3d::UnitZ();
+  const Eigen::Isometry3d left_T_right = c.ee_T_left.inverse() * c.ee_T_right;
+  const cv::Mat art = texture();
+  const cv::Mat left = view_of_plane(c.left, Eigen::Isometry3d::Identity(), n, 0.25, art);
+  const cv::Mat right = view_of_plane(c.right, left_T_right, n, 0.25, art);
+  EXPECT_FALSE(estimate_plane(left, right, c).valid);
+  PlaneParameters any_plane;
+  any_plane.max_tilt = M_PI / 2;
+  const PlaneEstimate grazing = estimate_plane(left, right, c, any_plane);
+  ASSERT_TRUE(grazing.valid);
+  EXPECT_NEAR(grazing.tilt(), 70.0 * kRadiansPerDegree, 2.0 * kRadiansPerDegree);
+}
+
 TEST(PlaneEstimationTest, NoTextureGivesNoPlaneAndBadInputIsAnError) {
   const hal::StereoCalibration c = calibration();
   const cv::Mat blank(240, 640, CV_8U, cv::Scalar(128));
@@ -309,6 +327,9 @@ TEST(PlaneEstimationTest, NoTextureGivesNoPlaneAndBadInputIsAnError) {
   EXPECT_THROW(alignment_motion(plane, c, 0.3), InputError);
   EXPECT_THROW(estimate_plane(cv::Mat(), blank, c), InputError);
   EXPECT_THROW(estimate_plane(cv::Mat(100, 100, CV_8U), cv::Mat(100, 100, CV_8U), c), InputError);
+  PlaneParameters no_tilt;
+  no_tilt.max_tilt = 0.0;
+  EXPECT_THROW(estimate_plane(blank, blank, c, no_tilt), InputError);
 }
 
 }  // namespace

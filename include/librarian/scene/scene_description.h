@@ -15,21 +15,27 @@
 namespace librarian::scene {
 
 /// The simulated stereo camera's imperfections: how far the calibration the robot is given
-/// is from the camera that renders, and what the images suffer. Each camera's errors are
+/// is from the camera that renders, and what the images suffer. The calibration's errors are
 /// drawn once from the scene's seed; the noise afresh for every image.
 ///
-/// The defaults are those of a calibrated industrial stereo head on an arm (the MEGA-D on
-/// the PA-10): a checkerboard calibration leaves focal lengths about 0.3% and principal
-/// points about a pixel off; a hand-eye calibration leaves the pair's mount about a
-/// millimetre and 0.2 degrees off; a CCD at indoor light shows 1.5 grey levels of noise, and
-/// a lens focused for 0.3 m blurs by about half a pixel.
+/// The pair is rectified, as the MEGA-D head streams it: one focal length and principal
+/// point for both, the right camera's principal point off the left's only by the stereo
+/// calibration's disparity error. The defaults are those of a calibrated head on an arm: a
+/// checkerboard calibration leaves the focal length about 0.3% and the principal point about
+/// a pixel off, and the disparity about a tenth of a pixel; a hand-eye calibration leaves the
+/// pair's mount about a millimetre and 0.2 degrees off; a CCD at indoor light shows 1.5 grey
+/// levels of noise, and a lens focused for 0.3 m blurs by about half a pixel.
 struct CameraErrors {
-  /// Relative, standard deviation of each camera's focal-length error: the calibration says
-  /// f (1 + e), e drawn from N(0, focal^2), the same e for both axes. Range [0, 0.1].
+  /// Relative, standard deviation of the pair's focal-length error: the calibration says
+  /// f (1 + e), e drawn from N(0, focal^2), for both axes of both cameras. Range [0, 0.1].
   double focal = 0.003;
-  /// Pixels of the decimated read-out, standard deviation of each principal point's error on
-  /// each axis. Range [0, 20].
+  /// Pixels of the decimated read-out, standard deviation of the pair's principal-point error
+  /// on each axis (both cameras). Range [0, 20].
   double principal_point = 1.0;
+  /// Pixels of the decimated read-out, standard deviation of the right camera's horizontal
+  /// principal point's error against the left's: every disparity is read off by it.
+  /// Range [0, 5].
+  double disparity = 0.1;
   /// m, standard deviation on each axis of the error of the pair's mount on the tool (the
   /// hand-eye calibration's translation; both cameras move together). Range [0, 0.05].
   double hand_eye_position = 0.001;

@@ -13,9 +13,10 @@
 namespace librarian::sim {
 
 /// The calibration a robot would have been given for the true camera `truth` (its
-/// decimated read-out): each camera's focal length and principal point off by errors drawn
-/// from `errors`, and the pair's mount on the tool moved and turned by one drawn error (both
-/// cameras together, about the pair's midpoint). The draws come from `seed` alone, in a
+/// decimated read-out, a rectified pair): the pair's focal length and principal point off by
+/// errors drawn from `errors`, the right camera's horizontal principal point further off by
+/// the disparity's error, and the pair's mount on the tool moved and turned by one drawn
+/// error (both cameras together, about the pair's midpoint). The draws come from `seed` alone, in a
 /// fixed order, whatever the settings: a setting of 0 leaves that part exact and the others
 /// as they were.
 /// @throws InputError when a setting is negative or not finite.

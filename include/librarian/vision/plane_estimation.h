@@ -40,7 +40,12 @@ struct PlaneParameters {
   int ransac_iterations = 300;
   /// Fewest inliers a valid estimate has (3 whatever less this says).
   int min_inliers = 12;
-  std::uint64_t seed = 1;  ///< seed of RANSAC's random samples
+  /// rad: the plane sought faces the camera. RANSAC draws only planes whose normal is within
+  /// this of the optical axis, and an estimate tilted more is not valid: the books' spines
+  /// are looked at from the front, where a board's top or a bookcase's side, seen at a grazing
+  /// angle, is not what is sought. In (0, pi/2]; pi/2 accepts any plane.
+  double max_tilt = 1.0471975511965976;  // 60 degrees
+  std::uint64_t seed = 1;                ///< seed of RANSAC's random samples
   /// Only features inside this part of the left image (pixels; empty: all of it). The row of
   /// labels lies on the spines' plane better than the shelf board and the books' tops do.
   cv::Rect region;
