@@ -5,7 +5,8 @@
 // before the label, off sideways as eval-grasp sets it up), grabs the left image, finds the target's label (the
 // segmented quad nearest where the true label's edge projects), measures the spine
 // (vision::measure_spine) and compares the width, taken on the label's depth, with the true
-// one. Prints one line a book and a summary; the referee's truth is read here only.
+// one. Prints one line a book (with how far the camera stands from the spine's centre along
+// the shelf) and a summary; the referee's truth is read here only.
 // SPINE_CONTRAST, SPINE_MIN and SPINE_SMOOTH in the environment override the parameters of
 // the same meaning (vision::SpineParameters), for tuning on the development seeds.
 //
@@ -36,7 +37,8 @@ using namespace librarian;
 
 struct Measured {
   bool segmented = false;
-  std::optional<double> width;  // m
+  std::optional<double> width;     // m
+  double camera_off_centre = 0.0;  // m, the camera's optical centre from the spine's centre, along the shelf (truth)
 };
 
 Measured measure_one(const evaluation::RobotMaker& make, const std::string& scene, std::uint64_t seed,
@@ -53,6 +55,18 @@ Measured measure_one(const evaluation::RobotMaker& make, const std::string& scen
       evaluation::find_label_in_view(*sim, robot, referee.book(), view.left);
   const Eigen::Matrix3d& k = robot.camera->calibration().left.K;
   Measured m;
+  {
+    const hal::StereoCalibration& truth_calibration = sim->camera_calibration();
+    const Eigen::Vector3d base = sim->world().base_pose();
+    const Eigen::Vector3d camera =
+        (tasks::planar_pose(base.x(), base.y(), base.z()) *
+         sim->arm_model().forward(robot.arm->joint_state().position, truth_calibration.end_effector_frame) *
+         truth_calibration.ee_T_left)
+            .translation();
+    const scene::GeneratedBook& book = referee.book();
+    const Eigen::Vector3d centre(book.position[0], book.position[1], book.position[2]);
+    m.camera_off_centre = (camera - centre).dot(evaluation::book_frame(book).x);
+  }
   if (!in_view) return m;
   m.segmented = true;
   const double depth = in_view->depth;
@@ -92,8 +106,8 @@ int main(int argc, char** argv) {
         if (!m.segmented) ++unsegmented;
         if (m.segmented && !m.width) ++unmeasured;
         if (m.width) errors.push_back(*m.width - truth);
-        std::printf("%s %llu '%s' true %.1f mm measured %s\n", argv[s], static_cast<unsigned long long>(seed),
-                    code.c_str(), truth * 1000.0,
+        std::printf("%s %llu '%s' camera %+.1f mm off its centre, true %.1f mm measured %s\n", argv[s],
+                    static_cast<unsigned long long>(seed), code.c_str(), m.camera_off_centre * 1000.0, truth * 1000.0,
                     m.width ? fmt::format("{:.1f} mm ({:+.1f})", *m.width * 1000.0, (*m.width - truth) * 1000.0).c_str()
                             : (m.segmented ? "no side" : "label not segmented"));
       }
