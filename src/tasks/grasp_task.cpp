@@ -58,7 +58,7 @@ struct ApproachPlan {
   Eigen::Vector3d edge_left = Eigen::Vector3d::Zero();  // the label's edge on the plane, left optical frame
   double label_width = 0.0;                             // m, as seen
   std::optional<double> spine_width;                    // m, as seen, when both sides were found
-  double spine_width_uncertainty = 0.0;                 // m: each side is found to about a pixel
+  double spine_width_uncertainty = 0.0;                 // m, how far the seen width may be off
   double width = 0.0;                                   // m, the approach's opening
   Eigen::VectorXd q;                                    // the posture that reaches the start
 };
@@ -122,7 +122,7 @@ bool measure_book(Episode& e, const ReadingView& view, ApproachPlan& plan) {
   spine.reach = limits.max_width / metres_per_pixel;
   const vision::SpineSides sides = vision::measure_spine(view.images.left, label, spine);
   if (sides.width()) plan.spine_width = *sides.width() * metres_per_pixel;
-  plan.spine_width_uncertainty = 2.0 * metres_per_pixel;
+  plan.spine_width_uncertainty = e.options.spine_width_uncertainty * metres_per_pixel;
   e.result.seen_width_m = plan.spine_width;
   if (sides.left_past_reach || sides.right_past_reach) {
     return e.fail(GraspFailure::refused_too_wide,
@@ -322,6 +322,8 @@ GraspTaskResult run_grasp_task(hal::Robot& robot, const kinematics::ArmModel& ar
                                GraspTaskObserver* observer) {
   if (!(std::abs(options.approach_offset) <= 0.03))
     throw InputError("grasp task: the approach offset must be in [-0.03, 0.03] m");
+  if (!(options.spine_width_uncertainty >= 0.0 && options.spine_width_uncertainty <= 20.0))
+    throw InputError("grasp task: the spine width's uncertainty must be in [0, 20] px");
   if (!(options.feature.depth > 0.0))
     throw InputError("the grasp's feature calibration is missing: run calibrate-grasp");
   const CatalogRecord& record = record_of(catalog, book);

@@ -83,6 +83,10 @@ TEST_F(GraspTaskTest, BadRequestsAreInputErrors) {
   options = default_grasp_task_options();
   options.feature.depth = 0.0;
   EXPECT_THROW(grasp(catalog_, "QA76.73 .C15 1995", options), InputError);
+  options = default_grasp_task_options();
+  options.spine_width_uncertainty = -1.0;
+  EXPECT_THAT([&] { grasp(catalog_, "QA76.73 .C15 1995", options); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("uncertainty")));
   EXPECT_EQ(world_->grabs, 0);
 }
 
@@ -124,6 +128,7 @@ TEST(GraspTaskFunctionsTest, TheDefaultOptionsCarryThisRobotsToolAndPosture) {
   EXPECT_EQ(options.grasp.posture, grasp_posture());
   EXPECT_EQ(grasp_posture().size(), 7);
   EXPECT_EQ(options.approach_offset, 0.0);
+  EXPECT_EQ(options.spine_width_uncertainty, 3.0);  // px at the label's depth
 }
 
 }  // namespace

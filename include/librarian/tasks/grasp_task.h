@@ -47,6 +47,10 @@ struct GraspTaskOptions {
   /// How the target's spine is measured in the reading view (its `reach` is set from the
   /// jaws' widest opening).
   vision::SpineParameters spine;
+  /// Pixels at the label's depth in the reading view: how far the spine's seen width may be
+  /// off, which widens the grasp's decisions that the width bounds
+  /// (controllers::BookGrasp). In [0, 20].
+  double spine_width_uncertainty = 3.0;
 };
 
 /// The options of this robot: controllers::GraspOptions with the librarian's tool load and
