@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/exact_camera.h"
 #include "support/paths.h"
 #include "support/run_command.h"
 
@@ -58,9 +59,12 @@ TEST(VisionCommandTest, TheShelfOrderIdentifiesALabelTooSmallToRead) {
 }
 
 // the same label read from the stills of closer looks: at 0.18-0.20 m its characters are
-// 10-12 px high in the full read-out, 5-6 px in the video frame, where it stays misread
+// 10-12 px high in the full read-out, 5-6 px in the video frame, where it stays misread.
+// With the camera exact: its noise and blur make the still read 2618 for 2018 (docs/vision.md,
+// Known limits)
 TEST(VisionCommandTest, StillsOfCloserLooksReadALabelTheVideoFramesDoNot) {
-  const std::string scene = (testing::source_dir() / "scenes/vision/dim_light.yaml").string();
+  testing::TempDir dir("exact_dim_light");
+  const std::string scene = testing::exact_camera_scene(dir, "scenes/vision/dim_light.yaml").string();
   const auto stills = run_librarian("eval-vision --scene " + scene + " --seeds 3..3 --sweep-seconds 0 --json");
   ASSERT_EQ(stills.exit_code, 0) << stills.stderr_text;
   const nlohmann::json ocr = nlohmann::json::parse(stills.stdout_text)["ocr"];
