@@ -381,8 +381,11 @@ void evaluate_seed(const RobotMaker& make_robot, const scene::SceneDescription& 
       // the tracking experiment: the base carries the camera along the shelf
       vision::VisionPipeline pipeline(engine);
       pipeline.set_catalog(&catalog.index());
-      tasks::SweepOptions sweep{options.sweep_seconds, options.sweep_speed, options.frame_rate,
-                                referee.world_T_aligned().linear().col(0)};
+      // along the shelf as the robot sees it aligned: its own readings and calibration
+      const hal::StereoCalibration& told = robot.camera->calibration();
+      const Eigen::Vector3d along =
+          tasks::world_T_frame(tasks::readings_of(robot), arm, told.end_effector_frame, told.ee_T_left).linear().col(0);
+      tasks::SweepOptions sweep{options.sweep_seconds, options.sweep_speed, options.frame_rate, along};
       const tasks::SweepResult swept = tasks::sweep_shelf(robot, pipeline, sweep, stats, referee);
       e.frames += swept.frames;
       e.segmentation_tracking_milliseconds += swept.segmentation_tracking_milliseconds;

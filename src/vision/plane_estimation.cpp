@@ -465,17 +465,15 @@ PlaneEstimate estimate_plane(const cv::Mat& left_image, const cv::Mat& right_ima
     if (!fit_plane(found.points, inliers, normal, offset)) return estimate;
     inliers = inliers_of(found.points, normal, offset, parameters.inlier_distance);
   }
-  if (static_cast<int>(inliers.size()) < parameters.min_inliers ||
-      std::abs(normal.z()) < std::cos(parameters.max_tilt)) {
-    estimate.inliers = static_cast<int>(inliers.size());
-    return estimate;
-  }
+  estimate.inliers = static_cast<int>(inliers.size());
+  if (static_cast<int>(inliers.size()) < parameters.min_inliers) return estimate;
   // with patches, the mixed model's plane where it can be fitted
   const PatchFit patch_fit = parameters.patches.empty() ? PatchFit{} : patch_plane(found, inliers, parameters);
   if (patch_fit.valid) {
     normal = patch_fit.normal;
     offset = patch_fit.offset;
   }
+  if (std::abs(normal.z()) < std::cos(parameters.max_tilt)) return estimate;  // not facing the camera
   return valid_estimate(normal, offset, found.points, inliers, patch_fit, parameters);
 }
 

@@ -16,7 +16,7 @@ TEST(SeedStreamsTest, EachStreamOfASeedIsItsOwn) {
       EXPECT_NE(stream_seed(seed, stream), seed);
     }
   }
-  static_assert(stream_seed(1, 2) == stream_seed(1, 2));  // a pure function, usable at compile time
+  static_assert(stream_seed(1, 2) != stream_seed(2, 2));  // usable at compile time
 }
 
 TEST(SeedStreamsTest, TheWristSensorsStreamIsTheOneItAlwaysHad) {

@@ -113,6 +113,11 @@ TEST(SimBackendTest, BaseDrivesInItsOwnFrame) {
   EXPECT_NEAR(odometry.pose.y, 0.2, 0.01);
   EXPECT_NEAR(odometry.pose.x, 0.0, 0.01);
   EXPECT_NEAR(odometry.twist.vx, 0.2, 0.01);  // reported in the base frame
+  // where the base truly is: the odometry's errors are a percent of the way
+  const Eigen::Vector3d truth = find_session(robot)->world().base_pose();
+  EXPECT_NEAR(truth[2], M_PI / 2, 0.02);
+  EXPECT_NEAR(truth[1], 0.2, 0.01);
+  EXPECT_NEAR(truth[0], 0.0, 0.01);
 }
 
 TEST(SimBackendTest, ActivationDropsACommandGivenBefore) {
@@ -297,7 +302,7 @@ TEST(SimBackendTest, ImagesAreNoisyAndRepeatable) {
 }
 
 // the odometry reads where the robot believes it stands, the world has it where it is
-TEST(SimBackendTest, TheOdometryReadsTheBelievedPoseAndItsDrift) {
+TEST(SimBackendTest, TheOdometryReadsThePoseTheRobotBelieves) {
   hal::Robot robot = make_default_robot();
   const std::shared_ptr<SimSession> session = find_session(robot);
   const Eigen::VectorXd arm = session->world().arm_position();
