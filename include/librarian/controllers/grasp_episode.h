@@ -47,7 +47,8 @@ struct GraspSetup {
   std::optional<double> seen_width;
   /// The target label's width as seen (m), when measured.
   std::optional<double> label_width;
-  /// m the seen width may be off (a pixel at each side, at the label's depth). Range: [0, 0.01).
+  /// m the seen width may be off (the grasp task sets it from
+  /// GraspTaskOptions::spine_width_uncertainty, in pixels at the label's depth). Range: [0, 0.01).
   double seen_width_uncertainty = 0.0;
 };
 
