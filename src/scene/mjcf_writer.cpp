@@ -36,6 +36,8 @@ class MjcfStream {
 // on a board or against a side. With the default 1.0 every book had 1.0 on the boards.
 constexpr const char* kFurnitureFriction = "0.05 0.005 0.0001";
 
+// a board or side: its own static body, so that the broad phase pairs a moving body only with
+// the furniture near it (MuJoCo 2.2.2 tests every geom of a pair of bodies whose boxes overlap)
 void write_box_geom(MjcfStream& out, const std::string& name, double cx, double cy, double cz, double hx, double hy,
                     double hz, const std::array<double, 3>& color) {
   out << "      <geom name=\"" << name << "\" type=\"box\" pos=\"" << cx << " " << cy << " " << cz << "\" size=\"" << hx
@@ -107,10 +109,12 @@ void write_library_assets(MjcfStream& out, const World& world, const std::vector
 void write_welded_book(MjcfStream& out, const GeneratedBook& book, int label_page, const library::Bookcase& b,
                        const std::array<double, 3>& shelf_origin);
 
+// writes the bookcase and adds its static bodies that can touch something to `static_bodies`
 void write_bookcase(MjcfStream& out, const library::Bookcase& b, const World& world,
-                    const std::vector<AtlasPlacement>& placements) {
+                    const std::vector<AtlasPlacement>& placements, std::vector<std::string>& static_bodies) {
   const double t = b.board_thickness, st = b.side_thickness, hd = b.depth / 2;
   const std::array<double, 3> wood{0.50, 0.34, 0.20};
+  static_bodies.push_back("bookcase_" + b.id);
   out << "    <body name=\"bookcase_" << b.id << "\" pos=\"" << b.pose.x << " " << b.pose.y << " 0\" euler=\"0 0 "
       << b.pose.yaw << "\">\n";
   const double half_width = b.width() / 2;
@@ -134,7 +138,7 @@ void write_bookcase(MjcfStream& out, const library::Bookcase& b, const World& wo
   for (int m = 0; m < b.modules; ++m) {
     for (int shelf = 0; shelf < b.shelves; ++shelf) {
       const std::array<double, 3> origin{b.module_left(m) + b.module_width / 2, hd, b.shelf_top(shelf)};
-      bool opened = false;
+      bool opened = false, touchable = false;
       for (std::size_t i = 0; i < world.library.books.size(); ++i) {
         const GeneratedBook& book = world.library.books[i];
         if (book.bookcase != b.id || book.module != m || book.shelf != shelf || book.dynamic || book.flags.missing)
@@ -145,8 +149,10 @@ void write_bookcase(MjcfStream& out, const library::Bookcase& b, const World& wo
           opened = true;
         }
         write_welded_book(out, book, placements[i].page, b, origin);
+        touchable = touchable || book.touchable;
       }
       if (opened) out << "      </body>\n";
+      if (touchable) static_bodies.push_back("shelf_" + b.id + "_" + std::to_string(m) + "_" + std::to_string(shelf));
     }
   }
   out << "    </body>\n";
@@ -181,8 +187,12 @@ void write_book_geoms(MjcfStream& out, const GeneratedBook& book, int label_page
   out << indent << "<geom name=\"book_" << book.id << "\" type=\"box\" " << frame.str() << " size=\"" << w / 2 << " "
       << d / 2 << " " << h / 2 << "\" material=\"book_" << book.id << "\" friction=\"" << book.friction
       << " 0.005 0.0001\"" << (book.touchable ? "" : " contype=\"0\" conaffinity=\"0\"") << "/>\n";
-  out << indent << "<geom name=\"label_" << book.id << "\" type=\"mesh\" mesh=\"label_" << book.id << "\" "
-      << frame.str() << " material=\"labels" << label_page << "\" contype=\"0\" conaffinity=\"0\" group=\"1\"/>\n";
+  // the label in a body of its own welded to the book: a body with no collidable geom stays out
+  // of the broad phase, and the book's body keeps the one geom that add_pair's type check reads
+  out << indent << "<body name=\"label_" << book.id << "\" " << frame.str() << ">\n"
+      << indent << "  <geom name=\"label_" << book.id << "\" type=\"mesh\" mesh=\"label_" << book.id
+      << "\" material=\"labels" << label_page << "\" mass=\"0\" contype=\"0\" conaffinity=\"0\" group=\"1\"/>\n"
+      << indent << "</body>\n";
 }
 
 // a free book: its own body with a free joint
@@ -214,6 +224,20 @@ void write_welded_book(MjcfStream& out, const GeneratedBook& book, int label_pag
   const std::array<double, 4> quat{cz * q[0] - sz * q[3], cz * q[1] - sz * q[2], cz * q[2] + sz * q[1],
                                    cz * q[3] + sz * q[0]};
   write_book_geoms(out, book, label_page, local, quat, "        ");
+}
+
+// MuJoCo 2.2.2's broad phase pairs static bodies whose boxes overlap and then tests each pair of
+// their geoms, only to find them welded together: thousands of tests a step for a bookcase's
+// shelves. An exclusion skips such a pair before its geoms
+void write_static_excludes(MjcfStream& out, const std::vector<std::string>& static_bodies) {
+  if (static_bodies.size() < 2) return;
+  out << "  <contact>\n";
+  for (std::size_t i = 0; i < static_bodies.size(); ++i) {
+    for (std::size_t j = i + 1; j < static_bodies.size(); ++j) {
+      out << "    <exclude body1=\"" << static_bodies[i] << "\" body2=\"" << static_bodies[j] << "\"/>\n";
+    }
+  }
+  out << "  </contact>\n";
 }
 
 }  // namespace
@@ -305,15 +329,19 @@ static std::string world_mjcf_text(const SceneDescription& scene, const World& w
       << "    <geom name=\"floor\" type=\"plane\" size=\"20 20 0.1\" material=\"floor\"/>\n";
   for (size_t i = 0; i < scene.lights.size(); ++i) write_light(out, scene.lights[i], i);
   if (scene.has_shelf) write_shelf(out, scene);
+  std::vector<std::string> static_bodies;
   if (scene.library) {
-    for (const auto& placed : scene.library->bookcases()) write_bookcase(out, *placed.bookcase, world, placements);
+    for (const auto& placed : scene.library->bookcases()) {
+      write_bookcase(out, *placed.bookcase, world, placements, static_bodies);
+    }
     for (std::size_t i = 0; i < world.library.books.size(); ++i) {
       const GeneratedBook& book = world.library.books[i];
       if (book.dynamic && !book.flags.missing) write_free_book(out, book, placements[i].page);
     }
   }
-  out << "  </worldbody>\n"
-      << "</mujoco>\n";
+  out << "  </worldbody>\n";
+  write_static_excludes(out, static_bodies);
+  out << "</mujoco>\n";
   return out.str();
 }
 

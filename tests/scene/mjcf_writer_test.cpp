@@ -54,6 +54,37 @@ TEST(MjcfWriterTest, BoxesStandOnTheirBoard) {
   EXPECT_NEAR(center[2], scene.board_top(2) + 0.15, 1e-9);
 }
 
+// what keeps MuJoCo 2.2.2's broad phase cheap: a free book's body holds its one collidable
+// geom (the label hangs in a child body that never collides) with the book's own mass, and
+// no two static bodies are ever paired
+TEST(MjcfWriterTest, FreeBooksHaveOneGeomAndStaticBodiesAreNeverPaired) {
+  const SceneDescription scene = load_scene_string(default_scene_yaml(), "default");
+  const World world = build_world(scene, 2);
+  const auto model = sim::load_world_model(world, "default");
+  const mjModel* m = model->get();
+  int free_books = 0;
+  for (const GeneratedBook& book : world.library.books) {
+    if (!book.dynamic || book.flags.missing) continue;
+    ++free_books;
+    const int body = model->id(mjOBJ_BODY, "book_" + std::to_string(book.id));
+    EXPECT_EQ(m->body_geomnum[body], 1) << book.call_number;
+    EXPECT_NEAR(m->body_subtreemass[body], book.mass, 1e-8) << book.call_number;
+    const int label = model->id(mjOBJ_GEOM, "label_" + std::to_string(book.id));
+    EXPECT_EQ(m->body_weldid[m->geom_bodyid[label]], body) << book.call_number;
+  }
+  EXPECT_GT(free_books, 20);
+  int static_bodies = 0;
+  for (int b = 1; b < m->nbody; ++b) {
+    bool collides = false;
+    for (int g = m->body_geomadr[b]; g < m->body_geomadr[b] + m->body_geomnum[b]; ++g) {
+      collides = collides || m->geom_contype[g] != 0 || m->geom_conaffinity[g] != 0;
+    }
+    if (m->body_weldid[b] == 0 && collides) ++static_bodies;
+  }
+  EXPECT_GT(static_bodies, 10);  // the bookcase and its shelves of welded books
+  EXPECT_EQ(m->nexclude, static_bodies * (static_bodies - 1) / 2);
+}
+
 // the art's width in pixels of each label, from its mesh's texture coordinates
 std::map<int, int> label_art_widths(const World& world) {
   std::map<int, int> widths;
