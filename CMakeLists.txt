@@ -102,7 +102,7 @@ librarian_add_library(scene
 # the simulation backend: MuJoCo and off-screen GL (OSMesa or EGL, loaded at run time)
 librarian_add_library(sim
   SOURCES src/sim/model.cpp src/sim/gl_context.cpp src/sim/renderer.cpp src/sim/robot_world.cpp src/sim/sim_backend.cpp src/sim/mujoco_messages.cpp src/sim/wrench_noise.cpp
-          src/sim/camera_errors.cpp src/sim/odometry_errors.cpp
+          src/sim/camera_errors.cpp src/sim/odometry_errors.cpp src/sim/book_sleep.cpp
   PUBLIC_DEPS mujoco::mujoco librarian_hal librarian_scene librarian_kinematics opencv_core
   PRIVATE_DEPS librarian_common opencv_imgproc spdlog::spdlog ${CMAKE_DL_LIBS})
 

@@ -50,6 +50,7 @@ bool beyond_limits(const scene::GeneratedBook& book, const controllers::GraspLim
 
 void add_to_totals(const GraspReport& r, bool beyond, GraspBenchmark& b) {
   if (!r.unsettled_books.empty()) ++b.unsettled;
+  if (!r.welded_books_touched.empty()) ++b.touched_welded;
   if (r.episode.seen_width_m) b.width_errors_mm.push_back(*r.episode.seen_width_m * 1000.0 - r.book_width_cm * 10.0);
   // a refusal is right only for a book truly beyond the gripper's limits, for that reason;
   // attempting such a book is a missed refusal, not a grasp to count
@@ -262,7 +263,8 @@ nlohmann::json to_json(const GraspBenchmark& b) {
           {"clean_put_backs", b.clean_put_backs},
           {"max_lateral_error_at_contact_mm", b.worst_contact_error_mm()},
           {"spine_width_errors_mm", b.width_errors_mm},
-          {"grasps_in_scenes_not_at_rest", b.unsettled}};
+          {"grasps_in_scenes_not_at_rest", b.unsettled},
+          {"grasps_that_touched_a_welded_book", b.touched_welded}};
 }
 
 std::string format_table(const GraspBenchmark& b) {
@@ -292,6 +294,7 @@ std::string format_table(const GraspBenchmark& b) {
   }
   out += fmt::format("| lateral error at contact, max | {:.2f} mm | - | < 2 mm |\n", b.worst_contact_error_mm());
   out += fmt::format("| grasps whose scene was not at rest (`unsettled_books`) | {} | - | 0 |\n", b.unsettled);
+  out += fmt::format("| grasps that touched a welded book (`welded_books_touched`) | {} | - | 0 |\n", b.touched_welded);
   return out;
 }
 

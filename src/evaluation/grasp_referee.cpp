@@ -249,7 +249,38 @@ void GraspReferee::on_grasp_start(const cv::Mat&) {
     const int id = body_of(world, b);
     others_.emplace_back(id, world.body_pose(id).translation());
   }
+  for (const scene::GeneratedBook& b : session_->ground_truth().library.books) {
+    if (b.dynamic || !b.touchable || b.flags.missing) continue;
+    welded_geoms_[world.model().id(mjOBJ_GEOM, "book_" + std::to_string(b.id))] = &b;
+  }
   tcp_site_ = world.model().id(mjOBJ_SITE, "tcp");
+}
+
+void GraspReferee::note_welded_contacts() {
+  // moving: the robot, or a free book awake at more than 5 mm/s (one at rest may lean on a
+  // welded one, as on any book)
+  constexpr double kMovingSpeed = 0.005;  // m/s
+  const sim::RobotWorld& world = session_->world();
+  const mjModel* m = world.model().get();
+  const mjData* d = world.data().get();
+  const auto moving = [&](int geom) {
+    const int body = m->body_weldid[m->geom_bodyid[geom]];
+    if (body == 0 || world.is_asleep(body)) return false;
+    const int joint = m->body_jntadr[body];
+    if (m->body_jntnum[body] != 1 || m->jnt_type[joint] != mjJNT_FREE) return true;  // the robot
+    const mjtNum* v = d->qvel + m->jnt_dofadr[joint];
+    return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) > kMovingSpeed;
+  };
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& contact = d->contact[c];
+    for (const auto& [welded, other] : {std::pair{contact.geom1, contact.geom2}, {contact.geom2, contact.geom1}}) {
+      const auto found = welded_geoms_.find(welded);
+      if (found != welded_geoms_.end() && moving(other) && welded_touched_.insert(found->second->call_number).second) {
+        spdlog::warn("'{}' is welded to its shelf (physics.dynamic_radius) and something moving touched it",
+                     found->second->call_number);
+      }
+    }
+  }
 }
 
 void GraspReferee::log_servo_against_truth(const controllers::GraspSample& s) const {
@@ -314,6 +345,7 @@ void GraspReferee::log_nails_against_truth(const controllers::GraspSample& s) co
 }
 
 void GraspReferee::on_cycle(const controllers::GraspSample& s, const cv::Mat*) {
+  note_welded_contacts();
   if (s.lateral_error) log_servo_against_truth(s);
   if (!contact_seen_ && s.phase == controllers::GraspPhase::left_nail) record_contact();
   if (spdlog::should_log(spdlog::level::debug) && (s.phase != last_phase_ || cycle_ % 25 == 0)) {
@@ -337,6 +369,7 @@ GraspReport GraspReferee::score(const tasks::GraspTaskResult& episode) const {
   report.book_width_cm = book.size[0] * 100.0;
   report.book_mass_kg = book.mass;
   report.unsettled_books = unsettled_books_;
+  report.welded_books_touched.assign(welded_touched_.begin(), welded_touched_.end());
   if (!episode.grasp_ran) return report;
 
   // the score, from the ground truth
@@ -393,6 +426,7 @@ nlohmann::json to_json(const GraspReport& r) {
   j["book_lean_deg"] = optional(r.book_lean_deg);
   j["roll_error_at_contact_deg"] = optional(r.roll_error_at_contact_deg);
   j["unsettled_books"] = r.unsettled_books;
+  j["welded_books_touched"] = r.welded_books_touched;
   return j;
 }
 

@@ -196,12 +196,15 @@ void write_book_geoms(MjcfStream& out, const GeneratedBook& book, int label_page
 }
 
 // a free book: its own body with a free joint
-void write_free_book(MjcfStream& out, const GeneratedBook& book, int label_page) {
+void write_free_book(MjcfStream& out, const GeneratedBook& book, int label_page, int sleeper) {
   const auto& p = book.position;
   const auto& q = book.quaternion;
   const double w = book.size[0], d = book.size[1], h = book.size[2], m = book.mass;
   out << "    <body name=\"book_" << book.id << "\" pos=\"" << p[0] << " " << p[1] << " " << p[2] << "\" quat=\""
-      << q[0] << " " << q[1] << " " << q[2] << " " << q[3] << "\">\n";
+      << q[0] << " " << q[1] << " " << q[2] << " " << q[3] << "\"";
+  // sim::BookSleep's numbering; a book leaning on a neighbour starts awake
+  if (sleeper > 0) out << " user=\"" << sleeper << " " << (book.tilt != 0.0 ? 1 : 0) << "\"";
+  out << ">\n";
   out << "      <freejoint name=\"book_" << book.id << "\"/>\n";
   out << "      <inertial pos=\"0 0 0\" mass=\"" << m << "\" diaginertia=\"" << m * (d * d + h * h) / 12 << " "
       << m * (w * w + h * h) / 12 << " " << m * (w * w + d * d) / 12 << "\"/>\n";
@@ -313,11 +316,16 @@ static std::string world_mjcf_text(const SceneDescription& scene, const World& w
       << "    <quality shadowsize=\"2048\"/>\n"
       << "  </visual>\n";
   // contacts and constraint rows: 2.2.2 preallocates 100 and 500, free books need more. Its
-  // mjData holds an njmax x njmax matrix, so room grows with the free books only (welded
-  // ones never touch each other)
+  // mjData holds an njmax x njmax matrix, so room grows with the books awake only (welded ones
+  // never touch each other, asleep ones touch only what is awake): all free ones, or, asleep,
+  // as many as kAwakeRoom (more awake at once is MuJoCo's warning that the room is full)
+  constexpr std::size_t kAwakeRoom = 100;
   std::size_t free_books = 0;
   for (const GeneratedBook& book : world.library.books) free_books += book.dynamic && !book.flags.missing ? 1 : 0;
-  out << "  <size nconmax=\"" << 300 + 6 * free_books << "\" njmax=\"" << 800 + 13 * free_books << "\"/>\n"
+  const std::size_t awake = scene.physics.sleep ? std::min(free_books, kAwakeRoom) : free_books;
+  out << "  <size nconmax=\"" << 300 + 6 * awake << "\" njmax=\"" << 800 + 13 * awake << "\"";
+  if (scene.physics.sleep && free_books > 0) out << " nuser_body=\"2\" nuserdata=\"" << 1 + free_books << "\"";
+  out << "/>\n"
       << "  <option jacobian=\"sparse\"/>\n"
       << "  <asset>\n"
       << "    <texture name=\"floor\" type=\"2d\" builtin=\"checker\" width=\"256\" height=\"256\" "
@@ -334,9 +342,11 @@ static std::string world_mjcf_text(const SceneDescription& scene, const World& w
     for (const auto& placed : scene.library->bookcases()) {
       write_bookcase(out, *placed.bookcase, world, placements, static_bodies);
     }
+    int sleeper = 0;
     for (std::size_t i = 0; i < world.library.books.size(); ++i) {
       const GeneratedBook& book = world.library.books[i];
-      if (book.dynamic && !book.flags.missing) write_free_book(out, book, placements[i].page);
+      if (!book.dynamic || book.flags.missing) continue;
+      write_free_book(out, book, placements[i].page, scene.physics.sleep ? ++sleeper : 0);
     }
   }
   out << "  </worldbody>\n";

@@ -166,8 +166,9 @@ Light read_light(const YamlFields& fields) {
 }
 
 PhysicsSettings read_physics(const YamlFields& fields, const std::optional<library::LibraryDescription>& library) {
-  fields.allow_only({"dynamic", "dynamic_radius", "collision_radius"});
+  fields.allow_only({"dynamic", "dynamic_radius", "collision_radius", "sleep"});
   PhysicsSettings physics;
+  physics.sleep = fields.boolean("sleep", physics.sleep);
   physics.dynamic_radius = fields.number_in("dynamic_radius", physics.dynamic_radius, 0.0, 1e9);
   physics.collision_radius = fields.number_in("collision_radius", physics.collision_radius, 0.0, 1e9);
   if (!fields.has("dynamic")) return physics;

@@ -36,7 +36,7 @@ RobotWorld::JointBinding RobotWorld::bind(const std::string& name) const {
 }
 
 RobotWorld::RobotWorld(std::shared_ptr<const Model> model, ServoGains gains, RobotJointNames names)
-    : model_(std::move(model)), data_(model_), gains_(gains) {
+    : model_(std::move(model)), data_(model_), sleep_(model_->get()), gains_(gains) {
   for (const std::string& name : names.arm) arm_.push_back(bind(name));
   for (size_t i = 0; i < 3; ++i) base_[i] = bind(names.base[i]);
   for (size_t i = 0; i < 2; ++i) fingers_[i] = bind(names.fingers[i]);
@@ -47,6 +47,7 @@ RobotWorld::RobotWorld(std::shared_ptr<const Model> model, ServoGains gains, Rob
   arm_command_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(arm_.size()));
   scratch_acceleration_.assign(static_cast<size_t>(m->nv), 0.0);
   scratch_torque_.assign(static_cast<size_t>(m->nv), 0.0);
+  sleep_.reset(data_.get());
   mj_forward(m, data_.get());
 }
 
@@ -57,6 +58,7 @@ void RobotWorld::set_start(const Eigen::Vector3d& base_pose, const Eigen::Vector
   }
   mjData* d = data_.get();
   mj_resetData(model_->get(), d);
+  sleep_.reset(d);
   for (size_t i = 0; i < 3; ++i) d->qpos[base_[i].qpos] = base_pose[static_cast<Eigen::Index>(i)];
   for (size_t i = 0; i < arm_.size(); ++i) {
     const JointBinding& j = arm_[i];
@@ -181,6 +183,7 @@ void RobotWorld::advance(double duration) {
     mj_step1(m, data_.get());
     apply_servos();
     mj_step2(m, data_.get());
+    sleep_.after_step(data_.get());
   }
   // mj_step2 integrates after computing poses: refresh them so images and sites match the
   // state the devices report

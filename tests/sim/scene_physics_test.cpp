@@ -10,8 +10,9 @@ namespace librarian::sim {
 namespace {
 
 TEST(ScenePhysicsTest, FullBookcaseSettlesAndNoBookDriftsAMillimetreInFiveSeconds) {
-  // scenes/bookcase.yaml: a UJI bookcase of 3 x 7 shelves, every book free
-  const scene::SceneDescription scene = scene::load_scene_file(testing::source_dir() / "scenes/bookcase.yaml");
+  // scenes/bookcase.yaml: a UJI bookcase of 3 x 7 shelves, every book free and awake
+  scene::SceneDescription scene = scene::load_scene_file(testing::source_dir() / "scenes/bookcase.yaml");
+  scene.physics.sleep = false;
   const scene::World world = scene::build_world(scene, 1);
   const auto model = load_world_model(world, "bookcase");
   Data data(model);

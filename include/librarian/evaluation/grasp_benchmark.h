@@ -93,6 +93,7 @@ struct GraspBenchmark {
   double width_cm = 0.0;     ///< over the successes
   std::vector<double> contact_errors_mm;  ///< |lateral error at contact| of every grasp that touched
   std::vector<double> width_errors_mm;    ///< the spine's width as seen less the true one, every book seen
+  int touched_welded = 0;                 ///< grasps in which something moving touched a welded book
 
   double success_rate() const { return attempts ? static_cast<double>(successes) / attempts : 0.0; }
   double s_per_cm() const { return width_cm > 0.0 ? time_s / width_cm : 0.0; }

@@ -7,8 +7,10 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -61,6 +63,10 @@ struct GraspReport {
   /// free books that, as the reach starts, had turned more than 2 degrees or moved more than
   /// 5 mm since they were generated: the scene was not at rest (empty when it was)
   std::vector<std::string> unsettled_books;
+  /// welded books that the robot, or a free book moving, touched during the grasp: the
+  /// physics held them still where real ones might have moved (physics.dynamic_radius too
+  /// small for this grasp). Empty when none was
+  std::vector<std::string> welded_books_touched;
 };
 
 /// The report as JSON: the episode's (tasks::to_json) with the referee's success and reason,
@@ -134,6 +140,7 @@ class GraspReferee final : public tasks::GraspTaskObserver {
   void log_servo_against_truth(const controllers::GraspSample& s) const;
   void log_nails_against_truth(const controllers::GraspSample& s) const;
   void record_contact();
+  void note_welded_contacts();
 
   std::shared_ptr<sim::SimSession> session_;
   const scene::GeneratedBook* book_ = nullptr;
@@ -141,7 +148,9 @@ class GraspReferee final : public tasks::GraspTaskObserver {
   int target_body_ = -1;
   int tcp_site_ = -1;
   std::vector<std::string> unsettled_books_;
-  std::vector<std::pair<int, Eigen::Vector3d>> others_;  // every other free book's body and start
+  std::vector<std::pair<int, Eigen::Vector3d>> others_;      // every other free book's body and start
+  std::map<int, const scene::GeneratedBook*> welded_geoms_;  // the touchable welded books' geoms
+  std::set<std::string> welded_touched_;
   bool contact_seen_ = false;
   std::optional<double> lateral_error_at_contact_mm_;
   std::optional<double> book_lean_deg_;

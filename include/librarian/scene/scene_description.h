@@ -153,6 +153,10 @@ struct PhysicsSettings {
   /// Welded books farther than this from the view target cannot be touched at all (visual
   /// only): MuJoCo 2.2.2 checks every moving geom against every static one each step.
   double collision_radius = 1.5;  ///< m
+  /// Free books start asleep (sim::BookSleep): held where they were generated, in contact with
+  /// nothing but what is awake, until something awake touches them. false: every free book is
+  /// simulated from the start (what the settling test measures), several times slower.
+  bool sleep = true;
   bool is_dynamic(const std::string& bookcase, const std::array<double, 3>& position,
                   const std::array<double, 3>& view_target) const;
   bool is_touchable(const std::array<double, 3>& position, const std::array<double, 3>& view_target) const;

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "librarian/sim/book_sleep.h"
 #include "librarian/sim/model.h"
 
 namespace librarian::sim {
@@ -92,6 +93,9 @@ class RobotWorld {
   double gripper_force_range() const;
   /// Total count of MuJoCo warnings so far.
   int warning_count() const { return data_.warning_count(); }
+  /// Free books asleep (see BookSleep): 0 in a scene whose books do not sleep.
+  int asleep_books() const { return sleep_.asleep_count(data_.get()); }
+  bool is_asleep(int body_id) const { return sleep_.is_asleep(data_.get(), body_id); }
 
  private:
   struct JointBinding {
@@ -108,6 +112,7 @@ class RobotWorld {
 
   std::shared_ptr<const Model> model_;
   Data data_;
+  BookSleep sleep_;
   ServoGains gains_;
   std::vector<JointBinding> arm_;
   std::array<JointBinding, 3> base_;
