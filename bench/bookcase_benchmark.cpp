@@ -74,10 +74,11 @@ void BM_StepFullBookcaseAsleep(benchmark::State& state) {
 }
 BENCHMARK(BM_StepFullBookcaseAsleep)->Unit(benchmark::kMillisecond)->Iterations(1000);
 
-// one refereed grasp on the full bookcase, every book free: the episode (reading view,
-// identification, reach, nails, extraction, weighing; physics, rendering and vision) against
-// the simulated time it covers. The set-up (generating and loading the scene) is reported apart
-void BM_GraspEpisodeFullBookcase(benchmark::State& state) {
+// one refereed grasp (seed: the benchmark's argument) on a whole bookcase: the episode
+// (reading view, identification, reach, nails, extraction, weighing; physics, rendering and
+// vision) against the simulated time it covers. The set-up (generating and loading the scene,
+// placing the robot) is reported apart
+void measure_grasp_episode(benchmark::State& state, const std::string& scene_file) {
   using Clock = std::chrono::steady_clock;
   const evaluation::RobotMaker sim = app::robot_maker(app::DriverOptions{}, "");
   std::shared_ptr<sim::SimSession> session;
@@ -89,14 +90,14 @@ void BM_GraspEpisodeFullBookcase(benchmark::State& state) {
     return robot;
   };
   evaluation::RefereedGraspOptions options;
-  options.scene = LIBRARIAN_SOURCE_DIR "/scenes/bookcase.yaml";
+  options.scene = LIBRARIAN_SOURCE_DIR "/" + scene_file;
   options.seed = static_cast<std::uint64_t>(state.range(0));
   options.book = evaluation::benchmark_books(options.scene, options.seed, 1).at(0);
   double episode_wall = 0.0, simulated = 0.0, setup_wall = 0.0;
-  bool held = false;
+  evaluation::GraspReport report;
   for (auto _ : state) {
     const Clock::time_point start = Clock::now();
-    held = evaluation::run_refereed_grasp(timed, options).success;
+    report = evaluation::run_refereed_grasp(timed, options);
     episode_wall = std::chrono::duration<double>(Clock::now() - made).count();
     setup_wall = std::chrono::duration<double>(made - start).count();
     simulated = session->world().time();
@@ -106,9 +107,17 @@ void BM_GraspEpisodeFullBookcase(benchmark::State& state) {
   state.counters["setup_wall_s"] = setup_wall;
   state.counters["realtime_factor"] = simulated / episode_wall;
   state.counters["asleep_at_end"] = session->world().asleep_books();
-  state.counters["held"] = held ? 1 : 0;
+  state.counters["held"] = report.success ? 1 : 0;
+  state.counters["welded_touched"] = static_cast<double>(report.welded_books_touched.size());
 }
-BENCHMARK(BM_GraspEpisodeFullBookcase)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+// scenes/default.yaml: a UJI bookcase of 399 books, those within 0.5 m of the view free
+void BM_GraspEpisodeDefaultScene(benchmark::State& state) { measure_grasp_episode(state, "scenes/default.yaml"); }
+BENCHMARK(BM_GraspEpisodeDefaultScene)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+// scenes/bookcase.yaml: the same bookcase with every book free
+void BM_GraspEpisodeEveryBookFree(benchmark::State& state) { measure_grasp_episode(state, "scenes/bookcase.yaml"); }
+BENCHMARK(BM_GraspEpisodeEveryBookFree)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 }  // namespace librarian

@@ -56,6 +56,7 @@ void log_gripper_contacts(const sim::RobotWorld& world) {
   const mjData* d = world.data().get();
   for (int c = 0; c < d->ncon; ++c) {
     const mjContact& contact = d->contact[c];
+    if (contact.exclude != 0) continue;  // near, in a sleeping book's margin, not touching
     const char* a = mj_id2name(m, mjOBJ_GEOM, contact.geom1);
     const char* b = mj_id2name(m, mjOBJ_GEOM, contact.geom2);
     const std::string names = std::string(a ? a : "?") + " " + (b ? b : "?");
@@ -273,6 +274,7 @@ void GraspReferee::note_welded_contacts() {
   };
   for (int c = 0; c < d->ncon; ++c) {
     const mjContact& contact = d->contact[c];
+    if (contact.exclude != 0) continue;
     for (const auto& [welded, other] : {std::pair{contact.geom1, contact.geom2}, {contact.geom2, contact.geom1}}) {
       const auto found = welded_geoms_.find(welded);
       if (found != welded_geoms_.end() && moving(other) && welded_touched_.insert(found->second->call_number).second) {

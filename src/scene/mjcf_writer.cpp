@@ -36,8 +36,6 @@ class MjcfStream {
 // on a board or against a side. With the default 1.0 every book had 1.0 on the boards.
 constexpr const char* kFurnitureFriction = "0.05 0.005 0.0001";
 
-// a board or side: its own static body, so that the broad phase pairs a moving body only with
-// the furniture near it (MuJoCo 2.2.2 tests every geom of a pair of bodies whose boxes overlap)
 void write_box_geom(MjcfStream& out, const std::string& name, double cx, double cy, double cz, double hx, double hy,
                     double hz, const std::array<double, 3>& color) {
   out << "      <geom name=\"" << name << "\" type=\"box\" pos=\"" << cx << " " << cy << " " << cz << "\" size=\"" << hx

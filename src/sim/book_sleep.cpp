@@ -1,7 +1,10 @@
 #include "librarian/sim/book_sleep.h"
 
 #include <algorithm>
+#include <memory>
 #include <mutex>
+
+#include <spdlog/spdlog.h>
 
 #include "librarian/common/error.h"
 
@@ -77,34 +80,91 @@ BookSleep::BookSleep(const mjModel* model) : model_(model) {
   for (std::size_t i = 0; i < sleepers_.size(); ++i) {
     if (sleepers_[i].body == 0) throw InputError("MuJoCo model: no body is sleeper " + std::to_string(i + 1));
   }
-  if (enabled()) install_filter();
+  if (!enabled()) return;
+  install_filter();
+  rest_sink_ = measure_rest_sink();
+}
+
+// one upright sleeper alone awake in a scratch run, everything else held where the model has
+// it, until it rests on its board
+double BookSleep::measure_rest_sink() const {
+  const mjModel* m = model_;
+  const auto upright =
+      std::find_if(sleepers_.begin(), sleepers_.end(), [](const Sleeper& s) { return !s.starts_awake; });
+  if (upright == sleepers_.end()) return 0.0;
+  std::unique_ptr<mjData, void (*)(mjData*)> scratch(mj_makeData(m), mj_deleteData);
+  mjData* d = scratch.get();
+  reset(d);
+  d->userdata[upright - sleepers_.begin() + 1] = 0.0;
+  mj_forward(m, d);
+  constexpr double kSettle = 0.3;  // s, some ten time constants of the default contact
+  while (d->time < kSettle) {
+    step(d);
+    for (int i = 0; i < m->nq; ++i) {
+      if (i < upright->qpos || i >= upright->qpos + 7) d->qpos[i] = m->qpos0[i];
+    }
+    for (int i = 0; i < m->nv; ++i) {
+      if (i < upright->dof || i >= upright->dof + 6) d->qvel[i] = 0.0;
+    }
+  }
+  const double sink = m->qpos0[upright->qpos + 2] - d->qpos[upright->qpos + 2];
+  if (!(sink >= 0.0 && sink < 0.002)) {
+    throw RuntimeError("MuJoCo model: a sleeping book sank " + std::to_string(sink * 1000.0) +
+                       " mm into its board at rest; books must start resting on their boards");
+  }
+  return sink;
+}
+
+void BookSleep::hold(mjData* d, std::size_t i) const {
+  const Sleeper& s = sleepers_[i];
+  std::copy(model_->qpos0 + s.qpos, model_->qpos0 + s.qpos + 7, d->qpos + s.qpos);
+  if (!s.starts_awake) d->qpos[s.qpos + 2] -= rest_sink_;
+  std::fill(d->qvel + s.dof, d->qvel + s.dof + 6, 0.0);
 }
 
 void BookSleep::reset(mjData* d) const {
   if (!enabled()) return;
   d->userdata[0] = kSleepMark;
-  for (std::size_t i = 0; i < sleepers_.size(); ++i) d->userdata[i + 1] = sleepers_[i].starts_awake ? 0.0 : 1.0;
+  for (std::size_t i = 0; i < sleepers_.size(); ++i) {
+    d->userdata[i + 1] = sleepers_[i].starts_awake ? 0.0 : 1.0;
+    if (!sleepers_[i].starts_awake) hold(d, i);
+  }
 }
 
-void BookSleep::after_step(mjData* d) const {
-  if (!enabled()) return;
+int BookSleep::wake_touched(mjData* d) const {
+  if (!enabled()) return 0;
   const mjModel* m = model_;
-  // contacts of this step's start: an asleep body touching one awake wakes (the filter let
-  // through only such pairs and pairs of awake bodies)
-  std::vector<int> woken;
+  // the filter let through only pairs with one awake: an asleep body in one is touched
+  int woken = 0;
   for (int i = 0; i < d->ncon; ++i) {
-    const int b1 = m->body_weldid[m->geom_bodyid[d->contact[i].geom1]];
-    const int b2 = m->body_weldid[m->geom_bodyid[d->contact[i].geom2]];
-    if (is_asleep(d, b1) && !idle(m, d, b2)) woken.push_back(sleeper_number(m, b1));
-    if (is_asleep(d, b2) && !idle(m, d, b1)) woken.push_back(sleeper_number(m, b2));
+    const mjContact& c = d->contact[i];
+    if (c.exclude != 0) continue;  // in a gap: not touching
+    const int b1 = m->body_weldid[m->geom_bodyid[c.geom1]];
+    const int b2 = m->body_weldid[m->geom_bodyid[c.geom2]];
+    for (const auto& [asleep, other] : {std::pair{b1, b2}, {b2, b1}}) {
+      if (!is_asleep(d, asleep) || idle(m, d, other)) continue;
+      d->userdata[sleeper_number(m, asleep)] = 0.0;
+      ++woken;
+      spdlog::debug("t {:.3f} s: {} wakes, touched by {}", d->time, mj_id2name(m, mjOBJ_BODY, asleep),
+                    mj_id2name(m, mjOBJ_BODY, other));
+    }
   }
+  return woken;
+}
+
+void BookSleep::hold_asleep(mjData* d) const {
+  if (!enabled()) return;
   for (std::size_t i = 0; i < sleepers_.size(); ++i) {
-    if (d->userdata[i + 1] == 0.0) continue;
-    const Sleeper& s = sleepers_[i];
-    std::copy(m->qpos0 + s.qpos, m->qpos0 + s.qpos + 7, d->qpos + s.qpos);
-    std::fill(d->qvel + s.dof, d->qvel + s.dof + 6, 0.0);
+    if (d->userdata[i + 1] != 0.0) hold(d, i);
   }
-  for (const int k : woken) d->userdata[k] = 0.0;
+}
+
+void BookSleep::step(mjData* d) const {
+  const mjModel* m = model_;
+  mj_step1(m, d);
+  while (wake_touched(d) > 0) mj_step1(m, d);
+  mj_step2(m, d);
+  hold_asleep(d);
 }
 
 int BookSleep::asleep_count(const mjData* d) const {

@@ -181,9 +181,10 @@ void RobotWorld::advance(double duration) {
   for (int i = 0; i < steps; ++i) {
     integrate_references(dt);
     mj_step1(m, data_.get());
+    while (sleep_.wake_touched(data_.get()) > 0) mj_step1(m, data_.get());
     apply_servos();
     mj_step2(m, data_.get());
-    sleep_.after_step(data_.get());
+    sleep_.hold_asleep(data_.get());
   }
   // mj_step2 integrates after computing poses: refresh them so images and sites match the
   // state the devices report

@@ -48,8 +48,7 @@ class BookSleepTest : public ::testing::Test {
     const double end = d->time + duration;
     while (d->time < end - 1e-9) {
       d->qvel[dof] = speed;
-      mj_step(m, d);
-      sleep_->after_step(d);
+      sleep_->step(d);
     }
     mj_forward(m, d);
   }
@@ -57,6 +56,11 @@ class BookSleepTest : public ::testing::Test {
     const int b = model_->id(mjOBJ_BODY, body);
     const mjData* d = data_->get();
     return {d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]};
+  }
+  int active_contacts() const {
+    int n = 0;
+    for (int i = 0; i < data_->get()->ncon; ++i) n += data_->get()->contact[i].exclude == 0 ? 1 : 0;
+    return n;
   }
   bool asleep(const char* body) const { return sleep_->is_asleep(data_->get(), model_->id(mjOBJ_BODY, body)); }
 
@@ -71,7 +75,7 @@ TEST_F(BookSleepTest, AsleepBooksStayWhereTheyWereAndTouchNothing) {
   const Eigen::Vector3d c = position("c");
   run(0.0, 1.0);
   EXPECT_EQ(sleep_->asleep_count(data_->get()), 3);
-  EXPECT_EQ(data_->get()->ncon, 0);  // not with the board, the floor or each other
+  EXPECT_EQ(active_contacts(), 0);  // not with the board, the floor or each other
   EXPECT_EQ((position("c") - c).norm(), 0.0);
   EXPECT_EQ(data_->warning_count(), 0);
 }
@@ -97,6 +101,18 @@ TEST_F(BookSleepTest, ATouchWakesABookAndTheBookItPushesButNotOneAcrossAGap) {
   EXPECT_GT(position("b").x() - b.x(), 0.004);
   EXPECT_EQ((position("c") - c).norm(), 0.0);
   EXPECT_EQ(data_->warning_count(), 0);
+}
+
+TEST_F(BookSleepTest, ABookIsHeldAtItsRestSoThatWokenItDoesNotMove) {
+  load(shelf_mjcf("1 0", "2 0", "3 0"));
+  EXPECT_GT(sleep_->rest_sink(), 1e-4);  // MuJoCo's contacts are soft
+  EXPECT_LT(sleep_->rest_sink(), 5e-4);
+  load(shelf_mjcf("", "1 0", "2 0"));  // a free from the start: where it rests
+  run(0.0, 0.5);
+  const double rested = position("a").z();
+  load(shelf_mjcf("1 0", "2 0", "3 0"));
+  EXPECT_NEAR(position("a").z(), rested, 1e-5);  // what creeps on after 0.3 s
+  EXPECT_NEAR(position("b").z(), rested, 1e-5);
 }
 
 TEST_F(BookSleepTest, ABookThatStartsAwakeFallsWhileTheOthersAreHeld) {

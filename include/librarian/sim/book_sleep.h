@@ -10,9 +10,14 @@ namespace librarian::sim {
 ///
 /// A book asleep is held where it was generated and takes part in no contact but with what is
 /// awake (the robot, a book awake), so MuJoCo spends nothing on the hundreds of books nothing
-/// disturbs. A contact with a body that is awake wakes it; from the next step on it is a free
-/// body like any other, for the rest of the run. A book that starts leaning on a neighbour
+/// disturbs. A contact with a body that is awake wakes it at the start of that step, and it is
+/// a free body like any other for the rest of the run. A book that starts leaning on a neighbour
 /// starts awake (its rest is the physics'), and so wakes the neighbour it leans on.
+///
+/// A book asleep is held at its rest: where it was generated, sunk into its board as far as
+/// MuJoCo's soft contacts sink a book at rest (the same for every book standing upright, 0.22
+/// mm with the default solver settings; measured once per model). Woken, it then bears on its
+/// board at once, as one that had been awake all along.
 ///
 /// The model says which bodies sleep (written for scene::PhysicsSettings::sleep): each one's
 /// body_user[0] numbers it 1..n and body_user[1] is 1 when it starts awake. The flags live in
@@ -26,13 +31,23 @@ class BookSleep {
   bool enabled() const { return !sleepers_.empty(); }
   /// Sleepers asleep but those that start awake; after mj_makeData or mj_resetData.
   void reset(mjData* data) const;
-  /// After a step: wakes each sleeper that touches a body awake, then holds the others where
-  /// they were generated (at rest).
-  void after_step(mjData* data) const;
+  /// After mj_step1: wakes each sleeper touched by a body awake, and returns how many woke.
+  /// While it returns more than 0, mj_step1 again: the woken then take their part (their
+  /// board, their neighbours) in the step in which they are first touched.
+  int wake_touched(mjData* data) const;
+  /// After mj_step2: puts the sleepers still asleep back at their rest.
+  void hold_asleep(mjData* data) const;
+  /// mj_step with the above, for runs with no control between mj_step1 and mj_step2.
+  void step(mjData* data) const;
   int asleep_count(const mjData* data) const;
   bool is_asleep(const mjData* data, int body) const;
+  /// m: how far a book upright sinks into its board at rest.
+  double rest_sink() const { return rest_sink_; }
 
  private:
+  double measure_rest_sink() const;
+  void hold(mjData* data, std::size_t sleeper) const;
+
   struct Sleeper {
     int body = 0;
     int qpos = 0;
@@ -41,6 +56,7 @@ class BookSleep {
   };
   const mjModel* model_;
   std::vector<Sleeper> sleepers_;  ///< sleeper k is sleepers_[k - 1]
+  double rest_sink_ = 0.0;
 };
 
 /// MuJoCo 2.2.2's contact filter (mjcb_contactfilter) with asleep bodies kept out of contact
