@@ -83,8 +83,8 @@ void measure_grasp_episode(benchmark::State& state, const std::string& scene_fil
   const evaluation::RobotMaker sim = app::robot_maker(app::DriverOptions{}, "");
   std::shared_ptr<sim::SimSession> session;
   Clock::time_point made;
-  const evaluation::RobotMaker timed = [&](const std::optional<std::filesystem::path>& scene, std::uint64_t seed) {
-    hal::Robot robot = sim(scene, seed);
+  const evaluation::RobotMaker timed = [&](const evaluation::RobotRequest& request) {
+    hal::Robot robot = sim(request);
     session = sim::find_session(robot);
     made = Clock::now();
     return robot;

@@ -43,7 +43,7 @@ struct Measured {
 
 Measured measure_one(const evaluation::RobotMaker& make, const std::string& scene, std::uint64_t seed,
                      const std::string& code, double& truth) {
-  tasks::RobotSession session(make(scene, seed));
+  tasks::RobotSession session(make(evaluation::RobotRequest{scene, seed, std::nullopt}));
   const std::shared_ptr<sim::SimSession> sim = sim::find_session(session.robot());
   evaluation::GraspReferee referee(sim, code);
   truth = referee.book().size[0];

@@ -79,12 +79,15 @@ const hal::BackendRegistry& robot_backends() {
 
 evaluation::RobotMaker robot_maker(const DriverOptions& driver, const std::string& gl) {
   const YAML::Node base = robot_config(driver.robot_config);
-  return [base, driver, gl](const std::optional<std::filesystem::path>& scene, std::uint64_t seed) {
+  return [base, driver, gl](const evaluation::RobotRequest& request) {
     YAML::Node config = YAML::Clone(base);
     if (driver.driver == "sim") {
-      if (scene) config["scene"] = scene->string();
-      config["seed"] = seed;
+      if (request.scene) config["scene"] = request.scene->string();
+      config["seed"] = request.seed;
       if (!gl.empty()) config["gl"] = gl;
+      if (request.physics_centre) {
+        for (const double x : *request.physics_centre) config["physics_centre"].push_back(x);
+      }
     }
     return robot_backends().create(driver.driver, config, driver.robot_config);
   };

@@ -47,7 +47,8 @@ Outcome grasp_unrefereed(const GraspCommandOptions& o, const tasks::GraspTaskOpt
     throw InputError("--driver " + o.driver.driver + " needs --catalog: the library's call numbers");
   const tasks::Catalog catalog = tasks::Catalog::load_file(o.catalog);
   const std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine(o.engine);
-  tasks::RobotSession robot(robot_maker(o.driver, o.scene.gl)(o.scene.scene_file(), o.scene.seed));
+  tasks::RobotSession robot(
+      robot_maker(o.driver, o.scene.gl)(evaluation::RobotRequest{o.scene.scene_file(), o.scene.seed, std::nullopt}));
   tasks::start_robot(robot.robot());
   const kinematics::ArmModel arm = kinematics::librarian_arm_model();
   const tasks::GraspTaskResult result =

@@ -70,8 +70,8 @@ RenderReport render_stereo_view(const RenderOptions& options) {
   if (std::filesystem::exists(options.out, error) && !std::filesystem::is_directory(options.out, error)) {
     throw InputError(options.out.string() + ": --out names a file; it must be a folder");
   }
-  tasks::RobotSession session(
-      robot_maker(options.driver, options.scene.gl)(options.scene.scene_file(), options.scene.seed));
+  tasks::RobotSession session(robot_maker(options.driver, options.scene.gl)(
+      evaluation::RobotRequest{options.scene.scene_file(), options.scene.seed, std::nullopt}));
   hal::Robot& robot = session.robot();
   tasks::start_robot(robot);
   const kinematics::ArmModel arm = kinematics::librarian_arm_model();

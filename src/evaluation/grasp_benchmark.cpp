@@ -87,10 +87,12 @@ GraspReport run_refereed_grasp(const RobotMaker& make_robot, const RefereedGrasp
     throw InputError("--setup-error must be in [0, 0.03] m");
   const scene::SceneDescription scene = scene::load_scene_or_default(options.scene);
   const scene::World generated = scene::build_world(scene, options.seed);
-  const scene::GeneratedBook& book = find_book(generated.library, options.book);
+  // welded where the scene's view is: the robot made for it frees the books around it
+  const scene::GeneratedBook& book = find_shelved_book(generated.library, options.book);
   const tasks::Catalog catalog = library_catalog(generated.library);
   const std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine(options.engine);
-  tasks::RobotSession robot(make_robot(options.scene, options.seed));
+  // the books free around the one sought, wherever it stands (physics.dynamic_radius)
+  tasks::RobotSession robot(make_robot(RobotRequest{options.scene, options.seed, book.position}));
   GraspReferee referee(simulated(robot.robot(), "a refereed grasp"), book.call_number);
   const double offset = setup_offset(options.seed, options.setup_error);
   try {
@@ -143,7 +145,7 @@ tasks::FeatureCalibration calibrate_grasp_feature(const RobotMaker& make_robot,
                                                   std::uint64_t seed) {
   const std::vector<std::string> books = benchmark_books(scene, seed, 1);
   if (books.empty()) throw InputError("calibrate-grasp: the scene has no free book near its view target");
-  tasks::RobotSession session(make_robot(scene, seed));
+  tasks::RobotSession session(make_robot(RobotRequest{scene, seed, std::nullopt}));
   hal::Robot& robot = session.robot();
   const std::shared_ptr<sim::SimSession> sim = simulated(robot, "calibrate-grasp");
   const scene::GeneratedBook& book = find_book(sim->ground_truth().library, books.front());
@@ -200,9 +202,9 @@ GraspBenchmark run_grasp_benchmark(const RobotMaker& make_robot, const GraspBenc
   // a robot that cannot be made (a bad --robot-config, a scene the backend refuses) ends the
   // benchmark; anything after that is the book's own failure
   std::exception_ptr robot_failure;
-  const RobotMaker checked_maker = [&](const std::optional<std::filesystem::path>& scene, std::uint64_t seed) {
+  const RobotMaker checked_maker = [&](const RobotRequest& request) {
     try {
-      return make_robot(scene, seed);
+      return make_robot(request);
     } catch (...) {
       robot_failure = std::current_exception();
       throw;

@@ -143,20 +143,23 @@ tasks::Catalog library_catalog(const scene::GeneratedLibrary& library) {
   return tasks::Catalog(std::move(records));
 }
 
-const scene::GeneratedBook& find_book(const scene::GeneratedLibrary& library, const std::string& code) {
+const scene::GeneratedBook& find_shelved_book(const scene::GeneratedLibrary& library, const std::string& code) {
   const lcc::ParseResult parsed = lcc::parse(code);
   if (!parsed.ok()) throw lcc::InvalidCallNumber(code, parsed.error);
   const std::string canonical = parsed.value->canonical();
   for (const scene::GeneratedBook& book : library.books) {
-    if (book.call_number == canonical && !book.flags.missing) {
-      if (!book.dynamic) {
-        throw InputError("book '" + canonical +
-                         "' is welded to its shelf in this scene (physics.dynamic_radius): it cannot be grasped");
-      }
-      return book;
-    }
+    if (book.call_number == canonical && !book.flags.missing) return book;
   }
   throw InputError("book '" + canonical + "' is not on any shelf of this scene and seed");
+}
+
+const scene::GeneratedBook& find_book(const scene::GeneratedLibrary& library, const std::string& code) {
+  const scene::GeneratedBook& book = find_shelved_book(library, code);
+  if (!book.dynamic) {
+    throw InputError("book '" + book.call_number +
+                     "' is welded to its shelf in this scene (physics.dynamic_radius): it cannot be grasped");
+  }
+  return book;
 }
 
 double setup_offset(std::uint64_t seed, double setup_error) {

@@ -353,7 +353,7 @@ void add_stats(const tasks::ReadingStats& stats, const std::string& tag, VisionE
 void evaluate_seed(const RobotMaker& make_robot, const scene::SceneDescription& scene,
                    const VisionEvaluationOptions& options, std::uint64_t seed, vision::OcrEngine& engine,
                    VisionEvaluation& e) {
-  tasks::RobotSession session(make_robot(options.scene, seed));
+  tasks::RobotSession session(make_robot(RobotRequest{options.scene, seed, std::nullopt}));
   hal::Robot& robot = session.robot();
   const std::shared_ptr<sim::SimSession> sim = sim::find_session(robot);
   if (!sim)

@@ -263,11 +263,10 @@ World build_world(const SceneDescription& scene, std::uint64_t seed) {
     LabelPrinter printer;
     Atlas atlas;
     const double ppm = scene.labels.pixels_per_metre;
+    const std::array<double, 3>& centre = scene.physics.centre_or(scene.robot.view.target);
     for (GeneratedBook& book : world.library.books) {
-      book.dynamic =
-          !book.flags.missing && scene.physics.is_dynamic(book.bookcase, book.position, scene.robot.view.target);
-      book.touchable =
-          book.dynamic || (!book.flags.missing && scene.physics.is_touchable(book.position, scene.robot.view.target));
+      book.dynamic = !book.flags.missing && scene.physics.is_dynamic(book.bookcase, book.position, centre);
+      book.touchable = book.dynamic || (!book.flags.missing && scene.physics.is_touchable(book.position, centre));
       const int width = std::max(4, static_cast<int>(std::lround(book.label_size[0] * ppm)));
       const int height = std::max(4, static_cast<int>(std::lround(book.label_size[1] * ppm)));
       try {

@@ -166,9 +166,10 @@ Light read_light(const YamlFields& fields) {
 }
 
 PhysicsSettings read_physics(const YamlFields& fields, const std::optional<library::LibraryDescription>& library) {
-  fields.allow_only({"dynamic", "dynamic_radius", "collision_radius", "sleep"});
+  fields.allow_only({"dynamic", "dynamic_radius", "collision_radius", "sleep", "centre"});
   PhysicsSettings physics;
   physics.sleep = fields.boolean("sleep", physics.sleep);
+  if (fields.has("centre")) physics.centre = fields.numbers<3>("centre", std::array<double, 3>{});
   physics.dynamic_radius = fields.number_in("dynamic_radius", physics.dynamic_radius, 0.0, 1e9);
   physics.collision_radius = fields.number_in("collision_radius", physics.collision_radius, 0.0, 1e9);
   if (!fields.has("dynamic")) return physics;

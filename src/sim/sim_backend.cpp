@@ -389,7 +389,7 @@ void register_sim_backend(hal::BackendRegistry& registry) {
   registry.add("sim", [](const YAML::Node& config, const std::string& source) {
     const YamlFields fields(config.IsDefined() && !config.IsNull() ? config : YAML::Node(YAML::NodeType::Map),
                             source.empty() ? "sim backend configuration" : source, "");
-    fields.allow_only({"scene", "gl", "seed"});
+    fields.allow_only({"scene", "gl", "seed", "physics_centre"});
     SimBackendOptions options;
     const std::string scene_file = fields.text("scene", "");
     options.scene = scene::load_scene_or_default(scene_file.empty() ? std::nullopt
@@ -399,6 +399,8 @@ void register_sim_backend(hal::BackendRegistry& registry) {
     options.seed = static_cast<std::uint64_t>(seed);
     const std::string gl = fields.text("gl", "");
     options.gl = gl.empty() ? default_gl_backend() : parse_gl_backend(gl);
+    if (fields.has("physics_centre"))
+      options.scene.physics.centre = fields.numbers<3>("physics_centre", std::array<double, 3>{});
     return make_sim_robot(std::make_shared<SimSession>(std::move(options)));
   });
 }

@@ -49,7 +49,7 @@ TEST(CommonOptionsTest, TheRobotConfigurationComesFromItsFileWithTheCommandLines
   DriverOptions driver;
   driver.robot_config = file.string();
   const evaluation::RobotMaker make = robot_maker(driver, "");
-  const hal::Robot robot = make(testing::source_dir() / "scenes/plain_shelf.yaml", 3);
+  const hal::Robot robot = make(evaluation::RobotRequest{testing::source_dir() / "scenes/plain_shelf.yaml", 3, {}});
   const std::shared_ptr<sim::SimSession> session = sim::find_session(robot);
   ASSERT_NE(session, nullptr);
   EXPECT_EQ(session->options().seed, 3u);
@@ -58,7 +58,7 @@ TEST(CommonOptionsTest, TheRobotConfigurationComesFromItsFileWithTheCommandLines
   std::ofstream(file) << "seed: 4\n";
   EXPECT_THAT([&] { robot_maker(driver, ""); }, ::testing::ThrowsMessage<InputError>(HasSubstr("robot.yaml:1:")));
   std::ofstream(file) << "gl: osmesa\ncolour: red\n";
-  EXPECT_THAT([&] { robot_maker(driver, "")(std::nullopt, 1); },
+  EXPECT_THAT([&] { robot_maker(driver, "")(evaluation::RobotRequest{}); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("unknown key 'colour'")));
   std::ofstream(file) << "- a list\n";
   EXPECT_THROW(robot_maker(driver, ""), InputError);

@@ -21,20 +21,23 @@ constexpr const char* kBook = "QA791.84 .P641 X3 2013";
 struct SimMaker {
   int made = 0;
   RobotMaker maker() {
-    return [this](const std::optional<std::filesystem::path>& scene, std::uint64_t seed) {
+    return [this](const RobotRequest& request) {
       ++made;
       hal::BackendRegistry registry;
       sim::register_sim_backend(registry);
       YAML::Node config(YAML::NodeType::Map);
-      if (scene) config["scene"] = scene->string();
-      config["seed"] = seed;
+      if (request.scene) config["scene"] = request.scene->string();
+      config["seed"] = request.seed;
+      if (request.physics_centre) {
+        for (const double x : *request.physics_centre) config["physics_centre"].push_back(x);
+      }
       return registry.create("sim", config);
     };
   }
 };
 
 RobotMaker not_simulated() {
-  return [](const std::optional<std::filesystem::path>&, std::uint64_t) { return hal::Robot{}; };
+  return [](const RobotRequest&) { return hal::Robot{}; };
 }
 
 TEST(GraspBenchmarkTest, BenchmarkBooksAreFreeAndHaveFreeNeighbours) {
@@ -94,6 +97,31 @@ TEST(GraspBenchmarkTest, TheRefereeNeedsTheSimulatorAndGoodOptions) {
   EXPECT_THROW(run_grasp_benchmark(not_simulated(), benchmark), InputError);
 }
 
+// the robot of a refereed grasp is made with the books around its book free, even where the
+// scene's view leaves that book welded
+TEST(GraspBenchmarkTest, TheRobotOfARefereedGraspFreesTheBooksAroundItsBook) {
+  const scene::World world =
+      scene::build_world(scene::load_scene_file(testing::source_dir() / "scenes/default.yaml"), 1);
+  const scene::GeneratedBook* welded = nullptr;
+  for (const scene::GeneratedBook& b : world.library.books) {
+    if (!b.flags.missing && !b.dynamic) welded = &b;
+  }
+  ASSERT_NE(welded, nullptr);
+  RefereedGraspOptions options;
+  options.scene = testing::source_dir() / "scenes/default.yaml";
+  options.book = welded->call_number;
+  std::optional<RobotRequest> asked;
+  const RobotMaker recording = [&](const RobotRequest& request) {
+    asked = request;
+    return hal::Robot{};
+  };
+  EXPECT_THROW(run_refereed_grasp(recording, options), InputError);  // not simulated
+  ASSERT_TRUE(asked.has_value());
+  ASSERT_TRUE(asked->physics_centre.has_value());
+  EXPECT_EQ(*asked->physics_centre, welded->position);
+  EXPECT_EQ(asked->seed, 1u);
+}
+
 // the totals count by code: a grasp that errs after its robot is made (here the referee
 // refuses a robot that is not simulated) is that book's failure, and the next book is tried
 TEST(GraspBenchmarkTest, ABookThatCannotBeRunIsAFailureOfThatBookAlone) {
@@ -102,7 +130,7 @@ TEST(GraspBenchmarkTest, ABookThatCannotBeRunIsAFailureOfThatBookAlone) {
   options.first_seed = options.last_seed = 1;
   options.books_per_seed = 2;
   int made = 0;
-  const RobotMaker counted = [&](const std::optional<std::filesystem::path>&, std::uint64_t) {
+  const RobotMaker counted = [&](const RobotRequest&) {
     ++made;
     return hal::Robot{};
   };
@@ -129,7 +157,7 @@ TEST(GraspBenchmarkTest, ARobotThatCannotBeMadeOrASceneThatDoesNotLoadEndsTheBen
   options.first_seed = 1;
   options.last_seed = 2;
   int made = 0;
-  const RobotMaker refusing = [&](const std::optional<std::filesystem::path>&, std::uint64_t) -> hal::Robot {
+  const RobotMaker refusing = [&](const RobotRequest&) -> hal::Robot {
     ++made;
     throw InputError("robot.yaml: unknown key 'colour'");
   };

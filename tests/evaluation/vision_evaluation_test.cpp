@@ -30,7 +30,7 @@ TEST(VisionEvaluationTest, OcrScoresCountLabelsByTheirWrongCharacters) {
 }
 
 TEST(VisionEvaluationTest, TheRefereeNeedsTheSimulatorAndGoodOptions) {
-  const RobotMaker none = [](const std::optional<std::filesystem::path>&, std::uint64_t) { return hal::Robot{}; };
+  const RobotMaker none = [](const RobotRequest&) { return hal::Robot{}; };
   VisionEvaluationOptions options;
   options.sweep_seconds = 0.0;
   EXPECT_THAT([&] { evaluate_vision(none, options); },

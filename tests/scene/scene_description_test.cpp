@@ -100,6 +100,21 @@ TEST(SceneDescriptionTest, BoxesThatDoNotFitAreRejectedWithTheirIndex) {
               HasSubstr("'a' is used by another box"));
 }
 
+TEST(SceneDescriptionTest, PhysicsSleepsByDefaultAndCentresOnTheViewUnlessTold) {
+  const std::string library =
+      "library: {buildings: [{id: b, floors: [{id: f, bookcases: [{id: A, pose: [1, 0, 0]}]}]}]}\n";
+  const SceneDescription plain = load_scene_string(library, "test.yaml");
+  EXPECT_TRUE(plain.physics.sleep);
+  EXPECT_FALSE(plain.physics.centre.has_value());
+  EXPECT_EQ(plain.physics.centre_or({1, 2, 3}), (std::array<double, 3>{1, 2, 3}));
+  const SceneDescription told =
+      load_scene_string(library + "physics: {sleep: false, centre: [1.2, 0.5, 0.9]}\n", "test.yaml");
+  EXPECT_FALSE(told.physics.sleep);
+  EXPECT_EQ(told.physics.centre_or({1, 2, 3}), (std::array<double, 3>{1.2, 0.5, 0.9}));
+  EXPECT_THAT(error_of(library + "physics: {centre: [1, 2]}\n"), HasSubstr("physics.centre"));
+  EXPECT_THAT(error_of(library + "physics: {sleep: maybe}\n"), HasSubstr("physics.sleep"));
+}
+
 TEST(SceneDescriptionTest, BookSettingsWithoutALibraryNameTheirKey) {
   EXPECT_THAT(error_of("name: x\nphysics: {dynamic: none}\n"),
               AllOf(HasSubstr("test.yaml:2:"), HasSubstr("physics: needs a library")));

@@ -45,6 +45,36 @@ TEST(SimBackendTest, RegistersSimAndChecksItsConfiguration) {
               ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("robot.yaml:1:")));
 }
 
+// a grasp asks for its book's place: the books free are those around it (dynamic_radius),
+// not around the scene's view target
+TEST(SimBackendTest, ThePhysicsCentreFreesTheBooksAroundIt) {
+  hal::BackendRegistry registry;
+  register_sim_backend(registry);
+  const auto far_book = [](const scene::GeneratedLibrary& library) {
+    for (const scene::GeneratedBook& b : library.books) {
+      if (!b.flags.missing && std::abs(b.position[1]) > 0.9) return b;
+    }
+    throw std::logic_error("no book 0.9 m to a side");
+  };
+  const hal::Robot plain = registry.create("sim", YAML::Node(YAML::NodeType::Map));
+  const scene::GeneratedBook book = far_book(find_session(plain)->ground_truth().library);
+  ASSERT_FALSE(book.dynamic);
+  YAML::Node config(YAML::NodeType::Map);
+  for (const double x : book.position) config["physics_centre"].push_back(x);
+  const hal::Robot centred = registry.create("sim", config);
+  int free_books = 0;
+  for (const scene::GeneratedBook& b : find_session(centred)->ground_truth().library.books) {
+    if (b.flags.missing) continue;
+    const double d = std::hypot(b.position[0] - book.position[0], b.position[1] - book.position[1],
+                                b.position[2] - book.position[2]);
+    EXPECT_EQ(b.dynamic, d <= 0.5) << b.call_number;
+    free_books += b.dynamic ? 1 : 0;
+  }
+  EXPECT_GT(free_books, 20);
+  EXPECT_THAT([&] { registry.create("sim", YAML::Load("{physics_centre: [1, 2]}")); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("physics_centre")));
+}
+
 TEST(SimBackendTest, TheSimulatedWorldIsFoundBehindASimRobotOnly) {
   hal::Robot robot = make_default_robot();
   const std::shared_ptr<SimSession> session = find_session(robot);

@@ -5,6 +5,7 @@
 /// (`eval-grasp`). Robots come from the application's backend registry; the referee needs
 /// the simulator behind them.
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -22,7 +23,15 @@ namespace librarian::evaluation {
 
 /// Makes the robot (not yet started) for a scene file (nullopt: the built-in default scene)
 /// and a seed of its books: the application's registry with its --driver and --robot-config.
-using RobotMaker = std::function<hal::Robot(const std::optional<std::filesystem::path>& scene, std::uint64_t seed)>;
+/// What an evaluation asks of the robot it makes.
+struct RobotRequest {
+  std::optional<std::filesystem::path> scene;  ///< nullopt: the built-in default scene
+  std::uint64_t seed = 1;                      ///< of the scene's procedural content
+  /// m, world: where a simulated robot's free books are centred (scene::PhysicsSettings::
+  /// centre; a grasp asks for its book's place). nullopt: the scene's own
+  std::optional<std::array<double, 3>> physics_centre;
+};
+using RobotMaker = std::function<hal::Robot(const RobotRequest& request)>;
 
 /// One refereed grasp.
 struct RefereedGraspOptions {

@@ -79,8 +79,11 @@ nlohmann::json to_json(const GraspReport& report);
 /// thickness nor its mass, which a library's catalog does not record.
 tasks::Catalog library_catalog(const scene::GeneratedLibrary& library);
 
-/// The book of `code` on the shelves of `library`. @throws lcc::InvalidCallNumber for a code
-/// that does not parse, InputError for a book not on any shelf or welded to its shelf.
+/// The book of `code` on the shelves of `library`, free or welded. @throws
+/// lcc::InvalidCallNumber for a code that does not parse, InputError for a book not on any
+/// shelf.
+const scene::GeneratedBook& find_shelved_book(const scene::GeneratedLibrary& library, const std::string& code);
+/// The same, and free. @throws as find_shelved_book, and InputError for a welded book.
 const scene::GeneratedBook& find_book(const scene::GeneratedLibrary& library, const std::string& code);
 
 /// The book's true task frame: x along the shelf to the right, y down, z into the shelf

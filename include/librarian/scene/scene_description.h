@@ -157,6 +157,12 @@ struct PhysicsSettings {
   /// nothing but what is awake, until something awake touches them. false: every free book is
   /// simulated from the start (what the settling test measures), several times slower.
   bool sleep = true;
+  /// m, world: the centre of the free books' sphere (dynamic_radius) and of the touchable
+  /// ones' (collision_radius). nullopt: robot.view.target
+  std::optional<std::array<double, 3>> centre;
+  const std::array<double, 3>& centre_or(const std::array<double, 3>& view_target) const {
+    return centre ? *centre : view_target;
+  }
   bool is_dynamic(const std::string& bookcase, const std::array<double, 3>& position,
                   const std::array<double, 3>& view_target) const;
   bool is_touchable(const std::array<double, 3>& position, const std::array<double, 3>& view_target) const;
