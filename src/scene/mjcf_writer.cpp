@@ -105,11 +105,13 @@ void write_library_assets(MjcfStream& out, const World& world, const std::vector
 }
 
 void write_welded_book(MjcfStream& out, const GeneratedBook& book, int label_page, const library::Bookcase& b,
-                       const std::array<double, 3>& shelf_origin);
+                       const std::array<double, 3>& shelf_origin, double sink);
 
-// writes the bookcase and adds its static bodies that can touch something to `static_bodies`
+// writes the bookcase and adds its static bodies that can touch something to `static_bodies`;
+// its welded books sunk by `sink` (m)
 void write_bookcase(MjcfStream& out, const library::Bookcase& b, const World& world,
-                    const std::vector<AtlasPlacement>& placements, std::vector<std::string>& static_bodies) {
+                    const std::vector<AtlasPlacement>& placements, double sink,
+                    std::vector<std::string>& static_bodies) {
   const double t = b.board_thickness, st = b.side_thickness, hd = b.depth / 2;
   const std::array<double, 3> wood{0.50, 0.34, 0.20};
   static_bodies.push_back("bookcase_" + b.id);
@@ -146,7 +148,7 @@ void write_bookcase(MjcfStream& out, const library::Bookcase& b, const World& wo
               << origin[1] << " " << origin[2] << "\">\n";
           opened = true;
         }
-        write_welded_book(out, book, placements[i].page, b, origin);
+        write_welded_book(out, book, placements[i].page, b, origin, book.tilt == 0.0 ? sink : 0.0);
         touchable = touchable || book.touchable;
       }
       if (opened) out << "      </body>\n";
@@ -214,11 +216,11 @@ void write_free_book(MjcfStream& out, const GeneratedBook& book, int label_page,
 // shelf instead of one per book (thousands of static bodies cost milliseconds a step, and one
 // body for a whole bookcase makes every robot link test against every book)
 void write_welded_book(MjcfStream& out, const GeneratedBook& book, int label_page, const library::Bookcase& b,
-                       const std::array<double, 3>& shelf_origin) {
+                       const std::array<double, 3>& shelf_origin, double sink) {
   const double c = std::cos(b.pose.yaw), s = std::sin(b.pose.yaw);
   const double dx = book.position[0] - b.pose.x, dy = book.position[1] - b.pose.y;
   const std::array<double, 3> local{c * dx + s * dy - shelf_origin[0], -s * dx + c * dy - shelf_origin[1],
-                                    book.position[2] - shelf_origin[2]};
+                                    book.position[2] - sink - shelf_origin[2]};
   // q_local = q_z(-yaw) * q
   const double cz = std::cos(b.pose.yaw / 2), sz = -std::sin(b.pose.yaw / 2);
   const auto& q = book.quaternion;
@@ -320,6 +322,8 @@ static std::string world_mjcf_text(const SceneDescription& scene, const World& w
   std::size_t free_books = 0;
   for (const GeneratedBook& book : world.library.books) free_books += book.dynamic && !book.flags.missing ? 1 : 0;
   const std::size_t awake = scene.physics.sleep ? std::min(free_books, kAwakeRoom) : free_books;
+  // beside books asleep, welded ones stand at the same rest (scene::kBookRestSink)
+  const double welded_sink = scene.physics.sleep && free_books > 0 ? kBookRestSink : 0.0;
   out << "  <size nconmax=\"" << 300 + 6 * awake << "\" njmax=\"" << 800 + 13 * awake << "\"";
   if (scene.physics.sleep && free_books > 0) out << " nuser_body=\"2\" nuserdata=\"" << 1 + free_books << "\"";
   out << "/>\n"
@@ -337,7 +341,7 @@ static std::string world_mjcf_text(const SceneDescription& scene, const World& w
   std::vector<std::string> static_bodies;
   if (scene.library) {
     for (const auto& placed : scene.library->bookcases()) {
-      write_bookcase(out, *placed.bookcase, world, placements, static_bodies);
+      write_bookcase(out, *placed.bookcase, world, placements, welded_sink, static_bodies);
     }
     int sleeper = 0;
     for (std::size_t i = 0; i < world.library.books.size(); ++i) {

@@ -1,12 +1,15 @@
 #include "librarian/sim/book_sleep.h"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <mutex>
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "librarian/common/error.h"
+#include "librarian/scene/mjcf_writer.h"
 
 namespace librarian::sim {
 namespace {
@@ -82,7 +85,16 @@ BookSleep::BookSleep(const mjModel* model) : model_(model) {
   }
   if (!enabled()) return;
   install_filter();
-  rest_sink_ = measure_rest_sink();
+  // held where the writer puts welded books, so that which books are free moves no pixel;
+  // checked against what the contacts give
+  const double measured = measure_rest_sink();
+  if (std::abs(measured - scene::kBookRestSink) > 1e-5) {
+    throw RuntimeError(
+        fmt::format("MuJoCo model: a book at rest sinks {:.4f} mm into its board, the scene writer "
+                    "assumes {:.4f} mm (scene::kBookRestSink): the contact settings changed",
+                    measured * 1000.0, scene::kBookRestSink * 1000.0));
+  }
+  rest_sink_ = scene::kBookRestSink;
 }
 
 // one upright sleeper alone awake in a scratch run, everything else held where the model has

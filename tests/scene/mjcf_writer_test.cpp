@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "librarian/scene/label_art.h"
+#include "librarian/sim/book_sleep.h"
 #include "librarian/sim/sim_backend.h"
 
 namespace librarian::scene {
@@ -83,6 +84,28 @@ TEST(MjcfWriterTest, FreeBooksHaveOneGeomAndStaticBodiesAreNeverPaired) {
   }
   EXPECT_GT(static_bodies, 10);  // the bookcase and its shelves of welded books
   EXPECT_EQ(m->nexclude, static_bodies * (static_bodies - 1) / 2);
+}
+
+// a welded book stands where a free one asleep is held: its generated pose sunk as MuJoCo's
+// contacts rest it
+TEST(MjcfWriterTest, WeldedBooksStandWhereSleepingOnesRest) {
+  SceneDescription scene = load_scene_string(default_scene_yaml(), "default");
+  const World world = build_world(scene, 1);
+  const auto model = sim::load_world_model(world, "default");
+  const sim::BookSleep sleep(model->get());
+  ASSERT_TRUE(sleep.enabled());
+  sim::Data data(model);
+  sleep.reset(data.get());
+  mj_forward(model->get(), data.get());
+  int welded = 0;
+  for (const GeneratedBook& book : world.library.books) {
+    if (book.flags.missing || book.tilt != 0.0 || !book.touchable) continue;
+    const int geom = model->id(mjOBJ_GEOM, "book_" + std::to_string(book.id));
+    const double z = data->geom_xpos[3 * geom + 2];
+    EXPECT_NEAR(z, book.position[2] - kBookRestSink, 1e-7) << book.call_number << (book.dynamic ? " free" : " welded");
+    welded += book.dynamic ? 0 : 1;
+  }
+  EXPECT_GT(welded, 100);
 }
 
 // the art's width in pixels of each label, from its mesh's texture coordinates

@@ -15,9 +15,9 @@ namespace librarian::sim {
 /// starts awake (its rest is the physics'), and so wakes the neighbour it leans on.
 ///
 /// A book asleep is held at its rest: where it was generated, sunk into its board as far as
-/// MuJoCo's soft contacts sink a book at rest (the same for every book standing upright, 0.22
-/// mm with the default solver settings; measured once per model). Woken, it then bears on its
-/// board at once, as one that had been awake all along.
+/// MuJoCo's soft contacts sink a book at rest (the same for every book standing upright:
+/// scene::kBookRestSink, where welded books stand too; checked once per model in a scratch
+/// run). Woken, it then bears on its board at once, as one that had been awake all along.
 ///
 /// The model says which bodies sleep (written for scene::PhysicsSettings::sleep): each one's
 /// body_user[0] numbers it 1..n and body_user[1] is 1 when it starts awake. The flags live in
@@ -41,7 +41,7 @@ class BookSleep {
   void step(mjData* data) const;
   int asleep_count(const mjData* data) const;
   bool is_asleep(const mjData* data, int body) const;
-  /// m: how far a book upright sinks into its board at rest.
+  /// m: how far a book upright sinks into its board at rest (scene::kBookRestSink).
   double rest_sink() const { return rest_sink_; }
 
  private:
