@@ -23,6 +23,9 @@ YAML::Node robot_config(const std::string& file) {
     if (fields.has(key))
       fields.fail(key, std::string("give the ") + key + " with --" + key + ", not in the robot configuration");
   }
+  if (fields.has("physics_centre")) {
+    fields.fail("physics_centre", "give it in the scene (physics.centre), not in the robot configuration");
+  }
   return fields.node();
 }
 
@@ -86,7 +89,9 @@ evaluation::RobotMaker robot_maker(const DriverOptions& driver, const std::strin
       config["seed"] = request.seed;
       if (!gl.empty()) config["gl"] = gl;
       if (request.physics_centre) {
-        for (const double x : *request.physics_centre) config["physics_centre"].push_back(x);
+        YAML::Node centre(YAML::NodeType::Sequence);
+        for (const double x : *request.physics_centre) centre.push_back(x);
+        config["physics_centre"] = centre;
       }
     }
     return robot_backends().create(driver.driver, config, driver.robot_config);

@@ -55,6 +55,9 @@ TEST(CommonOptionsTest, TheRobotConfigurationComesFromItsFileWithTheCommandLines
   EXPECT_EQ(session->options().seed, 3u);
   EXPECT_EQ(session->options().gl, sim::GlBackend::osmesa);
   // the scene and seed are the command line's: the file may not contradict them
+  std::ofstream(file) << "physics_centre: [1, 0, 1]\n";
+  EXPECT_THAT([&] { robot_maker(driver, ""); }, ::testing::ThrowsMessage<InputError>(::testing::AllOf(
+                                                    HasSubstr("robot.yaml:1:"), HasSubstr("physics.centre"))));
   std::ofstream(file) << "seed: 4\n";
   EXPECT_THAT([&] { robot_maker(driver, ""); }, ::testing::ThrowsMessage<InputError>(HasSubstr("robot.yaml:1:")));
   std::ofstream(file) << "gl: osmesa\ncolour: red\n";
