@@ -1,11 +1,9 @@
 #include "librarian/sim/book_sleep.h"
 
 #include <algorithm>
-#include <cmath>
 #include <memory>
 #include <mutex>
 
-#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "librarian/common/error.h"
@@ -83,18 +81,7 @@ BookSleep::BookSleep(const mjModel* model) : model_(model) {
   for (std::size_t i = 0; i < sleepers_.size(); ++i) {
     if (sleepers_[i].body == 0) throw InputError("MuJoCo model: no body is sleeper " + std::to_string(i + 1));
   }
-  if (!enabled()) return;
-  install_filter();
-  // held where the writer puts welded books, so that which books are free moves no pixel;
-  // checked against what the contacts give
-  const double measured = measure_rest_sink();
-  if (std::abs(measured - scene::kBookRestSink) > 1e-5) {
-    throw RuntimeError(
-        fmt::format("MuJoCo model: a book at rest sinks {:.4f} mm into its board, the scene writer "
-                    "assumes {:.4f} mm (scene::kBookRestSink): the contact settings changed",
-                    measured * 1000.0, scene::kBookRestSink * 1000.0));
-  }
-  rest_sink_ = scene::kBookRestSink;
+  if (enabled()) install_filter();
 }
 
 // one upright sleeper alone awake in a scratch run, everything else held where the model has
@@ -103,7 +90,7 @@ double BookSleep::measure_rest_sink() const {
   const mjModel* m = model_;
   const auto upright =
       std::find_if(sleepers_.begin(), sleepers_.end(), [](const Sleeper& s) { return !s.starts_awake; });
-  if (upright == sleepers_.end()) return 0.0;
+  if (upright == sleepers_.end()) throw InputError("MuJoCo model: no upright book sleeps, none to rest");
   std::unique_ptr<mjData, void (*)(mjData*)> scratch(mj_makeData(m), mj_deleteData);
   mjData* d = scratch.get();
   reset(d);
@@ -130,7 +117,7 @@ double BookSleep::measure_rest_sink() const {
 void BookSleep::hold(mjData* d, std::size_t i) const {
   const Sleeper& s = sleepers_[i];
   std::copy(model_->qpos0 + s.qpos, model_->qpos0 + s.qpos + 7, d->qpos + s.qpos);
-  if (!s.starts_awake) d->qpos[s.qpos + 2] -= rest_sink_;
+  if (!s.starts_awake) d->qpos[s.qpos + 2] -= scene::kBookRestSink;
   std::fill(d->qvel + s.dof, d->qvel + s.dof + 6, 0.0);
 }
 

@@ -94,6 +94,8 @@ TEST(MjcfWriterTest, WeldedBooksStandWhereSleepingOnesRest) {
   const auto model = sim::load_world_model(world, "default");
   const sim::BookSleep sleep(model->get());
   ASSERT_TRUE(sleep.enabled());
+  // the writer's figure is what the robot model's contacts give
+  EXPECT_NEAR(sleep.measure_rest_sink(), kBookRestSink, 1e-5);
   sim::Data data(model);
   sleep.reset(data.get());
   mj_forward(model->get(), data.get());

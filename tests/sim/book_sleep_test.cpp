@@ -8,6 +8,7 @@
 #include <string>
 
 #include "librarian/common/error.h"
+#include "librarian/scene/mjcf_writer.h"
 #include "librarian/sim/model.h"
 
 namespace librarian::sim {
@@ -105,9 +106,11 @@ TEST_F(BookSleepTest, ATouchWakesABookAndTheBookItPushesButNotOneAcrossAGap) {
 
 TEST_F(BookSleepTest, ABookIsHeldAtItsRestSoThatWokenItDoesNotMove) {
   load(shelf_mjcf("1 0", "2 0", "3 0"));
-  EXPECT_GT(sleep_->rest_sink(), 1e-4);  // MuJoCo's contacts are soft
-  EXPECT_LT(sleep_->rest_sink(), 5e-4);
-  load(shelf_mjcf("", "1 0", "2 0"));  // a free from the start: where it rests
+  const double sink = sleep_->measure_rest_sink();
+  EXPECT_GT(sink, 1e-4);  // MuJoCo's contacts are soft
+  EXPECT_LT(sink, 5e-4);
+  EXPECT_NEAR(sink, scene::kBookRestSink, 1e-5);  // where asleep and welded books are held
+  load(shelf_mjcf("", "1 0", "2 0"));             // a free from the start: where it rests
   run(0.0, 0.5);
   const double rested = position("a").z();
   load(shelf_mjcf("1 0", "2 0", "3 0"));

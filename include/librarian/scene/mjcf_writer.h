@@ -26,8 +26,8 @@ struct World {
 
 /// m: how far MuJoCo's soft contacts (the robot model's solver settings) sink an upright book
 /// at rest into its board. In a scene with free books asleep, welded books are written that far
-/// down, so that they stand where sleeping ones are held (sim::BookSleep checks the figure per
-/// model) and which books are free does not move a pixel of the scene.
+/// down, so that they stand where sleeping ones are held (the tests check the figure against
+/// sim::BookSleep::measure_rest_sink) and which books are free does not move a pixel of the scene.
 constexpr double kBookRestSink = 2.155e-4;
 
 /// Builds the world of `scene`: floor, lights, the plain shelf and its boxes when there is

@@ -16,8 +16,9 @@ namespace librarian::sim {
 ///
 /// A book asleep is held at its rest: where it was generated, sunk into its board as far as
 /// MuJoCo's soft contacts sink a book at rest (the same for every book standing upright:
-/// scene::kBookRestSink, where welded books stand too; checked once per model in a scratch
-/// run). Woken, it then bears on its board at once, as one that had been awake all along.
+/// scene::kBookRestSink, where welded books stand too; the tests check it against
+/// measure_rest_sink). Woken, it then bears on its board at once, as one that had been awake
+/// all along.
 ///
 /// The model says which bodies sleep (written for scene::PhysicsSettings::sleep): each one's
 /// body_user[0] numbers it 1..n and body_user[1] is 1 when it starts awake. The flags live in
@@ -41,11 +42,13 @@ class BookSleep {
   void step(mjData* data) const;
   int asleep_count(const mjData* data) const;
   bool is_asleep(const mjData* data, int body) const;
-  /// m: how far a book upright sinks into its board at rest (scene::kBookRestSink).
-  double rest_sink() const { return rest_sink_; }
+  /// m: how far the model's contacts sink a book upright into its board at rest, measured
+  /// with the first upright sleeper alone awake for 0.3 s in a scratch run (what
+  /// scene::kBookRestSink must agree with). @throws InputError with no upright sleeper,
+  /// RuntimeError when the book does not come to rest on a board.
+  double measure_rest_sink() const;
 
  private:
-  double measure_rest_sink() const;
   void hold(mjData* data, std::size_t sleeper) const;
 
   struct Sleeper {
@@ -56,7 +59,6 @@ class BookSleep {
   };
   const mjModel* model_;
   std::vector<Sleeper> sleepers_;  ///< sleeper k is sleepers_[k - 1]
-  double rest_sink_ = 0.0;
 };
 
 /// MuJoCo 2.2.2's contact filter (mjcb_contactfilter) with asleep bodies kept out of contact
