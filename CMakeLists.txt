@@ -111,7 +111,7 @@ librarian_add_library(sim
 librarian_add_library(tasks
   SOURCES src/tasks/robot_session.cpp src/tasks/stereo_capture.cpp src/tasks/camera_motion.cpp src/tasks/catalog.cpp
           src/tasks/target_identification.cpp src/tasks/feature_calibration.cpp src/tasks/grasp_task.cpp
-          src/tasks/shelf_reading.cpp
+          src/tasks/shelf_reading.cpp src/tasks/reach_planning.cpp
   PUBLIC_DEPS librarian_controllers librarian_vision librarian_kinematics librarian_hal librarian_lcc
               nlohmann_json::nlohmann_json
   PRIVATE_DEPS librarian_common spdlog::spdlog)

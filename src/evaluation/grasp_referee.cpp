@@ -15,6 +15,7 @@
 #include "librarian/kinematics/inverse_kinematics.h"
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/lcc/call_number.h"
+#include "librarian/tasks/reach_planning.h"
 #include "librarian/tasks/robot_session.h"
 
 namespace librarian::evaluation {
@@ -22,17 +23,12 @@ namespace {
 
 // the reading view: level, at the papers' working distance from the label (d in Figure 9)
 constexpr double kReadingDistance = 0.30;
-// m, arm mount to tcp, horizontally, at the approach's start: the book then comes out to
-// about 0.68 m, where a level tool still leaves E1 inside its 137 degrees
-constexpr double kReach = 0.72;
-constexpr double kMountForward = 0.12;  // m, the arm's mount ahead of the base's centre
-
 Eigen::Vector3d vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
-// the base stands square to the books, the arm's mount kReach behind the tcp
-Eigen::Vector3d base_pose_for(const Eigen::Isometry3d& world_T_tcp, const BookFrame& f) {
-  const Eigen::Vector3d mount = world_T_tcp.translation() - (kReach + kMountForward) * f.z;
-  return {mount.x(), mount.y(), std::atan2(f.z.y(), f.z.x())};
+// the base stands square to the books, the arm's mount `standoff` behind the tcp
+Eigen::Vector3d base_pose_for(const Eigen::Isometry3d& world_T_tcp, const BookFrame& f, double standoff) {
+  const Eigen::Vector3d centre = world_T_tcp.translation() - (standoff + tasks::ReachOptions{}.mount_forward) * f.z;
+  return {centre.x(), centre.y(), std::atan2(f.z.y(), f.z.x())};
 }
 
 Eigen::Isometry3d world_T_base(const Eigen::Vector3d& pose) { return tasks::planar_pose(pose.x(), pose.y(), pose.z()); }
@@ -128,6 +124,8 @@ BookFrame book_frame(const scene::GeneratedBook& book) {
   return f;
 }
 
+double catalog_height(const scene::GeneratedBook& book) { return std::ceil(book.size[2] * 100.0 - 1e-9) / 100.0; }
+
 tasks::Catalog library_catalog(const scene::GeneratedLibrary& library) {
   std::vector<tasks::CatalogRecord> records;
   records.reserve(library.books.size());
@@ -138,7 +136,7 @@ tasks::Catalog library_catalog(const scene::GeneratedLibrary& library) {
     std::optional<int> year;
     if (parsed.ok() && parsed.value->year.size() >= 4) year = std::stoi(parsed.value->year.substr(0, 4));
     records.push_back(
-        {book.call_number, book.title, book.author, year, static_cast<int>(std::ceil(book.size[2] * 100.0 - 1e-9))});
+        {book.call_number, book.title, book.author, year, static_cast<int>(std::lround(catalog_height(book) * 100.0))});
   }
   return tasks::Catalog(std::move(records));
 }
@@ -176,9 +174,14 @@ Eigen::Vector4d arrival_error(std::uint64_t seed, const scene::ArrivalErrors& er
 }
 
 void place_robot(sim::SimSession& session, const scene::GeneratedBook& book, const Eigen::Isometry3d& world_T_goal,
-                 const std::string& frame, double width, const Eigen::Vector3d& base_error) {
+                 const std::string& frame, double width, const Eigen::Vector3d& base_error,
+                 const StandPlacement& stand) {
   const BookFrame f = book_frame(book);
-  const Eigen::Vector3d base = base_pose_for(controllers::approach_pose(f.axes(), f.edge, width), f);
+  controllers::ApproachGeometry geometry;
+  geometry.pitch = stand.approach_pitch;
+  geometry.tip_above_label = stand.tip_above_label;
+  const Eigen::Vector3d base =
+      base_pose_for(controllers::approach_pose(f.axes(), f.edge, width, geometry), f, stand.standoff);
   // the arm in its vertical plane, elbow up (S2 cannot reach an elbow-down posture): the
   // wrist then bends up (W1 < 0) and levelling the pitched tool bends it further, away from
   // W1 = 0, where E2 and W2 align
@@ -204,13 +207,24 @@ GraspReferee::GraspReferee(std::shared_ptr<sim::SimSession> session, const std::
 
 void GraspReferee::place_at_reading_view(double offset) {
   const Eigen::Vector4d error = arrival_error(session_->options().seed, session_->options().scene.robot.arrival);
+  // the stand for the label's height, as the library map gives a search its shelf
+  const std::optional<tasks::ShelfStand> stand =
+      tasks::plan_shelf_stand(session_->arm_model(), frame_.edge.z(), book_->label_size[0], catalog_height(*book_));
+  if (!stand) {
+    throw OutOfReachError(fmt::format("book '{}': no stand of the base reaches its label, {:.2f} m above the floor",
+                                      book_->call_number, frame_.edge.z()));
+  }
+  spdlog::debug(
+      "stand: view tilted {:.0f} degrees, approach pitched {:.0f} with the tip {:.0f} mm above the label, "
+      "mount {:.2f} m behind it{}",
+      units::degrees(stand->view_tilt), units::degrees(stand->approach_pitch), stand->tip_above_label * 1000.0,
+      stand->standoff, stand->with_margin ? "" : " (without the margin for the arrival's error)");
   const Eigen::Vector3d label = frame_.edge + 0.5 * book_->label_size[0] * frame_.x;
-  const Eigen::Vector3d camera =
-      label - kReadingDistance * frame_.z + offset * frame_.x + error[3] * Eigen::Vector3d::UnitZ();
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.linear() = frame_.axes();
-  pose.translation() = camera;
-  place_robot(*session_, *book_, pose, kinematics::frames::kCamera, 0.01, error.head<3>());
+  const Eigen::Isometry3d pose =
+      tasks::reading_camera_pose(frame_.axes(), label + offset * frame_.x + error[3] * Eigen::Vector3d::UnitZ(),
+                                 stand->view_tilt, kReadingDistance);
+  place_robot(*session_, *book_, pose, kinematics::frames::kCamera, 0.01, error.head<3>(),
+              {stand->standoff, stand->approach_pitch, stand->tip_above_label});
 }
 
 void GraspReferee::on_approach_planned(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& base_T_task) {

@@ -9,12 +9,14 @@
 #include <limits>
 
 #include "librarian/common/error.h"
+#include "librarian/common/units.h"
 #include "librarian/controllers/grasp_limits.h"
 #include "librarian/controllers/joint_motion.h"
 #include "librarian/controllers/wrench_processing.h"
 #include "librarian/kinematics/inverse_kinematics.h"
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/lcc/call_number.h"
+#include "librarian/tasks/reach_planning.h"
 #include "librarian/tasks/stereo_capture.h"
 #include "librarian/tasks/target_identification.h"
 #include "librarian/vision/label_reader.h"
@@ -33,6 +35,7 @@ struct Episode {
   const GraspTaskOptions& options;
   GraspTaskObserver& observer;
   hal::StereoCalibration calibration;
+  std::optional<double> book_height;  // m, the catalog's
   GraspTaskResult result;
 
   // ends the episode with `failure` (a refusal when it is one); false, for the stage to return
@@ -86,6 +89,8 @@ bool look_at_books(Episode& e, ReadingView& view) {
   plane_parameters.seed = e.options.plane_seed;
   plane_parameters.region = label_row(view.labels, view.images.left.size());
   view.plane = vision::estimate_plane(view.images.left, view.images.right, e.calibration, plane_parameters);
+  spdlog::debug("reading view: {} labels, the plane from {} correspondences, {} inliers", view.labels.size(),
+                view.plane.correspondences, view.plane.inliers);
   if (!view.plane.valid) return e.fail(GraspFailure::no_plane, "no plane estimate of the books in the reading view");
   return true;
 }
@@ -153,22 +158,21 @@ bool plan_approach(Episode& e, const ReadingView& view, ApproachPlan& plan) {
   const Eigen::Isometry3d task_axes =
       controllers::books_task_frame(view.plane, plan.base_T_left_reading, Eigen::Vector3d::Zero());
   e.observer.on_approach_planned(view.plane, Eigen::Translation3d(edge_base) * task_axes);
-  const Eigen::Isometry3d base_T_approach =
-      Eigen::Translation3d(e.options.approach_offset * task_axes.linear().col(0)) *
-      controllers::approach_pose(task_axes.linear(), edge_base, plan.width);
-  kinematics::IkOptions approach_ik;
-  approach_ik.posture = e.robot.arm->joint_state().position;
-  approach_ik.posture_gain = 0.5;
-  const kinematics::IkResult ik = kinematics::solve_ik(e.arm, base_T_approach, kinematics::frames::kTcp,
-                                                       e.robot.arm->joint_state().position, approach_ik);
-  if (!ik.converged) {
+  // the first start pitch from which the arm reaches the whole approach, from where it stands
+  const std::optional<ApproachReach> reach =
+      plan_approach_reach(e.arm, task_axes.linear(), edge_base + e.options.approach_offset * task_axes.linear().col(0),
+                          plan.width, e.robot.arm->joint_state().position, e.book_height, e.options.reach);
+  if (!reach) {
     // an answer, not an error: the book is where this arm, from where it stands, cannot go
     return e.fail(GraspFailure::refused_out_of_reach,
-                  fmt::format("out of reach: no arm posture reaches the approach's start ({:.1f} mm off)",
-                              ik.position_error * 1000.0));
+                  fmt::format("out of reach: from where the base stands, no approach's start pitch reaches the "
+                              "label {:.2f} m above the floor with the nails level",
+                              edge_base.z()));
   }
-  spdlog::debug("approach posture: {}", fmt::join(std::vector<double>(ik.q.data(), ik.q.data() + ik.q.size()), " "));
-  plan.q = ik.q;
+  spdlog::debug("approach pitched {:.0f} degrees, the tip {:.0f} mm above the label, posture: {}",
+                units::degrees(reach->pitch), reach->tip_above_label * 1000.0,
+                fmt::join(std::vector<double>(reach->start.data(), reach->start.data() + reach->start.size()), " "));
+  plan.q = reach->start;
   return true;
 }
 
@@ -328,7 +332,8 @@ GraspTaskResult run_grasp_task(hal::Robot& robot, const kinematics::ArmModel& ar
     throw InputError("the grasp's feature calibration is missing: run calibrate-grasp");
   const CatalogRecord& record = record_of(catalog, book);
   GraspTaskObserver none;
-  Episode e{robot, arm, options, observer != nullptr ? *observer : none, robot.camera->calibration(), {}};
+  Episode e{robot, arm, options, observer != nullptr ? *observer : none, robot.camera->calibration(), {}, {}};
+  if (record.height_cm) e.book_height = 0.01 * *record.height_cm;
   e.result.book = record.call_number;
   ReadingView view;
   ApproachPlan plan;

@@ -141,7 +141,8 @@ TEST(GraspCommandTest, ABookNoPlacementReachesIsARefusalNotAnError) {
   ASSERT_NE(yaml.find(radius), std::string::npos);
   yaml.replace(yaml.find(radius), radius.size(), "dynamic_radius: 1.2");
   std::ofstream(scene) << yaml;
-  for (const char* book : {"QC2356.8 .X7 D5 1959", "PC208 .J62 1973"}) {
+  // two books of the bottom shelf, under the lowest label height this arm reaches
+  for (const char* book : {"QC2356.8 .X7 D5 1959", "L2133 .X6 1958"}) {
     const auto result = run_librarian("grasp --scene " + scene.string() + " --book \"" + book + "\"");
     ASSERT_EQ(result.exit_code, 0) << book << result.stderr_text;
     const nlohmann::json j = nlohmann::json::parse(result.stdout_text);

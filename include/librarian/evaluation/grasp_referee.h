@@ -23,6 +23,7 @@
 #include "librarian/sim/sim_backend.h"
 #include "librarian/tasks/catalog.h"
 #include "librarian/tasks/grasp_task.h"
+#include "librarian/tasks/reach_planning.h"
 
 namespace librarian::evaluation {
 
@@ -79,6 +80,10 @@ nlohmann::json to_json(const GraspReport& report);
 /// thickness nor its mass, which a library's catalog does not record.
 tasks::Catalog library_catalog(const scene::GeneratedLibrary& library);
 
+/// The book's height as a library's catalog records it (m): rounded up to the centimetre
+/// (MARC 300).
+double catalog_height(const scene::GeneratedBook& book);
+
 /// The book of `code` on the shelves of `library`, free or welded. @throws
 /// lcc::InvalidCallNumber for a code that does not parse, InputError for a book not on any
 /// shelf.
@@ -108,14 +113,25 @@ double setup_offset(std::uint64_t seed, double setup_error);
 /// (rad) and the camera's height (m), each uniform in +-its setting.
 Eigen::Vector4d arrival_error(std::uint64_t seed, const scene::ArrivalErrors& errors);
 
+/// Where place_robot stands the base: the arm's mount `standoff` (m) behind the tcp of the
+/// approach to the book that starts pitched `approach_pitch` (rad) with the nails' tip
+/// `tip_above_label` (m) above the label's edge, horizontally (tasks::ShelfStand). The
+/// defaults are the middle shelves' stand.
+struct StandPlacement {
+  double standoff = tasks::ReachOptions{}.standoff;
+  double approach_pitch = controllers::ApproachGeometry{}.pitch;
+  double tip_above_label = controllers::ApproachGeometry{}.tip_above_label;
+};
+
 /// Teleports the simulated robot, not yet started, so that its arm frame `frame` (the tcp or
-/// the camera) is at `world_T_goal`, the base square to `book` where the approach to it is
-/// comfortable for the arm, the jaws open `width` (m). Then the base is moved by
-/// `base_error` (x, y m, yaw rad; the arm's joints stay) and its odometry reads where it was
-/// meant to stand: a search's arrival. Set-up, not control.
+/// the camera) is at `world_T_goal`, the base square to `book` at `stand`, the jaws open
+/// `width` (m). Then the base is moved by `base_error` (x, y m, yaw rad; the arm's joints
+/// stay) and its odometry reads where it was meant to stand: a search's arrival. Set-up, not
+/// control.
 /// @throws OutOfReachError when the arm cannot reach the goal.
 void place_robot(sim::SimSession& session, const scene::GeneratedBook& book, const Eigen::Isometry3d& world_T_goal,
-                 const std::string& frame, double width, const Eigen::Vector3d& base_error = Eigen::Vector3d::Zero());
+                 const std::string& frame, double width, const Eigen::Vector3d& base_error = Eigen::Vector3d::Zero(),
+                 const StandPlacement& stand = {});
 
 /// Watches one grasp of `book` in `session` and scores it. It reads the simulator only.
 class GraspReferee final : public tasks::GraspTaskObserver {
@@ -124,11 +140,13 @@ class GraspReferee final : public tasks::GraspTaskObserver {
   GraspReferee(std::shared_ptr<sim::SimSession> session, const std::string& book);
 
   const scene::GeneratedBook& book() const { return *book_; }
-  /// The set-up: the robot, not yet started, with its camera level before the target's
-  /// label at the reading distance (0.30 m), off sideways by `offset` (m), then the scene's
-  /// arrival errors of the session's seed (robot.arrival): the camera's height off, the base
-  /// off in position and yaw with the arm's joints as they were, the odometry unaware.
-  /// @throws OutOfReachError when the arm cannot reach that view.
+  /// The set-up: the robot, not yet started, standing where tasks::plan_shelf_stand puts it
+  /// for the height of the target's label (the library map's shelf), its camera before the
+  /// label at the reading distance (0.30 m), tilted as the stand says, off sideways by
+  /// `offset` (m); then the scene's arrival errors of the session's seed (robot.arrival): the
+  /// camera's height off, the base off in position and yaw with the arm's joints as they
+  /// were, the odometry unaware.
+  /// @throws OutOfReachError when no stand reaches that label.
   void place_at_reading_view(double offset);
 
   void on_approach_planned(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& base_T_task) override;

@@ -22,6 +22,7 @@
 #include "librarian/kinematics/arm_model.h"
 #include "librarian/tasks/catalog.h"
 #include "librarian/tasks/feature_calibration.h"
+#include "librarian/tasks/reach_planning.h"
 #include "librarian/vision/ocr_engine.h"
 #include "librarian/vision/plane_estimation.h"
 #include "librarian/vision/spine_measurement.h"
@@ -51,6 +52,8 @@ struct GraspTaskOptions {
   /// off, which widens the grasp's decisions that the width bounds
   /// (controllers::BookGrasp). In [0, 20].
   double spine_width_uncertainty = 3.0;
+  /// How the approach's start pitch is chosen (tasks::plan_approach_reach).
+  ReachOptions reach;
 };
 
 /// The options of this robot: controllers::GraspOptions with the librarian's tool load and

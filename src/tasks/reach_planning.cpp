@@ -1,0 +1,279 @@
+#include "librarian/tasks/reach_planning.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <utility>
+
+#include "librarian/common/error.h"
+#include "librarian/kinematics/inverse_kinematics.h"
+#include "librarian/kinematics/librarian_arm.h"
+#include "librarian/tasks/grasp_task.h"
+
+namespace librarian::tasks {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kStandWidth = 0.01;  // m, the opening a stand is planned with (the set-up's)
+constexpr double kPathStep = 0.04;    // m, the longest step along the grasp's path checked
+constexpr double kPathTurn = 0.1;     // rad, the largest turn of the levelling checked at once
+
+void require(bool ok, const std::string& field, const std::string& range) {
+  if (!ok) throw InputError("reach options: " + field + " must be " + range);
+}
+
+// the path past the approach's start, as the grasp goes: levelled about the long nail's tip,
+// in to the spines, to the insertion's depth, and out with the book. Followed in steps of at
+// most kPathStep, each solved from the last with no restart, so a path the arm can only take
+// by jumping to another posture does not count
+bool follows_level_path(const kinematics::ArmModel& arm, const Eigen::Matrix3d& task_axes, const Eigen::Vector3d& edge,
+                        double width, const Eigen::VectorXd& start, const ReachOptions& options,
+                        const controllers::ApproachGeometry& geometry) {
+  // (pitch, gap) at each way point
+  const std::vector<std::pair<double, double>> way = {{geometry.pitch, geometry.start_gap},
+                                                      {0.0, geometry.start_gap},
+                                                      {0.0, 0.0},
+                                                      {0.0, -options.insertion_depth},
+                                                      {0.0, options.pull_out}};
+  kinematics::IkOptions ik;
+  ik.posture_gain = 0.5;
+  ik.restarts = 0;
+  Eigen::VectorXd q = start;
+  controllers::ApproachGeometry g = geometry;
+  for (std::size_t w = 1; w < way.size(); ++w) {
+    const auto [pitch0, gap0] = way[w - 1];
+    const auto [pitch1, gap1] = way[w];
+    const int steps = std::max(1, static_cast<int>(std::ceil(std::max(std::abs(gap1 - gap0) / kPathStep,
+                                                                      std::abs(pitch1 - pitch0) / kPathTurn))));
+    for (int k = 1; k <= steps; ++k) {
+      const double f = static_cast<double>(k) / steps;
+      g.pitch = pitch0 + f * (pitch1 - pitch0);
+      g.start_gap = gap0 + f * (gap1 - gap0);
+      ik.posture = q;
+      const kinematics::IkResult r = kinematics::solve_ik(arm, controllers::approach_pose(task_axes, edge, width, g),
+                                                          kinematics::frames::kTcp, q, ik);
+      if (!r.converged) return false;
+      q = r.q;
+    }
+  }
+  return true;
+}
+
+// whether the label's edge `edge` stays within the options' angle of the left camera's axis,
+// up or down, from the approach's start until the tip is servo_gap from the spines: the
+// camera is rigid on the tool, so the tool's pose alone says where the label is seen
+bool label_in_view(const kinematics::ArmModel& arm, const Eigen::VectorXd& q, const Eigen::Matrix3d& task_axes,
+                   const Eigen::Vector3d& edge, double width, const ReachOptions& options,
+                   controllers::ApproachGeometry geometry) {
+  const Eigen::Isometry3d tcp_T_left =
+      arm.forward(q, kinematics::frames::kTcp).inverse() * arm.forward(q, kinematics::frames::kLeftOptical);
+  for (const double gap : {geometry.start_gap, std::min(options.servo_gap, geometry.start_gap)}) {
+    geometry.start_gap = gap;
+    const Eigen::Vector3d seen =
+        (controllers::approach_pose(task_axes, edge, width, geometry) * tcp_T_left).inverse() * edge;
+    if (!(seen.z() > 0.0) || std::abs(std::atan2(seen.y(), seen.z())) > options.max_label_angle) return false;
+  }
+  return true;
+}
+
+// whether the nails at `tip` above the label stay under the top of a book `book_height` tall
+bool tip_fits(double tip, std::optional<double> book_height, const ReachOptions& options,
+              const controllers::ApproachGeometry& geometry) {
+  if (!book_height) return tip <= options.tip_heights.front();
+  return tip + geometry.gripper.nail_half_height <= *book_height - options.label_above_bottom - options.top_clearance;
+}
+
+// the first tip height and pitch whose start (reached with `start_restarts`, the label in
+// view) and level poses the arm reaches
+std::optional<ApproachReach> first_reached_approach(const kinematics::ArmModel& arm, const Eigen::Matrix3d& task_axes,
+                                                    const Eigen::Vector3d& edge, double width,
+                                                    const Eigen::VectorXd& q_now, std::optional<double> book_height,
+                                                    const ReachOptions& options,
+                                                    const controllers::ApproachGeometry& geometry, int start_restarts) {
+  kinematics::IkOptions start_ik;
+  start_ik.posture = q_now;
+  start_ik.posture_gain = 0.5;
+  start_ik.restarts = start_restarts;
+  for (const double tip : options.tip_heights) {
+    if (!tip_fits(tip, book_height, options, geometry)) continue;
+    for (const double pitch : options.approach_pitches) {
+      controllers::ApproachGeometry g = geometry;
+      g.pitch = pitch;
+      g.tip_above_label = tip;
+      const kinematics::IkResult start = kinematics::solve_ik(
+          arm, controllers::approach_pose(task_axes, edge, width, g), kinematics::frames::kTcp, q_now, start_ik);
+      if (!start.converged || !label_in_view(arm, start.q, task_axes, edge, width, options, g)) continue;
+      if (follows_level_path(arm, task_axes, edge, width, start.q, options, g)) {
+        return ApproachReach{pitch, tip, start.q};
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+// the books' task frame of a base at the origin facing +x: x to the right, y down
+Eigen::Matrix3d canonical_task_axes() {
+  Eigen::Matrix3d axes;
+  axes.col(0) = -Eigen::Vector3d::UnitY();
+  axes.col(1) = -Eigen::Vector3d::UnitZ();
+  axes.col(2) = Eigen::Vector3d::UnitX();
+  return axes;
+}
+
+// one way to read and approach: the view's tilt, the approach's tip height and pitch
+struct StandKind {
+  double tilt = 0.0;
+  double tip = 0.0;
+  double pitch = 0.0;
+};
+
+// stands of the canonical base for one kind: reading view and approach, memoised by standoff
+class StandTrial {
+ public:
+  StandTrial(const kinematics::ArmModel& arm, double label_height, double label_width,
+             std::optional<double> book_height, const ReachOptions& options, const StandKind& kind)
+      : arm_(arm),
+        label_height_(label_height),
+        label_width_(label_width),
+        book_height_(book_height),
+        options_(options),
+        kind_(kind) {}
+
+  // whether the stand `standoff` reaches both the view and the approach
+  bool reaches(double standoff, Eigen::VectorXd* reading = nullptr) {
+    const long key = std::lround(standoff / options_.standoff_step);
+    auto [it, fresh] = tried_.try_emplace(key);
+    if (fresh) it->second = try_stand(standoff);
+    if (reading && it->second) *reading = *it->second;
+    return it->second.has_value();
+  }
+
+ private:
+  std::optional<Eigen::VectorXd> try_stand(double standoff) const {
+    const Eigen::Matrix3d axes = canonical_task_axes();
+    controllers::ApproachGeometry geometry;
+    geometry.pitch = kind_.pitch;
+    geometry.tip_above_label = kind_.tip;
+    // the label's edge placed so that the approach's tcp is `standoff` ahead of the mount
+    const Eigen::Vector3d tcp_from_edge =
+        controllers::approach_pose(axes, Eigen::Vector3d::Zero(), kStandWidth, geometry).translation();
+    const Eigen::Vector3d edge(options_.mount_forward + standoff - tcp_from_edge.x(), -tcp_from_edge.y(),
+                               label_height_);
+    const Eigen::Isometry3d camera =
+        reading_camera_pose(axes, edge + 0.5 * label_width_ * axes.col(0), kind_.tilt, options_.reading_distance);
+    kinematics::IkOptions view;
+    view.posture = grasp_posture();
+    view.posture_gain = 0.5;
+    view.restarts = options_.check_restarts;
+    const kinematics::IkResult seen =
+        kinematics::solve_ik(arm_, camera, kinematics::frames::kCamera, grasp_posture(), view);
+    if (!seen.converged) return std::nullopt;
+    ReachOptions one = options_;
+    one.approach_pitches = {kind_.pitch};
+    one.tip_heights = {kind_.tip};
+    if (!first_reached_approach(arm_, axes, edge, kStandWidth, seen.q, book_height_, one, geometry,
+                                options_.check_restarts)) {
+      return std::nullopt;
+    }
+    return seen.q;
+  }
+
+  const kinematics::ArmModel& arm_;
+  double label_height_;
+  double label_width_;
+  std::optional<double> book_height_;
+  const ReachOptions& options_;
+  StandKind kind_;
+  std::map<long, std::optional<Eigen::VectorXd>> tried_;
+};
+
+// the standoffs tried, nearest the preferred one first
+std::vector<double> standoffs_by_preference(const ReachOptions& o) {
+  std::vector<double> s;
+  for (double x = o.min_standoff; x <= o.max_standoff + 1e-9; x += o.standoff_step) s.push_back(x);
+  s.push_back(o.standoff);
+  std::stable_sort(s.begin(), s.end(),
+                   [&](double a, double b) { return std::abs(a - o.standoff) < std::abs(b - o.standoff); });
+  return s;
+}
+
+// the preferred standoff of one kind that reaches, with the margin when `margin`
+std::optional<ShelfStand> best_stand(StandTrial& trial, const StandKind& kind, bool margin, const ReachOptions& o) {
+  for (const double s : standoffs_by_preference(o)) {
+    ShelfStand stand{kind.tilt, kind.pitch, kind.tip, s, margin, {}};
+    if (!trial.reaches(s, &stand.reading)) continue;
+    if (margin && !(trial.reaches(s - o.margin) && trial.reaches(s + o.margin))) continue;
+    return stand;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+void check_reach_options(const ReachOptions& o) {
+  require(!o.view_tilts.empty() && !o.approach_pitches.empty(), "view_tilts and approach_pitches",
+          "lists of at least one angle");
+  for (const double t : o.view_tilts)
+    require(std::abs(t) <= kPi / 3.0 + 1e-9, "view_tilts", "within [-pi/3, pi/3] rad");
+  for (const double p : o.approach_pitches) {
+    require(p >= -kPi / 4.0 - 1e-9 && p <= kPi / 3.0 + 1e-9, "approach_pitches", "within [-pi/4, pi/3] rad");
+  }
+  require(o.min_standoff > 0.0 && o.max_standoff > o.min_standoff, "min_standoff and max_standoff",
+          "positive, max above min (m)");
+  require(o.standoff >= o.min_standoff && o.standoff <= o.max_standoff, "standoff",
+          "within [min_standoff, max_standoff] (m)");
+  require(o.standoff_step > 0.0 && o.standoff_step <= 0.1, "standoff_step", "within (0, 0.1] m");
+  require(o.margin >= 0.0 && o.margin <= 0.2, "margin", "within [0, 0.2] m");
+  require(o.reading_distance > 0.0, "reading_distance", "positive (m)");
+  require(o.insertion_depth >= 0.0 && o.pull_out >= 0.0, "insertion_depth and pull_out", "non-negative (m)");
+  require(o.check_restarts >= 0 && o.check_restarts <= 50, "check_restarts", "within [0, 50]");
+  require(!o.tip_heights.empty(), "tip_heights", "a list of at least one height");
+  for (const double t : o.tip_heights) require(t >= -0.05 && t <= 0.3, "tip_heights", "within [-0.05, 0.3] m");
+  require(o.top_clearance >= 0.0 && o.label_above_bottom >= 0.0, "top_clearance and label_above_bottom",
+          "non-negative (m)");
+  require(o.servo_gap > 0.0, "servo_gap", "positive (m)");
+  require(o.max_label_angle > 0.0 && o.max_label_angle <= kPi / 4.0 + 1e-9, "max_label_angle", "within (0, pi/4] rad");
+}
+
+Eigen::Isometry3d reading_camera_pose(const Eigen::Matrix3d& task_axes, const Eigen::Vector3d& label_centre,
+                                      double view_tilt, double reading_distance) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = Eigen::AngleAxisd(view_tilt, task_axes.col(0)).toRotationMatrix() * task_axes;
+  pose.translation() = label_centre - reading_distance * pose.linear().col(2);
+  return pose;
+}
+
+std::optional<ApproachReach> plan_approach_reach(const kinematics::ArmModel& arm, const Eigen::Matrix3d& task_axes,
+                                                 const Eigen::Vector3d& edge, double width,
+                                                 const Eigen::VectorXd& q_now, std::optional<double> book_height,
+                                                 const ReachOptions& options,
+                                                 const controllers::ApproachGeometry& geometry) {
+  check_reach_options(options);
+  return first_reached_approach(arm, task_axes, edge, width, q_now, book_height, options, geometry,
+                                kinematics::IkOptions{}.restarts);
+}
+
+std::optional<ShelfStand> plan_shelf_stand(const kinematics::ArmModel& arm, double label_height, double label_width,
+                                           std::optional<double> book_height, const ReachOptions& options) {
+  check_reach_options(options);
+  if (!std::isfinite(label_height) || !std::isfinite(label_width) || (book_height && !std::isfinite(*book_height))) {
+    throw InputError("plan_shelf_stand: the label's height and width and the book's height must be finite");
+  }
+  const controllers::ApproachGeometry geometry;
+  std::optional<ShelfStand> without_margin;
+  for (const double tip : options.tip_heights) {
+    if (!tip_fits(tip, book_height, options, geometry)) continue;
+    for (const double tilt : options.view_tilts) {
+      for (const double pitch : options.approach_pitches) {
+        const StandKind kind{tilt, tip, pitch};
+        StandTrial trial(arm, label_height, label_width, book_height, options, kind);
+        if (std::optional<ShelfStand> s = best_stand(trial, kind, true, options)) return s;
+        if (!without_margin) without_margin = best_stand(trial, kind, false, options);
+      }
+    }
+  }
+  return without_margin;
+}
+
+}  // namespace librarian::tasks
