@@ -1,6 +1,7 @@
 #include "librarian/app/grasp_command.h"
 
 #include <iostream>
+#include <map>
 #include <memory>
 
 #include "librarian/app/cli.h"
@@ -147,7 +148,8 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
   auto options = std::make_shared<evaluation::GraspBenchmarkOptions>();
   CLI::App* command = app.add_subcommand(
       "eval-grasp",
-      "The grasp benchmark: grasp books of each scene and seed (free books nearest the view target) and report the "
+      "The grasp benchmark: grasp books of each scene and seed (free books nearest the view target, or drawn from "
+      "every shelf with --draw shelves) and report the "
       "success rate, the time per cm of book, forces, slip and the servo's convergence.");
   command
       ->add_option(
@@ -168,6 +170,14 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
   command->add_flag("--leaning", options->leaning_only,
                     "Grasp only books that lean on a neighbour (nearest the view target first), as in "
                     "scenes/grasp/tilted_books.yaml");
+  command
+      ->add_option("--draw", options->draw,
+                   "Which books: nearest (free books nearest the scene's view target, the default) or shelves "
+                   "(drawn by the seed from every shelf height in turn: scenes/grasp/whole_bookcase.yaml)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, evaluation::BookDraw>{{"nearest", evaluation::BookDraw::nearest_view},
+                                                      {"shelves", evaluation::BookDraw::every_shelf}},
+          CLI::ignore_case));
   return [scenes, seeds, json, scene, driver, options] {
     const SeedRange range = parse_seed_range(*seeds, "--seeds");
     options->first_seed = range.first;

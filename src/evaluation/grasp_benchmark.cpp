@@ -6,8 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <map>
+#include <random>
 
 #include "librarian/common/error.h"
+#include "librarian/common/seed_streams.h"
 #include "librarian/controllers/grasp_limits.h"
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/scene/mjcf_writer.h"
@@ -162,21 +165,27 @@ tasks::FeatureCalibration calibrate_grasp_feature(const RobotMaker& make_robot,
   return {(controllers::edge_centre(found->label).x - k(0, 2)) / k(0, 0), found->depth, tasks::kCalibrationWidth};
 }
 
-std::vector<std::string> benchmark_books(const std::optional<std::filesystem::path>& scene_file, std::uint64_t seed,
-                                         int count, bool leaning_only) {
-  const scene::SceneDescription scene = scene::load_scene_or_default(scene_file);
-  const scene::World world = scene::build_world(scene, seed);
+namespace {
+
+// whether books[i] has a neighbour on either side on its own shelf
+bool between_neighbours(const std::vector<scene::GeneratedBook>& books, std::size_t i) {
+  if (i == 0 || i + 1 >= books.size()) return false;
+  const auto same_shelf = [&](const scene::GeneratedBook& n) {
+    return n.shelf == books[i].shelf && n.bookcase == books[i].bookcase && n.module == books[i].module;
+  };
+  return same_shelf(books[i - 1]) && same_shelf(books[i + 1]);
+}
+
+// books of the shelf nearest the view target, nearest first, with free neighbours
+std::vector<std::string> nearest_view_books(const scene::SceneDescription& scene, const scene::World& world, int count,
+                                            bool leaning_only) {
   const Eigen::Vector3d target = vec(scene.robot.view.target);
   const auto& books = world.library.books;
-  // books of the shelf nearest the view target, nearest first, with free neighbours
   std::vector<std::pair<double, std::size_t>> order;
-  for (std::size_t i = 1; i + 1 < books.size(); ++i) {
+  for (std::size_t i = 0; i < books.size(); ++i) {
+    if (!between_neighbours(books, i)) continue;
     const auto& b = books[i];
-    const auto& left = books[i - 1];
-    const auto& right = books[i + 1];
-    const bool same_shelf = left.shelf == b.shelf && right.shelf == b.shelf && left.bookcase == b.bookcase &&
-                            right.bookcase == b.bookcase && left.module == b.module && right.module == b.module;
-    if (!same_shelf || b.flags.missing || !b.dynamic || !left.dynamic || !right.dynamic) continue;
+    if (b.flags.missing || !b.dynamic || !books[i - 1].dynamic || !books[i + 1].dynamic) continue;
     if (leaning_only && !b.flags.tilted) continue;
     order.emplace_back((vec(b.position) - target).norm(), i);
   }
@@ -187,6 +196,45 @@ std::vector<std::string> benchmark_books(const std::optional<std::filesystem::pa
     codes.push_back(books[i].call_number);
   }
   return codes;
+}
+
+// books drawn from every shelf height in turn, the heights' order and the books drawn by seed
+std::vector<std::string> every_shelf_books(const scene::World& world, std::uint64_t seed, int count,
+                                           bool leaning_only) {
+  const auto& books = world.library.books;
+  std::map<int, std::vector<std::size_t>> by_shelf;
+  for (std::size_t i = 0; i < books.size(); ++i) {
+    if (!between_neighbours(books, i) || books[i].flags.missing) continue;
+    if (leaning_only && !books[i].flags.tilted) continue;
+    by_shelf[books[i].shelf].push_back(i);
+  }
+  std::mt19937_64 random(stream_seed(seed, streams::kBenchmarkDraw));
+  std::vector<int> shelves;
+  for (const auto& [shelf, indices] : by_shelf) shelves.push_back(shelf);
+  std::shuffle(shelves.begin(), shelves.end(), random);
+  std::vector<std::string> codes;
+  for (bool drew = true; drew && static_cast<int>(codes.size()) < count;) {
+    drew = false;
+    for (const int shelf : shelves) {
+      std::vector<std::size_t>& left = by_shelf[shelf];
+      if (left.empty() || static_cast<int>(codes.size()) >= count) continue;
+      const std::size_t pick = std::uniform_int_distribution<std::size_t>(0, left.size() - 1)(random);
+      codes.push_back(books[left[pick]].call_number);
+      left.erase(left.begin() + static_cast<std::ptrdiff_t>(pick));
+      drew = true;
+    }
+  }
+  return codes;
+}
+
+}  // namespace
+
+std::vector<std::string> benchmark_books(const std::optional<std::filesystem::path>& scene_file, std::uint64_t seed,
+                                         int count, bool leaning_only, BookDraw draw) {
+  const scene::SceneDescription scene = scene::load_scene_or_default(scene_file);
+  const scene::World world = scene::build_world(scene, seed);
+  return draw == BookDraw::every_shelf ? every_shelf_books(world, seed, count, leaning_only)
+                                       : nearest_view_books(scene, world, count, leaning_only);
 }
 
 double GraspBenchmark::worst_contact_error_mm() const {
@@ -217,7 +265,8 @@ GraspBenchmark run_grasp_benchmark(const RobotMaker& make_robot, const GraspBenc
     for (std::uint64_t seed = options.first_seed; seed <= options.last_seed; ++seed) {
       // the ground truth the refusals are scored against
       const scene::World generated = scene::build_world(descriptions[s], seed);
-      for (const std::string& code : benchmark_books(scene, seed, options.books_per_seed, options.leaning_only)) {
+      for (const std::string& code :
+           benchmark_books(scene, seed, options.books_per_seed, options.leaning_only, options.draw)) {
         RefereedGraspOptions grasp = options.grasp;
         grasp.scene = scene;
         grasp.seed = seed;
@@ -240,7 +289,7 @@ GraspBenchmark run_grasp_benchmark(const RobotMaker& make_robot, const GraspBenc
         nlohmann::json j = to_json(r);
         j["scene"] = scene.string();
         j["seed"] = seed;
-        const bool beyond = beyond_limits(find_book(generated.library, code), limits);
+        const bool beyond = beyond_limits(find_shelved_book(generated.library, code), limits);
         j["beyond_limits"] = beyond;
         b.grasps.push_back(j);
         add_to_totals(r, beyond, b);

@@ -153,6 +153,27 @@ TEST(GraspCommandTest, ABookNoPlacementReachesIsARefusalNotAnError) {
   }
 }
 
+// a small sample of the whole-bookcase benchmark's evaluation range (docs/benchmarks.md,
+// Seed ranges), as CI runs it: every book drawn is scored, with a reason, and no grasp ends
+// at a safety limit, moves a neighbour 1 cm, or touches a welded book. Which books are held
+// is the benchmark's figure, not this test's
+TEST(GraspCommandTest, AnEvaluationSampleOfTheWholeBookcaseRunsSafelyToTheEnd) {
+  const std::string scene = (testing::source_dir() / "scenes/grasp/whole_bookcase.yaml").string();
+  const auto result =
+      run_librarian("eval-grasp --scene " + scene + " --seeds 2001..2001 --books 2 --draw shelves --json");
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const nlohmann::json j = nlohmann::json::parse(result.stdout_text);
+  ASSERT_EQ(j["grasps"].size(), 2u);
+  for (const nlohmann::json& g : j["grasps"]) {
+    EXPECT_NE(g.value("failure", std::string()), "error") << g.dump(2);
+    EXPECT_FALSE(g.value("reason", std::string()).empty()) << g.dump(2);
+    EXPECT_LT(g["neighbour_displacement_mm"].get<double>(), 10.0) << g.dump(2);
+  }
+  EXPECT_EQ(j["limit_violations"], 0);
+  EXPECT_EQ(j["grasps_that_touched_a_welded_book"], 0);
+  EXPECT_EQ(j["grasps_in_scenes_not_at_rest"], 0);
+}
+
 TEST(GraspCommandTest, BadBooksAreClearErrors) {
   auto result = run_librarian("grasp --book \"QA 76\"");
   EXPECT_EQ(result.exit_code, 2);

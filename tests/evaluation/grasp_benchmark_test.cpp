@@ -4,8 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <set>
 
 #include "librarian/common/error.h"
+#include "librarian/evaluation/grasp_referee.h"
+#include "librarian/scene/procedural_library.h"
+#include "librarian/scene/scene_description.h"
 #include "librarian/sim/sim_backend.h"
 #include "support/exact_camera.h"
 #include "support/paths.h"
@@ -46,6 +50,28 @@ TEST(GraspBenchmarkTest, BenchmarkBooksAreFreeAndHaveFreeNeighbours) {
   EXPECT_EQ(books.front(), kBook);
   const std::string tilted = (testing::source_dir() / "scenes/grasp/tilted_books.yaml").string();
   EXPECT_FALSE(benchmark_books(std::filesystem::path(tilted), 1, 3, true).empty());
+}
+
+TEST(GraspBenchmarkTest, BooksDrawnFromEveryShelfTakeEachHeightInTurnAndFollowTheSeed) {
+  const std::filesystem::path scene = testing::source_dir() / "scenes/grasp/whole_bookcase.yaml";
+  const std::vector<std::string> first = benchmark_books(scene, 7, 9, false, BookDraw::every_shelf);
+  ASSERT_EQ(first.size(), 9u);
+  EXPECT_EQ(benchmark_books(scene, 7, 9, false, BookDraw::every_shelf), first);
+  EXPECT_NE(benchmark_books(scene, 8, 9, false, BookDraw::every_shelf), first);
+  const scene::World world = scene::build_world(scene::load_scene_file(scene), 7);
+  std::set<int> shelves;
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    const scene::GeneratedBook& b = find_shelved_book(world.library, first[k]);
+    // the first seven are seven heights; the next two come round again
+    if (k < 7) {
+      EXPECT_TRUE(shelves.insert(b.shelf).second) << first[k];
+    }
+  }
+  EXPECT_EQ(shelves.size(), 7u);
+  // most are welded in the generated scene: the draw is not limited to the free books
+  int welded = 0;
+  for (const std::string& code : first) welded += find_shelved_book(world.library, code).dynamic ? 0 : 1;
+  EXPECT_GT(welded, 0);
 }
 
 // taught with the camera as calibrated (exact); each seed's camera then errs around it

@@ -70,11 +70,22 @@ tasks::FeatureCalibration calibrate_grasp_feature(const RobotMaker& make_robot,
                                                   const std::optional<std::filesystem::path>& scene,
                                                   std::uint64_t seed);
 
-/// Call numbers of the books the benchmark grasps in a scene and seed: free books nearest
-/// the scene's view target whose neighbours on the shelf are free too, at most `count`.
-/// With `leaning_only`, only books that lean on a neighbour (the ground truth's tilted flag).
+/// How a benchmark picks the books it grasps in a scene and seed.
+enum class BookDraw {
+  /// free books nearest the scene's view target whose neighbours on the shelf are free too,
+  /// nearest first: the books around one view
+  nearest_view,
+  /// drawn by the seed (its own stream) from every shelf height of every bookcase, the
+  /// heights in a drawn order and then again, each book one with a neighbour on either side
+  /// on its shelf: the library as it comes (a refereed grasp frees the books around its own)
+  every_shelf,
+};
+
+/// Call numbers of the books the benchmark grasps in a scene and seed, at most `count`, as
+/// `draw` picks them. With `leaning_only`, only books that lean on a neighbour (the ground
+/// truth's tilted flag).
 std::vector<std::string> benchmark_books(const std::optional<std::filesystem::path>& scene, std::uint64_t seed,
-                                         int count, bool leaning_only = false);
+                                         int count, bool leaning_only = false, BookDraw draw = BookDraw::nearest_view);
 
 /// The benchmark's run.
 struct GraspBenchmarkOptions {
@@ -82,6 +93,7 @@ struct GraspBenchmarkOptions {
   std::uint64_t first_seed = 1, last_seed = 2;
   int books_per_seed = 2;  ///< in [1, 50]
   bool leaning_only = false;
+  BookDraw draw = BookDraw::nearest_view;
   RefereedGraspOptions grasp;  ///< scene, seed and book are the benchmark's
 };
 
