@@ -99,7 +99,7 @@ GraspReport run_refereed_grasp(const RobotMaker& make_robot, const RefereedGrasp
   GraspReferee referee(simulated(robot.robot(), "a refereed grasp"), book.call_number);
   const double offset = setup_offset(options.seed, options.setup_error);
   try {
-    referee.place_at_reading_view(offset);
+    referee.place_at_reading_view(offset, options.task.reach);
   } catch (const OutOfReachError& e) {
     // a refusal before anything moves: the reading view in front of the book is out of reach
     return refused_report(

@@ -205,11 +205,11 @@ GraspReferee::GraspReferee(std::shared_ptr<sim::SimSession> session, const std::
       book_(&find_book(session_->ground_truth().library, book)),
       frame_(book_frame(*book_)) {}
 
-void GraspReferee::place_at_reading_view(double offset) {
+void GraspReferee::place_at_reading_view(double offset, const tasks::ReachOptions& reach) {
   const Eigen::Vector4d error = arrival_error(session_->options().seed, session_->options().scene.robot.arrival);
   // the stand for the label's height, as the library map gives a search its shelf
-  const std::optional<tasks::ShelfStand> stand =
-      tasks::plan_shelf_stand(session_->arm_model(), frame_.edge.z(), book_->label_size[0], catalog_height(*book_));
+  const std::optional<tasks::ShelfStand> stand = tasks::plan_shelf_stand(
+      session_->arm_model(), frame_.edge.z(), book_->label_size[0], catalog_height(*book_), reach);
   if (!stand) {
     throw OutOfReachError(fmt::format("book '{}': no stand of the base reaches its label, {:.2f} m above the floor",
                                       book_->call_number, frame_.edge.z()));

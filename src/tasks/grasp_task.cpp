@@ -330,6 +330,7 @@ GraspTaskResult run_grasp_task(hal::Robot& robot, const kinematics::ArmModel& ar
     throw InputError("grasp task: the spine width's uncertainty must be in [0, 20] px");
   if (!(options.feature.depth > 0.0))
     throw InputError("the grasp's feature calibration is missing: run calibrate-grasp");
+  check_reach_options(options.reach);
   const CatalogRecord& record = record_of(catalog, book);
   GraspTaskObserver none;
   Episode e{robot, arm, options, observer != nullptr ? *observer : none, robot.camera->calibration(), {}, {}};

@@ -23,19 +23,19 @@ void require(bool ok, const std::string& field, const std::string& range) {
   if (!ok) throw InputError("reach options: " + field + " must be " + range);
 }
 
-// the path past the approach's start, as the grasp goes: levelled about the long nail's tip,
-// in to the spines, to the insertion's depth, and out with the book. Followed in steps of at
-// most kPathStep, each solved from the last with no restart, so a path the arm can only take
-// by jumping to another posture does not count
+// the path past the approach's start, as the grasp goes: in, still pitched, while the servo
+// sees the label; levelled about the long nail's tip once it no longer does (level_gap from
+// the spines); in to the spines, to the insertion's depth, and out with the book. Followed
+// in steps of at most kPathStep, each solved from the last with no restart, so a path the
+// arm can only take by jumping to another posture does not count
 bool follows_level_path(const kinematics::ArmModel& arm, const Eigen::Matrix3d& task_axes, const Eigen::Vector3d& edge,
                         double width, const Eigen::VectorXd& start, const ReachOptions& options,
                         const controllers::ApproachGeometry& geometry) {
+  const double level_gap = std::min(options.level_gap, geometry.start_gap);
   // (pitch, gap) at each way point
-  const std::vector<std::pair<double, double>> way = {{geometry.pitch, geometry.start_gap},
-                                                      {0.0, geometry.start_gap},
-                                                      {0.0, 0.0},
-                                                      {0.0, -options.insertion_depth},
-                                                      {0.0, options.pull_out}};
+  const std::vector<std::pair<double, double>> way = {
+      {geometry.pitch, geometry.start_gap}, {geometry.pitch, level_gap}, {0.0, level_gap}, {0.0, 0.0},
+      {0.0, -options.insertion_depth},      {0.0, options.pull_out}};
   kinematics::IkOptions ik;
   ik.posture_gain = 0.5;
   ik.restarts = 0;
@@ -60,8 +60,8 @@ bool follows_level_path(const kinematics::ArmModel& arm, const Eigen::Matrix3d& 
   return true;
 }
 
-// whether the label's edge `edge` stays within the options' angle of the left camera's axis,
-// up or down, from the approach's start until the tip is servo_gap from the spines: the
+// whether the label's edge `edge` stays within the options' angle of the left camera's axis
+// vertically (up or down; sideways it is the servo's own error), from the approach's start until the tip is servo_gap from the spines: the
 // camera is rigid on the tool, so the tool's pose alone says where the label is seen
 bool label_in_view(const kinematics::ArmModel& arm, const Eigen::VectorXd& q, const Eigen::Matrix3d& task_axes,
                    const Eigen::Vector3d& edge, double width, const ReachOptions& options,
@@ -77,11 +77,13 @@ bool label_in_view(const kinematics::ArmModel& arm, const Eigen::VectorXd& q, co
   return true;
 }
 
-// whether the nails at `tip` above the label stay under the top of a book `book_height` tall
-bool tip_fits(double tip, std::optional<double> book_height, const ReachOptions& options,
+// whether the nails at the options' tip height `index` stay under the top of a book
+// `book_height` tall; of a book of unknown height, only the first is tried
+bool tip_fits(std::size_t index, std::optional<double> book_height, const ReachOptions& options,
               const controllers::ApproachGeometry& geometry) {
-  if (!book_height) return tip <= options.tip_heights.front();
-  return tip + geometry.gripper.nail_half_height <= *book_height - options.label_above_bottom - options.top_clearance;
+  if (!book_height) return index == 0;
+  return options.tip_heights[index] + geometry.gripper.nail_half_height <=
+         *book_height - options.label_above_bottom - options.top_clearance;
 }
 
 // the first tip height and pitch whose start (reached with `start_restarts`, the label in
@@ -95,8 +97,9 @@ std::optional<ApproachReach> first_reached_approach(const kinematics::ArmModel& 
   start_ik.posture = q_now;
   start_ik.posture_gain = 0.5;
   start_ik.restarts = start_restarts;
-  for (const double tip : options.tip_heights) {
-    if (!tip_fits(tip, book_height, options, geometry)) continue;
+  for (std::size_t t = 0; t < options.tip_heights.size(); ++t) {
+    if (!tip_fits(t, book_height, options, geometry)) continue;
+    const double tip = options.tip_heights[t];
     for (const double pitch : options.approach_pitches) {
       controllers::ApproachGeometry g = geometry;
       g.pitch = pitch;
@@ -142,7 +145,7 @@ class StandTrial {
 
   // whether the stand `standoff` reaches both the view and the approach
   bool reaches(double standoff, Eigen::VectorXd* reading = nullptr) {
-    const long key = std::lround(standoff / options_.standoff_step);
+    const long key = std::lround(standoff * 1e6);  // um: stands off the grid (the margin's) keep their own
     auto [it, fresh] = tried_.try_emplace(key);
     if (fresh) it->second = try_stand(standoff);
     if (reading && it->second) *reading = *it->second;
@@ -190,9 +193,12 @@ class StandTrial {
 
 // the standoffs tried, nearest the preferred one first
 std::vector<double> standoffs_by_preference(const ReachOptions& o) {
-  std::vector<double> s;
-  for (double x = o.min_standoff; x <= o.max_standoff + 1e-9; x += o.standoff_step) s.push_back(x);
-  s.push_back(o.standoff);
+  std::vector<double> s{o.standoff};
+  const int n = static_cast<int>(std::floor((o.max_standoff - o.min_standoff) / o.standoff_step + 1e-9));
+  for (int i = 0; i <= n; ++i) {
+    const double x = o.min_standoff + i * o.standoff_step;
+    if (std::abs(x - o.standoff) > 1e-9) s.push_back(x);
+  }
   std::stable_sort(s.begin(), s.end(),
                    [&](double a, double b) { return std::abs(a - o.standoff) < std::abs(b - o.standoff); });
   return s;
@@ -217,7 +223,7 @@ void check_reach_options(const ReachOptions& o) {
   for (const double t : o.view_tilts)
     require(std::abs(t) <= kPi / 3.0 + 1e-9, "view_tilts", "within [-pi/3, pi/3] rad");
   for (const double p : o.approach_pitches) {
-    require(p >= -kPi / 4.0 - 1e-9 && p <= kPi / 3.0 + 1e-9, "approach_pitches", "within [-pi/4, pi/3] rad");
+    require(p > 0.0 && p <= kPi / 3.0 + 1e-9, "approach_pitches", "within (0, pi/3] rad");
   }
   require(o.min_standoff > 0.0 && o.max_standoff > o.min_standoff, "min_standoff and max_standoff",
           "positive, max above min (m)");
@@ -232,7 +238,8 @@ void check_reach_options(const ReachOptions& o) {
   for (const double t : o.tip_heights) require(t >= -0.05 && t <= 0.3, "tip_heights", "within [-0.05, 0.3] m");
   require(o.top_clearance >= 0.0 && o.label_above_bottom >= 0.0, "top_clearance and label_above_bottom",
           "non-negative (m)");
-  require(o.servo_gap > 0.0, "servo_gap", "positive (m)");
+  require(o.servo_gap > 0.0 && o.level_gap >= 0.0, "servo_gap and level_gap", "positive and non-negative (m)");
+  require(std::isfinite(o.mount_forward) && std::abs(o.mount_forward) <= 1.0, "mount_forward", "within [-1, 1] m");
   require(o.max_label_angle > 0.0 && o.max_label_angle <= kPi / 4.0 + 1e-9, "max_label_angle", "within (0, pi/4] rad");
 }
 
@@ -250,6 +257,9 @@ std::optional<ApproachReach> plan_approach_reach(const kinematics::ArmModel& arm
                                                  const ReachOptions& options,
                                                  const controllers::ApproachGeometry& geometry) {
   check_reach_options(options);
+  if (!edge.allFinite() || !(width > 0.0) || (book_height && !std::isfinite(*book_height))) {
+    throw InputError("plan_approach_reach: the label's edge, the opening and the book's height must be finite");
+  }
   return first_reached_approach(arm, task_axes, edge, width, q_now, book_height, options, geometry,
                                 kinematics::IkOptions{}.restarts);
 }
@@ -262,8 +272,9 @@ std::optional<ShelfStand> plan_shelf_stand(const kinematics::ArmModel& arm, doub
   }
   const controllers::ApproachGeometry geometry;
   std::optional<ShelfStand> without_margin;
-  for (const double tip : options.tip_heights) {
-    if (!tip_fits(tip, book_height, options, geometry)) continue;
+  for (std::size_t t = 0; t < options.tip_heights.size(); ++t) {
+    if (!tip_fits(t, book_height, options, geometry)) continue;
+    const double tip = options.tip_heights[t];
     for (const double tilt : options.view_tilts) {
       for (const double pitch : options.approach_pitches) {
         const StandKind kind{tilt, tip, pitch};

@@ -59,15 +59,13 @@ TEST(GraspBenchmarkTest, BooksDrawnFromEveryShelfTakeEachHeightInTurnAndFollowTh
   EXPECT_EQ(benchmark_books(scene, 7, 9, false, BookDraw::every_shelf), first);
   EXPECT_NE(benchmark_books(scene, 8, 9, false, BookDraw::every_shelf), first);
   const scene::World world = scene::build_world(scene::load_scene_file(scene), 7);
+  const auto shelf = [&](std::size_t k) { return find_shelved_book(world.library, first[k]).shelf; };
+  // the first seven are seven heights; the next two come round again, in the same order
   std::set<int> shelves;
-  for (std::size_t k = 0; k < first.size(); ++k) {
-    const scene::GeneratedBook& b = find_shelved_book(world.library, first[k]);
-    // the first seven are seven heights; the next two come round again
-    if (k < 7) {
-      EXPECT_TRUE(shelves.insert(b.shelf).second) << first[k];
-    }
-  }
+  for (std::size_t k = 0; k < 7; ++k) EXPECT_TRUE(shelves.insert(shelf(k)).second) << first[k];
   EXPECT_EQ(shelves.size(), 7u);
+  EXPECT_EQ(shelf(7), shelf(0));
+  EXPECT_EQ(shelf(8), shelf(1));
   // most are welded in the generated scene: the draw is not limited to the free books
   int welded = 0;
   for (const std::string& code : first) welded += find_shelved_book(world.library, code).dynamic ? 0 : 1;

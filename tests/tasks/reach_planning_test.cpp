@@ -16,7 +16,7 @@ using ::testing::HasSubstr;
 
 // the label's edge centre above the floor on each shelf of a UJI bookcase (library::Bookcase's
 // defaults: the boards' tops 0.10 m + 0.2714 m a shelf, the label's edge 35 mm above), top first
-constexpr double kShelfLabels[] = {1.764, 1.493, 1.221, 0.950, 0.678, 0.407, 0.135};
+constexpr double kShelfLabels[] = {1.764, 1.492, 1.221, 0.949, 0.678, 0.406, 0.135};
 constexpr double kLabelWidth = 0.02;
 constexpr double kBookHeight = 0.24;  // m, the catalog's
 
@@ -49,7 +49,7 @@ TEST(ReachPlanningTest, TheMiddleShelvesKeepTheLevelViewAndTheUsualStand) {
   }
 }
 
-TEST(ReachPlanningTest, EveryShelfFromTheSecondToTheSixthHasAStandWithTheMargin) {
+TEST(ReachPlanningTest, TheSecondAndSixthShelvesHaveStandsWithTheMargin) {
   const kinematics::ArmModel arm = kinematics::librarian_arm_model();
   for (const int shelf : {1, 5}) {
     const std::optional<ShelfStand> s = plan_shelf_stand(arm, kShelfLabels[shelf], kLabelWidth, kBookHeight);

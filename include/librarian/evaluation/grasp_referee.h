@@ -141,13 +141,14 @@ class GraspReferee final : public tasks::GraspTaskObserver {
 
   const scene::GeneratedBook& book() const { return *book_; }
   /// The set-up: the robot, not yet started, standing where tasks::plan_shelf_stand puts it
-  /// for the height of the target's label (the library map's shelf), its camera before the
+  /// (with `reach`, the task's own options) for the height of the target's label (the library
+  /// map's shelf), its camera before the
   /// label at the reading distance (0.30 m), tilted as the stand says, off sideways by
   /// `offset` (m); then the scene's arrival errors of the session's seed (robot.arrival): the
   /// camera's height off, the base off in position and yaw with the arm's joints as they
   /// were, the odometry unaware.
   /// @throws OutOfReachError when no stand reaches that label.
-  void place_at_reading_view(double offset);
+  void place_at_reading_view(double offset, const tasks::ReachOptions& reach = {});
 
   void on_approach_planned(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& base_T_task) override;
   void on_approach_reached() override;

@@ -27,7 +27,7 @@ struct ReachOptions {
                                     units::radians(30.0),
                                     units::radians(-45.0)};
   /// rad, the approach's start pitch (controllers::ApproachGeometry::pitch). Each in
-  /// [-pi/4, pi/3]; the nails go level before they touch, whatever the start. A pitch much
+  /// (0, pi/3]; the nails go level before they touch, whatever the start. A pitch much
   /// under 15 or over 45 degrees does not keep the label in the camera's view.
   std::vector<double> approach_pitches = {units::radians(30.0), units::radians(15.0), units::radians(45.0)};
   /// m, the long nail's tip above the centre of the label's left edge
@@ -41,17 +41,22 @@ struct ReachOptions {
   /// labels sit near the bottom of the spine. >= 0.
   double label_above_bottom = 0.05;
   /// rad: from the approach's start until the tip is servo_gap from the spines, the label's
-  /// edge must be seen within this angle of the left camera's axis, up or down, or the
+  /// edge must be seen within this angle of the left camera's axis vertically, or the
   /// visual servo has too little to follow: the camera's vertical half field of view (12.2
   /// degrees on the librarian's) less a margin. In (0, pi/4].
   double max_label_angle = units::radians(10.0);
   /// m, the long nail's tip from the spines down to which the label must stay in view: the
   /// first 7 cm of the reach, about 0.9 s at the servo's 8 cm/s. > 0.
   double servo_gap = 0.17;
+  /// m, the long nail's tip from the spines where the path checked turns the tool level: the
+  /// grasp stays pitched while the servo sees the label and levels once it does not, about
+  /// 11 cm from the spines with the middle shelves' approach. >= 0.
+  double level_gap = 0.10;
   /// m, the arm's mount behind the approach's tcp, horizontally, that a stand prefers. In
   /// [min_standoff, max_standoff].
   double standoff = 0.72;
-  double min_standoff = 0.32;   ///< m, the nearest stand tried. > 0.
+  /// m, the nearest stand chosen (the margin's check may try one nearer). > 0.
+  double min_standoff = 0.32;
   double max_standoff = 1.00;   ///< m, the farthest stand tried. > min_standoff.
   double standoff_step = 0.04;  ///< m, between the stands tried. In (0, 0.1].
   /// m, reachable stands needed on either side of the one chosen, for the base's arrival
@@ -80,12 +85,13 @@ struct ApproachReach {
 /// The approach for the label whose left edge's centre is at `edge` (arm base frame), on
 /// books whose task frame has the axes `task_axes` (controllers::books_task_frame), opened
 /// `width`, on a book `book_height` (m) tall when the catalog says (when not, only the first
-/// tip height is tried): the first tip height and
-/// pitch (options.tip_heights, then approach_pitches) from which the arm reaches the start
-/// (from `q_now`, pulled toward it) with the label in the camera's view, and, level, the
-/// nails at the spines, the nails at the insertion's depth and the book pulled out. nullopt
-/// when none does: the book is out of reach from this stand. `geometry` gives the rest of the
-/// approach. @throws InputError for options out of range.
+/// tip height is tried): the first tip height and pitch (options.tip_heights, then
+/// approach_pitches) from which the arm reaches the start (from `q_now`, pulled toward it)
+/// with the label in the camera's view, and the path on: pitched to level_gap, levelled, the
+/// nails at the spines, at the insertion's depth, and the book pulled out. nullopt when none
+/// does: the book is out of reach from this stand, or too short for every tip height the arm
+/// reaches. `geometry` gives the rest of the approach. @throws InputError for options out of
+/// range, or an edge, width or height that is not finite and positive.
 std::optional<ApproachReach> plan_approach_reach(const kinematics::ArmModel& arm, const Eigen::Matrix3d& task_axes,
                                                  const Eigen::Vector3d& edge, double width,
                                                  const Eigen::VectorXd& q_now, std::optional<double> book_height,
@@ -104,12 +110,12 @@ struct ShelfStand {
 
 /// The stand for a label whose left edge's centre is `label_height` (m) above the floor, on
 /// books square to the base's x axis, `book_height` (m) tall when known (as
-/// plan_approach_reach): the first tip height, view tilt
-/// and approach pitch (in the options' order) that have a stand with the margin,
-/// at the standoff nearest options.standoff; where none has the margin, the first that
-/// reaches at all, without it. nullopt when no stand reaches: the height is out of this arm's
-/// reach. `label_width` (m) centres the view on the label. @throws InputError for options out
-/// of range or a height that is not finite.
+/// plan_approach_reach): the first tip height, view tilt and approach pitch (in the options'
+/// order) that have a stand with the margin, at the standoff nearest options.standoff; where
+/// none has the margin, the first that reaches at all, without it. nullopt when no stand
+/// reaches: the height is out of this arm's reach (or the book too short for the tip heights
+/// that reach it). `label_width` (m) centres the view on the label. @throws InputError for
+/// options out of range or a height that is not finite.
 std::optional<ShelfStand> plan_shelf_stand(const kinematics::ArmModel& arm, double label_height, double label_width,
                                            std::optional<double> book_height, const ReachOptions& options = {});
 
