@@ -153,6 +153,32 @@ TEST(GraspCommandTest, ABookNoPlacementReachesIsARefusalNotAnError) {
   }
 }
 
+// a book pressed between its neighbours, 0.2 mm from each (the pressed-runs scene, seed 1):
+// the wedge parts a seam on either side and the book is held, its neighbours left in place
+TEST(GraspCommandTest, ABookPressedBetweenItsNeighboursIsHeld) {
+  TempDir dir("grasp_pressed");
+  const std::string scene = (testing::source_dir() / "scenes/grasp/pressed_runs.yaml").string();
+  const std::string book = "QA2169 .X472 1954";
+  const auto generated = run_librarian("scene --scene " + scene + " --seed 1 --out " + dir.path().string());
+  ASSERT_EQ(generated.exit_code, 0) << generated.stderr_text;
+  const nlohmann::json books = nlohmann::json::parse(std::ifstream(dir.path() / "manifest.json"))["books"];
+  std::size_t i = 0;
+  while (i < books.size() && books[i]["call_number"] != book) ++i;
+  ASSERT_TRUE(i > 0 && i + 1 < books.size()) << book;
+  // the gaps along the shelf (world y, the bookcase turned -90 degrees) to either neighbour
+  for (const std::size_t n : {i - 1, i + 1}) {
+    const double apart =
+        std::abs(books[i]["pose"]["position"][1].get<double>() - books[n]["pose"]["position"][1].get<double>());
+    const double gap = apart - 0.5 * (books[i]["size"][0].get<double>() + books[n]["size"][0].get<double>());
+    EXPECT_LT(gap, 0.0003) << books[n]["call_number"];
+  }
+  const auto result = run_librarian("grasp --scene " + scene + " --seed 1 --book \"" + book + "\"");
+  ASSERT_EQ(result.exit_code, 0) << result.stdout_text << result.stderr_text;
+  const nlohmann::json j = nlohmann::json::parse(result.stdout_text);
+  EXPECT_TRUE(j["success"].get<bool>()) << j.dump(2);
+  EXPECT_LT(j["neighbour_displacement_mm"].get<double>(), 10.0);
+}
+
 // a small sample of the whole-bookcase benchmark's evaluation range (docs/benchmarks.md,
 // Seed ranges), as CI runs it: every book drawn is scored, with a reason, and no grasp ends
 // at a safety limit, moves a neighbour 1 cm, or touches a welded book. Which books are held
