@@ -227,14 +227,19 @@ std::vector<std::string> every_shelf_books(const scene::World& world, std::uint6
   return codes;
 }
 
+// the books of a scene already built for `seed`
+std::vector<std::string> books_of(const scene::SceneDescription& scene, const scene::World& world, std::uint64_t seed,
+                                  int count, bool leaning_only, BookDraw draw) {
+  return draw == BookDraw::every_shelf ? every_shelf_books(world, seed, count, leaning_only)
+                                       : nearest_view_books(scene, world, count, leaning_only);
+}
+
 }  // namespace
 
 std::vector<std::string> benchmark_books(const std::optional<std::filesystem::path>& scene_file, std::uint64_t seed,
                                          int count, bool leaning_only, BookDraw draw) {
   const scene::SceneDescription scene = scene::load_scene_or_default(scene_file);
-  const scene::World world = scene::build_world(scene, seed);
-  return draw == BookDraw::every_shelf ? every_shelf_books(world, seed, count, leaning_only)
-                                       : nearest_view_books(scene, world, count, leaning_only);
+  return books_of(scene, scene::build_world(scene, seed), seed, count, leaning_only, draw);
 }
 
 double GraspBenchmark::worst_contact_error_mm() const {
@@ -266,7 +271,7 @@ GraspBenchmark run_grasp_benchmark(const RobotMaker& make_robot, const GraspBenc
       // the ground truth the refusals are scored against
       const scene::World generated = scene::build_world(descriptions[s], seed);
       for (const std::string& code :
-           benchmark_books(scene, seed, options.books_per_seed, options.leaning_only, options.draw)) {
+           books_of(descriptions[s], generated, seed, options.books_per_seed, options.leaning_only, options.draw)) {
         RefereedGraspOptions grasp = options.grasp;
         grasp.scene = scene;
         grasp.seed = seed;

@@ -21,13 +21,12 @@
 namespace librarian::evaluation {
 namespace {
 
-// the reading view: level, at the papers' working distance from the label (d in Figure 9)
-constexpr double kReadingDistance = 0.30;
 Eigen::Vector3d vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
 // the base stands square to the books, the arm's mount `standoff` behind the tcp
-Eigen::Vector3d base_pose_for(const Eigen::Isometry3d& world_T_tcp, const BookFrame& f, double standoff) {
-  const Eigen::Vector3d centre = world_T_tcp.translation() - (standoff + tasks::ReachOptions{}.mount_forward) * f.z;
+Eigen::Vector3d base_pose_for(const Eigen::Isometry3d& world_T_tcp, const BookFrame& f, double standoff,
+                              double mount_forward) {
+  const Eigen::Vector3d centre = world_T_tcp.translation() - (standoff + mount_forward) * f.z;
   return {centre.x(), centre.y(), std::atan2(f.z.y(), f.z.x())};
 }
 
@@ -124,7 +123,9 @@ BookFrame book_frame(const scene::GeneratedBook& book) {
   return f;
 }
 
-double catalog_height(const scene::GeneratedBook& book) { return std::ceil(book.size[2] * 100.0 - 1e-9) / 100.0; }
+int catalog_height_cm(const scene::GeneratedBook& book) {
+  return static_cast<int>(std::ceil(book.size[2] * 100.0 - 1e-9));
+}
 
 tasks::Catalog library_catalog(const scene::GeneratedLibrary& library) {
   std::vector<tasks::CatalogRecord> records;
@@ -135,8 +136,7 @@ tasks::Catalog library_catalog(const scene::GeneratedLibrary& library) {
     const lcc::ParseResult parsed = lcc::parse(book.call_number);
     std::optional<int> year;
     if (parsed.ok() && parsed.value->year.size() >= 4) year = std::stoi(parsed.value->year.substr(0, 4));
-    records.push_back(
-        {book.call_number, book.title, book.author, year, static_cast<int>(std::lround(catalog_height(book) * 100.0))});
+    records.push_back({book.call_number, book.title, book.author, year, catalog_height_cm(book)});
   }
   return tasks::Catalog(std::move(records));
 }
@@ -180,8 +180,8 @@ void place_robot(sim::SimSession& session, const scene::GeneratedBook& book, con
   controllers::ApproachGeometry geometry;
   geometry.pitch = stand.approach_pitch;
   geometry.tip_above_label = stand.tip_above_label;
-  const Eigen::Vector3d base =
-      base_pose_for(controllers::approach_pose(f.axes(), f.edge, width, geometry), f, stand.standoff);
+  const Eigen::Vector3d base = base_pose_for(controllers::approach_pose(f.axes(), f.edge, width, geometry), f,
+                                             stand.standoff, stand.mount_forward);
   // the arm in its vertical plane, elbow up (S2 cannot reach an elbow-down posture): the
   // wrist then bends up (W1 < 0) and levelling the pitched tool bends it further, away from
   // W1 = 0, where E2 and W2 align
@@ -209,7 +209,7 @@ void GraspReferee::place_at_reading_view(double offset, const tasks::ReachOption
   const Eigen::Vector4d error = arrival_error(session_->options().seed, session_->options().scene.robot.arrival);
   // the stand for the label's height, as the library map gives a search its shelf
   const std::optional<tasks::ShelfStand> stand = tasks::plan_shelf_stand(
-      session_->arm_model(), frame_.edge.z(), book_->label_size[0], catalog_height(*book_), reach);
+      session_->arm_model(), frame_.edge.z(), book_->label_size[0], catalog_height_cm(*book_) / 100.0, reach);
   if (!stand) {
     throw OutOfReachError(fmt::format("book '{}': no stand of the base reaches its label, {:.2f} m above the floor",
                                       book_->call_number, frame_.edge.z()));
@@ -222,9 +222,9 @@ void GraspReferee::place_at_reading_view(double offset, const tasks::ReachOption
   const Eigen::Vector3d label = frame_.edge + 0.5 * book_->label_size[0] * frame_.x;
   const Eigen::Isometry3d pose =
       tasks::reading_camera_pose(frame_.axes(), label + offset * frame_.x + error[3] * Eigen::Vector3d::UnitZ(),
-                                 stand->view_tilt, kReadingDistance);
+                                 stand->view_tilt, reach.reading_distance);
   place_robot(*session_, *book_, pose, kinematics::frames::kCamera, 0.01, error.head<3>(),
-              {stand->standoff, stand->approach_pitch, stand->tip_above_label});
+              {stand->standoff, stand->approach_pitch, stand->tip_above_label, reach.mount_forward});
 }
 
 void GraspReferee::on_approach_planned(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& base_T_task) {

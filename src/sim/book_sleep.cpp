@@ -158,12 +158,19 @@ void BookSleep::hold_asleep(mjData* d) const {
   }
 }
 
-void BookSleep::step(mjData* d) const {
-  const mjModel* m = model_;
-  mj_step1(m, d);
-  while (wake_touched(d) > 0) mj_step1(m, d);
-  mj_step2(m, d);
+void BookSleep::step1(mjData* d) const {
+  mj_step1(model_, d);
+  while (wake_touched(d) > 0) mj_step1(model_, d);
+}
+
+void BookSleep::step2(mjData* d) const {
+  mj_step2(model_, d);
   hold_asleep(d);
+}
+
+void BookSleep::step(mjData* d) const {
+  step1(d);
+  step2(d);
 }
 
 int BookSleep::asleep_count(const mjData* d) const {

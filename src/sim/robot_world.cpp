@@ -180,11 +180,9 @@ void RobotWorld::advance(double duration) {
   const int steps = std::max(1, static_cast<int>(std::lround(duration / dt)));
   for (int i = 0; i < steps; ++i) {
     integrate_references(dt);
-    mj_step1(m, data_.get());
-    while (sleep_.wake_touched(data_.get()) > 0) mj_step1(m, data_.get());
+    sleep_.step1(data_.get());
     apply_servos();
-    mj_step2(m, data_.get());
-    sleep_.hold_asleep(data_.get());
+    sleep_.step2(data_.get());
   }
   // mj_step2 integrates after computing poses: refresh them so images and sites match the
   // state the devices report

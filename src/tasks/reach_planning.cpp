@@ -14,7 +14,6 @@
 namespace librarian::tasks {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kStandWidth = 0.01;  // m, the opening a stand is planned with (the set-up's)
 constexpr double kPathStep = 0.04;    // m, the longest step along the grasp's path checked
 constexpr double kPathTurn = 0.1;     // rad, the largest turn of the levelling checked at once
@@ -221,9 +220,9 @@ void check_reach_options(const ReachOptions& o) {
   require(!o.view_tilts.empty() && !o.approach_pitches.empty(), "view_tilts and approach_pitches",
           "lists of at least one angle");
   for (const double t : o.view_tilts)
-    require(std::abs(t) <= kPi / 3.0 + 1e-9, "view_tilts", "within [-pi/3, pi/3] rad");
+    require(std::abs(t) <= units::kPi / 3.0 + 1e-9, "view_tilts", "within [-pi/3, pi/3] rad");
   for (const double p : o.approach_pitches) {
-    require(p > 0.0 && p <= kPi / 3.0 + 1e-9, "approach_pitches", "within (0, pi/3] rad");
+    require(p > 0.0 && p <= units::kPi / 3.0 + 1e-9, "approach_pitches", "within (0, pi/3] rad");
   }
   require(o.min_standoff > 0.0 && o.max_standoff > o.min_standoff, "min_standoff and max_standoff",
           "positive, max above min (m)");
@@ -240,7 +239,8 @@ void check_reach_options(const ReachOptions& o) {
           "non-negative (m)");
   require(o.servo_gap > 0.0 && o.level_gap >= 0.0, "servo_gap and level_gap", "positive and non-negative (m)");
   require(std::isfinite(o.mount_forward) && std::abs(o.mount_forward) <= 1.0, "mount_forward", "within [-1, 1] m");
-  require(o.max_label_angle > 0.0 && o.max_label_angle <= kPi / 4.0 + 1e-9, "max_label_angle", "within (0, pi/4] rad");
+  require(o.max_label_angle > 0.0 && o.max_label_angle <= units::kPi / 4.0 + 1e-9, "max_label_angle",
+          "within (0, pi/4] rad");
 }
 
 Eigen::Isometry3d reading_camera_pose(const Eigen::Matrix3d& task_axes, const Eigen::Vector3d& label_centre,

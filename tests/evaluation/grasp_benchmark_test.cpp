@@ -123,7 +123,7 @@ TEST(GraspBenchmarkTest, TheRefereeNeedsTheSimulatorAndGoodOptions) {
 
 // the robot of a refereed grasp is made with the books around its book free, even where the
 // scene's view leaves that book welded
-TEST(GraspBenchmarkTest, TheRobotOfARefereedGraspFreesTheBooksAroundItsBook) {
+TEST(GraspBenchmarkTest, ARefereedGraspAsksForItsBooksPlaceAsThePhysicsCentre) {
   const scene::World world =
       scene::build_world(scene::load_scene_file(testing::source_dir() / "scenes/default.yaml"), 1);
   const scene::GeneratedBook* welded = nullptr;

@@ -104,7 +104,7 @@ TEST_F(BookSleepTest, ATouchWakesABookAndTheBookItPushesButNotOneAcrossAGap) {
   EXPECT_EQ(data_->warning_count(), 0);
 }
 
-TEST_F(BookSleepTest, ABookIsHeldAtItsRestSoThatWokenItDoesNotMove) {
+TEST_F(BookSleepTest, ABookIsHeldWhereAFreeOneComesToRest) {
   load(shelf_mjcf("1 0", "2 0", "3 0"));
   const double sink = sleep_->measure_rest_sink();
   EXPECT_GT(sink, 1e-4);  // MuJoCo's contacts are soft

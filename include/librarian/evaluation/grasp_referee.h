@@ -80,9 +80,8 @@ nlohmann::json to_json(const GraspReport& report);
 /// thickness nor its mass, which a library's catalog does not record.
 tasks::Catalog library_catalog(const scene::GeneratedLibrary& library);
 
-/// The book's height as a library's catalog records it (m): rounded up to the centimetre
-/// (MARC 300).
-double catalog_height(const scene::GeneratedBook& book);
+/// The book's height as a library's catalog records it: in centimetres, rounded up (MARC 300).
+int catalog_height_cm(const scene::GeneratedBook& book);
 
 /// The book of `code` on the shelves of `library`, free or welded. @throws
 /// lcc::InvalidCallNumber for a code that does not parse, InputError for a book not on any
@@ -121,6 +120,7 @@ struct StandPlacement {
   double standoff = tasks::ReachOptions{}.standoff;
   double approach_pitch = controllers::ApproachGeometry{}.pitch;
   double tip_above_label = controllers::ApproachGeometry{}.tip_above_label;
+  double mount_forward = tasks::ReachOptions{}.mount_forward;  ///< m, the arm's mount ahead of the base's centre
 };
 
 /// Teleports the simulated robot, not yet started, so that its arm frame `frame` (the tcp or

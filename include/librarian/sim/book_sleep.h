@@ -38,6 +38,11 @@ class BookSleep {
   int wake_touched(mjData* data) const;
   /// After mj_step2: puts the sleepers still asleep back at their rest.
   void hold_asleep(mjData* data) const;
+  /// The first half of a step: mj_step1, run again while wake_touched wakes a sleeper. The
+  /// controls for the step are set after it.
+  void step1(mjData* data) const;
+  /// The second half: mj_step2, then hold_asleep.
+  void step2(mjData* data) const;
   /// mj_step with the above, for runs with no control between mj_step1 and mj_step2.
   void step(mjData* data) const;
   int asleep_count(const mjData* data) const;
