@@ -180,6 +180,7 @@ void place_robot(sim::SimSession& session, const scene::GeneratedBook& book, con
   controllers::ApproachGeometry geometry;
   geometry.pitch = stand.approach_pitch;
   geometry.tip_above_label = stand.tip_above_label;
+  geometry.start_gap = stand.start_gap;
   const Eigen::Vector3d base = base_pose_for(controllers::approach_pose(f.axes(), f.edge, width, geometry), f,
                                              stand.standoff, stand.mount_forward);
   // the arm in its vertical plane, elbow up (S2 cannot reach an elbow-down posture): the
@@ -215,16 +216,16 @@ void GraspReferee::place_at_reading_view(double offset, const tasks::ReachOption
                                       book_->call_number, frame_.edge.z()));
   }
   spdlog::debug(
-      "stand: view tilted {:.0f} degrees, approach pitched {:.0f} with the tip {:.0f} mm above the label, "
-      "mount {:.2f} m behind it{}",
+      "stand: view tilted {:.0f} degrees, approach pitched {:.0f} with the tip {:.0f} mm above the label and "
+      "{:.2f} m from the spines, mount {:.2f} m behind it{}",
       units::degrees(stand->view_tilt), units::degrees(stand->approach_pitch), stand->tip_above_label * 1000.0,
-      stand->standoff, stand->with_margin ? "" : " (without the margin for the arrival's error)");
+      stand->start_gap, stand->standoff, stand->with_margin ? "" : " (without the margin for the arrival's error)");
   const Eigen::Vector3d label = frame_.edge + 0.5 * book_->label_size[0] * frame_.x;
   const Eigen::Isometry3d pose =
       tasks::reading_camera_pose(frame_.axes(), label + offset * frame_.x + error[3] * Eigen::Vector3d::UnitZ(),
                                  stand->view_tilt, reach.reading_distance);
   place_robot(*session_, *book_, pose, kinematics::frames::kCamera, 0.01, error.head<3>(),
-              {stand->standoff, stand->approach_pitch, stand->tip_above_label, reach.mount_forward});
+              {stand->standoff, stand->approach_pitch, stand->tip_above_label, stand->start_gap, reach.mount_forward});
 }
 
 void GraspReferee::on_approach_planned(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& base_T_task) {

@@ -169,9 +169,11 @@ bool plan_approach(Episode& e, const ReadingView& view, ApproachPlan& plan) {
                               "label {:.2f} m above the floor with the nails level",
                               edge_base.z()));
   }
-  spdlog::debug("approach pitched {:.0f} degrees, the tip {:.0f} mm above the label, posture: {}",
-                units::degrees(reach->pitch), reach->tip_above_label * 1000.0,
-                fmt::join(std::vector<double>(reach->start.data(), reach->start.data() + reach->start.size()), " "));
+  spdlog::debug(
+      "approach pitched {:.0f} degrees, the tip {:.0f} mm above the label and {:.2f} m from the spines, "
+      "posture: {}",
+      units::degrees(reach->pitch), reach->tip_above_label * 1000.0, reach->start_gap,
+      fmt::join(std::vector<double>(reach->start.data(), reach->start.data() + reach->start.size()), " "));
   plan.q = reach->start;
   return true;
 }

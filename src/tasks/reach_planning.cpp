@@ -1,6 +1,7 @@
 #include "librarian/tasks/reach_planning.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <string>
@@ -60,14 +61,15 @@ bool follows_level_path(const kinematics::ArmModel& arm, const Eigen::Matrix3d& 
 }
 
 // whether the label's edge `edge` stays within the options' angle of the left camera's axis
-// vertically (up or down; sideways it is the servo's own error), from the approach's start until the tip is servo_gap from the spines: the
-// camera is rigid on the tool, so the tool's pose alone says where the label is seen
+// vertically (up or down; sideways it is the servo's own error), from the approach's start
+// over the servo's travel: the camera is rigid on the tool, so the tool's pose alone says
+// where the label is seen
 bool label_in_view(const kinematics::ArmModel& arm, const Eigen::VectorXd& q, const Eigen::Matrix3d& task_axes,
                    const Eigen::Vector3d& edge, double width, const ReachOptions& options,
                    controllers::ApproachGeometry geometry) {
   const Eigen::Isometry3d tcp_T_left =
       arm.forward(q, kinematics::frames::kTcp).inverse() * arm.forward(q, kinematics::frames::kLeftOptical);
-  for (const double gap : {geometry.start_gap, std::min(options.servo_gap, geometry.start_gap)}) {
+  for (const double gap : {geometry.start_gap, std::max(geometry.start_gap - options.servo_travel, 0.0)}) {
     geometry.start_gap = gap;
     const Eigen::Vector3d seen =
         (controllers::approach_pose(task_axes, edge, width, geometry) * tcp_T_left).inverse() * edge;
@@ -85,8 +87,8 @@ bool tip_fits(std::size_t index, std::optional<double> book_height, const ReachO
          *book_height - options.label_above_bottom - options.top_clearance;
 }
 
-// the first tip height and pitch whose start (reached with `start_restarts`, the label in
-// view) and level poses the arm reaches
+// the first start gap, tip height and pitch whose start (reached with `start_restarts`, the
+// label in view) and path the arm reaches
 std::optional<ApproachReach> first_reached_approach(const kinematics::ArmModel& arm, const Eigen::Matrix3d& task_axes,
                                                     const Eigen::Vector3d& edge, double width,
                                                     const Eigen::VectorXd& q_now, std::optional<double> book_height,
@@ -96,18 +98,20 @@ std::optional<ApproachReach> first_reached_approach(const kinematics::ArmModel& 
   start_ik.posture = q_now;
   start_ik.posture_gain = 0.5;
   start_ik.restarts = start_restarts;
-  for (std::size_t t = 0; t < options.tip_heights.size(); ++t) {
-    if (!tip_fits(t, book_height, options, geometry)) continue;
-    const double tip = options.tip_heights[t];
-    for (const double pitch : options.approach_pitches) {
-      controllers::ApproachGeometry g = geometry;
-      g.pitch = pitch;
-      g.tip_above_label = tip;
-      const kinematics::IkResult start = kinematics::solve_ik(
-          arm, controllers::approach_pose(task_axes, edge, width, g), kinematics::frames::kTcp, q_now, start_ik);
-      if (!start.converged || !label_in_view(arm, start.q, task_axes, edge, width, options, g)) continue;
-      if (follows_level_path(arm, task_axes, edge, width, start.q, options, g)) {
-        return ApproachReach{pitch, tip, start.q};
+  for (const double gap : options.start_gaps) {
+    for (std::size_t t = 0; t < options.tip_heights.size(); ++t) {
+      if (!tip_fits(t, book_height, options, geometry)) continue;
+      for (const double pitch : options.approach_pitches) {
+        controllers::ApproachGeometry g = geometry;
+        g.pitch = pitch;
+        g.tip_above_label = options.tip_heights[t];
+        g.start_gap = gap;
+        const kinematics::IkResult start = kinematics::solve_ik(
+            arm, controllers::approach_pose(task_axes, edge, width, g), kinematics::frames::kTcp, q_now, start_ik);
+        if (!start.converged || !label_in_view(arm, start.q, task_axes, edge, width, options, g)) continue;
+        if (follows_level_path(arm, task_axes, edge, width, start.q, options, g)) {
+          return ApproachReach{pitch, g.tip_above_label, gap, start.q};
+        }
       }
     }
   }
@@ -123,24 +127,33 @@ Eigen::Matrix3d canonical_task_axes() {
   return axes;
 }
 
-// one way to read and approach: the view's tilt, the approach's tip height and pitch
+// one way to read and approach: the view's tilt, the approach's tip height, pitch and start
 struct StandKind {
   double tilt = 0.0;
   double tip = 0.0;
   double pitch = 0.0;
+  double gap = 0.0;
 };
+
+// whether an approach's start is reached at all (from the grasp posture, with restarts) with
+// the label in view, by start gap, tip height, pitch and standoff (um and urad): the view's
+// tilt does not change it, so every tilt's trial shares it and skips the stands it rules out
+using StartKey = std::array<long, 4>;
+using StartsReached = std::map<StartKey, bool>;
 
 // stands of the canonical base for one kind: reading view and approach, memoised by standoff
 class StandTrial {
  public:
   StandTrial(const kinematics::ArmModel& arm, double label_height, double label_width,
-             std::optional<double> book_height, const ReachOptions& options, const StandKind& kind)
+             std::optional<double> book_height, const ReachOptions& options, const StandKind& kind,
+             StartsReached& starts)
       : arm_(arm),
         label_height_(label_height),
         label_width_(label_width),
         book_height_(book_height),
         options_(options),
-        kind_(kind) {}
+        kind_(kind),
+        starts_(starts) {}
 
   // whether the stand `standoff` reaches both the view and the approach
   bool reaches(double standoff, Eigen::VectorXd* reading = nullptr) {
@@ -154,14 +167,20 @@ class StandTrial {
  private:
   std::optional<Eigen::VectorXd> try_stand(double standoff) const {
     const Eigen::Matrix3d axes = canonical_task_axes();
+    // the base's front, at the start, no nearer the spines than its clearance
+    if (standoff + kind_.gap - options_.mount_forward - options_.base_radius < options_.base_clearance - 1e-9) {
+      return std::nullopt;
+    }
     controllers::ApproachGeometry geometry;
     geometry.pitch = kind_.pitch;
     geometry.tip_above_label = kind_.tip;
+    geometry.start_gap = kind_.gap;
     // the label's edge placed so that the approach's tcp is `standoff` ahead of the mount
     const Eigen::Vector3d tcp_from_edge =
         controllers::approach_pose(axes, Eigen::Vector3d::Zero(), kStandWidth, geometry).translation();
     const Eigen::Vector3d edge(options_.mount_forward + standoff - tcp_from_edge.x(), -tcp_from_edge.y(),
                                label_height_);
+    if (!start_reached(standoff, axes, edge, geometry)) return std::nullopt;
     const Eigen::Isometry3d camera =
         reading_camera_pose(axes, edge + 0.5 * label_width_ * axes.col(0), kind_.tilt, options_.reading_distance);
     kinematics::IkOptions view;
@@ -174,11 +193,29 @@ class StandTrial {
     ReachOptions one = options_;
     one.approach_pitches = {kind_.pitch};
     one.tip_heights = {kind_.tip};
+    one.start_gaps = {kind_.gap};
     if (!first_reached_approach(arm_, axes, edge, kStandWidth, seen.q, book_height_, one, geometry,
                                 options_.check_restarts)) {
       return std::nullopt;
     }
     return seen.q;
+  }
+
+  bool start_reached(double standoff, const Eigen::Matrix3d& axes, const Eigen::Vector3d& edge,
+                     const controllers::ApproachGeometry& geometry) const {
+    const StartKey key{std::lround(kind_.gap * 1e6), std::lround(kind_.tip * 1e6), std::lround(kind_.pitch * 1e6),
+                       std::lround(standoff * 1e6)};
+    auto [it, fresh] = starts_.try_emplace(key, false);
+    if (!fresh) return it->second;
+    kinematics::IkOptions ik;
+    ik.posture = grasp_posture();
+    ik.posture_gain = 0.5;
+    ik.restarts = options_.check_restarts;
+    const kinematics::IkResult start =
+        kinematics::solve_ik(arm_, controllers::approach_pose(axes, edge, kStandWidth, geometry),
+                             kinematics::frames::kTcp, grasp_posture(), ik);
+    it->second = start.converged && label_in_view(arm_, start.q, axes, edge, kStandWidth, options_, geometry);
+    return it->second;
   }
 
   const kinematics::ArmModel& arm_;
@@ -187,6 +224,7 @@ class StandTrial {
   std::optional<double> book_height_;
   const ReachOptions& options_;
   StandKind kind_;
+  StartsReached& starts_;
   std::map<long, std::optional<Eigen::VectorXd>> tried_;
 };
 
@@ -206,7 +244,7 @@ std::vector<double> standoffs_by_preference(const ReachOptions& o) {
 // the preferred standoff of one kind that reaches, with the margin when `margin`
 std::optional<ShelfStand> best_stand(StandTrial& trial, const StandKind& kind, bool margin, const ReachOptions& o) {
   for (const double s : standoffs_by_preference(o)) {
-    ShelfStand stand{kind.tilt, kind.pitch, kind.tip, s, margin, {}};
+    ShelfStand stand{kind.tilt, kind.pitch, kind.tip, kind.gap, s, margin, {}};
     if (!trial.reaches(s, &stand.reading)) continue;
     if (margin && !(trial.reaches(s - o.margin) && trial.reaches(s + o.margin))) continue;
     return stand;
@@ -237,7 +275,10 @@ void check_reach_options(const ReachOptions& o) {
   for (const double t : o.tip_heights) require(t >= -0.05 && t <= 0.3, "tip_heights", "within [-0.05, 0.3] m");
   require(o.top_clearance >= 0.0 && o.label_above_bottom >= 0.0, "top_clearance and label_above_bottom",
           "non-negative (m)");
-  require(o.servo_gap > 0.0 && o.level_gap >= 0.0, "servo_gap and level_gap", "positive and non-negative (m)");
+  require(o.servo_travel > 0.0 && o.level_gap >= 0.0, "servo_travel and level_gap", "positive and non-negative (m)");
+  require(!o.start_gaps.empty(), "start_gaps", "a list of at least one gap");
+  for (const double g : o.start_gaps) require(g >= 0.1 && g <= 0.5, "start_gaps", "within [0.1, 0.5] m");
+  require(o.base_radius >= 0.0 && o.base_clearance >= 0.0, "base_radius and base_clearance", "non-negative (m)");
   require(std::isfinite(o.mount_forward) && std::abs(o.mount_forward) <= 1.0, "mount_forward", "within [-1, 1] m");
   require(o.max_label_angle > 0.0 && o.max_label_angle <= units::kPi / 4.0 + 1e-9, "max_label_angle",
           "within (0, pi/4] rad");
@@ -272,15 +313,17 @@ std::optional<ShelfStand> plan_shelf_stand(const kinematics::ArmModel& arm, doub
   }
   const controllers::ApproachGeometry geometry;
   std::optional<ShelfStand> without_margin;
-  for (std::size_t t = 0; t < options.tip_heights.size(); ++t) {
-    if (!tip_fits(t, book_height, options, geometry)) continue;
-    const double tip = options.tip_heights[t];
-    for (const double tilt : options.view_tilts) {
-      for (const double pitch : options.approach_pitches) {
-        const StandKind kind{tilt, tip, pitch};
-        StandTrial trial(arm, label_height, label_width, book_height, options, kind);
-        if (std::optional<ShelfStand> s = best_stand(trial, kind, true, options)) return s;
-        if (!without_margin) without_margin = best_stand(trial, kind, false, options);
+  StartsReached starts;
+  for (const double gap : options.start_gaps) {
+    for (std::size_t t = 0; t < options.tip_heights.size(); ++t) {
+      if (!tip_fits(t, book_height, options, geometry)) continue;
+      for (const double tilt : options.view_tilts) {
+        for (const double pitch : options.approach_pitches) {
+          const StandKind kind{tilt, options.tip_heights[t], pitch, gap};
+          StandTrial trial(arm, label_height, label_width, book_height, options, kind, starts);
+          if (std::optional<ShelfStand> s = best_stand(trial, kind, true, options)) return s;
+          if (!without_margin) without_margin = best_stand(trial, kind, false, options);
+        }
       }
     }
   }

@@ -32,6 +32,7 @@ Eigen::Vector3d edge_of(const ShelfStand& stand, double label_height) {
   controllers::ApproachGeometry g;
   g.pitch = stand.approach_pitch;
   g.tip_above_label = stand.tip_above_label;
+  g.start_gap = stand.start_gap;
   const Eigen::Vector3d tcp = controllers::approach_pose(task_axes(), Eigen::Vector3d::Zero(), 0.01, g).translation();
   return {ReachOptions{}.mount_forward + stand.standoff - tcp.x(), -tcp.y(), label_height};
 }
@@ -79,13 +80,43 @@ TEST(ReachPlanningTest, HighLabelsAreReachedFromNearer) {
   EXPECT_LT(s->standoff, 0.6);
 }
 
-TEST(ReachPlanningTest, TheTopAndBottomShelvesOfAUjiBookcaseAreOutOfReach) {
-  // with level nails, the wrist cannot rise 0.85 m over the shoulder and still reach forward,
-  // nor go under about 0.38 m; and a less pitched tool loses the label too soon
-  // (docs/grasp.md, Reach on every shelf)
+TEST(ReachPlanningTest, TheTopShelfIsReachedFromNearTheBooksAndTheBottomOneIsOutOfReach) {
   const kinematics::ArmModel arm = kinematics::librarian_arm_model();
-  EXPECT_FALSE(plan_shelf_stand(arm, kShelfLabels[0], kLabelWidth, kBookHeight));
+  const ReachOptions o;
+  // the top shelf's labels, 1.76 to 1.79 m up: the base near the books, the tool less pitched,
+  // and from 1.79 m the reach starts farther from the spines so the label stays in view
+  for (const double label : {kShelfLabels[0], 1.79}) {
+    const std::optional<ShelfStand> s = plan_shelf_stand(arm, label, kLabelWidth, kBookHeight);
+    ASSERT_TRUE(s) << label;
+    EXPECT_TRUE(s->with_margin) << label;
+    EXPECT_LT(s->standoff, 0.4) << label;
+    EXPECT_LE(s->approach_pitch, units::radians(15.0) + 1e-12) << label;
+    EXPECT_GE(s->standoff + s->start_gap - o.mount_forward - o.base_radius, o.base_clearance - 1e-9) << label;
+    const Eigen::Vector3d edge = edge_of(*s, label);
+    const std::optional<ApproachReach> a = plan_approach_reach(arm, task_axes(), edge, 0.01, s->reading, kBookHeight);
+    ASSERT_TRUE(a) << label;
+    EXPECT_NEAR(a->start_gap, s->start_gap, 1e-12) << label;
+  }
+  EXPECT_GT(plan_shelf_stand(arm, 1.79, kLabelWidth, kBookHeight)->start_gap, o.start_gaps.front());
+  // with the start at the usual gap only, 1.79 m is out of reach: the label leaves the view
+  ReachOptions near_start;
+  near_start.start_gaps = {o.start_gaps.front()};
+  near_start.tip_heights = {0.0};
+  near_start.view_tilts = {0.0};
+  EXPECT_FALSE(plan_shelf_stand(arm, 1.79, kLabelWidth, kBookHeight, near_start));
+  // with level nails the wrist cannot go under about 0.38 m (docs/grasp.md, Reach on every shelf)
   EXPECT_FALSE(plan_shelf_stand(arm, kShelfLabels[6], kLabelWidth, kBookHeight));
+}
+
+TEST(ReachPlanningTest, TheBaseKeepsItsClearanceFromTheBooks) {
+  const kinematics::ArmModel arm = kinematics::librarian_arm_model();
+  ReachOptions o;
+  o.base_clearance = 0.2;
+  const std::optional<ShelfStand> s = plan_shelf_stand(arm, 1.66, kLabelWidth, kBookHeight, o);
+  ASSERT_TRUE(s);
+  EXPECT_GE(s->standoff + s->start_gap - o.mount_forward - o.base_radius, o.base_clearance - 1e-9);
+  // the default clearance lets the base nearer (0.32 m behind the approach's tcp)
+  EXPECT_LT(plan_shelf_stand(arm, 1.66, kLabelWidth, kBookHeight)->standoff, s->standoff);
 }
 
 TEST(ReachPlanningTest, TheApproachFromAStandSeesTheLabelAndGoesOutOfReachFartherAway) {
@@ -99,6 +130,7 @@ TEST(ReachPlanningTest, TheApproachFromAStandSeesTheLabelAndGoesOutOfReachFarthe
   controllers::ApproachGeometry g;
   g.pitch = a->pitch;
   g.tip_above_label = a->tip_above_label;
+  g.start_gap = a->start_gap;
   const Eigen::Isometry3d meant = controllers::approach_pose(task_axes(), edge, 0.01, g);
   EXPECT_LT((arm.forward(a->start, kinematics::frames::kTcp).translation() - meant.translation()).norm(), 1e-3);
   const Eigen::Vector3d seen = arm.forward(a->start, kinematics::frames::kLeftOptical).inverse() * edge;
@@ -141,6 +173,12 @@ TEST(ReachPlanningTest, OptionsOutOfRangeAreNamed) {
   o = {};
   o.tip_heights = {};
   EXPECT_THAT([&] { check_reach_options(o); }, ::testing::ThrowsMessage<InputError>(HasSubstr("tip_heights")));
+  o = {};
+  o.start_gaps = {0.05};
+  EXPECT_THAT([&] { check_reach_options(o); }, ::testing::ThrowsMessage<InputError>(HasSubstr("start_gaps")));
+  o = {};
+  o.base_clearance = -0.01;
+  EXPECT_THAT([&] { check_reach_options(o); }, ::testing::ThrowsMessage<InputError>(HasSubstr("base_clearance")));
   o = {};
   o.max_label_angle = 0.0;
   EXPECT_THAT([&] { check_reach_options(o); }, ::testing::ThrowsMessage<InputError>(HasSubstr("max_label_angle")));

@@ -120,7 +120,8 @@ struct StandPlacement {
   double standoff = tasks::ReachOptions{}.standoff;
   double approach_pitch = controllers::ApproachGeometry{}.pitch;
   double tip_above_label = controllers::ApproachGeometry{}.tip_above_label;
-  double mount_forward = tasks::ReachOptions{}.mount_forward;  ///< m, the arm's mount ahead of the base's centre
+  double start_gap = controllers::ApproachGeometry{}.start_gap;  ///< m, the approach's start from the spines
+  double mount_forward = tasks::ReachOptions{}.mount_forward;    ///< m, the arm's mount ahead of the base's centre
 };
 
 /// Teleports the simulated robot, not yet started, so that its arm frame `frame` (the tcp or
