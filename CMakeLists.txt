@@ -80,6 +80,12 @@ librarian_add_library(hal
   SOURCES src/hal/hardware_component.cpp src/hal/robot.cpp src/hal/camera_calibration.cpp src/hal/calibration_io.cpp
   PUBLIC_DEPS Eigen3::Eigen opencv_core yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE_DEPS librarian_common)
+# device drivers for a deployment's hardware-side processes (no simulator)
+find_package(Threads REQUIRED)
+librarian_add_library(drivers
+  SOURCES src/drivers/rdt_protocol.cpp src/drivers/rdt_force_torque_sensor.cpp
+  PUBLIC_DEPS librarian_hal Eigen3::Eigen
+  PRIVATE_DEPS librarian_common)
 librarian_add_library(vision
   SOURCES src/vision/label_segmentation.cpp src/vision/ocr_engine.cpp src/vision/tesseract_engine.cpp
           src/vision/gocr_engine.cpp src/vision/label_reader.cpp src/vision/glyph_shape.cpp

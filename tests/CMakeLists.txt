@@ -4,10 +4,10 @@ include(GoogleTest)
 # shared test helpers: a listener that fails any test during which the logger (or, in tests
 # that link the simulator, MuJoCo) warned; the command runner; a fake robot without a simulator
 add_library(librarian_test_support STATIC support/warning_guard.cpp support/run_command.cpp support/test_main.cpp
-            support/fake_robot.cpp)
+            support/fake_robot.cpp support/fake_rdt_sensor.cpp)
 target_include_directories(librarian_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(librarian_test_support PUBLIC GTest::gtest GTest::gmock spdlog::spdlog librarian_hal
-                      librarian_kinematics opencv_imgproc)
+                      librarian_kinematics librarian_drivers opencv_imgproc Threads::Threads)
 target_compile_definitions(librarian_test_support PUBLIC
   LIBRARIAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LIBRARIAN_BINARY="$<TARGET_FILE:librarian>")
@@ -49,6 +49,8 @@ librarian_add_test(hal hardware_component LIBS librarian_hal)
 librarian_add_test(hal robot LIBS librarian_hal)
 librarian_add_test(hal camera_calibration LIBS librarian_hal)
 librarian_add_test(hal calibration_io LIBS librarian_hal librarian_common)
+librarian_add_test(drivers rdt_protocol LIBS librarian_drivers NO_SIMULATOR)
+librarian_add_test(drivers rdt_force_torque_sensor LIBS librarian_drivers librarian_common NO_SIMULATOR)
 librarian_add_test(scene scene_description LIBS librarian_scene librarian_common)
 librarian_add_test(scene mjcf_writer LIBS librarian_scene librarian_sim)
 librarian_add_test(sim model LIBS librarian_sim librarian_common)
