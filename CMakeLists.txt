@@ -25,7 +25,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs freetype features2d calib3d)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs freetype features2d calib3d videoio)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(Tesseract REQUIRED IMPORTED_TARGET tesseract>=5)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
@@ -81,10 +81,9 @@ librarian_add_library(hal
   PUBLIC_DEPS Eigen3::Eigen opencv_core yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE_DEPS librarian_common)
 # device drivers for a deployment's hardware-side processes (no simulator)
-find_package(Threads REQUIRED)
 librarian_add_library(drivers
-  SOURCES src/drivers/rdt_protocol.cpp src/drivers/rdt_force_torque_sensor.cpp
-  PUBLIC_DEPS librarian_hal Eigen3::Eigen
+  SOURCES src/drivers/rdt_protocol.cpp src/drivers/rdt_force_torque_sensor.cpp src/drivers/video_capture_stereo_camera.cpp
+  PUBLIC_DEPS librarian_hal Eigen3::Eigen opencv_core opencv_videoio
   PRIVATE_DEPS librarian_common)
 librarian_add_library(vision
   SOURCES src/vision/label_segmentation.cpp src/vision/ocr_engine.cpp src/vision/tesseract_engine.cpp

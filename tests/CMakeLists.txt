@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
 include(GoogleTest)
 
 # shared test helpers: a listener that fails any test during which the logger (or, in tests
@@ -51,6 +52,7 @@ librarian_add_test(hal camera_calibration LIBS librarian_hal)
 librarian_add_test(hal calibration_io LIBS librarian_hal librarian_common)
 librarian_add_test(drivers rdt_protocol LIBS librarian_drivers NO_SIMULATOR)
 librarian_add_test(drivers rdt_force_torque_sensor LIBS librarian_drivers librarian_common NO_SIMULATOR)
+librarian_add_test(drivers video_capture_stereo_camera LIBS librarian_drivers librarian_common opencv_videoio NO_SIMULATOR)
 librarian_add_test(scene scene_description LIBS librarian_scene librarian_common)
 librarian_add_test(scene mjcf_writer LIBS librarian_scene librarian_sim)
 librarian_add_test(sim model LIBS librarian_sim librarian_common)
