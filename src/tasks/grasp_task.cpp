@@ -158,10 +158,15 @@ bool plan_approach(Episode& e, const ReadingView& view, ApproachPlan& plan) {
   const Eigen::Isometry3d task_axes =
       controllers::books_task_frame(view.plane, plan.base_T_left_reading, Eigen::Vector3d::Zero());
   e.observer.on_approach_planned(view.plane, Eigen::Translation3d(edge_base) * task_axes);
-  // the first start pitch from which the arm reaches the whole approach, from where it stands
+  // the first start pitch from which the arm reaches the whole approach, from where it stands;
+  // the way the stand for this height takes first, as it was chosen with a margin for the
+  // base's arrival (the library map's stand, which a search would have come to)
+  const std::optional<ShelfStand> stand =
+      plan_shelf_stand(e.arm, edge_base.z(), plan.label_width, e.book_height, e.options.reach);
   const std::optional<ApproachReach> reach =
       plan_approach_reach(e.arm, task_axes.linear(), edge_base + e.options.approach_offset * task_axes.linear().col(0),
-                          plan.width, e.robot.arm->joint_state().position, e.book_height, e.options.reach);
+                          plan.width, e.robot.arm->joint_state().position, e.book_height,
+                          stand ? preferring(e.options.reach, *stand) : e.options.reach);
   if (!reach) {
     // an answer, not an error: the book is where this arm, from where it stands, cannot go
     return e.fail(GraspFailure::refused_out_of_reach,

@@ -6,6 +6,7 @@
 #include <map>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "librarian/common/error.h"
 #include "librarian/kinematics/inverse_kinematics.h"
@@ -282,6 +283,27 @@ void check_reach_options(const ReachOptions& o) {
   require(std::isfinite(o.mount_forward) && std::abs(o.mount_forward) <= 1.0, "mount_forward", "within [-1, 1] m");
   require(o.max_label_angle > 0.0 && o.max_label_angle <= units::kPi / 4.0 + 1e-9, "max_label_angle",
           "within (0, pi/4] rad");
+}
+
+namespace {
+
+// `values` with `first` moved to the front (added when it is not among them)
+std::vector<double> first_of(std::vector<double> values, double first) {
+  std::erase_if(values, [&](double v) { return std::abs(v - first) < 1e-9; });
+  values.insert(values.begin(), first);
+  return values;
+}
+
+}  // namespace
+
+ReachOptions preferring(const ReachOptions& options, const ShelfStand& stand) {
+  check_reach_options(options);
+  ReachOptions o = options;
+  o.start_gaps = first_of(o.start_gaps, stand.start_gap);
+  o.tip_heights = first_of(o.tip_heights, stand.tip_above_label);
+  o.approach_pitches = first_of(o.approach_pitches, stand.approach_pitch);
+  check_reach_options(o);
+  return o;
 }
 
 Eigen::Isometry3d reading_camera_pose(const Eigen::Matrix3d& task_axes, const Eigen::Vector3d& label_centre,

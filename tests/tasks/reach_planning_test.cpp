@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "librarian/common/error.h"
 #include "librarian/common/units.h"
@@ -159,6 +160,29 @@ TEST(ReachPlanningTest, TheNailsGoInHigherUpOnlyOnBooksTallEnough) {
     EXPECT_NEAR(s->tip_above_label, 0.01, 1e-12);
     EXPECT_FALSE(s->with_margin);
   }
+}
+
+TEST(ReachPlanningTest, TheApproachTriesTheStandsOwnWayFirst) {
+  const ReachOptions o;
+  ShelfStand stand;
+  stand.start_gap = o.start_gaps.back();
+  stand.tip_above_label = 0.05;
+  stand.approach_pitch = units::radians(45.0);
+  const ReachOptions p = preferring(o, stand);
+  EXPECT_EQ(p.start_gaps, (std::vector<double>{o.start_gaps.back(), o.start_gaps.front()}));
+  EXPECT_EQ(p.tip_heights, (std::vector<double>{0.05, 0.01, 0.09, 0.0}));
+  EXPECT_EQ(p.approach_pitches.size(), o.approach_pitches.size());
+  EXPECT_EQ(p.approach_pitches.front(), units::radians(45.0));
+  EXPECT_EQ(p.approach_pitches[1], o.approach_pitches.front());
+  // the sixth shelf's stand: its approach from the stand itself is the stand's way
+  const kinematics::ArmModel arm = kinematics::librarian_arm_model();
+  const std::optional<ShelfStand> s = plan_shelf_stand(arm, kShelfLabels[5], kLabelWidth, kBookHeight);
+  ASSERT_TRUE(s);
+  const std::optional<ApproachReach> a = plan_approach_reach(arm, task_axes(), edge_of(*s, kShelfLabels[5]), 0.01,
+                                                             s->reading, kBookHeight, preferring(o, *s));
+  ASSERT_TRUE(a);
+  EXPECT_NEAR(a->tip_above_label, s->tip_above_label, 1e-12);
+  EXPECT_NEAR(a->pitch, s->approach_pitch, 1e-12);
 }
 
 TEST(ReachPlanningTest, OptionsOutOfRangeAreNamed) {

@@ -135,6 +135,12 @@ struct ShelfStand {
 std::optional<ShelfStand> plan_shelf_stand(const kinematics::ArmModel& arm, double label_height, double label_width,
                                            std::optional<double> book_height, const ReachOptions& options = {});
 
+/// `options` with the stand's own start gap, tip height and approach pitch tried first (the
+/// rest after, in their order): the way the stand was chosen with a margin for the base's
+/// arrival, so that the approach keeps it where it still reaches. @throws InputError for
+/// options out of range.
+ReachOptions preferring(const ReachOptions& options, const ShelfStand& stand);
+
 /// The reading view's camera pose for a stand: `label_centre` seen from reading_distance along
 /// `task_axes`' z, tilted by `view_tilt` about its x. Both in one frame, returned in it.
 Eigen::Isometry3d reading_camera_pose(const Eigen::Matrix3d& task_axes, const Eigen::Vector3d& label_centre,
