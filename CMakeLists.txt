@@ -80,6 +80,31 @@ librarian_add_library(hal
   SOURCES src/hal/hardware_component.cpp src/hal/robot.cpp src/hal/camera_calibration.cpp src/hal/calibration_io.cpp
   PUBLIC_DEPS Eigen3::Eigen opencv_core yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE_DEPS librarian_common)
+# the LCM messages between the robot's processes: lcm/*.lcm, turned into C++ headers by lcm-gen
+find_program(LCM_GEN lcm-gen REQUIRED)
+find_library(LCM_LIBRARY lcm REQUIRED)
+find_path(LCM_INCLUDE_DIR lcm/lcm-cpp.hpp REQUIRED)
+set(LIBRARIAN_LCM_TYPES arm_status_t arm_command_t base_odometry_t base_twist_t laser_scan_t gripper_status_t
+    gripper_command_t wrench_t stereo_image_t emergency_stop_t)
+set(lcm_out ${CMAKE_CURRENT_BINARY_DIR}/generated/lcm)
+set(lcm_sources "")
+set(lcm_headers "")
+foreach(type ${LIBRARIAN_LCM_TYPES})
+  list(APPEND lcm_sources ${CMAKE_CURRENT_SOURCE_DIR}/lcm/${type}.lcm)
+  list(APPEND lcm_headers ${lcm_out}/librarian_msgs/${type}.hpp)
+endforeach()
+add_custom_command(OUTPUT ${lcm_headers}
+  COMMAND ${LCM_GEN} --cpp --cpp-hpath ${lcm_out} ${lcm_sources}
+  DEPENDS ${lcm_sources}
+  COMMENT "lcm-gen: the messages' C++ types")
+add_custom_target(librarian_messages_generated DEPENDS ${lcm_headers})
+# not installed: the messages are the wire's contract inside a deployment's own build
+add_library(librarian_messages INTERFACE)
+add_dependencies(librarian_messages librarian_messages_generated)
+target_include_directories(librarian_messages SYSTEM INTERFACE ${lcm_out} ${LCM_INCLUDE_DIR})
+target_include_directories(librarian_messages INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(librarian_messages INTERFACE ${LCM_LIBRARY})
+
 # device drivers for a deployment's hardware-side processes (no simulator)
 librarian_add_library(drivers
   SOURCES src/drivers/rdt_protocol.cpp src/drivers/rdt_force_torque_sensor.cpp src/drivers/video_capture_stereo_camera.cpp
@@ -139,7 +164,8 @@ target_link_libraries(librarian PRIVATE librarian_app)
 target_compile_options(librarian PRIVATE ${LIBRARIAN_WARNINGS})
 install(TARGETS librarian EXPORT librarianTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-install(DIRECTORY include/librarian DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# the messages need the generated types, which are not installed
+install(DIRECTORY include/librarian DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN messages EXCLUDE)
 install(FILES models/librarian_robot.xml models/pa10.urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/librarian/models)
 install(DIRECTORY scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/librarian)
 install(EXPORT librarianTargets NAMESPACE librarian:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/librarian)
