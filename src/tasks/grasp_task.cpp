@@ -125,7 +125,9 @@ bool measure_book(Episode& e, const ReadingView& view, ApproachPlan& plan) {
   const controllers::GraspLimits limits = controllers::grasp_limits(e.options.grasp.grasp);
   vision::SpineParameters spine = e.options.spine;
   spine.reach = limits.max_width / metres_per_pixel;
-  const vision::SpineSides sides = vision::measure_spine(view.images.left, label, spine);
+  // a side past a neighbour's label is that neighbour's (docs/grasp.md, the spine's width)
+  const vision::SpineSides sides = vision::without_sides_past_labels(
+      vision::measure_spine(view.images.left, label, spine), view.labels, plan.target, spine.reach);
   if (sides.width()) plan.spine_width = *sides.width() * metres_per_pixel;
   plan.spine_width_uncertainty = e.options.spine_width_uncertainty * metres_per_pixel;
   e.result.seen_width_m = plan.spine_width;

@@ -210,3 +210,48 @@ SpineSides measure_spine(const cv::Mat& image, const LabelQuad& label, const Spi
 }
 
 }  // namespace librarian::vision
+
+namespace librarian::vision {
+namespace {
+
+struct Extent {
+  double left = 0.0, right = 0.0, top = 0.0, bottom = 0.0;
+};
+
+Extent extent(const LabelQuad& q) {
+  Extent e{q.corners[0].x, q.corners[0].x, q.corners[0].y, q.corners[0].y};
+  for (const cv::Point2f& c : q.corners) {
+    e.left = std::min(e.left, static_cast<double>(c.x));
+    e.right = std::max(e.right, static_cast<double>(c.x));
+    e.top = std::min(e.top, static_cast<double>(c.y));
+    e.bottom = std::max(e.bottom, static_cast<double>(c.y));
+  }
+  return e;
+}
+
+}  // namespace
+
+SpineSides without_sides_past_labels(SpineSides sides, const std::vector<LabelQuad>& labels, std::size_t target,
+                                     double reach, double tolerance) {
+  if (target >= labels.size()) throw InputError("without_sides_past_labels: the target's index is out of range");
+  const Extent t = extent(labels[target]);
+  // the nearest other label's edge on either side, among the labels of the target's row
+  std::optional<double> right_bound, left_bound;
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    const Extent o = extent(labels[i]);
+    if (i == target || o.bottom < t.top || o.top > t.bottom) continue;
+    if (o.left >= t.right && (!right_bound || o.left < *right_bound)) right_bound = o.left;
+    if (o.right <= t.left && (!left_bound || o.right > *left_bound)) left_bound = o.right;
+  }
+  if (right_bound) {
+    if (sides.right && *sides.right > *right_bound + tolerance) sides.right.reset();
+    if (*right_bound < t.right + reach) sides.right_past_reach = false;
+  }
+  if (left_bound) {
+    if (sides.left && *sides.left < *left_bound - tolerance) sides.left.reset();
+    if (*left_bound > t.left - reach) sides.left_past_reach = false;
+  }
+  return sides;
+}
+
+}  // namespace librarian::vision

@@ -134,6 +134,45 @@ TEST(SpineMeasurementTest, LeavesASideOutOfReachOrPastTheImageUnknown) {
   EXPECT_FALSE(at_edge.right_past_reach);
 }
 
+TEST(SpineMeasurementTest, ASidePastANeighboursLabelIsTheNeighboursAndIsDropped) {
+  // the target's right neighbour has the target's colour and no seam between them: the
+  // side found is the neighbour's far one, past the neighbour's own label
+  const std::vector<Spine> spines{{200.0, 282.0, cv::Scalar(70, 110, 60), 2},
+                                  {284.0, 330.0, cv::Scalar(70, 80, 120), 0},
+                                  {330.0, 400.0, cv::Scalar(70, 80, 120), 2},
+                                  {402.0, 480.0, cv::Scalar(140, 100, 60), 2}};
+  cv::Mat image = shelf(spines, 1, 292.0, 320.0);
+  const std::vector<cv::Point> neighbour_label{
+      {345, kLabelTop}, {385, kLabelTop}, {385, kLabelBottom}, {345, kLabelBottom}};
+  cv::fillConvexPoly(image, neighbour_label, cv::Scalar(235, 235, 235));
+  const std::vector<LabelQuad> labels{quad(292.0, 320.0), quad(345.0, 385.0)};
+  const SpineSides seen = measure_spine(image, labels[0]);
+  ASSERT_TRUE(seen.right);
+  ASSERT_GT(*seen.right, 390.0);  // the two spines read as one
+  const SpineSides kept = without_sides_past_labels(seen, labels, 0, SpineParameters{}.reach);
+  EXPECT_FALSE(kept.right);
+  ASSERT_TRUE(kept.left);
+  EXPECT_DOUBLE_EQ(*kept.left, *seen.left);
+  // a side short of the neighbour's label stays
+  const SpineSides near = without_sides_past_labels(seen, {quad(292.0, 320.0), quad(420.0, 450.0)}, 0, 80.0);
+  EXPECT_EQ(near.right, seen.right);
+  // labels of another row do not count
+  LabelQuad lower = quad(345.0, 385.0);
+  for (cv::Point2f& c : lower.corners) c.y += 100.0f;
+  EXPECT_EQ(without_sides_past_labels(seen, {labels[0], lower}, 0, 80.0).right, seen.right);
+  EXPECT_THROW(without_sides_past_labels(seen, labels, 2, 80.0), InputError);
+}
+
+TEST(SpineMeasurementTest, ASpineGoingOnPastTheReachIsNotWhereANeighboursLabelBeginsWithin) {
+  SpineSides sides;
+  sides.left = 280.0;
+  sides.right_past_reach = true;
+  const std::vector<LabelQuad> labels{quad(292.0, 320.0), quad(360.0, 390.0)};
+  EXPECT_FALSE(without_sides_past_labels(sides, labels, 0, 80.0).right_past_reach);
+  // a label beyond the reach leaves the spine as wide as seen
+  EXPECT_TRUE(without_sides_past_labels(sides, labels, 0, 30.0).right_past_reach);
+}
+
 TEST(SpineMeasurementTest, RefusesBadInput) {
   const LabelQuad label = quad(290.0, 322.0);
   EXPECT_THROW(measure_spine(cv::Mat(), label), InputError);

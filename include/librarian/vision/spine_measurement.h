@@ -8,6 +8,7 @@
 
 #include <opencv2/core.hpp>
 #include <optional>
+#include <vector>
 
 #include "librarian/vision/label_segmentation.h"
 
@@ -52,5 +53,15 @@ struct SpineSides {
 /// parallel to the label's own (a leaning book's spine leans with its label).
 /// @throws InputError for an empty image, an unsupported type or invalid parameters.
 SpineSides measure_spine(const cv::Mat& image, const LabelQuad& label, const SpineParameters& parameters = {});
+
+/// `sides` of the spine of `labels[target]` without a side that lies past another label of
+/// the same row (its quad overlapping the target's rows), by more than `tolerance` px: a
+/// spine carries no other book's label, so that side is a neighbour's, found through a seam
+/// that shows no line (two spines of one colour pressed together). The side is then unknown.
+/// A spine seen going on past the reach (px beyond the label's side, as
+/// SpineParameters::reach) is not, where another label begins within the reach.
+/// @throws InputError for a target index out of range.
+SpineSides without_sides_past_labels(SpineSides sides, const std::vector<LabelQuad>& labels, std::size_t target,
+                                     double reach, double tolerance = 2.0);
 
 }  // namespace librarian::vision
