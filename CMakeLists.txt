@@ -164,6 +164,12 @@ target_link_libraries(librarian PRIVATE librarian_app)
 target_compile_options(librarian PRIVATE ${LIBRARIAN_WARNINGS})
 install(TARGETS librarian EXPORT librarianTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# small example programs of the drivers, for a deployment's checks
+add_executable(rdt_check examples/rdt_check.cpp)
+target_link_libraries(rdt_check PRIVATE librarian_drivers librarian_common CLI11::CLI11 spdlog::spdlog)
+target_compile_options(rdt_check PRIVATE ${LIBRARIAN_WARNINGS})
+set_target_properties(rdt_check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/examples)
+
 # the messages need the generated types, which are not installed
 install(DIRECTORY include/librarian DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN messages EXCLUDE)
 install(FILES models/librarian_robot.xml models/pa10.urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/librarian/models)

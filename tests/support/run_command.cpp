@@ -20,11 +20,16 @@ std::string quoted(const std::string& text) {
 
 CommandResult run_librarian(const std::string& arguments, const std::string& environment,
                             const std::string& input_file) {
+  return run_program(librarian_binary(), arguments, environment, input_file);
+}
+
+CommandResult run_program(const std::filesystem::path& program, const std::string& arguments,
+                          const std::string& environment, const std::string& input_file) {
   TempDir dir("command");
   const auto out = dir.path() / "stdout.txt";
   const auto err = dir.path() / "stderr.txt";
-  const std::string command = environment + (environment.empty() ? "" : " ") + quoted(librarian_binary().string()) +
-                              " " + arguments + " >" + quoted(out.string()) + " 2>" + quoted(err.string()) + " <" +
+  const std::string command = environment + (environment.empty() ? "" : " ") + quoted(program.string()) + " " +
+                              arguments + " >" + quoted(out.string()) + " 2>" + quoted(err.string()) + " <" +
                               quoted(input_file);
   const int status = std::system(command.c_str());
   CommandResult result;

@@ -1,6 +1,7 @@
 #pragma once
 // Runs the built `librarian` binary as a user would, capturing its exit code and output.
 
+#include <filesystem>
 #include <string>
 
 namespace librarian::testing {
@@ -15,5 +16,9 @@ struct CommandResult {
 /// prefixed to the command line and standard input from `input_file` (default: none).
 CommandResult run_librarian(const std::string& arguments, const std::string& environment = "",
                             const std::string& input_file = "/dev/null");
+
+/// Runs `program <arguments>` the same way.
+CommandResult run_program(const std::filesystem::path& program, const std::string& arguments,
+                          const std::string& environment = "", const std::string& input_file = "/dev/null");
 
 }  // namespace librarian::testing
