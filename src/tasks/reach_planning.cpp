@@ -229,6 +229,13 @@ class StandTrial {
   std::map<long, std::optional<Eigen::VectorXd>> tried_;
 };
 
+// `values` with `first` moved to the front (added when it is not among them)
+std::vector<double> first_of(std::vector<double> values, double first) {
+  std::erase_if(values, [&](double v) { return std::abs(v - first) < 1e-9; });
+  values.insert(values.begin(), first);
+  return values;
+}
+
 // the standoffs tried, nearest the preferred one first
 std::vector<double> standoffs_by_preference(const ReachOptions& o) {
   std::vector<double> s{o.standoff};
@@ -284,17 +291,6 @@ void check_reach_options(const ReachOptions& o) {
   require(o.max_label_angle > 0.0 && o.max_label_angle <= units::kPi / 4.0 + 1e-9, "max_label_angle",
           "within (0, pi/4] rad");
 }
-
-namespace {
-
-// `values` with `first` moved to the front (added when it is not among them)
-std::vector<double> first_of(std::vector<double> values, double first) {
-  std::erase_if(values, [&](double v) { return std::abs(v - first) < 1e-9; });
-  values.insert(values.begin(), first);
-  return values;
-}
-
-}  // namespace
 
 ReachOptions preferring(const ReachOptions& options, const ShelfStand& stand) {
   check_reach_options(options);
