@@ -78,6 +78,7 @@ librarian_add_library(kinematics
 target_include_directories(librarian_kinematics SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 librarian_add_library(hal
   SOURCES src/hal/hardware_component.cpp src/hal/robot.cpp src/hal/camera_calibration.cpp src/hal/calibration_io.cpp
+          src/hal/command_checks.cpp
   PUBLIC_DEPS Eigen3::Eigen opencv_core yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE_DEPS librarian_common)
 # the LCM messages between the robot's processes: lcm/*.lcm, turned into C++ headers by lcm-gen
@@ -85,7 +86,7 @@ find_program(LCM_GEN lcm-gen REQUIRED)
 find_library(LCM_LIBRARY lcm REQUIRED)
 find_path(LCM_INCLUDE_DIR lcm/lcm-cpp.hpp REQUIRED)
 set(LIBRARIAN_LCM_TYPES arm_status_t arm_command_t base_odometry_t base_twist_t laser_scan_t gripper_status_t
-    gripper_command_t wrench_t stereo_image_t emergency_stop_t)
+    gripper_command_t wrench_t stereo_image_t emergency_stop_t step_request_t camera_trigger_t camera_info_t)
 set(lcm_out ${CMAKE_CURRENT_BINARY_DIR}/generated/lcm)
 set(lcm_sources "")
 set(lcm_headers "")
@@ -98,18 +99,29 @@ add_custom_command(OUTPUT ${lcm_headers}
   DEPENDS ${lcm_sources}
   COMMENT "lcm-gen: the messages' C++ types")
 add_custom_target(librarian_messages_generated DEPENDS ${lcm_headers})
-# not installed: the messages are the wire's contract inside a deployment's own build
+# installed with the generated headers, for a deployment's own processes on the wire
 add_library(librarian_messages INTERFACE)
+add_library(librarian::messages ALIAS librarian_messages)
 add_dependencies(librarian_messages librarian_messages_generated)
-target_include_directories(librarian_messages SYSTEM INTERFACE ${lcm_out} ${LCM_INCLUDE_DIR})
-target_include_directories(librarian_messages INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(librarian_messages SYSTEM INTERFACE $<BUILD_INTERFACE:${lcm_out}> ${LCM_INCLUDE_DIR})
+target_include_directories(librarian_messages INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(librarian_messages INTERFACE ${LCM_LIBRARY})
+set_target_properties(librarian_messages PROPERTIES EXPORT_NAME messages)
+install(TARGETS librarian_messages EXPORT librarianTargets)
+install(DIRECTORY ${lcm_out}/librarian_msgs DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # device drivers for a deployment's hardware-side processes (no simulator)
 librarian_add_library(drivers
   SOURCES src/drivers/rdt_protocol.cpp src/drivers/rdt_force_torque_sensor.cpp src/drivers/video_capture_stereo_camera.cpp
   PUBLIC_DEPS librarian_hal Eigen3::Eigen opencv_core opencv_videoio
   PRIVATE_DEPS librarian_common)
+# the LCM link: the `lcm` backend (the client's end) and the robot server (the hardware
+# side's, which the twin uses); no simulator
+librarian_add_library(bridge
+  SOURCES src/bridge/lcm_link.cpp src/bridge/conversions.cpp src/bridge/lcm_robot.cpp src/bridge/robot_server.cpp
+  PUBLIC_DEPS librarian_hal librarian_messages librarian_drivers opencv_core
+  PRIVATE_DEPS librarian_kinematics librarian_common spdlog::spdlog)
 librarian_add_library(vision
   SOURCES src/vision/label_segmentation.cpp src/vision/ocr_engine.cpp src/vision/tesseract_engine.cpp
           src/vision/gocr_engine.cpp src/vision/label_reader.cpp src/vision/glyph_shape.cpp
@@ -132,7 +144,7 @@ librarian_add_library(scene
 # the simulation backend: MuJoCo and off-screen GL (OSMesa or EGL, loaded at run time)
 librarian_add_library(sim
   SOURCES src/sim/model.cpp src/sim/gl_context.cpp src/sim/renderer.cpp src/sim/robot_world.cpp src/sim/sim_backend.cpp src/sim/mujoco_messages.cpp src/sim/wrench_noise.cpp
-          src/sim/camera_errors.cpp src/sim/odometry_errors.cpp src/sim/book_sleep.cpp
+          src/sim/camera_errors.cpp src/sim/odometry_errors.cpp src/sim/book_sleep.cpp src/sim/shadow.cpp
   PUBLIC_DEPS mujoco::mujoco librarian_hal librarian_scene librarian_kinematics opencv_core
   PRIVATE_DEPS librarian_common opencv_imgproc spdlog::spdlog ${CMAKE_DL_LIBS})
 
@@ -156,9 +168,9 @@ librarian_add_library(evaluation
 librarian_add_library(app
   SOURCES src/app/cli.cpp src/app/common_options.cpp src/app/render_command.cpp src/app/lcc_command.cpp
           src/app/scene_command.cpp src/app/read_command.cpp src/app/vision_command.cpp src/app/grasp_command.cpp
-          src/app/grasp_recording.cpp src/app/plot.cpp src/app/video_writer.cpp
+          src/app/grasp_recording.cpp src/app/plot.cpp src/app/video_writer.cpp src/app/twin_command.cpp
   PUBLIC_DEPS CLI11::CLI11 opencv_core librarian_evaluation librarian_tasks
-  PRIVATE_DEPS librarian_sim librarian_vision librarian_lcc librarian_common opencv_imgcodecs opencv_imgproc opencv_videoio spdlog::spdlog)
+  PRIVATE_DEPS librarian_bridge librarian_sim librarian_vision librarian_lcc librarian_common opencv_imgcodecs opencv_imgproc opencv_videoio spdlog::spdlog)
 add_executable(librarian src/app/main.cpp)
 target_link_libraries(librarian PRIVATE librarian_app)
 target_compile_options(librarian PRIVATE ${LIBRARIAN_WARNINGS})
@@ -170,8 +182,7 @@ target_link_libraries(rdt_check PRIVATE librarian_drivers librarian_common CLI11
 target_compile_options(rdt_check PRIVATE ${LIBRARIAN_WARNINGS})
 set_target_properties(rdt_check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/examples)
 
-# the messages need the generated types, which are not installed
-install(DIRECTORY include/librarian DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN messages EXCLUDE)
+install(DIRECTORY include/librarian DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES models/librarian_robot.xml models/pa10.urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/librarian/models)
 install(DIRECTORY scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/librarian)
 install(EXPORT librarianTargets NAMESPACE librarian:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/librarian)

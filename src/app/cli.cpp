@@ -17,6 +17,7 @@
 #include "librarian/app/read_command.h"
 #include "librarian/app/render_command.h"
 #include "librarian/app/scene_command.h"
+#include "librarian/app/twin_command.h"
 #include "librarian/app/vision_command.h"
 #include "librarian/common/error.h"
 #include "librarian/hal/status.h"
@@ -78,6 +79,7 @@ int run_cli(int argc, const char* const* argv) {
       {"grasp", add_grasp_command(app)},
       {"calibrate-grasp", add_calibrate_grasp_command(app)},
       {"eval-grasp", add_eval_grasp_command(app)},
+      {"twin", add_twin_command(app)},
   };
 
   try {

@@ -1,5 +1,6 @@
 #include "librarian/app/common_options.h"
 
+#include "librarian/bridge/lcm_robot.h"
 #include "librarian/common/error.h"
 #include "librarian/common/yaml_fields.h"
 #include "librarian/sim/sim_backend.h"
@@ -75,6 +76,7 @@ const hal::BackendRegistry& robot_backends() {
   static const hal::BackendRegistry registry = [] {
     hal::BackendRegistry r;
     sim::register_sim_backend(r);
+    bridge::register_lcm_backend(r);
     return r;
   }();
   return registry;

@@ -7,6 +7,7 @@
 #include "librarian/app/cli.h"
 #include "librarian/app/common_options.h"
 #include "librarian/app/grasp_recording.h"
+#include "librarian/bridge/lcm_robot.h"
 #include "librarian/common/atomic_file.h"
 #include "librarian/common/error.h"
 #include "librarian/evaluation/grasp_benchmark.h"
@@ -52,8 +53,10 @@ Outcome grasp_unrefereed(const GraspCommandOptions& o, const tasks::GraspTaskOpt
       robot_maker(o.driver, o.scene.gl)(evaluation::RobotRequest{o.scene.scene_file(), o.scene.seed, std::nullopt}));
   tasks::start_robot(robot.robot());
   const kinematics::ArmModel arm = kinematics::librarian_arm_model();
-  const tasks::GraspTaskResult result =
-      tasks::run_grasp_task(robot.robot(), arm, catalog, o.book, *engine, task, &recorder);
+  tasks::GraspTaskResult result = tasks::run_grasp_task(robot.robot(), arm, catalog, o.book, *engine, task, &recorder);
+  // a device error of a robot on the wire says why: its link went quiet
+  if (const auto link = bridge::find_lcm_link(robot.robot()); link && link->lost())
+    result.reason += " (the link to the robot was lost: nothing from it within the link timeout)";
   return {tasks::to_json(result), result.success || result.refused ? kSuccess : kRuntimeFailure};
 }
 
@@ -179,6 +182,8 @@ std::function<int()> add_eval_grasp_command(CLI::App& app) {
                                                       {"shelves", evaluation::BookDraw::every_shelf}},
           CLI::ignore_case));
   return [scenes, seeds, json, scene, driver, options] {
+    if (driver->driver != "sim")
+      throw InputError("eval-grasp needs the simulator (its referee reads the ground truth): choose --driver sim");
     const SeedRange range = parse_seed_range(*seeds, "--seeds");
     options->first_seed = range.first;
     options->last_seed = range.last;

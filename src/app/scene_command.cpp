@@ -8,6 +8,7 @@
 #include "librarian/common/atomic_file.h"
 #include "librarian/common/embedded_resources.h"
 #include "librarian/common/error.h"
+#include "librarian/evaluation/grasp_referee.h"
 #include "librarian/scene/manifest.h"
 
 namespace librarian::app {
@@ -30,7 +31,8 @@ SceneReport generate_scene(const std::filesystem::path& scene_file, std::uint64_
   std::vector<std::pair<std::filesystem::path, std::string>> files = {
       {report.mjcf, world.mjcf},
       {out / scene::kRobotModelFile, std::string(resources::robot_mjcf())},
-      {report.manifest, scene::manifest_json(scene, world, seed).dump(1) + "\n"}};
+      {report.manifest, scene::manifest_json(scene, world, seed).dump(1) + "\n"},
+      {out / "catalog.tsv", tasks::catalog_file_text(evaluation::library_catalog(world.library))}};
   for (const auto& [name, bytes] : world.files) files.emplace_back(out / name, bytes);
   write_files_atomically(files);
   report.generation_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -44,7 +46,8 @@ std::function<int()> add_scene_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "scene",
       "Generate a scene from a seed: DIR/scene.xml (loads in MuJoCo's own tools, e.g. mujoco-simulate), its\n"
-      "label atlases and robot model, and DIR/manifest.json with the ground truth of every book.");
+      "label atlases and robot model, DIR/manifest.json with the ground truth of every book, and\n"
+      "DIR/catalog.tsv, the library's catalog as a robot on other drivers reads it (grasp --catalog).");
   command->add_option("--scene", *file, "Scene YAML file (default: the built-in default scene)");
   command->add_option("--seed", *seed, "Seed of the procedural books; the same seed gives the same files")
       ->check(CLI::NonNegativeNumber);

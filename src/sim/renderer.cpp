@@ -1,6 +1,7 @@
 #include "librarian/sim/renderer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "librarian/common/error.h"
@@ -56,13 +57,33 @@ cv::Mat Renderer::render(Data& data, int camera_id, int scale) {
     throw InputError("renderer: camera id " + std::to_string(camera_id) + " is not in the model");
   }
   if (scale < 1) throw InputError("renderer: scale " + std::to_string(scale) + " is below 1");
-  const int width = width_ * scale, height = height_ * scale;
-  check_buffer(m, width, height);
-  gl_->make_current();
   mjvCamera camera;
   mjv_defaultCamera(&camera);
   camera.type = mjCAMERA_FIXED;
   camera.fixedcamid = camera_id;
+  return render_camera(data, camera, scale);
+}
+
+cv::Mat Renderer::render(Data& data, const FreeView& view) {
+  if (!view.lookat.allFinite() || !(view.distance > 0.0) || !std::isfinite(view.azimuth) ||
+      !std::isfinite(view.elevation)) {
+    throw InputError("renderer: a free view needs a finite point to look at and a positive distance");
+  }
+  mjvCamera camera;
+  mjv_defaultCamera(&camera);
+  camera.type = mjCAMERA_FREE;
+  for (int i = 0; i < 3; ++i) camera.lookat[i] = view.lookat[i];
+  camera.distance = view.distance;
+  camera.azimuth = view.azimuth;
+  camera.elevation = view.elevation;
+  return render_camera(data, camera, 1);
+}
+
+cv::Mat Renderer::render_camera(Data& data, mjvCamera& camera, int scale) {
+  const mjModel* m = model_->get();
+  const int width = width_ * scale, height = height_ * scale;
+  check_buffer(m, width, height);
+  gl_->make_current();
   // the camera's fovy spans the viewport's height, so a larger viewport sees the same field
   const mjrRect viewport{0, 0, width, height};
   cv::Mat scaled_rgb;

@@ -26,6 +26,7 @@ RobotWorld::JointBinding RobotWorld::bind(const std::string& name) const {
   }
   if (actuator < 0) throw InputError("MuJoCo model: joint '" + name + "' has no actuator");
   JointBinding binding;
+  binding.joint = joint;
   binding.qpos = m->jnt_qposadr[joint];
   binding.dof = m->jnt_dofadr[joint];
   binding.actuator = actuator;
@@ -49,6 +50,45 @@ RobotWorld::RobotWorld(std::shared_ptr<const Model> model, ServoGains gains, Rob
   scratch_torque_.assign(static_cast<size_t>(m->nv), 0.0);
   sleep_.reset(data_.get());
   mj_forward(m, data_.get());
+}
+
+void RobotWorld::pose_robot(const Eigen::Vector3d& base_pose, const Eigen::VectorXd& arm, double gripper_width) {
+  if (arm.size() != static_cast<Eigen::Index>(arm_.size()) || !arm.allFinite() || !base_pose.allFinite() ||
+      !std::isfinite(gripper_width)) {
+    throw InputError("robot pose: " + std::to_string(arm_.size()) +
+                     " finite joint positions, a finite base pose and "
+                     "opening are needed");
+  }
+  mjData* d = data_.get();
+  const auto set = [&](const JointBinding& j, double q) {
+    d->qpos[j.qpos] = q;
+    d->qvel[j.dof] = 0.0;
+  };
+  for (size_t i = 0; i < 3; ++i) set(base_[i], base_pose[static_cast<Eigen::Index>(i)]);
+  for (size_t i = 0; i < arm_.size(); ++i) set(arm_[i], arm[static_cast<Eigen::Index>(i)]);
+  const double finger = std::clamp(gripper_width / 2.0, fingers_[0].lower, fingers_[0].upper);
+  for (const JointBinding& f : fingers_) set(f, finger);
+  mj_forward(model_->get(), d);
+}
+
+std::vector<std::pair<std::string, std::string>> RobotWorld::robot_contacts() const {
+  const mjModel* m = model_->get();
+  const mjData* d = data_.get();
+  const int robot_root = m->body_rootid[m->jnt_bodyid[base_[0].joint]];
+  const auto name = [&](int geom) {
+    const char* n = mj_id2name(m, mjOBJ_GEOM, geom);
+    return n ? std::string(n) : "geom " + std::to_string(geom);
+  };
+  std::vector<std::pair<std::string, std::string>> contacts;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    if (c.dist >= 0.0) continue;
+    const bool first = m->body_rootid[m->geom_bodyid[c.geom1]] == robot_root;
+    const bool second = m->body_rootid[m->geom_bodyid[c.geom2]] == robot_root;
+    if (first == second || m->geom_type[c.geom1] == mjGEOM_PLANE || m->geom_type[c.geom2] == mjGEOM_PLANE) continue;
+    contacts.emplace_back(first ? name(c.geom1) : name(c.geom2), first ? name(c.geom2) : name(c.geom1));
+  }
+  return contacts;
 }
 
 void RobotWorld::set_start(const Eigen::Vector3d& base_pose, const Eigen::VectorXd& arm, double gripper_width) {

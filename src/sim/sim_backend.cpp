@@ -7,6 +7,7 @@
 #include "librarian/common/seed_streams.h"
 #include "librarian/common/units.h"
 #include "librarian/common/yaml_fields.h"
+#include "librarian/hal/command_checks.h"
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/scene/mjcf_writer.h"
 #include "librarian/sim/camera_errors.h"
@@ -29,8 +30,7 @@ class SimArm final : public hal::Arm {
   const hal::JointState& joint_state() const override { return state_; }
 
   hal::ReturnStatus set_velocity_command(const Eigen::VectorXd& velocity) override {
-    if (velocity.size() != velocity_limits_.size() || !velocity.allFinite()) return hal::ReturnStatus::error;
-    if ((velocity.cwiseAbs() - velocity_limits_).maxCoeff() > 1e-12) return hal::ReturnStatus::error;
+    if (!hal::within_velocity_limits(velocity, velocity_limits_)) return hal::ReturnStatus::error;
     command_ = velocity;
     return hal::ReturnStatus::ok;
   }
@@ -80,11 +80,7 @@ class SimBase final : public hal::MobileBase {
   const hal::Odometry& odometry() const override { return odometry_; }
   hal::Twist2d twist_limits() const override { return {0.6, 0.6, 1.0}; }
   hal::ReturnStatus set_twist_command(const hal::Twist2d& twist) override {
-    const hal::Twist2d limit = twist_limits();
-    const bool finite = std::isfinite(twist.vx) && std::isfinite(twist.vy) && std::isfinite(twist.wz);
-    if (!finite || std::abs(twist.vx) > limit.vx || std::abs(twist.vy) > limit.vy || std::abs(twist.wz) > limit.wz) {
-      return hal::ReturnStatus::error;
-    }
+    if (!hal::within_twist_limits(twist, twist_limits())) return hal::ReturnStatus::error;
     command_ = twist;
     return hal::ReturnStatus::ok;
   }
@@ -136,12 +132,7 @@ class SimGripper final : public hal::Gripper {
   const hal::GripperState& gripper_state() const override { return state_; }
   hal::GripperLimits limits() const override { return {0.1, 0.1, session_->world().gripper_force_range()}; }
   hal::ReturnStatus set_command(const hal::GripperCommand& command) override {
-    const hal::GripperLimits l = limits();
-    const bool finite = std::isfinite(command.width) && std::isfinite(command.speed) && std::isfinite(command.force);
-    if (!finite || command.width < 0.0 || command.width > l.max_width || command.speed <= 0.0 ||
-        command.speed > l.max_speed || command.force < 0.0 || command.force > l.max_force) {
-      return hal::ReturnStatus::error;
-    }
+    if (!hal::within_gripper_limits(command, limits())) return hal::ReturnStatus::error;
     command_ = command;
     has_command_ = true;
     return hal::ReturnStatus::ok;

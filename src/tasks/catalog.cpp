@@ -16,16 +16,66 @@ std::vector<std::string> call_numbers_of(const std::vector<CatalogRecord>& recor
   return numbers;
 }
 
-// a line's call number, or nullopt for a blank or comment line
-std::optional<std::string> catalog_line(std::string line, const std::string& where) {
-  const std::size_t comment = line.find('#');
-  if (comment != std::string::npos) line.erase(comment);
-  const auto first = line.find_first_not_of(" \t\r"), last = line.find_last_not_of(" \t\r");
-  if (first == std::string::npos) return std::nullopt;
-  const std::string text = line.substr(first, last - first + 1);
-  const lcc::ParseResult parsed = lcc::parse(text);
-  if (!parsed.ok()) throw InputError(where + ": '" + text + "' is not a call number: " + parsed.error.reason);
-  return parsed.value->canonical();
+// the fields of a line split at tabs, the call number's with its comment cut off; empty
+// for a blank or comment line
+std::vector<std::string> catalog_fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t tab = line.find('\t', start);
+    fields.push_back(line.substr(start, tab == std::string::npos ? std::string::npos : tab - start));
+    if (tab == std::string::npos) break;
+    start = tab + 1;
+  }
+  // a comment in the call number's field ends the line
+  if (const std::size_t comment = fields[0].find('#'); comment != std::string::npos) {
+    fields[0].erase(comment);
+    fields.resize(1);
+  }
+  const auto trim = [](std::string& f) {
+    const auto first = f.find_first_not_of(" \r"), last = f.find_last_not_of(" \r");
+    f = first == std::string::npos ? std::string() : f.substr(first, last - first + 1);
+  };
+  for (std::string& f : fields) trim(f);
+  if (fields[0].empty()) {
+    for (const std::string& f : fields)
+      if (!f.empty()) return {"", f};  // fields without a call number: an error for the caller
+    return {};
+  }
+  return fields;
+}
+
+// a whole number field, empty for none
+std::optional<int> number_field(const std::string& text, const char* what, const std::string& where) {
+  if (text.empty()) return std::nullopt;
+  std::size_t used = 0;
+  int value = 0;
+  try {
+    value = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size()) throw InputError(where + ": the " + what + " '" + text + "' is not a whole number");
+  return value;
+}
+
+// a line's record, or nullopt for a blank or comment line
+std::optional<CatalogRecord> catalog_line(const std::string& line, const std::string& where) {
+  const std::vector<std::string> fields = catalog_fields(line);
+  if (fields.empty()) return std::nullopt;
+  if (fields[0].empty()) throw InputError(where + ": fields without a call number first");
+  if (fields.size() > 5) throw InputError(where + ": more than 5 tab-separated fields");
+  const lcc::ParseResult parsed = lcc::parse(fields[0]);
+  if (!parsed.ok()) throw InputError(where + ": '" + fields[0] + "' is not a call number: " + parsed.error.reason);
+  CatalogRecord record{parsed.value->canonical(), {}, {}, std::nullopt, std::nullopt};
+  const auto field = [&](std::size_t i) { return i < fields.size() ? fields[i] : std::string(); };
+  record.height_cm = number_field(field(1), "height (cm)", where);
+  if (record.height_cm && !(*record.height_cm > 0 && *record.height_cm < 1000))
+    throw InputError(where + ": a height of " + field(1) + " cm, not in 1..999");
+  record.year = number_field(field(2), "year", where);
+  record.title = field(3);
+  record.author = field(4);
+  return record;
 }
 
 }  // namespace
@@ -53,12 +103,25 @@ Catalog Catalog::load_file(const std::filesystem::path& file) {
   std::vector<CatalogRecord> records;
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
-    if (auto call_number = catalog_line(line, file.string() + ":" + std::to_string(number))) {
-      records.push_back({std::move(*call_number), {}, {}, std::nullopt, std::nullopt});
-    }
+    if (auto record = catalog_line(line, file.string() + ":" + std::to_string(number)))
+      records.push_back(std::move(*record));
   }
   if (records.empty()) throw InputError(file.string() + ": the catalog file lists no call numbers");
   return Catalog(std::move(records));
+}
+
+std::string catalog_file_text(const Catalog& catalog) {
+  std::string text = "# call number\theight (cm)\tyear\ttitle\tauthor\n";
+  const auto clean = [](std::string f) {
+    for (char& c : f)
+      if (c == '\t' || c == '\n' || c == '\r') c = ' ';
+    return f;
+  };
+  for (const CatalogRecord& r : catalog.records()) {
+    text += r.call_number + "\t" + (r.height_cm ? std::to_string(*r.height_cm) : "") + "\t" +
+            (r.year ? std::to_string(*r.year) : "") + "\t" + clean(r.title) + "\t" + clean(r.author) + "\n";
+  }
+  return text;
 }
 
 const CatalogRecord* Catalog::find(const std::string& call_number) const {

@@ -33,12 +33,13 @@ TEST(CommonOptionsTest, TheSharedOptionsParseOnAnyCommand) {
 }
 
 TEST(CommonOptionsTest, AnUnregisteredDriverIsAUsageErrorListingTheRegisteredOnes) {
-  EXPECT_EQ(robot_backends().names(), std::vector<std::string>{"sim"});
+  EXPECT_EQ(robot_backends().names(), (std::vector<std::string>{"lcm", "sim"}));
   for (const char* command : {"render --out /tmp/x", "grasp --book \"QA76 .A1\"", "eval-vision", "calibrate-grasp",
                               "eval-grasp --scene scenes/default.yaml"}) {
-    const auto result = run_librarian(std::string(command) + " --driver lcm");
+    const auto result = run_librarian(std::string(command) + " --driver ros");
     EXPECT_EQ(result.exit_code, 2) << command;
-    EXPECT_THAT(result.stderr_text, HasSubstr("'lcm' is not a registered robot backend (registered: sim)")) << command;
+    EXPECT_THAT(result.stderr_text, HasSubstr("'ros' is not a registered robot backend (registered: lcm, sim)"))
+        << command;
   }
 }
 

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "librarian/sim/model.h"
+#include "librarian/tasks/catalog.h"
 #include "support/paths.h"
 #include "support/run_command.h"
 
@@ -40,6 +41,10 @@ TEST(SceneCommandTest, WritesALoadableSceneAndItsGroundTruth) {
   EXPECT_GE(model->get()->ntex, 1);
   const nlohmann::json manifest = nlohmann::json::parse(testing::read_file(dir.path() / "a" / "manifest.json"));
   EXPECT_EQ(manifest.at("books").size(), summary.at("books").get<std::size_t>());
+  // the library's catalog, with every book's height and no thickness or mass
+  const tasks::Catalog catalog = tasks::Catalog::load_file(dir.path() / "a" / "catalog.tsv");
+  EXPECT_GE(catalog.size(), summary.at("books").get<std::size_t>());
+  EXPECT_TRUE(catalog.records().front().height_cm.has_value());
 }
 
 TEST(SceneCommandTest, SameSeedGivesByteIdenticalFiles) {

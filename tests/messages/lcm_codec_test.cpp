@@ -48,6 +48,19 @@ librarian_msgs::emergency_stop_t a_stop() {
   return m;
 }
 
+librarian_msgs::camera_info_t an_info() {
+  librarian_msgs::camera_info_t m;
+  m.utime = 9;
+  m.sequence = 4;
+  m.width = 640;
+  m.height = 240;
+  m.left_k[0] = m.right_k[0] = 500.0;
+  m.ee_t_left[3] = -0.045;
+  m.full_readout_factor = 2;
+  m.end_effector_frame = "tcp";
+  return m;
+}
+
 template <typename Message>
 Message round_trip(const Message& m) {
   Message back;
@@ -75,6 +88,14 @@ TEST(LcmCodecTest, EveryMessageComesBackAsItWasSent) {
   twist.vy = 0.1;
   EXPECT_EQ(round_trip(twist).vy, 0.1);
   EXPECT_EQ(round_trip(a_scan()).ranges, a_scan().ranges);
+  EXPECT_EQ(round_trip(an_info()).end_effector_frame, "tcp");
+  EXPECT_EQ(round_trip(an_info()).ee_t_left[3], -0.045);
+  librarian_msgs::step_request_t step;
+  step.target_utime = 2000;
+  EXPECT_EQ(round_trip(step).target_utime, 2000);
+  librarian_msgs::camera_trigger_t trigger;
+  trigger.readout = librarian_msgs::stereo_image_t::READOUT_FULL;
+  EXPECT_EQ(round_trip(trigger).readout, 1);
   librarian_msgs::gripper_status_t gripper;
   gripper.width = 0.034;
   EXPECT_EQ(round_trip(gripper).width, 0.034);
@@ -164,9 +185,12 @@ TEST(LcmCodecTest, AHundredThousandMutatedDatagramsCrashNothing) {
   decoded += fuzz(librarian_msgs::wrench_t{}, random, 10'000);
   decoded += fuzz(a_pair(), random, 10'000);
   decoded += fuzz(a_stop(), random, 10'000);
+  decoded += fuzz(librarian_msgs::step_request_t{}, random, 10'000);
+  decoded += fuzz(librarian_msgs::camera_trigger_t{}, random, 10'000);
+  decoded += fuzz(an_info(), random, 10'000);
   // a flip in the fields keeps a message; one in the fingerprint or a length does not
-  EXPECT_GT(decoded, 10'000);
-  EXPECT_LT(decoded, 90'000);
+  EXPECT_GT(decoded, 13'000);
+  EXPECT_LT(decoded, 117'000);
 }
 
 // receives one channel's raw datagrams

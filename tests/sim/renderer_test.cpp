@@ -51,6 +51,27 @@ TEST(RendererTest, ImagesAreBgrWithRowZeroOnTop) {
   EXPECT_NEAR(blue.y, 49.5, 2.0);
 }
 
+TEST(RendererTest, AFreeViewSeesTheWorldFromWhereItIsPlaced) {
+  const auto model = Model::from_xml("balls.xml", kTwoBalls, {}, "balls");
+  Data data(model);
+  mj_forward(model->get(), data.get());
+  Renderer renderer(model, GlBackend::osmesa, 200, 100);
+  // from the camera's side (-x), level: the red ball above the blue, both near the middle
+  FreeView view;
+  view.lookat = Eigen::Vector3d(2.0, -0.45, 0.2);
+  view.distance = 2.5;
+  view.azimuth = 0.0;
+  view.elevation = 0.0;
+  const cv::Mat image = renderer.render(data, view);
+  ASSERT_EQ(image.size(), cv::Size(200, 100));
+  const cv::Point2d red = centroid_where(image, 2);
+  const cv::Point2d blue = centroid_where(image, 0);
+  EXPECT_LT(red.y, blue.y);
+  EXPECT_LT(red.x, blue.x);  // looking along +x, the world's -y is to the right
+  view.distance = 0.0;
+  EXPECT_THROW(renderer.render(data, view), InputError);
+}
+
 TEST(RendererTest, ImageLargerThanTheOffscreenBufferIsRejected) {
   const auto model = Model::from_xml("balls.xml", kTwoBalls, {}, "balls");
   EXPECT_THAT([&] { Renderer(model, GlBackend::osmesa, 640, 240); },

@@ -90,6 +90,18 @@ TEST_F(RobotWorldTest, CameraOpticalFrameLooksAlongTheFlangeZ) {
   EXPECT_LT((flange.linear().col(1) - left.linear().col(1)).norm(), 1e-9);
 }
 
+TEST_F(RobotWorldTest, APoseIsTakenAsItIsWithoutSimulating) {
+  const Eigen::VectorXd q = (Eigen::VectorXd(7) << 0.3, 0.4, -0.2, 1.0, 0.1, 0.8, 0.2).finished();
+  world_.pose_robot(Eigen::Vector3d(0.1, -0.2, 0.3), q, 0.04);
+  EXPECT_TRUE(world_.arm_position().isApprox(q, 1e-12));
+  EXPECT_TRUE(world_.base_pose().isApprox(Eigen::Vector3d(0.1, -0.2, 0.3), 1e-12));
+  EXPECT_NEAR(world_.gripper_width(), 0.04, 1e-9);
+  EXPECT_DOUBLE_EQ(world_.time(), 0.0);
+  EXPECT_TRUE(world_.robot_contacts().empty());  // the floor under the base does not count
+  EXPECT_THROW(world_.pose_robot(Eigen::Vector3d::Zero(), Eigen::VectorXd::Zero(6), 0.0), InputError);
+  EXPECT_THROW(world_.pose_robot(Eigen::Vector3d(std::nan(""), 0.0, 0.0), q, 0.0), InputError);
+}
+
 TEST_F(RobotWorldTest, StartOutsideTheLimitsIsRejected) {
   Eigen::VectorXd bad = start_;
   bad[1] = 3.0;

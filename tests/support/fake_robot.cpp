@@ -5,6 +5,8 @@
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
+#include "librarian/hal/command_checks.h"
+
 namespace librarian::testing {
 namespace {
 
@@ -23,9 +25,7 @@ class FakeArm final : public hal::Arm {
   const Eigen::VectorXd& velocity_limits() const override { return limits_; }
   const hal::JointState& joint_state() const override { return state_; }
   hal::ReturnStatus set_velocity_command(const Eigen::VectorXd& v) override {
-    if (v.size() != limits_.size() || !v.allFinite() || (v.cwiseAbs() - limits_).maxCoeff() > 1e-12) {
-      return hal::ReturnStatus::error;
-    }
+    if (!hal::within_velocity_limits(v, limits_)) return hal::ReturnStatus::error;
     command_ = v;
     return hal::ReturnStatus::ok;
   }
@@ -56,9 +56,7 @@ class FakeBase final : public hal::MobileBase {
   const hal::Odometry& odometry() const override { return odometry_; }
   hal::Twist2d twist_limits() const override { return {0.6, 0.6, 1.0}; }
   hal::ReturnStatus set_twist_command(const hal::Twist2d& twist) override {
-    if (!(std::abs(twist.vx) <= 0.6 && std::abs(twist.vy) <= 0.6 && std::abs(twist.wz) <= 1.0)) {
-      return hal::ReturnStatus::error;
-    }
+    if (!hal::within_twist_limits(twist, twist_limits())) return hal::ReturnStatus::error;
     command_ = twist;
     return hal::ReturnStatus::ok;
   }
@@ -88,10 +86,7 @@ class FakeGripper final : public hal::Gripper {
   const hal::GripperState& gripper_state() const override { return state_; }
   hal::GripperLimits limits() const override { return {0.1, 0.1, 40.0}; }
   hal::ReturnStatus set_command(const hal::GripperCommand& command) override {
-    if (!(command.width >= 0.0 && command.width <= 0.1 && command.speed > 0.0 && command.speed <= 0.1 &&
-          command.force >= 0.0 && command.force <= 40.0)) {
-      return hal::ReturnStatus::error;
-    }
+    if (!hal::within_gripper_limits(command, limits())) return hal::ReturnStatus::error;
     state_.width = command.width;
     return hal::ReturnStatus::ok;
   }
@@ -109,18 +104,21 @@ class FakeGripper final : public hal::Gripper {
 
 class FakeWristSensor final : public hal::ForceTorqueSensor {
  public:
-  FakeWristSensor() : hal::ForceTorqueSensor("fake wrist sensor") {}
+  explicit FakeWristSensor(std::shared_ptr<FakeWorld> world)
+      : hal::ForceTorqueSensor("fake wrist sensor"), world_(std::move(world)) {}
   const hal::Wrench& wrench() const override { return wrench_; }
   Eigen::Vector2d range() const override { return {100.0, 12.0}; }
 
  protected:
   hal::ReturnStatus on_read(hal::Time now, hal::Duration) override {
     wrench_.stamp = now;
+    wrench_.force = world_->force;
     return hal::ReturnStatus::ok;
   }
   hal::ReturnStatus on_write(hal::Time, hal::Duration) override { return hal::ReturnStatus::ok; }
 
  private:
+  std::shared_ptr<FakeWorld> world_;
   hal::Wrench wrench_;
 };
 
@@ -204,7 +202,7 @@ hal::Robot make_fake_robot(std::shared_ptr<FakeWorld> world, const kinematics::A
   robot.arm = std::make_unique<FakeArm>(arm, q);
   robot.base = std::make_unique<FakeBase>();
   robot.gripper = std::make_unique<FakeGripper>();
-  robot.wrist_sensor = std::make_unique<FakeWristSensor>();
+  robot.wrist_sensor = std::make_unique<FakeWristSensor>(world);
   robot.camera = std::make_unique<FakeCamera>(world);
   robot.clock = std::make_unique<FakeClock>(world);
   return robot;

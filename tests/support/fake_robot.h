@@ -19,7 +19,8 @@ struct FakeWorld {
   bool camera_fails = false;  ///< grab() returns error
   int grabs = 0;              ///< grab()s so far
   hal::Readout readout = hal::Readout::decimated;
-  double time = 0.0;  ///< s, advanced by the clock
+  double time = 0.0;                                ///< s, advanced by the clock
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< N, what the wrist sensor reads
 };
 
 /// The librarian's camera calibration for a 640x240 frame (the sim's, rounded), on the tcp.

@@ -1,10 +1,14 @@
 #include "support/run_command.h"
 
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "support/paths.h"
 
@@ -38,5 +42,50 @@ CommandResult run_program(const std::filesystem::path& program, const std::strin
   result.stderr_text = read_file(err);
   return result;
 }
+
+BackgroundCommand::BackgroundCommand(const std::string& arguments) {
+  static int count = 0;
+  dir_ = std::filesystem::temp_directory_path() /
+         ("librarian_background_" + std::to_string(::getpid()) + "_" + std::to_string(count++));
+  std::filesystem::create_directories(dir_);
+  out_ = dir_ / "stdout.txt";
+  err_ = dir_ / "stderr.txt";
+  const std::string command = "exec " + quoted(librarian_binary().string()) + " " + arguments + " >" +
+                              quoted(out_.string()) + " 2>" + quoted(err_.string()) + " </dev/null";
+  pid_ = ::fork();
+  if (pid_ == 0) {
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+}
+
+BackgroundCommand::~BackgroundCommand() {
+  if (!result_ && pid_ > 0) {
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+  }
+  std::error_code ignored;
+  std::filesystem::remove_all(dir_, ignored);
+}
+
+std::optional<CommandResult> BackgroundCommand::wait(double seconds) {
+  if (result_ || pid_ <= 0) return result_;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  for (;;) {
+    int status = 0;
+    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+      result_ = CommandResult{WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(out_), read_file(err_)};
+      return result_;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+void BackgroundCommand::terminate() {
+  if (!result_ && pid_ > 0) ::kill(pid_, SIGTERM);
+}
+
+std::string BackgroundCommand::stderr_so_far() const { return read_file(err_); }
 
 }  // namespace librarian::testing

@@ -65,5 +65,47 @@ TEST(CatalogTest, AFileListsCallNumbersOneALineAndNamesTheLineOfABadOne) {
   EXPECT_THROW(Catalog::load_file(dir.path() / "missing.txt"), InputError);
 }
 
+TEST(CatalogTest, AFileRecordsHeightYearTitleAndAuthorInTabSeparatedFields) {
+  testing::TempDir dir("catalog_tsv");
+  const auto file = dir.path() / "catalog.tsv";
+  std::ofstream(file) << "QA76.73 .C15 1995\t24\t1995\tProgramming in C #2\tKernighan\nPQ585 .H568 2021\t\t\t\t\n"
+                      << "QA76.5 .B3\t31\n";
+  const Catalog catalog = Catalog::load_file(file);
+  ASSERT_EQ(catalog.size(), 3u);
+  const CatalogRecord* c = catalog.find("QA76.73 .C15 1995");
+  ASSERT_NE(c, nullptr);
+  EXPECT_EQ(c->height_cm, std::optional<int>(24));
+  EXPECT_EQ(c->year, std::optional<int>(1995));
+  EXPECT_EQ(c->title, "Programming in C #2");  // a '#' past the call number is the title's
+  EXPECT_EQ(c->author, "Kernighan");
+  EXPECT_FALSE(catalog.find("PQ585 .H568 2021")->height_cm.has_value());
+  EXPECT_EQ(catalog.find("QA76.5 .B3")->height_cm, std::optional<int>(31));
+  // what catalog_file_text writes reads back the same
+  std::ofstream(file) << catalog_file_text(catalog);
+  const Catalog again = Catalog::load_file(file);
+  ASSERT_EQ(again.size(), 3u);
+  EXPECT_EQ(again.find("QA76.73 .C15 1995")->title, "Programming in C #2");
+  EXPECT_EQ(again.find("QA76.5 .B3")->height_cm, std::optional<int>(31));
+}
+
+TEST(CatalogTest, AFieldOutOfRangeNamesTheFileAndLine) {
+  testing::TempDir dir("catalog_bad_tsv");
+  const auto file = dir.path() / "catalog.tsv";
+  const auto error_of = [&](const std::string& text) {
+    std::ofstream(file) << text;
+    try {
+      Catalog::load_file(file);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(error_of("QA76 .A1\n QA77 .B2\ttall\n"), HasSubstr("catalog.tsv:2: the height (cm) 'tall'"));
+  EXPECT_THAT(error_of("QA76 .A1\t0\n"), HasSubstr("catalog.tsv:1: a height of 0 cm"));
+  EXPECT_THAT(error_of("QA76 .A1\t20\t19x5\n"), HasSubstr("the year '19x5'"));
+  EXPECT_THAT(error_of("\t20\n"), HasSubstr("catalog.tsv:1: fields without a call number"));
+  EXPECT_THAT(error_of("QA76 .A1\t1\t2\t3\t4\t5\n"), HasSubstr("more than 5"));
+}
+
 }  // namespace
 }  // namespace librarian::tasks

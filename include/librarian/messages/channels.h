@@ -24,9 +24,14 @@ inline constexpr Channel kGripperCommand{"LIBRARIAN_GRIPPER_COMMAND", 100.0};  /
 inline constexpr Channel kWrench{"LIBRARIAN_WRENCH", 500.0};                   ///< wrench_t, from the wrist
 inline constexpr Channel kStereo{"LIBRARIAN_STEREO", 25.0};  ///< stereo_image_t (7.5 Hz at the full read-out)
 inline constexpr Channel kEmergencyStop{"LIBRARIAN_EMERGENCY_STOP", 10.0};  ///< emergency_stop_t, from anyone
+inline constexpr Channel kCameraTrigger{"LIBRARIAN_CAMERA_TRIGGER", 25.0};  ///< camera_trigger_t, to the cameras
+inline constexpr Channel kCameraInfo{"LIBRARIAN_CAMERA_INFO", 5.0};         ///< camera_info_t, from the cameras
+/// step_request_t, from a client to a lockstep twin, once a control cycle
+inline constexpr Channel kStepRequest{"LIBRARIAN_STEP_REQUEST", 500.0};
 
 /// The LCM provider of a robot and its clients on one machine: UDP multicast that never
-/// leaves it (ttl 0).
-inline constexpr std::string_view kLoopbackProvider = "udpm://239.255.76.67:7667?ttl=0";
+/// leaves it (ttl 0), with a 4 MiB receive buffer for the stereo pairs (up to 3.7 MB at the
+/// full read-out; the kernel's net.core.rmem_max must allow it).
+inline constexpr std::string_view kLoopbackProvider = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
 
 }  // namespace librarian::messages

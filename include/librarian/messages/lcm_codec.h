@@ -18,10 +18,13 @@
 #include "librarian_msgs/arm_status_t.hpp"
 #include "librarian_msgs/base_odometry_t.hpp"
 #include "librarian_msgs/base_twist_t.hpp"
+#include "librarian_msgs/camera_info_t.hpp"
+#include "librarian_msgs/camera_trigger_t.hpp"
 #include "librarian_msgs/emergency_stop_t.hpp"
 #include "librarian_msgs/gripper_command_t.hpp"
 #include "librarian_msgs/gripper_status_t.hpp"
 #include "librarian_msgs/laser_scan_t.hpp"
+#include "librarian_msgs/step_request_t.hpp"
 #include "librarian_msgs/stereo_image_t.hpp"
 #include "librarian_msgs/wrench_t.hpp"
 

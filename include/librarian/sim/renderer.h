@@ -5,12 +5,23 @@
 #include <memory>
 #include <string>
 
+#include <Eigen/Core>
 #include <opencv2/core.hpp>
 
 #include "librarian/sim/gl_context.h"
 #include "librarian/sim/model.h"
 
 namespace librarian::sim {
+
+/// A camera placed freely, as MuJoCo's viewer places its own: looking at `lookat` (m, world)
+/// from `distance` (m) away, turned `azimuth` (degrees, about the world's z from its x) and
+/// `elevation` (degrees, negative: from above).
+struct FreeView {
+  Eigen::Vector3d lookat = Eigen::Vector3d::Zero();
+  double distance = 3.0;
+  double azimuth = 90.0;
+  double elevation = -20.0;
+};
 
 /// Renders named cameras of one model at a fixed image size. Owns its GL context, MuJoCo's
 /// rendering context and its abstract scene; use it from the thread that made it.
@@ -31,11 +42,18 @@ class Renderer {
   ///         scale below 1
   cv::Mat render(Data& data, int camera_id, int scale);
 
+  /// Renders the world from a free view (the model's default field of view) at the image
+  /// size: an outside view of the robot. @throws InputError for a view that is not finite or
+  /// a distance that is not positive.
+  cv::Mat render(Data& data, const FreeView& view);
+
   int width() const { return width_; }
   int height() const { return height_; }
   const GlContext& gl() const { return *gl_; }
 
  private:
+  cv::Mat render_camera(Data& data, mjvCamera& camera, int scale);
+
   std::shared_ptr<const Model> model_;
   std::unique_ptr<GlContext> gl_;
   int width_;

@@ -92,6 +92,16 @@ class RobotWorld {
   /// Largest ctrl magnitude the gripper may use (N), from the model.
   double gripper_force_range() const;
   /// Total count of MuJoCo warnings so far.
+  /// Puts the robot where a real one reports it is, kinematically: the base at `base_pose`
+  /// (x, y, yaw), the arm's joints at `arm`, the jaws open `gripper_width`, at rest; positions
+  /// are recomputed (mj_forward), nothing is simulated and the rest of the world stays as it
+  /// is. For the shadow twin. @throws InputError for a wrong number of joints or a value that
+  /// is not finite.
+  void pose_robot(const Eigen::Vector3d& base_pose, const Eigen::VectorXd& arm, double gripper_width);
+  /// The robot's geoms in contact with the world's (penetrating), by name: (robot's, other's).
+  /// The floor (a plane) does not count: the base stands on it.
+  std::vector<std::pair<std::string, std::string>> robot_contacts() const;
+
   int warning_count() const { return data_.warning_count(); }
   /// Free books asleep (see BookSleep): 0 in a scene whose books do not sleep.
   int asleep_books() const { return sleep_.asleep_count(data_.get()); }
@@ -99,6 +109,7 @@ class RobotWorld {
 
  private:
   struct JointBinding {
+    int joint = -1;
     int qpos = 0;
     int dof = 0;
     int actuator = 0;

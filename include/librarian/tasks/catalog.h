@@ -34,9 +34,11 @@ class Catalog {
   /// @throws InputError for a record whose call number is not canonical. A number listed
   /// twice is matched once and found as its first record.
   explicit Catalog(std::vector<CatalogRecord> records);
-  /// Call numbers one a line, blank lines and '#' comments aside (nothing recorded but the
-  /// number). @throws InputError naming the file and line of a line that is no call number,
-  /// or for a file that cannot be read or lists none.
+  /// A record a line, blank lines and '#' comments aside: the call number alone, or followed
+  /// by tab-separated fields, each optional: the height (whole cm), the year, the title and
+  /// the author (catalog_file_text writes them). A '#' in the call number's field starts a
+  /// comment. @throws InputError naming the file and line of a line that is no call number or
+  /// has a field out of range, or for a file that cannot be read or lists none.
   static Catalog load_file(const std::filesystem::path& file);
 
   const lcc::CatalogIndex& index() const { return index_; }
@@ -53,5 +55,9 @@ class Catalog {
   std::vector<std::string> in_shelf_order_;
   lcc::CatalogIndex index_;
 };
+
+/// The catalog as load_file reads it back: a header comment, then one tab-separated record
+/// a line (tabs and line breaks in titles and authors become spaces).
+std::string catalog_file_text(const Catalog& catalog);
 
 }  // namespace librarian::tasks

@@ -1,0 +1,138 @@
+#include "librarian/bridge/lcm_robot.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "librarian/kinematics/librarian_arm.h"
+#include "support/fake_rdt_sensor.h"
+#include "support/fake_robot.h"
+#include "support/input_error.h"
+#include "support/served_robot.h"
+
+namespace librarian::bridge {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(LcmRobotTest, TheDefaultsTalkToATwinOnThisMachine) {
+  const LcmRobotOptions o = lcm_robot_options(YAML::Node(), "");
+  EXPECT_EQ(o.provider, std::string(messages::kLoopbackProvider));
+  EXPECT_NE(o.provider.find("ttl=0"), std::string::npos);
+  EXPECT_EQ(o.channel_prefix, "");
+  EXPECT_DOUBLE_EQ(o.link_timeout, 1.0);
+}
+
+TEST(LcmRobotTest, TheConfigurationIsReadKeyByKeyAndBadKeysNameTheFile) {
+  const LcmRobotOptions o = lcm_robot_options(YAML::Load("{channel_prefix: ROBOT_A_, link_timeout: 0.5}"), "r.yaml");
+  EXPECT_EQ(o.channel_prefix, "ROBOT_A_");
+  EXPECT_DOUBLE_EQ(o.link_timeout, 0.5);
+  EXPECT_THAT(testing::input_error_of([] { lcm_robot_options(YAML::Load("{link_timout: 1}"), "r.yaml"); }),
+              HasSubstr("r.yaml"));
+  EXPECT_THAT(testing::input_error_of([] { lcm_robot_options(YAML::Load("{link_timeout: 0}"), "r.yaml"); }),
+              HasSubstr("link_timeout"));
+  LcmRobotOptions spaced;
+  spaced.channel_prefix = "a b";
+  EXPECT_THAT(testing::input_error_of([&] { make_lcm_robot(spaced); }), HasSubstr("letters, digits"));
+}
+
+TEST(LcmRobotTest, TheBackendIsRegisteredAsLcm) {
+  hal::BackendRegistry registry;
+  register_lcm_backend(registry);
+  EXPECT_TRUE(registry.has("lcm"));
+  const hal::Robot robot = registry.create("lcm", YAML::Load("{connect_timeout: 0.1}"));
+  EXPECT_TRUE(find_lcm_link(robot));
+  EXPECT_FALSE(find_lcm_link(robot)->lost());
+}
+
+TEST(LcmRobotTest, EachDevicesDriverIsNamedInTheConfigurationAndLcmByDefault) {
+  const LcmRobotOptions o = lcm_robot_options(
+      YAML::Load("{wrist_sensor: {driver: rdt, address: 10.0.0.2, port: 49153, counts_per_newton: 1000},"
+                 " camera: {driver: video_capture, left: /dev/video2, right: /dev/video3, calibration: c.json}}"),
+      "r.yaml");
+  ASSERT_TRUE(o.rdt_wrist_sensor);
+  EXPECT_EQ(o.rdt_wrist_sensor->address, "10.0.0.2");
+  EXPECT_EQ(o.rdt_wrist_sensor->port, 49153);
+  EXPECT_DOUBLE_EQ(o.rdt_wrist_sensor->counts_per_unit.force, 1000.0);
+  ASSERT_TRUE(o.video_capture_camera);
+  EXPECT_EQ(o.video_capture_camera->left_source, "/dev/video2");
+  EXPECT_EQ(o.video_capture_camera->calibration_file, "c.json");
+  const LcmRobotOptions lcm = lcm_robot_options(YAML::Load("{wrist_sensor: {driver: lcm}}"), "r.yaml");
+  EXPECT_FALSE(lcm.rdt_wrist_sensor);
+  EXPECT_FALSE(lcm.video_capture_camera);
+  EXPECT_THAT(testing::input_error_of([] { lcm_robot_options(YAML::Load("{camera: {driver: v4l}}"), "r.yaml"); }),
+              HasSubstr("lcm or video_capture"));
+  EXPECT_THAT(testing::input_error_of(
+                  [] { lcm_robot_options(YAML::Load("{camera: {driver: video_capture, left: a}}"), "r.yaml"); }),
+              HasSubstr("calibration"));
+  EXPECT_THAT(testing::input_error_of(
+                  [] { lcm_robot_options(YAML::Load("{wrist_sensor: {driver: rdt, adress: x}}"), "r.yaml"); }),
+              HasSubstr("adress"));
+}
+
+TEST(LcmRobotTest, AWristSensorReadDirectlyOverRdtServesBesideTheLinksDevices) {
+  auto world = std::make_shared<testing::FakeWorld>();
+  const kinematics::ArmModel arm = kinematics::librarian_arm_model();
+  hal::Robot served = testing::make_fake_robot(world, arm, Eigen::VectorXd::Zero(7));
+  served.start();
+  testing::FakeRdtSensor sensor;
+  sensor.set_counts({2'000'000, 0, -1'000'000, 0, 0, 500'000});
+  RobotServerOptions so;
+  so.channel_prefix = testing::unique_channel_prefix();
+  so.provider = testing::test_provider();
+  so.stepping = Stepping::lockstep;
+  {
+    testing::ServedRobot server(served, so);
+    LcmRobotOptions o = server.client_options();
+    o.rdt_wrist_sensor = drivers::RdtSensorConfig{};
+    o.rdt_wrist_sensor->address = "127.0.0.1";
+    o.rdt_wrist_sensor->port = sensor.port();
+    o.rdt_wrist_sensor->bias_on_activate = false;
+    hal::Robot client = make_lcm_robot(o);
+    EXPECT_EQ(client.wrist_sensor->name(), "rdt wrist sensor");
+    client.start();
+    for (int i = 0; i < 50 && client.wrist_sensor->wrench().force.x() == 0.0; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      client.read_all(client.clock->now(), hal::Duration(0.002));
+    }
+    EXPECT_DOUBLE_EQ(client.wrist_sensor->wrench().force.x(), 2.0);
+    EXPECT_DOUBLE_EQ(client.wrist_sensor->wrench().force.z(), -1.0);
+    EXPECT_EQ(client.arm->dof(), 7);  // the arm still over the link
+    client.stop();
+    server.stop();
+  }
+  served.stop();
+}
+
+TEST(LcmRobotTest, CommandsTheArmCannotTakeAreRefusedBeforeTheyGoOut) {
+  auto world = std::make_shared<testing::FakeWorld>();
+  const kinematics::ArmModel arm = kinematics::librarian_arm_model();
+  hal::Robot served = testing::make_fake_robot(world, arm, Eigen::VectorXd::Zero(7));
+  served.start();
+  RobotServerOptions so;
+  so.channel_prefix = testing::unique_channel_prefix();
+  so.provider = testing::test_provider();
+  so.stepping = Stepping::lockstep;
+  {
+    testing::ServedRobot server(served, so);
+    hal::Robot client = make_lcm_robot(server.client_options());
+    client.start();
+    EXPECT_EQ(client.arm->dof(), 7);
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(7);
+    v[0] = std::nan("");
+    EXPECT_EQ(client.arm->set_velocity_command(v), hal::ReturnStatus::error);
+    v[0] = client.arm->velocity_limits()[0] * 1.01;
+    EXPECT_EQ(client.arm->set_velocity_command(v), hal::ReturnStatus::error);
+    EXPECT_EQ(client.arm->set_velocity_command(Eigen::VectorXd::Zero(6)), hal::ReturnStatus::error);
+    EXPECT_EQ(client.base->set_twist_command({1.0, 0.0, 0.0}), hal::ReturnStatus::error);
+    EXPECT_EQ(client.gripper->set_command({0.2, 0.05, 20.0}), hal::ReturnStatus::error);
+    client.stop();
+    EXPECT_EQ(server.stop().refused_commands, 0);
+  }
+  served.stop();
+}
+
+}  // namespace
+}  // namespace librarian::bridge
