@@ -122,6 +122,11 @@ librarian_add_library(bridge
   SOURCES src/bridge/lcm_link.cpp src/bridge/conversions.cpp src/bridge/lcm_robot.cpp src/bridge/robot_server.cpp
   PUBLIC_DEPS librarian_hal librarian_messages librarian_drivers opencv_core
   PRIVATE_DEPS librarian_kinematics librarian_common spdlog::spdlog)
+# batches of episodes: results files, shards, a pool of processes (no simulator)
+librarian_add_library(batch
+  SOURCES src/batch/results_file.cpp src/batch/shard.cpp src/batch/process_pool.cpp
+  PUBLIC_DEPS nlohmann_json::nlohmann_json
+  PRIVATE_DEPS librarian_common spdlog::spdlog)
 librarian_add_library(vision
   SOURCES src/vision/label_segmentation.cpp src/vision/ocr_engine.cpp src/vision/tesseract_engine.cpp
           src/vision/gocr_engine.cpp src/vision/label_reader.cpp src/vision/glyph_shape.cpp
@@ -169,8 +174,9 @@ librarian_add_library(app
   SOURCES src/app/cli.cpp src/app/common_options.cpp src/app/render_command.cpp src/app/lcc_command.cpp
           src/app/scene_command.cpp src/app/read_command.cpp src/app/vision_command.cpp src/app/grasp_command.cpp
           src/app/grasp_recording.cpp src/app/plot.cpp src/app/video_writer.cpp src/app/twin_command.cpp
+          src/app/batch_command.cpp
   PUBLIC_DEPS CLI11::CLI11 opencv_core librarian_evaluation librarian_tasks
-  PRIVATE_DEPS librarian_bridge librarian_sim librarian_vision librarian_lcc librarian_common opencv_imgcodecs opencv_imgproc opencv_videoio spdlog::spdlog)
+  PRIVATE_DEPS librarian_bridge librarian_batch librarian_sim librarian_vision librarian_lcc librarian_common opencv_imgcodecs opencv_imgproc opencv_videoio spdlog::spdlog)
 add_executable(librarian src/app/main.cpp)
 target_link_libraries(librarian PRIVATE librarian_app)
 target_compile_options(librarian PRIVATE ${LIBRARIAN_WARNINGS})

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "librarian/app/batch_command.h"
 #include "librarian/app/grasp_command.h"
 #include "librarian/app/lcc_command.h"
 #include "librarian/app/read_command.h"
@@ -80,6 +81,8 @@ int run_cli(int argc, const char* const* argv) {
       {"calibrate-grasp", add_calibrate_grasp_command(app)},
       {"eval-grasp", add_eval_grasp_command(app)},
       {"twin", add_twin_command(app)},
+      {"batch", add_batch_command(app)},
+      {"merge", add_merge_command(app)},
   };
 
   try {

@@ -86,6 +86,12 @@ void BackgroundCommand::terminate() {
   if (!result_ && pid_ > 0) ::kill(pid_, SIGTERM);
 }
 
+void BackgroundCommand::kill() {
+  if (result_ || pid_ <= 0) return;
+  ::kill(pid_, SIGKILL);
+  wait(30.0);
+}
+
 std::string BackgroundCommand::stderr_so_far() const { return read_file(err_); }
 
 }  // namespace librarian::testing

@@ -35,6 +35,8 @@ class BackgroundCommand {
   std::optional<CommandResult> wait(double seconds);
   /// Sends SIGTERM.
   void terminate();
+  /// Sends SIGKILL and waits for the end.
+  void kill();
   /// What it wrote to stderr so far.
   std::string stderr_so_far() const;
 
