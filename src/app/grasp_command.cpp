@@ -71,6 +71,7 @@ Outcome grasp_refereed(const GraspCommandOptions& o, const tasks::GraspTaskOptio
   refereed.engine = o.engine;
   refereed.setup_error = o.setup_error;
   refereed.task = task;
+  refereed.outside_view = !o.video.empty();
   const evaluation::GraspReport report =
       evaluation::run_refereed_grasp(robot_maker(o.driver, o.scene.gl), refereed, &recorder);
   return {evaluation::to_json(report), report.success || report.episode.refused ? kSuccess : kRuntimeFailure};

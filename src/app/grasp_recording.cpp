@@ -5,6 +5,10 @@
 
 #include <unistd.h>
 
+#include <fmt/format.h>
+
+#include <opencv2/imgproc.hpp>
+
 #include "librarian/app/plot.h"
 #include "librarian/common/error.h"
 
@@ -43,11 +47,36 @@ GraspRecorder::GraspRecorder(std::optional<std::filesystem::path> plot_dir, std:
 
 void GraspRecorder::on_grasp_start(const cv::Mat& first_view) {
   started_ = true;
-  if (video_path_) video_ = std::make_unique<VideoFile>(*video_path_, frame_rate_, first_view.size());
+  if (video_path_)
+    video_ = std::make_unique<VideoFile>(*video_path_, frame_rate_,
+                                         cv::Size(first_view.cols, first_view.rows + kStripHeight));
+}
+
+cv::Mat GraspRecorder::with_strip(const cv::Mat& frame, const controllers::GraspSample& s) const {
+  cv::Mat strip(kStripHeight, frame.cols, CV_8UC3, cv::Scalar(250, 250, 250));
+  // the push on the wrist over the last kStripSeconds, 0-kStripNewtons up the strip
+  const double t0 = std::max(0.0, s.time - kStripSeconds);
+  const auto at = [&](double t, double f) {
+    const double x = (t - t0) / kStripSeconds * (frame.cols - 1);
+    const double y = (kStripHeight - 6) - std::clamp(f / kStripNewtons, 0.0, 1.0) * (kStripHeight - 26);
+    return cv::Point(static_cast<int>(x), static_cast<int>(y));
+  };
+  cv::line(strip, at(t0, 0.0), at(t0 + kStripSeconds, 0.0), cv::Scalar(180, 180, 180), 1);
+  for (std::size_t i = 1; i < t_.size(); ++i) {
+    if (t_[i] < t0) continue;
+    cv::line(strip, at(std::max(t_[i - 1], t0), push_[i - 1]), at(t_[i], push_[i]), cv::Scalar(200, 60, 20), 2,
+             cv::LINE_AA);
+  }
+  const std::string text = fmt::format("t {:5.2f} s   {}   push {:5.1f} N   width {:4.1f} mm", s.time,
+                                       controllers::to_string(s.phase), -s.force.z(), s.gripper_width * 1000.0);
+  cv::putText(strip, text, cv::Point(6, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
+  cv::Mat both;
+  cv::vconcat(frame, strip, both);
+  return both;
 }
 
 void GraspRecorder::on_cycle(const controllers::GraspSample& s, const cv::Mat* frame) {
-  if (frame && video_) video_->add(*frame);
+  if (frame && video_) video_->add(with_strip(*frame, s));
   if (s.lateral_error) {
     error_t_.push_back(s.time);
     error_mm_.push_back(*s.lateral_error * 1000.0);

@@ -12,6 +12,7 @@
 #include "librarian/common/error.h"
 #include "librarian/common/seed_streams.h"
 #include "librarian/controllers/grasp_limits.h"
+#include "librarian/evaluation/outside_view.h"
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/scene/mjcf_writer.h"
 #include "librarian/scene/scene_description.h"
@@ -113,7 +114,9 @@ GraspReport run_refereed_grasp(const RobotMaker& make_robot, const RefereedGrasp
   task.plane_seed = options.seed;
   tasks::GraspTaskObservers observers;
   observers.add(&referee);
-  observers.add(observer);
+  std::optional<OutsideViewFrames> outside;
+  if (options.outside_view && observer) outside.emplace(sim::find_session(robot.robot()), observer);
+  observers.add(outside ? &*outside : observer);
   const kinematics::ArmModel arm = kinematics::librarian_arm_model();
   const tasks::GraspTaskResult result =
       tasks::run_grasp_task(robot.robot(), arm, catalog, book.call_number, *engine, task, &observers);

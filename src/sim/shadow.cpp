@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
+
 #include "librarian/common/error.h"
 #include "librarian/common/units.h"
 
@@ -21,6 +23,25 @@ FollowedState extrapolated(const FollowedState& s, double horizon) {
 }
 
 }  // namespace
+
+FreeView outside_view(const Eigen::Vector3d& base) {
+  FreeView view;
+  const double yaw = base[2];
+  view.lookat = Eigen::Vector3d(base[0] + 0.7 * std::cos(yaw), base[1] + 0.7 * std::sin(yaw), 0.9);
+  view.distance = 2.0;
+  view.azimuth = units::degrees(yaw) - 30.0;  // the direction it looks in: ahead, and to the right
+  view.elevation = -18.0;
+  return view;
+}
+
+cv::Mat camera_over_outside(const cv::Mat& camera, Renderer& renderer, Data& data, const FreeView& view) {
+  cv::Mat outside = renderer.render(data, view);
+  if (outside.cols != camera.cols)
+    cv::resize(outside, outside, cv::Size(camera.cols, camera.cols * outside.rows / outside.cols));
+  cv::Mat both;
+  cv::vconcat(camera, outside, both);
+  return both;
+}
 
 bool is_grasp_contact(const std::string& robot_geom, const std::string& world_geom) {
   const bool tool = starts_with(robot_geom, "nail_") || starts_with(robot_geom, "finger_");
@@ -53,17 +74,7 @@ std::vector<PredictedCollision> Shadow::follow(const FollowedState& state) {
 cv::Mat Shadow::frame() {
   Renderer& renderer = session_->renderer();
   const cv::Mat left = renderer.render(session_->world().data(), left_camera_);
-  // from behind the robot's left shoulder, toward the shelf it faces
-  FreeView view;
-  const double yaw = last_.base[2];
-  view.lookat = Eigen::Vector3d(last_.base[0] + 0.6 * std::cos(yaw), last_.base[1] + 0.6 * std::sin(yaw), 0.9);
-  view.distance = 2.6;
-  view.azimuth = units::degrees(yaw) + 150.0;
-  view.elevation = -18.0;
-  const cv::Mat outside = renderer.render(session_->world().data(), view);
-  cv::Mat both;
-  cv::vconcat(left, outside, both);
-  return both;
+  return camera_over_outside(left, renderer, session_->world().data(), outside_view(last_.base));
 }
 
 }  // namespace librarian::sim

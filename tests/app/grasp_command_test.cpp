@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <opencv2/videoio.hpp>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -51,6 +53,27 @@ TEST(GraspCommandTest, GraspsAndExtractsABookOfTheDefaultScene) {
     const cv::Mat image = cv::imread((dir.path() / "plots" / png).string());
     EXPECT_FALSE(image.empty()) << png;
   }
+}
+
+// the video a viewer can follow: the left camera, the robot seen from outside beneath it, and
+// the wrist's push and the phase in a strip at the bottom, at the camera's rate
+TEST(GraspCommandTest, AVideoShowsTheCameraOverAnOutsideViewAndTheForce) {
+  TempDir dir("grasp_video");
+  const auto video = dir.path() / "grasp.mp4";
+  const auto result = run_librarian(std::string("grasp --seed 1 --book \"") + kBook + "\" --video " + video.string());
+  ASSERT_EQ(result.exit_code, 0) << result.stdout_text << result.stderr_text;
+  const nlohmann::json j = nlohmann::json::parse(result.stdout_text);
+  cv::VideoCapture capture(video.string());
+  ASSERT_TRUE(capture.isOpened());
+  cv::Mat frame;
+  ASSERT_TRUE(capture.read(frame));
+  EXPECT_EQ(frame.cols, 640);
+  EXPECT_EQ(frame.rows, 240 + 240 + 80);
+  cv::Scalar mean, deviation;
+  cv::meanStdDev(frame(cv::Rect(0, 240, 640, 240)), mean, deviation);
+  EXPECT_GT(deviation[0], 10.0);  // the outside view shows the robot and the shelves
+  const double frames = capture.get(cv::CAP_PROP_FRAME_COUNT);
+  EXPECT_GT(frames, 0.8 * 25.0 * j["grasp_time_s"].get<double>());
 }
 
 // a book leaning on its neighbour: the roll servo turns the nails to its lean before contact.

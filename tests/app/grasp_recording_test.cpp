@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <opencv2/videoio.hpp>
+
 #include <cmath>
 #include <fstream>
 
@@ -33,6 +35,15 @@ TEST(GraspRecordingTest, PlotsAndVideoOfAGraspThatRan) {
     EXPECT_FALSE(cv::imread((dir.path() / "plots" / png).string()).empty()) << png;
   }
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "grasp.avi"));
+  // each frame, with the force strip beneath it
+  cv::VideoCapture video((dir.path() / "grasp.avi").string());
+  ASSERT_TRUE(video.isOpened());
+  cv::Mat first;
+  ASSERT_TRUE(video.read(first));
+  EXPECT_EQ(first.cols, 640);
+  EXPECT_EQ(first.rows, 240 + 80);
+  EXPECT_NEAR(cv::mean(first(cv::Rect(0, 0, 640, 200)))[2], 180.0, 8.0);  // the camera's frame on top
+  EXPECT_GT(cv::mean(first(cv::Rect(0, 250, 640, 60)))[0], 200.0);        // the strip's light ground
 }
 
 TEST(GraspRecordingTest, NoPlotsForAGraspThatNeverStartedAndBadPathsAreInputErrors) {

@@ -64,8 +64,9 @@ TEST(TwinCommandTest, AGraspOnDriverLcmAgainstTheLockstepTwinEndsAsOnDriverSim) 
   write_catalog(dir);
   const auto sim = run_librarian(std::string("grasp --seed 1 --setup-error 0 --book \"") + kBook + "\"");
   ASSERT_EQ(sim.exit_code, 0) << sim.stderr_text;
-  const Link link(dir, "connect_timeout: 60\n");
-  BackgroundCommand twin(twin_arguments(link, "--idle-exit 2"));
+  // what is compared is the episode, not how fast a loaded machine answers: a long link timeout
+  const Link link(dir, "connect_timeout: 60\nlink_timeout: 20\n");
+  BackgroundCommand twin(twin_arguments(link, "--idle-exit 8"));
   const auto lcm = run_librarian(lcm_grasp_arguments(link, dir));
   ASSERT_EQ(lcm.exit_code, 0) << lcm.stdout_text << lcm.stderr_text << twin.stderr_so_far();
   const auto served = twin.wait(30.0);
@@ -93,10 +94,10 @@ TEST(TwinCommandTest, AGraspOnDriverLcmAgainstTheLockstepTwinEndsAsOnDriverSim) 
 TEST(TwinCommandTest, TheShadowFollowsTheRobotOnTheWireAndRecordsIt) {
   TempDir dir("twin_shadow");
   write_catalog(dir);
-  const Link link(dir, "connect_timeout: 60\n");
-  BackgroundCommand robot(twin_arguments(link, "--idle-exit 2"));
+  const Link link(dir, "connect_timeout: 60\nlink_timeout: 20\n");
+  BackgroundCommand robot(twin_arguments(link, "--idle-exit 8"));
   const auto video = dir.path() / "shadow.mp4";
-  BackgroundCommand shadow("twin --shadow --seed 1 --idle-exit 2 --channel-prefix " + link.prefix + " --provider '" +
+  BackgroundCommand shadow("twin --shadow --seed 1 --idle-exit 8 --channel-prefix " + link.prefix + " --provider '" +
                            link.provider + "' --video " + video.string());
   const auto lcm = run_librarian(lcm_grasp_arguments(link, dir));
   ASSERT_EQ(lcm.exit_code, 0) << lcm.stderr_text;

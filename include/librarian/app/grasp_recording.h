@@ -1,13 +1,16 @@
 #pragma once
 /// @file
-/// A grasp recorded for people: the left camera's video and plots of the wrist force, the
-/// visual servo's error and the tool's motion. It watches the episode through the task's
+/// A grasp recorded for people: the left camera's video (over an outside view of the robot
+/// when the referee gives one) with a strip of the wrist's push and the phase beneath, and
+/// plots of the wrist force, the visual servo's error and the tool's motion. It watches the episode through the task's
 /// observer interface, so it records a real robot's grasp as well as a simulated one.
 
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
+
+#include <opencv2/core.hpp>
 #include <utility>
 #include <vector>
 
@@ -34,6 +37,12 @@ class GraspRecorder final : public tasks::GraspTaskObserver {
   void finish(const controllers::GraspParameters& parameters);
 
  private:
+  static constexpr int kStripHeight = 80;        // px, the force strip under each frame
+  static constexpr double kStripSeconds = 10.0;  // s of force the strip shows
+  static constexpr double kStripNewtons = 30.0;  // N at the strip's top
+  // `frame` over a strip with the push on the wrist so far and the cycle's phase
+  cv::Mat with_strip(const cv::Mat& frame, const controllers::GraspSample& sample) const;
+
   std::optional<std::filesystem::path> plot_dir_;
   std::optional<std::filesystem::path> video_path_;
   double frame_rate_;

@@ -43,6 +43,9 @@ struct RefereedGraspOptions {
   /// of the approach's start, which the servo corrects
   double setup_error = 0.01;
   tasks::GraspTaskOptions task = tasks::default_grasp_task_options();
+  /// the observer's frames with an outside view of the robot beneath the camera's
+  /// (OutsideViewFrames): for a video
+  bool outside_view = false;
 };
 
 /// Sets up the simulated robot before `options.book` as a search would leave it, runs the

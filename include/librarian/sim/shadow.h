@@ -33,6 +33,13 @@ struct PredictedCollision {
   std::string world_geom;
 };
 
+/// The outside view of a robot whose base is at `base` (x, y, yaw): from behind its left
+/// shoulder, toward the shelf it faces.
+FreeView outside_view(const Eigen::Vector3d& base);
+
+/// `camera` over the world seen from `view`, rendered by `renderer` (the camera's size).
+cv::Mat camera_over_outside(const cv::Mat& camera, Renderer& renderer, Data& data, const FreeView& view);
+
 /// Whether a contact is the grasp's own work (a nail or finger plate on a book or its label)
 /// rather than a collision.
 bool is_grasp_contact(const std::string& robot_geom, const std::string& world_geom);
