@@ -78,7 +78,7 @@ librarian_add_library(kinematics
 target_include_directories(librarian_kinematics SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 librarian_add_library(hal
   SOURCES src/hal/hardware_component.cpp src/hal/robot.cpp src/hal/camera_calibration.cpp src/hal/calibration_io.cpp
-          src/hal/command_checks.cpp
+          src/hal/command_checks.cpp src/hal/stereo_camera.cpp
   PUBLIC_DEPS Eigen3::Eigen opencv_core yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE_DEPS librarian_common)
 # the LCM messages between the robot's processes: lcm/*.lcm, turned into C++ headers by lcm-gen

@@ -68,7 +68,8 @@ void add_driver_options(CLI::App& command, DriverOptions& options) {
           "BACKEND"));
   command
       .add_option("--robot-config", options.robot_config,
-                  "YAML file with the backend's configuration (sim: gl); default: the backend's own defaults")
+                  "YAML file with the backend's configuration (sim: gl; lcm: provider, channel_prefix, timeouts, "
+                  "devices: docs/deployment.md); default: the backend's own defaults")
       ->check(CLI::ExistingFile);
 }
 

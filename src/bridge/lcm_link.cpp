@@ -50,14 +50,10 @@ bool LcmLink::publish_bytes(const messages::Channel& channel, std::span<const st
 
 bool LcmLink::handle(std::chrono::milliseconds timeout) {
   // the first wait may block up to the timeout; then whatever else is waiting, without blocking
-  int waited = lcm_->handleTimeout(static_cast<int>(std::max<std::int64_t>(timeout.count(), 0)));
-  if (waited < 0) return false;
-  while (waited > 0) {
-    pollfd ready{lcm_->getFileno(), POLLIN, 0};
-    if (::poll(&ready, 1, 0) <= 0) break;
-    waited = lcm_->handle();
-    if (waited < 0) return false;
-    waited = 1;
+  const int waited = lcm_->handleTimeout(static_cast<int>(std::max<std::int64_t>(timeout.count(), 0)));
+  if (waited <= 0) return waited == 0;
+  for (pollfd ready{lcm_->getFileno(), POLLIN, 0}; ::poll(&ready, 1, 0) > 0; ready.revents = 0) {
+    if (lcm_->handle() < 0) return false;
   }
   return true;
 }

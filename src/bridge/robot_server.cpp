@@ -225,11 +225,12 @@ class RobotServer::Impl {
       arm_command_.reset();
       guard_passed_ = false;
       expired_ = true;
+      arm_fault_ = arm_status_t::FAULT_COMMAND_EXPIRED;
     } else if (arm_command_) {
       velocity = Eigen::Map<const Eigen::VectorXd>(arm_command_->message.velocity, 7);
+    } else if (expired_) {
+      arm_fault_ = arm_status_t::FAULT_COMMAND_EXPIRED;  // until a command passes the guard again
     }
-    if (expired_ && !arm_command_ && arm_fault_ == arm_status_t::FAULT_NONE)
-      arm_fault_ = arm_status_t::FAULT_COMMAND_EXPIRED;
     if (arm_command_) expired_ = false;
     robot_.arm->set_velocity_command(velocity);
     hal::Twist2d twist;

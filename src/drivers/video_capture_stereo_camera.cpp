@@ -113,10 +113,7 @@ hal::ReturnStatus VideoCaptureStereoCamera::grab() {
 }
 
 hal::ReturnStatus VideoCaptureStereoCamera::retrieve(hal::CameraSide side, cv::Mat& image) const {
-  const cv::Mat& latched = side == hal::CameraSide::left ? left_ : right_;
-  if (latched.empty()) return hal::ReturnStatus::error;
-  latched.copyTo(image);
-  return hal::ReturnStatus::ok;
+  return hal::copy_latched(left_, right_, side, image);
 }
 
 }  // namespace librarian::drivers

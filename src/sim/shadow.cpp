@@ -57,7 +57,8 @@ Shadow::Shadow(std::shared_ptr<SimSession> session, double horizon) : session_(s
 std::vector<PredictedCollision> Shadow::follow(const FollowedState& state) {
   RobotWorld& world = session_->world();
   // where the motion is heading first, then where the robot is
-  world.pose_robot(extrapolated(state, horizon_).base, extrapolated(state, horizon_).joints, state.gripper_width);
+  const FollowedState ahead = extrapolated(state, horizon_);
+  world.pose_robot(ahead.base, ahead.joints, state.gripper_width);
   std::set<std::pair<std::string, std::string>> now;
   std::vector<PredictedCollision> fresh;
   for (const auto& contact : world.robot_contacts()) {

@@ -226,10 +226,7 @@ class SimStereoCamera final : public hal::StereoCamera {
     return hal::ReturnStatus::ok;
   }
   hal::ReturnStatus retrieve(hal::CameraSide side, cv::Mat& image) const override {
-    const cv::Mat& latched = side == hal::CameraSide::left ? left_ : right_;
-    if (latched.empty()) return hal::ReturnStatus::error;
-    latched.copyTo(image);
-    return hal::ReturnStatus::ok;
+    return hal::copy_latched(left_, right_, side, image);
   }
   hal::Time grab_stamp() const override { return stamp_; }
 

@@ -38,7 +38,7 @@ struct DriverOptions {
 /// exit 2, listing them) and --robot-config to `command`.
 void add_driver_options(CLI::App& command, DriverOptions& options);
 
-/// Every backend this program links, by name (only "sim" today).
+/// Every backend this program links, by name: "sim" and "lcm".
 const hal::BackendRegistry& robot_backends();
 
 /// Makes robots of `driver` for a scene and seed: the backend's configuration from the

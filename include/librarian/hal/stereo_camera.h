@@ -42,4 +42,8 @@ class StereoCamera : public HardwareComponent {
   virtual Time grab_stamp() const = 0;
 };
 
+/// What every camera's retrieve() does with the pair its grab() latched: copies out `side`'s
+/// image; `error` while that image is empty (nothing grabbed yet).
+ReturnStatus copy_latched(const cv::Mat& left, const cv::Mat& right, CameraSide side, cv::Mat& image);
+
 }  // namespace librarian::hal
