@@ -1,9 +1,11 @@
 #include "librarian/app/plot.h"
 
+#include <plplot/plstream.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -13,17 +15,35 @@
 namespace librarian::app {
 namespace {
 
-constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
-constexpr double kTickScale = 0.4;
-constexpr double kLabelScale = 0.5;
-constexpr double kTitleScale = 0.6;
-constexpr int kShift = 4;  // sub-pixel bits for cv::line, so slow slopes do not staircase
-const cv::Scalar kBlack(0, 0, 0);
-const cv::Scalar kGrid(228, 228, 228);
-const cv::Scalar kMarker(90, 90, 90);
+// cmap0 entries: 0 background, then fixed colours, then one per series
+constexpr PLINT kWhite = 0, kBlack = 1, kGrid = 2, kMarker = 3, kFirstSeries = 4;
 
 std::string series_name(const PlotSeries& series, std::size_t index) {
   return "plot series '" + (series.name.empty() ? "#" + std::to_string(index + 1) : series.name) + "'";
+}
+
+void check_error_bars_and_categories(const std::vector<PlotSeries>& series, const PlotOptions& options) {
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    const PlotSeries& one = series[s];
+    const bool none = one.y_low.empty() && one.y_high.empty();
+    if (!none && (one.y_low.size() != one.y.size() || one.y_high.size() != one.y.size())) {
+      throw InputError(series_name(one, s) + ": error bars need as many low and high values as y (" +
+                       std::to_string(one.y.size()) + ")");
+    }
+    for (std::size_t i = 0; i < one.y_low.size(); ++i) {
+      if (!std::isfinite(one.y_low[i]) || !std::isfinite(one.y_high[i]) || one.y_low[i] > one.y_high[i])
+        throw InputError(series_name(one, s) + ": error bar " + std::to_string(i) + " is not a finite low <= high");
+      if (options.log_y && one.y_low[i] <= 0.0)
+        throw InputError(series_name(one, s) + ": error bar " + std::to_string(i) + " reaches y <= 0 on a log scale");
+    }
+    if (options.x_categories.empty()) continue;
+    for (std::size_t i = 0; i < one.x.size(); ++i) {
+      const double x = one.x[i];
+      if (x < 0.0 || x > static_cast<double>(options.x_categories.size()) - 1.0 || x != std::round(x))
+        throw InputError(series_name(one, s) + ": point " + std::to_string(i) + " is not one of the " +
+                         std::to_string(options.x_categories.size()) + " categories");
+    }
+  }
 }
 
 void check_inputs(const std::vector<PlotSeries>& series, const PlotOptions& options) {
@@ -56,27 +76,7 @@ void check_inputs(const std::vector<PlotSeries>& series, const PlotOptions& opti
   for (const auto& [x, label] : options.vertical_lines) {
     if (!std::isfinite(x)) throw InputError("plot line '" + label + "': x is not finite");
   }
-}
-
-/// An axis: its drawn range (in log10 units on a log axis), tick positions and their labels.
-struct Axis {
-  double low = 0.0;
-  double high = 1.0;
-  std::vector<double> ticks;
-  std::vector<std::string> labels;
-};
-
-/// Heckbert's "nice numbers": 1, 2 or 5 times a power of ten.
-double nice_number(double range, bool round) {
-  const double exponent = std::floor(std::log10(range));
-  const double fraction = range / std::pow(10.0, exponent);
-  double nice = 10.0;
-  if (round) {
-    nice = fraction < 1.5 ? 1.0 : fraction < 3.0 ? 2.0 : fraction < 7.0 ? 5.0 : 10.0;
-  } else {
-    nice = fraction <= 1.0 ? 1.0 : fraction <= 2.0 ? 2.0 : fraction <= 5.0 ? 5.0 : 10.0;
-  }
-  return nice * std::pow(10.0, exponent);
+  check_error_bars_and_categories(series, options);
 }
 
 /// Widens [low, high] when it is empty, so that a constant series lies mid-plot.
@@ -87,80 +87,13 @@ void pad_range(double& low, double& high) {
   high += pad;
 }
 
-Axis linear_axis(double low, double high, int max_ticks) {
-  pad_range(low, high);
-  if (!std::isfinite(high - low)) throw InputError("plot values span too wide a range to draw");
-  const double step = nice_number(nice_number(high - low, false) / std::max(1, max_ticks - 1), true);
-  Axis axis;
-  axis.low = std::floor(low / step) * step;
-  axis.high = std::ceil(high / step) * step;
-  // the step is 1, 2 or 5 times 10^k: that many decimals show every tick exactly
-  const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
-  const long count = std::lround((axis.high - axis.low) / step);
-  for (long i = 0; i <= count; ++i) {
-    double value = axis.low + static_cast<double>(i) * step;
-    if (std::abs(value) < step * 1e-6) value = 0.0;  // no "-0.0"
-    char text[64];
-    std::snprintf(text, sizeof text, "%.*f", decimals, value);
-    axis.ticks.push_back(value);
-    axis.labels.emplace_back(text);
-  }
-  return axis;
-}
-
-/// A log axis spans whole decades and ticks at powers of ten.
-Axis log_axis(double low, double high, int max_ticks) {
-  Axis axis;
-  axis.low = std::floor(std::log10(low));
-  axis.high = std::ceil(std::log10(high));
-  if (axis.high <= axis.low) axis.high = axis.low + 1.0;
-  const int decades = static_cast<int>(axis.high - axis.low);
-  const int every = std::max(1, (decades + max_ticks - 1) / std::max(1, max_ticks));
-  for (int k = static_cast<int>(axis.low); k <= static_cast<int>(axis.high); k += every) {
-    char text[64];
-    if (k >= -3 && k <= 4) {
-      std::snprintf(text, sizeof text, "%g", std::pow(10.0, k));
-    } else {
-      std::snprintf(text, sizeof text, "1e%d", k);
-    }
-    axis.ticks.push_back(static_cast<double>(k));
-    axis.labels.emplace_back(text);
-  }
-  return axis;
-}
-
-cv::Size text_size(const std::string& text, double scale, int* baseline = nullptr) {
-  int ignored = 0;
-  return cv::getTextSize(text, kFont, scale, 1, baseline ? baseline : &ignored);
-}
-
-void put_text(cv::Mat& image, const std::string& text, cv::Point origin, double scale, const cv::Scalar& colour) {
-  cv::putText(image, text, origin, kFont, scale, colour, 1, cv::LINE_AA);
-}
-
-cv::Point fixed(double x, double y) {
-  return {static_cast<int>(std::lround(x * (1 << kShift))), static_cast<int>(std::lround(y * (1 << kShift)))};
-}
-
-void dashed_line(cv::Mat& image, cv::Point2d from, cv::Point2d to, const cv::Scalar& colour) {
-  const double length = std::hypot(to.x - from.x, to.y - from.y);
-  const double dash = 8.0, gap = 5.0;
-  for (double at = 0.0; at < length; at += dash + gap) {
-    const double end = std::min(length, at + dash);
-    const cv::Point2d a = from + (to - from) * (at / length), b = from + (to - from) * (end / length);
-    cv::line(image, fixed(a.x, a.y), fixed(b.x, b.y), colour, 1, cv::LINE_AA, kShift);
-  }
-}
-
-}  // namespace
-
-namespace {
-
-// the data's extent, with the marker lines inside it
+// the window: the data's extent with its marker lines and error bars, padded
 struct Ranges {
   double x_low, x_high, y_low, y_high;
   std::size_t points = 0;
 };
+
+void include_y(Ranges& r, double y) { r.y_low = std::min(r.y_low, y), r.y_high = std::max(r.y_high, y); }
 
 Ranges data_ranges(const std::vector<PlotSeries>& series, const PlotOptions& options) {
   constexpr double inf = std::numeric_limits<double>::infinity();
@@ -168,166 +101,214 @@ Ranges data_ranges(const std::vector<PlotSeries>& series, const PlotOptions& opt
   for (const PlotSeries& one : series) {
     r.points += one.x.size();
     for (double x : one.x) r.x_low = std::min(r.x_low, x), r.x_high = std::max(r.x_high, x);
-    for (double y : one.y) r.y_low = std::min(r.y_low, y), r.y_high = std::max(r.y_high, y);
+    for (double y : one.y) include_y(r, y);
+    for (double y : one.y_low) include_y(r, y);
+    for (double y : one.y_high) include_y(r, y);
+    if (one.style == PlotStyle::bars && !options.log_y && !one.y.empty()) include_y(r, 0.0);
   }
   for (const auto& line : options.vertical_lines)
     r.x_low = std::min(r.x_low, line.first), r.x_high = std::max(r.x_high, line.first);
-  for (const auto& line : options.horizontal_lines)
-    r.y_low = std::min(r.y_low, line.first), r.y_high = std::max(r.y_high, line.first);
+  for (const auto& line : options.horizontal_lines) include_y(r, line.first);
   if (r.x_low > r.x_high) r.x_low = 0.0, r.x_high = 1.0;
   if (r.y_low > r.y_high) r.y_low = options.log_y ? 1.0 : 0.0, r.y_high = options.log_y ? 10.0 : 1.0;
+  if (!options.x_categories.empty()) {
+    r.x_low = -0.5;
+    r.x_high = static_cast<double>(options.x_categories.size()) - 0.5;
+  }
+  if (std::isfinite(options.y_min) && std::isfinite(options.y_max) && options.y_min < options.y_max) {
+    r.y_low = options.y_min;
+    r.y_high = options.y_max;
+  }
+  if (options.log_y) {
+    r.y_low = std::floor(std::log10(r.y_low));
+    r.y_high = std::ceil(std::log10(r.y_high));
+    if (r.y_high <= r.y_low) r.y_high = r.y_low + 1.0;
+  } else {
+    pad_range(r.y_low, r.y_high);
+    const double margin = 0.05 * (r.y_high - r.y_low);
+    r.y_low -= margin;
+    r.y_high += margin;
+  }
+  pad_range(r.x_low, r.x_high);
+  if (!std::isfinite(r.x_high - r.x_low) || !std::isfinite(r.y_high - r.y_low))
+    throw InputError("plot values span too wide a range to draw");
   return r;
 }
 
-// the plot area and its axes, and where a value lands in the image
-struct Frame {
-  cv::Rect area;
-  Axis x_axis, y_axis;
-  bool log_y = false;
-  double to_x(double x) const { return area.x + (x - x_axis.low) / (x_axis.high - x_axis.low) * (area.width - 1); }
-  // ticks are in axis units (log10 on a log axis)
-  double tick_y(double tick) const {
-    return area.y + area.height - 1 - (tick - y_axis.low) / (y_axis.high - y_axis.low) * (area.height - 1);
-  }
-  double to_y(double y) const { return tick_y(log_y ? std::log10(y) : y); }
-};
+// PLplot's value of y: its log on a log axis
+PLFLT plotted(double y, const PlotOptions& options) { return options.log_y ? std::log10(y) : y; }
 
-// the y axis first, since its labels' width sets the left margin and so the x axis
-Frame layout(const Ranges& r, const PlotOptions& options) {
-  Frame f;
-  f.log_y = options.log_y;
-  const int top = options.title.empty() ? 16 : 38;
-  const int bottom = options.x_label.empty() ? 30 : 54;
-  const int plot_height = options.height - top - bottom;
-  const int y_ticks = std::max(2, plot_height / 45);
-  f.y_axis = options.log_y ? log_axis(r.y_low, r.y_high, y_ticks) : linear_axis(r.y_low, r.y_high, y_ticks);
-  int label_width = 0;
-  for (const std::string& label : f.y_axis.labels)
-    label_width = std::max(label_width, text_size(label, kTickScale).width);
-  int y_label_height = 0;
-  if (!options.y_label.empty()) {
-    int baseline = 0;
-    y_label_height = text_size(options.y_label, kLabelScale, &baseline).height + baseline;
-  }
-  const int left = std::min(options.width / 3, 10 + label_width + (y_label_height > 0 ? y_label_height + 10 : 0));
-  const int right = 20;
-  f.area = cv::Rect(left, top, options.width - left - right, plot_height);
-  f.x_axis = linear_axis(r.x_low, r.x_high, std::max(2, f.area.width / 90));
-  return f;
+std::vector<PLFLT> plotted(const std::vector<double>& y, const PlotOptions& options) {
+  std::vector<PLFLT> out;
+  out.reserve(y.size());
+  for (double v : y) out.push_back(plotted(v, options));
+  return out;
 }
 
-void draw_grid(cv::Mat& image, const Frame& f) {
-  for (double tick : f.x_axis.ticks) {
-    const int px = static_cast<int>(std::lround(f.to_x(tick)));
-    cv::line(image, {px, f.area.y}, {px, f.area.y + f.area.height - 1}, kGrid, 1);
-  }
-  for (double tick : f.y_axis.ticks) {
-    const int py = static_cast<int>(std::lround(f.tick_y(tick)));
-    cv::line(image, {f.area.x, py}, {f.area.x + f.area.width - 1, py}, kGrid, 1);
-  }
+void set_colour(plstream& pls, PLINT index, const cv::Scalar& bgr) {
+  pls.scol0(index, static_cast<PLINT>(bgr[2]), static_cast<PLINT>(bgr[1]), static_cast<PLINT>(bgr[0]));
 }
 
-void draw_marker_lines(cv::Mat& image, const Frame& f, const PlotOptions& options) {
-  const cv::Rect& area = f.area;
-  for (const auto& [x, label] : options.vertical_lines) {
-    const double px = f.to_x(x);
-    dashed_line(image, {px, static_cast<double>(area.y)}, {px, static_cast<double>(area.y + area.height - 1)}, kMarker);
-    const int width = text_size(label, kTickScale).width;
-    // beside the line, on the side with room
-    const int tx = px + 4 + width < area.x + area.width ? static_cast<int>(px) + 4 : static_cast<int>(px) - 4 - width;
-    put_text(image, label, {tx, area.y + 14}, kTickScale, kMarker);
+bool has_legend(const std::vector<PlotSeries>& series) {
+  return std::any_of(series.begin(), series.end(), [](const PlotSeries& one) { return !one.name.empty(); });
+}
+
+// category names in two rows when one row would run them together (PLplot's characters are
+// about 9 px wide at the default size)
+bool staggered(const PlotOptions& options) {
+  if (options.x_categories.empty()) return false;
+  std::size_t longest = 0;
+  for (const std::string& name : options.x_categories) longest = std::max(longest, name.size());
+  const double slot = 0.86 * options.width / static_cast<double>(options.x_categories.size());
+  return static_cast<double>(longest) * 9.0 * std::clamp(options.height / 450.0, 0.6, 1.5) > 0.9 * slot;
+}
+
+// the viewport, the grid under everything, the frame and the labels; the legend (a row above
+// the plot) and the category names get their own room, so no text runs into another
+void draw_frame(plstream& pls, const Ranges& r, const PlotOptions& options, bool legend) {
+  const bool two_rows = staggered(options);
+  const double bottom = (options.x_label.empty() ? 0.08 : 0.15) + (two_rows ? 0.05 : 0.0);
+  const double top = 0.97 - (options.title.empty() ? 0.0 : 0.06) - (legend ? 0.08 : 0.0);
+  pls.adv(0);
+  pls.vpor(0.11, 0.97, bottom, top);
+  pls.wind(r.x_low, r.x_high, r.y_low, r.y_high);
+  pls.col0(kGrid);
+  pls.width(1.0);
+  pls.box(options.x_categories.empty() ? "g" : "", 0.0, 0, options.log_y ? "gl" : "g", 0.0, 0);
+  pls.col0(kBlack);
+  pls.box(options.x_categories.empty() ? "bcnst" : "bc", 0.0, 0, options.log_y ? "bcnstlv" : "bcnstv", 0.0, 0);
+  for (std::size_t i = 0; i < options.x_categories.size(); ++i) {
+    const double at = (static_cast<double>(i) + 0.5) / static_cast<double>(options.x_categories.size());
+    pls.mtex("b", two_rows && i % 2 == 1 ? 2.9 : 1.5, at, 0.5, options.x_categories[i].c_str());
   }
+  pls.mtex("b", two_rows ? 4.6 : 3.2, 0.5, 0.5, options.x_label.c_str());
+  pls.mtex("l", 5.0, 0.5, 0.5, options.y_label.c_str());
+  pls.mtex("t", legend ? 3.6 : 1.2, 0.5, 0.5, options.title.c_str());
+}
+
+void draw_marker_lines(plstream& pls, const Ranges& r, const PlotOptions& options) {
+  pls.col0(kMarker);
+  pls.lsty(2);
+  pls.width(1.0);
   for (const auto& [y, label] : options.horizontal_lines) {
-    const double py = f.to_y(y);
-    dashed_line(image, {static_cast<double>(area.x), py}, {static_cast<double>(area.x + area.width - 1), py}, kMarker);
-    const int height = text_size(label, kTickScale).height;
-    const int ty = py - 4 - height > area.y ? static_cast<int>(py) - 4 : static_cast<int>(py) + 4 + height;
-    put_text(image, label, {area.x + 4, ty}, kTickScale, kMarker);
+    const PLFLT x[2] = {r.x_low, r.x_high}, v[2] = {plotted(y, options), plotted(y, options)};
+    pls.line(2, x, v);
+    pls.ptex(r.x_high - 0.01 * (r.x_high - r.x_low), v[0] + 0.015 * (r.y_high - r.y_low), 1.0, 0.0, 1.0, label.c_str());
+  }
+  for (const auto& [x, label] : options.vertical_lines) {
+    const PLFLT u[2] = {x, x}, y[2] = {r.y_low, r.y_high};
+    pls.line(2, u, y);
+    pls.ptex(x + 0.005 * (r.x_high - r.x_low), r.y_high - 0.03 * (r.y_high - r.y_low), 1.0, 0.0, 0.0, label.c_str());
+  }
+  pls.lsty(1);
+}
+
+// 0.8 of the closest spacing of the series' x values (0.8 for a single bar)
+double bar_width(const std::vector<double>& x) {
+  std::vector<double> sorted = x;
+  std::sort(sorted.begin(), sorted.end());
+  double closest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < sorted.size(); ++i) {
+    if (sorted[i] > sorted[i - 1]) closest = std::min(closest, sorted[i] - sorted[i - 1]);
+  }
+  return 0.8 * (std::isfinite(closest) ? closest : 1.0);
+}
+
+void draw_bars(plstream& pls, const PlotSeries& one, const Ranges& r, const PlotOptions& options) {
+  const double half = 0.5 * bar_width(one.x);
+  const PLFLT base = options.log_y ? r.y_low : 0.0;
+  for (std::size_t i = 0; i < one.x.size(); ++i) {
+    const PLFLT top = plotted(one.y[i], options);
+    const PLFLT x[4] = {one.x[i] - half, one.x[i] + half, one.x[i] + half, one.x[i] - half};
+    const PLFLT y[4] = {base, base, top, top};
+    pls.fill(4, x, y);
   }
 }
 
-void draw_series(cv::Mat& image, const Frame& f, const std::vector<PlotSeries>& series, std::size_t points) {
-  for (const PlotSeries& one : series) {
-    if (one.x.size() == 1) {
-      cv::circle(image, fixed(f.to_x(one.x[0]), f.to_y(one.y[0])), 3 << kShift, one.colour, cv::FILLED, cv::LINE_AA,
-                 kShift);
+void draw_series(plstream& pls, const std::vector<PlotSeries>& series, const Ranges& r, const PlotOptions& options) {
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    const PlotSeries& one = series[s];
+    if (one.x.empty()) continue;
+    pls.col0(kFirstSeries + static_cast<PLINT>(s));
+    pls.width(2.0);
+    std::vector<PLFLT> x(one.x.begin(), one.x.end());
+    std::vector<PLFLT> y = plotted(one.y, options);
+    const PLINT n = static_cast<PLINT>(x.size());
+    if (one.style == PlotStyle::bars) {
+      draw_bars(pls, one, r, options);
+    } else if (one.style == PlotStyle::points || n == 1) {
+      pls.ssym(0.0, 1.2);
+      pls.poin(n, x.data(), y.data(), 17);
+    } else {
+      pls.line(n, x.data(), y.data());
     }
-    for (std::size_t i = 1; i < one.x.size(); ++i) {
-      cv::line(image, fixed(f.to_x(one.x[i - 1]), f.to_y(one.y[i - 1])), fixed(f.to_x(one.x[i]), f.to_y(one.y[i])),
-               one.colour, 2, cv::LINE_AA, kShift);
+    if (!one.y_low.empty()) {
+      pls.col0(one.style == PlotStyle::bars ? kBlack : kFirstSeries + static_cast<PLINT>(s));
+      pls.width(1.0);
+      std::vector<PLFLT> low = plotted(one.y_low, options), high = plotted(one.y_high, options);
+      pls.erry(n, x.data(), low.data(), high.data());
     }
   }
-  if (points != 0) return;
-  const cv::Size size = text_size("no data", kTitleScale);
-  const cv::Point origin(f.area.x + (f.area.width - size.width) / 2, f.area.y + (f.area.height + size.height) / 2);
-  // on a clear patch: the marker lines may cross the middle
-  cv::rectangle(image, cv::Rect(origin.x - 6, origin.y - size.height - 6, size.width + 12, size.height + 12),
-                cv::Scalar(255, 255, 255), cv::FILLED);
-  put_text(image, "no data", origin, kTitleScale, kMarker);
 }
 
-// the axes, their ticks and the ticks' labels
-void draw_axes(cv::Mat& image, const Frame& f) {
-  const cv::Rect& area = f.area;
-  cv::rectangle(image, area, kBlack, 1);
-  for (std::size_t i = 0; i < f.x_axis.ticks.size(); ++i) {
-    const int px = static_cast<int>(std::lround(f.to_x(f.x_axis.ticks[i])));
-    const int bottom_edge = area.y + area.height - 1;
-    cv::line(image, {px, bottom_edge}, {px, bottom_edge + 5}, kBlack, 1);
-    const cv::Size size = text_size(f.x_axis.labels[i], kTickScale);
-    put_text(image, f.x_axis.labels[i], {px - size.width / 2, bottom_edge + 9 + size.height}, kTickScale, kBlack);
+// a row above the plot area
+void draw_legend(plstream& pls, const std::vector<PlotSeries>& series) {
+  std::vector<PLINT> kinds, text_colours, colours, styles, box_patterns, symbol_numbers;
+  std::vector<PLFLT> widths, box_scales, box_widths, symbol_scales;
+  std::vector<const char*> texts, symbols;
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    if (series[s].name.empty()) continue;
+    const PlotStyle style = series[s].style;
+    kinds.push_back(style == PlotStyle::bars     ? PL_LEGEND_COLOR_BOX
+                    : style == PlotStyle::points ? PL_LEGEND_SYMBOL
+                                                 : PL_LEGEND_LINE);
+    text_colours.push_back(kBlack);
+    colours.push_back(kFirstSeries + static_cast<PLINT>(s));
+    styles.push_back(1);
+    widths.push_back(2.0);
+    box_patterns.push_back(0);
+    box_scales.push_back(0.8);
+    box_widths.push_back(1.0);
+    symbol_numbers.push_back(1);
+    symbol_scales.push_back(1.2);
+    symbols.push_back("#(728)");
+    texts.push_back(series[s].name.c_str());
   }
-  for (std::size_t i = 0; i < f.y_axis.ticks.size(); ++i) {
-    const int py = static_cast<int>(std::lround(f.tick_y(f.y_axis.ticks[i])));
-    cv::line(image, {area.x - 5, py}, {area.x, py}, kBlack, 1);
-    const cv::Size size = text_size(f.y_axis.labels[i], kTickScale);
-    put_text(image, f.y_axis.labels[i], {area.x - 8 - size.width, py + size.height / 2}, kTickScale, kBlack);
-  }
+  if (texts.empty()) return;
+  PLFLT legend_width = 0.0, legend_height = 0.0;
+  pls.width(1.0);
+  pls.legend(&legend_width, &legend_height, PL_LEGEND_BACKGROUND, PL_POSITION_TOP | PL_POSITION_OUTSIDE, 0.0, 0.01,
+             0.05, kWhite, kGrid, 1, 1, static_cast<PLINT>(texts.size()), static_cast<PLINT>(texts.size()),
+             kinds.data(), 1.0, 0.9, 2.0, 0.0, text_colours.data(), texts.data(), colours.data(), box_patterns.data(),
+             box_scales.data(), box_widths.data(), colours.data(), styles.data(), widths.data(), colours.data(),
+             symbol_scales.data(), symbol_numbers.data(), symbols.data());
 }
 
-void draw_titles(cv::Mat& image, const Frame& f, const PlotOptions& options) {
-  if (!options.title.empty()) {
-    const cv::Size size = text_size(options.title, kTitleScale);
-    put_text(image, options.title, {(options.width - size.width) / 2, 12 + size.height}, kTitleScale, kBlack);
-  }
-  if (!options.x_label.empty()) {
-    const cv::Size size = text_size(options.x_label, kLabelScale);
-    put_text(image, options.x_label, {f.area.x + (f.area.width - size.width) / 2, options.height - 10}, kLabelScale,
-             kBlack);
-  }
-  if (options.y_label.empty()) return;
-  // putText draws only horizontally: draw the label flat, then turn it a quarter
-  int baseline = 0;
-  const cv::Size size = text_size(options.y_label, kLabelScale, &baseline);
-  cv::Mat flat(size.height + baseline + 2, size.width + 2, CV_8UC3, cv::Scalar(255, 255, 255));
-  put_text(flat, options.y_label, {1, size.height + 1}, kLabelScale, kBlack);
-  cv::Mat turned;
-  cv::rotate(flat, turned, cv::ROTATE_90_COUNTERCLOCKWISE);
-  const cv::Point origin(6, f.area.y + (f.area.height - turned.rows) / 2);
-  // a label longer than the image is cut, not an error
-  const cv::Rect place = cv::Rect(origin, turned.size()) & cv::Rect(0, 0, image.cols, image.rows);
-  if (place.area() > 0) turned(place - origin).copyTo(image(place));
+void draw_no_data(plstream& pls, const Ranges& r) {
+  pls.col0(kMarker);
+  pls.ptex(0.5 * (r.x_low + r.x_high), 0.5 * (r.y_low + r.y_high), 1.0, 0.0, 0.5, "no data");
 }
 
-// upper right inside the plot area
-void draw_legend(cv::Mat& image, const Frame& f, const std::vector<PlotSeries>& series) {
-  std::vector<const PlotSeries*> named;
-  for (const PlotSeries& one : series) {
-    if (!one.name.empty()) named.push_back(&one);
-  }
-  if (named.empty()) return;
-  constexpr int sample = 24, row = 18, pad = 6;
-  int width = 0;
-  for (const PlotSeries* one : named) width = std::max(width, text_size(one->name, kTickScale).width);
-  const cv::Rect box(f.area.x + f.area.width - 8 - (pad + sample + 6 + width + pad), f.area.y + 8,
-                     pad + sample + 6 + width + pad, pad + row * static_cast<int>(named.size()) + pad / 2);
-  cv::rectangle(image, box, cv::Scalar(255, 255, 255), cv::FILLED);
-  cv::rectangle(image, box, cv::Scalar(160, 160, 160), 1);
-  for (std::size_t i = 0; i < named.size(); ++i) {
-    const int middle = box.y + pad + row * static_cast<int>(i) + row / 2 - 2;
-    cv::line(image, {box.x + pad, middle}, {box.x + pad + sample, middle}, named[i]->colour, 2, cv::LINE_AA);
-    put_text(image, named[i]->name, {box.x + pad + sample + 6, middle + 5}, kTickScale, kBlack);
-  }
+// PLplot keeps global state behind its streams
+std::mutex& plplot_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+// a stream drawing into `rgba` in white, black, greys and the series' colours
+void begin(plstream& pls, std::vector<unsigned char>& rgba, const std::vector<PlotSeries>& series,
+           const PlotOptions& options) {
+  pls.sdev("memcairo");
+  pls.scmap0n(kFirstSeries + static_cast<PLINT>(std::max<std::size_t>(series.size(), 1)));
+  set_colour(pls, kWhite, cv::Scalar(255, 255, 255));
+  set_colour(pls, kBlack, cv::Scalar(0, 0, 0));
+  set_colour(pls, kGrid, cv::Scalar(225, 225, 225));
+  set_colour(pls, kMarker, cv::Scalar(90, 90, 90));
+  for (std::size_t s = 0; s < series.size(); ++s)
+    set_colour(pls, kFirstSeries + static_cast<PLINT>(s), series[s].colour);
+  pls.smema(options.width, options.height, rgba.data());
+  pls.init();
+  pls.schr(0.0, std::clamp(options.height / 450.0, 0.6, 1.5));
 }
 
 }  // namespace
@@ -335,14 +316,21 @@ void draw_legend(cv::Mat& image, const Frame& f, const std::vector<PlotSeries>& 
 cv::Mat draw_plot(const std::vector<PlotSeries>& series, const PlotOptions& options) {
   check_inputs(series, options);
   const Ranges ranges = data_ranges(series, options);
-  const Frame frame = layout(ranges, options);
-  cv::Mat image(options.height, options.width, CV_8UC3, cv::Scalar(255, 255, 255));
-  draw_grid(image, frame);
-  draw_marker_lines(image, frame, options);
-  draw_series(image, frame, series, ranges.points);
-  draw_axes(image, frame);
-  draw_titles(image, frame, options);
-  draw_legend(image, frame, series);
+  std::vector<unsigned char> rgba(static_cast<std::size_t>(options.width) * options.height * 4, 255);
+  {
+    const std::lock_guard<std::mutex> lock(plplot_mutex());
+    plstream pls;
+    begin(pls, rgba, series, options);
+    draw_frame(pls, ranges, options, has_legend(series));
+    draw_marker_lines(pls, ranges, options);
+    draw_series(pls, series, ranges, options);
+    if (ranges.points == 0) draw_no_data(pls, ranges);
+    draw_legend(pls, series);
+    pls.eop();
+  }  // the stream ends here: the memory holds the image
+  const cv::Mat drawn(options.height, options.width, CV_8UC4, rgba.data());
+  cv::Mat image;
+  cv::cvtColor(drawn, image, cv::COLOR_RGBA2BGR);
   return image;
 }
 

@@ -155,6 +155,42 @@ TEST(PlotTest, BadSeriesThrowNamingTheSeriesAndFile) {
   EXPECT_FALSE(std::filesystem::exists(png));
 }
 
+TEST(PlotTest, BarsOfCategoriesFillUpFromZeroWithTheirErrorBars) {
+  PlotOptions options;
+  options.title = "Success by scene";
+  options.x_categories = {"default", "narrow_books", "wide_books"};
+  options.y_min = 0.0;
+  options.y_max = 1.0;
+  PlotSeries bars{"rate", {0, 1, 2}, {1.0, 0.25, 0.5}, kBlue, PlotStyle::bars, {0.6, 0.05, 0.2}, {1.0, 0.6, 0.8}};
+  const cv::Mat image = draw_plot({bars}, options);
+  // the first bar is four times the second's height: in a column through each bar's middle
+  // (beside its error bar), four times its pixels; the plot area spans about 11%-97% of the width
+  const auto middle = [&](int category) {
+    const double slot = 0.86 * image.cols / 3.0;
+    return static_cast<int>(0.11 * image.cols + slot * (category + 0.5)) + 20;
+  };
+  const int first = count_colour(image, kBlue, cv::Rect(middle(0), 0, 10, image.rows));
+  const int second = count_colour(image, kBlue, cv::Rect(middle(1), 0, 10, image.rows));
+  EXPECT_NEAR(first, 4.0 * second, 0.3 * second);
+  EXPECT_GT(second, 300);
+  // the error bars are drawn in black over the bars
+  EXPECT_GT(count_colour(image, cv::Scalar(0, 0, 0), cv::Rect(middle(1) - 25, 40, 10, image.rows / 2)), 5);
+
+  PlotSeries points{"held", {1.0, 2.0, 3.0}, {2.0, 3.0, 4.0}, kRed, PlotStyle::points};
+  EXPECT_GT(count_colour(draw_plot({points}, PlotOptions{}), kRed), 20);
+}
+
+TEST(PlotTest, BadErrorBarsAndCategoriesAreNamed) {
+  PlotSeries lopsided{"rate", {0, 1}, {0.5, 0.5}, kBlue, PlotStyle::bars, {0.1}, {0.9, 0.9}};
+  EXPECT_THAT(input_error_of([&] { draw_plot({lopsided}, {}); }), HasSubstr("'rate': error bars need"));
+  PlotSeries inverted{"rate", {0}, {0.5}, kBlue, PlotStyle::bars, {0.9}, {0.1}};
+  EXPECT_THAT(input_error_of([&] { draw_plot({inverted}, {}); }), HasSubstr("error bar 0"));
+  PlotOptions two;
+  two.x_categories = {"a", "b"};
+  PlotSeries third{"rate", {2}, {0.5}, kBlue, PlotStyle::bars};
+  EXPECT_THAT(input_error_of([&] { draw_plot({third}, two); }), HasSubstr("not one of the 2 categories"));
+}
+
 TEST(PlotTest, AnUnwritablePathThrowsAndLeavesTheOldFile) {
   testing::TempDir dir("plot_unwritable");
   const auto png = dir.path() / "force.png";
