@@ -28,6 +28,8 @@ find_package(CLI11 REQUIRED)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs freetype features2d calib3d videoio)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(Tesseract REQUIRED IMPORTED_TARGET tesseract>=5)
+# plots of episodes and batches (PLplot, drawn by its cairo memory device)
+pkg_check_modules(PLplot REQUIRED IMPORTED_TARGET plplot-c++)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(mujoco 2.2 REQUIRED)
 
@@ -125,6 +127,7 @@ librarian_add_library(bridge
 # batches of episodes: results files, shards, a pool of processes (no simulator)
 librarian_add_library(batch
   SOURCES src/batch/results_file.cpp src/batch/shard.cpp src/batch/process_pool.cpp
+          src/batch/statistics.cpp src/batch/summary.cpp src/batch/bench_figures.cpp
   PUBLIC_DEPS nlohmann_json::nlohmann_json
   PRIVATE_DEPS librarian_common spdlog::spdlog)
 librarian_add_library(vision
@@ -175,9 +178,10 @@ librarian_add_library(app
   SOURCES src/app/cli.cpp src/app/common_options.cpp src/app/render_command.cpp src/app/lcc_command.cpp
           src/app/scene_command.cpp src/app/read_command.cpp src/app/vision_command.cpp src/app/grasp_command.cpp
           src/app/grasp_recording.cpp src/app/plot.cpp src/app/video_writer.cpp src/app/twin_command.cpp
-          src/app/batch_command.cpp
+          src/app/batch_command.cpp src/app/report_command.cpp src/app/bench_command.cpp
   PUBLIC_DEPS CLI11::CLI11 opencv_core librarian_evaluation librarian_tasks
-  PRIVATE_DEPS librarian_bridge librarian_batch librarian_sim librarian_vision librarian_lcc librarian_common opencv_imgcodecs opencv_imgproc opencv_videoio spdlog::spdlog)
+  PRIVATE_DEPS librarian_bridge librarian_batch librarian_sim librarian_vision librarian_lcc librarian_common opencv_imgcodecs opencv_imgproc opencv_videoio PkgConfig::PLplot
+               spdlog::spdlog)
 add_executable(librarian src/app/main.cpp)
 target_link_libraries(librarian PRIVATE librarian_app)
 target_compile_options(librarian PRIVATE ${LIBRARIAN_WARNINGS})

@@ -472,6 +472,7 @@ void visual_servo(const Episode& e, BookGrasp& grasp, const Sensed& now, const c
   const Eigen::Isometry3d task_T_camera = e.task_T_base * base_T_camera;
   const Eigen::Isometry3d now_T_start = base_T_camera.inverse() * e.base_T_camera_start;
   const std::vector<vision::LabelQuad> labels = segment_level_labels(frame, image_roll(task_T_camera.linear()), k);
+  sample.labels = labels;
   // until a frame has had it, the target is the set-up's, seen or predicted from where the
   // arm stands still (the reach waits for it): it is sought only near there
   const std::optional<std::size_t> found = follow_label(
@@ -490,6 +491,7 @@ void visual_servo(const Episode& e, BookGrasp& grasp, const Sensed& now, const c
   servo.frames_lost = 0;
   servo.target = labels[*found];
   servo.taken_up = true;
+  sample.target_label = servo.target;
   const cv::Point2d edge = edge_centre(servo.target);
   const double x = (edge.x - k(0, 2)) / k(0, 0);
   const double y = (edge.y - k(1, 2)) / k(1, 1);

@@ -17,6 +17,7 @@
 #include "librarian/batch/process_pool.h"
 #include "librarian/batch/results_file.h"
 #include "librarian/batch/shard.h"
+#include "librarian/batch/summary.h"
 #include "librarian/common/atomic_file.h"
 #include "librarian/common/error.h"
 #include "librarian/common/yaml_fields.h"
@@ -30,7 +31,7 @@ extern "C" void on_batch_signal(int) { g_stop_batch.store(true); }
 
 // one episode of a batch
 struct Episode {
-  std::string kind;   // grasp or read
+  std::string kind;   // grasp, read or track
   std::string scene;  // a scene file; empty: the built-in default
   std::uint64_t seed = 1;
   std::string book;  // grasp: the call number asked for
@@ -55,7 +56,7 @@ std::vector<Episode> plan(const std::vector<EpisodeSet>& sets) {
     const std::optional<std::filesystem::path> scene =
         set.scene.empty() ? std::nullopt : std::optional<std::filesystem::path>(set.scene);
     for (std::uint64_t seed = set.first_seed; seed <= set.last_seed; ++seed) {
-      if (set.kind == "read") {
+      if (set.kind != "grasp") {
         episodes.push_back({set.kind, set.scene, seed, "", static_cast<int>(episodes.size())});
         continue;
       }
@@ -68,7 +69,8 @@ std::vector<Episode> plan(const std::vector<EpisodeSet>& sets) {
 
 void check_kind(const std::string& kind, const std::string& where) {
   if (kind == "fetch") throw InputError(where + ": fetch episodes wait for the fetch command (#29)");
-  if (kind != "grasp" && kind != "read") throw InputError(where + ": kind must be grasp or read, not '" + kind + "'");
+  if (kind != "grasp" && kind != "read" && kind != "track")
+    throw InputError(where + ": kind must be grasp, read or track, not '" + kind + "'");
 }
 
 std::vector<EpisodeSet> load_suite(const std::filesystem::path& file) {
@@ -105,6 +107,7 @@ struct BatchOptions {
   double timeout = 900.0;
   std::string shard;
   std::string gl;
+  std::string video;
 };
 
 // this program: each episode runs the same binary
@@ -115,16 +118,24 @@ std::string librarian_binary_path() {
   return self.string();
 }
 
-batch::Command command_of(const Episode& e, const std::string& gl) {
+// where a grasp episode's video goes, in the batch's --video folder
+std::filesystem::path video_of(const Episode& e, const std::filesystem::path& folder) {
+  return folder / fmt::format("episode_{:04d}_seed_{}.mp4", e.index, e.seed);
+}
+
+batch::Command command_of(const Episode& e, const EpisodeRunSettings& s) {
   batch::Command c{librarian_binary_path()};
   if (e.kind == "grasp") {
     c.insert(c.end(), {"grasp", "--seed", std::to_string(e.seed), "--book", e.book});
-  } else {
+    if (!s.video.empty()) c.insert(c.end(), {"--video", video_of(e, s.video).string()});
+  } else if (e.kind == "read") {
     c.insert(c.end(),
              {"eval-vision", "--seeds", fmt::format("{}..{}", e.seed, e.seed), "--sweep-seconds", "0", "--json"});
+  } else {  // track: the reading view and the papers' tracking sweep
+    c.insert(c.end(), {"eval-vision", "--seeds", fmt::format("{}..{}", e.seed, e.seed), "--json"});
   }
   if (!e.scene.empty()) c.insert(c.end(), {"--scene", e.scene});
-  if (!gl.empty()) c.insert(c.end(), {"--gl", gl});
+  if (!s.gl.empty()) c.insert(c.end(), {"--gl", s.gl});
   return c;
 }
 
@@ -148,42 +159,6 @@ nlohmann::json row_of(const Episode& e, int total, const batch::Shard& shard, co
   row["result"] = result.is_object() ? result : nlohmann::json();
   row["success"] = e.kind == "grasp" && result.is_object() ? result.value("success", false) : !row.contains("failure");
   return row;
-}
-
-std::string summary_table(const std::vector<nlohmann::json>& rows) {
-  struct Totals {
-    int episodes = 0, successes = 0, timed = 0;
-    double time_s = 0.0;
-    std::map<std::string, int> failures;
-  };
-  std::map<std::string, Totals> by;
-  for (const nlohmann::json& row : rows) {
-    Totals& t = by[row.value("kind", "?") + " " + row.value("scene", "?")];
-    ++t.episodes;
-    if (row.value("success", false)) {
-      ++t.successes;
-      if (row["result"].is_object() && row["result"].contains("time_s")) {
-        t.time_s += row["result"]["time_s"].get<double>();
-        ++t.timed;
-      }
-    }
-    if (row.contains("failure")) {
-      ++t.failures[row["failure"].get<std::string>().substr(0, 24)];
-    } else if (row["result"].is_object() && row["result"].contains("failure") && !row.value("success", false)) {
-      ++t.failures[row["result"]["failure"].get<std::string>()];
-    }
-  }
-  std::string table =
-      "| episodes | kind, scene | success | mean time (successes) | failures |\n|---|---|---|---|---|\n";
-  for (const auto& [name, t] : by) {
-    std::string failures;
-    for (const auto& [code, n] : t.failures) failures += fmt::format("{}{} {}", failures.empty() ? "" : ", ", code, n);
-    table += fmt::format("| {} | {} | {}/{} ({:.2f}) | {} | {} |\n", t.episodes, name, t.successes, t.episodes,
-                         t.episodes ? static_cast<double>(t.successes) / t.episodes : 0.0,
-                         t.timed ? fmt::format("{:.2f} s", t.time_s / t.timed) : std::string("-"),
-                         failures.empty() ? "-" : failures);
-  }
-  return table;
 }
 
 // progress: a bar on a terminal, plain lines otherwise
@@ -227,20 +202,20 @@ batch::Shard shard_of(const std::string& text) {
   return batch::shard_from_environment([](const char* name) { return std::getenv(name); }).value_or(batch::Shard{});
 }
 
-int run_batch(const BatchOptions& o) {
-  std::vector<EpisodeSet> sets;
-  if (!o.suite.empty()) {
-    sets = load_suite(o.suite);
-  } else {
-    if (o.episodes < 1) throw InputError("batch: give --suite FILE, or --episodes N (with --scene and --seed)");
-    EpisodeSet set = o.set;
-    check_kind(set.kind, "--kind");
-    set.last_seed = set.first_seed + static_cast<std::uint64_t>(o.episodes) - 1;
-    sets.push_back(set);
-  }
-  const batch::Shard shard = shard_of(o.shard);
+// the episode sets of the command line: a suite file, or --scene, --episodes and --seed
+std::vector<EpisodeSet> sets_of(const BatchOptions& o) {
+  if (!o.suite.empty()) return load_suite(o.suite);
+  if (o.episodes < 1) throw InputError("batch: give --suite FILE, or --episodes N (with --scene and --seed)");
+  EpisodeSet set = o.set;
+  check_kind(set.kind, "--kind");
+  set.last_seed = set.first_seed + static_cast<std::uint64_t>(o.episodes) - 1;
+  return {set};
+}
+
+BatchOutcome run_sets(const std::vector<EpisodeSet>& sets, const EpisodeRunSettings& s) {
+  const batch::Shard shard = shard_of(s.shard);
   const std::vector<Episode> all = plan(sets);
-  batch::ResultsFile results(o.out, o.resume);
+  batch::ResultsFile results(s.out, s.resume);
   std::vector<Episode> todo;
   int done = 0;
   for (const Episode& e : all) {
@@ -252,21 +227,28 @@ int run_batch(const BatchOptions& o) {
     }
   }
   std::vector<batch::Command> commands;
-  for (const Episode& e : todo) commands.push_back(command_of(e, o.gl));
+  for (const Episode& e : todo) commands.push_back(command_of(e, s));
   std::signal(SIGINT, on_batch_signal);
   std::signal(SIGTERM, on_batch_signal);
   Progress progress(done + static_cast<int>(todo.size()), done);
   batch::run_processes(
-      commands, o.jobs, o.timeout,
+      commands, s.jobs, s.timeout,
       [&](std::size_t i, const batch::ProcessResult& r) {
-        const nlohmann::json row = row_of(todo[i], static_cast<int>(all.size()), shard, r);
+        nlohmann::json row = row_of(todo[i], static_cast<int>(all.size()), shard, r);
+        if (!s.video.empty() && todo[i].kind == "grasp" && std::filesystem::exists(video_of(todo[i], s.video)))
+          row["video"] = video_of(todo[i], s.video).string();
         results.append(row);
         progress.episode(row.value("success", false));
       },
       [&] { progress.tick(); }, &g_stop_batch);
   progress.finish();
-  std::cout << summary_table(results.rows());
-  if (g_stop_batch.load()) {
+  return {results.rows(), g_stop_batch.load()};
+}
+
+int run_batch(const BatchOptions& o) {
+  const BatchOutcome outcome = run_sets(sets_of(o), {o.out, o.resume, o.jobs, o.timeout, o.gl, o.shard, o.video});
+  std::cout << batch::summary_table(outcome.rows);
+  if (outcome.stopped) {
     std::cerr << "batch: stopped; --resume finishes it" << std::endl;
     return kRuntimeFailure;
   }
@@ -274,6 +256,10 @@ int run_batch(const BatchOptions& o) {
 }
 
 }  // namespace
+
+BatchOutcome run_suite(const std::filesystem::path& suite, const EpisodeRunSettings& settings) {
+  return run_sets(load_suite(suite), settings);
+}
 
 std::function<int()> add_batch_command(CLI::App& app) {
   auto o = std::make_shared<BatchOptions>();
@@ -289,7 +275,9 @@ std::function<int()> add_batch_command(CLI::App& app) {
   command->add_option("--episodes", o->episodes, "Without --suite: how many episodes, one seed each")
       ->check(CLI::PositiveNumber);
   command->add_option("--seed", *seeds_start, "Without --suite: the first episode's seed (default 1)");
-  command->add_option("--kind", o->set.kind, "Without --suite: grasp (default) or read");
+  command->add_option(
+      "--kind", o->set.kind,
+      "Without --suite: grasp (default), read (a reading view) or track (a reading view and the 80 s tracking sweep)");
   command->add_option("--jobs", o->jobs, "Episodes at a time (default 1)")->check(CLI::Range(1, 64));
   command->add_option("--out", o->out, "The results file (JSONL)")->required();
   command->add_flag("--resume", o->resume, "Finish an interrupted --out, running only the episodes it lacks");
@@ -299,6 +287,9 @@ std::function<int()> add_batch_command(CLI::App& app) {
                       "K/N: run only the K-th of N disjoint slices (default: SLURM_ARRAY_TASK_ID and _COUNT, or "
                       "JOB_COMPLETION_INDEX with LIBRARIAN_SHARD_COUNT, else all)");
   command->add_option("--gl", o->gl, "GL backend of the episodes (osmesa or egl)");
+  command->add_option("--video", o->video,
+                      "Record each grasp episode's video (as `grasp --video`) into this folder: "
+                      "episode_<index>_seed_<seed>.mp4, named in its row");
   return [o, seeds_start] {
     o->set.first_seed = *seeds_start;
     return run_batch(*o);
@@ -344,7 +335,7 @@ std::function<int()> add_merge_command(CLI::App& app) {
       rows.push_back(row);
     }
     if (!out->empty()) write_file_atomically(*out, text);
-    std::cout << summary_table(rows);
+    std::cout << batch::summary_table(rows);
     return static_cast<int>(kSuccess);
   };
 }

@@ -13,10 +13,12 @@
 #include <vector>
 
 #include "librarian/app/batch_command.h"
+#include "librarian/app/bench_command.h"
 #include "librarian/app/grasp_command.h"
 #include "librarian/app/lcc_command.h"
 #include "librarian/app/read_command.h"
 #include "librarian/app/render_command.h"
+#include "librarian/app/report_command.h"
 #include "librarian/app/scene_command.h"
 #include "librarian/app/twin_command.h"
 #include "librarian/app/vision_command.h"
@@ -83,6 +85,8 @@ int run_cli(int argc, const char* const* argv) {
       {"twin", add_twin_command(app)},
       {"batch", add_batch_command(app)},
       {"merge", add_merge_command(app)},
+      {"report", add_report_command(app)},
+      {"bench", add_bench_command(app)},
   };
 
   try {

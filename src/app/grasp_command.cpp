@@ -82,6 +82,7 @@ int run_grasp_command(const GraspCommandOptions& o) {
   if (!o.feature_target.empty()) task.feature = tasks::load_feature_calibration(o.feature_target);
   task.grasp.frames_throughout = !o.video.empty();
   GraspRecorder recorder(path_or_none(o.plot), path_or_none(o.video), 1.0 / task.grasp.camera_period);
+  recorder.set_target(o.book);
   const Outcome outcome =
       o.driver.driver == "sim" ? grasp_refereed(o, task, recorder) : grasp_unrefereed(o, task, recorder);
   // the result first: a plot or video that cannot be written does not lose it

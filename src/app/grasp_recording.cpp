@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <opencv2/imgproc.hpp>
 
@@ -75,8 +76,32 @@ cv::Mat GraspRecorder::with_strip(const cv::Mat& frame, const controllers::Grasp
   return both;
 }
 
+void GraspRecorder::draw_labels(cv::Mat& frame, const controllers::GraspSample& s) const {
+  const auto outline = [&](const vision::LabelQuad& label, const cv::Scalar& colour, int thickness) {
+    std::vector<cv::Point> corners;
+    for (const cv::Point2f& c : label.corners) corners.emplace_back(cvRound(c.x), cvRound(c.y));
+    cv::polylines(frame, corners, true, colour, thickness, cv::LINE_AA);
+  };
+  for (const vision::LabelQuad& label : s.labels) outline(label, cv::Scalar(0, 210, 255), 1);
+  if (!s.target_label) return;
+  outline(*s.target_label, cv::Scalar(60, 220, 60), 2);
+  // the name above the label, or below it when the label is at the top of the view
+  const cv::Point2f top = s.target_label->corners[0];
+  const std::string name = target_.empty() ? std::string("target") : "target " + target_;
+  const int y = top.y > 18.0f ? cvRound(top.y) - 6 : cvRound(s.target_label->corners[3].y) + 16;
+  const cv::Point at(std::clamp(cvRound(top.x), 2, std::max(2, frame.cols - 8 * static_cast<int>(name.size()))), y);
+  cv::putText(frame, name, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+  cv::putText(frame, name, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 220, 60), 1, cv::LINE_AA);
+}
+
+std::string GraspRecorder::video_codec() const { return video_ ? video_->codec() : std::string(); }
+
 void GraspRecorder::on_cycle(const controllers::GraspSample& s, const cv::Mat* frame) {
-  if (frame && video_) video_->add(with_strip(*frame, s));
+  if (frame && video_) {
+    cv::Mat annotated = frame->clone();
+    draw_labels(annotated, s);
+    video_->add(with_strip(annotated, s));
+  }
   if (s.lateral_error) {
     error_t_.push_back(s.time);
     error_mm_.push_back(*s.lateral_error * 1000.0);
@@ -95,7 +120,11 @@ void GraspRecorder::on_cycle(const controllers::GraspSample& s, const cv::Mat* f
 }
 
 void GraspRecorder::finish(const controllers::GraspParameters& p) {
-  if (video_ && video_->frames() > 0) video_->finish();
+  if (video_ && video_->frames() > 0) {
+    video_->finish();
+    spdlog::info("video: {} ({}, {} frames at {:g} frames/s)", video_->path().string(), video_->codec(),
+                 video_->frames(), frame_rate_);
+  }
   if (!plot_dir_ || !started_) return;
   std::filesystem::create_directories(*plot_dir_);
   PlotOptions force;

@@ -9,6 +9,7 @@
 #include <string>
 #include <system_error>
 #include <utility>
+#include <vector>
 
 #include "librarian/common/error.h"
 
@@ -23,15 +24,32 @@ std::string lower(std::string text) {
 
 std::string describe(cv::Size size) { return std::to_string(size.width) + "x" + std::to_string(size.height); }
 
+// opens `writer` on `file` with the first codec of `codecs` (fourcc, name) that ffmpeg has; the
+// name of the one taken, or empty when none opens (`reason`: OpenCV's message, if any)
+std::string open_first(cv::VideoWriter& writer, const std::filesystem::path& file,
+                       const std::vector<std::pair<int, std::string>>& codecs, double fps, cv::Size size,
+                       std::string& reason) {
+  for (const auto& [fourcc, name] : codecs) {
+    try {
+      if (writer.open(file.string(), cv::CAP_FFMPEG, fourcc, fps, size, true) && writer.isOpened()) return name;
+    } catch (const cv::Exception& failure) {
+      reason = std::string(": ") + failure.what();
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 VideoFile::VideoFile(std::filesystem::path path, double fps, cv::Size size) : path_(std::move(path)), size_(size) {
   const std::string extension = lower(path_.extension().string());
-  int fourcc = 0;
+  std::vector<std::pair<int, std::string>> codecs;
   if (extension == ".mp4") {
-    fourcc = cv::VideoWriter::fourcc('m', 'p', '4', 'v');  // MPEG-4 part 2: in every Debian ffmpeg, unlike H.264
+    // H.264 plays everywhere; MPEG-4 part 2 is in every ffmpeg, for one built without an H.264 encoder
+    codecs = {{cv::VideoWriter::fourcc('a', 'v', 'c', '1'), "h264"},
+              {cv::VideoWriter::fourcc('m', 'p', '4', 'v'), "mpeg4"}};
   } else if (extension == ".avi") {
-    fourcc = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+    codecs = {{cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), "mjpeg"}};
   } else {
     throw InputError(path_.string() + ": a video must end in .mp4 or .avi");
   }
@@ -58,14 +76,9 @@ VideoFile::VideoFile(std::filesystem::path path, double fps, cv::Size size) : pa
     if (!probe) throw InputError(partial_.string() + ": cannot write a video here");
   }
   writer_ = std::make_unique<cv::VideoWriter>();
-  bool opened = false;
   std::string reason;
-  try {
-    opened = writer_->open(partial_.string(), cv::CAP_FFMPEG, fourcc, fps, size_, true) && writer_->isOpened();
-  } catch (const cv::Exception& failure) {
-    reason = std::string(": ") + failure.what();
-  }
-  if (!opened) {
+  codec_ = open_first(*writer_, partial_, codecs, fps, size_, reason);
+  if (codec_.empty()) {
     abandon();
     throw InputError(path_.string() + ": OpenCV's ffmpeg backend cannot open the video (" + extension.substr(1) + ")" +
                      reason);

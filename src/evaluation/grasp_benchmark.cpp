@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <map>
@@ -48,6 +49,22 @@ GraspReport refused_report(const scene::GeneratedBook& book, const tasks::GraspT
 // the true size and weight beyond the gripper's limits (for scoring the refusals)
 bool beyond_limits(const scene::GeneratedBook& book, const controllers::GraspLimits& limits) {
   return book.size[0] > limits.max_width || book.mass > limits.max_mass;
+}
+
+// the simulator's counters now (the wall time: of this process's steady clock)
+SimulationCost cost_so_far(const sim::SimSession& session) {
+  SimulationCost c;
+  c.physics_steps = session.world().physics_steps();
+  c.rendered_frames = session.renderer_if_made() ? session.renderer_if_made()->frames() : 0;
+  c.simulated_s = session.world().time();
+  c.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return c;
+}
+
+SimulationCost cost_since(const SimulationCost& before, const sim::SimSession& session) {
+  const SimulationCost now = cost_so_far(session);
+  return {now.physics_steps - before.physics_steps, now.rendered_frames - before.rendered_frames,
+          now.simulated_s - before.simulated_s, now.wall_s - before.wall_s};
 }
 
 }  // namespace
@@ -103,9 +120,11 @@ GraspReport run_refereed_grasp(const RobotMaker& make_robot, const RefereedGrasp
     referee.place_at_reading_view(offset, options.task.reach);
   } catch (const OutOfReachError& e) {
     // a refusal before anything moves: the reading view in front of the book is out of reach
-    return refused_report(
+    GraspReport refused = refused_report(
         book, tasks::refused_before_moving(book.call_number, controllers::GraspFailure::refused_out_of_reach,
                                            std::string("out of reach: ") + e.what()));
+    refused.beyond_limits = beyond_limits(book, controllers::grasp_limits(options.task.grasp.grasp));
+    return refused;
   }
   tasks::start_robot(robot.robot());
 
@@ -118,9 +137,14 @@ GraspReport run_refereed_grasp(const RobotMaker& make_robot, const RefereedGrasp
   if (options.outside_view && observer) outside.emplace(sim::find_session(robot.robot()), observer);
   observers.add(outside ? &*outside : observer);
   const kinematics::ArmModel arm = kinematics::librarian_arm_model();
+  const std::shared_ptr<sim::SimSession> session = sim::find_session(robot.robot());
+  const SimulationCost before = cost_so_far(*session);
   const tasks::GraspTaskResult result =
       tasks::run_grasp_task(robot.robot(), arm, catalog, book.call_number, *engine, task, &observers);
-  return referee.score(result);
+  GraspReport report = referee.score(result);
+  report.beyond_limits = beyond_limits(book, controllers::grasp_limits(options.task.grasp.grasp));
+  report.simulation = cost_since(before, *session);
+  return report;
 }
 
 std::optional<LabelInView> find_label_in_view(sim::SimSession& sim, const hal::Robot& robot,

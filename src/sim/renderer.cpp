@@ -84,6 +84,7 @@ cv::Mat Renderer::render_camera(Data& data, mjvCamera& camera, int scale) {
   const int width = width_ * scale, height = height_ * scale;
   check_buffer(m, width, height);
   gl_->make_current();
+  ++frames_;
   // the camera's fovy spans the viewport's height, so a larger viewport sees the same field
   const mjrRect viewport{0, 0, width, height};
   cv::Mat scaled_rgb;

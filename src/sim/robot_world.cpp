@@ -224,6 +224,7 @@ void RobotWorld::advance(double duration) {
     apply_servos();
     sleep_.step2(data_.get());
   }
+  physics_steps_ += steps;
   // mj_step2 integrates after computing poses: refresh them so images and sites match the
   // state the devices report
   mj_kinematics(m, data_.get());

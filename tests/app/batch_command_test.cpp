@@ -152,6 +152,25 @@ TEST(BatchCommandTest, AnEpisodePastItsTimeoutIsKilledAndTheBatchGoesOn) {
   }
 }
 
+TEST(BatchCommandTest, EachGraspEpisodeRecordsItsVideoNamedInItsRow) {
+  TempDir dir("batch_video");
+  const auto out = dir.path() / "v.jsonl";
+  const auto videos = dir.path() / "videos";
+  const auto result =
+      run_librarian("batch --episodes 1 --seed 1 --video " + videos.string() + " --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const std::vector<nlohmann::json> rows = rows_of(out);
+  ASSERT_EQ(rows.size(), 1u);
+  const std::filesystem::path video = videos / "episode_0000_seed_1.mp4";
+  EXPECT_EQ(rows[0].value("video", ""), video.string());
+  const auto probe = testing::run_program("/usr/bin/ffprobe",
+                                          "-v error -select_streams v:0 -count_frames "
+                                          "-show_entries stream=codec_name,nb_read_frames -of csv=p=0 " +
+                                              video.string());
+  ASSERT_EQ(probe.exit_code, 0) << probe.stderr_text;
+  EXPECT_THAT(probe.stdout_text, HasSubstr("h264,"));
+}
+
 TEST(BatchCommandTest, MergeRefusesShardsWithAnEpisodeMissingOrTwice) {
   TempDir dir("merge_bad");
   const auto write = [&](const std::string& name, const std::vector<int>& indices) {

@@ -19,6 +19,7 @@ namespace {
 TEST(GraspRecordingTest, PlotsAndVideoOfAGraspThatRan) {
   testing::TempDir dir("grasp_recording");
   GraspRecorder recorder(dir.path() / "plots", dir.path() / "grasp.avi", 24.0);
+  recorder.set_target("QA76 .A1");
   const cv::Mat frame(240, 640, CV_8UC3, cv::Scalar(60, 120, 180));
   recorder.on_grasp_start(frame);
   for (int i = 0; i < 50; ++i) {
@@ -28,6 +29,13 @@ TEST(GraspRecordingTest, PlotsAndVideoOfAGraspThatRan) {
     s.force = Eigen::Vector3d(0.1, 0.0, -0.5);
     s.gripper_width = 0.01;
     if (i % 10 == 0) s.lateral_error = 0.002 * std::exp(-0.1 * i);
+    if (i == 0) {
+      // the first frame's labels as segmented, the target's among them
+      vision::LabelQuad label;
+      label.corners = {cv::Point2f(300, 100), cv::Point2f(340, 100), cv::Point2f(340, 160), cv::Point2f(300, 160)};
+      s.labels = {label};
+      s.target_label = label;
+    }
     recorder.on_cycle(s, i % 10 == 0 ? &frame : nullptr);
   }
   recorder.finish(controllers::GraspParameters{});
@@ -44,6 +52,17 @@ TEST(GraspRecordingTest, PlotsAndVideoOfAGraspThatRan) {
   EXPECT_EQ(first.rows, 240 + 80);
   EXPECT_NEAR(cv::mean(first(cv::Rect(0, 0, 640, 200)))[2], 180.0, 8.0);  // the camera's frame on top
   EXPECT_GT(cv::mean(first(cv::Rect(0, 250, 640, 60)))[0], 200.0);        // the strip's light ground
+  // the target's outline in green on the first frame, and its name above it; none on the next
+  const auto green = [](const cv::Mat& image) {
+    cv::Mat mask;
+    cv::inRange(image, cv::Scalar(0, 170, 0), cv::Scalar(120, 255, 120), mask);
+    return cv::countNonZero(mask);
+  };
+  EXPECT_GT(green(first(cv::Rect(290, 70, 70, 100))), 100);
+  EXPECT_EQ(green(first(cv::Rect(0, 0, 250, 240))), 0);
+  cv::Mat second;
+  ASSERT_TRUE(video.read(second));
+  EXPECT_EQ(green(second), 0);
 }
 
 TEST(GraspRecordingTest, NoPlotsForAGraspThatNeverStartedAndBadPathsAreInputErrors) {

@@ -10,6 +10,7 @@
 #include "librarian/common/error.h"
 #include "support/input_error.h"
 #include "support/paths.h"
+#include "support/run_command.h"
 
 namespace librarian::app {
 namespace {
@@ -60,6 +61,12 @@ TEST(VideoFileTest, WritesAnMp4ThatReadsBackFrameForFrame) {
   const ReadBack back = read_back(path);
   EXPECT_EQ(back.frames, 21);
   EXPECT_EQ(back.size, kSize);
+  // Debian's ffmpeg encodes H.264 (libx264), and ffprobe, a player's own reader, agrees
+  EXPECT_EQ(video.codec(), "h264");
+  const auto probe = testing::run_program(
+      "/usr/bin/ffprobe", "-v error -select_streams v:0 -show_entries stream=codec_name -of csv=p=0 " + path.string());
+  EXPECT_EQ(probe.exit_code, 0) << probe.stderr_text;
+  EXPECT_EQ(probe.stdout_text, "h264\n");
 }
 
 TEST(VideoFileTest, WritesAnAvi) {

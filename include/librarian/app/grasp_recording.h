@@ -29,6 +29,11 @@ class GraspRecorder final : public tasks::GraspTaskObserver {
   GraspRecorder(std::optional<std::filesystem::path> plot_dir, std::optional<std::filesystem::path> video,
                 double frame_rate);
 
+  /// The book sought, written beside its label in the video (the call number as asked).
+  void set_target(std::string call_number) { target_ = std::move(call_number); }
+  /// The video's codec ("h264", "mpeg4" or "mjpeg"), once its first frame has come; else empty.
+  std::string video_codec() const;
+
   void on_grasp_start(const cv::Mat& first_view) override;
   void on_cycle(const controllers::GraspSample& sample, const cv::Mat* frame) override;
 
@@ -42,6 +47,8 @@ class GraspRecorder final : public tasks::GraspTaskObserver {
   static constexpr double kStripNewtons = 30.0;  // N at the strip's top
   // `frame` over a strip with the push on the wrist so far and the cycle's phase
   cv::Mat with_strip(const cv::Mat& frame, const controllers::GraspSample& sample) const;
+  // the frame's labels as the robot segmented them, the target's highlighted and named
+  void draw_labels(cv::Mat& frame, const controllers::GraspSample& sample) const;
 
   std::optional<std::filesystem::path> plot_dir_;
   std::optional<std::filesystem::path> video_path_;
@@ -53,6 +60,7 @@ class GraspRecorder final : public tasks::GraspTaskObserver {
   bool started_ = false;
   controllers::GraspPhase last_phase_ = controllers::GraspPhase::reach;
   int cycle_ = 0;
+  std::string target_;
 };
 
 }  // namespace librarian::app

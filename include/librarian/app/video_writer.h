@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <string>
 
 #include <opencv2/core.hpp>
 
@@ -16,8 +17,8 @@ namespace librarian::app {
 /// Writes BGR frames of one size to an MP4 (or AVI) file through OpenCV's ffmpeg backend; the
 /// file appears, complete, only at finish(). Frames go to a temporary file beside it
 /// (`.NAME.partial.EXT`, keeping the extension from which ffmpeg picks the container), so an
-/// existing file is never corrupted by a failed run. MP4 uses the `mp4v` codec (MPEG-4 part 2),
-/// AVI `MJPG`.
+/// existing file is never corrupted by a failed run. MP4 is H.264 where the system's ffmpeg
+/// has an encoder for it (Debian's has libx264), MPEG-4 part 2 otherwise; AVI is Motion JPEG.
 class VideoFile {
  public:
   /// Opens the temporary file; creates missing parent folders.
@@ -41,6 +42,8 @@ class VideoFile {
 
   /// Frames added so far.
   int frames() const { return frames_; }
+  /// The codec the file is written with: "h264", "mpeg4" or "mjpeg".
+  const std::string& codec() const { return codec_; }
   /// Where the video goes.
   const std::filesystem::path& path() const { return path_; }
   /// The temporary file frames go to until finish().
@@ -54,6 +57,7 @@ class VideoFile {
   cv::Size size_;
   std::unique_ptr<cv::VideoWriter> writer_;  ///< null once finished, abandoned or moved from
   int frames_ = 0;
+  std::string codec_;
 };
 
 }  // namespace librarian::app

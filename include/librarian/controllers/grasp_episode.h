@@ -111,6 +111,11 @@ struct GraspSample {
   std::optional<double> lean;           ///< the book's lean (rad), smoothed, on those cycles
   double roll = 0.0;                    ///< the tool's roll (rad), every cycle
   double velocity_scale = 1.0;          ///< how much the joint velocities had to be scaled
+  /// On cycles with a new frame: the labels segmented in it (left image, px) and the target's
+  /// among them when the servo followed it. For observers (a video's overlays); the servo
+  /// does not read them back.
+  std::vector<vision::LabelQuad> labels;
+  std::optional<vision::LabelQuad> target_label;
 };
 
 /// Called after every cycle; `frame` is the left image when one was grabbed this cycle.

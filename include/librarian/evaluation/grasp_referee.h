@@ -42,6 +42,15 @@ const char* to_string(ScoredFailure failure);
 inline constexpr double kMaxTurnInGrip = 30.0;
 
 /// One refereed grasp: the episode's own result, and what the ground truth says of it.
+/// What an episode cost the simulator, from the start of the episode to its end.
+struct SimulationCost {
+  long physics_steps = 0;    ///< MuJoCo steps
+  long rendered_frames = 0;  ///< images rendered (cameras and outside views)
+  double simulated_s = 0.0;  ///< s of simulated time
+  double wall_s = 0.0;       ///< s of wall time of this process
+  double real_time_factor() const { return wall_s > 0.0 ? simulated_s / wall_s : 0.0; }
+};
+
 struct GraspReport {
   tasks::GraspTaskResult episode;                      ///< the episode as the robot knows it
   bool success = false;                                ///< held, clear of the shelf, firm, and no neighbour moved 1 cm
@@ -68,6 +77,9 @@ struct GraspReport {
   /// physics held them still where real ones might have moved (physics.dynamic_radius too
   /// small for this grasp). Empty when none was
   std::vector<std::string> welded_books_touched;
+  /// the book truly wider or heavier than the gripper's limits: its right answer is a refusal
+  bool beyond_limits = false;
+  SimulationCost simulation;  ///< zero for a refusal before anything moved
 };
 
 /// The report as JSON: the episode's (tasks::to_json) with the referee's success and reason,

@@ -48,6 +48,8 @@ class Renderer {
   cv::Mat render(Data& data, const FreeView& view);
 
   int width() const { return width_; }
+  /// Images rendered so far (each render() call is one, whatever its scale or view).
+  long frames() const { return frames_; }
   int height() const { return height_; }
   const GlContext& gl() const { return *gl_; }
 
@@ -62,6 +64,7 @@ class Renderer {
   mjvOption option_;
   mjrContext context_;
   cv::Mat rgb_;  // reused read-back buffer, at the image size
+  long frames_ = 0;
 };
 
 }  // namespace librarian::sim

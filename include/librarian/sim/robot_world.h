@@ -72,6 +72,8 @@ class RobotWorld {
   /// Advances physics by whole timesteps until `duration` has elapsed (at least one step).
   /// Poses (bodies, sites, cameras) are brought up to date with the new state.
   void advance(double duration);
+  /// Physics steps taken since the world was made (advance() takes whole timesteps).
+  long physics_steps() const { return physics_steps_; }
 
   Eigen::VectorXd arm_position() const;
   Eigen::VectorXd arm_velocity() const;
@@ -144,6 +146,7 @@ class RobotWorld {
   double finger_force_ = 20.0;
   std::vector<mjtNum> scratch_acceleration_;
   std::vector<mjtNum> scratch_torque_;
+  long physics_steps_ = 0;
 };
 
 }  // namespace librarian::sim

@@ -47,6 +47,8 @@ class SimSession final : public hal::BackendState {
   const scene::World& ground_truth() const { return world_files_; }
   /// The renderer, made on first use (GL context included). @throws RuntimeError.
   Renderer& renderer();
+  /// The renderer if a camera has asked for one yet, else nullptr.
+  const Renderer* renderer_if_made() const { return renderer_.get(); }
   /// The stereo camera's calibration at `readout`, computed from the model on first use:
   /// exact, as the simulation renders it. The camera device tells the robot this with the
   /// scene's calibration errors (camera_errors.h); the referee's ground truth is this.
