@@ -169,7 +169,7 @@ librarian_add_library(tasks
 # the referee, on the simulator's side: set-ups and scores from the ground truth
 librarian_add_library(evaluation
   SOURCES src/evaluation/grasp_referee.cpp src/evaluation/grasp_benchmark.cpp src/evaluation/vision_evaluation.cpp
-          src/evaluation/outside_view.cpp
+          src/evaluation/outside_view.cpp src/evaluation/simulation_cost.cpp
   PUBLIC_DEPS librarian_tasks librarian_sim librarian_scene nlohmann_json::nlohmann_json
   PRIVATE_DEPS librarian_common opencv_imgcodecs opencv_imgproc spdlog::spdlog)
 

@@ -473,6 +473,7 @@ void visual_servo(const Episode& e, BookGrasp& grasp, const Sensed& now, const c
   const Eigen::Isometry3d now_T_start = base_T_camera.inverse() * e.base_T_camera_start;
   const std::vector<vision::LabelQuad> labels = segment_level_labels(frame, image_roll(task_T_camera.linear()), k);
   sample.labels = labels;
+  sample.image_size = frame.size();
   // until a frame has had it, the target is the set-up's, seen or predicted from where the
   // arm stands still (the reach waits for it): it is sought only near there
   const std::optional<std::size_t> found = follow_label(

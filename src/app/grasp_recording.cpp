@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include <unistd.h>
 
@@ -46,11 +47,50 @@ GraspRecorder::GraspRecorder(std::optional<std::filesystem::path> plot_dir, std:
   }
 }
 
+void GraspRecorder::on_target_identified(const cv::Mat& view, const std::vector<vision::LabelQuad>& labels,
+                                         const std::vector<std::string>& readings, std::size_t target) {
+  if (!video_path_) return;
+  reading_view_ = view.clone();
+  // lines and text as thick as the view is larger than the frames it is shrunk to
+  const double scale = 0.35 * std::max(1.0, view.cols / 640.0);
+  const int line = std::max(1, cvRound(view.cols / 640.0));
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    const bool is_target = i == target;
+    std::vector<cv::Point> corners;
+    for (const cv::Point2f& c : labels[i].corners) corners.emplace_back(cvRound(c.x), cvRound(c.y));
+    cv::polylines(reading_view_, corners, true, is_target ? cv::Scalar(60, 220, 60) : cv::Scalar(0, 210, 255),
+                  is_target ? 3 * line : line, cv::LINE_AA);
+    if (i >= readings.size()) continue;
+    // each reading under its label, a line for each of its parts as the label has them, the
+    // target's in green
+    const cv::Scalar colour = is_target ? cv::Scalar(60, 220, 60) : cv::Scalar(0, 210, 255);
+    std::istringstream parts(readings[i]);
+    int row = 1;
+    for (std::string part; parts >> part; ++row) {
+      const cv::Point at(cvRound(labels[i].corners[3].x), cvRound(labels[i].corners[3].y) + cvRound(row * 30 * scale));
+      cv::putText(reading_view_, part, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 3 * line, cv::LINE_AA);
+      cv::putText(reading_view_, part, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, line, cv::LINE_AA);
+    }
+  }
+}
+
 void GraspRecorder::on_grasp_start(const cv::Mat& first_view) {
   started_ = true;
-  if (video_path_)
-    video_ = std::make_unique<VideoFile>(*video_path_, frame_rate_,
-                                         cv::Size(first_view.cols, first_view.rows + kStripHeight));
+  if (!video_path_) return;
+  video_ =
+      std::make_unique<VideoFile>(*video_path_, frame_rate_, cv::Size(first_view.cols, first_view.rows + kStripHeight));
+  if (reading_view_.empty()) return;
+  // the reading view, at the frames' size, for two seconds before the grasp
+  cv::Mat view;
+  cv::resize(reading_view_, view, first_view.size(), 0.0, 0.0, cv::INTER_AREA);
+  cv::Mat strip(kStripHeight, view.cols, CV_8UC3, cv::Scalar(250, 250, 250));
+  const std::string text =
+      target_.empty() ? std::string("reading view: the target identified") : "reading view: " + target_ + " identified";
+  cv::putText(strip, text, cv::Point(6, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
+  cv::Mat both;
+  cv::vconcat(view, strip, both);
+  for (int i = 0; i < static_cast<int>(std::lround(2.0 * frame_rate_)); ++i) video_->add(both);
+  reading_view_.release();
 }
 
 cv::Mat GraspRecorder::with_strip(const cv::Mat& frame, const controllers::GraspSample& s) const {
@@ -76,13 +116,22 @@ cv::Mat GraspRecorder::with_strip(const cv::Mat& frame, const controllers::Grasp
   return both;
 }
 
-void GraspRecorder::draw_labels(cv::Mat& frame, const controllers::GraspSample& s) const {
+void GraspRecorder::draw_labels(cv::Mat& frame, const controllers::GraspSample& s) {
   const auto outline = [&](const vision::LabelQuad& label, const cv::Scalar& colour, int thickness) {
     std::vector<cv::Point> corners;
     for (const cv::Point2f& c : label.corners) corners.emplace_back(cvRound(c.x), cvRound(c.y));
     cv::polylines(frame, corners, true, colour, thickness, cv::LINE_AA);
   };
-  for (const vision::LabelQuad& label : s.labels) outline(label, cv::Scalar(0, 210, 255), 1);
+  // each label under its track's id, as the robot's tracker follows them from frame to frame
+  if (s.image_size.area() > 0) {
+    for (const vision::Track& track : tracker_.update(s.labels, s.image_size)) {
+      if (track.state == vision::TrackState::predicted) continue;
+      outline(track.label, cv::Scalar(0, 210, 255), 1);
+      const cv::Point at(cvRound(track.label.corners[3].x), cvRound(track.label.corners[3].y) + 12);
+      cv::putText(frame, fmt::format("#{}", track.id), at, cv::FONT_HERSHEY_SIMPLEX, 0.35, cv::Scalar(0, 210, 255), 1,
+                  cv::LINE_AA);
+    }
+  }
   if (!s.target_label) return;
   outline(*s.target_label, cv::Scalar(60, 220, 60), 2);
   // the name above the label, or below it when the label is at the top of the view

@@ -67,21 +67,30 @@ void grasp_figures(const std::string& b, const std::vector<const nlohmann::json*
                    std::vector<BenchFigure>& out) {
   int within = 0, held = 0, beyond = 0, refused = 0;
   double time_s = 0.0, width_cm = 0.0;
+  std::map<std::string, bool> held_by_key, refused_by_key;
   for (const nlohmann::json* row : rows) {
     const nlohmann::json& r = result_of(*row);
+    const std::string key = row->value("key", "");
     if (r.value("beyond_limits", false)) {
       ++beyond;
-      if (r.value("refused", false) && r.value("failure", "") != "refused_out_of_reach") ++refused;
+      const bool right = r.value("refused", false) && r.value("failure", "") != "refused_out_of_reach";
+      refused += right ? 1 : 0;
+      refused_by_key[key] = right;
       continue;
     }
     ++within;
+    held_by_key[key] = row->value("success", false);
     if (!row->value("success", false)) continue;
     ++held;
     time_s += number_at(r, {"time_s"}, 0.0);
     width_cm += number_at(r, {"book_width_cm"}, 0.0);
   }
   out.push_back(rate(b + ".success", "grasp success, books within the limits", held, within));
-  if (beyond > 0) out.push_back(rate(b + ".refusals", "books beyond the limits refused", refused, beyond));
+  out.back().outcomes = held_by_key;
+  if (beyond > 0) {
+    out.push_back(rate(b + ".refusals", "books beyond the limits refused", refused, beyond));
+    out.back().outcomes = refused_by_key;
+  }
   out.push_back(lower_better(b + ".s_per_cm", "grasp time per cm of book (successes, simulated)",
                              width_cm > 0.0 ? time_s / width_cm : kNaN, 0.10, 0.0, "s", 1.5));
   out.push_back(lower_better(b + ".time_s", "grasp time, mean of the successes (simulated)",
@@ -129,8 +138,10 @@ void track_figures(const std::string& b, const std::vector<const nlohmann::json*
 void cost_figures(const std::string& b, const std::vector<nlohmann::json>& rows, std::vector<BenchFigure>& out) {
   int completed = 0;
   double wall = 0.0, steps = 0.0, frames = 0.0, simulated = 0.0, simulated_wall = 0.0;
+  std::map<std::string, bool> completed_by_key;
   for (const nlohmann::json& row : rows) {
     if (!row.contains("failure")) ++completed;
+    completed_by_key[row.value("key", "")] = !row.contains("failure");
     wall += row.value("wall_s", 0.0);
     const nlohmann::json& r = result_of(row);
     const double w = number_at(r, {"simulation", "wall_s"}, 0.0);
@@ -142,6 +153,7 @@ void cost_figures(const std::string& b, const std::vector<nlohmann::json>& rows,
   }
   out.push_back(rate(b + ".completed", "episodes that gave a result (no crash, hang or error)", completed,
                      static_cast<int>(rows.size())));
+  out.back().outcomes = completed_by_key;
   const double mean_wall = rows.empty() ? kNaN : wall / static_cast<double>(rows.size());
   out.push_back(reported(b + ".episodes_per_hour_per_core", "episodes an hour a core (one process each)",
                          mean_wall > 0.0 ? 3600.0 / mean_wall : kNaN, ""));
@@ -168,15 +180,47 @@ std::string papers_text(const BenchFigure& f) {
   return f.unit.empty() ? fmt::format("{:g}", f.papers) : fmt::format("{:g} {}", f.papers, f.unit);
 }
 
+// of the episodes both runs share (none: shared 0), those lost and those gained
+struct Changes {
+  int lost = 0, gained = 0, shared = 0;
+};
+
+Changes changes(const BenchFigure& current, const BenchFigure& base) {
+  Changes c;
+  for (const auto& [key, now] : current.outcomes) {
+    const auto then = base.outcomes.find(key);
+    if (then == base.outcomes.end()) continue;
+    ++c.shared;
+    c.lost += then->second && !now ? 1 : 0;
+    c.gained += !then->second && now ? 1 : 0;
+  }
+  return c;
+}
+
+void judge_rate(const BenchFigure& current, const BenchFigure& base, FigureVerdict& v) {
+  constexpr double kSignificance = 0.05;
+  const Changes c = changes(current, base);
+  if (c.shared > 0) {
+    // the same episodes run again: only those that changed tell
+    const double p = mcnemar_drop_p(c.lost, c.gained);
+    v.regression = p < kSignificance;
+    if (v.regression)
+      v.why =
+          fmt::format("{} of {} episodes lost, {} gained: McNemar P = {:.3g} < 0.05", c.lost, c.shared, c.gained, p);
+    return;
+  }
+  const double p = fisher_drop_p(current.successes, current.trials, base.successes, base.trials);
+  v.regression = p < kSignificance;
+  if (v.regression)
+    v.why = fmt::format("{}/{} against {}/{}: Fisher P = {:.3g} < 0.05", current.successes, current.trials,
+                        base.successes, base.trials, p);
+}
+
 FigureVerdict judge(const BenchFigure& current, const BenchFigure& base) {
   FigureVerdict v{current, true, base, false, ""};
   if (std::isnan(current.value) || std::isnan(base.value)) return v;
   if (current.kind == FigureKind::rate) {
-    if (is_significant_drop(current.successes, current.trials, base.value)) {
-      v.regression = true;
-      v.why = fmt::format("dropped: P(<= {} of {} | {:.3f}) = {:.3g} < 0.05", current.successes, current.trials,
-                          base.value, binomial_lower_tail(current.successes, current.trials, base.value));
-    }
+    judge_rate(current, base, v);
   } else if (current.kind == FigureKind::lower_better) {
     const double limit = base.value * (1.0 + base.relative_tolerance) + base.absolute_tolerance;
     if (current.value > limit) {
@@ -240,6 +284,7 @@ nlohmann::json to_json(const std::vector<BenchFigure>& figures) {
                    {"absolute_tolerance", f.absolute_tolerance},
                    {"papers", number(f.papers)},
                    {"unit", f.unit}});
+    if (!f.outcomes.empty()) out.back()["outcomes"] = f.outcomes;
   }
   return {{"figures", out}};
 }
@@ -268,6 +313,7 @@ std::vector<BenchFigure> figures_from_json(const nlohmann::json& json, const std
       f.absolute_tolerance = j.value("absolute_tolerance", 0.0);
       f.papers = j.contains("papers") && j["papers"].is_number() ? j["papers"].get<double>() : kNaN;
       f.unit = j.value("unit", "");
+      if (j.contains("outcomes")) f.outcomes = j.at("outcomes").get<std::map<std::string, bool>>();
       if (f.kind == FigureKind::rate && (f.trials < 0 || f.successes < 0 || f.successes > f.trials))
         throw InputError(at + ": successes must be in [0, trials]");
       if (f.relative_tolerance < 0.0 || f.absolute_tolerance < 0.0) throw InputError(at + ": a tolerance must be >= 0");

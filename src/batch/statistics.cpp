@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "librarian/common/error.h"
 
@@ -70,11 +71,27 @@ double binomial_lower_tail(int k, int n, double p) {
   return std::min(1.0, sum);
 }
 
-bool is_significant_drop(int successes, int trials, double baseline_rate, double significance) {
-  check_unit(significance, "significance", true);
-  check_unit(baseline_rate, "the baseline's rate", false);
-  if (trials <= 0 || successes >= baseline_rate * trials) return false;
-  return binomial_lower_tail(successes, trials, baseline_rate) < significance;
+double fisher_drop_p(int successes, int trials, int baseline_successes, int baseline_trials) {
+  for (const auto& [k, n] : {std::pair{successes, trials}, std::pair{baseline_successes, baseline_trials}}) {
+    if (n < 0 || k < 0 || k > n)
+      throw InputError("a rate of " + std::to_string(k) + " successes in " + std::to_string(n) + " trials");
+  }
+  // the first sample's successes, given both margins, are hypergeometric
+  const int all = trials + baseline_trials, succeeded = successes + baseline_successes;
+  const auto log_choose = [](int n, int k) {
+    return std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0);
+  };
+  double p = 0.0;
+  for (int i = std::max(0, trials - (all - succeeded)); i <= successes; ++i) {
+    p += std::exp(log_choose(succeeded, i) + log_choose(all - succeeded, trials - i) - log_choose(all, trials));
+  }
+  return std::min(1.0, p);
+}
+
+double mcnemar_drop_p(int lost, int gained) {
+  if (lost < 0 || gained < 0) throw InputError("McNemar's test of negative counts");
+  // P(X >= lost) for X ~ Binomial(lost + gained, 1/2) is P(X <= gained) by symmetry
+  return binomial_lower_tail(gained, lost + gained, 0.5);
 }
 
 }  // namespace librarian::batch

@@ -4,7 +4,6 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <exception>
 #include <map>
@@ -49,22 +48,6 @@ GraspReport refused_report(const scene::GeneratedBook& book, const tasks::GraspT
 // the true size and weight beyond the gripper's limits (for scoring the refusals)
 bool beyond_limits(const scene::GeneratedBook& book, const controllers::GraspLimits& limits) {
   return book.size[0] > limits.max_width || book.mass > limits.max_mass;
-}
-
-// the simulator's counters now (the wall time: of this process's steady clock)
-SimulationCost cost_so_far(const sim::SimSession& session) {
-  SimulationCost c;
-  c.physics_steps = session.world().physics_steps();
-  c.rendered_frames = session.renderer_if_made() ? session.renderer_if_made()->frames() : 0;
-  c.simulated_s = session.world().time();
-  c.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  return c;
-}
-
-SimulationCost cost_since(const SimulationCost& before, const sim::SimSession& session) {
-  const SimulationCost now = cost_so_far(session);
-  return {now.physics_steps - before.physics_steps, now.rendered_frames - before.rendered_frames,
-          now.simulated_s - before.simulated_s, now.wall_s - before.wall_s};
 }
 
 }  // namespace

@@ -448,12 +448,7 @@ nlohmann::json to_json(const GraspReport& r) {
   j["unsettled_books"] = r.unsettled_books;
   j["welded_books_touched"] = r.welded_books_touched;
   j["beyond_limits"] = r.beyond_limits;
-  const SimulationCost& c = r.simulation;
-  j["simulation"] = {{"physics_steps", c.physics_steps},
-                     {"rendered_frames", c.rendered_frames},
-                     {"simulated_s", c.simulated_s},
-                     {"wall_s", c.wall_s},
-                     {"real_time_factor", c.real_time_factor()}};
+  j["simulation"] = to_json(r.simulation);
   return j;
 }
 

@@ -7,6 +7,11 @@ namespace librarian::evaluation {
 OutsideViewFrames::OutsideViewFrames(std::shared_ptr<sim::SimSession> session, tasks::GraspTaskObserver* inner)
     : session_(std::move(session)), inner_(inner) {}
 
+void OutsideViewFrames::on_target_identified(const cv::Mat& view, const std::vector<vision::LabelQuad>& labels,
+                                             const std::vector<std::string>& readings, std::size_t target) {
+  if (inner_) inner_->on_target_identified(with_outside(view), labels, readings, target);
+}
+
 void OutsideViewFrames::on_approach_planned(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& base_T_task) {
   if (inner_) inner_->on_approach_planned(plane, base_T_task);
 }

@@ -360,6 +360,14 @@ void evaluate_seed(const RobotMaker& make_robot, const scene::SceneDescription& 
     throw InputError("eval-vision needs the simulator (its referee reads the ground truth): choose --driver sim");
   const scene::GeneratedLibrary& library = sim->ground_truth().library;
   tasks::start_robot(robot);
+  const SimulationCost start = cost_so_far(*sim);
+  // the cost is counted however the seed ends
+  struct CostOnExit {
+    const sim::SimSession& session;
+    const SimulationCost& start;
+    VisionEvaluation& e;
+    ~CostOnExit() { e.simulation += cost_since(start, session); }
+  } cost_on_exit{*sim, start, e};
   const kinematics::ArmModel arm = kinematics::librarian_arm_model();
   VisionReferee referee(*sim, arm, seed, options, e);
   if (!arrive_off_parallel(robot, arm, library, scene, options, seed, referee, e)) return;
@@ -480,7 +488,8 @@ nlohmann::json to_json(const VisionEvaluation& e) {
             {"frames", e.frames},
             {"segmentation_tracking_ms_per_frame", e.frames ? e.segmentation_tracking_milliseconds / e.frames : 0.0},
             {"ocr", e.sweep.to_json()}}},
-          {"notes", e.notes}};
+          {"notes", e.notes},
+          {"simulation", to_json(e.simulation)}};
 }
 
 std::string format_table(const VisionEvaluation& e, const std::string& engine) {

@@ -100,13 +100,15 @@ bool identify(Episode& e, const ReadingView& view, const Catalog& catalog, visio
   vision::LabelReader reader(engine);
   reader.set_catalog(&catalog.index());
   std::string seen;
+  std::vector<std::string> texts;
   const std::optional<std::size_t> found =
-      read_until_target(view.labels, view.images.left, e.result.book, catalog.in_shelf_order(), reader, seen);
+      read_until_target(view.labels, view.images.left, e.result.book, catalog.in_shelf_order(), reader, seen, &texts);
   if (!found) {
     return e.fail(GraspFailure::target_not_identified,
                   "the target's label was not identified in view (read: " + (seen.empty() ? "nothing" : seen) + ")");
   }
   target = *found;
+  e.observer.on_target_identified(view.images.left, view.labels, texts, target);
   return true;
 }
 
@@ -306,6 +308,10 @@ GraspTaskOptions default_grasp_task_options() {
 
 void GraspTaskObservers::add(GraspTaskObserver* observer) {
   if (observer != nullptr) observers_.push_back(observer);
+}
+void GraspTaskObservers::on_target_identified(const cv::Mat& view, const std::vector<vision::LabelQuad>& labels,
+                                              const std::vector<std::string>& readings, std::size_t target) {
+  for (GraspTaskObserver* o : observers_) o->on_target_identified(view, labels, readings, target);
 }
 void GraspTaskObservers::on_approach_planned(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& base_T_task) {
   for (GraspTaskObserver* o : observers_) o->on_approach_planned(plane, base_T_task);

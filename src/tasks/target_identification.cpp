@@ -56,11 +56,13 @@ std::optional<std::size_t> identify_target(const std::vector<SeenLabel>& labels,
 std::optional<std::size_t> read_until_target(const std::vector<vision::LabelQuad>& labels, const cv::Mat& image,
                                              const std::string& canonical,
                                              const std::vector<std::string>& catalog_in_order,
-                                             const vision::LabelReader& reader, std::string& seen) {
+                                             const vision::LabelReader& reader, std::string& seen,
+                                             std::vector<std::string>* texts) {
   std::vector<SeenLabel> readings;
   for (std::size_t i = 0; i < labels.size(); ++i) {
     const vision::LabelReading reading = reader.read(image, labels[i]);
     seen += (seen.empty() ? "" : ", ") + std::string("'") + reading.text() + "'";
+    if (texts) texts->push_back(reading.text());
     spdlog::debug("label {} at x {:.0f}-{:.0f} px: '{}' (as read '{}'), confidence {:.2f}", i, labels[i].corners[0].x,
                   labels[i].corners[1].x, reading.text(), reading.as_read(), reading.confidence);
     if (reading.text() == canonical) return i;

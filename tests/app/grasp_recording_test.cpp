@@ -35,6 +35,7 @@ TEST(GraspRecordingTest, PlotsAndVideoOfAGraspThatRan) {
       label.corners = {cv::Point2f(300, 100), cv::Point2f(340, 100), cv::Point2f(340, 160), cv::Point2f(300, 160)};
       s.labels = {label};
       s.target_label = label;
+      s.image_size = frame.size();
     }
     recorder.on_cycle(s, i % 10 == 0 ? &frame : nullptr);
   }
@@ -63,6 +64,39 @@ TEST(GraspRecordingTest, PlotsAndVideoOfAGraspThatRan) {
   cv::Mat second;
   ASSERT_TRUE(video.read(second));
   EXPECT_EQ(green(second), 0);
+}
+
+TEST(GraspRecordingTest, TheVideoOpensOnTheReadingViewWithItsReadings) {
+  testing::TempDir dir("grasp_recording_reading");
+  GraspRecorder recorder(std::nullopt, dir.path() / "grasp.avi", 10.0);
+  recorder.set_target("QA76 .A2");
+  // a reading view at twice the grasp frames' size, as a full read-out's
+  const cv::Mat view(480, 1280, CV_8UC3, cv::Scalar(60, 60, 60));
+  vision::LabelQuad first, second;
+  first.corners = {cv::Point2f(200, 100), cv::Point2f(280, 100), cv::Point2f(280, 220), cv::Point2f(200, 220)};
+  second.corners = {cv::Point2f(800, 100), cv::Point2f(880, 100), cv::Point2f(880, 220), cv::Point2f(800, 220)};
+  recorder.on_target_identified(view, {first, second}, {"QA76 .A1", "QA76 .A2"}, 1);
+  const cv::Mat frame(240, 640, CV_8UC3, cv::Scalar(60, 120, 180));
+  recorder.on_grasp_start(frame);
+  recorder.on_cycle(controllers::GraspSample{}, &frame);
+  recorder.finish(controllers::GraspParameters{});
+  cv::VideoCapture video((dir.path() / "grasp.avi").string());
+  ASSERT_TRUE(video.isOpened());
+  EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_COUNT), 2 * 10 + 1);  // two seconds of the reading view, then the grasp
+  cv::Mat opening;
+  ASSERT_TRUE(video.read(opening));
+  ASSERT_EQ(opening.size(), cv::Size(640, 240 + 80));
+  const auto coloured = [&](const cv::Rect& area, const cv::Scalar& low, const cv::Scalar& high) {
+    cv::Mat mask;
+    cv::inRange(opening(area), low, high, mask);
+    return cv::countNonZero(mask);
+  };
+  // scaled to half: the first label outlined in yellow, the target in green, each with its reading
+  const cv::Scalar yellow_low(0, 140, 160), yellow_high(110, 255, 255), green_low(0, 140, 0), green_high(130, 255, 130);
+  EXPECT_GT(coloured(cv::Rect(95, 45, 50, 90), yellow_low, yellow_high), 50);
+  EXPECT_GT(coloured(cv::Rect(395, 45, 50, 90), green_low, green_high), 50);
+  EXPECT_GT(coloured(cv::Rect(395, 112, 80, 30), green_low, green_high), 10);  // its reading
+  EXPECT_EQ(coloured(cv::Rect(0, 0, 90, 240), green_low, green_high), 0);
 }
 
 TEST(GraspRecordingTest, NoPlotsForAGraspThatNeverStartedAndBadPathsAreInputErrors) {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <map>
+#include <sstream>
 
 #include "librarian/common/error.h"
 
@@ -12,6 +13,13 @@ namespace librarian::batch {
 namespace {
 
 using ::testing::HasSubstr;
+
+// "<prefix><i>" (streamed: GCC 12 misreads string concatenation as overlapping copies)
+std::string key_of(const char* prefix, int i) {
+  std::ostringstream key;
+  key << prefix << i;
+  return key.str();
+}
 
 nlohmann::json grasp_row(bool held, double width_cm, double time_s, bool beyond = false, bool refused = false) {
   return {
@@ -37,8 +45,10 @@ std::map<std::string, BenchFigure> by_name(const std::vector<BenchFigure>& figur
 }
 
 TEST(BenchFiguresTest, GraspFiguresCountOnlyTheBooksWithinTheLimits) {
-  const auto f = by_name(bench_figures("g", {grasp_row(true, 2.0, 5.0), grasp_row(true, 3.0, 6.0),
-                                             grasp_row(false, 2.0, 9.0), grasp_row(false, 9.0, 1.0, true, true)}));
+  std::vector<nlohmann::json> rows = {grasp_row(true, 2.0, 5.0), grasp_row(true, 3.0, 6.0), grasp_row(false, 2.0, 9.0),
+                                      grasp_row(false, 9.0, 1.0, true, true)};
+  for (std::size_t i = 0; i < rows.size(); ++i) rows[i]["key"] = key_of("grasp|s|1|B", static_cast<int>(i));
+  const auto f = by_name(bench_figures("g", rows));
   EXPECT_EQ(f.at("g.success").successes, 2);
   EXPECT_EQ(f.at("g.success").trials, 3);
   EXPECT_EQ(f.at("g.refusals").successes, 1);
@@ -50,6 +60,7 @@ TEST(BenchFiguresTest, GraspFiguresCountOnlyTheBooksWithinTheLimits) {
   EXPECT_DOUBLE_EQ(f.at("g.physics_steps_per_s").value, 1000.0);
   EXPECT_DOUBLE_EQ(f.at("g.rendered_frames_per_s").value, 20.0);
   EXPECT_EQ(f.at("g.completed").successes, 4);
+  EXPECT_EQ(f.at("g.success").outcomes.size(), 3u);  // by key, for the paired test
 }
 
 TEST(BenchFiguresTest, ReadAndTrackFiguresWeighByLabelsAndFrames) {
@@ -105,11 +116,30 @@ TEST(BenchFiguresTest, OnlyDropsBeyondChanceAndRisesBeyondTheToleranceRegress) {
   const auto worse = compare_to_baseline(
       {figure("a", FigureKind::rate, 0.5, 10, 20), figure("t", FigureKind::lower_better, 2.21)}, baseline);
   EXPECT_TRUE(worse[0].regression);
-  EXPECT_THAT(worse[0].why, HasSubstr("P(<= 10 of 20"));
+  EXPECT_THAT(worse[0].why, HasSubstr("10/20 against 18/20: Fisher P"));
   EXPECT_TRUE(worse[1].regression);
   const std::string table = verdict_table(worse);
   EXPECT_THAT(table, HasSubstr("| a |"));
   EXPECT_THAT(table, HasSubstr("REGRESSION"));
+}
+
+TEST(BenchFiguresTest, TheSameEpisodesRunAgainAreJudgedByThoseThatChanged) {
+  BenchFigure base = figure("g.success", FigureKind::rate, 0.0, 0, 0);
+  BenchFigure now = base;
+  for (int i = 0; i < 30; ++i) {
+    base.outcomes[key_of("e", i)] = i < 20;
+    now.outcomes[key_of("e", i)] = i < 15;  // five lost, none gained: 15/30 against 20/30
+  }
+  base.successes = 20, base.trials = 30, base.value = 20.0 / 30.0;
+  now.successes = 15, now.trials = 30, now.value = 0.5;
+  // unpaired, Fisher's test calls it chance (P = 0.15); paired, five losses and no gain is not
+  const FigureVerdict paired = compare_to_baseline({now}, {base})[0];
+  EXPECT_TRUE(paired.regression);
+  EXPECT_THAT(paired.why, HasSubstr("5 of 30 episodes lost, 0 gained: McNemar"));
+  now.outcomes["e25"] = true;  // one gained back: chance again
+  EXPECT_FALSE(compare_to_baseline({now}, {base})[0].regression);
+  // the outcomes go through JSON
+  EXPECT_EQ(figures_from_json(to_json({base}), "b.json")[0].outcomes, base.outcomes);
 }
 
 TEST(BenchFiguresTest, FiguresGoThroughJsonAndBadOnesAreNamed) {

@@ -46,19 +46,25 @@ TEST(StatisticsTest, TheBinomialTailSumsTheTerms) {
   EXPECT_THROW(binomial_lower_tail(1, -1, 0.5), InputError);
 }
 
-TEST(StatisticsTest, ADropMustBeMoreThanChanceForTheEpisodeCount) {
-  // against a baseline of 0.9: 8 of 10 is chance (P = 0.26), 5 of 10 is not (P = 0.0016)
-  EXPECT_FALSE(is_significant_drop(8, 10, 0.9));
-  EXPECT_TRUE(is_significant_drop(5, 10, 0.9));
-  // against 0.95, 17 of 20 is chance (P = 0.075); 0.8 is not, over 20 (P = 0.016) or 100
-  EXPECT_FALSE(is_significant_drop(17, 20, 0.95));
-  EXPECT_TRUE(is_significant_drop(16, 20, 0.95));
-  EXPECT_TRUE(is_significant_drop(80, 100, 0.95));
-  // at or above the baseline never is
-  EXPECT_FALSE(is_significant_drop(10, 10, 0.9));
-  EXPECT_FALSE(is_significant_drop(9, 10, 0.9));
-  EXPECT_FALSE(is_significant_drop(0, 0, 0.9));
-  EXPECT_THROW(is_significant_drop(1, 10, 0.9, 0.0), InputError);
+TEST(StatisticsTest, FishersTestWeighsADropByBothSamples) {
+  // the hypergeometric tails, as R's fisher.test(alternative = "less") gives them
+  EXPECT_NEAR(fisher_drop_p(5, 10, 9, 10), 0.070433, 1e-6);
+  EXPECT_NEAR(fisher_drop_p(10, 20, 18, 20), 0.006907, 1e-6);
+  EXPECT_NEAR(fisher_drop_p(54, 105, 67, 105), 0.0468, 1e-4);
+  EXPECT_NEAR(fisher_drop_p(55, 105, 67, 105), 0.0619, 1e-4);
+  // one failure against a perfect baseline of 21 is chance
+  EXPECT_NEAR(fisher_drop_p(20, 21, 21, 21), 0.5, 1e-12);
+  EXPECT_NEAR(fisher_drop_p(10, 10, 9, 10), 1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(fisher_drop_p(0, 0, 9, 10), 1.0);
+  EXPECT_THROW(fisher_drop_p(11, 10, 9, 10), InputError);
+}
+
+TEST(StatisticsTest, McNemarsTestCountsOnlyTheEpisodesThatChanged) {
+  EXPECT_DOUBLE_EQ(mcnemar_drop_p(5, 0), 1.0 / 32.0);  // five lost, none gained: a regression at 0.05
+  EXPECT_DOUBLE_EQ(mcnemar_drop_p(5, 1), 7.0 / 64.0);  // one gained back: chance
+  EXPECT_DOUBLE_EQ(mcnemar_drop_p(0, 3), 1.0);
+  EXPECT_DOUBLE_EQ(mcnemar_drop_p(0, 0), 1.0);
+  EXPECT_THROW(mcnemar_drop_p(-1, 0), InputError);
 }
 
 }  // namespace

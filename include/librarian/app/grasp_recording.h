@@ -17,6 +17,7 @@
 #include "librarian/app/video_writer.h"
 #include "librarian/controllers/book_grasp.h"
 #include "librarian/tasks/grasp_task.h"
+#include "librarian/vision/label_tracker.h"
 
 namespace librarian::app {
 
@@ -34,6 +35,10 @@ class GraspRecorder final : public tasks::GraspTaskObserver {
   /// The video's codec ("h264", "mpeg4" or "mjpeg"), once its first frame has come; else empty.
   std::string video_codec() const;
 
+  /// Keeps the reading view, its labels outlined with their readings and the target's
+  /// highlighted: the video's first two seconds.
+  void on_target_identified(const cv::Mat& view, const std::vector<vision::LabelQuad>& labels,
+                            const std::vector<std::string>& readings, std::size_t target) override;
   void on_grasp_start(const cv::Mat& first_view) override;
   void on_cycle(const controllers::GraspSample& sample, const cv::Mat* frame) override;
 
@@ -48,12 +53,14 @@ class GraspRecorder final : public tasks::GraspTaskObserver {
   // `frame` over a strip with the push on the wrist so far and the cycle's phase
   cv::Mat with_strip(const cv::Mat& frame, const controllers::GraspSample& sample) const;
   // the frame's labels as the robot segmented them, the target's highlighted and named
-  void draw_labels(cv::Mat& frame, const controllers::GraspSample& sample) const;
+  void draw_labels(cv::Mat& frame, const controllers::GraspSample& sample);
 
   std::optional<std::filesystem::path> plot_dir_;
   std::optional<std::filesystem::path> video_path_;
   double frame_rate_;
   std::unique_ptr<VideoFile> video_;
+  cv::Mat reading_view_;          // annotated, until the video starts
+  vision::LabelTracker tracker_;  // the ids of the labels in the grasp's frames
   // the samples the plots show
   std::vector<double> t_, push_, lateral_, width_, depth_, error_t_, error_mm_;
   std::vector<std::pair<double, std::string>> phases_;

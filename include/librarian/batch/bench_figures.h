@@ -4,6 +4,7 @@
 /// the papers' figures beside them, and the verdict against a committed baseline.
 
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -13,7 +14,9 @@ namespace librarian::batch {
 
 /// How a figure is judged against its baseline.
 enum class FigureKind {
-  rate,          ///< successes of trials: a drop that chance does not explain (is_significant_drop) regresses
+  /// successes of trials: a drop that chance does not explain regresses (the exact McNemar test
+  /// on the episodes both runs share where the figure counts episodes, else Fisher's, at 0.05)
+  rate,
   lower_better,  ///< a time or an error: a rise beyond the baseline's tolerance regresses
   reported,      ///< shown beside the baseline, never a regression (the machine's speed)
 };
@@ -31,6 +34,9 @@ struct BenchFigure {
   double absolute_tolerance = 0.0;
   double papers = std::numeric_limits<double>::quiet_NaN();  ///< the papers' figure; NaN: they give none
   std::string unit;                                          ///< "s", "ms", ""
+  /// rate of episodes: each episode's outcome by its key, for the paired test; empty for a rate
+  /// of other things (labels, books)
+  std::map<std::string, bool> outcomes;
 };
 
 /// The figures of one benchmark's rows, by the kinds of episode in them:

@@ -20,12 +20,17 @@ RateInterval wilson_interval(int successes, int trials, double confidence = 0.95
 /// fewer successes. @throws InputError for n < 0 or p outside [0, 1].
 double binomial_lower_tail(int k, int n, double p);
 
-/// Whether `successes` of `trials` is a drop from `baseline_rate` that chance does not
-/// explain: the one-sided exact binomial test, P(X <= successes | trials, baseline_rate) <
-/// `significance`. A rate at or above the baseline's is never a drop; with few episodes only a
-/// large drop is one (5 of 10 against 0.9 is, 8 of 10 is not, at 0.05).
-/// @throws InputError as binomial_lower_tail, and for significance outside (0, 1).
-bool is_significant_drop(int successes, int trials, double baseline_rate, double significance = 0.05);
+/// The one-sided p-value of Fisher's exact test that a rate of `successes` of `trials` is
+/// lower than a baseline's `baseline_successes` of `baseline_trials`, both samples: the
+/// chance, given the margins, that the first sample holds `successes` or fewer.
+/// @throws InputError for counts outside [0, trials].
+double fisher_drop_p(int successes, int trials, int baseline_successes, int baseline_trials);
+
+/// The one-sided p-value of the exact McNemar test on paired outcomes (the same episodes run
+/// twice): of the episodes that changed, `lost` went from success to failure and `gained` the
+/// other way; the chance of `lost` or more of `lost + gained` with even odds.
+/// @throws InputError for negative counts.
+double mcnemar_drop_p(int lost, int gained);
 
 /// The two-sided standard normal quantile for `confidence` (0.95: 1.96).
 /// @throws InputError for confidence outside (0, 1).

@@ -116,6 +116,7 @@ struct GraspSample {
   /// does not read them back.
   std::vector<vision::LabelQuad> labels;
   std::optional<vision::LabelQuad> target_label;
+  cv::Size image_size;  ///< of the frame the labels were segmented in; empty on cycles without one
 };
 
 /// Called after every cycle; `frame` is the left image when one was grabbed this cycle.

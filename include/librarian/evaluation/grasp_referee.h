@@ -19,6 +19,7 @@
 
 #include "librarian/common/error.h"
 #include "librarian/controllers/grasp_failure.h"
+#include "librarian/evaluation/simulation_cost.h"
 #include "librarian/scene/procedural_library.h"
 #include "librarian/sim/sim_backend.h"
 #include "librarian/tasks/catalog.h"
@@ -42,15 +43,6 @@ const char* to_string(ScoredFailure failure);
 inline constexpr double kMaxTurnInGrip = 30.0;
 
 /// One refereed grasp: the episode's own result, and what the ground truth says of it.
-/// What an episode cost the simulator, from the start of the episode to its end.
-struct SimulationCost {
-  long physics_steps = 0;    ///< MuJoCo steps
-  long rendered_frames = 0;  ///< images rendered (cameras and outside views)
-  double simulated_s = 0.0;  ///< s of simulated time
-  double wall_s = 0.0;       ///< s of wall time of this process
-  double real_time_factor() const { return wall_s > 0.0 ? simulated_s / wall_s : 0.0; }
-};
-
 struct GraspReport {
   tasks::GraspTaskResult episode;                      ///< the episode as the robot knows it
   bool success = false;                                ///< held, clear of the shelf, firm, and no neighbour moved 1 cm
@@ -79,7 +71,7 @@ struct GraspReport {
   std::vector<std::string> welded_books_touched;
   /// the book truly wider or heavier than the gripper's limits: its right answer is a refusal
   bool beyond_limits = false;
-  SimulationCost simulation;  ///< zero for a refusal before anything moved
+  SimulationCost simulation;  ///< from the episode's start to its end; zero for a refusal before anything moved
 };
 
 /// The report as JSON: the episode's (tasks::to_json) with the referee's success and reason,

@@ -86,6 +86,7 @@ struct VisionEvaluation {
   int frames = 0;
   double segmentation_tracking_milliseconds = 0.0;  ///< in total over the frames
   std::vector<std::string> notes;                   ///< per-seed remarks (IK failures, invalid planes)
+  SimulationCost simulation;                        ///< of the seeds' episodes, from the robot's start
 
   double precision() const { return segmented ? static_cast<double>(matched) / segmented : 0.0; }
   double recall() const { return true_labels ? static_cast<double>(matched) / true_labels : 0.0; }

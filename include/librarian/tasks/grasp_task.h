@@ -70,6 +70,10 @@ class GraspTaskObserver {
   /// The approach is planned from the reading view: the books' `plane` (left optical frame)
   /// and the task frame it gives (its axes, and as origin the target label's edge) in the
   /// arm's base frame.
+  /// The target was identified in the reading view: its left image, the labels segmented in it,
+  /// the readings of the first of them (as far as reading went) and the target's index.
+  virtual void on_target_identified(const cv::Mat& /*view*/, const std::vector<vision::LabelQuad>& /*labels*/,
+                                    const std::vector<std::string>& /*readings*/, std::size_t /*target*/) {}
   virtual void on_approach_planned(const vision::PlaneEstimate& /*plane*/, const Eigen::Isometry3d& /*base_T_task*/) {}
   /// The arm stands still at the approach's start; its view is grabbed next.
   virtual void on_approach_reached() {}
@@ -84,6 +88,8 @@ class GraspTaskObservers final : public GraspTaskObserver {
  public:
   /// `observer` must outlive this; nullptr is ignored.
   void add(GraspTaskObserver* observer);
+  void on_target_identified(const cv::Mat& view, const std::vector<vision::LabelQuad>& labels,
+                            const std::vector<std::string>& readings, std::size_t target) override;
   void on_approach_planned(const vision::PlaneEstimate& plane, const Eigen::Isometry3d& base_T_task) override;
   void on_approach_reached() override;
   void on_grasp_start(const cv::Mat& first_view) override;

@@ -37,11 +37,13 @@ inline constexpr double kNearNeighbourShare = 0.4;
 
 /// The target among `labels` of `image`, read left to right with `reader` until one reads
 /// as `canonical`; else identify_target over every reading. `seen` gets each reading's text,
-/// quoted and comma-separated, for the message of a failure.
+/// quoted and comma-separated, for the message of a failure; `texts`, when given, each
+/// reading's text in the order of `labels` (as far as the reading went).
 std::optional<std::size_t> read_until_target(const std::vector<vision::LabelQuad>& labels, const cv::Mat& image,
                                              const std::string& canonical,
                                              const std::vector<std::string>& catalog_in_order,
-                                             const vision::LabelReader& reader, std::string& seen);
+                                             const vision::LabelReader& reader, std::string& seen,
+                                             std::vector<std::string>* texts = nullptr);
 
 /// The labels of a view by shelf, each shelf's left to right: a label joins the row whose
 /// last label's centre is within a label's height of its own, else starts a row of its own.
