@@ -77,6 +77,7 @@ void check_inputs(const std::vector<PlotSeries>& series, const PlotOptions& opti
     if (!std::isfinite(x)) throw InputError("plot line '" + label + "': x is not finite");
   }
   check_error_bars_and_categories(series, options);
+  if (options.category_rows && options.log_y) throw InputError("a plot of category rows has no log scale");
 }
 
 /// Widens [low, high] when it is empty, so that a constant series lies mid-plot.
@@ -95,6 +96,17 @@ struct Ranges {
 
 void include_y(Ranges& r, double y) { r.y_low = std::min(r.y_low, y), r.y_high = std::max(r.y_high, y); }
 
+// 0.8 of the closest spacing of the series' x values (0.8 for a single bar)
+double bar_width(const std::vector<double>& x) {
+  std::vector<double> sorted = x;
+  std::sort(sorted.begin(), sorted.end());
+  double closest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < sorted.size(); ++i) {
+    if (sorted[i] > sorted[i - 1]) closest = std::min(closest, sorted[i] - sorted[i - 1]);
+  }
+  return 0.8 * (std::isfinite(closest) ? closest : 1.0);
+}
+
 Ranges data_ranges(const std::vector<PlotSeries>& series, const PlotOptions& options) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   Ranges r{inf, -inf, inf, -inf};
@@ -105,6 +117,12 @@ Ranges data_ranges(const std::vector<PlotSeries>& series, const PlotOptions& opt
     for (double y : one.y_low) include_y(r, y);
     for (double y : one.y_high) include_y(r, y);
     if (one.style == PlotStyle::bars && !options.log_y && !one.y.empty()) include_y(r, 0.0);
+    if (one.style == PlotStyle::bars && !one.x.empty()) {
+      // the bars' own width, beyond their centres
+      const double half = 0.5 * bar_width(one.x);
+      r.x_low = std::min(r.x_low, *std::min_element(one.x.begin(), one.x.end()) - half);
+      r.x_high = std::max(r.x_high, *std::max_element(one.x.begin(), one.x.end()) + half);
+    }
   }
   for (const auto& line : options.vertical_lines)
     r.x_low = std::min(r.x_low, line.first), r.x_high = std::max(r.x_high, line.first);
@@ -149,6 +167,11 @@ void set_colour(plstream& pls, PLINT index, const cv::Scalar& bgr) {
   pls.scol0(index, static_cast<PLINT>(bgr[2]), static_cast<PLINT>(bgr[1]), static_cast<PLINT>(bgr[0]));
 }
 
+// PLplot's character size against its default, from the plot's size (1 at 800x450)
+double text_scale(const PlotOptions& options) {
+  return std::clamp(std::min(options.width / 800.0, options.height / 450.0), 0.6, 1.5);
+}
+
 bool has_legend(const std::vector<PlotSeries>& series) {
   return std::any_of(series.begin(), series.end(), [](const PlotSeries& one) { return !one.name.empty(); });
 }
@@ -160,12 +183,54 @@ bool staggered(const PlotOptions& options) {
   std::size_t longest = 0;
   for (const std::string& name : options.x_categories) longest = std::max(longest, name.size());
   const double slot = 0.86 * options.width / static_cast<double>(options.x_categories.size());
-  return static_cast<double>(longest) * 9.0 * std::clamp(options.height / 450.0, 0.6, 1.5) > 0.9 * slot;
+  return static_cast<double>(longest) * 9.0 * text_scale(options) > 0.9 * slot;
+}
+
+// PLplot's calls in the plot's own terms: x along the series, y their values. With the
+// categories as rows (PlotOptions::category_rows) the two swap on the page
+struct Canvas {
+  plstream& pls;
+  bool rows = false;
+  void line(PLINT n, const PLFLT* x, const PLFLT* y) { rows ? pls.line(n, y, x) : pls.line(n, x, y); }
+  void fill(PLINT n, const PLFLT* x, const PLFLT* y) { rows ? pls.fill(n, y, x) : pls.fill(n, x, y); }
+  void points(PLINT n, const PLFLT* x, const PLFLT* y) { rows ? pls.poin(n, y, x, 17) : pls.poin(n, x, y, 17); }
+  void error_bars(PLINT n, const PLFLT* x, const PLFLT* low, const PLFLT* high) {
+    rows ? pls.errx(n, low, high, x) : pls.erry(n, x, low, high);
+  }
+  // level text at (x, y), justified 0 (left) to 1 (right)
+  void text(PLFLT x, PLFLT y, PLFLT just, const std::string& t) {
+    rows ? pls.ptex(y, x, 1.0, 0.0, just, t.c_str()) : pls.ptex(x, y, 1.0, 0.0, just, t.c_str());
+  }
+};
+
+// the categories down the left, the values along the bottom: room for the longest name
+void draw_row_frame(plstream& pls, const Ranges& r, const PlotOptions& options, bool legend) {
+  std::size_t longest = 0;
+  for (const std::string& name : options.x_categories) longest = std::max(longest, name.size());
+  const double char_width = 10.0 * text_scale(options) / options.width;
+  const double left = std::clamp(0.03 + static_cast<double>(longest) * char_width, 0.11, 0.6);
+  const double top = 0.97 - (options.title.empty() ? 0.0 : 0.06 * 450.0 / options.height) -
+                     (legend ? 0.08 * 450.0 / options.height : 0.0);
+  pls.adv(0);
+  pls.vpor(left, 0.97, (options.y_label.empty() ? 0.08 : 0.15) * 450.0 / options.height, top);
+  pls.wind(r.y_low, r.y_high, r.x_high, r.x_low);  // the first category on top
+  pls.col0(kGrid);
+  pls.width(1.0);
+  pls.box("g", 0.0, 0, "", 0.0, 0);
+  pls.col0(kBlack);
+  pls.box("bcnst", 0.0, 0, "bc", 0.0, 0);
+  const double n = static_cast<double>(options.x_categories.size());
+  for (std::size_t i = 0; i < options.x_categories.size(); ++i) {
+    pls.mtex("lv", 0.8, 1.0 - (static_cast<double>(i) + 0.5) / n, 1.0, options.x_categories[i].c_str());
+  }
+  pls.mtex("b", 3.2, 0.5, 0.5, options.y_label.c_str());
+  pls.mtex("t", legend ? 3.6 : 1.2, 0.5, 0.5, options.title.c_str());
 }
 
 // the viewport, the grid under everything, the frame and the labels; the legend (a row above
 // the plot) and the category names get their own room, so no text runs into another
 void draw_frame(plstream& pls, const Ranges& r, const PlotOptions& options, bool legend) {
+  if (options.category_rows && !options.x_categories.empty()) return draw_row_frame(pls, r, options, legend);
   const bool two_rows = staggered(options);
   const double bottom = (options.x_label.empty() ? 0.08 : 0.15) + (two_rows ? 0.05 : 0.0);
   const double top = 0.97 - (options.title.empty() ? 0.0 : 0.06) - (legend ? 0.08 : 0.0);
@@ -186,67 +251,61 @@ void draw_frame(plstream& pls, const Ranges& r, const PlotOptions& options, bool
   pls.mtex("t", legend ? 3.6 : 1.2, 0.5, 0.5, options.title.c_str());
 }
 
-void draw_marker_lines(plstream& pls, const Ranges& r, const PlotOptions& options) {
-  pls.col0(kMarker);
-  pls.lsty(2);
-  pls.width(1.0);
+void draw_marker_lines(Canvas& c, const Ranges& r, const PlotOptions& options) {
+  c.pls.col0(kMarker);
+  c.pls.lsty(2);
+  c.pls.width(1.0);
   for (const auto& [y, label] : options.horizontal_lines) {
     const PLFLT x[2] = {r.x_low, r.x_high}, v[2] = {plotted(y, options), plotted(y, options)};
-    pls.line(2, x, v);
-    pls.ptex(r.x_high - 0.01 * (r.x_high - r.x_low), v[0] + 0.015 * (r.y_high - r.y_low), 1.0, 0.0, 1.0, label.c_str());
+    c.line(2, x, v);
+    if (c.rows) {
+      c.text(r.x_low - 0.02 * (r.x_low - r.x_high), v[0] + 0.005 * (r.y_high - r.y_low), 0.0, label);
+    } else {
+      c.text(r.x_high - 0.01 * (r.x_high - r.x_low), v[0] + 0.015 * (r.y_high - r.y_low), 1.0, label);
+    }
   }
   for (const auto& [x, label] : options.vertical_lines) {
     const PLFLT u[2] = {x, x}, y[2] = {r.y_low, r.y_high};
-    pls.line(2, u, y);
-    pls.ptex(x + 0.005 * (r.x_high - r.x_low), r.y_high - 0.03 * (r.y_high - r.y_low), 1.0, 0.0, 0.0, label.c_str());
+    c.line(2, u, y);
+    c.text(x + 0.005 * (r.x_high - r.x_low), r.y_high - 0.03 * (r.y_high - r.y_low), 0.0, label);
   }
-  pls.lsty(1);
+  c.pls.lsty(1);
 }
 
-// 0.8 of the closest spacing of the series' x values (0.8 for a single bar)
-double bar_width(const std::vector<double>& x) {
-  std::vector<double> sorted = x;
-  std::sort(sorted.begin(), sorted.end());
-  double closest = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 1; i < sorted.size(); ++i) {
-    if (sorted[i] > sorted[i - 1]) closest = std::min(closest, sorted[i] - sorted[i - 1]);
-  }
-  return 0.8 * (std::isfinite(closest) ? closest : 1.0);
-}
-
-void draw_bars(plstream& pls, const PlotSeries& one, const Ranges& r, const PlotOptions& options) {
+void draw_bars(Canvas& c, const PlotSeries& one, const Ranges& r, const PlotOptions& options) {
   const double half = 0.5 * bar_width(one.x);
   const PLFLT base = options.log_y ? r.y_low : 0.0;
   for (std::size_t i = 0; i < one.x.size(); ++i) {
     const PLFLT top = plotted(one.y[i], options);
+    if (top == base) continue;  // an empty bin: no sliver of a bar
     const PLFLT x[4] = {one.x[i] - half, one.x[i] + half, one.x[i] + half, one.x[i] - half};
     const PLFLT y[4] = {base, base, top, top};
-    pls.fill(4, x, y);
+    c.fill(4, x, y);
   }
 }
 
-void draw_series(plstream& pls, const std::vector<PlotSeries>& series, const Ranges& r, const PlotOptions& options) {
+void draw_series(Canvas& c, const std::vector<PlotSeries>& series, const Ranges& r, const PlotOptions& options) {
   for (std::size_t s = 0; s < series.size(); ++s) {
     const PlotSeries& one = series[s];
     if (one.x.empty()) continue;
-    pls.col0(kFirstSeries + static_cast<PLINT>(s));
-    pls.width(2.0);
+    c.pls.col0(kFirstSeries + static_cast<PLINT>(s));
+    c.pls.width(2.0);
     std::vector<PLFLT> x(one.x.begin(), one.x.end());
     std::vector<PLFLT> y = plotted(one.y, options);
     const PLINT n = static_cast<PLINT>(x.size());
     if (one.style == PlotStyle::bars) {
-      draw_bars(pls, one, r, options);
+      draw_bars(c, one, r, options);
     } else if (one.style == PlotStyle::points || n == 1) {
-      pls.ssym(0.0, 1.2);
-      pls.poin(n, x.data(), y.data(), 17);
+      c.pls.ssym(0.0, 1.2);
+      c.points(n, x.data(), y.data());
     } else {
-      pls.line(n, x.data(), y.data());
+      c.line(n, x.data(), y.data());
     }
     if (!one.y_low.empty()) {
-      pls.col0(one.style == PlotStyle::bars ? kBlack : kFirstSeries + static_cast<PLINT>(s));
-      pls.width(1.0);
+      c.pls.col0(one.style == PlotStyle::bars ? kBlack : kFirstSeries + static_cast<PLINT>(s));
+      c.pls.width(1.0);
       std::vector<PLFLT> low = plotted(one.y_low, options), high = plotted(one.y_high, options);
-      pls.erry(n, x.data(), low.data(), high.data());
+      c.error_bars(n, x.data(), low.data(), high.data());
     }
   }
 }
@@ -284,9 +343,9 @@ void draw_legend(plstream& pls, const std::vector<PlotSeries>& series) {
              symbol_scales.data(), symbol_numbers.data(), symbols.data());
 }
 
-void draw_no_data(plstream& pls, const Ranges& r) {
-  pls.col0(kMarker);
-  pls.ptex(0.5 * (r.x_low + r.x_high), 0.5 * (r.y_low + r.y_high), 1.0, 0.0, 0.5, "no data");
+void draw_no_data(Canvas& c, const Ranges& r) {
+  c.pls.col0(kMarker);
+  c.text(0.5 * (r.x_low + r.x_high), 0.5 * (r.y_low + r.y_high), 0.5, "no data");
 }
 
 // PLplot keeps global state behind its streams
@@ -308,7 +367,7 @@ void begin(plstream& pls, std::vector<unsigned char>& rgba, const std::vector<Pl
     set_colour(pls, kFirstSeries + static_cast<PLINT>(s), series[s].colour);
   pls.smema(options.width, options.height, rgba.data());
   pls.init();
-  pls.schr(0.0, std::clamp(options.height / 450.0, 0.6, 1.5));
+  pls.schr(0.0, text_scale(options));
 }
 
 }  // namespace
@@ -322,9 +381,10 @@ cv::Mat draw_plot(const std::vector<PlotSeries>& series, const PlotOptions& opti
     plstream pls;
     begin(pls, rgba, series, options);
     draw_frame(pls, ranges, options, has_legend(series));
-    draw_marker_lines(pls, ranges, options);
-    draw_series(pls, series, ranges, options);
-    if (ranges.points == 0) draw_no_data(pls, ranges);
+    Canvas canvas{pls, options.category_rows && !options.x_categories.empty()};
+    draw_marker_lines(canvas, ranges, options);
+    draw_series(canvas, series, ranges, options);
+    if (ranges.points == 0) draw_no_data(canvas, ranges);
     draw_legend(pls, series);
     pls.eop();
   }  // the stream ends here: the memory holds the image

@@ -83,10 +83,13 @@ PlotSeries rate_bars(const Tally& tally, const std::string& name) {
   return bars;
 }
 
+// the categories as rows, as many as there are, so that long names never overlap
 PlotOptions rate_options(const std::string& title, const std::string& y_label, const Tally& tally) {
   PlotOptions options;
   options.title = title;
   options.y_label = y_label;
+  options.category_rows = true;
+  options.height = std::clamp(150 + 34 * static_cast<int>(tally.names.size()), 300, 4000);
   for (const std::string& name : tally.names) {
     const auto [successes, trials] = tally.counts.at(name);
     options.x_categories.push_back(fmt::format("{} ({}/{})", name, successes, trials));

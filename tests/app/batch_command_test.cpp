@@ -31,12 +31,16 @@ std::vector<nlohmann::json> rows_of(const std::filesystem::path& file) {
   return rows;
 }
 
-// the rows by episode, without what depends on the run (wall time, the shard that ran it)
+// the rows by episode, without what depends on the run (wall times, the shard that ran it)
 std::map<std::string, nlohmann::json> by_key(const std::vector<nlohmann::json>& rows) {
   std::map<std::string, nlohmann::json> out;
   for (nlohmann::json row : rows) {
     row.erase("wall_s");
     row.erase("shard");
+    if (row["result"].is_object() && row["result"].contains("simulation")) {
+      row["result"]["simulation"].erase("wall_s");
+      row["result"]["simulation"].erase("real_time_factor");
+    }
     const std::string key = row["key"];
     EXPECT_FALSE(out.count(key)) << key << " twice";
     out[key] = row;

@@ -15,8 +15,10 @@ namespace {
 std::vector<std::filesystem::path> scene_files() {
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(testing::source_dir() / "scenes")) {
-    // library descriptions live in scenes/libraries and are read through the scenes
-    if (entry.path().extension() == ".yaml" && entry.path().parent_path().filename() != "libraries") {
+    // library descriptions live in scenes/libraries and are read through the scenes; the
+    // benchmarks' suites in scenes/bench are batch suites (tests/app/bench_command_test.cpp)
+    const std::string folder = entry.path().parent_path().filename().string();
+    if (entry.path().extension() == ".yaml" && folder != "libraries" && folder != "bench") {
       files.push_back(entry.path());
     }
   }

@@ -45,6 +45,9 @@ struct PlotOptions {
   /// names of the x values 0, 1, ... n-1 (scenes, say), written under the axis instead of
   /// numbers; empty: a numeric x axis
   std::vector<std::string> x_categories;
+  /// with x_categories: the categories as rows down the left, first on top, and the values
+  /// along the bottom (y_label names them; not on a log scale): for many categories or long names
+  bool category_rows = false;
   /// a fixed y range (a rate's [0, 1], say) when both are finite and y_min < y_max; NaN: the data's
   double y_min = std::numeric_limits<double>::quiet_NaN();
   double y_max = std::numeric_limits<double>::quiet_NaN();
