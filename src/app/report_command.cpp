@@ -99,20 +99,42 @@ PlotOptions rate_options(const std::string& title, const std::string& y_label, c
   return options;
 }
 
-// a histogram's bars: counts of `values` in bins of `width` from `low`
-PlotSeries histogram(const std::vector<double>& values, double low, double width, int bins, const std::string& name,
+// a histogram's bins from 0: about 20 of a width that is a whole number of `step`s
+struct Bins {
+  double width = 1.0;
+  int count = 1;
+};
+
+Bins bins_for(const std::vector<double>& values, double step) {
+  const double high = values.empty() ? 0.0 : *std::max_element(values.begin(), values.end());
+  Bins bins;
+  bins.width = std::max(step, std::ceil(high / 20.0 / step) * step);
+  bins.count = std::max(1, static_cast<int>(std::ceil((high + 1e-9) / bins.width)));
+  return bins;
+}
+
+// a histogram's bars: the counts of `values` in `bins`
+PlotSeries histogram(const std::vector<double>& values, const Bins& bins, const std::string& name,
                      const cv::Scalar& colour) {
   PlotSeries bars{name, {}, {}, colour, PlotStyle::bars};
-  std::vector<double> counts(static_cast<std::size_t>(bins), 0.0);
+  std::vector<double> counts(static_cast<std::size_t>(bins.count), 0.0);
   for (double v : values) {
-    const int bin = std::clamp(static_cast<int>(std::floor((v - low) / width)), 0, bins - 1);
+    const int bin = std::clamp(static_cast<int>(std::floor(v / bins.width)), 0, bins.count - 1);
     counts[static_cast<std::size_t>(bin)] += 1.0;
   }
-  for (int i = 0; i < bins; ++i) {
-    bars.x.push_back(low + (i + 0.5) * width);
+  for (int i = 0; i < bins.count; ++i) {
+    bars.x.push_back((i + 0.5) * bins.width);
     bars.y.push_back(counts[static_cast<std::size_t>(i)]);
   }
   return bars;
+}
+
+PlotOptions histogram_options(const std::string& title, const std::string& x_label) {
+  PlotOptions options;
+  options.title = title;
+  options.x_label = x_label;
+  options.y_label = "episodes";
+  return options;
 }
 
 // a plot the page shows: its file and caption
@@ -184,18 +206,11 @@ void ReportWriter::grasp_time_distribution() {
     if (e->success) successes.push_back(e->time_s);
   }
   if (all.empty()) return;
-  const double high = *std::max_element(all.begin(), all.end());
-  const double width = std::max(0.5, std::ceil(high / 20.0 * 2.0) / 2.0);  // about 20 bins, of 0.5 s steps
-  const int bins = std::max(1, static_cast<int>(std::ceil((high + 1e-9) / width)));
-  PlotOptions options;
-  options.title = "Grasp time (simulated)";
-  options.x_label = "episode time (s)";
-  options.y_label = "episodes";
+  const Bins bins = bins_for(all, 0.5);
   // the failures' bars are the whole minus the successes drawn over it
   plot("grasp_time_distribution.png", "How long grasps took, in simulated time: successes over failures.",
-       {histogram(all, 0.0, width, bins, "failures", kFailureColour),
-        histogram(successes, 0.0, width, bins, "successes", kSuccessColour)},
-       options);
+       {histogram(all, bins, "failures", kFailureColour), histogram(successes, bins, "successes", kSuccessColour)},
+       histogram_options("Grasp time (simulated)", "episode time (s)"));
 }
 
 void ReportWriter::grasp_time_per_cm() {
@@ -232,15 +247,9 @@ void ReportWriter::labels_read_by_scene() {
 void ReportWriter::wall_time() {
   std::vector<double> walls;
   for (const Episode& e : episodes_) walls.push_back(e.wall_s);
-  const double high = *std::max_element(walls.begin(), walls.end());
-  const double width = std::max(1.0, std::ceil(high / 20.0));
-  const int bins = std::max(1, static_cast<int>(std::ceil((high + 1e-9) / width)));
-  PlotOptions options;
-  options.title = "Wall time per episode";
-  options.x_label = "wall time (s)";
-  options.y_label = "episodes";
   plot("wall_time.png", "Wall time of each episode's process: what a batch costs.",
-       {histogram(walls, 0.0, width, bins, "episodes", kSuccessColour)}, options);
+       {histogram(walls, bins_for(walls, 1.0), "episodes", kSuccessColour)},
+       histogram_options("Wall time per episode", "wall time (s)"));
 }
 
 std::string escaped(const std::string& text) {

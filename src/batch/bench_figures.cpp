@@ -28,39 +28,36 @@ double number_at(const nlohmann::json& object, const std::vector<std::string>& p
   return at->is_number() ? at->get<double>() : fallback;
 }
 
-BenchFigure rate(const std::string& name, const std::string& title, int successes, int trials, double papers = kNaN) {
+BenchFigure named(const std::string& name, const std::string& title, FigureKind kind, double value,
+                  const std::string& unit = "") {
   BenchFigure f;
   f.name = name;
   f.title = title;
-  f.kind = FigureKind::rate;
+  f.kind = kind;
+  f.value = value;
+  f.unit = unit;
+  return f;
+}
+
+BenchFigure rate(const std::string& name, const std::string& title, int successes, int trials, double papers = kNaN) {
+  BenchFigure f = named(name, title, FigureKind::rate, trials ? static_cast<double>(successes) / trials : kNaN);
   f.successes = successes;
   f.trials = trials;
-  f.value = trials ? static_cast<double>(successes) / trials : kNaN;
   f.papers = papers;
   return f;
 }
 
 BenchFigure lower_better(const std::string& name, const std::string& title, double value, double relative,
                          double absolute, const std::string& unit, double papers = kNaN) {
-  BenchFigure f;
-  f.name = name;
-  f.title = title;
-  f.kind = FigureKind::lower_better;
-  f.value = value;
+  BenchFigure f = named(name, title, FigureKind::lower_better, value, unit);
   f.relative_tolerance = relative;
   f.absolute_tolerance = absolute;
-  f.unit = unit;
   f.papers = papers;
   return f;
 }
 
 BenchFigure reported(const std::string& name, const std::string& title, double value, const std::string& unit) {
-  BenchFigure f;
-  f.name = name;
-  f.title = title;
-  f.value = value;
-  f.unit = unit;
-  return f;
+  return named(name, title, FigureKind::reported, value, unit);
 }
 
 void grasp_figures(const std::string& b, const std::vector<const nlohmann::json*>& rows,
