@@ -1,14 +1,47 @@
 #include "librarian/app/vision_command.h"
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <tuple>
+
+#include <fmt/format.h>
 
 #include "librarian/app/cli.h"
 #include "librarian/app/common_options.h"
+#include "librarian/app/plot.h"
 #include "librarian/evaluation/vision_evaluation.h"
 #include "librarian/vision/ocr_engine.h"
 
 namespace librarian::app {
+namespace {
+
+// the reliability diagram: the share right of each confidence bin, against the diagonal a
+// calibrated confidence lies on
+void write_reliability_plot(const std::filesystem::path& png, const evaluation::VisionEvaluation& e) {
+  std::vector<PlotSeries> series;
+  for (const auto& [name, readings, colour] :
+       {std::tuple{"as read", &e.as_read_confidence, cv::Scalar(180, 119, 31)},
+        std::tuple{"with the catalog", &e.with_catalog_confidence, cv::Scalar(14, 127, 255)}}) {
+    PlotSeries points{fmt::format("{} ({} readings)", name, readings->size()), {}, {}, colour, PlotStyle::points};
+    for (const evaluation::ReliabilityBin& bin : evaluation::reliability_table(*readings)) {
+      if (bin.readings == 0) continue;
+      points.x.push_back(0.5 * (bin.low + bin.high));
+      points.y.push_back(static_cast<double>(bin.right) / bin.readings);
+    }
+    series.push_back(points);
+  }
+  series.push_back(PlotSeries{"calibrated", {0.0, 1.0}, {0.0, 1.0}, cv::Scalar(120, 120, 120)});
+  PlotOptions options;
+  options.title = "Reliability of the readings' confidence";
+  options.x_label = "confidence (bins of 0.1)";
+  options.y_label = "share read fully right";
+  options.y_min = 0.0;
+  options.y_max = 1.0;
+  write_plot(png, series, options);
+}
+
+}  // namespace
 
 std::function<int()> add_eval_vision_command(CLI::App& app) {
   auto options = std::make_shared<evaluation::VisionEvaluationOptions>();
@@ -52,10 +85,13 @@ std::function<int()> add_eval_vision_command(CLI::App& app) {
           "Labels are found in the video frame either way")
       ->check(CLI::IsMember({"full", "decimated"}));
   command->add_flag("--json", *json, "Print the figures as JSON instead of a table");
+  auto plot = std::make_shared<std::string>();
+  command->add_option("--plot", *plot,
+                      "Write reliability.png into this folder: how often readings of each confidence were right");
   auto save = std::make_shared<std::string>();
   command->add_option("--save-views", *save,
                       "Write each seed's arrival, aligned, closer and sweep left images to this folder");
-  return [options, scene, driver, seeds, json, save, single_view, readout] {
+  return [options, scene, driver, seeds, json, save, single_view, readout, plot] {
     options->scene = scene->scene_file();
     options->reading_readout = *readout == "full" ? hal::Readout::full : hal::Readout::decimated;
     options->closer_looks = !*single_view;
@@ -70,6 +106,7 @@ std::function<int()> add_eval_vision_command(CLI::App& app) {
     } else {
       std::cout << evaluation::format_table(evaluation, options->engine);
     }
+    if (!plot->empty()) write_reliability_plot(std::filesystem::path(*plot) / "reliability.png", evaluation);
     return static_cast<int>(kSuccess);
   };
 }

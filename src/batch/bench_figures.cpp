@@ -96,6 +96,7 @@ void grasp_figures(const std::string& b, const std::vector<const nlohmann::json*
 
 void read_figures(const std::string& b, const std::vector<const nlohmann::json*>& rows, std::vector<BenchFigure>& out) {
   int labels = 0, read_fully = 0, true_labels = 0, matched = 0;
+  int confident = 0, confident_right = 0, confident_catalog = 0, confident_catalog_right = 0;
   double wrong = 0.0, ms = 0.0;
   for (const nlohmann::json* row : rows) {
     const nlohmann::json& r = result_of(*row);
@@ -106,6 +107,12 @@ void read_figures(const std::string& b, const std::vector<const nlohmann::json*>
     ms += number_at(r, {"ocr", "ms_per_label"}, 0.0) * n;
     true_labels += static_cast<int>(number_at(r, {"segmentation", "true_labels"}, 0.0));
     matched += static_cast<int>(number_at(r, {"segmentation", "matched"}, 0.0));
+    confident += static_cast<int>(number_at(r, {"ocr", "reliability", "as_read", "confident_readings"}, 0.0));
+    confident_right += static_cast<int>(number_at(r, {"ocr", "reliability", "as_read", "confident_right"}, 0.0));
+    confident_catalog +=
+        static_cast<int>(number_at(r, {"ocr", "reliability", "with_catalog", "confident_readings"}, 0.0));
+    confident_catalog_right +=
+        static_cast<int>(number_at(r, {"ocr", "reliability", "with_catalog", "confident_right"}, 0.0));
   }
   out.push_back(rate(b + ".labels_read_fully", "labels read fully, as read (no catalog)", read_fully, labels, 0.50));
   out.push_back(lower_better(b + ".wrong_characters_per_label", "wrong characters a label, as read",
@@ -113,6 +120,10 @@ void read_figures(const std::string& b, const std::vector<const nlohmann::json*>
   out.push_back(rate(b + ".segmentation_recall", "labels segmented (recall)", matched, true_labels));
   out.push_back(lower_better(b + ".ms_per_label", "OCR time a label (wall)", labels ? ms / labels : kNaN, 0.30, 1.0,
                              "ms", 130.0));
+  out.push_back(
+      rate(b + ".confident_right_as_read", "readings of confidence >= 0.8 right, as read", confident_right, confident));
+  out.push_back(rate(b + ".confident_right_with_catalog", "readings of confidence >= 0.8 right, with the catalog",
+                     confident_catalog_right, confident_catalog));
 }
 
 void track_figures(const std::string& b, const std::vector<const nlohmann::json*>& rows,

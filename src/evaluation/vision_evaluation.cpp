@@ -266,8 +266,12 @@ void VisionReferee::score_label(const vision::LabelQuad& label, const tasks::She
       with_catalog.catalog_entry.value_or("-"), with_catalog.as_read(), with_catalog.confidence, plain.confidence,
       plain.text_height,
       placed != with_catalog.catalog_entry ? ", by the shelf order '" + identified + "'" : std::string());
-  e_.as_read.add(character_errors(plain.as_read(), true_text));
-  e_.with_catalog.add(character_errors(with_catalog.text(), true_text));
+  const int plain_errors = character_errors(plain.as_read(), true_text);
+  const int catalog_errors = character_errors(with_catalog.text(), true_text);
+  e_.as_read.add(plain_errors);
+  e_.with_catalog.add(catalog_errors);
+  e_.as_read_confidence.emplace_back(plain.confidence, plain_errors == 0);
+  e_.with_catalog_confidence.emplace_back(with_catalog.confidence, catalog_errors == 0);
   e_.with_shelf_order.add(character_errors(identified, true_text));
 }
 
@@ -456,6 +460,39 @@ VisionEvaluation evaluate_vision(const RobotMaker& make_robot, const VisionEvalu
   return evaluation;
 }
 
+std::vector<ReliabilityBin> reliability_table(const std::vector<std::pair<double, bool>>& readings) {
+  std::vector<ReliabilityBin> bins(10);
+  for (std::size_t i = 0; i < bins.size(); ++i) {
+    bins[i].low = 0.1 * static_cast<double>(i);
+    bins[i].high = 0.1 * static_cast<double>(i + 1);
+  }
+  for (const auto& [confidence, right] : readings) {
+    const int bin = std::clamp(static_cast<int>(std::floor(confidence * 10.0)), 0, 9);
+    ++bins[static_cast<std::size_t>(bin)].readings;
+    bins[static_cast<std::size_t>(bin)].right += right ? 1 : 0;
+  }
+  return bins;
+}
+
+namespace {
+
+// the table, and the readings at or above 0.8 (the target: at most 1% of them wrong)
+nlohmann::json reliability_json(const std::vector<std::pair<double, bool>>& readings) {
+  nlohmann::json bins = nlohmann::json::array();
+  for (const ReliabilityBin& b : reliability_table(readings)) {
+    bins.push_back({{"low", b.low}, {"high", b.high}, {"readings", b.readings}, {"right", b.right}});
+  }
+  int confident = 0, confident_right = 0;
+  for (const auto& [confidence, right] : readings) {
+    if (confidence < 0.8) continue;
+    ++confident;
+    confident_right += right ? 1 : 0;
+  }
+  return {{"bins", bins}, {"confident_readings", confident}, {"confident_right", confident_right}};
+}
+
+}  // namespace
+
 nlohmann::json to_json(const VisionEvaluation& e) {
   const auto share = [](int part, int whole) { return whole ? static_cast<double>(part) / whole : 0.0; };
   nlohmann::json ocr = {
@@ -466,7 +503,10 @@ nlohmann::json to_json(const VisionEvaluation& e) {
       {"ms_per_label_as_read", e.plain_ocr_labels ? e.plain_ocr_milliseconds / e.plain_ocr_labels : 0.0},
       {"closer_looks", e.closer_looks},
       {"closer_looks_missed", e.closer_looks_missed},
-      {"closer_tie_looks", e.closer_tie_looks}};
+      {"closer_tie_looks", e.closer_tie_looks},
+      {"reliability",
+       {{"as_read", reliability_json(e.as_read_confidence)},
+        {"with_catalog", reliability_json(e.with_catalog_confidence)}}}};
   return {{"segmentation",
            {{"true_labels", e.true_labels},
             {"segmented", e.segmented},
@@ -529,6 +569,16 @@ std::string format_table(const VisionEvaluation& e, const std::string& engine) {
       fmt::format("{:.1f} / {:.1f}", e.ocr_labels ? e.ocr_milliseconds / e.ocr_labels : 0.0,
                   e.plain_ocr_labels ? e.plain_ocr_milliseconds / e.plain_ocr_labels : 0.0),
       "130");
+  for (const auto& [name, readings] :
+       {std::pair<std::string, const std::vector<std::pair<double, bool>>*>{"as read", &e.as_read_confidence},
+        {"with catalog", &e.with_catalog_confidence}}) {
+    int confident = 0, right = 0;
+    for (const auto& [confidence, ok] : *readings) {
+      confident += confidence >= 0.8 ? 1 : 0;
+      right += confidence >= 0.8 && ok ? 1 : 0;
+    }
+    row("readings of confidence >= 0.8 right, " + name, ratio(right, confident), "-");
+  }
   for (const std::string& note : e.notes) out += "note: " + note + "\n";
   return out;
 }

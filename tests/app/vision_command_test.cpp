@@ -18,9 +18,16 @@ using testing::run_librarian;
 // the whole evaluation on the default scene, two seeds and a short sweep, held to the
 // issue's targets where this small run can show them
 TEST(VisionCommandTest, EndToEndOnTheDefaultSceneMeetsTheTargets) {
-  const auto result = run_librarian("eval-vision --seeds 1..2 --sweep-seconds 8 --fps 12 --json");
+  testing::TempDir dir("eval_vision_plot");
+  const auto result =
+      run_librarian("eval-vision --seeds 1..2 --sweep-seconds 8 --fps 12 --json --plot " + dir.path().string());
   ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
   const nlohmann::json e = nlohmann::json::parse(result.stdout_text);
+  // the reliability of the confidence: every scored reading in one bin, and its plot
+  int binned = 0;
+  for (const nlohmann::json& bin : e["ocr"]["reliability"]["as_read"]["bins"]) binned += bin["readings"].get<int>();
+  EXPECT_EQ(binned, e["ocr"]["as_read"]["labels"].get<int>()) << e.dump(2);
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "reliability.png"));
   EXPECT_GE(e["segmentation"]["precision"].get<double>(), 0.99) << e.dump(2);
   EXPECT_GE(e["segmentation"]["recall"].get<double>(), 0.99) << e.dump(2);
   EXPECT_GE(e["ocr"]["as_read"]["read_fully"].get<double>(), 0.95) << e.dump(2);

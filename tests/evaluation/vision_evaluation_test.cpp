@@ -29,6 +29,21 @@ TEST(VisionEvaluationTest, OcrScoresCountLabelsByTheirWrongCharacters) {
   EXPECT_EQ(OcrScore{}.to_json()["read_fully"].get<double>(), 0.0);
 }
 
+TEST(VisionEvaluationTest, AReliabilityTableBinsReadingsByTheirConfidence) {
+  const std::vector<ReliabilityBin> bins =
+      reliability_table({{0.05, false}, {0.95, true}, {0.99, false}, {1.0, true}, {0.85, true}, {0.1, true}});
+  ASSERT_EQ(bins.size(), 10u);
+  EXPECT_DOUBLE_EQ(bins[0].low, 0.0);
+  EXPECT_EQ(bins[0].readings, 1);
+  EXPECT_EQ(bins[0].right, 0);
+  EXPECT_EQ(bins[1].readings, 1);  // 0.1 opens the second bin
+  EXPECT_EQ(bins[8].readings, 1);
+  EXPECT_EQ(bins[9].readings, 3);  // 1.0 closes the last
+  EXPECT_EQ(bins[9].right, 2);
+  EXPECT_DOUBLE_EQ(bins[9].high, 1.0);
+  EXPECT_EQ(reliability_table({})[4].readings, 0);
+}
+
 TEST(VisionEvaluationTest, TheRefereeNeedsTheSimulatorAndGoodOptions) {
   const RobotMaker none = [](const RobotRequest&) { return hal::Robot{}; };
   VisionEvaluationOptions options;

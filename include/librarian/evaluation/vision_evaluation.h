@@ -66,6 +66,10 @@ struct VisionEvaluation {
   OcrScore as_read;
   OcrScore with_catalog;
   OcrScore with_shelf_order;
+  /// each scored reading's confidence and whether it read fully right: the reliability of
+  /// the confidence, as read and against the catalog
+  std::vector<std::pair<double, bool>> as_read_confidence;
+  std::vector<std::pair<double, bool>> with_catalog_confidence;
   int ocr_labels = 0;                   ///< readings against the catalog (every label segmented, and again from closer)
   double ocr_milliseconds = 0.0;        ///< in total, reading against the catalog
   int plain_ocr_labels = 0;             ///< readings without the catalog (as ocr_labels)
@@ -99,6 +103,18 @@ VisionEvaluation evaluate_vision(const RobotMaker& make_robot, const VisionEvalu
 nlohmann::json to_json(const VisionEvaluation& evaluation);
 /// The figures as a table, beside the papers' figures.
 std::string format_table(const VisionEvaluation& evaluation, const std::string& engine);
+
+/// One bin of a reliability table: readings whose confidence is in [low, high).
+struct ReliabilityBin {
+  double low = 0.0;
+  double high = 0.1;
+  int readings = 0;
+  int right = 0;  ///< read fully right
+};
+
+/// Ten bins of confidence, [0, 0.1) ... [0.9, 1.0] (the last closed): how often a reading of
+/// that confidence was right. A calibrated confidence has right / readings near the bin's middle.
+std::vector<ReliabilityBin> reliability_table(const std::vector<std::pair<double, bool>>& readings);
 
 /// Edit distance between two texts, spaces ignored (the wrong characters of a reading).
 int character_errors(const std::string& read, const std::string& truth);
