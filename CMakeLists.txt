@@ -122,8 +122,8 @@ librarian_add_library(drivers
 # side's, which the twin uses); no simulator
 librarian_add_library(bridge
   SOURCES src/bridge/lcm_link.cpp src/bridge/conversions.cpp src/bridge/lcm_robot.cpp src/bridge/robot_server.cpp
-  PUBLIC_DEPS librarian_hal librarian_messages librarian_drivers opencv_core
-  PRIVATE_DEPS librarian_kinematics librarian_common spdlog::spdlog)
+  PUBLIC_DEPS librarian_hal librarian_messages librarian_drivers librarian_kinematics opencv_core
+  PRIVATE_DEPS librarian_common spdlog::spdlog)
 # batches of episodes: results files, shards, a pool of processes (no simulator)
 librarian_add_library(batch
   SOURCES src/batch/results_file.cpp src/batch/shard.cpp src/batch/process_pool.cpp

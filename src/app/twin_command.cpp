@@ -19,6 +19,7 @@
 #include "librarian/bridge/robot_server.h"
 #include "librarian/common/error.h"
 #include "librarian/evaluation/grasp_benchmark.h"
+#include "librarian/kinematics/librarian_arm.h"
 #include "librarian/scene/scene_description.h"
 #include "librarian/sim/shadow.h"
 #include "librarian/sim/sim_backend.h"
@@ -165,6 +166,7 @@ int run_twin(TwinOptions o) {
   }
   if (!o.video.empty()) throw InputError("twin --video records the shadow: add --shadow");
   o.server.stepping = o.lockstep ? bridge::Stepping::lockstep : bridge::Stepping::paced;
+  o.server.joint_limits = kinematics::librarian_arm_model().limits();
   tasks::RobotSession robot(twin_robot(o));
   tasks::start_robot(robot.robot());
   bridge::RobotServer server(robot.robot(), o.server);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <string_view>
 #include <thread>
 
 #include "librarian/bridge/conversions.h"
@@ -44,7 +45,13 @@ void check(const RobotServerOptions& o) {
   require(o.max_joint_acceleration >= 0.0, "max_joint_acceleration must be non-negative (0: not checked)");
   require(o.force_limit > 0.0, "force_limit must be positive");
   require(o.full_readout_factor >= 1 && o.full_readout_factor <= 8, "full_readout_factor must be in [1, 8]");
+  require(o.joint_limits.empty() || o.joint_limits.size() == 7, "joint_limits must name the 7 joints, or none");
+  for (const kinematics::JointLimits& l : o.joint_limits)
+    require(std::isfinite(l.lower) && std::isfinite(l.upper) && l.lower < l.upper,
+            "a joint's limits must be lower < upper");
 }
+
+constexpr double kAtJointLimit = 1e-3;  // rad: a joint this near its limit is at it
 
 // a command and the robot time it arrived at
 template <typename Message>
@@ -134,6 +141,8 @@ class RobotServer::Impl {
       why = "not finite";
     } else if (!hal::within_velocity_limits(velocity, limits)) {
       why = "beyond the velocity limits";
+    } else if (!within_joint_limits(position, velocity)) {
+      why = "beyond the joint limits";
     } else if (!guard_passed_ &&
                (position - robot_.arm->joint_state().position).cwiseAbs().maxCoeff() > options_.start_tolerance) {
       why = "the first after a start or stop, and not near the measured joints";
@@ -142,6 +151,9 @@ class RobotServer::Impl {
     }
     if (why) {
       if (!refused_) spdlog::warn("robot server: an arm command {}: refused, the arm holds", why);
+      refusal_fault_ = std::string_view(why) == "beyond the joint limits"
+                           ? std::int32_t{arm_status_t::FAULT_JOINT_LIMIT}
+                           : std::int32_t{arm_status_t::FAULT_COMMAND_REFUSED};
       ++report_.refused_commands;
       refused_ = true;
       guard_passed_ = false;
@@ -153,6 +165,21 @@ class RobotServer::Impl {
     refused_ = false;
     last_velocity_ = velocity;
     arm_command_ = Received<librarian_msgs::arm_command_t>{m, robot_.clock->now()};
+  }
+
+  // the position reference inside every joint's limits, and no joint at a limit driven further out
+  bool within_joint_limits(const Eigen::Ref<const Eigen::VectorXd>& position,
+                           const Eigen::Ref<const Eigen::VectorXd>& velocity) const {
+    const std::vector<kinematics::JointLimits>& limits = options_.joint_limits;
+    if (limits.empty()) return true;
+    const Eigen::VectorXd& measured = robot_.arm->joint_state().position;
+    for (std::size_t j = 0; j < limits.size(); ++j) {
+      const Eigen::Index i = static_cast<Eigen::Index>(j);
+      if (position[i] < limits[j].lower - kAtJointLimit || position[i] > limits[j].upper + kAtJointLimit) return false;
+      if (measured[i] >= limits[j].upper - kAtJointLimit && velocity[i] > 0.0) return false;
+      if (measured[i] <= limits[j].lower + kAtJointLimit && velocity[i] < 0.0) return false;
+    }
+    return true;
   }
 
   // rad/s^2, from the last velocity taken (zero after a start or stop) over one period
@@ -218,7 +245,7 @@ class RobotServer::Impl {
     } else if (frozen_) {
       arm_fault_ = arm_status_t::FAULT_FORCE_LIMIT;
     } else if (refused_) {
-      arm_fault_ = arm_status_t::FAULT_COMMAND_REFUSED;
+      arm_fault_ = refusal_fault_;
     } else if (arm_command_ && now - arm_command_->at > deadline) {
       ++report_.expirations;
       spdlog::warn("robot server: no fresh arm command for {} cycles: the arm stops", options_.expiry_cycles);
@@ -404,6 +431,7 @@ class RobotServer::Impl {
   bool frozen_ = false;
   Eigen::VectorXd last_velocity_;
   bool refused_ = false;
+  std::int32_t refusal_fault_ = std::int32_t{arm_status_t::FAULT_COMMAND_REFUSED};  // the last refusal's code
   bool expired_ = false;
   std::int32_t arm_fault_ = arm_status_t::FAULT_NONE;
   bool heard_once_ = false;

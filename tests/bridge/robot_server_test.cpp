@@ -34,8 +34,10 @@ Eigen::VectorXd start_q() { return Eigen::VectorXd::Constant(7, 0.2); }
 // a fake robot, started, with its world
 struct Served {
   std::shared_ptr<testing::FakeWorld> world = std::make_shared<testing::FakeWorld>();
-  hal::Robot robot = testing::make_fake_robot(world, arm_model(), start_q());
-  Served() { robot.start(); }
+  hal::Robot robot;
+  explicit Served(const Eigen::VectorXd& q = start_q()) : robot(testing::make_fake_robot(world, arm_model(), q)) {
+    robot.start();
+  }
   ~Served() { robot.stop(); }
 };
 
@@ -165,6 +167,33 @@ TEST(RobotServerTest, NonFiniteOverLimitAndFarFromTheStateCommandsAreRefused) {
   EXPECT_EQ(report.received.malformed, 1);
   // nothing moved
   EXPECT_TRUE(s.robot.arm->joint_state().position.isApprox(start_q()));
+}
+
+TEST(RobotServerTest, ACommandBeyondAJointLimitIsRefusedAndOneBackInsideIsTaken) {
+  testing::AllowWarnings expected;  // the server says what it refused
+  // S2 at its upper limit, less half a milliradian
+  const double upper = arm_model().limits()[1].upper;
+  Eigen::VectorXd q = start_q();
+  q[1] = upper - 0.0005;
+  Served s(q);
+  RobotServerOptions o = options(Stepping::paced);
+  o.joint_limits = arm_model().limits();
+  ServedRobot server(s.robot, o);
+  LcmLink link(o.provider, o.channel_prefix);
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(7);
+  v[1] = 0.05;  // further out: refused
+  send_command(link, q, v);
+  EXPECT_TRUE(wait_for_fault(link, arm_status_t::FAULT_JOINT_LIMIT, std::chrono::milliseconds(2000)));
+  Eigen::VectorXd beyond = q;
+  beyond[1] = upper + 0.01;  // a reference past the limit, though near the measured joints: refused
+  send_command(link, beyond, Eigen::VectorXd::Zero(7));
+  link.handle(std::chrono::milliseconds(100));
+  v[1] = -0.05;  // back inside: taken
+  send_command(link, q, v);
+  EXPECT_TRUE(wait_for_fault(link, arm_status_t::FAULT_NONE, std::chrono::milliseconds(2000)));
+  const ServeReport& report = server.stop();
+  EXPECT_EQ(report.refused_commands, 2);
+  EXPECT_LE(s.robot.arm->joint_state().position[1], upper);
 }
 
 TEST(RobotServerTest, WithoutAFreshCommandTheArmStopsWithinTheDeadline) {
@@ -315,6 +344,9 @@ TEST(RobotServerTest, OptionsOutOfRangeAreInputErrors) {
   EXPECT_THROW(RobotServer(s.robot, o), InputError);
   o = options(Stepping::paced);
   o.channel_prefix = "no spaces";
+  EXPECT_THROW(RobotServer(s.robot, o), InputError);
+  o = options(Stepping::paced);
+  o.joint_limits = {arm_model().limits()[0]};  // one joint of seven
   EXPECT_THROW(RobotServer(s.robot, o), InputError);
 }
 

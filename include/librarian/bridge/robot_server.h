@@ -11,9 +11,11 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "librarian/bridge/lcm_link.h"
 #include "librarian/hal/robot.h"
+#include "librarian/kinematics/arm_model.h"
 
 namespace librarian::bridge {
 
@@ -53,6 +55,10 @@ struct RobotServerOptions {
   /// weight included) freezes the arm, FAULT_FORCE_LIMIT, until the force is below it again
   /// and a command passes the start guard. Three quarters of the JR3's 200 N range.
   double force_limit = 150.0;
+  /// the arm's joint limits (rad), one a joint: a command whose position reference is beyond
+  /// a limit, or whose velocity drives a joint at a limit (within 1 mrad) further out, is
+  /// refused. Empty: not checked (the twin gives the model's, kinematics::ArmModel::limits).
+  std::vector<kinematics::JointLimits> joint_limits{};
   /// the cameras' full read-out, this many times finer than the decimated one (published
   /// with the calibration), in [1, 8].
   int full_readout_factor = 2;
