@@ -264,10 +264,19 @@ void draw_marker_lines(Canvas& c, const Ranges& r, const PlotOptions& options) {
       c.text(r.x_high - 0.01 * (r.x_high - r.x_low), v[0] + 0.015 * (r.y_high - r.y_low), 1.0, label);
     }
   }
+  // each label in the first row down from the top that it does not run into (about 9 px a
+  // character over the 86% of the width the plot area spans)
+  const double world_per_char = 9.0 * text_scale(options) / (0.86 * options.width) * (r.x_high - r.x_low);
+  std::vector<double> row_ends;
   for (const auto& [x, label] : options.vertical_lines) {
     const PLFLT u[2] = {x, x}, y[2] = {r.y_low, r.y_high};
     c.line(2, u, y);
-    c.text(x + 0.005 * (r.x_high - r.x_low), r.y_high - 0.03 * (r.y_high - r.y_low), 0.0, label);
+    const double start = x + 0.005 * (r.x_high - r.x_low);
+    std::size_t row = 0;
+    while (row < row_ends.size() && start < row_ends[row]) ++row;
+    if (row == row_ends.size()) row_ends.push_back(0.0);
+    row_ends[row] = start + world_per_char * static_cast<double>(label.size() + 1);
+    c.text(start, r.y_high - (0.03 + 0.06 * static_cast<double>(row)) * (r.y_high - r.y_low), 0.0, label);
   }
   c.pls.lsty(1);
 }
