@@ -143,8 +143,6 @@ void GraspRecorder::draw_labels(cv::Mat& frame, const controllers::GraspSample& 
   cv::putText(frame, name, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 220, 60), 1, cv::LINE_AA);
 }
 
-std::string GraspRecorder::video_codec() const { return video_ ? video_->codec() : std::string(); }
-
 void GraspRecorder::on_cycle(const controllers::GraspSample& s, const cv::Mat* frame) {
   if (frame && video_) {
     cv::Mat annotated = frame->clone();

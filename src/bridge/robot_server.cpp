@@ -6,7 +6,6 @@
 #include <cmath>
 #include <map>
 #include <optional>
-#include <string_view>
 #include <thread>
 
 #include "librarian/bridge/conversions.h"
@@ -137,12 +136,14 @@ class RobotServer::Impl {
     const Eigen::Map<const Eigen::VectorXd> position(m.position, 7);
     const Eigen::VectorXd& limits = robot_.arm->velocity_limits();
     const char* why = nullptr;
+    std::int32_t fault = std::int32_t{arm_status_t::FAULT_COMMAND_REFUSED};  // what the status says of a refusal
     if (!velocity.allFinite() || !position.allFinite()) {
       why = "not finite";
     } else if (!hal::within_velocity_limits(velocity, limits)) {
       why = "beyond the velocity limits";
     } else if (!within_joint_limits(position, velocity)) {
       why = "beyond the joint limits";
+      fault = std::int32_t{arm_status_t::FAULT_JOINT_LIMIT};
     } else if (!guard_passed_ &&
                (position - robot_.arm->joint_state().position).cwiseAbs().maxCoeff() > options_.start_tolerance) {
       why = "the first after a start or stop, and not near the measured joints";
@@ -151,9 +152,7 @@ class RobotServer::Impl {
     }
     if (why) {
       if (!refused_) spdlog::warn("robot server: an arm command {}: refused, the arm holds", why);
-      refusal_fault_ = std::string_view(why) == "beyond the joint limits"
-                           ? std::int32_t{arm_status_t::FAULT_JOINT_LIMIT}
-                           : std::int32_t{arm_status_t::FAULT_COMMAND_REFUSED};
+      refusal_fault_ = fault;
       ++report_.refused_commands;
       refused_ = true;
       guard_passed_ = false;

@@ -32,8 +32,6 @@ class GraspRecorder final : public tasks::GraspTaskObserver {
 
   /// The book sought, written beside its label in the video (the call number as asked).
   void set_target(std::string call_number) { target_ = std::move(call_number); }
-  /// The video's codec ("h264", "mpeg4" or "mjpeg"), once its first frame has come; else empty.
-  std::string video_codec() const;
 
   /// Keeps the reading view, its labels outlined with their readings and the target's
   /// highlighted: the video's first two seconds.
