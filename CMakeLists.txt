@@ -143,6 +143,12 @@ librarian_add_library(controllers
           controllers/book_grasp.cpp controllers/grasp_episode.cpp controllers/grasp_limits.cpp controllers/grasp_failure.cpp
   PUBLIC_DEPS librarian_hal librarian_kinematics librarian_vision
   PRIVATE_DEPS librarian_common opencv_imgproc)
+# the bookcase search and the base's navigation: decisions over views and maps (no simulator)
+find_package(fmt REQUIRED)
+librarian_add_library(search
+  SOURCES src/search/bookcase_search.cpp
+  PUBLIC_DEPS librarian_library librarian_lcc nlohmann_json::nlohmann_json
+  PRIVATE_DEPS librarian_common fmt::fmt)
 librarian_add_library(scene
   SOURCES src/scene/scene_description.cpp src/scene/mjcf_writer.cpp src/scene/collection.cpp
           src/scene/procedural_library.cpp src/scene/label_art.cpp src/scene/manifest.cpp

@@ -108,7 +108,7 @@ set_tests_properties(models.mujoco_testxml PROPERTIES
 
 # the core builds without the simulator: no MuJoCo or GL header in it (DESIGN.md section 2)
 add_test(NAME core.no_simulator_headers
-  COMMAND sh -c "! grep -rlE '#include *[<\"](mujoco/|GL/|EGL/)' src/common src/lcc src/library src/kinematics src/hal src/scene controllers include/librarian/common include/librarian/lcc include/librarian/library include/librarian/kinematics include/librarian/hal include/librarian/scene include/librarian/controllers src/vision include/librarian/vision"
+  COMMAND sh -c "! grep -rlE '#include *[<\"](mujoco/|GL/|EGL/)' src/common src/lcc src/library src/kinematics src/hal src/scene controllers include/librarian/common include/librarian/lcc include/librarian/library include/librarian/kinematics include/librarian/hal include/librarian/scene include/librarian/controllers src/vision include/librarian/vision src/search include/librarian/search"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(core.no_simulator_headers PROPERTIES LABELS core)
 
@@ -179,6 +179,7 @@ librarian_add_test(lcc ocr_repair LIBS librarian_lcc)
 librarian_add_test(app lcc_command LIBS librarian_app)
 librarian_add_test(library library_description LIBS librarian_library)
 librarian_add_test(library library_database LIBS librarian_library)
+librarian_add_test(search bookcase_search LIBS librarian_search librarian_common NO_SIMULATOR)
 librarian_add_test(scene collection LIBS librarian_scene)
 librarian_add_test(scene procedural_library LIBS librarian_scene)
 librarian_add_test(scene label_art LIBS librarian_scene opencv_imgproc)

@@ -12,7 +12,7 @@ namespace librarian::library {
 namespace {
 
 constexpr const char* kSchemaName = "librarian-library";
-constexpr const char* kSchemaVersion = "2";
+constexpr const char* kSchemaVersion = "3";
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -27,7 +27,7 @@ CREATE INDEX catalog_by_title ON catalog(title_folded);
 CREATE INDEX catalog_by_key ON catalog(shelf_key);
 CREATE TABLE observations(
   id INTEGER PRIMARY KEY, bookcase TEXT NOT NULL REFERENCES bookcases(id), module INTEGER NOT NULL,
-  shelf INTEGER NOT NULL, call_number TEXT NOT NULL, shelf_key TEXT NOT NULL, seen_at REAL NOT NULL);
+  shelf INTEGER NOT NULL, call_number TEXT NOT NULL, shelf_key TEXT NOT NULL, seen_at REAL NOT NULL, position REAL);
 CREATE INDEX observations_by_shelf ON observations(bookcase, module, shelf);
 )sql";
 
@@ -203,8 +203,13 @@ LibraryDatabase LibraryDatabase::open(const std::filesystem::path& path) {
   }
   if (schema != kSchemaName) throw InputError(path.string() + ": an SQLite file, but not a librarian library database");
   Statement version(handle, "SELECT value FROM meta WHERE key = 'version'", db.path_);
-  if (!version.step() || column_text(version.statement, 0) != kSchemaVersion) {
-    throw InputError(path.string() + ": library database of another schema version (this program reads version " +
+  const std::string found_version = version.step() ? column_text(version.statement, 0) : "";
+  sqlite3_reset(version.statement);
+  if (found_version == "2") {
+    db.migrate_from_version_2();
+  } else if (found_version != kSchemaVersion) {
+    throw InputError(path.string() +
+                     ": library database of another schema version (this program reads versions 2 and " +
                      kSchemaVersion + ")");
   }
   Statement quick_check(handle, "PRAGMA quick_check", db.path_);
@@ -216,6 +221,22 @@ LibraryDatabase LibraryDatabase::open(const std::filesystem::path& path) {
   // another process writing: wait for it rather than fail at once
   sqlite3_busy_timeout(handle, 5000);
   return db;
+}
+
+void LibraryDatabase::migrate_from_version_2() {
+  // version 3 adds where along the shelf a code was seen; older observations have no place
+  Transaction transaction(*this);
+  execute("ALTER TABLE observations ADD COLUMN position REAL");
+  execute("UPDATE meta SET value = '3' WHERE key = 'version'");
+  transaction.commit();
+}
+
+std::optional<std::string> LibraryDatabase::first_call_number(const std::string& bookcase) const {
+  Statement query(db_, "SELECT first_call_number FROM bookcases WHERE id = ?", path_);
+  query.bind(1, bookcase);
+  if (!query.step()) throw InputError(path_.string() + ": no bookcase '" + bookcase + "'");
+  if (sqlite3_column_type(query.statement, 0) == SQLITE_NULL) return std::nullopt;
+  return column_text(query.statement, 0);
 }
 
 bool LibraryDatabase::has_bookcase(const std::string& id) const {
@@ -312,8 +333,8 @@ void LibraryDatabase::set_first_call_number(const std::string& bookcase, const l
 void LibraryDatabase::record_observations(const std::vector<Observation>& observations) {
   Transaction transaction(*this);
   Statement insert(db_,
-                   "INSERT INTO observations(bookcase, module, shelf, call_number, shelf_key, seen_at) "
-                   "VALUES(?, ?, ?, ?, ?, ?)",
+                   "INSERT INTO observations(bookcase, module, shelf, call_number, shelf_key, seen_at, position) "
+                   "VALUES(?, ?, ?, ?, ?, ?, ?)",
                    path_);
   Statement size(db_, "SELECT modules, shelves FROM bookcases WHERE id = ?", path_);
   for (const Observation& o : observations) {
@@ -328,21 +349,28 @@ void LibraryDatabase::record_observations(const std::vector<Observation>& observ
     const lcc::CallNumber number = lcc::parse_or_throw(o.call_number);
     insert.bind(1, o.bookcase).bind(2, o.module).bind(3, o.shelf).bind(4, number.canonical());
     insert.bind(5, lcc::shelf_key(number)).bind(6, o.seen_at);
+    if (o.position) {
+      insert.bind(7, *o.position);
+    } else {
+      insert.bind_null(7);
+    }
     insert.run();
   }
   transaction.commit();
 }
 
 std::vector<Observation> LibraryDatabase::observations(const std::string& bookcase, int module, int shelf) const {
-  Statement query(db_,
-                  "SELECT call_number, seen_at FROM observations WHERE bookcase = ? AND module = ? AND shelf = ? "
-                  "ORDER BY seen_at, id",
-                  path_);
+  Statement query(
+      db_,
+      "SELECT call_number, seen_at, position FROM observations WHERE bookcase = ? AND module = ? AND shelf = ? "
+      "ORDER BY seen_at, id",
+      path_);
   query.bind(1, bookcase).bind(2, module).bind(3, shelf);
   std::vector<Observation> seen;
   while (query.step()) {
-    seen.push_back(
-        {bookcase, module, shelf, column_text(query.statement, 0), sqlite3_column_double(query.statement, 1)});
+    Observation o{bookcase, module, shelf, column_text(query.statement, 0), sqlite3_column_double(query.statement, 1)};
+    if (sqlite3_column_type(query.statement, 2) != SQLITE_NULL) o.position = sqlite3_column_double(query.statement, 2);
+    seen.push_back(std::move(o));
   }
   return seen;
 }

@@ -135,8 +135,50 @@ TEST(LibraryDatabaseTest, TheRarerFormsAreFoundByTheirKeysAndAFormerSchemaIsRefu
   ASSERT_EQ(sqlite3_exec(handle, "UPDATE meta SET value = '1' WHERE key = 'version'", nullptr, nullptr, nullptr),
             SQLITE_OK);
   sqlite3_close(handle);
-  EXPECT_THAT([&] { LibraryDatabase::open(path); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("another schema version (this program reads version 2)")));
+  EXPECT_THAT(
+      [&] { LibraryDatabase::open(path); },
+      ::testing::ThrowsMessage<InputError>(HasSubstr("another schema version (this program reads versions 2 and 3)")));
+}
+
+TEST(LibraryDatabaseTest, ObservationsKeepWhereAlongTheShelfTheCodeWasSeen) {
+  testing::TempDir dir("library_positions");
+  LibraryDatabase db = LibraryDatabase::create(dir.path() / "library.sqlite", three_bookcases());
+  Observation placed{"B2", 1, 3, "QA 76.9 .A2", 12.0};
+  placed.position = 0.42;
+  db.record_observations({placed, {"B2", 1, 3, "QA 77 .B1", 13.0}});
+  const auto seen = db.observations("B2", 1, 3);
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[0].call_number, "QA76.9 .A2");
+  ASSERT_TRUE(seen[0].position.has_value());
+  EXPECT_DOUBLE_EQ(*seen[0].position, 0.42);
+  EXPECT_FALSE(seen[1].position.has_value());
+  EXPECT_EQ(db.first_call_number("B2"), "QA76 .C15");
+  EXPECT_THAT([&] { db.first_call_number("B9"); }, ::testing::ThrowsMessage<InputError>(HasSubstr("no bookcase 'B9'")));
+}
+
+TEST(LibraryDatabaseTest, ADatabaseOfVersion2GainsThePositionsOfObservations) {
+  testing::TempDir dir("library_v2");
+  const auto path = dir.path() / "library.sqlite";
+  {
+    LibraryDatabase db = LibraryDatabase::create(path, three_bookcases());
+    db.record_observations({{"B1", 0, 0, "A 5", 1.0}});
+  }
+  // what version 2 wrote: no position column
+  sqlite3* handle = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &handle), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(handle,
+                         "ALTER TABLE observations DROP COLUMN position; "
+                         "UPDATE meta SET value = '2' WHERE key = 'version'",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(handle);
+  LibraryDatabase db = LibraryDatabase::open(path);
+  ASSERT_EQ(db.observations("B1", 0, 0).size(), 1u);
+  EXPECT_FALSE(db.observations("B1", 0, 0)[0].position.has_value());
+  Observation placed{"B1", 0, 0, "A 6", 2.0};
+  placed.position = 0.1;
+  db.record_observations({placed});
+  EXPECT_DOUBLE_EQ(*LibraryDatabase::open(path).observations("B1", 0, 0)[1].position, 0.1);
 }
 
 }  // namespace

@@ -41,6 +41,8 @@ struct Observation {
   int shelf = 0;
   std::string call_number;
   double seen_at = 0.0;  ///< seconds, on the clock of whoever observed
+  /// m, the label's centre from the module's left inner side; nullopt when not known
+  std::optional<double> position{};
 };
 
 /// An open library database. Every write is one transaction: a crash leaves the file as it
@@ -50,8 +52,9 @@ class LibraryDatabase {
   /// Creates a new database at `path` with the layout of `library`.
   /// @throws InputError when the file already exists or cannot be created.
   static LibraryDatabase create(const std::filesystem::path& path, const LibraryDescription& library);
-  /// Opens an existing database. @throws InputError when it is missing, not SQLite, or not a
-  /// librarian database (wrong schema), naming the file.
+  /// Opens an existing database; one of schema version 2 is brought to version 3 (observations
+  /// gain their position along the shelf). @throws InputError when it is missing, not SQLite,
+  /// or not a librarian database (wrong schema), naming the file.
   static LibraryDatabase open(const std::filesystem::path& path);
 
   LibraryDatabase(LibraryDatabase&&) noexcept;
@@ -69,6 +72,9 @@ class LibraryDatabase {
   /// The bookcase that should hold `number`: the last one whose first call number is not
   /// after it. nullopt when the number comes before every known first code.
   std::optional<BookcaseLocation> locate(const lcc::CallNumber& number) const;
+  /// The first call number the database holds for `bookcase` (canonical), nullopt when none.
+  /// @throws InputError for an unknown bookcase.
+  std::optional<std::string> first_call_number(const std::string& bookcase) const;
   /// Sets a bookcase's first call number (by hand, or from observation).
   void set_first_call_number(const std::string& bookcase, const lcc::CallNumber& number);
   /// Records codes the robot read (all or none).
@@ -84,6 +90,7 @@ class LibraryDatabase {
   class Transaction;
   void execute(const char* sql) const;
   bool has_bookcase(const std::string& id) const;
+  void migrate_from_version_2();
 
   sqlite3* db_ = nullptr;
   std::filesystem::path path_;
