@@ -146,9 +146,10 @@ librarian_add_library(controllers
 # the bookcase search and the base's navigation: decisions over views and maps (no simulator)
 find_package(fmt REQUIRED)
 librarian_add_library(search
-  SOURCES src/search/bookcase_search.cpp
-  PUBLIC_DEPS librarian_library librarian_lcc nlohmann_json::nlohmann_json
-  PRIVATE_DEPS librarian_common fmt::fmt)
+  SOURCES src/search/bookcase_search.cpp src/search/occupancy_grid.cpp src/search/path_planner.cpp
+          src/search/path_follower.cpp src/search/localization.cpp src/search/navigator.cpp
+  PUBLIC_DEPS librarian_library librarian_lcc librarian_hal opencv_core nlohmann_json::nlohmann_json
+  PRIVATE_DEPS librarian_common fmt::fmt opencv_imgproc)
 librarian_add_library(scene
   SOURCES src/scene/scene_description.cpp src/scene/mjcf_writer.cpp src/scene/collection.cpp
           src/scene/procedural_library.cpp src/scene/label_art.cpp src/scene/manifest.cpp
