@@ -168,15 +168,16 @@ librarian_add_library(sim
 librarian_add_library(tasks
   SOURCES src/tasks/robot_session.cpp src/tasks/stereo_capture.cpp src/tasks/camera_motion.cpp src/tasks/catalog.cpp
           src/tasks/target_identification.cpp src/tasks/feature_calibration.cpp src/tasks/grasp_task.cpp
-          src/tasks/shelf_reading.cpp src/tasks/reach_planning.cpp
-  PUBLIC_DEPS librarian_controllers librarian_vision librarian_kinematics librarian_hal librarian_lcc
+          src/tasks/shelf_reading.cpp src/tasks/reach_planning.cpp src/tasks/base_motion.cpp
+          src/tasks/robot_shelf_viewer.cpp src/tasks/fetch_task.cpp
+  PUBLIC_DEPS librarian_search librarian_library librarian_controllers librarian_vision librarian_kinematics librarian_hal librarian_lcc
               nlohmann_json::nlohmann_json
-  PRIVATE_DEPS librarian_common spdlog::spdlog)
+  PRIVATE_DEPS librarian_common spdlog::spdlog fmt::fmt)
 
 # the referee, on the simulator's side: set-ups and scores from the ground truth
 librarian_add_library(evaluation
   SOURCES src/evaluation/grasp_referee.cpp src/evaluation/grasp_benchmark.cpp src/evaluation/vision_evaluation.cpp
-          src/evaluation/outside_view.cpp src/evaluation/simulation_cost.cpp
+          src/evaluation/outside_view.cpp src/evaluation/simulation_cost.cpp src/evaluation/fetch_referee.cpp
   PUBLIC_DEPS librarian_tasks librarian_sim librarian_scene nlohmann_json::nlohmann_json
   PRIVATE_DEPS librarian_common opencv_imgcodecs opencv_imgproc spdlog::spdlog)
 
@@ -184,7 +185,7 @@ librarian_add_library(evaluation
 librarian_add_library(app
   SOURCES src/app/cli.cpp src/app/common_options.cpp src/app/render_command.cpp src/app/lcc_command.cpp
           src/app/scene_command.cpp src/app/read_command.cpp src/app/vision_command.cpp src/app/grasp_command.cpp
-          src/app/grasp_recording.cpp src/app/plot.cpp src/app/video_writer.cpp src/app/twin_command.cpp
+          src/app/grasp_recording.cpp src/app/plot.cpp src/app/video_writer.cpp src/app/twin_command.cpp src/app/fetch_command.cpp
           src/app/batch_command.cpp src/app/report_command.cpp src/app/bench_command.cpp
   PUBLIC_DEPS CLI11::CLI11 opencv_core librarian_evaluation librarian_tasks
   PRIVATE_DEPS librarian_bridge librarian_batch librarian_sim librarian_vision librarian_lcc librarian_common opencv_imgcodecs opencv_imgproc opencv_videoio PkgConfig::PLplot

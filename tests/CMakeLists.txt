@@ -158,6 +158,7 @@ librarian_add_test(evaluation grasp_referee LIBS librarian_evaluation librarian_
 librarian_add_test(evaluation grasp_benchmark LIBS librarian_evaluation librarian_common)
 librarian_add_test(evaluation vision_evaluation LIBS librarian_evaluation librarian_common)
 librarian_add_test(evaluation outside_view LIBS librarian_evaluation librarian_common)
+librarian_add_test(evaluation fetch_referee LIBS librarian_evaluation librarian_common LABELS slow)
 
 # the house style: clang-format's layout, and functions of about a screen
 add_test(NAME style.clang_format

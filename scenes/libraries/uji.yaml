@@ -18,6 +18,10 @@ buildings:
           - {name: north, from: [0.0, 5.0], to: [10.0, 5.0], width: 1.6}
         obstacles:
           - {name: reading table, polygon: [[0.0, 6.2], [2.0, 6.2], [2.0, 6.8], [0.0, 6.8]]}
+          - {name: delivery desk, polygon: [[9.6, 0.1], [10.9, 0.1], [10.9, 0.8], [9.6, 0.8]]}
+        # the robot waits in the south aisle's west end; it hands books over before the desk
+        dock: [-0.2, 1.9, 0]
+        delivery: [10.25, 1.75, -90]
         bookcases:
           - {id: A1, pose: [2.0, 3.0, 0]}
           - {id: A2, pose: [5.0, 3.0, 0]}

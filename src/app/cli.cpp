@@ -14,6 +14,7 @@
 
 #include "librarian/app/batch_command.h"
 #include "librarian/app/bench_command.h"
+#include "librarian/app/fetch_command.h"
 #include "librarian/app/grasp_command.h"
 #include "librarian/app/lcc_command.h"
 #include "librarian/app/read_command.h"
@@ -87,6 +88,7 @@ int run_cli(int argc, const char* const* argv) {
       {"merge", add_merge_command(app)},
       {"report", add_report_command(app)},
       {"bench", add_bench_command(app)},
+      {"fetch", add_fetch_command(app)},
   };
 
   try {

@@ -6,8 +6,8 @@ namespace librarian::hal {
 
 std::vector<HardwareComponent*> Robot::components() const {
   std::vector<HardwareComponent*> all;
-  for (HardwareComponent* c : std::initializer_list<HardwareComponent*>{base.get(), arm.get(), gripper.get(),
-                                                                        wrist_sensor.get(), camera.get()}) {
+  for (HardwareComponent* c : std::initializer_list<HardwareComponent*>{
+           base.get(), arm.get(), gripper.get(), wrist_sensor.get(), camera.get(), laser.get()}) {
     if (c != nullptr) all.push_back(c);
   }
   return all;

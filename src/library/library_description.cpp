@@ -48,11 +48,16 @@ Bookcase read_bookcase(const YamlFields& f) {
 }
 
 Floor read_floor(const YamlFields& f, std::set<std::string>& bookcase_ids) {
-  f.allow_only({"id", "level", "walls", "aisles", "obstacles", "bookcases"});
+  f.allow_only({"id", "level", "walls", "aisles", "obstacles", "bookcases", "dock", "delivery"});
   Floor floor;
   floor.id = f.text("id", "");
   if (floor.id.empty()) f.fail("id", "is required");
   floor.level = f.integer("level", 0);
+  for (const char* key : {"dock", "delivery"}) {
+    if (!f.has(key)) continue;
+    const auto pose = f.numbers<3>(key, {0, 0, 0});
+    (std::string(key) == "dock" ? floor.dock : floor.delivery) = MapPose{pose[0], pose[1], pose[2] * kDegree};
+  }
   for (const YamlFields& w : f.sequence("walls")) {
     w.allow_only({"from", "to", "thickness"});
     Wall wall{read_point(w, "from"), read_point(w, "to"), w.number("thickness", 0.2)};

@@ -70,6 +70,47 @@ void write_shelf(MjcfStream& out, const SceneDescription& scene) {
   out << "    </body>\n";
 }
 
+// the floors' walls (2.5 m high) and obstacles (prisms of their polygons, 0.75 m high, a
+// table's height): what the library map holds besides the bookcases, for the laser to see and
+// the base to keep clear of
+constexpr double kWallHeight = 2.5;
+constexpr double kObstacleHeight = 0.75;
+
+void write_obstacle_meshes(MjcfStream& out, const library::LibraryDescription& library) {
+  int index = 0;
+  for (const auto& building : library.buildings) {
+    for (const auto& floor : building.floors) {
+      for (const library::Obstacle& obstacle : floor.obstacles) {
+        out << "    <mesh name=\"obstacle" << index++ << "\" vertex=\"";
+        for (const library::Point2& p : obstacle.polygon) {
+          out << p.x << " " << p.y << " 0 " << p.x << " " << p.y << " " << kObstacleHeight << " ";
+        }
+        out << "\"/>\n";
+      }
+    }
+  }
+}
+
+void write_floor_furniture(MjcfStream& out, const library::LibraryDescription& library) {
+  int index = 0, wall_index = 0;
+  for (const auto& building : library.buildings) {
+    for (const auto& floor : building.floors) {
+      for (const library::Wall& wall : floor.walls) {
+        const double dx = wall.to.x - wall.from.x, dy = wall.to.y - wall.from.y;
+        const double half = std::hypot(dx, dy) / 2.0 + wall.thickness / 2.0;
+        out << "    <geom name=\"wall" << wall_index++ << "\" type=\"box\" pos=\"" << (wall.from.x + wall.to.x) / 2
+            << " " << (wall.from.y + wall.to.y) / 2 << " " << kWallHeight / 2 << "\" euler=\"0 0 " << std::atan2(dy, dx)
+            << "\" size=\"" << half << " " << wall.thickness / 2 << " " << kWallHeight / 2
+            << "\" rgba=\"0.86 0.85 0.80 1\" friction=\"" << kFurnitureFriction << "\"/>\n";
+      }
+      for (std::size_t k = 0; k < floor.obstacles.size(); ++k, ++index) {
+        out << "    <geom name=\"obstacle" << index << "\" type=\"mesh\" mesh=\"obstacle" << index
+            << "\" rgba=\"0.45 0.32 0.22 1\" friction=\"" << kFurnitureFriction << "\"/>\n";
+      }
+    }
+  }
+}
+
 void write_light(MjcfStream& out, const Light& light, size_t index) {
   out << "    <light name=\"light" << index << "\" pos=\"";
   out.vec(light.position.data(), 3) << "\" dir=\"";
@@ -333,6 +374,7 @@ static std::string world_mjcf_text(const SceneDescription& scene, const World& w
          "rgb1=\"0.42 0.42 0.40\" rgb2=\"0.36 0.36 0.34\"/>\n"
       << "    <material name=\"floor\" texture=\"floor\" texrepeat=\"8 8\" reflectance=\"0\"/>\n";
   write_library_assets(out, world, placements);
+  if (scene.library) write_obstacle_meshes(out, *scene.library);
   out << "  </asset>\n"
       << "  <worldbody>\n"
       << "    <geom name=\"floor\" type=\"plane\" size=\"20 20 0.1\" material=\"floor\"/>\n";
@@ -340,6 +382,7 @@ static std::string world_mjcf_text(const SceneDescription& scene, const World& w
   if (scene.has_shelf) write_shelf(out, scene);
   std::vector<std::string> static_bodies;
   if (scene.library) {
+    write_floor_furniture(out, *scene.library);
     for (const auto& placed : scene.library->bookcases()) {
       write_bookcase(out, *placed.bookcase, world, placements, welded_sink, static_bodies);
     }

@@ -22,6 +22,8 @@ const char* to_string(SearchVerdict verdict) {
       return "misplaced-found";
     case SearchVerdict::absent:
       return "absent";
+    case SearchVerdict::out_of_reach:
+      return "out-of-reach";
   }
   return "absent";
 }
@@ -92,6 +94,7 @@ class Searcher {
   std::optional<Next> check_bookcase(int b);
   std::optional<Next> find_module(int b, int& module, int& lowest);
   std::optional<Next> find_shelf(int b, int module, int lowest, int& shelf);
+  std::optional<std::pair<ShelfPlace, const std::vector<SeenLabel>*>> next_module_start(int b, int m);
   Next sweep_for_target(const ShelfPlace& place, double from, double to);
   bool search_from_memory(int b);
   void search_neighbourhood();
@@ -254,6 +257,10 @@ SearchResult Searcher::naive(int b) {
   const library::Bookcase& bc = bookcase(b);
   for (int m = 0; m < bc.modules; ++m) {
     for (int s = 0; s < bc.shelves; ++s) {
+      if (!viewer_.can_view(place(b, m, s))) {
+        step(fmt::format("{} is out of sight", to_string(place(b, m, s))));
+        continue;
+      }
       if (sweep_area(place(b, m, s), 0.0, bc.module_width, false)) return result_;
     }
   }
@@ -281,6 +288,7 @@ std::optional<Searcher::Next> Searcher::check_bookcase(int b) {
   for (int m = 0; m < bc.modules; ++m) {
     for (int s = 0; s < bc.shelves; ++s) {
       const ShelfPlace p = place(b, m, s);
+      if (!viewer_.can_view(p)) continue;
       const std::vector<SeenLabel>& labels = view_start(p);
       if (labels.empty()) continue;
       correct_first_code(b, labels);
@@ -304,8 +312,13 @@ std::optional<Searcher::Next> Searcher::find_module(int b, int& module, int& low
   const library::Bookcase& bc = bookcase(b);
   for (int m = 0; m < bc.modules; ++m) {
     int s = bc.shelves - 1;
-    while (s >= 0 && view_start(place(b, m, s)).empty()) --s;
+    while (s >= 0 && (!viewer_.can_view(place(b, m, s)) || view_start(place(b, m, s)).empty())) --s;
     if (s < 0) continue;
+    // shelves below it the robot cannot see: the book may be there
+    int unseen = -1;
+    for (int below = bc.shelves - 1; below > s; --below) {
+      if (!viewer_.can_view(place(b, m, below))) unseen = below;
+    }
     const ShelfPlace p = place(b, m, s);
     const std::vector<SeenLabel>& labels = view_start(p);
     if (found_in(p, labels, false)) return Next::done;
@@ -318,16 +331,40 @@ std::optional<Searcher::Next> Searcher::find_module(int b, int& module, int& low
     step(fmt::format("{} begins before the book: reading it", to_string(p)));
     const Next swept = sweep_for_target(p, labels.back().position, bc.module_width);
     if (swept != Next::shelf_end) return swept;
+    if (unseen >= 0) {
+      // below it the shelves out of sight, then the next module: its first codes tell
+      if (const auto next = next_module_start(b, m)) {
+        if (found_in(next->first, *next->second, false)) return Next::done;
+        if (decide(next->first, *next->second) == Majority::before) continue;
+      }
+      step(fmt::format("{} ends before the book: it would be on a shelf below, out of sight", to_string(p)));
+      predict(place(b, m, unseen), 0.0);
+      result_.verdict = SearchVerdict::out_of_reach;
+      return Next::done;
+    }
   }
   step(fmt::format("bookcase {} ends before the book", bc.id));
   predict(place(b, bc.modules - 1, bc.shelves - 1), bc.module_width);
   return Next::next_bookcase;
 }
 
+std::optional<std::pair<ShelfPlace, const std::vector<SeenLabel>*>> Searcher::next_module_start(int b, int m) {
+  const library::Bookcase& bc = bookcase(b);
+  if (m + 1 >= bc.modules) return std::nullopt;
+  for (int s = 0; s < bc.shelves; ++s) {
+    const ShelfPlace p = place(b, m + 1, s);
+    if (!viewer_.can_view(p)) continue;
+    const std::vector<SeenLabel>& labels = view_start(p);
+    if (!labels.empty()) return std::make_pair(p, &labels);
+  }
+  return std::nullopt;
+}
+
 std::optional<Searcher::Next> Searcher::find_shelf(int b, int module, int lowest, int& shelf) {
   // step 3: up from the lowest shelf, the first whose first codes come before the book
   for (int s = lowest - 1; s >= 0; --s) {
     const ShelfPlace p = place(b, module, s);
+    if (!viewer_.can_view(p)) continue;
     const std::vector<SeenLabel>& labels = view_start(p);
     if (labels.empty()) continue;
     if (found_in(p, labels, false)) return Next::done;
@@ -412,13 +449,14 @@ void Searcher::search_neighbourhood() {
   for (const int shelf : shelves) {
     if (shelf < 0 || shelf >= bc.shelves) continue;
     const ShelfPlace p{centre.bookcase, centre.module, shelf};
+    if (!viewer_.can_view(p)) continue;
     if (sweep_area(p, std::max(0.0, x - half), std::min(bc.module_width, x + half), true)) return;
   }
   // where the area runs off the shelf's end, the shelf order goes on at the next one's start
-  if (const auto next = next_in_order(centre); next && x + half > bc.module_width) {
+  if (const auto next = next_in_order(centre); next && x + half > bc.module_width && viewer_.can_view(*next)) {
     if (sweep_area(*next, 0.0, x + half - bc.module_width, true)) return;
   }
-  if (const auto previous = previous_in_order(centre); previous && x - half < 0.0) {
+  if (const auto previous = previous_in_order(centre); previous && x - half < 0.0 && viewer_.can_view(*previous)) {
     if (sweep_area(*previous, bc.module_width - (half - x), bc.module_width, true)) return;
   }
   result_.verdict = SearchVerdict::absent;

@@ -91,6 +91,20 @@ std::vector<std::pair<std::string, std::string>> RobotWorld::robot_contacts() co
   return contacts;
 }
 
+void RobotWorld::record_contacts(bool on) {
+  recording_contacts_ = on;
+  touching_.clear();
+}
+
+void RobotWorld::note_contacts() {
+  std::set<std::pair<std::string, std::string>> now;
+  for (auto& pair : robot_contacts()) {
+    if (!touching_.count(pair)) contact_events_.push_back({data_->time, pair.first, pair.second});
+    now.insert(std::move(pair));
+  }
+  touching_ = std::move(now);
+}
+
 void RobotWorld::set_start(const Eigen::Vector3d& base_pose, const Eigen::VectorXd& arm, double gripper_width) {
   if (arm.size() != static_cast<Eigen::Index>(arm_.size())) {
     throw InputError("robot start: the arm has " + std::to_string(arm_.size()) + " joints, got " +
@@ -223,6 +237,7 @@ void RobotWorld::advance(double duration) {
     sleep_.step1(data_.get());
     apply_servos();
     sleep_.step2(data_.get());
+    if (recording_contacts_) note_contacts();
   }
   physics_steps_ += steps;
   // mj_step2 integrates after computing poses: refresh them so images and sites match the

@@ -1,6 +1,7 @@
 #include "librarian/sim/sim_backend.h"
 
 #include <cmath>
+#include <random>
 
 #include "librarian/common/embedded_resources.h"
 #include "librarian/common/error.h"
@@ -268,6 +269,69 @@ class SimStereoCamera final : public hal::StereoCamera {
   hal::Time stamp_{0.0};
 };
 
+// the base's laser: 271 rays over 270 degrees, 1 degree apart, at 10 Hz, cast on the world's
+// geoms (as MuJoCo's rangefinders are) from 0.2 m above the floor, the base's own body
+// excluded; 1 cm of range noise, an 8 m range
+class SimLaserScanner final : public hal::LaserScanner {
+ public:
+  explicit SimLaserScanner(std::shared_ptr<SimSession> session)
+      : hal::LaserScanner("sim laser"),
+        session_(std::move(session)),
+        random_(stream_seed(session_->options().seed, streams::kLaser)) {}
+
+  bool take_scan(hal::LaserScan& scan) override {
+    if (!fresh_) return false;
+    scan = std::move(scan_);
+    fresh_ = false;
+    return true;
+  }
+  hal::Pose2d mount() const override { return {0.25, 0.0, 0.0}; }
+
+ protected:
+  void on_configure() override {
+    base_body_ = mj_name2id(session_->world().model().get(), mjOBJ_BODY, "base");
+    if (base_body_ < 0) throw hal::SetupError("sim laser: the robot model has no body 'base'");
+  }
+  hal::ReturnStatus on_read(hal::Time now, hal::Duration) override {
+    if (now.count() + 1e-9 < next_scan_) return hal::ReturnStatus::ok;
+    next_scan_ = now.count() + 0.1;
+    cast(now);
+    return hal::ReturnStatus::ok;
+  }
+  hal::ReturnStatus on_write(hal::Time, hal::Duration) override { return hal::ReturnStatus::ok; }
+
+ private:
+  void cast(hal::Time now) {
+    const RobotWorld& world = session_->world();
+    const Eigen::Vector3d base = world.base_pose();
+    const double c = std::cos(base[2]), s = std::sin(base[2]);
+    const hal::Pose2d m = mount();
+    const mjtNum origin[3] = {base[0] + c * m.x - s * m.y, base[1] + s * m.x + c * m.y, 0.2};
+    scan_ = {};
+    scan_.stamp = now;
+    scan_.angle_min = -0.75 * M_PI;
+    scan_.angle_increment = M_PI / 180.0;
+    scan_.range_max = 8.0;
+    std::normal_distribution<double> noise(0.0, 0.01);
+    for (int i = 0; i <= 270; ++i) {
+      const double bearing = base[2] + m.yaw + scan_.bearing(static_cast<std::size_t>(i));
+      const mjtNum direction[3] = {std::cos(bearing), std::sin(bearing), 0.0};
+      int geom = -1;
+      const mjtNum range =
+          mj_ray(world.model().get(), world.data().get(), origin, direction, nullptr, 1, base_body_, &geom);
+      scan_.ranges.push_back(range >= 0.0 && range < scan_.range_max ? range + noise(random_) : scan_.range_max);
+    }
+    fresh_ = true;
+  }
+
+  std::shared_ptr<SimSession> session_;
+  std::mt19937_64 random_;
+  int base_body_ = -1;
+  double next_scan_ = 0.0;
+  bool fresh_ = false;
+  hal::LaserScan scan_;
+};
+
 class SimClock final : public hal::Clock {
  public:
   explicit SimClock(std::shared_ptr<SimSession> session) : session_(std::move(session)) {}
@@ -364,6 +428,7 @@ hal::Robot make_sim_robot(std::shared_ptr<SimSession> session) {
   robot.gripper = std::make_unique<SimGripper>(session);
   robot.wrist_sensor = std::make_unique<SimWristSensor>(session);
   robot.camera = std::make_unique<SimStereoCamera>(session);
+  robot.laser = std::make_unique<SimLaserScanner>(session);
   robot.clock = std::make_unique<SimClock>(session);
   robot.backend_state = session;
   return robot;

@@ -178,6 +178,25 @@ TEST_F(BookcaseSearchTest, ASecondRequestToTheSameBookcaseIsFaster) {
   EXPECT_GT(remembered, 0);
 }
 
+TEST_F(BookcaseSearchTest, ABookOnAShelfOutOfSightIsOutOfReachNotAbsent) {
+  // the bottom two shelves of every module of B cannot be seen
+  for (int m = 0; m < 3; ++m) shelves_.out_of_sight.insert({{"B", m, 5}, {"B", m, 6}});
+  const int on_bottom = kPerBookcase + 7 * kPerShelf + 6 * kPerShelf + 10;  // module 1, shelf 6
+  const SearchResult result = search(on_bottom);
+  EXPECT_EQ(result.verdict, SearchVerdict::out_of_reach) << to_json(result).dump(1);
+  ASSERT_TRUE(result.predicted.has_value());
+  EXPECT_EQ(*result.predicted, (ShelfPlace{"B", 1, 5}));
+  EXPECT_EQ(to_json(result)["verdict"], "out-of-reach");
+  // one on a shelf it sees is found as before, and nothing out of sight was looked at
+  const int seen = kPerBookcase + 2 * 7 * kPerShelf + 3 * kPerShelf + 7;  // module 2, shelf 3
+  EXPECT_EQ(search(seen).verdict, SearchVerdict::found);
+  const int views_before = shelves_.views + shelves_.sweeps;
+  EXPECT_EQ(naive_search(library_, database_, lcc::parse_or_throw(ScriptedLibrary::code(on_bottom)), shelves_).verdict,
+            SearchVerdict::absent);
+  EXPECT_GT(shelves_.views + shelves_.sweeps, views_before);
+  EXPECT_EQ(shelves_.looked_out_of_sight, 0);
+}
+
 TEST_F(BookcaseSearchTest, RecordsWhatItReadWithWhereItStood) {
   const SearchResult result = search(kPerBookcase + 200);
   ASSERT_FALSE(result.observations.empty());

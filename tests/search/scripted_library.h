@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -95,6 +96,7 @@ class ScriptedLibrary final : public ShelfViewer {
   }
 
   std::vector<SeenLabel> view(const ShelfPlace& place, double from) override {
+    looked_out_of_sight += out_of_sight.count(place) ? 1 : 0;
     go_to(place, from);
     std::vector<SeenLabel> seen;
     for (const ScriptedBook& book : books(place)) {
@@ -107,6 +109,7 @@ class ScriptedLibrary final : public ShelfViewer {
 
   void sweep(const ShelfPlace& place, double from, double to,
              const std::function<bool(const SeenLabel&)>& on_label) override {
+    looked_out_of_sight += out_of_sight.count(place) ? 1 : 0;
     go_to(place, from);
     ++sweeps;
     for (const ScriptedBook& book : books(place)) {
@@ -129,9 +132,14 @@ class ScriptedLibrary final : public ShelfViewer {
   }
 
   double now() const override { return clock; }
+  bool can_view(const ShelfPlace& place) const override { return !out_of_sight.count(place); }
+
+  /// Shelves the scripted robot cannot see.
+  std::set<ShelfPlace> out_of_sight;
 
   double clock = 0.0;
   int views = 0, sweeps = 0, closer_looks = 0;
+  int looked_out_of_sight = 0;  ///< views and sweeps of shelves out of sight: the search must ask none
 
  private:
   const std::vector<ScriptedBook>& books(const ShelfPlace& place) {

@@ -26,6 +26,7 @@ inline constexpr std::uint64_t kCameraImages = 0x63616d5f696d6167ULL;       // "
 inline constexpr std::uint64_t kOdometry = 0x6f646f6d65747279ULL;           // "odometry"
 inline constexpr std::uint64_t kArrival = 0x6172726976616c5fULL;            // "arrival_"
 inline constexpr std::uint64_t kBenchmarkDraw = 0x62656e63685f6472ULL;      // "bench_dr"
+inline constexpr std::uint64_t kLaser = 0x6c617365725f7363ULL;              // "laser_sc"
 }  // namespace streams
 
 }  // namespace librarian

@@ -14,6 +14,7 @@
 #include "librarian/hal/clock.h"
 #include "librarian/hal/force_torque_sensor.h"
 #include "librarian/hal/gripper.h"
+#include "librarian/hal/laser_scanner.h"
 #include "librarian/hal/mobile_base.h"
 #include "librarian/hal/stereo_camera.h"
 
@@ -35,11 +36,13 @@ struct Robot {
   std::unique_ptr<Gripper> gripper;
   std::unique_ptr<ForceTorqueSensor> wrist_sensor;
   std::unique_ptr<StereoCamera> camera;
+  /// The base's laser; null on a robot without one, which navigates by its odometry alone.
+  std::unique_ptr<LaserScanner> laser;
   std::unique_ptr<Clock> clock;
   /// Keeps whatever the backend shares among its devices alive as long as they are.
   std::shared_ptr<BackendState> backend_state;
 
-  /// The devices in lifecycle order (base, arm, gripper, sensor, camera).
+  /// The devices in lifecycle order (base, arm, gripper, sensor, camera, laser).
   std::vector<HardwareComponent*> components() const;
   /// Configures then activates every device; when one fails, those already active are
   /// deactivated again. @throws SetupError (InputError for bad input) naming the device.

@@ -80,6 +80,10 @@ struct Floor {
   std::vector<Aisle> aisles;
   std::vector<Obstacle> obstacles;
   std::vector<Bookcase> bookcases;
+  /// Where the robot waits for requests, and where the base stands to hand a book to the
+  /// reader (before the delivery desk): [x, y, yaw in degrees] in the file.
+  std::optional<MapPose> dock{};
+  std::optional<MapPose> delivery{};
 };
 
 struct Building {

@@ -52,6 +52,7 @@ enum class SearchVerdict {
   found,            ///< where the shelf order puts it
   misplaced_found,  ///< in the area around where it should be
   absent,           ///< not where it should be, nor around it
+  out_of_reach,     ///< it would stand on a shelf the robot cannot see (`predicted`)
 };
 
 const char* to_string(SearchVerdict verdict);

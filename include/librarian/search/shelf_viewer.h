@@ -49,6 +49,10 @@ class ShelfViewer {
   virtual SeenLabel look_closer(const ShelfPlace& place, const SeenLabel& label) = 0;
   /// Seconds on the robot's clock, for the observations' time stamps.
   virtual double now() const = 0;
+  /// Whether the robot can look at `place` at all (its labels within the camera's reach). The
+  /// search does not ask for views of a place it cannot see, and says when the book would be
+  /// there.
+  virtual bool can_view(const ShelfPlace& /*place*/) const { return true; }
 };
 
 }  // namespace librarian::search

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -104,6 +105,17 @@ class RobotWorld {
   /// The floor (a plane) does not count: the base stands on it.
   std::vector<std::pair<std::string, std::string>> robot_contacts() const;
 
+  /// A contact of the robot that began: when, the robot's geom and the other's.
+  struct ContactEvent {
+    double time = 0.0;
+    std::string robot;
+    std::string other;
+  };
+  /// From now on (true), every physics step notes each robot_contacts() pair that was not in
+  /// contact the step before; false stops it. For a referee's count of collisions.
+  void record_contacts(bool on);
+  const std::vector<ContactEvent>& contact_events() const { return contact_events_; }
+
   int warning_count() const { return data_.warning_count(); }
   /// Free books asleep (see BookSleep): 0 in a scene whose books do not sleep.
   int asleep_books() const { return sleep_.asleep_count(data_.get()); }
@@ -147,6 +159,10 @@ class RobotWorld {
   std::vector<mjtNum> scratch_acceleration_;
   std::vector<mjtNum> scratch_torque_;
   long physics_steps_ = 0;
+  bool recording_contacts_ = false;
+  std::set<std::pair<std::string, std::string>> touching_;  // the robot's contacts at the last step
+  std::vector<ContactEvent> contact_events_;
+  void note_contacts();
 };
 
 }  // namespace librarian::sim

@@ -1,0 +1,83 @@
+#pragma once
+/// @file
+/// The fetch's referee, on the simulator's side: it builds the library's database as a
+/// librarian would (the catalog, and each bookcase's first call number entered by hand), asks
+/// the simulator to free the books around the requested one, runs the episode, and scores
+/// the verdict against the generator's ground truth.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "librarian/evaluation/grasp_benchmark.h"
+#include "librarian/evaluation/simulation_cost.h"
+#include "librarian/library/library_database.h"
+#include "librarian/scene/procedural_library.h"
+#include "librarian/tasks/fetch_task.h"
+
+namespace librarian::evaluation {
+
+struct RefereedFetchOptions {
+  std::optional<std::filesystem::path> scene;  ///< nullopt: scenes/library.yaml's text is not built in: required
+  std::uint64_t seed = 1;
+  std::optional<std::string> title;        ///< the request, by title
+  std::optional<std::string> call_number;  ///< or by call number
+  std::string engine = "tesseract";
+  /// The library database the episode reads and updates; created from the scene when the
+  /// file does not exist. nullopt: a fresh one for this episode alone.
+  std::optional<std::filesystem::path> database;
+  tasks::FetchTaskOptions task;
+};
+
+/// Where the ground truth has the requested book.
+struct FetchTruth {
+  bool on_shelves = false;  ///< false: catalogued, missing from the shelves
+  bool misplaced = false;   ///< the generator put it out of its place
+  std::string bookcase;
+  int module = 0;
+  int shelf = 0;
+  double position = 0.0;  ///< m, its centre from the module's left inner side
+};
+
+/// A collision the referee saw: the robot touched furniture (a bookcase, a wall, a table) at
+/// any time, or a book outside the grasp.
+struct Collision {
+  double time = 0.0;  ///< s, the simulation's clock
+  std::string robot;  ///< the robot's geom
+  std::string other;
+};
+
+/// One refereed fetch.
+struct FetchReport {
+  tasks::FetchResult episode;
+  FetchTruth truth;
+  /// The verdict agrees with the truth: a book on the shelves found where it stands (found,
+  /// or misplaced-found for one out of place), one missing called absent.
+  bool verdict_right = false;
+  /// The episode says it delivered the book, and the requested book is in the robot's hold
+  /// when the episode ends (it was carried to the delivery point and back).
+  bool delivered = false;
+  /// The book the robot holds at the end (a book its geoms touch) is not the one requested.
+  bool wrong_book = false;
+  std::vector<Collision> collisions;
+  SimulationCost simulation;
+};
+
+nlohmann::json to_json(const FetchReport& report);
+
+/// The library database of a generated library: `description`'s bookcases with each one's
+/// true first call number (what a librarian enters by hand), and the catalog, each book's
+/// home bookcase the one its call number falls in. @throws InputError as LibraryDatabase.
+library::LibraryDatabase create_library_database(const std::filesystem::path& path,
+                                                 const library::LibraryDescription& description,
+                                                 const scene::GeneratedLibrary& generated);
+
+/// Runs and scores one fetch. @throws InputError for a bad scene, a scene without a library,
+/// a request the catalog does not hold (or that names no book, or two), or a robot that is
+/// not simulated.
+FetchReport run_refereed_fetch(const RobotMaker& make_robot, const RefereedFetchOptions& options,
+                               const tasks::FetchObservers& observers = {});
+
+}  // namespace librarian::evaluation

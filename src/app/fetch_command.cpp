@@ -1,0 +1,112 @@
+#include "librarian/app/fetch_command.h"
+
+#include <iostream>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <optional>
+#include <string>
+
+#include "librarian/app/common_options.h"
+#include "librarian/common/atomic_file.h"
+#include "librarian/common/error.h"
+#include "librarian/evaluation/fetch_referee.h"
+#include "librarian/vision/ocr_engine.h"
+
+namespace librarian::app {
+namespace {
+
+struct FetchCommandOptions {
+  SceneOptions scene;
+  DriverOptions driver;
+  std::string title;
+  std::string book;
+  std::string database;
+  std::string report;
+  std::string engine = "tesseract";
+  std::string views;
+  bool search_only = false;
+};
+
+// every image the search's views grab, as DIR/<place>_<view>_<image>.png
+class ViewWriter final : public tasks::ShelfReadingObserver {
+ public:
+  explicit ViewWriter(std::filesystem::path folder) : folder_(std::move(folder)) {
+    std::filesystem::create_directories(folder_);
+  }
+  void on_view(const std::string& name, const cv::Mat& left) override {
+    std::vector<unsigned char> png;
+    if (!cv::imencode(".png", left, png)) throw RuntimeError("could not encode the view " + name + " as PNG");
+    write_file_atomically(folder_ / (name + ".png"),
+                          std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+  }
+
+ private:
+  std::filesystem::path folder_;
+};
+
+int run_fetch_command(const FetchCommandOptions& o) {
+  if (o.driver.driver != "sim") {
+    throw InputError(
+        "fetch runs on --driver sim for now: over lcm the base's odometry, twist and laser are not yet "
+        "bridged (issue #30)");
+  }
+  evaluation::RefereedFetchOptions options;
+  options.scene = o.scene.scene.empty() ? std::filesystem::path("scenes/library.yaml") : *o.scene.scene_file();
+  if (!std::filesystem::exists(*options.scene)) {
+    throw InputError(options.scene->string() +
+                     ": no such scene file (fetch's default is scenes/library.yaml, from "
+                     "the source tree's root)");
+  }
+  options.seed = o.scene.seed;
+  if (!o.title.empty()) options.title = o.title;
+  if (!o.book.empty()) options.call_number = o.book;
+  if (!o.database.empty()) options.database = o.database;
+  options.engine = o.engine;
+  options.task.search_only = o.search_only;
+  std::optional<ViewWriter> views;
+  if (!o.views.empty()) views.emplace(o.views);
+  tasks::FetchObservers observers;
+  observers.views = views ? &*views : nullptr;
+  const evaluation::FetchReport report =
+      evaluation::run_refereed_fetch(robot_maker(o.driver, o.scene.gl), options, observers);
+  const std::string json = evaluation::to_json(report).dump(2);
+  // the result first: a report file that cannot be written does not lose it
+  std::cout << json << std::endl;
+  if (!o.report.empty()) write_file_atomically(o.report, json + "\n");
+  const tasks::FetchResult& e = report.episode;
+  const bool answered = e.verdict == "absent" || e.verdict == "refused" || e.delivered || (o.search_only && e.found);
+  return answered ? 0 : 1;
+}
+
+}  // namespace
+
+std::function<int()> add_fetch_command(CLI::App& app) {
+  auto o = std::make_shared<FetchCommandOptions>();
+  CLI::App* command = app.add_subcommand(
+      "fetch",
+      "Fetch a book on request: the catalog gives its call number, the library database the bookcase; the base drives "
+      "there on the library map (its odometry and laser), the bookcase search of paper 001 reads labels until it "
+      "finds the book (or says it is absent), the grasp takes it out, and the base carries it to the delivery point "
+      "and goes back to its dock. The referee sets up the simulated library and scores the verdict against the ground "
+      "truth. Prints the report as JSON; exit 0 for an answer (delivered, absent, refused), 1 for a failure, 2 for a "
+      "request the catalog does not hold.");
+  add_scene_options(*command, o->scene);
+  add_driver_options(*command, o->driver);
+  command->add_option("--title", o->title, "Title of the book, as the catalog has it (case and spaces aside)");
+  command->add_option("--book", o->book, "Call number of the book");
+  command->add_option("--database", o->database,
+                      "The library database (SQLite) the robot reads and updates; created from the scene when it does "
+                      "not exist (default: a fresh one for this episode)");
+  command->add_option("--report", o->report, "Also write the report (JSON) to this file");
+  command->add_option("--engine", o->engine, "OCR engine (default tesseract)")
+      ->check(CLI::IsMember(vision::ocr_engine_names()));
+  command->add_option("--views", o->views, "Write every image the search's views grab into this folder (PNG)");
+  command->add_flag("--search-only", o->search_only, "Stop once the search has its verdict: no grasp, no delivery");
+  return [o] {
+    if (o->title.empty() == o->book.empty())
+      throw InputError("fetch: give the book by --title or by --book, one of them");
+    return run_fetch_command(*o);
+  };
+}
+
+}  // namespace librarian::app

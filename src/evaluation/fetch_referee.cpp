@@ -1,0 +1,169 @@
+#include "librarian/evaluation/fetch_referee.h"
+
+#include <unistd.h>
+
+#include <cmath>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "librarian/common/error.h"
+#include "librarian/evaluation/grasp_referee.h"
+#include "librarian/kinematics/librarian_arm.h"
+#include "librarian/lcc/call_number.h"
+#include "librarian/scene/scene_description.h"
+#include "librarian/sim/sim_backend.h"
+#include "librarian/tasks/robot_session.h"
+
+namespace librarian::evaluation {
+
+nlohmann::json to_json(const FetchReport& report) {
+  nlohmann::json json = tasks::to_json(report.episode);
+  json["truth"] = {{"on_shelves", report.truth.on_shelves}, {"misplaced", report.truth.misplaced},
+                   {"bookcase", report.truth.bookcase},     {"module", report.truth.module},
+                   {"shelf", report.truth.shelf},           {"position", report.truth.position}};
+  json["verdict_right"] = report.verdict_right;
+  json["delivered_truly"] = report.delivered;
+  json["wrong_book"] = report.wrong_book;
+  nlohmann::json collisions = nlohmann::json::array();
+  for (const Collision& c : report.collisions) {
+    collisions.push_back({{"time_s", c.time}, {"robot", c.robot}, {"other", c.other}});
+  }
+  json["collisions"] = collisions;
+  json["simulation"] = to_json(report.simulation);
+  return json;
+}
+
+library::LibraryDatabase create_library_database(const std::filesystem::path& path,
+                                                 const library::LibraryDescription& description,
+                                                 const scene::GeneratedLibrary& generated) {
+  library::LibraryDatabase database = library::LibraryDatabase::create(path, description);
+  for (const auto& [bookcase, first] : generated.first_call_numbers) {
+    database.set_first_call_number(bookcase, lcc::parse_or_throw(first));
+  }
+  std::vector<library::CatalogEntry> entries;
+  for (const scene::GeneratedBook& book : generated.books) {
+    const std::optional<library::BookcaseLocation> home = database.locate(lcc::parse_or_throw(book.call_number));
+    entries.push_back({book.title, book.author, book.call_number, home ? home->bookcase : book.bookcase});
+  }
+  database.add_to_catalog(entries);
+  return database;
+}
+
+namespace {
+
+FetchTruth truth_of(const scene::GeneratedLibrary& library, const library::LibraryDescription& description,
+                    const std::string& call_number) {
+  for (const scene::GeneratedBook& book : library.books) {
+    if (book.call_number != call_number) continue;
+    FetchTruth truth{!book.flags.missing, book.flags.misplaced, book.bookcase, book.module, book.shelf, 0.0};
+    for (const auto& placed : description.bookcases()) {
+      const library::Bookcase& b = *placed.bookcase;
+      if (b.id != book.bookcase) continue;
+      const double c = std::cos(b.pose.yaw), s = std::sin(b.pose.yaw);
+      const double along = c * (book.position[0] - b.pose.x) + s * (book.position[1] - b.pose.y);
+      truth.position = along - b.module_left(book.module);
+    }
+    return truth;
+  }
+  throw InputError(fmt::format("'{}' is in the catalog but not in the generated library", call_number));
+}
+
+// the book in the gripper at the end, if any: a book the robot's geoms touch then
+const scene::GeneratedBook* book_in_gripper(const sim::RobotWorld& world, const scene::GeneratedLibrary& library) {
+  for (const auto& [robot, other] : world.robot_contacts()) {
+    if (other.rfind("book_", 0) != 0) continue;
+    for (const scene::GeneratedBook& b : library.books) {
+      if (other == "book_" + std::to_string(b.id)) return &b;
+    }
+  }
+  return nullptr;
+}
+
+// contacts of the robot with furniture at any time, with books outside the grasp (the
+// target's own, once the grasp has it, are the carrying)
+std::vector<Collision> collisions_of(const std::vector<sim::RobotWorld::ContactEvent>& events,
+                                     const tasks::FetchResult& episode, double start, const std::string& target_geom) {
+  double grasp_from = -1.0, grasp_to = -1.0, t = start;
+  for (const tasks::FetchPhase& phase : episode.phases) {
+    if (phase.name == "grasp") grasp_from = t, grasp_to = t + phase.seconds;
+    t += phase.seconds;
+  }
+  std::vector<Collision> collisions;
+  for (const sim::RobotWorld::ContactEvent& e : events) {
+    const bool book = e.other.rfind("book_", 0) == 0 || e.other.rfind("label_", 0) == 0;
+    const bool in_grasp = e.time >= grasp_from && e.time <= grasp_to;
+    const bool held = grasp_from >= 0.0 && e.time >= grasp_from && e.other == target_geom;
+    if (!book || (!in_grasp && !held)) collisions.push_back({e.time, e.robot, e.other});
+  }
+  return collisions;
+}
+
+bool verdict_right(const tasks::FetchResult& episode, const FetchTruth& truth) {
+  if (!truth.on_shelves) return episode.verdict == "absent";
+  if (!episode.search.place) return false;
+  const search::ShelfPlace& p = *episode.search.place;
+  return p.bookcase == truth.bookcase && p.module == truth.module && p.shelf == truth.shelf;
+}
+
+}  // namespace
+
+FetchReport run_refereed_fetch(const RobotMaker& make_robot, const RefereedFetchOptions& options,
+                               const tasks::FetchObservers& observers) {
+  const scene::SceneDescription scene = scene::load_scene_or_default(options.scene);
+  if (!scene.library) throw InputError(scene.source + ": a fetch needs a scene with a library (the `library` key)");
+  const scene::World generated = scene::build_world(scene, options.seed);
+  const tasks::Catalog catalog = library_catalog(generated.library);
+  // the library's database: the one given, or a fresh one for this episode
+  std::optional<std::filesystem::path> scratch;
+  std::filesystem::path path;
+  if (options.database) {
+    path = *options.database;
+  } else {
+    scratch = std::filesystem::temp_directory_path() / fmt::format("librarian-fetch-{}.sqlite", ::getpid());
+    std::filesystem::remove(*scratch);
+    path = *scratch;
+  }
+  library::LibraryDatabase database = std::filesystem::exists(path)
+                                          ? library::LibraryDatabase::open(path)
+                                          : create_library_database(path, *scene.library, generated.library);
+  const library::CatalogEntry book = tasks::resolve_request(database, options.title, options.call_number);
+  FetchReport report;
+  report.truth = truth_of(generated.library, *scene.library, book.call_number);
+  spdlog::info("request: '{}' ({}); the truth: {}", book.title, book.call_number,
+               report.truth.on_shelves
+                   ? fmt::format("on {} module {} shelf {}{}", report.truth.bookcase, report.truth.module,
+                                 report.truth.shelf, report.truth.misplaced ? ", out of place" : "")
+                   : "missing from the shelves");
+  // the books free around where it stands (or would)
+  std::optional<std::array<double, 3>> centre;
+  for (const scene::GeneratedBook& b : generated.library.books) {
+    if (b.call_number == book.call_number) centre = b.position;
+  }
+  tasks::RobotSession robot(make_robot(RobotRequest{options.scene, options.seed, centre}));
+  const std::shared_ptr<sim::SimSession> session = sim::find_session(robot.robot());
+  if (!session) throw InputError("a refereed fetch needs the simulated robot (--driver sim)");
+  tasks::start_robot(robot.robot());
+  const std::unique_ptr<vision::OcrEngine> engine = vision::make_ocr_engine(options.engine);
+  const kinematics::ArmModel arm = kinematics::librarian_arm_model();
+  const SimulationCost before = cost_so_far(*session);
+  const double start = session->world().time();
+  session->world().record_contacts(true);
+  report.episode = tasks::run_fetch_task(robot.robot(), arm, *scene.library, database, catalog, book, *engine,
+                                         options.task, observers);
+  report.simulation = cost_since(before, *session);
+  report.verdict_right = verdict_right(report.episode, report.truth);
+  std::string target_geom;
+  for (const scene::GeneratedBook& b : generated.library.books) {
+    if (b.call_number == book.call_number) target_geom = "book_" + std::to_string(b.id);
+  }
+  report.collisions = collisions_of(session->world().contact_events(), report.episode, start, target_geom);
+  if (const scene::GeneratedBook* held = book_in_gripper(session->world(), generated.library)) {
+    report.wrong_book = held->call_number != book.call_number;
+    report.delivered = report.episode.delivered && !report.wrong_book;
+  }
+  if (scratch) std::filesystem::remove(*scratch);
+  return report;
+}
+
+}  // namespace librarian::evaluation

@@ -1,0 +1,102 @@
+#include "librarian/evaluation/fetch_referee.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "librarian/common/error.h"
+#include "librarian/scene/scene_description.h"
+#include "librarian/sim/sim_backend.h"
+#include "support/paths.h"
+
+namespace librarian::evaluation {
+namespace {
+
+using ::testing::HasSubstr;
+
+// seed 1 of scenes/library.yaml: a book on A2's fourth shelf, and one the catalog holds that
+// is missing from A1's shelves
+constexpr const char* kOnTheShelves = "HC9382.23 .D5 1951 v.5";
+constexpr const char* kMissing = "H2853.5 .H26 1988 v.2";
+
+RobotMaker sim_maker() {
+  return [](const RobotRequest& request) {
+    hal::BackendRegistry registry;
+    sim::register_sim_backend(registry);
+    YAML::Node config(YAML::NodeType::Map);
+    if (request.scene) config["scene"] = request.scene->string();
+    config["seed"] = request.seed;
+    if (request.physics_centre) {
+      for (const double x : *request.physics_centre) config["physics_centre"].push_back(x);
+    }
+    return registry.create("sim", config);
+  };
+}
+
+RefereedFetchOptions library_request() {
+  RefereedFetchOptions options;
+  options.scene = ::librarian::testing::source_dir() / "scenes/library.yaml";
+  options.seed = 1;
+  return options;
+}
+
+TEST(FetchRefereeTest, FetchesABookFromTheDockToTheDeliveryPointAndBack) {
+  RefereedFetchOptions options = library_request();
+  options.call_number = kOnTheShelves;
+  const FetchReport report = run_refereed_fetch(sim_maker(), options);
+  const nlohmann::json json = to_json(report);
+  ASSERT_TRUE(report.verdict_right) << json.dump(1);
+  EXPECT_EQ(report.episode.verdict, "found");
+  ASSERT_TRUE(report.episode.grasp.has_value());
+  EXPECT_TRUE(report.episode.grasp->success) << json["grasp"].dump(1);
+  EXPECT_TRUE(report.episode.delivered);
+  EXPECT_TRUE(report.delivered) << "the referee finds the book in the gripper";
+  EXPECT_FALSE(report.wrong_book);
+  EXPECT_TRUE(report.episode.returned);
+  EXPECT_TRUE(report.collisions.empty()) << json["collisions"].dump(1);
+  for (const char* phase : {"navigate", "search", "grasp", "deliver", "return"}) {
+    EXPECT_GT(json["time_s"][phase].get<double>(), 0.0) << phase;
+  }
+  EXPECT_GT(report.episode.base_path_m, 15.0);  // to A2, to the desk and back to the dock
+  EXPECT_NEAR(report.episode.search.label.position, report.truth.position, 0.02);
+}
+
+TEST(FetchRefereeTest, ABookMissingFromTheShelvesIsAbsent) {
+  RefereedFetchOptions options = library_request();
+  options.call_number = kMissing;
+  options.task.search_only = true;
+  const FetchReport report = run_refereed_fetch(sim_maker(), options);
+  EXPECT_FALSE(report.truth.on_shelves);
+  EXPECT_EQ(report.episode.verdict, "absent") << to_json(report).dump(1);
+  EXPECT_TRUE(report.verdict_right);
+  EXPECT_FALSE(report.episode.grasp.has_value());
+  EXPECT_TRUE(report.collisions.empty()) << to_json(report)["collisions"].dump(1);
+}
+
+TEST(FetchRefereeTest, ARequestTheCatalogDoesNotHoldIsAnInputError) {
+  RefereedFetchOptions options = library_request();
+  options.title = "A Book No Library Has";
+  EXPECT_THAT([&] { run_refereed_fetch(sim_maker(), options); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("no book titled 'A Book No Library Has'")));
+  options.title.reset();
+  options.call_number = "QA76 .ZZ9 1800";
+  EXPECT_THAT([&] { run_refereed_fetch(sim_maker(), options); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("not in the catalog")));
+  options.call_number = "not a call number";
+  EXPECT_THROW(run_refereed_fetch(sim_maker(), options), InputError);
+}
+
+TEST(FetchRefereeTest, TheDatabaseHoldsTheCatalogAndEachBookcasesFirstCode) {
+  const scene::SceneDescription scene = scene::load_scene_file(*library_request().scene);
+  const scene::World world = scene::build_world(scene, 1);
+  ::librarian::testing::TempDir dir("fetch_database");
+  library::LibraryDatabase database =
+      create_library_database(dir.path() / "library.sqlite", *scene.library, world.library);
+  EXPECT_EQ(database.catalog_size(), world.library.books.size());
+  for (const auto& [bookcase, first] : world.library.first_call_numbers) {
+    EXPECT_EQ(database.first_call_number(bookcase), first);
+  }
+  EXPECT_EQ(database.locate(lcc::parse_or_throw(kOnTheShelves))->bookcase, "A2");
+}
+
+}  // namespace
+}  // namespace librarian::evaluation
