@@ -21,6 +21,7 @@
 #include "librarian/common/atomic_file.h"
 #include "librarian/common/error.h"
 #include "librarian/common/yaml_fields.h"
+#include "librarian/evaluation/fetch_referee.h"
 #include "librarian/evaluation/grasp_benchmark.h"
 
 namespace librarian::app {
@@ -31,10 +32,10 @@ extern "C" void on_batch_signal(int) { g_stop_batch.store(true); }
 
 // one episode of a batch
 struct Episode {
-  std::string kind;   // grasp, read or track
+  std::string kind;   // grasp, read, track or fetch
   std::string scene;  // a scene file; empty: the built-in default
   std::uint64_t seed = 1;
-  std::string book;  // grasp: the call number asked for
+  std::string book;  // grasp, fetch: the call number asked for
   int index = 0;
   std::string key() const { return fmt::format("{}|{}|{}|{}", kind, scene.empty() ? "default" : scene, seed, book); }
 };
@@ -45,8 +46,9 @@ struct EpisodeSet {
   std::string scene;
   std::uint64_t first_seed = 1;
   std::uint64_t last_seed = 1;
-  int books = 1;  // grasp: the books of each seed
+  int books = 1;  // grasp: the books of each seed; fetch: the requests
   evaluation::BookDraw draw = evaluation::BookDraw::nearest_view;
+  bool search_only = false;  // fetch: the search's verdict alone
 };
 
 // the episodes of the sets, indexed in order
@@ -56,6 +58,12 @@ std::vector<Episode> plan(const std::vector<EpisodeSet>& sets) {
     const std::optional<std::filesystem::path> scene =
         set.scene.empty() ? std::nullopt : std::optional<std::filesystem::path>(set.scene);
     for (std::uint64_t seed = set.first_seed; seed <= set.last_seed; ++seed) {
+      if (set.kind == "fetch") {
+        const std::string kind = set.search_only ? "search" : "fetch";
+        for (const std::string& book : evaluation::fetch_requests(scene, seed, set.books))
+          episodes.push_back({kind, set.scene, seed, book, static_cast<int>(episodes.size())});
+        continue;
+      }
       if (set.kind != "grasp") {
         episodes.push_back({set.kind, set.scene, seed, "", static_cast<int>(episodes.size())});
         continue;
@@ -68,9 +76,8 @@ std::vector<Episode> plan(const std::vector<EpisodeSet>& sets) {
 }
 
 void check_kind(const std::string& kind, const std::string& where) {
-  if (kind == "fetch") throw InputError(where + ": fetch episodes wait for the fetch command (#29)");
-  if (kind != "grasp" && kind != "read" && kind != "track")
-    throw InputError(where + ": kind must be grasp, read or track, not '" + kind + "'");
+  if (kind != "grasp" && kind != "read" && kind != "track" && kind != "fetch")
+    throw InputError(where + ": kind must be grasp, read, track or fetch, not '" + kind + "'");
 }
 
 std::vector<EpisodeSet> load_suite(const std::filesystem::path& file) {
@@ -78,7 +85,7 @@ std::vector<EpisodeSet> load_suite(const std::filesystem::path& file) {
   root.allow_only({"episodes"});
   std::vector<EpisodeSet> sets;
   for (const YamlFields& e : root.sequence("episodes")) {
-    e.allow_only({"kind", "scene", "seeds", "books", "draw"});
+    e.allow_only({"kind", "scene", "seeds", "books", "draw", "search_only"});
     EpisodeSet set;
     set.kind = e.text("kind", set.kind);
     check_kind(set.kind, file.string());
@@ -90,6 +97,8 @@ std::vector<EpisodeSet> load_suite(const std::filesystem::path& file) {
     const std::string draw = e.text("draw", "nearest");
     if (draw != "nearest" && draw != "shelves") e.fail("draw", "must be nearest or shelves");
     set.draw = draw == "shelves" ? evaluation::BookDraw::every_shelf : evaluation::BookDraw::nearest_view;
+    set.search_only = e.boolean("search_only", false);
+    if (set.search_only && set.kind != "fetch") e.fail("search_only", "is for fetch episodes");
     sets.push_back(set);
   }
   if (sets.empty()) throw InputError(file.string() + ": the suite lists no episodes");
@@ -128,6 +137,10 @@ batch::Command command_of(const Episode& e, const EpisodeRunSettings& s) {
   if (e.kind == "grasp") {
     c.insert(c.end(), {"grasp", "--seed", std::to_string(e.seed), "--book", e.book});
     if (!s.video.empty()) c.insert(c.end(), {"--video", video_of(e, s.video).string()});
+  } else if (e.kind == "fetch" || e.kind == "search") {
+    // the fetch's default scene is relative to the source tree: batches name theirs
+    c.insert(c.end(), {"fetch", "--seed", std::to_string(e.seed), "--book", e.book});
+    if (e.kind == "search") c.push_back("--search-only");
   } else if (e.kind == "read") {
     c.insert(c.end(),
              {"eval-vision", "--seeds", fmt::format("{}..{}", e.seed, e.seed), "--sweep-seconds", "0", "--json"});
@@ -145,7 +158,7 @@ nlohmann::json row_of(const Episode& e, int total, const batch::Shard& shard, co
       {"key", e.key()},        {"kind", e.kind},           {"scene", e.scene.empty() ? "default" : e.scene},
       {"seed", e.seed},        {"index", e.index},         {"episodes", total},
       {"shard", shard.text()}, {"exit_code", r.exit_code}, {"wall_s", r.wall_s}};
-  if (e.kind == "grasp") row["book"] = e.book;
+  if (e.kind == "grasp" || e.kind == "fetch" || e.kind == "search") row["book"] = e.book;
   nlohmann::json result = nlohmann::json::parse(r.stdout_text, nullptr, false);
   if (r.timed_out) {
     row["failure"] = "timeout";
@@ -157,7 +170,16 @@ nlohmann::json row_of(const Episode& e, int total, const batch::Shard& shard, co
     row["failure"] = fmt::format("no result (exit {}): {}", r.exit_code, tail);
   }
   row["result"] = result.is_object() ? result : nlohmann::json();
-  row["success"] = e.kind == "grasp" && result.is_object() ? result.value("success", false) : !row.contains("failure");
+  row["success"] = !row.contains("failure");
+  if (e.kind == "grasp" && result.is_object()) row["success"] = result.value("success", false);
+  // a fetch succeeds when its verdict is right and, but for a search alone, it delivered the book
+  if ((e.kind == "fetch" || e.kind == "search") && result.is_object()) {
+    row["success"] =
+        result.value("verdict_right", false) &&
+        (e.kind == "search" || !result.value("truth", nlohmann::json::object()).value("on_shelves", false) ||
+         result.value("delivered_truly", false)) &&
+        result.value("collisions", nlohmann::json::array()).empty();
+  }
   return row;
 }
 
@@ -277,7 +299,8 @@ std::function<int()> add_batch_command(CLI::App& app) {
   command->add_option("--seed", *seeds_start, "Without --suite: the first episode's seed (default 1)");
   command->add_option(
       "--kind", o->set.kind,
-      "Without --suite: grasp (default), read (a reading view) or track (a reading view and the 80 s tracking sweep)");
+      "Without --suite: grasp (default), read (a reading view), track (a reading view and the 80 s tracking sweep) "
+      "or fetch (a request drawn from --scene's catalog; docs/batches.md)");
   command->add_option("--jobs", o->jobs, "Episodes at a time (default 1)")->check(CLI::Range(1, 64));
   command->add_option("--out", o->out, "The results file (JSONL)")->required();
   command->add_flag("--resume", o->resume, "Finish an interrupted --out, running only the episodes it lacks");

@@ -2,12 +2,15 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "librarian/common/error.h"
+#include "librarian/common/seed_streams.h"
 #include "librarian/evaluation/grasp_referee.h"
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/lcc/call_number.h"
@@ -107,6 +110,20 @@ bool verdict_right(const tasks::FetchResult& episode, const FetchTruth& truth) {
 }
 
 }  // namespace
+
+std::vector<std::string> fetch_requests(const std::optional<std::filesystem::path>& scene_file, std::uint64_t seed,
+                                        int count) {
+  if (count < 1 || count > 200) throw InputError("fetch requests: the count must be in [1, 200]");
+  const scene::SceneDescription scene = scene::load_scene_or_default(scene_file);
+  if (!scene.library) throw InputError(scene.source + ": fetch requests need a scene with a library");
+  const scene::World world = scene::build_world(scene, seed);
+  std::vector<std::string> codes;
+  for (const scene::GeneratedBook& book : world.library.books) codes.push_back(book.call_number);
+  std::mt19937_64 random(stream_seed(seed, streams::kFetchRequests));
+  std::shuffle(codes.begin(), codes.end(), random);
+  codes.resize(std::min(codes.size(), static_cast<std::size_t>(count)));
+  return codes;
+}
 
 FetchReport run_refereed_fetch(const RobotMaker& make_robot, const RefereedFetchOptions& options,
                                const tasks::FetchObservers& observers) {

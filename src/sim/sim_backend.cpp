@@ -279,10 +279,13 @@ class SimLaserScanner final : public hal::LaserScanner {
         session_(std::move(session)),
         random_(stream_seed(session_->options().seed, streams::kLaser)) {}
 
+  // a scan is cast when it is taken, once per period: an episode that never takes one (a grasp
+  // before a shelf) pays nothing for the rays
   bool take_scan(hal::LaserScan& scan) override {
-    if (!fresh_) return false;
+    if (now_.count() + 1e-9 < next_scan_) return false;
+    next_scan_ = now_.count() + kPeriod;
+    cast(now_);
     scan = std::move(scan_);
-    fresh_ = false;
     return true;
   }
   hal::Pose2d mount() const override { return {0.25, 0.0, 0.0}; }
@@ -293,9 +296,7 @@ class SimLaserScanner final : public hal::LaserScanner {
     if (base_body_ < 0) throw hal::SetupError("sim laser: the robot model has no body 'base'");
   }
   hal::ReturnStatus on_read(hal::Time now, hal::Duration) override {
-    if (now.count() + 1e-9 < next_scan_) return hal::ReturnStatus::ok;
-    next_scan_ = now.count() + 0.1;
-    cast(now);
+    now_ = now;
     return hal::ReturnStatus::ok;
   }
   hal::ReturnStatus on_write(hal::Time, hal::Duration) override { return hal::ReturnStatus::ok; }
@@ -321,14 +322,14 @@ class SimLaserScanner final : public hal::LaserScanner {
           mj_ray(world.model().get(), world.data().get(), origin, direction, nullptr, 1, base_body_, &geom);
       scan_.ranges.push_back(range >= 0.0 && range < scan_.range_max ? range + noise(random_) : scan_.range_max);
     }
-    fresh_ = true;
   }
 
+  static constexpr double kPeriod = 0.1;  // s, 10 Hz
   std::shared_ptr<SimSession> session_;
   std::mt19937_64 random_;
   int base_body_ = -1;
+  hal::Time now_{0.0};
   double next_scan_ = 0.0;
-  bool fresh_ = false;
   hal::LaserScan scan_;
 };
 

@@ -102,7 +102,11 @@ bool RobotShelfViewer::stand_before(const search::ShelfPlace& place, double posi
   // sweeps them through it; then the base comes in to the stand, the arm held
   if (!leave_bookcase(place)) return false;
   const Eigen::VectorXd now = robot_.arm->joint_state().position;
-  if ((now - stand->reading).cwiseAbs().maxCoeff() > kSamePosture) {
+  // along one shelf the arm keeps its posture (the last view's, aligned): the base alone moves
+  const long height_mm = std::lround(label_height * 1000.0);
+  const bool same_shelf = posture_height_mm_ == height_mm;
+  posture_height_mm_ = height_mm;
+  if (!same_shelf && (now - stand->reading).cwiseAbs().maxCoeff() > kSamePosture) {
     // where both postures' tools keep `retreat` from the books: straight back from here first,
     // then along to before the stand
     const double clear = std::max(reach_of(now), reach_of(stand->reading)) + options_.retreat;
@@ -132,6 +136,7 @@ bool RobotShelfViewer::fold(const std::string& next) {
     if (from_here < clear && !move_base({last_bookcase_, 0, 0}, here, from_here - clear, here.yaw)) return false;
   }
   const controllers::LoopResult folded = controllers::move_arm_to(robot_, options_.travel_posture);
+  posture_height_mm_.reset();
   if (!folded.ok()) note(fmt::format("the arm did not fold to move on: {}", folded.detail));
   return folded.ok();
 }

@@ -198,9 +198,15 @@ TEST(BatchCommandTest, MergeRefusesShardsWithAnEpisodeMissingOrTwice) {
 TEST(BatchCommandTest, BadBatchesAreUsageErrors) {
   TempDir dir("batch_bad");
   const std::string out = " --out " + (dir.path() / "x.jsonl").string();
-  auto result = run_librarian("batch --kind fetch --episodes 1" + out);
+  // fetch requests are drawn from a library's catalog: the plain shelf has none
+  auto result = run_librarian("batch --kind fetch --episodes 1 --scene " +
+                              (testing::source_dir() / "scenes/plain_shelf.yaml").string() + out);
   EXPECT_EQ(result.exit_code, 2);
-  EXPECT_THAT(result.stderr_text, HasSubstr("#29"));
+  EXPECT_THAT(result.stderr_text, HasSubstr("need a scene with a library"));
+  std::ofstream(dir.path() / "grasps.yaml") << "episodes:\n  - {kind: grasp, seeds: 1..2, search_only: true}\n";
+  result = run_librarian("batch --suite " + (dir.path() / "grasps.yaml").string() + out);
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.stderr_text, HasSubstr("is for fetch episodes"));
   EXPECT_EQ(run_librarian("batch --out " + (dir.path() / "x.jsonl").string()).exit_code, 2);  // no episodes
   EXPECT_EQ(run_librarian("batch --episodes 2 --shard 2/2" + out).exit_code, 2);
   std::ofstream(dir.path() / "suite.yaml") << "episodes:\n  - {kind: grasp, seeds: 1..2, bookz: 1}\n";

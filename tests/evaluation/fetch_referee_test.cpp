@@ -13,10 +13,10 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// seed 1 of scenes/library.yaml: a book on A2's fourth shelf, and one the catalog holds that
-// is missing from A1's shelves
+// seed 1 of scenes/library.yaml: a book on A2's fourth shelf. (The search's decisions, an absent
+// book's among them, are tested on scripted shelves: tests/search; a search that ends absent
+// takes some twenty views, minutes of simulation, and runs in the fetch batches instead.)
 constexpr const char* kOnTheShelves = "HC9382.23 .D5 1951 v.5";
-constexpr const char* kMissing = "H2853.5 .H26 1988 v.2";
 
 RobotMaker sim_maker() {
   return [](const RobotRequest& request) {
@@ -60,25 +60,13 @@ TEST(FetchRefereeTest, FetchesABookFromTheDockToTheDeliveryPointAndBack) {
   EXPECT_NEAR(report.episode.search.label.position, report.truth.position, 0.02);
 }
 
-TEST(FetchRefereeTest, ABookMissingFromTheShelvesIsAbsent) {
-  RefereedFetchOptions options = library_request();
-  options.call_number = kMissing;
-  options.task.search_only = true;
-  const FetchReport report = run_refereed_fetch(sim_maker(), options);
-  EXPECT_FALSE(report.truth.on_shelves);
-  EXPECT_EQ(report.episode.verdict, "absent") << to_json(report).dump(1);
-  EXPECT_TRUE(report.verdict_right);
-  EXPECT_FALSE(report.episode.grasp.has_value());
-  EXPECT_TRUE(report.collisions.empty()) << to_json(report)["collisions"].dump(1);
-}
-
 TEST(FetchRefereeTest, ARequestTheCatalogDoesNotHoldIsAnInputError) {
   RefereedFetchOptions options = library_request();
   options.title = "A Book No Library Has";
   EXPECT_THAT([&] { run_refereed_fetch(sim_maker(), options); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("no book titled 'A Book No Library Has'")));
   options.title.reset();
-  options.call_number = "QA76 .ZZ9 1800";
+  options.call_number = "QA76 .Z9 1800";
   EXPECT_THAT([&] { run_refereed_fetch(sim_maker(), options); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("not in the catalog")));
   options.call_number = "not a call number";

@@ -27,6 +27,7 @@ inline constexpr std::uint64_t kOdometry = 0x6f646f6d65747279ULL;           // "
 inline constexpr std::uint64_t kArrival = 0x6172726976616c5fULL;            // "arrival_"
 inline constexpr std::uint64_t kBenchmarkDraw = 0x62656e63685f6472ULL;      // "bench_dr"
 inline constexpr std::uint64_t kLaser = 0x6c617365725f7363ULL;              // "laser_sc"
+inline constexpr std::uint64_t kFetchRequests = 0x66657463685f7271ULL;      // "fetch_rq"
 }  // namespace streams
 
 }  // namespace librarian

@@ -74,6 +74,13 @@ library::LibraryDatabase create_library_database(const std::filesystem::path& pa
                                                  const library::LibraryDescription& description,
                                                  const scene::GeneratedLibrary& generated);
 
+/// `count` requests of a scene's seed, as readers make them: call numbers drawn uniformly
+/// from its catalog (books on every shelf, out of place or missing from the shelves alike),
+/// without repeats, from the seed's own stream. @throws InputError for a scene without a
+/// library or a count out of [1, 200].
+std::vector<std::string> fetch_requests(const std::optional<std::filesystem::path>& scene, std::uint64_t seed,
+                                        int count);
+
 /// Runs and scores one fetch. @throws InputError for a bad scene, a scene without a library,
 /// a request the catalog does not hold (or that names no book, or two), or a robot that is
 /// not simulated.

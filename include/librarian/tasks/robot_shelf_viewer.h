@@ -8,6 +8,7 @@
 /// the map and the aligned view's depth. A sweep is a row of such views along the shelf.
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -118,6 +119,7 @@ class RobotShelfViewer final : public search::ShelfViewer {
   ShelfReadingObserver* observer_ = nullptr;
   mutable std::map<long, bool> reachable_;  // by label height in mm
   std::string last_bookcase_;               // of the last stand
+  std::optional<long> posture_height_mm_;   // the label height the arm's posture is for
 };
 
 }  // namespace librarian::tasks
