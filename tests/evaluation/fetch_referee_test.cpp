@@ -7,6 +7,7 @@
 #include "librarian/scene/scene_description.h"
 #include "librarian/sim/sim_backend.h"
 #include "support/paths.h"
+#include "support/sim_robots.h"
 
 namespace librarian::evaluation {
 namespace {
@@ -18,19 +19,7 @@ using ::testing::HasSubstr;
 // takes some twenty views, minutes of simulation, and runs in the fetch batches instead.)
 constexpr const char* kOnTheShelves = "HC9382.23 .D5 1951 v.5";
 
-RobotMaker sim_maker() {
-  return [](const RobotRequest& request) {
-    hal::BackendRegistry registry;
-    sim::register_sim_backend(registry);
-    YAML::Node config(YAML::NodeType::Map);
-    if (request.scene) config["scene"] = request.scene->string();
-    config["seed"] = request.seed;
-    if (request.physics_centre) {
-      for (const double x : *request.physics_centre) config["physics_centre"].push_back(x);
-    }
-    return registry.create("sim", config);
-  };
-}
+RobotMaker sim_maker() { return ::librarian::testing::make_sim_robot; }
 
 RefereedFetchOptions library_request() {
   RefereedFetchOptions options;

@@ -13,6 +13,7 @@
 #include "librarian/sim/sim_backend.h"
 #include "support/exact_camera.h"
 #include "support/paths.h"
+#include "support/sim_robots.h"
 
 namespace librarian::evaluation {
 namespace {
@@ -27,15 +28,7 @@ struct SimMaker {
   RobotMaker maker() {
     return [this](const RobotRequest& request) {
       ++made;
-      hal::BackendRegistry registry;
-      sim::register_sim_backend(registry);
-      YAML::Node config(YAML::NodeType::Map);
-      if (request.scene) config["scene"] = request.scene->string();
-      config["seed"] = request.seed;
-      if (request.physics_centre) {
-        for (const double x : *request.physics_centre) config["physics_centre"].push_back(x);
-      }
-      return registry.create("sim", config);
+      return testing::make_sim_robot(request);
     };
   }
 };
