@@ -8,7 +8,6 @@
 #include <spdlog/spdlog.h>
 
 #include "librarian/common/error.h"
-#include "librarian/common/units.h"
 #include "librarian/controllers/joint_motion.h"
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/lcc/call_number.h"
@@ -21,7 +20,9 @@ constexpr double kSamePosture = 0.02;  // rad on every joint: no posture change
 
 Eigen::VectorXd RobotShelfViewerOptions::default_travel_posture() {
   Eigen::VectorXd q(7);
-  q << 0.0, units::radians(30.0), 0.0, units::radians(70.0), 0.0, units::radians(60.0), 0.0;
+  // S2 back, E1 folded, W1 bent: the tool and the camera within 0.3 m of the base's centre,
+  // inside the disc the planner keeps clear
+  q << 0.0, -0.8, 0.0, 2.35, 0.0, 1.6, 0.0;
   return q;
 }
 

@@ -45,8 +45,8 @@ struct RobotShelfViewerOptions {
   /// shelf under the view and its aligned view is beyond the arm (the UJI bookcase's two
   /// bottom shelves). In [0, 2].
   double min_label_height = 0.5;
-  /// rad, the arm's posture while the base drives from one bookcase to another (S1..W2):
-  /// folded over the base, the camera looking ahead.
+  /// rad, the arm's posture while the base drives from one bookcase to another, or carries a
+  /// book (S1..W2): folded over the base, every frame within its disc.
   Eigen::VectorXd travel_posture = default_travel_posture();
 
   static Eigen::VectorXd default_travel_posture();
