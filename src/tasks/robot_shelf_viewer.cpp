@@ -26,6 +26,12 @@ Eigen::VectorXd RobotShelfViewerOptions::default_travel_posture() {
   return q;
 }
 
+ShelfReadingOptions RobotShelfViewerOptions::default_reading() {
+  ShelfReadingOptions reading;
+  reading.closer_look.min_distance = 0.22;
+  return reading;
+}
+
 void check_robot_shelf_viewer_options(const RobotShelfViewerOptions& o) {
   check_reach_options(o.reach);
   const auto check = [](bool ok, const char* field, const char* range) {
@@ -150,6 +156,7 @@ bool RobotShelfViewer::step_back_and_fold() {
 
 double RobotShelfViewer::reach_of(const Eigen::VectorXd& posture) const {
   // the tool's tip, forward of the base's centre: the tcp and the nails' length beyond it
+  // (2.3 cm on the librarian's gripper), with a margin
   constexpr double kNails = 0.06;
   return arm_.forward(posture, kinematics::frames::kTcp).translation().x() + kNails;
 }

@@ -16,9 +16,10 @@ std::vector<std::filesystem::path> scene_files() {
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(testing::source_dir() / "scenes")) {
     // library descriptions live in scenes/libraries and are read through the scenes; the
-    // benchmarks' suites in scenes/bench are batch suites (tests/app/bench_command_test.cpp)
+    // benchmarks' suites in scenes/bench and the other batch suites in scenes/suites are
+    // batch suites (tests/app/bench_command_test.cpp, tests/app/batch_command_test.cpp)
     const std::string folder = entry.path().parent_path().filename().string();
-    if (entry.path().extension() == ".yaml" && folder != "libraries" && folder != "bench") {
+    if (entry.path().extension() == ".yaml" && folder != "libraries" && folder != "bench" && folder != "suites") {
       files.push_back(entry.path());
     }
   }

@@ -83,9 +83,31 @@ TEST(SimBackendTest, TheSimulatedWorldIsFoundBehindASimRobotOnly) {
   EXPECT_EQ(find_session(hal::Robot{}), nullptr);
 }
 
+TEST(SimBackendTest, TheLaserSeesTheShelfAheadAtItsRate) {
+  hal::Robot robot = make_default_robot();
+  robot.start();
+  const hal::Duration period(0.002);
+  ASSERT_EQ(robot.read_all(robot.clock->now(), period), hal::ReturnStatus::ok);
+  hal::LaserScan scan;
+  ASSERT_TRUE(robot.laser->take_scan(scan));
+  ASSERT_EQ(scan.ranges.size(), 271u);
+  // straight ahead (bearing 0, the middle ray), the default scene's shelf front, 1.2 m from
+  // the base's centre: 0.95 m from the scanner 0.25 m forward (its boards and boxes nearer)
+  const double ahead = scan.ranges[135];
+  EXPECT_TRUE(scan.valid(135));
+  EXPECT_GT(ahead, 0.5);
+  EXPECT_LT(ahead, 1.3);
+  // one scan a period: none again until 0.1 s has passed
+  EXPECT_FALSE(robot.laser->take_scan(scan));
+  robot.clock->wait_until(robot.clock->now() + hal::Duration(0.1));
+  ASSERT_EQ(robot.read_all(robot.clock->now(), period), hal::ReturnStatus::ok);
+  EXPECT_TRUE(robot.laser->take_scan(scan));
+  robot.stop();
+}
+
 TEST(SimBackendTest, DevicesFollowTheLifecycleAndReportState) {
   hal::Robot robot = make_default_robot();
-  ASSERT_EQ(robot.components().size(), 5u);
+  ASSERT_EQ(robot.components().size(), 6u);                   // base, arm, gripper, wrist sensor, camera, laser
   EXPECT_EQ(robot.camera->grab(), hal::ReturnStatus::error);  // not active yet
   robot.start();
   const hal::Duration period(0.002);

@@ -26,8 +26,9 @@ namespace librarian::tasks {
 
 struct RobotShelfViewerOptions {
   /// How a view is read. Its closer looks are taken only where the search asks for one
-  /// (look_closer): a view and a sweep read what the aligned view shows.
-  ShelfReadingOptions reading;
+  /// (look_closer): a view and a sweep read what the aligned view shows. They come no nearer
+  /// than 0.22 m: a reading posture's nail tips stand 0.163 m ahead of the camera.
+  ShelfReadingOptions reading = default_reading();
   ReachOptions reach;
   /// m, a label's centre above the board its book stands on: where a library pastes its
   /// labels (a few centimetres up the spine). In [0, 0.3].
@@ -50,6 +51,7 @@ struct RobotShelfViewerOptions {
   Eigen::VectorXd travel_posture = default_travel_posture();
 
   static Eigen::VectorXd default_travel_posture();
+  static ShelfReadingOptions default_reading();
 };
 
 /// @throws InputError naming the field out of range.
