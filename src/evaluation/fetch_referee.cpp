@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cmath>
 #include <random>
 
 #include <fmt/format.h>
@@ -15,6 +14,7 @@
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/lcc/call_number.h"
 #include "librarian/scene/scene_description.h"
+#include "librarian/search/occupancy_grid.h"
 #include "librarian/sim/sim_backend.h"
 #include "librarian/tasks/robot_session.h"
 
@@ -63,9 +63,7 @@ FetchTruth truth_of(const scene::GeneratedLibrary& library, const library::Libra
     for (const auto& placed : description.bookcases()) {
       const library::Bookcase& b = *placed.bookcase;
       if (b.id != book.bookcase) continue;
-      const double c = std::cos(b.pose.yaw), s = std::sin(b.pose.yaw);
-      const double along = c * (book.position[0] - b.pose.x) + s * (book.position[1] - b.pose.y);
-      truth.position = along - b.module_left(book.module);
+      truth.position = search::in_bookcase(b, {book.position[0], book.position[1]}).x - b.module_left(book.module);
     }
     return truth;
   }

@@ -12,11 +12,6 @@
 namespace librarian::search {
 namespace {
 
-library::Point2 in_world(const library::MapPose& pose, double x, double y) {
-  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-  return {pose.x + c * x - s * y, pose.y + s * x + c * y};
-}
-
 // every point the floor's things reach, for the grid's bounds
 std::vector<library::Point2> outline_points(const library::Floor& floor) {
   std::vector<library::Point2> points;
@@ -69,10 +64,26 @@ void fill_polygon(cv::Mat& occupied, library::Point2 origin, double resolution,
 
 }  // namespace
 
+library::Point2 on_map(const library::Bookcase& bookcase, double x, double y) {
+  const library::MapPose& pose = bookcase.pose;
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  return {pose.x + c * x - s * y, pose.y + s * x + c * y};
+}
+
+library::Point2 in_bookcase(const library::Bookcase& bookcase, library::Point2 map_point) {
+  const library::MapPose& pose = bookcase.pose;
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  const double dx = map_point.x - pose.x, dy = map_point.y - pose.y;
+  return {c * dx + s * dy, -s * dx + c * dy};
+}
+
+// the books' normal points out of the bookcase, -y in its frame: the base faces +y
+double facing(const library::Bookcase& bookcase) { return std::remainder(bookcase.pose.yaw + M_PI / 2.0, 2.0 * M_PI); }
+
 std::vector<library::Point2> bookcase_footprint(const library::Bookcase& bookcase) {
   const double half = bookcase.width() / 2.0;
-  return {in_world(bookcase.pose, -half, 0.0), in_world(bookcase.pose, half, 0.0),
-          in_world(bookcase.pose, half, bookcase.depth), in_world(bookcase.pose, -half, bookcase.depth)};
+  return {on_map(bookcase, -half, 0.0), on_map(bookcase, half, 0.0), on_map(bookcase, half, bookcase.depth),
+          on_map(bookcase, -half, bookcase.depth)};
 }
 
 hal::Pose2d stand_before_module(const library::Bookcase& bookcase, int module, double distance) {
@@ -80,9 +91,8 @@ hal::Pose2d stand_before_module(const library::Bookcase& bookcase, int module, d
     throw InputError(fmt::format("bookcase '{}' has no module {} (it has {})", bookcase.id, module, bookcase.modules));
   }
   const double along = bookcase.module_left(module) + bookcase.module_width / 2.0;
-  const library::Point2 at = in_world(bookcase.pose, along, -distance);
-  // the books' normal points out of the bookcase, -y in its frame: the base faces +y
-  return {at.x, at.y, std::remainder(bookcase.pose.yaw + M_PI / 2.0, 2.0 * M_PI)};
+  const library::Point2 at = on_map(bookcase, along, -distance);
+  return {at.x, at.y, facing(bookcase)};
 }
 
 OccupancyGrid::OccupancyGrid(double resolution, library::Point2 origin, cv::Mat occupied)

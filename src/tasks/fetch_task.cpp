@@ -1,14 +1,8 @@
 #include "librarian/tasks/fetch_task.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
-#include <spdlog/spdlog.h>
 
 #include "librarian/common/error.h"
-#include "librarian/common/units.h"
-#include "librarian/controllers/grasp_failure.h"
-#include "librarian/controllers/joint_motion.h"
 #include "librarian/lcc/call_number.h"
 #include "librarian/search/occupancy_grid.h"
 #include "librarian/tasks/base_motion.h"

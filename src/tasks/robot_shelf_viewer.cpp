@@ -11,6 +11,7 @@
 #include "librarian/controllers/joint_motion.h"
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/lcc/call_number.h"
+#include "librarian/search/occupancy_grid.h"
 
 namespace librarian::tasks {
 
@@ -98,12 +99,10 @@ bool RobotShelfViewer::stand_before(const search::ShelfPlace& place, double posi
   // the label's centre in the base's frame at the stand's reading posture, and on the map
   const Eigen::Isometry3d camera = arm_.forward(stand->reading, kinematics::frames::kCamera);
   const Eigen::Vector3d seen = camera.translation() + options_.reach.reading_distance * camera.linear().col(2);
-  const double c = std::cos(b.pose.yaw), s = std::sin(b.pose.yaw);
-  const double along = b.module_left(place.module) + position;
-  const Eigen::Vector2d label(b.pose.x + c * along, b.pose.y + s * along);
-  const double yaw = std::remainder(b.pose.yaw + M_PI / 2.0, 2.0 * M_PI);
+  const library::Point2 label = search::on_map(b, b.module_left(place.module) + position, 0.0);
+  const double yaw = search::facing(b);
   const double cy = std::cos(yaw), sy = std::sin(yaw);
-  const hal::Pose2d goal{label.x() - (cy * seen.x() - sy * seen.y()), label.y() - (sy * seen.x() + cy * seen.y()), yaw};
+  const hal::Pose2d goal{label.x - (cy * seen.x() - sy * seen.y()), label.y - (sy * seen.x() + cy * seen.y()), yaw};
   // the arm changes posture only with the base backed off from the books: a posture's nails
   // reach to within centimetres of the shelf's board, and the move between two postures
   // sweeps them through it; then the base comes in to the stand, the arm held
@@ -163,8 +162,7 @@ double RobotShelfViewer::reach_of(const Eigen::VectorXd& posture) const {
 
 double RobotShelfViewer::distance_to_front(const library::Bookcase& b, const hal::Pose2d& pose) const {
   // the bookcase's y axis points into it from its front edge (y = 0)
-  const double c = std::cos(b.pose.yaw), s = std::sin(b.pose.yaw);
-  return -(-s * (pose.x - b.pose.x) + c * (pose.y - b.pose.y));
+  return -search::in_bookcase(b, {pose.x, pose.y}).y;
 }
 
 bool RobotShelfViewer::move_base(const search::ShelfPlace& place, const hal::Pose2d& to, double forward, double yaw) {
@@ -187,9 +185,7 @@ bool RobotShelfViewer::move_arm(const search::ShelfPlace& place, const ShelfStan
 
 double RobotShelfViewer::along_shelf(const search::ShelfPlace& place, const Eigen::Vector3d& map_point) const {
   const library::Bookcase& b = bookcase(place.bookcase);
-  const double c = std::cos(b.pose.yaw), s = std::sin(b.pose.yaw);
-  const double x = c * (map_point.x() - b.pose.x) + s * (map_point.y() - b.pose.y);
-  return x - b.module_left(place.module);
+  return search::in_bookcase(b, {map_point.x(), map_point.y()}).x - b.module_left(place.module);
 }
 
 std::vector<search::SeenLabel> RobotShelfViewer::read_here(const search::ShelfPlace& place, bool closer_looks) {

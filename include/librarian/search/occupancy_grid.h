@@ -65,6 +65,13 @@ class OccupancyGrid {
   cv::Mat signed_distance_;  // CV_32F, m, negative inside
 };
 
+/// A point of `bookcase`'s frame (x along it, y into it from its front edge, m) on the map.
+library::Point2 on_map(const library::Bookcase& bookcase, double x, double y);
+/// A point of the map in `bookcase`'s frame: x along it, y into it from its front edge (m).
+library::Point2 in_bookcase(const library::Bookcase& bookcase, library::Point2 map_point);
+/// rad, the heading on the map of a base that faces `bookcase`'s books.
+double facing(const library::Bookcase& bookcase);
+
 /// The corners of a bookcase's footprint on the floor, in the world (counter-clockwise).
 std::vector<library::Point2> bookcase_footprint(const library::Bookcase& bookcase);
 
