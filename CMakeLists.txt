@@ -149,7 +149,7 @@ librarian_add_library(search
   SOURCES src/search/bookcase_search.cpp src/search/occupancy_grid.cpp src/search/path_planner.cpp
           src/search/path_follower.cpp src/search/localization.cpp src/search/navigator.cpp
   PUBLIC_DEPS librarian_library librarian_lcc librarian_hal opencv_core nlohmann_json::nlohmann_json
-  PRIVATE_DEPS librarian_common fmt::fmt opencv_imgproc)
+  PRIVATE_DEPS librarian_common fmt::fmt spdlog::spdlog opencv_imgproc)
 librarian_add_library(scene
   SOURCES src/scene/scene_description.cpp src/scene/mjcf_writer.cpp src/scene/collection.cpp
           src/scene/procedural_library.cpp src/scene/label_art.cpp src/scene/manifest.cpp
@@ -159,7 +159,7 @@ librarian_add_library(scene
 # the simulation backend: MuJoCo and off-screen GL (OSMesa or EGL, loaded at run time)
 librarian_add_library(sim
   SOURCES src/sim/model.cpp src/sim/gl_context.cpp src/sim/renderer.cpp src/sim/robot_world.cpp src/sim/sim_backend.cpp src/sim/mujoco_messages.cpp src/sim/wrench_noise.cpp
-          src/sim/camera_errors.cpp src/sim/odometry_errors.cpp src/sim/book_sleep.cpp src/sim/shadow.cpp
+          src/sim/camera_errors.cpp src/sim/odometry_errors.cpp src/sim/book_sleep.cpp src/sim/shadow.cpp src/sim/people_walker.cpp
   PUBLIC_DEPS mujoco::mujoco librarian_hal librarian_scene librarian_kinematics opencv_core
   PRIVATE_DEPS librarian_common opencv_imgproc spdlog::spdlog ${CMAKE_DL_LIBS})
 
@@ -178,6 +178,7 @@ librarian_add_library(tasks
 librarian_add_library(evaluation
   SOURCES src/evaluation/grasp_referee.cpp src/evaluation/grasp_benchmark.cpp src/evaluation/vision_evaluation.cpp
           src/evaluation/outside_view.cpp src/evaluation/simulation_cost.cpp src/evaluation/fetch_referee.cpp
+          src/evaluation/fetch_film.cpp
   PUBLIC_DEPS librarian_tasks librarian_sim librarian_scene nlohmann_json::nlohmann_json
   PRIVATE_DEPS librarian_common opencv_imgcodecs opencv_imgproc spdlog::spdlog)
 

@@ -81,6 +81,7 @@ librarian_add_test(sim wrench_noise LIBS librarian_sim librarian_common)
 librarian_add_test(sim camera_errors LIBS librarian_sim librarian_common opencv_imgproc)
 librarian_add_test(sim odometry_errors LIBS librarian_sim librarian_common)
 librarian_add_test(sim book_sleep LIBS librarian_sim librarian_common)
+librarian_add_test(sim people_walker LIBS librarian_sim librarian_common)
 librarian_add_test(controllers control_loop LIBS librarian_controllers librarian_hal)
 librarian_add_test(controllers joint_motion LIBS librarian_controllers librarian_sim)
 librarian_add_test(controllers hybrid_control LIBS librarian_controllers librarian_common)
@@ -159,6 +160,7 @@ librarian_add_test(evaluation grasp_benchmark LIBS librarian_evaluation libraria
 librarian_add_test(evaluation vision_evaluation LIBS librarian_evaluation librarian_common)
 librarian_add_test(evaluation outside_view LIBS librarian_evaluation librarian_common)
 librarian_add_test(evaluation fetch_referee LIBS librarian_evaluation librarian_common LABELS slow)
+librarian_add_test(evaluation fetch_film LIBS librarian_evaluation librarian_common opencv_core)
 
 # the house style: clang-format's layout, and functions of about a screen
 add_test(NAME style.clang_format
@@ -211,6 +213,7 @@ librarian_add_test(vision plane_estimation LIBS librarian_vision librarian_hal o
 librarian_add_test(vision spine_measurement LIBS librarian_vision opencv_imgproc NO_SIMULATOR)
 librarian_add_test(vision vision_pipeline LIBS librarian_vision librarian_scene opencv_imgproc)
 librarian_add_test(app read_command LIBS librarian_app librarian_vision librarian_scene nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
+librarian_add_test(app fetch_command LIBS librarian_app librarian_common)
 librarian_add_test(app grasp_command LIBS librarian_app librarian_common nlohmann_json::nlohmann_json opencv_imgcodecs opencv_videoio LABELS slow)
 librarian_add_test(app batch_command LIBS librarian_app librarian_common nlohmann_json::nlohmann_json LABELS slow)
 librarian_add_test(app report_command LIBS librarian_app librarian_common nlohmann_json::nlohmann_json opencv_imgcodecs)

@@ -37,7 +37,11 @@ struct Episode {
   std::uint64_t seed = 1;
   std::string book;  // grasp, fetch: the call number asked for
   int index = 0;
-  std::string key() const { return fmt::format("{}|{}|{}|{}", kind, scene.empty() ? "default" : scene, seed, book); }
+  int stale_bookcases = 0;  // fetch: the database's stale first codes
+  std::string key() const {
+    const std::string base = fmt::format("{}|{}|{}|{}", kind, scene.empty() ? "default" : scene, seed, book);
+    return stale_bookcases == 0 ? base : fmt::format("{}|stale {}", base, stale_bookcases);
+  }
 };
 
 // one line of a suite, or the command line's episodes
@@ -49,7 +53,12 @@ struct EpisodeSet {
   int books = 1;  // grasp: the books of each seed; fetch: the requests
   evaluation::BookDraw draw = evaluation::BookDraw::nearest_view;
   bool search_only = false;  // fetch: the search's verdict alone
+  bool naive = false;        // fetch: the naive baseline's search alone
+  int stale_bookcases = 0;   // fetch: the database's stale first codes
 };
+
+// a fetch episode: the whole fetch, its search alone, or the naive baseline's search alone
+bool is_fetch(const std::string& kind) { return kind == "fetch" || kind == "search" || kind == "naive-search"; }
 
 // the episodes of the sets, indexed in order
 std::vector<Episode> plan(const std::vector<EpisodeSet>& sets) {
@@ -59,9 +68,9 @@ std::vector<Episode> plan(const std::vector<EpisodeSet>& sets) {
         set.scene.empty() ? std::nullopt : std::optional<std::filesystem::path>(set.scene);
     for (std::uint64_t seed = set.first_seed; seed <= set.last_seed; ++seed) {
       if (set.kind == "fetch") {
-        const std::string kind = set.search_only ? "search" : "fetch";
-        for (const std::string& book : evaluation::fetch_requests(scene, seed, set.books))
-          episodes.push_back({kind, set.scene, seed, book, static_cast<int>(episodes.size())});
+        const std::string kind = set.naive ? "naive-search" : set.search_only ? "search" : "fetch";
+        for (const std::string& book : evaluation::fetch_requests(scene, seed, set.books, set.stale_bookcases))
+          episodes.push_back({kind, set.scene, seed, book, static_cast<int>(episodes.size()), set.stale_bookcases});
         continue;
       }
       if (set.kind != "grasp") {
@@ -85,7 +94,7 @@ std::vector<EpisodeSet> load_suite(const std::filesystem::path& file) {
   root.allow_only({"episodes"});
   std::vector<EpisodeSet> sets;
   for (const YamlFields& e : root.sequence("episodes")) {
-    e.allow_only({"kind", "scene", "seeds", "books", "draw", "search_only"});
+    e.allow_only({"kind", "scene", "seeds", "books", "draw", "search_only", "naive", "stale_bookcases"});
     EpisodeSet set;
     set.kind = e.text("kind", set.kind);
     check_kind(set.kind, file.string());
@@ -99,6 +108,10 @@ std::vector<EpisodeSet> load_suite(const std::filesystem::path& file) {
     set.draw = draw == "shelves" ? evaluation::BookDraw::every_shelf : evaluation::BookDraw::nearest_view;
     set.search_only = e.boolean("search_only", false);
     if (set.search_only && set.kind != "fetch") e.fail("search_only", "is for fetch episodes");
+    set.naive = e.boolean("naive", false);
+    if (set.naive && !set.search_only) e.fail("naive", "is for the search alone (search_only: true)");
+    set.stale_bookcases = e.integer_in("stale_bookcases", 0, 0, 20);
+    if (set.stale_bookcases != 0 && set.kind != "fetch") e.fail("stale_bookcases", "is for fetch episodes");
     sets.push_back(set);
   }
   if (sets.empty()) throw InputError(file.string() + ": the suite lists no episodes");
@@ -137,10 +150,12 @@ batch::Command command_of(const Episode& e, const EpisodeRunSettings& s) {
   if (e.kind == "grasp") {
     c.insert(c.end(), {"grasp", "--seed", std::to_string(e.seed), "--book", e.book});
     if (!s.video.empty()) c.insert(c.end(), {"--video", video_of(e, s.video).string()});
-  } else if (e.kind == "fetch" || e.kind == "search") {
+  } else if (is_fetch(e.kind)) {
     // the fetch's default scene is relative to the source tree: batches name theirs
     c.insert(c.end(), {"fetch", "--seed", std::to_string(e.seed), "--book", e.book});
-    if (e.kind == "search") c.push_back("--search-only");
+    if (e.kind != "fetch") c.push_back("--search-only");
+    if (e.kind == "naive-search") c.push_back("--naive");
+    if (e.stale_bookcases != 0) c.insert(c.end(), {"--stale-bookcases", std::to_string(e.stale_bookcases)});
   } else if (e.kind == "read") {
     c.insert(c.end(),
              {"eval-vision", "--seeds", fmt::format("{}..{}", e.seed, e.seed), "--sweep-seconds", "0", "--json"});
@@ -158,7 +173,7 @@ nlohmann::json row_of(const Episode& e, int total, const batch::Shard& shard, co
       {"key", e.key()},        {"kind", e.kind},           {"scene", e.scene.empty() ? "default" : e.scene},
       {"seed", e.seed},        {"index", e.index},         {"episodes", total},
       {"shard", shard.text()}, {"exit_code", r.exit_code}, {"wall_s", r.wall_s}};
-  if (e.kind == "grasp" || e.kind == "fetch" || e.kind == "search") row["book"] = e.book;
+  if (e.kind == "grasp" || is_fetch(e.kind)) row["book"] = e.book;
   nlohmann::json result = nlohmann::json::parse(r.stdout_text, nullptr, false);
   if (r.timed_out) {
     row["failure"] = "timeout";
@@ -173,10 +188,10 @@ nlohmann::json row_of(const Episode& e, int total, const batch::Shard& shard, co
   row["success"] = !row.contains("failure");
   if (e.kind == "grasp" && result.is_object()) row["success"] = result.value("success", false);
   // a fetch succeeds when its verdict is right and, but for a search alone, it delivered the book
-  if ((e.kind == "fetch" || e.kind == "search") && result.is_object()) {
+  if (is_fetch(e.kind) && result.is_object()) {
     row["success"] =
         result.value("verdict_right", false) &&
-        (e.kind == "search" || !result.value("truth", nlohmann::json::object()).value("on_shelves", false) ||
+        (e.kind != "fetch" || !result.value("truth", nlohmann::json::object()).value("on_shelves", false) ||
          result.value("delivered_truly", false)) &&
         result.value("collisions", nlohmann::json::array()).empty();
   }
@@ -269,7 +284,7 @@ BatchOutcome run_sets(const std::vector<EpisodeSet>& sets, const EpisodeRunSetti
 
 int run_batch(const BatchOptions& o) {
   const BatchOutcome outcome = run_sets(sets_of(o), {o.out, o.resume, o.jobs, o.timeout, o.gl, o.shard, o.video});
-  std::cout << batch::summary_table(outcome.rows);
+  std::cout << batch::summary_table(outcome.rows) << batch::fetch_table(outcome.rows);
   if (outcome.stopped) {
     std::cerr << "batch: stopped; --resume finishes it" << std::endl;
     return kRuntimeFailure;
@@ -358,7 +373,7 @@ std::function<int()> add_merge_command(CLI::App& app) {
       rows.push_back(row);
     }
     if (!out->empty()) write_file_atomically(*out, text);
-    std::cout << batch::summary_table(rows);
+    std::cout << batch::summary_table(rows) << batch::fetch_table(rows);
     return static_cast<int>(kSuccess);
   };
 }

@@ -6,7 +6,10 @@
 #include <optional>
 #include <string>
 
+#include <spdlog/spdlog.h>
+
 #include "librarian/app/common_options.h"
+#include "librarian/app/video_writer.h"
 #include "librarian/common/atomic_file.h"
 #include "librarian/common/error.h"
 #include "librarian/evaluation/fetch_referee.h"
@@ -24,7 +27,10 @@ struct FetchCommandOptions {
   std::string report;
   std::string engine = "tesseract";
   std::string views;
+  std::string video;
   bool search_only = false;
+  bool naive = false;
+  int stale_bookcases = 0;
 };
 
 // every image the search's views grab, as DIR/<place>_<view>_<image>.png
@@ -63,18 +69,39 @@ int run_fetch_command(const FetchCommandOptions& o) {
   if (!o.database.empty()) options.database = o.database;
   options.engine = o.engine;
   options.task.search_only = o.search_only;
+  options.task.naive_search = o.naive;
+  options.stale_bookcases = o.stale_bookcases;
   std::optional<ViewWriter> views;
   if (!o.views.empty()) views.emplace(o.views);
   tasks::FetchObservers observers;
   observers.views = views ? &*views : nullptr;
+  // the video plays at twice the simulated speed: a frame each 0.2 s, 10 frames a second
+  std::optional<VideoFile> video;
+  evaluation::FetchFilm::FrameSink film;
+  if (!o.video.empty()) {
+    std::string extension = std::filesystem::path(o.video).extension().string();
+    for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (extension != ".mp4" && extension != ".avi") throw InputError(o.video + ": --video writes an .mp4 or .avi file");
+    film = [&](const cv::Mat& frame) {
+      if (!video) video.emplace(o.video, 10.0, frame.size());
+      video->add(frame);
+    };
+  }
   const evaluation::FetchReport report =
-      evaluation::run_refereed_fetch(robot_maker(o.driver, o.scene.gl), options, observers);
+      evaluation::run_refereed_fetch(robot_maker(o.driver, o.scene.gl), options, observers, film, 0.2);
+  if (video) {
+    video->finish();
+    spdlog::info("video: {} ({} frames, {})", o.video, video->frames(), video->codec());
+  }
   const std::string json = evaluation::to_json(report).dump(2);
   // the result first: a report file that cannot be written does not lose it
   std::cout << json << std::endl;
   if (!o.report.empty()) write_file_atomically(o.report, json + "\n");
   const tasks::FetchResult& e = report.episode;
-  const bool answered = e.verdict == "absent" || e.verdict == "refused" || e.delivered || (o.search_only && e.found);
+  // a refusal answers once the search ran (a drive that failed before it is a failure)
+  const bool searched = !e.search.target.empty();
+  const bool answered =
+      e.verdict == "absent" || (e.verdict == "refused" && searched) || e.delivered || (o.search_only && e.found);
   return answered ? 0 : 1;
 }
 
@@ -101,7 +128,19 @@ std::function<int()> add_fetch_command(CLI::App& app) {
   command->add_option("--engine", o->engine, "OCR engine (default tesseract)")
       ->check(CLI::IsMember(vision::ocr_engine_names()));
   command->add_option("--views", o->views, "Write every image the search's views grab into this folder (PNG)");
+  command->add_option("--video", o->video,
+                      "Film the episode into this .mp4 or .avi file: the simulated world from behind the robot over "
+                      "the last image its camera grabbed, a frame each 0.2 s of simulated time at 10 frames/s (twice "
+                      "the simulated speed)");
   command->add_flag("--search-only", o->search_only, "Stop once the search has its verdict: no grasp, no delivery");
+  command->add_flag("--naive", o->naive,
+                    "Search with the naive baseline: every shelf of the predicted bookcase, left to right, until the "
+                    "book is read (it records nothing in the database)");
+  command
+      ->add_option("--stale-bookcases", o->stale_bookcases,
+                   "Bookcases (never the first) whose first call number a new database has stale, 2 to 12 books "
+                   "off, as after books were shifted (default 0)")
+      ->check(CLI::Range(0, 20));
   return [o] {
     if (o->title.empty() == o->book.empty())
       throw InputError("fetch: give the book by --title or by --book, one of them");

@@ -13,6 +13,7 @@
 #include "librarian/evaluation/grasp_referee.h"
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/lcc/call_number.h"
+#include "librarian/lcc/shelf_order.h"
 #include "librarian/scene/scene_description.h"
 #include "librarian/search/occupancy_grid.h"
 #include "librarian/sim/sim_backend.h"
@@ -24,7 +25,8 @@ nlohmann::json to_json(const FetchReport& report) {
   nlohmann::json json = tasks::to_json(report.episode);
   json["truth"] = {{"on_shelves", report.truth.on_shelves}, {"misplaced", report.truth.misplaced},
                    {"bookcase", report.truth.bookcase},     {"module", report.truth.module},
-                   {"shelf", report.truth.shelf},           {"position", report.truth.position}};
+                   {"shelf", report.truth.shelf},           {"position", report.truth.position},
+                   {"home_stale", report.truth.home_stale}, {"in_sight", report.truth.in_sight}};
   json["verdict_right"] = report.verdict_right;
   json["delivered_truly"] = report.delivered;
   json["wrong_book"] = report.wrong_book;
@@ -33,16 +35,59 @@ nlohmann::json to_json(const FetchReport& report) {
     collisions.push_back({{"time_s", c.time}, {"robot", c.robot}, {"other", c.other}});
   }
   json["collisions"] = collisions;
+  nlohmann::json stale = nlohmann::json::array();
+  for (const StaleEntry& s : report.stale) {
+    stale.push_back({{"bookcase", s.bookcase}, {"entered", s.entered}, {"truth", s.truth}});
+  }
+  json["stale_first_codes"] = stale;
   json["simulation"] = to_json(report.simulation);
   return json;
 }
 
+std::vector<StaleEntry> stale_first_call_numbers(const scene::GeneratedLibrary& generated, int stale_bookcases,
+                                                 std::uint64_t seed) {
+  if (stale_bookcases < 0 || stale_bookcases > 20) throw InputError("stale bookcases: the count must be in [0, 20]");
+  std::vector<std::string> codes;
+  for (const scene::GeneratedBook& book : generated.books) codes.push_back(book.call_number);
+  codes = lcc::in_shelf_order(codes);
+  const auto index_of = [&](const std::string& code) {
+    return static_cast<int>(std::lower_bound(codes.begin(), codes.end(), code,
+                                             [](const std::string& a, const std::string& b) {
+                                               return lcc::compare(lcc::parse_or_throw(a), lcc::parse_or_throw(b)) < 0;
+                                             }) -
+                            codes.begin());
+  };
+  const auto& firsts = generated.first_call_numbers;
+  std::vector<std::size_t> candidates;  // every bookcase but the first
+  for (std::size_t i = 1; i < firsts.size(); ++i) candidates.push_back(i);
+  std::mt19937_64 random(stream_seed(seed, streams::kFetchStale));
+  std::shuffle(candidates.begin(), candidates.end(), random);
+  candidates.resize(std::min(candidates.size(), static_cast<std::size_t>(stale_bookcases)));
+  std::sort(candidates.begin(), candidates.end());
+  std::vector<StaleEntry> stale;
+  for (const std::size_t i : candidates) {
+    const int truth = index_of(firsts[i].second);
+    const int low = index_of(firsts[i - 1].second) + 1;
+    const int high = i + 1 < firsts.size() ? index_of(firsts[i + 1].second) - 1 : static_cast<int>(codes.size()) - 1;
+    const int shift = std::uniform_int_distribution<int>(2, 12)(random);
+    const bool earlier = std::uniform_int_distribution<int>(0, 1)(random) == 0;
+    const int entered = std::clamp(earlier ? truth - shift : truth + shift, low, high);
+    if (entered != truth) stale.push_back({firsts[i].first, codes[entered], firsts[i].second});
+  }
+  return stale;
+}
+
 library::LibraryDatabase create_library_database(const std::filesystem::path& path,
                                                  const library::LibraryDescription& description,
-                                                 const scene::GeneratedLibrary& generated) {
+                                                 const scene::GeneratedLibrary& generated,
+                                                 const std::vector<StaleEntry>& stale) {
   library::LibraryDatabase database = library::LibraryDatabase::create(path, description);
   for (const auto& [bookcase, first] : generated.first_call_numbers) {
-    database.set_first_call_number(bookcase, lcc::parse_or_throw(first));
+    std::string entered = first;
+    for (const StaleEntry& s : stale) {
+      if (s.bookcase == bookcase) entered = s.entered;
+    }
+    database.set_first_call_number(bookcase, lcc::parse_or_throw(entered));
   }
   std::vector<library::CatalogEntry> entries;
   for (const scene::GeneratedBook& book : generated.books) {
@@ -100,7 +145,32 @@ std::vector<Collision> collisions_of(const std::vector<sim::RobotWorld::ContactE
   return collisions;
 }
 
+// whether the robot's camera sees the labels of the truth's shelf
+bool in_sight(const library::LibraryDescription& library, const FetchTruth& truth,
+              const tasks::RobotShelfViewerOptions& viewer) {
+  for (const auto& placed : library.bookcases()) {
+    if (placed.bookcase->id != truth.bookcase) continue;
+    return placed.bookcase->shelf_top(truth.shelf) + viewer.label_above_board >= viewer.min_label_height;
+  }
+  return true;
+}
+
+// the bookcase the true first codes put a call number in (the first, before every one)
+std::string true_home(const scene::GeneratedLibrary& library, const std::string& call_number) {
+  const lcc::CallNumber number = lcc::parse_or_throw(call_number);
+  std::string home = library.first_call_numbers.empty() ? "" : library.first_call_numbers.front().first;
+  for (const auto& [bookcase, first] : library.first_call_numbers) {
+    if (lcc::compare(lcc::parse_or_throw(first), number) <= 0) home = bookcase;
+  }
+  return home;
+}
+
 bool verdict_right(const tasks::FetchResult& episode, const FetchTruth& truth) {
+  if (!truth.in_sight) {
+    const std::optional<search::ShelfPlace>& p = episode.search.predicted;
+    return episode.search.verdict == search::SearchVerdict::out_of_reach && p && p->bookcase == truth.bookcase &&
+           p->module == truth.module;
+  }
   if (!truth.on_shelves) return episode.verdict == "absent";
   if (!episode.search.place) return false;
   const search::ShelfPlace& p = *episode.search.place;
@@ -110,7 +180,7 @@ bool verdict_right(const tasks::FetchResult& episode, const FetchTruth& truth) {
 }  // namespace
 
 std::vector<std::string> fetch_requests(const std::optional<std::filesystem::path>& scene_file, std::uint64_t seed,
-                                        int count) {
+                                        int count, int stale_bookcases) {
   if (count < 1 || count > 200) throw InputError("fetch requests: the count must be in [1, 200]");
   const scene::SceneDescription scene = scene::load_scene_or_default(scene_file);
   if (!scene.library) throw InputError(scene.source + ": fetch requests need a scene with a library");
@@ -119,12 +189,32 @@ std::vector<std::string> fetch_requests(const std::optional<std::filesystem::pat
   for (const scene::GeneratedBook& book : world.library.books) codes.push_back(book.call_number);
   std::mt19937_64 random(stream_seed(seed, streams::kFetchRequests));
   std::shuffle(codes.begin(), codes.end(), random);
-  codes.resize(std::min(codes.size(), static_cast<std::size_t>(count)));
-  return codes;
+  // books the stale entries send astray first: those between an entry and the truth
+  std::vector<std::string> requests;
+  for (const StaleEntry& s : stale_first_call_numbers(world.library, stale_bookcases, seed)) {
+    const lcc::CallNumber entered = lcc::parse_or_throw(s.entered), truth = lcc::parse_or_throw(s.truth);
+    const bool earlier = lcc::compare(entered, truth) < 0;
+    int taken = 0;
+    for (const std::string& code : codes) {
+      const lcc::CallNumber c = lcc::parse_or_throw(code);
+      const bool astray = earlier ? lcc::compare(c, entered) >= 0 && lcc::compare(c, truth) < 0
+                                  : lcc::compare(c, truth) >= 0 && lcc::compare(c, entered) < 0;
+      if (astray && taken < 2 && std::find(requests.begin(), requests.end(), code) == requests.end()) {
+        requests.push_back(code);
+        ++taken;
+      }
+    }
+  }
+  for (const std::string& code : codes) {
+    if (std::find(requests.begin(), requests.end(), code) == requests.end()) requests.push_back(code);
+  }
+  requests.resize(std::min(requests.size(), static_cast<std::size_t>(count)));
+  return requests;
 }
 
 FetchReport run_refereed_fetch(const RobotMaker& make_robot, const RefereedFetchOptions& options,
-                               const tasks::FetchObservers& observers) {
+                               const tasks::FetchObservers& observers, const FetchFilm::FrameSink& film,
+                               double film_period) {
   const scene::SceneDescription scene = scene::load_scene_or_default(options.scene);
   if (!scene.library) throw InputError(scene.source + ": a fetch needs a scene with a library (the `library` key)");
   const scene::World generated = scene::build_world(scene, options.seed);
@@ -139,12 +229,20 @@ FetchReport run_refereed_fetch(const RobotMaker& make_robot, const RefereedFetch
     std::filesystem::remove(*scratch);
     path = *scratch;
   }
-  library::LibraryDatabase database = std::filesystem::exists(path)
-                                          ? library::LibraryDatabase::open(path)
-                                          : create_library_database(path, *scene.library, generated.library);
-  const library::CatalogEntry book = tasks::resolve_request(database, options.title, options.call_number);
   FetchReport report;
+  const bool existing = std::filesystem::exists(path);
+  if (!existing) report.stale = stale_first_call_numbers(generated.library, options.stale_bookcases, options.seed);
+  library::LibraryDatabase database =
+      existing ? library::LibraryDatabase::open(path)
+               : create_library_database(path, *scene.library, generated.library, report.stale);
+  for (const StaleEntry& s : report.stale) {
+    spdlog::info("the database has {}'s first code stale: {} (the shelves begin with {})", s.bookcase, s.entered,
+                 s.truth);
+  }
+  const library::CatalogEntry book = tasks::resolve_request(database, options.title, options.call_number);
   report.truth = truth_of(generated.library, *scene.library, book.call_number);
+  report.truth.home_stale = book.home_bookcase != true_home(generated.library, book.call_number);
+  report.truth.in_sight = in_sight(*scene.library, report.truth, options.task.viewer);
   spdlog::info("request: '{}' ({}); the truth: {}", book.title, book.call_number,
                report.truth.on_shelves
                    ? fmt::format("on {} module {} shelf {}{}", report.truth.bookcase, report.truth.module,
@@ -164,8 +262,16 @@ FetchReport run_refereed_fetch(const RobotMaker& make_robot, const RefereedFetch
   const SimulationCost before = cost_so_far(*session);
   const double start = session->world().time();
   session->world().record_contacts(true);
+  std::optional<FetchFilm> filming;
+  tasks::FetchObservers watched = observers;
+  if (film) {
+    filming.emplace(session, film, film_period, observers.views);
+    watched.views = &*filming;
+    if (!watched.grasp) watched.grasp = &*filming;
+  }
   report.episode = tasks::run_fetch_task(robot.robot(), arm, *scene.library, database, catalog, book, *engine,
-                                         options.task, observers);
+                                         options.task, watched);
+  filming.reset();
   report.simulation = cost_since(before, *session);
   report.verdict_right = verdict_right(report.episode, report.truth);
   std::string target_geom;

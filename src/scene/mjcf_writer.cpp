@@ -111,6 +111,21 @@ void write_floor_furniture(MjcfStream& out, const library::LibraryDescription& l
   }
 }
 
+// people: mocap bodies the simulation walks along their paths (sim::PeopleWalker), a capsule
+// from the ankles to the head; they start where their `start` puts them
+constexpr double kPersonHeight = 1.7;
+
+void write_people(MjcfStream& out, const std::vector<Person>& people) {
+  for (std::size_t i = 0; i < people.size(); ++i) {
+    const Person& p = people[i];
+    const std::array<double, 2>& at = p.path.front();
+    out << "    <body name=\"person" << i << "\" mocap=\"true\" pos=\"" << at[0] << " " << at[1] << " 0\">\n"
+        << "      <geom name=\"person" << i << "\" type=\"capsule\" fromto=\"0 0 " << p.radius + 0.05 << " 0 0 "
+        << kPersonHeight - p.radius << "\" size=\"" << p.radius << "\" rgba=\"0.25 0.3 0.5 1\"/>\n"
+        << "    </body>\n";
+  }
+}
+
 void write_light(MjcfStream& out, const Light& light, size_t index) {
   out << "    <light name=\"light" << index << "\" pos=\"";
   out.vec(light.position.data(), 3) << "\" dir=\"";
@@ -145,8 +160,9 @@ void write_library_assets(MjcfStream& out, const World& world, const std::vector
   }
 }
 
-void write_welded_book(MjcfStream& out, const GeneratedBook& book, int label_page, const library::Bookcase& b,
-                       const std::array<double, 3>& shelf_origin, double sink);
+void write_welded_shelf(MjcfStream& out, const std::string& name, const std::array<double, 3>& origin,
+                        const std::vector<std::size_t>& books, const World& world,
+                        const std::vector<AtlasPlacement>& placements, const library::Bookcase& b, double sink);
 
 // writes the bookcase and adds its static bodies that can touch something to `static_bodies`;
 // its welded books sunk by `sink` (m)
@@ -179,21 +195,19 @@ void write_bookcase(MjcfStream& out, const library::Bookcase& b, const World& wo
   for (int m = 0; m < b.modules; ++m) {
     for (int shelf = 0; shelf < b.shelves; ++shelf) {
       const std::array<double, 3> origin{b.module_left(m) + b.module_width / 2, hd, b.shelf_top(shelf)};
-      bool opened = false, touchable = false;
+      std::vector<std::size_t> books;
+      bool touchable = false;
       for (std::size_t i = 0; i < world.library.books.size(); ++i) {
         const GeneratedBook& book = world.library.books[i];
         if (book.bookcase != b.id || book.module != m || book.shelf != shelf || book.dynamic || book.flags.missing)
           continue;
-        if (!opened) {
-          out << "      <body name=\"shelf_" << b.id << "_" << m << "_" << shelf << "\" pos=\"" << origin[0] << " "
-              << origin[1] << " " << origin[2] << "\">\n";
-          opened = true;
-        }
-        write_welded_book(out, book, placements[i].page, b, origin, book.tilt == 0.0 ? sink : 0.0);
+        books.push_back(i);
         touchable = touchable || book.touchable;
       }
-      if (opened) out << "      </body>\n";
-      if (touchable) static_bodies.push_back("shelf_" + b.id + "_" + std::to_string(m) + "_" + std::to_string(shelf));
+      if (books.empty()) continue;
+      const std::string name = "shelf_" + b.id + "_" + std::to_string(m) + "_" + std::to_string(shelf);
+      write_welded_shelf(out, name, origin, books, world, placements, b, sink);
+      if (touchable) static_bodies.push_back(name);
     }
   }
   out << "    </body>\n";
@@ -218,22 +232,27 @@ void write_label_mesh(MjcfStream& out, const GeneratedBook& book, const AtlasPla
       << " " << v0 << "  " << u1 << " " << v0 << "  " << u1 << " " << v1 << "  " << u0 << " " << v1 << "\"/>\n";
 }
 
-// the book's box and label geoms, at `pos`/`quat` in the enclosing body
-void write_book_geoms(MjcfStream& out, const GeneratedBook& book, int label_page, const std::array<double, 3>& pos,
-                      const std::array<double, 4>& quat, const char* indent) {
-  const double w = book.size[0], d = book.size[1], h = book.size[2];
+// a frame in the enclosing body, as MJCF attributes
+std::string frame_attributes(const std::array<double, 3>& pos, const std::array<double, 4>& quat) {
   std::ostringstream frame;
   frame << std::setprecision(9) << "pos=\"" << pos[0] << " " << pos[1] << " " << pos[2] << "\" quat=\"" << quat[0]
         << " " << quat[1] << " " << quat[2] << " " << quat[3] << "\"";
-  out << indent << "<geom name=\"book_" << book.id << "\" type=\"box\" " << frame.str() << " size=\"" << w / 2 << " "
-      << d / 2 << " " << h / 2 << "\" material=\"book_" << book.id << "\" friction=\"" << book.friction
-      << " 0.005 0.0001\"" << (book.touchable ? "" : " contype=\"0\" conaffinity=\"0\"") << "/>\n";
-  // the label in a body of its own welded to the book: a body with no collidable geom stays out
-  // of the broad phase, and the book's body keeps the one geom that add_pair's type check reads
-  out << indent << "<body name=\"label_" << book.id << "\" " << frame.str() << ">\n"
-      << indent << "  <geom name=\"label_" << book.id << "\" type=\"mesh\" mesh=\"label_" << book.id
-      << "\" material=\"labels" << label_page << "\" mass=\"0\" contype=\"0\" conaffinity=\"0\" group=\"1\"/>\n"
-      << indent << "</body>\n";
+  return frame.str();
+}
+
+// the book's box, at `frame` in the enclosing body
+void write_book_box(MjcfStream& out, const GeneratedBook& book, const std::string& frame, const char* indent) {
+  const double w = book.size[0], d = book.size[1], h = book.size[2];
+  out << indent << "<geom name=\"book_" << book.id << "\" type=\"box\" " << frame << " size=\"" << w / 2 << " " << d / 2
+      << " " << h / 2 << "\" material=\"book_" << book.id << "\" friction=\"" << book.friction << " 0.005 0.0001\""
+      << (book.touchable ? "" : " contype=\"0\" conaffinity=\"0\"") << "/>\n";
+}
+
+// the book's label, a visual geom at `frame` (the book's) in the enclosing body
+void write_label_geom(MjcfStream& out, const GeneratedBook& book, int label_page, const std::string& frame,
+                      const char* indent) {
+  out << indent << "<geom name=\"label_" << book.id << "\" type=\"mesh\" mesh=\"label_" << book.id << "\" " << frame
+      << " material=\"labels" << label_page << "\" mass=\"0\" contype=\"0\" conaffinity=\"0\" group=\"1\"/>\n";
 }
 
 // a free book: its own body with a free joint
@@ -249,15 +268,19 @@ void write_free_book(MjcfStream& out, const GeneratedBook& book, int label_page,
   out << "      <freejoint name=\"book_" << book.id << "\"/>\n";
   out << "      <inertial pos=\"0 0 0\" mass=\"" << m << "\" diaginertia=\"" << m * (d * d + h * h) / 12 << " "
       << m * (w * w + h * h) / 12 << " " << m * (w * w + d * d) / 12 << "\"/>\n";
-  write_book_geoms(out, book, label_page, {0, 0, 0}, {1, 0, 0, 0}, "      ");
+  const std::string frame = frame_attributes({0, 0, 0}, {1, 0, 0, 0});
+  write_book_box(out, book, frame, "      ");
+  // the label in a body of its own welded to the book: the book's body keeps the one geom that
+  // add_pair's type check reads
+  out << "      <body name=\"label_" << book.id << "\">\n";
+  write_label_geom(out, book, label_page, frame, "        ");
+  out << "      </body>\n";
   out << "    </body>\n";
 }
 
-// a welded book: geoms of its shelf's static body, so the broad phase sees one small body per
-// shelf instead of one per book (thousands of static bodies cost milliseconds a step, and one
-// body for a whole bookcase makes every robot link test against every book)
-void write_welded_book(MjcfStream& out, const GeneratedBook& book, int label_page, const library::Bookcase& b,
-                       const std::array<double, 3>& shelf_origin, double sink) {
+// a welded book's frame in its shelf's static body
+std::string welded_frame(const GeneratedBook& book, const library::Bookcase& b,
+                         const std::array<double, 3>& shelf_origin, double sink) {
   const double c = std::cos(b.pose.yaw), s = std::sin(b.pose.yaw);
   const double dx = book.position[0] - b.pose.x, dy = book.position[1] - b.pose.y;
   const std::array<double, 3> local{c * dx + s * dy - shelf_origin[0], -s * dx + c * dy - shelf_origin[1],
@@ -267,16 +290,42 @@ void write_welded_book(MjcfStream& out, const GeneratedBook& book, int label_pag
   const auto& q = book.quaternion;
   const std::array<double, 4> quat{cz * q[0] - sz * q[3], cz * q[1] - sz * q[2], cz * q[2] + sz * q[1],
                                    cz * q[3] + sz * q[0]};
-  write_book_geoms(out, book, label_page, local, quat, "        ");
+  return frame_attributes(local, quat);
+}
+
+// a shelf's welded books: their boxes are geoms of the shelf's static body, so the broad phase
+// sees one small body per shelf instead of one per book (thousands of static bodies cost
+// milliseconds a step, and one body for a whole bookcase makes every robot link test against
+// every book); their labels are geoms of one child body, which has no collidable geom and so
+// stays out of the broad phase
+void write_welded_shelf(MjcfStream& out, const std::string& name, const std::array<double, 3>& origin,
+                        const std::vector<std::size_t>& books, const World& world,
+                        const std::vector<AtlasPlacement>& placements, const library::Bookcase& b, double sink) {
+  out << "      <body name=\"" << name << "\" pos=\"" << origin[0] << " " << origin[1] << " " << origin[2] << "\">\n";
+  std::vector<std::string> frames;
+  for (const std::size_t i : books) {
+    const GeneratedBook& book = world.library.books[i];
+    frames.push_back(welded_frame(book, b, origin, book.tilt == 0.0 ? sink : 0.0));
+    write_book_box(out, book, frames.back(), "        ");
+  }
+  // (massless geoms: the body's inertia is given, and welded, nothing reads it)
+  out << "        <body name=\"labels_" << name << "\">\n"
+      << "          <inertial pos=\"0 0 0\" mass=\"1e-6\" diaginertia=\"1e-9 1e-9 1e-9\"/>\n";
+  for (std::size_t k = 0; k < books.size(); ++k) {
+    write_label_geom(out, world.library.books[books[k]], placements[books[k]].page, frames[k], "          ");
+  }
+  out << "        </body>\n      </body>\n";
 }
 
 // MuJoCo 2.2.2's broad phase pairs static bodies whose boxes overlap and then tests each pair of
 // their geoms, only to find them welded together: thousands of tests a step for a bookcase's
-// shelves. An exclusion skips such a pair before its geoms
+// shelves. It pairs the world's own geoms (the floor, walls, tables) with every body, the static
+// ones too. An exclusion skips such a pair before its geoms
 void write_static_excludes(MjcfStream& out, const std::vector<std::string>& static_bodies) {
-  if (static_bodies.size() < 2) return;
+  if (static_bodies.empty()) return;
   out << "  <contact>\n";
   for (std::size_t i = 0; i < static_bodies.size(); ++i) {
+    out << "    <exclude body1=\"world\" body2=\"" << static_bodies[i] << "\"/>\n";
     for (std::size_t j = i + 1; j < static_bodies.size(); ++j) {
       out << "    <exclude body1=\"" << static_bodies[i] << "\" body2=\"" << static_bodies[j] << "\"/>\n";
     }
@@ -393,6 +442,7 @@ static std::string world_mjcf_text(const SceneDescription& scene, const World& w
       write_free_book(out, book, placements[i].page, scene.physics.sleep ? ++sleeper : 0);
     }
   }
+  write_people(out, scene.people);
   out << "  </worldbody>\n";
   write_static_excludes(out, static_bodies);
   out << "</mujoco>\n";

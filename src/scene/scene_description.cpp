@@ -165,6 +165,33 @@ Light read_light(const YamlFields& fields) {
   return light;
 }
 
+Person read_person(const YamlFields& fields) {
+  fields.allow_only({"path", "speed", "pause", "start", "radius", "keep_away", "patience"});
+  Person person;
+  const YAML::Node path = fields.node()["path"];
+  if (!path.IsSequence() || path.size() < 2) fields.fail("path", "expected a list of at least 2 [x, y] points");
+  double length = 0.0;
+  for (const auto& point : path) {
+    std::array<double, 2> p{};
+    if (!point.IsSequence() || point.size() != 2 || !YAML::convert<double>::decode(point[0], p[0]) ||
+        !YAML::convert<double>::decode(point[1], p[1])) {
+      fields.fail("path", "each point is [x, y], two numbers");
+    }
+    if (!person.path.empty()) length += std::hypot(p[0] - person.path.back()[0], p[1] - person.path.back()[1]);
+    person.path.push_back(p);
+  }
+  if (length < 0.1) fields.fail("path", "is shorter than 0.1 m");
+  const double speed = fields.number_in("speed", person.speed, 0.0, 2.0);
+  if (speed <= 0.0) fields.fail("speed", "must be more than 0 m/s");
+  person.speed = speed;
+  person.pause = fields.number_in("pause", person.pause, 0.0, 60.0);
+  person.start = fields.number_in("start", person.start, 0.0, length);
+  person.radius = fields.number_in("radius", person.radius, 0.1, 0.5);
+  person.keep_away = fields.number_in("keep_away", person.keep_away, 0.0, 3.0);
+  person.patience = fields.number_in("patience", person.patience, 0.0, 60.0);
+  return person;
+}
+
 PhysicsSettings read_physics(const YamlFields& fields, const std::optional<library::LibraryDescription>& library) {
   fields.allow_only({"dynamic", "dynamic_radius", "collision_radius", "sleep", "centre"});
   PhysicsSettings physics;
@@ -223,7 +250,8 @@ std::optional<library::LibraryDescription> read_library_key(const YamlFields& ro
 }
 
 SceneDescription read_scene(const YamlFields& root) {
-  root.allow_only({"name", "camera", "robot", "shelf", "lights", "library", "books", "labels", "physics", "sensor"});
+  root.allow_only(
+      {"name", "camera", "robot", "shelf", "lights", "library", "books", "labels", "physics", "sensor", "people"});
   SceneDescription scene;
   scene.source = root.file();
   scene.name = root.plain_name("name", scene.name);
@@ -240,6 +268,7 @@ SceneDescription read_scene(const YamlFields& root) {
     if (!scene.library && root.has(key)) root.fail(key, "needs a library (the scene has none)");
   }
   for (const YamlFields& light : root.sequence("lights")) scene.lights.push_back(read_light(light));
+  for (const YamlFields& person : root.sequence("people")) scene.people.push_back(read_person(person));
   if (scene.lights.empty()) scene.lights.push_back(Light{});
   return scene;
 }

@@ -95,6 +95,7 @@ class Searcher {
   std::optional<Next> find_module(int b, int& module, int& lowest);
   std::optional<Next> find_shelf(int b, int module, int lowest, int& shelf);
   std::optional<std::pair<ShelfPlace, const std::vector<SeenLabel>*>> next_module_start(int b, int m);
+  std::optional<Next> peek_next_bookcase(int b);
   Next sweep_for_target(const ShelfPlace& place, double from, double to);
   bool search_from_memory(int b);
   void search_neighbourhood();
@@ -336,6 +337,8 @@ std::optional<Searcher::Next> Searcher::find_module(int b, int& module, int& low
       if (const auto next = next_module_start(b, m)) {
         if (found_in(next->first, *next->second, false)) return Next::done;
         if (decide(next->first, *next->second) == Majority::before) continue;
+      } else if (m + 1 == bc.modules) {
+        if (const auto onward = peek_next_bookcase(b)) return *onward;
       }
       step(fmt::format("{} ends before the book: it would be on a shelf below, out of sight", to_string(p)));
       predict(place(b, m, unseen), 0.0);
@@ -346,6 +349,33 @@ std::optional<Searcher::Next> Searcher::find_module(int b, int& module, int& low
   step(fmt::format("bookcase {} ends before the book", bc.id));
   predict(place(b, bc.modules - 1, bc.shelves - 1), bc.module_width);
   return Next::next_bookcase;
+}
+
+// the bookcase's last shelves in sight end before the book: before calling it out of reach,
+// the next bookcase's first codes (a stale first code may have sent the search one early)
+std::optional<Searcher::Next> Searcher::peek_next_bookcase(int b) {
+  if (b + 1 >= static_cast<int>(bookcases_.size())) return std::nullopt;
+  const library::Bookcase& next = bookcase(b + 1);
+  for (int m = 0; m < next.modules; ++m) {
+    for (int s = 0; s < next.shelves; ++s) {
+      const ShelfPlace p = place(b + 1, m, s);
+      if (!viewer_.can_view(p)) continue;
+      const std::vector<SeenLabel>& labels = view_start(p);
+      if (labels.empty()) continue;
+      correct_first_code(b + 1, labels);
+      if (found_in(p, labels, false)) {
+        result_.bookcases_visited.push_back(next.id);
+        return Next::done;
+      }
+      if (decide(p, labels) != Majority::before) {
+        step(fmt::format("bookcase {} begins after the book", next.id));
+        return std::nullopt;
+      }
+      step(fmt::format("bookcase {} begins before the book too: it is there", next.id));
+      return Next::next_bookcase;
+    }
+  }
+  return std::nullopt;
 }
 
 std::optional<std::pair<ShelfPlace, const std::vector<SeenLabel>*>> Searcher::next_module_start(int b, int m) {

@@ -1,8 +1,10 @@
 #include "librarian/search/navigator.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include "librarian/common/error.h"
 
@@ -81,15 +83,25 @@ NavigationStep Navigator::step(const hal::Pose2d& odometry, const hal::LaserScan
   }
   // a stop for what the laser sees in the way (the last scan's verdict holds until the next),
   // and a way around it when it stays
-  if (scan) way_blocked_ = !follower_->arrived() && blocked_by(*scan, out.belief);
+  if (scan) {
+    blockage_ = follower_->arrived() ? Blockage{} : blocked_by(*scan, out.belief);
+    way_blocked_ = blockage_.any();
+  }
   if (way_blocked_) {
+    if (state_ != NavigationState::blocked) {
+      spdlog::debug("navigation: blocked at ({:.2f}, {:.2f}) by something the map does not have", out.belief.x,
+                    out.belief.y);
+    }
     blocked_for_ += period;
     state_ = NavigationState::blocked;
     if (scan && blocked_for_ >= options_.replan_after && plan_around(*scan, out.belief)) {
       state_ = NavigationState::driving;
       way_blocked_ = false;
     }
+    // only something at arm's length, nothing ahead: the base steps back from it, lest it and
+    // someone waiting for it wait for ever
     out.command = follower_->brake(out.belief, period);
+    if (!blockage_.corridor && blockage_.near) out.command = step_back_from(*blockage_.near, out.belief);
     out.state = state_;
     return out;
   }
@@ -101,30 +113,48 @@ NavigationStep Navigator::step(const hal::Pose2d& odometry, const hal::LaserScan
   return out;
 }
 
-bool Navigator::blocked_by(const hal::LaserScan& scan, const hal::Pose2d& belief) const {
-  // something the map does not have, at arm's length all round: a protective stop
-  for (const library::Point2& p : unmapped_returns(scan, belief)) {
-    if (std::hypot(p.x - belief.x, p.y - belief.y) < options_.planner.robot_radius + options_.safety_margin)
-      return true;
-  }
+Navigator::Blockage Navigator::blocked_by(const hal::LaserScan& scan, const hal::Pose2d& belief) const {
   // the corridor the base sweeps toward the point it drives to: as wide as the base, from its
   // centre to stop_distance beyond its edge (or to the goal, when that is nearer)
   const library::Point2 carrot = follower_->carrot(belief);
   const double dx = carrot.x - belief.x, dy = carrot.y - belief.y, d = std::hypot(dx, dy);
-  if (d < 1e-6) return false;
+  Blockage blockage;
+  // something the map does not have at arm's length, that the way would bring nearer: a
+  // protective stop (the nearest such return)
+  double nearest = options_.planner.robot_radius + options_.safety_margin;
+  for (const library::Point2& p : unmapped_returns(scan, belief)) {
+    const double px = p.x - belief.x, py = p.y - belief.y, r = std::hypot(px, py);
+    if (r < nearest && (d < 1e-6 || px * dx + py * dy > 0.0)) {
+      nearest = r;
+      blockage.near = p;
+    }
+  }
+  if (d < 1e-6) return blockage;
   const double along_x = dx / d, along_y = dy / d;
   const double radius = options_.planner.robot_radius;
   const double reach = radius + std::min(options_.stop_distance, follower_->remaining(belief));
   const hal::Pose2d sensor = compose(belief, options_.localization.scanner_mount);
-  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+  for (std::size_t i = 0; i < scan.ranges.size() && !blockage.corridor; ++i) {
     if (!scan.valid(i)) continue;
     const double bearing = sensor.yaw + scan.bearing(i);
     const double x = sensor.x + scan.ranges[i] * std::cos(bearing) - belief.x;
     const double y = sensor.y + scan.ranges[i] * std::sin(bearing) - belief.y;
     const double ahead = x * along_x + y * along_y, aside = -x * along_y + y * along_x;
-    if (ahead > 0.0 && ahead < reach && std::abs(aside) < radius) return true;
+    blockage.corridor = ahead > 0.0 && ahead < reach && std::abs(aside) < radius;
   }
-  return false;
+  return blockage;
+}
+
+hal::Twist2d Navigator::step_back_from(const library::Point2& near, const hal::Pose2d& belief) const {
+  constexpr double kSpeed = 0.1;  // m/s
+  const double px = belief.x - near.x, py = belief.y - near.y, r = std::hypot(px, py);
+  if (r < 1e-6) return {};
+  // not into what the map has behind it (the laser does not see behind the base)
+  const double to_x = belief.x + 0.1 * px / r, to_y = belief.y + 0.1 * py / r;
+  if (map_.clearance(to_x, to_y) < options_.planner.robot_radius) return {};
+  // the map frame's direction in the base's
+  const double c = std::cos(belief.yaw), s = std::sin(belief.yaw);
+  return {kSpeed * (c * px + s * py) / r, kSpeed * (-s * px + c * py) / r, 0.0};
 }
 
 std::vector<library::Point2> Navigator::unmapped_returns(const hal::LaserScan& scan, const hal::Pose2d& belief) const {
@@ -142,9 +172,19 @@ std::vector<library::Point2> Navigator::unmapped_returns(const hal::LaserScan& s
 }
 
 bool Navigator::plan_around(const hal::LaserScan& scan, const hal::Pose2d& belief) {
-  const OccupancyGrid seen = map_.with_obstacles(unmapped_returns(scan, belief), options_.obstacle_radius);
+  // what stands so near that the base's own place would be closed is left out: a path must
+  // start where the base is, and the stops still guard the way out
+  std::vector<library::Point2> returns = unmapped_returns(scan, belief);
+  const double near = options_.planner.robot_radius + options_.obstacle_radius - map_.resolution();
+  returns.erase(
+      std::remove_if(returns.begin(), returns.end(),
+                     [&](const library::Point2& p) { return std::hypot(p.x - belief.x, p.y - belief.y) < near; }),
+      returns.end());
+  const OccupancyGrid seen = map_.with_obstacles(returns, options_.obstacle_radius);
   std::optional<Path> path = plan_path(seen, {belief.x, belief.y}, {goal_->x, goal_->y}, options_.planner);
   blocked_for_ = 0.0;
+  spdlog::debug("navigation: {} around what blocks the way at ({:.2f}, {:.2f})", path ? "a path" : "no path", belief.x,
+                belief.y);
   if (!path) return false;
   ++replans_;
   planned_length_ += path->length();

@@ -24,6 +24,7 @@ void check_follower_options(const FollowerOptions& o) {
   check(o.heading_gain, 0.0, 10.0, true, "heading_gain");
   check(o.position_tolerance, 0.0, 0.5, true, "position_tolerance");
   check(o.heading_tolerance, 0.0, 0.5, true, "heading_tolerance");
+  check(o.face_travel_beyond, 0.0, 100.0, false, "face_travel_beyond");
 }
 
 namespace {
@@ -107,7 +108,11 @@ hal::Twist2d PathFollower::command(const hal::Pose2d& pose, double period) {
   const double scale = change > allowed ? allowed / change : 1.0;
   vx_ += ax * scale;
   vy_ += ay * scale;
-  const double wz = std::clamp(options_.heading_gain * heading_error, -options_.max_turn_rate, options_.max_turn_rate);
+  // far from the goal the base faces the way it drives, near it the goal's heading
+  const double facing = options_.face_travel_beyond > 0.0 && left > options_.face_travel_beyond && d > 1e-9
+                            ? std::remainder(std::atan2(dy, dx) - pose.yaw, 2.0 * M_PI)
+                            : heading_error;
+  const double wz = std::clamp(options_.heading_gain * facing, -options_.max_turn_rate, options_.max_turn_rate);
   return to_base(pose, wz);
 }
 

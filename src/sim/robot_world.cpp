@@ -113,6 +113,7 @@ void RobotWorld::set_start(const Eigen::Vector3d& base_pose, const Eigen::Vector
   mjData* d = data_.get();
   mj_resetData(model_->get(), d);
   sleep_.reset(d);
+  if (people_) people_->place(d);
   for (size_t i = 0; i < 3; ++i) d->qpos[base_[i].qpos] = base_pose[static_cast<Eigen::Index>(i)];
   for (size_t i = 0; i < arm_.size(); ++i) {
     const JointBinding& j = arm_[i];
@@ -228,12 +229,21 @@ void RobotWorld::apply_servos() {
   }
 }
 
+void RobotWorld::set_people(std::vector<scene::Person> people) {
+  people_.reset();
+  if (people.empty()) return;
+  people_.emplace(model_->get(), std::move(people));
+  people_->place(data_.get());
+  mj_kinematics(model_->get(), data_.get());
+}
+
 void RobotWorld::advance(double duration) {
   const mjModel* m = model_->get();
   const double dt = timestep();
   const int steps = std::max(1, static_cast<int>(std::lround(duration / dt)));
   for (int i = 0; i < steps; ++i) {
     integrate_references(dt);
+    if (people_) people_->step(data_.get(), dt, base_pose().head<2>());
     sleep_.step1(data_.get());
     apply_servos();
     sleep_.step2(data_.get());
@@ -245,6 +255,7 @@ void RobotWorld::advance(double duration) {
   mj_kinematics(m, data_.get());
   mj_comPos(m, data_.get());
   mj_camlight(m, data_.get());
+  if (after_advance_) after_advance_();
 }
 
 Eigen::VectorXd RobotWorld::arm_position() const {

@@ -314,12 +314,14 @@ class SimLaserScanner final : public hal::LaserScanner {
     scan_.angle_increment = M_PI / 180.0;
     scan_.range_max = 8.0;
     std::normal_distribution<double> noise(0.0, 0.01);
+    // every geom group but the labels' (1): a label is a fifth of a millimetre proud of its spine
+    const mjtByte groups[mjNGROUP] = {1, 0, 1, 1, 1, 1};
     for (int i = 0; i <= 270; ++i) {
       const double bearing = base[2] + m.yaw + scan_.bearing(static_cast<std::size_t>(i));
       const mjtNum direction[3] = {std::cos(bearing), std::sin(bearing), 0.0};
       int geom = -1;
       const mjtNum range =
-          mj_ray(world.model().get(), world.data().get(), origin, direction, nullptr, 1, base_body_, &geom);
+          mj_ray(world.model().get(), world.data().get(), origin, direction, groups, 1, base_body_, &geom);
       scan_.ranges.push_back(range >= 0.0 && range < scan_.range_max ? range + noise(random_) : scan_.range_max);
     }
   }
@@ -368,6 +370,7 @@ SimSession::SimSession(SimBackendOptions options)
       odometry_(options_.scene.robot.odometry, stream_seed(options_.seed, streams::kOdometry)) {
   const scene::RobotStart& start = options_.scene.robot;
   const Eigen::Vector3d base(start.base[0], start.base[1], start.base[2]);
+  world_.set_people(options_.scene.people);
   try {
     set_start(base, Eigen::Map<const Eigen::VectorXd>(start.arm.data(), static_cast<Eigen::Index>(start.arm.size())),
               start.gripper_width, base);

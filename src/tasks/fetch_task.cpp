@@ -98,8 +98,13 @@ class Episode {
 
   FetchResult run() {
     if (!options_.search_only) check_delivery();
-    leg("navigate", [&] { go_to_bookcase(); });
-    leg("search", [&] { search(); });
+    bool arrived = false;
+    leg("navigate", [&] { arrived = go_to_bookcase(); });
+    if (arrived) {
+      leg("search", [&] { search(); });
+    } else {
+      result_.verdict = "refused";  // the reason says where the drive stopped
+    }
     if (result_.found && !options_.search_only) leg("grasp", [&] { grasp(); });
     if (result_.grasp && result_.grasp->success) leg("deliver", [&] { deliver(); });
     if (!options_.search_only) leg("return", [&] { result_.returned = drive_to(dock(), "the dock"); });
@@ -142,14 +147,15 @@ class Episode {
     return moved.ok;
   }
 
-  void go_to_bookcase() {
-    drive_to(search::stand_before_module(*located_.bookcase, 0, 1.25), "bookcase " + located_.bookcase->id);
+  bool go_to_bookcase() {
+    return drive_to(search::stand_before_module(*located_.bookcase, 0, 1.25), "bookcase " + located_.bookcase->id);
   }
 
   void search() {
     const double travelled_before = viewer_.costs().base_travel;
-    result_.search =
-        search::search_book(library_, database_, lcc::parse_or_throw(book_.call_number), viewer_, options_.search);
+    const lcc::CallNumber target = lcc::parse_or_throw(book_.call_number);
+    result_.search = options_.naive_search ? search::naive_search(library_, database_, target, viewer_, options_.search)
+                                           : search::search_book(library_, database_, target, viewer_, options_.search);
     result_.base_path_m += viewer_.costs().base_travel - travelled_before;
     const search::SearchVerdict verdict = result_.search.verdict;
     result_.found = verdict == search::SearchVerdict::found || verdict == search::SearchVerdict::misplaced_found;

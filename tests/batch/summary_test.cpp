@@ -37,5 +37,53 @@ TEST(SummaryTest, TheTableShowsRatesTimesAndFailures) {
   EXPECT_EQ(failure_of({{"success", false}}), "failed");
 }
 
+nlohmann::json fetch_row(const std::string& kind, bool on_shelves, bool misplaced, bool right, bool delivered) {
+  return {{"kind", kind},
+          {"scene", "library"},
+          {"success", right},
+          {"result",
+           {{"truth", {{"on_shelves", on_shelves}, {"misplaced", misplaced}, {"home_stale", misplaced}}},
+            {"verdict_right", right},
+            {"delivered_truly", delivered},
+            {"wrong_book", false},
+            {"collisions", nlohmann::json::array()},
+            {"time_s", {{"navigate", 10.0}, {"search", on_shelves ? 20.0 : 40.0}}},
+            {"views", 4}}}};
+}
+
+TEST(SummaryTest, FetchFiguresCountVerdictsByWhatTheTruthSays) {
+  const std::vector<nlohmann::json> fetches = {fetch_row("fetch", true, false, true, true),
+                                               fetch_row("fetch", true, false, true, false),
+                                               fetch_row("fetch", true, true, false, false),
+                                               fetch_row("fetch", false, false, true, false),
+                                               fetch_row("search", true, false, false, false),
+                                               rows()[0],
+                                               {{"kind", "fetch"}, {"failure", "timeout"}, {"result", nullptr}}};
+  const std::vector<FetchFigures> figures = fetch_figures(fetches);
+  ASSERT_EQ(figures.size(), 2u);
+  const FetchFigures& f = figures[0];
+  EXPECT_EQ(f.kind, "fetch");
+  EXPECT_EQ(f.in_place, 2);
+  EXPECT_EQ(f.in_place_right, 2);
+  EXPECT_EQ(f.misplaced, 1);
+  EXPECT_EQ(f.misplaced_right, 0);
+  EXPECT_EQ(f.stale, 1);
+  EXPECT_EQ(f.missing_right, 1);
+  EXPECT_EQ(f.found, 2);
+  EXPECT_EQ(f.delivered, 1);
+  EXPECT_EQ(f.no_result, 1);
+  EXPECT_THAT(f.search_s, ::testing::ElementsAre(20.0, 20.0, 20.0, 40.0));
+  const std::string table = fetch_table(fetches);
+  EXPECT_THAT(table, HasSubstr("| fetch | 2/2 (1.000) | 0/1 (0.000) | 1/1 (1.000) | - | 0/1 (0.000) | 1/2 (0.500) |"));
+  EXPECT_THAT(table, HasSubstr("| search | 0/1 (0.000) | - | - | - | - | - |"));
+  nlohmann::json unseen = fetch_row("search", true, false, true, false);
+  unseen["result"]["truth"]["in_sight"] = false;
+  const FetchFigures s = fetch_figures({unseen})[0];
+  EXPECT_EQ(s.out_of_sight_right, 1);
+  EXPECT_EQ(s.in_place, 0);
+  EXPECT_EQ(s.found, 0);
+  EXPECT_EQ(fetch_table(rows()), "");
+}
+
 }  // namespace
 }  // namespace librarian::batch

@@ -75,5 +75,57 @@ TEST(FetchRefereeTest, TheDatabaseHoldsTheCatalogAndEachBookcasesFirstCode) {
   EXPECT_EQ(database.locate(lcc::parse_or_throw(kOnTheShelves))->bookcase, "A2");
 }
 
+TEST(FetchRefereeTest, StaleFirstCodesAreOffByAFewBooksAndNeverTheFirstBookcases) {
+  const scene::SceneDescription scene = scene::load_scene_file(*library_request().scene);
+  const scene::World world = scene::build_world(scene, 1);
+  EXPECT_TRUE(stale_first_call_numbers(world.library, 0, 1).empty());
+  const std::vector<StaleEntry> stale = stale_first_call_numbers(world.library, 3, 1);
+  ASSERT_EQ(stale.size(), 3u);
+  const auto& firsts = world.library.first_call_numbers;
+  for (const StaleEntry& s : stale) {
+    EXPECT_NE(s.bookcase, firsts.front().first);
+    EXPECT_NE(s.entered, s.truth);
+    // the entry stays between the neighbours' first codes
+    for (std::size_t i = 1; i < firsts.size(); ++i) {
+      if (firsts[i].first != s.bookcase) continue;
+      EXPECT_EQ(s.truth, firsts[i].second);
+      EXPECT_TRUE(lcc::compare(lcc::parse_or_throw(s.entered), lcc::parse_or_throw(firsts[i - 1].second)) > 0);
+      if (i + 1 < firsts.size()) {
+        EXPECT_TRUE(lcc::compare(lcc::parse_or_throw(s.entered), lcc::parse_or_throw(firsts[i + 1].second)) < 0);
+      }
+    }
+  }
+  EXPECT_EQ(stale_first_call_numbers(world.library, 3, 1)[0].entered, stale[0].entered);  // the seed's
+  EXPECT_THROW(stale_first_call_numbers(world.library, 21, 1), InputError);
+}
+
+TEST(FetchRefereeTest, AStaleDatabaseSendsTheFirstRequestsToTheWrongBookcase) {
+  const scene::SceneDescription scene = scene::load_scene_file(*library_request().scene);
+  const scene::World world = scene::build_world(scene, 1);
+  const std::vector<StaleEntry> stale = stale_first_call_numbers(world.library, 2, 1);
+  ::librarian::testing::TempDir dir("fetch_stale");
+  library::LibraryDatabase database =
+      create_library_database(dir.path() / "library.sqlite", *scene.library, world.library, stale);
+  for (const StaleEntry& s : stale) EXPECT_EQ(database.first_call_number(s.bookcase), s.entered);
+  const std::vector<std::string> requests = fetch_requests(library_request().scene, 1, 10, 2);
+  ASSERT_EQ(requests.size(), 10u);
+  // up to two astray books per entry lead; each lies between an entry and its truth
+  const auto astray = [&](const std::string& code) {
+    const lcc::CallNumber c = lcc::parse_or_throw(code);
+    for (const StaleEntry& s : stale) {
+      const lcc::CallNumber a = lcc::parse_or_throw(s.entered), b = lcc::parse_or_throw(s.truth);
+      const bool earlier = lcc::compare(a, b) < 0;
+      const lcc::CallNumber& low = earlier ? a : b;
+      const lcc::CallNumber& high = earlier ? b : a;
+      if (lcc::compare(c, low) >= 0 && lcc::compare(c, high) < 0) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(astray(requests[0])) << requests[0];
+  EXPECT_TRUE(astray(requests[2])) << requests[2];
+  EXPECT_EQ(fetch_requests(library_request().scene, 1, 10, 0).size(), 10u);
+  EXPECT_THROW(fetch_requests(library_request().scene, 1, 10, 21), InputError);
+}
+
 }  // namespace
 }  // namespace librarian::evaluation

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -83,7 +85,19 @@ TEST(MjcfWriterTest, FreeBooksHaveOneGeomAndStaticBodiesAreNeverPaired) {
     if (m->body_weldid[b] == 0 && collides) ++static_bodies;
   }
   EXPECT_GT(static_bodies, 10);  // the bookcase and its shelves of welded books
-  EXPECT_EQ(m->nexclude, static_bodies * (static_bodies - 1) / 2);
+  // each pair of them, and each with the world's own geoms (the floor)
+  EXPECT_EQ(m->nexclude, static_bodies * (static_bodies - 1) / 2 + static_bodies);
+  // a welded book's label is a geom of its shelf's one label body, which nothing collides with
+  std::set<int> label_bodies;
+  for (const GeneratedBook& book : world.library.books) {
+    if (book.dynamic || book.flags.missing) continue;
+    const int label = model->id(mjOBJ_GEOM, "label_" + std::to_string(book.id));
+    const std::string body = mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[label]);
+    EXPECT_EQ(body.rfind("labels_shelf_", 0), 0u) << body;
+    EXPECT_EQ(m->geom_contype[label] | m->geom_conaffinity[label], 0);
+    label_bodies.insert(m->geom_bodyid[label]);
+  }
+  EXPECT_LE(label_bodies.size(), 21u);  // one a shelf, not one a book
 }
 
 // a welded book stands where a free one asleep is held: its generated pose sunk as MuJoCo's

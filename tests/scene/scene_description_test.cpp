@@ -186,6 +186,29 @@ TEST(SceneDescriptionTest, BadWristSensorValuesNameTheirKey) {
   EXPECT_THAT(error_of("sensor: [1, 2]\n"), HasSubstr("sensor: expected a mapping"));
 }
 
+TEST(SceneDescriptionTest, PeopleWalkTheirPaths) {
+  const SceneDescription scene = load_scene_string(
+      "people:\n  - {path: [[0, 1], [3, 1], [3, 2]], speed: 1.1, pause: 0.5, start: 2}\n  - {path: [[0, 0], [1, 0]]}\n",
+      "people.yaml");
+  ASSERT_EQ(scene.people.size(), 2u);
+  EXPECT_EQ(scene.people[0].path.size(), 3u);
+  EXPECT_EQ(scene.people[0].path[1][0], 3.0);
+  EXPECT_EQ(scene.people[0].speed, 1.1);
+  EXPECT_EQ(scene.people[0].pause, 0.5);
+  EXPECT_EQ(scene.people[0].start, 2.0);
+  EXPECT_EQ(scene.people[1].speed, Person{}.speed);
+  EXPECT_TRUE(load_scene_string("name: bare\n", "bare.yaml").people.empty());
+}
+
+TEST(SceneDescriptionTest, BadPeopleNameTheirKey) {
+  EXPECT_THAT(error_of("people:\n  - {path: [[0, 1]]}\n"), HasSubstr("people[0].path: expected a list of at least 2"));
+  EXPECT_THAT(error_of("people:\n  - {path: [[0, 1], [0]]}\n"), HasSubstr("each point is [x, y]"));
+  EXPECT_THAT(error_of("people:\n  - {path: [[0, 1], [0, 1]]}\n"), HasSubstr("shorter than 0.1 m"));
+  EXPECT_THAT(error_of("people:\n  - {path: [[0, 1], [2, 1]], speed: 0}\n"), HasSubstr("people[0].speed"));
+  EXPECT_THAT(error_of("people:\n  - {path: [[0, 1], [2, 1]], start: 3}\n"), HasSubstr("people[0].start"));
+  EXPECT_THAT(error_of("people:\n  - {path: [[0, 1], [2, 1]], pace: 1}\n"), HasSubstr("unknown key"));
+}
+
 TEST(SceneDescriptionTest, CameraArrivalAndOdometryErrorsHaveRealisticDefaults) {
   const SceneDescription scene = load_scene_string("name: bare\n", "bare.yaml");
   EXPECT_EQ(scene.camera.errors.focal, 0.003);

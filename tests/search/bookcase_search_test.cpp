@@ -197,6 +197,25 @@ TEST_F(BookcaseSearchTest, ABookOnAShelfOutOfSightIsOutOfReachNotAbsent) {
   EXPECT_EQ(shelves_.looked_out_of_sight, 0);
 }
 
+TEST_F(BookcaseSearchTest, AStaleCodeThatSendsItEarlyIsCaughtWhereTheShelvesInSightEnd) {
+  // the bottom two shelves of every module out of sight; books QA1051..QA1058 stand at C's
+  // start while the database believes C begins at QA1059: A and B's ends are out of sight, so
+  // B's last shelf in sight ends before QA1055, which might be below it or in C
+  for (const char* id : {"A", "B", "C"}) {
+    for (int m = 0; m < 3; ++m) shelves_.out_of_sight.insert({{id, m, 5}, {id, m, 6}});
+  }
+  database_.set_first_call_number("C", lcc::parse_or_throw("QA1059"));
+  const SearchResult result = search(1055);
+  EXPECT_EQ(result.verdict, SearchVerdict::found) << to_json(result).dump(1);
+  EXPECT_EQ(result.place->bookcase, "C");
+  EXPECT_EQ(result.bookcases_visited, (std::vector<std::string>{"B", "C"}));
+  EXPECT_EQ(database_.first_call_number("C"), "QA1051");
+  // one truly at B's end, out of sight, is still out of reach: C begins after it
+  const SearchResult bottom = search(2 * kPerBookcase - 3);
+  EXPECT_EQ(bottom.verdict, SearchVerdict::out_of_reach) << to_json(bottom).dump(1);
+  EXPECT_EQ(bottom.predicted->bookcase, "B");
+}
+
 TEST_F(BookcaseSearchTest, RecordsWhatItReadWithWhereItStood) {
   const SearchResult result = search(kPerBookcase + 200);
   ASSERT_FALSE(result.observations.empty());

@@ -97,6 +97,20 @@ TEST_F(NavigatorTest, PlansAroundSomeoneWhoStaysInTheWay) {
   EXPECT_GT(result.nearest_person, options_.planner.robot_radius + 0.25);
 }
 
+TEST_F(NavigatorTest, SomeoneStandingAtArmsLengthBesideTheBaseDoesNotHoldIt) {
+  // someone has stepped up beside the base, 0.6 m from its centre, and stays: the base may
+  // drive off along the aisle, away from them
+  const hal::Pose2d start{3.0, 1.5, 0.0};
+  testing::KinematicBase base(world_, start);
+  Navigator navigator(grid_, start, base.odometry, options_);
+  const std::vector<testing::Walker> people{{{3.0, 2.1}, {3.0, 2.1}, 0.0, 0.2}};
+  ASSERT_TRUE(navigator.go_to({7.0, 1.5, 0.0}));
+  const Drive result = drive(navigator, base, people, options_.localization, 60.0);
+  ASSERT_EQ(result.state, NavigationState::arrived);
+  EXPECT_LT(std::hypot(base.truth.x - 7.0, base.truth.y - 1.5), 0.03);
+  EXPECT_GE(result.nearest_person, 0.59);  // it drove away, never nearer
+}
+
 TEST_F(NavigatorTest, NoPathIsAState) {
   const hal::Pose2d start{1.0, 1.5, 0.0};
   Navigator navigator(grid_, start, start, options_);

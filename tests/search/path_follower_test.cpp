@@ -40,6 +40,29 @@ TEST(PathFollowerTest, ArrivesOnTheGoalWithItsHeadingWithinTheLimits) {
   EXPECT_EQ(follower.command(pose, dt).vx, 0.0);
 }
 
+TEST(PathFollowerTest, FacesTheWayItDrivesUntilNearTheGoal) {
+  // 4 m west, to arrive facing east: on the way it faces west, where its laser looks
+  FollowerOptions options;
+  PathFollower follower(Path{{{0.0, 0.0}, {-4.0, 0.0}}}, 0.0, options);
+  hal::Pose2d pose{0.0, 0.0, 0.0};
+  double t = 0.0, yaw_midway = 0.0;
+  const double dt = 0.02;
+  while (!follower.arrived() && t < 60.0) {
+    const hal::Twist2d twist = follower.command(pose, dt);
+    pose = compose(pose, {twist.vx * dt, twist.vy * dt, twist.wz * dt});
+    if (std::abs(pose.x + 2.5) < 0.02) yaw_midway = pose.yaw;
+    t += dt;
+  }
+  ASSERT_TRUE(follower.arrived());
+  EXPECT_NEAR(std::abs(std::remainder(yaw_midway, 2.0 * M_PI)), M_PI, 0.1);
+  EXPECT_NEAR(pose.x, -4.0, options.position_tolerance);
+  EXPECT_NEAR(std::remainder(pose.yaw, 2.0 * M_PI), 0.0, options.heading_tolerance);
+  // 0 keeps the goal's heading all the way
+  options.face_travel_beyond = 0.0;
+  PathFollower keeping(Path{{{0.0, 0.0}, {-4.0, 0.0}}}, 0.0, options);
+  EXPECT_EQ(keeping.command({0.0, 0.0, 0.0}, dt).wz, 0.0);
+}
+
 TEST(PathFollowerTest, BrakesAtTheAccelerationLimit) {
   PathFollower follower(Path{{{0.0, 0.0}, {5.0, 0.0}}}, 0.0);
   hal::Pose2d pose;

@@ -31,4 +31,29 @@ std::vector<EpisodeGroup> group_by_kind_and_scene(const std::vector<nlohmann::js
 /// successes and the failures by code.
 std::string summary_table(const std::vector<nlohmann::json>& rows);
 
+/// The fetch episodes (kinds fetch, search, naive-search) of one kind, by what the ground truth
+/// says of the requested book.
+struct FetchFigures {
+  std::string kind;
+  int in_place = 0, in_place_right = 0;    ///< on the shelves where the order puts it; found there
+  int misplaced = 0, misplaced_right = 0;  ///< out of its place; found where it stands
+  int missing = 0, missing_right = 0;      ///< catalogued, not on the shelves; called absent
+  /// its place (where it stands, or would) out of the camera's sight; refused as out of reach
+  /// (these are not counted in the three above)
+  int out_of_sight = 0, out_of_sight_right = 0;
+  int stale = 0, stale_right = 0;  ///< of all three, those a stale first code sends astray
+  int found = 0, delivered = 0;    ///< found right; of those, truly delivered (kind fetch)
+  int wrong_books = 0;             ///< a book held at the end that is not the requested one
+  int with_collisions = 0;         ///< episodes where the robot touched furniture or a book
+  int no_result = 0;               ///< rows without a result (crash, timeout)
+  std::vector<double> search_s;    ///< s, simulated, the search phase of each episode
+  std::vector<double> views;       ///< views of each episode
+};
+
+/// The fetch rows' figures, a kind each, in kind order.
+std::vector<FetchFigures> fetch_figures(const std::vector<nlohmann::json>& rows);
+
+/// A Markdown table of fetch_figures, or "" when no row is a fetch.
+std::string fetch_table(const std::vector<nlohmann::json>& rows);
+
 }  // namespace librarian::batch

@@ -28,6 +28,7 @@ inline constexpr std::uint64_t kArrival = 0x6172726976616c5fULL;            // "
 inline constexpr std::uint64_t kBenchmarkDraw = 0x62656e63685f6472ULL;      // "bench_dr"
 inline constexpr std::uint64_t kLaser = 0x6c617365725f7363ULL;              // "laser_sc"
 inline constexpr std::uint64_t kFetchRequests = 0x66657463685f7271ULL;      // "fetch_rq"
+inline constexpr std::uint64_t kFetchStale = 0x66657463685f7374ULL;         // "fetch_st"
 }  // namespace streams
 
 }  // namespace librarian

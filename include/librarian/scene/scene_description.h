@@ -143,6 +143,21 @@ struct Light {
   bool cast_shadow = false;
 };
 
+/// A person walking in the library, which the robot's map does not hold: a capsule 1.7 m tall
+/// that walks its path to the end and back, pausing at each end. People are polite: one waits
+/// while the robot's base is within `keep_away` of where it would step, and after `patience`
+/// of waiting turns back. They are moved by the simulation (mocap bodies), not by physics, so
+/// nothing pushes them.
+struct Person {
+  std::vector<std::array<double, 2>> path;  ///< m, map x y, at least 2 points
+  double speed = 0.8;                       ///< m/s, in (0, 2]
+  double pause = 2.0;                       ///< s at each end of the path, in [0, 60]
+  double start = 0.0;                       ///< m along the path where the person is at time 0, in [0, length]
+  double radius = 0.22;                     ///< m, the capsule's, in [0.1, 0.5]
+  double keep_away = 0.9;                   ///< m from the base's centre, in [0, 3]
+  double patience = 4.0;                    ///< s, in [0, 60]
+};
+
 /// Which books are free bodies; the rest are welded to their shelves, for speed (welded
 /// books cost no degrees of freedom and no contacts). A book is free when its bookcase is
 /// listed (or all are) and its centre lies within `dynamic_radius` of the robot's view target.
@@ -202,6 +217,7 @@ struct SceneDescription {
   LabelParameters labels;
   PhysicsSettings physics;
   WristSensorSettings sensor;  ///< the `sensor` key: errors of the simulated wrist sensor
+  std::vector<Person> people;  ///< the `people` key: people walking, none by default
 
   /// Height of the top face of board `index` above the floor (m).
   double board_top(int index) const;

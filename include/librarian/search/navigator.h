@@ -78,7 +78,15 @@ class Navigator {
   int replans() const { return replans_; }
 
  private:
-  bool blocked_by(const hal::LaserScan& scan, const hal::Pose2d& belief) const;
+  // why the way is blocked: something in the corridor ahead, or (nearest) something at arm's
+  // length the base would drive nearer to
+  struct Blockage {
+    bool corridor = false;
+    std::optional<library::Point2> near;
+    bool any() const { return corridor || near.has_value(); }
+  };
+  Blockage blocked_by(const hal::LaserScan& scan, const hal::Pose2d& belief) const;
+  hal::Twist2d step_back_from(const library::Point2& near, const hal::Pose2d& belief) const;
   std::vector<library::Point2> unmapped_returns(const hal::LaserScan& scan, const hal::Pose2d& belief) const;
   bool plan_around(const hal::LaserScan& scan, const hal::Pose2d& belief);
 
@@ -92,6 +100,7 @@ class Navigator {
   NavigationState state_ = NavigationState::arrived;
   double blocked_for_ = 0.0;
   bool way_blocked_ = false;  // the last scan's verdict
+  Blockage blockage_;         // and why
   double planned_length_ = 0.0;
   int replans_ = 0;
 };

@@ -18,6 +18,9 @@ struct FollowerOptions {
   double heading_gain = 1.5;         ///< 1/s, in (0, 10]
   double position_tolerance = 0.01;  ///< m: arrived within it, in (0, 0.5]
   double heading_tolerance = 0.01;   ///< rad: arrived within it, in (0, 0.5]
+  /// m of path left beyond which the base faces the way it drives (its laser sees ahead, not
+  /// behind); within it, the goal's heading. 0: always the goal's. In [0, 100].
+  double face_travel_beyond = 1.0;
 };
 
 /// @throws InputError naming the field out of range.

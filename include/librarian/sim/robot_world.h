@@ -9,13 +9,16 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "librarian/sim/book_sleep.h"
 #include "librarian/sim/model.h"
+#include "librarian/sim/people_walker.h"
 
 namespace librarian::sim {
 
@@ -116,6 +119,16 @@ class RobotWorld {
   void record_contacts(bool on);
   const std::vector<ContactEvent>& contact_events() const { return contact_events_; }
 
+  /// Called at the end of every advance(), poses up to date: for a recording of the world
+  /// (evaluation::FetchFilm). An empty function removes it.
+  void set_after_advance(std::function<void()> hook) { after_advance_ = std::move(hook); }
+
+  /// People that walk as the world advances (their mocap bodies must be in the model); none
+  /// replaces them. @throws InputError as PeopleWalker.
+  void set_people(std::vector<scene::Person> people);
+  /// The people walking, or nullptr when there are none.
+  const PeopleWalker* people() const { return people_ ? &*people_ : nullptr; }
+
   int warning_count() const { return data_.warning_count(); }
   /// Free books asleep (see BookSleep): 0 in a scene whose books do not sleep.
   int asleep_books() const { return sleep_.asleep_count(data_.get()); }
@@ -138,6 +151,8 @@ class RobotWorld {
   std::shared_ptr<const Model> model_;
   Data data_;
   BookSleep sleep_;
+  std::optional<PeopleWalker> people_;
+  std::function<void()> after_advance_;
   ServoGains gains_;
   std::vector<JointBinding> arm_;
   std::array<JointBinding, 3> base_;

@@ -35,6 +35,9 @@ struct FetchTaskOptions {
   double grid_resolution = 0.025;
   /// Runs the search only: nothing is grasped or carried (the search benchmark's episodes).
   bool search_only = false;
+  /// Searches with the naive baseline (every shelf of the predicted bookcase, left to right)
+  /// instead of paper 001's search; it records nothing in the database.
+  bool naive_search = false;
 };
 
 /// The time an episode's phase took on the robot's clock.
@@ -48,7 +51,8 @@ struct FetchResult {
   std::string call_number;  ///< canonical, as the catalog has it
   std::string title;
   bool found = false;  ///< the search read the book's label on a shelf
-  /// found, misplaced-found, absent, or refused (the grasp refused it)
+  /// found, misplaced-found, absent, or refused: the grasp refused it, the shelf is out of the
+  /// camera's reach, or the base did not get to the bookcase (the search did not run)
   std::string verdict = "absent";
   std::string reason;  ///< for people
   search::SearchResult search;
