@@ -79,9 +79,7 @@ int run_fetch_command(const FetchCommandOptions& o) {
   std::optional<VideoFile> video;
   evaluation::FetchFilm::FrameSink film;
   if (!o.video.empty()) {
-    std::string extension = std::filesystem::path(o.video).extension().string();
-    for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (extension != ".mp4" && extension != ".avi") throw InputError(o.video + ": --video writes an .mp4 or .avi file");
+    if (!is_video_file(o.video)) throw InputError(o.video + ": --video writes an .mp4 or .avi file");
     film = [&](const cv::Mat& frame) {
       if (!video) video.emplace(o.video, 10.0, frame.size());
       video->add(frame);

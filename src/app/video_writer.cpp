@@ -41,6 +41,11 @@ std::string open_first(cv::VideoWriter& writer, const std::filesystem::path& fil
 
 }  // namespace
 
+bool is_video_file(const std::filesystem::path& path) {
+  const std::string extension = lower(path.extension().string());
+  return extension == ".mp4" || extension == ".avi";
+}
+
 VideoFile::VideoFile(std::filesystem::path path, double fps, cv::Size size) : path_(std::move(path)), size_(size) {
   const std::string extension = lower(path_.extension().string());
   std::vector<std::pair<int, std::string>> codecs;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <random>
+#include <unordered_set>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -190,23 +191,26 @@ std::vector<std::string> fetch_requests(const std::optional<std::filesystem::pat
   std::mt19937_64 random(stream_seed(seed, streams::kFetchRequests));
   std::shuffle(codes.begin(), codes.end(), random);
   // books the stale entries send astray first: those between an entry and the truth
+  std::vector<lcc::CallNumber> numbers;
+  for (const std::string& code : codes) numbers.push_back(lcc::parse_or_throw(code));
   std::vector<std::string> requests;
+  std::unordered_set<std::string> taken_codes;
   for (const StaleEntry& s : stale_first_call_numbers(world.library, stale_bookcases, seed)) {
     const lcc::CallNumber entered = lcc::parse_or_throw(s.entered), truth = lcc::parse_or_throw(s.truth);
     const bool earlier = lcc::compare(entered, truth) < 0;
+    const lcc::CallNumber& low = earlier ? entered : truth;
+    const lcc::CallNumber& high = earlier ? truth : entered;
     int taken = 0;
-    for (const std::string& code : codes) {
-      const lcc::CallNumber c = lcc::parse_or_throw(code);
-      const bool astray = earlier ? lcc::compare(c, entered) >= 0 && lcc::compare(c, truth) < 0
-                                  : lcc::compare(c, truth) >= 0 && lcc::compare(c, entered) < 0;
-      if (astray && taken < 2 && std::find(requests.begin(), requests.end(), code) == requests.end()) {
-        requests.push_back(code);
+    for (std::size_t i = 0; i < codes.size() && taken < 2; ++i) {
+      const bool astray = lcc::compare(numbers[i], low) >= 0 && lcc::compare(numbers[i], high) < 0;
+      if (astray && taken_codes.insert(codes[i]).second) {
+        requests.push_back(codes[i]);
         ++taken;
       }
     }
   }
   for (const std::string& code : codes) {
-    if (std::find(requests.begin(), requests.end(), code) == requests.end()) requests.push_back(code);
+    if (taken_codes.insert(code).second) requests.push_back(code);
   }
   requests.resize(std::min(requests.size(), static_cast<std::size_t>(count)));
   return requests;

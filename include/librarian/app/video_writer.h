@@ -19,6 +19,9 @@ namespace librarian::app {
 /// (`.NAME.partial.EXT`, keeping the extension from which ffmpeg picks the container), so an
 /// existing file is never corrupted by a failed run. MP4 is H.264 where the system's ffmpeg
 /// has an encoder for it (Debian's has libx264), MPEG-4 part 2 otherwise; AVI is Motion JPEG.
+/// Whether `path` names a file VideoFile writes: one ending in .mp4 or .avi, any case.
+bool is_video_file(const std::filesystem::path& path);
+
 class VideoFile {
  public:
   /// Opens the temporary file; creates missing parent folders.
