@@ -4,14 +4,39 @@
 #include <iostream>
 #include <memory>
 
+#include <unistd.h>
+
 #include "librarian/app/cli.h"
 #include "librarian/common/atomic_file.h"
 #include "librarian/common/embedded_resources.h"
 #include "librarian/common/error.h"
+#include "librarian/evaluation/fetch_referee.h"
 #include "librarian/evaluation/grasp_referee.h"
 #include "librarian/scene/manifest.h"
 
 namespace librarian::app {
+
+namespace {
+
+// the library's database beside the scene's files, unless one is there: made under another
+// name and renamed, so that a failure leaves no half-made database to be kept next time
+void write_database(const std::filesystem::path& path, const library::LibraryDescription& description,
+                    const scene::GeneratedLibrary& generated, SceneReport& report) {
+  report.database = path;
+  report.database_kept = std::filesystem::exists(path);
+  if (report.database_kept) return;
+  const std::filesystem::path making = path.string() + ".making-" + std::to_string(::getpid());
+  std::filesystem::remove(making);
+  try {
+    evaluation::create_library_database(making, description, generated);
+  } catch (...) {
+    std::filesystem::remove(making);
+    throw;
+  }
+  std::filesystem::rename(making, path);
+}
+
+}  // namespace
 
 SceneReport generate_scene(const std::filesystem::path& scene_file, std::uint64_t seed,
                            const std::filesystem::path& out) {
@@ -35,6 +60,7 @@ SceneReport generate_scene(const std::filesystem::path& scene_file, std::uint64_
       {out / "catalog.tsv", tasks::catalog_file_text(evaluation::library_catalog(world.library))}};
   for (const auto& [name, bytes] : world.files) files.emplace_back(out / name, bytes);
   write_files_atomically(files);
+  if (scene.library) write_database(out / "library.sqlite", *scene.library, world.library, report);
   report.generation_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }
@@ -47,7 +73,9 @@ std::function<int()> add_scene_command(CLI::App& app) {
       "scene",
       "Generate a scene from a seed: DIR/scene.xml (loads in MuJoCo's own tools, e.g. mujoco-simulate), its\n"
       "label atlases and robot model, DIR/manifest.json with the ground truth of every book, and\n"
-      "DIR/catalog.tsv, the library's catalog as a robot on other drivers reads it (grasp --catalog).");
+      "DIR/catalog.tsv, the library's catalog as a robot on other drivers reads it (grasp --catalog). For a\n"
+      "scene with a library, DIR/library.sqlite too: its database as the library's records have it (fetch\n"
+      "--database), unless that file exists (the robot's memory: it is kept).");
   command->add_option("--scene", *file, "Scene YAML file (default: the built-in default scene)");
   command->add_option("--seed", *seed, "Seed of the procedural books; the same seed gives the same files")
       ->check(CLI::NonNegativeNumber);
@@ -58,6 +86,8 @@ std::function<int()> add_scene_command(CLI::App& app) {
                                 {"manifest", report.manifest.string()},
                                 {"books", report.books},
                                 {"atlas_pages", report.atlas_pages},
+                                {"database", report.database.string()},
+                                {"database_kept", report.database_kept},
                                 {"generation_s", report.generation_seconds}}
                      .dump()
               << std::endl;

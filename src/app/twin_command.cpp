@@ -10,6 +10,7 @@
 #include "librarian/app/cli.h"
 #include "librarian/app/common_options.h"
 
+#include <array>
 #include <chrono>
 #include <optional>
 
@@ -20,6 +21,7 @@
 #include "librarian/common/error.h"
 #include "librarian/evaluation/grasp_benchmark.h"
 #include "librarian/kinematics/librarian_arm.h"
+#include "librarian/lcc/call_number.h"
 #include "librarian/scene/scene_description.h"
 #include "librarian/sim/shadow.h"
 #include "librarian/sim/sim_backend.h"
@@ -39,6 +41,7 @@ extern "C" void on_stop_signal(int) { g_stop.store(true); }
 struct TwinOptions {
   SceneOptions scene;
   std::string book;
+  std::string fetch;
   double setup_error = 0.01;
   bool lockstep = false;
   bridge::RobotServerOptions server;
@@ -48,10 +51,25 @@ struct TwinOptions {
   double video_rate = 10.0;
 };
 
-// the robot of the scene, set up before `book` as a refereed grasp is (when one is named)
+// the simulator's economy of a fetch of `code`: the books free around where it stands, none
+// when the shelves lack it (a refereed fetch's choice, from the ground truth)
+std::optional<std::array<double, 3>> fetch_centre(const TwinOptions& o, const std::string& code) {
+  const scene::World world = scene::build_world(scene::load_scene_or_default(o.scene.scene_file()), o.scene.seed);
+  const std::string canonical = lcc::parse_or_throw(code).canonical();
+  for (const scene::GeneratedBook& b : world.library.books) {
+    if (b.call_number == canonical) return b.position;
+  }
+  spdlog::info("twin: {} is not on the shelves: every book stays welded", canonical);
+  return std::nullopt;
+}
+
+// the robot of the scene, set up before `book` as a refereed grasp is (when one is named), or
+// at its dock with the books around `fetch` free
 hal::Robot twin_robot(const TwinOptions& o) {
   DriverOptions sim;
   const evaluation::RobotMaker make = robot_maker(sim, o.scene.gl);
+  if (!o.fetch.empty())
+    return make(evaluation::RobotRequest{o.scene.scene_file(), o.scene.seed, fetch_centre(o, o.fetch)});
   if (o.book.empty()) return make(evaluation::RobotRequest{o.scene.scene_file(), o.scene.seed, std::nullopt});
   const scene::World world = scene::build_world(scene::load_scene_or_default(o.scene.scene_file()), o.scene.seed);
   const scene::GeneratedBook& book = evaluation::find_shelved_book(world.library, o.book);
@@ -160,11 +178,13 @@ int run_shadow(const TwinOptions& o) {
 
 int run_twin(TwinOptions o) {
   if (o.shadow) {
-    if (o.lockstep || !o.book.empty())
-      throw InputError("twin --shadow follows a robot: --lockstep and --book are for a simulated one");
+    if (o.lockstep || !o.book.empty() || !o.fetch.empty())
+      throw InputError("twin --shadow follows a robot: --lockstep, --book and --fetch are for a simulated one");
     return run_shadow(o);
   }
   if (!o.video.empty()) throw InputError("twin --video records the shadow: add --shadow");
+  if (!o.book.empty() && !o.fetch.empty())
+    throw InputError("twin: --book sets a grasp up, --fetch a fetch: one of them");
   o.server.stepping = o.lockstep ? bridge::Stepping::lockstep : bridge::Stepping::paced;
   o.server.joint_limits = kinematics::librarian_arm_model().limits();
   tasks::RobotSession robot(twin_robot(o));
@@ -196,6 +216,10 @@ std::function<int()> add_twin_command(CLI::App& app) {
   add_scene_options(*command, o->scene);
   command->add_option("--book", o->book,
                       "Set the robot up before this book's label first, as `grasp --driver sim` does (a call number)");
+  command->add_option("--fetch", o->fetch,
+                      "Serve a fetch of this book (a call number): the robot at its dock, the books around the "
+                      "book's place free, as `fetch --driver sim` sets the library up (the simulator's economy: "
+                      "the rest are welded to their shelves)");
   command->add_option("--setup-error", o->setup_error, "With --book: the set-up's largest sideways error, m")
       ->check(CLI::Range(0.0, 0.03));
   command->add_flag("--lockstep", o->lockstep, "Advance only on the client's step requests");

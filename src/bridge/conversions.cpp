@@ -1,5 +1,6 @@
 #include "librarian/bridge/conversions.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -46,6 +47,45 @@ bool fail(std::string* why, const std::string& what) {
 
 std::int64_t to_utime(hal::Time time) { return std::llround(time.count() * 1e6); }
 hal::Time from_utime(std::int64_t utime) { return hal::Time(static_cast<double>(utime) * 1e-6); }
+
+librarian_msgs::laser_scan_t to_laser_scan(const hal::LaserScan& scan) {
+  librarian_msgs::laser_scan_t m{};
+  m.utime = to_utime(scan.stamp);
+  m.angle_min = static_cast<float>(scan.angle_min);
+  m.angle_increment = static_cast<float>(scan.angle_increment);
+  m.range_min = static_cast<float>(scan.range_min);
+  m.range_max = static_cast<float>(scan.range_max);
+  const std::size_t count = std::min<std::size_t>(scan.ranges.size(), kMaxLaserRanges);
+  m.num_ranges = static_cast<std::int32_t>(count);
+  m.ranges.assign(scan.ranges.begin(), scan.ranges.begin() + static_cast<std::ptrdiff_t>(count));
+  return m;
+}
+
+std::optional<hal::LaserScan> from_laser_scan(const librarian_msgs::laser_scan_t& m, std::string* why) {
+  if (m.num_ranges < 1 || m.num_ranges > kMaxLaserRanges || m.ranges.size() != static_cast<std::size_t>(m.num_ranges)) {
+    fail(why, "num_ranges " + std::to_string(m.num_ranges) + " is not in [1, 4096] or not the ranges' count");
+    return std::nullopt;
+  }
+  if (!std::isfinite(m.angle_min) || !std::isfinite(m.angle_increment) || !(m.angle_increment > 0.0f)) {
+    fail(why, "angle_min and angle_increment must be finite, the increment positive");
+    return std::nullopt;
+  }
+  if (!std::isfinite(m.range_min) || !std::isfinite(m.range_max) || !(m.range_min >= 0.0f) ||
+      !(m.range_min < m.range_max)) {
+    fail(why, "range_min and range_max must be finite, with 0 <= range_min < range_max");
+    return std::nullopt;
+  }
+  hal::LaserScan scan;
+  scan.stamp = from_utime(m.utime);
+  scan.angle_min = m.angle_min;
+  scan.angle_increment = m.angle_increment;
+  scan.range_min = m.range_min;
+  scan.range_max = m.range_max;
+  // a range that is not finite is no return, as range_max is
+  scan.ranges.reserve(m.ranges.size());
+  for (const float r : m.ranges) scan.ranges.push_back(std::isfinite(r) ? static_cast<double>(r) : scan.range_max);
+  return scan;
+}
 
 std::int8_t readout_code(hal::Readout readout) {
   return readout == hal::Readout::full ? librarian_msgs::stereo_image_t::READOUT_FULL

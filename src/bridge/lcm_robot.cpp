@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "librarian/bridge/conversions.h"
@@ -19,6 +21,7 @@
 #include "librarian_msgs/camera_trigger_t.hpp"
 #include "librarian_msgs/gripper_command_t.hpp"
 #include "librarian_msgs/gripper_status_t.hpp"
+#include "librarian_msgs/laser_scan_t.hpp"
 #include "librarian_msgs/step_request_t.hpp"
 #include "librarian_msgs/wrench_t.hpp"
 
@@ -65,6 +68,10 @@ class ClientSession final : public LcmRobotLink {
                                                    [this](const librarian_msgs::camera_info_t& m) { info = m; });
     link_.subscribe<librarian_msgs::stereo_image_t>(messages::kStereo,
                                                     [this](const librarian_msgs::stereo_image_t& m) { pair = m; });
+    if (options_.laser) {
+      link_.subscribe<librarian_msgs::laser_scan_t>(messages::kLaserScan,
+                                                    [this](const librarian_msgs::laser_scan_t& m) { scan = m; });
+    }
   }
 
   ChannelCounts totals() const override { return link_.totals(); }
@@ -139,6 +146,7 @@ class ClientSession final : public LcmRobotLink {
   std::optional<librarian_msgs::base_odometry_t> odometry;
   std::optional<librarian_msgs::camera_info_t> info;
   std::optional<librarian_msgs::stereo_image_t> pair;
+  std::optional<librarian_msgs::laser_scan_t> scan;
 
  private:
   void lose(const messages::Channel& channel) {
@@ -421,6 +429,42 @@ class LcmStereoCamera final : public hal::StereoCamera {
   hal::Time stamp_{0.0};
 };
 
+// the base's laser: the sweeps the robot publishes, each taken once; a sweep that is no
+// sweep (hal::LaserScan's contract) is dropped with an error
+class LcmLaserScanner final : public hal::LaserScanner {
+ public:
+  explicit LcmLaserScanner(std::shared_ptr<ClientSession> session)
+      : hal::LaserScanner("lcm laser"), session_(std::move(session)) {}
+
+  bool take_scan(hal::LaserScan& scan) override {
+    session_->pump();
+    if (!session_->scan || session_->scan->utime <= taken_utime_) return false;
+    taken_utime_ = session_->scan->utime;
+    std::string why;
+    std::optional<hal::LaserScan> taken = from_laser_scan(*session_->scan, &why);
+    if (!taken) {
+      spdlog::error("lcm laser: a sweep on LIBRARIAN_LASER_SCAN dropped: {}", why);
+      return false;
+    }
+    scan = std::move(*taken);
+    return true;
+  }
+  hal::Pose2d mount() const override { return session_->options().laser_mount; }
+
+ protected:
+  void on_configure() override {
+    session_->wait_first(name(), messages::kLaserScan, [&] { return session_->scan.has_value(); });
+  }
+  hal::ReturnStatus on_read(hal::Time, hal::Duration) override {
+    return session_->lost() ? hal::ReturnStatus::error : hal::ReturnStatus::ok;
+  }
+  hal::ReturnStatus on_write(hal::Time, hal::Duration) override { return hal::ReturnStatus::ok; }
+
+ private:
+  std::shared_ptr<ClientSession> session_;
+  std::int64_t taken_utime_ = std::numeric_limits<std::int64_t>::min();
+};
+
 class LcmClock final : public hal::Clock {
  public:
   explicit LcmClock(std::shared_ptr<ClientSession> session) : session_(std::move(session)) {}
@@ -445,6 +489,10 @@ void check_options(const LcmRobotOptions& o) {
   require(o.control_period >= 0.0005 && o.control_period <= 0.02, "control_period must be in [0.0005, 0.02] s");
   require(o.force_range > 0.0 && o.torque_range > 0.0, "force_range and torque_range must be positive");
   require(o.gripper_max_force > 0.0, "gripper_max_force must be positive");
+  const hal::Pose2d& m = o.laser_mount;
+  require(std::isfinite(m.x) && std::isfinite(m.y) && std::isfinite(m.yaw) && std::abs(m.x) <= 2.0 &&
+              std::abs(m.y) <= 2.0 && std::abs(m.yaw) <= M_PI + 1e-9,
+          "laser_mount must be within 2 m of the base's centre, its yaw in [-180, 180] degrees");
 }
 
 }  // namespace
@@ -467,6 +515,7 @@ hal::Robot make_lcm_robot(const LcmRobotOptions& options) {
   } else {
     robot.camera = std::make_unique<LcmStereoCamera>(session);
   }
+  if (options.laser) robot.laser = std::make_unique<LcmLaserScanner>(session);
   robot.clock = std::make_unique<LcmClock>(session);
   robot.backend_state = session;
   return robot;
@@ -520,7 +569,7 @@ LcmRobotOptions lcm_robot_options(const YAML::Node& config, const std::string& s
   const YamlFields f(config.IsDefined() && !config.IsNull() ? config : YAML::Node(YAML::NodeType::Map),
                      source.empty() ? "lcm backend configuration" : source, "");
   f.allow_only({"provider", "channel_prefix", "connect_timeout", "link_timeout", "control_period", "calibration",
-                "force_range", "torque_range", "gripper_max_force", "wrist_sensor", "camera"});
+                "force_range", "torque_range", "gripper_max_force", "wrist_sensor", "camera", "laser", "laser_mount"});
   LcmRobotOptions o;
   o.provider = f.text("provider", o.provider);
   o.channel_prefix = f.text("channel_prefix", o.channel_prefix);
@@ -531,6 +580,12 @@ LcmRobotOptions lcm_robot_options(const YAML::Node& config, const std::string& s
   o.force_range = f.number_in("force_range", o.force_range, 1e-3, 1e5);
   o.torque_range = f.number_in("torque_range", o.torque_range, 1e-3, 1e5);
   o.gripper_max_force = f.number_in("gripper_max_force", o.gripper_max_force, 1e-3, 1e4);
+  o.laser = f.boolean("laser", o.laser);
+  const std::array<double, 3> mount =
+      f.numbers<3>("laser_mount", {o.laser_mount.x, o.laser_mount.y, o.laser_mount.yaw * 180.0 / M_PI});
+  if (std::abs(mount[0]) > 2.0 || std::abs(mount[1]) > 2.0 || std::abs(mount[2]) > 180.0)
+    f.fail("laser_mount", "must be [x, y, yaw]: within 2 m of the base's centre, yaw in [-180, 180] degrees");
+  o.laser_mount = {mount[0], mount[1], mount[2] * M_PI / 180.0};
   o.rdt_wrist_sensor = device_driver<drivers::RdtSensorConfig>(f, "wrist_sensor", "rdt", rdt_config);
   o.video_capture_camera =
       device_driver<drivers::VideoCaptureStereoConfig>(f, "camera", "video_capture", video_capture_config);

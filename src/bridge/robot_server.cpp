@@ -19,6 +19,7 @@
 #include "librarian_msgs/emergency_stop_t.hpp"
 #include "librarian_msgs/gripper_command_t.hpp"
 #include "librarian_msgs/gripper_status_t.hpp"
+#include "librarian_msgs/laser_scan_t.hpp"
 #include "librarian_msgs/step_request_t.hpp"
 #include "librarian_msgs/wrench_t.hpp"
 
@@ -74,6 +75,7 @@ class RobotServer::Impl {
 
   ServeReport serve(const std::atomic<bool>& stop) {
     publish_info();
+    take_scan();
     publish_state();
     last_heard_ = WallClock::now();
     const WallClock::time_point wall_start = WallClock::now();
@@ -289,7 +291,18 @@ class RobotServer::Impl {
       return;
     }
     watch_force();
+    take_scan();
     publish_state();
+  }
+
+  // the laser's sweep completed by now, if one is: published before the arm's state of the
+  // same instant, and kept for the heartbeat
+  void take_scan() {
+    if (!robot_.laser) return;
+    hal::LaserScan scan;
+    if (!robot_.laser->take_scan(scan)) return;
+    last_scan_ = to_laser_scan(scan);
+    link_.publish(messages::kLaserScan, *last_scan_);
   }
 
   // the force limit: a force above it freezes the arm until it is below and a command passes
@@ -328,7 +341,11 @@ class RobotServer::Impl {
         step_to(target);
       }
     }
-    if (WallClock::now() - last_state_ >= kHeartbeat) publish_state();
+    if (WallClock::now() - last_state_ >= kHeartbeat) {
+      // the last sweep again, for a client that joined after it (its stamp says it is old)
+      if (last_scan_) link_.publish(messages::kLaserScan, *last_scan_);
+      publish_state();
+    }
   }
 
   void serve_paced(WallClock::time_point wall_start, hal::Time robot_start) {
@@ -422,6 +439,7 @@ class RobotServer::Impl {
   std::optional<Received<librarian_msgs::arm_command_t>> arm_command_;
   std::optional<Received<librarian_msgs::base_twist_t>> twist_;
   std::optional<librarian_msgs::gripper_command_t> gripper_command_;
+  std::optional<librarian_msgs::laser_scan_t> last_scan_;
   std::map<std::string, bool> stopping_;                   // by source: its latest word
   std::optional<librarian_msgs::step_request_t> pending_;  // lockstep: the step asked for
   std::optional<WallClock::time_point> waiting_since_;     // for its arm command

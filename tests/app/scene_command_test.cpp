@@ -6,6 +6,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "librarian/lcc/call_number.h"
+#include "librarian/library/library_database.h"
 #include "librarian/sim/model.h"
 #include "librarian/tasks/catalog.h"
 #include "support/paths.h"
@@ -58,6 +60,31 @@ TEST(SceneCommandTest, SameSeedGivesByteIdenticalFiles) {
   }
   EXPECT_NE(testing::read_file(dir.path() / "a" / "manifest.json"),
             testing::read_file(dir.path() / "c" / "manifest.json"));
+}
+
+TEST(SceneCommandTest, ALibrarysDatabaseIsWrittenOnceAndKeptAfter) {
+  TempDir dir("scene_database");
+  const auto scene = dir.path() / "small.yaml";
+  std::ofstream(scene) << kSmallScene;
+  const SceneReport first = generate_scene(scene, 9, dir.path() / "a");
+  ASSERT_EQ(first.database, dir.path() / "a" / "library.sqlite");
+  EXPECT_FALSE(first.database_kept);
+  std::optional<std::string> written;
+  {
+    library::LibraryDatabase database = library::LibraryDatabase::open(first.database);
+    const tasks::Catalog catalog = tasks::Catalog::load_file(dir.path() / "a" / "catalog.tsv");
+    EXPECT_EQ(database.catalog_size(), catalog.size());
+    written = database.first_call_number("S1");
+    ASSERT_TRUE(written);
+    // what a search learned
+    database.set_first_call_number("S1", lcc::parse_or_throw(catalog.in_shelf_order()[3]));
+  }
+  const SceneReport again = generate_scene(scene, 9, dir.path() / "a");
+  EXPECT_TRUE(again.database_kept);
+  const library::LibraryDatabase kept = library::LibraryDatabase::open(again.database);
+  EXPECT_NE(kept.first_call_number("S1"), written);
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path() / "a"))
+    EXPECT_EQ(entry.path().string().find(".making-"), std::string::npos) << entry.path();
 }
 
 TEST(SceneCommandTest, BadSceneFilesNameTheFileKeyAndLine) {

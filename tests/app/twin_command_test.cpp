@@ -91,6 +91,48 @@ TEST(TwinCommandTest, AGraspOnDriverLcmAgainstTheLockstepTwinEndsAsOnDriverSim) 
   EXPECT_EQ(report["lost_commands"].get<int>(), 0);
 }
 
+// the fetch tests' request on the library floor, seed 1 (development): on A2 module 0 shelf 3
+constexpr const char* kFetchBook = "HC9382.23 .D5 1951 v.5";
+
+TEST(TwinCommandTest, AFetchOnDriverLcmAgainstTheTwinFindsTheBookWhereTheSimulatorDoes) {
+  TempDir dir("twin_fetch");
+  const std::string library = (testing::source_dir() / "scenes/library.yaml").string();
+  const auto scene = run_librarian("scene --scene " + library + " --seed 1 --out " + (dir.path() / "scene").string());
+  ASSERT_EQ(scene.exit_code, 0) << scene.stderr_text;
+  const Link link(dir, "connect_timeout: 60\nlink_timeout: 20\n");
+  BackgroundCommand twin("twin --scene " + library + " --seed 1 --fetch \"" + kFetchBook +
+                         "\" --lockstep --idle-exit 8 --channel-prefix " + link.prefix + " --provider '" +
+                         link.provider + "'");
+  // the robot's own files: the catalog, and the database it reads and updates
+  const auto lcm = run_librarian("fetch --driver lcm --robot-config " + link.config.string() + " --scene " + library +
+                                 " --catalog " + (dir.path() / "scene" / "catalog.tsv").string() + " --database " +
+                                 (dir.path() / "scene" / "library.sqlite").string() + " --book \"" + kFetchBook +
+                                 "\" --search-only");
+  ASSERT_EQ(lcm.exit_code, 0) << lcm.stdout_text << lcm.stderr_text << twin.stderr_so_far();
+  const auto served = twin.wait(30.0);
+  ASSERT_TRUE(served) << "the twin did not end after its client";
+  ASSERT_EQ(served->exit_code, 0) << served->stderr_text;
+
+  // --driver sim finds this book there, read, in three views (FetchRefereeTest fetches it
+  // whole): the same search over the wire, its place the ground truth's
+  const nlohmann::json l = nlohmann::json::parse(lcm.stdout_text);
+  EXPECT_TRUE(l["found"].get<bool>());
+  EXPECT_EQ(l["verdict"], "found");
+  const nlohmann::json manifest = nlohmann::json::parse(testing::read_file(dir.path() / "scene" / "manifest.json"));
+  for (const nlohmann::json& book : manifest["books"]) {
+    if (book["call_number"] != kFetchBook) continue;
+    EXPECT_EQ(l["search"]["place"]["bookcase"], book["bookcase"]);
+    EXPECT_EQ(l["search"]["place"]["module"], book["module"]);
+    EXPECT_EQ(l["search"]["place"]["shelf"], book["shelf"]);
+  }
+  EXPECT_EQ(l["search"]["views"].get<int>(), 3);
+  EXPECT_EQ(l["replans"].get<int>(), 0);
+  const nlohmann::json report = nlohmann::json::parse(served->stdout_text);
+  EXPECT_GT(report["frames"].get<int>(), 5);
+  for (const char* key : {"refused_commands", "expirations", "dropped_malformed", "dropped_out_of_order"})
+    EXPECT_EQ(report[key].get<int>(), 0) << key;
+}
+
 TEST(TwinCommandTest, TheShadowFollowsTheRobotOnTheWireAndRecordsIt) {
   TempDir dir("twin_shadow");
   write_catalog(dir);
@@ -160,6 +202,7 @@ TEST(TwinCommandTest, BadTwinOptionsAreUsageErrors) {
   EXPECT_EQ(run_librarian("twin --channel-prefix 'a b' --lockstep").exit_code, 2);
   EXPECT_EQ(run_librarian("twin --video x.mp4").exit_code, 2);  // records only the shadow
   EXPECT_EQ(run_librarian("twin --shadow --lockstep").exit_code, 2);
+  EXPECT_EQ(run_librarian("twin --book \"QA76 .A1\" --fetch \"QA76 .A1\"").exit_code, 2);
   const auto help = run_librarian("twin --help");
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_THAT(help.stdout_text, HasSubstr("--lockstep"));

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "support/fake_robot.h"
 
 namespace librarian::bridge {
@@ -79,6 +81,51 @@ TEST(ConversionsTest, APairWhoseSizesDisagreeIsRefused) {
 TEST(ConversionsTest, RobotTimeGoesAsMicroseconds) {
   EXPECT_EQ(to_utime(hal::Time(0.002)), 2000);
   EXPECT_DOUBLE_EQ(from_utime(6'624'000).count(), 6.624);
+}
+
+hal::LaserScan a_sweep() {
+  hal::LaserScan scan;
+  scan.stamp = hal::Time(1.25);
+  scan.angle_min = -2.0;
+  scan.angle_increment = 0.5;
+  scan.range_max = 8.0;
+  scan.ranges = {1.0, 2.5, 8.0, 0.01, 3.125};
+  return scan;
+}
+
+TEST(ConversionsTest, ALaserSweepComesBackAsItWasPublished) {
+  std::string why;
+  const std::optional<hal::LaserScan> back = from_laser_scan(to_laser_scan(a_sweep()), &why);
+  ASSERT_TRUE(back) << why;
+  EXPECT_DOUBLE_EQ(back->stamp.count(), 1.25);
+  EXPECT_DOUBLE_EQ(back->bearing(4), 0.0);
+  EXPECT_FLOAT_EQ(static_cast<float>(back->range_min), static_cast<float>(a_sweep().range_min));  // floats on the wire
+  ASSERT_EQ(back->ranges.size(), 5u);
+  EXPECT_DOUBLE_EQ(back->ranges[1], 2.5);
+  EXPECT_FALSE(back->valid(2));  // range_max: no return
+  EXPECT_FALSE(back->valid(3));  // nearer than range_min
+}
+
+TEST(ConversionsTest, ASweepThatIsNoSweepSaysWhyAndANonFiniteRangeIsNoReturn) {
+  librarian_msgs::laser_scan_t m = to_laser_scan(a_sweep());
+  std::string why;
+  m.angle_increment = 0.0f;
+  EXPECT_FALSE(from_laser_scan(m, &why));
+  EXPECT_NE(why.find("increment"), std::string::npos) << why;
+  m = to_laser_scan(a_sweep());
+  m.range_min = 9.0f;
+  EXPECT_FALSE(from_laser_scan(m, &why));
+  EXPECT_NE(why.find("range_min"), std::string::npos) << why;
+  m = to_laser_scan(a_sweep());
+  m.num_ranges = 0;
+  m.ranges.clear();
+  EXPECT_FALSE(from_laser_scan(m, &why));
+  EXPECT_NE(why.find("num_ranges"), std::string::npos) << why;
+  m = to_laser_scan(a_sweep());
+  m.ranges[0] = std::numeric_limits<float>::quiet_NaN();
+  const std::optional<hal::LaserScan> back = from_laser_scan(m, &why);
+  ASSERT_TRUE(back) << why;
+  EXPECT_FALSE(back->valid(0));
 }
 
 }  // namespace

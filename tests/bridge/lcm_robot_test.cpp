@@ -23,6 +23,9 @@ TEST(LcmRobotTest, TheDefaultsTalkToATwinOnThisMachine) {
   EXPECT_NE(o.provider.find("ttl=0"), std::string::npos);
   EXPECT_EQ(o.channel_prefix, "");
   EXPECT_DOUBLE_EQ(o.link_timeout, 1.0);
+  // the librarian's laser, where the simulator mounts it
+  EXPECT_TRUE(o.laser);
+  EXPECT_DOUBLE_EQ(o.laser_mount.x, 0.25);
 }
 
 TEST(LcmRobotTest, TheConfigurationIsReadKeyByKeyAndBadKeysNameTheFile) {
@@ -33,6 +36,16 @@ TEST(LcmRobotTest, TheConfigurationIsReadKeyByKeyAndBadKeysNameTheFile) {
               HasSubstr("r.yaml"));
   EXPECT_THAT(testing::input_error_of([] { lcm_robot_options(YAML::Load("{link_timeout: 0}"), "r.yaml"); }),
               HasSubstr("link_timeout"));
+  const LcmRobotOptions mounted =
+      lcm_robot_options(YAML::Load("{laser: true, laser_mount: [0.3, -0.1, 90]}"), "r.yaml");
+  EXPECT_TRUE(mounted.laser);
+  EXPECT_DOUBLE_EQ(mounted.laser_mount.x, 0.3);
+  EXPECT_NEAR(mounted.laser_mount.yaw, M_PI / 2.0, 1e-12);
+  EXPECT_FALSE(lcm_robot_options(YAML::Load("{laser: false}"), "r.yaml").laser);
+  EXPECT_THAT(testing::input_error_of([] { lcm_robot_options(YAML::Load("{laser_mount: [0, 0]}"), "r.yaml"); }),
+              HasSubstr("laser_mount"));
+  EXPECT_THAT(testing::input_error_of([] { lcm_robot_options(YAML::Load("{laser_mount: [3, 0, 0]}"), "r.yaml"); }),
+              HasSubstr("laser_mount"));
   LcmRobotOptions spaced;
   spaced.channel_prefix = "a b";
   EXPECT_THAT(testing::input_error_of([&] { make_lcm_robot(spaced); }), HasSubstr("letters, digits"));

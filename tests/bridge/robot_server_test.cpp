@@ -124,6 +124,50 @@ TEST(RobotServerTest, TheCamerasLatchAFrameOnTheClientsTrigger) {
   EXPECT_EQ(server.stop().frames, 2);
 }
 
+TEST(RobotServerTest, TheLasersSweepsAreServedAtTheirRateEachTakenOnce) {
+  auto world = std::make_shared<testing::FakeWorld>();
+  world->laser_range = 2.5;
+  hal::Robot served = testing::make_fake_robot(world, arm_model(), start_q());
+  served.start();
+  ServedRobot server(served, options(Stepping::lockstep));
+  hal::Robot client = started_client(server);
+  ASSERT_TRUE(client.laser);
+  EXPECT_DOUBLE_EQ(client.laser->mount().x, 0.25);
+  int taken = 0;
+  hal::LaserScan scan;
+  for (int cycle = 0; cycle < 250; ++cycle) {  // 0.5 s
+    ASSERT_EQ(drive(client, Eigen::VectorXd::Zero(7), 1), hal::ReturnStatus::ok);
+    if (!client.laser->take_scan(scan)) continue;
+    ++taken;
+    ASSERT_EQ(scan.ranges.size(), 5u);
+    EXPECT_FLOAT_EQ(static_cast<float>(scan.ranges[2]), 2.5f);
+    EXPECT_NEAR(scan.bearing(4), M_PI / 2.0, 1e-6);
+    // a sweep of this instant: its stamp is the robot's time, at most a cycle behind
+    EXPECT_NEAR(scan.stamp.count(), client.clock->now().count(), 0.0021);
+  }
+  // the first, served at the start, and one each 0.1 s of the 0.5 s
+  EXPECT_EQ(taken, 6);
+  EXPECT_FALSE(client.laser->take_scan(scan));  // none new
+  client.stop();
+  server.stop();
+  served.stop();
+}
+
+TEST(RobotServerTest, AClientThatExpectsALaserWhereTheRobotHasNoneSaysWhatItWaitedFor) {
+  Served s;  // no laser
+  ServedRobot server(s.robot, options(Stepping::lockstep));
+  LcmRobotOptions o = server.client_options();
+  o.laser = true;
+  o.connect_timeout = 0.3;
+  hal::Robot client = make_lcm_robot(o);
+  try {
+    client.start();
+    FAIL() << "started without a laser's sweep";
+  } catch (const hal::SetupError& e) {
+    EXPECT_NE(std::string(e.what()).find("LIBRARIAN_LASER_SCAN"), std::string::npos) << e.what();
+  }
+}
+
 // a raw arm command on the server's channel, as a faulty or hostile client sends it
 void send_command(LcmLink& link, const Eigen::VectorXd& position, const Eigen::VectorXd& velocity) {
   librarian_msgs::arm_command_t m{};

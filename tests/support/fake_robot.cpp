@@ -164,6 +164,31 @@ class FakeCamera final : public hal::StereoCamera {
   hal::Time stamp_{0.0};
 };
 
+class FakeLaser final : public hal::LaserScanner {
+ public:
+  explicit FakeLaser(std::shared_ptr<FakeWorld> world) : hal::LaserScanner("fake laser"), world_(std::move(world)) {}
+  bool take_scan(hal::LaserScan& scan) override {
+    if (world_->time + 1e-9 < next_) return false;
+    next_ = world_->time + 0.1;
+    ++world_->sweeps;
+    scan = {};
+    scan.stamp = hal::Time(world_->time);
+    scan.angle_min = -M_PI / 2.0;
+    scan.angle_increment = M_PI / 4.0;
+    scan.ranges.assign(5, world_->laser_range);
+    return true;
+  }
+  hal::Pose2d mount() const override { return {0.25, 0.0, 0.0}; }
+
+ protected:
+  hal::ReturnStatus on_read(hal::Time, hal::Duration) override { return hal::ReturnStatus::ok; }
+  hal::ReturnStatus on_write(hal::Time, hal::Duration) override { return hal::ReturnStatus::ok; }
+
+ private:
+  std::shared_ptr<FakeWorld> world_;
+  double next_ = 0.0;
+};
+
 class FakeClock final : public hal::Clock {
  public:
   explicit FakeClock(std::shared_ptr<FakeWorld> world) : world_(std::move(world)) {}
@@ -201,6 +226,7 @@ hal::Robot make_fake_robot(std::shared_ptr<FakeWorld> world, const kinematics::A
   robot.gripper = std::make_unique<FakeGripper>();
   robot.wrist_sensor = std::make_unique<FakeWristSensor>(world);
   robot.camera = std::make_unique<FakeCamera>(world);
+  if (world->laser_range > 0.0) robot.laser = std::make_unique<FakeLaser>(world);
   robot.clock = std::make_unique<FakeClock>(world);
   return robot;
 }

@@ -1,7 +1,8 @@
 #pragma once
 // A robot with no simulator behind it, for tests of the task layer (ros2_control's mock
 // system): the arm and the base echo their commands into their states, the gripper's jaws go
-// where they are told, the wrist sensor feels nothing and the cameras show fixed images.
+// where they are told, the wrist sensor feels nothing, the cameras show fixed images and the
+// laser, when it has one, sees a round room.
 
 #include <memory>
 
@@ -21,6 +22,10 @@ struct FakeWorld {
   hal::Readout readout = hal::Readout::decimated;
   double time = 0.0;                                ///< s, advanced by the clock
   Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< N, what the wrist sensor reads
+  /// m, what each of the fake laser's 5 rays (every 45 degrees from -90) reads, a sweep each
+  /// 0.1 s; 0: the robot has no laser. Set before make_fake_robot.
+  double laser_range = 0.0;
+  int sweeps = 0;  ///< sweeps the laser completed so far
 };
 
 /// The librarian's camera calibration for a 640x240 frame (the sim's, rounded), on the tcp.

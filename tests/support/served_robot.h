@@ -17,7 +17,10 @@ namespace librarian::testing {
 class ServedRobot {
  public:
   ServedRobot(hal::Robot& robot, bridge::RobotServerOptions options)
-      : prefix_(options.channel_prefix), provider_(options.provider), server_(robot, std::move(options)) {
+      : prefix_(options.channel_prefix),
+        provider_(options.provider),
+        laser_(robot.laser != nullptr),
+        server_(robot, std::move(options)) {
     thread_ = std::thread([this] { report_ = server_.serve(stop_); });
   }
   ~ServedRobot() { stop(); }
@@ -39,12 +42,14 @@ class ServedRobot {
     o.provider = provider_;
     o.link_timeout = link_timeout;
     o.connect_timeout = 5.0;
+    o.laser = laser_;
     return o;
   }
 
  private:
   std::string prefix_;
   std::string provider_;
+  bool laser_;
   bridge::RobotServer server_;
   std::atomic<bool> stop_{false};
   bridge::ServeReport report_;

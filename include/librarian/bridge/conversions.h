@@ -9,9 +9,11 @@
 #include <opencv2/core.hpp>
 
 #include "librarian/hal/camera_calibration.h"
+#include "librarian/hal/laser_scan.h"
 #include "librarian/hal/status.h"
 #include "librarian/hal/stereo_camera.h"
 #include "librarian_msgs/camera_info_t.hpp"
+#include "librarian_msgs/laser_scan_t.hpp"
 #include "librarian_msgs/stereo_image_t.hpp"
 
 namespace librarian::bridge {
@@ -33,6 +35,15 @@ librarian_msgs::stereo_image_t to_stereo_image(const cv::Mat& left, const cv::Ma
 /// The images of a pair: false (and the images untouched) when the sizes do not match the
 /// width and height, or the read-out code is unknown.
 bool from_stereo_image(const librarian_msgs::stereo_image_t& pair, cv::Mat& left, cv::Mat& right);
+
+/// A sweep of the laser as one message (ranges as floats; at most kMaxLaserRanges).
+librarian_msgs::laser_scan_t to_laser_scan(const hal::LaserScan& scan);
+/// The sweep a laser_scan_t carries, or nullopt with `why` when it is not one (no ranges or
+/// more than kMaxLaserRanges, an increment that is not positive, bounds or angles not finite,
+/// range_min not below range_max).
+std::optional<hal::LaserScan> from_laser_scan(const librarian_msgs::laser_scan_t& message, std::string* why = nullptr);
+/// The most ranges a laser_scan_t carries.
+inline constexpr int kMaxLaserRanges = 4096;
 
 std::int8_t readout_code(hal::Readout readout);
 /// nullopt for a code that is no read-out.

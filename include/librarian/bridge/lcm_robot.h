@@ -12,6 +12,7 @@
 #include "librarian/bridge/lcm_link.h"
 #include "librarian/drivers/rdt_force_torque_sensor.h"
 #include "librarian/drivers/video_capture_stereo_camera.h"
+#include "librarian/hal/laser_scanner.h"
 #include "librarian/hal/robot.h"
 
 namespace librarian::bridge {
@@ -43,6 +44,13 @@ struct LcmRobotOptions {
   /// N (`gripper_max_force`): the jaws' strongest grip, which they do not publish (the
   /// simulated jaws' 40 N). Positive.
   double gripper_max_force = 40.0;
+  /// Whether the robot has the base's laser scanner (`laser`): its client waits for the first
+  /// sweep on LIBRARIAN_LASER_SCAN at configure. The librarian's base has one.
+  bool laser = true;
+  /// The scanner's pose on the base (`laser_mount: [x, y, yaw]`, m forward, m left, degrees),
+  /// which the sweeps do not carry: the librarian's 0.25 m ahead of the base's centre,
+  /// looking forward. Each within 2 m; yaw in [-180, 180].
+  hal::Pose2d laser_mount{0.25, 0.0, 0.0};
   /// The wrist sensor read directly, not over LCM (`wrist_sensor: {driver: rdt, ...}`; the
   /// default `driver: lcm`): a network sensor over RDT, with drivers::RdtSensorConfig's
   /// fields as keys (address, port, counts_per_newton, counts_per_newton_metre,
