@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "librarian/common/error.h"
+
 namespace librarian::controllers {
 
 LoopResult move_arm_to(hal::Robot& robot, const Eigen::VectorXd& target, const JointMoveOptions& options) {
@@ -21,6 +23,26 @@ LoopResult move_arm_to(hal::Robot& robot, const Eigen::VectorXd& target, const J
         return (options.gain * error).cwiseMax(-limit).cwiseMin(limit);
       },
       options.period, options.timeout);
+}
+
+std::vector<Eigen::VectorXd> joint_move_path(const Eigen::VectorXd& start, const Eigen::VectorXd& target,
+                                             const Eigen::VectorXd& velocity_limits, const JointMoveOptions& options,
+                                             int every) {
+  if (start.size() != target.size() || start.size() != velocity_limits.size() || every < 1)
+    throw InputError("joint_move_path: start, target and limits must have one value a joint, and every >= 1");
+  const Eigen::VectorXd limit = options.speed_fraction * velocity_limits;
+  std::vector<Eigen::VectorXd> path{start};
+  Eigen::VectorXd q = start;
+  const int steps = static_cast<int>(std::ceil(options.timeout / options.period));
+  for (int step = 1; step <= steps; ++step) {
+    const Eigen::VectorXd error = target - q;
+    // ideal joints: the velocity commanded is the velocity had, so it settles with the error
+    if (error.cwiseAbs().maxCoeff() < options.tolerance) break;
+    q += options.period * (options.gain * error).cwiseMax(-limit).cwiseMin(limit);
+    if (step % every == 0) path.push_back(q);
+  }
+  if (!path.back().isApprox(q, 0.0)) path.push_back(q);
+  return path;
 }
 
 Eigen::Isometry3d look_at_from_base(const Eigen::Vector3d& target_world, double distance, const hal::Pose2d& base) {

@@ -115,7 +115,7 @@ set_tests_properties(core.no_simulator_headers PROPERTIES LABELS core)
 
 # the task layer: its tests link it alone, without the simulator (NO_SIMULATOR)
 set(LIBRARIAN_TASK_TESTS robot_session stereo_capture camera_motion catalog target_identification
-    feature_calibration grasp_task shelf_reading reach_planning)
+    feature_calibration grasp_task shelf_reading reach_planning robot_shelf_viewer)
 set(task_test_binaries)
 foreach(name IN LISTS LIBRARIAN_TASK_TESTS)
   librarian_add_test(tasks ${name} NO_SIMULATOR LIBS librarian_tasks librarian_common)

@@ -30,7 +30,7 @@ using WallClock = std::chrono::steady_clock;
 using librarian_msgs::arm_status_t;
 
 constexpr auto kHeartbeat = std::chrono::milliseconds(100);        // states again while no step comes
-constexpr auto kLostCommandWait = std::chrono::milliseconds(100);  // for a command not yet in
+constexpr auto kLostCommandWait = std::chrono::milliseconds(500);  // for a command not yet in
 constexpr auto kInfoPeriod = std::chrono::milliseconds(200);       // the calibration again, for late joiners
 
 void check(const RobotServerOptions& o) {

@@ -151,7 +151,8 @@ bool in_sight(const library::LibraryDescription& library, const FetchTruth& trut
               const tasks::RobotShelfViewerOptions& viewer) {
   for (const auto& placed : library.bookcases()) {
     if (placed.bookcase->id != truth.bookcase) continue;
-    return placed.bookcase->shelf_top(truth.shelf) + viewer.label_above_board >= viewer.min_label_height;
+    return tasks::labels_in_sight(kinematics::librarian_arm_model(),
+                                  placed.bookcase->shelf_top(truth.shelf) + viewer.label_above_board, viewer);
   }
   return true;
 }

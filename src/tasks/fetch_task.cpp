@@ -172,6 +172,14 @@ class Episode {
   }
 
   void grasp() {
+    if (viewer_.read_from_above(*result_.search.place)) {
+      result_.verdict = "refused";
+      result_.reason = fmt::format(
+          "out of reach: {} is read from above, and the grasp's approach there would bring the nails into "
+          "the board under the book",
+          search::to_string(*result_.search.place));
+      return;
+    }
     // the grasp starts from a view of the label, centred, at the reading distance
     if (!viewer_.stand_before(*result_.search.place, result_.search.label.position)) {
       result_.reason = "the base did not get to the grasp's stand: " + viewer_.costs().notes.back();

@@ -12,6 +12,7 @@
 #include "librarian/kinematics/librarian_arm.h"
 #include "librarian/lcc/call_number.h"
 #include "librarian/search/occupancy_grid.h"
+#include "librarian/vision/plane_estimation.h"
 
 namespace librarian::tasks {
 
@@ -64,13 +65,26 @@ void RobotShelfViewer::note(std::string text) {
   costs_.notes.push_back(std::move(text));
 }
 
+bool labels_in_sight(const kinematics::ArmModel& arm, double label_height, const RobotShelfViewerOptions& options) {
+  return label_height >= options.min_label_height &&
+         plan_shelf_stand(arm, label_height, options.label_width, std::nullopt, options.reach).has_value();
+}
+
 bool RobotShelfViewer::can_view(const search::ShelfPlace& place) const {
   const double height = bookcase(place.bookcase).shelf_top(place.shelf) + options_.label_above_board;
-  if (height < options_.min_label_height) return false;
   const auto [it, fresh] = reachable_.try_emplace(std::lround(height * 1000.0));
-  if (fresh)
-    it->second = plan_shelf_stand(arm_, height, options_.label_width, std::nullopt, options_.reach).has_value();
+  if (fresh) it->second = labels_in_sight(arm_, height, options_);
   return it->second;
+}
+
+std::optional<ShelfStand> RobotShelfViewer::stand_for(const search::ShelfPlace& place) const {
+  const double height = bookcase(place.bookcase).shelf_top(place.shelf) + options_.label_above_board;
+  return plan_shelf_stand(arm_, height, options_.label_width, std::nullopt, options_.reach);
+}
+
+bool RobotShelfViewer::read_from_above(const search::ShelfPlace& place) const {
+  const std::optional<ShelfStand> stand = stand_for(place);
+  return stand && stand->view_tilt < 0.0;
 }
 
 double RobotShelfViewer::now() const { return robot_.clock->now().count(); }
@@ -90,12 +104,12 @@ double RobotShelfViewer::view_width() const {
 bool RobotShelfViewer::stand_before(const search::ShelfPlace& place, double position) {
   const library::Bookcase& b = bookcase(place.bookcase);
   const double label_height = b.shelf_top(place.shelf) + options_.label_above_board;
-  const std::optional<ShelfStand> stand =
-      plan_shelf_stand(arm_, label_height, options_.label_width, std::nullopt, options_.reach);
+  const std::optional<ShelfStand> stand = stand_for(place);
   if (!stand) {
     note(fmt::format("{}: no stand reaches labels {:.2f} m above the floor", search::to_string(place), label_height));
     return false;
   }
+  view_tilt_ = stand->view_tilt;
   // the label's centre in the base's frame at the stand's reading posture, and on the map
   const Eigen::Isometry3d camera = arm_.forward(stand->reading, kinematics::frames::kCamera);
   const Eigen::Vector3d seen = camera.translation() + options_.reach.reading_distance * camera.linear().col(2);
@@ -113,9 +127,10 @@ bool RobotShelfViewer::stand_before(const search::ShelfPlace& place, double posi
   const bool same_shelf = posture_height_mm_ == height_mm;
   posture_height_mm_ = height_mm;
   if (!same_shelf && (now - stand->reading).cwiseAbs().maxCoeff() > kSamePosture) {
-    // where both postures' tools keep `retreat` from the books: straight back from here first,
-    // then along to before the stand
-    const double clear = std::max(reach_of(now), reach_of(stand->reading)) + options_.retreat;
+    // where the tool keeps `retreat` from the books all the way from one posture to the
+    // other (the sweep between them can reach farther than either): straight back from here
+    // first, then along to before the stand
+    const double clear = sweep_reach(now, stand->reading) + options_.retreat;
     const hal::Pose2d here = mover_.map_pose(robot_);
     const double from_here = distance_to_front(b, here), from_goal = distance_to_front(b, goal);
     if (from_here < clear && !move_base(place, here, from_here - clear, here.yaw)) return false;
@@ -137,7 +152,7 @@ bool RobotShelfViewer::fold(const std::string& next) {
   const Eigen::VectorXd now = robot_.arm->joint_state().position;
   if (!last_bookcase_.empty() && last_bookcase_ != next) {
     const hal::Pose2d here = mover_.map_pose(robot_);
-    const double clear = reach_of(now) + options_.retreat;
+    const double clear = sweep_reach(now, options_.travel_posture) + options_.retreat;
     const double from_here = distance_to_front(bookcase(last_bookcase_), here);
     if (from_here < clear && !move_base({last_bookcase_, 0, 0}, here, from_here - clear, here.yaw)) return false;
   }
@@ -151,6 +166,13 @@ bool RobotShelfViewer::step_back_and_fold() {
   const bool ok = fold("");
   last_bookcase_.clear();
   return ok;
+}
+
+double RobotShelfViewer::sweep_reach(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const {
+  double reach = std::max(reach_of(from), reach_of(to));
+  for (const Eigen::VectorXd& q : controllers::joint_move_path(from, to, robot_.arm->velocity_limits()))
+    reach = std::max(reach, reach_of(q));
+  return reach;
 }
 
 double RobotShelfViewer::reach_of(const Eigen::VectorXd& posture) const {
@@ -201,7 +223,9 @@ std::vector<search::SeenLabel> RobotShelfViewer::read_here(const search::ShelfPl
   quiet.watcher = observer_;
   quiet.prefix = fmt::format("{}_m{}_s{}_{:03d}_", place.bookcase, place.module, place.shelf, costs_.views);
   ShelfReadingOptions reading_options = options_.reading;
-  reading_options.closer_looks = closer_looks;
+  // a view from above keeps its distance: closer, the tool below the camera meets the board
+  reading_options.closer_looks = closer_looks && view_tilt_ >= 0.0;
+  reading_options.view_tilt = view_tilt_;
   const std::optional<RobotReadings> aligned = align_to_books(robot_, arm_, reading_options, stats, quiet);
   std::vector<search::SeenLabel> seen;
   if (!aligned) {
@@ -213,7 +237,8 @@ std::vector<search::SeenLabel> RobotShelfViewer::read_here(const search::ShelfPl
   ++costs_.views;
   costs_.ocr_calls += stats.ocr_labels + stats.plain_ocr_labels;
   costs_.ocr_milliseconds += stats.ocr_milliseconds + stats.plain_ocr_milliseconds;
-  // where each label stands: its centre's ray at the aligned view's depth, on the map
+  // where each label stands: its centre's ray to the books' plane as the aligned view faces
+  // it, on the map
   const hal::StereoCalibration& calibration = robot_.camera->calibration();
   RobotReadings on_map = *aligned;
   on_map.odometry.pose = mover_.to_map(aligned->odometry.pose);
@@ -224,7 +249,9 @@ std::vector<search::SeenLabel> RobotShelfViewer::read_here(const search::ShelfPl
     cv::Point2f centre(0, 0);
     for (const cv::Point2f& corner : reading.labels[i].corners) centre += 0.25f * corner;
     const Eigen::Vector3d ray = K_inverse * Eigen::Vector3d(centre.x, centre.y, 1.0);
-    const Eigen::Vector3d point = map_T_left * (ray * (options_.reading.working_distance / ray.z()));
+    const double depth = vision::aligned_depth(ray, options_.reading.working_distance, view_tilt_)
+                             .value_or(options_.reading.working_distance);
+    const Eigen::Vector3d point = map_T_left * (ray * (depth / ray.z()));
     const vision::LabelReading& r = reading.with_catalog[i];
     const std::string& text = r.catalog_entry ? *r.catalog_entry : r.call_number ? *r.call_number : std::string();
     seen.push_back({text, text.empty() ? 0.0 : r.confidence, along_shelf(place, point)});

@@ -233,7 +233,8 @@ std::optional<RobotReadings> align_to_books(hal::Robot& robot, const kinematics:
   }
   observer.on_arrival(readings_of(robot), plane);
   const Eigen::Isometry3d base_T_ee = arm.forward(robot.arm->joint_state().position, calibration.end_effector_frame);
-  const Eigen::Isometry3d motion = vision::alignment_motion(plane, calibration, options.working_distance);
+  const Eigen::Isometry3d motion =
+      vision::alignment_motion(plane, calibration, options.working_distance, options.view_tilt);
   const MoveResult move = move_frame_to(robot, arm, base_T_ee * motion, calibration.end_effector_frame);
   if (!move.ok) {
     stats.notes.push_back("alignment: " + move.why);

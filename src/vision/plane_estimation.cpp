@@ -497,9 +497,10 @@ PlaneEstimate estimate_label_plane(const cv::Mat& left, const cv::Mat& right, co
 }
 
 Eigen::Isometry3d alignment_motion(const PlaneEstimate& plane, const hal::StereoCalibration& calibration,
-                                   double working_distance) {
+                                   double working_distance, double tilt) {
   if (!plane.valid) throw InputError("camera alignment: the plane estimate is not valid");
   if (!(working_distance > 0.0)) throw InputError("camera alignment: the working distance must be positive");
+  if (!(std::abs(tilt) <= M_PI / 3.0 + 1e-9)) throw InputError("camera alignment: the tilt must be in [-pi/3, pi/3]");
   const Eigen::Vector3d n = plane.normal.normalized();
   if (n.z() > -1e-3) throw InputError("camera alignment: the plane is seen edge-on or from behind");
   // where the optical axis meets the plane now, and the camera's new axes there
@@ -510,8 +511,21 @@ Eigen::Isometry3d alignment_motion(const PlaneEstimate& plane, const hal::Stereo
   left_T_new.linear().col(0) = x;
   left_T_new.linear().col(1) = z.cross(x);
   left_T_new.linear().col(2) = z;
-  left_T_new.translation() = hit + working_distance * n;
+  // turned about its own x (+ looks up: the axis toward -y), back from the same point
+  left_T_new.linear() = left_T_new.linear() * Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  left_T_new.translation() = hit - working_distance * left_T_new.linear().col(2);
   return calibration.ee_T_left * left_T_new * calibration.ee_T_left.inverse();
+}
+
+std::optional<double> aligned_depth(const Eigen::Vector3d& ray, double working_distance, double tilt) {
+  // the plane's normal into it, in the turned camera's frame: (0, sin tilt, cos tilt); the
+  // axis meets it at (0, 0, working_distance)
+  if (!(ray.z() > 0.0)) return std::nullopt;
+  if (tilt == 0.0) return working_distance;  // square: the plane is at that depth everywhere
+  const double along = std::sin(tilt) * ray.y() + std::cos(tilt) * ray.z();
+  if (!(along > 1e-9)) return std::nullopt;
+  const double t = working_distance * std::cos(tilt) / along;  // the ray's multiple
+  return t * ray.z();
 }
 
 std::optional<double> plane_depth_at(const PlaneEstimate& plane, const hal::StereoCalibration& calibration,

@@ -113,10 +113,12 @@ TEST(TwinCommandTest, AFetchOnDriverLcmAgainstTheTwinFindsTheBookWhereTheSimulat
   ASSERT_TRUE(served) << "the twin did not end after its client";
   ASSERT_EQ(served->exit_code, 0) << served->stderr_text;
 
-  // --driver sim finds this book there, read, in three views (FetchRefereeTest fetches it
-  // whole): the same search over the wire, its place the ground truth's
+  // --driver sim finds this book there, read, in four views (the top shelf, the lowest in
+  // sight, the one above, its own; FetchRefereeTest fetches it whole): the same search over
+  // the wire, its place the ground truth's
   const nlohmann::json l = nlohmann::json::parse(lcm.stdout_text);
-  EXPECT_TRUE(l["found"].get<bool>());
+  const nlohmann::json report = nlohmann::json::parse(served->stdout_text);
+  ASSERT_TRUE(l["found"].get<bool>()) << lcm.stdout_text << served->stdout_text;
   EXPECT_EQ(l["verdict"], "found");
   const nlohmann::json manifest = nlohmann::json::parse(testing::read_file(dir.path() / "scene" / "manifest.json"));
   for (const nlohmann::json& book : manifest["books"]) {
@@ -125,11 +127,11 @@ TEST(TwinCommandTest, AFetchOnDriverLcmAgainstTheTwinFindsTheBookWhereTheSimulat
     EXPECT_EQ(l["search"]["place"]["module"], book["module"]);
     EXPECT_EQ(l["search"]["place"]["shelf"], book["shelf"]);
   }
-  EXPECT_EQ(l["search"]["views"].get<int>(), 3);
+  EXPECT_EQ(l["search"]["views"].get<int>(), 4);
   EXPECT_EQ(l["replans"].get<int>(), 0);
-  const nlohmann::json report = nlohmann::json::parse(served->stdout_text);
   EXPECT_GT(report["frames"].get<int>(), 5);
-  for (const char* key : {"refused_commands", "expirations", "dropped_malformed", "dropped_out_of_order"})
+  for (const char* key :
+       {"refused_commands", "expirations", "dropped_malformed", "dropped_out_of_order", "lost_commands"})
     EXPECT_EQ(report[key].get<int>(), 0) << key;
 }
 

@@ -99,7 +99,7 @@ TEST(RobotServerTest, ALockstepStepWaitsForItsCommandAndCountsOneThatNeverCame) 
   step.target_utime = 2000;
   step.arm_command_sequence = 999;  // a command that was never sent
   link.publish(messages::kStepRequest, step);
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   const ServeReport& report = server.stop();
   EXPECT_EQ(report.lost_commands, 1);
   EXPECT_EQ(report.steps, 1);  // and the step went on

@@ -98,6 +98,38 @@ TEST(PlaneEstimationTest, AKnownTiltedPlaneIsFoundWithinADegreeAndTheAlignmentFa
   }
 }
 
+TEST(PlaneEstimationTest, ATiltedAlignmentLooksAtTheSamePointFromAboveOrBelow) {
+  hal::StereoCalibration c = calibration();
+  c.ee_T_left = c.ee_T_left * Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 1.0, 0.4).normalized());
+  PlaneEstimate plane;
+  plane.valid = true;
+  plane.normal = Eigen::AngleAxisd(8.0 * kRadiansPerDegree, Eigen::Vector3d::UnitX()) * -Eigen::Vector3d::UnitZ();
+  plane.distance = 0.40;
+  const Eigen::Vector3d n = plane.normal;
+  const Eigen::Vector3d hit = (-plane.distance / n.z()) * Eigen::Vector3d::UnitZ();  // on the axis now
+  const Eigen::Isometry3d square = c.ee_T_left.inverse() * alignment_motion(plane, c, 0.30) * c.ee_T_left;
+  for (const double degrees : {-15.0, 30.0}) {
+    const double tilt = degrees * kRadiansPerDegree;
+    const Eigen::Isometry3d left_T_new = c.ee_T_left.inverse() * alignment_motion(plane, c, 0.30, tilt) * c.ee_T_left;
+    const Eigen::Vector3d axis = left_T_new.linear().col(2);
+    // the same point 0.30 m ahead, the axis turned `tilt` from square about the square view's x
+    EXPECT_LT((left_T_new.translation() + 0.30 * axis - hit).norm(), 1e-12) << degrees;
+    EXPECT_NEAR(std::acos(axis.dot(-n)), std::abs(tilt), 1e-9) << degrees;
+    EXPECT_NEAR(left_T_new.linear().col(0).dot(square.linear().col(0)), 1.0, 1e-12) << degrees;
+    // + looks up: the axis toward the square view's -y
+    EXPECT_GT(-axis.dot(square.linear().col(1)) * tilt, 0.0) << degrees;
+    // a pixel's depth on the plane, as the turned view sees it
+    const Eigen::Vector3d ray = c.left.K.inverse() * Eigen::Vector3d(500.0, 40.0, 1.0);
+    const Eigen::Vector3d world_ray = left_T_new.linear() * ray;
+    const double t = n.dot(hit - left_T_new.translation()) / n.dot(world_ray);
+    ASSERT_TRUE(aligned_depth(ray, 0.30, tilt)) << degrees;
+    EXPECT_NEAR(*aligned_depth(ray, 0.30, tilt), t * ray.z(), 1e-12) << degrees;
+  }
+  EXPECT_DOUBLE_EQ(*aligned_depth(Eigen::Vector3d(0.1, 0.2, 1.0), 0.3, 0.0), 0.3);
+  EXPECT_FALSE(aligned_depth(Eigen::Vector3d(0.0, -1.0, 0.01), 0.3, 1.0));  // away from the plane
+  EXPECT_THROW(alignment_motion(plane, c, 0.30, 1.2), InputError);
+}
+
 TEST(PlaneEstimationTest, ACloserLookPutsTheCameraInFrontOfThePixelsPoint) {
   // the camera turned on the end effector, so that the motion must be conjugated to be right
   hal::StereoCalibration c = calibration();

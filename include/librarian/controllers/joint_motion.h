@@ -3,6 +3,7 @@
 /// Joint-space moves and camera pointing, the robot's simplest motions.
 
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "librarian/controllers/control_loop.h"
 #include "librarian/hal/mobile_base.h"
@@ -21,6 +22,15 @@ struct JointMoveOptions {
 
 /// Drives the arm to `target` (rad) with velocity commands and waits until it settles there.
 LoopResult move_arm_to(hal::Robot& robot, const Eigen::VectorXd& target, const JointMoveOptions& options = {});
+
+/// The postures move_arm_to passes through from `start` to `target`, as its velocity law
+/// drives ideal joints (each at `velocity_limits` times options.speed_fraction at most), one
+/// every `every` control periods and the last where it settles or times out: a preview of
+/// the sweep, to check what the arm will pass through. @throws InputError for sizes that
+/// differ or `every` below 1.
+std::vector<Eigen::VectorXd> joint_move_path(const Eigen::VectorXd& start, const Eigen::VectorXd& target,
+                                             const Eigen::VectorXd& velocity_limits,
+                                             const JointMoveOptions& options = {}, int every = 10);
 
 /// The pose, in the mobile base's frame, of an optical frame that looks horizontally at
 /// `target_world` from `distance` metres, image rows horizontal, along the line from the

@@ -42,10 +42,11 @@ struct RobotShelfViewerOptions {
   /// (to another shelf's): the base backs off that far first, so that the nails do not sweep
   /// through a shelf. In [0, 1].
   double retreat = 0.15;
-  /// m, the lowest label height read: below it the reading posture's nails reach into the
-  /// shelf under the view and its aligned view is beyond the arm (the UJI bookcase's two
-  /// bottom shelves). In [0, 2].
-  double min_label_height = 0.5;
+  /// m, the lowest label height read, in [0, 2]. Lower shelves are out of sight even where a
+  /// reading stand reaches them (can_view). The UJI bookcase's bottom shelf (labels 0.14 m
+  /// up) has no stand; the one above it (0.41 m) is read from above, the camera tilted down
+  /// by its stand's tilt.
+  double min_label_height = 0.3;
   /// rad, the arm's posture while the base drives from one bookcase to another, or carries a
   /// book (S1..W2): folded over the base, every frame within its disc.
   Eigen::VectorXd travel_posture = default_travel_posture();
@@ -56,6 +57,10 @@ struct RobotShelfViewerOptions {
 
 /// @throws InputError naming the field out of range.
 void check_robot_shelf_viewer_options(const RobotShelfViewerOptions& options);
+
+/// Whether a viewer with `options` reads labels `label_height` (m) above the floor: at least
+/// min_label_height up, with a reading stand (plan_shelf_stand) for them.
+bool labels_in_sight(const kinematics::ArmModel& arm, double label_height, const RobotShelfViewerOptions& options);
 
 /// What the looks cost.
 struct ViewerCosts {
@@ -83,6 +88,10 @@ class RobotShelfViewer final : public search::ShelfViewer {
   /// A shelf whose labels stand at least min_label_height up, with a reading stand for them.
   bool can_view(const search::ShelfPlace& place) const override;
 
+  /// Whether the shelf's reading stand looks down on its labels (a shelf below the arm's
+  /// square view). Such views keep their distance: a closer look, or the grasp's approach,
+  /// would bring the tool, which hangs below the camera, into the board under the labels.
+  bool read_from_above(const search::ShelfPlace& place) const;
   /// Stands before `place` with the camera centred on `position` (m along it) at the reading
   /// distance, level as the shelf's stand says: the grasp's start. False (with a note) when
   /// no stand reaches the shelf or a move fails.
@@ -105,6 +114,7 @@ class RobotShelfViewer final : public search::ShelfViewer {
   bool move_arm(const search::ShelfPlace& place, const ShelfStand& stand);
   bool move_base(const search::ShelfPlace& place, const hal::Pose2d& to, double forward, double yaw);
   double reach_of(const Eigen::VectorXd& posture) const;
+  double sweep_reach(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
   double distance_to_front(const library::Bookcase& bookcase, const hal::Pose2d& pose) const;
   bool leave_bookcase(const search::ShelfPlace& place);
   bool fold(const std::string& next);
@@ -119,7 +129,10 @@ class RobotShelfViewer final : public search::ShelfViewer {
   RobotShelfViewerOptions options_;
   ViewerCosts costs_;
   ShelfReadingObserver* observer_ = nullptr;
+  std::optional<ShelfStand> stand_for(const search::ShelfPlace& place) const;
+
   mutable std::map<long, bool> reachable_;  // by label height in mm
+  double view_tilt_ = 0.0;                  // rad, the last stand's
   std::string last_bookcase_;               // of the last stand
   std::optional<long> posture_height_mm_;   // the label height the arm's posture is for
 };

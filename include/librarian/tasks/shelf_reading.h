@@ -27,6 +27,10 @@ namespace librarian::tasks {
 /// How a shelf view is read.
 struct ShelfReadingOptions {
   double working_distance = 0.30;  ///< m, camera to books for reading (d in Figure 9), in (0.1, 1.5)
+  /// rad, the aligned camera turned about its x from facing the books square (+ looks up), in
+  /// [-pi/3, pi/3]: a reading stand's tilt (tasks::ShelfStand::view_tilt), for shelves the arm
+  /// cannot face square. 0: square, as the papers align.
+  double view_tilt = 0.0;
   /// The read-out labels are read from: `full`, a still at the camera's full read-out taken
   /// where the video frame was, the camera held still; or `decimated`, the video frame itself,
   /// as the papers read. Labels are found in the video frame either way.

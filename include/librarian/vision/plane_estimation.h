@@ -111,9 +111,20 @@ PlaneEstimate estimate_label_plane(const cv::Mat& left, const cv::Mat& right, co
 
 /// The end-effector motion, in the current end-effector frame, that turns the left camera's
 /// optical axis along -normal and puts it `working_distance` from the plane, on the point
-/// its axis meets now, keeping its x axis as close to the present one as it can.
+/// its axis meets now, keeping its x axis as close to the present one as it can. With a
+/// `tilt` (rad, in [-pi/3, pi/3]; + looks up), the camera facing the plane square is then
+/// turned that much about its x axis and stands `working_distance` back along its new axis
+/// from the same point: a shelf the arm cannot face square (below or above its reach) is
+/// read from above or below. @throws InputError for an invalid plane, a distance that is
+/// not positive, or a tilt out of range
 Eigen::Isometry3d alignment_motion(const PlaneEstimate& plane, const hal::StereoCalibration& calibration,
-                                   double working_distance);
+                                   double working_distance, double tilt = 0.0);
+
+/// The depth, m along the left camera's optical axis, of the point seen along `ray` (any
+/// length, z > 0) on a plane the camera faces as alignment_motion leaves it: its axis meets
+/// the plane `working_distance` ahead, turned `tilt` (rad) about its x from square. None when
+/// the ray does not meet the plane ahead.
+std::optional<double> aligned_depth(const Eigen::Vector3d& ray, double working_distance, double tilt);
 
 /// The depth, m along the left camera's optical axis, of the plane's point seen at `pixel`;
 /// none when the pixel's ray does not meet the plane in front of the camera.
