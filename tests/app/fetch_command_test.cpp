@@ -15,25 +15,25 @@ using testing::run_librarian;
 // the command's checks before any episode runs (the episode itself: tests/evaluation)
 TEST(FetchCommandTest, BadOptionsAreInputErrorsBeforeTheEpisode) {
   const std::string scene = " --scene " + (testing::source_dir() / "scenes/library.yaml").string();
-  auto result = run_librarian("fetch --title \"Vision of Signals, volume 5\" --video out.txt" + scene);
-  EXPECT_EQ(result.exit_code, 2);
-  EXPECT_THAT(result.stderr_text, HasSubstr("out.txt: --video writes an .mp4 or .avi file"));
-  // a robot on the wire reads the library's own files: the catalog and the database
-  result = run_librarian("fetch --title \"Vision of Signals, volume 5\" --driver lcm" + scene);
-  EXPECT_EQ(result.exit_code, 2);
-  EXPECT_THAT(result.stderr_text, HasSubstr("--driver lcm needs --catalog"));
-  result = run_librarian("fetch --title \"Vision of Signals, volume 5\" --driver lcm --catalog c.tsv" + scene);
-  EXPECT_EQ(result.exit_code, 2);
-  EXPECT_THAT(result.stderr_text, HasSubstr("needs --database"));
-  result = run_librarian("fetch --title \"Vision of Signals, volume 5\" --catalog c.tsv" + scene);
-  EXPECT_EQ(result.exit_code, 2);
-  EXPECT_THAT(result.stderr_text, HasSubstr("--catalog is for drivers other than sim"));
-  result = run_librarian("fetch --book \"QA76 .A1\" --stale-bookcases 21" + scene);
-  EXPECT_EQ(result.exit_code, 2);
-  EXPECT_THAT(result.stderr_text, HasSubstr("--stale-bookcases"));
-  result = run_librarian("fetch --title A --book \"QA76 .A1\"" + scene);
-  EXPECT_EQ(result.exit_code, 2);
-  EXPECT_THAT(result.stderr_text, HasSubstr("one of them"));
+  const std::string request = "fetch --title \"Vision of Signals, volume 5\"";
+  struct Case {
+    std::string arguments;
+    const char* says;
+  };
+  const Case cases[] = {
+      {request + " --video out.txt", "out.txt: --video writes an .mp4 or .avi file"},
+      // a robot on the wire reads the library's own files: the catalog and the database
+      {request + " --driver lcm", "--driver lcm needs --catalog"},
+      {request + " --driver lcm --catalog c.tsv", "needs --database"},
+      {request + " --catalog c.tsv", "--catalog is for drivers other than sim"},
+      {"fetch --book \"QA76 .A1\" --stale-bookcases 21", "--stale-bookcases"},
+      {"fetch --title A --book \"QA76 .A1\"", "one of them"},
+  };
+  for (const Case& c : cases) {
+    const auto result = run_librarian(c.arguments + scene);
+    EXPECT_EQ(result.exit_code, 2) << c.arguments;
+    EXPECT_THAT(result.stderr_text, HasSubstr(c.says)) << c.arguments;
+  }
 }
 
 }  // namespace
