@@ -75,6 +75,12 @@ bool answered(const tasks::FetchResult& e, bool search_only) {
   return e.verdict == "absent" || (e.verdict == "refused" && searched) || e.delivered || (search_only && e.found);
 }
 
+// the report on stdout first, then in --report: a file that cannot be written does not lose it
+void emit(const std::string& json, const FetchCommandOptions& o) {
+  std::cout << json << std::endl;
+  if (!o.report.empty()) write_file_atomically(o.report, json + "\n");
+}
+
 // the fetch on a robot with no referee behind it (a twin or the real one): it starts at its
 // dock; the scene gives the library's map, the files its catalog and database, and the result
 // is the robot's own account
@@ -112,9 +118,7 @@ int run_unrefereed_fetch(const FetchCommandOptions& o) {
   // a device error of a robot on the wire says why: its link went quiet
   if (const auto link = bridge::find_lcm_link(robot.robot()); link && link->lost())
     result.reason += " (the link to the robot was lost: nothing from it within the link timeout)";
-  const std::string json = tasks::to_json(result).dump(2);
-  std::cout << json << std::endl;
-  if (!o.report.empty()) write_file_atomically(o.report, json + "\n");
+  emit(tasks::to_json(result).dump(2), o);
   return answered(result, o.search_only) ? kSuccess : kRuntimeFailure;
 }
 
@@ -152,10 +156,7 @@ int run_fetch_command(const FetchCommandOptions& o) {
     video->finish();
     spdlog::info("video: {} ({} frames, {})", o.video, video->frames(), video->codec());
   }
-  const std::string json = evaluation::to_json(report).dump(2);
-  // the result first: a report file that cannot be written does not lose it
-  std::cout << json << std::endl;
-  if (!o.report.empty()) write_file_atomically(o.report, json + "\n");
+  emit(evaluation::to_json(report).dump(2), o);
   return answered(report.episode, o.search_only) ? kSuccess : kRuntimeFailure;
 }
 

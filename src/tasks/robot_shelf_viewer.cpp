@@ -72,14 +72,15 @@ bool labels_in_sight(const kinematics::ArmModel& arm, double label_height, const
 
 bool RobotShelfViewer::can_view(const search::ShelfPlace& place) const {
   const double height = bookcase(place.bookcase).shelf_top(place.shelf) + options_.label_above_board;
-  const auto [it, fresh] = reachable_.try_emplace(std::lround(height * 1000.0));
-  if (fresh) it->second = labels_in_sight(arm_, height, options_);
-  return it->second;
+  return height >= options_.min_label_height && stand_for(place).has_value();
 }
 
 std::optional<ShelfStand> RobotShelfViewer::stand_for(const search::ShelfPlace& place) const {
+  // planned once a label height: the IK behind it is seeded, the same each time
   const double height = bookcase(place.bookcase).shelf_top(place.shelf) + options_.label_above_board;
-  return plan_shelf_stand(arm_, height, options_.label_width, std::nullopt, options_.reach);
+  const auto [it, fresh] = stands_.try_emplace(std::lround(height * 1000.0));
+  if (fresh) it->second = plan_shelf_stand(arm_, height, options_.label_width, std::nullopt, options_.reach);
+  return it->second;
 }
 
 bool RobotShelfViewer::read_from_above(const search::ShelfPlace& place) const {

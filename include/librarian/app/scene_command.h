@@ -26,7 +26,8 @@ struct SceneReport {
 /// written whole or not at all. For a scene with a library it also writes DIR/library.sqlite,
 /// the library's database as its records have it (the catalog, every bookcase's first call
 /// number: `fetch --database` on drivers other than sim), unless that file exists: it is the
-/// robot's memory, updated by its searches, and is kept. @throws InputError for bad input, RuntimeError when files cannot be written.
+/// robot's memory, updated by its searches, and is kept. @throws InputError for bad input,
+/// RuntimeError when files cannot be written.
 SceneReport generate_scene(const std::filesystem::path& scene_file, std::uint64_t seed,
                            const std::filesystem::path& out);
 

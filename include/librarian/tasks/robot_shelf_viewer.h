@@ -131,10 +131,10 @@ class RobotShelfViewer final : public search::ShelfViewer {
   ShelfReadingObserver* observer_ = nullptr;
   std::optional<ShelfStand> stand_for(const search::ShelfPlace& place) const;
 
-  mutable std::map<long, bool> reachable_;  // by label height in mm
-  double view_tilt_ = 0.0;                  // rad, the last stand's
-  std::string last_bookcase_;               // of the last stand
-  std::optional<long> posture_height_mm_;   // the label height the arm's posture is for
+  mutable std::map<long, std::optional<ShelfStand>> stands_;  // by label height in mm
+  double view_tilt_ = 0.0;                                    // rad, the last stand's
+  std::string last_bookcase_;                                 // of the last stand
+  std::optional<long> posture_height_mm_;                     // the label height the arm's posture is for
 };
 
 }  // namespace librarian::tasks
