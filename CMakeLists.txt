@@ -152,7 +152,7 @@ librarian_add_library(search
   PRIVATE_DEPS librarian_common fmt::fmt spdlog::spdlog opencv_imgproc)
 librarian_add_library(scene
   SOURCES src/scene/scene_description.cpp src/scene/mjcf_writer.cpp src/scene/collection.cpp
-          src/scene/procedural_library.cpp src/scene/label_art.cpp src/scene/manifest.cpp
+          src/scene/procedural_library.cpp src/scene/label_art.cpp src/scene/label_style.cpp src/scene/manifest.cpp
   PUBLIC_DEPS librarian_library librarian_lcc librarian_common opencv_core nlohmann_json::nlohmann_json
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs opencv_freetype)
 

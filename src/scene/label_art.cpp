@@ -1,5 +1,6 @@
 #include "librarian/scene/label_art.h"
 
+#include <random>
 #include <utility>
 
 #include <opencv2/freetype.hpp>
@@ -109,26 +110,93 @@ int LabelPrinter::text_size(const std::vector<std::string>& lines, const std::st
   return layout(lines, fonts_->get(font), width, height).second;
 }
 
+int LabelPrinter::text_size(const std::vector<std::string>& lines, const LabelStyle& style, int width, int height) {
+  const int fitted = text_size(lines, style.font, width, height);
+  return std::max(4, static_cast<int>(fitted * std::clamp(style.text_scale, 0.5, 1.0)));
+}
+
 cv::Mat LabelPrinter::print(const std::vector<std::string>& given_lines, const std::string& font, int width, int height,
                             double brightness) {
-  // paper: white, a little warm when aged
-  const double paper = 255.0 * std::clamp(brightness, 0.0, 1.0);
-  cv::Mat label(height, width, CV_8UC3, cv::Scalar(paper * 0.93, paper * 0.97, paper));
-  cv::freetype::FreeType2& face = fonts_->get(font);
-  const auto [lines, text] = layout(given_lines, face, width, height);
+  LabelStyle style;
+  style.font = font;
+  return print(given_lines, style, width, height, brightness);
+}
+
+namespace {
+
+cv::Scalar bgr(const std::array<double, 3>& colour, double scale) {
+  return cv::Scalar(colour[0] * scale, colour[1] * scale, colour[2] * scale);
+}
+
+// the print turned about the label's centre; the paper beyond it is the paper at its edge
+void rotate_print(cv::Mat& label, double degrees) {
+  const cv::Mat turn = cv::getRotationMatrix2D(cv::Point2f(label.cols / 2.0F, label.rows / 2.0F), degrees, 1.0);
+  cv::Mat turned;
+  cv::warpAffine(label, turned, turn, label.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  label = turned;
+}
+
+// grey-brown smudges, soft-edged, where the style's wear seed puts them
+void smudge(cv::Mat& label, int count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  cv::Mat ink(label.size(), CV_32F, cv::Scalar(0));
+  for (int i = 0; i < count; ++i) {
+    const cv::Point centre(static_cast<int>(uniform(0, label.cols)), static_cast<int>(uniform(0, label.rows)));
+    const cv::Size axes(std::max(1, static_cast<int>(uniform(0.1, 0.3) * label.cols)),
+                        std::max(1, static_cast<int>(uniform(0.05, 0.2) * label.rows)));
+    cv::ellipse(ink, centre, axes, uniform(0, 180), 0, 360, cv::Scalar(uniform(0.15, 0.35)), -1);
+  }
+  const double soften = std::max(1.0, 0.05 * std::min(label.cols, label.rows));
+  cv::GaussianBlur(ink, ink, cv::Size(), soften);
+  const cv::Vec3f stain(70, 80, 90);
+  for (int y = 0; y < label.rows; ++y) {
+    for (int x = 0; x < label.cols; ++x) {
+      const float a = ink.at<float>(y, x);
+      cv::Vec3b& pixel = label.at<cv::Vec3b>(y, x);
+      for (int c = 0; c < 3; ++c) pixel[c] = cv::saturate_cast<uchar>(pixel[c] * (1 - a) + stain[c] * a);
+    }
+  }
+}
+
+}  // namespace
+
+cv::Mat LabelPrinter::print(const std::vector<std::string>& given_lines, const LabelStyle& style, int width, int height,
+                            double brightness) {
+  // paper: white, a little warm when aged, or the style's tint
+  const double paper_level = 255.0 * std::clamp(brightness, 0.0, 1.0);
+  cv::Mat label(height, width, CV_8UC3, bgr(style.paper, paper_level));
+  cv::freetype::FreeType2& face = fonts_->get(style.font);
+  auto [lines, text] = layout(given_lines, face, width, height);
+  text = std::max(4, static_cast<int>(text * std::clamp(style.text_scale, 0.5, 1.0)));
   const int count = std::max<int>(1, static_cast<int>(lines.size()));
   const int margin = std::max(1, width / 14);
   const double line_pitch = static_cast<double>(height - 2 * margin) / count;
-  const cv::Scalar ink(20, 20, 20);
+  // faded ink is the ink blended toward the paper
+  const double strength = std::clamp(style.ink_strength, 0.0, 1.0);
+  std::array<double, 3> ink_colour{};
+  for (int c = 0; c < 3; ++c) {
+    const double paper = style.paper[c] * paper_level, ink = style.ink[c] * 255.0;
+    ink_colour[c] = paper + (ink - paper) * strength;
+  }
+  const cv::Scalar ink = bgr(ink_colour, 1.0);
+  const int shift_x = static_cast<int>(std::lround(style.offset[0] * width));
+  const int shift_y = static_cast<int>(std::lround(style.offset[1] * height));
   for (int i = 0; i < count && i < static_cast<int>(lines.size()); ++i) {
     const std::string& line = lines[static_cast<std::size_t>(i)];
     if (line.empty()) continue;
     int baseline = 0;
     const cv::Size size = face.getTextSize(line, text, -1, &baseline);
-    const int x = (width - size.width) / 2;
-    const int y = static_cast<int>(margin + line_pitch * (i + 0.5) + size.height / 2.0);
+    const int x = (style.left_aligned ? margin : (width - size.width) / 2) + shift_x;
+    const int y = static_cast<int>(margin + line_pitch * (i + 0.5) + size.height / 2.0) + shift_y;
     face.putText(label, line, cv::Point(x, y), text, ink, -1, cv::LINE_AA, true);
   }
+  if (style.rotation != 0.0) rotate_print(label, style.rotation);
+  if (style.border > 0.0) {
+    const int thickness = std::max(1, static_cast<int>(std::lround(style.border * width)));
+    cv::rectangle(label, cv::Rect(0, 0, width, height), ink, thickness);
+  }
+  if (style.smudges > 0) smudge(label, style.smudges, style.wear_seed);
   return label;
 }
 

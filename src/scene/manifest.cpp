@@ -2,6 +2,23 @@
 
 namespace librarian::scene {
 
+namespace {
+
+nlohmann::json label_style_json(const LabelStyle& style) {
+  return {{"layout", to_string(style.layout)},
+          {"text_scale", style.text_scale},
+          {"paper", style.paper},
+          {"ink", style.ink},
+          {"ink_strength", style.ink_strength},
+          {"left_aligned", style.left_aligned},
+          {"border", style.border},
+          {"rotation", style.rotation},
+          {"offset", style.offset},
+          {"smudges", style.smudges}};
+}
+
+}  // namespace
+
 nlohmann::json manifest_json(const SceneDescription& scene, const World& world, std::uint64_t seed) {
   using nlohmann::json;
   json bookcases = json::array();
@@ -25,6 +42,7 @@ nlohmann::json manifest_json(const SceneDescription& scene, const World& world, 
                      {"label_size", b.label_size},
                      {"font", b.font},
                      {"label_brightness", b.label_brightness},
+                     {"label_style", label_style_json(b.label_style)},
                      {"mass", b.mass},
                      {"dynamic", b.dynamic},
                      {"touchable", b.touchable},

@@ -364,15 +364,15 @@ World build_world(const SceneDescription& scene, std::uint64_t seed) {
       try {
         // small text printed finer, so that the art is never what blurs it: the least multiple
         // of the resolution that brings it to the size, within a page
+        const std::vector<std::string> lines = lay_out(book.label_lines, book.label_style.layout);
         int scale = 1;
-        while (scale < kMaxLabelArtScale &&
-               std::max(width, height) * (scale + 1) <= atlas.page_size() - atlas.padding() &&
-               printer.text_size(book.label_lines, book.font, width * scale, height * scale) <
-                   scene.labels.min_text_pixels) {
+        while (
+            scale < kMaxLabelArtScale && std::max(width, height) * (scale + 1) <= atlas.page_size() - atlas.padding() &&
+            printer.text_size(lines, book.label_style, width * scale, height * scale) < scene.labels.min_text_pixels) {
           ++scale;
         }
-        placements.push_back(atlas.add(
-            printer.print(book.label_lines, book.font, width * scale, height * scale, book.label_brightness)));
+        placements.push_back(
+            atlas.add(printer.print(lines, book.label_style, width * scale, height * scale, book.label_brightness)));
       } catch (const InputError& e) {
         throw InputError(scene.source + ": labels: " + e.what());
       }

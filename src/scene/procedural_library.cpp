@@ -6,6 +6,7 @@
 #include <random>
 
 #include "librarian/common/error.h"
+#include "librarian/common/seed_streams.h"
 #include "librarian/common/units.h"
 #include "librarian/lcc/call_number.h"
 #include "librarian/scene/collection.h"
@@ -222,6 +223,8 @@ GeneratedLibrary generate_books(const library::LibraryDescription& library, cons
                                 const LabelParameters& labels, std::uint64_t seed) {
   if (labels.fonts.empty()) throw InputError("labels.fonts is empty");
   Draw draw(seed);
+  std::mt19937_64 style_draw(stream_seed(seed, streams::kLabelStyle));
+  const LabelVariety* variety = labels.variety == "none" ? nullptr : &label_variety(labels.variety);
   const std::vector<Slot> slots = fill_shelves(library, params, draw);
   const std::vector<CollectionItem> collection =
       generate_collection(slots.size(), seed * 7919 + 17, params.shelflisting_forms);
@@ -252,6 +255,11 @@ GeneratedLibrary generate_books(const library::LibraryDescription& library, cons
     book.label_brightness = book.flags.faded_label
                                 ? draw.uniform(labels.aged_brightness_min, labels.aged_brightness_max)
                                 : draw.uniform(0.93, 1.0);
+    if (variety) {
+      book.label_style = draw_label_style(*variety, style_draw);
+      book.font = book.label_style.font;
+    }
+    book.label_style.font = book.font;
     place_label(book, labels, draw);
     result.books.push_back(std::move(book));
     if (result.first_call_numbers.empty() || result.first_call_numbers.back().first != s.bookcase->id) {
@@ -344,7 +352,7 @@ BookParameters read_book_parameters(const YamlFields& f) {
 
 LabelParameters read_label_parameters(const YamlFields& f) {
   f.allow_only({"bottom", "jitter", "height", "max_width", "margin", "aged_fraction", "aged_brightness", "fonts",
-                "pixels_per_metre", "min_text_pixels"});
+                "pixels_per_metre", "min_text_pixels", "variety"});
   LabelParameters p;
   p.bottom = f.number_in("bottom", p.bottom, 0.0, 0.3);
   p.jitter = f.number_in("jitter", p.jitter, 0.0, 0.03);
@@ -368,6 +376,14 @@ LabelParameters read_label_parameters(const YamlFields& f) {
   }
   p.pixels_per_metre = f.integer_in("pixels_per_metre", p.pixels_per_metre, 500, 10000);
   p.min_text_pixels = f.integer_in("min_text_pixels", p.min_text_pixels, 1, 64);
+  if (f.has("variety")) {
+    p.variety = f.node()["variety"].IsScalar() ? f.node()["variety"].Scalar() : std::string();
+    if (p.variety != "none" && p.variety != "development" && p.variety != "held_out") {
+      f.fail("variety", "expected none, development or held_out");
+    }
+    if (p.variety != "none" && f.has("fonts"))
+      f.fail("fonts", "a label variety draws its own fonts; give one or the other");
+  }
   return p;
 }
 

@@ -91,12 +91,10 @@ LineReading with_word_spaces(const LineReading& read, int line_height, double mi
   return out;
 }
 
-// whether the engine read more characters on a line than its glyphs (the ink's connected
-// parts) hold: it read one glyph twice (".O088" for ".O88"). A glyph holds one character, or
-// as many as fit its width (touching characters join into one glyph), a character taken as
-// `character_width` times the tallest glyph's height wide
-bool more_characters_than_glyphs(const cv::Mat& line, const std::string& text, double character_width) {
-  const auto characters = std::count_if(text.begin(), text.end(), [](char c) { return c != ' '; });
+// how many characters the glyphs (the ink's connected parts) of a binary line hold: one a
+// glyph, or as many as fit its width (touching characters join into one glyph), a character
+// taken as `character_width` times the tallest glyph's height wide
+long glyph_capacity(const cv::Mat& line, double character_width) {
   cv::Mat labels, stats, centroids;
   const int count = cv::connectedComponentsWithStats(255 - line, labels, stats, centroids, 8);
   std::vector<cv::Size> glyphs;
@@ -106,10 +104,30 @@ bool more_characters_than_glyphs(const cv::Mat& line, const std::string& text, d
     glyphs.emplace_back(stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
     tallest = std::max(tallest, glyphs.back().height);
   }
-  if (glyphs.empty()) return false;
   long held = 0;
   for (const cv::Size& glyph : glyphs) held += std::max(1L, std::lround(glyph.width / (character_width * tallest)));
-  return characters > held;
+  return held;
+}
+
+// whether the engine read more characters on a line than its glyphs hold: it read one glyph
+// twice (".O088" for ".O88")
+bool more_characters_than_glyphs(const cv::Mat& line, const std::string& text, double character_width) {
+  const auto characters = std::count_if(text.begin(), text.end(), [](char c) { return c != ' '; });
+  const long held = glyph_capacity(line, character_width);
+  return held > 0 && characters > held;
+}
+
+// the part of a line reading from character `begin` to `end`
+LineReading line_part(const LineReading& read, std::size_t begin, std::size_t end) {
+  LineReading part;
+  end = std::min(end, read.text.size());
+  part.text = read.text.substr(begin, end - begin);
+  part.confidence = read.confidence;
+  for (std::size_t i = begin; i < end; ++i) {
+    if (i < read.character_confidence.size()) part.character_confidence.push_back(read.character_confidence[i]);
+    if (i < read.character_boxes.size()) part.character_boxes.push_back(read.character_boxes[i]);
+  }
+  return part;
 }
 
 // the usual OCR confusions, resolved by what the place in the line must hold
@@ -741,6 +759,19 @@ LineReading LabelReader::read_line(const cv::Mat& line, int index, int count) co
   return first;
 }
 
+std::vector<LineReading> LabelReader::read_first_line(const cv::Mat& line, int count) const {
+  constexpr long kMaxClassLetters = 3;  // LC classes are one to three letters
+  if (glyph_capacity(line, parameters_.character_width) <= kMaxClassLetters) return {read_line(line, 0, count)};
+  const LineReading read = engine_.read_line(line, kCutters);
+  // the letters run to the first digit after one letter at least; the number from there
+  std::size_t start = 0;
+  while (start < read.text.size() && read.text[start] == ' ') ++start;
+  std::size_t split = start + 1;
+  while (split < read.text.size() && !is_digit(read.text[split])) ++split;
+  if (split >= read.text.size()) return {read};
+  return {line_part(read, start, split), line_part(read, split, read.text.size())};
+}
+
 LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, double height,
                                   double threshold_factor) const {
   LabelReading reading;
@@ -773,6 +804,7 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
   const int count = static_cast<int>(bands.size());
   if (count < 2) return reading;
   double worst = 1.0;
+  int shift = 0;  // 1 once the class number was read on the first line, beside its letters
   for (int i = 0; i < count; ++i) {
     // a label printer fits the text to the label's width: where a line's ink runs to the
     // side of the inner part, the margin or the quad cut into its characters
@@ -780,10 +812,27 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
                              ? widened_line(grey, label, height, threshold, my, bands[i],
                                             parameters_.widened_line_share, parameters_.line_padding)
                              : line_image(binary, bands[i], parameters_.line_padding);
-    LineReading read = line.empty() ? LineReading{} : read_line(line, i, count);
+    LineReading read;
+    if (i == 0 && !line.empty()) {
+      std::vector<LineReading> first = read_first_line(line, count);
+      if (first.size() == 2) {
+        shift = 1;
+        const double believed =
+            more_characters_than_glyphs(line, first[0].text + first[1].text, parameters_.character_width)
+                ? 0.5 * first[0].confidence
+                : first[0].confidence;
+        for (const LineReading& part : first) reading.lines.push_back(part.text);
+        worst = std::min(worst, first[0].text.empty() || first[1].text.empty() ? 0.0 : believed);
+        continue;
+      }
+      read = std::move(first.front());
+    } else if (!line.empty()) {
+      read = read_line(line, i + shift, count + shift);
+    }
+    const int index = i + shift, lines = count + shift;
     // below the class number, a word gap the engine read no space for parts two cutters
-    if (i >= 2) read = with_word_spaces(read, bands[i].second - bands[i].first, parameters_.min_word_gap);
-    reading.lines.push_back(line.empty() ? read.text : undo_shape_misreads(line, read, i, count));
+    if (index >= 2) read = with_word_spaces(read, bands[i].second - bands[i].first, parameters_.min_word_gap);
+    reading.lines.push_back(line.empty() ? read.text : undo_shape_misreads(line, read, index, lines));
     const double believed = !line.empty() && more_characters_than_glyphs(line, read.text, parameters_.character_width)
                                 ? 0.5 * read.confidence
                                 : read.confidence;

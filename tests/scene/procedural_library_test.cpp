@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 #include "librarian/common/error.h"
 #include "librarian/common/units.h"
@@ -228,6 +229,35 @@ TEST(ProceduralLibraryTest, ParametersReadFromYamlWithRanges) {
   EXPECT_THROW(read_book_parameters(YamlFields::load_string("width: [0.05, 0.02]\n", "s.yaml")), InputError);
   EXPECT_THROW(read_book_parameters(YamlFields::load_string("colour: red\n", "s.yaml")), InputError);
   EXPECT_THROW(read_label_parameters(YamlFields::load_string("fonts: []\n", "s.yaml")), InputError);
+  EXPECT_EQ(read_label_parameters(YamlFields::load_string("variety: held_out\n", "s.yaml")).variety, "held_out");
+  EXPECT_THAT([] { read_label_parameters(YamlFields::load_string("variety: fancy\n", "s.yaml")); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("variety")));
+  EXPECT_THAT(
+      [] {
+        read_label_parameters(YamlFields::load_string("variety: development\nfonts: [DejaVuSans.ttf]\n", "s.yaml"));
+      },
+      ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("fonts")));
+}
+
+TEST(ProceduralLibraryTest, ALabelVarietyChangesTheArtAndNothingElse) {
+  LabelParameters plain, varied;
+  varied.variety = "held_out";
+  const GeneratedLibrary a = generate_books(one_bookcase(), {}, plain, 5);
+  const GeneratedLibrary b = generate_books(one_bookcase(), {}, varied, 5);
+  ASSERT_EQ(a.books.size(), b.books.size());
+  std::set<std::string> fonts;
+  for (std::size_t i = 0; i < a.books.size(); ++i) {
+    EXPECT_EQ(a.books[i].call_number, b.books[i].call_number);
+    EXPECT_EQ(a.books[i].position, b.books[i].position);
+    EXPECT_EQ(a.books[i].label_size, b.books[i].label_size);
+    EXPECT_TRUE(a.books[i].label_style.plain());
+    EXPECT_EQ(a.books[i].label_style.font, a.books[i].font);
+    EXPECT_EQ(b.books[i].label_style.font, b.books[i].font);
+    fonts.insert(b.books[i].font);
+  }
+  const std::vector<std::string>& held_out = held_out_label_variety().fonts;
+  for (const std::string& font : fonts) EXPECT_THAT(held_out, ::testing::Contains(font));
+  EXPECT_GT(fonts.size(), 5u);
 }
 
 }  // namespace

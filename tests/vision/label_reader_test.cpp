@@ -88,6 +88,21 @@ TEST_F(LabelReaderTest, ReadsOtherFontsAndMultiVolumeLabels) {
   }
 }
 
+// some libraries print the class number beside its letters: more glyphs on the first line
+// than a class's three letters say so, and the reading is the same as of the stacked label
+TEST_F(LabelReaderTest, ReadsTheClassNumberPrintedBesideItsLetters) {
+  const LabelReader reader(*engine_);
+  for (const char* text : {"QA76.73 .C15 1995", "PQ548 .C764 1981", "KJV4305 .B6 2001"}) {
+    for (scene::LabelLayout layout : {scene::LabelLayout::standard, scene::LabelLayout::class_with_number}) {
+      const PlacedLabel label{text, {320, 120}, {110, 116}, 0.0};
+      const LabelReading reading =
+          reader.read(testing::shelf_with_labels(printer_, {label}, {0, 0}, "DejaVuSans-Bold.ttf", layout),
+                      testing::true_quad(label));
+      EXPECT_EQ(reading.text(), text) << scene::to_string(layout) << ": lines read " << reading.raw;
+    }
+  }
+}
+
 // maps' dates among the cutters, ordinals beside the class number, music's work numbers
 // (docs/call_numbers.md): read as printed on stacked labels, and found in the catalog in
 // every font, where a narrow word space the engine did not read is no matter

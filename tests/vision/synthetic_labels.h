@@ -32,15 +32,16 @@ inline LabelQuad true_quad(const PlacedLabel& label) {
 
 /// A 640x240 BGR shelf of coloured spines with the labels printed on it (moved by `shift`).
 inline cv::Mat shelf_with_labels(scene::LabelPrinter& printer, const std::vector<PlacedLabel>& labels,
-                                 cv::Point2f shift = {0.0F, 0.0F}, const std::string& font = "DejaVuSans-Bold.ttf") {
+                                 cv::Point2f shift = {0.0F, 0.0F}, const std::string& font = "DejaVuSans-Bold.ttf",
+                                 scene::LabelLayout layout = scene::LabelLayout::standard) {
   cv::Mat image(240, 640, CV_8UC3);
   for (int x = 0; x < image.cols; ++x) {
     const int shade = static_cast<int>(std::lround((x + shift.x) / 70.0));
     image.col(x).setTo(cv::Scalar(40 + 30 * (shade % 3), 60 + 25 * ((shade + 1) % 3), 90 - 20 * (shade % 2)));
   }
   for (const PlacedLabel& label : labels) {
-    const cv::Mat art = printer.print(lcc::parse_or_throw(label.call_number).label_lines(), font, label.size.width,
-                                      label.size.height, 1.0);
+    const cv::Mat art = printer.print(scene::lay_out(lcc::parse_or_throw(label.call_number).label_lines(), layout),
+                                      font, label.size.width, label.size.height, 1.0);
     const cv::Point2f centre = label.centre + shift;
     cv::Mat transform =
         cv::getRotationMatrix2D(cv::Point2f(art.cols / 2.0F, art.rows / 2.0F), label.angle_degrees, 1.0);

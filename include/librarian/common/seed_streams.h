@@ -29,6 +29,7 @@ inline constexpr std::uint64_t kBenchmarkDraw = 0x62656e63685f6472ULL;      // "
 inline constexpr std::uint64_t kLaser = 0x6c617365725f7363ULL;              // "laser_sc"
 inline constexpr std::uint64_t kFetchRequests = 0x66657463685f7271ULL;      // "fetch_rq"
 inline constexpr std::uint64_t kFetchStale = 0x66657463685f7374ULL;         // "fetch_st"
+inline constexpr std::uint64_t kLabelStyle = 0x6c6162656c5f7374ULL;         // "label_st"
 }  // namespace streams
 
 }  // namespace librarian

@@ -13,6 +13,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "librarian/scene/label_style.h"
+
 namespace librarian::scene {
 
 /// Finds a font file by name in the system's font folders (/usr/share/fonts).
@@ -34,9 +36,16 @@ class LabelPrinter {
   /// class number, whichever layout prints the largest text.
   cv::Mat print(const std::vector<std::string>& lines, const std::string& font, int width, int height,
                 double brightness);
+  /// The same in `style`: its font, text size, alignment, paper and ink, then the wear (the
+  /// print askew and off-centre, a frame, faded ink, smudges). `lines` are printed as given:
+  /// lay_out() splits a call number by the style's layout. The default style prints what the
+  /// overload above does, byte for byte.
+  cv::Mat print(const std::vector<std::string>& lines, const LabelStyle& style, int width, int height,
+                double brightness);
   /// The font size, in pixels, that print() gives the text of `lines` on a `width` x
   /// `height` label (the layout it chooses).
   int text_size(const std::vector<std::string>& lines, const std::string& font, int width, int height);
+  int text_size(const std::vector<std::string>& lines, const LabelStyle& style, int width, int height);
 
  private:
   struct Fonts;

@@ -10,6 +10,7 @@
 
 #include "librarian/common/yaml_fields.h"
 #include "librarian/library/library_description.h"
+#include "librarian/scene/label_style.h"
 
 namespace librarian::scene {
 
@@ -64,6 +65,11 @@ struct LabelParameters {
   /// at its closest. At 2400 px/m a 6 mm label's digits are 4 px high, a blur from any
   /// distance, where a printed label's are sharp.
   int min_text_pixels = 16;
+  /// The set of label styles each label is drawn from (LabelVariety): "none" prints every
+  /// label plain in one of `fonts`; "development" or "held_out" draw each label's font,
+  /// layout, paper, ink and wear from that set, in a random stream of their own, so the
+  /// books and their places are those of "none" for the same seed.
+  std::string variety = "none";
 };
 
 /// Ground truth flags of one book.
@@ -96,7 +102,8 @@ struct GeneratedBook {
   std::array<double, 3> color{};
   double label_brightness = 1.0;
   std::string font;
-  double tilt = 0.0;  ///< rad about the depth axis, positive leans right
+  LabelStyle label_style;  ///< how its label is printed (its font is `font`)
+  double tilt = 0.0;       ///< rad about the depth axis, positive leans right
   double mass = 0.0;
   double friction = 0.5;
   bool dynamic = true;    ///< a free body, or welded to its shelf
