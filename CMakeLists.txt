@@ -134,7 +134,7 @@ librarian_add_library(vision
   SOURCES src/vision/label_segmentation.cpp src/vision/ocr_engine.cpp src/vision/tesseract_engine.cpp
           src/vision/gocr_engine.cpp src/vision/label_reader.cpp src/vision/glyph_shape.cpp
           src/vision/label_tracker.cpp src/vision/vision_pipeline.cpp src/vision/plane_estimation.cpp
-          src/vision/spine_measurement.cpp
+          src/vision/spine_measurement.cpp src/vision/reading_confidence.cpp
   PUBLIC_DEPS opencv_core librarian_lcc librarian_hal
   PRIVATE_DEPS librarian_common opencv_imgproc opencv_features2d PkgConfig::Tesseract OpenMP::OpenMP_CXX)
 librarian_add_library(controllers

@@ -80,6 +80,7 @@ int run_cli(int argc, const char* const* argv) {
       {"scene", add_scene_command(app)},
       {"read", add_read_command(app)},
       {"eval-vision", add_eval_vision_command(app)},
+      {"calibrate-confidence", add_calibrate_confidence_command(app)},
       {"grasp", add_grasp_command(app)},
       {"calibrate-grasp", add_calibrate_grasp_command(app)},
       {"eval-grasp", add_eval_grasp_command(app)},

@@ -1,6 +1,7 @@
 #include "librarian/app/vision_command.h"
 
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <tuple>
@@ -10,8 +11,11 @@
 #include "librarian/app/cli.h"
 #include "librarian/app/common_options.h"
 #include "librarian/app/plot.h"
+#include "librarian/common/atomic_file.h"
+#include "librarian/common/error.h"
 #include "librarian/evaluation/vision_evaluation.h"
 #include "librarian/vision/ocr_engine.h"
+#include "librarian/vision/reading_confidence.h"
 
 namespace librarian::app {
 namespace {
@@ -91,7 +95,12 @@ std::function<int()> add_eval_vision_command(CLI::App& app) {
   auto save = std::make_shared<std::string>();
   command->add_option("--save-views", *save,
                       "Write each seed's arrival, aligned, closer and sweep left images to this folder");
-  return [options, scene, driver, seeds, json, save, single_view, readout, plot] {
+  auto readings = std::make_shared<std::string>();
+  command->add_option("--readings", *readings,
+                      "Write every scored reading to this file, a JSON object a line: its seed, mode (as_read or "
+                      "with_catalog), truth, text, whether it is right, its confidence and the evidence it was "
+                      "weighed from (the data the confidence is calibrated on)");
+  return [options, scene, driver, seeds, json, save, single_view, readout, plot, readings] {
     options->scene = scene->scene_file();
     options->reading_readout = *readout == "full" ? hal::Readout::full : hal::Readout::decimated;
     options->closer_looks = !*single_view;
@@ -107,6 +116,99 @@ std::function<int()> add_eval_vision_command(CLI::App& app) {
       std::cout << evaluation::format_table(evaluation, options->engine);
     }
     if (!plot->empty()) write_reliability_plot(std::filesystem::path(*plot) / "reliability.png", evaluation);
+    if (!readings->empty()) {
+      std::string lines;
+      for (const evaluation::ScoredReading& r : evaluation.scored_readings) lines += r.to_json().dump() + "\n";
+      write_file_atomically(*readings, lines);
+    }
+    return static_cast<int>(kSuccess);
+  };
+}
+
+namespace {
+
+// the readings of `mode` in an `eval-vision --readings` file, with their evidence
+std::vector<vision::ScoredEvidence> read_scored_readings(const std::string& path, const std::string& mode) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot be read");
+  std::vector<vision::ScoredEvidence> samples;
+  std::string text;
+  for (int line = 1; std::getline(in, text); ++line) {
+    if (text.empty()) continue;
+    const std::string where = path + ":" + std::to_string(line);
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(text);
+      if (j.at("mode").get<std::string>() != mode) continue;
+      vision::ScoredEvidence s;
+      s.right = j.at("right").get<bool>();
+      s.evidence.engine_confidence = j.at("engine_confidence").get<double>();
+      s.evidence.least_character_confidence = j.at("least_character_confidence").get<double>();
+      s.evidence.repair_cost = j.at("repair_cost").get<double>();
+      s.evidence.readings_taken = j.at("readings_taken").get<int>();
+      s.evidence.readings_agreeing = j.at("readings_agreeing").get<int>();
+      s.evidence.text_height = j.at("text_height").get<double>();
+      s.evidence.catalog_matched = j.at("catalog_matched").get<bool>();
+      s.evidence.catalog_cost = j.at("catalog_cost").get<double>();
+      samples.push_back(s);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(where + ": not a scored reading of eval-vision --readings (" + e.what() + ")");
+    }
+  }
+  return samples;
+}
+
+std::string reliability_text(const vision::ConfidenceModel& model, const std::vector<vision::ScoredEvidence>& samples) {
+  std::vector<std::pair<double, bool>> scored;
+  for (const vision::ScoredEvidence& s : samples) scored.emplace_back(model.probability(s.evidence), s.right);
+  std::string out = "probability  readings  right  share right\n";
+  int confident = 0, confident_right = 0;
+  for (const evaluation::ReliabilityBin& b : evaluation::reliability_table(scored)) {
+    out += fmt::format("{:.1f}-{:.1f}      {:8}  {:5}  {}\n", b.low, b.high, b.readings, b.right,
+                       b.readings ? fmt::format("{:.3f}", static_cast<double>(b.right) / b.readings) : "-");
+  }
+  for (const auto& [p, right] : scored) {
+    if (p < 0.8) continue;
+    ++confident;
+    confident_right += right ? 1 : 0;
+  }
+  out += fmt::format("probability >= 0.8: {} of {} right ({:.3f})\n", confident_right, confident,
+                     confident ? static_cast<double>(confident_right) / confident : 0.0);
+  return out;
+}
+
+}  // namespace
+
+std::function<int()> add_calibrate_confidence_command(CLI::App& app) {
+  auto files = std::make_shared<std::vector<std::string>>();
+  auto mode = std::make_shared<std::string>("as_read");
+  auto ridge = std::make_shared<double>(1.0);
+  auto check = std::make_shared<bool>(false);
+  CLI::App* command = app.add_subcommand(
+      "calibrate-confidence",
+      "Fit the model of a label reading's probability of being right (the engine's confidences, the repair, the "
+      "readings' agreement, the text height, the catalog's match) on the scored readings that eval-vision --readings "
+      "wrote, and print its weights and its reliability table; with --check, print the built-in model's table on "
+      "them instead (for held-out readings)");
+  command->add_option("files", *files, "Files written by eval-vision --readings")->required()->check(CLI::ExistingFile);
+  command->add_option("--mode", *mode, "The readings to weigh: as_read (no catalog) or with_catalog (default as_read)")
+      ->check(CLI::IsMember({"as_read", "with_catalog"}));
+  command->add_option("--ridge", *ridge, "L2 penalty on the weights but the bias (default 1)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_flag("--check", *check, "Print the built-in model's reliability on the readings; fit nothing");
+  return [files, mode, ridge, check] {
+    std::vector<vision::ScoredEvidence> samples;
+    for (const std::string& file : *files) {
+      const std::vector<vision::ScoredEvidence> more = read_scored_readings(file, *mode);
+      samples.insert(samples.end(), more.begin(), more.end());
+    }
+    if (samples.empty()) throw InputError("no readings of mode " + *mode + " in the files given");
+    const vision::ConfidenceModel model =
+        *check ? (*mode == "as_read" ? vision::as_read_confidence_model() : vision::with_catalog_confidence_model())
+               : vision::fit_confidence_model(samples, *ridge);
+    std::cout << fmt::format("{} readings ({}), {} model\n", samples.size(), *mode, *check ? "built-in" : "fitted");
+    std::cout << "weights: {" << fmt::format("{:.6g}", fmt::join(model.weights, ", ")) << "}\n";
+    std::cout << reliability_text(model, samples);
     return static_cast<int>(kSuccess);
   };
 }

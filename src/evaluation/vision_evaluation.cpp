@@ -33,6 +33,27 @@ namespace {
 
 using Quad = std::vector<cv::Point2f>;
 
+ScoredReading scored(std::uint64_t seed, const std::string& mode, const std::string& truth,
+                     const vision::LabelReading& reading, const std::string& text, bool right) {
+  ScoredReading out;
+  out.seed = seed;
+  out.mode = mode;
+  out.truth = truth;
+  out.text = text;
+  out.right = right;
+  out.confidence = reading.confidence;
+  out.probability = reading.probability;
+  out.engine_confidence = reading.engine_confidence;
+  out.least_character_confidence = reading.least_character_confidence;
+  out.repair_cost = reading.repair_cost;
+  out.readings_taken = reading.readings_taken;
+  out.readings_agreeing = reading.readings_agreeing;
+  out.text_height = reading.text_height;
+  out.catalog_cost = reading.catalog_cost;
+  out.catalog_matched = reading.catalog_entry.has_value();
+  return out;
+}
+
 // a book's label as the left camera sees it
 struct TruthLabel {
   std::size_t book = 0;
@@ -272,6 +293,9 @@ void VisionReferee::score_label(const vision::LabelQuad& label, const tasks::She
   e_.with_catalog.add(catalog_errors);
   e_.as_read_confidence.emplace_back(plain.confidence, plain_errors == 0);
   e_.with_catalog_confidence.emplace_back(with_catalog.confidence, catalog_errors == 0);
+  e_.scored_readings.push_back(scored(seed_, "as_read", true_text, plain, plain.as_read(), plain_errors == 0));
+  e_.scored_readings.push_back(
+      scored(seed_, "with_catalog", true_text, with_catalog, with_catalog.text(), catalog_errors == 0));
   e_.with_shelf_order.add(character_errors(identified, true_text));
 }
 
@@ -474,6 +498,24 @@ std::vector<ReliabilityBin> reliability_table(const std::vector<std::pair<double
   return bins;
 }
 
+nlohmann::json ScoredReading::to_json() const {
+  return {{"seed", seed},
+          {"mode", mode},
+          {"truth", truth},
+          {"text", text},
+          {"right", right},
+          {"confidence", confidence},
+          {"probability", probability},
+          {"engine_confidence", engine_confidence},
+          {"least_character_confidence", least_character_confidence},
+          {"repair_cost", repair_cost},
+          {"readings_taken", readings_taken},
+          {"readings_agreeing", readings_agreeing},
+          {"text_height", text_height},
+          {"catalog_cost", catalog_cost},
+          {"catalog_matched", catalog_matched}};
+}
+
 namespace {
 
 // the table, and the readings at or above 0.8 (the target: at most 1% of them wrong)
@@ -491,6 +533,15 @@ nlohmann::json reliability_json(const std::vector<std::pair<double, bool>>& read
   return {{"bins", bins}, {"confident_readings", confident}, {"confident_right", confident_right}};
 }
 
+// each scored reading's probability of `mode`, and whether it was right
+std::vector<std::pair<double, bool>> scored_probabilities(const VisionEvaluation& e, const std::string& mode) {
+  std::vector<std::pair<double, bool>> out;
+  for (const ScoredReading& r : e.scored_readings) {
+    if (r.mode == mode) out.emplace_back(r.probability, r.right);
+  }
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json to_json(const VisionEvaluation& e) {
@@ -506,7 +557,10 @@ nlohmann::json to_json(const VisionEvaluation& e) {
       {"closer_tie_looks", e.closer_tie_looks},
       {"reliability",
        {{"as_read", reliability_json(e.as_read_confidence)},
-        {"with_catalog", reliability_json(e.with_catalog_confidence)}}}};
+        {"with_catalog", reliability_json(e.with_catalog_confidence)}}},
+      {"probability_reliability",
+       {{"as_read", reliability_json(scored_probabilities(e, "as_read"))},
+        {"with_catalog", reliability_json(scored_probabilities(e, "with_catalog"))}}}};
   return {{"segmentation",
            {{"true_labels", e.true_labels},
             {"segmented", e.segmented},
@@ -578,6 +632,15 @@ std::string format_table(const VisionEvaluation& e, const std::string& engine) {
       right += confidence >= 0.8 && ok ? 1 : 0;
     }
     row("readings of confidence >= 0.8 right, " + name, ratio(right, confident), "-");
+  }
+  for (const auto& [name, mode] :
+       {std::pair<std::string, std::string>{"as read", "as_read"}, {"with catalog", "with_catalog"}}) {
+    int confident = 0, right = 0;
+    for (const auto& [probability, ok] : scored_probabilities(e, mode)) {
+      confident += probability >= 0.8 ? 1 : 0;
+      right += probability >= 0.8 && ok ? 1 : 0;
+    }
+    row("readings of probability >= 0.8 right, " + name, ratio(right, confident), "-");
   }
   for (const std::string& note : e.notes) out += "note: " + note + "\n";
   return out;

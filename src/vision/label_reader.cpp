@@ -15,6 +15,7 @@
 #include "librarian/lcc/call_number.h"
 #include "librarian/lcc/ocr_repair.h"
 #include "librarian/vision/glyph_shape.h"
+#include "librarian/vision/reading_confidence.h"
 
 namespace librarian::vision {
 namespace {
@@ -115,6 +116,15 @@ bool more_characters_than_glyphs(const cv::Mat& line, const std::string& text, d
   const auto characters = std::count_if(text.begin(), text.end(), [](char c) { return c != ' '; });
   const long held = glyph_capacity(line, character_width);
   return held > 0 && characters > held;
+}
+
+// the engine's least confidence in one of the line's characters (1 for a line of spaces)
+double least_character_confidence(const LineReading& read) {
+  double least = 1.0;
+  for (std::size_t i = 0; i < read.character_confidence.size() && i < read.text.size(); ++i) {
+    if (read.text[i] != ' ') least = std::min(least, read.character_confidence[i]);
+  }
+  return least;
 }
 
 // the part of a line reading from character `begin` to `end`
@@ -685,12 +695,14 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
   LabelReading best;
   std::optional<lcc::CatalogMatch> match;
   std::vector<LabelReading> readings;
+  std::vector<std::optional<std::string>> numbers_read;  // each reading's call number
   bool accepted = false;
   bool agreed = false;
   bool too_small = false;
   for (double factor : factors) {
     for (double height : parameters_.label_heights) {
       LabelReading reading = read_at(grey, label, height, factor);
+      numbers_read.push_back(reading.call_number);
       if (!catalog_) readings.push_back(reading);
       std::optional<lcc::CatalogMatch> reading_match = match_catalog(reading);
       if (better_reading(reading, reading_match, best, match)) {
@@ -724,6 +736,9 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
   // sure (or readings that agree stopped them), without a catalog, the readings' agreement
   // chooses
   if (!accepted && readings.size() > 1) best = most_agreed(std::move(readings), std::move(best));
+  best.readings_taken = static_cast<int>(numbers_read.size());
+  best.readings_agreeing =
+      best.call_number ? static_cast<int>(std::count(numbers_read.begin(), numbers_read.end(), best.call_number)) : 0;
   if (match) {
     // the catalog holds what the label can say: a clear match is believed, and its
     // confidence falls with the edits it took and rises with its lead over the next entry
@@ -733,6 +748,8 @@ LabelReading LabelReader::read(const cv::Mat& image, const LabelQuad& label) con
     best.confidence = std::max(best.confidence * (match->cost == 0.0 ? 1.0 : 0.0),
                                std::exp2(-match->cost) * (1.0 - std::exp2(-lead)));
   }
+  const ConfidenceModel& model = catalog_ ? with_catalog_confidence_model() : as_read_confidence_model();
+  best.probability = best.call_number || best.catalog_entry ? model.probability(evidence_of(best)) : 0.0;
   return best;
 }
 
@@ -803,7 +820,7 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
   }
   const int count = static_cast<int>(bands.size());
   if (count < 2) return reading;
-  double worst = 1.0;
+  double worst = 1.0, least_character = 1.0;
   int shift = 0;  // 1 once the class number was read on the first line, beside its letters
   for (int i = 0; i < count; ++i) {
     // a label printer fits the text to the label's width: where a line's ink runs to the
@@ -821,7 +838,10 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
             more_characters_than_glyphs(line, first[0].text + first[1].text, parameters_.character_width)
                 ? 0.5 * first[0].confidence
                 : first[0].confidence;
-        for (const LineReading& part : first) reading.lines.push_back(part.text);
+        for (const LineReading& part : first) {
+          reading.lines.push_back(part.text);
+          least_character = std::min(least_character, least_character_confidence(part));
+        }
         worst = std::min(worst, first[0].text.empty() || first[1].text.empty() ? 0.0 : believed);
         continue;
       }
@@ -837,7 +857,10 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
                                 ? 0.5 * read.confidence
                                 : read.confidence;
     worst = std::min(worst, read.text.empty() ? 0.0 : believed);
+    least_character = std::min(least_character, read.text.empty() ? 0.0 : least_character_confidence(read));
   }
+  reading.engine_confidence = worst;
+  reading.least_character_confidence = least_character;
   if (maybe_stacked_decimal(reading.lines)) {
     const std::vector<std::string> decimal = normalise_lines(reading.lines, true);
     std::string joined;
@@ -873,6 +896,7 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
   }
   reading.call_number = candidates.front().number.canonical();
   reading.repairs = candidates.front().changes;
+  reading.repair_cost = candidates.front().cost;
   // a repair is a guess: each unit of its cost halves the confidence, and a tie with a
   // second candidate leaves no reason to prefer the first
   const bool tie = candidates.size() > 1 && candidates[1].cost - candidates[0].cost < 1e-9;

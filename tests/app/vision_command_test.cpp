@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <nlohmann/json.hpp>
 
 #include "support/exact_camera.h"
@@ -19,10 +21,26 @@ using testing::run_librarian;
 // issue's targets where this small run can show them
 TEST(VisionCommandTest, EndToEndOnTheDefaultSceneMeetsTheTargets) {
   testing::TempDir dir("eval_vision_plot");
-  const auto result =
-      run_librarian("eval-vision --seeds 1..2 --sweep-seconds 8 --fps 12 --json --plot " + dir.path().string());
+  const auto result = run_librarian("eval-vision --seeds 1..2 --sweep-seconds 8 --fps 12 --json --plot " +
+                                    dir.path().string() + " --readings " + (dir.path() / "readings.jsonl").string());
   ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
   const nlohmann::json e = nlohmann::json::parse(result.stdout_text);
+  // every scored reading in the readings file, in both modes, with its probability; the
+  // model fits on them and the built-in one is checked on them
+  std::ifstream readings(dir.path() / "readings.jsonl");
+  int as_read = 0;
+  for (std::string line; std::getline(readings, line);) {
+    const nlohmann::json r = nlohmann::json::parse(line);
+    as_read += r["mode"] == "as_read";
+    EXPECT_GE(r["probability"].get<double>(), 0.0);
+    EXPECT_LE(r["probability"].get<double>(), 1.0);
+  }
+  EXPECT_EQ(as_read, e["ocr"]["as_read"]["labels"].get<int>());
+  for (const char* flags : {"", " --check", " --mode with_catalog"}) {
+    const auto fit = run_librarian("calibrate-confidence " + (dir.path() / "readings.jsonl").string() + flags);
+    EXPECT_EQ(fit.exit_code, 0) << flags << ": " << fit.stderr_text;
+    EXPECT_THAT(fit.stdout_text, HasSubstr("weights: {")) << flags;
+  }
   // the reliability of the confidence: every scored reading in one bin, and its plot
   int binned = 0;
   for (const nlohmann::json& bin : e["ocr"]["reliability"]["as_read"]["bins"]) binned += bin["readings"].get<int>();
@@ -96,6 +114,25 @@ TEST(VisionCommandTest, BadOptionsAreInputErrors) {
   const auto missing = run_librarian("eval-vision --scene /nonexistent/scene.yaml");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_THAT(missing.stderr_text, HasSubstr("/nonexistent/scene.yaml"));
+}
+
+TEST(VisionCommandTest, CalibrateConfidenceNamesTheLineItCannotRead) {
+  testing::TempDir dir("calibrate_confidence");
+  const std::filesystem::path file = dir.path() / "readings.jsonl";
+  {
+    std::ofstream out(file);
+    out << R"({"mode": "as_read", "right": true, "engine_confidence": 0.9, "least_character_confidence": 0.8,)"
+        << R"( "repair_cost": 0, "readings_taken": 1, "readings_agreeing": 1, "text_height": 12,)"
+        << R"( "catalog_matched": false, "catalog_cost": 0})"
+        << "\n"
+        << R"({"mode": "as_read", "right": true})"
+        << "\n";
+  }
+  const auto bad = run_librarian("calibrate-confidence " + file.string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.stderr_text, HasSubstr(file.string() + ":2"));
+  const auto none = run_librarian("calibrate-confidence --mode with_catalog " + file.string());
+  EXPECT_EQ(none.exit_code, 2);
 }
 
 }  // namespace

@@ -53,6 +53,27 @@ struct OcrScore {
   nlohmann::json to_json() const;
 };
 
+/// One scored reading of a label and the evidence its confidence was weighed from
+/// (vision::LabelReading), for the confidence's calibration (eval-vision --readings).
+struct ScoredReading {
+  std::uint64_t seed = 0;
+  std::string mode;  ///< "as_read" or "with_catalog"
+  std::string truth;
+  std::string text;
+  bool right = false;  ///< read fully right
+  double confidence = 0.0;
+  double probability = 0.0;  ///< vision::LabelReading::probability
+  double engine_confidence = 0.0;
+  double least_character_confidence = 0.0;
+  double repair_cost = 0.0;
+  int readings_taken = 0;
+  int readings_agreeing = 0;
+  double text_height = 0.0;   ///< px in the image read
+  double catalog_cost = 0.0;  ///< with_catalog: the matched entry's edit cost
+  bool catalog_matched = false;
+  nlohmann::json to_json() const;
+};
+
 /// Counts and figures over all seeds.
 struct VisionEvaluation {
   // segmentation of the aligned views (IoU >= 0.7 with the true quadrilateral)
@@ -70,6 +91,7 @@ struct VisionEvaluation {
   /// the confidence, as read and against the catalog
   std::vector<std::pair<double, bool>> as_read_confidence;
   std::vector<std::pair<double, bool>> with_catalog_confidence;
+  std::vector<ScoredReading> scored_readings;  ///< every scored reading, both modes
   int ocr_labels = 0;                   ///< readings against the catalog (every label segmented, and again from closer)
   double ocr_milliseconds = 0.0;        ///< in total, reading against the catalog
   int plain_ocr_labels = 0;             ///< readings without the catalog (as ocr_labels)

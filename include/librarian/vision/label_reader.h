@@ -97,6 +97,19 @@ struct LabelReading {
   /// 0-1: the engine's confidence in its worst line, lowered by the repairs made.
   double confidence = 0.0;
   int repairs = 0;  ///< characters the grammar repair changed
+  /// The evidence the confidence is weighed from: the engine's confidence in the worst line
+  /// (0-1), its least confidence in one character (0-1), the grammar repair's edit cost (0:
+  /// read as printed), and how many of the readings taken (each height and threshold tried)
+  /// gave this call number.
+  double engine_confidence = 0.0;
+  double least_character_confidence = 0.0;
+  double repair_cost = 0.0;
+  int readings_taken = 0;
+  int readings_agreeing = 0;
+  /// 0-1: the probability that the reading is right, weighed from that evidence (as read, or
+  /// against the catalog when one was given: vision/reading_confidence.h). Reported beside
+  /// `confidence`; the reader's and the robot's decisions still take `confidence`.
+  double probability = 0.0;
   /// The median height of its text lines in the image read, pixels (0: no line found).
   double text_height = 0.0;
   /// The catalog's entry the reading matched, when a catalog was given and one matched
