@@ -43,14 +43,7 @@ ScoredReading scored(std::uint64_t seed, const std::string& mode, const std::str
   out.right = right;
   out.confidence = reading.confidence;
   out.probability = reading.probability;
-  out.engine_confidence = reading.engine_confidence;
-  out.least_character_confidence = reading.least_character_confidence;
-  out.repair_cost = reading.repair_cost;
-  out.readings_taken = reading.readings_taken;
-  out.readings_agreeing = reading.readings_agreeing;
-  out.text_height = reading.text_height;
-  out.catalog_cost = reading.catalog_cost;
-  out.catalog_matched = reading.catalog_entry.has_value();
+  out.evidence = vision::evidence_of(reading);
   return out;
 }
 
@@ -506,14 +499,14 @@ nlohmann::json ScoredReading::to_json() const {
           {"right", right},
           {"confidence", confidence},
           {"probability", probability},
-          {"engine_confidence", engine_confidence},
-          {"least_character_confidence", least_character_confidence},
-          {"repair_cost", repair_cost},
-          {"readings_taken", readings_taken},
-          {"readings_agreeing", readings_agreeing},
-          {"text_height", text_height},
-          {"catalog_cost", catalog_cost},
-          {"catalog_matched", catalog_matched}};
+          {"engine_confidence", evidence.engine_confidence},
+          {"least_character_confidence", evidence.least_character_confidence},
+          {"repair_cost", evidence.repair_cost},
+          {"readings_taken", evidence.readings_taken},
+          {"readings_agreeing", evidence.readings_agreeing},
+          {"text_height", evidence.text_height},
+          {"catalog_cost", evidence.catalog_cost},
+          {"catalog_matched", evidence.catalog_matched}};
 }
 
 namespace {

@@ -17,6 +17,7 @@
 #include "librarian/evaluation/grasp_benchmark.h"
 #include "librarian/hal/stereo_camera.h"
 #include "librarian/vision/label_reader.h"
+#include "librarian/vision/reading_confidence.h"
 
 namespace librarian::evaluation {
 
@@ -63,14 +64,8 @@ struct ScoredReading {
   bool right = false;  ///< read fully right
   double confidence = 0.0;
   double probability = 0.0;  ///< vision::LabelReading::probability
-  double engine_confidence = 0.0;
-  double least_character_confidence = 0.0;
-  double repair_cost = 0.0;
-  int readings_taken = 0;
-  int readings_agreeing = 0;
-  double text_height = 0.0;   ///< px in the image read
-  double catalog_cost = 0.0;  ///< with_catalog: the matched entry's edit cost
-  bool catalog_matched = false;
+  vision::ReadingEvidence evidence;
+  /// One flat object: the fields above and the evidence's, under their own names.
   nlohmann::json to_json() const;
 };
 
