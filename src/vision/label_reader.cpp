@@ -776,6 +776,55 @@ LineReading LabelReader::read_line(const cv::Mat& line, int index, int count) co
   return first;
 }
 
+namespace {
+
+// the call number the read lines say: as read where it parses, else the grammar's best
+// repair (at most `repair_max_cost`), its confidence the engine's lowered by the repair
+void parse_lines(LabelReading& reading, double repair_max_cost) {
+  if (maybe_stacked_decimal(reading.lines)) {
+    const std::vector<std::string> decimal = normalise_lines(reading.lines, true);
+    std::string joined;
+    for (const std::string& line : decimal) {
+      if (!line.empty()) joined += (joined.empty() ? "" : " ") + line;
+    }
+    const lcc::ParseResult parsed = lcc::parse(joined);
+    reading.stacked_decimal = parsed.ok() ? parsed.value->canonical() : joined;
+  }
+  reading.lines = normalise_lines(reading.lines);
+  for (const std::string& line : reading.lines) {
+    if (line.empty()) continue;
+    reading.raw += (reading.raw.empty() ? "" : " ") + line;
+  }
+  if (reading.raw.empty()) return;
+  // a reading that parses in the common form stands as read; the grammar repair is for
+  // those that do not, and for the rarer forms, which it weighs against the common ones
+  // near them (lcc::RepairOptions::rare_form_cost)
+  const lcc::ParseResult parsed = lcc::parse(reading.raw, lcc::Grammar::strict);
+  if (parsed.ok()) {
+    reading.call_number = parsed.value->canonical();
+    reading.confidence = reading.engine_confidence;
+    return;
+  }
+  // the best repair, and the next to tell a tie
+  lcc::RepairOptions repair;
+  repair.max_candidates = 2;
+  repair.max_cost = repair_max_cost;
+  const std::vector<lcc::RepairCandidate> candidates = lcc::repair_ocr(reading.raw, {}, repair);
+  if (candidates.empty()) {
+    reading.confidence = 0.0;
+    return;
+  }
+  reading.call_number = candidates.front().number.canonical();
+  reading.repairs = candidates.front().changes;
+  reading.repair_cost = candidates.front().cost;
+  // a repair is a guess: each unit of its cost halves the confidence, and a tie with a
+  // second candidate leaves no reason to prefer the first
+  const bool tie = candidates.size() > 1 && candidates[1].cost - candidates[0].cost < 1e-9;
+  reading.confidence = tie ? 0.0 : reading.engine_confidence * std::exp2(-candidates.front().cost);
+}
+
+}  // namespace
+
 std::vector<LineReading> LabelReader::read_first_line(const cv::Mat& line, int count) const {
   constexpr long kMaxClassLetters = 3;  // LC classes are one to three letters
   if (glyph_capacity(line, parameters_.character_width) <= kMaxClassLetters) return {read_line(line, 0, count)};
@@ -861,46 +910,7 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
   }
   reading.engine_confidence = worst;
   reading.least_character_confidence = least_character;
-  if (maybe_stacked_decimal(reading.lines)) {
-    const std::vector<std::string> decimal = normalise_lines(reading.lines, true);
-    std::string joined;
-    for (const std::string& line : decimal) {
-      if (!line.empty()) joined += (joined.empty() ? "" : " ") + line;
-    }
-    const lcc::ParseResult parsed = lcc::parse(joined);
-    reading.stacked_decimal = parsed.ok() ? parsed.value->canonical() : joined;
-  }
-  reading.lines = normalise_lines(reading.lines);
-  for (const std::string& line : reading.lines) {
-    if (line.empty()) continue;
-    reading.raw += (reading.raw.empty() ? "" : " ") + line;
-  }
-  if (reading.raw.empty()) return reading;
-  // a reading that parses in the common form stands as read; the grammar repair is for
-  // those that do not, and for the rarer forms, which it weighs against the common ones
-  // near them (lcc::RepairOptions::rare_form_cost)
-  const lcc::ParseResult parsed = lcc::parse(reading.raw, lcc::Grammar::strict);
-  if (parsed.ok()) {
-    reading.call_number = parsed.value->canonical();
-    reading.confidence = worst;
-    return reading;
-  }
-  // the best repair, and the next to tell a tie
-  lcc::RepairOptions repair;
-  repair.max_candidates = 2;
-  repair.max_cost = parameters_.repair_max_cost;
-  const std::vector<lcc::RepairCandidate> candidates = lcc::repair_ocr(reading.raw, {}, repair);
-  if (candidates.empty()) {
-    reading.confidence = 0.0;
-    return reading;
-  }
-  reading.call_number = candidates.front().number.canonical();
-  reading.repairs = candidates.front().changes;
-  reading.repair_cost = candidates.front().cost;
-  // a repair is a guess: each unit of its cost halves the confidence, and a tie with a
-  // second candidate leaves no reason to prefer the first
-  const bool tie = candidates.size() > 1 && candidates[1].cost - candidates[0].cost < 1e-9;
-  reading.confidence = tie ? 0.0 : worst * std::exp2(-candidates.front().cost);
+  parse_lines(reading, parameters_.repair_max_cost);
   return reading;
 }
 
