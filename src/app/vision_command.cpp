@@ -136,21 +136,11 @@ std::vector<vision::ScoredEvidence> read_scored_readings(const std::string& path
   for (int line = 1; std::getline(in, text); ++line) {
     if (text.empty()) continue;
     const std::string where = path + ":" + std::to_string(line);
-    nlohmann::json j;
     try {
-      j = nlohmann::json::parse(text);
+      const nlohmann::json j = nlohmann::json::parse(text);
       if (j.at("mode").get<std::string>() != mode) continue;
-      vision::ScoredEvidence s;
-      s.right = j.at("right").get<bool>();
-      s.evidence.engine_confidence = j.at("engine_confidence").get<double>();
-      s.evidence.least_character_confidence = j.at("least_character_confidence").get<double>();
-      s.evidence.repair_cost = j.at("repair_cost").get<double>();
-      s.evidence.readings_taken = j.at("readings_taken").get<int>();
-      s.evidence.readings_agreeing = j.at("readings_agreeing").get<int>();
-      s.evidence.text_height = j.at("text_height").get<double>();
-      s.evidence.catalog_matched = j.at("catalog_matched").get<bool>();
-      s.evidence.catalog_cost = j.at("catalog_cost").get<double>();
-      samples.push_back(s);
+      const evaluation::ScoredReading r = evaluation::ScoredReading::from_json(j);
+      samples.push_back({r.evidence, r.right});
     } catch (const nlohmann::json::exception& e) {
       throw InputError(where + ": not a scored reading of eval-vision --readings (" + e.what() + ")");
     }
@@ -162,18 +152,13 @@ std::string reliability_text(const vision::ConfidenceModel& model, const std::ve
   std::vector<std::pair<double, bool>> scored;
   for (const vision::ScoredEvidence& s : samples) scored.emplace_back(model.probability(s.evidence), s.right);
   std::string out = "probability  readings  right  share right\n";
-  int confident = 0, confident_right = 0;
   for (const evaluation::ReliabilityBin& b : evaluation::reliability_table(scored)) {
     out += fmt::format("{:.1f}-{:.1f}      {:8}  {:5}  {}\n", b.low, b.high, b.readings, b.right,
                        b.readings ? fmt::format("{:.3f}", static_cast<double>(b.right) / b.readings) : "-");
   }
-  for (const auto& [p, right] : scored) {
-    if (p < 0.8) continue;
-    ++confident;
-    confident_right += right ? 1 : 0;
-  }
-  out += fmt::format("probability >= 0.8: {} of {} right ({:.3f})\n", confident_right, confident,
-                     confident ? static_cast<double>(confident_right) / confident : 0.0);
+  const evaluation::ConfidentReadings confident = evaluation::confident_readings(scored);
+  out += fmt::format("probability >= 0.8: {} of {} right ({:.3f})\n", confident.right, confident.readings,
+                     confident.readings ? static_cast<double>(confident.right) / confident.readings : 0.0);
   return out;
 }
 

@@ -491,6 +491,16 @@ std::vector<ReliabilityBin> reliability_table(const std::vector<std::pair<double
   return bins;
 }
 
+ConfidentReadings confident_readings(const std::vector<std::pair<double, bool>>& readings, double threshold) {
+  ConfidentReadings out;
+  for (const auto& [confidence, right] : readings) {
+    if (confidence < threshold) continue;
+    ++out.readings;
+    out.right += right ? 1 : 0;
+  }
+  return out;
+}
+
 nlohmann::json ScoredReading::to_json() const {
   return {{"seed", seed},
           {"mode", mode},
@@ -509,6 +519,26 @@ nlohmann::json ScoredReading::to_json() const {
           {"catalog_matched", evidence.catalog_matched}};
 }
 
+ScoredReading ScoredReading::from_json(const nlohmann::json& j) {
+  ScoredReading r;
+  r.seed = j.at("seed").get<std::uint64_t>();
+  r.mode = j.at("mode").get<std::string>();
+  r.truth = j.at("truth").get<std::string>();
+  r.text = j.at("text").get<std::string>();
+  r.right = j.at("right").get<bool>();
+  r.confidence = j.at("confidence").get<double>();
+  r.probability = j.at("probability").get<double>();
+  r.evidence.engine_confidence = j.at("engine_confidence").get<double>();
+  r.evidence.least_character_confidence = j.at("least_character_confidence").get<double>();
+  r.evidence.repair_cost = j.at("repair_cost").get<double>();
+  r.evidence.readings_taken = j.at("readings_taken").get<int>();
+  r.evidence.readings_agreeing = j.at("readings_agreeing").get<int>();
+  r.evidence.text_height = j.at("text_height").get<double>();
+  r.evidence.catalog_cost = j.at("catalog_cost").get<double>();
+  r.evidence.catalog_matched = j.at("catalog_matched").get<bool>();
+  return r;
+}
+
 namespace {
 
 // the table, and the readings at or above 0.8 (the target: at most 1% of them wrong)
@@ -517,13 +547,8 @@ nlohmann::json reliability_json(const std::vector<std::pair<double, bool>>& read
   for (const ReliabilityBin& b : reliability_table(readings)) {
     bins.push_back({{"low", b.low}, {"high", b.high}, {"readings", b.readings}, {"right", b.right}});
   }
-  int confident = 0, confident_right = 0;
-  for (const auto& [confidence, right] : readings) {
-    if (confidence < 0.8) continue;
-    ++confident;
-    confident_right += right ? 1 : 0;
-  }
-  return {{"bins", bins}, {"confident_readings", confident}, {"confident_right", confident_right}};
+  const ConfidentReadings confident = confident_readings(readings);
+  return {{"bins", bins}, {"confident_readings", confident.readings}, {"confident_right", confident.right}};
 }
 
 // each scored reading's probability of `mode`, and whether it was right
@@ -619,21 +644,13 @@ std::string format_table(const VisionEvaluation& e, const std::string& engine) {
   for (const auto& [name, readings] :
        {std::pair<std::string, const std::vector<std::pair<double, bool>>*>{"as read", &e.as_read_confidence},
         {"with catalog", &e.with_catalog_confidence}}) {
-    int confident = 0, right = 0;
-    for (const auto& [confidence, ok] : *readings) {
-      confident += confidence >= 0.8 ? 1 : 0;
-      right += confidence >= 0.8 && ok ? 1 : 0;
-    }
-    row("readings of confidence >= 0.8 right, " + name, ratio(right, confident), "-");
+    const ConfidentReadings confident = confident_readings(*readings);
+    row("readings of confidence >= 0.8 right, " + name, ratio(confident.right, confident.readings), "-");
   }
   for (const auto& [name, mode] :
        {std::pair<std::string, std::string>{"as read", "as_read"}, {"with catalog", "with_catalog"}}) {
-    int confident = 0, right = 0;
-    for (const auto& [probability, ok] : scored_probabilities(e, mode)) {
-      confident += probability >= 0.8 ? 1 : 0;
-      right += probability >= 0.8 && ok ? 1 : 0;
-    }
-    row("readings of probability >= 0.8 right, " + name, ratio(right, confident), "-");
+    const ConfidentReadings confident = confident_readings(scored_probabilities(e, mode));
+    row("readings of probability >= 0.8 right, " + name, ratio(confident.right, confident.readings), "-");
   }
   for (const std::string& note : e.notes) out += "note: " + note + "\n";
   return out;

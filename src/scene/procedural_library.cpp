@@ -378,8 +378,10 @@ LabelParameters read_label_parameters(const YamlFields& f) {
   p.min_text_pixels = f.integer_in("min_text_pixels", p.min_text_pixels, 1, 64);
   if (f.has("variety")) {
     p.variety = f.node()["variety"].IsScalar() ? f.node()["variety"].Scalar() : std::string();
-    if (p.variety != "none" && p.variety != "development" && p.variety != "held_out") {
-      f.fail("variety", "expected none, development or held_out");
+    try {
+      if (p.variety != "none") label_variety(p.variety);
+    } catch (const InputError& e) {
+      f.fail("variety", e.what());
     }
     if (p.variety != "none" && f.has("fonts"))
       f.fail("fonts", "a label variety draws its own fonts; give one or the other");

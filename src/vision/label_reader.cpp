@@ -112,9 +112,8 @@ long glyph_capacity(const cv::Mat& line, double character_width) {
 
 // whether the engine read more characters on a line than its glyphs hold: it read one glyph
 // twice (".O088" for ".O88")
-bool more_characters_than_glyphs(const cv::Mat& line, const std::string& text, double character_width) {
+bool more_characters_than_glyphs(long held, const std::string& text) {
   const auto characters = std::count_if(text.begin(), text.end(), [](char c) { return c != ' '; });
-  const long held = glyph_capacity(line, character_width);
   return held > 0 && characters > held;
 }
 
@@ -825,9 +824,9 @@ void parse_lines(LabelReading& reading, double repair_max_cost) {
 
 }  // namespace
 
-std::vector<LineReading> LabelReader::read_first_line(const cv::Mat& line, int count) const {
+std::vector<LineReading> LabelReader::read_first_line(const cv::Mat& line, long glyph_capacity, int count) const {
   constexpr long kMaxClassLetters = 3;  // LC classes are one to three letters
-  if (glyph_capacity(line, parameters_.character_width) <= kMaxClassLetters) return {read_line(line, 0, count)};
+  if (glyph_capacity <= kMaxClassLetters) return {read_line(line, 0, count)};
   const LineReading read = engine_.read_line(line, kCutters);
   // the letters run to the first digit after one letter at least; the number from there
   std::size_t start = 0;
@@ -878,15 +877,15 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
                              ? widened_line(grey, label, height, threshold, my, bands[i],
                                             parameters_.widened_line_share, parameters_.line_padding)
                              : line_image(binary, bands[i], parameters_.line_padding);
+    const long held = line.empty() ? 0 : glyph_capacity(line, parameters_.character_width);
     LineReading read;
     if (i == 0 && !line.empty()) {
-      std::vector<LineReading> first = read_first_line(line, count);
+      std::vector<LineReading> first = read_first_line(line, held, count);
       if (first.size() == 2) {
         shift = 1;
-        const double believed =
-            more_characters_than_glyphs(line, first[0].text + first[1].text, parameters_.character_width)
-                ? 0.5 * first[0].confidence
-                : first[0].confidence;
+        const double believed = more_characters_than_glyphs(held, first[0].text + first[1].text)
+                                    ? 0.5 * first[0].confidence
+                                    : first[0].confidence;
         for (const LineReading& part : first) {
           reading.lines.push_back(part.text);
           least_character = std::min(least_character, least_character_confidence(part));
@@ -902,9 +901,8 @@ LabelReading LabelReader::read_at(const cv::Mat& grey, const LabelQuad& label, d
     // below the class number, a word gap the engine read no space for parts two cutters
     if (index >= 2) read = with_word_spaces(read, bands[i].second - bands[i].first, parameters_.min_word_gap);
     reading.lines.push_back(line.empty() ? read.text : undo_shape_misreads(line, read, index, lines));
-    const double believed = !line.empty() && more_characters_than_glyphs(line, read.text, parameters_.character_width)
-                                ? 0.5 * read.confidence
-                                : read.confidence;
+    const double believed =
+        !line.empty() && more_characters_than_glyphs(held, read.text) ? 0.5 * read.confidence : read.confidence;
     worst = std::min(worst, read.text.empty() ? 0.0 : believed);
     least_character = std::min(least_character, read.text.empty() ? 0.0 : least_character_confidence(read));
   }

@@ -121,7 +121,8 @@ TEST(VisionCommandTest, CalibrateConfidenceNamesTheLineItCannotRead) {
   const std::filesystem::path file = dir.path() / "readings.jsonl";
   {
     std::ofstream out(file);
-    out << R"({"mode": "as_read", "right": true, "engine_confidence": 0.9, "least_character_confidence": 0.8,)"
+    out << R"({"seed": 1, "mode": "as_read", "truth": "QA76 .C15", "text": "QA76 .C15", "confidence": 0.9,)"
+        << R"( "probability": 0.9, "right": true, "engine_confidence": 0.9, "least_character_confidence": 0.8,)"
         << R"( "repair_cost": 0, "readings_taken": 1, "readings_agreeing": 1, "text_height": 12,)"
         << R"( "catalog_matched": false, "catalog_cost": 0})"
         << "\n"

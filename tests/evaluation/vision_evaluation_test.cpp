@@ -63,5 +63,34 @@ TEST(VisionEvaluationTest, TheRefereeNeedsTheSimulatorAndGoodOptions) {
   EXPECT_THAT(format_table(empty, "tesseract"), ::testing::HasSubstr("segmentation precision"));
 }
 
+TEST(VisionEvaluationTest, AScoredReadingReadsBackAsWritten) {
+  ScoredReading r;
+  r.seed = 7;
+  r.mode = "with_catalog";
+  r.truth = "QA76.73 .C15 1995";
+  r.text = "QA76.73 .C15 1995";
+  r.right = true;
+  r.confidence = 0.6;
+  r.probability = 0.97;
+  r.evidence.engine_confidence = 0.8;
+  r.evidence.least_character_confidence = 0.5;
+  r.evidence.repair_cost = 1.0;
+  r.evidence.readings_taken = 3;
+  r.evidence.readings_agreeing = 2;
+  r.evidence.text_height = 11.5;
+  r.evidence.catalog_matched = true;
+  r.evidence.catalog_cost = 0.5;
+  const ScoredReading back = ScoredReading::from_json(nlohmann::json::parse(r.to_json().dump()));
+  EXPECT_EQ(back.to_json(), r.to_json());
+  EXPECT_THROW(ScoredReading::from_json(nlohmann::json{{"mode", "as_read"}}), nlohmann::json::exception);
+}
+
+TEST(VisionEvaluationTest, ConfidentReadingsCountFromTheThresholdUp) {
+  const ConfidentReadings c = confident_readings({{0.79, true}, {0.8, true}, {0.95, false}, {1.0, true}});
+  EXPECT_EQ(c.readings, 3);
+  EXPECT_EQ(c.right, 2);
+  EXPECT_EQ(confident_readings({{0.5, true}}, 0.4).readings, 1);
+}
+
 }  // namespace
 }  // namespace librarian::evaluation

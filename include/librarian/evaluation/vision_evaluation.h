@@ -67,6 +67,9 @@ struct ScoredReading {
   vision::ReadingEvidence evidence;
   /// One flat object: the fields above and the evidence's, under their own names.
   nlohmann::json to_json() const;
+  /// The reading of one such object.
+  /// @throws nlohmann::json::exception for a field missing or of the wrong type.
+  static ScoredReading from_json(const nlohmann::json& j);
 };
 
 /// Counts and figures over all seeds.
@@ -132,6 +135,13 @@ struct ReliabilityBin {
 /// Ten bins of confidence, [0, 0.1) ... [0.9, 1.0] (the last closed): how often a reading of
 /// that confidence was right. A calibrated confidence has right / readings near the bin's middle.
 std::vector<ReliabilityBin> reliability_table(const std::vector<std::pair<double, bool>>& readings);
+
+/// The readings at or above `threshold` (#28's target: at most 1% of those at 0.8 wrong).
+struct ConfidentReadings {
+  int readings = 0;
+  int right = 0;
+};
+ConfidentReadings confident_readings(const std::vector<std::pair<double, bool>>& readings, double threshold = 0.8);
 
 /// Edit distance between two texts, spaces ignored (the wrong characters of a reading).
 int character_errors(const std::string& read, const std::string& truth);

@@ -195,9 +195,10 @@ class LabelReader {
   /// says its place was another's.
   LineReading read_line(const cv::Mat& line, int index, int count) const;
   /// The first of `count` lines: the class letters, or, where its glyphs hold more
-  /// characters than LC's three class letters, the letters and the class number printed on
-  /// one line ("QA76.73", "QA 76.73"), returned as the two lines they stand for.
-  std::vector<LineReading> read_first_line(const cv::Mat& line, int count) const;
+  /// characters (`glyph_capacity`) than LC's three class letters, the letters and the class
+  /// number printed on one line ("QA76.73", "QA 76.73"), returned as the two lines they
+  /// stand for.
+  std::vector<LineReading> read_first_line(const cv::Mat& line, long glyph_capacity, int count) const;
   std::optional<lcc::CatalogMatch> match_catalog(const LabelReading& reading) const;
 
   OcrEngine& engine_;
