@@ -89,6 +89,8 @@ nlohmann::json to_json(const bridge::ServeReport& r) {
           {"emergency_stops", r.emergency_stops},
           {"force_freezes", r.force_freezes},
           {"lost_commands", r.lost_commands},
+          {"slips", r.slips},
+          {"slipped_time_s", r.slipped_time},
           {"peak_joint_acceleration", r.peak_joint_acceleration},
           {"peak_force_n", r.peak_force},
           {"received", r.received.accepted},

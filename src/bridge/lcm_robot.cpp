@@ -3,10 +3,16 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <poll.h>
+
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <limits>
+#include <mutex>
 #include <optional>
+#include <thread>
 
 #include "librarian/bridge/conversions.h"
 #include "librarian/common/error.h"
@@ -52,12 +58,131 @@ const char* fault_name(std::int32_t fault) {
   }
 }
 
-// the client's end of the link: the latest of every state, and the bounded waits for them
+// the client's end of the link. A receiving thread keeps the latest of every state (reads see
+// the robot's newest word, however long the client thought) and streams the arm's and the
+// base's last commands on while the client is late with the next, for up to command_hold:
+// as a servo thread would. Everything the devices touch is under the session's lock.
 class ClientSession final : public LcmRobotLink {
  public:
   explicit ClientSession(LcmRobotOptions options)
       : options_(std::move(options)), link_(options_.provider, options_.channel_prefix) {
-    link_.subscribe<arm_status_t>(messages::kArmStatus, [this](const arm_status_t& m) { arm = m; });
+    subscribe();
+    receiver_ = std::thread([this] { receive(); });
+  }
+  ~ClientSession() override {
+    stopping_.store(true);
+    receiver_.join();
+  }
+  ClientSession(const ClientSession&) = delete;
+  ClientSession& operator=(const ClientSession&) = delete;
+
+  ChannelCounts totals() const override {
+    const std::lock_guard<std::mutex> held(mutex_);
+    return link_.totals();
+  }
+  bool lost() const override { return lost_.load(); }
+  const LcmRobotOptions& options() const { return options_; }
+
+  // the session's lock: every read of a state, every publish, every wait holds it
+  std::unique_lock<std::mutex> lock() const { return std::unique_lock<std::mutex>(mutex_); }
+
+  // the robot's time: the last arm status's stamp
+  hal::Time now() const { return arm ? from_utime(arm->utime) : hal::Time(0.0); }
+
+  // waits, the lock held, until `ready` holds, at most `seconds` of wall time; false when it
+  // did not
+  template <typename Ready>
+  bool wait(std::unique_lock<std::mutex>& held, double seconds, Ready ready) {
+    return changed_.wait_until(held, Clock::now() + to_ms(seconds), ready);
+  }
+
+  // the first message of a device, or a setup error that says where it was looked for
+  template <typename Ready>
+  void wait_first(const std::string& device, const messages::Channel& channel, Ready ready) {
+    std::unique_lock<std::mutex> held = lock();
+    if (wait(held, options_.connect_timeout, ready)) return;
+    throw hal::SetupError(
+        fmt::format("{}: nothing on {} within {} s on {}: is the robot's bridge or `librarian twin` running there?",
+                    device, link_.channel_name(channel), options_.connect_timeout, link_.provider()));
+  }
+
+  // asks a lockstep twin to step to `target` and waits for the arm's state there; a link
+  // that stays quiet is lost
+  bool advance_to(hal::Time target) {
+    std::unique_lock<std::mutex> held = lock();
+    if (lost_) return false;
+    librarian_msgs::step_request_t step{};
+    step.utime = to_utime(now());
+    step.target_utime = to_utime(target);
+    step.arm_command_sequence = last_arm_command;
+    link_.publish(messages::kStepRequest, step);
+    step_target_ = std::max(step_target_, step.target_utime);
+    const hal::Time arrived = target - hal::Duration(0.5 * options_.control_period);
+    if (wait(held, options_.link_timeout, [&] { return now() >= arrived; })) return true;
+    lose(messages::kArmStatus);
+    return false;
+  }
+
+  // triggers the cameras and waits, the lock held, for the pair they latch
+  bool grab(std::unique_lock<std::mutex>& held, hal::Readout readout) {
+    if (lost_) return false;
+    const std::int64_t last = pair ? pair->sequence : -1;
+    librarian_msgs::camera_trigger_t trigger{};
+    trigger.utime = to_utime(now());
+    trigger.readout = readout_code(readout);
+    link_.publish(messages::kCameraTrigger, trigger);
+    const std::int64_t asked = trigger.utime;
+    if (wait(held, options_.link_timeout, [&] {
+          return pair && pair->sequence != last && pair->utime >= asked && pair->readout == trigger.readout;
+        }))
+      return true;
+    lose(messages::kStereo);
+    return false;
+  }
+
+  // the client's own commands, the lock held: sent, and kept to be streamed on
+  bool send_arm(librarian_msgs::arm_command_t& m) {
+    if (!link_.publish(messages::kArmCommand, m)) return false;
+    last_arm_command = m.sequence;
+    arm_states_since_command = 0;
+    arm_sent_ = Sent<librarian_msgs::arm_command_t>{m, m.utime, m.utime};
+    return true;
+  }
+  bool send_base(librarian_msgs::base_twist_t& m) {
+    if (!link_.publish(messages::kBaseTwist, m)) return false;
+    base_sent_ = Sent<librarian_msgs::base_twist_t>{m, m.utime, m.utime};
+    return true;
+  }
+
+  // any other message, the lock held
+  template <typename Message>
+  bool publish(const messages::Channel& channel, Message& m) {
+    return link_.publish(channel, m);
+  }
+
+  std::int64_t last_arm_command = 0;  // the sequence of the client's last arm command
+  int arm_states_since_command = 0;   // newer arm states received since it was sent
+  std::optional<arm_status_t> arm;
+  std::optional<librarian_msgs::wrench_t> wrench;
+  std::optional<librarian_msgs::gripper_status_t> gripper;
+  std::optional<librarian_msgs::base_odometry_t> odometry;
+  std::optional<librarian_msgs::camera_info_t> info;
+  std::optional<librarian_msgs::stereo_image_t> pair;
+  std::optional<librarian_msgs::laser_scan_t> scan;
+
+ private:
+  template <typename Message>
+  struct Sent {
+    Message message;
+    std::int64_t sent_utime;      // the robot's time when the client sent it
+    std::int64_t streamed_utime;  // the robot's time it was last sent at, by the client or the stream
+  };
+
+  void subscribe() {
+    link_.subscribe<arm_status_t>(messages::kArmStatus, [this](const arm_status_t& m) {
+      if (!arm || m.utime > arm->utime) ++arm_states_since_command;
+      arm = m;
+    });
     link_.subscribe<librarian_msgs::wrench_t>(messages::kWrench,
                                               [this](const librarian_msgs::wrench_t& m) { wrench = m; });
     link_.subscribe<librarian_msgs::gripper_status_t>(
@@ -74,90 +199,60 @@ class ClientSession final : public LcmRobotLink {
     }
   }
 
-  ChannelCounts totals() const override { return link_.totals(); }
-  bool lost() const override { return lost_; }
-  const LcmRobotOptions& options() const { return options_; }
-  LcmLink& link() { return link_; }
-
-  // takes what has arrived, without waiting: a read sees the latest word
-  void pump() {
-    if (!lost_) link_.handle(std::chrono::milliseconds(0));
-  }
-
-  // the robot's time: the last arm status's stamp
-  hal::Time now() const { return arm ? from_utime(arm->utime) : hal::Time(0.0); }
-
-  // waits until `ready` holds, at most `seconds` of wall time; false when it did not
-  template <typename Ready>
-  bool wait(double seconds, Ready ready) {
-    const Clock::time_point deadline = Clock::now() + to_ms(seconds);
-    while (!ready()) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
-      if (left.count() <= 0 || !link_.handle(std::min(left, std::chrono::milliseconds(50)))) return ready();
+  // the receiving thread: waits for datagrams without the lock, handles them with it
+  void receive() {
+    while (!stopping_.load()) {
+      pollfd ready{link_.file_descriptor(), POLLIN, 0};
+      if (::poll(&ready, 1, 10) <= 0) continue;
+      {
+        const std::lock_guard<std::mutex> held(mutex_);
+        if (!link_.handle(std::chrono::milliseconds(0))) spdlog::error("lcm: the link failed to handle a datagram");
+        stream_commands();
+      }
+      changed_.notify_all();
     }
-    return true;
   }
 
-  // the first message of a device, or a setup error that says where it was looked for
-  template <typename Ready>
-  void wait_first(const std::string& device, const messages::Channel& channel, Ready ready) {
-    if (wait(options_.connect_timeout, ready)) return;
-    throw hal::SetupError(
-        fmt::format("{}: nothing on {} within {} s on {}: is the robot's bridge or `librarian twin` running there?",
-                    device, link_.channel_name(channel), options_.connect_timeout, link_.provider()));
+  // the last commands again, at the newest state, while the client is a cycle late or more
+  // and for at most command_hold since it sent them; never for states a step request asked
+  // for (a lockstep robot waits for the client's own)
+  void stream_commands() {
+    if (!arm || arm->utime <= step_target_) return;
+    const auto cycle = static_cast<std::int64_t>(std::llround(options_.control_period * 1e6));
+    const auto hold = static_cast<std::int64_t>(std::llround(options_.command_hold * 1e6));
+    const auto due = [&](auto& sent) {
+      const std::int64_t late = arm->utime - sent->sent_utime;
+      return late >= 2 * cycle && late <= hold && arm->utime > sent->streamed_utime;
+    };
+    if (arm_sent_ && due(arm_sent_)) {
+      librarian_msgs::arm_command_t m = arm_sent_->message;
+      m.utime = arm->utime;
+      for (int j = 0; j < 7; ++j) m.position[j] = arm->position[j] + m.velocity[j] * options_.control_period;
+      if (link_.publish(messages::kArmCommand, m)) arm_sent_->streamed_utime = arm->utime;
+    }
+    if (base_sent_ && due(base_sent_)) {
+      librarian_msgs::base_twist_t m = base_sent_->message;
+      m.utime = arm->utime;
+      if (link_.publish(messages::kBaseTwist, m)) base_sent_->streamed_utime = arm->utime;
+    }
   }
 
-  // asks a lockstep twin to step to `target` and waits for the arm's state there; a link
-  // that stays quiet is lost
-  bool advance_to(hal::Time target) {
-    if (lost_) return false;
-    librarian_msgs::step_request_t step{};
-    step.utime = to_utime(now());
-    step.target_utime = to_utime(target);
-    step.arm_command_sequence = last_arm_command;
-    link_.publish(messages::kStepRequest, step);
-    const hal::Time arrived = target - hal::Duration(0.5 * options_.control_period);
-    if (wait(options_.link_timeout, [&] { return now() >= arrived; })) return true;
-    lose(messages::kArmStatus);
-    return false;
-  }
-
-  // triggers the cameras and waits for the pair they latch
-  bool grab(hal::Readout readout) {
-    if (lost_) return false;
-    const std::int64_t last = pair ? pair->sequence : -1;
-    librarian_msgs::camera_trigger_t trigger{};
-    trigger.utime = to_utime(now());
-    trigger.readout = readout_code(readout);
-    link_.publish(messages::kCameraTrigger, trigger);
-    const std::int64_t asked = trigger.utime;
-    if (wait(options_.link_timeout, [&] {
-          return pair && pair->sequence != last && pair->utime >= asked && pair->readout == trigger.readout;
-        }))
-      return true;
-    lose(messages::kStereo);
-    return false;
-  }
-
-  std::int64_t last_arm_command = 0;  // the sequence of the last arm command sent
-  std::optional<arm_status_t> arm;
-  std::optional<librarian_msgs::wrench_t> wrench;
-  std::optional<librarian_msgs::gripper_status_t> gripper;
-  std::optional<librarian_msgs::base_odometry_t> odometry;
-  std::optional<librarian_msgs::camera_info_t> info;
-  std::optional<librarian_msgs::stereo_image_t> pair;
-  std::optional<librarian_msgs::laser_scan_t> scan;
-
- private:
   void lose(const messages::Channel& channel) {
-    lost_ = true;
+    lost_.store(true);
     spdlog::error("lcm: nothing on {} for {} s on {}: the link to the robot is lost", link_.channel_name(channel),
                   options_.link_timeout, link_.provider());
   }
 
   LcmRobotOptions options_;
+  mutable std::mutex mutex_;
+  std::condition_variable changed_;  // notified after each datagram handled
   LcmLink link_;
-  bool lost_ = false;
+  std::optional<Sent<librarian_msgs::arm_command_t>> arm_sent_;
+  std::optional<Sent<librarian_msgs::base_twist_t>> base_sent_;
+  std::int64_t step_target_ = std::numeric_limits<std::int64_t>::min();  // the latest step asked for
+  std::atomic<bool> lost_{false};
+  std::atomic<bool> stopping_{false};
+  std::thread receiver_;
 };
 
 class LcmArm final : public hal::Arm {
@@ -182,18 +277,20 @@ class LcmArm final : public hal::Arm {
  protected:
   void on_configure() override {
     session_->wait_first(name(), messages::kArmStatus, [&] { return session_->arm.has_value(); });
+    const auto held = session_->lock();
     copy_state();
   }
   void on_activate() override { command_.setZero(); }
   void on_deactivate() override {
     command_.setZero();
+    const auto held = session_->lock();
     if (session_->arm) send();
   }
   hal::ReturnStatus on_read(hal::Time, hal::Duration) override {
-    session_->pump();
+    const auto held = session_->lock();
     if (session_->lost() || !session_->arm) return hal::ReturnStatus::error;
     copy_state();
-    if (session_->arm->fault != arm_status_t::FAULT_NONE) {
+    if (session_->arm->fault != arm_status_t::FAULT_NONE && !expiry_excused(*session_->arm)) {
       if (session_->arm->fault != reported_fault_)
         spdlog::error("lcm arm: the arm reports {}", fault_name(session_->arm->fault));
       reported_fault_ = session_->arm->fault;
@@ -202,6 +299,7 @@ class LcmArm final : public hal::Arm {
     return hal::ReturnStatus::ok;
   }
   hal::ReturnStatus on_write(hal::Time, hal::Duration) override {
+    const auto held = session_->lock();
     return session_->lost() || !send() ? hal::ReturnStatus::error : hal::ReturnStatus::ok;
   }
 
@@ -213,7 +311,14 @@ class LcmArm final : public hal::Arm {
     state_.velocity = Eigen::Map<const Eigen::VectorXd>(m.velocity, 7);
     state_.effort = Eigen::Map<const Eigen::VectorXd>(m.effort, 7);
   }
-  // the velocity, and where it takes the joints by the next cycle
+  // an expiry that is not the client's fault: the arm was told to hold still (no command
+  // need stream then: the client may think for as long as it likes), or the state came within
+  // the deadline's count of states after a command, before the robot had taken it
+  bool expiry_excused(const arm_status_t& m) const {
+    if (m.fault != arm_status_t::FAULT_COMMAND_EXPIRED || !sent_) return false;
+    return sent_still_ || session_->arm_states_since_command <= session_->options().expiry_cycles;
+  }
+  // the velocity, and where it takes the joints by the next cycle; the session's lock held
   bool send() {
     librarian_msgs::arm_command_t m{};
     m.utime = to_utime(session_->now());
@@ -221,9 +326,10 @@ class LcmArm final : public hal::Arm {
       m.velocity[j] = command_[j];
       m.position[j] = session_->arm->position[j] + command_[j] * session_->options().control_period;
     }
-    const bool sent = session_->link().publish(messages::kArmCommand, m);
-    if (sent) session_->last_arm_command = m.sequence;
-    return sent;
+    if (!session_->send_arm(m)) return false;
+    sent_ = true;
+    sent_still_ = command_.isZero(0.0);
+    return true;
   }
 
   std::shared_ptr<ClientSession> session_;
@@ -231,6 +337,8 @@ class LcmArm final : public hal::Arm {
   Eigen::VectorXd velocity_limits_;
   Eigen::VectorXd command_;
   hal::JointState state_;
+  bool sent_ = false;        // whether a command has been sent
+  bool sent_still_ = false;  // whether the last command sent was to hold still
   std::int32_t reported_fault_ = arm_status_t::FAULT_NONE;
 };
 
@@ -250,20 +358,23 @@ class LcmBase final : public hal::MobileBase {
  protected:
   void on_configure() override {
     session_->wait_first(name(), messages::kBaseOdometry, [&] { return session_->odometry.has_value(); });
+    const auto held = session_->lock();
     copy();
   }
   void on_activate() override { command_ = {}; }
   void on_deactivate() override {
     command_ = {};
+    const auto held = session_->lock();
     send();
   }
   hal::ReturnStatus on_read(hal::Time, hal::Duration) override {
-    session_->pump();
+    const auto held = session_->lock();
     if (session_->lost() || !session_->odometry || session_->odometry->fault != 0) return hal::ReturnStatus::error;
     copy();
     return hal::ReturnStatus::ok;
   }
   hal::ReturnStatus on_write(hal::Time, hal::Duration) override {
+    const auto held = session_->lock();
     return session_->lost() || !send() ? hal::ReturnStatus::error : hal::ReturnStatus::ok;
   }
 
@@ -272,13 +383,14 @@ class LcmBase final : public hal::MobileBase {
     const librarian_msgs::base_odometry_t& m = *session_->odometry;
     odometry_ = {from_utime(m.utime), {m.x, m.y, m.yaw}, {m.vx, m.vy, m.wz}};
   }
+  // the session's lock held
   bool send() {
     librarian_msgs::base_twist_t m{};
     m.utime = to_utime(session_->now());
     m.vx = command_.vx;
     m.vy = command_.vy;
     m.wz = command_.wz;
-    return session_->link().publish(messages::kBaseTwist, m);
+    return session_->send_base(m);
   }
 
   std::shared_ptr<ClientSession> session_;
@@ -303,11 +415,13 @@ class LcmGripper final : public hal::Gripper {
  protected:
   void on_configure() override {
     session_->wait_first(name(), messages::kGripperStatus, [&] { return session_->gripper.has_value(); });
+    const auto held = session_->lock();
     copy();
   }
   void on_activate() override { has_command_ = false; }
   void on_deactivate() override { has_command_ = false; }
   hal::ReturnStatus on_read(hal::Time, hal::Duration) override {
+    const auto held = session_->lock();
     if (session_->lost() || !session_->gripper || session_->gripper->fault != 0) return hal::ReturnStatus::error;
     copy();
     return hal::ReturnStatus::ok;
@@ -315,12 +429,13 @@ class LcmGripper final : public hal::Gripper {
   hal::ReturnStatus on_write(hal::Time, hal::Duration) override {
     if (session_->lost()) return hal::ReturnStatus::error;
     if (!has_command_) return hal::ReturnStatus::ok;
+    const auto held = session_->lock();
     librarian_msgs::gripper_command_t m{};
     m.utime = to_utime(session_->now());
     m.width = command_.width;
     m.speed = command_.speed;
     m.max_force = command_.force;
-    return session_->link().publish(messages::kGripperCommand, m) ? hal::ReturnStatus::ok : hal::ReturnStatus::error;
+    return session_->publish(messages::kGripperCommand, m) ? hal::ReturnStatus::ok : hal::ReturnStatus::error;
   }
 
  private:
@@ -346,9 +461,11 @@ class LcmWristSensor final : public hal::ForceTorqueSensor {
  protected:
   void on_configure() override {
     session_->wait_first(name(), messages::kWrench, [&] { return session_->wrench.has_value(); });
+    const auto held = session_->lock();
     copy();
   }
   hal::ReturnStatus on_read(hal::Time, hal::Duration) override {
+    const auto held = session_->lock();
     if (session_->lost() || !session_->wrench || session_->wrench->status != 0) return hal::ReturnStatus::error;
     copy();
     return hal::ReturnStatus::ok;
@@ -382,7 +499,9 @@ class LcmStereoCamera final : public hal::StereoCamera {
   }
   hal::Readout readout() const override { return readout_; }
   hal::ReturnStatus grab() override {
-    if (state() != hal::LifecycleState::active || !session_->grab(readout_)) return hal::ReturnStatus::error;
+    if (state() != hal::LifecycleState::active) return hal::ReturnStatus::error;
+    std::unique_lock<std::mutex> held = session_->lock();
+    if (!session_->grab(held, readout_)) return hal::ReturnStatus::error;
     const hal::StereoCalibration& expected = calibration(readout_);
     if (!from_stereo_image(*session_->pair, left_, right_) || left_.cols != expected.left.width ||
         left_.rows != expected.left.height) {
@@ -406,6 +525,7 @@ class LcmStereoCamera final : public hal::StereoCamera {
       full_factor_ = 2;
     } else {
       session_->wait_first(name(), messages::kCameraInfo, [&] { return session_->info.has_value(); });
+      const auto held = session_->lock();
       std::string why;
       const std::optional<hal::StereoCalibration> c = from_camera_info(*session_->info, &why);
       if (!c) throw hal::SetupError(name() + ": the calibration on LIBRARIAN_CAMERA_INFO is no calibration: " + why);
@@ -437,7 +557,7 @@ class LcmLaserScanner final : public hal::LaserScanner {
       : hal::LaserScanner("lcm laser"), session_(std::move(session)) {}
 
   bool take_scan(hal::LaserScan& scan) override {
-    session_->pump();
+    const auto held = session_->lock();
     if (!session_->scan || session_->scan->utime <= taken_utime_) return false;
     taken_utime_ = session_->scan->utime;
     std::string why;
@@ -468,9 +588,12 @@ class LcmLaserScanner final : public hal::LaserScanner {
 class LcmClock final : public hal::Clock {
  public:
   explicit LcmClock(std::shared_ptr<ClientSession> session) : session_(std::move(session)) {}
-  hal::Time now() const override { return session_->now(); }
+  hal::Time now() const override {
+    const auto held = session_->lock();
+    return session_->now();
+  }
   hal::ReturnStatus wait_until(hal::Time time) override {
-    if (time - session_->now() <= hal::Duration(0.5 * session_->options().control_period))
+    if (time - now() <= hal::Duration(0.5 * session_->options().control_period))
       return session_->lost() ? hal::ReturnStatus::error : hal::ReturnStatus::ok;
     return session_->advance_to(time) ? hal::ReturnStatus::ok : hal::ReturnStatus::error;
   }
@@ -487,6 +610,8 @@ void check_options(const LcmRobotOptions& o) {
   require(o.connect_timeout > 0.0 && o.connect_timeout <= 600.0, "connect_timeout must be in (0, 600] s");
   require(o.link_timeout > 0.0 && o.link_timeout <= 60.0, "link_timeout must be in (0, 60] s");
   require(o.control_period >= 0.0005 && o.control_period <= 0.02, "control_period must be in [0.0005, 0.02] s");
+  require(o.expiry_cycles >= 1 && o.expiry_cycles <= 1000, "expiry_cycles must be in [1, 1000]");
+  require(o.command_hold >= 0.0 && o.command_hold <= 1.0, "command_hold must be in [0, 1] s");
   require(o.force_range > 0.0 && o.torque_range > 0.0, "force_range and torque_range must be positive");
   require(o.gripper_max_force > 0.0, "gripper_max_force must be positive");
   const hal::Pose2d& m = o.laser_mount;
@@ -568,14 +693,17 @@ drivers::VideoCaptureStereoConfig video_capture_config(const YamlFields& d) {
 LcmRobotOptions lcm_robot_options(const YAML::Node& config, const std::string& source) {
   const YamlFields f(config.IsDefined() && !config.IsNull() ? config : YAML::Node(YAML::NodeType::Map),
                      source.empty() ? "lcm backend configuration" : source, "");
-  f.allow_only({"provider", "channel_prefix", "connect_timeout", "link_timeout", "control_period", "calibration",
-                "force_range", "torque_range", "gripper_max_force", "wrist_sensor", "camera", "laser", "laser_mount"});
+  f.allow_only({"provider", "channel_prefix", "connect_timeout", "link_timeout", "control_period", "expiry_cycles",
+                "command_hold", "calibration", "force_range", "torque_range", "gripper_max_force", "wrist_sensor",
+                "camera", "laser", "laser_mount"});
   LcmRobotOptions o;
   o.provider = f.text("provider", o.provider);
   o.channel_prefix = f.text("channel_prefix", o.channel_prefix);
   o.connect_timeout = f.number_in("connect_timeout", o.connect_timeout, 1e-3, 600.0);
   o.link_timeout = f.number_in("link_timeout", o.link_timeout, 1e-3, 60.0);
   o.control_period = f.number_in("control_period", o.control_period, 0.0005, 0.02);
+  o.expiry_cycles = f.integer_in("expiry_cycles", o.expiry_cycles, 1, 1000);
+  o.command_hold = f.number_in("command_hold", o.command_hold, 0.0, 1.0);
   o.calibration = f.text("calibration", o.calibration);
   o.force_range = f.number_in("force_range", o.force_range, 1e-3, 1e5);
   o.torque_range = f.number_in("torque_range", o.torque_range, 1e-3, 1e5);

@@ -78,13 +78,12 @@ class RobotServer::Impl {
     take_scan();
     publish_state();
     last_heard_ = WallClock::now();
-    const WallClock::time_point wall_start = WallClock::now();
-    const hal::Time robot_start = robot_.clock->now();
+    pace_origin_ = {WallClock::now(), robot_.clock->now()};
     while (!stop.load() && report_.failure.empty() && !idle()) {
       if (options_.stepping == Stepping::lockstep) {
         serve_lockstep();
       } else {
-        serve_paced(wall_start, robot_start);
+        serve_paced();
       }
       if (WallClock::now() - last_info_ >= kInfoPeriod) publish_info();
     }
@@ -348,11 +347,21 @@ class RobotServer::Impl {
     }
   }
 
-  void serve_paced(WallClock::time_point wall_start, hal::Time robot_start) {
+  // one cycle, then the rest of its wall time listening; a twin behind the wall clock by more
+  // than a cycle (a render, a slow step) does not race to catch up, which would let its
+  // client's commands expire: its robot time stands still for the time it lost
+  void serve_paced() {
     link_.handle(std::chrono::milliseconds(0));
     step_to(robot_.clock->now() + hal::Duration(options_.control_period));
-    const auto due = wall_start + std::chrono::duration_cast<WallClock::duration>(std::chrono::duration<double>(
-                                      (robot_.clock->now() - robot_start).count() / options_.pace));
+    const std::chrono::duration<double> cycle(options_.control_period / options_.pace);
+    auto due = wall_due();
+    const auto behind = WallClock::now() - due;
+    if (behind > cycle) {
+      ++report_.slips;
+      report_.slipped_time += std::chrono::duration<double>(behind).count();
+      pace_origin_.wall += std::chrono::duration_cast<WallClock::duration>(behind);
+      due = wall_due();
+    }
     // the rest of the cycle listens, so commands are taken as they come
     while (WallClock::now() < due) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(due - WallClock::now());
@@ -362,6 +371,12 @@ class RobotServer::Impl {
       }
       link_.handle(left);
     }
+  }
+  // when the wall clock reaches the robot's time, at the pace
+  WallClock::time_point wall_due() const {
+    const double robot_seconds = (robot_.clock->now() - pace_origin_.robot).count();
+    return pace_origin_.wall + std::chrono::duration_cast<WallClock::duration>(
+                                   std::chrono::duration<double>(robot_seconds / options_.pace));
   }
 
   // every state of this instant; the arm's last, so that a client that has its stamp has the
@@ -455,6 +470,10 @@ class RobotServer::Impl {
   WallClock::time_point last_heard_;
   WallClock::time_point last_state_;
   WallClock::time_point last_info_;
+  struct PaceOrigin {
+    WallClock::time_point wall;
+    hal::Time robot{0.0};
+  } pace_origin_;  // paced: the wall and robot times that the pace counts from
 };
 
 RobotServer::RobotServer(hal::Robot& robot, RobotServerOptions options)

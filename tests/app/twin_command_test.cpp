@@ -91,6 +91,30 @@ TEST(TwinCommandTest, AGraspOnDriverLcmAgainstTheLockstepTwinEndsAsOnDriverSim) 
   EXPECT_EQ(report["lost_commands"].get<int>(), 0);
 }
 
+TEST(TwinCommandTest, AGraspOnDriverLcmAgainstAPacedTwinHoldsTheBook) {
+  TempDir dir("twin_paced_grasp");
+  write_catalog(dir);
+  // the twin on the wall clock at a quarter speed, as a slower simulator runs: its renders stop its
+  // time, and the client's receiving thread carries the arm's command over the frames it
+  // processes. A deadline of 10 cycles, not 3: a test beside others is no real-time process.
+  const Link link(dir, "connect_timeout: 60\nexpiry_cycles: 10\n");
+  BackgroundCommand twin(std::string("twin --seed 1 --book \"") + kBook +
+                         "\" --setup-error 0 --pace 0.25 --expiry-cycles 10 --idle-exit 3 --channel-prefix " +
+                         link.prefix + " --provider '" + link.provider + "'");
+  const auto lcm = run_librarian(lcm_grasp_arguments(link, dir));
+  ASSERT_EQ(lcm.exit_code, 0) << lcm.stdout_text << lcm.stderr_text << twin.stderr_so_far();
+  const auto served = twin.wait(30.0);
+  ASSERT_TRUE(served) << "the twin did not end after its client";
+  ASSERT_EQ(served->exit_code, 0) << served->stderr_text;
+
+  const nlohmann::json l = nlohmann::json::parse(lcm.stdout_text);
+  EXPECT_TRUE(l["success"].get<bool>()) << l["reason"];
+  const nlohmann::json report = nlohmann::json::parse(served->stdout_text);
+  EXPECT_GT(report["frames"].get<int>(), 5);
+  EXPECT_GE(report["slips"].get<int>(), 1);  // a render takes longer than a cycle
+  EXPECT_EQ(report["refused_commands"].get<int>(), 0);
+}
+
 // the fetch tests' request on the library floor, seed 1 (development): on A2 module 0 shelf 3
 constexpr const char* kFetchBook = "HC9382.23 .D5 1951 v.5";
 

@@ -4,13 +4,18 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <optional>
 #include <thread>
 
+#include "librarian/bridge/conversions.h"
+#include "librarian/bridge/lcm_link.h"
 #include "librarian/kinematics/librarian_arm.h"
+#include "librarian_msgs/camera_trigger_t.hpp"
 #include "support/fake_rdt_sensor.h"
 #include "support/fake_robot.h"
 #include "support/input_error.h"
 #include "support/served_robot.h"
+#include "support/warning_guard.h"
 
 namespace librarian::bridge {
 namespace {
@@ -145,6 +150,99 @@ TEST(LcmRobotTest, CommandsTheArmCannotTakeAreRefusedBeforeTheyGoOut) {
     EXPECT_EQ(server.stop().refused_commands, 0);
   }
   served.stop();
+}
+
+// a paced fake robot served from a thread, and a client of it, started
+struct PacedClient {
+  std::shared_ptr<testing::FakeWorld> world = std::make_shared<testing::FakeWorld>();
+  const kinematics::ArmModel arm = kinematics::librarian_arm_model();
+  hal::Robot served;
+  std::unique_ptr<testing::ServedRobot> server;
+  hal::Robot client;
+
+  explicit PacedClient(double command_hold = LcmRobotOptions{}.command_hold)
+      : served(testing::make_fake_robot(world, arm, Eigen::VectorXd::Constant(7, 0.2))) {
+    served.start();
+    RobotServerOptions so;
+    so.channel_prefix = testing::unique_channel_prefix();
+    so.provider = testing::test_provider();
+    so.stepping = Stepping::paced;
+    so.expiry_cycles = 10;  // 20 ms: a test beside others is no real-time process
+    server = std::make_unique<testing::ServedRobot>(served, so);
+    LcmRobotOptions co = server->client_options();
+    co.command_hold = command_hold;
+    co.expiry_cycles = so.expiry_cycles;
+    client = make_lcm_robot(co);
+    client.start();
+  }
+  ~PacedClient() {
+    client.stop();
+    server->stop();
+    served.stop();
+  }
+  // `cycles` control cycles of `velocity`: read, command, write, wait; the first that fails
+  hal::ReturnStatus drive(const Eigen::VectorXd& velocity, int cycles) {
+    const hal::Duration dt(0.002);
+    for (int i = 0; i < cycles; ++i) {
+      if (client.read_all(client.clock->now(), dt) != hal::ReturnStatus::ok) return hal::ReturnStatus::error;
+      client.arm->set_velocity_command(velocity);
+      if (client.write_all(client.clock->now(), dt) != hal::ReturnStatus::ok) return hal::ReturnStatus::error;
+      client.clock->wait_until(client.clock->now() + dt);
+    }
+    return client.read_all(client.clock->now(), dt);
+  }
+  // `seconds` of wall time in which the client sends nothing, then the robot's latest word
+  void think(double seconds) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+    client.clock->wait_until(client.clock->now() + hal::Duration(0.002));
+  }
+};
+
+Eigen::VectorXd moving() {
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(7);
+  v[2] = 0.05;
+  return v;
+}
+
+TEST(LcmRobotTest, AnArmToldToHoldStillMayWaitPastTheDeadlineButAMotionMayNot) {
+  testing::AllowWarnings expected;  // the robot says its commands expired
+  PacedClient p;
+  ASSERT_EQ(p.drive(Eigen::VectorXd::Zero(7), 5), hal::ReturnStatus::ok);
+  p.think(0.3);  // 150 cycles, past command_hold: the arm stops, as it already has
+  EXPECT_EQ(p.drive(moving(), 20), hal::ReturnStatus::ok);
+  EXPECT_EQ(p.drive(Eigen::VectorXd::Zero(7), 5), hal::ReturnStatus::ok);
+  EXPECT_EQ(p.drive(moving(), 10), hal::ReturnStatus::ok);
+  p.think(0.3);  // a motion's command gone stale past command_hold: the arm stopped short
+  EXPECT_EQ(p.client.read_all(p.client.clock->now(), hal::Duration(0.002)), hal::ReturnStatus::error);
+  p.client.stop();
+  EXPECT_GE(p.server->stop().expirations, 2);
+}
+
+TEST(LcmRobotTest, AMotionsCommandStaysFreshWhileTheClientWaitsForAFrame) {
+  testing::AllowWarnings expected;  // the server says its cameras failed
+  PacedClient p(0.3);
+  p.world->camera_fails = true;  // the test sends the frame, late, as a camera's exposure is
+  LcmLink camera(p.server->client_options().provider, p.server->prefix());
+  std::optional<librarian_msgs::camera_trigger_t> trigger;
+  camera.subscribe<librarian_msgs::camera_trigger_t>(messages::kCameraTrigger,
+                                                     [&](const librarian_msgs::camera_trigger_t& m) { trigger = m; });
+  std::thread late_frame([&] {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (!trigger && std::chrono::steady_clock::now() < give_up) camera.handle(std::chrono::milliseconds(10));
+    if (!trigger) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // 50 control cycles, within command_hold
+    const cv::Mat image(240, 640, CV_8UC3, cv::Scalar(60, 60, 60));
+    librarian_msgs::stereo_image_t pair =
+        to_stereo_image(image, image, from_utime(trigger->utime), hal::Readout::decimated);
+    camera.publish(messages::kStereo, pair);
+  });
+  ASSERT_EQ(p.drive(moving(), 10), hal::ReturnStatus::ok);
+  EXPECT_EQ(p.client.camera->grab(), hal::ReturnStatus::ok);
+  late_frame.join();
+  EXPECT_EQ(p.drive(moving(), 10), hal::ReturnStatus::ok);
+  EXPECT_EQ(p.drive(Eigen::VectorXd::Zero(7), 5), hal::ReturnStatus::ok);
+  // the arm moved on through the wait: some 70 cycles at 0.05 rad/s (30 had it stopped)
+  EXPECT_GT(p.client.arm->joint_state().position[2] - 0.2, 0.05 * 0.002 * 50);
 }
 
 }  // namespace

@@ -258,6 +258,24 @@ TEST(RobotServerTest, WithoutAFreshCommandTheArmStopsWithinTheDeadline) {
   EXPECT_LE(moved, 0.2 * 0.002 * 4 + 1e-9);
 }
 
+TEST(RobotServerTest, APacedRobotBehindTheWallClockStandsStillRatherThanRacingToCatchUp) {
+  testing::AllowWarnings expected;  // the arm's commands expire once the client has stopped
+  Served s;
+  s.world->grab_wall_time = 0.3;  // a render that holds the server's thread
+  ServedRobot server(s.robot, options(Stepping::paced));
+  hal::Robot client = started_client(server);
+  ASSERT_EQ(drive(client, Eigen::VectorXd::Zero(7), 5), hal::ReturnStatus::ok);
+  ASSERT_EQ(client.camera->grab(), hal::ReturnStatus::ok);
+  ASSERT_EQ(client.read_all(client.clock->now(), hal::Duration(0.002)), hal::ReturnStatus::ok);
+  // racing, the robot would be the render's 0.3 s past the frame by now
+  EXPECT_LT((client.clock->now() - client.camera->grab_stamp()).count(), 0.15);
+  ASSERT_EQ(drive(client, Eigen::VectorXd::Zero(7), 5), hal::ReturnStatus::ok);
+  client.stop();
+  const ServeReport& report = server.stop();
+  EXPECT_GE(report.slips, 1);
+  EXPECT_GE(report.slipped_time, 0.25);
+}
+
 // cycles of `velocity` whatever the reads say: commands and steps go on
 void push(hal::Robot& client, const Eigen::VectorXd& velocity, int cycles) {
   for (int i = 0; i < cycles; ++i) {

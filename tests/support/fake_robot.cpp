@@ -1,6 +1,8 @@
 #include "support/fake_robot.h"
 
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
@@ -141,6 +143,8 @@ class FakeCamera final : public hal::StereoCamera {
   hal::ReturnStatus grab() override {
     ++world_->grabs;
     if (world_->camera_fails || state() != hal::LifecycleState::active) return hal::ReturnStatus::error;
+    if (world_->grab_wall_time > 0.0)
+      std::this_thread::sleep_for(std::chrono::duration<double>(world_->grab_wall_time));
     const int scale = world_->readout == hal::Readout::full ? 2 : 1;
     cv::resize(world_->left, left_, cv::Size(), scale, scale, cv::INTER_NEAREST);
     cv::resize(world_->right, right_, cv::Size(), scale, scale, cv::INTER_NEAREST);

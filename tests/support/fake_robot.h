@@ -17,8 +17,9 @@ namespace librarian::testing {
 struct FakeWorld {
   cv::Mat left = cv::Mat(240, 640, CV_8UC3, cv::Scalar(128, 128, 128));
   cv::Mat right = cv::Mat(240, 640, CV_8UC3, cv::Scalar(128, 128, 128));
-  bool camera_fails = false;  ///< grab() returns error
-  int grabs = 0;              ///< grab()s so far
+  bool camera_fails = false;    ///< grab() returns error
+  int grabs = 0;                ///< grab()s so far
+  double grab_wall_time = 0.0;  ///< s of wall time a grab takes (a simulator's render)
   hal::Readout readout = hal::Readout::decimated;
   double time = 0.0;                                ///< s, advanced by the clock
   Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< N, what the wrist sensor reads

@@ -85,6 +85,8 @@ class LcmLink {
   /// The sum over every channel subscribed.
   ChannelCounts totals() const;
   const std::string& provider() const { return provider_; }
+  /// The socket LCM receives on, to wait for datagrams with poll() outside handle().
+  int file_descriptor() const { return lcm_->getFileno(); }
   std::string channel_name(const messages::Channel& channel) const;
 
  private:

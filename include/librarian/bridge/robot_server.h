@@ -74,6 +74,10 @@ struct ServeReport {
   std::int64_t force_freezes = 0;     ///< times the force limit froze the arm
   /// lockstep: steps whose arm command never came (lost on the way), taken with the one before
   std::int64_t lost_commands = 0;
+  /// paced: times the robot's time stood still because serving fell behind the wall clock by
+  /// more than a cycle (a render, a slow step), and the wall seconds it stood still in all
+  std::int64_t slips = 0;
+  double slipped_time = 0.0;
   double peak_joint_acceleration = 0.0;  ///< rad/s^2, the largest between commands taken
   double peak_force = 0.0;               ///< N, the largest force the wrist read
   ChannelCounts received;                ///< the link's counts over every channel
