@@ -5,6 +5,7 @@
 
 #include <poll.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cmath>
@@ -67,6 +68,7 @@ class ClientSession final : public LcmRobotLink {
   explicit ClientSession(LcmRobotOptions options)
       : options_(std::move(options)), link_(options_.provider, options_.channel_prefix) {
     subscribe();
+    socket_ = link_.file_descriptor();
     receiver_ = std::thread([this] { receive(); });
   }
   ~ClientSession() override {
@@ -144,7 +146,6 @@ class ClientSession final : public LcmRobotLink {
   bool send_arm(librarian_msgs::arm_command_t& m) {
     if (!link_.publish(messages::kArmCommand, m)) return false;
     last_arm_command = m.sequence;
-    arm_states_since_command = 0;
     arm_sent_ = Sent<librarian_msgs::arm_command_t>{m, m.utime, m.utime};
     return true;
   }
@@ -161,7 +162,13 @@ class ClientSession final : public LcmRobotLink {
   }
 
   std::int64_t last_arm_command = 0;  // the sequence of the client's last arm command
-  int arm_states_since_command = 0;   // newer arm states received since it was sent
+  // whether the arm's expiry, as it stands, is no fault of the client's: decided when the
+  // arm first reports it, by whether the client's last command then was to hold still (or
+  // there was none)
+  bool expiry_excused = false;
+  // an expiry in a motion that the client has not been told of: it may have commanded again
+  // (and cleared the fault) before it read a state that showed it
+  bool unreported_expiry = false;
   std::optional<arm_status_t> arm;
   std::optional<librarian_msgs::wrench_t> wrench;
   std::optional<librarian_msgs::gripper_status_t> gripper;
@@ -179,10 +186,7 @@ class ClientSession final : public LcmRobotLink {
   };
 
   void subscribe() {
-    link_.subscribe<arm_status_t>(messages::kArmStatus, [this](const arm_status_t& m) {
-      if (!arm || m.utime > arm->utime) ++arm_states_since_command;
-      arm = m;
-    });
+    link_.subscribe<arm_status_t>(messages::kArmStatus, [this](const arm_status_t& m) { take_arm_state(m); });
     link_.subscribe<librarian_msgs::wrench_t>(messages::kWrench,
                                               [this](const librarian_msgs::wrench_t& m) { wrench = m; });
     link_.subscribe<librarian_msgs::gripper_status_t>(
@@ -199,16 +203,44 @@ class ClientSession final : public LcmRobotLink {
     }
   }
 
-  // the receiving thread: waits for datagrams without the lock, handles them with it
+  void take_arm_state(const arm_status_t& m) {
+    const bool expired = m.fault == arm_status_t::FAULT_COMMAND_EXPIRED;
+    if (expired && (!arm || arm->fault != arm_status_t::FAULT_COMMAND_EXPIRED)) {
+      expiry_excused =
+          !arm_sent_ || std::all_of(std::begin(arm_sent_->message.velocity), std::end(arm_sent_->message.velocity),
+                                    [](double v) { return v == 0.0; });
+      if (!expiry_excused) unreported_expiry = true;
+    }
+    // a robot whose time went back has restarted: the steps asked of it before are void
+    if (arm && m.utime < arm->utime) step_target_ = std::numeric_limits<std::int64_t>::min();
+    // after any fault only the client's own next command moves the arm or the base again
+    if (m.fault != arm_status_t::FAULT_NONE) {
+      arm_sent_.reset();
+      base_sent_.reset();
+    }
+    arm = m;
+  }
+
+  // the receiving thread: waits for datagrams without the lock, handles them with it; a
+  // socket or link that fails is reported once and retried at the poll's pace
   void receive() {
+    bool failing = false;
     while (!stopping_.load()) {
-      pollfd ready{link_.file_descriptor(), POLLIN, 0};
-      if (::poll(&ready, 1, 10) <= 0) continue;
+      pollfd ready{socket_, POLLIN, 0};
+      const int polled = ::poll(&ready, 1, 10);
+      if (polled <= 0 || (ready.revents & POLLIN) == 0) {
+        if (polled > 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));  // POLLERR, POLLNVAL
+        continue;
+      }
+      bool handled = false;
       {
         const std::lock_guard<std::mutex> held(mutex_);
-        if (!link_.handle(std::chrono::milliseconds(0))) spdlog::error("lcm: the link failed to handle a datagram");
-        stream_commands();
+        handled = link_.handle(std::chrono::milliseconds(0));
+        if (handled) stream_commands();
       }
+      if (!handled && !failing) spdlog::error("lcm: the link failed to handle a datagram");
+      failing = !handled;
+      if (!handled) std::this_thread::sleep_for(std::chrono::milliseconds(10));
       changed_.notify_all();
     }
   }
@@ -217,7 +249,7 @@ class ClientSession final : public LcmRobotLink {
   // and for at most command_hold since it sent them; never for states a step request asked
   // for (a lockstep robot waits for the client's own)
   void stream_commands() {
-    if (!arm || arm->utime <= step_target_) return;
+    if (!arm || arm->fault != arm_status_t::FAULT_NONE || arm->utime <= step_target_) return;
     const auto cycle = static_cast<std::int64_t>(std::llround(options_.control_period * 1e6));
     const auto hold = static_cast<std::int64_t>(std::llround(options_.command_hold * 1e6));
     const auto due = [&](auto& sent) {
@@ -250,6 +282,7 @@ class ClientSession final : public LcmRobotLink {
   std::optional<Sent<librarian_msgs::arm_command_t>> arm_sent_;
   std::optional<Sent<librarian_msgs::base_twist_t>> base_sent_;
   std::int64_t step_target_ = std::numeric_limits<std::int64_t>::min();  // the latest step asked for
+  int socket_ = -1;                                                      // what the receiving thread polls
   std::atomic<bool> lost_{false};
   std::atomic<bool> stopping_{false};
   std::thread receiver_;
@@ -290,6 +323,12 @@ class LcmArm final : public hal::Arm {
     const auto held = session_->lock();
     if (session_->lost() || !session_->arm) return hal::ReturnStatus::error;
     copy_state();
+    if (session_->unreported_expiry) {
+      session_->unreported_expiry = false;
+      spdlog::error("lcm arm: the arm stopped in a motion: {}", fault_name(arm_status_t::FAULT_COMMAND_EXPIRED));
+      reported_fault_ = arm_status_t::FAULT_COMMAND_EXPIRED;
+      return hal::ReturnStatus::error;
+    }
     if (session_->arm->fault != arm_status_t::FAULT_NONE && !expiry_excused(*session_->arm)) {
       if (session_->arm->fault != reported_fault_)
         spdlog::error("lcm arm: the arm reports {}", fault_name(session_->arm->fault));
@@ -312,11 +351,9 @@ class LcmArm final : public hal::Arm {
     state_.effort = Eigen::Map<const Eigen::VectorXd>(m.effort, 7);
   }
   // an expiry that is not the client's fault: the arm was told to hold still (no command
-  // need stream then: the client may think for as long as it likes), or the state came within
-  // the deadline's count of states after a command, before the robot had taken it
+  // need stream then: the client may think as long as it likes), or had not been commanded
   bool expiry_excused(const arm_status_t& m) const {
-    if (m.fault != arm_status_t::FAULT_COMMAND_EXPIRED || !sent_) return false;
-    return sent_still_ || session_->arm_states_since_command <= session_->options().expiry_cycles;
+    return m.fault == arm_status_t::FAULT_COMMAND_EXPIRED && session_->expiry_excused;
   }
   // the velocity, and where it takes the joints by the next cycle; the session's lock held
   bool send() {
@@ -326,10 +363,7 @@ class LcmArm final : public hal::Arm {
       m.velocity[j] = command_[j];
       m.position[j] = session_->arm->position[j] + command_[j] * session_->options().control_period;
     }
-    if (!session_->send_arm(m)) return false;
-    sent_ = true;
-    sent_still_ = command_.isZero(0.0);
-    return true;
+    return session_->send_arm(m);
   }
 
   std::shared_ptr<ClientSession> session_;
@@ -337,8 +371,6 @@ class LcmArm final : public hal::Arm {
   Eigen::VectorXd velocity_limits_;
   Eigen::VectorXd command_;
   hal::JointState state_;
-  bool sent_ = false;        // whether a command has been sent
-  bool sent_still_ = false;  // whether the last command sent was to hold still
   std::int32_t reported_fault_ = arm_status_t::FAULT_NONE;
 };
 
@@ -610,7 +642,6 @@ void check_options(const LcmRobotOptions& o) {
   require(o.connect_timeout > 0.0 && o.connect_timeout <= 600.0, "connect_timeout must be in (0, 600] s");
   require(o.link_timeout > 0.0 && o.link_timeout <= 60.0, "link_timeout must be in (0, 60] s");
   require(o.control_period >= 0.0005 && o.control_period <= 0.02, "control_period must be in [0.0005, 0.02] s");
-  require(o.expiry_cycles >= 1 && o.expiry_cycles <= 1000, "expiry_cycles must be in [1, 1000]");
   require(o.command_hold >= 0.0 && o.command_hold <= 1.0, "command_hold must be in [0, 1] s");
   require(o.force_range > 0.0 && o.torque_range > 0.0, "force_range and torque_range must be positive");
   require(o.gripper_max_force > 0.0, "gripper_max_force must be positive");
@@ -693,16 +724,15 @@ drivers::VideoCaptureStereoConfig video_capture_config(const YamlFields& d) {
 LcmRobotOptions lcm_robot_options(const YAML::Node& config, const std::string& source) {
   const YamlFields f(config.IsDefined() && !config.IsNull() ? config : YAML::Node(YAML::NodeType::Map),
                      source.empty() ? "lcm backend configuration" : source, "");
-  f.allow_only({"provider", "channel_prefix", "connect_timeout", "link_timeout", "control_period", "expiry_cycles",
-                "command_hold", "calibration", "force_range", "torque_range", "gripper_max_force", "wrist_sensor",
-                "camera", "laser", "laser_mount"});
+  f.allow_only({"provider", "channel_prefix", "connect_timeout", "link_timeout", "control_period", "command_hold",
+                "calibration", "force_range", "torque_range", "gripper_max_force", "wrist_sensor", "camera", "laser",
+                "laser_mount"});
   LcmRobotOptions o;
   o.provider = f.text("provider", o.provider);
   o.channel_prefix = f.text("channel_prefix", o.channel_prefix);
   o.connect_timeout = f.number_in("connect_timeout", o.connect_timeout, 1e-3, 600.0);
   o.link_timeout = f.number_in("link_timeout", o.link_timeout, 1e-3, 60.0);
   o.control_period = f.number_in("control_period", o.control_period, 0.0005, 0.02);
-  o.expiry_cycles = f.integer_in("expiry_cycles", o.expiry_cycles, 1, 1000);
   o.command_hold = f.number_in("command_hold", o.command_hold, 0.0, 1.0);
   o.calibration = f.text("calibration", o.calibration);
   o.force_range = f.number_in("force_range", o.force_range, 1e-3, 1e5);

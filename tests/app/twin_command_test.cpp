@@ -91,24 +91,29 @@ TEST(TwinCommandTest, AGraspOnDriverLcmAgainstTheLockstepTwinEndsAsOnDriverSim) 
   EXPECT_EQ(report["lost_commands"].get<int>(), 0);
 }
 
-TEST(TwinCommandTest, AGraspOnDriverLcmAgainstAPacedTwinHoldsTheBook) {
+TEST(TwinCommandTest, AGraspOnDriverLcmAgainstAPacedTwinRunsToItsEndWithNoFaultOfTheLink) {
   TempDir dir("twin_paced_grasp");
   write_catalog(dir);
-  // the twin on the wall clock at a quarter speed, as a slower simulator runs: its renders stop its
-  // time, and the client's receiving thread carries the arm's command over the frames it
-  // processes. A deadline of 10 cycles, not 3: a test beside others is no real-time process.
-  const Link link(dir, "connect_timeout: 60\nexpiry_cycles: 10\n");
+  // the twin on the wall clock at a quarter speed, as a slower simulator runs: its renders
+  // stop its time, and the client's receiving thread carries the arm's command over the
+  // frames it waits for. A deadline of 10 cycles, not 3: a test beside others is no real-time
+  // process. The sensors' noise is another draw each run, so the grasp's own outcome may
+  // differ from --driver sim's (docs/benchmarks.md, The paced twin); the link's must not.
+  const Link link(dir, "connect_timeout: 60\n");
   BackgroundCommand twin(std::string("twin --seed 1 --book \"") + kBook +
                          "\" --setup-error 0 --pace 0.25 --expiry-cycles 10 --idle-exit 3 --channel-prefix " +
                          link.prefix + " --provider '" + link.provider + "'");
   const auto lcm = run_librarian(lcm_grasp_arguments(link, dir));
-  ASSERT_EQ(lcm.exit_code, 0) << lcm.stdout_text << lcm.stderr_text << twin.stderr_so_far();
+  ASSERT_TRUE(lcm.exit_code == 0 || lcm.exit_code == 1) << lcm.stdout_text << lcm.stderr_text;
   const auto served = twin.wait(30.0);
   ASSERT_TRUE(served) << "the twin did not end after its client";
   ASSERT_EQ(served->exit_code, 0) << served->stderr_text;
 
   const nlohmann::json l = nlohmann::json::parse(lcm.stdout_text);
-  EXPECT_TRUE(l["success"].get<bool>()) << l["reason"];
+  const std::string failure = l["failure"].get<std::string>();
+  EXPECT_NE(failure, "device_error") << l["reason"];
+  EXPECT_NE(failure, "approach_move_failed") << l["reason"];
+  EXPECT_THAT(phases(l), ::testing::Contains("left_nail")) << l["reason"];  // it reached the book
   const nlohmann::json report = nlohmann::json::parse(served->stdout_text);
   EXPECT_GT(report["frames"].get<int>(), 5);
   EXPECT_GE(report["slips"].get<int>(), 1);  // a render takes longer than a cycle

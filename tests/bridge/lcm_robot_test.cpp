@@ -171,7 +171,6 @@ struct PacedClient {
     server = std::make_unique<testing::ServedRobot>(served, so);
     LcmRobotOptions co = server->client_options();
     co.command_hold = command_hold;
-    co.expiry_cycles = so.expiry_cycles;
     client = make_lcm_robot(co);
     client.start();
   }
@@ -191,9 +190,13 @@ struct PacedClient {
     }
     return client.read_all(client.clock->now(), dt);
   }
-  // `seconds` of wall time in which the client sends nothing, then the robot's latest word
+  // `seconds` of robot time in which the client sends nothing (a slow, loaded robot's time
+  // runs behind the wall clock), then the robot's latest word
   void think(double seconds) {
-    std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+    const hal::Time until = client.clock->now() + hal::Duration(seconds);
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (client.clock->now() < until && std::chrono::steady_clock::now() < give_up)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
     client.clock->wait_until(client.clock->now() + hal::Duration(0.002));
   }
 };
@@ -208,14 +211,25 @@ TEST(LcmRobotTest, AnArmToldToHoldStillMayWaitPastTheDeadlineButAMotionMayNot) {
   testing::AllowWarnings expected;  // the robot says its commands expired
   PacedClient p;
   ASSERT_EQ(p.drive(Eigen::VectorXd::Zero(7), 5), hal::ReturnStatus::ok);
-  p.think(0.3);  // 150 cycles, past command_hold: the arm stops, as it already has
+  p.think(0.15);  // 75 cycles, past command_hold: the arm stops, as it already has
   EXPECT_EQ(p.drive(moving(), 20), hal::ReturnStatus::ok);
   EXPECT_EQ(p.drive(Eigen::VectorXd::Zero(7), 5), hal::ReturnStatus::ok);
   EXPECT_EQ(p.drive(moving(), 10), hal::ReturnStatus::ok);
-  p.think(0.3);  // a motion's command gone stale past command_hold: the arm stopped short
+  p.think(0.15);  // a motion's command gone stale past command_hold: the arm stopped short
   EXPECT_EQ(p.client.read_all(p.client.clock->now(), hal::Duration(0.002)), hal::ReturnStatus::error);
   p.client.stop();
   EXPECT_GE(p.server->stop().expirations, 2);
+}
+
+TEST(LcmRobotTest, AMotionStalledBetweenItsReadAndItsWriteIsAnErrorAtTheNextRead) {
+  testing::AllowWarnings expected;  // the robot says its commands expired
+  PacedClient p;
+  ASSERT_EQ(p.drive(moving(), 10), hal::ReturnStatus::ok);
+  p.think(0.15);  // inside a cycle: read, then the stall, then the write
+  p.client.arm->set_velocity_command(moving());
+  EXPECT_EQ(p.client.write_all(p.client.clock->now(), hal::Duration(0.002)), hal::ReturnStatus::ok);
+  p.client.clock->wait_until(p.client.clock->now() + hal::Duration(0.002));
+  EXPECT_EQ(p.client.read_all(p.client.clock->now(), hal::Duration(0.002)), hal::ReturnStatus::error);
 }
 
 TEST(LcmRobotTest, AMotionsCommandStaysFreshWhileTheClientWaitsForAFrame) {
@@ -236,7 +250,7 @@ TEST(LcmRobotTest, AMotionsCommandStaysFreshWhileTheClientWaitsForAFrame) {
         to_stereo_image(image, image, from_utime(trigger->utime), hal::Readout::decimated);
     camera.publish(messages::kStereo, pair);
   });
-  ASSERT_EQ(p.drive(moving(), 10), hal::ReturnStatus::ok);
+  EXPECT_EQ(p.drive(moving(), 10), hal::ReturnStatus::ok);
   EXPECT_EQ(p.client.camera->grab(), hal::ReturnStatus::ok);
   late_frame.join();
   EXPECT_EQ(p.drive(moving(), 10), hal::ReturnStatus::ok);

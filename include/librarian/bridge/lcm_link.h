@@ -31,7 +31,8 @@ struct ChannelCounts {
 };
 
 /// An LCM instance and its subscriptions. Handlers run inside handle(), on its caller's
-/// thread; not shared between threads.
+/// thread. Not thread-safe: a link shared between threads is used under one lock (the
+/// `lcm` backend's receiving thread polls file_descriptor() without it).
 class LcmLink {
  public:
   /// A publisher whose sequence falls this far behind the last one taken has restarted: its

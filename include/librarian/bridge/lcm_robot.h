@@ -34,17 +34,15 @@ struct LcmRobotOptions {
   /// s, the control period the arm expects between commands (`control_period`), in
   /// [0.0005, 0.02]: the PA-10's 2 ms.
   double control_period = 0.002;
-  /// cycles, in [1, 1000] (`expiry_cycles`): the robot's deadline for a fresh arm command, in
-  /// control periods (the robot server's, `twin --expiry-cycles`). The arm reporting an expiry
-  /// is a device error only where the client let a motion's command go stale for longer: not
-  /// while the arm was told to hold still, nor in the first `expiry_cycles` arm states after a
-  /// command (sent before the robot took it).
-  int expiry_cycles = 3;
   /// s of robot time, in [0, 1] (`command_hold`): while the client is late with its next arm
   /// or base command by a cycle or more (a camera frame being processed, a busy machine), the
   /// link's receiving thread sends the last one again at each new state, for at most this
   /// long after the client sent it; then the robot's own expiry stops the arm and the base.
-  /// It bounds how long a stalled client's arm moves on at its last velocity. 0: never.
+  /// It bounds how long a stalled client's arm moves on at its last velocity. Never after a
+  /// fault (an expiry, a stop, a refusal, a freeze) until the client commands again. 0: never.
+  /// The arm's reporting an expiry is a device error unless the client's last command, when
+  /// it began, was to hold still (or there was none): a client at rest may think as long as
+  /// it likes.
   double command_hold = 0.05;
   /// A calibration.json file (`calibration`; hal/calibration_io.h) for the cameras; empty:
   /// the calibration the cameras publish on LIBRARIAN_CAMERA_INFO.

@@ -33,7 +33,9 @@ struct RobotServerOptions {
   std::string channel_prefix;  ///< before every channel's name: letters, digits, '_'
   Stepping stepping = Stepping::paced;
   /// robot seconds per wall second when paced, in (0, 10]: below 1 for a simulation slower
-  /// than real time.
+  /// than real time. For a simulated robot, whose clock steps when told: a real robot's
+  /// clock runs at 1 whatever is asked, and serving it paced at another pace would count
+  /// slips that are none.
   double pace = 1.0;
   /// s, the control period: the arm's servo cycle, in [0.0005, 0.02].
   double control_period = 0.002;
@@ -74,8 +76,9 @@ struct ServeReport {
   std::int64_t force_freezes = 0;     ///< times the force limit froze the arm
   /// lockstep: steps whose arm command never came (lost on the way), taken with the one before
   std::int64_t lost_commands = 0;
-  /// paced: times the robot's time stood still because serving fell behind the wall clock by
-  /// more than a cycle (a render, a slow step), and the wall seconds it stood still in all
+  /// paced: times serving fell behind the wall clock by more than a cycle (a render, a slow
+  /// step) and, a simulated robot's time standing still for it, did not race to catch up;
+  /// and the wall seconds lost in all
   std::int64_t slips = 0;
   double slipped_time = 0.0;
   double peak_joint_acceleration = 0.0;  ///< rad/s^2, the largest between commands taken
