@@ -183,6 +183,7 @@ class ClientSession final : public LcmRobotLink {
     Message message;
     std::int64_t sent_utime;      // the robot's time when the client sent it
     std::int64_t streamed_utime;  // the robot's time it was last sent at, by the client or the stream
+    bool streams = true;          // false after a fault: only the client's next command streams again
   };
 
   void subscribe() {
@@ -213,10 +214,11 @@ class ClientSession final : public LcmRobotLink {
     }
     // a robot whose time went back has restarted: the steps asked of it before are void
     if (arm && m.utime < arm->utime) step_target_ = std::numeric_limits<std::int64_t>::min();
-    // after any fault only the client's own next command moves the arm or the base again
+    // after any fault only the client's own next command moves the arm or the base again;
+    // the last one stays known, for the excuse of an expiry to come
     if (m.fault != arm_status_t::FAULT_NONE) {
-      arm_sent_.reset();
-      base_sent_.reset();
+      if (arm_sent_) arm_sent_->streams = false;
+      if (base_sent_) base_sent_->streams = false;
     }
     arm = m;
   }
@@ -254,7 +256,7 @@ class ClientSession final : public LcmRobotLink {
     const auto hold = static_cast<std::int64_t>(std::llround(options_.command_hold * 1e6));
     const auto due = [&](auto& sent) {
       const std::int64_t late = arm->utime - sent->sent_utime;
-      return late >= 2 * cycle && late <= hold && arm->utime > sent->streamed_utime;
+      return sent->streams && late >= 2 * cycle && late <= hold && arm->utime > sent->streamed_utime;
     };
     if (arm_sent_ && due(arm_sent_)) {
       librarian_msgs::arm_command_t m = arm_sent_->message;

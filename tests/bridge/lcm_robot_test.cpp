@@ -232,6 +232,18 @@ TEST(LcmRobotTest, AMotionStalledBetweenItsReadAndItsWriteIsAnErrorAtTheNextRead
   EXPECT_EQ(p.client.read_all(p.client.clock->now(), hal::Duration(0.002)), hal::ReturnStatus::error);
 }
 
+TEST(LcmRobotTest, AMotionResumedFromRestAndThenStalledIsAnError) {
+  testing::AllowWarnings expected;  // the robot says its commands expired
+  PacedClient p;
+  ASSERT_EQ(p.drive(Eigen::VectorXd::Zero(7), 5), hal::ReturnStatus::ok);
+  p.think(0.15);  // at rest past the deadline: excused, and the arm still reports it
+  ASSERT_EQ(p.client.read_all(p.client.clock->now(), hal::Duration(0.002)), hal::ReturnStatus::ok);
+  p.client.arm->set_velocity_command(moving());  // one command of a motion, then nothing
+  ASSERT_EQ(p.client.write_all(p.client.clock->now(), hal::Duration(0.002)), hal::ReturnStatus::ok);
+  p.think(0.15);
+  EXPECT_EQ(p.client.read_all(p.client.clock->now(), hal::Duration(0.002)), hal::ReturnStatus::error);
+}
+
 TEST(LcmRobotTest, AMotionsCommandStaysFreshWhileTheClientWaitsForAFrame) {
   testing::AllowWarnings expected;  // the server says its cameras failed
   PacedClient p(0.3);
